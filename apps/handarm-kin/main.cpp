@@ -1,0 +1,210 @@
+// handarm-kin: the kinematics calculator. One JSON object per answer on stdout; exit 0 on success,
+// 2 on bad input with the reason on stderr.
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <optional>
+#include <sstream>
+
+#include <CLI/CLI.hpp>
+
+#include "handarm/config/robot_config.hpp"
+#include "handarm/model/kinematics.hpp"
+#include "json_writer.hpp"
+#include "number_list.hpp"
+
+namespace handarm::apps {
+namespace {
+
+using model::Model;
+
+constexpr int kExitBadInput = 2;
+
+const char* jointTypeName(model::JointType type) {
+  switch (type) {
+    case model::JointType::kRevolute: return "revolute";
+    case model::JointType::kContinuous: return "continuous";
+    case model::JointType::kPrismatic: return "prismatic";
+    case model::JointType::kFixed: return "fixed";
+  }
+  return "unknown";
+}
+
+std::string listJoints(const Model& model) {
+  JsonWriter json;
+  json.beginObject().key("model").value(model.name()).key("nq").value(model.nq()).key("joints").beginArray();
+  for (int i = 0; i < model.nq(); ++i) {
+    const model::JointLimits& limits = model.limits(i);
+    json.beginObject()
+        .key("index").value(i)
+        .key("name").value(model.jointName(i))
+        .key("type").value(jointTypeName(model.jointType(i)))
+        .key("child_frame").value(model.frame(model.jointFrame(i)).name)
+        .key("lower").value(limits.lower)
+        .key("upper").value(limits.upper)
+        .key("velocity").value(limits.velocity)
+        .key("effort").value(limits.effort)
+        .endObject();
+  }
+  json.endArray().key("groups").beginObject();
+  for (const auto& [name, indices] : model.groups()) {
+    json.key(name).beginArray();
+    for (const int i : indices) json.value(model.jointName(i));
+    json.endArray();
+  }
+  json.endObject().endObject();
+  return json.str();
+}
+
+std::string listFrames(const Model& model) {
+  JsonWriter json;
+  json.beginObject().key("model").value(model.name()).key("frames").beginArray();
+  for (int f = 0; f < model.nframes(); ++f) {
+    const model::Frame& frame = model.frame(f);
+    json.beginObject()
+        .key("name").value(frame.name)
+        .key("parent").value(frame.parent < 0 ? std::string() : model.frame(frame.parent).name)
+        .key("joint").value(frame.joint_name)
+        .endObject();
+  }
+  json.endArray().endObject();
+  return json.str();
+}
+
+// The options every query shares, and the workspace built once for all of a batch's rows.
+struct Query {
+  std::string robot_path;
+  std::string frame;
+  std::string q_text;
+  std::string point_text;
+  std::string batch_path;
+  bool list_joints = false;
+  bool list_frames = false;
+};
+
+using Answer = std::function<std::string(const Eigen::VectorXd& q)>;
+
+class KinematicsCalculator {
+ public:
+  KinematicsCalculator(const Model& model, const Query& query)
+      : model_(model), data_(model), frame_(model.frameIndex(query.frame)), point_(Eigen::Vector3d::Zero()),
+        jacobian_(6, model.nq()) {
+    if (!query.point_text.empty()) point_ = parseNumbers(query.point_text, "--point", 3);
+  }
+
+  std::string fk(const Eigen::VectorXd& q) {
+    model::forwardKinematics(model_, data_, q);
+    const Eigen::Isometry3d pose = data_.oMf[frame_] * Eigen::Translation3d(point_);
+    const Eigen::Quaterniond quaternion(pose.linear());
+    JsonWriter json;
+    json.beginObject().key("frame").value(model_.frame(frame_).name);
+    json.key("position").vector(pose.translation());
+    json.key("rotation").matrix(pose.linear());
+    json.key("quaternion").vector(Eigen::Vector4d(quaternion.w(), quaternion.x(), quaternion.y(), quaternion.z()));
+    return json.endObject().str();
+  }
+
+  std::string jacobian(const Eigen::VectorXd& q) {
+    model::forwardKinematics(model_, data_, q);
+    model::frameJacobian(model_, data_, frame_, point_, jacobian_);
+    JsonWriter json;
+    json.beginObject().key("frame").value(model_.frame(frame_).name).key("jacobian").matrix(jacobian_);
+    return json.endObject().str();
+  }
+
+ private:
+  const Model& model_;
+  model::Data data_;
+  int frame_;
+  Eigen::Vector3d point_;
+  model::Matrix6Xd jacobian_;
+};
+
+std::string errorLine(int row, const std::string& message) {
+  JsonWriter json;
+  json.beginObject().key("row").value(row).key("error").value(message).endObject();
+  return json.str();
+}
+
+// One q per CSV row (blank lines and '#' comments skipped). A bad row prints an error line in its
+// place and the others still run; the exit code says whether every row succeeded.
+int runBatch(const std::string& path, int nq, const Answer& answer) {
+  std::ifstream file(path);
+  if (!file) {
+    std::cerr << "handarm-kin: " << path << ": cannot open batch file\n";
+    return kExitBadInput;
+  }
+  int status = 0;
+  std::string line;
+  for (int row = 1; std::getline(file, line); ++row) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[line.find_first_not_of(" \t")] == '#') continue;
+    try {
+      std::cout << answer(parseNumbers(line, path + ":" + std::to_string(row), nq)) << '\n';
+    } catch (const std::exception& e) {
+      std::cout << errorLine(row, e.what()) << '\n';
+      std::cerr << "handarm-kin: " << path << ":" << row << ": " << e.what() << '\n';
+      status = kExitBadInput;
+    }
+  }
+  std::cout.flush();
+  return status;
+}
+
+void addQueryOptions(CLI::App& command, Query& query) {
+  command.add_option("--urdf", query.robot_path, "Robot: a URDF file, or a robot description .yaml with groups")
+      ->required();
+  command.add_option("--frame", query.frame, "Frame (URDF link) to query; --list-frames shows them");
+  command.add_option("--q", query.q_text, "Joint values q1,q2,... (rad, m) in the order --list-joints prints");
+  command.add_option("--point", query.point_text, "A point x,y,z fixed in the frame (m; default: its origin)");
+  command.add_option("--batch", query.batch_path, "CSV file with one q per row: one JSON line per row")
+      ->excludes("--q");
+  command.add_flag("--list-joints", query.list_joints, "Print the moving joints, their limits and the groups");
+  command.add_flag("--list-frames", query.list_frames, "Print every frame with its parent and joint");
+}
+
+int runQuery(const Query& query, const std::function<std::string(KinematicsCalculator&, const Eigen::VectorXd&)>& command) {
+  const Model model = config::loadRobotOrUrdf(query.robot_path);
+  if (query.list_joints || query.list_frames) {
+    if (query.list_joints) std::cout << listJoints(model) << '\n';
+    if (query.list_frames) std::cout << listFrames(model) << '\n';
+    return 0;
+  }
+  if (query.frame.empty()) throw std::invalid_argument("--frame is required (see --list-frames)");
+  if (query.q_text.empty() == query.batch_path.empty()) throw std::invalid_argument("give either --q or --batch");
+  KinematicsCalculator calculator(model, query);
+  const Answer answer = [&](const Eigen::VectorXd& q) { return command(calculator, q); };
+  if (!query.batch_path.empty()) return runBatch(query.batch_path, model.nq(), answer);
+  std::cout << answer(parseNumbers(query.q_text, "--q", model.nq())) << std::endl;
+  return 0;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"handarm-kin: forward kinematics and Jacobians of any URDF robot, as JSON"};
+  app.require_subcommand(1);
+  Query query;
+  CLI::App* fk = app.add_subcommand("fk", "Pose of a frame: position, rotation matrix, quaternion [w, x, y, z]");
+  CLI::App* jacobian = app.add_subcommand("jacobian", "6 x N geometric Jacobian of a frame, linear rows first");
+  addQueryOptions(*fk, query);
+  addQueryOptions(*jacobian, query);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "handarm-kin: " << e.what() << "\n(run 'handarm-kin --help')\n";
+    return kExitBadInput;
+  }
+  try {
+    if (fk->parsed()) return runQuery(query, [](KinematicsCalculator& c, const Eigen::VectorXd& q) { return c.fk(q); });
+    return runQuery(query, [](KinematicsCalculator& c, const Eigen::VectorXd& q) { return c.jacobian(q); });
+  } catch (const std::exception& e) {
+    std::cerr << "handarm-kin: " << e.what() << '\n';
+    return kExitBadInput;
+  }
+}
+
+}  // namespace
+}  // namespace handarm::apps
+
+int main(int argc, char** argv) { return handarm::apps::run(argc, argv); }

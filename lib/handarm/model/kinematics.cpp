@@ -1,0 +1,88 @@
+#include "handarm/model/kinematics.hpp"
+
+#include <cmath>
+
+namespace handarm::model {
+namespace {
+
+// Rodrigues' formula for a unit axis, cheaper than going through Eigen::AngleAxis.
+Eigen::Matrix3d axisRotation(const Eigen::Vector3d& a, double angle) {
+  const double s = std::sin(angle);
+  const double c = std::cos(angle);
+  const double v = 1.0 - c;
+  Eigen::Matrix3d r;
+  r << c + a.x() * a.x() * v, a.x() * a.y() * v - a.z() * s, a.x() * a.z() * v + a.y() * s,
+      a.y() * a.x() * v + a.z() * s, c + a.y() * a.y() * v, a.y() * a.z() * v - a.x() * s,
+      a.z() * a.x() * v - a.y() * s, a.z() * a.y() * v + a.x() * s, c + a.z() * a.z() * v;
+  return r;
+}
+
+}  // namespace
+
+Data::Data(const Model& model) : oMf(model.nframes(), Eigen::Isometry3d::Identity()) {}
+
+void forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  model.checkConfiguration(q);
+  data.oMf[0] = model.frame(0).origin;
+  for (int f = 1; f < model.nframes(); ++f) {
+    const Frame& frame = model.frame(f);
+    const Eigen::Isometry3d joint_frame = data.oMf[frame.parent] * frame.origin;
+    switch (frame.joint_type) {
+      case JointType::kFixed:
+        data.oMf[f] = joint_frame;
+        break;
+      case JointType::kRevolute:
+      case JointType::kContinuous:
+        data.oMf[f].linear().noalias() = joint_frame.linear() * axisRotation(frame.axis, q[frame.q_index]);
+        data.oMf[f].translation() = joint_frame.translation();
+        break;
+      case JointType::kPrismatic:
+        data.oMf[f].linear() = joint_frame.linear();
+        data.oMf[f].translation().noalias() =
+            joint_frame.translation() + joint_frame.linear() * (frame.axis * q[frame.q_index]);
+        break;
+    }
+  }
+}
+
+namespace {
+
+// Visits the joints that move frame `frame_index` and hands each one's Jacobian column (memo eq. 3,
+// ẋ = J(q) q̇) to `write(q_index, linear, angular)`: a revolute joint with world axis z through o moves
+// the point p with velocity z × (p − o) and turns it with z; a prismatic joint translates it along z.
+template <typename Write>
+void forEachJacobianColumn(const Model& model, const Data& data, int frame_index, const Eigen::Vector3d& point,
+                           Write&& write) {
+  const Eigen::Vector3d p = data.oMf[frame_index] * point;
+  for (const int k : model.supportOf(frame_index)) {
+    const Frame& frame = model.frame(k);
+    const Eigen::Vector3d z = data.oMf[k].linear() * frame.axis;
+    if (frame.joint_type == JointType::kPrismatic) {
+      write(frame.q_index, z, Eigen::Vector3d::Zero());
+    } else {
+      write(frame.q_index, z.cross(p - data.oMf[k].translation()), z);
+    }
+  }
+}
+
+}  // namespace
+
+void frameJacobian(const Model& model, const Data& data, int frame_index, const Eigen::Vector3d& point,
+                   Eigen::Ref<Matrix6Xd> jacobian) {
+  jacobian.setZero();
+  forEachJacobianColumn(model, data, frame_index, point,
+                        [&](int column, const Eigen::Vector3d& linear, const Eigen::Vector3d& angular) {
+                          jacobian.col(column) << linear, angular;
+                        });
+}
+
+void framePositionJacobian(const Model& model, const Data& data, int frame_index, const Eigen::Vector3d& point,
+                           Eigen::Ref<Eigen::Matrix3Xd> jacobian) {
+  jacobian.setZero();
+  forEachJacobianColumn(model, data, frame_index, point,
+                        [&](int column, const Eigen::Vector3d& linear, const Eigen::Vector3d&) {
+                          jacobian.col(column) = linear;
+                        });
+}
+
+}  // namespace handarm::model

@@ -1,0 +1,195 @@
+#include "handarm/model/model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace handarm::model {
+namespace {
+
+std::string joinNames(const std::map<std::string, int>& names) {
+  std::string out;
+  for (const auto& [name, index] : names) {
+    (void)index;
+    out += out.empty() ? name : ", " + name;
+  }
+  return out;
+}
+
+bool isMoving(JointType type) { return type != JointType::kFixed; }
+
+}  // namespace
+
+int Model::jointIndex(const std::string& joint_name) const {
+  for (int i = 0; i < nq(); ++i) {
+    if (jointName(i) == joint_name) return i;
+  }
+  std::string known;
+  for (int i = 0; i < nq(); ++i) known += (i ? ", " : "") + jointName(i);
+  throw ModelError(ModelError::Code::kUnknownJoint, source_ + ": unknown joint '" + joint_name +
+                                                        "' (moving joints: " + known + ")");
+}
+
+int Model::frameIndex(const std::string& frame_name) const {
+  const auto it = frame_index_.find(frame_name);
+  if (it == frame_index_.end()) {
+    throw ModelError(ModelError::Code::kUnknownFrame, source_ + ": unknown frame '" + frame_name +
+                                                          "' (frames: " + joinNames(frame_index_) + ")");
+  }
+  return it->second;
+}
+
+const std::vector<int>& Model::group(const std::string& group_name) const {
+  const auto it = groups_.find(group_name);
+  if (it == groups_.end()) {
+    std::string known;
+    for (const auto& [name, joints] : groups_) {
+      (void)joints;
+      known += known.empty() ? name : ", " + name;
+    }
+    throw ModelError(ModelError::Code::kUnknownGroup,
+                     source_ + ": unknown joint group '" + group_name + "' (groups: " +
+                         (known.empty() ? "none defined" : known) + ")");
+  }
+  return it->second;
+}
+
+std::vector<int> Model::chainJoints(const std::string& from, const std::string& to) const {
+  const int ancestor = frameIndex(from);
+  std::vector<int> joints;
+  int f = frameIndex(to);
+  while (f != ancestor) {
+    if (f < 0) {
+      throw ModelError(ModelError::Code::kInvalidGroup, source_ + ": no chain from frame '" + from +
+                                                            "' to frame '" + to + "': '" + from +
+                                                            "' is not an ancestor of '" + to + "'");
+    }
+    if (frames_[f].q_index >= 0) joints.push_back(frames_[f].q_index);
+    f = frames_[f].parent;
+  }
+  std::sort(joints.begin(), joints.end());
+  return joints;
+}
+
+void Model::checkConfiguration(const Eigen::Ref<const Eigen::VectorXd>& q, const char* what) const {
+  if (q.size() != nq()) {
+    throw ModelError(ModelError::Code::kWrongSize,
+                     std::string(what) + " has " + std::to_string(q.size()) + " values but model '" +
+                         name_ + "' has " + std::to_string(nq()) + " moving joints");
+  }
+  for (int i = 0; i < nq(); ++i) {
+    if (!std::isfinite(q[i])) {
+      std::ostringstream message;
+      message << what << "[" << i << "] (joint '" << jointName(i) << "') is " << q[i]
+              << ", not a finite number";
+      throw ModelError(ModelError::Code::kNotFinite, message.str());
+    }
+  }
+}
+
+bool Model::withinLimits(const Eigen::Ref<const Eigen::VectorXd>& q, double tolerance) const {
+  return ((q.array() >= lower_.array() - tolerance) && (q.array() <= upper_.array() + tolerance)).all();
+}
+
+void Model::finalize(const std::vector<GroupSpec>& groups) {
+  const int n = nq();
+  lower_.resize(n);
+  upper_.resize(n);
+  velocity_.resize(n);
+  effort_.resize(n);
+  for (int i = 0; i < n; ++i) {
+    lower_[i] = limits_[i].lower;
+    upper_[i] = limits_[i].upper;
+    velocity_[i] = limits_[i].velocity;
+    effort_[i] = limits_[i].effort;
+  }
+  support_.assign(frames_.size(), {});
+  for (size_t f = 0; f < frames_.size(); ++f) {
+    const int parent = frames_[f].parent;
+    if (parent >= 0) support_[f] = support_[parent];
+    if (isMoving(frames_[f].joint_type)) support_[f].push_back(static_cast<int>(f));
+  }
+  for (const GroupSpec& spec : groups) {
+    if (spec.name.empty()) {
+      throw ModelError(ModelError::Code::kInvalidGroup, source_ + ": a joint group has no name");
+    }
+    if (groups_.count(spec.name)) {
+      throw ModelError(ModelError::Code::kInvalidGroup,
+                       source_ + ": joint group '" + spec.name + "' is defined twice");
+    }
+    const bool by_chain = !spec.chain_from.empty() || !spec.chain_to.empty();
+    if (by_chain == !spec.joints.empty()) {
+      throw ModelError(ModelError::Code::kInvalidGroup,
+                       source_ + ": joint group '" + spec.name +
+                           "' needs either a list of joints or a chain (from, to), not " +
+                           (by_chain ? "both" : "neither"));
+    }
+    std::vector<int> indices;
+    if (by_chain) {
+      indices = chainJoints(spec.chain_from, spec.chain_to);
+    } else {
+      for (const std::string& joint : spec.joints) indices.push_back(jointIndex(joint));
+      std::sort(indices.begin(), indices.end());
+      if (std::adjacent_find(indices.begin(), indices.end()) != indices.end()) {
+        throw ModelError(ModelError::Code::kInvalidGroup,
+                         source_ + ": joint group '" + spec.name + "' names a joint twice");
+      }
+    }
+    if (indices.empty()) {
+      throw ModelError(ModelError::Code::kInvalidGroup,
+                       source_ + ": joint group '" + spec.name + "' holds no moving joint");
+    }
+    groups_[spec.name] = indices;
+  }
+}
+
+ModelBuilder::ModelBuilder(std::string name, std::string source) {
+  model_.name_ = std::move(name);
+  model_.source_ = std::move(source);
+}
+
+ModelBuilder& ModelBuilder::addFrame(Frame frame, const JointLimits& limits) {
+  const int index = static_cast<int>(model_.frames_.size());
+  const std::string& where = model_.source_;
+  if (model_.frame_index_.count(frame.name)) {
+    throw ModelError(ModelError::Code::kMalformedUrdf, where + ": frame '" + frame.name + "' defined twice");
+  }
+  if (index == 0 ? frame.parent != -1 : (frame.parent < 0 || frame.parent >= index)) {
+    throw ModelError(ModelError::Code::kMalformedUrdf,
+                     where + ": frame '" + frame.name + "' must come after its parent");
+  }
+  if (isMoving(frame.joint_type)) {
+    const double norm = frame.axis.norm();
+    if (!(norm > 1e-12) || !frame.axis.allFinite()) {
+      throw ModelError(ModelError::Code::kMalformedUrdf,
+                       where + ": joint '" + frame.joint_name + "' has a zero or invalid axis");
+    }
+    frame.axis /= norm;
+    if (!(limits.lower <= limits.upper) || !(limits.velocity > 0) || !(limits.effort > 0)) {
+      std::ostringstream message;
+      message << where << ": joint '" << frame.joint_name << "' has impossible limits (lower " << limits.lower
+              << ", upper " << limits.upper << ", velocity " << limits.velocity << ", effort "
+              << limits.effort << ")";
+      throw ModelError(ModelError::Code::kInvalidLimits, message.str());
+    }
+    frame.q_index = static_cast<int>(model_.joint_frames_.size());
+    model_.joint_frames_.push_back(index);
+    model_.limits_.push_back(limits);
+  } else {
+    frame.q_index = -1;
+  }
+  model_.frame_index_[frame.name] = index;
+  model_.frames_.push_back(std::move(frame));
+  return *this;
+}
+
+Model ModelBuilder::build(const std::vector<GroupSpec>& groups) {
+  if (model_.frames_.empty()) {
+    throw ModelError(ModelError::Code::kNoRoot, model_.source_ + ": the model has no frames");
+  }
+  Model model = model_;
+  model.finalize(groups);
+  return model;
+}
+
+}  // namespace handarm::model

@@ -1,0 +1,155 @@
+// The immutable robot model: a tree of frames (one per URDF link) joined by revolute, continuous,
+// prismatic or fixed joints, with joint limits and named joint groups. Built once from a URDF; the
+// algorithms (kinematics.hpp) take it by const reference together with a preallocated Data.
+#pragma once
+
+#include <limits>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace handarm::model {
+
+// Every error a user can cause while building or querying a model. `code` says which kind, `what()`
+// says what, naming the file, the element and the value.
+class ModelError : public std::runtime_error {
+ public:
+  enum class Code {
+    kFileNotFound,
+    kMalformedUrdf,
+    kNoRoot,
+    kLoop,
+    kInvalidInertia,
+    kInvalidLimits,
+    kUnknownFrame,
+    kUnknownJoint,
+    kUnknownGroup,
+    kInvalidGroup,
+    kWrongSize,
+    kNotFinite,
+  };
+  ModelError(Code code, const std::string& message) : std::runtime_error(message), code_(code) {}
+  Code code() const { return code_; }
+
+ private:
+  Code code_;
+};
+
+enum class JointType { kFixed, kRevolute, kContinuous, kPrismatic };
+
+// Position limits are ±infinity for continuous joints; velocity and effort limits are +infinity
+// where the URDF gives none (or gives 0, which urdfdom also uses for "absent").
+struct JointLimits {
+  double lower = -std::numeric_limits<double>::infinity();
+  double upper = std::numeric_limits<double>::infinity();
+  double velocity = std::numeric_limits<double>::infinity();
+  double effort = std::numeric_limits<double>::infinity();
+};
+
+// Mass properties of a link, in the link frame (for the ODE plant).
+struct Inertial {
+  double mass = 0.0;
+  Eigen::Isometry3d com = Eigen::Isometry3d::Identity();  // link frame -> inertia frame
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();       // about the COM, in the inertia frame
+};
+
+// One named frame: a URDF link, placed relative to its parent through its parent joint.
+struct Frame {
+  std::string name;
+  int parent = -1;                // frame index; -1 for the root
+  std::string joint_name;         // the URDF joint from the parent ("" for the root)
+  JointType joint_type = JointType::kFixed;
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // parent frame -> joint frame at q = 0
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();            // unit joint axis, joint frame
+  int q_index = -1;               // index into q for moving joints, -1 for fixed ones
+  bool has_inertial = false;
+  Inertial inertial;
+};
+
+// A joint group described by name: either an explicit list of joint names, or every moving joint on
+// the chain from one link to another (`chain_from` an ancestor of `chain_to`).
+struct GroupSpec {
+  std::string name;
+  std::vector<std::string> joints;
+  std::string chain_from;
+  std::string chain_to;
+};
+
+class Model {
+ public:
+  // Loads a URDF. `groups` adds named joint groups; `source` names the input in error messages.
+  static Model fromUrdfFile(const std::string& path, const std::vector<GroupSpec>& groups = {});
+  static Model fromUrdfString(const std::string& xml, const std::vector<GroupSpec>& groups = {},
+                              const std::string& source = "<string>");
+
+  const std::string& name() const { return name_; }
+  const std::string& source() const { return source_; }
+
+  // Joint space: nq moving joints, in depth-first order from the root with children visited in
+  // ascending order of joint name (the order `handarm-kin --list-joints` prints).
+  int nq() const { return static_cast<int>(joint_frames_.size()); }
+  const std::string& jointName(int q_index) const { return frames_[joint_frames_[q_index]].joint_name; }
+  JointType jointType(int q_index) const { return frames_[joint_frames_[q_index]].joint_type; }
+  const JointLimits& limits(int q_index) const { return limits_[q_index]; }
+  const Eigen::VectorXd& lowerLimits() const { return lower_; }
+  const Eigen::VectorXd& upperLimits() const { return upper_; }
+  const Eigen::VectorXd& velocityLimits() const { return velocity_; }
+  const Eigen::VectorXd& effortLimits() const { return effort_; }
+  int jointIndex(const std::string& joint_name) const;  // throws kUnknownJoint
+
+  // Frames: one per link, parents before children.
+  int nframes() const { return static_cast<int>(frames_.size()); }
+  const Frame& frame(int index) const { return frames_[index]; }
+  int frameIndex(const std::string& frame_name) const;  // throws kUnknownFrame
+  bool hasFrame(const std::string& frame_name) const { return frame_index_.count(frame_name) != 0; }
+  // Frames whose joints move frame `index`, root first (moving joints only).
+  const std::vector<int>& supportOf(int index) const { return support_[index]; }
+  // The frame whose parent joint is joint q_index.
+  int jointFrame(int q_index) const { return joint_frames_[q_index]; }
+
+  // Named joint groups: sorted q indices.
+  const std::vector<int>& group(const std::string& group_name) const;  // throws kUnknownGroup
+  bool hasGroup(const std::string& group_name) const { return groups_.count(group_name) != 0; }
+  const std::map<std::string, std::vector<int>>& groups() const { return groups_; }
+  // Moving joints on the chain from frame `from` down to frame `to` (throws kInvalidGroup when
+  // `from` is not an ancestor of `to`).
+  std::vector<int> chainJoints(const std::string& from, const std::string& to) const;
+
+  // Throws kWrongSize or kNotFinite naming `what` when q is not a finite vector of size nq.
+  void checkConfiguration(const Eigen::Ref<const Eigen::VectorXd>& q, const char* what = "q") const;
+  bool withinLimits(const Eigen::Ref<const Eigen::VectorXd>& q, double tolerance = 0.0) const;
+
+ private:
+  friend class ModelBuilder;
+  Model() = default;
+  void finalize(const std::vector<GroupSpec>& groups);
+
+  std::string name_;
+  std::string source_;
+  std::vector<Frame> frames_;
+  std::map<std::string, int> frame_index_;
+  std::vector<int> joint_frames_;
+  std::vector<JointLimits> limits_;
+  Eigen::VectorXd lower_, upper_, velocity_, effort_;
+  std::vector<std::vector<int>> support_;
+  std::map<std::string, std::vector<int>> groups_;
+};
+
+// Builds a Model frame by frame; the URDF loader uses it, and so can code that makes models directly.
+class ModelBuilder {
+ public:
+  explicit ModelBuilder(std::string name, std::string source = "<builder>");
+  // The first frame added is the root; every other names an already added parent.
+  ModelBuilder& addFrame(Frame frame, const JointLimits& limits = {});
+  Model build(const std::vector<GroupSpec>& groups = {});
+
+ private:
+  Model model_;
+  std::vector<JointLimits> frame_limits_;
+};
+
+}  // namespace handarm::model

@@ -1,0 +1,29 @@
+find_package(nlohmann_json QUIET)
+if(NOT nlohmann_json_FOUND)
+  handarm_missing("nlohmann_json (tests parse handarm-kin's JSON)" "nlohmann-json3-dev")
+endif()
+
+include(GoogleTest)
+
+add_library(handarm_test_support STATIC alloc_counter.cpp run_command.cpp)
+target_include_directories(handarm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(handarm_test_support PUBLIC handarm_model GTest::gtest GTest::gtest_main)
+target_compile_definitions(handarm_test_support PUBLIC
+  HANDARM_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/configs/robots"
+  HANDARM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+target_compile_options(handarm_test_support PRIVATE ${HANDARM_WARNINGS})
+
+# handarm_add_test(NAME SOURCES... [LIBS libs...])
+function(handarm_add_test name)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE handarm_test_support ${ARG_LIBS})
+  target_compile_options(${name} PRIVATE ${HANDARM_WARNINGS})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+handarm_add_test(test_kinematics test_kinematics.cpp LIBS ${orocos_kdl_LIBRARIES})
+target_include_directories(test_kinematics SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+handarm_add_test(test_model_errors test_model_errors.cpp LIBS handarm_config)
+handarm_add_test(test_kin_cli test_kin_cli.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_kin_cli handarm-kin)

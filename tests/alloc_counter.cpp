@@ -1,0 +1,52 @@
+// Interposes glibc's malloc family to count heap allocations, so that tests can prove a control step
+// allocates nothing. Eigen allocates through malloc directly (not operator new), and operator new
+// ends in malloc too, so this sees both.
+#include <atomic>
+#include <cerrno>
+#include <cstddef>
+
+#include "test_support.hpp"
+
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* p, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+}
+
+namespace {
+std::atomic<std::size_t> allocations{0};
+void count() { allocations.fetch_add(1, std::memory_order_relaxed); }
+}  // namespace
+
+std::size_t handarm::test::allocationCount() { return allocations.load(); }
+
+extern "C" {
+void* malloc(std::size_t size) {
+  count();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t n, std::size_t size) {
+  count();
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t size) {
+  count();
+  return __libc_realloc(p, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) {
+  count();
+  return __libc_memalign(alignment, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  count();
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
+  count();
+  void* p = __libc_memalign(alignment, size);
+  if (!p) return ENOMEM;
+  *out = p;
+  return 0;
+}
+}

@@ -1,0 +1,143 @@
+// handarm-kin as users and scripts call it: its JSON answers, its batch mode and its errors.
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "handarm/model/kinematics.hpp"
+#include "run_command.hpp"
+#include "test_support.hpp"
+
+namespace handarm::test {
+namespace {
+
+using nlohmann::json;
+
+const std::string kKin = std::string(HANDARM_BIN_DIR) + "/handarm-kin";
+
+CommandResult kin(std::vector<std::string> args) {
+  args.insert(args.begin(), kKin);
+  return runCommand(args);
+}
+
+void expectBadInput(const CommandResult& result, const std::string& message) {
+  EXPECT_EQ(result.exit_code, 2) << result.err;
+  EXPECT_NE(result.err.find(message), std::string::npos) << "stderr: " << result.err;
+  EXPECT_TRUE(result.out.empty()) << result.out;
+}
+
+TEST(HandarmKin, FkPrintsPositionRotationAndQuaternion) {
+  const CommandResult r = kin({"fk", "--urdf", robotPath("puma560.urdf"), "--frame", "link6", "--q", "0,0,0,0,0,0"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json answer = json::parse(r.out);
+  EXPECT_EQ(answer["frame"], "link6");
+  const std::vector<double> position = answer["position"];
+  EXPECT_NEAR(position[0], 0.4521, 1e-12);
+  EXPECT_NEAR(position[1], -0.15005, 1e-12);
+  EXPECT_NEAR(position[2], 1.10363, 1e-12);
+  ASSERT_EQ(answer["rotation"].size(), 3u);
+  const std::vector<double> quaternion = answer["quaternion"];
+  ASSERT_EQ(quaternion.size(), 4u);
+  Eigen::Matrix3d rotation;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) rotation(i, j) = answer["rotation"][i][j];
+  const Eigen::Quaterniond from_json(quaternion[0], quaternion[1], quaternion[2], quaternion[3]);
+  EXPECT_LT((from_json.toRotationMatrix() - rotation).norm(), 1e-12);
+}
+
+TEST(HandarmKin, FkAcceptsNegativeValuesAndAPointInTheFrame) {
+  const CommandResult r = kin({"fk", "--urdf", robotPath("shadow_index.urdf"), "--frame", "fftip", "--q",
+                               "-3,0,0,0", "--point", "0,0,0"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<double> p = json::parse(r.out)["position"];
+  // Outstretched finger turned by q1 = −3 rad about z0: a planar arc of radius 94 mm (Table I).
+  EXPECT_NEAR(std::hypot(p[0], p[1]), 0.094, 1e-12);
+  EXPECT_NEAR(p[2], 0.0, 1e-12);
+}
+
+TEST(HandarmKin, JacobianEqualsTheLibrarys) {
+  const std::string urdf = robotPath("puma560_salisbury.urdf");
+  const std::string q = "0.1,0.2,-0.3,0.4,0.5,0.6,0.1,0.2,0.3,-0.1,0.2,0.3,0.1,-0.2,0.3";
+  const CommandResult r = kin({"jacobian", "--urdf", urdf, "--frame", "thumb_tip", "--q", q});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json answer = json::parse(r.out);
+  EXPECT_EQ(answer["frame"], "thumb_tip");
+  ASSERT_EQ(answer["jacobian"].size(), 6u);
+  const model::Model model = model::Model::fromUrdfFile(urdf);
+  model::Data data(model);
+  Eigen::VectorXd qv(15);
+  qv << 0.1, 0.2, -0.3, 0.4, 0.5, 0.6, 0.1, 0.2, 0.3, -0.1, 0.2, 0.3, 0.1, -0.2, 0.3;
+  model::forwardKinematics(model, data, qv);
+  model::Matrix6Xd expected(6, 15);
+  model::frameJacobian(model, data, model.frameIndex("thumb_tip"), expected);
+  for (int row = 0; row < 6; ++row) {
+    ASSERT_EQ(answer["jacobian"][row].size(), 15u);
+    for (int col = 0; col < 15; ++col) EXPECT_EQ(answer["jacobian"][row][col].get<double>(), expected(row, col));
+  }
+}
+
+TEST(HandarmKin, ListJointsPrintsTheModelOrderLimitsAndGroups) {
+  const CommandResult r = kin({"fk", "--urdf", robotPath("puma560_salisbury.yaml"), "--list-joints"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json answer = json::parse(r.out);
+  ASSERT_EQ(answer["joints"].size(), 15u);
+  EXPECT_EQ(answer["joints"][0]["name"], "joint1");
+  EXPECT_EQ(answer["joints"][14]["name"], "thumb_joint3");
+  EXPECT_NEAR(answer["joints"][0]["upper"].get<double>(), 160 * M_PI / 180, 1e-12);
+  EXPECT_EQ(answer["groups"]["arm"].size(), 6u);
+  EXPECT_EQ(answer["groups"]["hand"].size(), 9u);
+}
+
+TEST(HandarmKin, BatchAnswersEveryGoodRowAndReportsTheBadOne) {
+  const std::string path = ::testing::TempDir() + "batch.csv";
+  std::ofstream(path) << "# q1..q4\n0,0,0,0\n0,abc,0,0\n\n0.1,0.2,0.3,0.4\n0,0,0\n";
+  const CommandResult r = kin({"fk", "--urdf", robotPath("planar4.urdf"), "--frame", "tip", "--batch", path});
+  EXPECT_EQ(r.exit_code, 2);
+  std::vector<json> lines;
+  std::istringstream out(r.out);
+  for (std::string line; std::getline(out, line);) lines.push_back(json::parse(line));
+  ASSERT_EQ(lines.size(), 4u) << r.out;
+  EXPECT_NEAR(lines[0]["position"][0].get<double>(), 1.2, 1e-12);
+  EXPECT_EQ(lines[1]["row"], 3);
+  EXPECT_EQ(lines[1]["error"], path + ":3: value 2 'abc' is not a number");
+  EXPECT_TRUE(lines[2].contains("position"));
+  EXPECT_EQ(lines[3]["error"], path + ":6: expected 4 values, got 3");
+  EXPECT_NE(r.err.find(path + ":3:"), std::string::npos) << r.err;
+}
+
+TEST(HandarmKin, BadNumbersCountsAndNaNAreRejectedWithExit2) {
+  const std::string urdf = robotPath("puma560.urdf");
+  expectBadInput(kin({"fk", "--urdf", urdf, "--frame", "link6", "--q", "0,1x,0,0,0,0"}),
+                 "--q: value 2 '1x' is not a number");
+  expectBadInput(kin({"fk", "--urdf", urdf, "--frame", "link6", "--q", "0,0,0,0,0"}),
+                 "--q: expected 6 values, got 5");
+  expectBadInput(kin({"jacobian", "--urdf", urdf, "--frame", "link6", "--q", "0,0,nan,0,0,0"}),
+                 "--q: value 3 is nan, not a finite number");
+  expectBadInput(kin({"fk", "--urdf", urdf, "--frame", "link6", "--q", "0,0,,0,0,0"}),
+                 "--q: value 3 '' is not a number");
+}
+
+TEST(HandarmKin, UnknownFrameMissingFileAndMissingOptionsAreRejectedWithExit2) {
+  const std::string urdf = robotPath("puma560.urdf");
+  expectBadInput(kin({"fk", "--urdf", urdf, "--frame", "hand", "--q", "0,0,0,0,0,0"}), "unknown frame 'hand'");
+  expectBadInput(kin({"fk", "--urdf", "/nonexistent.urdf", "--frame", "link6", "--q", "0,0,0,0,0,0"}),
+                 "/nonexistent.urdf: cannot open URDF file");
+  expectBadInput(kin({"fk", "--urdf", urdf, "--q", "0,0,0,0,0,0"}), "--frame is required");
+  expectBadInput(kin({"fk", "--urdf", urdf, "--frame", "link6"}), "give either --q or --batch");
+  expectBadInput(kin({"fk", "--frame", "link6"}), "--urdf is required");
+  expectBadInput(kin({}), "A subcommand is required");
+  expectBadInput(kin({"fk", "--urdf", urdf, "--frame", "link6", "--q", "0,0,0,0,0,0", "--bogus"}), "--bogus");
+  expectBadInput(kin({"fk", "--urdf", urdf, "--frame", "link6", "--batch", "/nonexistent.csv"}),
+                 "/nonexistent.csv: cannot open batch file");
+}
+
+TEST(HandarmKin, HelpDocumentsEveryOption) {
+  const CommandResult r = kin({"fk", "--help"});
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* option : {"--urdf", "--frame", "--q", "--point", "--batch", "--list-joints", "--list-frames"}) {
+    EXPECT_NE(r.out.find(option), std::string::npos) << option;
+  }
+}
+
+}  // namespace
+}  // namespace handarm::test

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Installs what handarm needs from Debian's packages (only what is missing), then configures and builds
+# into build/. Idempotent: with everything in place it only runs the (incremental) build.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(
+  build-essential cmake ninja-build pkg-config
+  libeigen3-dev liburdfdom-dev liburdfdom-tools libconsole-bridge-dev libyaml-cpp-dev libcli11-dev
+  liblcm-dev liblcm-bin liblcm-java default-jdk-headless libjchart2d-java
+  libode-dev
+  libgtest-dev libbenchmark-dev liborocos-kdl-dev nlohmann-json3-dev
+  python3 python3-matplotlib python3-numpy python3-yaml
+  iproute2 util-linux
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "setup: need root to install packages: sudo apt-get install ${missing[*]}" >&2
+    exit 1
+  fi
+  apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
+else
+  echo "setup: all Debian packages present"
+fi
+
+jobs=${HANDARM_JOBS:-$(nproc)}
+if [ ! -f build/build.ninja ]; then
+  echo "setup: configuring build/ (RelWithDebInfo)"
+  cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo
+fi
+echo "setup: building build/ with $jobs jobs"
+cmake --build build -j "$jobs"
+echo "setup: done"
