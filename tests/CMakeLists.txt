@@ -27,3 +27,16 @@ target_include_directories(test_kinematics SYSTEM PRIVATE ${orocos_kdl_INCLUDE_D
 handarm_add_test(test_model_errors test_model_errors.cpp LIBS handarm_config)
 handarm_add_test(test_kin_cli test_kin_cli.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_kin_cli handarm-kin)
+
+# The robot files: each passes urdfdom's check_urdf, and they are what tools/gen_robots.py generates
+# (whose own checks compare them with MODELS.md's tables).
+find_program(CHECK_URDF check_urdf)
+if(NOT CHECK_URDF)
+  handarm_missing("check_urdf" "liburdfdom-tools")
+endif()
+foreach(robot planar4 puma560 salisbury_hand puma560_salisbury shadow_index)
+  add_test(NAME check_urdf.${robot} COMMAND ${CHECK_URDF} ${PROJECT_SOURCE_DIR}/configs/robots/${robot}.urdf)
+endforeach()
+find_program(DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+add_test(NAME robots.generated_files_up_to_date
+         COMMAND ${DEBIAN_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/gen_robots.py --check)
