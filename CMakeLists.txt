@@ -20,6 +20,7 @@ include(cmake/Dependencies.cmake)
 # Our own code builds without warnings; third-party headers are included as SYSTEM.
 set(HANDARM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 
+add_subdirectory(lcmtypes)
 add_subdirectory(lib)
 add_subdirectory(apps)
 
