@@ -8,9 +8,25 @@ target_include_directories(handarm_model SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS} 
 target_link_libraries(handarm_model PUBLIC Eigen3::Eigen PRIVATE ${urdfdom_LIBRARIES} ${console_bridge_LIBRARIES})
 target_compile_options(handarm_model PRIVATE ${HANDARM_WARNINGS})
 
+# ik: tasks, the solvers of both papers (one per file), the hand-arm redundancy layer. No LCM, ODE or YAML.
+add_library(handarm_ik
+  handarm/ik/task.cpp
+  handarm/ik/solver.cpp
+  handarm/ik/jacobian_transpose.cpp
+  handarm/ik/pseudoinverse.cpp
+  handarm/ik/damped_least_squares.cpp
+  handarm/ik/sdls.cpp
+  handarm/ik/msdls.cpp
+  handarm/ik/jt_msdls.cpp
+  handarm/ik/switched.cpp
+  handarm/ik/solver_factory.cpp)
+target_link_libraries(handarm_ik PUBLIC handarm_model)
+target_compile_options(handarm_ik PRIVATE ${HANDARM_WARNINGS})
+
 # config: YAML -> validated structs (robot description with joint groups), errors with file:line:col.
 add_library(handarm_config
   handarm/config/robot_config.cpp)
 target_include_directories(handarm_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handarm_config PUBLIC handarm_model PRIVATE yaml-cpp)
 target_compile_options(handarm_config PRIVATE ${HANDARM_WARNINGS})
+

@@ -1,0 +1,168 @@
+#include "handarm/ik/solver.hpp"
+
+#include <cmath>
+
+namespace handarm::ik {
+
+const char* statusName(Status status) {
+  switch (status) {
+    case Status::kConverged: return "converged";
+    case Status::kIterationLimit: return "iteration_limit";
+    case Status::kStuck: return "stuck";
+    case Status::kUnreachable: return "unreachable";
+    case Status::kInvalidInput: return "invalid_input";
+  }
+  return "unknown";
+}
+
+Solver::Solver(const model::Model& model, int task_dimension)
+    : model_(model),
+      task_dimension_(task_dimension),
+      data_(model),
+      q_(model.nq()),
+      q_previous_(model.nq()),
+      best_q_(model.nq()),
+      dq_(model.nq()),
+      error_(task_dimension),
+      raw_error_(task_dimension),
+      sqrt_weights_(task_dimension),
+      velocity_(task_dimension),
+      jacobian_(task_dimension, model.nq()) {}
+
+void Solver::evaluate(const Task& task, const Target& target, const Eigen::VectorXd& q) {
+  model::forwardKinematics(model_, data_, q);
+  task.evaluate(data_, target, raw_error_, jacobian_);
+  sqrt_weights_ = task.weights().cwiseSqrt();
+  error_ = sqrt_weights_.cwiseProduct(raw_error_);
+  jacobian_.array().colwise() *= sqrt_weights_.array();
+  if (target.velocity.size() == task_dimension_) {
+    velocity_ = sqrt_weights_.cwiseProduct(target.velocity);
+  } else {
+    velocity_.setZero();
+  }
+  task_value_norm_ = task.valueNorm(data_);
+}
+
+bool Solver::converged(const Task& task, const SolveOptions& options) const {
+  return task.positionError(raw_error_) <= options.position_tolerance &&
+         task.orientationError(raw_error_) <= options.orientation_tolerance;
+}
+
+void Solver::step(const Task& task, const Target& target, const Eigen::VectorXd& q, Eigen::Ref<Eigen::VectorXd> dq) {
+  evaluate(task, target, q);
+  computeStep(StepInput{q, error_, jacobian_, velocity_, task_value_norm_}, dq);
+}
+
+void Solver::clampToLimits(Eigen::VectorXd& q) const {
+  q = q.cwiseMax(model_.lowerLimits()).cwiseMin(model_.upperLimits());
+}
+
+void Solver::drawConfiguration(std::mt19937_64& rng, Eigen::VectorXd& q) const {
+  for (int i = 0; i < model_.nq(); ++i) {
+    const double lower = std::isfinite(model_.limits(i).lower) ? model_.limits(i).lower : -M_PI;
+    const double upper = std::isfinite(model_.limits(i).upper) ? model_.limits(i).upper : M_PI;
+    q[i] = lower + (upper - lower) * std::generate_canonical<double, 53>(rng);
+  }
+}
+
+// One descent from q_: the solver's steps, clamped into the limits, with the optional line search on
+// V (eq. 6) and the escape from stuck points.
+Status Solver::attempt(const Task& task, const Target& target, const SolveOptions& options,
+                       std::chrono::steady_clock::time_point deadline, std::mt19937_64& rng, SolveResult& result) {
+  int escapes = 0;
+  evaluate(task, target, q_);
+  for (int iteration = 0;; ++iteration) {
+    if (converged(task, options)) return Status::kConverged;
+    if (iteration >= options.max_iterations || std::chrono::steady_clock::now() > deadline) {
+      return Status::kIterationLimit;
+    }
+    computeStep(StepInput{q_, error_, jacobian_, velocity_, task_value_norm_}, dq_);
+    q_previous_ = q_;
+    q_ += dq_;
+    if (options.respect_position_limits) clampToLimits(q_);
+    if (!q_.allFinite() || (q_ - q_previous_).norm() < options.stuck_step) {
+      // q̇ = 0 while e ≠ 0 (memo §3): K_E e ∈ Null(Jᵀ), or every joint that would help is at a limit.
+      if (escapes == options.max_escapes) {
+        q_ = q_previous_;
+        evaluate(task, target, q_);
+        return Status::kStuck;
+      }
+      ++escapes;
+      for (int i = 0; i < model_.nq(); ++i) {
+        q_[i] = q_previous_[i] + options.escape_perturbation * (2 * std::generate_canonical<double, 53>(rng) - 1);
+      }
+      if (options.respect_position_limits) clampToLimits(q_);
+      evaluate(task, target, q_);
+      continue;
+    }
+    const double previous_v = error_.squaredNorm();
+    evaluate(task, target, q_);
+    for (int halving = 0; halving < options.max_backtracks && error_.squaredNorm() > previous_v; ++halving) {
+      dq_ *= 0.5;
+      q_ = q_previous_ + dq_;
+      if (options.respect_position_limits) clampToLimits(q_);
+      evaluate(task, target, q_);
+    }
+    ++result.iterations;
+  }
+}
+
+SolveResult Solver::solve(const Task& task, const Target& target, Eigen::Ref<Eigen::VectorXd> q,
+                          const SolveOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  SolveResult result;
+  const auto finish = [&](Status status) {
+    result.status = status;
+    result.position_error = task.positionError(raw_error_);
+    result.orientation_error = task.orientationError(raw_error_);
+    result.time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+    return result;
+  };
+  if (task.dimension() != task_dimension_ || q.size() != model_.nq() || !q.allFinite() ||
+      !target.pose.matrix().allFinite() || !target.distances.allFinite() || !target.velocity.allFinite()) {
+    result.message = task.dimension() != task_dimension_ ? "the task's dimension differs from the solver's"
+                     : q.size() != model_.nq()             ? "q has the wrong size"
+                     : !q.allFinite()                      ? "q is not finite"
+                                                           : "the target is not finite";
+    result.status = Status::kInvalidInput;
+    result.time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+    return result;
+  }
+  q_ = q;
+  if (options.respect_position_limits) clampToLimits(q_);
+  if (!task.withinReach(target, result.message)) {
+    evaluate(task, target, q_);
+    q = q_;
+    return finish(Status::kUnreachable);
+  }
+  const auto deadline =
+      std::isfinite(options.time_budget_us)
+          ? start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                        std::chrono::duration<double, std::micro>(options.time_budget_us))
+          : std::chrono::steady_clock::time_point::max();
+  std::mt19937_64 rng(options.seed);
+  Status status = Status::kIterationLimit;
+  double best_v = std::numeric_limits<double>::infinity();
+  for (int attempt_index = 0; attempt_index <= options.restarts; ++attempt_index) {
+    if (attempt_index > 0) {
+      if (std::chrono::steady_clock::now() > deadline) break;
+      drawConfiguration(rng, q_);
+      ++result.restarts;
+    }
+    const Status attempt_status = attempt(task, target, options, deadline, rng, result);
+    if (attempt_status == Status::kConverged) {
+      q = q_;
+      return finish(Status::kConverged);
+    }
+    if (error_.squaredNorm() < best_v) {
+      best_v = error_.squaredNorm();
+      best_q_ = q_;
+      status = attempt_status;
+    }
+  }
+  q = best_q_;
+  evaluate(task, target, best_q_);
+  return finish(status);
+}
+
+}  // namespace handarm::ik

@@ -1,0 +1,109 @@
+// The one interface every IK solver of both papers shares: a step (Δq from q, the task's error and
+// Jacobian) and a solve (iterate the step to a tolerance or a limit). Each solver lives in its own file
+// and only implements `computeStep`; the iteration, joint limits, stuck detection and escape, random
+// restarts and timing are here, the same for all.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "handarm/ik/task.hpp"
+#include "handarm/model/kinematics.hpp"
+
+namespace handarm::ik {
+
+enum class Status {
+  kConverged,       // within tolerance
+  kIterationLimit,  // max_iterations (or the time budget) ran out
+  kStuck,           // q̇ = 0 while e ≠ 0 (memo §3) and the escapes did not help
+  kUnreachable,     // the goal lies outside the workspace
+  kInvalidInput,    // NaN, wrong sizes
+};
+const char* statusName(Status status);  // "converged", "iteration_limit", "stuck", "unreachable", "invalid_input"
+
+struct SolveOptions {
+  double position_tolerance = 1e-6;     // m
+  double orientation_tolerance = 1e-6;  // rad
+  int max_iterations = 1000;            // per attempt
+  bool respect_position_limits = true;  // every iterate is clamped into [lower, upper]
+  // A line search on V = ½ eᵀ K_E e (memo eq. 6): a step that increases V is halved, up to this many
+  // times. 0 takes every step as the solver gives it.
+  int max_backtracks = 0;
+  // Stuck: ‖Δq‖ below this (after clamping) while not converged. Escape: a random joint-space
+  // perturbation of this size (rad or m) per joint, up to max_escapes times (the memo's way out of
+  // K_E e ∈ Null(Jᵀ): a constraint added in joint space).
+  double stuck_step = 1e-12;
+  double escape_perturbation = 0.1;
+  int max_escapes = 3;
+  // Random restarts within the joint limits while time is left (TRAC-IK-style): the first attempt
+  // starts from the given q, each restart from a uniformly drawn configuration.
+  int restarts = 0;
+  double time_budget_us = std::numeric_limits<double>::infinity();
+  std::uint64_t seed = 1;
+};
+
+struct SolveResult {
+  Status status = Status::kInvalidInput;
+  int iterations = 0;  // steps taken, over all attempts
+  int restarts = 0;    // attempts after the first
+  double position_error = std::numeric_limits<double>::infinity();     // m, of the returned q
+  double orientation_error = std::numeric_limits<double>::infinity();  // rad
+  double time_us = 0.0;
+  std::string message;  // why, for invalid_input and unreachable
+};
+
+// What a step sees: everything weighted by K_E, i.e. e_w = √K_E e and J_w = √K_E J, so that
+// J_wᵀ e_w = Jᵀ K_E e (memo eq. 9) and ‖e_w‖² = 2 V (eq. 6).
+struct StepInput {
+  const Eigen::VectorXd& q;
+  const Eigen::VectorXd& error;
+  const Eigen::MatrixXd& jacobian;
+  const Eigen::VectorXd& velocity;  // √K_E ẋ_d (zero when the target has none)
+  double task_value_norm;           // ‖x_current‖ (finger paper eq. 7)
+};
+
+class Solver {
+ public:
+  Solver(const model::Model& model, int task_dimension);
+  virtual ~Solver() = default;
+  Solver(const Solver&) = delete;
+  Solver& operator=(const Solver&) = delete;
+
+  virtual const char* name() const = 0;
+
+  // One increment Δq for the task at q (forward kinematics is run on the solver's own Data).
+  void step(const Task& task, const Target& target, const Eigen::VectorXd& q, Eigen::Ref<Eigen::VectorXd> dq);
+
+  // Iterates from q (in/out) to the target. Never throws for bad input: reports kInvalidInput.
+  SolveResult solve(const Task& task, const Target& target, Eigen::Ref<Eigen::VectorXd> q,
+                    const SolveOptions& options = {});
+
+  const model::Model& model() const { return model_; }
+
+  // The solver's own equation: Δq from the weighted error and Jacobian.
+  virtual void computeStep(const StepInput& input, Eigen::Ref<Eigen::VectorXd> dq) = 0;
+  int taskDimension() const { return task_dimension_; }
+
+ private:
+  // Forward kinematics at q, then the weighted error and Jacobian into the workspace.
+  void evaluate(const Task& task, const Target& target, const Eigen::VectorXd& q);
+  bool converged(const Task& task, const SolveOptions& options) const;
+  Status attempt(const Task& task, const Target& target, const SolveOptions& options,
+                 std::chrono::steady_clock::time_point deadline, std::mt19937_64& rng, SolveResult& result);
+  void drawConfiguration(std::mt19937_64& rng, Eigen::VectorXd& q) const;
+  void clampToLimits(Eigen::VectorXd& q) const;
+
+  const model::Model& model_;
+  int task_dimension_;
+  model::Data data_;
+  Eigen::VectorXd q_, q_previous_, best_q_, dq_, error_, raw_error_, sqrt_weights_, velocity_;
+  Eigen::MatrixXd jacobian_;
+  double task_value_norm_ = 0.0;
+};
+
+}  // namespace handarm::ik

@@ -1,0 +1,33 @@
+// The finger paper's switched method (§III-IV, Fig. 2): the plain Jacobian transpose with the optimal
+// scale of eq. 13 while the goal is far (‖Δx‖ ≥ ε_switch), the JT-MSDLS of Algorithm 1 near it, where
+// the plain JT "shatters".
+#pragma once
+
+#include "handarm/ik/jacobian_transpose.hpp"
+#include "handarm/ik/jt_msdls.hpp"
+
+namespace handarm::ik {
+
+struct SwitchedOptions {
+  // ε_switch (m). The paper's "ε ≃ 0.08" is its convergence threshold in mm; it gives no separate
+  // switching distance, so this is our choice: a few of the 1 mm increments.
+  double switch_distance = 5e-3;
+  JtMsdlsOptions near;  // also sets the far phase's increment: Δx is clamped to Δx_allowable there too
+};
+
+class Switched : public Solver {
+ public:
+  Switched(const model::Model& model, int task_dimension, SwitchedOptions options = {});
+  const char* name() const override { return "switched"; }
+  void computeStep(const StepInput& input, Eigen::Ref<Eigen::VectorXd> dq) override;
+  // Whether the last step was taken by JT-MSDLS.
+  bool nearPhase() const { return near_phase_; }
+
+ private:
+  SwitchedOptions options_;
+  JacobianTranspose far_;
+  JtMsdls near_;
+  bool near_phase_ = false;
+};
+
+}  // namespace handarm::ik

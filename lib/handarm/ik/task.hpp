@@ -1,0 +1,116 @@
+// Tasks: what the kinematic inversion drives to its goal. A task maps q to a task value x(q) and gives
+// the tracking error e = x_d − x (memo eq. 5) and the task Jacobian J = ∂x/∂q (memo eq. 3), both in the
+// base frame, evaluated on a Data that forwardKinematics has filled.
+#pragma once
+
+#include <string>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "handarm/model/kinematics.hpp"
+
+namespace handarm::ik {
+
+// The goal of a task. Position tasks read pose.translation(); pose tasks the whole pose; the
+// whole-hand task (memo §4.6) also the fingertip distances.
+struct Target {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d distances = Eigen::Vector3d::Zero();  // d12, d23, d31 (m)
+  // ẋ_d for the feed-forward term of memo eq. 8 (task dimension), or empty for none.
+  Eigen::VectorXd velocity;
+};
+
+class Task {
+ public:
+  virtual ~Task() = default;
+  virtual int dimension() const = 0;
+  // e = x_d − x(q) and J(q) at the configuration of the last forwardKinematics on `data`.
+  // Orientation errors are rotation vectors (axis · angle, base frame), never Euler-angle differences.
+  virtual void evaluate(const model::Data& data, const Target& target, Eigen::Ref<Eigen::VectorXd> error,
+                        Eigen::Ref<Eigen::MatrixXd> jacobian) const = 0;
+  // The task value x(q) that the error is measured from (used for ‖x_current‖, finger paper eq. 7).
+  virtual double valueNorm(const model::Data& data) const = 0;
+  // Split of an error into its translational (m) and rotational (rad) size, for convergence tests.
+  virtual double positionError(const Eigen::Ref<const Eigen::VectorXd>& error) const = 0;
+  virtual double orientationError(const Eigen::Ref<const Eigen::VectorXd>& error) const = 0;
+
+  // False, with the reason, when the target lies provably outside the workspace (so that a solve can
+  // answer "unreachable" at once instead of iterating).
+  virtual bool withinReach(const Target& target, std::string& why) const = 0;
+
+  // The memo's K_E: one non-negative weight per task component (diagonal stiffness). Default 1.
+  const Eigen::VectorXd& weights() const { return weights_; }
+  void setWeights(const Eigen::VectorXd& weights);
+
+ protected:
+  explicit Task(int dimension) : weights_(Eigen::VectorXd::Ones(dimension)) {}
+
+ private:
+  Eigen::VectorXd weights_;
+};
+
+// A sphere that holds every position a point fixed in a frame can reach: centred on the first moving
+// joint (whose place does not depend on q), with the radius that the triangle inequality allows
+// (the lengths of the link offsets after it, the prismatic strokes and the point's offset).
+class ReachSphere {
+ public:
+  ReachSphere(const model::Model& model, int frame, const Eigen::Vector3d& point);
+  bool contains(const Eigen::Vector3d& position, std::string& why) const;
+
+ private:
+  Eigen::Vector3d centre_ = Eigen::Vector3d::Zero();
+  double radius_ = 0.0;
+};
+
+// The position of a point fixed in a frame: x ∈ R³.
+class PositionTask : public Task {
+ public:
+  PositionTask(const model::Model& model, const std::string& frame, const Eigen::Vector3d& point = Eigen::Vector3d::Zero());
+  int dimension() const override { return 3; }
+  void evaluate(const model::Data& data, const Target& target, Eigen::Ref<Eigen::VectorXd> error,
+                Eigen::Ref<Eigen::MatrixXd> jacobian) const override;
+  double valueNorm(const model::Data& data) const override;
+  double positionError(const Eigen::Ref<const Eigen::VectorXd>& error) const override { return error.norm(); }
+  double orientationError(const Eigen::Ref<const Eigen::VectorXd>&) const override { return 0.0; }
+  bool withinReach(const Target& target, std::string& why) const override {
+    return reach_.contains(target.pose.translation(), why);
+  }
+  int frame() const { return frame_; }
+  const Eigen::Vector3d& point() const { return point_; }
+
+ private:
+  const model::Model& model_;
+  int frame_;
+  Eigen::Vector3d point_;
+  ReachSphere reach_;
+};
+
+// The full pose of a frame (with a point offset): e = [p_d − p; log(R_d Rᵀ)] ∈ R⁶, linear part first,
+// matching the geometric Jacobian's rows.
+class PoseTask : public Task {
+ public:
+  PoseTask(const model::Model& model, const std::string& frame, const Eigen::Vector3d& point = Eigen::Vector3d::Zero());
+  int dimension() const override { return 6; }
+  void evaluate(const model::Data& data, const Target& target, Eigen::Ref<Eigen::VectorXd> error,
+                Eigen::Ref<Eigen::MatrixXd> jacobian) const override;
+  double valueNorm(const model::Data& data) const override;
+  double positionError(const Eigen::Ref<const Eigen::VectorXd>& error) const override { return error.head<3>().norm(); }
+  double orientationError(const Eigen::Ref<const Eigen::VectorXd>& error) const override { return error.tail<3>().norm(); }
+  bool withinReach(const Target& target, std::string& why) const override {
+    return reach_.contains(target.pose.translation(), why);
+  }
+  int frame() const { return frame_; }
+  const Eigen::Vector3d& point() const { return point_; }
+
+ private:
+  const model::Model& model_;
+  int frame_;
+  Eigen::Vector3d point_;
+  ReachSphere reach_;
+};
+
+// Rotation vector ω with exp([ω]×) = R, |ω| ≤ π; accurate near 0 and π.
+Eigen::Vector3d rotationVector(const Eigen::Matrix3d& rotation);
+
+}  // namespace handarm::ik
