@@ -30,3 +30,12 @@ target_include_directories(handarm_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handarm_config PUBLIC handarm_model PRIVATE yaml-cpp)
 target_compile_options(handarm_config PRIVATE ${HANDARM_WARNINGS})
 
+# transport: the LCM adapter (typed publish/subscribe on a run's channels, tick barrier). The only
+# library that links LCM.
+add_library(handarm_transport
+  handarm/transport/bus.cpp
+  handarm/transport/channels.cpp
+  handarm/transport/messages.cpp)
+target_include_directories(handarm_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(handarm_transport PUBLIC handarm_lcmtypes PRIVATE ${LCM_LIBRARY})
+target_compile_options(handarm_transport PRIVATE ${HANDARM_WARNINGS})

@@ -13,12 +13,17 @@ target_compile_definitions(handarm_test_support PUBLIC
   HANDARM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 target_compile_options(handarm_test_support PRIVATE ${HANDARM_WARNINGS})
 
-# handarm_add_test(NAME SOURCES... [LIBS libs...])
+# handarm_add_test(NAME SOURCES... [NETNS] [LIBS libs...])
+# NETNS: the test uses LCM over UDP multicast; ctest runs it in a private network namespace
+# (tools/in-netns.sh), so that its traffic never leaves this host.
 function(handarm_add_test name)
-  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "NETNS" "" "LIBS" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE handarm_test_support ${ARG_LIBS})
   target_compile_options(${name} PRIVATE ${HANDARM_WARNINGS})
+  if(ARG_NETNS)
+    set_target_properties(${name} PROPERTIES CROSSCOMPILING_EMULATOR ${PROJECT_SOURCE_DIR}/tools/in-netns.sh)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -40,3 +45,5 @@ endforeach()
 find_program(DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 add_test(NAME robots.generated_files_up_to_date
          COMMAND ${DEBIAN_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/gen_robots.py --check)
+handarm_add_test(test_transport test_transport.cpp LIBS handarm_transport)
+handarm_add_test(test_transport_udpm test_transport_udpm.cpp NETNS LIBS handarm_transport)

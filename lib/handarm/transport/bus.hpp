@@ -1,0 +1,140 @@
+// A typed LCM bus of one run: publish and subscribe by message type on `<prefix><suffix>` channels
+// (messages.hpp), with an explicit receive-queue capacity for every subscription, and a handle loop
+// with a timeout. LCM itself stays inside bus.cpp.
+//
+//   Bus bus(defaultUrl(7701), "RUN7_");                  // or "memq://" for an in-process run
+//   Subscription s = bus.subscribe<handarm::joint_state_t>(
+//       [&](const handarm::joint_state_t& state) { ... }, /*queue_capacity=*/30);
+//   bus.publish(command);                                  // on RUN7_COMMAND
+//   while (running) bus.handle(std::chrono::milliseconds(100));
+//
+// A memq:// bus is private to its Bus object: the nodes of an in-process run share one. Handlers run
+// inside handle(), on the calling thread; a Bus is not thread-safe.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "handarm/transport/channels.hpp"
+#include "handarm/transport/messages.hpp"
+#include "handarm/transport/transport_error.hpp"
+
+namespace handarm::transport {
+
+// Queue capacity 0: never drop. LCM 1.3.1's default of 30 drops the newest messages when full, which
+// a logger must not do; a real-time consumer that only wants the newest may choose a small bound.
+constexpr int kUnboundedQueue = 0;
+
+// One received message before decoding.
+struct RawMessage {
+  const std::string& channel;  // the full channel name, prefix included
+  const void* data;
+  int size;
+  int64_t receive_utime;  // wall clock at reception, µs since the epoch
+};
+
+class Bus;
+
+// Ends its subscription when destroyed. Must not outlive the Bus that made it, nor be destroyed by its
+// own handler.
+class Subscription {
+ public:
+  Subscription() = default;
+  Subscription(Subscription&& other) noexcept;
+  Subscription& operator=(Subscription&& other) noexcept;
+  Subscription(const Subscription&) = delete;
+  Subscription& operator=(const Subscription&) = delete;
+  ~Subscription();
+
+ private:
+  friend class Bus;
+  Subscription(Bus* bus, int id) : bus_(bus), id_(id) {}
+  Bus* bus_ = nullptr;
+  int id_ = -1;
+};
+
+class Bus {
+ public:
+  // Opens `url` (e.g. defaultUrl(port), "memq://"); throws TransportError naming the URL if LCM cannot,
+  // or if `prefix` is not a valid channel prefix (channels.hpp).
+  Bus(const std::string& url, std::string prefix);
+  ~Bus();
+  Bus(const Bus&) = delete;
+  Bus& operator=(const Bus&) = delete;
+
+  const std::string& url() const { return url_; }
+  const std::string& prefix() const { return prefix_; }
+  std::string channel(std::string_view suffix) const { return prefix_ + std::string(suffix); }
+
+  // Encodes `message` and publishes it on this run's channel for its type. Throws TransportError if
+  // a size field disagrees with its array.
+  template <class Message>
+  void publish(const Message& message) {
+    const std::string mismatch = sizeMismatch(message);
+    if (!mismatch.empty()) {
+      throw TransportError(std::string("cannot publish a ") + Message::getTypeName() + ": " + mismatch);
+    }
+    const int size = message.getEncodedSize();
+    encode_buffer_.resize(static_cast<size_t>(size));
+    if (message.encode(encode_buffer_.data(), 0, size) != size) {
+      throw TransportError(std::string("cannot encode a ") + Message::getTypeName());
+    }
+    publishRaw(channel(ChannelOf<Message>::suffix), encode_buffer_.data(), size);
+  }
+
+  // Calls `handler` with every message on this run's channel for `Message`. Bytes that do not decode
+  // as a `Message` are counted (decodeFailures) and skipped.
+  template <class Message>
+  [[nodiscard]] Subscription subscribe(std::function<void(const Message&)> handler, int queue_capacity) {
+    return subscribeRegex(
+        escapeRegex(channel(ChannelOf<Message>::suffix)),
+        [this, handler = std::move(handler), message = Message()](const RawMessage& raw) mutable {
+          if (message.decode(raw.data, 0, raw.size) != raw.size) {
+            ++decode_failures_;
+            return;
+          }
+          handler(message);
+        },
+        queue_capacity);
+  }
+
+  // Every channel of this run (prefix followed by anything), undecoded: the logger's view.
+  [[nodiscard]] Subscription subscribeRun(std::function<void(const RawMessage&)> handler, int queue_capacity);
+
+  // `channel_regex` is matched against whole channel names (escape literal names with escapeRegex).
+  [[nodiscard]] Subscription subscribeRegex(const std::string& channel_regex,
+                                            std::function<void(const RawMessage&)> handler, int queue_capacity);
+
+  void publishRaw(const std::string& channel, const void* data, int size);
+
+  // Waits up to `timeout` for a message and dispatches it to its handlers. Returns true if one was
+  // handled, false on timeout; throws TransportError if LCM fails.
+  bool handle(std::chrono::milliseconds timeout);
+
+  // Dispatches every message that is already waiting, without blocking. Returns how many.
+  int handlePending();
+
+  // A file descriptor that becomes readable when a message waits: for poll() loops that also watch
+  // other descriptors (the launcher's child pipes).
+  int fileDescriptor();
+
+  int64_t decodeFailures() const { return decode_failures_; }
+
+ private:
+  friend class Subscription;
+  struct Impl;
+  void unsubscribe(int id);
+
+  std::string url_;
+  std::string prefix_;
+  std::unique_ptr<Impl> impl_;
+  std::vector<uint8_t> encode_buffer_;
+  int64_t decode_failures_ = 0;
+};
+
+}  // namespace handarm::transport

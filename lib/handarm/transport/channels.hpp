@@ -1,0 +1,26 @@
+// LCM URLs and channel names of a run.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+namespace handarm::transport {
+
+// The default URL of a run: UDP multicast on this host only (ttl=0), on the run's own port, since with
+// LCM 1.3.1 only a different port isolates two runs (a different group on the same port does not).
+// Throws TransportError if `port` is outside 1..65535.
+std::string defaultUrl(int port);
+
+// The URL to use: `url` if it is not empty, else $LCM_DEFAULT_URL. Throws TransportError if both are
+// empty, so that no process silently falls back to LCM's shared default port.
+std::string resolveUrl(const std::string& url);
+
+// Throws TransportError unless `prefix` is empty or capitals, digits and '_' (LCM's convention for
+// channel names, and safe in file names).
+void checkChannelPrefix(const std::string& prefix);
+
+// `text` with every regex metacharacter escaped: LCM's subscribe takes a POSIX extended regex that
+// must match the whole channel name.
+std::string escapeRegex(std::string_view text);
+
+}  // namespace handarm::transport

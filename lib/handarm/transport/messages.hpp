@@ -1,0 +1,82 @@
+// The message types of a run and the channel each one travels on: `<PREFIX><SUFFIX>`, e.g. the joint
+// state of run prefix "RUN7_" on "RUN7_STATE". One type, one channel, so a typed publish or subscribe
+// needs no channel argument and a log can be decoded by channel or by fingerprint alike.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "handarm/force_t.hpp"
+#include "handarm/gains_t.hpp"
+#include "handarm/ik_status_t.hpp"
+#include "handarm/joint_command_t.hpp"
+#include "handarm/joint_state_t.hpp"
+#include "handarm/process_status_t.hpp"
+#include "handarm/run_control_t.hpp"
+#include "handarm/setpoint_t.hpp"
+
+namespace handarm::transport {
+
+template <class Message>
+struct ChannelOf;  // every message type of a run specialises this with its channel suffix
+
+#define HANDARM_CHANNEL(Message, suffix_text) \
+  template <>                                 \
+  struct ChannelOf<Message> {                 \
+    static constexpr const char* suffix = suffix_text; \
+  }
+
+HANDARM_CHANNEL(handarm::joint_state_t, "STATE");
+HANDARM_CHANNEL(handarm::joint_command_t, "COMMAND");
+HANDARM_CHANNEL(handarm::force_t, "FORCE");
+HANDARM_CHANNEL(handarm::setpoint_t, "SETPOINT");
+HANDARM_CHANNEL(handarm::gains_t, "GAINS");
+HANDARM_CHANNEL(handarm::ik_status_t, "IK_STATUS");
+HANDARM_CHANNEL(handarm::process_status_t, "HEARTBEAT");
+HANDARM_CHANNEL(handarm::run_control_t, "RUN_CONTROL");
+
+#undef HANDARM_CHANNEL
+
+// lcm-gen's encode trusts the size fields (num_joints, ...) and reads past the end of a shorter
+// vector. These say what is wrong ("num_joints 5 but position holds 3"), or "" if the sizes agree.
+std::string sizeMismatch(const handarm::joint_state_t& message);
+std::string sizeMismatch(const handarm::joint_command_t& message);
+std::string sizeMismatch(const handarm::force_t& message);
+std::string sizeMismatch(const handarm::setpoint_t& message);
+template <class Message>
+std::string sizeMismatch(const Message&) {  // the types without variable-length arrays
+  return {};
+}
+
+template <class... Messages>
+struct MessageList {};
+
+// Every top-level message type (force_sensor_t is only ever nested in force_t).
+using RunMessages = MessageList<handarm::joint_state_t, handarm::joint_command_t, handarm::force_t,
+                                handarm::setpoint_t, handarm::gains_t, handarm::ik_status_t,
+                                handarm::process_status_t, handarm::run_control_t>;
+
+namespace detail {
+template <class Visitor, class First, class... Rest>
+bool decodeFirstMatch(const void* data, int size, Visitor& visitor, MessageList<First, Rest...>) {
+  First message;
+  if (message.decode(data, 0, size) == size) {  // decode checks the fingerprint first: cheap on a miss
+    visitor(message);
+    return true;
+  }
+  if constexpr (sizeof...(Rest) > 0) {
+    return decodeFirstMatch(data, size, visitor, MessageList<Rest...>{});
+  } else {
+    return false;
+  }
+}
+}  // namespace detail
+
+// Decodes an encoded message of any run type and calls `visitor(const Message&)` with it. Returns false
+// (and calls nothing) if the bytes are no complete message of any of the types.
+template <class Visitor>
+bool decodeRunMessage(const void* data, int size, Visitor&& visitor) {
+  return detail::decodeFirstMatch(data, size, visitor, RunMessages{});
+}
+
+}  // namespace handarm::transport

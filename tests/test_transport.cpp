@@ -1,0 +1,274 @@
+// The LCM adapter over memq:// (real LCM, one process): typed round trips of every message type,
+// channel prefixes, regex escaping, decode failures, bad input, the tick barrier. (memq ignores queue
+// capacities: test_transport_udpm checks them.)
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "handarm/transport/bus.hpp"
+#include "handarm/transport/channels.hpp"
+#include "handarm/transport/tick_barrier.hpp"
+#include "lcm_samples.hpp"
+
+namespace handarm::test {
+namespace {
+
+using transport::Bus;
+using transport::kUnboundedQueue;
+using transport::RawMessage;
+using transport::Subscription;
+using transport::TransportError;
+using namespace std::chrono_literals;
+
+template <class Message>
+void expectRoundTrip(const Message& sent, const std::string& expected_channel) {
+  Bus bus("memq://", "RUN1_");
+  std::vector<Message> received;
+  std::vector<std::string> channels;
+  Subscription typed = bus.subscribe<Message>([&](const Message& m) { received.push_back(m); }, kUnboundedQueue);
+  Subscription raw = bus.subscribeRun([&](const RawMessage& m) { channels.push_back(m.channel); }, kUnboundedQueue);
+  bus.publish(sent);
+  bus.handlePending();
+  ASSERT_EQ(received.size(), 1u) << Message::getTypeName();
+  EXPECT_EQ(encoded(received[0]), encoded(sent)) << Message::getTypeName();
+  EXPECT_EQ(received[0].tick, sent.tick);
+  EXPECT_EQ(received[0].run_id, sent.run_id);
+  EXPECT_EQ(channels, std::vector<std::string>{expected_channel});
+}
+
+TEST(Transport, EveryMessageTypeRoundTripsOnItsOwnChannel) {
+  expectRoundTrip(sampleJointState(3), "RUN1_STATE");
+  expectRoundTrip(sampleJointCommand(3), "RUN1_COMMAND");
+  expectRoundTrip(sampleForce(3), "RUN1_FORCE");
+  expectRoundTrip(sampleSetpoint(3), "RUN1_SETPOINT");
+  expectRoundTrip(sampleGains(3), "RUN1_GAINS");
+  expectRoundTrip(sampleIkStatus(3), "RUN1_IK_STATUS");
+  expectRoundTrip(sampleProcessStatus(3), "RUN1_HEARTBEAT");
+  expectRoundTrip(sampleRunControl(3), "RUN1_RUN_CONTROL");
+}
+
+TEST(Transport, FieldsSurviveTheWire) {
+  Bus bus("memq://", "");
+  handarm::force_t received;
+  Subscription s = bus.subscribe<handarm::force_t>([&](const handarm::force_t& m) { received = m; }, 1);
+  bus.publish(sampleForce(9));
+  ASSERT_TRUE(bus.handle(100ms));
+  ASSERT_EQ(received.sensors.size(), 2u);
+  EXPECT_EQ(received.sensors[1].name, "thumb_tip");
+  EXPECT_DOUBLE_EQ(received.sensors[1].torque_base[2], -1.03);
+  EXPECT_TRUE(received.sensors[0].contact);
+  EXPECT_FALSE(received.sensors[1].contact);
+  EXPECT_EQ(received.utime, 9000);
+}
+
+TEST(Transport, DecodeRunMessageFindsTheTypeByFingerprint) {
+  const std::vector<uint8_t> bytes = encoded(sampleIkStatus(5));
+  std::string type_name;
+  const bool decoded = transport::decodeRunMessage(bytes.data(), static_cast<int>(bytes.size()), [&](const auto& m) {
+    type_name = std::decay_t<decltype(m)>::getTypeName();
+  });
+  EXPECT_TRUE(decoded);
+  EXPECT_EQ(type_name, "ik_status_t");
+  const uint8_t garbage[12] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};
+  EXPECT_FALSE(transport::decodeRunMessage(garbage, sizeof garbage, [&](const auto&) { FAIL(); }));
+  EXPECT_FALSE(transport::decodeRunMessage(bytes.data(), static_cast<int>(bytes.size()) - 1, [&](const auto&) { FAIL(); }));
+}
+
+TEST(Transport, APrefixSeesOnlyItsOwnRun) {
+  Bus bus("memq://", "RUN1_");
+  int states = 0;
+  std::vector<std::string> run_channels;
+  Subscription typed = bus.subscribe<handarm::joint_state_t>([&](const handarm::joint_state_t&) { ++states; }, 0);
+  Subscription raw = bus.subscribeRun([&](const RawMessage& m) { run_channels.push_back(m.channel); }, 0);
+  const std::vector<uint8_t> bytes = encoded(sampleJointState(1));
+  for (const char* channel : {"RUN2_STATE", "RUN1_STATEX", "XRUN1_STATE", "RUN1_STATE"}) {
+    bus.publishRaw(channel, bytes.data(), static_cast<int>(bytes.size()));
+  }
+  bus.handlePending();
+  EXPECT_EQ(states, 1);
+  EXPECT_EQ(run_channels, (std::vector<std::string>{"RUN1_STATEX", "RUN1_STATE"}));
+}
+
+TEST(Transport, RegexMetacharactersAreEscaped) {
+  EXPECT_EQ(transport::escapeRegex("A.B*C"), "A\\.B\\*C");
+  Bus bus("memq://", "");
+  std::vector<std::string> seen;
+  Subscription s = bus.subscribeRegex(transport::escapeRegex("A.B"), [&](const RawMessage& m) { seen.push_back(m.channel); }, 0);
+  const uint8_t byte = 0;
+  bus.publishRaw("AXB", &byte, 1);
+  bus.publishRaw("A.B", &byte, 1);
+  bus.handlePending();
+  EXPECT_EQ(seen, std::vector<std::string>{"A.B"});
+}
+
+TEST(Transport, UndecodableBytesAreCountedNotDelivered) {
+  Bus bus("memq://", "P_");
+  int delivered = 0;
+  Subscription s = bus.subscribe<handarm::gains_t>([&](const handarm::gains_t&) { ++delivered; }, 0);
+  const std::vector<uint8_t> wrong_type = encoded(sampleJointState(0));
+  bus.publishRaw("P_GAINS", wrong_type.data(), static_cast<int>(wrong_type.size()));
+  bus.publish(sampleGains(1));
+  bus.handlePending();
+  EXPECT_EQ(delivered, 1);
+  EXPECT_EQ(bus.decodeFailures(), 1);
+}
+
+TEST(Transport, AnEndedSubscriptionDeliversNothing) {
+  Bus bus("memq://", "");
+  int delivered = 0;
+  {
+    Subscription s = bus.subscribe<handarm::gains_t>([&](const handarm::gains_t&) { ++delivered; }, 0);
+    bus.publish(sampleGains(1));
+    bus.handlePending();
+  }
+  bus.publish(sampleGains(2));
+  bus.handlePending();
+  EXPECT_EQ(delivered, 1);
+}
+
+TEST(Transport, HandleTimesOutWhenNothingArrives) {
+  Bus bus("memq://", "");
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_FALSE(bus.handle(50ms));
+  EXPECT_GE(std::chrono::steady_clock::now() - start, 45ms);
+  EXPECT_GE(bus.fileDescriptor(), 0);
+}
+
+TEST(Transport, DefaultUrlIsHostOnlyOnTheRunsPort) {
+  EXPECT_EQ(transport::defaultUrl(7701), "udpm://239.255.76.67:7701?ttl=0");
+}
+
+void expectError(const std::function<void()>& action, const std::string& expected_text) {
+  try {
+    action();
+    ADD_FAILURE() << "no TransportError; expected one containing: " << expected_text;
+  } catch (const TransportError& e) {
+    EXPECT_NE(std::string(e.what()).find(expected_text), std::string::npos) << e.what();
+  }
+}
+
+TEST(Transport, BadInputIsReportedByName) {
+  expectError([] { transport::defaultUrl(0); }, "LCM port 0 is outside 1..65535");
+  expectError([] { transport::defaultUrl(65536); }, "LCM port 65536");
+  expectError([] { Bus("memq://", "run-1"); }, "channel prefix 'run-1'");
+  expectError([] { Bus("bogus://nowhere", ""); }, "cannot open LCM URL 'bogus://nowhere'");
+  expectError([] { Bus("", ""); }, "empty LCM URL");
+  expectError(
+      [] {
+        Bus bus("memq://", "");
+        Subscription s = bus.subscribeRegex("X", [](const RawMessage&) {}, -1);
+      },
+      "queue capacity -1 for 'X' is negative");
+  expectError(
+      [] {
+        Bus bus("memq://", "");
+        handarm::joint_state_t inconsistent = sampleJointState(0);
+        inconsistent.num_joints = 5;  // the arrays hold 3
+        bus.publish(inconsistent);
+      },
+      "cannot publish a joint_state_t: num_joints 5 but position holds 3");
+  expectError(
+      [] {
+        Bus bus("memq://", "");
+        handarm::setpoint_t inconsistent = sampleSetpoint(0);
+        inconsistent.f_d.clear();
+        bus.publish(inconsistent);
+      },
+      "cannot publish a setpoint_t: force_dim 1 but f_d holds 0");
+}
+
+TEST(Transport, ResolveUrlFallsBackToTheEnvironmentAndNeverToLcmsDefault) {
+  EXPECT_EQ(transport::resolveUrl("memq://"), "memq://");
+  setenv("LCM_DEFAULT_URL", "udpm://239.255.76.67:7702?ttl=0", 1);
+  EXPECT_EQ(transport::resolveUrl(""), "udpm://239.255.76.67:7702?ttl=0");
+  unsetenv("LCM_DEFAULT_URL");
+  expectError([] { transport::resolveUrl(""); }, "no LCM URL");
+}
+
+// ---- tick barrier ----
+
+using Barrier = transport::TickBarrier<handarm::joint_state_t, handarm::joint_command_t>;
+using Responder = transport::TickResponder<handarm::joint_state_t, handarm::joint_command_t>;
+
+handarm::joint_command_t commandFor(const handarm::joint_state_t& state) {
+  handarm::joint_command_t command = sampleJointCommand(state.tick);
+  command.position[0] = state.position[0] + 1.0;
+  return command;
+}
+
+TEST(TickBarrier, EachTickGetsItsOwnReplyComputedOnce) {
+  Bus bus("memq://", "RUN1_");
+  int answers = 0;
+  Responder responder(bus, [&](const handarm::joint_state_t& s) { ++answers; return commandFor(s); }, 0);
+  Barrier barrier(bus, 0);
+  for (int tick = 0; tick < 20; ++tick) {
+    handarm::joint_state_t state = sampleJointState(tick);
+    state.position[0] = tick;
+    const handarm::joint_command_t& command = barrier.exchange(state);
+    EXPECT_EQ(command.tick, tick);
+    EXPECT_EQ(command.position[0], tick + 1.0);
+  }
+  EXPECT_EQ(answers, 20);
+  EXPECT_EQ(barrier.resentRequests(), 0);
+}
+
+TEST(TickBarrier, ARepeatedRequestGetsTheCachedReplyAndAnOldOneNone) {
+  Bus bus("memq://", "");
+  int answers = 0;
+  std::vector<int64_t> replies;
+  Responder responder(bus, [&](const handarm::joint_state_t& s) { ++answers; return commandFor(s); }, 0);
+  Subscription s = bus.subscribe<handarm::joint_command_t>(
+      [&](const handarm::joint_command_t& c) { replies.push_back(c.tick); }, 0);
+  for (int tick : {4, 4, 3, 5}) bus.publish(sampleJointState(tick));
+  bus.handlePending();
+  EXPECT_EQ(answers, 2);
+  EXPECT_EQ(replies, (std::vector<int64_t>{4, 4, 5}));
+  EXPECT_EQ(responder.repeatedRequests(), 1);
+  EXPECT_EQ(responder.staleRequests(), 1);
+}
+
+TEST(TickBarrier, ALostReplyIsRequestedAgain) {
+  Bus bus("memq://", "");
+  int requests_seen = 0;
+  // Stands in for a responder whose first reply is lost: it answers only the second request.
+  Subscription lossy = bus.subscribe<handarm::joint_state_t>(
+      [&](const handarm::joint_state_t& state) {
+        if (++requests_seen == 2) bus.publish(commandFor(state));
+      },
+      0);
+  Barrier barrier(bus, 0, {20ms, 3});
+  EXPECT_EQ(barrier.exchange(sampleJointState(7)).tick, 7);
+  EXPECT_EQ(requests_seen, 2);
+  EXPECT_EQ(barrier.resentRequests(), 1);
+}
+
+TEST(TickBarrier, RepliesForOtherTicksAreIgnored) {
+  Bus bus("memq://", "");
+  Subscription early = bus.subscribe<handarm::joint_state_t>(
+      [&](const handarm::joint_state_t& state) {
+        bus.publish(sampleJointCommand(state.tick - 1));
+        bus.publish(commandFor(state));
+      },
+      0);
+  Barrier barrier(bus, 0);
+  EXPECT_EQ(barrier.exchange(sampleJointState(2)).tick, 2);
+  EXPECT_EQ(barrier.staleReplies(), 1);
+}
+
+TEST(TickBarrier, NoReplyAtAllFailsNamingTheTickAfterEveryAttempt) {
+  Bus bus("memq://", "RUN1_");
+  Barrier barrier(bus, 0, {30ms, 3});
+  const auto start = std::chrono::steady_clock::now();
+  expectError([&] { barrier.exchange(sampleJointState(7)); },
+              "no RUN1_COMMAND for tick 7 after 3 x 30 ms of RUN1_STATE");
+  const auto elapsed = std::chrono::steady_clock::now() - start;
+  EXPECT_GE(elapsed, 85ms);
+  EXPECT_LT(elapsed, 1s);
+  expectError([&] { Barrier(bus, 0, {0ms, 1}); }, "at least 1 attempt of at least 1 ms");
+}
+
+}  // namespace
+}  // namespace handarm::test
