@@ -57,6 +57,19 @@ struct Inertial {
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();       // about the COM, in the inertia frame
 };
 
+// A collision shape of a link (a URDF <collision> element), placed in the link frame. As in URDF, a
+// cylinder's axis is the z axis of its shape frame and a box is centred on its shape frame.
+struct CollisionShape {
+  enum class Type { kBox, kCylinder, kSphere, kMesh };
+  Type type = Type::kSphere;
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // link frame -> shape frame
+  Eigen::Vector3d box_size = Eigen::Vector3d::Zero();         // full edge lengths (kBox)
+  double radius = 0.0;                                        // kCylinder, kSphere
+  double length = 0.0;                                        // kCylinder
+  std::string mesh_filename;                                  // kMesh, as written in the URDF
+  Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();       // kMesh
+};
+
 // One named frame: a URDF link, placed relative to its parent through its parent joint.
 struct Frame {
   std::string name;
@@ -68,6 +81,7 @@ struct Frame {
   int q_index = -1;               // index into q for moving joints, -1 for fixed ones
   bool has_inertial = false;
   Inertial inertial;
+  std::vector<CollisionShape> collisions;  // in URDF order
 };
 
 // A joint group described by name: either an explicit list of joint names, or every moving joint on

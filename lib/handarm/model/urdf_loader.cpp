@@ -79,6 +79,40 @@ Inertial readInertial(const urdf::Inertial& in, const std::string& source, const
   return out;
 }
 
+CollisionShape readCollision(const urdf::Collision& collision, const std::string& source, const std::string& link) {
+  if (!collision.geometry) throw urdfError(source, "link '" + link + "' has a <collision> without geometry");
+  CollisionShape shape;
+  shape.origin = toIsometry(collision.origin);
+  const urdf::Geometry& geometry = *collision.geometry;
+  switch (geometry.type) {
+    case urdf::Geometry::BOX: {
+      const urdf::Vector3& dim = static_cast<const urdf::Box&>(geometry).dim;
+      shape.type = CollisionShape::Type::kBox;
+      shape.box_size = Eigen::Vector3d(dim.x, dim.y, dim.z);
+      break;
+    }
+    case urdf::Geometry::CYLINDER: {
+      const auto& cylinder = static_cast<const urdf::Cylinder&>(geometry);
+      shape.type = CollisionShape::Type::kCylinder;
+      shape.radius = cylinder.radius;
+      shape.length = cylinder.length;
+      break;
+    }
+    case urdf::Geometry::SPHERE:
+      shape.type = CollisionShape::Type::kSphere;
+      shape.radius = static_cast<const urdf::Sphere&>(geometry).radius;
+      break;
+    case urdf::Geometry::MESH: {
+      const auto& mesh = static_cast<const urdf::Mesh&>(geometry);
+      shape.type = CollisionShape::Type::kMesh;
+      shape.mesh_filename = mesh.filename;
+      shape.mesh_scale = Eigen::Vector3d(mesh.scale.x, mesh.scale.y, mesh.scale.z);
+      break;
+    }
+  }
+  return shape;
+}
+
 JointType readJointType(const urdf::Joint& joint, const std::string& source) {
   switch (joint.type) {
     case urdf::Joint::REVOLUTE: return JointType::kRevolute;
@@ -115,7 +149,7 @@ class UrdfLoader {
     if (!root) throw ModelError(ModelError::Code::kNoRoot, source_ + ": the URDF has no root link");
     Frame frame;
     frame.name = root->name;
-    addInertial(*root, frame);
+    addLinkProperties(*root, frame);
     builder_.addFrame(frame);
     visited_.insert(root->name);
     addChildren(*root, 0);
@@ -124,10 +158,13 @@ class UrdfLoader {
   }
 
  private:
-  void addInertial(const urdf::Link& link, Frame& frame) {
+  void addLinkProperties(const urdf::Link& link, Frame& frame) {
     if (link.inertial) {
       frame.has_inertial = true;
       frame.inertial = readInertial(*link.inertial, source_, link.name);
+    }
+    for (const urdf::CollisionSharedPtr& collision : link.collision_array) {
+      frame.collisions.push_back(readCollision(*collision, source_, link.name));
     }
   }
 
@@ -148,7 +185,7 @@ class UrdfLoader {
       frame.joint_type = readJointType(*joint, source_);
       frame.origin = toIsometry(joint->parent_to_joint_origin_transform);
       frame.axis = Eigen::Vector3d(joint->axis.x, joint->axis.y, joint->axis.z);
-      addInertial(*child, frame);
+      addLinkProperties(*child, frame);
       builder_.addFrame(frame, readLimits(*joint, frame.joint_type));
       addChildren(*child, builder_index_++);
     }
