@@ -32,6 +32,7 @@ target_include_directories(test_kinematics SYSTEM PRIVATE ${orocos_kdl_INCLUDE_D
 handarm_add_test(test_model_errors test_model_errors.cpp LIBS handarm_config)
 handarm_add_test(test_kin_cli test_kin_cli.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_kin_cli handarm-kin)
+handarm_add_test(test_solvers test_solvers.cpp LIBS handarm_ik)
 
 # The robot files: each passes urdfdom's check_urdf, and they are what tools/gen_robots.py generates
 # (whose own checks compare them with MODELS.md's tables).

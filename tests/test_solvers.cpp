@@ -1,0 +1,314 @@
+// The IK solvers of both papers, tested on the properties the papers claim and users rely on.
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "handarm/ik/solver_factory.hpp"
+#include "test_support.hpp"
+
+namespace handarm::ik {
+namespace {
+
+using model::Model;
+using test::randomConfiguration;
+using test::robotPath;
+
+Target positionTarget(const Eigen::Vector3d& p) {
+  Target target;
+  target.pose.translation() = p;
+  return target;
+}
+
+Target fkTarget(const Model& model, const std::string& frame, const Eigen::VectorXd& q) {
+  model::Data data(model);
+  model::forwardKinematics(model, data, q);
+  Target target;
+  target.pose = data.oMf[model.frameIndex(frame)];
+  return target;
+}
+
+// Buss & Kim's SDLS written out plainly from the paper, with the full SVD and loops, as a reference.
+Eigen::VectorXd referenceSdls(const Eigen::MatrixXd& j, const Eigen::VectorXd& e, double gamma_max) {
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(j, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const int m = static_cast<int>(j.rows()), n = static_cast<int>(j.cols()), k = m / 3;
+  Eigen::VectorXd dtheta = Eigen::VectorXd::Zero(n);
+  for (int i = 0; i < std::min(m, n); ++i) {
+    const double sigma = svd.singularValues()[i];
+    if (sigma <= 1e-12 * svd.singularValues()[0]) continue;
+    const Eigen::VectorXd u = svd.matrixU().col(i), v = svd.matrixV().col(i);
+    double alpha = u.dot(e), big_n = 0, big_m = 0;
+    for (int l = 0; l < k; ++l) big_n += u.segment<3>(3 * l).norm();
+    for (int jj = 0; jj < n; ++jj) {
+      double rho = 0;
+      for (int l = 0; l < k; ++l) rho += j.block<3, 1>(3 * l, jj).norm();
+      big_m += std::abs(v[jj]) * rho;
+    }
+    big_m /= sigma;
+    const double gamma = std::min(1.0, big_n / big_m) * gamma_max;
+    Eigen::VectorXd phi = alpha / sigma * v;
+    if (phi.cwiseAbs().maxCoeff() > gamma) phi *= gamma / phi.cwiseAbs().maxCoeff();
+    dtheta += phi;
+  }
+  if (dtheta.cwiseAbs().maxCoeff() > gamma_max) dtheta *= gamma_max / dtheta.cwiseAbs().maxCoeff();
+  return dtheta;
+}
+
+TEST(Sdls, AgreesWithAPlainReferenceImplementationOfBussAndKim) {
+  const Model model = Model::fromUrdfFile(robotPath("puma560.urdf"));
+  std::mt19937 rng(5);
+  for (int dimension : {3, 6}) {
+    Sdls sdls(model, dimension);
+    for (int sample = 0; sample < 200; ++sample) {
+      const Eigen::MatrixXd j = Eigen::MatrixXd::Random(dimension, 6);
+      const Eigen::VectorXd e = Eigen::VectorXd::Random(dimension) * 0.3;
+      const Eigen::VectorXd q = randomConfiguration(model, rng);
+      Eigen::VectorXd dq(6);
+      sdls.computeStep(StepInput{q, e, j, Eigen::VectorXd::Zero(dimension), 1.0}, dq);
+      ASSERT_LT((dq - referenceSdls(j, e, M_PI / 4)).norm(), 1e-12) << "dimension " << dimension;
+    }
+  }
+}
+
+TEST(JacobianTranspose, LyapunovFunctionDecreasesAtEveryStepWithTheAdaptiveGainOfEquation11) {
+  const Model model = Model::fromUrdfFile(robotPath("puma560_salisbury.urdf"));
+  std::mt19937 rng(11);
+  for (int problem = 0; problem < 50; ++problem) {
+    PoseTask task(model, "f1_tip");
+    Eigen::VectorXd weights(6);
+    weights << 1, 2, 3, 0.5, 0.2, 0.1;  // a K_E other than I
+    task.setWeights(weights);
+    JacobianTranspose jt(model, 6);
+    Eigen::VectorXd q = randomConfiguration(model, rng);
+    Eigen::VectorXd goal_q = q + 0.05 * Eigen::VectorXd::Random(model.nq());
+    const Target target = fkTarget(model, "f1_tip", goal_q);
+    model::Data data(model);
+    Eigen::VectorXd e(6), dq(model.nq());
+    Eigen::MatrixXd j(6, model.nq());
+    const auto lyapunov = [&](const Eigen::VectorXd& at) {  // V = ½ eᵀ K_E e (eq. 6)
+      model::forwardKinematics(model, data, at);
+      task.evaluate(data, target, e, j);
+      return 0.5 * e.dot(weights.cwiseProduct(e));
+    };
+    double v = lyapunov(q);
+    for (int step = 0; step < 30; ++step) {
+      jt.step(task, target, q, dq);
+      q += dq;
+      const double next = lyapunov(q);
+      ASSERT_LT(next, v) << "problem " << problem << " step " << step;
+      v = next;
+    }
+  }
+}
+
+TEST(JacobianTranspose, FixedGainFollowsEquation9AndFeedForwardAddsEquation8) {
+  const Model model = Model::fromUrdfFile(robotPath("planar4.urdf"));
+  PositionTask task(model, "tip");
+  JacobianTransposeOptions options;
+  options.gain = JacobianTransposeOptions::Gain::kFixed;
+  options.lambda = 2.0;
+  options.period = 0.005;
+  JacobianTranspose fixed(model, 3, options);
+  options.feed_forward = true;
+  JacobianTranspose feed_forward(model, 3, options);
+  const Eigen::Vector4d q(0.7, -1.5, 1.0, 1.0);
+  Target target = positionTarget(Eigen::Vector3d(0.8, 0.2, 0));
+  target.velocity = Eigen::Vector3d(0.0, 0.075, 0.0);
+  model::Data data(model);
+  model::forwardKinematics(model, data, q);
+  Eigen::VectorXd e(3);
+  Eigen::MatrixXd j(3, 4);
+  task.evaluate(data, target, e, j);
+  Eigen::VectorXd dq(4);
+  fixed.step(task, target, q, dq);
+  EXPECT_LT((dq - 0.005 * 2.0 * j.transpose() * e).norm(), 1e-15);  // Δq = T λ Jᵀ K_E e
+  feed_forward.step(task, target, q, dq);
+  const double gamma = 2.0 + e.dot(target.velocity) / (j.transpose() * e).squaredNorm();  // eq. 8
+  EXPECT_LT((dq - 0.005 * gamma * j.transpose() * e).norm(), 1e-15);
+}
+
+// The finger paper's singular starts on the Shadow index finger (limits ignored, as in the paper).
+class FingerPaperStarts : public ::testing::TestWithParam<std::tuple<const char*, int>> {};
+
+Eigen::Vector4d fingerStart(int which) { return which == 0 ? Eigen::Vector4d::Zero() : Eigen::Vector4d(-3, 0, 0, 0); }
+
+TEST_P(FingerPaperStarts, JacobianTransposeBasedSolversConvergeFromTheSingularStarts) {
+  const auto [name, which] = GetParam();
+  const Model model = Model::fromUrdfFile(robotPath("shadow_index.urdf"));
+  PositionTask task(model, "fftip");
+  const Target target = fkTarget(model, "fftip", Eigen::Vector4d(0.2, -0.6, -0.8, -0.4));
+  auto solver = makeSolver(name, model, 3);
+  Eigen::VectorXd q = fingerStart(which);
+  SolveOptions options;
+  options.respect_position_limits = false;
+  options.position_tolerance = 8e-5;  // the paper's ε = 0.08 mm
+  options.max_iterations = 5000;
+  const SolveResult result = solver->solve(task, target, q, options);
+  EXPECT_EQ(result.status, Status::kConverged) << name << " from start " << which << ": " << statusName(result.status)
+                                                << " error " << result.position_error;
+  EXPECT_LE(result.position_error, 8e-5);
+}
+
+INSTANTIATE_TEST_SUITE_P(Solvers, FingerPaperStarts,
+                         ::testing::Combine(::testing::Values("jt", "jt-optimal", "jt-msdls", "switched", "msdls"),
+                                            ::testing::Values(0, 1)));
+
+// The finger paper's claim, measured: from q = (−3, 0, 0, 0) the plain (untruncated) pseudoinverse
+// divides by the zero singular values of the outstretched finger and its joint values blow up, where the
+// JT-based solvers converge (FingerPaperStarts). From q = 0 it converges in a few Newton steps, and
+// with the usual truncation of tiny singular values it converges from both starts, to a q far outside
+// the finger's joint ranges.
+TEST(Pseudoinverse, UntruncatedPseudoinverseDivergesFromTheFingerPapersStart) {
+  const Model model = Model::fromUrdfFile(robotPath("shadow_index.urdf"));
+  PositionTask task(model, "fftip");
+  const Target target = fkTarget(model, "fftip", Eigen::Vector4d(0.2, -0.6, -0.8, -0.4));
+  PseudoinverseOptions untruncated;
+  untruncated.singular_threshold = 0.0;
+  Pseudoinverse pinv(model, 3, untruncated);
+  SolveOptions options;
+  options.respect_position_limits = false;
+  options.position_tolerance = 8e-5;
+  options.max_iterations = 5000;
+  options.max_escapes = 0;
+  Eigen::VectorXd q = fingerStart(1);
+  const SolveResult result = pinv.solve(task, target, q, options);
+  EXPECT_NE(result.status, Status::kConverged) << "error " << result.position_error;
+  EXPECT_GT(q.cwiseAbs().maxCoeff(), 1e6) << q.transpose();
+}
+
+TEST(Solve, StuckCaseIsDetectedAndEscaped) {
+  // The outstretched finger (q = 0) with the goal on its own axis: every joint moves the tip across the
+  // axis, so K_E e ∈ Null(Jᵀ) and the Jacobian transpose gives q̇ = 0 while e ≠ 0 (memo §3).
+  const Model model = Model::fromUrdfFile(robotPath("shadow_index.urdf"));
+  PositionTask task(model, "fftip");
+  const Target target = positionTarget(Eigen::Vector3d(0.07, 0, 0));
+  JacobianTranspose jt(model, 3);
+  SolveOptions options;
+  options.respect_position_limits = false;
+  options.position_tolerance = 1e-5;
+  options.max_escapes = 0;
+  Eigen::VectorXd q = Eigen::Vector4d::Zero();
+  EXPECT_EQ(jt.solve(task, target, q, options).status, Status::kStuck);
+  options.max_escapes = 3;
+  q.setZero();
+  const SolveResult escaped = jt.solve(task, target, q, options);
+  EXPECT_EQ(escaped.status, Status::kConverged) << statusName(escaped.status);
+}
+
+TEST(Solve, Puma6dRandomTargetsAreAllSolvedWithinTheJointLimitsFromThreeStarts) {
+  const Model model = Model::fromUrdfFile(robotPath("puma560.urdf"));
+  PoseTask task(model, "flange");
+  DampedLeastSquares dls(model, 6);
+  SolveOptions options;
+  options.position_tolerance = 1e-5;
+  options.orientation_tolerance = 1e-5;
+  options.max_iterations = 100;
+  options.restarts = 200;
+  std::mt19937 rng(2000);
+  const Eigen::VectorXd nominal = (Eigen::VectorXd(6) << 0, M_PI / 4, M_PI, 0, M_PI / 4, 0).finished();
+  const Eigen::VectorXd nominal_clamped = nominal.cwiseMax(model.lowerLimits()).cwiseMin(model.upperLimits());
+  int solved = 0, total = 0;
+  for (int sample = 0; sample < 2000; ++sample) {
+    const Target target = fkTarget(model, "flange", randomConfiguration(model, rng));
+    for (int start = 0; start < 3; ++start) {
+      Eigen::VectorXd q = start == 0 ? Eigen::VectorXd::Zero(6) : start == 1 ? nominal_clamped : randomConfiguration(model, rng);
+      options.seed = static_cast<std::uint64_t>(sample * 3 + start + 1);
+      const SolveResult result = dls.solve(task, target, q, options);
+      ++total;
+      const bool ok = result.status == Status::kConverged && model.withinLimits(q) && result.position_error <= 1e-5 &&
+                      result.orientation_error <= 1e-5;
+      solved += ok;
+    }
+  }
+  EXPECT_EQ(solved, total) << "solve rate " << 100.0 * solved / total << " %";
+}
+
+TEST(Solve, UnreachableGoalReturnsAtOnceWithoutNaN) {
+  const Model model = Model::fromUrdfFile(robotPath("puma560.urdf"));
+  PositionTask task(model, "flange");
+  for (const std::string& name : solverNames()) {
+    auto solver = makeSolver(name, model, 3);
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
+    const SolveResult result = solver->solve(task, positionTarget(Eigen::Vector3d(3, 0, 1)), q);
+    EXPECT_EQ(result.status, Status::kUnreachable) << name;
+    EXPECT_EQ(result.iterations, 0) << name;
+    EXPECT_TRUE(q.allFinite()) << name;
+    EXPECT_TRUE(std::isfinite(result.position_error)) << name;
+    EXPECT_NE(result.message.find("beyond the chain's reach"), std::string::npos) << result.message;
+  }
+}
+
+TEST(Solve, GoalInsideTheReachSphereButOutsideTheWorkspaceEndsInBoundedTime) {
+  // Just inside the Puma's reach bound but not reachable with the joint limits: the solve must end,
+  // with the best q it found, no NaN.
+  const Model model = Model::fromUrdfFile(robotPath("puma560.urdf"));
+  PoseTask task(model, "flange");
+  Target target = positionTarget(Eigen::Vector3d(0, 0, -0.2));  // under the pedestal
+  for (const std::string& name : solverNames()) {
+    auto solver = makeSolver(name, model, 6);
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
+    SolveOptions options;
+    options.max_iterations = 300;
+    options.restarts = 3;
+    const SolveResult result = solver->solve(task, target, q, options);
+    EXPECT_NE(result.status, Status::kConverged) << name;
+    EXPECT_TRUE(q.allFinite() && model.withinLimits(q)) << name;
+    EXPECT_LE(result.iterations, 4 * 300) << name;
+  }
+}
+
+TEST(Solve, InvalidInputIsReportedNotThrown) {
+  const Model model = Model::fromUrdfFile(robotPath("puma560.urdf"));
+  PositionTask task(model, "flange");
+  DampedLeastSquares dls(model, 3);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
+  q[2] = std::nan("");
+  EXPECT_EQ(dls.solve(task, positionTarget(Eigen::Vector3d(0.5, 0, 1)), q).status, Status::kInvalidInput);
+  Eigen::VectorXd short_q = Eigen::VectorXd::Zero(5);
+  EXPECT_EQ(dls.solve(task, positionTarget(Eigen::Vector3d(0.5, 0, 1)), short_q).status, Status::kInvalidInput);
+  q.setZero();
+  EXPECT_EQ(dls.solve(task, positionTarget(Eigen::Vector3d(NAN, 0, 1)), q).status, Status::kInvalidInput);
+  DampedLeastSquares six(model, 6);
+  EXPECT_EQ(six.solve(task, positionTarget(Eigen::Vector3d(0.5, 0, 1)), q).status, Status::kInvalidInput);
+}
+
+TEST(Solve, EverySolverReachesAPumaPositionGoalWithinTheLimits) {
+  const Model model = Model::fromUrdfFile(robotPath("puma560.urdf"));
+  PositionTask task(model, "flange");
+  std::mt19937 rng(3);
+  const Target target = fkTarget(model, "flange", randomConfiguration(model, rng));
+  for (const std::string& name : solverNames()) {
+    auto solver = makeSolver(name, model, 3);
+    Eigen::VectorXd q = (Eigen::VectorXd(6) << 0, 0.5, -0.5, 0, 0.5, 0).finished();
+    SolveOptions options;
+    options.position_tolerance = 1e-4;
+    options.max_iterations = 20000;
+    options.restarts = 5;
+    const SolveResult result = solver->solve(task, target, q, options);
+    EXPECT_EQ(result.status, Status::kConverged) << name << ": " << statusName(result.status) << " error "
+                                                  << result.position_error;
+    EXPECT_TRUE(model.withinLimits(q)) << name;
+  }
+}
+
+TEST(Solve, StepsAndSolvesAllocateNothing) {
+  const Model model = Model::fromUrdfFile(robotPath("puma560_salisbury.urdf"));
+  PoseTask task(model, "f1_tip");
+  std::mt19937 rng(9);
+  const Target target = fkTarget(model, "f1_tip", randomConfiguration(model, rng));
+  for (const std::string& name : solverNames()) {
+    auto solver = makeSolver(name, model, 6);
+    Eigen::VectorXd q = randomConfiguration(model, rng);
+    Eigen::VectorXd dq(model.nq());
+    SolveOptions options;
+    options.max_iterations = 50;
+    solver->solve(task, target, q, options);  // warm up
+    const std::size_t before = test::allocationCount();
+    solver->step(task, target, q, dq);
+    solver->solve(task, target, q, options);
+    EXPECT_EQ(test::allocationCount() - before, 0u) << name;
+  }
+}
+
+}  // namespace
+}  // namespace handarm::ik
