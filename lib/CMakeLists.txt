@@ -39,3 +39,18 @@ add_library(handarm_transport
 target_include_directories(handarm_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handarm_transport PUBLIC handarm_lcmtypes PRIVATE ${LCM_LIBRARY})
 target_compile_options(handarm_transport PRIVATE ${HANDARM_WARNINGS})
+
+# io: file formats written by the processes (CSV).
+add_library(handarm_io
+  handarm/io/csv.cpp)
+target_include_directories(handarm_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(handarm_io PRIVATE ${HANDARM_WARNINGS})
+
+# node: the processes' roles as plain classes, messages in -> messages (or rows) out. Knows the message
+# types, not the transport.
+add_library(handarm_node
+  handarm/node/logger.cpp
+  handarm/node/message_columns.cpp)
+target_include_directories(handarm_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(handarm_node PUBLIC handarm_lcmtypes handarm_io)
+target_compile_options(handarm_node PRIVATE ${HANDARM_WARNINGS})

@@ -48,3 +48,4 @@ add_test(NAME robots.generated_files_up_to_date
          COMMAND ${DEBIAN_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/gen_robots.py --check)
 handarm_add_test(test_transport test_transport.cpp LIBS handarm_transport)
 handarm_add_test(test_transport_udpm test_transport_udpm.cpp NETNS LIBS handarm_transport)
+handarm_add_test(test_csv_logger test_csv_logger.cpp LIBS handarm_node)

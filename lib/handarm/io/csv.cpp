@@ -1,0 +1,95 @@
+#include "handarm/io/csv.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+
+namespace handarm::io {
+
+FileLineSink::FileLineSink(const std::string& path) : path_(path) {
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw IoError("cannot create '" + path + "': " + std::strerror(errno));
+}
+
+FileLineSink::~FileLineSink() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void FileLineSink::writeLine(std::string_view line) {
+  while (!line.empty()) {
+    const ssize_t written = ::write(fd_, line.data(), line.size());
+    if (written < 0) {
+      if (errno == EINTR) continue;
+      throw IoError("cannot write to '" + path_ + "': " + std::strerror(errno));
+    }
+    line.remove_prefix(static_cast<size_t>(written));
+  }
+}
+
+namespace {
+
+void appendDouble(std::string& out, double value) {
+  if (std::isnan(value)) {
+    out += "nan";
+  } else if (std::isinf(value)) {
+    out += value > 0 ? "inf" : "-inf";
+  } else {
+    char buffer[32];  // the longest shortest-round-trip double is 24 characters
+    const std::to_chars_result result = std::to_chars(buffer, buffer + sizeof buffer, value);
+    out.append(buffer, result.ptr);
+  }
+}
+
+}  // namespace
+
+std::string formatDouble(double value) {
+  std::string text;
+  appendDouble(text, value);
+  return text;
+}
+
+void CsvLine::separate() {
+  if (fields_++ > 0) text_ += ',';
+}
+
+void CsvLine::addNumber(double value) {
+  separate();
+  appendDouble(text_, value);
+}
+
+void CsvLine::addInteger(int64_t value) {
+  separate();
+  char buffer[24];
+  const std::to_chars_result result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  text_.append(buffer, result.ptr);
+}
+
+void CsvLine::addText(std::string_view text) {
+  separate();
+  if (text.find_first_of(",\"\r\n") == std::string_view::npos) {
+    text_ += text;
+    return;
+  }
+  text_ += '"';
+  for (const char c : text) {
+    if (c == '"') text_ += '"';
+    text_ += c;
+  }
+  text_ += '"';
+}
+
+std::string_view CsvLine::finish() {
+  text_ += '\n';
+  return text_;
+}
+
+void CsvLine::clear() {
+  text_.clear();
+  fields_ = 0;
+}
+
+}  // namespace handarm::io
