@@ -1,5 +1,6 @@
 // handarm-kin as users and scripts call it: its JSON answers, its batch mode and its errors.
 #include <fstream>
+#include <sstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -131,11 +132,92 @@ TEST(HandarmKin, UnknownFrameMissingFileAndMissingOptionsAreRejectedWithExit2) {
                  "/nonexistent.csv: cannot open batch file");
 }
 
+Eigen::Isometry3d pumaFlange(const Eigen::VectorXd& q) {
+  const model::Model model = model::Model::fromUrdfFile(robotPath("puma560.urdf"));
+  model::Data data(model);
+  model::forwardKinematics(model, data, q);
+  return data.oMf[model.frameIndex("flange")];
+}
+
+// The flange pose of the Puma at q, as handarm-kin ik's --target text x,y,z,qw,qx,qy,qz.
+std::string pumaPoseText(const Eigen::VectorXd& q) {
+  const Eigen::Isometry3d pose = pumaFlange(q);
+  const Eigen::Quaterniond r(pose.linear());
+  std::ostringstream text;
+  text.precision(17);
+  text << pose.translation().x() << "," << pose.translation().y() << "," << pose.translation().z() << "," << r.w()
+       << "," << r.x() << "," << r.y() << "," << r.z();
+  return text.str();
+}
+
+TEST(HandarmKin, IkSolvesAPumaPoseWithinTheLimitsAndReportsTheSolve) {
+  const Eigen::VectorXd goal = (Eigen::VectorXd(6) << 0.3, 0.6, -0.4, 0.5, 0.7, -0.2).finished();
+  const CommandResult r = kin({"ik", "--urdf", robotPath("puma560.urdf"), "--frame", "flange", "--target",
+                               pumaPoseText(goal), "--restarts", "20", "--tol", "1e-8"});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const json answer = json::parse(r.out);
+  EXPECT_EQ(answer["status"], "converged");
+  EXPECT_LE(answer["position_error"].get<double>(), 1e-8);
+  EXPECT_LE(answer["orientation_error"].get<double>(), 1e-8);
+  EXPECT_GT(answer["iterations"].get<int>(), 0);
+  EXPECT_GT(answer["time_us"].get<double>(), 0.0);
+  const std::vector<double> q = answer["q"];
+  const model::Model model = model::Model::fromUrdfFile(robotPath("puma560.urdf"));
+  EXPECT_TRUE(model.withinLimits(Eigen::Map<const Eigen::VectorXd>(q.data(), 6)));
+  const Eigen::Isometry3d reached = pumaFlange(Eigen::Map<const Eigen::VectorXd>(q.data(), 6));
+  EXPECT_LT((reached.matrix() - pumaFlange(goal).matrix()).norm(), 1e-7);
+}
+
+TEST(HandarmKin, IkBatchSolvesEveryRowWithItsSeedAndReportsBadRows) {
+  const std::string path = ::testing::TempDir() + "targets.csv";
+  std::ofstream(path) << "0.8,0.3,0\n0.5,0.5,0,0.1,0.2,0.3,0.4\n0.5,0.5\n9,9,0\n";
+  const CommandResult r = kin({"ik", "--urdf", robotPath("planar4.urdf"), "--frame", "tip", "--position-only",
+                               "--batch", path, "--restarts", "10"});
+  EXPECT_EQ(r.exit_code, 2);
+  std::vector<json> lines;
+  std::istringstream out(r.out);
+  for (std::string line; std::getline(out, line);) lines.push_back(json::parse(line));
+  ASSERT_EQ(lines.size(), 4u) << r.out;
+  EXPECT_EQ(lines[0]["status"], "converged");
+  EXPECT_EQ(lines[1]["status"], "converged");  // seeded from q = (0.1, 0.2, 0.3, 0.4)
+  EXPECT_EQ(lines[2]["error"], path + ":3: expected 3 target values and optionally 4 seed values, got 2");
+  EXPECT_EQ(lines[3]["status"], "unreachable");
+}
+
+TEST(HandarmKin, IkRejectsBadSolverTargetAndQuaternionWithExit2) {
+  const std::string urdf = robotPath("puma560.urdf");
+  expectBadInput(kin({"ik", "--urdf", urdf, "--frame", "flange", "--target", "0.5,0,1", "--solver", "newton"}),
+                 "unknown solver 'newton' (solvers: jt, jt-fixed, jt-optimal, pinv, dls, sdls, msdls, jt-msdls, switched)");
+  expectBadInput(kin({"ik", "--urdf", urdf, "--frame", "flange", "--target", "0.5,0,1,0"}),
+                 "--target: expected x,y,z or x,y,z,qw,qx,qy,qz, got 4 values");
+  expectBadInput(kin({"ik", "--urdf", urdf, "--frame", "flange", "--target", "0.5,0,1,2,0,0,0"}),
+                 "--target: quaternion [w, x, y, z] has norm 2.000000, not 1");
+  expectBadInput(kin({"ik", "--urdf", urdf, "--frame", "flange", "--target", "0.5,0,1", "--seed", "0,0"}),
+                 "--seed: expected 6 values, got 2");
+  expectBadInput(kin({"ik", "--urdf", urdf, "--frame", "flange"}), "give either --target or --batch");
+  expectBadInput(kin({"ik", "--urdf", urdf, "--frame", "flange", "--target", "0.5,0,1", "--tol", "0"}),
+                 "--tol must be positive");
+}
+
+TEST(HandarmKin, IkOfAnUnreachableGoalSaysSoAndExits1) {
+  const CommandResult r = kin({"ik", "--urdf", robotPath("puma560.urdf"), "--frame", "flange", "--target", "4,0,1"});
+  EXPECT_EQ(r.exit_code, 1);
+  const json answer = json::parse(r.out);
+  EXPECT_EQ(answer["status"], "unreachable");
+  EXPECT_EQ(answer["iterations"], 0);
+}
+
 TEST(HandarmKin, HelpDocumentsEveryOption) {
   const CommandResult r = kin({"fk", "--help"});
   EXPECT_EQ(r.exit_code, 0);
   for (const char* option : {"--urdf", "--frame", "--q", "--point", "--batch", "--list-joints", "--list-frames"}) {
     EXPECT_NE(r.out.find(option), std::string::npos) << option;
+  }
+  const CommandResult ik = kin({"ik", "--help"});
+  EXPECT_EQ(ik.exit_code, 0);
+  for (const char* option : {"--target", "--solver", "--seed", "--tol", "--angle-tol", "--max-iter", "--restarts",
+                             "--time-budget-us", "--position-only", "--ignore-limits", "--batch"}) {
+    EXPECT_NE(ik.out.find(option), std::string::npos) << option;
   }
 }
 

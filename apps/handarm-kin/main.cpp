@@ -11,6 +11,7 @@
 
 #include "handarm/config/robot_config.hpp"
 #include "handarm/model/kinematics.hpp"
+#include "ik_command.hpp"
 #include "json_writer.hpp"
 #include "number_list.hpp"
 
@@ -83,8 +84,6 @@ struct Query {
   bool list_frames = false;
 };
 
-using Answer = std::function<std::string(const Eigen::VectorXd& q)>;
-
 class KinematicsCalculator {
  public:
   KinematicsCalculator(const Model& model, const Query& query)
@@ -127,23 +126,22 @@ std::string errorLine(int row, const std::string& message) {
   return json.str();
 }
 
-// One q per CSV row (blank lines and '#' comments skipped). A bad row prints an error line in its
-// place and the others still run; the exit code says whether every row succeeded.
-int runBatch(const std::string& path, int nq, const Answer& answer) {
+// One query per CSV row (blank lines and '#' comments skipped). A bad row prints an error line in its
+// place and the others still run. Returns the worst exit code of the rows.
+int runBatch(const std::string& path, const std::function<int(const std::string& row, const std::string& where)>& answer) {
   std::ifstream file(path);
-  if (!file) {
-    std::cerr << "handarm-kin: " << path << ": cannot open batch file\n";
-    return kExitBadInput;
-  }
+  if (!file) throw std::invalid_argument(path + ": cannot open batch file");
   int status = 0;
   std::string line;
   for (int row = 1; std::getline(file, line); ++row) {
-    if (line.find_first_not_of(" \t\r") == std::string::npos || line[line.find_first_not_of(" \t")] == '#') continue;
+    const size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    const std::string where = path + ":" + std::to_string(row);
     try {
-      std::cout << answer(parseNumbers(line, path + ":" + std::to_string(row), nq)) << '\n';
+      status = std::max(status, answer(line, where));
     } catch (const std::exception& e) {
       std::cout << errorLine(row, e.what()) << '\n';
-      std::cerr << "handarm-kin: " << path << ":" << row << ": " << e.what() << '\n';
+      std::cerr << "handarm-kin: " << where << ": " << e.what() << '\n';
       status = kExitBadInput;
     }
   }
@@ -151,42 +149,86 @@ int runBatch(const std::string& path, int nq, const Answer& answer) {
   return status;
 }
 
-void addQueryOptions(CLI::App& command, Query& query) {
+void addQueryOptions(CLI::App& command, Query& query, bool joint_input) {
   command.add_option("--urdf", query.robot_path, "Robot: a URDF file, or a robot description .yaml with groups")
       ->required();
   command.add_option("--frame", query.frame, "Frame (URDF link) to query; --list-frames shows them");
-  command.add_option("--q", query.q_text, "Joint values q1,q2,... (rad, m) in the order --list-joints prints");
+  if (joint_input) {
+    command.add_option("--q", query.q_text, "Joint values q1,q2,... (rad, m) in the order --list-joints prints");
+  }
   command.add_option("--point", query.point_text, "A point x,y,z fixed in the frame (m; default: its origin)");
-  command.add_option("--batch", query.batch_path, "CSV file with one q per row: one JSON line per row")
-      ->excludes("--q");
+  command.add_option("--batch", query.batch_path,
+                     joint_input ? "CSV file with one q per row: one JSON line per row"
+                                 : "CSV file with one target per row (x,y,z[,qw,qx,qy,qz][,seed q...]): one JSON line per row");
   command.add_flag("--list-joints", query.list_joints, "Print the moving joints, their limits and the groups");
   command.add_flag("--list-frames", query.list_frames, "Print every frame with its parent and joint");
 }
 
-int runQuery(const Query& query, const std::function<std::string(KinematicsCalculator&, const Eigen::VectorXd&)>& command) {
-  const Model model = config::loadRobotOrUrdf(query.robot_path);
+// Prints the lists when asked and returns true; otherwise checks that a frame was given.
+bool listed(const Query& query, const Model& model) {
   if (query.list_joints || query.list_frames) {
     if (query.list_joints) std::cout << listJoints(model) << '\n';
     if (query.list_frames) std::cout << listFrames(model) << '\n';
-    return 0;
+    return true;
   }
   if (query.frame.empty()) throw std::invalid_argument("--frame is required (see --list-frames)");
+  return false;
+}
+
+int runIk(const Query& query, const IkQuery& ik_query) {
+  const Model model = config::loadRobotOrUrdf(query.robot_path);
+  if (listed(query, model)) return 0;
+  if (ik_query.target_text.empty() == query.batch_path.empty()) {
+    throw std::invalid_argument("give either --target or --batch");
+  }
+  const Eigen::Vector3d point = query.point_text.empty() ? Eigen::Vector3d::Zero()
+                                                         : Eigen::Vector3d(parseNumbers(query.point_text, "--point", 3));
+  IkCalculator calculator(model, query.frame, point, ik_query);
+  if (!query.batch_path.empty()) {
+    return runBatch(query.batch_path, [&](const std::string& row, const std::string& where) {
+      return calculator.solveRow(row, where);
+    });
+  }
+  return calculator.solveQuery(ik_query);
+}
+
+int runQuery(const Query& query, const std::function<std::string(KinematicsCalculator&, const Eigen::VectorXd&)>& command) {
+  const Model model = config::loadRobotOrUrdf(query.robot_path);
+  if (listed(query, model)) return 0;
   if (query.q_text.empty() == query.batch_path.empty()) throw std::invalid_argument("give either --q or --batch");
   KinematicsCalculator calculator(model, query);
-  const Answer answer = [&](const Eigen::VectorXd& q) { return command(calculator, q); };
-  if (!query.batch_path.empty()) return runBatch(query.batch_path, model.nq(), answer);
-  std::cout << answer(parseNumbers(query.q_text, "--q", model.nq())) << std::endl;
+  const auto answer = [&](const std::string& text, const std::string& where) {
+    std::cout << command(calculator, parseNumbers(text, where, model.nq())) << '\n';
+    return 0;
+  };
+  if (!query.batch_path.empty()) return runBatch(query.batch_path, answer);
+  answer(query.q_text, "--q");
   return 0;
 }
 
 int run(int argc, char** argv) {
-  CLI::App app{"handarm-kin: forward kinematics and Jacobians of any URDF robot, as JSON"};
+  CLI::App app{"handarm-kin: forward kinematics, Jacobians and inverse kinematics of any URDF robot, as JSON"};
   app.require_subcommand(1);
   Query query;
   CLI::App* fk = app.add_subcommand("fk", "Pose of a frame: position, rotation matrix, quaternion [w, x, y, z]");
   CLI::App* jacobian = app.add_subcommand("jacobian", "6 x N geometric Jacobian of a frame, linear rows first");
-  addQueryOptions(*fk, query);
-  addQueryOptions(*jacobian, query);
+  CLI::App* ik = app.add_subcommand("ik", "Joint values that put a frame at a position or pose (exit 1 if not converged)");
+  addQueryOptions(*fk, query, true);
+  addQueryOptions(*jacobian, query, true);
+  addQueryOptions(*ik, query, false);
+  IkQuery ik_query;
+  std::string solvers;
+  for (const std::string& name : ik::solverNames()) solvers += (solvers.empty() ? "" : ", ") + name;
+  ik->add_option("--target", ik_query.target_text, "Goal x,y,z (m) or x,y,z,qw,qx,qy,qz (position, unit quaternion)");
+  ik->add_option("--solver", ik_query.solver, "Solver: " + solvers)->capture_default_str();
+  ik->add_option("--seed", ik_query.seed_text, "Start q1,q2,... (default: zeros, clamped into the limits)");
+  ik->add_option("--tol", ik_query.tolerance, "Position tolerance (m)")->capture_default_str();
+  ik->add_option("--angle-tol", ik_query.angle_tolerance, "Orientation tolerance (rad; default: --tol)");
+  ik->add_option("--max-iter", ik_query.max_iterations, "Iterations per attempt")->capture_default_str();
+  ik->add_option("--restarts", ik_query.restarts, "Random restarts within the joint limits")->capture_default_str();
+  ik->add_option("--time-budget-us", ik_query.time_budget_us, "Time budget for all attempts (us)");
+  ik->add_flag("--position-only", ik_query.position_only, "Solve for the frame's position alone");
+  ik->add_flag("--ignore-limits", ik_query.ignore_limits, "Let the solve leave the joint limits (as the finger paper does)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -196,6 +238,7 @@ int run(int argc, char** argv) {
     return kExitBadInput;
   }
   try {
+    if (ik->parsed()) return runIk(query, ik_query);
     if (fk->parsed()) return runQuery(query, [](KinematicsCalculator& c, const Eigen::VectorXd& q) { return c.fk(q); });
     return runQuery(query, [](KinematicsCalculator& c, const Eigen::VectorXd& q) { return c.jacobian(q); });
   } catch (const std::exception& e) {

@@ -1,0 +1,81 @@
+#include "ik_command.hpp"
+
+#include <iostream>
+#include <stdexcept>
+
+#include "json_writer.hpp"
+#include "number_list.hpp"
+
+namespace handarm::apps {
+
+IkCalculator::IkCalculator(const model::Model& model, const std::string& frame, const Eigen::Vector3d& point,
+                           const IkQuery& query)
+    : model_(model),
+      query_(query),
+      position_task_(model, frame, point),
+      pose_task_(model, frame, point),
+      position_solver_(ik::makeSolver(query.solver, model, 3)),
+      pose_solver_(ik::makeSolver(query.solver, model, 6)),
+      default_seed_(Eigen::VectorXd::Zero(model.nq())) {
+  if (!(query.tolerance > 0)) throw std::invalid_argument("--tol must be positive");
+  if (query.max_iterations < 1) throw std::invalid_argument("--max-iter must be at least 1");
+  if (query.restarts < 0) throw std::invalid_argument("--restarts must not be negative");
+  options_.position_tolerance = query.tolerance;
+  options_.orientation_tolerance = query.angle_tolerance < 0 ? query.tolerance : query.angle_tolerance;
+  options_.max_iterations = query.max_iterations;
+  options_.restarts = query.restarts;
+  if (query.time_budget_us >= 0) options_.time_budget_us = query.time_budget_us;
+  options_.respect_position_limits = !query.ignore_limits;
+}
+
+int IkCalculator::solve(const Eigen::VectorXd& target_values, const Eigen::VectorXd& seed, const std::string& where) {
+  model_.checkConfiguration(seed, (where + ": seed").c_str());
+  ik::Target target;
+  target.pose.translation() = target_values.head<3>();
+  const bool pose = target_values.size() == 7 && !query_.position_only;
+  if (pose) {
+    const Eigen::Quaterniond quaternion(target_values[3], target_values[4], target_values[5], target_values[6]);
+    if (std::abs(quaternion.norm() - 1.0) > 1e-3) {
+      throw std::invalid_argument(where + ": quaternion [w, x, y, z] has norm " + std::to_string(quaternion.norm()) +
+                                  ", not 1");
+    }
+    target.pose.linear() = quaternion.normalized().toRotationMatrix();
+  }
+  Eigen::VectorXd q = seed;
+  const ik::SolveResult result = pose ? pose_solver_->solve(pose_task_, target, q, options_)
+                                      : position_solver_->solve(position_task_, target, q, options_);
+  if (result.status == ik::Status::kInvalidInput) throw std::invalid_argument(where + ": " + result.message);
+  JsonWriter json;
+  json.beginObject().key("status").value(ik::statusName(result.status)).key("q").vector(q);
+  json.key("iterations").value(result.iterations).key("restarts").value(result.restarts);
+  json.key("position_error").value(result.position_error).key("orientation_error").value(result.orientation_error);
+  json.key("time_us").value(result.time_us);
+  if (!result.message.empty()) json.key("message").value(result.message);
+  std::cout << json.endObject().str() << '\n';
+  return result.status == ik::Status::kConverged ? 0 : 1;
+}
+
+int IkCalculator::solveRow(const std::string& row, const std::string& where) {
+  const Eigen::VectorXd values = parseNumbers(row, where, -1);
+  const int n = static_cast<int>(values.size()), nq = model_.nq();
+  const int target_size = query_.position_only ? 3 : (n == 7 || n == 7 + nq ? 7 : 3);
+  if (n != target_size && n != target_size + nq) {
+    throw std::invalid_argument(where + ": expected " + std::to_string(target_size) + " target values" +
+                                (query_.position_only ? "" : " (x,y,z or x,y,z,qw,qx,qy,qz)") + " and optionally " +
+                                std::to_string(nq) + " seed values, got " + std::to_string(n));
+  }
+  return solve(values.head(target_size), n > target_size ? Eigen::VectorXd(values.tail(nq)) : default_seed_, where);
+}
+
+int IkCalculator::solveQuery(const IkQuery& query) {
+  const Eigen::VectorXd target = parseNumbers(query.target_text, "--target", -1);
+  if (target.size() != 3 && target.size() != 7) {
+    throw std::invalid_argument("--target: expected x,y,z or x,y,z,qw,qx,qy,qz, got " + std::to_string(target.size()) +
+                                " values");
+  }
+  const Eigen::VectorXd seed =
+      query.seed_text.empty() ? default_seed_ : parseNumbers(query.seed_text, "--seed", model_.nq());
+  return solve(target, seed, "--target");
+}
+
+}  // namespace handarm::apps

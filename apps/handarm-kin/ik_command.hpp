@@ -1,0 +1,45 @@
+// `handarm-kin ik`: inverse kinematics of a frame's position or pose with any solver of the library.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "handarm/ik/solver_factory.hpp"
+
+namespace handarm::apps {
+
+struct IkQuery {
+  std::string target_text;  // x,y,z[,qw,qx,qy,qz]
+  std::string solver = "dls";
+  std::string seed_text;
+  double tolerance = 1e-6;
+  double angle_tolerance = -1;  // rad; negative: same as tolerance
+  int max_iterations = 1000;
+  int restarts = 0;
+  double time_budget_us = -1;  // negative: none
+  bool position_only = false;
+  bool ignore_limits = false;
+};
+
+// Solves one target after another on one model and frame, printing one JSON line each.
+class IkCalculator {
+ public:
+  IkCalculator(const model::Model& model, const std::string& frame, const Eigen::Vector3d& point, const IkQuery& query);
+  // A row of x,y,z[,qw,qx,qy,qz][,seed q...]; returns the exit code: 0 converged, 1 did not converge.
+  int solveRow(const std::string& row, const std::string& where);
+  // --target with the optional --seed.
+  int solveQuery(const IkQuery& query);
+
+ private:
+  int solve(const Eigen::VectorXd& target, const Eigen::VectorXd& seed, const std::string& where);
+
+  const model::Model& model_;
+  IkQuery query_;
+  ik::PositionTask position_task_;
+  ik::PoseTask pose_task_;
+  std::unique_ptr<ik::Solver> position_solver_, pose_solver_;
+  ik::SolveOptions options_;
+  Eigen::VectorXd default_seed_;
+};
+
+}  // namespace handarm::apps
