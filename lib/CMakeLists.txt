@@ -54,3 +54,10 @@ add_library(handarm_node
 target_include_directories(handarm_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handarm_node PUBLIC handarm_lcmtypes handarm_io)
 target_compile_options(handarm_node PRIVATE ${HANDARM_WARNINGS})
+
+# launch: process supervision for the launcher (fork/exec, process groups, output, readiness, stop).
+add_library(handarm_launch
+  handarm/launch/process_supervisor.cpp)
+target_include_directories(handarm_launch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(handarm_launch PRIVATE handarm_io)
+target_compile_options(handarm_launch PRIVATE ${HANDARM_WARNINGS})

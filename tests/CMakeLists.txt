@@ -49,3 +49,4 @@ add_test(NAME robots.generated_files_up_to_date
 handarm_add_test(test_transport test_transport.cpp LIBS handarm_transport)
 handarm_add_test(test_transport_udpm test_transport_udpm.cpp NETNS LIBS handarm_transport)
 handarm_add_test(test_csv_logger test_csv_logger.cpp LIBS handarm_node)
+handarm_add_test(test_supervisor test_supervisor.cpp LIBS handarm_launch)

@@ -1,0 +1,435 @@
+#include "handarm/launch/process_supervisor.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/syscall.h>
+#include <sys/prctl.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+
+#include "handarm/io/csv.hpp"
+
+extern char** environ;
+
+namespace handarm::launch {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+
+std::string errnoText(int error) { return std::strerror(error); }
+
+// argv[0] as the path to exec: as given if it holds a '/', else the first executable match on PATH.
+std::string resolveProgram(const std::string& name, const std::string& program) {
+  if (program.find('/') != std::string::npos) {
+    if (access(program.c_str(), X_OK) != 0) {
+      throw LaunchError(name + ": cannot execute '" + program + "': " + errnoText(errno));
+    }
+    return program;
+  }
+  const char* path = std::getenv("PATH");
+  std::string_view directories = path != nullptr ? path : "/usr/local/bin:/usr/bin:/bin";
+  while (true) {
+    const size_t colon = directories.find(':');
+    const std::string directory(directories.substr(0, colon));
+    const std::string candidate = (directory.empty() ? "." : directory) + "/" + program;
+    struct stat info {};
+    if (stat(candidate.c_str(), &info) == 0 && S_ISREG(info.st_mode) && access(candidate.c_str(), X_OK) == 0) {
+      return candidate;
+    }
+    if (colon == std::string_view::npos) break;
+    directories.remove_prefix(colon + 1);
+  }
+  throw LaunchError(name + ": program '" + program + "' not found on PATH");
+}
+
+std::vector<std::string> childEnvironment(const std::vector<std::pair<std::string, std::string>>& overrides) {
+  std::map<std::string, std::string> variables;
+  for (char** entry = environ; *entry != nullptr; ++entry) {
+    const std::string_view text(*entry);
+    const size_t equals = text.find('=');
+    if (equals == std::string_view::npos) continue;
+    variables[std::string(text.substr(0, equals))] = std::string(text.substr(equals + 1));
+  }
+  for (const auto& [key, value] : overrides) variables[key] = value;
+  std::vector<std::string> environment;
+  for (const auto& [key, value] : variables) environment.push_back(key + "=" + value);
+  return environment;
+}
+
+std::vector<char*> pointers(std::vector<std::string>& strings) {
+  std::vector<char*> result;
+  for (std::string& text : strings) result.push_back(text.data());
+  result.push_back(nullptr);
+  return result;
+}
+
+bool validName(const std::string& name) {
+  return !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+  });
+}
+
+void closeFd(int& fd) {
+  if (fd >= 0) ::close(fd);
+  fd = -1;
+}
+
+// In the child between fork and exec: only async-signal-safe calls (the launcher has LCM's threads).
+[[noreturn]] void execChild(const char* program, char* const* argv, char* const* envp, int null_fd, int out_fd,
+                            int err_fd, int error_pipe, pid_t launcher) {
+  setpgid(0, 0);
+  prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (getppid() != launcher) _exit(127);  // the launcher died before prctl took effect
+  struct sigaction default_action {};
+  default_action.sa_handler = SIG_DFL;
+  for (int signal_number = 1; signal_number < NSIG; ++signal_number) {
+    sigaction(signal_number, &default_action, nullptr);  // ignored signals would stay ignored across exec
+  }
+  sigset_t none;
+  sigemptyset(&none);
+  sigprocmask(SIG_SETMASK, &none, nullptr);
+  dup2(null_fd, STDIN_FILENO);
+  dup2(out_fd, STDOUT_FILENO);
+  dup2(err_fd, STDERR_FILENO);
+  close_range(3, ~0U, CLOSE_RANGE_CLOEXEC);  // no launcher descriptor (LCM sockets, other pipes) leaks
+  execve(program, argv, envp);
+  const int error = errno;
+  ssize_t ignored = write(error_pipe, &error, sizeof error);
+  (void)ignored;
+  _exit(127);
+}
+
+}  // namespace
+
+std::string describeExit(int exit_code, int exit_signal) {
+  if (exit_signal != 0) {
+    return "killed by signal " + std::to_string(exit_signal) + " (" + strsignal(exit_signal) + ")";
+  }
+  return "exited with code " + std::to_string(exit_code);
+}
+
+struct ProcessSupervisor::Child {
+  ProcessSpec spec;
+  ProcessStatus status;
+  int pidfd = -1;
+  int streams[2] = {-1, -1};  // read ends of the child's stdout and stderr
+  std::string partial_line[2];
+  std::unique_ptr<io::FileLineSink> log;
+  Clock::time_point started;
+  Clock::time_point last_heartbeat;
+  bool not_ready_reported = false;
+
+  bool exited() const { return status.state == ProcessState::kExited; }
+
+  ~Child() {
+    closeFd(pidfd);
+    closeFd(streams[0]);
+    closeFd(streams[1]);
+  }
+};
+
+ProcessSupervisor::ProcessSupervisor(TerminalSink terminal) : terminal_(std::move(terminal)) {
+  if (!terminal_) {
+    terminal_ = [](std::string_view text) {
+      while (!text.empty()) {
+        const ssize_t written = ::write(STDOUT_FILENO, text.data(), text.size());
+        if (written <= 0 && errno != EINTR) return;  // a closed terminal must not stop the run
+        if (written > 0) text.remove_prefix(static_cast<size_t>(written));
+      }
+    };
+  }
+}
+
+ProcessSupervisor::~ProcessSupervisor() { stopAll(); }
+
+void ProcessSupervisor::start(const ProcessSpec& spec) {
+  if (!validName(spec.name)) {
+    throw LaunchError("process name '" + spec.name + "' must be letters, digits, '_' or '-'");
+  }
+  for (const auto& existing : children_) {
+    if (existing->spec.name == spec.name) throw LaunchError("process name '" + spec.name + "' is used twice");
+  }
+  if (spec.argv.empty()) throw LaunchError(spec.name + ": no program to run (empty argv)");
+
+  auto child = std::make_unique<Child>();
+  child->spec = spec;
+  child->status.name = spec.name;
+  std::string program = resolveProgram(spec.name, spec.argv[0]);
+  if (!spec.log_path.empty()) {
+    try {
+      child->log = std::make_unique<io::FileLineSink>(spec.log_path);
+    } catch (const io::IoError& error) {
+      throw LaunchError(spec.name + ": " + error.what());
+    }
+  }
+  std::vector<std::string> arguments = spec.argv;
+  std::vector<std::string> environment = childEnvironment(spec.environment);
+  const std::vector<char*> argv = pointers(arguments);
+  const std::vector<char*> envp = pointers(environment);
+
+  int out_pipe[2], err_pipe[2], error_pipe[2];
+  if (pipe2(out_pipe, O_CLOEXEC) != 0) throw LaunchError(spec.name + ": pipe: " + errnoText(errno));
+  if (pipe2(err_pipe, O_CLOEXEC) != 0) {
+    ::close(out_pipe[0]);
+    ::close(out_pipe[1]);
+    throw LaunchError(spec.name + ": pipe: " + errnoText(errno));
+  }
+  if (pipe2(error_pipe, O_CLOEXEC) != 0) {
+    for (int fd : {out_pipe[0], out_pipe[1], err_pipe[0], err_pipe[1]}) ::close(fd);
+    throw LaunchError(spec.name + ": pipe: " + errnoText(errno));
+  }
+  const int null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
+  const pid_t launcher = getpid();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execChild(program.c_str(), argv.data(), envp.data(), null_fd, out_pipe[1], err_pipe[1], error_pipe[1], launcher);
+  }
+  const int fork_error = errno;
+  for (int fd : {out_pipe[1], err_pipe[1], error_pipe[1], null_fd}) ::close(fd);
+  if (pid < 0) {
+    for (int fd : {out_pipe[0], err_pipe[0], error_pipe[0]}) ::close(fd);
+    throw LaunchError(spec.name + ": fork: " + errnoText(fork_error));
+  }
+  setpgid(pid, pid);  // also here, so that a stop right after start already finds the group
+
+  // exec closes the error pipe on success; otherwise the child writes errno into it.
+  int exec_error = 0;
+  ssize_t got;
+  do {
+    got = ::read(error_pipe[0], &exec_error, sizeof exec_error);
+  } while (got < 0 && errno == EINTR);
+  ::close(error_pipe[0]);
+  if (got == sizeof exec_error) {
+    waitpid(pid, nullptr, 0);
+    ::close(out_pipe[0]);
+    ::close(err_pipe[0]);
+    throw LaunchError(spec.name + ": cannot execute '" + program + "': " + errnoText(exec_error));
+  }
+
+  child->status.pid = pid;
+  // Readable when the child exits: no SIGCHLD handler needed. (The syscall itself: glibc 2.36's
+  // <sys/pidfd.h> lacks extern "C".)
+  child->pidfd = static_cast<int>(syscall(SYS_pidfd_open, pid, 0));
+  if (child->pidfd < 0) {
+    const int error = errno;
+    killpg(pid, SIGKILL);
+    waitpid(pid, nullptr, 0);
+    ::close(out_pipe[0]);
+    ::close(err_pipe[0]);
+    throw LaunchError(spec.name + ": pidfd_open: " + errnoText(error));
+  }
+  child->streams[0] = out_pipe[0];
+  child->streams[1] = err_pipe[0];
+  for (int fd : child->streams) fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) | O_NONBLOCK);
+  child->started = Clock::now();
+  child->last_heartbeat = child->started;
+  if (!spec.needs_heartbeat) {
+    child->status.state = ProcessState::kReady;
+    pending_.push_back({ProcessEvent::Kind::kReady, spec.name, spec.name + " is running"});
+  }
+  children_.push_back(std::move(child));
+}
+
+std::optional<ProcessEvent> ProcessSupervisor::startInOrder(const std::vector<ProcessSpec>& specs) {
+  for (const ProcessSpec& spec : specs) {
+    start(spec);
+    const Child& started = child(spec.name);
+    while (started.status.state == ProcessState::kStarting) {
+      for (ProcessEvent& event : poll(milliseconds(50))) {
+        if (event.kind != ProcessEvent::Kind::kReady) return std::move(event);
+      }
+    }
+    if (started.status.state != ProcessState::kReady) {
+      return ProcessEvent{ProcessEvent::Kind::kExited, spec.name,
+                          spec.name + " " + describeExit(started.status.exit_code, started.status.exit_signal)};
+    }
+  }
+  return std::nullopt;
+}
+
+void ProcessSupervisor::onHeartbeat(const std::string& name) {
+  for (auto& c : children_) {
+    if (c->spec.name != name || c->exited() || c->status.state == ProcessState::kStopping) continue;
+    c->last_heartbeat = Clock::now();
+    if (c->status.state == ProcessState::kStarting) {
+      pending_.push_back({ProcessEvent::Kind::kReady, name, name + " is ready"});
+    }
+    c->status.state = ProcessState::kReady;
+  }
+}
+
+void ProcessSupervisor::watch(int fd, std::function<void()> on_readable) {
+  watched_.emplace_back(fd, std::move(on_readable));
+}
+
+std::vector<ProcessEvent> ProcessSupervisor::poll(milliseconds timeout) {
+  const auto deadline = Clock::now() + timeout;
+  do {
+    // Short slices, so that heartbeat deadlines are checked even while nothing arrives.
+    const auto left = std::chrono::ceil<milliseconds>(deadline - Clock::now());
+    serviceOnce(std::clamp(left, milliseconds(0), milliseconds(50)));
+    checkHeartbeats();
+  } while (pending_.empty() && Clock::now() < deadline);
+  std::vector<ProcessEvent> events;
+  events.swap(pending_);
+  return events;
+}
+
+void ProcessSupervisor::serviceOnce(milliseconds timeout) {
+  struct Target {
+    Child* child;
+    int stream;  // 0, 1: output streams; 2: the pidfd; -1: a watched descriptor
+    size_t watched;
+  };
+  std::vector<pollfd> fds;
+  std::vector<Target> targets;
+  for (auto& c : children_) {
+    for (int stream = 0; stream < 2; ++stream) {
+      if (c->streams[stream] < 0) continue;
+      fds.push_back({c->streams[stream], POLLIN, 0});
+      targets.push_back({c.get(), stream, 0});
+    }
+    if (!c->exited() && c->pidfd >= 0) {
+      fds.push_back({c->pidfd, POLLIN, 0});
+      targets.push_back({c.get(), 2, 0});
+    }
+  }
+  for (size_t i = 0; i < watched_.size(); ++i) {
+    fds.push_back({watched_[i].first, POLLIN, 0});
+    targets.push_back({nullptr, -1, i});
+  }
+  const int ready = ::poll(fds.data(), fds.size(), static_cast<int>(timeout.count()));
+  if (ready <= 0) return;  // timeout, or EINTR: the caller's loop comes back
+  for (size_t i = 0; i < fds.size(); ++i) {
+    if (fds[i].revents == 0) continue;
+    const Target& target = targets[i];
+    if (target.child == nullptr) {
+      watched_[target.watched].second();
+    } else if (target.stream < 2) {
+      readOutput(*target.child, target.stream);
+    } else {
+      reap(*target.child);
+    }
+  }
+}
+
+void ProcessSupervisor::readOutput(Child& c, int stream) {
+  char buffer[65536];
+  const ssize_t got = ::read(c.streams[stream], buffer, sizeof buffer);
+  if (got < 0 && (errno == EAGAIN || errno == EINTR)) return;
+  std::string& partial = c.partial_line[stream];
+  if (got <= 0) {  // end of file: the last line may lack its '\n'
+    if (!partial.empty()) partial += '\n';
+    closeFd(c.streams[stream]);
+  } else {
+    partial.append(buffer, static_cast<size_t>(got));
+  }
+  size_t begin = 0;
+  for (size_t end; (end = partial.find('\n', begin)) != std::string::npos; begin = end + 1) {
+    const std::string_view line(partial.data() + begin, end - begin);
+    terminal_(c.spec.name + " | " + std::string(line) + "\n");
+    if (c.log) c.log->writeLine(std::string_view(partial.data() + begin, end - begin + 1));
+    if (line_observer_) line_observer_(c.spec.name, line);
+  }
+  partial.erase(0, begin);
+}
+
+void ProcessSupervisor::reap(Child& c) {
+  int status = 0;
+  const pid_t result = waitpid(c.status.pid, &status, WNOHANG);
+  if (result != c.status.pid) return;
+  const bool was_stopping = c.status.state == ProcessState::kStopping;
+  c.status.state = ProcessState::kExited;
+  if (WIFSIGNALED(status)) {
+    c.status.exit_signal = WTERMSIG(status);
+  } else {
+    c.status.exit_code = WEXITSTATUS(status);
+  }
+  closeFd(c.pidfd);
+  if (!was_stopping) {  // an exit during stopAll() is what was asked for, not news
+    pending_.push_back({ProcessEvent::Kind::kExited, c.spec.name,
+                        c.spec.name + " " + describeExit(c.status.exit_code, c.status.exit_signal)});
+  }
+}
+
+void ProcessSupervisor::checkHeartbeats() {
+  const auto now = Clock::now();
+  for (auto& c : children_) {
+    if (!c->spec.needs_heartbeat) continue;
+    if (c->status.state == ProcessState::kStarting && !c->not_ready_reported &&
+        now - c->started > c->spec.ready_timeout) {
+      c->not_ready_reported = true;
+      pending_.push_back({ProcessEvent::Kind::kNotReady, c->spec.name,
+                          c->spec.name + " not ready: no heartbeat within " +
+                              std::to_string(c->spec.ready_timeout.count()) + " ms"});
+    } else if (c->status.state == ProcessState::kReady && now - c->last_heartbeat > c->spec.heartbeat_timeout) {
+      c->status.state = ProcessState::kStalled;
+      pending_.push_back({ProcessEvent::Kind::kStalled, c->spec.name,
+                          c->spec.name + " stalled: no heartbeat for " +
+                              std::to_string(c->spec.heartbeat_timeout.count()) + " ms"});
+    }
+  }
+}
+
+void ProcessSupervisor::stop(Child& c) {
+  const pid_t group = c.status.pid;
+  if (!c.exited()) {
+    c.status.state = ProcessState::kStopping;
+    killpg(group, SIGTERM);
+    killpg(group, SIGCONT);  // a SIGSTOPped child can only act on SIGTERM once it runs again
+    const auto grace_end = Clock::now() + c.spec.stop_grace;
+    while (!c.exited() && Clock::now() < grace_end) {
+      const auto left = std::chrono::ceil<milliseconds>(grace_end - Clock::now());
+      serviceOnce(std::clamp(left, milliseconds(0), milliseconds(50)));
+    }
+    while (!c.exited()) {
+      killpg(group, SIGKILL);
+      serviceOnce(milliseconds(50));
+    }
+  }
+  killpg(group, SIGKILL);  // whatever the child left behind in its group
+}
+
+void ProcessSupervisor::stopAll() {
+  for (auto it = children_.rbegin(); it != children_.rend(); ++it) stop(**it);
+  // Drain what the children wrote before they exited (their pipes are at end of file now, unless a
+  // grandchild outside the group still holds them).
+  for (int round = 0; round < 20; ++round) {
+    const bool open = std::any_of(children_.begin(), children_.end(),
+                                  [](const auto& c) { return c->streams[0] >= 0 || c->streams[1] >= 0; });
+    if (!open) break;
+    serviceOnce(milliseconds(10));
+  }
+  pending_.clear();
+}
+
+std::vector<ProcessStatus> ProcessSupervisor::statuses() const {
+  std::vector<ProcessStatus> result;
+  for (const auto& c : children_) result.push_back(c->status);
+  return result;
+}
+
+ProcessSupervisor::Child& ProcessSupervisor::child(const std::string& name) const {
+  for (const auto& c : children_) {
+    if (c->spec.name == name) return *c;
+  }
+  throw LaunchError("no process named '" + name + "'");
+}
+
+const ProcessStatus& ProcessSupervisor::status(const std::string& name) const { return child(name).status; }
+
+bool ProcessSupervisor::anyRunning() const {
+  return std::any_of(children_.begin(), children_.end(), [](const auto& c) { return !c->exited(); });
+}
+
+}  // namespace handarm::launch
