@@ -22,6 +22,7 @@ set(HANDARM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 
 add_subdirectory(lcmtypes)
 add_subdirectory(lib)
+add_subdirectory(sim)
 add_subdirectory(apps)
 
 if(HANDARM_BUILD_TESTS)

@@ -1,0 +1,8 @@
+# sim: the ODE plant (world from the model, joint servos, force sensors, environment). The only
+# library that knows ODE; its public headers hold no ODE type.
+add_library(handarm_sim
+  handarm/sim/plant.cpp
+  handarm/sim/servo.cpp)
+target_include_directories(handarm_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(handarm_sim PUBLIC handarm_model PRIVATE PkgConfig::ODE)
+target_compile_options(handarm_sim PRIVATE ${HANDARM_WARNINGS})
