@@ -35,6 +35,7 @@ target_compile_options(handarm_config PRIVATE ${HANDARM_WARNINGS})
 add_library(handarm_transport
   handarm/transport/bus.cpp
   handarm/transport/channels.cpp
+  handarm/transport/event_log.cpp
   handarm/transport/messages.cpp)
 target_include_directories(handarm_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handarm_transport PUBLIC handarm_lcmtypes PRIVATE ${LCM_LIBRARY})
@@ -55,9 +56,11 @@ target_include_directories(handarm_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handarm_node PUBLIC handarm_lcmtypes handarm_io)
 target_compile_options(handarm_node PRIVATE ${HANDARM_WARNINGS})
 
-# launch: process supervision for the launcher (fork/exec, process groups, output, readiness, stop).
+# launch: process supervision for the launcher (fork/exec, process groups, output, readiness, stop)
+# and every process's own heartbeat.
 add_library(handarm_launch
+  handarm/launch/heartbeat.cpp
   handarm/launch/process_supervisor.cpp)
 target_include_directories(handarm_launch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(handarm_launch PRIVATE handarm_io)
+target_link_libraries(handarm_launch PUBLIC handarm_lcmtypes PRIVATE handarm_io)
 target_compile_options(handarm_launch PRIVATE ${HANDARM_WARNINGS})

@@ -129,6 +129,20 @@ TEST(Transport, AnEndedSubscriptionDeliversNothing) {
   EXPECT_EQ(delivered, 1);
 }
 
+TEST(Transport, AHandlersExceptionComesOutOfHandleNotThroughLcm) {
+  Bus bus("memq://", "");
+  Subscription s = bus.subscribe<handarm::gains_t>(
+      [](const handarm::gains_t& m) { throw std::runtime_error("bad gains at tick " + std::to_string(m.tick)); }, 0);
+  bus.publish(sampleGains(6));
+  try {
+    bus.handle(100ms);
+    ADD_FAILURE() << "the handler's exception was lost";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "bad gains at tick 6");
+  }
+  EXPECT_FALSE(bus.handle(10ms));  // reported once
+}
+
 TEST(Transport, HandleTimesOutWhenNothingArrives) {
   Bus bus("memq://", "");
   const auto start = std::chrono::steady_clock::now();
@@ -139,6 +153,16 @@ TEST(Transport, HandleTimesOutWhenNothingArrives) {
 
 TEST(Transport, DefaultUrlIsHostOnlyOnTheRunsPort) {
   EXPECT_EQ(transport::defaultUrl(7701), "udpm://239.255.76.67:7701?ttl=0");
+}
+
+TEST(Transport, AReceiveBufferIsAddedOnlyWhereItMeansSomething) {
+  EXPECT_EQ(transport::withReceiveBuffer("udpm://239.255.76.67:7701?ttl=0", 4096),
+            "udpm://239.255.76.67:7701?ttl=0&recv_buf_size=4096");
+  EXPECT_EQ(transport::withReceiveBuffer("udpm://239.255.76.67:7701", 4096),
+            "udpm://239.255.76.67:7701?recv_buf_size=4096");
+  EXPECT_EQ(transport::withReceiveBuffer("udpm://239.255.76.67:7701?recv_buf_size=1", 4096),
+            "udpm://239.255.76.67:7701?recv_buf_size=1");
+  EXPECT_EQ(transport::withReceiveBuffer("memq://", 4096), "memq://");
 }
 
 void expectError(const std::function<void()>& action, const std::string& expected_text) {

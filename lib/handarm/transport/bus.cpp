@@ -2,7 +2,10 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include <cerrno>
+#include <exception>
 #include <map>
+#include <utility>
 
 #include "handarm/transport/channels.hpp"
 
@@ -11,12 +14,18 @@ namespace handarm::transport {
 namespace {
 
 // LCM calls a member function with the raw buffer; this holds the std::function at a stable address.
+// An exception must not unwind through LCM's C code: it is kept and rethrown by Bus::handle.
 struct RawHandler {
   std::function<void(const RawMessage&)> handler;
   lcm::Subscription* lcm_subscription = nullptr;
+  std::exception_ptr* handler_error = nullptr;
 
   void onMessage(const lcm::ReceiveBuffer* buffer, const std::string& channel) {
-    handler(RawMessage{channel, buffer->data, static_cast<int>(buffer->data_size), buffer->recv_utime});
+    try {
+      handler(RawMessage{channel, buffer->data, static_cast<int>(buffer->data_size), buffer->recv_utime});
+    } catch (...) {
+      if (!*handler_error) *handler_error = std::current_exception();
+    }
   }
 };
 
@@ -27,6 +36,7 @@ struct Bus::Impl {
   lcm::LCM lcm;
   std::map<int, std::unique_ptr<RawHandler>> handlers;
   int next_id = 0;
+  std::exception_ptr handler_error;  // the first exception a handler threw during handle()
 };
 
 Subscription::Subscription(Subscription&& other) noexcept : bus_(other.bus_), id_(other.id_) {
@@ -68,6 +78,7 @@ Subscription Bus::subscribeRegex(const std::string& channel_regex, std::function
   }
   auto raw_handler = std::make_unique<RawHandler>();
   raw_handler->handler = std::move(handler);
+  raw_handler->handler_error = &impl_->handler_error;
   raw_handler->lcm_subscription = impl_->lcm.subscribe(channel_regex, &RawHandler::onMessage, raw_handler.get());
   if (raw_handler->lcm_subscription == nullptr) {
     throw TransportError("cannot subscribe to '" + channel_regex + "' on " + url_);
@@ -93,6 +104,8 @@ void Bus::publishRaw(const std::string& channel, const void* data, int size) {
 
 bool Bus::handle(std::chrono::milliseconds timeout) {
   const int result = impl_->lcm.handleTimeout(static_cast<int>(std::max<int64_t>(0, timeout.count())));
+  if (impl_->handler_error) std::rethrow_exception(std::exchange(impl_->handler_error, nullptr));
+  if (result < 0 && errno == EINTR) return false;  // a signal (e.g. the stop request) woke the wait
   if (result < 0) throw TransportError("LCM failed while receiving on " + url_);
   return result > 0;
 }

@@ -113,7 +113,8 @@ class Bus {
   void publishRaw(const std::string& channel, const void* data, int size);
 
   // Waits up to `timeout` for a message and dispatches it to its handlers. Returns true if one was
-  // handled, false on timeout; throws TransportError if LCM fails.
+  // handled, false on timeout or when a signal interrupted the wait; throws TransportError if LCM
+  // fails, and rethrows what a handler threw.
   bool handle(std::chrono::milliseconds timeout);
 
   // Dispatches every message that is already waiting, without blocking. Returns how many.

@@ -13,6 +13,11 @@ std::string defaultUrl(int port) {
   return "udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0";
 }
 
+std::string withReceiveBuffer(const std::string& url, int bytes) {
+  if (url.rfind("udpm://", 0) != 0 || url.find("recv_buf_size=") != std::string::npos) return url;
+  return url + (url.find('?') == std::string::npos ? '?' : '&') + "recv_buf_size=" + std::to_string(bytes);
+}
+
 std::string resolveUrl(const std::string& url) {
   if (!url.empty()) return url;
   const char* from_environment = std::getenv("LCM_DEFAULT_URL");

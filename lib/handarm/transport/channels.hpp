@@ -11,6 +11,11 @@ namespace handarm::transport {
 // Throws TransportError if `port` is outside 1..65535.
 std::string defaultUrl(int port);
 
+// `url` asking the kernel for a UDP receive buffer of `bytes` (udpm's recv_buf_size option), unless
+// it already sets one or is no udpm:// URL. The default buffer (~200 kB here) holds a few hundred
+// small messages: a logger that falls a few ms behind a burst would lose messages in the kernel.
+std::string withReceiveBuffer(const std::string& url, int bytes);
+
 // The URL to use: `url` if it is not empty, else $LCM_DEFAULT_URL. Throws TransportError if both are
 // empty, so that no process silently falls back to LCM's shared default port.
 std::string resolveUrl(const std::string& url);

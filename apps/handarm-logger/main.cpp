@@ -1,0 +1,153 @@
+// handarm-logger: every channel of a run to CSV, one file per channel (<output>/<suffix>.csv in lower
+// case, e.g. state.csv), each row written as it arrives; optionally an .lcmlog for lcm-logplayer.
+// Sends its heartbeat at 1 Hz (the first one at once: the launcher's readiness gate). Stops on
+// SIGTERM or SIGINT with exit 0; exit 2 on bad input, 1 if writing fails during the run.
+#include <signal.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "handarm/io/csv.hpp"
+#include "handarm/launch/heartbeat.hpp"
+#include "handarm/node/logger.hpp"
+#include "handarm/transport/bus.hpp"
+#include "handarm/transport/channels.hpp"
+#include "handarm/transport/event_log.hpp"
+
+namespace handarm::apps {
+namespace {
+
+constexpr int kExitBadInput = 2;
+constexpr int kExitRunFailed = 1;
+constexpr int kMaxRejectionsShown = 20;
+// Room for thousands of small messages in the kernel while a row is being written. The kernel cuts
+// the request to net.core.rmem_max (4 MiB on this machine).
+constexpr int kReceiveBufferBytes = 4 * 1024 * 1024;  // a misbehaving publisher must not flood the terminal
+
+std::atomic<bool> stop_requested{false};
+
+void requestStop(int) { stop_requested = true; }
+
+void installStopHandlers() {
+  struct sigaction action {};
+  action.sa_handler = requestStop;  // no SA_RESTART: the wait for messages returns at once
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGTERM, &action, nullptr);
+  sigaction(SIGINT, &action, nullptr);
+}
+
+struct Options {
+  std::string output;
+  std::string lcm_url;
+  std::string prefix;
+  std::string run_id;
+  std::string lcmlog;
+  std::string name = "logger";
+};
+
+// "STATE" -> "state.csv". Suffixes are capitals, digits and '_', so every file name is safe; other
+// channels of the run (a stray publisher's) are rejected, not written.
+std::optional<std::string> csvFileName(const std::string& suffix) {
+  const bool safe = !suffix.empty() && std::all_of(suffix.begin(), suffix.end(), [](char c) {
+    return (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+  });
+  if (!safe) return std::nullopt;
+  std::string name = suffix;
+  std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return std::tolower(c); });
+  return name + ".csv";
+}
+
+int runLogger(const Options& options) {
+  std::error_code error;
+  std::filesystem::create_directories(options.output, error);
+  if (error) {
+    std::cerr << "handarm-logger: --output '" << options.output << "': " << error.message() << '\n';
+    return kExitBadInput;
+  }
+  transport::Bus bus(transport::withReceiveBuffer(transport::resolveUrl(options.lcm_url), kReceiveBufferBytes),
+                     options.prefix);
+  std::unique_ptr<transport::EventLogWriter> event_log;
+  if (!options.lcmlog.empty()) event_log = std::make_unique<transport::EventLogWriter>(options.lcmlog);
+
+  const std::filesystem::path folder(options.output);
+  node::Logger logger([&folder](const std::string& suffix) {
+    return std::make_unique<io::FileLineSink>((folder / *csvFileName(suffix)).string());
+  });
+  int64_t last_tick = -1;
+  int64_t rejections_shown = 0;
+  const auto showRejections = [&] {
+    for (; rejections_shown < logger.rejectedCount() && rejections_shown < kMaxRejectionsShown; ++rejections_shown) {
+      std::cerr << "handarm-logger: rejected " << logger.lastRejection() << '\n';
+    }
+  };
+  transport::Subscription everything = bus.subscribeRun(
+      [&](const transport::RawMessage& raw) {
+        if (event_log) event_log->write(raw);
+        const std::string suffix = raw.channel.substr(bus.prefix().size());
+        if (!csvFileName(suffix)) {
+          logger.recordUndecodable(raw.channel, raw.size);
+        } else if (!transport::decodeRunMessage(raw.data, raw.size, [&](const auto& message) {
+                     logger.record(suffix, message);
+                     last_tick = std::max(last_tick, static_cast<int64_t>(message.tick));
+                   })) {
+          logger.recordUndecodable(suffix, raw.size);
+        }
+        showRejections();
+      },
+      transport::kUnboundedQueue);
+
+  launch::Heartbeat heartbeat(options.name, options.run_id);
+  installStopHandlers();
+  try {
+    while (!stop_requested) {
+      if (heartbeat.due(launch::Heartbeat::Clock::now())) bus.publish(heartbeat.make(last_tick, "running"));
+      bus.handle(std::min(heartbeat.untilDue(launch::Heartbeat::Clock::now()), std::chrono::milliseconds(100)));
+    }
+    bus.handlePending();  // what had already arrived when the stop came
+    bus.publish(heartbeat.make(last_tick, "exited", 0));
+  } catch (const std::exception& e) {  // a full disk, a failing bus: the rows so far are on disk
+    std::cerr << "handarm-logger: " << e.what() << '\n';
+    return kExitRunFailed;
+  }
+  std::cerr << "handarm-logger: " << logger.rowsWritten() << " rows written to " << options.output << ", "
+            << logger.rejectedCount() << " messages rejected\n";
+  return 0;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app("handarm-logger: every channel of a run to CSV files, flushed row by row");
+  Options options;
+  app.add_option("--output", options.output, "Folder for the CSV files (created if missing)")->required();
+  app.add_option("--lcm-url", options.lcm_url, "LCM URL (default: $LCM_DEFAULT_URL)");
+  app.add_option("--prefix", options.prefix, "The run's channel prefix (capitals, digits, '_')");
+  app.add_option("--run-id", options.run_id, "The run id put in this process's heartbeats");
+  app.add_option("--lcmlog", options.lcmlog, "Also write every message to this .lcmlog (for lcm-logplayer)");
+  app.add_option("--name", options.name, "The process name in heartbeats")->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "handarm-logger: " << e.what() << "\n(run 'handarm-logger --help')\n";
+    return kExitBadInput;
+  }
+  try {
+    return runLogger(options);
+  } catch (const std::exception& e) {  // before the run: a bad URL, prefix or log path
+    std::cerr << "handarm-logger: " << e.what() << '\n';
+    return kExitBadInput;
+  }
+}
+
+}  // namespace
+}  // namespace handarm::apps
+
+int main(int argc, char** argv) { return handarm::apps::run(argc, argv); }

@@ -1,0 +1,204 @@
+// handarm-logger as a real process on real UDP multicast, started by the ProcessSupervisor and gated
+// on its first heartbeat, inside the private network namespace ctest gives this test
+// (tools/in-netns.sh). Its CSV files must equal the Logger's output for the same messages, byte for
+// byte, and survive a SIGKILL.
+#include <gtest/gtest.h>
+
+#include <lcm/lcm-cpp.hpp>
+#include <signal.h>
+#include <sys/stat.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include "handarm/launch/process_supervisor.hpp"
+#include "handarm/node/logger.hpp"
+#include "handarm/transport/bus.hpp"
+#include "handarm/transport/channels.hpp"
+#include "lcm_samples.hpp"
+#include "run_command.hpp"
+
+namespace handarm::test {
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+const std::string kLogger = std::string(HANDARM_BIN_DIR) + "/handarm-logger";
+
+std::string temporaryDirectory() {
+  char pattern[] = "/tmp/handarm-logger-XXXXXX";
+  return mkdtemp(pattern);
+}
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+size_t lineCount(const std::string& path) {
+  const std::string text = readFile(path);
+  return static_cast<size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+
+// What the Logger class writes for the same messages: the reference for the process's files.
+class ExpectedTables {
+ public:
+  ExpectedTables() : logger_([this](const std::string& channel) { return std::make_unique<Sink>(texts_[channel]); }) {}
+  template <class Message>
+  void add(const std::string& channel, const Message& message) {
+    logger_.record(channel, message);
+  }
+  const std::string& text(const std::string& channel) { return texts_[channel]; }
+
+ private:
+  struct Sink : io::LineSink {
+    explicit Sink(std::string& text) : text_(text) {}
+    void writeLine(std::string_view line) override { text_ += line; }
+    std::string& text_;
+  };
+  std::map<std::string, std::string> texts_;
+  node::Logger logger_;
+};
+
+// A logger process of run prefix RUN1_ on `port`, started and gated by a supervisor that hears the
+// run's heartbeats on its own bus.
+class LoggerProcess {
+ public:
+  explicit LoggerProcess(int port)
+      : directory(temporaryDirectory()),
+        url(transport::defaultUrl(port)),
+        bus(url, "RUN1_"),
+        supervisor([](std::string_view) {}) {
+    heartbeats_ = bus.subscribe<handarm::process_status_t>(
+        [this](const handarm::process_status_t& status) { supervisor.onHeartbeat(status.name); }, 0);
+    supervisor.watch(bus.fileDescriptor(), [this] { bus.handlePending(); });
+  }
+
+  std::optional<launch::ProcessEvent> start() {
+    launch::ProcessSpec spec;
+    spec.name = "logger";
+    spec.argv = {kLogger,    "--output", directory, "--lcm-url", url, "--prefix", "RUN1_", "--run-id", "r1",
+                 "--lcmlog", directory + "/run.lcmlog"};
+    spec.log_path = directory + "/logger.log";
+    spec.ready_timeout = 5000ms;
+    return supervisor.startInOrder({spec});
+  }
+
+  // Polls (keeping the logger's output and heartbeats flowing) until `file` has `lines` lines.
+  bool waitForLines(const std::string& file, size_t lines) {
+    const auto deadline = Clock::now() + 5s;
+    while (lineCount(directory + "/" + file) < lines && Clock::now() < deadline) supervisor.poll(20ms);
+    return lineCount(directory + "/" + file) == lines;
+  }
+
+  std::string directory;
+  std::string url;
+  transport::Bus bus;
+  launch::ProcessSupervisor supervisor;
+
+ private:
+  transport::Subscription heartbeats_;
+};
+
+std::map<std::string, int> lcmlogEventsPerChannel(const std::string& path) {
+  lcm::LogFile log(path, "r");
+  std::map<std::string, int> counts;
+  if (!log.good()) return counts;
+  for (const lcm::LogEvent* event = log.readNextEvent(); event != nullptr; event = log.readNextEvent()) {
+    ++counts[event->channel];
+  }
+  return counts;
+}
+
+TEST(LoggerProcess, WritesEveryMessageOfItsRunExactlyAsTheLoggerClassDoes) {
+  LoggerProcess logger(7831);
+  ASSERT_FALSE(logger.start());  // ready: its first heartbeat came over LCM
+  transport::Bus other_run(logger.url, "RUN2_");
+  ExpectedTables expected;
+  for (int tick = 0; tick < 100; ++tick) {
+    logger.bus.publish(sampleJointState(tick));
+    expected.add("STATE", sampleJointState(tick));
+    logger.bus.publish(sampleIkStatus(tick));
+    expected.add("IK_STATUS", sampleIkStatus(tick));
+    other_run.publish(sampleJointState(1000 + tick));
+  }
+  logger.bus.publish(sampleForce(5));
+  expected.add("FORCE", sampleForce(5));
+  const uint8_t junk[7] = {1, 2, 3, 4, 5, 6, 7};
+  logger.bus.publishRaw("RUN1_JUNK", junk, sizeof junk);
+
+  ASSERT_TRUE(logger.waitForLines("state.csv", 101));
+  ASSERT_TRUE(logger.waitForLines("ik_status.csv", 101));
+  ASSERT_TRUE(logger.waitForLines("force.csv", 2));
+  logger.supervisor.stopAll();
+  EXPECT_EQ(logger.supervisor.status("logger").exit_code, 0);  // SIGTERM is its normal stop
+
+  EXPECT_EQ(readFile(logger.directory + "/state.csv"), expected.text("STATE"));
+  EXPECT_EQ(readFile(logger.directory + "/ik_status.csv"), expected.text("IK_STATUS"));
+  EXPECT_EQ(readFile(logger.directory + "/force.csv"), expected.text("FORCE"));
+  struct stat info {};
+  EXPECT_NE(stat((logger.directory + "/junk.csv").c_str(), &info), 0);
+  const std::string output = readFile(logger.directory + "/logger.log");
+  EXPECT_NE(output.find("handarm-logger: rejected JUNK: 7 bytes that are no handarm message"), std::string::npos)
+      << output;
+  const std::string heartbeats = readFile(logger.directory + "/heartbeat.csv");
+  EXPECT_EQ(heartbeats.rfind("t_s,run_id,tick,name,pid,state,exit_code,restarts,cpu_usage,rss_bytes\n", 0), 0u);
+  EXPECT_NE(heartbeats.find(",r1,"), std::string::npos);
+  EXPECT_NE(heartbeats.find(",logger,"), std::string::npos);
+
+  const auto events = lcmlogEventsPerChannel(logger.directory + "/run.lcmlog");
+  EXPECT_EQ(events.count("RUN2_STATE"), 0u);
+  EXPECT_EQ(events.at("RUN1_STATE"), 100);
+  EXPECT_EQ(events.at("RUN1_IK_STATUS"), 100);
+  EXPECT_EQ(events.at("RUN1_JUNK"), 1);
+}
+
+TEST(LoggerProcess, AKilledLoggerLeavesEveryRowItReceived) {
+  LoggerProcess logger(7832);
+  ASSERT_FALSE(logger.start());
+  ExpectedTables expected;
+  for (int tick = 0; tick < 50; ++tick) {
+    logger.bus.publish(sampleJointState(tick));
+    expected.add("STATE", sampleJointState(tick));
+  }
+  ASSERT_TRUE(logger.waitForLines("state.csv", 51));
+  ASSERT_EQ(kill(logger.supervisor.status("logger").pid, SIGKILL), 0);
+  const auto deadline = Clock::now() + 2s;
+  while (logger.supervisor.anyRunning() && Clock::now() < deadline) logger.supervisor.poll(20ms);
+  EXPECT_EQ(logger.supervisor.status("logger").exit_signal, SIGKILL);
+  EXPECT_EQ(readFile(logger.directory + "/state.csv"), expected.text("STATE"));
+  EXPECT_EQ(lcmlogEventsPerChannel(logger.directory + "/run.lcmlog").at("RUN1_STATE"), 50);
+}
+
+void expectBadInput(const std::vector<std::string>& arguments, const std::string& expected_error) {
+  std::vector<std::string> argv = {kLogger};
+  argv.insert(argv.end(), arguments.begin(), arguments.end());
+  const CommandResult result = runCommand(argv);
+  EXPECT_EQ(result.exit_code, 2) << expected_error;
+  EXPECT_NE(result.err.find(expected_error), std::string::npos) << result.err;
+}
+
+TEST(LoggerProcess, BadInputExitsWithTwoAndSaysWhat) {
+  unsetenv("LCM_DEFAULT_URL");
+  const std::string directory = temporaryDirectory();
+  const std::string url = transport::defaultUrl(7833);
+  expectBadInput({"--lcm-url", url}, "--output is required");
+  expectBadInput({"--output", directory, "--lcm-url", "bogus://x"}, "cannot open LCM URL 'bogus://x'");
+  expectBadInput({"--output", directory, "--lcm-url", url, "--prefix", "run-1"},
+                 "channel prefix 'run-1' may only hold capitals, digits and '_'");
+  expectBadInput({"--output", directory}, "no LCM URL");
+  expectBadInput({"--output", "/proc/handarm", "--lcm-url", url}, "--output '/proc/handarm'");
+  expectBadInput({"--output", directory, "--lcm-url", url, "--lcmlog", "/nonexistent-dir/run.lcmlog"},
+                 "cannot create LCM log '/nonexistent-dir/run.lcmlog'");
+  expectBadInput({"--output", directory, "--lcm-url", url, "--colour", "red"}, "--colour");
+}
+
+}  // namespace
+}  // namespace handarm::test
