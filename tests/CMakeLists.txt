@@ -54,3 +54,4 @@ handarm_add_test(test_logger_process test_logger_process.cpp NETNS
   LIBS handarm_launch handarm_node handarm_transport ${LCM_LIBRARY})
 target_include_directories(test_logger_process SYSTEM PRIVATE ${LCM_INCLUDE_DIR})
 add_dependencies(test_logger_process handarm-logger)
+handarm_add_test(test_heartbeat test_heartbeat.cpp LIBS handarm_launch)
