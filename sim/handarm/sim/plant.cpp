@@ -464,7 +464,8 @@ struct Plant::World {
   model::Data data;
   Eigen::VectorXd velocity_feedforward;
   Eigen::VectorXd gravity_torque;
-  double since_command = 0.0;
+  std::uint64_t steps_since_command = 0;
+  std::uint64_t watchdog_steps = 0;  // steps without a command before the hold; 0: never
   std::mt19937_64 rng;
   std::normal_distribution<double> normal{0.0, 1.0};
   State state;
@@ -483,6 +484,8 @@ Plant::World::World(const model::Model& model_in, const PlantConfig& config_in)
   layout = layBodies(model, sensor_of_frame);
   object_names = checkEnvironment(config.environment);
   rng.seed(config.noise_seed);
+  // Rounded so that a timeout that is a whole number of steps is not cut short by rounding.
+  watchdog_steps = static_cast<std::uint64_t>(std::ceil(config.watchdog_timeout / config.dt - 1e-9));
   build();
 }
 
@@ -580,8 +583,6 @@ void Plant::World::buildRobot() {
       dJointAttach(servo.motor, body_of(f), body_of(link.parent));
       dJointSetLMotorNumAxes(servo.motor, 1);
       dJointSetLMotorAxis(servo.motor, 0, 1, axis.x(), axis.y(), axis.z());
-      // The motor is the servo's damper: λ = kd (v_ref - q̇') (servo.hpp).
-      dJointSetLMotorParam(servo.motor, dParamCFM, 1.0 / gains.kd[i]);
     } else {
       servo.joint = dJointCreateHinge(world, nullptr);
       dJointAttach(servo.joint, body_of(f), body_of(link.parent));
@@ -597,7 +598,6 @@ void Plant::World::buildRobot() {
       dJointSetAMotorMode(servo.motor, dAMotorUser);
       dJointSetAMotorNumAxes(servo.motor, 1);
       dJointSetAMotorAxis(servo.motor, 0, 1, axis.x(), axis.y(), axis.z());
-      dJointSetAMotorParam(servo.motor, dParamCFM, 1.0 / gains.kd[i]);
     }
     dJointSetFeedback(servo.motor, &motor_feedback[i]);
   }
@@ -717,24 +717,32 @@ void Plant::World::applyServos() {
   }
   for (int i = 0; i < model.nq(); ++i) {
     const double velocity_limit = model.limits(i).velocity;
+    // The motor is the servo's damper, λ = kd (v_ref - q̇') with CFM = 1 / kd (servo.hpp).
     const double reference_velocity =
         std::clamp(velocity_feedforward[i] + gains.kp[i] / gains.kd[i] * (state.setpoint[i] - state.q[i]),
                    -velocity_limit, velocity_limit);
     const double force_limit = std::max(0.0, model.limits(i).effort - std::abs(gravity_torque[i]));
+    // A joint that has reached its velocity limit (driven by the links around it, or cruising) is
+    // held to v_ref by a rigid motor: the servo brakes it with up to its effort limit.
+    const bool at_velocity_limit = std::abs(state.velocity[i]) >= velocity_limit;
+    const double cfm = at_velocity_limit ? 0.0 : 1.0 / gains.kd[i];
     // ODE factorises an unbounded motor row together with the joints, but adds a bounded one row by
     // row, which costs the 15-joint robot a third of its speed. So the bound is set only when the
-    // servo comes near it (kd (v_ref - q̇) bounds the implicit torque unless a collision jolts the
+    // servo comes near it (kd (v_ref - q̇) bounds the damper's torque unless a collision jolts the
     // joint within the substep).
     const double predicted = gains.kd[i] * (reference_velocity - state.velocity[i]);
-    const double motor_bound = std::abs(predicted) < kUnboundedMotorShare * force_limit ? dInfinity : force_limit;
+    const bool far_from_bound = !at_velocity_limit && std::abs(predicted) < kUnboundedMotorShare * force_limit;
+    const double motor_bound = far_from_bound ? dInfinity : force_limit;
     const Servo& servo = servos[i];
     if (servo.prismatic) {
       dJointSetLMotorParam(servo.motor, dParamVel, reference_velocity);
       dJointSetLMotorParam(servo.motor, dParamFMax, motor_bound);
+      dJointSetLMotorParam(servo.motor, dParamCFM, cfm);
       dJointAddSliderForce(servo.joint, gravity_torque[i]);
     } else {
       dJointSetAMotorParam(servo.motor, dParamVel, reference_velocity);
       dJointSetAMotorParam(servo.motor, dParamFMax, motor_bound);
+      dJointSetAMotorParam(servo.motor, dParamCFM, cfm);
       dJointAddHingeTorque(servo.joint, gravity_torque[i]);
     }
   }
@@ -853,7 +861,8 @@ void Plant::World::readOutputs() {
 }
 
 const State& Plant::World::advance() {
-  const bool hold = config.watchdog_timeout > 0 && since_command > config.watchdog_timeout;
+  // steps_since_command steps have run since the last command: hold once that is longer than the timeout.
+  const bool hold = watchdog_steps > 0 && steps_since_command > watchdog_steps;
   if (hold) velocity_feedforward.setZero();
   state.watchdog_hold = hold;
   for (SensorReading& reading : state.sensors) reading.contact = false;
@@ -866,7 +875,7 @@ const State& Plant::World::advance() {
   readOutputs();
   ++state.steps;
   state.time = static_cast<double>(state.steps) * config.dt;
-  since_command += config.dt;
+  ++steps_since_command;
   return state;
 }
 
@@ -887,7 +896,7 @@ const State& Plant::step(const Command& command) {
     w.state.setpoint[i] = clamped;
     w.velocity_feedforward[i] = command.velocity.size() != 0 ? command.velocity[i] : 0.0;
   }
-  w.since_command = 0.0;
+  w.steps_since_command = 0;
   return w.advance();
 }
 
