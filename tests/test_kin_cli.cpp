@@ -216,7 +216,7 @@ TEST(HandarmKin, HelpDocumentsEveryOption) {
   const CommandResult ik = kin({"ik", "--help"});
   EXPECT_EQ(ik.exit_code, 0);
   for (const char* option : {"--target", "--solver", "--seed", "--tol", "--angle-tol", "--max-iter", "--restarts",
-                             "--time-budget-us", "--position-only", "--ignore-limits", "--batch"}) {
+                             "--time-budget-us", "--stall-iterations", "--stall-decrease", "--position-only", "--ignore-limits", "--batch"}) {
     EXPECT_NE(ik.out.find(option), std::string::npos) << option;
   }
 }

@@ -25,6 +25,12 @@ IkCalculator::IkCalculator(const model::Model& model, const std::string& frame, 
   options_.max_iterations = query.max_iterations;
   options_.restarts = query.restarts;
   if (query.time_budget_us >= 0) options_.time_budget_us = query.time_budget_us;
+  if (query.stall_iterations < 0) throw std::invalid_argument("--stall-iterations must not be negative");
+  if (!(query.stall_decrease > 0 && query.stall_decrease < 1)) {
+    throw std::invalid_argument("--stall-decrease must lie in (0, 1)");
+  }
+  options_.stall_iterations = query.stall_iterations;
+  options_.stall_decrease = query.stall_decrease;
   options_.respect_position_limits = !query.ignore_limits;
 }
 

@@ -17,6 +17,8 @@ struct IkQuery {
   int max_iterations = 1000;
   int restarts = 0;
   double time_budget_us = -1;  // negative: none
+  int stall_iterations = 0;
+  double stall_decrease = 0.1;
   bool position_only = false;
   bool ignore_limits = false;
 };

@@ -227,6 +227,11 @@ int run(int argc, char** argv) {
   ik->add_option("--max-iter", ik_query.max_iterations, "Iterations per attempt")->capture_default_str();
   ik->add_option("--restarts", ik_query.restarts, "Random restarts within the joint limits")->capture_default_str();
   ik->add_option("--time-budget-us", ik_query.time_budget_us, "Time budget for all attempts (us)");
+  ik->add_option("--stall-iterations", ik_query.stall_iterations,
+                 "Restart when V fell by less than --stall-decrease in this many steps in a row (0: never)")
+      ->capture_default_str();
+  ik->add_option("--stall-decrease", ik_query.stall_decrease, "Fraction of V a step must remove to count as progress")
+      ->capture_default_str();
   ik->add_flag("--position-only", ik_query.position_only, "Solve for the frame's position alone");
   ik->add_flag("--ignore-limits", ik_query.ignore_limits, "Let the solve leave the joint limits (as the finger paper does)");
   try {

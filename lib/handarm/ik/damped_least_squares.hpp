@@ -12,6 +12,9 @@ namespace handarm::ik {
 struct DampedLeastSquaresOptions {
   double damping = 1e-3;  // λ (fixed), or λ_min (adaptive), in task units
   bool adaptive = true;
+  // w of the adaptive damping. Sugihara's w = 1 damps hard far from the goal; 0.1 takes half the
+  // iterations on the Puma's 6-D problem (bench/) at the same solve rate.
+  double error_weight = 0.1;
 };
 
 class DampedLeastSquares : public Solver {

@@ -67,9 +67,10 @@ void Solver::drawConfiguration(std::mt19937_64& rng, Eigen::VectorXd& q) const {
 
 // One descent from q_: the solver's steps, clamped into the limits, with the optional line search on
 // V (eq. 6) and the escape from stuck points.
-Status Solver::attempt(const Task& task, const Target& target, const SolveOptions& options,
+Status Solver::attempt(const Task& task, const Target& target, const SolveOptions& options, bool last_attempt,
                        std::chrono::steady_clock::time_point deadline, std::mt19937_64& rng, SolveResult& result) {
   int escapes = 0;
+  int stalled = 0;
   evaluate(task, target, q_);
   for (int iteration = 0;; ++iteration) {
     if (converged(task, options)) return Status::kConverged;
@@ -104,6 +105,8 @@ Status Solver::attempt(const Task& task, const Target& target, const SolveOption
       evaluate(task, target, q_);
     }
     ++result.iterations;
+    stalled = error_.squaredNorm() > (1.0 - options.stall_decrease) * previous_v ? stalled + 1 : 0;
+    if (!last_attempt && options.stall_iterations > 0 && stalled >= options.stall_iterations) return Status::kStuck;
   }
 }
 
@@ -149,7 +152,8 @@ SolveResult Solver::solve(const Task& task, const Target& target, Eigen::Ref<Eig
       drawConfiguration(rng, q_);
       ++result.restarts;
     }
-    const Status attempt_status = attempt(task, target, options, deadline, rng, result);
+    const Status attempt_status =
+        attempt(task, target, options, attempt_index == options.restarts, deadline, rng, result);
     if (attempt_status == Status::kConverged) {
       q = q_;
       return finish(Status::kConverged);

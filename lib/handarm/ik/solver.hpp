@@ -40,6 +40,10 @@ struct SolveOptions {
   double stuck_step = 1e-12;
   double escape_perturbation = 0.1;
   int max_escapes = 3;
+  // Stalled: V fell by less than this fraction in each of `stall_iterations` consecutive steps. While
+  // restarts are left, a stalled attempt gives way to the next one. 0 iterations: never.
+  double stall_decrease = 1e-4;
+  int stall_iterations = 0;
   // Random restarts within the joint limits while time is left (TRAC-IK-style): the first attempt
   // starts from the given q, each restart from a uniformly drawn configuration.
   int restarts = 0;
@@ -93,7 +97,7 @@ class Solver {
   // Forward kinematics at q, then the weighted error and Jacobian into the workspace.
   void evaluate(const Task& task, const Target& target, const Eigen::VectorXd& q);
   bool converged(const Task& task, const SolveOptions& options) const;
-  Status attempt(const Task& task, const Target& target, const SolveOptions& options,
+  Status attempt(const Task& task, const Target& target, const SolveOptions& options, bool last_attempt,
                  std::chrono::steady_clock::time_point deadline, std::mt19937_64& rng, SolveResult& result);
   void drawConfiguration(std::mt19937_64& rng, Eigen::VectorXd& q) const;
   void clampToLimits(Eigen::VectorXd& q) const;

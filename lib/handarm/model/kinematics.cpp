@@ -17,6 +17,22 @@ Eigen::Matrix3d axisRotation(const Eigen::Vector3d& a, double angle) {
   return r;
 }
 
+// R · Rot(axis, angle) written into `out`. Joints about a coordinate axis (every joint of the robots
+// here) take a plane rotation of two columns instead of a full 3 x 3 product.
+void rotateAboutAxis(const Eigen::Matrix3d& r, const Eigen::Vector3d& axis, double angle, Eigen::Ref<Eigen::Matrix3d> out) {
+  for (int k = 0; k < 3; ++k) {
+    const double sign = axis[k];
+    if (std::abs(sign) != 1.0) continue;
+    const int i = (k + 1) % 3, j = (k + 2) % 3;
+    const double s = std::sin(sign * angle), c = std::cos(sign * angle);
+    out.col(k) = r.col(k);
+    out.col(i) = c * r.col(i) + s * r.col(j);
+    out.col(j) = c * r.col(j) - s * r.col(i);
+    return;
+  }
+  out.noalias() = r * axisRotation(axis, angle);
+}
+
 }  // namespace
 
 Data::Data(const Model& model) : oMf(model.nframes(), Eigen::Isometry3d::Identity()) {}
@@ -33,7 +49,7 @@ void forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Ei
         break;
       case JointType::kRevolute:
       case JointType::kContinuous:
-        data.oMf[f].linear().noalias() = joint_frame.linear() * axisRotation(frame.axis, q[frame.q_index]);
+        rotateAboutAxis(joint_frame.linear(), frame.axis, q[frame.q_index], data.oMf[f].linear());
         data.oMf[f].translation() = joint_frame.translation();
         break;
       case JointType::kPrismatic:
