@@ -19,7 +19,14 @@ add_library(handarm_ik
   handarm/ik/msdls.cpp
   handarm/ik/jt_msdls.cpp
   handarm/ik/switched.cpp
-  handarm/ik/solver_factory.cpp)
+  handarm/ik/solver_factory.cpp
+  handarm/ik/minimum_norm.cpp
+  handarm/ik/hand_arm.cpp
+  handarm/ik/gain_schedule.cpp
+  handarm/ik/force_loop.cpp
+  handarm/ik/whole_hand_task.cpp
+  handarm/ik/hand_arm_controller.cpp
+  handarm/ik/kinematic_loop.cpp)
 target_link_libraries(handarm_ik PUBLIC handarm_model)
 target_compile_options(handarm_ik PRIVATE ${HANDARM_WARNINGS})
 

@@ -55,6 +55,7 @@ handarm_add_test(test_logger_process test_logger_process.cpp NETNS
 target_include_directories(test_logger_process SYSTEM PRIVATE ${LCM_INCLUDE_DIR})
 add_dependencies(test_logger_process handarm-logger)
 handarm_add_test(test_heartbeat test_heartbeat.cpp LIBS handarm_launch)
+handarm_add_test(test_hand_arm test_hand_arm.cpp LIBS handarm_ik handarm_config)
 handarm_add_test(test_plant test_plant.cpp LIBS handarm_sim)
 handarm_add_test(test_plant_contact test_plant_contact.cpp LIBS handarm_sim)
 handarm_add_test(test_plant_errors test_plant_errors.cpp LIBS handarm_sim)

@@ -1,0 +1,94 @@
+#include "handarm/ik/kinematic_loop.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace handarm::ik {
+
+QuinticTrajectory::QuinticTrajectory(const Eigen::Isometry3d& start, const Eigen::Isometry3d& end, double duration,
+                                     int task_dimension, const Eigen::Vector3d& distances)
+    : start_position_(start.translation()),
+      end_position_(end.translation()),
+      distances_(distances),
+      start_rotation_(start.linear()),
+      end_rotation_(end.linear()),
+      angular_axis_(rotationVector(end.linear() * start.linear().transpose())),
+      duration_(duration),
+      task_dimension_(task_dimension) {
+  if (!(duration > 0) || !std::isfinite(duration)) {
+    std::ostringstream message;
+    message << "quintic trajectory: duration = " << duration << " must be positive";
+    throw std::invalid_argument(message.str());
+  }
+  if (!start.matrix().allFinite() || !end.matrix().allFinite() || !distances.allFinite()) {
+    throw std::invalid_argument("quintic trajectory: the start, end or distances are not finite");
+  }
+}
+
+void QuinticTrajectory::sample(double time, Target& target) const {
+  const double tau = std::clamp(time / duration_, 0.0, 1.0);
+  const double s = tau * tau * tau * (10 - 15 * tau + 6 * tau * tau);
+  const double s_dot = (time >= 0 && time <= duration_) ? 30 * tau * tau * (1 - tau) * (1 - tau) / duration_ : 0.0;
+  target.pose = Eigen::Isometry3d::Identity();
+  target.pose.linear() = start_rotation_.slerp(s, end_rotation_).toRotationMatrix();
+  target.pose.translation() = start_position_ + s * (end_position_ - start_position_);
+  target.distances = distances_;
+  if (task_dimension_ == 3 || task_dimension_ == 6) {
+    target.velocity.resize(task_dimension_);
+    target.velocity.head<3>() = s_dot * (end_position_ - start_position_);
+    if (task_dimension_ == 6) target.velocity.tail<3>() = s_dot * angular_axis_;
+  } else {
+    target.velocity.resize(0);
+  }
+}
+
+KinematicRun runKinematicLoop(HandArmController& controller, const TaskTrajectory& trajectory,
+                              const Eigen::VectorXd& q0, const KinematicLoopOptions& options) {
+  const model::Model& model = controller.model();
+  const Task& task = controller.task();
+  model.checkConfiguration(q0, "q0");
+  if (!(options.duration >= 0) || !std::isfinite(options.duration)) {
+    std::ostringstream message;
+    message << "kinematic loop: duration = " << options.duration << " must be finite and >= 0";
+    throw std::invalid_argument(message.str());
+  }
+  const double period = controller.period();
+  const auto steps = static_cast<long>(std::floor(options.duration / period + 1e-9));
+  KinematicRun run;
+  run.samples.reserve(static_cast<size_t>(steps) + 1);
+
+  model::Data data(model);
+  Eigen::VectorXd q = q0, qdot(model.nq());
+  Eigen::VectorXd error(task.dimension());
+  Eigen::MatrixXd jacobian(task.dimension(), model.nq());
+  Target now, next;
+  controller.reset();
+  for (long n = 0; n <= steps; ++n) {
+    const double time = static_cast<double>(n) * period;
+    trajectory.sample(time, now);
+    model::forwardKinematics(model, data, q);
+    task.evaluate(data, now, error, jacobian);
+    KinematicSample sample;
+    sample.time = time;
+    sample.q = q;
+    sample.position_error = task.positionError(error);
+    sample.orientation_error = task.orientationError(error);
+
+    trajectory.sample(time + period, next);
+    controller.step(time, q, next, qdot);
+    sample.qdot = qdot;
+    sample.gains = controller.schedule().gains();
+    sample.phase = controller.schedule().phase();
+    sample.velocity_scale = controller.velocityScale();
+    if (controller.phaseSwitched()) run.switches.push_back(controller.schedule().lastSwitch());
+    run.samples.push_back(std::move(sample));
+
+    q += period * qdot;
+    if (options.clamp_to_limits) q = q.cwiseMax(model.lowerLimits()).cwiseMin(model.upperLimits());
+  }
+  return run;
+}
+
+}  // namespace handarm::ik

@@ -1,0 +1,64 @@
+// The kinematic simulation of the memo's §5: the commanded joint velocities are integrated without
+// physics, q_{n+1} = q_n + T q̇_S,n, with the controller of Fig. 3 in the loop. The figure reproductions
+// and the tests drive it; it is not a control step (it records, and so allocates).
+#pragma once
+
+#include <vector>
+
+#include "handarm/ik/hand_arm_controller.hpp"
+
+namespace handarm::ik {
+
+// The goal over time.
+class TaskTrajectory {
+ public:
+  virtual ~TaskTrajectory() = default;
+  virtual void sample(double time, Target& target) const = 0;
+};
+
+// From one pose to another in `duration` seconds with the quintic time law s(τ) = 10τ³ − 15τ⁴ + 6τ⁵
+// (zero velocity and acceleration at both ends): positions on the straight line, orientations on the
+// geodesic (slerp); fixed fingertip distances. Held at the end pose afterwards. Fills target.velocity
+// with ẋ_d for tasks of dimension 3 (linear) or 6 (linear, angular), for the feed-forward of eq. 8.
+class QuinticTrajectory : public TaskTrajectory {
+ public:
+  QuinticTrajectory(const Eigen::Isometry3d& start, const Eigen::Isometry3d& end, double duration,
+                    int task_dimension, const Eigen::Vector3d& distances = Eigen::Vector3d::Zero());
+  void sample(double time, Target& target) const override;
+
+ private:
+  Eigen::Vector3d start_position_, end_position_, distances_;
+  Eigen::Quaterniond start_rotation_, end_rotation_;
+  Eigen::Vector3d angular_axis_;  // unit axis · angle of the whole rotation (base frame)
+  double duration_;
+  int task_dimension_;
+};
+
+struct KinematicSample {
+  double time = 0.0;
+  Eigen::VectorXd q;     // q(t)
+  Eigen::VectorXd qdot;  // q̇_S commanded at t
+  double position_error = 0.0;     // of the task at q(t) against x_d(t) (Task::positionError)
+  double orientation_error = 0.0;  // (Task::orientationError)
+  HandArmGains gains;
+  Phase phase = Phase::kHand;
+  double velocity_scale = 1.0;
+};
+
+struct KinematicRun {
+  std::vector<KinematicSample> samples;   // one per period, t = 0, T, 2T, … up to the duration
+  std::vector<ScheduleSwitch> switches;   // every phase change of the gain schedule, in order
+};
+
+struct KinematicLoopOptions {
+  double duration = 1.0;          // s
+  bool clamp_to_limits = true;    // keep q inside the position limits after each integration step
+};
+
+// Runs the loop from q0. At step n the controller gets the goal x_d(t_{n+1}), where q_{n+1} should be —
+// the supervisor's set-point for the next tick — so that a sample's error at t_n is measured against
+// x_d(t_n) at the q the loop reached for it.
+KinematicRun runKinematicLoop(HandArmController& controller, const TaskTrajectory& trajectory,
+                              const Eigen::VectorXd& q0, const KinematicLoopOptions& options = {});
+
+}  // namespace handarm::ik
