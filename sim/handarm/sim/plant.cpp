@@ -30,7 +30,7 @@ using model::JointType;
 
 constexpr int kMaxContactsPerPair = 4;
 constexpr double kUnboundedMotorShare = 0.5;  // of the effort limit, see applyServos
-constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
+constexpr double kPi = 3.14159265358979323846;
 
 std::string text(const Eigen::Vector3d& v) {
   std::ostringstream out;
@@ -81,44 +81,46 @@ void checkSize(const Eigen::Vector3d& size, const std::string& what) {
   }
 }
 
-std::string objectLabel(const char* kind, const std::string& name, size_t index) {
-  return std::string("environment ") + kind + " '" + (name.empty() ? kind + std::string("#") + std::to_string(index) : name) + "'";
+// An object's name, or "<kind>#<index>" for an unnamed one.
+std::string objectName(const std::string& given, const char* kind, size_t index) {
+  return given.empty() ? kind + std::string("#") + std::to_string(index) : given;
 }
 
+std::string label(const char* kind, const std::string& name) { return std::string("environment ") + kind + " '" + name + "'"; }
+
+// Checks every object and returns their names: planes, boxes, spheres, then free objects.
 std::vector<std::string> checkEnvironment(const Environment& environment) {
   std::vector<std::string> names;
-  const auto name = [](const std::string& given, const char* kind, size_t index) {
-    return given.empty() ? kind + std::string("#") + std::to_string(index) : given;
-  };
   for (size_t i = 0; i < environment.planes.size(); ++i) {
     const PlaneObject& plane = environment.planes[i];
-    const std::string what = objectLabel("plane", plane.name, i);
+    names.push_back(objectName(plane.name, "plane", i));
+    const std::string what = label("plane", names.back());
     if (!plane.normal.allFinite() || std::abs(plane.normal.norm() - 1.0) > 1e-9 || !std::isfinite(plane.offset)) {
       throw error(Code::kInvalidEnvironment, what, " has normal ", text(plane.normal), " and offset ", plane.offset,
                   " m; the normal must be a unit vector and the offset finite");
     }
     checkMaterial(plane.material, what);
-    names.push_back(name(plane.name, "plane", i));
   }
   for (size_t i = 0; i < environment.boxes.size(); ++i) {
     const BoxObject& box = environment.boxes[i];
-    const std::string what = objectLabel("box", box.name, i);
+    names.push_back(objectName(box.name, "box", i));
+    const std::string what = label("box", names.back());
     checkSize(box.size, what);
     checkPose(box.pose, what);
     checkMaterial(box.material, what);
-    names.push_back(name(box.name, "box", i));
   }
   for (size_t i = 0; i < environment.spheres.size(); ++i) {
     const SphereObject& sphere = environment.spheres[i];
-    const std::string what = objectLabel("sphere", sphere.name, i);
+    names.push_back(objectName(sphere.name, "sphere", i));
+    const std::string what = label("sphere", names.back());
     checkPositive(sphere.radius, what + " radius", "m");
     if (!sphere.center.allFinite()) throw error(Code::kInvalidEnvironment, what, " has a centre that is not finite");
     checkMaterial(sphere.material, what);
-    names.push_back(name(sphere.name, "sphere", i));
   }
   for (size_t i = 0; i < environment.free_objects.size(); ++i) {
     const FreeObject& object = environment.free_objects[i];
-    const std::string what = objectLabel("free object", object.name, i);
+    names.push_back(objectName(object.name, "object", i));
+    const std::string what = label("free object", names.back());
     if (object.shape == FreeObject::Shape::kBox) {
       checkSize(object.box_size, what);
     } else {
@@ -128,7 +130,6 @@ std::vector<std::string> checkEnvironment(const Environment& environment) {
     checkPositive(object.mass, what + " mass", "kg");
     checkPose(object.pose, what);
     checkMaterial(object.material, what);
-    names.push_back(name(object.name, "object", i));
   }
   return names;
 }
@@ -152,7 +153,7 @@ void checkGeometry(const model::Model& model) {
   }
 }
 
-void checkTiming(const PlantConfig& config) {
+void checkSettings(const PlantConfig& config) {
   if (!(std::isfinite(config.dt) && config.dt > 0)) {
     throw error(Code::kInvalidTimeStep, "PlantConfig.dt is ", config.dt, " s; the time step must be positive");
   }
@@ -164,7 +165,7 @@ void checkTiming(const PlantConfig& config) {
                 " s; it must be zero (off) or positive");
   }
   if (!config.gravity.allFinite()) {
-    throw error(Code::kInvalidTimeStep, "PlantConfig.gravity ", text(config.gravity), " is not finite");
+    throw error(Code::kInvalidEnvironment, "PlantConfig.gravity ", text(config.gravity), " is not finite");
   }
   if (config.max_contacts < 0) {
     throw error(Code::kInvalidEnvironment, "PlantConfig.max_contacts is ", config.max_contacts,
@@ -385,6 +386,13 @@ Eigen::Isometry3d bodyPose(dBodyID body) {
   return pose;
 }
 
+// The softer of the two sides' materials; a robot link has none, and two links meet with the default.
+const ContactMaterial& contactMaterial(const ContactMaterial* a, const ContactMaterial* b) {
+  static const ContactMaterial link_on_link;
+  if (!a || !b) return a ? *a : b ? *b : link_on_link;
+  return a->stiffness <= b->stiffness ? *a : *b;
+}
+
 // Soft contact from a spring-damper, for one substep h (ODE manual, "Soft constraint and CFM").
 void setSurface(dSurfaceParameters& surface, const ContactMaterial& material, double h) {
   surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
@@ -473,7 +481,7 @@ struct Plant::World {
 
 Plant::World::World(const model::Model& model_in, const PlantConfig& config_in)
     : model(model_in), config(config_in), data(model) {
-  checkTiming(config);
+  checkSettings(config);
   h = config.dt / config.substeps;
   gains = chooseGains(model, config);
   initial_q = config.initial_q.size() == 0 ? defaultConfiguration(model) : config.initial_q;
@@ -526,9 +534,8 @@ void Plant::World::build() {
   for (size_t s = 0; s < config.sensors.size(); ++s) state.sensors[s].link = config.sensors[s].link;
   state.contacts.reserve(config.max_contacts);
   state.objects.resize(config.environment.free_objects.size());
-  for (size_t o = 0; o < state.objects.size(); ++o) {
-    state.objects[o].name = object_names[object_names.size() - state.objects.size() + o];
-  }
+  const size_t first_free_object = object_names.size() - state.objects.size();  // they come last
+  for (size_t o = 0; o < state.objects.size(); ++o) state.objects[o].name = object_names[first_free_object + o];
   readOutputs();
 }
 
@@ -589,7 +596,7 @@ void Plant::World::buildRobot() {
       const Eigen::Vector3d anchor = joint_frame.translation();
       dJointSetHingeAnchor(servo.joint, anchor.x(), anchor.y(), anchor.z());
       dJointSetHingeAxis(servo.joint, axis.x(), axis.y(), axis.z());
-      if (lower >= -M_PI && upper <= M_PI) {
+      if (lower >= -kPi && upper <= kPi) {
         dJointSetHingeParam(servo.joint, dParamHiStop, upper);
         dJointSetHingeParam(servo.joint, dParamLoStop, lower);
       }
@@ -703,7 +710,7 @@ void Plant::World::readJoints() {
       state.velocity[i] = dJointGetSliderPositionRate(servo.joint);
     } else {
       const double angle = dJointGetHingeAngle(servo.joint);
-      servo.relative += std::remainder(angle - servo.relative, kTwoPi);
+      servo.relative += std::remainder(angle - servo.relative, 2.0 * kPi);
       state.velocity[i] = dJointGetHingeAngleRate(servo.joint);
     }
     state.q[i] = servo.reference + servo.relative;
@@ -772,9 +779,7 @@ void Plant::World::addContacts(dGeomID a, dGeomID b) {
   const bool reversed = body_a == nullptr;
   if (reversed) std::swap(body_a, body_b);
   const int found = dCollide(a, b, kMaxContactsPerPair, pair_contacts, sizeof(dContactGeom));
-  static const ContactMaterial robot_material;
-  const ContactMaterial& material = info_b->material ? *info_b->material
-                                    : info_a->material ? *info_a->material : robot_material;
+  const ContactMaterial& material = contactMaterial(info_a->material, info_b->material);
   for (int k = 0; k < found; ++k) {
     const int index = static_cast<int>(state.contacts.size());
     if (index >= config.max_contacts) {

@@ -3,7 +3,7 @@
 // a static or graspable environment. It stands in for the memo's hardware.
 //
 // The public types are plain structs; no ODE type appears here. Everything is allocated when the
-// Plant is built: step() does not allocate on the heap (tests/test_plant_world.cpp measures it).
+// Plant is built: step() does not allocate on the heap (tests/test_plant.cpp counts it).
 // Units are SI (m, rad, N, N m, s); vectors are in the base frame (the model's root link frame)
 // unless a name says otherwise.
 #pragma once
@@ -44,7 +44,9 @@ class PlantError : public std::runtime_error {
 
 // Contact between the robot or an object and an environment object: a spring k (N/m) and damper
 // c (N s/m) along the normal, Coulomb friction with coefficient mu tangentially. The plant turns
-// k and c into ODE's ERP = h k / (h k + c) and CFM = 1 / (h k + c), h the substep.
+// k and c into ODE's ERP = h k / (h k + c) and CFM = 1 / (h k + c), h the substep. A contact takes
+// the material of its environment object; between two objects, the softer one's; between two robot
+// links (self-collision), the default.
 struct ContactMaterial {
   double stiffness = 1e4;  // N/m (the memo's planar force task, MODELS.md section 4)
   double damping = 50.0;   // N s/m
@@ -85,7 +87,7 @@ struct FreeObject {
   double radius = 0.0;                                      // kCylinder
   double length = 0.0;                                      // kCylinder
   double mass = 0.0;                                        // kg
-  ContactMaterial material;  // used against the robot and against every other object
+  ContactMaterial material;
 };
 
 struct Environment {
