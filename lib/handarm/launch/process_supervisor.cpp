@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <map>
+#include <utility>
 
 #include "handarm/io/csv.hpp"
 
@@ -82,6 +83,32 @@ bool validName(const std::string& name) {
 void closeFd(int& fd) {
   if (fd >= 0) ::close(fd);
   fd = -1;
+}
+
+// Closes its descriptor when it goes out of scope (the error paths of start()).
+class UniqueFd {
+ public:
+  explicit UniqueFd(int fd = -1) : fd_(fd) {}
+  UniqueFd(UniqueFd&& other) noexcept : fd_(std::exchange(other.fd_, -1)) {}
+  UniqueFd& operator=(UniqueFd&&) = delete;
+  ~UniqueFd() { reset(); }
+  int get() const { return fd_; }
+  int release() { return std::exchange(fd_, -1); }
+  void reset() { closeFd(fd_); }
+
+ private:
+  int fd_;
+};
+
+struct Pipe {
+  UniqueFd read;
+  UniqueFd write;
+};
+
+Pipe makePipe(const std::string& name) {
+  int fds[2];
+  if (pipe2(fds, O_CLOEXEC) != 0) throw LaunchError(name + ": pipe: " + errnoText(errno));
+  return {UniqueFd(fds[0]), UniqueFd(fds[1])};
 }
 
 // In the child between fork and exec: only async-signal-safe calls (the launcher has LCM's threads).
@@ -177,42 +204,31 @@ void ProcessSupervisor::start(const ProcessSpec& spec) {
   const std::vector<char*> argv = pointers(arguments);
   const std::vector<char*> envp = pointers(environment);
 
-  int out_pipe[2], err_pipe[2], error_pipe[2];
-  if (pipe2(out_pipe, O_CLOEXEC) != 0) throw LaunchError(spec.name + ": pipe: " + errnoText(errno));
-  if (pipe2(err_pipe, O_CLOEXEC) != 0) {
-    ::close(out_pipe[0]);
-    ::close(out_pipe[1]);
-    throw LaunchError(spec.name + ": pipe: " + errnoText(errno));
-  }
-  if (pipe2(error_pipe, O_CLOEXEC) != 0) {
-    for (int fd : {out_pipe[0], out_pipe[1], err_pipe[0], err_pipe[1]}) ::close(fd);
-    throw LaunchError(spec.name + ": pipe: " + errnoText(errno));
-  }
-  const int null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
+  Pipe out = makePipe(spec.name);
+  Pipe err = makePipe(spec.name);
+  Pipe exec_errors = makePipe(spec.name);
+  UniqueFd null_input(::open("/dev/null", O_RDONLY | O_CLOEXEC));
+  if (null_input.get() < 0) throw LaunchError(spec.name + ": /dev/null: " + errnoText(errno));
   const pid_t launcher = getpid();
   const pid_t pid = fork();
   if (pid == 0) {
-    execChild(program.c_str(), argv.data(), envp.data(), null_fd, out_pipe[1], err_pipe[1], error_pipe[1], launcher);
+    execChild(program.c_str(), argv.data(), envp.data(), null_input.get(), out.write.get(), err.write.get(),
+              exec_errors.write.get(), launcher);
   }
-  const int fork_error = errno;
-  for (int fd : {out_pipe[1], err_pipe[1], error_pipe[1], null_fd}) ::close(fd);
-  if (pid < 0) {
-    for (int fd : {out_pipe[0], err_pipe[0], error_pipe[0]}) ::close(fd);
-    throw LaunchError(spec.name + ": fork: " + errnoText(fork_error));
-  }
+  if (pid < 0) throw LaunchError(spec.name + ": fork: " + errnoText(errno));
   setpgid(pid, pid);  // also here, so that a stop right after start already finds the group
+  out.write.reset();
+  err.write.reset();
+  exec_errors.write.reset();
 
   // exec closes the error pipe on success; otherwise the child writes errno into it.
   int exec_error = 0;
   ssize_t got;
   do {
-    got = ::read(error_pipe[0], &exec_error, sizeof exec_error);
+    got = ::read(exec_errors.read.get(), &exec_error, sizeof exec_error);
   } while (got < 0 && errno == EINTR);
-  ::close(error_pipe[0]);
   if (got == sizeof exec_error) {
     waitpid(pid, nullptr, 0);
-    ::close(out_pipe[0]);
-    ::close(err_pipe[0]);
     throw LaunchError(spec.name + ": cannot execute '" + program + "': " + errnoText(exec_error));
   }
 
@@ -224,12 +240,10 @@ void ProcessSupervisor::start(const ProcessSpec& spec) {
     const int error = errno;
     killpg(pid, SIGKILL);
     waitpid(pid, nullptr, 0);
-    ::close(out_pipe[0]);
-    ::close(err_pipe[0]);
     throw LaunchError(spec.name + ": pidfd_open: " + errnoText(error));
   }
-  child->streams[0] = out_pipe[0];
-  child->streams[1] = err_pipe[0];
+  child->streams[0] = out.read.release();
+  child->streams[1] = err.read.release();
   for (int fd : child->streams) fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) | O_NONBLOCK);
   child->started = Clock::now();
   child->last_heartbeat = child->started;
@@ -244,14 +258,12 @@ std::optional<ProcessEvent> ProcessSupervisor::startInOrder(const std::vector<Pr
   for (const ProcessSpec& spec : specs) {
     start(spec);
     const Child& started = child(spec.name);
+    // Leaves kStarting only by a heartbeat (kReady) or an exit, whose event ends the start; a child
+    // that stays silent ends it with kNotReady.
     while (started.status.state == ProcessState::kStarting) {
       for (ProcessEvent& event : poll(milliseconds(50))) {
         if (event.kind != ProcessEvent::Kind::kReady) return std::move(event);
       }
-    }
-    if (started.status.state != ProcessState::kReady) {
-      return ProcessEvent{ProcessEvent::Kind::kExited, spec.name,
-                          spec.name + " " + describeExit(started.status.exit_code, started.status.exit_signal)};
     }
   }
   return std::nullopt;
