@@ -44,6 +44,8 @@ if(Java_JAVAC_EXECUTABLE AND Java_JAR_EXECUTABLE AND LCM_JAR)
     COMMENT "lcm-gen --java + javac: ${handarm_jar}"
     VERBATIM)
   add_custom_target(handarm_lcmtypes_java ALL DEPENDS ${handarm_jar})
+  set(HANDARM_LCMTYPES_JAR ${handarm_jar} PARENT_SCOPE)
+  set(HANDARM_JAR_TOOL ${Java_JAR_EXECUTABLE} PARENT_SCOPE)
 else()
   message(STATUS "handarm: no JDK or /usr/share/java/lcm.jar (liblcm-java): skipping handarm_lcmtypes.jar")
 endif()

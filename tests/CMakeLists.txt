@@ -47,6 +47,11 @@ find_program(DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 add_test(NAME robots.generated_files_up_to_date
          COMMAND ${DEBIAN_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/gen_robots.py --check)
 handarm_add_test(test_transport test_transport.cpp LIBS handarm_transport)
+target_compile_definitions(test_transport PRIVATE
+  HANDARM_LCMTYPES_JAR="${HANDARM_LCMTYPES_JAR}" HANDARM_JAR_TOOL="${HANDARM_JAR_TOOL}")
+if(TARGET handarm_lcmtypes_java)
+  add_dependencies(test_transport handarm_lcmtypes_java)
+endif()
 handarm_add_test(test_transport_udpm test_transport_udpm.cpp NETNS LIBS handarm_transport)
 handarm_add_test(test_csv_logger test_csv_logger.cpp LIBS handarm_node)
 handarm_add_test(test_supervisor test_supervisor.cpp LIBS handarm_launch)

@@ -12,6 +12,7 @@
 #include "handarm/transport/channels.hpp"
 #include "handarm/transport/tick_barrier.hpp"
 #include "lcm_samples.hpp"
+#include "run_command.hpp"
 
 namespace handarm::test {
 namespace {
@@ -210,6 +211,17 @@ TEST(Transport, ResolveUrlFallsBackToTheEnvironmentAndNeverToLcmsDefault) {
   EXPECT_EQ(transport::resolveUrl(""), "udpm://239.255.76.67:7702?ttl=0");
   unsetenv("LCM_DEFAULT_URL");
   expectError([] { transport::resolveUrl(""); }, "no LCM URL");
+}
+
+// For lcm-spy and lcm-logplayer-gui: every type compiled into build/share/java/handarm_lcmtypes.jar.
+TEST(LcmTypes, TheJavaJarHoldsEveryType) {
+  if (std::string(HANDARM_LCMTYPES_JAR).empty()) GTEST_SKIP() << "built without a JDK";
+  const CommandResult listing = runCommand({HANDARM_JAR_TOOL, "tf", HANDARM_LCMTYPES_JAR});
+  ASSERT_EQ(listing.exit_code, 0) << listing.err;
+  for (const char* type : {"joint_state_t", "joint_command_t", "force_sensor_t", "force_t", "setpoint_t", "gains_t",
+                           "ik_status_t", "process_status_t", "run_control_t"}) {
+    EXPECT_NE(listing.out.find("handarm/" + std::string(type) + ".class"), std::string::npos) << type;
+  }
 }
 
 // ---- tick barrier ----
