@@ -132,9 +132,11 @@ double GainSchedule::equation20(const Eigen::Ref<const Eigen::VectorXd>& q, doub
   delta_e_ = error_norm - options_.max_error;
   error_broken = !(error_norm < options_.max_error);
   if (broken_joint == -1 && !error_broken) return 1.0;
-  const double mu = broken_joint != -1 ? options_.mu : 0.0;  // μ, ν: on only while their limit is broken
-  const double nu = error_broken ? options_.nu : 0.0;
-  return std::exp(-mu * delta_q_ - nu * delta_e_);
+  // μ, ν act only while their own limit is broken (an unbroken Δe is negative, or −∞ without a maximum).
+  double exponent = 0.0;
+  if (broken_joint != -1 && options_.mu > 0) exponent -= options_.mu * delta_q_;  // (0 · ∞ at a limit)
+  if (error_broken) exponent -= options_.nu * delta_e_;
+  return std::exp(exponent);
 }
 
 void GainSchedule::setFromAlpha1(double alpha1) {
