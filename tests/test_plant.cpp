@@ -251,6 +251,32 @@ TEST(PlantWorld, StepDoesNotAllocate) {
   EXPECT_EQ(test::allocationCount() - before, 0u);
 }
 
+// The first finger of the hand, turned towards the second (joint 1) and curled (joints 2, 3), runs
+// into it when self-collision is on and passes through it when it is off. The fingers' bases stay
+// on the palm either way: links touching at the start do not collide.
+int fingerOnFingerContacts(bool self_collision) {
+  const Model model = Model::fromUrdfFile(robotPath("salisbury_hand.urdf"));
+  PlantConfig config;
+  config.self_collision = self_collision;
+  Plant plant(model, config);
+  Eigen::VectorXd target = Eigen::VectorXd::Zero(model.nq());
+  target.head(3) << -M_PI / 2, 0.6, 0.6;
+  int contacts = 0;
+  for (int k = 0; k < 1000; ++k) {
+    for (const Contact& contact : plant.step({target, {}}).contacts) {
+      const std::string a = model.frame(contact.a.frame).name, b = model.frame(contact.b.frame).name;
+      EXPECT_TRUE(a.rfind("f1_", 0) == 0 || b.rfind("f1_", 0) == 0) << a << " touches " << b;
+      ++contacts;
+    }
+  }
+  return contacts;
+}
+
+TEST(PlantWorld, SelfCollisionStopsOneFingerAtTheOther) {
+  EXPECT_GT(fingerOnFingerContacts(true), 0);
+  EXPECT_EQ(fingerOnFingerContacts(false), 0);
+}
+
 TEST(PlantWorld, CollisionShapesComeFromTheUrdf) {
   const Model model = Model::fromUrdfFile(robotPath("planar4.urdf"));
   const model::Frame& link1 = model.frame(model.frameIndex("link1"));

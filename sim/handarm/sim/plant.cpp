@@ -30,6 +30,7 @@ using model::JointType;
 
 constexpr int kMaxContactsPerPair = 4;
 constexpr double kUnboundedMotorShare = 0.5;  // of the effort limit, see applyServos
+constexpr double kTouchMargin = 1e-3;         // m, see excludeSelfCollisions
 constexpr double kPi = 3.14159265358979323846;
 
 std::string text(const Eigen::Vector3d& v) {
@@ -412,6 +413,7 @@ struct Plant::World {
     const ContactMaterial* material = nullptr;  // environment objects only
     int sensor = -1;
     bool is_static = false;
+    int body = -1;  // robot links: the layout body, -1 for links fixed to the root
   };
   // A joint is an ODE hinge or slider, which also holds the joint's stops, and a motor beside it
   // that is the servo (ODE applies a hinge's own motor as a full-force kick at a stop).
@@ -439,6 +441,11 @@ struct Plant::World {
   void applyServos();
   void collide();
   static void nearCallback(void* data, dGeomID a, dGeomID b);
+  void excludeSelfCollisions();
+  char& selfCollisionOff(int body_a, int body_b) {
+    const size_t side = layout.bodies.size() + 1;  // body -1, the static links, is row 0
+    return self_collision_off[(body_a + 1) * side + (body_b + 1)];
+  }
   void addContacts(dGeomID a, dGeomID b);
   void readOutputs();
   const State& advance();
@@ -462,6 +469,7 @@ struct Plant::World {
   std::vector<Servo> servos;           // per joint
   std::vector<Sensor> sensors;         // per sensor
   std::vector<GeomInfo> geoms;
+  std::vector<char> self_collision_off;  // per pair of bodies
   std::vector<dJointFeedback> motor_feedback;    // per joint
   std::vector<dJointFeedback> sensor_feedback;   // per sensor
   std::vector<dJointFeedback> contact_feedback;  // per contact of the current substep
@@ -640,7 +648,7 @@ void Plant::World::buildRobot() {
         case model::CollisionShape::Type::kMesh:
           continue;  // meshes are not loaded: such a link does not collide
       }
-      addGeom(geom, GeomInfo{ContactSide{f, -1}, nullptr, sensor_of_frame[f], b < 0}, robot_space);
+      addGeom(geom, GeomInfo{ContactSide{f, -1}, nullptr, sensor_of_frame[f], b < 0, b}, robot_space);
       if (b < 0) {
         placeGeom(geom, data.oMf[f] * shape.origin);
       } else {
@@ -659,6 +667,39 @@ void Plant::World::buildRobot() {
   model::forwardKinematics(model, data, initial_q);
   for (size_t b = 0; b < layout.bodies.size(); ++b) {
     placeBody(bodies[b], data.oMf[layout.bodies[b].link] * Eigen::Translation3d(layout.bodies[b].com));
+  }
+  if (config.self_collision) excludeSelfCollisions();
+}
+
+// Links joined by a joint overlap at the joint, and links that touch where the robot starts (a
+// finger's base on the palm) touch by design: neither pair collides. "Touch" is generous: bounding
+// boxes within kTouchMargin, so that a link resting exactly on another one is found.
+void Plant::World::excludeSelfCollisions() {
+  const size_t count = layout.bodies.size() + 1;
+  self_collision_off.assign(count * count, 0);
+  const auto exclude = [&](int a, int b) { selfCollisionOff(a, b) = selfCollisionOff(b, a) = 1; };
+  for (size_t b = 0; b < layout.bodies.size(); ++b) {
+    exclude(static_cast<int>(b), layout.body_of_frame[model.frame(layout.bodies[b].link).parent]);
+  }
+  const int geom_count = dSpaceGetNumGeoms(robot_space);
+  for (int i = 0; i < geom_count; ++i) {
+    const dGeomID a = dSpaceGetGeom(robot_space, i);
+    dReal box_a[6];
+    dGeomGetAABB(a, box_a);
+    for (int j = i + 1; j < geom_count; ++j) {
+      const dGeomID b = dSpaceGetGeom(robot_space, j);
+      dReal box_b[6];
+      dGeomGetAABB(b, box_b);
+      bool near = true;
+      for (int axis = 0; axis < 3; ++axis) {
+        near = near && box_a[2 * axis] <= box_b[2 * axis + 1] + kTouchMargin &&
+               box_b[2 * axis] <= box_a[2 * axis + 1] + kTouchMargin;
+      }
+      if (near) {
+        exclude(geoms[reinterpret_cast<std::intptr_t>(dGeomGetData(a))].body,
+                geoms[reinterpret_cast<std::intptr_t>(dGeomGetData(b))].body);
+      }
+    }
   }
 }
 
@@ -771,10 +812,7 @@ void Plant::World::addContacts(dGeomID a, dGeomID b) {
   dBodyID body_a = dGeomGetBody(a);
   dBodyID body_b = dGeomGetBody(b);
   if (body_a == body_b) return;
-  if (info_a->side.frame >= 0 && info_b->side.frame >= 0 && body_a && body_b &&
-      dAreConnectedExcluding(body_a, body_b, dJointTypeContact)) {
-    return;
-  }
+  if (info_b->side.frame >= 0 && selfCollisionOff(info_a->body, info_b->body)) return;
   // ODE wants the body first: a static side a (a robot base link, a plane) goes second.
   const bool reversed = body_a == nullptr;
   if (reversed) std::swap(body_a, body_b);

@@ -130,7 +130,8 @@ struct PlantConfig {
 
   std::vector<SensorConfig> sensors;
   Environment environment;
-  bool self_collision = false;  // links joined by a joint never collide with each other
+  // Links joined by a joint, and links touching each other at initial_q, never collide.
+  bool self_collision = false;
 
   // With no fresh command for this long the servos hold the last set-point without feed-forward
   // and State::watchdog_hold is raised; 0 disables the watchdog.
