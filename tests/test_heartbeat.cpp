@@ -1,6 +1,7 @@
 // A process's own heartbeat: /proc usage, the 1 Hz period, CPU share between heartbeats.
 #include <gtest/gtest.h>
 
+#include <time.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -14,22 +15,27 @@ namespace {
 using launch::Heartbeat;
 using namespace std::chrono_literals;
 
-// Keeps one core busy for `duration` of wall time.
-double burn(std::chrono::milliseconds duration) {
+double processCpuSeconds() {
+  timespec now {};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+}
+
+// Spends `seconds` of CPU time, however busy the machine is.
+void burn(double seconds) {
   volatile double sink = 0.0;
-  const auto end = std::chrono::steady_clock::now() + duration;
-  while (std::chrono::steady_clock::now() < end) sink = sink + std::sqrt(sink + 1.0);
-  return sink;
+  const double end = processCpuSeconds() + seconds;
+  while (processCpuSeconds() < end) sink = sink + std::sqrt(sink + 1.0);
 }
 
 TEST(Heartbeat, ProcessUsageComesFromProc) {
   const auto before = launch::readProcessUsage(getpid());
   ASSERT_TRUE(before);
   EXPECT_GT(before->rss_bytes, 1 << 20);
-  burn(300ms);
+  burn(0.2);
   const auto after = launch::readProcessUsage(getpid());
   ASSERT_TRUE(after);
-  EXPECT_GT(after->cpu_seconds - before->cpu_seconds, 0.1);  // at least a third of the 300 ms, under load
+  EXPECT_NEAR(after->cpu_seconds - before->cpu_seconds, 0.2, 0.03);  // /proc counts in 10 ms ticks
   EXPECT_FALSE(launch::readProcessUsage(0x3ffffff0));         // above pid_max: no such process
 }
 
@@ -49,12 +55,16 @@ TEST(Heartbeat, IsDueOncePerPeriodAndSaysWhoAndHowBusy) {
   EXPECT_LT(std::abs(first.utime - wall_now_us), 1000000);
   EXPECT_FALSE(heartbeat.due(Heartbeat::Clock::now()));
   EXPECT_GT(heartbeat.untilDue(Heartbeat::Clock::now()).count(), 100);
-  burn(250ms);
+  const double cpu_start = processCpuSeconds();
+  const auto wall_start = Heartbeat::Clock::now();
+  burn(0.25);
   EXPECT_TRUE(heartbeat.due(Heartbeat::Clock::now()));
   EXPECT_EQ(heartbeat.untilDue(Heartbeat::Clock::now()).count(), 0);
   const handarm::process_status_t second = heartbeat.make(41, "exited", 3);
-  EXPECT_GT(second.cpu_usage, 0.3);  // one busy core, less what the other engineers' builds take
-  EXPECT_LT(second.cpu_usage, 1.3);
+  const double wall = std::chrono::duration<double>(Heartbeat::Clock::now() - wall_start).count();
+  // The share of a core the burn took, whatever else runs; /proc's 10 ms ticks blur it a little.
+  EXPECT_NEAR(second.cpu_usage, (processCpuSeconds() - cpu_start) / wall, 0.1);
+  EXPECT_GT(second.cpu_usage, 0.0);
   EXPECT_EQ(second.exit_code, 3);
   EXPECT_EQ(second.tick, 41);
 }
