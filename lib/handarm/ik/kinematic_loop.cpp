@@ -44,6 +44,21 @@ void QuinticTrajectory::sample(double time, Target& target) const {
   }
 }
 
+SpringWall::SpringWall(const Eigen::Vector3d& point, const Eigen::Vector3d& normal, double stiffness)
+    : point_(point), normal_(normal.normalized()), stiffness_(stiffness) {
+  if (!point.allFinite() || !(normal.norm() > 0) || !normal.allFinite() || !(stiffness > 0) || !std::isfinite(stiffness)) {
+    std::ostringstream message;
+    message << "spring wall: needs a finite point, a non-zero normal and a positive stiffness (got point ("
+            << point.transpose() << "), normal (" << normal.transpose() << "), stiffness " << stiffness << ")";
+    throw std::invalid_argument(message.str());
+  }
+}
+
+Eigen::Vector3d SpringWall::force(const Eigen::Vector3d& position) const {
+  const double penetration = (point_ - position).dot(normal_);
+  return penetration > 0 ? Eigen::Vector3d(stiffness_ * penetration * normal_) : Eigen::Vector3d::Zero();
+}
+
 KinematicRun runKinematicLoop(HandArmController& controller, const TaskTrajectory& trajectory,
                               const Eigen::VectorXd& q0, const KinematicLoopOptions& options) {
   const model::Model& model = controller.model();
@@ -54,6 +69,13 @@ KinematicRun runKinematicLoop(HandArmController& controller, const TaskTrajector
     message << "kinematic loop: duration = " << options.duration << " must be finite and >= 0";
     throw std::invalid_argument(message.str());
   }
+  if ((options.force_loop == nullptr) != (options.environment == nullptr)) {
+    throw std::invalid_argument("kinematic loop: a force loop needs an environment and vice versa");
+  }
+  if (!options.desired_force.allFinite() || !(options.force_ramp_time >= 0)) {
+    throw std::invalid_argument("kinematic loop: desired_force must be finite and force_ramp_time >= 0");
+  }
+  if (options.force_loop != nullptr) options.force_loop->reset();
   const double period = controller.period();
   const auto steps = static_cast<long>(std::floor(options.duration / period + 1e-9));
   KinematicRun run;
@@ -68,6 +90,7 @@ KinematicRun runKinematicLoop(HandArmController& controller, const TaskTrajector
   for (long n = 0; n <= steps; ++n) {
     const double time = static_cast<double>(n) * period;
     trajectory.sample(time, now);
+    if (options.force_loop != nullptr) options.force_loop->apply(now);  // x_ref(t_n), which q_n was sent to
     model::forwardKinematics(model, data, q);
     task.evaluate(data, now, error, jacobian);
     KinematicSample sample;
@@ -77,6 +100,13 @@ KinematicRun runKinematicLoop(HandArmController& controller, const TaskTrajector
     sample.orientation_error = task.orientationError(error);
 
     trajectory.sample(time + period, next);
+    if (options.force_loop != nullptr) {
+      const double ramp = options.force_ramp_time > 0 ? std::min(1.0, time / options.force_ramp_time) : 1.0;
+      sample.desired_force = ramp * options.desired_force;
+      sample.force = options.environment->force(now.pose.translation() - error.head<3>());
+      options.force_loop->update(sample.desired_force, sample.force);
+      options.force_loop->apply(next);
+    }
     controller.step(time, q, next, qdot);
     sample.qdot = qdot;
     sample.gains = controller.schedule().gains();

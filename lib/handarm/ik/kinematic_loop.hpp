@@ -5,6 +5,7 @@
 
 #include <vector>
 
+#include "handarm/ik/force_loop.hpp"
 #include "handarm/ik/hand_arm_controller.hpp"
 
 namespace handarm::ik {
@@ -34,15 +35,38 @@ class QuinticTrajectory : public TaskTrajectory {
   int task_dimension_;
 };
 
+// What the robot pushes against: the force on the robot at the task's position (memo §5, Figs. 9-10).
+class Environment {
+ public:
+  virtual ~Environment() = default;
+  virtual Eigen::Vector3d force(const Eigen::Vector3d& position) const = 0;
+};
+
+// A plane through `point` with outward normal `normal` (pointing into the free space); a position
+// beyond it by the penetration p = (point − x)·n > 0 gets the spring reaction F = k p n.
+class SpringWall : public Environment {
+ public:
+  SpringWall(const Eigen::Vector3d& point, const Eigen::Vector3d& normal, double stiffness);
+  Eigen::Vector3d force(const Eigen::Vector3d& position) const override;
+
+ private:
+  Eigen::Vector3d point_, normal_;
+  double stiffness_;
+};
+
 struct KinematicSample {
   double time = 0.0;
   Eigen::VectorXd q;     // q(t)
   Eigen::VectorXd qdot;  // q̇_S commanded at t
-  double position_error = 0.0;     // of the task at q(t) against x_d(t) (Task::positionError)
+  // Of the task at q(t) against x_d(t) (Task::positionError) — with a force loop, against the reference
+  // x_ref = x_d + Δx that q(t) was commanded to.
+  double position_error = 0.0;
   double orientation_error = 0.0;  // (Task::orientationError)
   HandArmGains gains;
   Phase phase = Phase::kHand;
   double velocity_scale = 1.0;
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();          // F on the robot (with a force loop)
+  Eigen::Vector3d desired_force = Eigen::Vector3d::Zero();  // F_d(t)
 };
 
 struct KinematicRun {
@@ -53,11 +77,17 @@ struct KinematicRun {
 struct KinematicLoopOptions {
   double duration = 1.0;          // s
   bool clamp_to_limits = true;    // keep q inside the position limits after each integration step
+  // Optional force loop (Fig. 4): every step F is read from the environment at the task's position
+  // (x_d − e, the first three components) and e_F = F_d − F moves the goal. Both or neither.
+  ForceLoop* force_loop = nullptr;
+  const Environment* environment = nullptr;
+  Eigen::Vector3d desired_force = Eigen::Vector3d::Zero();  // F_d on the robot (MODELS.md §4 sign)
+  double force_ramp_time = 0.0;  // F_d rises linearly from 0 over this time (s)
 };
 
-// Runs the loop from q0. At step n the controller gets the goal x_d(t_{n+1}), where q_{n+1} should be —
-// the supervisor's set-point for the next tick — so that a sample's error at t_n is measured against
-// x_d(t_n) at the q the loop reached for it.
+// Runs the loop from q0. At step n the controller gets the goal x_d(t_{n+1}) (plus the force loop's
+// offset), where q_{n+1} should be — the supervisor's set-point for the next tick — so that a sample's
+// error at t_n is measured against x_d(t_n) at the q the loop reached for it.
 KinematicRun runKinematicLoop(HandArmController& controller, const TaskTrajectory& trajectory,
                               const Eigen::VectorXd& q0, const KinematicLoopOptions& options = {});
 
