@@ -187,12 +187,14 @@ TEST(Supervisor, AWatchedDescriptorCanCarryTheHeartbeats) {
 TEST(Supervisor, ASigstoppedChildIsReportedStalledAndStillStops) {
   ProcessSupervisor supervisor([](std::string_view) {});
   beatsOnLines(supervisor);
-  ASSERT_FALSE(supervisor.startInOrder({shell("frozen", kBeating, true)}));
-  EXPECT_FALSE(waitFor(supervisor, ProcessEvent::Kind::kStalled, "frozen", 600ms));  // beating: not stalled
+  ProcessSpec frozen = shell("frozen", kBeating, true);
+  frozen.heartbeat_timeout = 500ms;  // ten beats: a loaded machine may delay a few
+  ASSERT_FALSE(supervisor.startInOrder({frozen}));
+  EXPECT_FALSE(waitFor(supervisor, ProcessEvent::Kind::kStalled, "frozen", 1000ms));  // beating: not stalled
   ASSERT_EQ(kill(supervisor.status("frozen").pid, SIGSTOP), 0);
   const auto stalled = waitFor(supervisor, ProcessEvent::Kind::kStalled, "frozen", 2000ms);
   ASSERT_TRUE(stalled);
-  EXPECT_EQ(stalled->description, "frozen stalled: no heartbeat for 300 ms");
+  EXPECT_EQ(stalled->description, "frozen stalled: no heartbeat for 500 ms");
   const auto stop_start = Clock::now();
   supervisor.stopAll();
   EXPECT_LT(Clock::now() - stop_start, 900ms);  // SIGCONT let it act on SIGTERM within the grace
