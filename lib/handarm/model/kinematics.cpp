@@ -42,7 +42,14 @@ void forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Ei
   data.oMf[0] = model.frame(0).origin;
   for (int f = 1; f < model.nframes(); ++f) {
     const Frame& frame = model.frame(f);
-    const Eigen::Isometry3d joint_frame = data.oMf[frame.parent] * frame.origin;
+    const Eigen::Isometry3d& parent = data.oMf[frame.parent];
+    Eigen::Isometry3d joint_frame;
+    joint_frame.translation().noalias() = parent.translation() + parent.linear() * frame.origin.translation();
+    if (model.originIsTranslation(f)) {
+      joint_frame.linear() = parent.linear();
+    } else {
+      joint_frame.linear().noalias() = parent.linear() * frame.origin.linear();
+    }
     switch (frame.joint_type) {
       case JointType::kFixed:
         data.oMf[f] = joint_frame;

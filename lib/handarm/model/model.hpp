@@ -124,6 +124,8 @@ class Model {
   const std::vector<int>& supportOf(int index) const { return support_[index]; }
   // The frame whose parent joint is joint q_index.
   int jointFrame(int q_index) const { return joint_frames_[q_index]; }
+  // Whether frame `index`'s origin only translates (no rotation), which FK can exploit.
+  bool originIsTranslation(int index) const { return origin_is_translation_[index] != 0; }
 
   // Named joint groups: sorted q indices.
   const std::vector<int>& group(const std::string& group_name) const;  // throws kUnknownGroup
@@ -150,6 +152,7 @@ class Model {
   std::vector<JointLimits> limits_;
   Eigen::VectorXd lower_, upper_, velocity_, effort_;
   std::vector<std::vector<int>> support_;
+  std::vector<char> origin_is_translation_;
   std::map<std::string, std::vector<int>> groups_;
 };
 

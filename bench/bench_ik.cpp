@@ -1,0 +1,217 @@
+// IK on the Puma's 6-D problem (2000 random in-limit targets, fixed seed, three starts: q = 0, the
+// nominal pose qn, random) for every solver of ours and for KDL's LMA and NR_JL; the finger paper's
+// 4-DOF position problem from q = 0; and the time to give up on an unreachable target. Each benchmark
+// runs its whole sweep once and reports the solve rate within the joint limits, the median and p95 µs.
+#include <algorithm>
+#include <chrono>
+#include <random>
+
+#include <benchmark/benchmark.h>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainiksolverpos_lma.hpp>
+#include <kdl/chainiksolverpos_nr_jl.hpp>
+#include <kdl/chainiksolvervel_pinv.hpp>
+
+#include "handarm/ik/solver_factory.hpp"
+#include "kdl_reference.hpp"
+
+namespace handarm::bench {
+namespace {
+
+constexpr int kTargets = 2000;
+constexpr double kTolerance = 1e-5;  // m and rad, as the acceptance test
+
+model::Model puma() { return model::Model::fromUrdfFile(std::string(HANDARM_ROBOTS_DIR) + "/puma560.urdf"); }
+
+struct Problem {
+  Eigen::Isometry3d goal;
+  Eigen::VectorXd start;
+};
+
+// The same problems for every solver: targets from random in-limit configurations, then the start.
+std::vector<Problem> pumaProblems(const model::Model& model, int start_kind) {
+  std::mt19937 rng(2000);
+  model::Data data(model);
+  const auto draw = [&] {
+    Eigen::VectorXd q(6);
+    for (int j = 0; j < 6; ++j) q[j] = std::uniform_real_distribution<double>(model.lowerLimits()[j], model.upperLimits()[j])(rng);
+    return q;
+  };
+  const Eigen::VectorXd nominal = (Eigen::VectorXd(6) << 0, M_PI / 4, M_PI, 0, M_PI / 4, 0).finished()
+                                      .cwiseMax(model.lowerLimits()).cwiseMin(model.upperLimits());
+  std::vector<Problem> problems;
+  for (int i = 0; i < kTargets; ++i) {
+    model::forwardKinematics(model, data, draw());
+    const Eigen::Isometry3d goal = data.oMf[model.frameIndex("flange")];
+    problems.push_back({goal, start_kind == 0 ? Eigen::VectorXd::Zero(6) : start_kind == 1 ? nominal : draw()});
+  }
+  return problems;
+}
+
+void report(benchmark::State& state, std::vector<double>& times, int solved) {
+  std::sort(times.begin(), times.end());
+  state.counters["solve_rate_pct"] = 100.0 * solved / static_cast<double>(times.size());
+  state.counters["median_us"] = times[times.size() / 2];
+  state.counters["p95_us"] = times[times.size() * 95 / 100];
+  state.counters["max_us"] = times.back();
+}
+
+// Our solvers: restarts within a 20 ms budget per solve (wall time: generous, as the machine is shared); DLS with the stall detection that hands a
+// stalled descent over to the next restart.
+ik::SolveOptions optionsFor(const std::string& solver) {
+  ik::SolveOptions options;
+  options.position_tolerance = kTolerance;
+  options.orientation_tolerance = kTolerance;
+  options.restarts = 1000;
+  options.time_budget_us = 20000;
+  if (solver == "dls") {
+    options.max_iterations = 20;
+    options.stall_iterations = 2;
+    options.stall_decrease = 0.1;
+  }
+  return options;
+}
+
+void ours(benchmark::State& state, const std::string& solver_name, int start_kind) {
+  const model::Model model = puma();
+  const auto problems = pumaProblems(model, start_kind);
+  ik::PoseTask task(model, "flange");
+  auto solver = ik::makeSolver(solver_name, model, 6);
+  ik::SolveOptions options = optionsFor(solver_name);
+  for (auto _ : state) {
+    std::vector<double> times;
+    int solved = 0;
+    for (size_t i = 0; i < problems.size(); ++i) {
+      ik::Target target;
+      target.pose = problems[i].goal;
+      Eigen::VectorXd q = problems[i].start;
+      options.seed = i + 1;
+      const ik::SolveResult result = solver->solve(task, target, q, options);
+      times.push_back(result.time_us);
+      solved += result.status == ik::Status::kConverged && model.withinLimits(q);
+    }
+    report(state, times, solved);
+  }
+}
+
+// KDL, one attempt from the start (it has no restarts), counted as solved only within the limits.
+template <typename MakeSolver>
+void kdl(benchmark::State& state, int start_kind, MakeSolver make_solver) {
+  const model::Model model = puma();
+  const auto problems = pumaProblems(model, start_kind);
+  const KDL::Chain chain = toKdlChain(model, "flange");
+  auto solver = make_solver(chain, model);
+  model::Data data(model);
+  const int flange = model.frameIndex("flange");
+  for (auto _ : state) {
+    std::vector<double> times;
+    int solved = 0;
+    KDL::JntArray start(6), result(6);
+    for (const Problem& problem : problems) {
+      start.data = problem.start;
+      const auto begin = std::chrono::steady_clock::now();
+      const int code = solver->CartToJnt(start, toKdl(problem.goal), result);
+      times.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - begin).count());
+      if (code < 0 || !model.withinLimits(result.data)) continue;
+      model::forwardKinematics(model, data, result.data);
+      const Eigen::Isometry3d& reached = data.oMf[flange];
+      solved += (reached.translation() - problem.goal.translation()).norm() <= kTolerance &&
+                ik::rotationVector(problem.goal.linear() * reached.linear().transpose()).norm() <= kTolerance;
+    }
+    report(state, times, solved);
+  }
+}
+
+struct KdlLma {
+  std::unique_ptr<KDL::ChainIkSolverPos_LMA> solver;
+  int CartToJnt(const KDL::JntArray& q, const KDL::Frame& goal, KDL::JntArray& out) { return solver->CartToJnt(q, goal, out); }
+};
+
+void kdlLma(benchmark::State& state, int start_kind) {
+  kdl(state, start_kind, [](const KDL::Chain& chain, const model::Model&) {
+    return std::make_unique<KDL::ChainIkSolverPos_LMA>(chain, 1e-6, 500);
+  });
+}
+
+struct KdlNrJl {
+  KDL::ChainFkSolverPos_recursive fk;
+  KDL::ChainIkSolverVel_pinv vel;
+  KDL::ChainIkSolverPos_NR_JL pos;
+  KdlNrJl(const KDL::Chain& chain, const KDL::JntArray& lower, const KDL::JntArray& upper)
+      : fk(chain), vel(chain), pos(chain, lower, upper, fk, vel, 100, 1e-6) {}
+  int CartToJnt(const KDL::JntArray& q, const KDL::Frame& goal, KDL::JntArray& out) { return pos.CartToJnt(q, goal, out); }
+};
+
+void kdlNrJl(benchmark::State& state, int start_kind) {
+  kdl(state, start_kind, [](const KDL::Chain& chain, const model::Model& model) {
+    KDL::JntArray lower(6), upper(6);
+    lower.data = model.lowerLimits();
+    upper.data = model.upperLimits();
+    return std::make_unique<KdlNrJl>(chain, lower, upper);
+  });
+}
+
+// The finger paper's problem: the Shadow index finger from the singular q = 0 to a goal 181.5 mm away
+// is not given exactly; a fixed reachable goal and the paper's ε = 0.08 mm and Δx_max = 1 mm.
+void finger(benchmark::State& state, const std::string& solver_name) {
+  const model::Model model = model::Model::fromUrdfFile(std::string(HANDARM_ROBOTS_DIR) + "/shadow_index.urdf");
+  ik::PositionTask task(model, "fftip");
+  model::Data data(model);
+  model::forwardKinematics(model, data, Eigen::Vector4d(0.2, -0.6, -0.8, -0.4));
+  ik::Target target;
+  target.pose.translation() = data.oMf[model.frameIndex("fftip")].translation();
+  auto solver = ik::makeSolver(solver_name, model, 3);
+  ik::SolveOptions options;
+  options.position_tolerance = 8e-5;
+  options.respect_position_limits = false;
+  options.max_iterations = 5000;
+  int iterations = 0, converged = 0;
+  for (auto _ : state) {
+    Eigen::VectorXd q = Eigen::Vector4d::Zero();
+    const ik::SolveResult result = solver->solve(task, target, q, options);
+    iterations = result.iterations;
+    converged = result.status == ik::Status::kConverged;
+  }
+  state.counters["iterations"] = iterations;
+  state.counters["converged"] = converged;
+}
+
+void unreachable(benchmark::State& state, const std::string& solver_name) {
+  const model::Model model = puma();
+  ik::PoseTask task(model, "flange");
+  ik::Target target;
+  target.pose.translation() = Eigen::Vector3d(2.5, 0, 1);
+  auto solver = ik::makeSolver(solver_name, model, 6);
+  for (auto _ : state) {
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
+    benchmark::DoNotOptimize(solver->solve(task, target, q, optionsFor(solver_name)));
+  }
+}
+
+void registerAll() {
+  const char* starts[] = {"zero", "nominal", "random"};
+  for (int start = 0; start < 3; ++start) {
+    for (const std::string& name : ik::solverNames()) {
+      benchmark::RegisterBenchmark(("puma6d/" + name + "/" + starts[start]).c_str(), ours, name, start)
+          ->Iterations(1)->Unit(benchmark::kMillisecond);
+    }
+    benchmark::RegisterBenchmark((std::string("puma6d/kdl-lma/") + starts[start]).c_str(), kdlLma, start)
+        ->Iterations(1)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark((std::string("puma6d/kdl-nr-jl/") + starts[start]).c_str(), kdlNrJl, start)
+        ->Iterations(1)->Unit(benchmark::kMillisecond);
+  }
+  for (const std::string& name : ik::solverNames()) {
+    benchmark::RegisterBenchmark(("finger4dof/" + name).c_str(), finger, name)->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("unreachable/" + name).c_str(), unreachable, name)->Unit(benchmark::kMicrosecond);
+  }
+}
+
+}  // namespace
+}  // namespace handarm::bench
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  handarm::bench::registerAll();
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+}
