@@ -119,7 +119,7 @@ TEST_P(EveryRobot, FramesComeAfterTheirParentsAndEveryJointIsBounded) {
 
 INSTANTIATE_TEST_SUITE_P(Robots, EveryRobot,
                          ::testing::Values("planar4.urdf", "puma560.urdf", "salisbury_hand.urdf",
-                                           "puma560_salisbury.urdf", "shadow_index.urdf"));
+                                           "puma560_salisbury.urdf", "shadow_index.urdf", "puma560_finger.urdf"));
 
 Eigen::VectorXd vec(std::initializer_list<double> values) {
   Eigen::VectorXd v(static_cast<Eigen::Index>(values.size()));

@@ -471,8 +471,9 @@ def finger_bodies():
     return bodies
 
 
-def add_hand(m, parent=None, T_mount=None):
-    """Salisbury hand: palm (frame H) and three fingers.  Returns the finger chains."""
+def add_hand(m, parent=None, T_mount=None, fingers=None):
+    """Salisbury hand: palm (frame H) and its fingers (all three, or those whose prefixes `fingers`
+    names).  Returns the finger chains."""
     if parent is not None:
         m.add_joint("flange_to_palm", "fixed", parent, "palm", T_mount,
                     comment="palm = frame H = flange Tz(0.10): section 2 Palm layout (C)")
@@ -484,6 +485,8 @@ def add_hand(m, parent=None, T_mount=None):
     limits = [(lo * DEG, hi * DEG, e, v) for (lo, hi), e, v in zip(HAND_LIMITS_DEG, HAND_EFFORT, HAND_VELOCITY)]
     chains = []
     for prefix, pos, yaw in HAND_FINGERS:
+        if fingers is not None and prefix not in fingers:
+            continue
         chain = finger_chain(prefix, pos, yaw)
         m.add_comment("finger %s: DH frame 0 = H Tr(%s) Rz(%s deg); joint-1 axis = z_H"
                       % (prefix.rstrip("_"), ", ".join("%g" % p for p in pos), "%g" % round(yaw / DEG, 9)))
@@ -706,11 +709,11 @@ def build_hand():
     return m, add_hand(m)
 
 
-def build_puma_hand():
-    m = Model("puma560_salisbury")
+def build_puma_hand(name="puma560_salisbury", fingers=None):
+    m = Model(name)
     chain = add_puma(m)
-    fingers = add_hand(m, parent="flange", T_mount=trans(0, 0, HAND_MOUNT))
-    return m, chain, fingers
+    chains = add_hand(m, parent="flange", T_mount=trans(0, 0, HAND_MOUNT), fingers=fingers)
+    return m, chain, chains
 
 
 def generate():
@@ -726,6 +729,12 @@ def generate():
         "  thumb_joint1..3. The hand is attached by the fixed joint flange_to_palm: palm (frame H) =\n"
         "  flange Tz(0.10), MODELS.md section 2 Palm layout (C). Arm and hand are identical to\n"
         "  puma560.urdf and salisbury_hand.urdf (same generator functions).",
+        puma_header(), hand_header()))
+    m, _, _ = build_puma_hand("puma560_finger", fingers=("f1_",))
+    files["puma560_finger.urdf"] = m.to_xml(header(
+        "Puma 560 + the palm and first finger of the Salisbury hand: the 9 joints (joint1..6, f1_joint1..3)\n"
+        "  that took part in the memo's experiment (section 6, Figs. 11-13). Everything else is as in\n"
+        "  puma560_salisbury.urdf (same generator functions).",
         puma_header(), hand_header()))
     m, _ = build_shadow()
     files["shadow_index.urdf"] = m.to_xml(header(shadow_header()))
@@ -1008,6 +1017,18 @@ def check_puma_hand(c, path):
             extra == {("joint", "flange_to_palm")}, "extra elements: %s" % sorted(extra))
 
 
+def check_puma_finger(c, path):
+    fk = UrdfFK(path)
+    arm = puma_chain()
+    chain = finger_chain(*HAND_FINGERS[0])
+    structural_checks(c, path, fk, arm.joint_names + chain.joint_names)
+    full = UrdfFK(os.path.join(os.path.dirname(path), "puma560_salisbury.urdf"))
+    qs = random_qs(fk, 200, 5)
+    e = max(max(pose_err(fk.pose("f1_tip", q), full.pose("f1_tip", dict(q, **{n: 0.0 for n in full.movable if n not in q}))))
+            for q in qs)
+    c.check("puma+finger: f1_tip as in puma560_salisbury.urdf", e < 1e-12, "max err %.2e" % e)
+
+
 def check_shadow(c, path):
     fk = UrdfFK(path)
     chain = shadow_chain()
@@ -1106,6 +1127,7 @@ def main():
     check_puma(c, paths["puma560.urdf"])
     check_hand(c, paths["salisbury_hand.urdf"])
     check_puma_hand(c, paths["puma560_salisbury.urdf"])
+    check_puma_finger(c, paths["puma560_finger.urdf"])
     check_shadow(c, paths["shadow_index.urdf"])
     check_planar(c, paths["planar4.urdf"])
     run_check_urdf(c, list(paths.values()))
