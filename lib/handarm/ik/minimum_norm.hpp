@@ -3,13 +3,17 @@
 //
 // Method (our choice, documented because the memo only says "pseudoinverse"): Cholesky of the smaller
 // Gram matrix — A Aᵀ when A is wide (y = Aᵀ (A Aᵀ)⁻¹ b), Aᵀ A when it is tall (y = (Aᵀ A)⁻¹ Aᵀ b) —
-// with a tiny relative damping δ = 1e-12 · mean(diag) so that the factorisation exists at singular
-// configurations, followed by one step of iterative refinement (iterated Tikhonov). The refinement
-// squares the damping's relative bias, δ/σ², and the Gram matrix's rounding error, κ² ε, so the result
-// equals the pseudoinverse to ~1e-15 wherever σ_min² ≥ 1e-5 mean(σ²), while a direction with σ = 0 gets
-// zero (as in the pseudoinverse) instead of a division by zero. Cost for 9 × 9: one 9³ product, one
-// 9³/3 factorisation, a few matrix-vector products — far cheaper than an SVD or a complete orthogonal
-// decomposition, and Eigen's SVD/COD `solve` allocate temporaries for dynamic sizes.
+// with a tiny relative damping δ = 1e-14 · mean(diag), so that the factorisation exists at singular
+// configurations, followed by iterative refinement with the residual of the original system (iterated
+// Tikhonov). Each refinement multiplies the error by ρ ≈ κ² ε + δ/σ_min² (κ the condition number); we
+// stop once the relative residual b − A y is below 1e-12 (wide A, which has an exact solution), once a
+// correction is below 1e-8 ‖y‖ (tall A, least squares: the error left is about its square), or after
+// three. Well-conditioned sub-Jacobians need no refinement, and up to κ ~ 1e6 the
+// result is the pseudoinverse's to that tolerance, while a direction with σ = 0 gets zero (as in the
+// pseudoinverse) instead of a division by zero; near such a direction the result is the damped one. Cost for 9 × 9: a 9³ product, a 9³/3
+// factorisation and a few matrix-vector products and triangular solves — cheaper than an SVD or a
+// complete orthogonal decomposition (whose `solve` also allocates temporaries for dynamic sizes), and
+// than forming P = A⁺ explicitly, which we measured slower for one to three right-hand sides.
 #pragma once
 
 #include <Eigen/Cholesky>
@@ -29,12 +33,10 @@ class MinimumNormSolver {
   void solve(const Eigen::Ref<const Eigen::VectorXd>& b, Eigen::Ref<Eigen::VectorXd> y);
 
  private:
-  void solveGram(Eigen::VectorXd& rhs_and_solution) const;
-
   bool wide_;  // rows ≤ cols: Gram matrix A Aᵀ (rows × rows); otherwise Aᵀ A (cols × cols)
   Eigen::MatrixXd a_, gram_;
   Eigen::LLT<Eigen::MatrixXd> cholesky_;
-  Eigen::VectorXd gram_vector_, correction_, residual_;
+  Eigen::VectorXd gram_vector_, residual_, correction_;
 };
 
 }  // namespace handarm::ik
