@@ -58,6 +58,31 @@ TEST(PlantServo, WithoutGravityCompensationThePumaSagsBeforeThePdCatchesIt) {
   EXPECT_GT(worst, 1e-3);  // what the compensation is for
 }
 
+// A prismatic joint: a 2 kg carriage lifted 0.3 m up a vertical rail, against gravity.
+TEST(PlantServo, APrismaticJointLiftsItsLoadAndHoldsIt) {
+  model::ModelBuilder builder("lift", "lift.urdf");
+  model::Frame base;
+  base.name = "base";
+  builder.addFrame(base);
+  model::Frame carriage;
+  carriage.name = "carriage";
+  carriage.parent = 0;
+  carriage.joint_name = "rail";
+  carriage.joint_type = model::JointType::kPrismatic;
+  carriage.has_inertial = true;
+  carriage.inertial.mass = 2.0;
+  carriage.inertial.inertia = Eigen::Matrix3d::Identity() * 0.01;
+  builder.addFrame(carriage, model::JointLimits{0.0, 0.5, 1.0, 100.0});
+  const Model model = builder.build();
+  PlantConfig config;
+  config.initial_q = Eigen::VectorXd::Constant(1, 0.1);
+  Plant plant(model, config);
+  const Command lift{Eigen::VectorXd::Constant(1, 0.4), {}};
+  for (int k = 0; k < 2000; ++k) plant.step(lift);
+  EXPECT_NEAR(plant.state().q[0], 0.4, 1e-6);
+  EXPECT_NEAR(plant.state().torque[0], 2.0 * 9.81, 1e-6);  // the servo carries the weight, in N
+}
+
 struct RobotCase {
   const char* file;
   double velocity_overshoot;  // peak |q̇| / velocity limit allowed
@@ -244,11 +269,12 @@ TEST(PlantWorld, StepDoesNotAllocate) {
   config.environment.planes.push_back({"floor", Eigen::Vector3d::UnitZ(), 0.27, {}});
   Plant plant(model, config);
   const Command command{config.initial_q, {}};
-  for (int k = 0; k < 200; ++k) plant.step(command);  // the block lands: contacts come and go
-  ASSERT_FALSE(plant.state().contacts.empty());
+  size_t most_contacts = 0;
   const std::size_t before = test::allocationCount();
-  for (int k = 0; k < 1000; ++k) plant.step(command);
-  EXPECT_EQ(test::allocationCount() - before, 0u);
+  for (int k = 0; k < 1000; ++k) most_contacts = std::max(most_contacts, plant.step(command).contacts.size());
+  const std::size_t allocations = test::allocationCount() - before;
+  EXPECT_EQ(allocations, 0u);  // from the first step on, and when the block lands on the floor
+  EXPECT_GE(most_contacts, 4u);
 }
 
 // The first finger of the hand, turned towards the second (joint 1) and curled (joints 2, 3), runs

@@ -436,6 +436,8 @@ struct Plant::World {
   void build();
   void buildRobot();
   void buildEnvironment();
+  void placeAtStart();
+  void allocateStepMemory();
   int addGeom(dGeomID geom, const GeomInfo& info, dSpaceID space);
   void readJoints();
   void applyServos();
@@ -531,6 +533,8 @@ void Plant::World::build() {
   geoms.reserve(geom_count);
   buildRobot();
   buildEnvironment();
+  placeAtStart();
+  if (config.self_collision) excludeSelfCollisions();
 
   velocity_feedforward = Eigen::VectorXd::Zero(nq);
   gravity_torque = Eigen::VectorXd::Zero(nq);
@@ -544,7 +548,30 @@ void Plant::World::build() {
   state.objects.resize(config.environment.free_objects.size());
   const size_t first_free_object = object_names.size() - state.objects.size();  // they come last
   for (size_t o = 0; o < state.objects.size(); ++o) state.objects[o].name = object_names[first_free_object + o];
+  allocateStepMemory();
   readOutputs();
+}
+
+// ODE allocates its working memory in a step and its contact joints in the contact group's arena,
+// and keeps both. So take one step here, with room for max_contacts more contacts, and start again:
+// step() then never allocates.
+void Plant::World::allocateStepMemory() {
+  const double rows = 6.0 * (bodies.size() + object_bodies.size()) + 3.0 * config.max_contacts;
+  dWorldStepReserveInfo reserve{sizeof(dWorldStepReserveInfo), 1.2f,
+                                static_cast<unsigned>(std::min(3 * 8 * rows * rows, 256e6))};
+  dWorldSetStepMemoryReservationPolicy(world, &reserve);
+  dContact blank{};
+  for (int c = 0; c < config.max_contacts; ++c) dJointCreateContact(world, contact_group, &blank);
+  dJointGroupEmpty(contact_group);
+  applyServos();
+  collide();
+  dWorldStep(world, h);
+  placeAtStart();
+  state.contacts.clear();
+  state.dropped_contacts = 0;
+  for (SensorReading& reading : state.sensors) reading.contact = false;
+  std::fill(motor_feedback.begin(), motor_feedback.end(), dJointFeedback{});
+  std::fill(sensor_feedback.begin(), sensor_feedback.end(), dJointFeedback{});
 }
 
 int Plant::World::addGeom(dGeomID geom, const GeomInfo& info, dSpaceID space) {
@@ -582,7 +609,6 @@ void Plant::World::buildRobot() {
     Servo& servo = servos[i];
     servo.prismatic = link.joint_type == JointType::kPrismatic;
     servo.reference = reference[i];
-    servo.relative = initial_q[i] - reference[i];
     const model::JointLimits& limits = model.limits(i);
     const double lower = limits.lower - reference[i];
     const double upper = limits.upper - reference[i];
@@ -663,12 +689,16 @@ void Plant::World::buildRobot() {
     }
   }
 
-  // Now move the robot to where it starts.
+}
+
+// The robot at rest at initial_q and every free object at rest where the config puts it.
+void Plant::World::placeAtStart() {
   model::forwardKinematics(model, data, initial_q);
   for (size_t b = 0; b < layout.bodies.size(); ++b) {
     placeBody(bodies[b], data.oMf[layout.bodies[b].link] * Eigen::Translation3d(layout.bodies[b].com));
   }
-  if (config.self_collision) excludeSelfCollisions();
+  for (size_t o = 0; o < object_bodies.size(); ++o) placeBody(object_bodies[o], config.environment.free_objects[o].pose);
+  for (int i = 0; i < model.nq(); ++i) servos[i].relative = initial_q[i] - servos[i].reference;
 }
 
 // Links joined by a joint overlap at the joint, and links that touch where the robot starts (a
@@ -736,7 +766,6 @@ void Plant::World::buildEnvironment() {
       geom = dCreateCylinder(nullptr, free_object.radius, free_object.length);
     }
     dBodySetMass(body, &mass);
-    placeBody(body, free_object.pose);
     dGeomSetBody(geom, body);
     object_bodies.push_back(body);
     addGeom(geom, GeomInfo{ContactSide{-1, object++}, &free_object.material, -1, false}, environment_space);

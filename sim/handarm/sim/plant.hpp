@@ -121,7 +121,7 @@ struct PlantConfig {
 
   // Empty: defaults from the model (servo.hpp, defaultServoGains) with `servo_bandwidth`.
   ServoGains gains;
-  double servo_bandwidth = 0.0;  // rad/s; 0: kDefaultServoBandwidth, lowered to fit the substep
+  double servo_bandwidth = 0.0;  // rad/s; 0: kDefaultServoBandwidth; at most 0.5 / substep
   bool gravity_compensation = true;  // feed-forward of the model's gravity torques
 
   // Within the joint limits. Empty: every joint at 0, or at the nearest limit when 0 lies outside
@@ -130,14 +130,16 @@ struct PlantConfig {
 
   std::vector<SensorConfig> sensors;
   Environment environment;
-  // Links joined by a joint, and links touching each other at initial_q, never collide.
+  // Robot links collide with each other, except links joined by a joint and links that touch (or
+  // nearly) at initial_q. Off: the robot collides only with the environment.
   bool self_collision = false;
 
   // With no fresh command for this long the servos hold the last set-point without feed-forward
   // and State::watchdog_hold is raised; 0 disables the watchdog.
   double watchdog_timeout = 0.1;  // s
   std::uint64_t noise_seed = 0;
-  int max_contacts = 64;  // contact points kept per substep; more are dropped and counted
+  int max_contacts = 64;  // contact points kept per substep (memory for them is reserved); more are
+                          // dropped and counted; a pair of geometries gives at most 4
 };
 
 // The set-point of every joint and an optional velocity feed-forward (empty: zero).

@@ -7,7 +7,9 @@
 // which is the PD law kp (q_set - q) + kd (v_ff - q̇') + g(q) while neither the velocity limit v_max
 // nor the effort limit e_max binds. The damping acts on the velocity q̇' at the end of the substep
 // (ODE's joint motor with CFM = 1 / kd), so the servo is stable whenever (ω h)² < 4 + 4 ζ ω h,
-// ω² = kp / M, ζ = kd / (2 sqrt(kp M)), M the inertia the joint moves.
+// ω² = kp / M, ζ = kd / (2 sqrt(kp M)), M the inertia the joint moves; and in contact ODE solves it
+// with the contact, so that at rest the joint applies exactly kp (q_set - q) + g(q). A joint at its
+// velocity limit is held to v_ref by a rigid motor (CFM = 0), braking with up to e_max.
 #pragma once
 
 #include <Eigen/Core>
