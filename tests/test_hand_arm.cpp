@@ -323,6 +323,11 @@ TEST(HandArmController, FifteenDofControlStepDoesNotAllocate) {
   }
   EXPECT_EQ(test::allocationCount() - before, 0u);
   EXPECT_TRUE(qdot.allFinite());
+  target.pose.translation().x() = std::nan("");
+  EXPECT_THROW(controller.step(0.0, q, target, qdot), std::invalid_argument);
+  q[3] = std::nan("");
+  target = Target{};
+  EXPECT_THROW(controller.step(0.0, q, target, qdot), model::ModelError);  // kNotFinite
   std::nth_element(times_ns.begin(), times_ns.begin() + 10000, times_ns.end());
   std::printf("[ timing ] 15-DOF control step median %.2f us (this build, not a benchmark)\n", times_ns[10000] / 1000);
 }

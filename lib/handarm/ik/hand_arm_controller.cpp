@@ -46,6 +46,9 @@ void HandArmController::reset() {
 
 void HandArmController::step(double time, const Eigen::Ref<const Eigen::VectorXd>& q, const Target& target,
                              Eigen::Ref<Eigen::VectorXd> qdot) {
+  if (!target.pose.matrix().allFinite() || !target.distances.allFinite() || !target.velocity.allFinite()) {
+    throw std::invalid_argument("hand-arm controller: the target (pose, distances or velocity) is not finite");
+  }
   q_ = q;  // (checked by forwardKinematics: size and finiteness)
   model::forwardKinematics(model_, data_, q_);
   task_.evaluate(data_, target, raw_error_, jacobian_);  // e (eq. 5) and J_S (eq. 12)

@@ -13,10 +13,12 @@
 // pseudoinverse) instead of a division by zero; near such a direction the result is the damped one. Cost for 9 × 9: a 9³ product, a 9³/3
 // factorisation and a few matrix-vector products and triangular solves — cheaper than an SVD or a
 // complete orthogonal decomposition (whose `solve` also allocates temporaries for dynamic sizes), and
-// than forming P = A⁺ explicitly, which we measured slower for one to three right-hand sides.
+// than forming P = A⁺ explicitly, which we measured slower for one to three right-hand sides. The
+// Cholesky factorisation and its triangular solves are plain loops: at these sizes Eigen's LLT goes
+// through blocked triangular kernels whose overhead exceeded the arithmetic (a quarter of a 15-DOF
+// control step, measured with perf).
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 namespace handarm::ik {
@@ -33,9 +35,13 @@ class MinimumNormSolver {
   void solve(const Eigen::Ref<const Eigen::VectorXd>& b, Eigen::Ref<Eigen::VectorXd> y);
 
  private:
+  // v ← (L Lᵀ)⁻¹ v with the factor of the last compute().
+  void solveGram(Eigen::VectorXd& v) const;
+
   bool wide_;  // rows ≤ cols: Gram matrix A Aᵀ (rows × rows); otherwise Aᵀ A (cols × cols)
-  Eigen::MatrixXd a_, gram_;
-  Eigen::LLT<Eigen::MatrixXd> cholesky_;
+  Eigen::MatrixXd a_;
+  Eigen::MatrixXd gram_;  // the damped Gram matrix, overwritten by its Cholesky factor L (lower triangle)
+  Eigen::VectorXd inverse_diagonal_;  // 1 / L(i, i)
   Eigen::VectorXd gram_vector_, residual_, correction_;
 };
 
