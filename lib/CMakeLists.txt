@@ -32,9 +32,11 @@ target_compile_options(handarm_ik PRIVATE ${HANDARM_WARNINGS})
 
 # config: YAML -> validated structs (robot description with joint groups), errors with file:line:col.
 add_library(handarm_config
-  handarm/config/robot_config.cpp)
+  handarm/config/robot_config.cpp
+  handarm/config/scenario.cpp
+  handarm/config/yaml_reader.cpp)
 target_include_directories(handarm_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(handarm_config PUBLIC handarm_model PRIVATE yaml-cpp)
+target_link_libraries(handarm_config PUBLIC handarm_model handarm_ik handarm_sim PRIVATE yaml-cpp)
 target_compile_options(handarm_config PRIVATE ${HANDARM_WARNINGS})
 
 # transport: the LCM adapter (typed publish/subscribe on a run's channels, tick barrier). The only

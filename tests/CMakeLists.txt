@@ -33,6 +33,8 @@ handarm_add_test(test_model_errors test_model_errors.cpp LIBS handarm_config)
 handarm_add_test(test_kin_cli test_kin_cli.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_kin_cli handarm-kin)
 handarm_add_test(test_solvers test_solvers.cpp LIBS handarm_ik)
+handarm_add_test(test_scenario test_scenario.cpp LIBS handarm_config)
+target_compile_definitions(test_scenario PRIVATE HANDARM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # The robot files: each passes urdfdom's check_urdf, and they are what tools/gen_robots.py generates
 # (whose own checks compare them with MODELS.md's tables).

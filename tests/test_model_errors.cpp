@@ -167,7 +167,7 @@ void expectConfigError(const std::string& yaml_text, const std::string& expected
 
 TEST(RobotDescription, ErrorsNameFileLineColumnAndKey) {
   expectConfigError("urdf: two.urdf\ncolour: red\n", ":2:1: colour: unknown key (expected urdf, groups)");
-  expectConfigError("groups: {}\n", ":1:1: urdf: missing: the robot's URDF file");
+  expectConfigError("groups: {}\n", ":1:1: (top level): missing key 'urdf'");
   expectConfigError("urdf: two.urdf\ngroups:\n  arm: {from: base, too: arm}\n",
                     ":3:21: groups.arm.too: unknown key (expected from, to)");
   expectConfigError("urdf: two.urdf\ngroups:\n  arm: 3\n",

@@ -1,0 +1,299 @@
+#include "handarm/config/scenario.hpp"
+
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+
+#include "handarm/config/yaml_reader.hpp"
+
+namespace handarm::config {
+namespace {
+
+std::string resolve(const YamlNode& node, const std::string& relative) {
+  const std::filesystem::path path(relative);
+  if (path.is_absolute()) return path.string();
+  return (std::filesystem::path(node.file()).parent_path() / path).lexically_normal().string();
+}
+
+TaskConfig readTask(const YamlNode& node) {
+  node.allowOnly({"type", "frame", "point", "weights"});
+  TaskConfig task;
+  task.kind = node.required("type").choice({"position", "pose"}) == "pose" ? TaskKind::kPose : TaskKind::kPosition;
+  task.frame = node.required("frame").string();
+  task.point = node.vector3("point", Eigen::Vector3d::Zero());
+  if (const auto weights = node.optional("weights")) {
+    task.weights = weights->vector(task.kind == TaskKind::kPose ? 6 : 3, 0.0, 1e12);
+  }
+  return task;
+}
+
+TrajectoryConfig readTrajectory(const YamlNode& node) {
+  node.allowOnly({"start_time", "duration", "displacement", "rotation"});
+  TrajectoryConfig trajectory;
+  trajectory.start_time = node.number("start_time", 0.0, 0.0, 1e6);
+  trajectory.duration = node.number("duration", 0.0, 0.0, 1e6);
+  trajectory.displacement = node.vector3("displacement", Eigen::Vector3d::Zero());
+  trajectory.rotation = node.vector3("rotation", Eigen::Vector3d::Zero());
+  if (trajectory.rotation.norm() >= M_PI) node.required("rotation").fail("a rotation of π or more is ambiguous");
+  return trajectory;
+}
+
+ForceConfig readForce(const YamlNode& node) {
+  node.allowOnly({"sensor", "desired", "start_time", "ramp_time", "law", "compliance"});
+  ForceConfig force;
+  force.enabled = true;
+  force.sensor = node.required("sensor").string();
+  force.desired = node.required("desired").vector3();
+  force.start_time = node.number("start_time", 0.0, 0.0, 1e6);
+  force.ramp_time = node.number("ramp_time", 0.0, 0.0, 1e6);
+  force.loop.law = node.string("law", "integral") == "integral" ? ik::ForceLoopOptions::Law::kIntegral
+                                                                 : ik::ForceLoopOptions::Law::kProportional;
+  if (const auto law = node.optional("law")) law->choice({"integral", "proportional"});
+  force.loop.compliance = node.required("compliance").vector(3, 0.0, 1e3);
+  return force;
+}
+
+ik::Behaviour readBehaviour(const YamlNode& node) {
+  const std::string name = node.choice({"free", "hand_only", "arm_only", "hand_first_then_arm"});
+  if (name == "free") return ik::Behaviour::kFree;
+  if (name == "hand_only") return ik::Behaviour::kHandOnly;
+  if (name == "arm_only") return ik::Behaviour::kArmOnly;
+  return ik::Behaviour::kHandFirstThenArm;
+}
+
+void readSchedule(const YamlNode& node, ik::GainScheduleOptions& schedule) {
+  node.allowOnly({"behaviour", "threshold_fraction", "threshold_lower", "threshold_upper", "max_error", "mu", "nu",
+                  "beta", "gamma", "latch", "release", "release_band"});
+  if (const auto behaviour = node.optional("behaviour")) schedule.behaviour = readBehaviour(*behaviour);
+  schedule.threshold_fraction = node.number("threshold_fraction", schedule.threshold_fraction, 1e-6, 1.0);
+  if (const auto lower = node.optional("threshold_lower")) schedule.threshold_lower = lower->vector();
+  if (const auto upper = node.optional("threshold_upper")) schedule.threshold_upper = upper->vector();
+  schedule.max_error = node.positive("max_error", schedule.max_error);
+  schedule.mu = node.number("mu", schedule.mu, 0.0, 1e6);
+  schedule.nu = node.number("nu", schedule.nu, 0.0, 1e6);
+  schedule.beta = node.number("beta", schedule.beta, 0.0, 1.0);
+  schedule.gamma = node.number("gamma", schedule.gamma, 0.0, 1.0);
+  schedule.latch = node.boolean("latch", schedule.latch);
+  schedule.release = node.boolean("release", schedule.release);
+  schedule.release_band = node.positive("release_band", schedule.release_band);
+}
+
+ControllerConfig readController(const YamlNode& node) {
+  node.allowOnly({"scheme", "period", "arm_group", "hand_group", "gain", "lambda", "feed_forward", "restoring_gain",
+                  "hand_reference", "limit_velocity", "schedule", "solver"});
+  ControllerConfig controller;
+  controller.scheme =
+      node.string("scheme", "hand_arm") == "solver" ? ControlScheme::kSolver : ControlScheme::kHandArm;
+  if (const auto scheme = node.optional("scheme")) scheme->choice({"hand_arm", "solver"});
+  controller.period = node.number("period", controller.period, 1e-5, 10.0);
+  controller.arm_group = node.string("arm_group", controller.arm_group);
+  controller.hand_group = node.string("hand_group", controller.hand_group);
+  ik::JacobianTransposeOptions& jt = controller.hand_arm.jacobian_transpose;
+  if (const auto gain = node.optional("gain")) {
+    const std::string name = gain->choice({"adaptive", "fixed", "optimal"});
+    jt.gain = name == "fixed"     ? ik::JacobianTransposeOptions::Gain::kFixed
+              : name == "optimal" ? ik::JacobianTransposeOptions::Gain::kOptimalScale
+                                  : ik::JacobianTransposeOptions::Gain::kAdaptive;
+  }
+  jt.lambda = node.positive("lambda", jt.lambda);
+  jt.feed_forward = node.boolean("feed_forward", jt.feed_forward);
+  ik::HandArmOptions& redundancy = controller.hand_arm.redundancy;
+  if (const auto gain = node.optional("restoring_gain")) {
+    redundancy.restoring_gain = gain->isSequence() ? gain->vector(-1, 0.0, 1e6) : Eigen::VectorXd::Constant(1, gain->number(0.0, 1e6));
+  }
+  if (const auto reference = node.optional("hand_reference")) redundancy.hand_reference = reference->vector();
+  redundancy.limit_velocity = node.boolean("limit_velocity", true);
+  if (const auto schedule = node.optional("schedule")) readSchedule(*schedule, controller.hand_arm.schedule);
+  if (const auto solver = node.optional("solver")) {
+    controller.solver = solver->string();
+    bool known = false;
+    for (const std::string& name : ik::solverNames()) known = known || name == controller.solver;
+    if (!known) {
+      std::string list;
+      for (const std::string& name : ik::solverNames()) list += (list.empty() ? "" : ", ") + name;
+      solver->fail("unknown solver '" + controller.solver + "' (solvers: " + list + ")");
+    }
+  }
+  controller.hand_arm.period = controller.period;
+  return controller;
+}
+
+sim::ContactMaterial readMaterial(const YamlNode& node) {
+  sim::ContactMaterial material;
+  material.stiffness = node.positive("stiffness", material.stiffness);
+  material.damping = node.positive("damping", material.damping);
+  material.friction = node.number("friction", material.friction, 0.0, 1e3);
+  return material;
+}
+
+sim::Environment readEnvironment(const YamlNode& node) {
+  node.allowOnly({"planes", "boxes", "spheres"});
+  sim::Environment environment;
+  if (const auto planes = node.optional("planes")) {
+    for (const YamlNode& item : planes->items()) {
+      item.allowOnly({"name", "normal", "offset", "stiffness", "damping", "friction"});
+      sim::PlaneObject plane;
+      plane.name = item.required("name").string();
+      plane.normal = item.required("normal").vector3();
+      if (std::abs(plane.normal.norm() - 1.0) > 1e-9) item.required("normal").fail("the normal must be a unit vector");
+      plane.offset = item.required("offset").number();
+      plane.material = readMaterial(item);
+      environment.planes.push_back(plane);
+    }
+  }
+  if (const auto boxes = node.optional("boxes")) {
+    for (const YamlNode& item : boxes->items()) {
+      item.allowOnly({"name", "position", "size", "stiffness", "damping", "friction"});
+      sim::BoxObject box;
+      box.name = item.required("name").string();
+      box.pose.translation() = item.required("position").vector3();
+      box.size = item.required("size").vector(3, 1e-9, 1e3);
+      box.material = readMaterial(item);
+      environment.boxes.push_back(box);
+    }
+  }
+  if (const auto spheres = node.optional("spheres")) {
+    for (const YamlNode& item : spheres->items()) {
+      item.allowOnly({"name", "center", "radius", "stiffness", "damping", "friction"});
+      sim::SphereObject sphere;
+      sphere.name = item.required("name").string();
+      sphere.center = item.required("center").vector3();
+      sphere.radius = item.required("radius").positive();
+      sphere.material = readMaterial(item);
+      environment.spheres.push_back(sphere);
+    }
+  }
+  return environment;
+}
+
+// The plant's physics step, before it is folded into the control period.
+double readPlant(const YamlNode& node, sim::PlantConfig& plant) {
+  node.allowOnly({"dt", "gravity", "servo_bandwidth", "gravity_compensation", "self_collision", "watchdog_timeout",
+                  "noise_seed", "sensors", "environment"});
+  const double dt = node.number("dt", 1e-3, 1e-6, 1.0);
+  plant.gravity = node.vector3("gravity", plant.gravity);
+  plant.servo_bandwidth = node.number("servo_bandwidth", 0.0, 0.0, 1e5);
+  plant.gravity_compensation = node.boolean("gravity_compensation", plant.gravity_compensation);
+  plant.self_collision = node.boolean("self_collision", plant.self_collision);
+  plant.watchdog_timeout = node.number("watchdog_timeout", plant.watchdog_timeout, 0.0, 1e3);
+  plant.noise_seed = static_cast<std::uint64_t>(node.integer("noise_seed", 0, 0, 2147483647));
+  if (const auto sensors = node.optional("sensors")) {
+    for (const YamlNode& item : sensors->items()) {
+      item.allowOnly({"link", "force_noise", "torque_noise"});
+      sim::SensorConfig sensor;
+      sensor.link = item.required("link").string();
+      sensor.force_noise = item.number("force_noise", 0.0, 0.0, 1e3);
+      sensor.torque_noise = item.number("torque_noise", 0.0, 0.0, 1e3);
+      plant.sensors.push_back(sensor);
+    }
+  }
+  if (const auto environment = node.optional("environment")) plant.environment = readEnvironment(*environment);
+  return dt;
+}
+
+RunConfig readRun(const YamlNode& node, const std::string& name) {
+  node.allowOnly({"clock", "duration", "output", "lcm_url", "lcmlog", "reply_timeout", "heartbeat_timeout"});
+  RunConfig run;
+  run.clock = node.string("clock", "lockstep") == "realtime" ? ClockMode::kRealTime : ClockMode::kLockstep;
+  if (const auto clock = node.optional("clock")) clock->choice({"lockstep", "realtime"});
+  run.duration = node.required("duration").number(1e-6, 1e6);
+  run.output = node.string("output", "out/" + name);
+  run.lcm_url = node.string("lcm_url", "");
+  run.lcmlog = node.boolean("lcmlog", run.lcmlog);
+  run.reply_timeout = node.number("reply_timeout", run.reply_timeout, 1e-3, 60.0);
+  run.heartbeat_timeout = node.number("heartbeat_timeout", run.heartbeat_timeout, 0.1, 600.0);
+  return run;
+}
+
+// What only the robot model can check: frames, groups, sizes, limits.
+void checkAgainstModel(const YamlNode& root, const model::Model& model, const Scenario& scenario) {
+  const YamlNode task = root.required("task");
+  if (!model.hasFrame(scenario.task.frame)) {
+    task.required("frame").fail("unknown frame '" + scenario.task.frame + "' in " + scenario.robot);
+  }
+  const YamlNode initial = root.required("initial_q");
+  if (scenario.plant.initial_q.size() != model.nq()) {
+    initial.fail("expected " + std::to_string(model.nq()) + " joint values (the robot's joints), got " +
+                 std::to_string(scenario.plant.initial_q.size()));
+  }
+  for (int i = 0; i < model.nq(); ++i) {
+    const double q = scenario.plant.initial_q[i];
+    if (q < model.limits(i).lower || q > model.limits(i).upper) {
+      initial.fail("joint '" + model.jointName(i) + "' starts at " + std::to_string(q) + ", outside its limits [" +
+                   std::to_string(model.limits(i).lower) + ", " + std::to_string(model.limits(i).upper) + "]");
+    }
+  }
+  const auto controller = root.optional("controller");
+  if (scenario.controller.scheme == ControlScheme::kHandArm) {
+    for (const std::string* group : {&scenario.controller.arm_group, &scenario.controller.hand_group}) {
+      if (!model.hasGroup(*group)) {
+        const std::string key = group == &scenario.controller.arm_group ? "arm_group" : "hand_group";
+        (controller && controller->has(key) ? controller->required(key) : root).fail(
+            "unknown joint group '" + *group + "' in " + scenario.robot + " (a robot description .yaml defines groups)");
+      }
+    }
+  }
+  for (size_t i = 0; i < scenario.plant.sensors.size(); ++i) {
+    if (!model.hasFrame(scenario.plant.sensors[i].link)) {
+      root.required("plant").required("sensors").items()[i].required("link").fail(
+          "unknown link '" + scenario.plant.sensors[i].link + "' in " + scenario.robot);
+    }
+  }
+  if (scenario.force.enabled) {
+    bool sensed = false;
+    for (const sim::SensorConfig& sensor : scenario.plant.sensors) sensed = sensed || sensor.link == scenario.force.sensor;
+    if (!sensed) {
+      root.required("force").required("sensor").fail("'" + scenario.force.sensor +
+                                                     "' carries no sensor (list it under plant.sensors)");
+    }
+  }
+}
+
+}  // namespace
+
+long long Scenario::ticks() const { return std::llround(run.duration / controller.period); }
+
+Scenario loadScenario(const std::string& path) {
+  const YamlNode root = YamlNode::loadFile(path);
+  root.allowOnly({"name", "robot", "initial_q", "task", "trajectory", "force", "controller", "plant", "run"});
+  Scenario scenario;
+  scenario.source = path;
+  scenario.name = root.string("name", std::filesystem::path(path).stem().string());
+  for (const char c : scenario.name) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-') {
+      root.required("name").fail("'" + scenario.name + "' may hold only letters, digits, '_' and '-'");
+    }
+  }
+  const YamlNode robot = root.required("robot");
+  scenario.robot = resolve(robot, robot.string());
+  scenario.plant.initial_q = root.required("initial_q").vector();
+  scenario.task = readTask(root.required("task"));
+  if (const auto trajectory = root.optional("trajectory")) scenario.trajectory = readTrajectory(*trajectory);
+  if (const auto force = root.optional("force")) scenario.force = readForce(*force);
+  if (const auto controller = root.optional("controller")) scenario.controller = readController(*controller);
+  double physics_dt = 1e-3;
+  if (const auto plant = root.optional("plant")) physics_dt = readPlant(*plant, scenario.plant);
+  const double steps = scenario.controller.period / physics_dt;
+  if (std::abs(steps - std::round(steps)) > 1e-9 * steps || std::round(steps) < 1) {
+    (root.has("plant") ? root.required("plant") : root)
+        .fail("the control period " + std::to_string(scenario.controller.period) + " s is not a whole number of plant steps of " +
+              std::to_string(physics_dt) + " s");
+  }
+  scenario.plant.dt = scenario.controller.period;
+  scenario.plant.substeps = static_cast<int>(std::round(steps));
+  scenario.force.loop.period = scenario.controller.period;
+  scenario.run = readRun(root.required("run"), scenario.name);
+  model::Model model = [&] {
+    try {
+      return loadRobotOrUrdf(scenario.robot);
+    } catch (const ConfigError& e) {
+      robot.fail(e.what());
+    } catch (const model::ModelError& e) {
+      robot.fail(e.what());
+    }
+  }();
+  checkAgainstModel(root, model, scenario);
+  return scenario;
+}
+
+}  // namespace handarm::config

@@ -1,0 +1,92 @@
+// A run's YAML file -> a validated Scenario: the robot, the task and its trajectory, the force profile,
+// the controller (the memo's hand-arm scheme or any solver), the ODE plant and the runtime. Every key is
+// known, every value in range, every frame and group exists in the robot; errors name
+// "FILE:LINE:COL: key.path: what". configs/*.yaml are the examples; README.md documents the format.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "handarm/config/robot_config.hpp"
+#include "handarm/ik/hand_arm_controller.hpp"
+#include "handarm/ik/force_loop.hpp"
+#include "handarm/ik/solver_factory.hpp"
+#include "handarm/sim/plant.hpp"
+
+namespace handarm::config {
+
+enum class TaskKind { kPosition, kPose };
+enum class ControlScheme {
+  kHandArm,  // the memo's modified Jacobian transpose (Fig. 3) with the gain schedule
+  kSolver,   // any solver of the library, one step per tick
+};
+enum class ClockMode { kLockstep, kRealTime };
+
+struct TaskConfig {
+  TaskKind kind = TaskKind::kPosition;
+  std::string frame;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  Eigen::VectorXd weights;  // K_E; empty: ones
+};
+
+// x_d(t): held at the start pose until `start_time`, then a straight line (with the quintic time law)
+// by `displacement` (and a rotation `rotation`, axis · angle, base frame) over `duration`, then held.
+struct TrajectoryConfig {
+  double start_time = 0.0;  // s
+  double duration = 0.0;    // s; 0: hold the start pose
+  Eigen::Vector3d displacement = Eigen::Vector3d::Zero();  // m
+  Eigen::Vector3d rotation = Eigen::Vector3d::Zero();      // rad
+};
+
+// F_d(t) and the force loop of Fig. 4, measured by the plant's sensor on `sensor`.
+struct ForceConfig {
+  bool enabled = false;
+  std::string sensor;  // a link with a force sensor
+  Eigen::Vector3d desired = Eigen::Vector3d::Zero();  // N, force on the robot (MODELS.md §4 sign)
+  double start_time = 0.0;
+  double ramp_time = 0.0;  // F_d rises linearly from 0 over this time
+  ik::ForceLoopOptions loop;
+};
+
+struct ControllerConfig {
+  ControlScheme scheme = ControlScheme::kHandArm;
+  double period = 0.005;  // s, the control period T (a multiple of the plant's dt)
+  std::string arm_group = "arm";
+  std::string hand_group = "finger";
+  ik::HandArmControllerOptions hand_arm;
+  std::string solver = "dls";
+  ik::SolverSettings solver_settings;
+};
+
+struct RunConfig {
+  ClockMode clock = ClockMode::kLockstep;
+  double duration = 1.0;  // s of simulated time
+  std::string output;     // the output folder (relative to the working directory)
+  std::string lcm_url;    // empty: udpm://239.255.76.67:<a free port>?ttl=0
+  bool lcmlog = false;    // also write an .lcmlog of every message
+  double reply_timeout = 0.5;      // s (wall): a lockstep reply not in by then is re-requested
+  double heartbeat_timeout = 2.0;  // s (wall): a process silent that long has stalled
+};
+
+struct Scenario {
+  std::string source;  // the YAML file
+  std::string name;
+  std::string robot;   // the robot description (.yaml) or URDF, resolved
+  TaskConfig task;
+  TrajectoryConfig trajectory;
+  ForceConfig force;
+  ControllerConfig controller;
+  // One tick is one control period: plant.dt is the period and plant.substeps the ODE steps in it.
+  // plant.initial_q is the robot's start.
+  sim::PlantConfig plant;
+  RunConfig run;
+
+  long long ticks() const;  // run.duration / controller.period
+};
+
+// Loads and validates everything, including against the robot model (frames, groups, sizes).
+Scenario loadScenario(const std::string& path);
+
+}  // namespace handarm::config

@@ -1,0 +1,205 @@
+#include "handarm/config/yaml_reader.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+namespace handarm::config {
+namespace {
+
+std::string location(const std::string& file, const YAML::Mark& mark) {
+  if (mark.line < 0) return file;
+  return file + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+}
+
+std::string describe(double value) {
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
+
+}  // namespace
+
+YamlNode::YamlNode(std::string file, YAML::Node node, std::string path)
+    : file_(std::move(file)), node_(std::move(node)), path_(std::move(path)) {}
+
+YamlNode YamlNode::loadFile(const std::string& file) {
+  std::error_code error;
+  const auto size = std::filesystem::file_size(file, error);
+  if (!error && size > kMaxFileSize) {
+    throw ConfigError(file + ": the file holds " + std::to_string(size) + " bytes, more than a config may (" +
+                      std::to_string(kMaxFileSize) + ")");
+  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ConfigError(file + ": cannot open the file");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (size_t i = 0; i < text.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c < 0x20 && c != '\n' && c != '\r' && c != '\t') {
+      char byte[8];
+      std::snprintf(byte, sizeof byte, "0x%02x", c);
+      throw ConfigError(file + ": not a text file (byte " + byte + " at offset " + std::to_string(i) + ")");
+    }
+  }
+  try {
+    YAML::Node root = YAML::Load(text);
+    if (!root.IsMap()) {
+      const std::string where = root.Mark().line < 0 ? file + ":1:1" : location(file, root.Mark());  // an empty file
+      throw ConfigError(where + ": (top level): expected a map of sections");
+    }
+    return YamlNode(file, root, "");
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(location(file, e.mark) + ": " + e.msg);
+  }
+}
+
+void YamlNode::fail(const std::string& what) const {
+  throw ConfigError(location(file_, node_.Mark()) + ": " + (path_.empty() ? "(top level)" : path_) + ": " + what);
+}
+
+bool YamlNode::has(const std::string& key) const { return node_.IsMap() && node_[key]; }
+
+YamlNode YamlNode::required(const std::string& key) const {
+  if (!node_.IsMap()) fail("expected a map");
+  const YAML::Node child = node_[key];
+  if (!child) fail("missing key '" + key + "'");
+  return YamlNode(file_, child, path_.empty() ? key : path_ + "." + key);
+}
+
+std::optional<YamlNode> YamlNode::optional(const std::string& key) const {
+  if (!has(key)) return std::nullopt;
+  return required(key);
+}
+
+void YamlNode::allowOnly(std::initializer_list<const char*> known) const {
+  if (!node_.IsMap()) fail("expected a map");
+  for (const auto& entry : node_) {
+    const std::string key = entry.first.Scalar();
+    bool found = false;
+    for (const char* k : known) found = found || key == k;
+    if (!found) {
+      std::string list;
+      for (const char* k : known) list += (list.empty() ? "" : ", ") + std::string(k);
+      YamlNode(file_, entry.first, path_.empty() ? key : path_ + "." + key).fail("unknown key (expected " + list + ")");
+    }
+  }
+}
+
+std::vector<YamlNode> YamlNode::items() const {
+  if (!node_.IsSequence()) fail("expected a list");
+  std::vector<YamlNode> out;
+  for (size_t i = 0; i < node_.size(); ++i) out.emplace_back(file_, node_[i], path_ + "[" + std::to_string(i) + "]");
+  return out;
+}
+
+std::vector<std::pair<std::string, YamlNode>> YamlNode::entries() const {
+  if (!node_.IsMap()) fail("expected a map");
+  std::vector<std::pair<std::string, YamlNode>> out;
+  for (const auto& entry : node_) {
+    const std::string key = entry.first.Scalar();
+    out.emplace_back(key, YamlNode(file_, entry.second, path_.empty() ? key : path_ + "." + key));
+  }
+  return out;
+}
+
+double YamlNode::number(double min, double max) const {
+  if (!node_.IsScalar()) fail("expected a number");
+  const std::string& text = node_.Scalar();
+  char* end = nullptr;
+  errno = 0;
+  const double value = std::strtod(text.c_str(), &end);
+  const bool yaml_special = text == ".nan" || text == ".NaN" || text == ".NAN" || text.find(".inf") != std::string::npos ||
+                            text.find(".Inf") != std::string::npos || text.find(".INF") != std::string::npos;
+  if (yaml_special) fail("'" + text + "' is not a finite number");
+  if (text.empty() || *end != '\0' || errno == ERANGE) fail("'" + text + "' is not a number");
+  if (!std::isfinite(value)) fail("'" + text + "' is not a finite number");
+  if (value < min || value > max) {
+    fail(describe(value) + " is out of range [" + describe(min) + ", " + describe(max) + "]");
+  }
+  return value;
+}
+
+double YamlNode::positive() const {
+  const double value = number();
+  if (!(value > 0)) fail(describe(value) + " must be positive");
+  return value;
+}
+
+int YamlNode::integer(int min, int max) const {
+  const double value = number(min, max);
+  if (value != std::floor(value)) fail(describe(value) + " is not a whole number");
+  return static_cast<int>(value);
+}
+
+bool YamlNode::boolean() const {
+  if (node_.IsScalar()) {
+    const std::string& text = node_.Scalar();
+    if (text == "true") return true;
+    if (text == "false") return false;
+  }
+  fail("expected true or false");
+}
+
+std::string YamlNode::string() const {
+  if (!node_.IsScalar() || node_.Scalar().empty()) fail("expected a non-empty string");
+  return node_.Scalar();
+}
+
+std::string YamlNode::choice(std::initializer_list<const char*> options) const {
+  const std::string value = string();
+  std::string list;
+  for (const char* option : options) {
+    if (value == option) return value;
+    list += (list.empty() ? "" : ", ") + std::string(option);
+  }
+  fail("'" + value + "' is not one of " + list);
+}
+
+Eigen::VectorXd YamlNode::vector(int size, double min, double max) const {
+  const std::vector<YamlNode> values = items();
+  if (size >= 0 && static_cast<int>(values.size()) != size) {
+    fail("expected " + std::to_string(size) + " numbers, got " + std::to_string(values.size()));
+  }
+  Eigen::VectorXd out(static_cast<Eigen::Index>(values.size()));
+  for (size_t i = 0; i < values.size(); ++i) out[static_cast<Eigen::Index>(i)] = values[i].number(min, max);
+  return out;
+}
+
+Eigen::Vector3d YamlNode::vector3() const { return vector(3); }
+
+double YamlNode::number(const std::string& key, double fallback, double min, double max) const {
+  const auto child = optional(key);
+  return child ? child->number(min, max) : fallback;
+}
+
+double YamlNode::positive(const std::string& key, double fallback) const {
+  const auto child = optional(key);
+  return child ? child->positive() : fallback;
+}
+
+bool YamlNode::boolean(const std::string& key, bool fallback) const {
+  const auto child = optional(key);
+  return child ? child->boolean() : fallback;
+}
+
+std::string YamlNode::string(const std::string& key, const std::string& fallback) const {
+  const auto child = optional(key);
+  return child ? child->string() : fallback;
+}
+
+int YamlNode::integer(const std::string& key, int fallback, int min, int max) const {
+  const auto child = optional(key);
+  return child ? child->integer(min, max) : fallback;
+}
+
+Eigen::Vector3d YamlNode::vector3(const std::string& key, const Eigen::Vector3d& fallback) const {
+  const auto child = optional(key);
+  return child ? child->vector3() : fallback;
+}
+
+}  // namespace handarm::config

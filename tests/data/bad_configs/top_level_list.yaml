@@ -1,0 +1,3 @@
+# expect: (top level): expected a map of sections
+- name: planar
+- robot: x
