@@ -370,5 +370,46 @@ TEST(PlantWorld, AFreeBoxComesToRestOnTheFloorCarriedByItsContacts) {
   EXPECT_EQ(plant.objectNames(), (std::vector<std::string>{"floor", "box", "can"}));
 }
 
+TEST(PlantWorld, StaticBoxesAndSpheresCarryWhatFallsOnThem) {
+  const Model model = Model::fromUrdfFile(robotPath("planar4.urdf"));
+  PlantConfig config;
+  config.environment.boxes.push_back({"table", Eigen::Isometry3d(Eigen::Translation3d(0.5, 0.5, -0.6)),
+                                      Eigen::Vector3d(0.4, 0.4, 0.2), {1e5, 500, 0.8}});
+  config.environment.spheres.push_back({"boulder", Eigen::Vector3d(-0.5, 0.5, -0.6), 0.1, {1e5, 500, 0.8}});
+  config.environment.free_objects.push_back({"box", FreeObject::Shape::kBox,
+                                             Eigen::Isometry3d(Eigen::Translation3d(0.5, 0.5, -0.45)),
+                                             Eigen::Vector3d(0.1, 0.1, 0.1), 0, 0, 0.5, {}});
+  config.environment.free_objects.push_back({"ball-top box", FreeObject::Shape::kBox,
+                                             Eigen::Isometry3d(Eigen::Translation3d(-0.5, 0.5, -0.45)),
+                                             Eigen::Vector3d(0.02, 0.02, 0.02), 0, 0, 0.1, {}});
+  Plant plant(model, config);
+  bool touched_sphere = false;
+  for (int k = 0; k < 1000; ++k) {
+    for (const Contact& contact : plant.step().contacts) {
+      touched_sphere = touched_sphere || contact.a.object == 1 || contact.b.object == 1;
+    }
+  }
+  // The table's top is at -0.5: the box rests half an edge above it.
+  EXPECT_NEAR(plant.state().objects[0].pose.translation().z(), -0.45, 1e-3);
+  EXPECT_TRUE(touched_sphere);
+  EXPECT_EQ(plant.objectNames()[1], "boulder");
+}
+
+TEST(PlantWorld, SubstepsRefineTheSameMotion) {
+  const Model model = Model::fromUrdfFile(robotPath("planar4.urdf"));
+  const auto run = [&](int substeps) {
+    PlantConfig config;
+    config.substeps = substeps;
+    Plant plant(model, config);
+    const Command command{Eigen::Vector4d(0.3, -0.3, 0.2, 0.4), {}};
+    for (int k = 0; k < 300; ++k) plant.step(command);
+    return plant.state();
+  };
+  const State coarse = run(1), fine = run(5);
+  EXPECT_DOUBLE_EQ(fine.time, 0.3);
+  EXPECT_LT((coarse.q - fine.q).cwiseAbs().maxCoeff(), 2e-3);
+  EXPECT_GT((coarse.q - fine.q).cwiseAbs().maxCoeff(), 0.0);  // the substeps did run
+}
+
 }  // namespace
 }  // namespace handarm::sim

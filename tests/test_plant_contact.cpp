@@ -34,6 +34,7 @@ Eigen::VectorXd touchingConfiguration() {
 
 struct PressResult {
   Eigen::Vector3d sensor_force;   // base frame: the wall's force on the fingertip
+  Eigen::Vector3d sensor_torque;  // base frame, about the sensor origin (the tip sphere's centre)
   Eigen::Vector3d wall_force;     // the robot's force on the wall, summed over its contacts
   Eigen::Vector2d static_force;   // the robot's force on the wall from τ = Jᵀ F, least squares
   double static_residual;         // |Jᵀ F - τ| / |τ| of that fit
@@ -69,6 +70,7 @@ PressResult press(const Eigen::Vector2d& push, double seconds, const ContactMate
   const State& state = plant.state();
   PressResult result;
   result.sensor_force = state.sensors[0].force_base;
+  result.sensor_torque = state.sensors[0].torque_base;
   result.contact_flag = state.sensors[0].contact;
   result.wall_force.setZero();
   result.depth = 0.0;
@@ -112,6 +114,11 @@ TEST(PlantContact, FingertipSensorReadsTheStaticEquilibriumOfTheServoForce) {
   EXPECT_LT(result.static_force.x(), push.x());
   EXPECT_LT(result.servo_law_error, 1e-6) << "at rest the servo applies kp (q_d - q)";
   EXPECT_TRUE(result.contact_flag);
+  // The wall pushes at the sphere's surface, kTipRadius along x from the sensor origin; the
+  // fingertip's weight acts at the origin.
+  const Eigen::Vector3d weight(0, 0, -0.001 * 9.81);
+  const Eigen::Vector3d lever(kTipRadius, 0, 0);
+  EXPECT_LT((result.sensor_torque - lever.cross(result.sensor_force - weight)).norm(), 1e-6);
 }
 
 TEST(PlantContact, TheSensorScalesWithTheServoForce) {
