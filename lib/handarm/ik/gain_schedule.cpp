@@ -7,8 +7,10 @@
 namespace handarm::ik {
 namespace {
 
+[[noreturn]] void fail(const std::string& message) { throw std::invalid_argument("gain schedule: " + message); }
+
 void require(bool condition, const std::string& message) {
-  if (!condition) throw std::invalid_argument("gain schedule: " + message);
+  if (!condition) fail(message);
 }
 
 std::string describe(const char* name, double value) {
@@ -155,14 +157,14 @@ bool GainSchedule::update(double time, const Eigen::Ref<const Eigen::VectorXd>& 
   if (options_.behaviour != Behaviour::kHandFirstThenArm) return false;
   // Checked without building a message unless it fails: this runs in every control step.
   if (hand_reference.size() != static_cast<Eigen::Index>(hand_.size())) {
-    require(false, "hand_reference has " + std::to_string(hand_reference.size()) + " values, expected " +
-                       std::to_string(hand_.size()));
+    fail("hand_reference has " + std::to_string(hand_reference.size()) + " values, expected " +
+         std::to_string(hand_.size()));
   }
   if (!(std::isfinite(error_norm) && error_norm >= 0)) {
-    require(false, describe("the tracking error norm", error_norm) + " must be finite and >= 0");
+    fail(describe("the tracking error norm", error_norm) + " must be finite and >= 0");
   }
-  if (q.size() != nq_) require(false, "q has " + std::to_string(q.size()) + " values, expected " + std::to_string(nq_));
-  if (!q.allFinite()) require(false, "q is not finite");
+  if (q.size() != nq_) fail("q has " + std::to_string(q.size()) + " values, expected " + std::to_string(nq_));
+  if (!q.allFinite()) fail("q is not finite");
   int broken_joint = -1;
   bool error_broken = false;
   const double alpha1 = equation20(q, error_norm, broken_joint, error_broken);
@@ -177,21 +179,17 @@ bool GainSchedule::update(double time, const Eigen::Ref<const Eigen::VectorXd>& 
     if (!holds && phase_ == Phase::kHand) switchTo(Phase::kArm, time, failure, broken_joint);
     return phase_ != before;
   }
-  if (phase_ == Phase::kHand) {
-    if (holds) {
-      setFromAlpha1(1.0);
-    } else {
-      switchTo(Phase::kArm, time, failure, broken_joint);
-    }
-  } else if (options_.release && holds) {
+  if (phase_ == Phase::kHand && !holds) {
+    switchTo(Phase::kArm, time, failure, broken_joint);
+  } else if (phase_ == Phase::kArm && options_.release && holds) {
     double deviation = 0.0;
     for (size_t k = 0; k < hand_.size(); ++k) {
       deviation = std::max(deviation, std::abs(q[hand_[k]] - hand_reference[static_cast<Eigen::Index>(k)]));
     }
     if (deviation <= options_.release_band) switchTo(Phase::kHand, time, ScheduleSwitch::Reason::kReleased, -1);
   }
-  if (phase_ == Phase::kArm) setFromAlpha1(0.0);  // latched: the arm carries the task, the hand is restored
-  if (phase_ == Phase::kHand) setFromAlpha1(1.0);
+  // Latched: the arm carries the task while the hand is restored, or the hand carries it alone.
+  setFromAlpha1(phase_ == Phase::kArm ? 0.0 : 1.0);
   return phase_ != before;
 }
 

@@ -436,9 +436,11 @@ struct Plant::World {
   void build();
   void buildRobot();
   void buildEnvironment();
+  void placeRobotBodies();
   void placeAtStart();
   void allocateStepMemory();
-  int addGeom(dGeomID geom, const GeomInfo& info, dSpaceID space);
+  void addGeom(dGeomID geom, const GeomInfo& info, dSpaceID space);
+  const GeomInfo& infoOf(dGeomID geom) const { return geoms[reinterpret_cast<std::intptr_t>(dGeomGetData(geom))]; }
   void readJoints();
   void applyServos();
   void collide();
@@ -526,11 +528,6 @@ void Plant::World::build() {
   sensor_feedback.resize(config.sensors.size());
   contact_feedback.resize(config.max_contacts);
   contact_reversed.resize(config.max_contacts);
-  // Geom infos are referred to by index; reserve so that building never reallocates mid-way.
-  size_t geom_count = config.environment.planes.size() + config.environment.boxes.size() +
-                      config.environment.spheres.size() + config.environment.free_objects.size();
-  for (int f = 0; f < model.nframes(); ++f) geom_count += model.frame(f).collisions.size();
-  geoms.reserve(geom_count);
   buildRobot();
   buildEnvironment();
   placeAtStart();
@@ -574,12 +571,10 @@ void Plant::World::allocateStepMemory() {
   std::fill(sensor_feedback.begin(), sensor_feedback.end(), dJointFeedback{});
 }
 
-int Plant::World::addGeom(dGeomID geom, const GeomInfo& info, dSpaceID space) {
-  const int index = static_cast<int>(geoms.size());
+void Plant::World::addGeom(dGeomID geom, const GeomInfo& info, dSpaceID space) {
+  dGeomSetData(geom, reinterpret_cast<void*>(static_cast<std::intptr_t>(geoms.size())));
   geoms.push_back(info);
-  dGeomSetData(geom, reinterpret_cast<void*>(static_cast<std::intptr_t>(index)));
-  if (space) dSpaceAdd(space, geom);
-  return index;
+  dSpaceAdd(space, geom);
 }
 
 void Plant::World::buildRobot() {
@@ -594,8 +589,8 @@ void Plant::World::buildRobot() {
     dMassSetParameters(&mass, body.mass, 0, 0, 0, body.inertia(0, 0), body.inertia(1, 1), body.inertia(2, 2),
                        body.inertia(0, 1), body.inertia(0, 2), body.inertia(1, 2));
     dBodySetMass(bodies[b], &mass);
-    placeBody(bodies[b], data.oMf[body.link] * Eigen::Translation3d(body.com));
   }
+  placeRobotBodies();
   const auto body_of = [&](int frame) {
     return layout.body_of_frame[frame] >= 0 ? bodies[layout.body_of_frame[frame]] : dBodyID(nullptr);
   };
@@ -688,15 +683,19 @@ void Plant::World::buildRobot() {
       }
     }
   }
+}
 
+// Every robot body where the last forwardKinematics put its link.
+void Plant::World::placeRobotBodies() {
+  for (size_t b = 0; b < layout.bodies.size(); ++b) {
+    placeBody(bodies[b], data.oMf[layout.bodies[b].link] * Eigen::Translation3d(layout.bodies[b].com));
+  }
 }
 
 // The robot at rest at initial_q and every free object at rest where the config puts it.
 void Plant::World::placeAtStart() {
   model::forwardKinematics(model, data, initial_q);
-  for (size_t b = 0; b < layout.bodies.size(); ++b) {
-    placeBody(bodies[b], data.oMf[layout.bodies[b].link] * Eigen::Translation3d(layout.bodies[b].com));
-  }
+  placeRobotBodies();
   for (size_t o = 0; o < object_bodies.size(); ++o) placeBody(object_bodies[o], config.environment.free_objects[o].pose);
   for (int i = 0; i < model.nq(); ++i) servos[i].relative = initial_q[i] - servos[i].reference;
 }
@@ -726,8 +725,7 @@ void Plant::World::excludeSelfCollisions() {
                box_b[2 * axis] <= box_a[2 * axis + 1] + kTouchMargin;
       }
       if (near) {
-        exclude(geoms[reinterpret_cast<std::intptr_t>(dGeomGetData(a))].body,
-                geoms[reinterpret_cast<std::intptr_t>(dGeomGetData(b))].body);
+        exclude(infoOf(a).body, infoOf(b).body);
       }
     }
   }
@@ -830,8 +828,8 @@ void Plant::World::nearCallback(void* data, dGeomID a, dGeomID b) {
 }
 
 void Plant::World::addContacts(dGeomID a, dGeomID b) {
-  const GeomInfo* info_a = &geoms[reinterpret_cast<std::intptr_t>(dGeomGetData(a))];
-  const GeomInfo* info_b = &geoms[reinterpret_cast<std::intptr_t>(dGeomGetData(b))];
+  const GeomInfo* info_a = &infoOf(a);
+  const GeomInfo* info_b = &infoOf(b);
   if (info_a->is_static && info_b->is_static) return;
   // The robot is side a.
   if (info_b->side.frame >= 0 && info_a->side.frame < 0) {
