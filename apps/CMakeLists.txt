@@ -1,7 +1,25 @@
 add_executable(handarm-kin handarm-kin/main.cpp handarm-kin/ik_command.cpp)
-target_link_libraries(handarm-kin PRIVATE handarm_config handarm_ik handarm_model CLI11::CLI11)
+target_link_libraries(handarm-kin PRIVATE handarm_config handarm_ik handarm_io handarm_model CLI11::CLI11)
 target_compile_options(handarm-kin PRIVATE ${HANDARM_WARNINGS})
 
 add_executable(handarm-logger handarm-logger/main.cpp)
 target_link_libraries(handarm-logger PRIVATE handarm_node handarm_transport handarm_launch handarm_io CLI11::CLI11)
 target_compile_options(handarm-logger PRIVATE ${HANDARM_WARNINGS})
+
+# The distributed runtime: the roles of the node classes on a bus, shared by the processes and by
+# handarm-run (--inproc, replay).
+add_library(handarm_app_common STATIC
+  common/channel_recorder.cpp
+  common/plant_role.cpp
+  common/ik_role.cpp
+  common/supervisor_role.cpp
+  common/node_process.cpp)
+target_include_directories(handarm_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(handarm_app_common PUBLIC handarm_node handarm_transport handarm_launch handarm_config CLI11::CLI11)
+target_compile_options(handarm_app_common PRIVATE ${HANDARM_WARNINGS})
+
+foreach(role plant ik supervisor)
+  add_executable(handarm-${role} handarm-${role}/main.cpp)
+  target_link_libraries(handarm-${role} PRIVATE handarm_app_common)
+  target_compile_options(handarm-${role} PRIVATE ${HANDARM_WARNINGS})
+endforeach()

@@ -207,6 +207,40 @@ TEST(HandarmKin, IkOfAnUnreachableGoalSaysSoAndExits1) {
   EXPECT_EQ(answer["iterations"], 0);
 }
 
+// The finger paper's Figs. 2-3 plot a solve per iteration: the trace starts at the seed's FK, has one row per
+// iteration and ends at the reported error.
+TEST(HandarmKin, IkTraceRecordsEveryIterationFromTheSeedToTheAnswer) {
+  const std::string trace = ::testing::TempDir() + "trace.csv";
+  const CommandResult r = kin({"ik", "--urdf", robotPath("shadow_index.urdf"), "--frame", "fftip", "--position-only",
+                               "--target", "0.0802491,0.0407441,0", "--seed", "-3,0,0,0", "--solver", "switched",
+                               "--ignore-limits", "--tol", "1e-4", "--max-iter", "3000", "--trace", trace});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const json answer = json::parse(r.out);
+  std::ifstream in(trace);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header, "iteration,x_m,y_m,z_m,position_error_m,orientation_error_rad,ffj_dh1_rad,ffj_dh2_rad,"
+                    "ffj_dh3_rad,ffj_dh4_rad");
+  std::vector<std::vector<double>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<double> row;
+    std::istringstream fields(line);
+    for (std::string field; std::getline(fields, field, ',');) row.push_back(std::stod(field));
+    ASSERT_EQ(row.size(), 10u) << line;
+    rows.push_back(row);
+  }
+  ASSERT_EQ(static_cast<int>(rows.size()), answer["iterations"].get<int>() + 1);
+  for (size_t i = 0; i < rows.size(); ++i) ASSERT_EQ(rows[i][0], static_cast<double>(i));
+  EXPECT_NEAR(rows.front()[4], 0.1815291, 1e-6);  // the paper's initial distance to the goal
+  EXPECT_EQ(std::vector<double>(rows.front().begin() + 6, rows.front().end()), (std::vector<double>{-3, 0, 0, 0}));
+  EXPECT_NEAR(rows.back()[4], answer["position_error"].get<double>(), 1e-12);
+  const std::vector<double> q = answer["q"];
+  for (int j = 0; j < 4; ++j) EXPECT_NEAR(rows.back()[6 + j], q[j], 1e-12);
+  expectBadInput(kin({"ik", "--urdf", robotPath("planar4.urdf"), "--frame", "tip", "--position-only", "--batch",
+                      trace, "--trace", trace}),
+                 "--trace traces one --target solve, not a --batch");
+}
+
 TEST(HandarmKin, HelpDocumentsEveryOption) {
   const CommandResult r = kin({"fk", "--help"});
   EXPECT_EQ(r.exit_code, 0);

@@ -3,6 +3,7 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "handarm/io/csv.hpp"
 #include "json_writer.hpp"
 #include "number_list.hpp"
 
@@ -48,8 +49,30 @@ int IkCalculator::solve(const Eigen::VectorXd& target_values, const Eigen::Vecto
     target.pose.linear() = quaternion.normalized().toRotationMatrix();
   }
   Eigen::VectorXd q = seed;
-  const ik::SolveResult result = pose ? pose_solver_->solve(pose_task_, target, q, options_)
-                                      : position_solver_->solve(position_task_, target, q, options_);
+  ik::SolveOptions options = options_;
+  std::unique_ptr<io::FileLineSink> trace;
+  io::CsvLine line;
+  // The trace: one row per iteration, the point's position x = x_d − e and the joints (finger paper Figs. 2-3).
+  const std::function<void(int, const Eigen::VectorXd&, const Eigen::VectorXd&)> record =
+      [&](int iteration, const Eigen::VectorXd& at, const Eigen::VectorXd& error) {
+        line.clear();
+        line.addInteger(iteration);
+        for (int k = 0; k < 3; ++k) line.addNumber(target_values[k] - error[k]);
+        line.addNumber(error.head<3>().norm());
+        line.addNumber(pose ? error.tail<3>().norm() : 0.0);
+        for (Eigen::Index j = 0; j < at.size(); ++j) line.addNumber(at[j]);
+        trace->writeLine(line.finish());
+      };
+  if (!query_.trace_path.empty()) {
+    trace = std::make_unique<io::FileLineSink>(query_.trace_path);
+    line.addText("iteration");
+    for (const char* column : {"x_m", "y_m", "z_m", "position_error_m", "orientation_error_rad"}) line.addText(column);
+    for (int j = 0; j < model_.nq(); ++j) line.addText(model_.jointName(j) + (model_.jointType(j) == model::JointType::kPrismatic ? "_m" : "_rad"));
+    trace->writeLine(line.finish());
+    options.observer = &record;
+  }
+  const ik::SolveResult result = pose ? pose_solver_->solve(pose_task_, target, q, options)
+                                      : position_solver_->solve(position_task_, target, q, options);
   if (result.status == ik::Status::kInvalidInput) throw std::invalid_argument(where + ": " + result.message);
   JsonWriter json;
   json.beginObject().key("status").value(ik::statusName(result.status)).key("q").vector(q);

@@ -19,6 +19,7 @@ struct IkQuery {
   double time_budget_us = -1;  // negative: none
   int stall_iterations = 0;
   double stall_decrease = 0.1;
+  std::string trace_path;  // CSV of every iteration of a --target solve
   bool position_only = false;
   bool ignore_limits = false;
 };

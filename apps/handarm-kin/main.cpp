@@ -181,6 +181,9 @@ int runIk(const Query& query, const IkQuery& ik_query) {
   if (ik_query.target_text.empty() == query.batch_path.empty()) {
     throw std::invalid_argument("give either --target or --batch");
   }
+  if (!ik_query.trace_path.empty() && !query.batch_path.empty()) {
+    throw std::invalid_argument("--trace traces one --target solve, not a --batch");
+  }
   const Eigen::Vector3d point = query.point_text.empty() ? Eigen::Vector3d::Zero()
                                                          : Eigen::Vector3d(parseNumbers(query.point_text, "--point", 3));
   IkCalculator calculator(model, query.frame, point, ik_query);
@@ -233,6 +236,7 @@ int run(int argc, char** argv) {
   ik->add_option("--stall-decrease", ik_query.stall_decrease, "Fraction of V a step must remove to count as progress")
       ->capture_default_str();
   ik->add_flag("--position-only", ik_query.position_only, "Solve for the frame's position alone");
+  ik->add_option("--trace", ik_query.trace_path, "Write every iteration (position, errors, q) of the solve to this CSV");
   ik->add_flag("--ignore-limits", ik_query.ignore_limits, "Let the solve leave the joint limits (as the finger paper does)");
   try {
     app.parse(argc, argv);

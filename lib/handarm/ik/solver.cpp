@@ -72,6 +72,7 @@ Status Solver::attempt(const Task& task, const Target& target, const SolveOption
   int escapes = 0;
   int stalled = 0;
   evaluate(task, target, q_);
+  if (options.observer && result.iterations == 0) (*options.observer)(0, q_, raw_error_);
   for (int iteration = 0;; ++iteration) {
     if (converged(task, options)) return Status::kConverged;
     if (iteration >= options.max_iterations || std::chrono::steady_clock::now() > deadline) {
@@ -105,6 +106,7 @@ Status Solver::attempt(const Task& task, const Target& target, const SolveOption
       evaluate(task, target, q_);
     }
     ++result.iterations;
+    if (options.observer) (*options.observer)(result.iterations, q_, raw_error_);
     stalled = error_.squaredNorm() > (1.0 - options.stall_decrease) * previous_v ? stalled + 1 : 0;
     if (!last_attempt && options.stall_iterations > 0 && stalled >= options.stall_iterations) return Status::kStuck;
   }

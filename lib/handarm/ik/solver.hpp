@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <random>
 #include <string>
@@ -49,6 +50,9 @@ struct SolveOptions {
   int restarts = 0;
   double time_budget_us = std::numeric_limits<double>::infinity();
   std::uint64_t seed = 1;
+  // Called after every iteration with the attempt's q and raw task error e (for traces of a solve,
+  // as the finger paper's figures plot them per iteration); null: nothing is called.
+  const std::function<void(int iteration, const Eigen::VectorXd& q, const Eigen::VectorXd& error)>* observer = nullptr;
 };
 
 struct SolveResult {
