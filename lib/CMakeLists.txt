@@ -60,9 +60,15 @@ target_compile_options(handarm_io PRIVATE ${HANDARM_WARNINGS})
 # types, not the transport.
 add_library(handarm_node
   handarm/node/logger.cpp
-  handarm/node/message_columns.cpp)
+  handarm/node/message_columns.cpp
+  handarm/node/message_checks.cpp
+  handarm/node/scenario_task.cpp
+  handarm/node/plant_node.cpp
+  handarm/node/ik_node.cpp
+  handarm/node/supervisor_node.cpp
+  handarm/node/run_summary.cpp)
 target_include_directories(handarm_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(handarm_node PUBLIC handarm_lcmtypes handarm_io)
+target_link_libraries(handarm_node PUBLIC handarm_lcmtypes handarm_io handarm_config handarm_ik handarm_sim)
 target_compile_options(handarm_node PRIVATE ${HANDARM_WARNINGS})
 
 # launch: process supervision for the launcher (fork/exec, process groups, output, readiness, stop)

@@ -1,0 +1,54 @@
+#include "common/channel_recorder.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <optional>
+
+#include "handarm/io/csv.hpp"
+
+namespace handarm::apps {
+namespace {
+
+// "STATE" -> "state.csv". Suffixes are capitals, digits and '_', so every file name is safe; other
+// channels of the run (a stray publisher's) are rejected, not written.
+std::optional<std::string> csvFileName(const std::string& suffix) {
+  const bool safe = !suffix.empty() && std::all_of(suffix.begin(), suffix.end(), [](char c) {
+    return (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+  });
+  if (!safe) return std::nullopt;
+  std::string name = suffix;
+  std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return std::tolower(c); });
+  return name + ".csv";
+}
+
+}  // namespace
+
+ChannelRecorder::ChannelRecorder(std::string folder, std::string prefix, const std::string& lcmlog)
+    : folder_(std::move(folder)),
+      prefix_(std::move(prefix)),
+      event_log_(lcmlog.empty() ? nullptr : std::make_unique<transport::EventLogWriter>(lcmlog)),
+      logger_([this](const std::string& suffix) {
+        const std::string path = (std::filesystem::path(folder_) / *csvFileName(suffix)).string();
+        files_.push_back(path);
+        return std::make_unique<io::FileLineSink>(path);
+      }) {}
+
+void ChannelRecorder::record(const transport::RawMessage& raw) {
+  if (event_log_) event_log_->write(raw);
+  const std::string suffix = raw.channel.compare(0, prefix_.size(), prefix_) == 0 ? raw.channel.substr(prefix_.size()) : "";
+  if (!csvFileName(suffix)) {
+    logger_.recordUndecodable(raw.channel, raw.size);
+  } else if (!transport::decodeRunMessage(raw.data, raw.size, [&](const auto& message) {
+               logger_.record(suffix, message);
+               last_tick_ = std::max(last_tick_, static_cast<int64_t>(message.tick));
+             })) {
+    logger_.recordUndecodable(suffix, raw.size);
+  }
+}
+
+transport::Subscription ChannelRecorder::attach(transport::Bus& bus) {
+  return bus.subscribeRun([this](const transport::RawMessage& raw) { record(raw); }, transport::kUnboundedQueue);
+}
+
+}  // namespace handarm::apps

@@ -1,0 +1,43 @@
+// The logger's wiring: every message of a run -> node::Logger -> one CSV file per channel
+// (<folder>/<suffix in lower case>.csv, e.g. state.csv), each row written as it arrives, and
+// optionally every message to an .lcmlog. Used by handarm-logger, by handarm-run --inproc and by
+// handarm-run replay (which feeds it the events of a log).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "handarm/node/logger.hpp"
+#include "handarm/transport/bus.hpp"
+#include "handarm/transport/event_log.hpp"
+
+namespace handarm::apps {
+
+class ChannelRecorder {
+ public:
+  // `prefix`: the run's channel prefix, cut from channel names. `lcmlog`: "" for none.
+  ChannelRecorder(std::string folder, std::string prefix, const std::string& lcmlog);
+
+  // One message of the run (its channel starts with the prefix). io::IoError if writing fails.
+  void record(const transport::RawMessage& message);
+
+  // Subscribes to every channel of `bus`'s run; the subscription must not outlive the recorder.
+  [[nodiscard]] transport::Subscription attach(transport::Bus& bus);
+
+  const node::Logger& logger() const { return logger_; }
+  int64_t lastTick() const { return last_tick_; }
+  std::vector<std::string> files() const { return files_; }  // written so far, in order of creation
+
+ private:
+  std::string folder_;
+  std::string prefix_;
+  std::vector<std::string> files_;
+  std::unique_ptr<transport::EventLogWriter> event_log_;
+  node::Logger logger_;
+  int64_t last_tick_ = -1;
+};
+
+}  // namespace handarm::apps

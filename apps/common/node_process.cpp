@@ -1,0 +1,97 @@
+#include "common/node_process.hpp"
+
+#include <signal.h>
+
+#include <algorithm>
+#include <atomic>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "handarm/config/robot_config.hpp"
+#include "handarm/sim/plant.hpp"
+#include "handarm/transport/channels.hpp"
+
+namespace handarm::apps {
+namespace {
+
+constexpr std::chrono::milliseconds kLongestWait{100};
+
+std::atomic<bool> stop_requested{false};
+
+void requestStop(int) { stop_requested = true; }
+
+void installStopHandlers() {
+  struct sigaction action {};
+  action.sa_handler = requestStop;  // no SA_RESTART: a wait for messages returns at once
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGTERM, &action, nullptr);
+  sigaction(SIGINT, &action, nullptr);
+}
+
+struct Arguments {
+  std::string config;
+  std::string run_id;
+  std::string prefix;
+  std::string lcm_url;
+};
+
+}  // namespace
+
+bool NodeProcess::service() {
+  if (heartbeat.due(launch::Heartbeat::Clock::now())) bus.publish(heartbeat.make(tick, "running"));
+  return !stop_requested;
+}
+
+bool NodeProcess::handleAndService() {
+  bus.handle(std::min(heartbeat.untilDue(launch::Heartbeat::Clock::now()), kLongestWait));
+  return service();
+}
+
+int runNodeProcess(int argc, char** argv, const std::string& name, const std::string& description,
+                   const std::function<int(NodeProcess&)>& body) {
+  const std::string program = "handarm-" + name;
+  CLI::App app(program + ": " + description);
+  Arguments arguments;
+  app.add_option("config", arguments.config, "The run's scenario (YAML)")->required();
+  app.add_option("--run-id", arguments.run_id, "The run id every message of this run carries")->required();
+  app.add_option("--prefix", arguments.prefix, "The run's channel prefix (capitals, digits, '_')");
+  app.add_option("--lcm-url", arguments.lcm_url, "LCM URL (default: $LCM_DEFAULT_URL)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << program << ": " << e.what() << "\n(run '" << program << " --help')\n";
+    return kExitBadInput;
+  }
+  installStopHandlers();
+  std::unique_ptr<NodeProcess> process;
+  try {
+    config::Scenario scenario = config::loadScenario(arguments.config);
+    model::Model model = config::loadRobotOrUrdf(scenario.robot);
+    const std::string url = transport::resolveUrl(arguments.lcm_url);
+    process.reset(new NodeProcess{name, arguments.run_id, std::move(scenario), std::move(model),
+                                  transport::Bus(url, arguments.prefix), launch::Heartbeat(name, arguments.run_id), -1});
+  } catch (const std::exception& e) {  // the config, the robot, the URL or the prefix
+    std::cerr << program << ": " << e.what() << '\n';
+    return kExitBadInput;
+  }
+  int code = kExitRunFailed;
+  try {
+    code = body(*process);
+  } catch (const sim::PlantError& e) {  // a plant the scenario describes but ODE cannot build
+    std::cerr << program << ": " << e.what() << '\n';
+    code = kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << program << ": " << e.what() << '\n';
+    code = kExitRunFailed;
+  }
+  try {
+    process->bus.publish(process->heartbeat.make(process->tick, "exited", code));
+  } catch (const std::exception&) {  // the bus failed with the run: the exit code says it
+  }
+  return code;
+}
+
+}  // namespace handarm::apps

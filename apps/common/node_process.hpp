@@ -1,0 +1,46 @@
+// What handarm-plant, handarm-ik and handarm-supervisor share: the command line (the scenario file,
+// --run-id, --prefix, --lcm-url; the URL defaults to $LCM_DEFAULT_URL), the scenario and robot, the
+// bus, the 1 Hz heartbeat (the first one at once: the launcher's readiness gate), SIGTERM / SIGINT
+// as a stop request, and the exit codes: 0 at the end of the run (or when stopped), 2 on bad input
+// (the config, the URL, the prefix), 1 when the run fails.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "handarm/config/scenario.hpp"
+#include "handarm/launch/heartbeat.hpp"
+#include "handarm/model/model.hpp"
+#include "handarm/transport/bus.hpp"
+
+namespace handarm::apps {
+
+constexpr int kExitCompleted = 0;
+constexpr int kExitRunFailed = 1;
+constexpr int kExitBadInput = 2;
+
+struct NodeProcess {
+  std::string name;  // "plant", "ik", "supervisor": the heartbeat's and the messages' process name
+  std::string run_id;
+  config::Scenario scenario;
+  model::Model model;
+  transport::Bus bus;
+  launch::Heartbeat heartbeat;
+  int64_t tick = -1;  // the last tick handled, for the heartbeat
+
+  // Sends the heartbeat if it is due; false once a stop was requested.
+  bool service();
+  // Handles the bus for up to the next heartbeat (at most 100 ms), then service().
+  bool handleAndService();
+};
+
+// Parses the command line, loads the scenario (exit 2 with the message on bad input), opens the bus
+// and runs `body`, whose exceptions become exit 1 with their message on stderr; the last heartbeat
+// says "exited".
+int runNodeProcess(int argc, char** argv, const std::string& name, const std::string& description,
+                   const std::function<int(NodeProcess&)>& body);
+
+}  // namespace handarm::apps

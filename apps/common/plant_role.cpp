@@ -1,0 +1,58 @@
+#include "common/plant_role.hpp"
+
+#include <algorithm>
+#include <string>
+
+namespace handarm::apps {
+namespace {
+
+// How often a waiting plant gives `keep_going` a turn (heartbeats, stop requests).
+constexpr std::chrono::milliseconds kServicePeriod{100};
+
+}  // namespace
+
+PlantRole::PlantRole(transport::Bus& bus, node::PlantNode& node, std::chrono::milliseconds reply_timeout, int attempts)
+    : bus_(bus),
+      node_(node),
+      commands_(bus.subscribe<handarm::joint_command_t>(
+          [this](const handarm::joint_command_t& command) { node_.accept(command); }, transport::kUnboundedQueue)),
+      reply_timeout_(reply_timeout),
+      attempts_(attempts) {}
+
+void PlantRole::publishTick() {
+  bus_.publish(node_.force());  // before the state: the IK answers the state with this tick's force
+  bus_.publish(node_.state());
+}
+
+bool PlantRole::awaitCommand(const std::function<bool()>& keep_going) {
+  for (int attempt = 0; attempt < attempts_; ++attempt) {
+    if (attempt > 0) {
+      ++resent_states_;
+      publishTick();
+    }
+    const auto deadline = std::chrono::steady_clock::now() + reply_timeout_;
+    while (!node_.commandReady()) {
+      const auto left = std::chrono::ceil<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+      if (left.count() <= 0) break;
+      bus_.handle(std::min(left, kServicePeriod));
+      if (!keep_going()) return false;
+    }
+    if (node_.commandReady()) return true;
+  }
+  throw transport::TransportError("no " + bus_.channel("COMMAND") + " for tick " + std::to_string(node_.tick()) +
+                                  " after " + std::to_string(attempts_) + " x " +
+                                  std::to_string(reply_timeout_.count()) + " ms");
+}
+
+bool PlantRole::run(const std::function<bool()>& keep_going) {
+  while (node_.tick() < node_.lastTick()) {
+    publishTick();
+    if (!awaitCommand(keep_going)) return false;
+    node_.advance();
+    if (!keep_going()) return false;
+  }
+  publishTick();
+  return true;
+}
+
+}  // namespace handarm::apps

@@ -1,0 +1,46 @@
+// handarm-plant: the ODE plant of a scenario in lockstep. Waits until the run's IK and supervisor
+// have sent a heartbeat, then publishes tick k's force and state and steps on tick k's command, to
+// the last tick. Exit 0 at the end of the run, 2 on bad input, 1 when the IK stops answering.
+#include <cmath>
+#include <iostream>
+#include <set>
+
+#include "common/node_process.hpp"
+#include "common/plant_role.hpp"
+
+namespace handarm::apps {
+namespace {
+
+int runPlant(NodeProcess& process) {
+  node::PlantNode node(process.scenario, process.model, process.run_id);
+  const auto reply_timeout = std::chrono::milliseconds(std::llround(process.scenario.run.reply_timeout * 1000));
+  // Re-requests go on until the heartbeat timeout: by then the launcher has seen a stalled process.
+  const int attempts = std::max(1, static_cast<int>(std::ceil(process.scenario.run.heartbeat_timeout /
+                                                              process.scenario.run.reply_timeout)));
+  PlantRole role(process.bus, node, reply_timeout, attempts);
+
+  std::set<std::string> peers;
+  transport::Subscription heartbeats = process.bus.subscribe<handarm::process_status_t>(
+      [&](const handarm::process_status_t& status) {
+        if (status.run_id == process.run_id) peers.insert(status.name);
+      },
+      transport::kUnboundedQueue);
+  while (!(peers.count("ik") && peers.count("supervisor"))) {
+    if (!process.handleAndService()) return kExitCompleted;
+  }
+  const bool completed = role.run([&] {
+    process.tick = node.tick();
+    return process.service();
+  });
+  std::cerr << "handarm-plant: " << (completed ? "completed" : "stopped at") << " tick " << node.tick() << "; commands "
+            << node::describe(node.rejected()) << ", " << role.resentStates() << " states re-sent\n";
+  return kExitCompleted;
+}
+
+}  // namespace
+}  // namespace handarm::apps
+
+int main(int argc, char** argv) {
+  return handarm::apps::runNodeProcess(argc, argv, "plant", "the ODE plant of a scenario, in lockstep over LCM",
+                                       handarm::apps::runPlant);
+}

@@ -1,0 +1,28 @@
+// handarm-supervisor: the scenario over time - the set-points x_d(t), ẋ_d(t), F_d(t) one tick ahead of
+// the IK - and the end of the run (RUN_CONTROL STOP once the IK answered the last tick). Exit 0 then,
+// 2 on bad input.
+#include <iostream>
+
+#include "common/node_process.hpp"
+#include "common/supervisor_role.hpp"
+
+namespace handarm::apps {
+namespace {
+
+int runSupervisor(NodeProcess& process) {
+  node::SupervisorNode node(process.scenario, process.model, process.run_id);
+  SupervisorRole role(process.bus, node);
+  while (!role.complete() && process.handleAndService()) {
+  }
+  std::cerr << "handarm-supervisor: " << (role.complete() ? "run complete" : "stopped") << "; inputs "
+            << node::describe(node.rejected()) << '\n';
+  return kExitCompleted;
+}
+
+}  // namespace
+}  // namespace handarm::apps
+
+int main(int argc, char** argv) {
+  return handarm::apps::runNodeProcess(argc, argv, "supervisor", "the scenario's set-points and the end of the run",
+                                       handarm::apps::runSupervisor);
+}

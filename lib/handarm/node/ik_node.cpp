@@ -1,0 +1,200 @@
+#include "handarm/node/ik_node.hpp"
+
+#include <cassert>
+
+#include "handarm/ik/solver_factory.hpp"
+#include "handarm/node/scenario_task.hpp"
+
+namespace handarm::node {
+namespace {
+
+size_t slotOf(int64_t tick, int slots) { return static_cast<size_t>(tick % slots); }
+
+}  // namespace
+
+IkNode::IkNode(const config::Scenario& scenario, const model::Model& model, std::string run_id)
+    : model_(model),
+      run_id_(std::move(run_id)),
+      period_(scenario.controller.period),
+      last_tick_(scenario.ticks()),
+      task_(makeTask(scenario, model)),
+      sensor_count_(static_cast<int>(scenario.plant.sensors.size())),
+      force_dim_(scenario.force.enabled ? 3 : 0),
+      q_measured_(model.nq()),
+      q_command_(model.nq()),
+      qdot_(model.nq()),
+      step_(model.nq()),
+      error_(task_->dimension()),
+      jacobian_(task_->dimension(), model.nq()),
+      data_(model) {
+  const config::ControllerConfig& controller = scenario.controller;
+  if (controller.scheme == config::ControlScheme::kHandArm) {
+    partition_ = std::make_unique<ik::JointPartition>(model, controller.arm_group, controller.hand_group);
+    controller_ = std::make_unique<ik::HandArmController>(model, *task_, *partition_, controller.hand_arm);
+    gains_.behaviour = ik::behaviourName(controller.hand_arm.schedule.behaviour);
+  } else {
+    solver_ = ik::makeSolver(controller.solver, model, task_->dimension(), controller.solver_settings);
+    gains_.behaviour = "solver " + controller.solver;
+  }
+  if (scenario.force.enabled) {
+    force_loop_ = std::make_unique<ik::ForceLoop>(scenario.force.loop);
+    for (int s = 0; s < sensor_count_; ++s) {
+      if (scenario.plant.sensors[static_cast<size_t>(s)].link == scenario.force.sensor) force_sensor_ = s;
+    }
+    assert(force_sensor_ >= 0);  // loadScenario checks that the force sensor is a plant sensor
+  }
+  const auto nq = static_cast<size_t>(model.nq());
+  command_.run_id = status_.run_id = gains_.run_id = run_id_;
+  command_.num_joints = model.nq();
+  command_.position.resize(nq);
+  command_.velocity.resize(nq);
+  for (handarm::setpoint_t& slot : setpoints_) {  // room for every set-point, so that storing one never allocates
+    slot.x_d.reserve(6);
+    slot.xdot_d.reserve(6);
+    slot.f_d.reserve(3);
+    slot.run_id.reserve(run_id_.size());
+  }
+  now_.velocity.resize(task_->dimension());
+  next_.velocity.resize(task_->dimension());
+  status_.status.reserve(16);
+}
+
+bool IkNode::fromThisRun(const std::string& run_id) {
+  if (run_id == run_id_) return true;
+  ++rejected_.other_run;
+  return false;
+}
+
+bool IkNode::inWindow(int64_t tick, int64_t first, int64_t last) {
+  if (tick < first) {
+    ++rejected_.past_tick;
+    return false;
+  }
+  if (tick > last) {
+    ++rejected_.future_tick;
+    return false;
+  }
+  return true;
+}
+
+IkNode::StateResult IkNode::onState(const handarm::joint_state_t& state) {
+  if (!fromThisRun(state.run_id)) return StateResult::kRejected;
+  if (state.tick == next_tick_ - 1) return StateResult::kRepeat;  // our reply was lost
+  if (state.tick == next_tick_ && state_ready_) return StateResult::kRejected;  // already waiting on it
+  if (!inWindow(state.tick, next_tick_, next_tick_)) return StateResult::kRejected;
+  const auto n = static_cast<size_t>(model_.nq());
+  if (state.num_joints != model_.nq() || state.position.size() != n || state.velocity.size() != n ||
+      state.effort.size() != n) {
+    ++rejected_.wrong_size;
+    return StateResult::kRejected;
+  }
+  if (!allFinite(state.position) || !allFinite(state.velocity) || !allFinite(state.effort)) {
+    ++rejected_.not_finite;
+    return StateResult::kRejected;
+  }
+  for (size_t j = 0; j < n; ++j) q_measured_[static_cast<Eigen::Index>(j)] = state.position[j];
+  state_ready_ = true;
+  return StateResult::kNew;
+}
+
+void IkNode::onSetpoint(const handarm::setpoint_t& setpoint) {
+  if (!fromThisRun(setpoint.run_id)) return;
+  if (!inWindow(setpoint.tick, next_tick_, next_tick_ + kSetpointSlots - 1)) return;
+  const auto dim = static_cast<size_t>(task_->dimension());
+  if (setpoint.task_dim != task_->dimension() || setpoint.x_d.size() != dim || setpoint.xdot_d.size() != dim ||
+      setpoint.force_dim != force_dim_ || setpoint.f_d.size() != static_cast<size_t>(force_dim_)) {
+    ++rejected_.wrong_size;
+    return;
+  }
+  if (!allFinite(setpoint.x_d) || !allFinite(setpoint.xdot_d) || !allFinite(setpoint.f_d)) {
+    ++rejected_.not_finite;
+    return;
+  }
+  const size_t slot = slotOf(setpoint.tick, kSetpointSlots);
+  setpoints_[slot] = setpoint;
+  setpoint_valid_[slot] = true;
+}
+
+void IkNode::onForce(const handarm::force_t& force) {
+  if (!force_loop_ || !fromThisRun(force.run_id)) return;
+  if (force.tick == next_tick_ - 1) return;  // re-sent with a repeated state
+  if (!inWindow(force.tick, next_tick_, next_tick_)) return;
+  if (force.num_sensors != sensor_count_ || force.sensors.size() != static_cast<size_t>(sensor_count_)) {
+    ++rejected_.wrong_size;
+    return;
+  }
+  const handarm::force_sensor_t& sensor = force.sensors[static_cast<size_t>(force_sensor_)];
+  if (!allFinite(sensor.force_base)) {
+    ++rejected_.not_finite;
+    return;
+  }
+  measured_force_ = Eigen::Vector3d(sensor.force_base[0], sensor.force_base[1], sensor.force_base[2]);
+  force_ready_ = true;
+}
+
+const handarm::setpoint_t* IkNode::setpoint(int64_t tick) const {
+  const size_t slot = slotOf(tick, kSetpointSlots);
+  return setpoint_valid_[slot] && setpoints_[slot].tick == tick ? &setpoints_[slot] : nullptr;
+}
+
+bool IkNode::ready() const {
+  return state_ready_ && (!force_loop_ || force_ready_) && setpoint(next_tick_) != nullptr &&
+         setpoint(next_tick_ + 1) != nullptr;
+}
+
+void IkNode::answer() {
+  assert(ready());
+  const int64_t tick = next_tick_;
+  const double time = static_cast<double>(tick) * period_;
+  const handarm::setpoint_t& current = *setpoint(tick);
+  if (tick == 0) q_command_ = q_measured_;
+
+  // The tracking error: x_d(t_k) (with the force loop's offset, which q_cmd,k was sent to) at the measured q.
+  unpackGoal(current, now_);
+  if (force_loop_) force_loop_->apply(now_);
+  model::forwardKinematics(model_, data_, q_measured_);
+  task_->evaluate(data_, now_, error_, jacobian_);
+
+  unpackGoal(*setpoint(tick + 1), next_);
+  if (force_loop_) {
+    force_loop_->update(Eigen::Vector3d(current.f_d[0], current.f_d[1], current.f_d[2]), measured_force_);
+    force_loop_->apply(next_);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  if (controller_) {
+    controller_->step(time, q_command_, next_, qdot_);
+  } else {
+    solver_->step(*task_, next_, q_command_, step_);
+    qdot_ = step_ / period_;
+  }
+  const double solver_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+  q_command_ += period_ * qdot_;
+  q_command_ = q_command_.cwiseMax(model_.lowerLimits()).cwiseMin(model_.upperLimits());
+
+  const int64_t utime = tickUtime(tick, period_);
+  command_.utime = status_.utime = gains_.utime = utime;
+  command_.tick = status_.tick = gains_.tick = tick;
+  for (int j = 0; j < model_.nq(); ++j) {
+    command_.position[static_cast<size_t>(j)] = q_command_[j];
+    command_.velocity[static_cast<size_t>(j)] = qdot_[j];
+  }
+  status_.tracking_error = task_->positionError(error_);
+  status_.iterations = 1;
+  status_.solver_us = solver_us;
+  status_.status = controller_ ? ik::phaseName(controller_->schedule().phase()) : "step";
+  status_.dropped_messages = rejected_.total();
+  if (controller_) {
+    const ik::HandArmGains& gains = controller_->schedule().gains();
+    gains_.alpha1 = gains.alpha1;
+    gains_.alpha2 = gains.alpha2;
+    gains_.alpha3 = gains.alpha3;
+  } else {
+    gains_.alpha1 = gains_.alpha2 = gains_.alpha3 = 0.0;
+  }
+
+  setpoint_valid_[slotOf(tick, kSetpointSlots)] = false;
+  state_ready_ = force_ready_ = false;
+  next_tick_ = tick + 1;
+}
+
+}  // namespace handarm::node

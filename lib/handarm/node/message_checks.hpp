@@ -1,0 +1,44 @@
+// What every node checks on a message before it acts on it, and the counts of what it dropped. A
+// dropped message never throws: a stray or corrupt publisher must not stop a run.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace handarm::node {
+
+struct RejectionCounts {
+  int64_t other_run = 0;   // another run id
+  int64_t wrong_size = 0;  // arrays of another size than the robot's or the task's
+  int64_t not_finite = 0;  // NaN or inf
+  int64_t past_tick = 0;   // a tick already handled (not a repeat the node answers)
+  int64_t future_tick = 0; // a tick too far ahead
+  int64_t total() const { return other_run + wrong_size + not_finite + past_tick + future_tick; }
+};
+
+// "3 rejected (1 other run, 2 wrong size)" or "0 rejected".
+std::string describe(const RejectionCounts& counts);
+
+inline bool allFinite(const std::vector<double>& values) {
+  for (const double value : values) {
+    if (!std::isfinite(value)) return false;
+  }
+  return true;
+}
+
+template <size_t N>
+bool allFinite(const double (&values)[N]) {
+  for (const double value : values) {
+    if (!std::isfinite(value)) return false;
+  }
+  return true;
+}
+
+// Simulated time of tick `tick` in µs, the utime of every per-tick message.
+inline int64_t tickUtime(int64_t tick, double period) {
+  return std::llround(static_cast<double>(tick) * period * 1e6);
+}
+
+}  // namespace handarm::node

@@ -1,0 +1,89 @@
+#include "handarm/node/plant_node.hpp"
+
+#include <cassert>
+
+namespace handarm::node {
+
+PlantNode::PlantNode(const config::Scenario& scenario, const model::Model& model, std::string run_id)
+    : run_id_(std::move(run_id)),
+      period_(scenario.controller.period),
+      last_tick_(scenario.ticks()),
+      plant_(model, scenario.plant) {
+  const int nq = model.nq();
+  command_.q.resize(nq);
+  command_.velocity.resize(nq);
+  state_.run_id = run_id_;
+  state_.num_joints = nq;
+  state_.position.resize(static_cast<size_t>(nq));
+  state_.velocity.resize(static_cast<size_t>(nq));
+  state_.effort.resize(static_cast<size_t>(nq));
+  force_.run_id = run_id_;
+  force_.num_sensors = static_cast<int32_t>(scenario.plant.sensors.size());
+  force_.sensors.resize(scenario.plant.sensors.size());
+  for (size_t i = 0; i < force_.sensors.size(); ++i) force_.sensors[i].name = scenario.plant.sensors[i].link;
+  state_.tick = 0;
+  publishable(plant_.state());
+}
+
+void PlantNode::publishable(const sim::State& state) {
+  state_.utime = tickUtime(state_.tick, period_);
+  for (int i = 0; i < state_.num_joints; ++i) {
+    const auto j = static_cast<size_t>(i);
+    state_.position[j] = state.q[i];
+    state_.velocity[j] = state.velocity[i];
+    state_.effort[j] = state.torque[i];
+  }
+  force_.utime = state_.utime;
+  force_.tick = state_.tick;
+  for (size_t s = 0; s < force_.sensors.size(); ++s) {
+    const sim::SensorReading& reading = state.sensors[s];
+    handarm::force_sensor_t& sensor = force_.sensors[s];
+    for (int a = 0; a < 3; ++a) {
+      sensor.force_sensor[a] = reading.force_sensor[a];
+      sensor.torque_sensor[a] = reading.torque_sensor[a];
+      sensor.force_base[a] = reading.force_base[a];
+      sensor.torque_base[a] = reading.torque_base[a];
+    }
+    sensor.contact = reading.contact;
+  }
+}
+
+bool PlantNode::accept(const handarm::joint_command_t& command) {
+  if (command.run_id != run_id_) {
+    ++rejected_.other_run;
+    return false;
+  }
+  if (command.tick < state_.tick || (command.tick == state_.tick && command_ready_)) {
+    if (command.tick < state_.tick) ++rejected_.past_tick;
+    return false;
+  }
+  if (command.tick > state_.tick) {
+    ++rejected_.future_tick;
+    return false;
+  }
+  const auto n = static_cast<size_t>(state_.num_joints);
+  if (command.num_joints != state_.num_joints || command.position.size() != n || command.velocity.size() != n) {
+    ++rejected_.wrong_size;
+    return false;
+  }
+  if (!allFinite(command.position) || !allFinite(command.velocity)) {
+    ++rejected_.not_finite;
+    return false;
+  }
+  for (size_t j = 0; j < n; ++j) {
+    command_.q[static_cast<Eigen::Index>(j)] = command.position[j];
+    command_.velocity[static_cast<Eigen::Index>(j)] = command.velocity[j];
+  }
+  command_ready_ = true;
+  return true;
+}
+
+void PlantNode::advance() {
+  assert(command_ready_ && state_.tick < last_tick_);
+  const sim::State& state = plant_.step(command_);
+  command_ready_ = false;
+  ++state_.tick;
+  publishable(state);
+}
+
+}  // namespace handarm::node

@@ -1,0 +1,54 @@
+// What the launcher reports at the end of a run, gathered from the run's messages: the tracking error
+// (max and RMS over the ticks) from the IK status, the final force error |F_d − F| at the last tick,
+// the phase switches of the α schedule (hand: α1 ≥ ½, arm: α1 < ½) and the IK's dropped inputs.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "handarm/force_t.hpp"
+#include "handarm/gains_t.hpp"
+#include "handarm/ik_status_t.hpp"
+#include "handarm/setpoint_t.hpp"
+
+namespace handarm::node {
+
+struct PhaseSwitch {
+  double time = 0.0;  // s, simulated
+  std::string to;     // "hand" or "arm"
+};
+
+class RunSummary {
+ public:
+  // `force_sensor`: the sensor of the force loop, "" for none; `last_tick`: the run's final tick.
+  RunSummary(std::string run_id, int64_t last_tick, std::string force_sensor);
+
+  void onIkStatus(const handarm::ik_status_t& status);
+  void onGains(const handarm::gains_t& gains);
+  void onSetpoint(const handarm::setpoint_t& setpoint);
+  void onForce(const handarm::force_t& force);
+
+  int64_t ticks() const { return ticks_; }           // IK statuses seen
+  int64_t lastTickSeen() const { return last_tick_seen_; }
+  double maxTrackingError() const { return max_error_; }
+  double rmsTrackingError() const;
+  std::optional<double> finalForceError() const;
+  const std::vector<PhaseSwitch>& switches() const { return switches_; }
+  int64_t ikDroppedMessages() const { return ik_dropped_; }
+
+ private:
+  std::string run_id_;
+  int64_t last_tick_;
+  std::string force_sensor_;
+  int64_t ticks_ = 0;
+  int64_t last_tick_seen_ = -1;
+  double max_error_ = 0.0, sum_squared_error_ = 0.0;
+  int64_t ik_dropped_ = 0;
+  std::optional<std::string> phase_;
+  std::vector<PhaseSwitch> switches_;
+  std::optional<std::vector<double>> final_desired_force_, final_force_;
+};
+
+}  // namespace handarm::node

@@ -1,0 +1,23 @@
+// The task of a scenario and how its goal travels in a setpoint_t: x_d is the position (3) or the
+// position followed by the orientation as a rotation vector, axis · angle in the base frame (6); ẋ_d
+// is the linear (and angular) velocity. The supervisor packs, the IK unpacks.
+#pragma once
+
+#include <memory>
+
+#include "handarm/config/scenario.hpp"
+#include "handarm/ik/task.hpp"
+#include "handarm/setpoint_t.hpp"
+
+namespace handarm::node {
+
+// The scenario's position or pose task on `model`, with its weights K_E.
+std::unique_ptr<ik::Task> makeTask(const config::Scenario& scenario, const model::Model& model);
+
+// target -> setpoint.x_d, xdot_d (sized to the task's dimension); force fields untouched.
+void packGoal(const ik::Target& target, int task_dimension, handarm::setpoint_t& setpoint);
+
+// setpoint.x_d, xdot_d -> target (pose and velocity); sizes as packGoal wrote them.
+void unpackGoal(const handarm::setpoint_t& setpoint, ik::Target& target);
+
+}  // namespace handarm::node

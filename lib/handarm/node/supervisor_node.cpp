@@ -1,0 +1,110 @@
+#include "handarm/node/supervisor_node.hpp"
+
+#include <algorithm>
+
+#include <Eigen/Geometry>
+
+#include "handarm/node/scenario_task.hpp"
+
+namespace handarm::node {
+namespace {
+
+// The pose of the task's point at q.
+Eigen::Isometry3d taskPose(const config::Scenario& scenario, const model::Model& model, const Eigen::VectorXd& q) {
+  model::Data data(model);
+  model::forwardKinematics(model, data, q);
+  Eigen::Isometry3d pose = data.oMf[static_cast<size_t>(model.frameIndex(scenario.task.frame))];
+  pose.translation() = pose * scenario.task.point;
+  return pose;
+}
+
+}  // namespace
+
+SupervisorNode::SupervisorNode(const config::Scenario& scenario, const model::Model& model, std::string run_id)
+    : run_id_(std::move(run_id)),
+      period_(scenario.controller.period),
+      last_tick_(scenario.ticks()),
+      trajectory_start_(scenario.trajectory.start_time),
+      task_dimension_(makeTask(scenario, model)->dimension()),
+      start_pose_(taskPose(scenario, model, scenario.plant.initial_q)),
+      force_(scenario.force) {
+  if (scenario.trajectory.duration > 0) {
+    Eigen::Isometry3d end = start_pose_;
+    end.translation() += scenario.trajectory.displacement;
+    const double angle = scenario.trajectory.rotation.norm();
+    if (angle > 0) {
+      end.linear() = Eigen::AngleAxisd(angle, scenario.trajectory.rotation / angle).toRotationMatrix() * start_pose_.linear();
+    }
+    trajectory_ = std::make_unique<ik::QuinticTrajectory>(start_pose_, end, scenario.trajectory.duration, task_dimension_);
+  }
+  outbox_.reserve(3);
+}
+
+void SupervisorNode::setpointFor(int64_t tick, handarm::setpoint_t& setpoint) const {
+  const double time = static_cast<double>(tick) * period_;
+  if (trajectory_) {
+    trajectory_->sample(time - trajectory_start_, target_);
+  } else {
+    target_.pose = start_pose_;
+    target_.velocity.setZero(task_dimension_);
+  }
+  setpoint.utime = tickUtime(tick, period_);
+  setpoint.run_id = run_id_;
+  setpoint.tick = tick;
+  packGoal(target_, task_dimension_, setpoint);
+  if (force_.enabled) {
+    const double since = time - force_.start_time;
+    const double ramp = since < 0 ? 0.0 : force_.ramp_time > 0 ? std::min(1.0, since / force_.ramp_time) : 1.0;
+    setpoint.force_dim = 3;
+    setpoint.f_d.assign({ramp * force_.desired.x(), ramp * force_.desired.y(), ramp * force_.desired.z()});
+  } else {
+    setpoint.force_dim = 0;
+    setpoint.f_d.clear();
+  }
+}
+
+bool SupervisorNode::fromThisRun(const std::string& run_id) {
+  if (run_id == run_id_) return true;
+  ++rejected_.other_run;
+  return false;
+}
+
+const std::vector<handarm::setpoint_t>& SupervisorNode::onState(const handarm::joint_state_t& state) {
+  outbox_.clear();
+  if (!fromThisRun(state.run_id)) return outbox_;
+  if (state.tick < next_state_tick_) return outbox_;  // a repeat: its set-points went out already
+  if (state.tick > next_state_tick_) {
+    ++rejected_.future_tick;
+    return outbox_;
+  }
+  next_state_tick_ = state.tick + 1;
+  const auto add = [this](int64_t tick) {
+    if (tick > last_tick_ + 1) return;  // the IK's last answer (tick last_tick_) uses last_tick_ + 1
+    outbox_.emplace_back();
+    setpointFor(tick, outbox_.back());
+  };
+  if (state.tick == 0) {
+    add(0);
+    add(1);
+  }
+  add(state.tick + 2);
+  return outbox_;
+}
+
+bool SupervisorNode::onIkStatus(const handarm::ik_status_t& status) {
+  if (!fromThisRun(status.run_id)) return complete_;
+  if (status.tick == last_tick_) complete_ = true;
+  return complete_;
+}
+
+handarm::run_control_t SupervisorNode::stopMessage(int64_t wall_utime) const {
+  handarm::run_control_t message;
+  message.utime = wall_utime;
+  message.run_id = run_id_;
+  message.tick = last_tick_;
+  message.command = handarm::run_control_t::STOP;
+  message.reason = "scenario complete";
+  return message;
+}
+
+}  // namespace handarm::node
