@@ -241,6 +241,32 @@ TEST(HandarmKin, IkTraceRecordsEveryIterationFromTheSeedToTheAnswer) {
                  "--trace traces one --target solve, not a --batch");
 }
 
+// --max-step is the finger paper's Δx_max: the finger follows its arc at most that far per iteration, so
+// doubling it about halves the iterations; --switch-distance only moves where the switched method changes.
+TEST(HandarmKin, IkMaxStepSetsTheIncrementAndSwitchDistanceIsChecked) {
+  const auto iterations = [](const std::string& solver, const std::string& max_step, const std::string& switch_distance) {
+    std::vector<std::string> args = {"ik", "--urdf", robotPath("shadow_index.urdf"), "--frame", "fftip", "--position-only",
+                                     "--target", "0.0802491,0.0407441,0", "--seed", "-3,0,0,0", "--solver", solver,
+                                     "--ignore-limits", "--tol", "1e-4", "--max-iter", "3000", "--max-step", max_step};
+    if (!switch_distance.empty()) args.insert(args.end(), {"--switch-distance", switch_distance});
+    const CommandResult r = kin(args);
+    EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+    return json::parse(r.out)["iterations"].get<int>();
+  };
+  for (const std::string solver : {"msdls", "switched", "sdls"}) {
+    const int fine = iterations(solver, "0.001", ""), coarse = iterations(solver, "0.002", "");
+    EXPECT_NEAR(coarse, fine / 2.0, 0.05 * fine) << solver;
+  }
+  EXPECT_NE(iterations("switched", "0.001", "0.05"), iterations("switched", "0.001", "0.0001"));
+  const std::vector<std::string> base = {"ik", "--urdf", robotPath("shadow_index.urdf"), "--frame", "fftip",
+                                         "--position-only", "--target", "0.05,0,0", "--solver", "switched"};
+  std::vector<std::string> zero_step = base, zero_switch = base;
+  zero_step.insert(zero_step.end(), {"--max-step", "0"});
+  zero_switch.insert(zero_switch.end(), {"--switch-distance", "0"});
+  expectBadInput(kin(zero_step), "--max-step must be positive");
+  expectBadInput(kin(zero_switch), "--switch-distance must be positive");
+}
+
 TEST(HandarmKin, HelpDocumentsEveryOption) {
   const CommandResult r = kin({"fk", "--help"});
   EXPECT_EQ(r.exit_code, 0);
@@ -250,7 +276,8 @@ TEST(HandarmKin, HelpDocumentsEveryOption) {
   const CommandResult ik = kin({"ik", "--help"});
   EXPECT_EQ(ik.exit_code, 0);
   for (const char* option : {"--target", "--solver", "--seed", "--tol", "--angle-tol", "--max-iter", "--restarts",
-                             "--time-budget-us", "--stall-iterations", "--stall-decrease", "--position-only", "--ignore-limits", "--batch"}) {
+                             "--time-budget-us", "--stall-iterations", "--stall-decrease", "--position-only", "--ignore-limits", "--batch",
+                             "--max-step", "--switch-distance"}) {
     EXPECT_NE(ik.out.find(option), std::string::npos) << option;
   }
 }

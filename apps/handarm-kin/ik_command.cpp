@@ -8,6 +8,27 @@
 #include "number_list.hpp"
 
 namespace handarm::apps {
+namespace {
+
+ik::SolverSettings solverSettings(const IkQuery& query) {
+  ik::SolverSettings settings;
+  if (query.max_step) {
+    const double step = *query.max_step;
+    if (!(step > 0)) throw std::invalid_argument("--max-step must be positive");
+    settings.jacobian_transpose.max_error_norm = step;
+    settings.sdls.max_error_norm = step;
+    settings.msdls.dx_allowable = step;
+    settings.jt_msdls.dx_allowable = step;
+    settings.switched.near.dx_allowable = step;
+  }
+  if (query.switch_distance) {
+    if (!(*query.switch_distance > 0)) throw std::invalid_argument("--switch-distance must be positive");
+    settings.switched.switch_distance = *query.switch_distance;
+  }
+  return settings;
+}
+
+}  // namespace
 
 IkCalculator::IkCalculator(const model::Model& model, const std::string& frame, const Eigen::Vector3d& point,
                            const IkQuery& query)
@@ -15,8 +36,8 @@ IkCalculator::IkCalculator(const model::Model& model, const std::string& frame, 
       query_(query),
       position_task_(model, frame, point),
       pose_task_(model, frame, point),
-      position_solver_(ik::makeSolver(query.solver, model, 3)),
-      pose_solver_(ik::makeSolver(query.solver, model, 6)),
+      position_solver_(ik::makeSolver(query.solver, model, 3, solverSettings(query))),
+      pose_solver_(ik::makeSolver(query.solver, model, 6, solverSettings(query))),
       default_seed_(Eigen::VectorXd::Zero(model.nq())) {
   if (!(query.tolerance > 0)) throw std::invalid_argument("--tol must be positive");
   if (query.max_iterations < 1) throw std::invalid_argument("--max-iter must be at least 1");

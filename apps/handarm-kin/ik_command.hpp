@@ -2,6 +2,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "handarm/ik/solver_factory.hpp"
@@ -22,6 +23,11 @@ struct IkQuery {
   std::string trace_path;  // CSV of every iteration of a --target solve
   bool position_only = false;
   bool ignore_limits = false;
+  // The finger paper's Δx_max (m): the clamp of the task error per step (Algorithm 1 lines 8-9); for
+  // msdls / jt-msdls / switched the Δx_allowable that eq. 7's optimal increment is clamped to. Unset:
+  // each solver's default.
+  std::optional<double> max_step;
+  std::optional<double> switch_distance;  // m, switched: JT-MSDLS within this distance of the goal
 };
 
 // Solves one target after another on one model and frame, printing one JSON line each.

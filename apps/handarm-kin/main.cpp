@@ -237,6 +237,10 @@ int run(int argc, char** argv) {
       ->capture_default_str();
   ik->add_flag("--position-only", ik_query.position_only, "Solve for the frame's position alone");
   ik->add_option("--trace", ik_query.trace_path, "Write every iteration (position, errors, q) of the solve to this CSV");
+  ik->add_option("--max-step", ik_query.max_step,
+                 "Largest task-error step (m; the finger paper's Dx_max): jt*, sdls, msdls, jt-msdls, switched");
+  ik->add_option("--switch-distance", ik_query.switch_distance,
+                 "switched: JT-MSDLS instead of JT within this distance of the goal (m)");
   ik->add_flag("--ignore-limits", ik_query.ignore_limits, "Let the solve leave the joint limits (as the finger paper does)");
   try {
     app.parse(argc, argv);
