@@ -23,3 +23,7 @@ foreach(role plant ik supervisor)
   target_link_libraries(handarm-${role} PRIVATE handarm_app_common)
   target_compile_options(handarm-${role} PRIVATE ${HANDARM_WARNINGS})
 endforeach()
+
+add_executable(handarm-finger-figures handarm-finger-figures/main.cpp)
+target_link_libraries(handarm-finger-figures PRIVATE handarm_config handarm_ik handarm_io CLI11::CLI11)
+target_compile_options(handarm-finger-figures PRIVATE ${HANDARM_WARNINGS})
