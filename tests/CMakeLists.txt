@@ -70,3 +70,16 @@ handarm_add_test(test_hand_arm_simulation test_hand_arm_simulation.cpp LIBS hand
 handarm_add_test(test_gain_schedule test_gain_schedule.cpp LIBS handarm_ik handarm_config)
 handarm_add_test(test_whole_hand test_whole_hand.cpp LIBS handarm_ik handarm_config)
 handarm_add_test(test_force_loop test_force_loop.cpp LIBS handarm_ik handarm_config)
+
+# The finger paper's figures (issue 6): tools/finger_figures.sh writes the CSVs once (one solve per timed
+# point: the times are not checked), then the paper's claims are asserted on them and they are plotted.
+add_test(NAME reproduce.finger_csv
+         COMMAND ${PROJECT_SOURCE_DIR}/tools/finger_figures.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_BINARY_DIR}/figures --repeats 1)
+add_test(NAME reproduce.finger_claims
+         COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/check_finger_figures.py ${CMAKE_BINARY_DIR}/figures)
+file(GLOB HANDARM_FINGER_FIGURE_SPECS ${PROJECT_SOURCE_DIR}/configs/figures/finger_*.json)
+add_test(NAME reproduce.finger_plots
+         COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/check_plots.py ${PROJECT_SOURCE_DIR}/tools/plot.py
+                 ${CMAKE_BINARY_DIR}/figures ${HANDARM_FINGER_FIGURE_SPECS})
+set_tests_properties(reproduce.finger_csv PROPERTIES FIXTURES_SETUP finger_csv LABELS reproduce)
+set_tests_properties(reproduce.finger_claims reproduce.finger_plots PROPERTIES FIXTURES_REQUIRED finger_csv LABELS reproduce)

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# The finger paper's figures (Bensalah et al., §V) as figure-shaped CSVs in OUT_DIR:
+#   finger_fig2.csv, finger_fig3.csv  one solve per method, one row per iteration (handarm-kin ik --trace)
+#   finger_fig4_5.csv, finger_fig6.csv computation times (handarm-finger-figures)
+# Usage: tools/finger_figures.sh BIN_DIR OUT_DIR [--repeats N]   (N: solves per timed point, default 31)
+set -euo pipefail
+bin=$1 out=$2
+shift 2
+urdf="$(dirname "$0")/../configs/robots/shadow_index.urdf"
+mkdir -p "$out"
+
+# The goal: the end of the singular arc on which only q1 changes, 181.5291 mm from q = (-3, 0, 0, 0)
+# (issue 6; the paper does not print it).
+goal=$("$bin/handarm-kin" fk --urdf "$urdf" --frame fftip --q -0.38467,0,0,0 |
+  /usr/bin/python3 -c 'import json, sys; print(",".join(repr(v) for v in json.load(sys.stdin)["position"]))')
+
+# Figs. 2-3: Δx_max = 1 mm, the convergence threshold ε = 0.08 mm; the paper ignores the joint limits
+# (q1 = -3 lies outside the knuckle's).
+for pair in 2:switched 3:msdls; do
+  "$bin/handarm-kin" ik --urdf "$urdf" --frame fftip --position-only --seed -3,0,0,0 --solver "${pair#*:}" \
+    --ignore-limits --max-step 0.001 --tol 8e-5 --max-iter 100000 --target "$goal" \
+    --trace "$out/finger_fig${pair%%:*}.csv" >/dev/null
+done
+
+"$bin/handarm-finger-figures" --urdf "$urdf" --out "$out" "$@" 2>/dev/null
