@@ -22,4 +22,4 @@ for pair in 2:switched 3:msdls; do
     --trace "$out/finger_fig${pair%%:*}.csv" >/dev/null
 done
 
-"$bin/handarm-finger-figures" --urdf "$urdf" --out "$out" "$@" 2>/dev/null
+"$bin/handarm-finger-figures" --urdf "$urdf" --out "$out" "$@"

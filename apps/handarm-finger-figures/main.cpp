@@ -3,11 +3,13 @@
 // fingertip at q = (−0.38467, 0, 0, 0), 181.5291 mm away), timed for MSDLS and the switched method:
 //   finger_fig4_5.csv  against Δx_max at ε = 0.08 mm (Fig. 4: both times; Fig. 5: ρ)
 //   finger_fig6.csv    against ε at Δx_max = 0.1 mm
-// with ρ = (t_MSDLS − t_switched) / t_MSDLS · 100 (§V). A time is the median of repeated solves,
-// the two methods interleaved so that load on the machine falls on both alike.
+// with ρ = (t_MSDLS − t_switched) / t_MSDLS · 100 (§V). A time is the median of repeated solves, the
+// methods and points interleaved so that load on the machine falls on all alike.
 #include <algorithm>
 #include <filesystem>
+#include <functional>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -31,60 +33,71 @@ struct Setup {
   double switch_distance = ik::SwitchedOptions{}.switch_distance;
 };
 
-struct Point {
-  double t_msdls_us = 0, t_switched_us = 0;
-  int iterations_msdls = 0, iterations_switched = 0, near_iterations_switched = 0;
-  bool converged = true;
-};
-
 double median(std::vector<double> values) {
   std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
   return values[values.size() / 2];
 }
 
-class FingerTimer {
- public:
-  FingerTimer(const model::Model& model, const Setup& setup)
-      : model_(model), setup_(setup), task_(model, setup.frame), seed_(4), goal_q_(4) {
-    seed_ << -3, 0, 0, 0;        // §V: the initial configuration of Figs. 2-3
-    goal_q_ << -0.38467, 0, 0, 0;  // issue 6: the end of the singular arc, 181.5291 mm from the seed
-    model::Data data(model);
-    model::forwardKinematics(model, data, goal_q_);
-    target_.pose.translation() = data.oMf[model.frameIndex(setup.frame)].translation();
-  }
-
-  // Both methods with the increment Δx_max (the Δx_allowable of eq. 7) and the convergence threshold ε.
-  Point measure(double dx_max, double epsilon) {
-    ik::MsdlsOptions msdls_options;
-    msdls_options.dx_allowable = dx_max;
-    ik::SwitchedOptions switched_options;
-    switched_options.near.dx_allowable = dx_max;
-    switched_options.switch_distance = setup_.switch_distance;
-    ik::Msdls msdls(model_, 3, msdls_options);
-    ik::Switched switched(model_, 3, switched_options);
-    ik::SolveOptions options;
+// One point of a sweep: both methods with the increment Δx_max (the Δx_allowable of eq. 7) and the
+// convergence threshold ε, and the times of their solves so far.
+struct Case {
+  Case(const model::Model& model, const Setup& setup, double dx_max, double epsilon)
+      : msdls(model, 3, msdlsOptions(dx_max)), switched(model, 3, switchedOptions(setup, dx_max)) {
     options.position_tolerance = epsilon;
     options.max_iterations = 1000000;
     options.respect_position_limits = false;  // q1 = −3 lies outside the knuckle's limits, as in the paper
+  }
+  static ik::MsdlsOptions msdlsOptions(double dx_max) {
+    ik::MsdlsOptions options;
+    options.dx_allowable = dx_max;
+    return options;
+  }
+  static ik::SwitchedOptions switchedOptions(const Setup& setup, double dx_max) {
+    ik::SwitchedOptions options;
+    options.near.dx_allowable = dx_max;
+    options.switch_distance = setup.switch_distance;
+    return options;
+  }
 
-    Point point;
-    std::vector<double> t_msdls, t_switched;
-    for (int k = 0; k < setup_.repeats; ++k) {
-      const ik::SolveResult a = solve(msdls, options), b = solve(switched, options);
-      t_msdls.push_back(a.time_us);
-      t_switched.push_back(b.time_us);
-      point.iterations_msdls = a.iterations;
-      point.iterations_switched = b.iterations;
-      point.converged = point.converged && a.status == ik::Status::kConverged && b.status == ik::Status::kConverged;
+  ik::Msdls msdls;
+  ik::Switched switched;
+  ik::SolveOptions options;
+  std::vector<double> t_msdls_us, t_switched_us;
+  int iterations_msdls = 0, iterations_switched = 0, near_iterations_switched = 0;
+  bool converged = true;
+};
+
+// The solve of Figs. 2-3 for every case of every figure, in rounds: one solve per method and case in
+// each round, so that a burst of load on the machine falls on all points alike, not on one.
+class FingerTimer {
+ public:
+  FingerTimer(const model::Model& model, const Setup& setup) : task_(model, setup.frame), seed_(4) {
+    seed_ << -3, 0, 0, 0;  // §V: the initial configuration of Figs. 2-3
+    const Eigen::Vector4d goal_q(-0.38467, 0, 0, 0);  // issue 6: the end of the singular arc, 181.5291 mm away
+    model::Data data(model);
+    model::forwardKinematics(model, data, goal_q);
+    target_.pose.translation() = data.oMf[model.frameIndex(setup.frame)].translation();
+  }
+
+  void measure(const std::vector<Case*>& cases, int repeats) {
+    for (int round = 0; round < repeats; ++round) {
+      for (Case* c : cases) {
+        const ik::SolveResult a = solve(c->msdls, c->options), b = solve(c->switched, c->options);
+        c->t_msdls_us.push_back(a.time_us);
+        c->t_switched_us.push_back(b.time_us);
+        c->iterations_msdls = a.iterations;
+        c->iterations_switched = b.iterations;
+        c->converged = c->converged && a.status == ik::Status::kConverged && b.status == ik::Status::kConverged;
+      }
     }
-    point.t_msdls_us = median(t_msdls);
-    point.t_switched_us = median(t_switched);
     // Untimed: how many of the switched method's iterations JT-MSDLS took (the observer costs time).
-    const std::function<void(int, const Eigen::VectorXd&, const Eigen::VectorXd&)> count =
-        [&](int, const Eigen::VectorXd&, const Eigen::VectorXd&) { point.near_iterations_switched += switched.nearPhase(); };
-    options.observer = &count;
-    solve(switched, options);
-    return point;
+    for (Case* c : cases) {
+      const std::function<void(int, const Eigen::VectorXd&, const Eigen::VectorXd&)> count =
+          [&](int, const Eigen::VectorXd&, const Eigen::VectorXd&) { c->near_iterations_switched += c->switched.nearPhase(); };
+      ik::SolveOptions options = c->options;
+      options.observer = &count;
+      solve(c->switched, options);
+    }
   }
 
  private:
@@ -93,38 +106,40 @@ class FingerTimer {
     return solver.solve(task_, target_, q, options);
   }
 
-  const model::Model& model_;
-  const Setup& setup_;
   ik::PositionTask task_;
   ik::Target target_;
-  Eigen::VectorXd seed_, goal_q_;
+  Eigen::VectorXd seed_;
 };
 
-// One figure's CSV: the swept quantity (mm, as the paper's axes), both times, ρ in percent, and the
-// iteration counts behind the times.
-void writeFigure(const std::string& path, const std::string& sweep_column, const std::vector<double>& sweep_mm,
-                 const std::function<Point(double)>& measure) {
-  io::FileLineSink file(path);
+struct Figure {
+  std::string path;
+  std::string sweep_column;  // the swept quantity in mm, as the paper's axes
+  std::vector<double> sweep_mm;
+  std::vector<std::unique_ptr<Case>> cases;
+};
+
+// One figure's CSV: the swept quantity, both median times, ρ in percent, and the iteration counts behind them.
+void writeFigure(const Figure& figure) {
+  io::FileLineSink file(figure.path);
   io::CsvLine line;
-  for (const char* column : {sweep_column.c_str(), "t_msdls_us", "t_switched_us", "rho_pct", "iterations_msdls",
+  for (const char* column : {figure.sweep_column.c_str(), "t_msdls_us", "t_switched_us", "rho_pct", "iterations_msdls",
                              "iterations_switched", "near_iterations_switched", "converged"}) {
     line.addText(column);
   }
   file.writeLine(line.finish());
-  for (const double value : sweep_mm) {
-    const Point p = measure(value * 1e-3);
+  for (size_t k = 0; k < figure.cases.size(); ++k) {
+    const Case& c = *figure.cases[k];
+    const double t_msdls = median(c.t_msdls_us), t_switched = median(c.t_switched_us);
     line.clear();
-    line.addNumber(value);
-    line.addNumber(p.t_msdls_us);
-    line.addNumber(p.t_switched_us);
-    line.addNumber((p.t_msdls_us - p.t_switched_us) / p.t_msdls_us * 100);  // §V: ρ
-    line.addInteger(p.iterations_msdls);
-    line.addInteger(p.iterations_switched);
-    line.addInteger(p.near_iterations_switched);
-    line.addInteger(p.converged);
+    line.addNumber(figure.sweep_mm[k]);
+    line.addNumber(t_msdls);
+    line.addNumber(t_switched);
+    line.addNumber((t_msdls - t_switched) / t_msdls * 100);  // §V: ρ
+    line.addInteger(c.iterations_msdls);
+    line.addInteger(c.iterations_switched);
+    line.addInteger(c.near_iterations_switched);
+    line.addInteger(c.converged);
     file.writeLine(line.finish());
-    std::cerr << path << ": " << sweep_column << " = " << value << ": MSDLS " << p.t_msdls_us << " us, switched "
-              << p.t_switched_us << " us\n";
   }
 }
 
@@ -148,15 +163,21 @@ int run(int argc, char** argv) {
   }
   try {
     const model::Model model = config::loadRobotOrUrdf(setup.robot_path);
-    FingerTimer timer(model, setup);
     std::filesystem::create_directories(setup.out_dir);
-    // Fig. 4's axis runs past the paper's crossover at ≈ 15 mm.
-    writeFigure(setup.out_dir + "/finger_fig4_5.csv", "dx_max_mm",
-                {0.1, 0.2, 0.5, 1, 2, 3, 4, 5, 6, 8, 10, 12, 14, 15, 16, 18, 20, 25, 30, 40, 50},
-                [&](double dx_max) { return timer.measure(dx_max, 0.08e-3); });
-    writeFigure(setup.out_dir + "/finger_fig6.csv", "epsilon_mm",
-                {0.001, 0.002, 0.005, 0.01, 0.02, 0.04, 0.06, 0.08, 0.1, 0.15, 0.2, 0.3, 0.5, 1},
-                [&](double epsilon) { return timer.measure(0.1e-3, epsilon); });
+    // Fig. 4's axis runs past the paper's crossover at ≈ 15 mm; Fig. 6 brackets its ε ≈ 0.08 mm.
+    Figure fig4_5{setup.out_dir + "/finger_fig4_5.csv", "dx_max_mm",
+                  {0.1, 0.2, 0.5, 1, 2, 3, 4, 5, 6, 8, 10, 12, 14, 15, 16, 18, 20, 25, 30, 40, 50}, {}};
+    Figure fig6{setup.out_dir + "/finger_fig6.csv", "epsilon_mm",
+                {0.001, 0.002, 0.005, 0.01, 0.02, 0.04, 0.06, 0.08, 0.1, 0.15, 0.2, 0.3, 0.5, 1}, {}};
+    for (const double dx_max : fig4_5.sweep_mm) fig4_5.cases.push_back(std::make_unique<Case>(model, setup, dx_max * 1e-3, 0.08e-3));
+    for (const double epsilon : fig6.sweep_mm) fig6.cases.push_back(std::make_unique<Case>(model, setup, 0.1e-3, epsilon * 1e-3));
+    std::vector<Case*> cases;
+    for (const Figure* figure : {&fig4_5, &fig6}) {
+      for (const auto& c : figure->cases) cases.push_back(c.get());
+    }
+    FingerTimer(model, setup).measure(cases, setup.repeats);
+    writeFigure(fig4_5);
+    writeFigure(fig6);
   } catch (const std::exception& e) {
     std::cerr << "handarm-finger-figures: " << e.what() << '\n';
     return kExitBadInput;

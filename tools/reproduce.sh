@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Reproduces the papers' figures: builds what they need, writes every figure's CSV and PNG to out/figures/
+# (issue 6; docs/figures.md says what matches the papers). Usage: tools/reproduce.sh [--repeats N]
+# (N: solves per timed point of the finger paper's Figs. 4-6, default 31). Run it on an idle machine:
+# Figs. 4-6 are computation times.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=out/figures
+mkdir -p "$out"
+cmake --build build -j1 --target handarm-kin handarm-finger-figures
+
+# The finger paper (seeds/001_...): Figs. 2-6.
+tools/finger_figures.sh build/bin "$out" "$@"
+
+# The memo (seeds/000_...): Figs. 6-13 and the whole-hand cases, from handarm-run configs; their CSVs
+# go to "$out" here, their specs to configs/figures/.
+
+for spec in configs/figures/*.json; do
+  /usr/bin/python3 tools/plot.py "$spec" --dir "$out"
+done
