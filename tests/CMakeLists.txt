@@ -77,9 +77,12 @@ add_test(NAME reproduce.finger_csv
          COMMAND ${PROJECT_SOURCE_DIR}/tools/finger_figures.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_BINARY_DIR}/figures --repeats 1)
 add_test(NAME reproduce.finger_claims
          COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/check_finger_figures.py ${CMAKE_BINARY_DIR}/figures)
+add_test(NAME reproduce.finger_claims_can_fail
+         COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/check_finger_claims_fail.py
+                 ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/check_finger_figures.py ${CMAKE_BINARY_DIR}/figures)
 file(GLOB HANDARM_FINGER_FIGURE_SPECS ${PROJECT_SOURCE_DIR}/configs/figures/finger_*.json)
 add_test(NAME reproduce.finger_plots
          COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/check_plots.py ${PROJECT_SOURCE_DIR}/tools/plot.py
                  ${CMAKE_BINARY_DIR}/figures ${HANDARM_FINGER_FIGURE_SPECS})
 set_tests_properties(reproduce.finger_csv PROPERTIES FIXTURES_SETUP finger_csv LABELS reproduce)
-set_tests_properties(reproduce.finger_claims reproduce.finger_plots PROPERTIES FIXTURES_REQUIRED finger_csv LABELS reproduce)
+set_tests_properties(reproduce.finger_claims reproduce.finger_claims_can_fail reproduce.finger_plots PROPERTIES FIXTURES_REQUIRED finger_csv LABELS reproduce)
