@@ -1,10 +1,12 @@
 // handarm-finger-figures: the computation-time figures of the finger paper (Bensalah et al., §V,
-// Figs. 4-6) on the Shadow index finger of Table I. The solve of Figs. 2-3 (q = (−3, 0, 0, 0) to the
-// fingertip at q = (−0.38467, 0, 0, 0), 181.5291 mm away), timed for MSDLS and the switched method:
+// Figs. 4-6) on the Shadow index finger of Table I. The solve of Figs. 2-3 from q = (−3, 0, 0, 0),
+// timed for MSDLS and the switched method:
 //   finger_fig4_5.csv  against Δx_max at ε = 0.08 mm (Fig. 4: both times; Fig. 5: ρ)
 //   finger_fig6.csv    against ε at Δx_max = 0.1 mm
-// with ρ = (t_MSDLS − t_switched) / t_MSDLS · 100 (§V). A time is the median of repeated solves, the
-// methods and points interleaved so that load on the machine falls on all alike.
+// with ρ = (t_MSDLS − t_switched) / t_MSDLS · 100 (§V). The paper does not print its goal; two goals
+// 181.5291 mm from the start are timed: the end of the singular arc (columns without a goal name) and a
+// point the bent finger reaches (columns with "_inside"). A time is the median of repeated solves, the
+// methods, goals and points interleaved so that load on the machine falls on all alike.
 #include <algorithm>
 #include <filesystem>
 #include <functional>
@@ -38,11 +40,12 @@ double median(std::vector<double> values) {
   return values[values.size() / 2];
 }
 
-// One point of a sweep: both methods with the increment Δx_max (the Δx_allowable of eq. 7) and the
-// convergence threshold ε, and the times of their solves so far.
+// One point of a sweep: both methods towards a goal with the increment Δx_max (the Δx_allowable of
+// eq. 7) and the convergence threshold ε, and the times of their solves so far.
 struct Case {
-  Case(const model::Model& model, const Setup& setup, double dx_max, double epsilon)
+  Case(const model::Model& model, const Setup& setup, const Eigen::Vector3d& goal, double dx_max, double epsilon)
       : msdls(model, 3, msdlsOptions(dx_max)), switched(model, 3, switchedOptions(setup, dx_max)) {
+    target.pose.translation() = goal;
     options.position_tolerance = epsilon;
     options.max_iterations = 1000000;
     options.respect_position_limits = false;  // q1 = −3 lies outside the knuckle's limits, as in the paper
@@ -61,6 +64,7 @@ struct Case {
 
   ik::Msdls msdls;
   ik::Switched switched;
+  ik::Target target;
   ik::SolveOptions options;
   std::vector<double> t_msdls_us, t_switched_us;
   int iterations_msdls = 0, iterations_switched = 0, near_iterations_switched = 0;
@@ -73,16 +77,12 @@ class FingerTimer {
  public:
   FingerTimer(const model::Model& model, const Setup& setup) : task_(model, setup.frame), seed_(4) {
     seed_ << -3, 0, 0, 0;  // §V: the initial configuration of Figs. 2-3
-    const Eigen::Vector4d goal_q(-0.38467, 0, 0, 0);  // issue 6: the end of the singular arc, 181.5291 mm away
-    model::Data data(model);
-    model::forwardKinematics(model, data, goal_q);
-    target_.pose.translation() = data.oMf[model.frameIndex(setup.frame)].translation();
   }
 
   void measure(const std::vector<Case*>& cases, int repeats) {
     for (int round = 0; round < repeats; ++round) {
       for (Case* c : cases) {
-        const ik::SolveResult a = solve(c->msdls, c->options), b = solve(c->switched, c->options);
+        const ik::SolveResult a = solve(c->msdls, *c, c->options), b = solve(c->switched, *c, c->options);
         c->t_msdls_us.push_back(a.time_us);
         c->t_switched_us.push_back(b.time_us);
         c->iterations_msdls = a.iterations;
@@ -96,49 +96,60 @@ class FingerTimer {
           [&](int, const Eigen::VectorXd&, const Eigen::VectorXd&) { c->near_iterations_switched += c->switched.nearPhase(); };
       ik::SolveOptions options = c->options;
       options.observer = &count;
-      solve(c->switched, options);
+      solve(c->switched, *c, options);
     }
   }
 
  private:
-  ik::SolveResult solve(ik::Solver& solver, const ik::SolveOptions& options) {
+  ik::SolveResult solve(ik::Solver& solver, const Case& c, const ik::SolveOptions& options) {
     Eigen::VectorXd q = seed_;
-    return solver.solve(task_, target_, q, options);
+    return solver.solve(task_, c.target, q, options);
   }
 
   ik::PositionTask task_;
-  ik::Target target_;
   Eigen::VectorXd seed_;
+};
+
+// A goal of the solve and the suffix of its columns.
+struct Goal {
+  std::string suffix;
+  Eigen::Vector3d position;
 };
 
 struct Figure {
   std::string path;
   std::string sweep_column;  // the swept quantity in mm, as the paper's axes
   std::vector<double> sweep_mm;
-  std::vector<std::unique_ptr<Case>> cases;
+  std::vector<std::vector<std::unique_ptr<Case>>> cases;  // [point][goal]
 };
 
-// One figure's CSV: the swept quantity, both median times, ρ in percent, and the iteration counts behind them.
-void writeFigure(const Figure& figure) {
+// One figure's CSV: the swept quantity and per goal both median times, ρ in percent, and the iteration
+// counts behind them.
+void writeFigure(const Figure& figure, const std::vector<Goal>& goals) {
   io::FileLineSink file(figure.path);
   io::CsvLine line;
-  for (const char* column : {figure.sweep_column.c_str(), "t_msdls_us", "t_switched_us", "rho_pct", "iterations_msdls",
-                             "iterations_switched", "near_iterations_switched", "converged"}) {
-    line.addText(column);
+  line.addText(figure.sweep_column);
+  for (const Goal& goal : goals) {
+    for (const char* column : {"t_msdls%_us", "t_switched%_us", "rho%_pct", "iterations_msdls%",
+                               "iterations_switched%", "near_iterations_switched%", "converged%"}) {
+      std::string name = column;
+      line.addText(name.replace(name.find('%'), 1, goal.suffix));
+    }
   }
   file.writeLine(line.finish());
-  for (size_t k = 0; k < figure.cases.size(); ++k) {
-    const Case& c = *figure.cases[k];
-    const double t_msdls = median(c.t_msdls_us), t_switched = median(c.t_switched_us);
+  for (size_t k = 0; k < figure.sweep_mm.size(); ++k) {
     line.clear();
     line.addNumber(figure.sweep_mm[k]);
-    line.addNumber(t_msdls);
-    line.addNumber(t_switched);
-    line.addNumber((t_msdls - t_switched) / t_msdls * 100);  // §V: ρ
-    line.addInteger(c.iterations_msdls);
-    line.addInteger(c.iterations_switched);
-    line.addInteger(c.near_iterations_switched);
-    line.addInteger(c.converged);
+    for (const auto& c : figure.cases[k]) {
+      const double t_msdls = median(c->t_msdls_us), t_switched = median(c->t_switched_us);
+      line.addNumber(t_msdls);
+      line.addNumber(t_switched);
+      line.addNumber((t_msdls - t_switched) / t_msdls * 100);  // §V: ρ
+      line.addInteger(c->iterations_msdls);
+      line.addInteger(c->iterations_switched);
+      line.addInteger(c->near_iterations_switched);
+      line.addInteger(c->converged);
+    }
     file.writeLine(line.finish());
   }
 }
@@ -164,20 +175,31 @@ int run(int argc, char** argv) {
   try {
     const model::Model model = config::loadRobotOrUrdf(setup.robot_path);
     std::filesystem::create_directories(setup.out_dir);
+    model::Data data(model);
+    model::forwardKinematics(model, data, Eigen::Vector4d(-0.38467, 0, 0, 0));
+    const std::vector<Goal> goals = {
+        // Issue 6: the end of the singular arc on which only q1 changes (Fig. 3).
+        {"", data.oMf[model.frameIndex(setup.frame)].translation()},
+        // As far from the start, 90 mm from the knuckle: the finger must bend, MSDLS leaves the arc.
+        {"_inside", Eigen::Vector3d(0.0802491, 0.0407441, 0)}};
     // Fig. 4's axis runs past the paper's crossover at ≈ 15 mm; Fig. 6 brackets its ε ≈ 0.08 mm.
     Figure fig4_5{setup.out_dir + "/finger_fig4_5.csv", "dx_max_mm",
                   {0.1, 0.2, 0.5, 1, 2, 3, 4, 5, 6, 8, 10, 12, 14, 15, 16, 18, 20, 25, 30, 40, 50}, {}};
     Figure fig6{setup.out_dir + "/finger_fig6.csv", "epsilon_mm",
                 {0.001, 0.002, 0.005, 0.01, 0.02, 0.04, 0.06, 0.08, 0.1, 0.15, 0.2, 0.3, 0.5, 1}, {}};
-    for (const double dx_max : fig4_5.sweep_mm) fig4_5.cases.push_back(std::make_unique<Case>(model, setup, dx_max * 1e-3, 0.08e-3));
-    for (const double epsilon : fig6.sweep_mm) fig6.cases.push_back(std::make_unique<Case>(model, setup, 0.1e-3, epsilon * 1e-3));
     std::vector<Case*> cases;
-    for (const Figure* figure : {&fig4_5, &fig6}) {
-      for (const auto& c : figure->cases) cases.push_back(c.get());
-    }
+    const auto addCases = [&](Figure& figure, double dx_max, double epsilon) {
+      figure.cases.emplace_back();
+      for (const Goal& goal : goals) {
+        figure.cases.back().push_back(std::make_unique<Case>(model, setup, goal.position, dx_max, epsilon));
+        cases.push_back(figure.cases.back().back().get());
+      }
+    };
+    for (const double dx_max : fig4_5.sweep_mm) addCases(fig4_5, dx_max * 1e-3, 0.08e-3);
+    for (const double epsilon : fig6.sweep_mm) addCases(fig6, 0.1e-3, epsilon * 1e-3);
     FingerTimer(model, setup).measure(cases, setup.repeats);
-    writeFigure(fig4_5);
-    writeFigure(fig6);
+    writeFigure(fig4_5, goals);
+    writeFigure(fig6, goals);
   } catch (const std::exception& e) {
     std::cerr << "handarm-finger-figures: " << e.what() << '\n';
     return kExitBadInput;

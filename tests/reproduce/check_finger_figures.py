@@ -5,7 +5,7 @@ Figs. 2-3 (switched, MSDLS; Δx_max = 1 mm): both start 181.5291 mm from the goa
 and iteration counts are similar; MSDLS stays on the singular arc (only q1 changes). The paper's "i ≃ 700"
 is compared, not asserted: on the arc a step advances the tip by the tangential part of the 1 mm step
 towards the goal, which predicts the count from the geometry, and that prediction is asserted.
-Figs. 4-6: every timed solve converged (the times themselves are measurements, not asserted).
+Figs. 4-6: every timed solve converged, for both goals (the times are measurements, not asserted).
 
 Usage: check_finger_figures.py DIR [--max-step M] [--tol E]; exit 1 with the failed claims listed.
 """
@@ -98,9 +98,11 @@ def main():
           f"({counts['MSDLS'] / PAPER_ITERATIONS:.2f} of it)")
 
     for figure, sweep in (("finger_fig4_5", "dx_max_mm"), ("finger_fig6", "epsilon_mm")):
-        rows = read(f"{args.dir}/{figure}.csv", [sweep, "t_msdls_us", "t_switched_us", "rho_pct", "converged"])
-        claim(rows and all(r["converged"] == 1 and r["t_msdls_us"] > 0 and r["t_switched_us"] > 0 for r in rows),
-              f"{figure}: all {len(rows)} timed points converged")
+        for goal in ("", "_inside"):
+            columns = [f"t_msdls{goal}_us", f"t_switched{goal}_us", f"rho{goal}_pct", f"converged{goal}"]
+            rows = read(f"{args.dir}/{figure}.csv", [sweep] + columns)
+            claim(rows and all(r[columns[3]] == 1 and r[columns[0]] > 0 and r[columns[1]] > 0 for r in rows),
+                  f"{figure}: all {len(rows)} timed points converged (goal {goal[1:] or "on the arc"})")
 
     if failures:
         print(f"{len(failures)} claim(s) failed", file=sys.stderr)
