@@ -102,7 +102,7 @@ def main():
             columns = [f"t_msdls{goal}_us", f"t_switched{goal}_us", f"rho{goal}_pct", f"converged{goal}"]
             rows = read(f"{args.dir}/{figure}.csv", [sweep] + columns)
             claim(rows and all(r[columns[3]] == 1 and r[columns[0]] > 0 and r[columns[1]] > 0 for r in rows),
-                  f"{figure}: all {len(rows)} timed points converged (goal {goal[1:] or "on the arc"})")
+                  f"{figure}: all {len(rows)} timed points converged (goal {goal[1:] or 'on the arc'})")
 
     if failures:
         print(f"{len(failures)} claim(s) failed", file=sys.stderr)
