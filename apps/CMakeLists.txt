@@ -3,7 +3,7 @@ target_link_libraries(handarm-kin PRIVATE handarm_config handarm_ik handarm_io h
 target_compile_options(handarm-kin PRIVATE ${HANDARM_WARNINGS})
 
 add_executable(handarm-logger handarm-logger/main.cpp)
-target_link_libraries(handarm-logger PRIVATE handarm_node handarm_transport handarm_launch handarm_io CLI11::CLI11)
+target_link_libraries(handarm-logger PRIVATE handarm_app_common)
 target_compile_options(handarm-logger PRIVATE ${HANDARM_WARNINGS})
 
 # The distributed runtime: the roles of the node classes on a bus, shared by the processes and by
@@ -13,7 +13,8 @@ add_library(handarm_app_common STATIC
   common/plant_role.cpp
   common/ik_role.cpp
   common/supervisor_role.cpp
-  common/node_process.cpp)
+  common/node_process.cpp
+  common/run_monitor.cpp)
 target_include_directories(handarm_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handarm_app_common PUBLIC handarm_node handarm_transport handarm_launch handarm_config CLI11::CLI11)
 target_compile_options(handarm_app_common PRIVATE ${HANDARM_WARNINGS})
@@ -27,3 +28,15 @@ endforeach()
 add_executable(handarm-finger-figures handarm-finger-figures/main.cpp)
 target_link_libraries(handarm-finger-figures PRIVATE handarm_config handarm_ik handarm_io CLI11::CLI11)
 target_compile_options(handarm-finger-figures PRIVATE ${HANDARM_WARNINGS})
+
+add_executable(handarm-run
+  handarm-run/main.cpp
+  handarm-run/run_plan.cpp
+  handarm-run/report.cpp
+  handarm-run/inproc.cpp
+  handarm-run/launcher.cpp
+  handarm-run/isolation.cpp)
+target_link_libraries(handarm-run PRIVATE handarm_app_common)
+target_compile_options(handarm-run PRIVATE ${HANDARM_WARNINGS})
+# handarm-run starts the other programs from its own directory.
+add_dependencies(handarm-run handarm-logger handarm-plant handarm-ik handarm-supervisor)

@@ -8,10 +8,7 @@
 #include "handarm/io/csv.hpp"
 
 namespace handarm::apps {
-namespace {
 
-// "STATE" -> "state.csv". Suffixes are capitals, digits and '_', so every file name is safe; other
-// channels of the run (a stray publisher's) are rejected, not written.
 std::optional<std::string> csvFileName(const std::string& suffix) {
   const bool safe = !suffix.empty() && std::all_of(suffix.begin(), suffix.end(), [](char c) {
     return (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
@@ -21,8 +18,6 @@ std::optional<std::string> csvFileName(const std::string& suffix) {
   std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return std::tolower(c); });
   return name + ".csv";
 }
-
-}  // namespace
 
 ChannelRecorder::ChannelRecorder(std::string folder, std::string prefix, const std::string& lcmlog)
     : folder_(std::move(folder)),

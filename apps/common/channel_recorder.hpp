@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,10 @@
 #include "handarm/transport/event_log.hpp"
 
 namespace handarm::apps {
+
+// "STATE" -> "state.csv". Suffixes are capitals, digits and '_', so every file name is safe; other
+// channels of the run (a stray publisher's) get no file: nullopt.
+std::optional<std::string> csvFileName(const std::string& suffix);
 
 class ChannelRecorder {
  public:

@@ -6,31 +6,26 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cctype>
 #include <filesystem>
 #include <iostream>
-#include <memory>
-#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
-#include "handarm/io/csv.hpp"
+#include "common/channel_recorder.hpp"
 #include "handarm/launch/heartbeat.hpp"
-#include "handarm/node/logger.hpp"
 #include "handarm/transport/bus.hpp"
 #include "handarm/transport/channels.hpp"
-#include "handarm/transport/event_log.hpp"
 
 namespace handarm::apps {
 namespace {
 
 constexpr int kExitBadInput = 2;
 constexpr int kExitRunFailed = 1;
-constexpr int kMaxRejectionsShown = 20;
+constexpr int kMaxRejectionsShown = 20;  // a misbehaving publisher must not flood the terminal
 // Room for thousands of small messages in the kernel while a row is being written. The kernel cuts
 // the request to net.core.rmem_max (4 MiB on this machine).
-constexpr int kReceiveBufferBytes = 4 * 1024 * 1024;  // a misbehaving publisher must not flood the terminal
+constexpr int kReceiveBufferBytes = 4 * 1024 * 1024;
 
 std::atomic<bool> stop_requested{false};
 
@@ -53,18 +48,6 @@ struct Options {
   std::string name = "logger";
 };
 
-// "STATE" -> "state.csv". Suffixes are capitals, digits and '_', so every file name is safe; other
-// channels of the run (a stray publisher's) are rejected, not written.
-std::optional<std::string> csvFileName(const std::string& suffix) {
-  const bool safe = !suffix.empty() && std::all_of(suffix.begin(), suffix.end(), [](char c) {
-    return (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
-  });
-  if (!safe) return std::nullopt;
-  std::string name = suffix;
-  std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return std::tolower(c); });
-  return name + ".csv";
-}
-
 int runLogger(const Options& options) {
   std::error_code error;
   std::filesystem::create_directories(options.output, error);
@@ -74,33 +57,15 @@ int runLogger(const Options& options) {
   }
   transport::Bus bus(transport::withReceiveBuffer(transport::resolveUrl(options.lcm_url), kReceiveBufferBytes),
                      options.prefix);
-  std::unique_ptr<transport::EventLogWriter> event_log;
-  if (!options.lcmlog.empty()) event_log = std::make_unique<transport::EventLogWriter>(options.lcmlog);
-
-  const std::filesystem::path folder(options.output);
-  node::Logger logger([&folder](const std::string& suffix) {
-    return std::make_unique<io::FileLineSink>((folder / *csvFileName(suffix)).string());
-  });
-  int64_t last_tick = -1;
+  ChannelRecorder recorder(options.output, bus.prefix(), options.lcmlog);
+  const node::Logger& logger = recorder.logger();
   int64_t rejections_shown = 0;
-  const auto showRejections = [&] {
-    for (; rejections_shown < logger.rejectedCount() && rejections_shown < kMaxRejectionsShown; ++rejections_shown) {
-      std::cerr << "handarm-logger: rejected " << logger.lastRejection() << '\n';
-    }
-  };
   transport::Subscription everything = bus.subscribeRun(
       [&](const transport::RawMessage& raw) {
-        if (event_log) event_log->write(raw);
-        const std::string suffix = raw.channel.substr(bus.prefix().size());
-        if (!csvFileName(suffix)) {
-          logger.recordUndecodable(raw.channel, raw.size);
-        } else if (!transport::decodeRunMessage(raw.data, raw.size, [&](const auto& message) {
-                     logger.record(suffix, message);
-                     last_tick = std::max(last_tick, static_cast<int64_t>(message.tick));
-                   })) {
-          logger.recordUndecodable(suffix, raw.size);
+        recorder.record(raw);
+        for (; rejections_shown < logger.rejectedCount() && rejections_shown < kMaxRejectionsShown; ++rejections_shown) {
+          std::cerr << "handarm-logger: rejected " << logger.lastRejection() << '\n';
         }
-        showRejections();
       },
       transport::kUnboundedQueue);
 
@@ -108,11 +73,11 @@ int runLogger(const Options& options) {
   installStopHandlers();
   try {
     while (!stop_requested) {
-      if (heartbeat.due(launch::Heartbeat::Clock::now())) bus.publish(heartbeat.make(last_tick, "running"));
+      if (heartbeat.due(launch::Heartbeat::Clock::now())) bus.publish(heartbeat.make(recorder.lastTick(), "running"));
       bus.handle(std::min(heartbeat.untilDue(launch::Heartbeat::Clock::now()), std::chrono::milliseconds(100)));
     }
     bus.handlePending();  // what had already arrived when the stop came
-    bus.publish(heartbeat.make(last_tick, "exited", 0));
+    bus.publish(heartbeat.make(recorder.lastTick(), "exited", 0));
   } catch (const std::exception& e) {  // a full disk, a failing bus: the rows so far are on disk
     std::cerr << "handarm-logger: " << e.what() << '\n';
     return kExitRunFailed;

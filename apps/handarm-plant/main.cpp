@@ -1,6 +1,6 @@
 // handarm-plant: the ODE plant of a scenario in lockstep. Waits until the run's IK and supervisor
-// have sent a heartbeat, then publishes tick k's force and state and steps on tick k's command, to
-// the last tick. Exit 0 at the end of the run, 2 on bad input, 1 when the IK stops answering.
+// have sent a heartbeat (or the launcher says START), then publishes tick k's force and state and
+// steps on tick k's command, to the last tick. Exit 0 at the end of the run, 2 on bad input, 1 when the IK stops answering.
 #include <cmath>
 #include <iostream>
 #include <set>
@@ -19,13 +19,21 @@ int runPlant(NodeProcess& process) {
                                                               process.scenario.run.reply_timeout)));
   PlantRole role(process.bus, node, reply_timeout, attempts);
 
+  // The first tick waits for the run's IK and supervisor: their heartbeats (when they run on other
+  // hosts), or the launcher's START, sent once every process it started is ready.
   std::set<std::string> peers;
+  bool started = false;
   transport::Subscription heartbeats = process.bus.subscribe<handarm::process_status_t>(
       [&](const handarm::process_status_t& status) {
         if (status.run_id == process.run_id) peers.insert(status.name);
       },
       transport::kUnboundedQueue);
-  while (!(peers.count("ik") && peers.count("supervisor"))) {
+  transport::Subscription control = process.bus.subscribe<handarm::run_control_t>(
+      [&](const handarm::run_control_t& message) {
+        started = started || (message.run_id == process.run_id && message.command == handarm::run_control_t::START);
+      },
+      transport::kUnboundedQueue);
+  while (!started && !(peers.count("ik") && peers.count("supervisor"))) {
     if (!process.handleAndService()) return kExitCompleted;
   }
   const bool completed = role.run([&] {

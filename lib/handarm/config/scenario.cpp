@@ -205,8 +205,9 @@ RunConfig readRun(const YamlNode& node, const std::string& name) {
   return run;
 }
 
-// What only the robot model can check: frames, groups, sizes, limits.
-void checkAgainstModel(const YamlNode& root, const model::Model& model, const Scenario& scenario) {
+// What only the robot model can check: frames, groups, sizes, limits. A single restoring gain is
+// every hand joint's.
+void checkAgainstModel(const YamlNode& root, const model::Model& model, Scenario& scenario) {
   const YamlNode task = root.required("task");
   if (!model.hasFrame(scenario.task.frame)) {
     task.required("frame").fail("unknown frame '" + scenario.task.frame + "' in " + scenario.robot);
@@ -231,6 +232,19 @@ void checkAgainstModel(const YamlNode& root, const model::Model& model, const Sc
         (controller && controller->has(key) ? controller->required(key) : root).fail(
             "unknown joint group '" + *group + "' in " + scenario.robot + " (a robot description .yaml defines groups)");
       }
+    }
+    const auto hand_size = static_cast<Eigen::Index>(model.group(scenario.controller.hand_group).size());
+    const std::string per_joint = " (one per joint of group '" + scenario.controller.hand_group + "')";
+    ik::HandArmOptions& redundancy = scenario.controller.hand_arm.redundancy;
+    if (controller && controller->has("restoring_gain") && !controller->required("restoring_gain").isSequence()) {
+      redundancy.restoring_gain = Eigen::VectorXd::Constant(hand_size, redundancy.restoring_gain[0]);
+    } else if (redundancy.restoring_gain.size() != 0 && redundancy.restoring_gain.size() != hand_size) {
+      controller->required("restoring_gain").fail("expected one value or " + std::to_string(hand_size) + per_joint +
+                                                  ", got " + std::to_string(redundancy.restoring_gain.size()));
+    }
+    if (redundancy.hand_reference.size() != 0 && redundancy.hand_reference.size() != hand_size) {
+      controller->required("hand_reference").fail("expected " + std::to_string(hand_size) + " values" + per_joint +
+                                                   ", got " + std::to_string(redundancy.hand_reference.size()));
     }
   }
   for (size_t i = 0; i < scenario.plant.sensors.size(); ++i) {

@@ -37,7 +37,7 @@ SupervisorNode::SupervisorNode(const config::Scenario& scenario, const model::Mo
     }
     trajectory_ = std::make_unique<ik::QuinticTrajectory>(start_pose_, end, scenario.trajectory.duration, task_dimension_);
   }
-  outbox_.reserve(3);
+  outbox_.reserve(kCatchUpTicks + 3);
 }
 
 void SupervisorNode::setpointFor(int64_t tick, handarm::setpoint_t& setpoint) const {
@@ -72,22 +72,31 @@ bool SupervisorNode::fromThisRun(const std::string& run_id) {
 const std::vector<handarm::setpoint_t>& SupervisorNode::onState(const handarm::joint_state_t& state) {
   outbox_.clear();
   if (!fromThisRun(state.run_id)) return outbox_;
-  if (state.tick < next_state_tick_) return outbox_;  // a repeat: its set-points went out already
-  if (state.tick > next_state_tick_) {
-    ++rejected_.future_tick;
-    return outbox_;
-  }
-  next_state_tick_ = state.tick + 1;
   const auto add = [this](int64_t tick) {
     if (tick > last_tick_ + 1) return;  // the IK's last answer (tick last_tick_) uses last_tick_ + 1
     outbox_.emplace_back();
     setpointFor(tick, outbox_.back());
   };
-  if (state.tick == 0) {
-    add(0);
-    add(1);
+  if (state.tick == next_state_tick_ - 1) {
+    // The plant re-sent its state: a message of the tick was lost, perhaps one of the set-points the IK
+    // needs now (ticks k and k+1). Set-points depend on the tick alone, so sending them again is safe.
+    for (int64_t tick = state.tick; tick <= state.tick + 2; ++tick) add(tick);
+    return outbox_;
   }
-  add(state.tick + 2);
+  if (state.tick < next_state_tick_) return outbox_;  // an older repeat: nothing is waiting for it
+  if (state.tick > next_state_tick_ + kCatchUpTicks) {
+    ++rejected_.future_tick;
+    return outbox_;
+  }
+  // A state we missed (lost) is caught up: the set-points it would have brought go out now.
+  for (int64_t tick = next_state_tick_; tick <= state.tick; ++tick) {
+    if (tick == 0) {
+      add(0);
+      add(1);
+    }
+    add(tick + 2);
+  }
+  next_state_tick_ = state.tick + 1;
   return outbox_;
 }
 

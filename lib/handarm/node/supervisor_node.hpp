@@ -6,7 +6,8 @@
 // Timing: a set-point for tick j carries x_d(t_j) and F_d(t_j); the IK answers tick k's state with
 // x_d(t_{k+1}) (as ik::runKinematicLoop does). So that the supervisor stays off the per-tick critical
 // path, it answers tick k's state with the set-point the IK needs at tick k+1, i.e. for tick k+2; tick
-// 0's state also brings the set-points for ticks 0 and 1, the only ones the IK has to wait for.
+// 0's state also brings the set-points for ticks 0 and 1, the only ones the IK has to wait for. A lost
+// message is made good: a re-sent state brings its set-points again, a missed state is caught up.
 #pragma once
 
 #include <cstdint>
@@ -46,6 +47,10 @@ class SupervisorNode {
   const RejectionCounts& rejected() const { return rejected_; }
 
  private:
+  // How far a state may be ahead of the one expected: the plant cannot get further ahead than one
+  // lost state (tick k needs the set-point sent for tick k - 2); anything beyond is no state of ours.
+  static constexpr int kCatchUpTicks = 2;
+
   bool fromThisRun(const std::string& run_id);
 
   std::string run_id_;

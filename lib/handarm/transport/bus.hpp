@@ -94,7 +94,7 @@ class Bus {
     return subscribeRegex(
         escapeRegex(channel(ChannelOf<Message>::suffix)),
         [this, handler = std::move(handler), message = Message()](const RawMessage& raw) mutable {
-          if (message.decode(raw.data, 0, raw.size) != raw.size) {
+          if (!decodeExactly(message, raw.data, raw.size)) {
             ++decode_failures_;
             return;
           }

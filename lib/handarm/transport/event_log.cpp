@@ -35,4 +35,26 @@ void EventLogWriter::write(const RawMessage& message) {
   }
 }
 
+struct EventLogReader::Impl {
+  explicit Impl(const std::string& path) : file(path, "r") {}
+  lcm::LogFile file;
+};
+
+EventLogReader::EventLogReader(const std::string& path) {
+  errno = 0;
+  impl_ = std::make_unique<Impl>(path);
+  if (!impl_->file.good()) {
+    throw TransportError("cannot open LCM log '" + path + "'" + (errno != 0 ? ": " + std::string(std::strerror(errno)) : ""));
+  }
+}
+
+EventLogReader::~EventLogReader() = default;
+
+bool EventLogReader::next(const std::function<void(const RawMessage&)>& handler) {
+  const lcm::LogEvent* event = impl_->file.readNextEvent();
+  if (event == nullptr) return false;
+  handler(RawMessage{event->channel, event->data, event->datalen, event->timestamp});
+  return true;
+}
+
 }  // namespace handarm::transport

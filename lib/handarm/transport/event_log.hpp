@@ -2,6 +2,7 @@
 // build/share/java/handarm_lcmtypes.jar on the CLASSPATH).
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -24,6 +25,24 @@ class EventLogWriter {
  private:
   struct Impl;
   std::string path_;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Reads an .lcmlog (lcm-logger's or ours) event by event, for replay into the logger.
+class EventLogReader {
+ public:
+  // Opens `path`; throws TransportError naming it if that fails.
+  explicit EventLogReader(const std::string& path);
+  ~EventLogReader();
+  EventLogReader(const EventLogReader&) = delete;
+  EventLogReader& operator=(const EventLogReader&) = delete;
+
+  // Calls `handler` with the next event (its timestamp as receive_utime); false at the end of the log.
+  // A log cut off in the middle of an event (a killed writer) ends before that event.
+  bool next(const std::function<void(const RawMessage&)>& handler);
+
+ private:
+  struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 

@@ -4,7 +4,9 @@
 #pragma once
 
 #include <cstdint>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "handarm/force_t.hpp"
 #include "handarm/gains_t.hpp"
@@ -48,6 +50,32 @@ std::string sizeMismatch(const Message&) {  // the types without variable-length
   return {};
 }
 
+// Whether the size fields (num_joints, task_dim, force_dim, num_sensors) of the encoded `Message` in
+// `data` fit in its `size` bytes. lcm-gen's decode trusts them: it resizes each array to its count
+// before it looks at the bytes, and its bounds check computes 8 * count in an int, which overflows
+// from 2^28 on and lets it read past the end of the buffer.
+bool countsFit(const handarm::joint_state_t&, const void* data, int size);
+bool countsFit(const handarm::joint_command_t&, const void* data, int size);
+bool countsFit(const handarm::force_t&, const void* data, int size);
+bool countsFit(const handarm::setpoint_t&, const void* data, int size);
+template <class Message>
+bool countsFit(const Message&, const void*, int) {  // the types without variable-length arrays
+  return true;
+}
+
+// Decodes `message` from exactly `size` received bytes; false if they are anything else: another type,
+// too few or too many bytes, counts they cannot hold, or a string length below 1 (on which lcm-gen's
+// decode throws std::length_error). Every decode of received bytes goes through here.
+template <class Message>
+bool decodeExactly(Message& message, const void* data, int size) {
+  if (!countsFit(message, data, size)) return false;
+  try {
+    return message.decode(data, 0, size) == size;
+  } catch (const std::length_error&) {
+    return false;
+  }
+}
+
 template <class... Messages>
 struct MessageList {};
 
@@ -56,11 +84,21 @@ using RunMessages = MessageList<handarm::joint_state_t, handarm::joint_command_t
                                 handarm::setpoint_t, handarm::gains_t, handarm::ik_status_t,
                                 handarm::process_status_t, handarm::run_control_t>;
 
+// The channel suffixes of a list of types, e.g. channelSuffixes(RunMessages{}).
+template <class... Messages>
+std::vector<std::string> channelSuffixes(MessageList<Messages...>) {
+  return {ChannelOf<Messages>::suffix...};
+}
+
 namespace detail {
+// lcm-gen's decode leaves its fingerprint variable unset when the buffer is shorter than 8 bytes and
+// then returns early; inlined here, GCC cannot see that and warns about the generated header.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 template <class Visitor, class First, class... Rest>
 bool decodeFirstMatch(const void* data, int size, Visitor& visitor, MessageList<First, Rest...>) {
   First message;
-  if (message.decode(data, 0, size) == size) {  // decode checks the fingerprint first: cheap on a miss
+  if (decodeExactly(message, data, size)) {  // decode checks the fingerprint first: cheap on a miss
     visitor(message);
     return true;
   }
@@ -70,6 +108,7 @@ bool decodeFirstMatch(const void* data, int size, Visitor& visitor, MessageList<
     return false;
   }
 }
+#pragma GCC diagnostic pop
 }  // namespace detail
 
 // Decodes an encoded message of any run type and calls `visitor(const Message&)` with it. Returns false

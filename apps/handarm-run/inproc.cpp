@@ -1,0 +1,56 @@
+// handarm-run --inproc: the plant, IK, supervisor and logger roles on one memq:// bus in one thread.
+// The plant's wait for a command handles the bus, which runs the other roles' handlers, so the ticks
+// go exactly as across processes, message by message.
+#include <chrono>
+#include <cmath>
+
+#include "common/channel_recorder.hpp"
+#include "common/ik_role.hpp"
+#include "common/plant_role.hpp"
+#include "common/run_monitor.hpp"
+#include "common/supervisor_role.hpp"
+#include "handarm-run/launcher.hpp"
+
+namespace handarm::apps {
+
+RunOutcome runInProcess(const RunPlan& plan, node::RunSummary& summary, Progress& progress,
+                        const std::atomic<bool>& stop) {
+  transport::Bus bus("memq://", plan.prefix);
+  // Subscribed first: it sees every message before a role answers it, as the logger process does.
+  ChannelRecorder recorder(plan.output, plan.prefix, plan.lcmlog);
+  const transport::Subscription recording = recorder.attach(bus);
+  const RunMonitor monitor(bus, summary);
+  node::SupervisorNode supervisor_node(plan.scenario, plan.model, plan.run_id);
+  const SupervisorRole supervisor(bus, supervisor_node);
+  node::IkNode ik_node(plan.scenario, plan.model, plan.run_id);
+  const IkRole ik(bus, ik_node);
+  node::PlantNode plant_node(plan.scenario, plan.model, plan.run_id);
+  const auto reply_timeout = std::chrono::milliseconds(std::llround(plan.scenario.run.reply_timeout * 1000));
+  PlantRole plant(bus, plant_node, reply_timeout, 1);  // nothing is lost in memory: one attempt
+
+  RunOutcome outcome;
+  const auto keep_going = [&] {
+    progress.update(summary);
+    return !stop;
+  };
+  try {
+    if (plant.run(keep_going)) {
+      // The answers to the last state: the IK's status of the last tick completes the run.
+      while (!supervisor.complete() && bus.handle(reply_timeout)) {
+      }
+      bus.handlePending();
+    }
+  } catch (const std::exception& e) {
+    outcome.failure = e.what();
+  }
+  progress.finish();
+  outcome.completed = supervisor.complete() && outcome.failure.empty();
+  if (!outcome.completed && outcome.failure.empty()) outcome.failure = stop ? "stopped by a signal" : "the run ended early";
+  outcome.wall_seconds = progress.wallSeconds();
+  outcome.notes.push_back("plant commands   " + node::describe(plant_node.rejected()));
+  outcome.notes.push_back("supervisor       " + node::describe(supervisor_node.rejected()));
+  outcome.notes.push_back("ik inputs        " + node::describe(ik_node.rejected()));
+  return outcome;
+}
+
+}  // namespace handarm::apps

@@ -1,0 +1,135 @@
+// handarm-run's processes: the launcher starts them (ProcessSupervisor: own process groups,
+// PR_SET_PDEATHSIG, prefixed output and a log file each, readiness by heartbeat), watches the run on
+// its own bus (heartbeats, the summary's messages, the supervisor's STOP) and stops them in reverse.
+#include <limits.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <set>
+
+#include "common/run_monitor.hpp"
+#include "handarm-run/launcher.hpp"
+#include "handarm/launch/process_supervisor.hpp"
+#include "handarm/process_status_t.hpp"
+#include "handarm/run_control_t.hpp"
+#include "handarm/transport/bus.hpp"
+
+namespace handarm::apps {
+namespace {
+
+namespace fs = std::filesystem;
+using std::chrono::milliseconds;
+
+// The programs are the ones installed next to handarm-run, never looked up on PATH nor named by the
+// config: a config can choose what runs only among our own four programs.
+fs::path programDirectory() {
+  char path[PATH_MAX];
+  const ssize_t length = readlink("/proc/self/exe", path, sizeof path - 1);
+  if (length <= 0) throw launch::LaunchError("cannot find handarm-run's own directory (/proc/self/exe)");
+  return fs::path(std::string(path, static_cast<size_t>(length))).parent_path();
+}
+
+milliseconds toMilliseconds(double seconds) { return milliseconds(std::llround(seconds * 1000)); }
+
+launch::ProcessSpec specFor(const RunPlan& plan, const std::string& name, const fs::path& programs) {
+  launch::ProcessSpec spec;
+  spec.name = name;
+  spec.argv = {(programs / ("handarm-" + name)).string()};
+  if (name == "logger") {
+    spec.argv.insert(spec.argv.end(), {"--output", plan.output, "--run-id", plan.run_id, "--prefix", plan.prefix});
+    if (!plan.lcmlog.empty()) spec.argv.insert(spec.argv.end(), {"--lcmlog", plan.lcmlog});
+  } else {
+    spec.argv.insert(spec.argv.end(), {plan.scenario.source, "--run-id", plan.run_id, "--prefix", plan.prefix});
+  }
+  spec.environment = {{"LCM_DEFAULT_URL", plan.url}};
+  spec.log_path = (fs::path(plan.output) / (name + ".log")).string();
+  spec.heartbeat_timeout = toMilliseconds(plan.scenario.run.heartbeat_timeout);
+  return spec;
+}
+
+handarm::run_control_t startMessage(const RunPlan& plan) {
+  handarm::run_control_t start;
+  start.utime = std::chrono::duration_cast<std::chrono::microseconds>(
+                    std::chrono::system_clock::now().time_since_epoch())
+                    .count();
+  start.run_id = plan.run_id;
+  start.tick = 0;
+  start.command = handarm::run_control_t::START;
+  start.reason = "every process is ready";
+  return start;
+}
+
+}  // namespace
+
+RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress& progress,
+                        const std::atomic<bool>& stop) {
+  const fs::path programs = programDirectory();
+  transport::Bus bus(plan.url, plan.prefix);
+  launch::ProcessSupervisor supervisor;
+  const transport::Subscription heartbeats = bus.subscribe<handarm::process_status_t>(
+      [&](const handarm::process_status_t& status) {
+        if (status.run_id == plan.run_id) supervisor.onHeartbeat(status.name);
+      },
+      transport::kUnboundedQueue);
+  bool stop_announced = false;
+  const transport::Subscription control = bus.subscribe<handarm::run_control_t>(
+      [&](const handarm::run_control_t& message) {
+        stop_announced = stop_announced ||
+                         (message.run_id == plan.run_id && message.command == handarm::run_control_t::STOP);
+      },
+      transport::kUnboundedQueue);
+  const RunMonitor monitor(bus, summary);
+  supervisor.watch(bus.fileDescriptor(), [&] { bus.handlePending(); });
+
+  RunOutcome outcome;
+  const auto fail = [&](const std::string& failure) {
+    progress.finish();
+    outcome.failure = failure;
+    supervisor.stopAll();
+    outcome.wall_seconds = progress.wallSeconds();
+    return outcome;
+  };
+  std::vector<launch::ProcessSpec> specs;
+  for (const std::string& name : plan.processes) specs.push_back(specFor(plan, name, programs));
+  if (const auto failure = supervisor.startInOrder(specs)) return fail(failure->description);
+  // With every process here, the plant need not wait for the others' next heartbeats. With --only the
+  // others run elsewhere: the plant waits for their heartbeats instead.
+  if (plan.processes.size() == processNames().size()) bus.publish(startMessage(plan));
+
+  // The run is over when the supervisor announced its end and every process but the logger has exited
+  // with 0; the logger is stopped then (it writes what it has on SIGTERM).
+  std::set<std::string> finished;
+  const size_t workers = plan.processes.size() - (plan.processes.front() == "logger" ? 1 : 0);
+  while (!(stop_announced && finished.size() == workers)) {
+    if (stop) return fail("stopped by a signal");
+    for (const launch::ProcessEvent& event : supervisor.poll(milliseconds(100))) {
+      if (event.kind == launch::ProcessEvent::Kind::kReady) continue;
+      const launch::ProcessStatus& status = supervisor.status(event.name);
+      const bool clean_exit = event.kind == launch::ProcessEvent::Kind::kExited && status.exit_signal == 0 &&
+                              status.exit_code == 0 && event.name != "logger";
+      if (!clean_exit) return fail(event.description);
+      finished.insert(event.name);
+    }
+    if (finished.size() == workers && !stop_announced) {
+      bus.handle(toMilliseconds(plan.scenario.run.reply_timeout));  // the STOP may still be on its way
+      if (!stop_announced) return fail("every process exited before the supervisor announced the end of the run");
+    }
+    progress.update(summary);
+  }
+  bus.handlePending();
+  progress.finish();
+  supervisor.stopAll();
+  for (const launch::ProcessStatus& status : supervisor.statuses()) {
+    if (status.exit_signal != 0 || status.exit_code != 0) {
+      outcome.failure = status.name + " " + launch::describeExit(status.exit_code, status.exit_signal);
+    }
+  }
+  outcome.completed = outcome.failure.empty();
+  outcome.wall_seconds = progress.wallSeconds();
+  return outcome;
+}
+
+}  // namespace handarm::apps

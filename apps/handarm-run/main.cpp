@@ -1,0 +1,232 @@
+// handarm-run: one YAML file describes a run; this starts the memo's processor split (logger,
+// supervisor, IK, plant) as separate processes talking LCM, runs the scenario to its end and leaves
+// CSV files (one per channel) and a summary in the output folder.
+//
+//   handarm-run CONFIG [--inproc] [--only NAMES] [--lcm-url URL] [--run-id ID] [--output DIR]
+//                      [--lcmlog] [--isolated]
+//   handarm-run check CONFIG          validate only
+//   handarm-run spy CONFIG            lcm-spy on the URL of CONFIG's (running) run
+//   handarm-run replay LOG.lcmlog     an .lcmlog back into CSV files
+//
+// Exit codes: 0 the run completed, 1 it failed (the failing process and its exit status are printed),
+// 2 bad input (nothing started), 130 stopped by SIGINT or SIGTERM.
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+
+#include <CLI/CLI.hpp>
+
+#include "common/channel_recorder.hpp"
+#include "handarm-run/isolation.hpp"
+#include "handarm-run/launcher.hpp"
+#include "handarm/transport/event_log.hpp"
+#include "handarm/transport/messages.hpp"
+
+namespace handarm::apps {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kExitCompleted = 0;
+constexpr int kExitFailed = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitStopped = 130;
+
+std::atomic<bool> stop_requested{false};
+
+void requestStop(int) { stop_requested = true; }
+
+void installStopHandlers() {
+  struct sigaction action {};
+  action.sa_handler = requestStop;  // no SA_RESTART: waits return at once
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGTERM, &action, nullptr);
+  sigaction(SIGINT, &action, nullptr);
+}
+
+struct Arguments {
+  std::string config;
+  RunOptions options;
+  bool inproc = false;
+  bool isolated = false;
+  bool print_only = false;  // spy: print the command instead of starting it
+  std::string log;          // replay
+  std::string prefix;       // replay
+};
+
+int runScenario(const Arguments& arguments) {
+  if (arguments.config.empty()) throw std::invalid_argument("give a config file (run 'handarm-run --help')");
+  if (arguments.inproc && !arguments.options.only.empty()) throw std::invalid_argument("--inproc runs every process: no --only");
+  if (arguments.isolated && !arguments.options.only.empty()) {
+    throw std::invalid_argument("--isolated keeps the run on this host: no --only");
+  }
+  const RunPlan plan = makeRunPlan(arguments.config, arguments.options);
+  if (arguments.isolated && !arguments.inproc) enterPrivateNetwork();
+  prepareOutput(plan);
+  installStopHandlers();
+  std::cout << "handarm-run: " << plan.scenario.name << " (" << plan.scenario.ticks() << " ticks of "
+            << plan.scenario.controller.period << " s) " << (arguments.inproc ? "in process" : "on " + plan.url)
+            << ", output " << plan.output << std::endl;
+  node::RunSummary summary(plan.run_id, plan.scenario.ticks(), plan.scenario.force.enabled ? plan.scenario.force.sensor : "");
+  Progress progress(plan);
+  const RunOutcome outcome = arguments.inproc ? runInProcess(plan, summary, progress, stop_requested)
+                                              : runProcesses(plan, summary, progress, stop_requested);
+  reportSummary(plan, summary, outcome);
+  if (outcome.completed) return kExitCompleted;
+  std::cerr << "handarm-run: " << outcome.failure << '\n';
+  return stop_requested ? kExitStopped : kExitFailed;
+}
+
+int check(const Arguments& arguments) {
+  const RunPlan plan = makeRunPlan(arguments.config, arguments.options);
+  std::cout << arguments.config << ": ok (scenario " << plan.scenario.name << ", robot " << plan.scenario.robot << ", "
+            << plan.model.nq() << " joints, " << plan.scenario.ticks() << " ticks of " << plan.scenario.controller.period
+            << " s)\n";
+  return kExitCompleted;
+}
+
+// KEY=value lines of <output>/run.env.
+std::map<std::string, std::string> readRunEnv(const fs::path& path) {
+  std::ifstream file(path);
+  if (!file) {
+    throw std::invalid_argument(path.string() + ": no run found (start the run first, or give --lcm-url)");
+  }
+  std::map<std::string, std::string> values;
+  for (std::string line; std::getline(file, line);) {
+    const size_t equals = line.find('=');
+    if (equals != std::string::npos) values[line.substr(0, equals)] = line.substr(equals + 1);
+  }
+  return values;
+}
+
+int spy(const Arguments& arguments) {
+  const RunPlan plan = makeRunPlan(arguments.config, arguments.options);
+  const std::string url = !arguments.options.lcm_url.empty()
+                              ? arguments.options.lcm_url
+                              : readRunEnv(fs::path(plan.output) / "run.env").at("LCM_DEFAULT_URL");
+  char self[4096];
+  const ssize_t length = readlink("/proc/self/exe", self, sizeof self - 1);
+  const fs::path jar = length > 0 ? fs::path(std::string(self, static_cast<size_t>(length))).parent_path().parent_path() /
+                                        "share/java/handarm_lcmtypes.jar"
+                                  : fs::path();
+  if (!fs::exists(jar)) throw std::invalid_argument("cannot find the LCM types jar " + jar.string() + " (build with a JDK)");
+  const char* classpath = std::getenv("CLASSPATH");
+  const std::string full_classpath = jar.string() + (classpath && *classpath ? ":" + std::string(classpath) : "");
+  // Debian's lcm-spy passes JVM options Java 17 no longer knows.
+  const std::map<std::string, std::string> environment = {{"CLASSPATH", full_classpath},
+                                                          {"LCM_DEFAULT_URL", url},
+                                                          {"JAVA_TOOL_OPTIONS", "-XX:+IgnoreUnrecognizedVMOptions"}};
+  if (arguments.print_only) {
+    for (const auto& [key, value] : environment) std::cout << key << '=' << value << '\n';
+    std::cout << "lcm-spy\n";
+    return kExitCompleted;
+  }
+  for (const auto& [key, value] : environment) setenv(key.c_str(), value.c_str(), 1);
+  execlp("lcm-spy", "lcm-spy", static_cast<char*>(nullptr));
+  throw std::runtime_error(std::string("cannot start lcm-spy (apt-get install liblcm-bin): ") + std::strerror(errno));
+}
+
+// The prefix of a run's channel: the channel without the suffix of a message type; "" if none fits.
+std::string prefixOfChannel(const std::string& channel) {
+  for (const std::string& suffix : transport::channelSuffixes(transport::RunMessages{})) {
+    if (channel.size() > suffix.size() && channel.compare(channel.size() - suffix.size(), suffix.size(), suffix) == 0) {
+      return channel.substr(0, channel.size() - suffix.size());
+    }
+  }
+  return "";
+}
+
+int replay(const Arguments& arguments) {
+  transport::EventLogReader reader(arguments.log);
+  const std::string output =
+      arguments.options.output.empty() ? (fs::path(arguments.log).parent_path() / "replay").string() : arguments.options.output;
+  std::error_code error;
+  fs::create_directories(output, error);
+  if (error) throw std::invalid_argument("--output '" + output + "': " + error.message());
+  std::string prefix = arguments.prefix;
+  std::unique_ptr<ChannelRecorder> recorder;
+  int64_t events = 0, skipped = 0;
+  while (reader.next([&](const transport::RawMessage& raw) {
+    ++events;
+    if (!recorder) {
+      if (prefix.empty()) prefix = prefixOfChannel(raw.channel);
+      if (prefix.empty()) {
+        ++skipped;
+        return;
+      }
+      recorder = std::make_unique<ChannelRecorder>(output, prefix, "");
+    }
+    if (raw.channel.compare(0, prefix.size(), prefix) != 0) {
+      ++skipped;  // another run's channel in the same log
+      return;
+    }
+    recorder->record(raw);
+  })) {
+  }
+  if (!recorder) throw std::invalid_argument(arguments.log + ": no message of a handarm run in " + std::to_string(events) + " events");
+  std::cout << "handarm-run replay: " << events << " events, " << recorder->logger().rowsWritten() << " rows written to "
+            << output << " (prefix " << prefix << "), " << recorder->logger().rejectedCount() << " rejected, " << skipped
+            << " of other channels\n";
+  for (const std::string& file : recorder->files()) std::cout << "  " << file << '\n';
+  return kExitCompleted;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app("handarm-run: a hand-arm scenario as the memo's processes (logger, supervisor, IK, plant) over LCM");
+  Arguments arguments;
+  RunOptions& options = arguments.options;
+  app.require_subcommand(0, 1);
+  app.add_option("config", arguments.config, "The run's scenario (YAML)");
+  app.add_flag("--inproc", arguments.inproc, "Run the same node classes in this process over memq:// (deterministic, no network)");
+  app.add_option("--only", options.only, "Start only these processes (logger,supervisor,ik,plant); the others run on other hosts")
+      ->delimiter(',');
+  app.add_option("--lcm-url", options.lcm_url, "LCM URL (default: the config's, else udpm on this host only, ttl=0, a free port)");
+  app.add_option("--run-id", options.run_id, "The run id (default: <scenario name>-<pid>); every host of a run gives the same");
+  app.add_option("--output", options.output, "Output folder (default: the config's run.output)");
+  app.add_flag("--lcmlog", options.lcmlog, "Also write every message to <output>/run.lcmlog");
+  app.add_flag("--isolated", arguments.isolated, "Run in a private network namespace (needs root or user namespaces)");
+
+  CLI::App* check_command = app.add_subcommand("check", "Validate a config (and its robot) and exit");
+  check_command->add_option("config", arguments.config, "The run's scenario (YAML)")->required();
+  CLI::App* spy_command = app.add_subcommand("spy", "Start lcm-spy on the URL of the config's run");
+  spy_command->add_option("config", arguments.config, "The run's scenario (YAML)")->required();
+  spy_command->add_option("--lcm-url", options.lcm_url, "LCM URL (default: the run's, from <output>/run.env)");
+  spy_command->add_option("--output", options.output, "The run's output folder (default: the config's)");
+  spy_command->add_flag("--print", arguments.print_only, "Print the environment and command instead of starting them");
+  CLI::App* replay_command = app.add_subcommand("replay", "Write the CSV files of a run from its .lcmlog");
+  replay_command->add_option("log", arguments.log, "The .lcmlog")->required();
+  replay_command->add_option("--output", options.output, "Folder for the CSV files (default: <log folder>/replay)");
+  replay_command->add_option("--prefix", arguments.prefix, "The run's channel prefix (default: from the first message)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "handarm-run: " << e.what() << "\n(run 'handarm-run --help')\n";
+    return kExitBadInput;
+  }
+  try {
+    if (check_command->parsed()) return check(arguments);
+    if (spy_command->parsed()) return spy(arguments);
+    if (replay_command->parsed()) return replay(arguments);
+  } catch (const std::exception& e) {
+    std::cerr << "handarm-run: " << e.what() << '\n';
+    return kExitBadInput;
+  }
+  try {
+    return runScenario(arguments);
+  } catch (const std::exception& e) {  // before anything started: the config, the options, the folder
+    std::cerr << "handarm-run: " << e.what() << '\n';
+    return kExitBadInput;
+  }
+}
+
+}  // namespace
+}  // namespace handarm::apps
+
+int main(int argc, char** argv) { return handarm::apps::run(argc, argv); }

@@ -1,0 +1,96 @@
+#include "handarm-run/report.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+namespace handarm::apps {
+namespace {
+
+std::string fixed(double value, int digits) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", digits, value);
+  return text;
+}
+
+// Position tasks in mm; a pose task's error mixes m and rad, shown as is.
+std::string trackingError(const RunPlan& plan, double value) {
+  if (plan.scenario.task.kind == config::TaskKind::kPosition) return fixed(value * 1e3, 3) + " mm";
+  return fixed(value, 6) + " (m and rad)";
+}
+
+}  // namespace
+
+Progress::Progress(const RunPlan& plan)
+    : period_(plan.scenario.controller.period),
+      duration_(plan.scenario.run.duration),
+      terminal_(isatty(STDERR_FILENO) == 1),
+      start_(std::chrono::steady_clock::now()),
+      last_draw_(start_) {}
+
+double Progress::wallSeconds() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+void Progress::update(const node::RunSummary& summary) {
+  const auto now = std::chrono::steady_clock::now();
+  if (!terminal_ || now - last_draw_ < std::chrono::milliseconds(200)) return;
+  last_draw_ = now;
+  const double simulated = static_cast<double>(std::max<int64_t>(summary.lastTickSeen(), 0)) * period_;
+  const double wall = wallSeconds();
+  std::cerr << "\rhandarm-run: t = " << fixed(simulated, 2) << " / " << fixed(duration_, 2) << " s, "
+            << fixed(wall > 0 ? simulated / wall : 0.0, 1) << "x real time   " << std::flush;
+  drawn_ = true;
+}
+
+void Progress::finish() {
+  if (drawn_) std::cerr << '\n';
+  drawn_ = false;
+}
+
+std::string summaryText(const RunPlan& plan, const node::RunSummary& summary, const RunOutcome& outcome,
+                        const std::vector<std::string>& files) {
+  std::ostringstream text;
+  const double simulated = static_cast<double>(std::max<int64_t>(summary.lastTickSeen(), 0)) * plan.scenario.controller.period;
+  text << "run " << plan.scenario.name << " (run id " << plan.run_id << "): "
+       << (outcome.completed ? "completed" : "FAILED: " + outcome.failure) << '\n';
+  text << "  ticks            " << summary.ticks() << " of " << plan.scenario.ticks() + 1 << " (" << fixed(simulated, 3)
+       << " s simulated) in " << fixed(outcome.wall_seconds, 2) << " s wall";
+  if (outcome.wall_seconds > 0) text << ", " << fixed(simulated / outcome.wall_seconds, 1) << "x real time";
+  text << '\n';
+  text << "  tracking error   max " << trackingError(plan, summary.maxTrackingError()) << ", RMS "
+       << trackingError(plan, summary.rmsTrackingError()) << '\n';
+  if (const auto force_error = summary.finalForceError()) {
+    text << "  force error      " << fixed(*force_error, 3) << " N at the last tick\n";
+  }
+  text << "  schedule         ";
+  if (summary.switches().empty()) text << "no switch";
+  for (size_t i = 0; i < summary.switches().size(); ++i) {
+    text << (i ? ", " : "") << "to " << summary.switches()[i].to << " at " << fixed(summary.switches()[i].time, 3) << " s";
+  }
+  text << '\n';
+  text << "  dropped inputs   ik " << summary.ikDroppedMessages() << '\n';
+  for (const std::string& note : outcome.notes) text << "  " << note << '\n';
+  text << "  files            " << plan.output << '/';
+  for (const std::string& file : files) text << ' ' << std::filesystem::path(file).filename().string();
+  text << '\n';
+  return text.str();
+}
+
+void reportSummary(const RunPlan& plan, const node::RunSummary& summary, const RunOutcome& outcome) {
+  const std::string path = (std::filesystem::path(plan.output) / "summary.txt").string();
+  std::vector<std::string> files = outputFiles(plan);
+  if (std::find(files.begin(), files.end(), path) == files.end()) files.push_back(path);
+  std::sort(files.begin(), files.end());
+  const std::string text = summaryText(plan, summary, outcome, files);
+  std::cout << text << std::flush;
+  std::ofstream file(path);
+  file << text;
+  if (!file.flush()) std::cerr << "handarm-run: cannot write " << path << '\n';
+}
+
+}  // namespace handarm::apps

@@ -1,0 +1,47 @@
+// What handarm-run tells its user: a progress line on a terminal (simulated time / total, real-time
+// factor) and the one-screen summary at the end (also written to <output>/summary.txt).
+#pragma once
+
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include "handarm-run/run_plan.hpp"
+#include "handarm/node/run_summary.hpp"
+
+namespace handarm::apps {
+
+class Progress {
+ public:
+  // Draws only when stderr is a terminal.
+  explicit Progress(const RunPlan& plan);
+  // Redraws at most 5 times a second.
+  void update(const node::RunSummary& summary);
+  // Ends the line (if one was drawn).
+  void finish();
+  double wallSeconds() const;
+
+ private:
+  double period_;
+  double duration_;
+  bool terminal_;
+  bool drawn_ = false;
+  std::chrono::steady_clock::time_point start_, last_draw_;
+};
+
+struct RunOutcome {
+  bool completed = false;
+  std::string failure;  // e.g. "ik exited with code 1"; "" when completed
+  double wall_seconds = 0.0;
+  std::vector<std::string> notes;  // e.g. rejected inputs of each process
+};
+
+// The summary text; `files` are the output folder's files.
+std::string summaryText(const RunPlan& plan, const node::RunSummary& summary, const RunOutcome& outcome,
+                        const std::vector<std::string>& files);
+
+// Prints the summary to stdout and writes it to <output>/summary.txt (a write failure is reported, not
+// thrown: the run's data is already on disk).
+void reportSummary(const RunPlan& plan, const node::RunSummary& summary, const RunOutcome& outcome);
+
+}  // namespace handarm::apps

@@ -1,0 +1,140 @@
+#include "handarm-run/run_plan.hpp"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include "common/channel_recorder.hpp"
+#include "handarm/config/robot_config.hpp"
+#include "handarm/io/csv.hpp"
+#include "handarm/node/ik_node.hpp"
+#include "handarm/node/plant_node.hpp"
+#include "handarm/node/supervisor_node.hpp"
+#include "handarm/transport/channels.hpp"
+#include "handarm/transport/messages.hpp"
+
+namespace handarm::apps {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A UDP port no socket on this host holds now. With LCM 1.3.1 only the port isolates two runs (a
+// different multicast group on the same port does not), so every run gets its own.
+int freeUdpPort() {
+  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
+  if (fd < 0) throw std::runtime_error(std::string("cannot open a UDP socket: ") + std::strerror(errno));
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_ANY);
+  socklen_t length = sizeof address;
+  const bool ok = bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) == 0 &&
+                  getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length) == 0;
+  const int error = errno;
+  close(fd);
+  if (!ok) throw std::runtime_error(std::string("cannot find a free UDP port: ") + std::strerror(error));
+  return ntohs(address.sin_port);
+}
+
+std::string prefixOf(const std::string& run_id) {
+  std::string prefix;
+  for (const unsigned char c : run_id) prefix += std::isalnum(c) ? static_cast<char>(std::toupper(c)) : '_';
+  return prefix + '_';
+}
+
+void checkRunId(const std::string& run_id) {
+  const bool ok = !run_id.empty() && run_id.size() <= 64 && std::all_of(run_id.begin(), run_id.end(), [](unsigned char c) {
+    return std::isalnum(c) || c == '-' || c == '_' || c == '.';
+  });
+  if (!ok) {
+    throw std::invalid_argument("--run-id '" + run_id + "': use 1 to 64 letters, digits, '-', '_' or '.'");
+  }
+}
+
+std::vector<std::string> selectProcesses(const std::vector<std::string>& only) {
+  if (only.empty()) return processNames();
+  for (const std::string& name : only) {
+    if (std::find(processNames().begin(), processNames().end(), name) == processNames().end()) {
+      throw std::invalid_argument("--only: unknown process '" + name + "' (processes: logger, supervisor, ik, plant)");
+    }
+  }
+  std::vector<std::string> selected;
+  for (const std::string& name : processNames()) {
+    if (std::find(only.begin(), only.end(), name) != only.end()) selected.push_back(name);
+  }
+  return selected;
+}
+
+}  // namespace
+
+const std::vector<std::string>& processNames() {
+  static const std::vector<std::string> names = {"logger", "supervisor", "ik", "plant"};
+  return names;
+}
+
+RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options) {
+  config::Scenario scenario = config::loadScenario(config_path);
+  model::Model model = config::loadRobotOrUrdf(scenario.robot);
+  RunPlan plan{std::move(scenario), std::move(model), {}, {}, {}, {}, {}, {}};
+  // Everything the processes will build, built once here, so that what the loader cannot see (a
+  // controller or plant that cannot be made as described) stops the run before anything starts.
+  try {
+    const node::PlantNode plant(plan.scenario, plan.model, "check");
+    const node::IkNode ik(plan.scenario, plan.model, "check");
+    const node::SupervisorNode supervisor(plan.scenario, plan.model, "check");
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(config_path + ": " + e.what());
+  }
+  plan.processes = selectProcesses(options.only);
+  if (!options.only.empty() && (options.lcm_url.empty() || options.run_id.empty())) {
+    // The processes on the other hosts must be on the same URL and run: nothing can be made up here.
+    throw std::invalid_argument(
+        "--only needs --lcm-url (the URL every host uses, with ttl >= 1, e.g. udpm://239.255.76.67:7667?ttl=1) "
+        "and --run-id (the same on every host)");
+  }
+  plan.run_id = options.run_id.empty() ? plan.scenario.name + "-" + std::to_string(getpid()) : options.run_id;
+  checkRunId(plan.run_id);
+  plan.prefix = prefixOf(plan.run_id);
+  plan.url = !options.lcm_url.empty()          ? options.lcm_url
+             : !plan.scenario.run.lcm_url.empty() ? plan.scenario.run.lcm_url
+                                                 : transport::defaultUrl(freeUdpPort());
+  plan.output = options.output.empty() ? plan.scenario.run.output : options.output;
+  if (plan.output.empty()) throw std::invalid_argument("--output: the output folder must not be empty");
+  if (options.lcmlog || plan.scenario.run.lcmlog) plan.lcmlog = (fs::path(plan.output) / "run.lcmlog").string();
+  return plan;
+}
+
+void prepareOutput(const RunPlan& plan) {
+  const fs::path folder(plan.output);
+  std::error_code error;
+  fs::create_directories(folder, error);
+  if (error) throw io::IoError("output folder '" + plan.output + "': " + error.message());
+  std::vector<std::string> stale = {"run.lcmlog", "summary.txt", "run.env"};
+  for (const std::string& suffix : transport::channelSuffixes(transport::RunMessages{})) stale.push_back(*csvFileName(suffix));
+  for (const std::string& name : processNames()) stale.push_back(name + ".log");
+  for (const std::string& name : stale) fs::remove(folder / name, error);
+  std::ofstream env(folder / "run.env");
+  env << "LCM_DEFAULT_URL=" << plan.url << "\nHANDARM_RUN_ID=" << plan.run_id << "\nHANDARM_PREFIX=" << plan.prefix
+      << '\n';
+  if (!env.flush()) throw io::IoError("output folder '" + plan.output + "': cannot write run.env");
+}
+
+std::vector<std::string> outputFiles(const RunPlan& plan) {
+  std::vector<std::string> files;
+  std::error_code error;
+  for (const fs::directory_entry& entry : fs::directory_iterator(plan.output, error)) {
+    if (entry.is_regular_file()) files.push_back(entry.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+}  // namespace handarm::apps

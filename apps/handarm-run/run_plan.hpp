@@ -1,0 +1,49 @@
+// What one run of handarm-run is: the validated scenario and robot, the run's identity on the bus (run
+// id, channel prefix, LCM URL) and where its files go. Made before anything starts, so that a bad
+// config or option stops the run with nothing started and nothing written.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "handarm/config/scenario.hpp"
+#include "handarm/model/model.hpp"
+
+namespace handarm::apps {
+
+// The processes of a run in start order (stopped in reverse): the logger first, so that it hears
+// everything; the plant last, since its first state starts the ticks.
+const std::vector<std::string>& processNames();
+
+struct RunOptions {
+  std::string lcm_url;  // "": the scenario's, else udpm on this host (ttl=0) on a free port
+  std::string output;   // "": the scenario's run.output
+  std::string run_id;   // "": <scenario name>-<pid>
+  std::vector<std::string> only;  // the processes to start; empty: all
+  bool lcmlog = false;  // also write <output>/run.lcmlog (or the scenario's run.lcmlog)
+};
+
+struct RunPlan {
+  config::Scenario scenario;
+  model::Model model;
+  std::string run_id;
+  std::string prefix;  // the run id in capitals, non-alphanumerics as '_', then '_'
+  std::string url;
+  std::string output;
+  std::string lcmlog;  // "" for none
+  std::vector<std::string> processes;  // in start order
+};
+
+// Loads and checks everything. Throws std::invalid_argument (or the loaders' errors) naming the
+// file, key or option and the value.
+RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options);
+
+// Creates the output folder and removes the files a previous run left there (only the run's own:
+// channel CSVs, process logs, run.lcmlog, summary.txt, run.env); then writes run.env (the URL, run id
+// and prefix, for `handarm-run spy` and for users). Throws io::IoError naming the folder.
+void prepareOutput(const RunPlan& plan);
+
+// The files of the output folder, sorted.
+std::vector<std::string> outputFiles(const RunPlan& plan);
+
+}  // namespace handarm::apps
