@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The finger paper's figures (Bensalah et al., §V) as figure-shaped CSVs in OUT_DIR:
-#   finger_fig2.csv, finger_fig3.csv  one solve per method, one row per iteration (handarm-kin ik --trace)
+#   finger_fig2.csv, finger_fig3.csv  one solve per method, one row per iteration (handarm-kin ik --trace);
+#                                      finger_fig2_inside.csv, finger_fig3_inside.csv towards a second goal
 #   finger_fig4_5.csv, finger_fig6.csv computation times (handarm-finger-figures)
 # Usage: tools/finger_figures.sh BIN_DIR OUT_DIR [--repeats N]   (N: solves per timed point, default 31)
 set -euo pipefail
@@ -14,12 +15,18 @@ mkdir -p "$out"
 goal=$("$bin/handarm-kin" fk --urdf "$urdf" --frame fftip --q -0.38467,0,0,0 |
   /usr/bin/python3 -c 'import json, sys; print(",".join(repr(v) for v in json.load(sys.stdin)["position"]))')
 
+# As far from the start, 90 mm from the knuckle: the bent finger's goal (*_inside.csv), as in
+# handarm-finger-figures.
+inside=0.0802491,0.0407441,0
+
 # Figs. 2-3: Δx_max = 1 mm, the convergence threshold ε = 0.08 mm; the paper ignores the joint limits
 # (q1 = -3 lies outside the knuckle's).
 for pair in 2:switched 3:msdls; do
-  "$bin/handarm-kin" ik --urdf "$urdf" --frame fftip --position-only --seed -3,0,0,0 --solver "${pair#*:}" \
-    --ignore-limits --max-step 0.001 --tol 8e-5 --max-iter 100000 --target "$goal" \
-    --trace "$out/finger_fig${pair%%:*}.csv" >/dev/null
+  for target in "$goal:" "$inside:_inside"; do
+    "$bin/handarm-kin" ik --urdf "$urdf" --frame fftip --position-only --seed -3,0,0,0 --solver "${pair#*:}" \
+      --ignore-limits --max-step 0.001 --tol 8e-5 --max-iter 100000 --target "${target%%:*}" \
+      --trace "$out/finger_fig${pair%%:*}${target#*:}.csv" >/dev/null
+  done
 done
 
 "$bin/handarm-finger-figures" --urdf "$urdf" --out "$out" "$@"
