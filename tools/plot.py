@@ -90,7 +90,10 @@ def read_csv(path):
         if len(row) != len(header):
             raise SpecError(f"{path}:{line}: {len(row)} fields, the header has {len(header)}")
         for name, text in zip(header, row):
-            columns[name].append(float(text))
+            try:
+                columns[name].append(float(text))
+            except ValueError:
+                raise SpecError(f"{path}:{line}: column '{name}' holds '{text}', not a number") from None
     return columns
 
 

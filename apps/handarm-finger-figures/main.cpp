@@ -162,15 +162,18 @@ int run(int argc, char** argv) {
   app.add_option("--out", setup.out_dir, "Directory for finger_fig4_5.csv and finger_fig6.csv")->capture_default_str();
   app.add_option("--repeats", setup.repeats, "Solves per method and point; the time is their median")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 100000));
   app.add_option("--switch-distance", setup.switch_distance,
                  "Switched: JT-MSDLS within this distance of the goal (m); the paper gives none")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1e-9, 1.0));
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "handarm-finger-figures: " << e.what() << "\n(run 'handarm-finger-figures --help')\n";
+    return kExitBadInput;
   }
   try {
     const model::Model model = config::loadRobotOrUrdf(setup.robot_path);
