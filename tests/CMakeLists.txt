@@ -21,8 +21,12 @@ function(handarm_add_test name)
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE handarm_test_support ${ARG_LIBS})
   target_compile_options(${name} PRIVATE ${HANDARM_WARNINGS})
+  set(launcher ${HANDARM_TEST_LAUNCHER})  # the sanitizers' options (top-level CMakeLists.txt), if any
   if(ARG_NETNS)
-    set_target_properties(${name} PROPERTIES CROSSCOMPILING_EMULATOR ${PROJECT_SOURCE_DIR}/tools/in-netns.sh)
+    list(PREPEND launcher ${PROJECT_SOURCE_DIR}/tools/in-netns.sh)
+  endif()
+  if(launcher)
+    set_target_properties(${name} PROPERTIES CROSSCOMPILING_EMULATOR "${launcher}")
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
@@ -86,3 +90,9 @@ add_test(NAME reproduce.finger_plots
                  ${CMAKE_BINARY_DIR}/figures ${HANDARM_FINGER_FIGURE_SPECS})
 set_tests_properties(reproduce.finger_csv PROPERTIES FIXTURES_SETUP finger_csv LABELS reproduce)
 set_tests_properties(reproduce.finger_claims reproduce.finger_claims_can_fail reproduce.finger_plots PROPERTIES FIXTURES_REQUIRED finger_csv LABELS reproduce)
+
+# handarm-run end to end: real processes on UDP multicast in the test's own network namespace.
+handarm_add_test(test_run test_run.cpp NETNS)
+target_compile_definitions(test_run PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs"
+                                            HANDARM_BAD_CONFIGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/bad_configs")
+add_dependencies(test_run handarm-run)

@@ -1,0 +1,383 @@
+// handarm-run end to end: the four real processes on real UDP multicast inside the private network
+// namespace ctest gives this test (tools/in-netns.sh), against the in-process run, two runs at once,
+// a run split across two launchers (--only), replay of the .lcmlog, kill -9 of every process and of
+// the launcher, and the catalogue of bad configs.
+#include <dirent.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "run_command.hpp"
+
+namespace handarm::test {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+const std::string kRun = std::string(HANDARM_BIN_DIR) + "/handarm-run";
+const std::string kConfigs = HANDARM_CONFIGS_DIR;
+
+// The per-tick tables that must not depend on how the run was split (run_control.csv holds the
+// launcher's START and wall-clock stamps; ik_status.csv the solver's wall time).
+const std::vector<std::string> kTickTables = {"state.csv", "command.csv", "setpoint.csv", "gains.csv", "force.csv"};
+
+std::string temporaryDirectory() {
+  char pattern[] = "/tmp/handarm-run-XXXXXX";
+  return mkdtemp(pattern);
+}
+
+std::string readFile(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> result;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) result.push_back(line);
+  return result;
+}
+
+// The column `name` of a CSV file, header excluded.
+std::vector<std::string> column(const fs::path& path, const std::string& name) {
+  const std::vector<std::string> rows = lines(readFile(path));
+  std::vector<std::string> values;
+  if (rows.empty()) return values;
+  const auto fields = [](const std::string& row) {
+    std::vector<std::string> cells;
+    std::istringstream in(row);
+    for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
+    return cells;
+  };
+  const std::vector<std::string> header = fields(rows[0]);
+  const auto index = static_cast<size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  for (size_t r = 1; r < rows.size(); ++r) {
+    const std::vector<std::string> cells = fields(rows[r]);
+    values.push_back(index < cells.size() ? cells[index] : "<missing>");
+  }
+  return values;
+}
+
+// ik_status.csv without its solver_us column (wall time).
+std::string withoutSolverTime(const fs::path& path) {
+  std::string text;
+  for (const std::string& row : lines(readFile(path))) text += std::regex_replace(row, std::regex("^(([^,]*,){5})[^,]*,"), "$1") + '\n';
+  return text;
+}
+
+// A copy of configs/<name>.yaml in `folder` with the robot path made absolute and run.duration and
+// controller.period replaced, for runs long enough to be interrupted.
+std::string configVariant(const std::string& name, const std::string& folder, double duration) {
+  std::string text = readFile(kConfigs + "/" + name + ".yaml");
+  text = std::regex_replace(text, std::regex("robot: robots/"), "robot: " + kConfigs + "/robots/");
+  const size_t run = text.find("\nrun:");
+  const size_t at = text.find("duration:", run);
+  const size_t end = text.find('\n', at);
+  text.replace(at, end - at, "duration: " + std::to_string(duration));
+  const std::string path = folder + "/" + name + "_long.yaml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+void expectSameTickTables(const fs::path& a, const fs::path& b) {
+  for (const std::string& table : kTickTables) {
+    ASSERT_TRUE(fs::exists(a / table)) << a / table;
+    EXPECT_EQ(readFile(a / table), readFile(b / table)) << table << " differs between " << a << " and " << b;
+  }
+  EXPECT_EQ(withoutSolverTime(a / "ik_status.csv"), withoutSolverTime(b / "ik_status.csv"));
+}
+
+// A launcher started in the background, its output in a file.
+struct Background {
+  pid_t pid = -1;
+  std::string output;
+};
+
+Background start(const std::vector<std::string>& argv, const std::string& output) {
+  Background launched{fork(), output};
+  if (launched.pid == 0) {
+    const int fd = ::open(output.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, 1);
+    dup2(fd, 2);
+    std::vector<char*> args;
+    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    execv(args[0], args.data());
+    _exit(127);
+  }
+  return launched;
+}
+
+// The exit code (128 + signal if killed), or -1 if it did not exit within `timeout`.
+int waitFor(pid_t pid, std::chrono::milliseconds timeout) {
+  const auto deadline = Clock::now() + timeout;
+  do {
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    std::this_thread::sleep_for(5ms);
+  } while (Clock::now() < deadline);
+  return -1;
+}
+
+// Live (not zombie) processes whose parent is `parent`, by their command name (handarm-plant, ...).
+std::vector<std::pair<pid_t, std::string>> childrenOf(pid_t parent) {
+  std::vector<std::pair<pid_t, std::string>> children;
+  for (const fs::directory_entry& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const std::string stat = readFile(entry.path() / "stat");
+    const size_t open = stat.find('('), close = stat.rfind(')');
+    if (open == std::string::npos || close == std::string::npos) continue;
+    std::istringstream rest(stat.substr(close + 2));
+    char state = 0;
+    pid_t ppid = 0;
+    rest >> state >> ppid;
+    if (ppid == parent && state != 'Z') children.emplace_back(std::stoi(name), stat.substr(open + 1, close - open - 1));
+  }
+  return children;
+}
+
+bool alive(pid_t pid) {
+  const std::string stat = readFile("/proc/" + std::to_string(pid) + "/stat");
+  if (stat.empty()) return false;
+  return stat[stat.rfind(')') + 2] != 'Z';
+}
+
+size_t rowsIn(const fs::path& path) { return lines(readFile(path)).size(); }
+
+// Waits until the run's state table holds `rows` rows (and all four processes run).
+void awaitRows(const Background& launcher, const fs::path& output, size_t rows) {
+  const auto deadline = Clock::now() + 20s;
+  while ((rowsIn(output / "state.csv") < rows || childrenOf(launcher.pid).size() < 4) && Clock::now() < deadline) {
+    std::this_thread::sleep_for(10ms);
+  }
+  ASSERT_GE(rowsIn(output / "state.csv"), rows) << readFile(launcher.output);
+}
+
+// Every row of the tick tables parses and the ticks run 0, 1, 2, ... without a gap.
+void expectWholeTicks(const fs::path& output) {
+  for (const std::string table : {"state.csv", "command.csv", "ik_status.csv"}) {
+    const std::string text = readFile(output / table);
+    ASSERT_FALSE(text.empty()) << table;
+    EXPECT_EQ(text.back(), '\n') << table << " ends in a cut row";
+    const std::vector<std::string> ticks = column(output / table, "tick");
+    for (size_t k = 0; k < ticks.size(); ++k) ASSERT_EQ(ticks[k], std::to_string(k)) << table << " row " << k + 1;
+  }
+}
+
+class HandarmRun : public ::testing::Test {
+ protected:
+  const std::string folder_ = temporaryDirectory();
+};
+
+TEST_F(HandarmRun, DefaultRunAsFourProcessesEqualsTheInProcessRunByteForByte) {
+  const CommandResult processes =
+      runCommand({kRun, kConfigs + "/default.yaml", "--run-id", "e2e", "--output", folder_ + "/processes"});
+  ASSERT_EQ(processes.exit_code, 0) << processes.out << processes.err;
+  EXPECT_NE(processes.out.find("run puma_finger_line (run id e2e): completed"), std::string::npos) << processes.out;
+  for (const char* name : {"plant | ", "ik | ", "supervisor | ", "logger | "}) {
+    EXPECT_NE(processes.out.find(name), std::string::npos) << name << " has no prefixed output:\n" << processes.out;
+  }
+  const CommandResult inproc =
+      runCommand({kRun, kConfigs + "/default.yaml", "--inproc", "--run-id", "e2e", "--output", folder_ + "/inproc"});
+  ASSERT_EQ(inproc.exit_code, 0) << inproc.out << inproc.err;
+  expectSameTickTables(folder_ + "/processes", folder_ + "/inproc");
+  EXPECT_EQ(rowsIn(folder_ + "/processes/state.csv"), 1u + 1001u);  // header + ticks 0..1000 of 5 s at 5 ms
+  expectWholeTicks(folder_ + "/processes");
+  for (const char* log : {"plant.log", "ik.log", "supervisor.log", "logger.log"}) {
+    EXPECT_TRUE(fs::exists(fs::path(folder_) / "processes" / log)) << log;
+  }
+  EXPECT_EQ(readFile(folder_ + "/processes/summary.txt"), processes.out.substr(processes.out.find("run puma_finger_line")));
+}
+
+TEST_F(HandarmRun, PlanarRunAsFourProcessesEqualsTheInProcessRunByteForByte) {
+  const CommandResult processes =
+      runCommand({kRun, kConfigs + "/planar_line.yaml", "--run-id", "e2e", "--output", folder_ + "/processes"});
+  ASSERT_EQ(processes.exit_code, 0) << processes.out << processes.err;
+  const CommandResult inproc =
+      runCommand({kRun, kConfigs + "/planar_line.yaml", "--inproc", "--run-id", "e2e", "--output", folder_ + "/inproc"});
+  ASSERT_EQ(inproc.exit_code, 0) << inproc.out << inproc.err;
+  expectSameTickTables(folder_ + "/processes", folder_ + "/inproc");
+  EXPECT_EQ(rowsIn(folder_ + "/processes/state.csv"), 1u + 1201u);
+}
+
+TEST_F(HandarmRun, TwoRunsAtOnceCompleteAndNeitherHearsTheOther) {
+  const Background a = start({kRun, kConfigs + "/planar_line.yaml", "--run-id", "first", "--output", folder_ + "/a"},
+                             folder_ + "/a.out");
+  const Background b = start({kRun, kConfigs + "/planar_line.yaml", "--run-id", "second", "--output", folder_ + "/b"},
+                             folder_ + "/b.out");
+  EXPECT_EQ(waitFor(a.pid, 60s), 0) << readFile(a.output);
+  EXPECT_EQ(waitFor(b.pid, 60s), 0) << readFile(b.output);
+  for (const auto& [run, id] : {std::pair{"a", "first"}, std::pair{"b", "second"}}) {
+    const fs::path output = fs::path(folder_) / run;
+    for (const std::string table : {"state.csv", "command.csv", "heartbeat.csv", "ik_status.csv"}) {
+      for (const std::string& value : column(output / table, "run_id")) ASSERT_EQ(value, id) << output / table;
+    }
+    EXPECT_NE(readFile(output / "logger.log").find(", 0 messages rejected"), std::string::npos);
+    EXPECT_NE(readFile(output / "ik.log").find("inputs 0 rejected"), std::string::npos) << readFile(output / "ik.log");
+  }
+  EXPECT_EQ(rowsIn(folder_ + "/a/state.csv"), 1u + 1201u);
+  EXPECT_EQ(rowsIn(folder_ + "/b/state.csv"), 1u + 1201u);
+}
+
+// Two launchers share one run as two hosts would (here on one host's loopback: ttl=0).
+TEST_F(HandarmRun, OnlySplitsOneRunBetweenTwoLaunchers) {
+  const std::string url = "udpm://239.255.76.67:7811?ttl=0";
+  const Background plant_side = start({kRun, kConfigs + "/planar_line.yaml", "--only", "logger,plant", "--lcm-url", url,
+                                       "--run-id", "split", "--output", folder_ + "/plant_side"},
+                                      folder_ + "/plant_side.out");
+  const Background ik_side = start({kRun, kConfigs + "/planar_line.yaml", "--only", "supervisor,ik", "--lcm-url", url,
+                                    "--run-id", "split", "--output", folder_ + "/ik_side"},
+                                   folder_ + "/ik_side.out");
+  EXPECT_EQ(waitFor(plant_side.pid, 60s), 0) << readFile(plant_side.output);
+  EXPECT_EQ(waitFor(ik_side.pid, 60s), 0) << readFile(ik_side.output);
+  const CommandResult inproc =
+      runCommand({kRun, kConfigs + "/planar_line.yaml", "--inproc", "--run-id", "split", "--output", folder_ + "/inproc"});
+  ASSERT_EQ(inproc.exit_code, 0) << inproc.out << inproc.err;
+  expectSameTickTables(folder_ + "/plant_side", folder_ + "/inproc");
+  EXPECT_FALSE(fs::exists(folder_ + "/ik_side/state.csv"));  // its logger ran on the other side
+}
+
+TEST_F(HandarmRun, OnlyWithoutTheSharedUrlAndRunIdIsRefused) {
+  const CommandResult r = runCommand({kRun, kConfigs + "/planar_line.yaml", "--only", "plant", "--output", folder_ + "/o"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--only needs --lcm-url"), std::string::npos) << r.err;
+  const CommandResult unknown = runCommand({kRun, kConfigs + "/planar_line.yaml", "--only", "camera", "--lcm-url",
+                                            "udpm://239.255.76.67:7812?ttl=0", "--run-id", "x", "--output", folder_ + "/o"});
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.err.find("--only: unknown process 'camera' (processes: logger, supervisor, ik, plant)"), std::string::npos)
+      << unknown.err;
+  EXPECT_FALSE(fs::exists(folder_ + "/o"));
+}
+
+TEST_F(HandarmRun, ReplayOfTheLcmlogWritesTheSameTables) {
+  const CommandResult run = runCommand({kRun, kConfigs + "/planar_line.yaml", "--lcmlog", "--run-id", "logged", "--output",
+                                        folder_ + "/run"});
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  const CommandResult replay = runCommand({kRun, "replay", folder_ + "/run/run.lcmlog", "--output", folder_ + "/replay"});
+  ASSERT_EQ(replay.exit_code, 0) << replay.out << replay.err;
+  EXPECT_NE(replay.out.find("(prefix LOGGED_)"), std::string::npos) << replay.out;
+  expectSameTickTables(folder_ + "/run", folder_ + "/replay");
+  const CommandResult missing = runCommand({kRun, "replay", folder_ + "/none.lcmlog"});
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("cannot open LCM log '" + folder_ + "/none.lcmlog'"), std::string::npos) << missing.err;
+}
+
+TEST_F(HandarmRun, SpyUsesTheRunsUrlAndTheTypesJar) {
+  const CommandResult run = runCommand({kRun, kConfigs + "/planar_line.yaml", "--output", folder_ + "/run"});
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  const std::string env = readFile(folder_ + "/run/run.env");
+  const std::string url = lines(env)[0];
+  EXPECT_EQ(url.rfind("LCM_DEFAULT_URL=udpm://239.255.76.67:", 0), 0u) << env;
+  EXPECT_NE(url.find("?ttl=0"), std::string::npos) << env;
+  const CommandResult spy = runCommand({kRun, "spy", kConfigs + "/planar_line.yaml", "--output", folder_ + "/run", "--print"});
+  ASSERT_EQ(spy.exit_code, 0) << spy.err;
+  EXPECT_NE(spy.out.find(url + "\n"), std::string::npos) << spy.out;
+  EXPECT_NE(spy.out.find("share/java/handarm_lcmtypes.jar"), std::string::npos) << spy.out;
+  EXPECT_NE(spy.out.find("JAVA_TOOL_OPTIONS=-XX:+IgnoreUnrecognizedVMOptions"), std::string::npos) << spy.out;
+  const CommandResult no_run = runCommand({kRun, "spy", kConfigs + "/planar_line.yaml", "--output", folder_ + "/none"});
+  EXPECT_EQ(no_run.exit_code, 2);
+  EXPECT_NE(no_run.err.find(folder_ + "/none/run.env: no run found"), std::string::npos) << no_run.err;
+}
+
+TEST_F(HandarmRun, KillingAnyProcessStopsTheRunWithinTwoSecondsAndKeepsEveryTickSoFar) {
+  const std::string config = configVariant("planar_line", folder_, 600.0);
+  for (const std::string victim : {"plant", "ik", "supervisor", "logger"}) {
+    SCOPED_TRACE(victim);
+    const fs::path output = fs::path(folder_) / victim;
+    const Background launcher = start({kRun, config, "--output", output.string()}, folder_ + "/" + victim + ".out");
+    awaitRows(launcher, output, 200);
+    const auto children = childrenOf(launcher.pid);
+    pid_t target = -1;
+    const std::string comm = ("handarm-" + victim).substr(0, 15);  // the kernel keeps 15 characters
+    for (const auto& [pid, name] : children) target = name == comm ? pid : target;
+    ASSERT_GT(target, 0);
+    ASSERT_EQ(kill(target, SIGKILL), 0);
+    const int code = waitFor(launcher.pid, 2s);
+    EXPECT_NE(code, 0);
+    EXPECT_NE(code, -1) << "the launcher did not stop within 2 s";
+    if (code == -1) kill(launcher.pid, SIGKILL), waitFor(launcher.pid, 5s);
+    EXPECT_NE(readFile(launcher.output).find(victim + " killed by signal 9"), std::string::npos) << readFile(launcher.output);
+    for (const auto& [pid, name] : children) EXPECT_FALSE(alive(pid)) << name << " outlived the launcher";
+    expectWholeTicks(output);
+  }
+}
+
+TEST_F(HandarmRun, KillingTheLauncherTakesEveryProcessWithItWithinOneSecond) {
+  const std::string config = configVariant("planar_line", folder_, 600.0);
+  const Background launcher = start({kRun, config, "--output", folder_ + "/run"}, folder_ + "/run.out");
+  awaitRows(launcher, folder_ + "/run", 100);
+  const auto children = childrenOf(launcher.pid);
+  ASSERT_EQ(children.size(), 4u);
+  ASSERT_EQ(kill(launcher.pid, SIGKILL), 0);
+  waitFor(launcher.pid, 2s);
+  const auto deadline = Clock::now() + 1s;
+  const auto any_alive = [&] {
+    return std::any_of(children.begin(), children.end(), [](const auto& child) { return alive(child.first); });
+  };
+  while (any_alive() && Clock::now() < deadline) std::this_thread::sleep_for(5ms);
+  for (const auto& [pid, name] : children) EXPECT_FALSE(alive(pid)) << name << " outlived the launcher by 1 s";
+}
+
+TEST_F(HandarmRun, SigintStopsTheRunCleanlyWithExit130) {
+  const std::string config = configVariant("planar_line", folder_, 600.0);
+  const Background launcher = start({kRun, config, "--output", folder_ + "/run"}, folder_ + "/run.out");
+  awaitRows(launcher, folder_ + "/run", 100);
+  const auto children = childrenOf(launcher.pid);
+  ASSERT_EQ(kill(launcher.pid, SIGINT), 0);
+  EXPECT_EQ(waitFor(launcher.pid, 5s), 130) << readFile(launcher.output);
+  for (const auto& [pid, name] : children) EXPECT_FALSE(alive(pid)) << name;
+  EXPECT_NE(readFile(folder_ + "/run/summary.txt").find("FAILED: stopped by a signal"), std::string::npos);
+  expectWholeTicks(folder_ + "/run");
+}
+
+TEST_F(HandarmRun, EveryBadConfigIsRefusedWithExit2AndNothingStarted) {
+  int checked = 0;
+  for (const fs::directory_entry& entry : fs::directory_iterator(HANDARM_BAD_CONFIGS_DIR)) {
+    if (entry.path().extension() != ".yaml") continue;
+    const std::string first_line = lines(readFile(entry.path())).front();
+    ASSERT_EQ(first_line.rfind("# expect: ", 0), 0u) << entry.path();
+    const std::string expected = first_line.substr(10);
+    const std::string output = folder_ + "/" + entry.path().stem().string();
+    const CommandResult r = runCommand({kRun, entry.path().string(), "--output", output});
+    EXPECT_EQ(r.exit_code, 2) << entry.path() << r.out << r.err;
+    EXPECT_NE(r.err.find(expected), std::string::npos) << entry.path() << "\nstderr: " << r.err;
+    EXPECT_NE(r.err.find(entry.path().string() + ":"), std::string::npos) << "the message names no file:\n" << r.err;
+    EXPECT_FALSE(fs::exists(output)) << entry.path() << " wrote its output folder";
+    const CommandResult check = runCommand({kRun, "check", entry.path().string()});
+    EXPECT_EQ(check.exit_code, 2) << entry.path();
+    ++checked;
+  }
+  EXPECT_GE(checked, 30);
+  const CommandResult good = runCommand({kRun, "check", kConfigs + "/default.yaml"});
+  EXPECT_EQ(good.exit_code, 0) << good.err;
+  EXPECT_NE(good.out.find("default.yaml: ok (scenario puma_finger_line"), std::string::npos) << good.out;
+}
+
+TEST_F(HandarmRun, IsolatedRunCompletesInItsOwnNetworkNamespace) {
+  const CommandResult r = runCommand({kRun, kConfigs + "/planar_line.yaml", "--isolated", "--run-id", "iso", "--output",
+                                      folder_ + "/iso"});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const CommandResult inproc =
+      runCommand({kRun, kConfigs + "/planar_line.yaml", "--inproc", "--run-id", "iso", "--output", folder_ + "/inproc"});
+  expectSameTickTables(folder_ + "/iso", folder_ + "/inproc");
+}
+
+}  // namespace
+}  // namespace handarm::test
