@@ -149,7 +149,7 @@ def draw_panel(ax, panel, columns, where, path):
     ax.set_yscale(panel.get("yscale", "linear"))
     ax.set_xlabel(axis_label([panel["x"]], panel.get("x_unit"), panel.get("xlabel")))
     ax.set_ylabel(axis_label(ys, panel.get("unit"), panel.get("ylabel")))
-    ax.set_title(panel.get("title", ""), fontsize=10)
+    ax.set_title(panel.get("title", ""), fontsize=10, wrap=True)
     ax.grid(True, linewidth=0.3)
     if any(labels) or any("label" in line for line in panel.get("hlines", []) + panel.get("vlines", [])):
         ax.legend(fontsize=8)
