@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdint>
 #include <cstdlib>
 #include <string>
 #include <vector>
@@ -115,6 +116,61 @@ TEST(Transport, UndecodableBytesAreCountedNotDelivered) {
   bus.handlePending();
   EXPECT_EQ(delivered, 1);
   EXPECT_EQ(bus.decodeFailures(), 1);
+}
+
+// The bytes of `message` with the big-endian int32 at `offset` replaced by `value`.
+template <class Message>
+std::vector<uint8_t> withInt32(const Message& message, size_t offset, int32_t value) {
+  std::vector<uint8_t> bytes = encoded(message);
+  const auto u = static_cast<uint32_t>(value);
+  for (size_t i = 0; i < 4; ++i) bytes.at(offset + i) = static_cast<uint8_t>(u >> (24 - 8 * i));
+  return bytes;
+}
+
+bool decodesAsRunMessage(const std::vector<uint8_t>& bytes) {
+  return transport::decodeRunMessage(bytes.data(), static_cast<int>(bytes.size()), [](const auto&) {});
+}
+
+// Where the samples' first size field sits: after fingerprint, utime, run_id ("run-a": length and 6
+// bytes) and tick.
+constexpr size_t kFirstCountOffset = 8 + 8 + 4 + sizeof("run-a") + 8;
+
+// lcm-gen's decode would resize each array to the count first, and its bounds check (8 * count in an
+// int) overflows from 2^28 on, so that it read past the buffer: a 42-byte message did so under ASan.
+TEST(Transport, SizeFieldsTheBytesCannotHoldAreRefused) {
+  ASSERT_TRUE(decodesAsRunMessage(encoded(sampleJointState(1))));
+  for (const int32_t count : {4, -1, 1 << 28, 1 << 30, INT32_MAX}) {
+    EXPECT_FALSE(decodesAsRunMessage(withInt32(sampleJointState(1), kFirstCountOffset, count))) << count;
+    EXPECT_FALSE(decodesAsRunMessage(withInt32(sampleJointCommand(1), kFirstCountOffset, count))) << count;
+    EXPECT_FALSE(decodesAsRunMessage(withInt32(sampleForce(1), kFirstCountOffset, count))) << count;
+    EXPECT_FALSE(decodesAsRunMessage(withInt32(sampleSetpoint(1), kFirstCountOffset, count))) << count;
+    // force_dim, after task_dim's two arrays of 3
+    EXPECT_FALSE(decodesAsRunMessage(withInt32(sampleSetpoint(1), kFirstCountOffset + 4 + 6 * 8, count))) << count;
+  }
+  Bus bus("memq://", "P_");
+  int delivered = 0;
+  Subscription s = bus.subscribe<handarm::joint_state_t>([&](const handarm::joint_state_t&) { ++delivered; }, 0);
+  const std::vector<uint8_t> huge = withInt32(sampleJointState(1), kFirstCountOffset, 1 << 28);
+  bus.publishRaw("P_STATE", huge.data(), static_cast<int>(huge.size()));
+  bus.handlePending();
+  EXPECT_EQ(delivered, 0);
+  EXPECT_EQ(bus.decodeFailures(), 1);
+}
+
+// A string's length counts its NUL; on one below 1 lcm-gen's decode throws std::length_error, and on
+// INT32_MIN (length - 1 overflows) it copies 2 GB from the buffer (found by fuzz_lcm_messages).
+TEST(Transport, AStringLengthBelowOneIsRefused) {
+  EXPECT_FALSE(decodesAsRunMessage(withInt32(sampleIkStatus(1), 16, INT32_MIN)));
+  for (const int32_t length : {0, -1, INT32_MIN}) {
+    EXPECT_FALSE(decodesAsRunMessage(withInt32(sampleGains(1), 16, length))) << length;
+    const std::vector<uint8_t> name_length = withInt32(sampleForce(1), kFirstCountOffset + 4, length);
+    EXPECT_FALSE(decodesAsRunMessage(name_length)) << length;
+    Bus bus("memq://", "P_");
+    Subscription s = bus.subscribe<handarm::force_t>([](const handarm::force_t&) { FAIL(); }, 0);
+    bus.publishRaw("P_FORCE", name_length.data(), static_cast<int>(name_length.size()));
+    bus.handlePending();
+    EXPECT_EQ(bus.decodeFailures(), 1);
+  }
 }
 
 TEST(Transport, AnEndedSubscriptionDeliversNothing) {

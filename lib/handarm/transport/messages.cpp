@@ -19,66 +19,108 @@ std::string firstMismatch(const char* size_name, int32_t size,
   return {};
 }
 
-// Reads an encoded message's big-endian fields from its start, each checked against the bytes left.
+// Walks an encoded message's fields from its start, checking each against the bytes left; after a
+// failed step every later one fails too, and length() is -1.
 class WireReader {
  public:
-  WireReader(const void* data, int size) : next_(static_cast<const uint8_t*>(data)), left_(size) {}
+  WireReader(const void* data, int size) : next_(static_cast<const uint8_t*>(data)), size_(size), left_(size) {}
 
-  bool skip(int64_t bytes) {
-    if (bytes < 0 || bytes > left_) return false;
-    next_ += bytes;
-    left_ -= bytes;
-    return true;
+  WireReader& skip(int64_t bytes) {
+    if (bytes < 0 || bytes > left_) {
+      left_ = -1;
+    } else {
+      next_ += bytes;
+      left_ -= bytes;
+    }
+    return *this;
+  }
+  WireReader& int64s(int n) { return skip(8 * n); }
+  WireReader& doubles(int64_t n) { return skip(8 * n); }
+  WireReader& int32s(int n) { return skip(4 * n); }
+
+  // A string: its length, counting the NUL (so at least 1), then its bytes.
+  WireReader& string() {
+    const int32_t length = int32();
+    return length >= 1 ? skip(length) : skip(-1);
   }
 
-  bool int32(int32_t& value) {
-    if (left_ < 4) return false;
-    value = static_cast<int32_t>(uint32_t{next_[0]} << 24 | uint32_t{next_[1]} << 16 | uint32_t{next_[2]} << 8 |
-                                 uint32_t{next_[3]});
-    return skip(4);
+  // An array count, which must be >= 0 and leave room for `n` elements of at least `element_bytes`.
+  int32_t count(int64_t element_bytes) {
+    const int32_t n = int32();
+    if (n < 0 || n * element_bytes > left_) skip(-1);
+    return ok() ? n : 0;
   }
-
-  // A count of elements of at least `element_bytes` each that the bytes left can hold.
-  bool count(int64_t element_bytes, int32_t& n) { return int32(n) && n >= 0 && n * element_bytes <= left_; }
 
   // What every run message starts with: fingerprint, utime, run_id, tick.
-  bool header() {
-    int32_t run_id_length = 0;
-    return skip(8 + 8) && int32(run_id_length) && skip(run_id_length) && skip(8);
-  }
+  WireReader& header() { return int64s(2).string().int64s(1); }
+
+  bool ok() const { return left_ >= 0; }
+  int length() const { return ok() ? static_cast<int>(size_ - left_) : -1; }
 
  private:
+  int32_t int32() {
+    if (left_ < 4) {
+      skip(-1);
+      return 0;
+    }
+    const auto value = static_cast<int32_t>(uint32_t{next_[0]} << 24 | uint32_t{next_[1]} << 16 |
+                                            uint32_t{next_[2]} << 8 | uint32_t{next_[3]});
+    skip(4);
+    return value;
+  }
+
   const uint8_t* next_;
-  int64_t left_;
+  int64_t size_;
+  int64_t left_;  // -1 once a field did not fit
 };
 
-constexpr int64_t kDoubleBytes = 8;
+// force_sensor_t: name, force_sensor[3], torque_sensor[3], force_base[3], torque_base[3], contact.
+constexpr int64_t kMinSensorBytes = 4 + 1 + 12 * 8 + 1;
 
 }  // namespace
 
-bool countsFit(const handarm::joint_state_t&, const void* data, int size) {
+int wireLength(const handarm::joint_state_t&, const void* data, int size) {
   WireReader wire(data, size);
-  int32_t joints = 0;
-  return wire.header() && wire.count(3 * kDoubleBytes, joints);
+  const int32_t joints = wire.header().count(3 * 8);
+  return wire.doubles(3 * int64_t{joints}).length();
 }
 
-bool countsFit(const handarm::joint_command_t&, const void* data, int size) {
+int wireLength(const handarm::joint_command_t&, const void* data, int size) {
   WireReader wire(data, size);
-  int32_t joints = 0;
-  return wire.header() && wire.count(2 * kDoubleBytes, joints);
+  const int32_t joints = wire.header().count(2 * 8);
+  return wire.doubles(2 * int64_t{joints}).length();
 }
 
-bool countsFit(const handarm::force_t&, const void* data, int size) {
+int wireLength(const handarm::force_t&, const void* data, int size) {
   WireReader wire(data, size);
-  int32_t sensors = 0;
-  return wire.header() && wire.count(handarm::force_sensor_t()._getEncodedSizeNoHash(), sensors);  // empty name
+  const int32_t sensors = wire.header().count(kMinSensorBytes);
+  for (int32_t i = 0; i < sensors && wire.ok(); ++i) wire.string().doubles(12).skip(1);
+  return wire.length();
 }
 
-bool countsFit(const handarm::setpoint_t&, const void* data, int size) {
+int wireLength(const handarm::setpoint_t&, const void* data, int size) {
   WireReader wire(data, size);
-  int32_t task_dim = 0, force_dim = 0;
-  return wire.header() && wire.count(2 * kDoubleBytes, task_dim) && wire.skip(2 * kDoubleBytes * task_dim) &&
-         wire.count(kDoubleBytes, force_dim);
+  const int32_t task_dim = wire.header().count(2 * 8);
+  const int32_t force_dim = wire.doubles(2 * int64_t{task_dim}).count(8);
+  return wire.doubles(force_dim).length();
+}
+
+int wireLength(const handarm::gains_t&, const void* data, int size) {
+  return WireReader(data, size).header().doubles(3).string().length();  // alpha1..3, behaviour
+}
+
+int wireLength(const handarm::ik_status_t&, const void* data, int size) {
+  // tracking_error, iterations, solver_us, status, dropped_messages
+  return WireReader(data, size).header().doubles(1).int32s(1).doubles(1).string().int64s(1).length();
+}
+
+int wireLength(const handarm::process_status_t&, const void* data, int size) {
+  // name, pid, state, exit_code, restarts, cpu_usage, rss_bytes
+  return WireReader(data, size).header().string().int32s(1).string().int32s(2).doubles(1).int64s(1).length();
+}
+
+int wireLength(const handarm::run_control_t&, const void* data, int size) {
+  return WireReader(data, size).header().skip(1).string().length();  // command, reason
 }
 
 std::string sizeMismatch(const handarm::joint_state_t& m) {

@@ -4,7 +4,6 @@
 #pragma once
 
 #include <cstdint>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -50,30 +49,27 @@ std::string sizeMismatch(const Message&) {  // the types without variable-length
   return {};
 }
 
-// Whether the size fields (num_joints, task_dim, force_dim, num_sensors) of the encoded `Message` in
-// `data` fit in its `size` bytes. lcm-gen's decode trusts them: it resizes each array to its count
-// before it looks at the bytes, and its bounds check computes 8 * count in an int, which overflows
-// from 2^28 on and lets it read past the end of the buffer.
-bool countsFit(const handarm::joint_state_t&, const void* data, int size);
-bool countsFit(const handarm::joint_command_t&, const void* data, int size);
-bool countsFit(const handarm::force_t&, const void* data, int size);
-bool countsFit(const handarm::setpoint_t&, const void* data, int size);
-template <class Message>
-bool countsFit(const Message&, const void*, int) {  // the types without variable-length arrays
-  return true;
-}
+// The length of the encoded message that `data` holds if it is a `Message`, read from its length
+// fields alone (array counts, string lengths) and each checked against the `size` bytes; -1 if one
+// does not fit. lcm-gen's decode trusts them: it resizes an array to its count before it looks at the
+// bytes, its bounds check computes 8 * count in an int (which overflows from 2^28 on and lets it read
+// past the buffer), and on a string length of INT32_MIN it copies 2 GB. messages.cpp lists each
+// type's fields; if they drift from lcmtypes/, no message of the type decodes (test_transport fails).
+int wireLength(const handarm::joint_state_t&, const void* data, int size);
+int wireLength(const handarm::joint_command_t&, const void* data, int size);
+int wireLength(const handarm::force_t&, const void* data, int size);
+int wireLength(const handarm::setpoint_t&, const void* data, int size);
+int wireLength(const handarm::gains_t&, const void* data, int size);
+int wireLength(const handarm::ik_status_t&, const void* data, int size);
+int wireLength(const handarm::process_status_t&, const void* data, int size);
+int wireLength(const handarm::run_control_t&, const void* data, int size);
 
 // Decodes `message` from exactly `size` received bytes; false if they are anything else: another type,
-// too few or too many bytes, counts they cannot hold, or a string length below 1 (on which lcm-gen's
-// decode throws std::length_error). Every decode of received bytes goes through here.
+// too few or too many bytes, or length fields they cannot hold. Every decode of received bytes goes
+// through here.
 template <class Message>
 bool decodeExactly(Message& message, const void* data, int size) {
-  if (!countsFit(message, data, size)) return false;
-  try {
-    return message.decode(data, 0, size) == size;
-  } catch (const std::length_error&) {
-    return false;
-  }
+  return wireLength(message, data, size) == size && message.decode(data, 0, size) == size;
 }
 
 template <class... Messages>
@@ -92,13 +88,16 @@ std::vector<std::string> channelSuffixes(MessageList<Messages...>) {
 
 namespace detail {
 // lcm-gen's decode leaves its fingerprint variable unset when the buffer is shorter than 8 bytes and
-// then returns early; inlined here, GCC cannot see that and warns about the generated header.
+// then returns early; inlined here, GCC cannot see that and warns about the generated header (clang
+// knows no such warning, and would warn about the pragma).
+#ifndef __clang__
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 template <class Visitor, class First, class... Rest>
 bool decodeFirstMatch(const void* data, int size, Visitor& visitor, MessageList<First, Rest...>) {
   First message;
-  if (decodeExactly(message, data, size)) {  // decode checks the fingerprint first: cheap on a miss
+  if (decodeExactly(message, data, size)) {  // a walk of the length fields, then the fingerprint: cheap on a miss
     visitor(message);
     return true;
   }
@@ -108,7 +107,9 @@ bool decodeFirstMatch(const void* data, int size, Visitor& visitor, MessageList<
     return false;
   }
 }
+#ifndef __clang__
 #pragma GCC diagnostic pop
+#endif
 }  // namespace detail
 
 // Decodes an encoded message of any run type and calls `visitor(const Message&)` with it. Returns false
