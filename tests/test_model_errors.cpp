@@ -7,6 +7,7 @@
 
 #include "handarm/config/robot_config.hpp"
 #include "handarm/model/kinematics.hpp"
+#include "handarm/sim/plant.hpp"
 #include "test_support.hpp"
 
 namespace handarm::model {
@@ -26,6 +27,12 @@ std::string joint(const std::string& name, const std::string& parent, const std:
 }
 
 std::string robot(const std::string& body) { return "<robot name='test'>" + body + "</robot>"; }
+
+// An <inertial> of `mass` with the principal moments ixx, iyy, izz.
+std::string inertial(const std::string& mass, const std::string& ixx, const std::string& iyy, const std::string& izz) {
+  return "<inertial><mass value='" + mass + "'/><inertia ixx='" + ixx + "' iyy='" + iyy + "' izz='" + izz +
+         "' ixy='0' ixz='0' iyz='0'/></inertial>";
+}
 
 const std::string kTwoLinks = robot(link("base") + link("arm") + link("tip") + joint("shoulder", "base", "arm") +
                                     joint("wrist", "arm", "tip"));
@@ -58,6 +65,12 @@ TEST(ModelErrors, JointNamingAMissingLinkIsMalformed) {
                    Code::kMalformedUrdf, {"m.urdf", "ghost"});
 }
 
+TEST(ModelErrors, JointNamingAMissingParentIsMalformed) {
+  expectModelError(
+      [] { Model::fromUrdfString(robot(link("base") + link("arm") + joint("j", "ghost", "arm")), {}, "p.urdf"); },
+      Code::kMalformedUrdf, {"p.urdf: malformed URDF", "parent link [ghost] of joint [j] not found"});
+}
+
 TEST(ModelErrors, JointsThatFormALoopAreRejected) {
   // base -> a -> b -> a: link a has two parents.
   const std::string two_parents = robot(link("base") + link("a") + link("b") + joint("j1", "base", "a") +
@@ -69,24 +82,74 @@ TEST(ModelErrors, JointsThatFormALoopAreRejected) {
 }
 
 TEST(ModelErrors, NegativeMassOrIndefiniteInertiaIsRejected) {
-  const std::string negative_mass =
-      robot(link("base") + link("arm", "<inertial><mass value='-1'/><inertia ixx='1' iyy='1' izz='1' ixy='0' "
-                                       "ixz='0' iyz='0'/></inertial>") +
-            joint("j", "base", "arm"));
+  const std::string negative_mass = robot(link("base") + link("arm", inertial("-1", "1", "1", "1")) + joint("j", "base", "arm"));
   expectModelError([&] { Model::fromUrdfString(negative_mass, {}, "mass.urdf"); }, Code::kInvalidInertia,
                    {"mass.urdf", "'arm'", "-1"});
-  const std::string indefinite =
-      robot(link("base") + link("arm", "<inertial><mass value='1'/><inertia ixx='1' iyy='-1' izz='1' ixy='0' "
-                                       "ixz='0' iyz='0'/></inertial>") +
-            joint("j", "base", "arm"));
+  const std::string indefinite = robot(link("base") + link("arm", inertial("1", "1", "-1", "1")) + joint("j", "base", "arm"));
   expectModelError([&] { Model::fromUrdfString(indefinite, {}, "inertia.urdf"); }, Code::kInvalidInertia,
                    {"inertia.urdf", "'arm'", "not positive semi-definite"});
 }
 
-TEST(ModelErrors, RevoluteJointWithoutLimitsIsRejected) {
+// urdfdom logs these and carries on without the element (the link would load massless, or without
+// its collision shape): the loader refuses them.
+TEST(ModelErrors, AnElementUrdfdomCannotParseIsRejectedNotDropped) {
+  for (const char* mass : {"nan", "inf", "heavy"}) {
+    expectModelError(
+        [&] { Model::fromUrdfString(robot(link("base") + link("arm", inertial(mass, "1", "1", "1")) + joint("j", "base", "arm")), {}, "m.urdf"); },
+        Code::kMalformedUrdf, {"m.urdf: malformed URDF", "mass [", "inertial element for Link [arm]"});
+  }
+  const std::string no_radius = "<collision><geometry><sphere/></geometry></collision>";
   expectModelError(
-      [] { Model::fromUrdfString(robot(link("base") + link("arm") + joint("j", "base", "arm", "revolute", "")), {}, "nolimit.urdf"); },
-      Code::kMalformedUrdf, {"nolimit.urdf"});
+      [&] { Model::fromUrdfString(robot(link("base") + link("arm", no_radius) + joint("j", "base", "arm")), {}, "c.urdf"); },
+      Code::kMalformedUrdf, {"c.urdf: malformed URDF", "collision element for Link [arm]"});
+}
+
+// Kinematics needs no mass: a massless link loads (URDFs use them for tool and sensor frames). The
+// plant, which does, refuses a moving one, still naming the file and the link.
+TEST(ModelErrors, ZeroMassOrInertiaLoadsButThePlantRefusesItOnAMovingLink) {
+  const Model zero_mass = Model::fromUrdfString(
+      robot(link("base") + link("arm", inertial("0", "1", "1", "1")) + joint("j", "base", "arm")), {}, "zero.urdf");
+  ASSERT_EQ(zero_mass.nq(), 1);
+  EXPECT_EQ(zero_mass.frame(1).inertial.mass, 0.0);
+  const Model zero_inertia = Model::fromUrdfString(
+      robot(link("base") + link("arm", inertial("1", "0", "0", "0")) + joint("j", "base", "arm")), {}, "zero.urdf");
+  const auto plantError = [](const Model& model) -> std::string {
+    try {
+      sim::Plant plant(model);
+    } catch (const sim::PlantError& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  EXPECT_EQ(plantError(zero_mass),
+            "zero.urdf: link 'arm' moves (joint 'j') but has mass 0 kg; a moving link needs a positive mass");
+  EXPECT_EQ(plantError(zero_inertia),
+            "zero.urdf: link 'arm' moves (joint 'j') but its inertia is not positive definite (principal moments "
+            "(0, 0, 0) kg m^2); a moving link needs every principal moment positive");
+}
+
+TEST(ModelErrors, RevoluteOrPrismaticJointWithoutLimitsIsRejected) {
+  for (const char* type : {"revolute", "prismatic"}) {
+    expectModelError(
+        [&] { Model::fromUrdfString(robot(link("base") + link("arm") + joint("j", "base", "arm", type, "")), {}, "nolimit.urdf"); },
+        Code::kMalformedUrdf, {"nolimit.urdf: malformed URDF", "Joint [j]", "limits"});
+    // urdfdom reads a missing lower and upper as 0, which would freeze the joint.
+    expectModelError(
+        [&] {
+          Model::fromUrdfString(robot(link("base") + link("arm") +
+                                      joint("j", "base", "arm", type, "<limit effort='1' velocity='1'/>")),
+                                {}, "nolimit.urdf");
+        },
+        Code::kInvalidLimits, {"nolimit.urdf: joint 'j' has the empty range [0, 0]: its <limit> needs lower < upper"});
+  }
+}
+
+TEST(ModelErrors, ContinuousJointNeedsNoLimits) {
+  const Model model =
+      Model::fromUrdfString(robot(link("base") + link("arm") + joint("j", "base", "arm", "continuous", "")));
+  ASSERT_EQ(model.nq(), 1);
+  EXPECT_EQ(model.limits(0).lower, -INFINITY);
+  EXPECT_EQ(model.limits(0).upper, INFINITY);
 }
 
 TEST(ModelErrors, InvertedLimitsAreImpossible) {

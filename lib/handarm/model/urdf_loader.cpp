@@ -125,13 +125,21 @@ JointType readJointType(const urdf::Joint& joint, const std::string& source) {
   }
 }
 
-// Limits as the model keeps them: URDF's 0 velocity or effort means "not given".
-JointLimits readLimits(const urdf::Joint& joint, JointType type) {
+// Limits as the model keeps them: URDF's 0 velocity or effort means "not given". urdfdom reads a
+// missing lower or upper as 0, so a revolute or prismatic <limit> without both would silently freeze
+// the joint at 0: an empty range is refused (a joint that must not move is a fixed joint).
+JointLimits readLimits(const urdf::Joint& joint, JointType type, const std::string& source) {
   JointLimits limits;
   if (joint.limits) {
     if (type != JointType::kContinuous) {
       limits.lower = joint.limits->lower;
       limits.upper = joint.limits->upper;
+      if (type != JointType::kFixed && limits.lower == limits.upper) {
+        std::ostringstream message;
+        message << source << ": joint '" << joint.name << "' has the empty range [" << limits.lower << ", "
+                << limits.upper << "]: its <limit> needs lower < upper (make a joint that must not move fixed)";
+        throw ModelError(ModelError::Code::kInvalidLimits, message.str());
+      }
     }
     if (joint.limits->velocity > 0) limits.velocity = joint.limits->velocity;
     if (joint.limits->effort > 0) limits.effort = joint.limits->effort;
@@ -186,7 +194,7 @@ class UrdfLoader {
       frame.origin = toIsometry(joint->parent_to_joint_origin_transform);
       frame.axis = Eigen::Vector3d(joint->axis.x, joint->axis.y, joint->axis.z);
       addLinkProperties(*child, frame);
-      builder_.addFrame(frame, readLimits(*joint, frame.joint_type));
+      builder_.addFrame(frame, readLimits(*joint, frame.joint_type, source_));
       addChildren(*child, builder_index_++);
     }
   }
@@ -231,7 +239,9 @@ Model Model::fromUrdfString(const std::string& xml, const std::vector<GroupSpec>
                             const std::string& source) {
   std::vector<std::string> errors;
   const urdf::ModelInterfaceSharedPtr parsed = parseCapturingErrors(xml, errors);
-  if (!parsed) throw parseFailure(source, errors);
+  // urdfdom logs an error and carries on without the element for a bad <inertial>, <visual> or
+  // <collision> (a mass of "heavy" left the link massless): any error refuses the file.
+  if (!parsed || !errors.empty()) throw parseFailure(source, errors);
   return UrdfLoader(*parsed, source).load(groups);
 }
 
