@@ -3,6 +3,8 @@ project(handarm VERSION 0.1.0 LANGUAGES CXX)
 
 option(HANDARM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HANDARM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(HANDARM_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer (tools/sanitize.sh)" OFF)
+option(HANDARM_FUZZ "Build the libFuzzer harnesses in fuzz/ (needs clang; tools/fuzz.sh)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
@@ -17,6 +19,27 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 include(cmake/Dependencies.cmake)
 
+# Set before any target so that every library, app and test is instrumented; a UB report aborts (no
+# recovery), so ctest sees it as a failure.
+if(HANDARM_SANITIZE OR HANDARM_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+  # Every test runs (and is listed by gtest_discover_tests) through this, and the processes it starts
+  # inherit the options: leaks fail the test, except the documented ones in Debian's libraries.
+  set(HANDARM_TEST_LAUNCHER /usr/bin/env
+      "ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1"
+      "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tools/sanitizers/lsan.supp:print_suppressions=0"
+      "UBSAN_OPTIONS=print_stacktrace=1")
+endif()
+# The fuzzers need libFuzzer, i.e. clang; every library they reach gets its coverage instrumentation.
+if(HANDARM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "handarm: HANDARM_FUZZ needs clang (apt-get install clang libclang-rt-14-dev; "
+                        "cmake -DCMAKE_CXX_COMPILER=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 # Our own code builds without warnings; third-party headers are included as SYSTEM.
 set(HANDARM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 
@@ -28,7 +51,12 @@ if(HANDARM_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
-if(HANDARM_BUILD_TESTS)
+if(HANDARM_BUILD_TESTS OR HANDARM_FUZZ)
   enable_testing()
+endif()
+if(HANDARM_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(HANDARM_FUZZ)
+  add_subdirectory(fuzz)
 endif()
