@@ -12,6 +12,7 @@ packages=(
   libgtest-dev libbenchmark-dev liborocos-kdl-dev nlohmann-json3-dev
   python3 python3-matplotlib python3-numpy python3-yaml
   iproute2 util-linux
+  clang libclang-rt-14-dev  # libFuzzer, for tools/fuzz.sh only
 )
 
 missing=()

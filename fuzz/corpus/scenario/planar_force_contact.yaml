@@ -1,0 +1,36 @@
+# A seed that reaches the force, environment and sensor sections (robots/ is linked by the fuzzer).
+name: planar_force
+robot: robots/planar4.yaml
+initial_q: [0.7854, -1.5708, 1.0472, 1.0472]
+task:
+  type: position
+  frame: tip
+trajectory:
+  start_time: 0.0
+  duration: 1.0
+  displacement: [0.0, 0.3, 0.0]
+controller:
+  scheme: hand_arm
+  period: 0.005
+  arm_group: arm
+  hand_group: finger
+  schedule:
+    behaviour: hand_first_then_arm
+plant:
+  dt: 0.001
+  gravity: [0, 0, 0]
+  environment:
+    planes:
+      - {name: wall, normal: [1, 0, 0], offset: 1.2}
+    boxes:
+      - {name: block, position: [1, 0, 0], size: [0.1, 0.1, 0.1]}
+    spheres:
+      - {name: ball, center: [0, 1, 0], radius: 0.05}
+  sensors:
+    - link: tip
+run:
+  duration: 1.0
+force:
+  sensor: tip
+  desired: [-5, 0, 0]
+  compliance: [0.001, 0, 0]
