@@ -11,3 +11,8 @@ endfunction()
 
 handarm_add_benchmark(bench_kinematics bench_kinematics.cpp LIBS handarm_model ${orocos_kdl_LIBRARIES})
 handarm_add_benchmark(bench_ik bench_ik.cpp LIBS handarm_ik ${orocos_kdl_LIBRARIES})
+# The control step counts its heap allocations with the tests' malloc counter.
+handarm_add_benchmark(bench_control bench_control.cpp ${PROJECT_SOURCE_DIR}/tests/alloc_counter.cpp
+                      LIBS handarm_ik handarm_config)
+target_include_directories(bench_control PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+handarm_add_benchmark(bench_plant bench_plant.cpp LIBS handarm_sim handarm_config)
