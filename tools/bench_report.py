@@ -1,8 +1,10 @@
 #!/usr/bin/python3
 """Writes bench/RESULTS.md from the JSON files of tools/bench.sh: ours against the peers, as ratios
 measured in one run, and where each target of the issues stands (missed ones say by how much)."""
+import csv
 import json
 import platform
+import statistics
 import sys
 from pathlib import Path
 
@@ -44,14 +46,91 @@ def verdict(value, target, higher_is_better):
     return f"MISSED by {miss:.2f}x"
 
 
+def control_section(runs):
+    lines = ["## Control step: the 15-DOF Puma + Salisbury hand holding an object (whole-hand task, 9 x 15)", "",
+             "`hand_arm`: one full step of the memo's scheme (forward kinematics, task error and Jacobian, q_A by "
+             "eq. 11, the three projector terms, the gain schedule). `step/<solver>`: one increment of each solver "
+             "on the same task and configuration. No peer library runs this scheme. Heap allocations are counted "
+             "over the whole timed loop.", "",
+             "| what | ours (ns) | allocations per step | target | verdict |", "|---|---|---|---|---|"]
+    for name in sorted(k for k in runs if k.startswith("control/")):
+        b = runs[name]
+        allocs = b["allocs_per_step"]
+        target = "<= 3 us, 0 allocations" if name == "control/hand_arm" else "0 allocations"
+        verdicts = [verdict(ns(b) / 1e3, 3.0, False)] if name == "control/hand_arm" else []
+        verdicts.append("met" if allocs == 0 else f"MISSED: {allocs:.3g} allocations")
+        misses = [v for v in verdicts if v != "met"]
+        lines.append(f"| {name.split('/', 1)[1]} | {ns(b):.0f} | {allocs:.3g} | {target} | {'; '.join(misses) or 'met'} |")
+    return lines + [""]
+
+
+def plant_section(runs):
+    lines = ["## Plant: ODE steps per second (dt = 1 ms, one substep)", "",
+             "Each robot holds its start pose with the fingertip pressed 1 mm into a 3 cm box (one contact point, "
+             "checked to be the fingertip's). A step: servos (PD + gravity compensation), ODE's step, sensors, "
+             "contacts. ODE is the engine itself: no peer.", "",
+             "| robot | ours (us per step) | steps/s | contacts per step | target | verdict |",
+             "|---|---|---|---|---|---|"]
+    for name in sorted(k for k in runs if k.startswith("plant/")):
+        b = runs[name]
+        rate = 1e9 / ns(b)
+        robot = name.split("/", 1)[1]
+        target, judged = ("-", "no target") if robot != "puma560_salisbury" else (">= 20,000", verdict(rate, 20000, True))
+        lines.append(f"| {robot} ({b['nq']:.0f} joints) | {ns(b) / 1e3:.1f} | {rate:,.0f} | {b['contacts_per_step']:.2f} | "
+                     f"{target} | {judged} |")
+    return lines + [""]
+
+
+def runtime_section(folder):
+    """Lockstep runs of tools/bench_runtime.sh: median wall time per case; ticks/s with startup (the long
+    run) and without it (the difference of the long and short runs)."""
+    path = Path(folder) / "runtime.tsv"
+    lines = ["## Runtime: lockstep ticks per second of `handarm-run` (1 kHz tick)", ""]
+    if not path.exists():
+        return lines + ["not measured: no build/bench/runtime.tsv (tools/bench_runtime.sh)", ""]
+    cases = {}
+    for row in csv.DictReader(path.open(), delimiter="\t"):
+        case = cases.setdefault((row["scenario"], row["mode"]), {})
+        case.setdefault(float(row["duration_s"]), []).append(row)
+    lines += ["Wall time of the whole `handarm-run` command (startup, four processes inside `tools/in-netns.sh` "
+              "or `--inproc`, CSV logging, shutdown), median of the repetitions. With startup: ticks of the long run "
+              "/ its wall time. Without: (ticks long - ticks short) / (wall long - wall short).", "",
+              "| scenario | mode | runs | long run: ticks in wall s | ticks/s with startup | ticks/s without | "
+              "startup (s) | target | verdict |", "|---|---|---|---|---|---|---|---|---|"]
+    targets = {("default", "processes"): 5000, ("planar_line", "processes"): 5000, ("planar_line", "inproc"): 50000}
+    for (scenario, mode), by_duration in cases.items():
+        short, long_ = (by_duration[d] for d in sorted(by_duration))
+        wall = {d: statistics.median(int(r["wall_us"]) for r in by_duration[d]) / 1e6 for d in by_duration}
+        ticks = {d: int(by_duration[d][0]["ticks"]) for d in by_duration}
+        d_short, d_long = sorted(by_duration)
+        with_startup = ticks[d_long] / wall[d_long]
+        steady = (ticks[d_long] - ticks[d_short]) / (wall[d_long] - wall[d_short])
+        startup = wall[d_short] - ticks[d_short] / steady
+        target = targets.get((scenario, mode))
+        judged = verdict(with_startup, target, True) if target else "no target"
+        lines.append(f"| {scenario} | {mode} | {len(short)} + {len(long_)} | {ticks[d_long]} in {wall[d_long]:.3f} | "
+                     f"{with_startup:,.0f} | {steady:,.0f} | {startup:.3f} | {f'>= {target:,}' if target else '-'} | "
+                     f"{judged} |")
+    unseen = [r for by_duration in cases.values() for rows in by_duration.values() for r in rows
+              if r["ticks_seen"] != r["ticks"]]
+    if unseen:
+        lines += ["", f"{len(unseen)} completed run(s) where the launcher's summary saw fewer ticks than were run: "
+                  + ", ".join(f"{r['scenario']} {r['mode']} {r['duration_s']} s: {r['ticks_seen']} of {r['ticks']}"
+                              for r in unseen) + "."]
+    lines += ["", "Real-time 1 kHz loop (latency p50/p99/max, missed ticks over 60 s; target 0 missed): not measured: "
+              "real-time mode not implemented (run.clock: realtime is parsed, nothing runs it).", ""]
+    return lines
+
+
 def main():
     folder, out = sys.argv[1], sys.argv[2]
     runs, context = load(folder)
     lines = ["# Benchmark results", "",
              f"Machine: {cpu_model()}, {context.get('num_cpus', '?')} CPUs, load average "
              f"{', '.join(f'{x:.2f}' for x in context.get('load_avg', []))} at the start; {context.get('date', '')}.",
-             "Written by `tools/bench.sh` (Google Benchmark JSON in build/bench/). Ratios compare runs of one "
-             "binary in one session; absolute times move with the load of this shared machine.", ""]
+             "Written by `tools/bench.sh` (Google Benchmark JSON and tools/bench_runtime.sh's runtime.tsv in "
+             "build/bench/). Ratios compare runs of one binary in one session; absolute times move with the load "
+             "of this shared machine. Times are CPU time per iteration unless a section says otherwise.", ""]
 
     lines += ["## Kinematics: forward kinematics + 6 x N Jacobian of one frame", "",
               "| robot | ours (ns) | KDL (ns) | ratio | target | verdict |", "|---|---|---|---|---|---|"]
@@ -96,7 +175,10 @@ def main():
     for name in sorted(k for k in runs if k.startswith("unreachable/")):
         lines.append(f"| {name.split('/')[1]} | {ns(runs[name]) / 1e3:.2f} |")
 
-    extra = sorted(k for k in runs if not k.startswith(("puma6d/", "finger4dof/", "unreachable/", "ours/", "kdl")))
+    lines += [""] + control_section(runs) + plant_section(runs) + runtime_section(folder)
+
+    extra = sorted(k for k in runs if not k.startswith(("puma6d/", "finger4dof/", "unreachable/", "ours/", "kdl",
+                                                        "control/", "plant/")))
     if extra:
         lines += ["", "## Other benchmarks", "", "| benchmark | time | counters |", "|---|---|---|"]
         for name in extra:

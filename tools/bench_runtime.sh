@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# Lockstep ticks per second of handarm-run: the four processes (inside a private network namespace, so
+# that LCM's multicast never leaves this host) and --inproc, for configs/default.yaml (Puma + finger) and
+# configs/planar_line.yaml, at a 1 kHz tick (controller.period 0.001). Each case runs a short and a long
+# scenario; the wall time of the whole command includes startup, the difference of the two excludes it.
+# Writes one line per run to build/bench/runtime.tsv (tools/bench.sh runs this; bench_report.py reads it).
+#   usage: tools/bench_runtime.sh [REPETITIONS]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+repetitions=${1:-5}
+short=2
+long=10
+out=build/bench
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+mkdir -p "$out"
+tsv=$out/runtime.tsv
+printf "scenario\tmode\tduration_s\tticks\tticks_seen\twall_us\n" > "$tsv"
+
+# The scenario at a 1 kHz tick for `duration` s; the robot path made absolute (it is relative to the config).
+variant() {
+  sed -e "s#^robot: #robot: $PWD/configs/#" \
+      -e "/^controller:/,/^[^ ]/ s/^  period: [0-9.]*/  period: 0.001/" \
+      -e "/^run:/,/^[^ ]/ s/^  duration: [0-9.]*/  duration: $2/" "configs/$1.yaml" > "$work/$1-$2.yaml"
+}
+
+# One run: prints the scenario's ticks (a completed run steps them all), the ticks the launcher's
+# summary saw, and the wall time of the whole command (µs).
+run() {
+  local mode=$1 config=$2 log=$work/run.log
+  local launcher=(build/bin/handarm-run "$config" --output "$work/out" --run-id bench)
+  local begin end
+  begin=$(date +%s%N)
+  if [ "$mode" = inproc ]; then "${launcher[@]}" --inproc > "$log" 2>&1; else tools/in-netns.sh "${launcher[@]}" > "$log" 2>&1; fi
+  end=$(date +%s%N)
+  grep -q ': completed$' "$log" || { cat "$log" >&2; echo "bench_runtime: the run failed" >&2; exit 1; }
+  local seen ticks
+  read -r seen ticks < <(sed -n 's/^  ticks *\([0-9]*\) of \([0-9]*\) .*/\1 \2/p' "$log")
+  printf "%s\t%s\t%s\n" "$ticks" "$seen" $(( (end - begin) / 1000 ))
+}
+
+for scenario in default planar_line; do
+  for duration in $short $long; do variant "$scenario" "$duration"; done
+done
+# Repetitions outermost: a burst of load on this shared machine spreads over every case.
+for _ in $(seq "$repetitions"); do
+  for scenario in default planar_line; do
+    for mode in processes inproc; do
+      for duration in $short $long; do
+        result=$(run "$mode" "$work/$scenario-$duration.yaml")
+        printf "%s\t%s\t%s\t%s\n" "$scenario" "$mode" "$duration" "$result" | tee -a "$tsv"
+      done
+    done
+  done
+done
