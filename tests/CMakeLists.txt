@@ -96,3 +96,5 @@ handarm_add_test(test_run test_run.cpp NETNS)
 target_compile_definitions(test_run PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs"
                                             HANDARM_BAD_CONFIGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/bad_configs")
 add_dependencies(test_run handarm-run)
+handarm_add_test(test_figure_table test_figure_table.cpp LIBS handarm_node)
+target_compile_definitions(test_figure_table PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")

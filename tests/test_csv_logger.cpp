@@ -20,6 +20,7 @@
 
 #include "handarm/io/csv.hpp"
 #include "handarm/node/logger.hpp"
+#include "string_sink.hpp"
 #include "lcm_samples.hpp"
 
 namespace handarm::test {
@@ -113,18 +114,13 @@ class MemorySinks {
   node::Logger::SinkFactory factory() {
     return [this](const std::string& channel) {
       ++opened_[channel];
-      return std::make_unique<Sink>(texts_[channel]);
+      return std::make_unique<StringSink>(texts_[channel]);
     };
   }
   const std::string& text(const std::string& channel) { return texts_[channel]; }
   int opened(const std::string& channel) { return opened_[channel]; }
 
  private:
-  struct Sink : io::LineSink {
-    explicit Sink(std::string& text) : text_(text) {}
-    void writeLine(std::string_view line) override { text_ += line; }
-    std::string& text_;
-  };
   std::map<std::string, std::string> texts_;
   std::map<std::string, int> opened_;
 };

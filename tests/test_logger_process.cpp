@@ -17,6 +17,7 @@
 
 #include "handarm/launch/process_supervisor.hpp"
 #include "handarm/node/logger.hpp"
+#include "string_sink.hpp"
 #include "handarm/transport/bus.hpp"
 #include "handarm/transport/channels.hpp"
 #include "lcm_samples.hpp"
@@ -50,7 +51,7 @@ size_t lineCount(const std::string& path) {
 // What the Logger class writes for the same messages: the reference for the process's files.
 class ExpectedTables {
  public:
-  ExpectedTables() : logger_([this](const std::string& channel) { return std::make_unique<Sink>(texts_[channel]); }) {}
+  ExpectedTables() : logger_([this](const std::string& channel) { return std::make_unique<StringSink>(texts_[channel]); }) {}
   template <class Message>
   void add(const std::string& channel, const Message& message) {
     logger_.record(channel, message);
@@ -58,11 +59,6 @@ class ExpectedTables {
   const std::string& text(const std::string& channel) { return texts_[channel]; }
 
  private:
-  struct Sink : io::LineSink {
-    explicit Sink(std::string& text) : text_(text) {}
-    void writeLine(std::string_view line) override { text_ += line; }
-    std::string& text_;
-  };
   std::map<std::string, std::string> texts_;
   node::Logger logger_;
 };

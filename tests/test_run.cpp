@@ -33,7 +33,8 @@ const std::string kConfigs = HANDARM_CONFIGS_DIR;
 
 // The per-tick tables that must not depend on how the run was split (run_control.csv holds the
 // launcher's START and wall-clock stamps; ik_status.csv the solver's wall time).
-const std::vector<std::string> kTickTables = {"state.csv", "command.csv", "setpoint.csv", "gains.csv", "force.csv"};
+const std::vector<std::string> kTickTables = {"state.csv", "command.csv", "setpoint.csv", "gains.csv", "force.csv",
+                                              "figure.csv"};
 
 std::string temporaryDirectory() {
   char pattern[] = "/tmp/handarm-run-XXXXXX";
@@ -270,7 +271,8 @@ TEST_F(HandarmRun, ReplayOfTheLcmlogWritesTheSameTables) {
   const CommandResult run = runCommand({kRun, kConfigs + "/planar_line.yaml", "--lcmlog", "--run-id", "logged", "--output",
                                         folder_ + "/run"});
   ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
-  const CommandResult replay = runCommand({kRun, "replay", folder_ + "/run/run.lcmlog", "--output", folder_ + "/replay"});
+  const CommandResult replay = runCommand({kRun, "replay", folder_ + "/run/run.lcmlog", "--config",
+                                           kConfigs + "/planar_line.yaml", "--output", folder_ + "/replay"});
   ASSERT_EQ(replay.exit_code, 0) << replay.out << replay.err;
   EXPECT_NE(replay.out.find("(prefix LOGGED_)"), std::string::npos) << replay.out;
   expectSameTickTables(folder_ + "/run", folder_ + "/replay");

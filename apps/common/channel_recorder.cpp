@@ -4,10 +4,22 @@
 #include <cctype>
 #include <filesystem>
 #include <optional>
+#include <type_traits>
 
 #include "handarm/io/csv.hpp"
 
 namespace handarm::apps {
+namespace {
+
+template <class Message>
+void feedFigure(node::FigureTable& figure, const Message& message) {
+  if constexpr (std::is_same_v<Message, handarm::joint_state_t>) figure.onState(message);
+  if constexpr (std::is_same_v<Message, handarm::setpoint_t>) figure.onSetpoint(message);
+  if constexpr (std::is_same_v<Message, handarm::gains_t>) figure.onGains(message);
+  if constexpr (std::is_same_v<Message, handarm::force_t>) figure.onForce(message);
+}
+
+}  // namespace
 
 std::optional<std::string> csvFileName(const std::string& suffix) {
   const bool safe = !suffix.empty() && std::all_of(suffix.begin(), suffix.end(), [](char c) {
@@ -29,6 +41,13 @@ ChannelRecorder::ChannelRecorder(std::string folder, std::string prefix, const s
         return std::make_unique<io::FileLineSink>(path);
       }) {}
 
+void ChannelRecorder::addFigureTable(const config::Scenario& scenario, const model::Model& model,
+                                     const std::string& run_id) {
+  const std::string path = (std::filesystem::path(folder_) / "figure.csv").string();
+  figure_ = std::make_unique<node::FigureTable>(scenario, model, run_id, std::make_unique<io::FileLineSink>(path));
+  files_.push_back(path);
+}
+
 void ChannelRecorder::record(const transport::RawMessage& raw) {
   if (event_log_) event_log_->write(raw);
   const std::string suffix = raw.channel.compare(0, prefix_.size(), prefix_) == 0 ? raw.channel.substr(prefix_.size()) : "";
@@ -36,6 +55,7 @@ void ChannelRecorder::record(const transport::RawMessage& raw) {
     logger_.recordUndecodable(raw.channel, raw.size);
   } else if (!transport::decodeRunMessage(raw.data, raw.size, [&](const auto& message) {
                logger_.record(suffix, message);
+               if (figure_) feedFigure(*figure_, message);
                last_tick_ = std::max(last_tick_, static_cast<int64_t>(message.tick));
              })) {
     logger_.recordUndecodable(suffix, raw.size);

@@ -1,6 +1,6 @@
 // The logger's wiring: every message of a run -> node::Logger -> one CSV file per channel
 // (<folder>/<suffix in lower case>.csv, e.g. state.csv), each row written as it arrives, and
-// optionally every message to an .lcmlog. Used by handarm-logger, by handarm-run --inproc and by
+// optionally every message to an .lcmlog and the figure-shaped table of the run (figure.csv). Used by handarm-logger, by handarm-run --inproc and by
 // handarm-run replay (which feeds it the events of a log).
 #pragma once
 
@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "handarm/node/figure_table.hpp"
 #include "handarm/node/logger.hpp"
 #include "handarm/transport/bus.hpp"
 #include "handarm/transport/event_log.hpp"
@@ -25,6 +26,10 @@ class ChannelRecorder {
  public:
   // `prefix`: the run's channel prefix, cut from channel names. `lcmlog`: "" for none.
   ChannelRecorder(std::string folder, std::string prefix, const std::string& lcmlog);
+
+  // Also writes <folder>/figure.csv (node::FigureTable) for this scenario's run `run_id`; `model`
+  // must outlive the recorder.
+  void addFigureTable(const config::Scenario& scenario, const model::Model& model, const std::string& run_id);
 
   // One message of the run (its channel starts with the prefix). io::IoError if writing fails.
   void record(const transport::RawMessage& message);
@@ -42,6 +47,7 @@ class ChannelRecorder {
   std::vector<std::string> files_;
   std::unique_ptr<transport::EventLogWriter> event_log_;
   node::Logger logger_;
+  std::unique_ptr<node::FigureTable> figure_;
   int64_t last_tick_ = -1;
 };
 

@@ -1,18 +1,21 @@
 // handarm-logger: every channel of a run to CSV, one file per channel (<output>/<suffix>.csv in lower
 // case, e.g. state.csv), each row written as it arrives; optionally an .lcmlog for lcm-logplayer.
-// Sends its heartbeat at 1 Hz (the first one at once: the launcher's readiness gate). Stops on
-// SIGTERM or SIGINT with exit 0; exit 2 on bad input, 1 if writing fails during the run.
+// With --config also the run's figure-shaped figure.csv. Sends its heartbeat at 1 Hz (the first one
+// at once: the launcher's readiness gate). Stops on SIGTERM or SIGINT with exit 0; exit 2 on bad
+// input, 1 if writing fails during the run.
 #include <signal.h>
 
 #include <algorithm>
 #include <atomic>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "common/channel_recorder.hpp"
+#include "handarm/config/robot_config.hpp"
 #include "handarm/launch/heartbeat.hpp"
 #include "handarm/transport/bus.hpp"
 #include "handarm/transport/channels.hpp"
@@ -45,6 +48,7 @@ struct Options {
   std::string prefix;
   std::string run_id;
   std::string lcmlog;
+  std::string config;  // the run's scenario: also write figure.csv
   std::string name = "logger";
 };
 
@@ -58,6 +62,13 @@ int runLogger(const Options& options) {
   transport::Bus bus(transport::withReceiveBuffer(transport::resolveUrl(options.lcm_url), kReceiveBufferBytes),
                      options.prefix);
   ChannelRecorder recorder(options.output, bus.prefix(), options.lcmlog);
+  std::optional<config::Scenario> scenario;
+  std::optional<model::Model> model;
+  if (!options.config.empty()) {
+    scenario = config::loadScenario(options.config);
+    model = config::loadRobotOrUrdf(scenario->robot);
+    recorder.addFigureTable(*scenario, *model, options.run_id);
+  }
   const node::Logger& logger = recorder.logger();
   int64_t rejections_shown = 0;
   transport::Subscription everything = bus.subscribeRun(
@@ -95,6 +106,7 @@ int run(int argc, char** argv) {
   app.add_option("--prefix", options.prefix, "The run's channel prefix (capitals, digits, '_')");
   app.add_option("--run-id", options.run_id, "The run id put in this process's heartbeats");
   app.add_option("--lcmlog", options.lcmlog, "Also write every message to this .lcmlog (for lcm-logplayer)");
+  app.add_option("--config", options.config, "The run's scenario (YAML): also write the figure-shaped figure.csv");
   app.add_option("--name", options.name, "The process name in heartbeats")->capture_default_str();
   try {
     app.parse(argc, argv);

@@ -18,6 +18,7 @@ RunOutcome runInProcess(const RunPlan& plan, node::RunSummary& summary, Progress
   transport::Bus bus("memq://", plan.prefix);
   // Subscribed first: it sees every message before a role answers it, as the logger process does.
   ChannelRecorder recorder(plan.output, plan.prefix, plan.lcmlog);
+  recorder.addFigureTable(plan.scenario, plan.model, plan.run_id);
   const transport::Subscription recording = recorder.attach(bus);
   const RunMonitor monitor(bus, summary);
   node::SupervisorNode supervisor_node(plan.scenario, plan.model, plan.run_id);

@@ -39,7 +39,8 @@ launch::ProcessSpec specFor(const RunPlan& plan, const std::string& name, const 
   spec.name = name;
   spec.argv = {(programs / ("handarm-" + name)).string()};
   if (name == "logger") {
-    spec.argv.insert(spec.argv.end(), {"--output", plan.output, "--run-id", plan.run_id, "--prefix", plan.prefix});
+    spec.argv.insert(spec.argv.end(), {"--output", plan.output, "--run-id", plan.run_id, "--prefix", plan.prefix,
+                                       "--config", plan.scenario.source});
     if (!plan.lcmlog.empty()) spec.argv.insert(spec.argv.end(), {"--lcmlog", plan.lcmlog});
   } else {
     spec.argv.insert(spec.argv.end(), {plan.scenario.source, "--run-id", plan.run_id, "--prefix", plan.prefix});
@@ -114,7 +115,9 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
       finished.insert(event.name);
     }
     if (finished.size() == workers && !stop_announced) {
-      bus.handle(toMilliseconds(plan.scenario.run.reply_timeout));  // the STOP may still be on its way
+      // The STOP may still be on its way (from the supervisor here, or on another host).
+      const auto deadline = std::chrono::steady_clock::now() + toMilliseconds(plan.scenario.run.heartbeat_timeout);
+      while (!stop_announced && std::chrono::steady_clock::now() < deadline) bus.handle(milliseconds(20));
       if (!stop_announced) return fail("every process exited before the supervisor announced the end of the run");
     }
     progress.update(summary);

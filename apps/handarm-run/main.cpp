@@ -18,6 +18,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 
 #include <CLI/CLI.hpp>
 
@@ -149,6 +150,9 @@ int replay(const Arguments& arguments) {
   fs::create_directories(output, error);
   if (error) throw std::invalid_argument("--output '" + output + "': " + error.message());
   std::string prefix = arguments.prefix;
+  // With the run's config, also its figure.csv.
+  const std::optional<RunPlan> replayed =
+      arguments.config.empty() ? std::nullopt : std::optional<RunPlan>(makeRunPlan(arguments.config, RunOptions{}));
   std::unique_ptr<ChannelRecorder> recorder;
   int64_t events = 0, skipped = 0;
   while (reader.next([&](const transport::RawMessage& raw) {
@@ -160,6 +164,12 @@ int replay(const Arguments& arguments) {
         return;
       }
       recorder = std::make_unique<ChannelRecorder>(output, prefix, "");
+      if (replayed) {
+        // The figure table filters by run id: the log's first message of the run names it.
+        transport::decodeRunMessage(raw.data, raw.size, [&](const auto& message) {
+          recorder->addFigureTable(replayed->scenario, replayed->model, message.run_id);
+        });
+      }
     }
     if (raw.channel.compare(0, prefix.size(), prefix) != 0) {
       ++skipped;  // another run's channel in the same log
@@ -202,6 +212,7 @@ int run(int argc, char** argv) {
   replay_command->add_option("log", arguments.log, "The .lcmlog")->required();
   replay_command->add_option("--output", options.output, "Folder for the CSV files (default: <log folder>/replay)");
   replay_command->add_option("--prefix", arguments.prefix, "The run's channel prefix (default: from the first message)");
+  replay_command->add_option("--config", arguments.config, "The run's scenario: also write its figure.csv");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -117,7 +117,7 @@ void prepareOutput(const RunPlan& plan) {
   std::error_code error;
   fs::create_directories(folder, error);
   if (error) throw io::IoError("output folder '" + plan.output + "': " + error.message());
-  std::vector<std::string> stale = {"run.lcmlog", "summary.txt", "run.env"};
+  std::vector<std::string> stale = {"run.lcmlog", "summary.txt", "run.env", "figure.csv"};
   for (const std::string& suffix : transport::channelSuffixes(transport::RunMessages{})) stale.push_back(*csvFileName(suffix));
   for (const std::string& name : processNames()) stale.push_back(name + ".log");
   for (const std::string& name : stale) fs::remove(folder / name, error);

@@ -39,7 +39,7 @@ struct RunPlan {
 RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options);
 
 // Creates the output folder and removes the files a previous run left there (only the run's own:
-// channel CSVs, process logs, run.lcmlog, summary.txt, run.env); then writes run.env (the URL, run id
+// channel CSVs, figure.csv, process logs, run.lcmlog, summary.txt, run.env); then writes run.env (the URL, run id
 // and prefix, for `handarm-run spy` and for users). Throws io::IoError naming the folder.
 void prepareOutput(const RunPlan& plan);
 

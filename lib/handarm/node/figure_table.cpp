@@ -1,0 +1,143 @@
+#include "handarm/node/figure_table.hpp"
+
+#include "handarm/ik/task.hpp"
+#include "handarm/node/message_checks.hpp"
+
+namespace handarm::node {
+namespace {
+
+constexpr const char* kAxes[] = {"x", "y", "z"};
+
+}  // namespace
+
+FigureTable::FigureTable(const config::Scenario& scenario, const model::Model& model, std::string run_id,
+                         std::unique_ptr<io::LineSink> sink)
+    : model_(model),
+      run_id_(std::move(run_id)),
+      sink_(std::move(sink)),
+      period_(scenario.controller.period),
+      task_dimension_(scenario.task.kind == config::TaskKind::kPose ? 6 : 3),
+      frame_(model.frameIndex(scenario.task.frame)),
+      point_(scenario.task.point),
+      force_sensor_(-1),
+      data_(model) {
+  for (size_t s = 0; s < scenario.plant.sensors.size(); ++s) {
+    if (scenario.force.enabled && scenario.plant.sensors[s].link == scenario.force.sensor) force_sensor_ = static_cast<int>(s);
+  }
+  force_sensor_name_ = scenario.force.sensor;
+  for (Slot& slot : slots_) {
+    slot.q.resize(model.nq());
+    slot.x_d.resize(task_dimension_);
+    slot.f_d.resize(3);
+    slot.f.resize(3);
+  }
+  line_.addText("t_s");
+  line_.addText("tick");
+  const auto add_pose = [this](const std::string& name) {
+    for (const char* axis : kAxes) line_.addText(name + "_" + axis + "_m");
+    if (task_dimension_ == 6) {
+      for (const char* axis : kAxes) line_.addText(name + "_r" + axis + "_rad");  // rotation vector
+    }
+  };
+  add_pose("xd");
+  add_pose("x");
+  line_.addText("error_mm");
+  for (int j = 0; j < model.nq(); ++j) {
+    line_.addText("q_" + model.jointName(j) + (model.jointType(j) == model::JointType::kPrismatic ? "_m" : "_rad"));
+  }
+  for (const char* alpha : {"alpha1", "alpha2", "alpha3"}) line_.addText(alpha);
+  if (force_sensor_ >= 0) {
+    for (const char* axis : kAxes) line_.addText(std::string("fd_") + axis + "_N");
+    for (const char* axis : kAxes) line_.addText(std::string("f_") + axis + "_N");
+  }
+  sink_->writeLine(line_.finish());
+}
+
+FigureTable::Slot* FigureTable::slotFor(const std::string& run_id, int64_t tick) {
+  if (run_id != run_id_ || tick < next_tick_ || tick >= next_tick_ + kSlots) return nullptr;
+  Slot& slot = slots_[static_cast<size_t>(tick % kSlots)];
+  if (slot.tick != tick) {
+    slot.tick = tick;
+    slot.state = slot.setpoint = slot.gains = slot.force = false;
+  }
+  return &slot;
+}
+
+void FigureTable::onState(const handarm::joint_state_t& state) {
+  Slot* slot = slotFor(state.run_id, state.tick);
+  if (slot == nullptr || state.position.size() != static_cast<size_t>(model_.nq()) || !allFinite(state.position)) return;
+  for (int j = 0; j < model_.nq(); ++j) slot->q[j] = state.position[static_cast<size_t>(j)];
+  slot->state = true;
+  writeReadyRows();
+}
+
+void FigureTable::onSetpoint(const handarm::setpoint_t& setpoint) {
+  Slot* slot = slotFor(setpoint.run_id, setpoint.tick);
+  if (slot == nullptr || setpoint.x_d.size() != static_cast<size_t>(task_dimension_)) return;
+  for (int i = 0; i < task_dimension_; ++i) slot->x_d[i] = setpoint.x_d[static_cast<size_t>(i)];
+  const bool with_force = setpoint.f_d.size() == 3;
+  for (int i = 0; i < 3; ++i) slot->f_d[i] = with_force ? setpoint.f_d[static_cast<size_t>(i)] : 0.0;
+  slot->setpoint = true;
+  writeReadyRows();
+}
+
+void FigureTable::onGains(const handarm::gains_t& gains) {
+  Slot* slot = slotFor(gains.run_id, gains.tick);
+  if (slot == nullptr) return;
+  slot->alpha = Eigen::Vector3d(gains.alpha1, gains.alpha2, gains.alpha3);
+  slot->gains = true;
+  writeReadyRows();
+}
+
+void FigureTable::onForce(const handarm::force_t& force) {
+  if (force_sensor_ < 0) return;
+  Slot* slot = slotFor(force.run_id, force.tick);
+  if (slot == nullptr || force.sensors.size() <= static_cast<size_t>(force_sensor_)) return;
+  const handarm::force_sensor_t& sensor = force.sensors[static_cast<size_t>(force_sensor_)];
+  if (sensor.name != force_sensor_name_) return;
+  for (int i = 0; i < 3; ++i) slot->f[i] = sensor.force_base[i];
+  slot->force = true;
+  writeReadyRows();
+}
+
+void FigureTable::writeReadyRows() {
+  for (;;) {
+    Slot& next = slots_[static_cast<size_t>(next_tick_ % kSlots)];
+    const bool complete = next.tick == next_tick_ && next.state && next.setpoint && next.gains &&
+                          (force_sensor_ < 0 || next.force);
+    if (complete) {
+      writeRow(next);
+    } else {
+      // A tick whose messages can no longer all come: the newest slot is a full window ahead.
+      const Slot& newest = slots_[static_cast<size_t>((next_tick_ + kSlots - 1) % kSlots)];
+      if (newest.tick != next_tick_ + kSlots - 1) return;
+      ++skipped_;
+    }
+    ++next_tick_;
+  }
+}
+
+void FigureTable::writeRow(const Slot& slot) {
+  model::forwardKinematics(model_, data_, slot.q);
+  const Eigen::Isometry3d& pose = data_.oMf[static_cast<size_t>(frame_)];
+  const Eigen::Vector3d x = pose * point_;
+  line_.clear();
+  line_.addNumber(static_cast<double>(tickUtime(slot.tick, period_)) / 1e6);
+  line_.addInteger(slot.tick);
+  for (int i = 0; i < task_dimension_; ++i) line_.addNumber(slot.x_d[i]);
+  for (int i = 0; i < 3; ++i) line_.addNumber(x[i]);
+  if (task_dimension_ == 6) {
+    const Eigen::Vector3d rotation = ik::rotationVector(pose.linear());
+    for (int i = 0; i < 3; ++i) line_.addNumber(rotation[i]);
+  }
+  line_.addNumber((slot.x_d.head<3>() - x).norm() * 1e3);
+  for (int j = 0; j < model_.nq(); ++j) line_.addNumber(slot.q[j]);
+  for (int i = 0; i < 3; ++i) line_.addNumber(slot.alpha[i]);
+  if (force_sensor_ >= 0) {
+    for (int i = 0; i < 3; ++i) line_.addNumber(slot.f_d[i]);
+    for (int i = 0; i < 3; ++i) line_.addNumber(slot.f[i]);
+  }
+  sink_->writeLine(line_.finish());
+}
+
+}  // namespace handarm::node
