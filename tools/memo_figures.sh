@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# The memo's figures (Melchiorri & Salisbury, §5-6) as figure-shaped CSVs in OUT_DIR: each is the
+# figure.csv of one in-process handarm-run (its other CSVs stay in OUT_DIR/runs/NAME):
+#   memo_fig7.csv      configs/memo_fig7.yaml     planar line, basic Jacobian transpose
+#   memo_fig8.csv      configs/planar_line.yaml   the same with the modified scheme (Figs. 6 and 8)
+#   memo_fig9_10.csv   configs/memo_fig9.yaml     planar force task on the wall at x = 1.05
+#   memo_fig11_13.csv  configs/default.yaml       Puma + finger straight line
+# Usage: tools/memo_figures.sh BIN_DIR OUT_DIR
+set -euo pipefail
+bin=$1 out=$2
+configs="$(dirname "$0")/../configs"
+mkdir -p "$out/runs"
+for pair in memo_fig7:memo_fig7 planar_line:memo_fig8 memo_fig9:memo_fig9_10 default:memo_fig11_13; do
+  config=${pair%%:*} figure=${pair#*:}
+  "$bin/handarm-run" "$configs/$config.yaml" --inproc --output "$out/runs/$config" >/dev/null
+  cp "$out/runs/$config/figure.csv" "$out/$figure.csv"
+done
