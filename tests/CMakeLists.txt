@@ -91,6 +91,24 @@ add_test(NAME reproduce.finger_plots
 set_tests_properties(reproduce.finger_csv PROPERTIES FIXTURES_SETUP finger_csv LABELS reproduce)
 set_tests_properties(reproduce.finger_claims reproduce.finger_claims_can_fail reproduce.finger_plots PROPERTIES FIXTURES_REQUIRED finger_csv LABELS reproduce)
 
+# The memo's figures (issue 6): tools/memo_figures.sh runs their handarm-run configs in process, then the
+# memo's claims are asserted on the figure CSVs and they are plotted.
+add_test(NAME reproduce.memo_csv
+         COMMAND ${PROJECT_SOURCE_DIR}/tools/memo_figures.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_BINARY_DIR}/figures)
+add_test(NAME reproduce.memo_claims
+         COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/check_memo_figures.py ${CMAKE_BINARY_DIR}/figures
+                 ${PROJECT_SOURCE_DIR}/configs)
+add_test(NAME reproduce.memo_claims_can_fail
+         COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/check_memo_claims_fail.py
+                 ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/check_memo_figures.py ${CMAKE_BINARY_DIR}/figures
+                 ${PROJECT_SOURCE_DIR}/configs)
+file(GLOB HANDARM_MEMO_FIGURE_SPECS ${PROJECT_SOURCE_DIR}/configs/figures/memo_*.json)
+add_test(NAME reproduce.memo_plots
+         COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/check_plots.py ${PROJECT_SOURCE_DIR}/tools/plot.py
+                 ${CMAKE_BINARY_DIR}/figures ${HANDARM_MEMO_FIGURE_SPECS})
+set_tests_properties(reproduce.memo_csv PROPERTIES FIXTURES_SETUP memo_csv LABELS reproduce)
+set_tests_properties(reproduce.memo_claims reproduce.memo_claims_can_fail reproduce.memo_plots PROPERTIES FIXTURES_REQUIRED memo_csv LABELS reproduce)
+
 # handarm-run end to end: real processes on UDP multicast in the test's own network namespace.
 handarm_add_test(test_run test_run.cpp NETNS)
 target_compile_definitions(test_run PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs"
@@ -98,3 +116,5 @@ target_compile_definitions(test_run PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURC
 add_dependencies(test_run handarm-run)
 handarm_add_test(test_figure_table test_figure_table.cpp LIBS handarm_node)
 target_compile_definitions(test_figure_table PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
+handarm_add_test(test_nodes test_nodes.cpp LIBS handarm_node)
+target_compile_definitions(test_nodes PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")

@@ -7,13 +7,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out=out/figures
 mkdir -p "$out"
-cmake --build build -j1 --target handarm-kin handarm-finger-figures
+cmake --build build -j1 --target handarm-kin handarm-finger-figures handarm-run
 
 # The finger paper (seeds/001_...): Figs. 2-6.
 tools/finger_figures.sh build/bin "$out" "$@"
 
-# The memo (seeds/000_...): Figs. 6-13 and the whole-hand cases, from handarm-run configs; their CSVs
-# go to "$out" here, their specs to configs/figures/.
+# The memo (seeds/000_...): Figs. 6-13 from handarm-run configs (in process).
+tools/memo_figures.sh build/bin "$out"
 
 for spec in configs/figures/*.json; do
   /usr/bin/python3 tools/plot.py "$spec" --dir "$out"

@@ -32,11 +32,9 @@ def cut_short(rows):
     return rows[:-100]
 
 
-def main():
-    check, source = sys.argv[1], sys.argv[2]
-    cases = [("finger_fig3.csv", off_arc, ["FAIL MSDLS on the singular arc"]),
-             ("finger_fig2.csv", cut_short,
-              ["FAIL switched: reaches the goal", "FAIL similar iteration counts"])]
+def fail_as_expected(check, source, cases):
+    """Runs CHECK (a list: the script and its arguments after the CSV folder) on copies of the CSVs in
+    `source`, one (figure, change, expected failure lines) case at a time; True if each fails as expected."""
     ok = True
     for figure, change, expected in cases:
         with tempfile.TemporaryDirectory() as tmp:
@@ -44,13 +42,21 @@ def main():
                 if name.endswith(".csv"):
                     shutil.copy(os.path.join(source, name), tmp)
             doctored(tmp, figure, change)
-            run = subprocess.run([sys.executable, check, tmp], capture_output=True, text=True)
+            run = subprocess.run([sys.executable, check[0], tmp] + check[1:], capture_output=True, text=True)
             missing = [text for text in expected if text not in run.stdout]
             passed = run.returncode == 1 and not missing
             print(f"{'ok  ' if passed else 'FAIL'} {figure} {change.__name__}: exit {run.returncode}, "
                   f"missing failures {missing}")
             ok = ok and passed
-    return 0 if ok else 1
+    return ok
+
+
+def main():
+    check, source = sys.argv[1], sys.argv[2]
+    cases = [("finger_fig3.csv", off_arc, ["FAIL MSDLS on the singular arc"]),
+             ("finger_fig2.csv", cut_short,
+              ["FAIL switched: reaches the goal", "FAIL similar iteration counts"])]
+    return 0 if fail_as_expected([check], source, cases) else 1
 
 
 if __name__ == "__main__":
