@@ -349,6 +349,28 @@ TEST_F(HandarmRun, SigintStopsTheRunCleanlyWithExit130) {
   expectWholeTicks(folder_ + "/run");
 }
 
+// Real time: the plant keeps the wall clock (2 s of scenario take 2 s) and accounts for every step.
+TEST_F(HandarmRun, RealTimeRunKeepsTheWallClockAndCountsEveryStep) {
+  std::string text = readFile(configVariant("planar_line", folder_, 2.0));
+  text = std::regex_replace(text, std::regex("clock: lockstep"), "clock: realtime");
+  std::ofstream(folder_ + "/realtime.yaml") << text;
+  const auto started = Clock::now();
+  const CommandResult r = runCommand({kRun, folder_ + "/realtime.yaml", "--output", folder_ + "/run"});
+  const double wall = std::chrono::duration<double>(Clock::now() - started).count();
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_GE(wall, 2.0);
+  EXPECT_LT(wall, 4.0);
+  std::smatch counts;
+  const std::string plant_log = readFile(folder_ + "/run/plant.log");
+  ASSERT_TRUE(std::regex_search(plant_log, counts,
+                                std::regex("real time: (\\d+) steps on time, (\\d+) with a late command, (\\d+) without")))
+      << plant_log;
+  EXPECT_EQ(std::stoi(counts[1]) + std::stoi(counts[2]) + std::stoi(counts[3]), 400);
+  EXPECT_GT(std::stoi(counts[1]), 0);
+  EXPECT_NE(r.out.find("loop latency     state -> command p50"), std::string::npos) << r.out;
+  EXPECT_EQ(rowsIn(folder_ + "/run/state.csv"), 1u + 401u);
+}
+
 TEST_F(HandarmRun, EveryBadConfigIsRefusedWithExit2AndNothingStarted) {
   int checked = 0;
   for (const fs::directory_entry& entry : fs::directory_iterator(HANDARM_BAD_CONFIGS_DIR)) {

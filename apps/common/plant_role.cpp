@@ -1,5 +1,7 @@
 #include "common/plant_role.hpp"
 
+#include <poll.h>
+
 #include <algorithm>
 #include <string>
 
@@ -45,10 +47,33 @@ bool PlantRole::awaitCommand(const std::function<bool()>& keep_going) {
 }
 
 bool PlantRole::run(const std::function<bool()>& keep_going) {
+  if (node_.realTime()) return runRealTime(keep_going);
   while (node_.tick() < node_.lastTick()) {
     publishTick();
     if (!awaitCommand(keep_going)) return false;
     node_.advance();
+    if (!keep_going()) return false;
+  }
+  publishTick();
+  return true;
+}
+
+bool PlantRole::runRealTime(const std::function<bool()>& keep_going) {
+  using Clock = std::chrono::steady_clock;
+  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(node_.period()));
+  const Clock::time_point start = Clock::now();
+  while (node_.tick() < node_.lastTick()) {
+    publishTick();
+    const Clock::time_point deadline = start + period * (node_.tick() + 1);
+    // Drains everything that comes until the deadline (the newest command wins), waiting with ppoll:
+    // LCM's millisecond timeouts would overrun a 1 ms period.
+    pollfd readable{bus_.fileDescriptor(), POLLIN, 0};
+    for (Clock::time_point now = Clock::now(); now < deadline; now = Clock::now()) {
+      const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - now);
+      const timespec timeout{static_cast<time_t>(left.count() / 1000000000), static_cast<long>(left.count() % 1000000000)};
+      if (ppoll(&readable, 1, &timeout, nullptr) > 0) bus_.handlePending();
+    }
+    node_.advanceOnTime();
     if (!keep_going()) return false;
   }
   publishTick();

@@ -1,6 +1,15 @@
 #include "common/run_monitor.hpp"
 
+#include <chrono>
+
 namespace handarm::apps {
+namespace {
+
+double wallSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
 
 RunMonitor::RunMonitor(transport::Bus& bus, node::RunSummary& summary)
     : statuses_(bus.subscribe<handarm::ik_status_t>(
@@ -11,6 +20,12 @@ RunMonitor::RunMonitor(transport::Bus& bus, node::RunSummary& summary)
           [&summary](const handarm::setpoint_t& setpoint) { summary.onSetpoint(setpoint); },
           transport::kUnboundedQueue)),
       forces_(bus.subscribe<handarm::force_t>([&summary](const handarm::force_t& force) { summary.onForce(force); },
-                                              transport::kUnboundedQueue)) {}
+                                              transport::kUnboundedQueue)),
+      states_(bus.subscribe<handarm::joint_state_t>(
+          [&summary](const handarm::joint_state_t& state) { summary.onStateReceived(state, wallSeconds()); },
+          transport::kUnboundedQueue)),
+      commands_(bus.subscribe<handarm::joint_command_t>(
+          [&summary](const handarm::joint_command_t& command) { summary.onCommandReceived(command, wallSeconds()); },
+          transport::kUnboundedQueue)) {}
 
 }  // namespace handarm::apps

@@ -41,7 +41,13 @@ int runPlant(NodeProcess& process) {
     return process.service();
   });
   std::cerr << "handarm-plant: " << (completed ? "completed" : "stopped at") << " tick " << node.tick() << "; commands "
-            << node::describe(node.rejected()) << ", " << role.resentStates() << " states re-sent\n";
+            << node::describe(node.rejected()) << ", " << role.resentStates() << " states re-sent";
+  if (node.realTime()) {
+    const node::PlantNode::RealTimeCounts& counts = node.realTimeCounts();
+    std::cerr << "; real time: " << counts.on_time << " steps on time, " << counts.late << " with a late command, "
+              << counts.missing << " without a new one";
+  }
+  std::cerr << '\n';
   return kExitCompleted;
 }
 

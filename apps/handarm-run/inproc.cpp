@@ -51,6 +51,12 @@ RunOutcome runInProcess(const RunPlan& plan, node::RunSummary& summary, Progress
   outcome.notes.push_back("plant commands   " + node::describe(plant_node.rejected()));
   outcome.notes.push_back("supervisor       " + node::describe(supervisor_node.rejected()));
   outcome.notes.push_back("ik inputs        " + node::describe(ik_node.rejected()));
+  if (plant_node.realTime()) {
+    const node::PlantNode::RealTimeCounts& counts = plant_node.realTimeCounts();
+    outcome.notes.push_back("real time        " + std::to_string(counts.on_time) + " steps on time, " +
+                            std::to_string(counts.late) + " with a late command, " + std::to_string(counts.missing) +
+                            " without a new one; ik skipped " + std::to_string(ik_node.skippedTicks()) + " ticks");
+  }
   return outcome;
 }
 

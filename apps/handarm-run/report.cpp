@@ -74,6 +74,10 @@ std::string summaryText(const RunPlan& plan, const node::RunSummary& summary, co
   }
   text << '\n';
   text << "  dropped inputs   ik " << summary.ikDroppedMessages() << '\n';
+  const node::RunSummary::LoopLatency latency = summary.loopLatency();
+  text << "  loop latency     state -> command p50 " << fixed(latency.p50_us, 0) << " us, p99 " << fixed(latency.p99_us, 0)
+       << " us, max " << fixed(latency.max_us, 0) << " us (" << latency.samples << " ticks); " << latency.unanswered
+       << " states unanswered before the next\n";
   for (const std::string& note : outcome.notes) text << "  " << note << '\n';
   text << "  files            " << plan.output << '/';
   for (const std::string& file : files) text << ' ' << std::filesystem::path(file).filename().string();

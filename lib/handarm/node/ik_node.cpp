@@ -17,6 +17,7 @@ IkNode::IkNode(const config::Scenario& scenario, const model::Model& model, std:
       run_id_(std::move(run_id)),
       period_(scenario.controller.period),
       last_tick_(scenario.ticks()),
+      real_time_(scenario.run.clock == config::ClockMode::kRealTime),
       task_(makeTask(scenario, model)),
       sensor_count_(static_cast<int>(scenario.plant.sensors.size())),
       force_dim_(scenario.force.enabled ? 3 : 0),
@@ -77,11 +78,22 @@ bool IkNode::inWindow(int64_t tick, int64_t first, int64_t last) {
   return true;
 }
 
+bool IkNode::admitTick(int64_t tick) {
+  if (real_time_ && tick > next_tick_ && tick <= last_tick_) {
+    // Behind the wall clock: the ticks in between are gone, answer the newest (state and force come
+    // in either order, so either may move us on).
+    skipped_ticks_ += tick - next_tick_;
+    next_tick_ = tick;
+    state_ready_ = force_ready_ = false;
+  }
+  return inWindow(tick, next_tick_, next_tick_);
+}
+
 IkNode::StateResult IkNode::onState(const handarm::joint_state_t& state) {
   if (!fromThisRun(state.run_id)) return StateResult::kRejected;
   if (state.tick == next_tick_ - 1) return StateResult::kRepeat;  // our reply was lost
   if (state.tick == next_tick_ && state_ready_) return StateResult::kRejected;  // already waiting on it
-  if (!inWindow(state.tick, next_tick_, next_tick_)) return StateResult::kRejected;
+  if (!admitTick(state.tick)) return StateResult::kRejected;
   const auto n = static_cast<size_t>(model_.nq());
   if (state.num_joints != model_.nq() || state.position.size() != n || state.velocity.size() != n ||
       state.effort.size() != n) {
@@ -118,7 +130,7 @@ void IkNode::onSetpoint(const handarm::setpoint_t& setpoint) {
 void IkNode::onForce(const handarm::force_t& force) {
   if (!force_loop_ || !fromThisRun(force.run_id)) return;
   if (force.tick == next_tick_ - 1) return;  // re-sent with a repeated state
-  if (!inWindow(force.tick, next_tick_, next_tick_)) return;
+  if (!admitTick(force.tick)) return;
   if (force.num_sensors != sensor_count_ || force.sensors.size() != static_cast<size_t>(sensor_count_)) {
     ++rejected_.wrong_size;
     return;

@@ -9,7 +9,8 @@
 //
 // Inputs are checked (another run id, wrong sizes, NaN or inf, a tick outside the window the node is
 // waiting for) and dropped with a count; a repeated state of the tick just answered asks for the same
-// command again (a lost reply), which the caller re-sends unchanged. After construction no step
+// command again (a lost reply), which the caller re-sends unchanged. In real time a state newer than
+// the one awaited skips the ticks in between (counted): the plant did not wait for them. After construction no step
 // allocates on the heap.
 #pragma once
 
@@ -54,6 +55,8 @@ class IkNode {
   const handarm::ik_status_t& status() const { return status_; }
   const handarm::gains_t& gains() const { return gains_; }
   const RejectionCounts& rejected() const { return rejected_; }
+  // Real time: ticks passed over because a newer state (or force) came before they were answered.
+  int64_t skippedTicks() const { return skipped_ticks_; }
 
  private:
   // Set-points ahead of the next tick that are kept: the supervisor sends one tick ahead of the IK.
@@ -61,12 +64,15 @@ class IkNode {
 
   bool fromThisRun(const std::string& run_id);
   bool inWindow(int64_t tick, int64_t first, int64_t last);  // counts past and future ticks
+  // The tick of a state or force: in real time a newer one moves the node on to it; then inWindow.
+  bool admitTick(int64_t tick);
   const handarm::setpoint_t* setpoint(int64_t tick) const;
 
   const model::Model& model_;
   std::string run_id_;
   double period_;
   int64_t last_tick_;
+  bool real_time_;
   std::unique_ptr<ik::Task> task_;
   std::unique_ptr<ik::JointPartition> partition_;
   std::unique_ptr<ik::HandArmController> controller_;
@@ -77,6 +83,7 @@ class IkNode {
   int force_dim_;
 
   int64_t next_tick_ = 0;
+  int64_t skipped_ticks_ = 0;
   bool state_ready_ = false, force_ready_ = false;
   std::array<handarm::setpoint_t, kSetpointSlots> setpoints_;
   std::array<bool, kSetpointSlots> setpoint_valid_{};

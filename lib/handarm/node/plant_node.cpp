@@ -8,7 +8,8 @@ PlantNode::PlantNode(const config::Scenario& scenario, const model::Model& model
     : run_id_(std::move(run_id)),
       period_(scenario.controller.period),
       last_tick_(scenario.ticks()),
-      plant_(model, scenario.plant) {
+      plant_(model, scenario.plant),
+      real_time_mode_(scenario.run.clock == config::ClockMode::kRealTime) {
   const int nq = model.nq();
   command_.q.resize(nq);
   command_.velocity.resize(nq);
@@ -53,8 +54,10 @@ bool PlantNode::accept(const handarm::joint_command_t& command) {
     ++rejected_.other_run;
     return false;
   }
-  if (command.tick < state_.tick || (command.tick == state_.tick && command_ready_)) {
-    if (command.tick < state_.tick) ++rejected_.past_tick;
+  // In real time a late answer to an earlier tick is still the newest command, unless a newer one came.
+  const int64_t oldest = real_time_mode_ ? command_tick_ + 1 : state_.tick;
+  if (command.tick < oldest || (command.tick == state_.tick && command_ready_)) {
+    if (command.tick < oldest) ++rejected_.past_tick;
     return false;
   }
   if (command.tick > state_.tick) {
@@ -75,12 +78,28 @@ bool PlantNode::accept(const handarm::joint_command_t& command) {
     command_.velocity[static_cast<Eigen::Index>(j)] = command.velocity[j];
   }
   command_ready_ = true;
+  command_tick_ = command.tick;
   return true;
 }
 
 void PlantNode::advance() {
   assert(command_ready_ && state_.tick < last_tick_);
   const sim::State& state = plant_.step(command_);
+  command_ready_ = false;
+  ++state_.tick;
+  publishable(state);
+}
+
+void PlantNode::advanceOnTime() {
+  assert(state_.tick < last_tick_);
+  if (!command_ready_) {
+    ++real_time_.missing;
+  } else if (command_tick_ == state_.tick) {
+    ++real_time_.on_time;
+  } else {
+    ++real_time_.late;
+  }
+  const sim::State& state = command_ready_ ? plant_.step(command_) : plant_.step();
   command_ready_ = false;
   ++state_.tick;
   publishable(state);

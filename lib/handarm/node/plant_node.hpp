@@ -1,7 +1,10 @@
-// The plant's role: the ODE plant of a scenario in lockstep. Tick k's state and force go out; the
-// command answering tick k steps the plant by one control period to tick k+1. The run ends with the
-// state of the last tick (duration / T). Commands are checked before they touch the plant: another run
-// id, arrays of another size than the robot's, NaN or inf, a tick other than the current one -> dropped
+// The plant's role: the ODE plant of a scenario. Tick k's state and force go out; in lockstep the
+// command answering tick k steps the plant by one control period to tick k+1. In real time the plant
+// steps when the wall clock says so with the newest command it has (one answering tick k, or a late
+// one answering an earlier tick), or with none: the servos keep the last set-point and the watchdog
+// runs. The run ends with the state of the last tick (duration / T). Commands are checked before they
+// touch the plant: another run id, arrays of another size than the robot's, NaN or inf, a tick other
+// than the current one (in real time: a future one, or one older than the command in use) -> dropped
 // and counted.
 #pragma once
 
@@ -26,6 +29,8 @@ class PlantNode {
   const handarm::joint_state_t& state() const { return state_; }
   const handarm::force_t& force() const { return force_; }
   int64_t lastTick() const { return last_tick_; }
+  double period() const { return period_; }
+  bool realTime() const { return real_time_mode_; }
 
   // Takes the command if it answers the current tick and is sound; true when it was taken. A second
   // copy of a taken command (a re-sent reply) is ignored without counting as a rejection.
@@ -35,6 +40,17 @@ class PlantNode {
   // Steps the plant with the taken command to the next tick. Precondition: commandReady() and
   // tick() < lastTick().
   void advance();
+
+  // Real time: steps to the next tick with the newest command taken since the last step, or without
+  // one. Precondition: tick() < lastTick().
+  void advanceOnTime();
+
+  struct RealTimeCounts {
+    int64_t on_time = 0;  // steps with the command answering their tick
+    int64_t late = 0;     // steps with a command answering an earlier tick
+    int64_t missing = 0;  // steps without a new command
+  };
+  const RealTimeCounts& realTimeCounts() const { return real_time_; }
 
   const RejectionCounts& rejected() const { return rejected_; }
   const sim::Plant& plant() const { return plant_; }
@@ -48,6 +64,9 @@ class PlantNode {
   sim::Plant plant_;
   sim::Command command_;
   bool command_ready_ = false;
+  bool real_time_mode_;
+  int64_t command_tick_ = -1;  // the tick the taken command answers
+  RealTimeCounts real_time_;
   handarm::joint_state_t state_;
   handarm::force_t force_;
   RejectionCounts rejected_;

@@ -6,7 +6,9 @@
 namespace handarm::node {
 
 RunSummary::RunSummary(std::string run_id, int64_t last_tick, std::string force_sensor)
-    : run_id_(std::move(run_id)), last_tick_(last_tick), force_sensor_(std::move(force_sensor)) {}
+    : run_id_(std::move(run_id)), last_tick_(last_tick), force_sensor_(std::move(force_sensor)) {
+  latencies_us_.reserve(static_cast<size_t>(std::max<int64_t>(last_tick + 1, 0)));
+}
 
 void RunSummary::onIkStatus(const handarm::ik_status_t& status) {
   if (status.run_id != run_id_ || status.tick <= last_tick_seen_) return;  // another run, or a repeat
@@ -49,6 +51,37 @@ std::optional<double> RunSummary::finalForceError() const {
     squared += difference * difference;
   }
   return std::sqrt(squared);
+}
+
+void RunSummary::onStateReceived(const handarm::joint_state_t& state, double wall_seconds) {
+  if (state.run_id != run_id_ || state.tick <= latest_state_tick_) return;  // another run, or a repeat
+  if (!latest_state_answered_) ++unanswered_;
+  latest_state_tick_ = state.tick;
+  latest_state_time_ = wall_seconds;
+  // The last tick's state needs no answer to step the plant.
+  latest_state_answered_ = state.tick == last_tick_;
+}
+
+void RunSummary::onCommandReceived(const handarm::joint_command_t& command, double wall_seconds) {
+  if (command.run_id != run_id_ || command.tick != latest_state_tick_ || latest_state_answered_) return;
+  latest_state_answered_ = true;
+  if (latencies_us_.size() < latencies_us_.capacity()) latencies_us_.push_back((wall_seconds - latest_state_time_) * 1e6);
+}
+
+RunSummary::LoopLatency RunSummary::loopLatency() const {
+  LoopLatency latency;
+  latency.samples = static_cast<int64_t>(latencies_us_.size());
+  latency.unanswered = unanswered_ + (latest_state_answered_ ? 0 : 1);
+  if (latencies_us_.empty()) return latency;
+  std::vector<double> sorted = latencies_us_;
+  std::sort(sorted.begin(), sorted.end());
+  const auto at = [&](double fraction) {
+    return sorted[std::min(sorted.size() - 1, static_cast<size_t>(fraction * static_cast<double>(sorted.size())))];
+  };
+  latency.p50_us = at(0.5);
+  latency.p99_us = at(0.99);
+  latency.max_us = sorted.back();
+  return latency;
 }
 
 }  // namespace handarm::node

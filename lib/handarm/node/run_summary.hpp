@@ -1,6 +1,7 @@
 // What the launcher reports at the end of a run, gathered from the run's messages: the tracking error
 // (max and RMS over the ticks) from the IK status, the final force error |F_d − F| at the last tick,
-// the phase switches of the α schedule (hand: α1 ≥ ½, arm: α1 < ½) and the IK's dropped inputs.
+// the phase switches of the α schedule (hand: α1 ≥ ½, arm: α1 < ½), the IK's dropped inputs and the
+// loop latency state -> command.
 #pragma once
 
 #include <cstdint>
@@ -11,6 +12,8 @@
 #include "handarm/force_t.hpp"
 #include "handarm/gains_t.hpp"
 #include "handarm/ik_status_t.hpp"
+#include "handarm/joint_command_t.hpp"
+#include "handarm/joint_state_t.hpp"
 #include "handarm/setpoint_t.hpp"
 
 namespace handarm::node {
@@ -29,6 +32,10 @@ class RunSummary {
   void onGains(const handarm::gains_t& gains);
   void onSetpoint(const handarm::setpoint_t& setpoint);
   void onForce(const handarm::force_t& force);
+  // The loop as an observer sees it, `wall_seconds` the reception time: from tick k's state to the
+  // command answering it.
+  void onStateReceived(const handarm::joint_state_t& state, double wall_seconds);
+  void onCommandReceived(const handarm::joint_command_t& command, double wall_seconds);
 
   int64_t ticks() const { return ticks_; }           // IK statuses seen
   int64_t lastTickSeen() const { return last_tick_seen_; }
@@ -37,6 +44,13 @@ class RunSummary {
   std::optional<double> finalForceError() const;
   const std::vector<PhaseSwitch>& switches() const { return switches_; }
   int64_t ikDroppedMessages() const { return ik_dropped_; }
+
+  struct LoopLatency {
+    int64_t samples = 0;
+    double p50_us = 0, p99_us = 0, max_us = 0;
+    int64_t unanswered = 0;  // states whose command did not come before the next state
+  };
+  LoopLatency loopLatency() const;
 
  private:
   std::string run_id_;
@@ -49,6 +63,11 @@ class RunSummary {
   std::optional<std::string> phase_;
   std::vector<PhaseSwitch> switches_;
   std::optional<std::vector<double>> final_desired_force_, final_force_;
+  int64_t latest_state_tick_ = -1;
+  double latest_state_time_ = 0.0;
+  bool latest_state_answered_ = true;
+  int64_t unanswered_ = 0;
+  std::vector<double> latencies_us_;  // reserved for every tick: no allocation during the run
 };
 
 }  // namespace handarm::node

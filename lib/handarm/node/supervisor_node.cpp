@@ -24,6 +24,7 @@ SupervisorNode::SupervisorNode(const config::Scenario& scenario, const model::Mo
     : run_id_(std::move(run_id)),
       period_(scenario.controller.period),
       last_tick_(scenario.ticks()),
+      real_time_(scenario.run.clock == config::ClockMode::kRealTime),
       trajectory_start_(scenario.trajectory.start_time),
       task_dimension_(makeTask(scenario, model)->dimension()),
       start_pose_(taskPose(scenario, model, scenario.plant.initial_q)),
@@ -84,12 +85,13 @@ const std::vector<handarm::setpoint_t>& SupervisorNode::onState(const handarm::j
     return outbox_;
   }
   if (state.tick < next_state_tick_) return outbox_;  // an older repeat: nothing is waiting for it
-  if (state.tick > next_state_tick_ + kCatchUpTicks) {
+  // In real time the plant does not wait: after a gap only the newest ticks' set-points matter.
+  if (state.tick > last_tick_ || (!real_time_ && state.tick > next_state_tick_ + kCatchUpTicks)) {
     ++rejected_.future_tick;
     return outbox_;
   }
   // A state we missed (lost) is caught up: the set-points it would have brought go out now.
-  for (int64_t tick = next_state_tick_; tick <= state.tick; ++tick) {
+  for (int64_t tick = std::max(next_state_tick_, state.tick - kCatchUpTicks); tick <= state.tick; ++tick) {
     if (tick == 0) {
       add(0);
       add(1);

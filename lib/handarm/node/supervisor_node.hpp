@@ -47,8 +47,9 @@ class SupervisorNode {
   const RejectionCounts& rejected() const { return rejected_; }
 
  private:
-  // How far a state may be ahead of the one expected: the plant cannot get further ahead than one
-  // lost state (tick k needs the set-point sent for tick k - 2); anything beyond is no state of ours.
+  // How far a state may be ahead of the one expected: in lockstep the plant cannot get further ahead
+  // than one lost state (tick k needs the set-point sent for tick k - 2), so anything beyond is no
+  // state of ours; in real time it is a gap, after which these last ticks' set-points are sent.
   static constexpr int kCatchUpTicks = 2;
 
   bool fromThisRun(const std::string& run_id);
@@ -56,6 +57,7 @@ class SupervisorNode {
   std::string run_id_;
   double period_;
   int64_t last_tick_;
+  bool real_time_;
   double trajectory_start_;
   int task_dimension_;
   std::unique_ptr<ik::QuinticTrajectory> trajectory_;  // null: x_d is held at the start pose

@@ -1,0 +1,125 @@
+// The node classes without a bus: the plant in lockstep and in real time (late and missing commands),
+// the supervisor making good a lost state or set-point, the IK skipping to the newest state in real
+// time - each as its messages would come.
+#include <gtest/gtest.h>
+
+#include "handarm/config/robot_config.hpp"
+#include "handarm/config/scenario.hpp"
+#include "handarm/node/ik_node.hpp"
+#include "handarm/node/plant_node.hpp"
+#include "handarm/node/supervisor_node.hpp"
+
+namespace handarm::test {
+namespace {
+
+config::Scenario planar(config::ClockMode clock) {
+  config::Scenario scenario = config::loadScenario(std::string(HANDARM_CONFIGS_DIR) + "/planar_line.yaml");
+  scenario.run.clock = clock;
+  return scenario;
+}
+
+handarm::joint_command_t commandFor(const handarm::joint_state_t& state) {
+  handarm::joint_command_t command;
+  command.utime = state.utime;
+  command.run_id = state.run_id;
+  command.tick = state.tick;
+  command.num_joints = state.num_joints;
+  command.position = state.position;
+  command.velocity.assign(state.position.size(), 0.0);
+  return command;
+}
+
+class Nodes : public ::testing::Test {
+ protected:
+  Nodes() : lockstep_(planar(config::ClockMode::kLockstep)), real_time_(planar(config::ClockMode::kRealTime)),
+            model_(config::loadRobotOrUrdf(lockstep_.robot)) {}
+  const config::Scenario lockstep_, real_time_;
+  const model::Model model_;
+};
+
+TEST_F(Nodes, LockstepPlantTakesOnlyTheCommandOfItsTick) {
+  node::PlantNode plant(lockstep_, model_, "run");
+  handarm::joint_command_t command = commandFor(plant.state());
+  command.tick = 1;
+  EXPECT_FALSE(plant.accept(command));
+  EXPECT_EQ(plant.rejected().future_tick, 1);
+  command.tick = 0;
+  command.run_id = "other";
+  EXPECT_FALSE(plant.accept(command));
+  command.run_id = "run";
+  command.position[2] = std::nan("");
+  EXPECT_FALSE(plant.accept(command));
+  EXPECT_EQ(plant.rejected().not_finite, 1);
+  command = commandFor(plant.state());
+  EXPECT_TRUE(plant.accept(command));
+  EXPECT_FALSE(plant.accept(command));  // the same reply again is no second command
+  EXPECT_EQ(plant.rejected().total(), 3);
+  plant.advance();
+  EXPECT_EQ(plant.tick(), 1);
+  EXPECT_FALSE(plant.accept(command));  // tick 0's command is past
+  EXPECT_EQ(plant.rejected().past_tick, 1);
+}
+
+TEST_F(Nodes, RealTimePlantStepsWithTheNewestCommandLateOrNone) {
+  node::PlantNode plant(real_time_, model_, "run");
+  const handarm::joint_command_t first = commandFor(plant.state());
+  EXPECT_TRUE(plant.accept(first));
+  plant.advanceOnTime();  // on time
+  plant.advanceOnTime();  // nothing new: the servos hold
+  EXPECT_FALSE(plant.accept(first));  // older than the command in use
+  handarm::joint_command_t late = first;
+  late.tick = 1;  // answers tick 1, the plant is at tick 2
+  EXPECT_TRUE(plant.accept(late));
+  plant.advanceOnTime();
+  const node::PlantNode::RealTimeCounts& counts = plant.realTimeCounts();
+  EXPECT_EQ(counts.on_time, 1);
+  EXPECT_EQ(counts.missing, 1);
+  EXPECT_EQ(counts.late, 1);
+  EXPECT_EQ(plant.tick(), 3);
+}
+
+TEST_F(Nodes, SupervisorSendsTheSetpointsOfALostStateAndAgainForARepeatedOne) {
+  node::SupervisorNode supervisor(lockstep_, model_, "run");
+  handarm::joint_state_t state;
+  state.run_id = "run";
+  state.tick = 0;
+  auto ticks = [&] {
+    std::vector<int64_t> sent;
+    for (const handarm::setpoint_t& setpoint : supervisor.onState(state)) sent.push_back(setpoint.tick);
+    return sent;
+  };
+  EXPECT_EQ(ticks(), (std::vector<int64_t>{0, 1, 2}));
+  state.tick = 2;  // tick 1's state was lost
+  EXPECT_EQ(ticks(), (std::vector<int64_t>{3, 4}));
+  EXPECT_EQ(ticks(), (std::vector<int64_t>{2, 3, 4}));  // re-sent: a set-point may have been lost too
+  state.tick = 9;
+  EXPECT_TRUE(ticks().empty());
+  EXPECT_EQ(supervisor.rejected().future_tick, 1);
+  node::SupervisorNode real_time(real_time_, model_, "run");
+  state.tick = 40;  // in real time a gap is no error: the newest ticks' set-points go out
+  std::vector<int64_t> sent;
+  for (const handarm::setpoint_t& setpoint : real_time.onState(state)) sent.push_back(setpoint.tick);
+  EXPECT_EQ(sent, (std::vector<int64_t>{40, 41, 42}));
+}
+
+TEST_F(Nodes, RealTimeIkAnswersTheNewestStateAndCountsTheTicksItSkipped) {
+  for (const config::Scenario* scenario : {&lockstep_, &real_time_}) {
+    node::IkNode ik(*scenario, model_, "run");
+    node::SupervisorNode supervisor(*scenario, model_, "run");
+    node::PlantNode plant(*scenario, model_, "run");
+    handarm::joint_state_t state = plant.state();
+    state.tick = 5;
+    const bool real_time = scenario == &real_time_;
+    // The supervisor answers the same state after it: its set-points come after the state.
+    EXPECT_EQ(ik.onState(state), real_time ? node::IkNode::StateResult::kNew : node::IkNode::StateResult::kRejected);
+    for (const handarm::setpoint_t& setpoint : supervisor.onState(state)) ik.onSetpoint(setpoint);
+    EXPECT_EQ(ik.ready(), real_time);
+    if (!real_time) continue;
+    ik.answer();
+    EXPECT_EQ(ik.command().tick, 5);
+    EXPECT_EQ(ik.skippedTicks(), 5);
+  }
+}
+
+}  // namespace
+}  // namespace handarm::test
