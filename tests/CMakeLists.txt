@@ -98,16 +98,20 @@ add_test(NAME reproduce.memo_csv
 add_test(NAME reproduce.memo_claims
          COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/check_memo_figures.py ${CMAKE_BINARY_DIR}/figures
                  ${PROJECT_SOURCE_DIR}/configs)
+add_test(NAME reproduce.whole_hand_claims
+         COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/check_whole_hand.py ${CMAKE_BINARY_DIR}/figures)
 add_test(NAME reproduce.memo_claims_can_fail
          COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/check_memo_claims_fail.py
-                 ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/check_memo_figures.py ${CMAKE_BINARY_DIR}/figures
+                 ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/check_memo_figures.py
+                 ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/check_whole_hand.py ${CMAKE_BINARY_DIR}/figures
                  ${PROJECT_SOURCE_DIR}/configs)
 file(GLOB HANDARM_MEMO_FIGURE_SPECS ${PROJECT_SOURCE_DIR}/configs/figures/memo_*.json)
 add_test(NAME reproduce.memo_plots
          COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/check_plots.py ${PROJECT_SOURCE_DIR}/tools/plot.py
                  ${CMAKE_BINARY_DIR}/figures ${HANDARM_MEMO_FIGURE_SPECS})
 set_tests_properties(reproduce.memo_csv PROPERTIES FIXTURES_SETUP memo_csv LABELS reproduce)
-set_tests_properties(reproduce.memo_claims reproduce.memo_claims_can_fail reproduce.memo_plots PROPERTIES FIXTURES_REQUIRED memo_csv LABELS reproduce)
+set_tests_properties(reproduce.memo_claims reproduce.whole_hand_claims reproduce.memo_claims_can_fail reproduce.memo_plots
+                     PROPERTIES FIXTURES_REQUIRED memo_csv LABELS reproduce)
 
 # handarm-run end to end: real processes on UDP multicast in the test's own network namespace.
 handarm_add_test(test_run test_run.cpp NETNS)

@@ -7,12 +7,12 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out=out/figures
 mkdir -p "$out"
-cmake --build build -j1 --target handarm-kin handarm-finger-figures handarm-run
+cmake --build build -j1 --target handarm-kin handarm-finger-figures handarm-run handarm-whole-hand
 
 # The finger paper (seeds/001_...): Figs. 2-6.
 tools/finger_figures.sh build/bin "$out" "$@"
 
-# The memo (seeds/000_...): Figs. 6-13 from handarm-run configs (in process).
+# The memo (seeds/000_...): Figs. 6-13 from handarm-run configs (in process), the whole-hand cases.
 tools/memo_figures.sh build/bin "$out"
 
 for spec in configs/figures/*.json; do

@@ -1,9 +1,11 @@
 #!/usr/bin/python3
 """check_memo_figures.py fails on CSVs that break the memo's claims: copies of the produced CSVs with
 the arm moving before the switch (Fig. 8), a basic scheme tracking at 3 mm (Fig. 7), the measured force
-10 % short of the desired (Fig. 10), and the finger left where it was at the switch (Fig. 13).
+10 % short of the desired (Fig. 10), and the finger left where it was at the switch (Fig. 13);
+check_whole_hand.py on a finger moving in case 2 and the arm-only projector deforming the triangle in
+case 3.
 
-Usage: check_memo_claims_fail.py CHECK_PY DIR CONFIGS_DIR
+Usage: check_memo_claims_fail.py CHECK_MEMO_PY CHECK_WHOLE_HAND_PY DIR CONFIGS_DIR
 """
 import os
 import sys
@@ -37,13 +39,28 @@ def finger_stays(rows):
     return rows
 
 
+def finger_moves(rows):
+    for row in rows[100:]:
+        row["q_f2_joint2_rad"] = str(float(row["q_f2_joint2_rad"]) + 1e-4)
+    return rows
+
+
+def triangle_deformed(rows):
+    for axis in ("12", "23", "31"):
+        rows[-1][f"d_{axis}_m"] = rows[-1][f"dd_{axis}_m"]
+    return rows
+
+
 def main():
-    check, source, configs = sys.argv[1], sys.argv[2], sys.argv[3]
+    check, check_whole_hand, source, configs = sys.argv[1:5]
     cases = [("memo_fig8.csv", arm_moves_early, ["FAIL Fig. 8: only joints 3, 4 move before the switch"]),
              ("memo_fig7.csv", error_3mm, ["FAIL Figs. 7/8: tracking errors of the same order and < 2 mm"]),
              ("memo_fig9_10.csv", force_short, ["FAIL Fig. 10: the measured force reaches the desired"]),
              ("memo_fig11_13.csv", finger_stays, ["FAIL Fig. 13: the finger restored to its initial position"])]
-    return 0 if fail_as_expected([check, configs], source, cases) else 1
+    whole_hand = [("whole_hand_case2.csv", finger_moves, ["FAIL case 2 (P_P): the fingers stand still"]),
+                  ("whole_hand_case3.csv", triangle_deformed, ["FAIL case 3 (P_P): nothing can be done for d"])]
+    memo_ok = fail_as_expected([check, configs], source, cases)
+    return 0 if fail_as_expected([check_whole_hand], source, whole_hand) and memo_ok else 1
 
 
 if __name__ == "__main__":
