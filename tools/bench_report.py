@@ -3,6 +3,7 @@
 measured in one run, and where each target of the issues stands (missed ones say by how much)."""
 import csv
 import json
+import os
 import platform
 import statistics
 import sys
@@ -88,13 +89,17 @@ def runtime_section(folder):
     lines = ["## Runtime: lockstep ticks per second of `handarm-run` (1 kHz tick)", ""]
     if not path.exists():
         return lines + ["not measured: no build/bench/runtime.tsv (tools/bench_runtime.sh)", ""]
-    cases = {}
+    cases, loads = {}, []
     for row in csv.DictReader(path.open(), delimiter="\t"):
+        loads.append(float(row["load1"]))
         case = cases.setdefault((row["scenario"], row["mode"]), {})
         case.setdefault(float(row["duration_s"]), []).append(row)
     lines += ["Wall time of the whole `handarm-run` command (startup, four processes inside `tools/in-netns.sh` "
               "or `--inproc`, CSV logging, shutdown), median of the repetitions. With startup: ticks of the long run "
-              "/ its wall time. Without: (ticks long - ticks short) / (wall long - wall short).", "",
+              "/ its wall time. Without: (ticks long - ticks short) / (wall long - wall short). Startup: the short "
+              "run's wall time less its ticks at the rate without startup (noise can make it negative). 1-minute load "
+              f"average before the runs: median {statistics.median(loads):.2f}, max {max(loads):.2f} (on "
+              f"{os.cpu_count()} CPUs).", "",
               "| scenario | mode | runs | long run: ticks in wall s | ticks/s with startup | ticks/s without | "
               "startup (s) | target | verdict |", "|---|---|---|---|---|---|---|---|---|"]
     targets = {("default", "processes"): 5000, ("planar_line", "processes"): 5000, ("planar_line", "inproc"): 50000}
@@ -144,7 +149,7 @@ def main():
 
     lines += ["## IK: Puma 560, 6-D pose of the flange, 2000 random in-limit targets", "",
               "Solved = converged with |dp| <= 1e-5 m, angle <= 1e-5 rad and every joint within its limits. Ours: "
-              "random restarts within 20 ms per solve (dls) or 2 ms (the others); KDL: one attempt from the start "
+              "random restarts within 20 ms per solve; KDL: one attempt from the start "
               "(it has no restarts). Times are wall-clock per solve.", "",
               "| solver | start | solved (%) | median (us) | p95 (us) | max (us) |", "|---|---|---|---|---|---|"]
     for start in ("zero", "nominal", "random"):

@@ -15,7 +15,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 mkdir -p "$out"
 tsv=$out/runtime.tsv
-printf "scenario\tmode\tduration_s\tticks\tticks_seen\twall_us\n" > "$tsv"
+printf "scenario\tmode\tduration_s\tticks\tticks_seen\twall_us\tload1\n" > "$tsv"
 
 # The scenario at a 1 kHz tick for `duration` s; the robot path made absolute (it is relative to the config).
 variant() {
@@ -25,18 +25,20 @@ variant() {
 }
 
 # One run: prints the scenario's ticks (a completed run steps them all), the ticks the launcher's
-# summary saw, and the wall time of the whole command (µs).
+# summary saw, the wall time of the whole command (µs) and the 1-minute load average before it (the
+# machine is shared: five processes on its cores feel every other job).
 run() {
   local mode=$1 config=$2 log=$work/run.log
   local launcher=(build/bin/handarm-run "$config" --output "$work/out" --run-id bench)
-  local begin end
+  local begin end load
+  read -r load _ < /proc/loadavg
   begin=$(date +%s%N)
   if [ "$mode" = inproc ]; then "${launcher[@]}" --inproc > "$log" 2>&1; else tools/in-netns.sh "${launcher[@]}" > "$log" 2>&1; fi
   end=$(date +%s%N)
   grep -q ': completed$' "$log" || { cat "$log" >&2; echo "bench_runtime: the run failed" >&2; exit 1; }
   local seen ticks
   read -r seen ticks < <(sed -n 's/^  ticks *\([0-9]*\) of \([0-9]*\) .*/\1 \2/p' "$log")
-  printf "%s\t%s\t%s\n" "$ticks" "$seen" $(( (end - begin) / 1000 ))
+  printf "%s\t%s\t%s\t%s\n" "$ticks" "$seen" $(( (end - begin) / 1000 )) "$load"
 }
 
 for scenario in default planar_line; do
