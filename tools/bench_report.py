@@ -47,7 +47,7 @@ def verdict(value, target, higher_is_better):
     return f"MISSED by {miss:.2f}x"
 
 
-def control_section(runs):
+def control_section(runs, summary):
     lines = ["## Control step: the 15-DOF Puma + Salisbury hand holding an object (whole-hand task, 9 x 15)", "",
              "`hand_arm`: one full step of the memo's scheme (forward kinematics, task error and Jacobian, q_A by "
              "eq. 11, the three projector terms, the gain schedule). `step/<solver>`: one increment of each solver "
@@ -60,12 +60,22 @@ def control_section(runs):
         target = "<= 3 us, 0 allocations" if name == "control/hand_arm" else "0 allocations"
         verdicts = [verdict(ns(b) / 1e3, 3.0, False)] if name == "control/hand_arm" else []
         verdicts.append("met" if allocs == 0 else f"MISSED: {allocs:.3g} allocations")
-        misses = [v for v in verdicts if v != "met"]
-        lines.append(f"| {name.split('/', 1)[1]} | {ns(b):.0f} | {allocs:.3g} | {target} | {'; '.join(misses) or 'met'} |")
+        judged = "; ".join(v for v in verdicts if v != "met") or "met"
+        lines.append(f"| {name.split('/', 1)[1]} | {ns(b):.0f} | {allocs:.3g} | {target} | {judged} |")
+        if name == "control/hand_arm":
+            summary.append(("15-DOF hand-arm control step", f"{ns(b) / 1e3:.2f} us, {allocs:.3g} allocations", "-", "-",
+                            target, judged))
+    steps = [runs[k] for k in runs if k.startswith("control/step/")]
+    if steps:
+        most = max(b["allocs_per_step"] for b in steps)
+        summary.append((f"one step of each of our {len(steps)} solvers (same task)",
+                        f"{min(ns(b) for b in steps) / 1e3:.1f} to {max(ns(b) for b in steps) / 1e3:.1f} us, "
+                        f"at most {most:.3g} allocations", "-", "-", "0 allocations",
+                        "met" if most == 0 else f"MISSED: {most:.3g} allocations"))
     return lines + [""]
 
 
-def plant_section(runs):
+def plant_section(runs, summary):
     lines = ["## Plant: ODE steps per second (dt = 1 ms, one substep)", "",
              "Each robot holds its start pose with the fingertip pressed 1 mm into a 3 cm box (one contact point, "
              "checked to be the fingertip's). A step: servos (PD + gravity compensation), ODE's step, sensors, "
@@ -79,15 +89,18 @@ def plant_section(runs):
         target, judged = ("-", "no target") if robot != "puma560_salisbury" else (">= 20,000", verdict(rate, 20000, True))
         lines.append(f"| {robot} ({b['nq']:.0f} joints) | {ns(b) / 1e3:.1f} | {rate:,.0f} | {b['contacts_per_step']:.2f} | "
                      f"{target} | {judged} |")
+        if target != "-":
+            summary.append((f"plant steps/s, {robot}, one contact", f"{rate:,.0f}", "-", "-", target, judged))
     return lines + [""]
 
 
-def runtime_section(folder):
+def runtime_section(folder, summary):
     """Lockstep runs of tools/bench_runtime.sh: median wall time per case; ticks/s with startup (the long
     run) and without it (the difference of the long and short runs)."""
     path = Path(folder) / "runtime.tsv"
     lines = ["## Runtime: lockstep ticks per second of `handarm-run` (1 kHz tick)", ""]
     if not path.exists():
+        summary.append(("lockstep ticks/s", "not measured", "-", "-", ">= 5,000", "not measured"))
         return lines + ["not measured: no build/bench/runtime.tsv (tools/bench_runtime.sh)", ""]
     cases, loads = {}, []
     for row in csv.DictReader(path.open(), delimiter="\t"):
@@ -116,20 +129,27 @@ def runtime_section(folder):
         lines.append(f"| {scenario} | {mode} | {len(short)} + {len(long_)} | {ticks[d_long]} in {wall[d_long]:.3f} | "
                      f"{with_startup:,.0f} | {steady:,.0f} | {startup:.3f} | {f'>= {target:,}' if target else '-'} | "
                      f"{judged} |")
+        if target:
+            summary.append((f"lockstep ticks/s, {scenario}, {mode}", f"{with_startup:,.0f} ({steady:,.0f} without startup)",
+                            "-", "-", f">= {target:,}", judged))
     unseen = [r for by_duration in cases.values() for rows in by_duration.values() for r in rows
               if r["ticks_seen"] != r["ticks"]]
     if unseen:
         lines += ["", f"{len(unseen)} completed run(s) where the launcher's summary saw fewer ticks than were run: "
                   + ", ".join(f"{r['scenario']} {r['mode']} {r['duration_s']} s: {r['ticks_seen']} of {r['ticks']}"
                               for r in unseen) + "."]
-    lines += ["", "Real-time 1 kHz loop (latency p50/p99/max, missed ticks over 60 s; target 0 missed): not measured: "
-              "real-time mode not implemented (run.clock: realtime is parsed, nothing runs it).", ""]
+    lines += ["", "Real-time 1 kHz loop (latency p50/p99/max, missed ticks over 60 s; target 0 missed): " + REALTIME, ""]
+    summary.append(("real-time 1 kHz loop over 60 s: missed ticks", "-", "-", "-", "0 missed", REALTIME))
     return lines
+
+
+REALTIME = "not measured: real-time mode not implemented (run.clock: realtime is parsed, nothing runs it)"
 
 
 def main():
     folder, out = sys.argv[1], sys.argv[2]
     runs, context = load(folder)
+    summary = []  # (what, ours, peer, ratio, target, verdict): every target of the issues, in one table
     lines = ["# Benchmark results", "",
              f"Machine: {cpu_model()}, {context.get('num_cpus', '?')} CPUs, load average "
              f"{', '.join(f'{x:.2f}' for x in context.get('load_avg', []))} at the start; {context.get('date', '')}.",
@@ -145,6 +165,9 @@ def main():
             ratio = ns(p) / ns(o)
             lines.append(f"| {robot} ({int(o.get('nq', 0))} joints) | {ns(o):.0f} | {ns(p):.0f} ({peer.split('/')[0]}) | "
                          f"{ratio:.2f}x faster | >= 3x | {verdict(ratio, 3.0, True)} |")
+            solvers = "chain" if peer.startswith("kdlChain") else "tree"
+            summary.append((f"FK + Jacobian, {robot}", f"{ns(o):.0f} ns", f"{ns(p):.0f} ns (KDL {solvers} solvers)",
+                            f"{ratio:.2f}x faster", ">= 3x faster", verdict(ratio, 3.0, True)))
     lines.append("")
 
     lines += ["## IK: Puma 560, 6-D pose of the flange, 2000 random in-limit targets", "",
@@ -170,6 +193,13 @@ def main():
             lines.append(f"| (peer) KDL LMA median | {lma['median_us']:.1f} us, {lma['solve_rate_pct']:.1f} % within limits | "
                          f"ours {lma['median_us'] / dls['median_us']:.1f}x faster |")
         lines.append("")
+        judged = "; ".join(v for v in (verdict(dls["median_us"], 15, False), verdict(dls["solve_rate_pct"], 100, True))
+                           if v != "met") or "met"
+        summary.append(("Puma 6-D IK from the nominal start (dls)",
+                        f"median {dls['median_us']:.1f} us, {dls['solve_rate_pct']:.2f} % within limits",
+                        f"median {lma['median_us']:.1f} us, {lma['solve_rate_pct']:.1f} % (KDL LMA)" if lma else "-",
+                        f"{lma['median_us'] / dls['median_us']:.1f}x faster" if lma else "-",
+                        "median <= 15 us, 100 % within limits", judged))
 
     lines += ["## IK: the finger paper's 4-DOF position problem from the singular q = 0", "",
               "| solver | time (us) | iterations | converged |", "|---|---|---|---|"]
@@ -180,7 +210,10 @@ def main():
     for name in sorted(k for k in runs if k.startswith("unreachable/")):
         lines.append(f"| {name.split('/')[1]} | {ns(runs[name]) / 1e3:.2f} |")
 
-    lines += [""] + control_section(runs) + plant_section(runs) + runtime_section(folder)
+    lines += [""] + control_section(runs, summary) + plant_section(runs, summary) + runtime_section(folder, summary)
+    header = 5  # title, blank, machine, how it was measured, blank
+    lines[header:header] = ["## Targets", "", "| what | ours | peer | ratio | target | verdict |", "|---|---|---|---|---|---|"] + \
+        [f"| {' | '.join(row)} |" for row in summary] + [""]
 
     extra = sorted(k for k in runs if not k.startswith(("puma6d/", "finger4dof/", "unreachable/", "ours/", "kdl",
                                                         "control/", "plant/")))
