@@ -5,8 +5,8 @@
 //   whole_hand_case2.csv       the same motion by the arm only (P_P of §4.6.2: α2 = α3 = 1)
 //   whole_hand_case3.csv       the grasp triangle deformed with P_P: "nothing can be done for ḋ" (§4.6.3)
 //   whole_hand_case3_hand.csv  the same deformation with P_H, which the memo says works
-// Columns: t, the object's displacement from its start (desired od_*, actual o_*), the desired rotation from the start, the
-// orientation error (rotation vector norms), the fingertip distances
+// Columns: t, the object's displacement from its start (desired od_*, actual o_*), the desired rotation
+// from the start, the orientation error (rotation vector norms), the fingertip distances
 // (desired, actual) and every joint. The task's weights mix m and rad (K_E = I), as the memo's.
 #include <filesystem>
 #include <iostream>
@@ -57,8 +57,9 @@ void runCase(const model::Model& model, const ik::WholeHandTask& task, const Eig
 
   io::FileLineSink file(out_dir + "/" + c.file);
   io::CsvLine line;
-  for (const char* name : {"t_s", "od_x_m", "od_y_m", "od_z_m", "o_x_m", "o_y_m", "o_z_m", "rotation_d_rad", "orientation_error_rad",
-                           "dd_12_m", "dd_23_m", "dd_31_m", "d_12_m", "d_23_m", "d_31_m", "alpha1", "alpha2", "alpha3"}) {
+  for (const char* name : {"t_s", "od_x_m", "od_y_m", "od_z_m", "o_x_m", "o_y_m", "o_z_m", "rotation_d_rad",
+                           "orientation_error_rad", "dd_12_m", "dd_23_m", "dd_31_m", "d_12_m", "d_23_m", "d_31_m", "alpha1",
+                           "alpha2", "alpha3"}) {
     line.addText(name);
   }
   for (int j = 0; j < model.nq(); ++j) line.addText("q_" + model.jointName(j) + "_rad");

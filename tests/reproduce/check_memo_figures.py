@@ -41,8 +41,8 @@ class Run:
         with open(robot_path) as f:
             robot = yaml.safe_load(f)
         urdf = ElementTree.parse(os.path.join(os.path.dirname(robot_path), robot["urdf"]))
-        self.limits = {joint.get("name"): (float(joint.find("limit").get("lower")), float(joint.find("limit").get("upper")))
-                       for joint in urdf.iter("joint") if joint.find("limit") is not None}
+        self.limits = {joint.get("name"): (float(limit.get("lower")), float(limit.get("upper")))
+                       for joint in urdf.iter("joint") if (limit := joint.find("limit")) is not None}
         self.joints = [key[2:-4] for key in self.rows[0] if key.startswith("q_")]
         self.q0 = dict(zip(self.joints, self.config["initial_q"]))
         schedule = self.config["controller"].get("schedule", {})
@@ -136,7 +136,8 @@ def force_task(directory, configs):
     arm_before = run.travel(rows[:s], arm, run.q0)
     finger_before = run.travel(rows[:s], finger, run.q0)
     claim(arm_before < STILL and finger_before > 10 * DEG,
-          f"Fig. 9: joints 3, 4 start the motion alone (arm {arm_before:.2e} rad, finger {finger_before / DEG:.1f} deg)")
+          f"Fig. 9: joints 3, 4 start the motion alone (arm {arm_before:.2e} rad, finger "
+          f"{finger_before / DEG:.1f} deg)")
     broken = run.beyond_threshold(rows[s], finger)
     claim(bool(broken), f"Fig. 9: the switch comes when a finger joint reaches its threshold (t = "
           f"{rows[s]['t_s']:g} s: {broken or 'none'})")

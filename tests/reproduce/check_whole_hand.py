@@ -85,7 +85,8 @@ def main():
           f"case 3 (P_P): nothing can be done for d: d changes by {case3.d_change():.1e} m, its error stays "
           f"{case3.d_error(case3.last) * 1e3:.3f} of {asked * 1e3:.3f} mm")
     drift = max(case3.object_error(row) for row in case3.rows)
-    print(f"info case 3 (P_P): the arm reproduces the object motion of q̇_HA, the object drifts by {drift * 1e3:.3f} mm")
+    print(f"info case 3 (P_P): the arm reproduces the object motion of q̇_HA, the object drifts by "
+          f"{drift * 1e3:.3f} mm")
 
     hand = Case(directory, "whole_hand_case3_hand.csv")
     claim(hand.moved(hand.arm) == 0 and hand.d_error(hand.last) < 0.5 * hand.d_error(hand.first),
