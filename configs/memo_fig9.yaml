@@ -24,7 +24,9 @@ controller:
   hand_group: finger
   gain: adaptive                   # lambda_n of eq. 11
   feed_forward: true               # eq. 8
-  restoring_gain: 2.0              # K of eq. 19, 1/s
+  # K of eq. 19, 1/s: slower than Fig. 8's 2/s, so that, as in the memo, the finger is restored during
+  # the force phase; at 2/s it is back at q_Fd (0.1 deg) before the 3.65 s approach ends.
+  restoring_gain: 0.5
   # q_Fd = (20, 20) degrees, not q0's (60, 60): with that finger the tip reaches at most 1.015 m from
   # the base and never the wall (tests/test_force_loop.cpp).
   hand_reference: [0.349065850, 0.349065850]
@@ -46,4 +48,4 @@ plant:
     - link: tip
 run:
   clock: lockstep
-  duration: 10.0
+  duration: 15.0

@@ -153,7 +153,11 @@ def force_task(directory, configs):
           f"Fig. 9: the arm carries the tip to the wall (arm moves {approach / DEG:.1f} deg, x = "
           f"{rows[contact]['x_x_m']:.4f} m at contact, wall at {wall:g} m)")
     reference = dict(zip(finger, run.config["controller"]["hand_reference"]))
-    run.restored("Fig. 9: joints 3, 4 restored to q_Fd during the force phase", finger, reference, s)
+    at_contact = run.travel(rows[contact:contact + 1], finger, reference)
+    at_end = run.travel(rows[-1:], finger, reference)
+    claim(at_contact > 10 * at_end, f"Fig. 9: joints 3, 4 are restored during the force phase: {at_contact:.3f} rad "
+          f"from q_Fd at contact, {at_end:.2e} rad at the end")
+    run.restored("Fig. 9: joints 3, 4 at q_Fd", finger, reference, s)
 
     desired = run.config["force"]["desired"]
     last = [row for row in rows if row["t_s"] > rows[-1]["t_s"] - 1.0]
