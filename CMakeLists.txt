@@ -45,6 +45,12 @@ set(HANDARM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 
 add_subdirectory(lcmtypes)
 add_subdirectory(lib)
+if(HANDARM_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12's vptr check miscompiles the pointer-to-member call in LCM's callback template
+  # (lcm-cpp-impl.hpp, LCMMHUntypedSubscription::cb_func): the handler ran on a null object and every
+  # memq test crashed. bus.cpp is the one file that instantiates it.
+  set_source_files_properties(lib/handarm/transport/bus.cpp DIRECTORY lib PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
+endif()
 add_subdirectory(sim)
 add_subdirectory(apps)
 if(HANDARM_BUILD_BENCHMARKS)
