@@ -80,7 +80,7 @@ class LoggerProcess {
   std::optional<launch::ProcessEvent> start() {
     launch::ProcessSpec spec;
     spec.name = "logger";
-    spec.argv = {kLogger,    "--output", directory, "--lcm-url", url, "--prefix", "RUN1_", "--run-id", "r1",
+    spec.argv = {kLogger,    "--output", directory, "--lcm-url", url, "--prefix", "RUN1_", "--run-id", "run-a",
                  "--lcmlog", directory + "/run.lcmlog"};
     spec.log_path = directory + "/logger.log";
     spec.ready_timeout = 5000ms;
@@ -146,7 +146,7 @@ TEST(LoggerProcess, WritesEveryMessageOfItsRunExactlyAsTheLoggerClassDoes) {
       << output;
   const std::string heartbeats = readFile(logger.directory + "/heartbeat.csv");
   EXPECT_EQ(heartbeats.rfind("t_s,run_id,tick,name,pid,state,exit_code,restarts,cpu_usage,rss_bytes\n", 0), 0u);
-  EXPECT_NE(heartbeats.find(",r1,"), std::string::npos);
+  EXPECT_NE(heartbeats.find(",run-a,"), std::string::npos);
   EXPECT_NE(heartbeats.find(",logger,"), std::string::npos);
 
   const auto events = lcmlogEventsPerChannel(logger.directory + "/run.lcmlog");

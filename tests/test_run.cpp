@@ -11,6 +11,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -19,6 +20,9 @@
 
 #include <gtest/gtest.h>
 
+#include "handarm/transport/bus.hpp"
+#include "handarm/transport/messages.hpp"
+#include "lcm_samples.hpp"
 #include "run_command.hpp"
 
 namespace handarm::test {
@@ -96,11 +100,26 @@ std::string configVariant(const std::string& name, const std::string& folder, do
   return path;
 }
 
-void expectSameTickTables(const fs::path& a, const fs::path& b) {
+// `config` with `keys` ("name: value" lines) added to its run block.
+std::string withRunKeys(const std::string& config, const std::string& keys) {
+  std::string text = readFile(config);
+  text.replace(text.find("\nrun:\n") + 6, 0, keys);
+  const std::string path = config.substr(0, config.size() - 5) + "_keys.yaml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+// The tables a clean run and a run with lost or hostile messages share exactly (ik_status counts the
+// dropped inputs, run_control holds wall-clock stamps).
+void expectSameLoopTables(const fs::path& a, const fs::path& b) {
   for (const std::string& table : kTickTables) {
     ASSERT_TRUE(fs::exists(a / table)) << a / table;
     EXPECT_EQ(readFile(a / table), readFile(b / table)) << table << " differs between " << a << " and " << b;
   }
+}
+
+void expectSameTickTables(const fs::path& a, const fs::path& b) {
+  expectSameLoopTables(a, b);
   EXPECT_EQ(withoutSolverTime(a / "ik_status.csv"), withoutSolverTime(b / "ik_status.csv"));
 }
 
@@ -369,6 +388,98 @@ TEST_F(HandarmRun, RealTimeRunKeepsTheWallClockAndCountsEveryStep) {
   EXPECT_GT(std::stoi(counts[1]), 0);
   EXPECT_NE(r.out.find("loop latency     state -> command p50"), std::string::npos) << r.out;
   EXPECT_EQ(rowsIn(folder_ + "/run/state.csv"), 1u + 401u);
+}
+
+// A lossy link (HANDARM_TEST_RECEIVE_LOSS: 3 % of the loop's messages dropped on reception): every lost
+// reply is asked for again by tick, and the tables equal those of a clean run.
+TEST_F(HandarmRun, LostMessagesAreAskedForAgainAndTheTablesEqualACleanRun) {
+  const std::string config = withRunKeys(configVariant("planar_line", folder_, 1.0), "  reply_timeout: 0.02\n");
+  setenv("HANDARM_TEST_RECEIVE_LOSS", "0.03", 1);
+  const CommandResult lossy = runCommand({kRun, config, "--run-id", "lossy", "--output", folder_ + "/lossy"});
+  unsetenv("HANDARM_TEST_RECEIVE_LOSS");
+  ASSERT_EQ(lossy.exit_code, 0) << lossy.out << lossy.err;
+  const CommandResult clean = runCommand({kRun, config, "--inproc", "--run-id", "lossy", "--output", folder_ + "/clean"});
+  ASSERT_EQ(clean.exit_code, 0) << clean.out << clean.err;
+  expectSameLoopTables(folder_ + "/lossy", folder_ + "/clean");
+  std::smatch resent;
+  const std::string plant_log = readFile(folder_ + "/lossy/plant.log");
+  ASSERT_TRUE(std::regex_search(plant_log, resent, std::regex("(\\d+) states re-sent"))) << plant_log;
+  EXPECT_GT(std::stoi(resent[1]), 0) << "no message was lost: the test tests nothing";
+}
+
+// Garbage bytes and well-formed but wrong messages on every channel of a running run (another run id,
+// wrong sizes, NaN, ticks far ahead or already past): the run completes with a clean run's tables.
+TEST_F(HandarmRun, HostileMessagesDuringARunChangeNothing) {
+  const std::string config = configVariant("planar_line", folder_, 20.0);  // long enough for 200 rounds
+  const Background launcher = start({kRun, config, "--run-id", "target", "--output", folder_ + "/run"}, folder_ + "/run.out");
+  awaitRows(launcher, folder_ + "/run", 50);
+  const std::string env = readFile(folder_ + "/run/run.env");
+  transport::Bus bus(lines(env)[0].substr(std::string("LCM_DEFAULT_URL=").size()), "TARGET_");
+  std::mt19937 random(7);
+  const auto ours = [](auto message, int64_t tick) {
+    message.run_id = "target";
+    message.tick = tick;
+    return message;
+  };
+  int rounds = 0;
+  for (; rounds < 200 && childrenOf(launcher.pid).size() == 4; ++rounds) {
+    const int round = rounds;
+    std::vector<uint8_t> garbage(static_cast<size_t>(random() % 300));
+    for (uint8_t& byte : garbage) byte = static_cast<uint8_t>(random());
+    for (const std::string& suffix : transport::channelSuffixes(transport::RunMessages{})) {
+      bus.publishRaw(bus.channel(suffix), garbage.data(), static_cast<int>(garbage.size()));
+    }
+    bus.publish(sampleJointState(round));                       // another run
+    bus.publish(ours(sampleJointState(round), 1'000'000));      // far ahead, and 3 joints of 4
+    bus.publish(ours(sampleJointCommand(round), 0));            // tick 0 is long past, 2 joints of 4
+    handarm::joint_command_t nan_command = ours(sampleJointCommand(round), 1'000'000);
+    nan_command.position.assign(4, std::nan(""));
+    nan_command.velocity.assign(4, 0.0);
+    nan_command.num_joints = 4;
+    bus.publish(nan_command);
+    bus.publish(ours(sampleSetpoint(round), 1'000'000));
+    bus.publish(ours(sampleGains(round), 2'000'000));
+    bus.publish(ours(sampleForce(round), 1));
+    bus.publish(ours(sampleIkStatus(round), -5));
+    bus.publish(sampleRunControl(round));                       // another run's STOP
+    std::this_thread::sleep_for(2ms);
+  }
+  EXPECT_EQ(rounds, 200) << "the run ended before the hostile messages did";
+  ASSERT_EQ(waitFor(launcher.pid, 60s), 0) << readFile(launcher.output);
+  EXPECT_NE(readFile(launcher.output).find("schedule         to arm at 0.955 s\n"), std::string::npos)
+      << readFile(launcher.output);
+  const CommandResult clean = runCommand({kRun, config, "--inproc", "--run-id", "target", "--output", folder_ + "/clean"});
+  ASSERT_EQ(clean.exit_code, 0) << clean.out << clean.err;
+  expectSameLoopTables(folder_ + "/run", folder_ + "/clean");
+  EXPECT_EQ(readFile(folder_ + "/run/logger.log").find("kept out of the tables: 0 rejected"), std::string::npos)
+      << "nothing hostile arrived: the test tests nothing";
+}
+
+// A stalled process (SIGSTOP) sends no heartbeat: the launcher names it and stops the run.
+TEST_F(HandarmRun, AStalledProcessIsNamedAndTheRunStopped) {
+  const std::string config = withRunKeys(configVariant("planar_line", folder_, 600.0), "  heartbeat_timeout: 1.0\n");
+  const Background launcher = start({kRun, config, "--output", folder_ + "/run"}, folder_ + "/run.out");
+  awaitRows(launcher, folder_ + "/run", 100);
+  const auto children = childrenOf(launcher.pid);
+  pid_t ik = -1;
+  for (const auto& [pid, name] : children) ik = name == "handarm-ik" ? pid : ik;
+  ASSERT_GT(ik, 0);
+  ASSERT_EQ(kill(ik, SIGSTOP), 0);
+  const int code = waitFor(launcher.pid, 5s);
+  EXPECT_EQ(code, 1) << readFile(launcher.output);
+  EXPECT_NE(readFile(launcher.output).find("ik stalled"), std::string::npos) << readFile(launcher.output);
+  for (const auto& [pid, name] : children) EXPECT_FALSE(alive(pid)) << name;
+  expectWholeTicks(folder_ + "/run");
+}
+
+TEST_F(HandarmRun, AnOutputFolderThatCannotBeMadeIsRefusedBeforeTheRun) {
+  const CommandResult r = runCommand({kRun, kConfigs + "/planar_line.yaml", "--output", "/proc/handarm-run"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("output folder '/proc/handarm-run':"), std::string::npos) << r.err;
+  std::ofstream(folder_ + "/file") << "a file, not a folder\n";
+  const CommandResult file = runCommand({kRun, kConfigs + "/planar_line.yaml", "--output", folder_ + "/file"});
+  EXPECT_EQ(file.exit_code, 2);
+  EXPECT_NE(file.err.find("output folder '" + folder_ + "/file':"), std::string::npos) << file.err;
 }
 
 TEST_F(HandarmRun, EveryBadConfigIsRefusedWithExit2AndNothingStarted) {

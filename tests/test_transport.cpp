@@ -52,6 +52,35 @@ TEST(Transport, EveryMessageTypeRoundTripsOnItsOwnChannel) {
   expectRoundTrip(sampleRunControl(3), "RUN1_RUN_CONTROL");
 }
 
+// lcm-gen resizes an array only for a count other than 0: a subscription's reused message must not
+// keep the previous message's elements (a hostile set-point with a force made every later one look
+// wrongly sized to the IK).
+TEST(Transport, AnEmptyArrayAfterAFullOneArrivesEmpty) {
+  Bus bus("memq://", "RUN1_");
+  std::vector<size_t> force_sizes, joint_counts;
+  Subscription setpoints = bus.subscribe<handarm::setpoint_t>(
+      [&](const handarm::setpoint_t& m) { force_sizes.push_back(m.f_d.size()); }, kUnboundedQueue);
+  Subscription states = bus.subscribe<handarm::joint_state_t>(
+      [&](const handarm::joint_state_t& m) { joint_counts.push_back(m.position.size() + m.velocity.size() + m.effort.size()); },
+      kUnboundedQueue);
+  handarm::setpoint_t with_force = sampleSetpoint(1);
+  handarm::setpoint_t without_force = with_force;
+  without_force.force_dim = 0;
+  without_force.f_d.clear();
+  handarm::joint_state_t state = sampleJointState(1);
+  handarm::joint_state_t no_joints = state;
+  no_joints.num_joints = 0;
+  no_joints.position.clear();
+  no_joints.velocity.clear();
+  no_joints.effort.clear();
+  for (const auto* setpoint : {&with_force, &without_force}) bus.publish(*setpoint);
+  for (const auto* message : {&state, &no_joints}) bus.publish(*message);
+  while (bus.handle(std::chrono::milliseconds(0))) {
+  }
+  EXPECT_EQ(force_sizes, (std::vector<size_t>{with_force.f_d.size(), 0}));
+  EXPECT_EQ(joint_counts, (std::vector<size_t>{9, 0}));
+}
+
 TEST(Transport, FieldsSurviveTheWire) {
   Bus bus("memq://", "");
   handarm::force_t received;

@@ -1,11 +1,14 @@
 // The logger's wiring: every message of a run -> node::Logger -> one CSV file per channel
 // (<folder>/<suffix in lower case>.csv, e.g. state.csv), each row written as it arrives, and
-// optionally every message to an .lcmlog and the figure-shaped table of the run (figure.csv). Used by handarm-logger, by handarm-run --inproc and by
+// optionally every message to an .lcmlog and the figure-shaped table of the run (figure.csv). The
+// tables take each tick's message once, so that a run with stray, hostile or re-sent messages leaves
+// the same tables as a clean run. Used by handarm-logger, by handarm-run --inproc and by
 // handarm-run replay (which feeds it the events of a log).
 #pragma once
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -13,6 +16,7 @@
 
 #include "handarm/node/figure_table.hpp"
 #include "handarm/node/logger.hpp"
+#include "handarm/node/message_checks.hpp"
 #include "handarm/transport/bus.hpp"
 #include "handarm/transport/event_log.hpp"
 
@@ -24,8 +28,9 @@ std::optional<std::string> csvFileName(const std::string& suffix);
 
 class ChannelRecorder {
  public:
-  // `prefix`: the run's channel prefix, cut from channel names. `lcmlog`: "" for none.
-  ChannelRecorder(std::string folder, std::string prefix, const std::string& lcmlog);
+  // `prefix`: the run's channel prefix, cut from channel names. `run_id`: the run whose messages the
+  // tables take ("" for any run). `lcmlog`: "" for none.
+  ChannelRecorder(std::string folder, std::string prefix, std::string run_id, const std::string& lcmlog);
 
   // Also writes <folder>/figure.csv (node::FigureTable) for this scenario's run `run_id`; `model`
   // must outlive the recorder.
@@ -38,17 +43,30 @@ class ChannelRecorder {
   [[nodiscard]] transport::Subscription attach(transport::Bus& bus);
 
   const node::Logger& logger() const { return logger_; }
+  // Messages kept out of the tables (the .lcmlog has them): another run, the wrong channel for their
+  // type, non-finite numbers, a tick the table holds already (a re-sent message) or too far ahead of
+  // the newest.
+  const node::RejectionCounts& filtered() const { return filtered_; }
   int64_t lastTick() const { return last_tick_; }
   std::vector<std::string> files() const { return files_; }  // written so far, in order of creation
 
  private:
   std::string folder_;
   std::string prefix_;
+  std::string run_id_;
   std::vector<std::string> files_;
   std::unique_ptr<transport::EventLogWriter> event_log_;
   node::Logger logger_;
   std::unique_ptr<node::FigureTable> figure_;
   int64_t last_tick_ = -1;
+  std::map<std::string, std::vector<bool>> taken_;  // per tick table, the ticks it holds
+  node::RejectionCounts filtered_;
+
+  // Whether a message may go into its table; take() notes a row that went in.
+  template <class Message>
+  bool admit(const std::string& suffix, const Message& message);
+  template <class Message>
+  void take(const std::string& suffix, const Message& message);
 };
 
 }  // namespace handarm::apps

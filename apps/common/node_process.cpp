@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdlib>
+#include <functional>
+#include <stdexcept>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -35,6 +38,20 @@ struct Arguments {
   std::string prefix;
   std::string lcm_url;
 };
+
+// HANDARM_TEST_RECEIVE_LOSS=<fraction>: the fault tests' lossy link. It drops received messages of the
+// lockstep loop (state, force, command, set-point), the ones the loop asks for again; the end of the
+// run (the last IK status, RUN_CONTROL) and heartbeats are not re-sent and so are spared.
+void injectTestLoss(transport::Bus& bus, const std::string& name) {
+  const char* text = std::getenv("HANDARM_TEST_RECEIVE_LOSS");
+  if (text == nullptr) return;
+  char* end = nullptr;
+  const double fraction = std::strtod(text, &end);
+  if (end == text || *end != '\0') {
+    throw std::invalid_argument(std::string("HANDARM_TEST_RECEIVE_LOSS='") + text + "' is not a number");
+  }
+  bus.injectReceiveLoss(fraction, {"STATE", "FORCE", "COMMAND", "SETPOINT"}, std::hash<std::string>{}(name));
+}
 
 }  // namespace
 
@@ -73,7 +90,8 @@ int runNodeProcess(int argc, char** argv, const std::string& name, const std::st
     const std::string url = transport::resolveUrl(arguments.lcm_url);
     process.reset(new NodeProcess{name, arguments.run_id, std::move(scenario), std::move(model),
                                   transport::Bus(url, arguments.prefix), launch::Heartbeat(name, arguments.run_id), -1});
-  } catch (const std::exception& e) {  // the config, the robot, the URL or the prefix
+    injectTestLoss(process->bus, name);
+  } catch (const std::exception& e) {  // the config, the robot, the URL, the prefix or the test loss
     std::cerr << program << ": " << e.what() << '\n';
     return kExitBadInput;
   }

@@ -61,7 +61,7 @@ int runLogger(const Options& options) {
   }
   transport::Bus bus(transport::withReceiveBuffer(transport::resolveUrl(options.lcm_url), kReceiveBufferBytes),
                      options.prefix);
-  ChannelRecorder recorder(options.output, bus.prefix(), options.lcmlog);
+  ChannelRecorder recorder(options.output, bus.prefix(), options.run_id, options.lcmlog);
   std::optional<config::Scenario> scenario;
   std::optional<model::Model> model;
   if (!options.config.empty()) {
@@ -94,7 +94,8 @@ int runLogger(const Options& options) {
     return kExitRunFailed;
   }
   std::cerr << "handarm-logger: " << logger.rowsWritten() << " rows written to " << options.output << ", "
-            << logger.rejectedCount() << " messages rejected\n";
+            << logger.rejectedCount() << " messages rejected; kept out of the tables: "
+            << node::describe(recorder.filtered()) << '\n';
   return 0;
 }
 

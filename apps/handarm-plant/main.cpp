@@ -14,9 +14,10 @@ namespace {
 int runPlant(NodeProcess& process) {
   node::PlantNode node(process.scenario, process.model, process.run_id);
   const auto reply_timeout = std::chrono::milliseconds(std::llround(process.scenario.run.reply_timeout * 1000));
-  // Re-requests go on until the heartbeat timeout: by then the launcher has seen a stalled process.
-  const int attempts = std::max(1, static_cast<int>(std::ceil(process.scenario.run.heartbeat_timeout /
-                                                              process.scenario.run.reply_timeout)));
+  // Re-requests go on for longer than the heartbeat timeout: by then the launcher has seen a stalled
+  // process and names it.
+  const int attempts = 1 + static_cast<int>(std::ceil(process.scenario.run.heartbeat_timeout /
+                                                      process.scenario.run.reply_timeout));
   PlantRole role(process.bus, node, reply_timeout, attempts);
 
   // The first tick waits for the run's IK and supervisor: their heartbeats (when they run on other

@@ -17,7 +17,7 @@ RunOutcome runInProcess(const RunPlan& plan, node::RunSummary& summary, Progress
                         const std::atomic<bool>& stop) {
   transport::Bus bus("memq://", plan.prefix);
   // Subscribed first: it sees every message before a role answers it, as the logger process does.
-  ChannelRecorder recorder(plan.output, plan.prefix, plan.lcmlog);
+  ChannelRecorder recorder(plan.output, plan.prefix, plan.run_id, plan.lcmlog);
   recorder.addFigureTable(plan.scenario, plan.model, plan.run_id);
   const transport::Subscription recording = recorder.attach(bus);
   const RunMonitor monitor(bus, summary);
@@ -51,6 +51,7 @@ RunOutcome runInProcess(const RunPlan& plan, node::RunSummary& summary, Progress
   outcome.notes.push_back("plant commands   " + node::describe(plant_node.rejected()));
   outcome.notes.push_back("supervisor       " + node::describe(supervisor_node.rejected()));
   outcome.notes.push_back("ik inputs        " + node::describe(ik_node.rejected()));
+  outcome.notes.push_back("logged tables    " + node::describe(recorder.filtered()));
   if (plant_node.realTime()) {
     const node::PlantNode::RealTimeCounts& counts = plant_node.realTimeCounts();
     outcome.notes.push_back("real time        " + std::to_string(counts.on_time) + " steps on time, " +

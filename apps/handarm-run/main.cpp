@@ -163,7 +163,7 @@ int replay(const Arguments& arguments) {
         ++skipped;
         return;
       }
-      recorder = std::make_unique<ChannelRecorder>(output, prefix, "");
+      recorder = std::make_unique<ChannelRecorder>(output, prefix, "", "");
       if (replayed) {
         // The figure table filters by run id: the log's first message of the run names it.
         transport::decodeRunMessage(raw.data, raw.size, [&](const auto& message) {

@@ -7,6 +7,15 @@
 #include <string>
 #include <vector>
 
+#include "handarm/force_t.hpp"
+#include "handarm/gains_t.hpp"
+#include "handarm/ik_status_t.hpp"
+#include "handarm/joint_command_t.hpp"
+#include "handarm/joint_state_t.hpp"
+#include "handarm/process_status_t.hpp"
+#include "handarm/run_control_t.hpp"
+#include "handarm/setpoint_t.hpp"
+
 namespace handarm::node {
 
 struct RejectionCounts {
@@ -35,6 +44,16 @@ bool allFinite(const double (&values)[N]) {
   }
   return true;
 }
+
+// Every number of a message is finite (the types without numbers to check: true).
+bool allFinite(const handarm::joint_state_t& message);
+bool allFinite(const handarm::joint_command_t& message);
+bool allFinite(const handarm::force_t& message);
+bool allFinite(const handarm::setpoint_t& message);
+bool allFinite(const handarm::gains_t& message);
+bool allFinite(const handarm::ik_status_t& message);
+bool allFinite(const handarm::process_status_t& message);
+inline bool allFinite(const handarm::run_control_t&) { return true; }
 
 // Simulated time of tick `tick` in µs, the utime of every per-tick message.
 inline int64_t tickUtime(int64_t tick, double period) {

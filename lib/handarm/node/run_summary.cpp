@@ -24,7 +24,9 @@ double RunSummary::rmsTrackingError() const {
 }
 
 void RunSummary::onGains(const handarm::gains_t& gains) {
-  if (gains.run_id != run_id_) return;
+  // Another run's, a repeat, or a tick beyond the run (a stray publisher's) would fake a switch.
+  if (gains.run_id != run_id_ || gains.tick <= last_gains_tick_ || gains.tick > last_tick_) return;
+  last_gains_tick_ = gains.tick;
   const std::string phase = gains.alpha1 >= 0.5 ? "hand" : "arm";
   if (phase_ && *phase_ != phase) switches_.push_back({static_cast<double>(gains.utime) / 1e6, phase});
   phase_ = phase;

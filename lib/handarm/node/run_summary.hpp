@@ -61,6 +61,7 @@ class RunSummary {
   double max_error_ = 0.0, sum_squared_error_ = 0.0;
   int64_t ik_dropped_ = 0;
   std::optional<std::string> phase_;
+  int64_t last_gains_tick_ = -1;
   std::vector<PhaseSwitch> switches_;
   std::optional<std::vector<double>> final_desired_force_, final_force_;
   int64_t latest_state_tick_ = -1;

@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <exception>
 #include <map>
+#include <random>
 #include <utility>
 
 #include "handarm/transport/channels.hpp"
@@ -13,14 +14,34 @@ namespace handarm::transport {
 
 namespace {
 
+// The lossy link of the fault tests: drops a fraction of the messages received on some channels, from a
+// fixed seed, before any handler sees them.
+struct ReceiveLoss {
+  double fraction = 0.0;
+  std::vector<std::string> suffixes;
+  std::mt19937_64 random{1};
+
+  bool drops(const std::string& channel) {
+    if (fraction <= 0.0) return false;
+    for (const std::string& suffix : suffixes) {
+      if (channel.size() >= suffix.size() && channel.compare(channel.size() - suffix.size(), suffix.size(), suffix) == 0) {
+        return std::uniform_real_distribution<double>(0.0, 1.0)(random) < fraction;
+      }
+    }
+    return false;
+  }
+};
+
 // LCM calls a member function with the raw buffer; this holds the std::function at a stable address.
 // An exception must not unwind through LCM's C code: it is kept and rethrown by Bus::handle.
 struct RawHandler {
   std::function<void(const RawMessage&)> handler;
   lcm::Subscription* lcm_subscription = nullptr;
   std::exception_ptr* handler_error = nullptr;
+  ReceiveLoss* loss = nullptr;
 
   void onMessage(const lcm::ReceiveBuffer* buffer, const std::string& channel) {
+    if (loss->drops(channel)) return;
     try {
       handler(RawMessage{channel, buffer->data, static_cast<int>(buffer->data_size), buffer->recv_utime});
     } catch (...) {
@@ -37,6 +58,7 @@ struct Bus::Impl {
   std::map<int, std::unique_ptr<RawHandler>> handlers;
   int next_id = 0;
   std::exception_ptr handler_error;  // the first exception a handler threw during handle()
+  ReceiveLoss loss;
 };
 
 Subscription::Subscription(Subscription&& other) noexcept : bus_(other.bus_), id_(other.id_) {
@@ -79,6 +101,7 @@ Subscription Bus::subscribeRegex(const std::string& channel_regex, std::function
   auto raw_handler = std::make_unique<RawHandler>();
   raw_handler->handler = std::move(handler);
   raw_handler->handler_error = &impl_->handler_error;
+  raw_handler->loss = &impl_->loss;
   raw_handler->lcm_subscription = impl_->lcm.subscribe(channel_regex, &RawHandler::onMessage, raw_handler.get());
   if (raw_handler->lcm_subscription == nullptr) {
     throw TransportError("cannot subscribe to '" + channel_regex + "' on " + url_);
@@ -87,6 +110,15 @@ Subscription Bus::subscribeRegex(const std::string& channel_regex, std::function
   const int id = impl_->next_id++;
   impl_->handlers.emplace(id, std::move(raw_handler));
   return Subscription(this, id);
+}
+
+void Bus::injectReceiveLoss(double fraction, std::vector<std::string> suffixes, uint64_t seed) {
+  if (!(fraction >= 0.0 && fraction < 1.0)) {
+    throw TransportError("receive loss " + std::to_string(fraction) + " is outside [0, 1)");
+  }
+  impl_->loss.fraction = fraction;
+  impl_->loss.suffixes = std::move(suffixes);
+  impl_->loss.random.seed(seed);
 }
 
 void Bus::unsubscribe(int id) {

@@ -79,6 +79,27 @@ constexpr int64_t kMinSensorBytes = 4 + 1 + 12 * 8 + 1;
 
 }  // namespace
 
+void fitArraysToCounts(handarm::joint_state_t& message) {
+  const auto joints = static_cast<size_t>(message.num_joints);
+  message.position.resize(joints);
+  message.velocity.resize(joints);
+  message.effort.resize(joints);
+}
+
+void fitArraysToCounts(handarm::joint_command_t& message) {
+  const auto joints = static_cast<size_t>(message.num_joints);
+  message.position.resize(joints);
+  message.velocity.resize(joints);
+}
+
+void fitArraysToCounts(handarm::force_t& message) { message.sensors.resize(static_cast<size_t>(message.num_sensors)); }
+
+void fitArraysToCounts(handarm::setpoint_t& message) {
+  message.x_d.resize(static_cast<size_t>(message.task_dim));
+  message.xdot_d.resize(static_cast<size_t>(message.task_dim));
+  message.f_d.resize(static_cast<size_t>(message.force_dim));
+}
+
 int wireLength(const handarm::joint_state_t&, const void* data, int size) {
   WireReader wire(data, size);
   const int32_t joints = wire.header().count(3 * 8);

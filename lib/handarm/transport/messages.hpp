@@ -67,9 +67,20 @@ int wireLength(const handarm::run_control_t&, const void* data, int size);
 // Decodes `message` from exactly `size` received bytes; false if they are anything else: another type,
 // too few or too many bytes, or length fields they cannot hold. Every decode of received bytes goes
 // through here.
+// lcm-gen's decode resizes an array only when its count is not 0, so a message decoded into an object
+// that held a longer one keeps the old elements: these cut every array to its count (never allocating).
+void fitArraysToCounts(handarm::joint_state_t& message);
+void fitArraysToCounts(handarm::joint_command_t& message);
+void fitArraysToCounts(handarm::force_t& message);
+void fitArraysToCounts(handarm::setpoint_t& message);
+template <class Message>
+void fitArraysToCounts(Message&) {}  // the types without variable-length arrays
+
 template <class Message>
 bool decodeExactly(Message& message, const void* data, int size) {
-  return wireLength(message, data, size) == size && message.decode(data, 0, size) == size;
+  if (wireLength(message, data, size) != size || message.decode(data, 0, size) != size) return false;
+  fitArraysToCounts(message);
+  return true;
 }
 
 template <class... Messages>
