@@ -14,7 +14,8 @@ add_library(handarm_app_common STATIC
   common/ik_role.cpp
   common/supervisor_role.cpp
   common/node_process.cpp
-  common/run_monitor.cpp)
+  common/run_monitor.cpp
+  common/stop_signal.cpp)
 target_include_directories(handarm_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handarm_app_common PUBLIC handarm_node handarm_transport handarm_launch handarm_config CLI11::CLI11)
 target_compile_options(handarm_app_common PRIVATE ${HANDARM_WARNINGS})

@@ -23,6 +23,8 @@
 #include "string_sink.hpp"
 #include "lcm_samples.hpp"
 
+#include "test_files.hpp"
+
 namespace handarm::test {
 namespace {
 
@@ -67,22 +69,8 @@ TEST(Csv, LineQuotesOnlyWhatNeedsQuoting) {
   EXPECT_EQ(line.finish(), "1\n");
 }
 
-std::string temporaryDirectory() {
-  char pattern[] = "/tmp/handarm-csv-XXXXXX";
-  const char* made = mkdtemp(pattern);
-  if (made == nullptr) throw std::runtime_error("mkdtemp failed");
-  return made;
-}
-
-std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 TEST(Csv, FileKeepsEveryLineWhenItsWriterIsKilled) {
-  const std::string path = temporaryDirectory() + "/rows.csv";
+  const std::string path = temporaryDirectory("csv") + "/rows.csv";
   const pid_t child = fork();
   ASSERT_GE(child, 0);
   if (child == 0) {

@@ -22,6 +22,7 @@
 #include "handarm/transport/channels.hpp"
 #include "lcm_samples.hpp"
 #include "run_command.hpp"
+#include "test_files.hpp"
 
 namespace handarm::test {
 namespace {
@@ -30,18 +31,6 @@ using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
 const std::string kLogger = std::string(HANDARM_BIN_DIR) + "/handarm-logger";
-
-std::string temporaryDirectory() {
-  char pattern[] = "/tmp/handarm-logger-XXXXXX";
-  return mkdtemp(pattern);
-}
-
-std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 size_t lineCount(const std::string& path) {
   const std::string text = readFile(path);
@@ -68,7 +57,7 @@ class ExpectedTables {
 class LoggerProcess {
  public:
   explicit LoggerProcess(int port)
-      : directory(temporaryDirectory()),
+      : directory(temporaryDirectory("logger")),
         url(transport::defaultUrl(port)),
         bus(url, "RUN1_"),
         supervisor([](std::string_view) {}) {
@@ -183,7 +172,7 @@ void expectBadInput(const std::vector<std::string>& arguments, const std::string
 
 TEST(LoggerProcess, BadInputExitsWithTwoAndSaysWhat) {
   unsetenv("LCM_DEFAULT_URL");
-  const std::string directory = temporaryDirectory();
+  const std::string directory = temporaryDirectory("logger");
   const std::string url = transport::defaultUrl(7833);
   expectBadInput({"--lcm-url", url}, "--output is required");
   expectBadInput({"--output", directory, "--lcm-url", "bogus://x"}, "cannot open LCM URL 'bogus://x'");

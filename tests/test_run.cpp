@@ -24,6 +24,7 @@
 #include "handarm/transport/messages.hpp"
 #include "lcm_samples.hpp"
 #include "run_command.hpp"
+#include "test_files.hpp"
 
 namespace handarm::test {
 namespace {
@@ -39,18 +40,6 @@ const std::string kConfigs = HANDARM_CONFIGS_DIR;
 // launcher's START and wall-clock stamps; ik_status.csv the solver's wall time).
 const std::vector<std::string> kTickTables = {"state.csv", "command.csv", "setpoint.csv", "gains.csv", "force.csv",
                                               "figure.csv"};
-
-std::string temporaryDirectory() {
-  char pattern[] = "/tmp/handarm-run-XXXXXX";
-  return mkdtemp(pattern);
-}
-
-std::string readFile(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> result;
@@ -203,7 +192,7 @@ void expectWholeTicks(const fs::path& output) {
 
 class HandarmRun : public ::testing::Test {
  protected:
-  const std::string folder_ = temporaryDirectory();
+  const std::string folder_ = temporaryDirectory("run");
 };
 
 TEST_F(HandarmRun, DefaultRunAsFourProcessesEqualsTheInProcessRunByteForByte) {

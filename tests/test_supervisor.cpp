@@ -19,6 +19,8 @@
 
 #include "handarm/launch/process_supervisor.hpp"
 
+#include "test_files.hpp"
+
 namespace handarm::test {
 namespace {
 
@@ -74,24 +76,12 @@ void countArmed(ProcessSupervisor& supervisor, int& armed) {
   supervisor.setLineObserver([&armed](const std::string&, std::string_view line) { armed += line == "armed"; });
 }
 
-std::string temporaryDirectory() {
-  char pattern[] = "/tmp/handarm-launch-XXXXXX";
-  return mkdtemp(pattern);
-}
-
-std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 TEST(Supervisor, OutputIsPrefixedOnTheTerminalAndCopiedToTheLog) {
   std::string terminal;
   ProcessSupervisor supervisor([&](std::string_view text) { terminal += text; });
   ProcessSpec spec = shell("talker", "echo hello; echo oops >&2; echo \"x=$HANDARM_X\"; printf partial");
   spec.environment = {{"HANDARM_X", "42"}};
-  spec.log_path = temporaryDirectory() + "/talker.log";
+  spec.log_path = temporaryDirectory("launch") + "/talker.log";
   supervisor.start(spec);
   const auto exited = waitFor(supervisor, ProcessEvent::Kind::kExited, "talker");
   ASSERT_TRUE(exited);
@@ -257,7 +247,7 @@ TEST(Supervisor, BadSpecsAreReportedByName) {
   ProcessSpec missing = shell("missing", "");
   missing.argv = {"handarm-no-such-program"};
   expectLaunchError(missing, "missing: program 'handarm-no-such-program' not found on PATH");
-  const std::string directory = temporaryDirectory();
+  const std::string directory = temporaryDirectory("launch");
   const std::string text = directory + "/text";
   std::ofstream(text) << "just text\n";
   chmod(text.c_str(), 0644);

@@ -1,16 +1,14 @@
 #include "common/node_process.hpp"
 
-#include <signal.h>
-
 #include <algorithm>
-#include <atomic>
 #include <cstdlib>
 #include <functional>
-#include <stdexcept>
 #include <iostream>
+#include <stdexcept>
 
 #include <CLI/CLI.hpp>
 
+#include "common/stop_signal.hpp"
 #include "handarm/config/robot_config.hpp"
 #include "handarm/sim/plant.hpp"
 #include "handarm/transport/channels.hpp"
@@ -19,18 +17,6 @@ namespace handarm::apps {
 namespace {
 
 constexpr std::chrono::milliseconds kLongestWait{100};
-
-std::atomic<bool> stop_requested{false};
-
-void requestStop(int) { stop_requested = true; }
-
-void installStopHandlers() {
-  struct sigaction action {};
-  action.sa_handler = requestStop;  // no SA_RESTART: a wait for messages returns at once
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGTERM, &action, nullptr);
-  sigaction(SIGINT, &action, nullptr);
-}
 
 struct Arguments {
   std::string config;
@@ -57,7 +43,7 @@ void injectTestLoss(transport::Bus& bus, const std::string& name) {
 
 bool NodeProcess::service() {
   if (heartbeat.due(launch::Heartbeat::Clock::now())) bus.publish(heartbeat.make(tick, "running"));
-  return !stop_requested;
+  return !stopRequested();
 }
 
 bool NodeProcess::handleAndService() {

@@ -3,10 +3,8 @@
 // With --config also the run's figure-shaped figure.csv. Sends its heartbeat at 1 Hz (the first one
 // at once: the launcher's readiness gate). Stops on SIGTERM or SIGINT with exit 0; exit 2 on bad
 // input, 1 if writing fails during the run.
-#include <signal.h>
 
 #include <algorithm>
-#include <atomic>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -15,6 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "common/channel_recorder.hpp"
+#include "common/stop_signal.hpp"
 #include "handarm/config/robot_config.hpp"
 #include "handarm/launch/heartbeat.hpp"
 #include "handarm/transport/bus.hpp"
@@ -29,18 +28,6 @@ constexpr int kMaxRejectionsShown = 20;  // a misbehaving publisher must not flo
 // Room for thousands of small messages in the kernel while a row is being written. The kernel cuts
 // the request to net.core.rmem_max (4 MiB on this machine).
 constexpr int kReceiveBufferBytes = 4 * 1024 * 1024;
-
-std::atomic<bool> stop_requested{false};
-
-void requestStop(int) { stop_requested = true; }
-
-void installStopHandlers() {
-  struct sigaction action {};
-  action.sa_handler = requestStop;  // no SA_RESTART: the wait for messages returns at once
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGTERM, &action, nullptr);
-  sigaction(SIGINT, &action, nullptr);
-}
 
 struct Options {
   std::string output;
@@ -83,7 +70,7 @@ int runLogger(const Options& options) {
   launch::Heartbeat heartbeat(options.name, options.run_id);
   installStopHandlers();
   try {
-    while (!stop_requested) {
+    while (!stopRequested()) {
       if (heartbeat.due(launch::Heartbeat::Clock::now())) bus.publish(heartbeat.make(recorder.lastTick(), "running"));
       bus.handle(std::min(heartbeat.untilDue(launch::Heartbeat::Clock::now()), std::chrono::milliseconds(100)));
     }

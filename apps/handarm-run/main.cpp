@@ -10,10 +10,8 @@
 //
 // Exit codes: 0 the run completed, 1 it failed (the failing process and its exit status are printed),
 // 2 bad input (nothing started), 130 stopped by SIGINT or SIGTERM.
-#include <signal.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -23,6 +21,7 @@
 #include <CLI/CLI.hpp>
 
 #include "common/channel_recorder.hpp"
+#include "common/stop_signal.hpp"
 #include "handarm-run/isolation.hpp"
 #include "handarm-run/launcher.hpp"
 #include "handarm/transport/event_log.hpp"
@@ -37,18 +36,6 @@ constexpr int kExitCompleted = 0;
 constexpr int kExitFailed = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitStopped = 130;
-
-std::atomic<bool> stop_requested{false};
-
-void requestStop(int) { stop_requested = true; }
-
-void installStopHandlers() {
-  struct sigaction action {};
-  action.sa_handler = requestStop;  // no SA_RESTART: waits return at once
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGTERM, &action, nullptr);
-  sigaction(SIGINT, &action, nullptr);
-}
 
 struct Arguments {
   std::string config;
@@ -75,12 +62,12 @@ int runScenario(const Arguments& arguments) {
             << ", output " << plan.output << std::endl;
   node::RunSummary summary(plan.run_id, plan.scenario.ticks(), plan.scenario.force.enabled ? plan.scenario.force.sensor : "");
   Progress progress(plan);
-  const RunOutcome outcome = arguments.inproc ? runInProcess(plan, summary, progress, stop_requested)
-                                              : runProcesses(plan, summary, progress, stop_requested);
+  const RunOutcome outcome = arguments.inproc ? runInProcess(plan, summary, progress, stopRequested())
+                                              : runProcesses(plan, summary, progress, stopRequested());
   reportSummary(plan, summary, outcome);
   if (outcome.completed) return kExitCompleted;
   std::cerr << "handarm-run: " << outcome.failure << '\n';
-  return stop_requested ? kExitStopped : kExitFailed;
+  return stopRequested() ? kExitStopped : kExitFailed;
 }
 
 int check(const Arguments& arguments) {

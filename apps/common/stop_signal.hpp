@@ -1,0 +1,14 @@
+// SIGTERM and SIGINT as a stop request, for every program of a run: the handler only sets a flag, and
+// without SA_RESTART a blocking wait (poll, LCM's handle) returns at once so that the loop sees it.
+#pragma once
+
+#include <atomic>
+
+namespace handarm::apps {
+
+void installStopHandlers();
+
+// Set once SIGTERM or SIGINT came.
+const std::atomic<bool>& stopRequested();
+
+}  // namespace handarm::apps
