@@ -25,9 +25,6 @@ namespace {
 constexpr int kExitBadInput = 2;
 constexpr int kExitRunFailed = 1;
 constexpr int kMaxRejectionsShown = 20;  // a misbehaving publisher must not flood the terminal
-// Room for thousands of small messages in the kernel while a row is being written. The kernel cuts
-// the request to net.core.rmem_max (4 MiB on this machine).
-constexpr int kReceiveBufferBytes = 4 * 1024 * 1024;
 
 struct Options {
   std::string output;
@@ -46,7 +43,7 @@ int runLogger(const Options& options) {
     std::cerr << "handarm-logger: --output '" << options.output << "': " << error.message() << '\n';
     return kExitBadInput;
   }
-  transport::Bus bus(transport::withReceiveBuffer(transport::resolveUrl(options.lcm_url), kReceiveBufferBytes),
+  transport::Bus bus(transport::withReceiveBuffer(transport::resolveUrl(options.lcm_url), transport::kObserverReceiveBufferBytes),
                      options.prefix);
   ChannelRecorder recorder(options.output, bus.prefix(), options.run_id, options.lcmlog);
   std::optional<config::Scenario> scenario;

@@ -16,6 +16,7 @@
 #include "handarm/process_status_t.hpp"
 #include "handarm/run_control_t.hpp"
 #include "handarm/transport/bus.hpp"
+#include "handarm/transport/channels.hpp"
 
 namespace handarm::apps {
 namespace {
@@ -68,7 +69,7 @@ handarm::run_control_t startMessage(const RunPlan& plan) {
 RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress& progress,
                         const std::atomic<bool>& stop) {
   const fs::path programs = programDirectory();
-  transport::Bus bus(plan.url, plan.prefix);
+  transport::Bus bus(transport::withReceiveBuffer(plan.url, transport::kObserverReceiveBufferBytes), plan.prefix);
   launch::ProcessSupervisor supervisor;
   const transport::Subscription heartbeats = bus.subscribe<handarm::process_status_t>(
       [&](const handarm::process_status_t& status) {

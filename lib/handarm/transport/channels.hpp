@@ -16,6 +16,11 @@ std::string defaultUrl(int port);
 // small messages: a logger that falls a few ms behind a burst would lose messages in the kernel.
 std::string withReceiveBuffer(const std::string& url, int bytes);
 
+// For the processes that hear every message of a run and must not lose one (the logger, the launcher's
+// summary): room for thousands of small messages while a row is written or the terminal redrawn. The
+// kernel cuts the request to net.core.rmem_max (4 MiB on this machine).
+constexpr int kObserverReceiveBufferBytes = 4 * 1024 * 1024;
+
 // The URL to use: `url` if it is not empty, else $LCM_DEFAULT_URL. Throws TransportError if both are
 // empty, so that no process silently falls back to LCM's shared default port.
 std::string resolveUrl(const std::string& url);
