@@ -54,6 +54,11 @@ TEST(ModelErrors, MissingFileNamesThePath) {
                    {"/nonexistent/robot.urdf: cannot open URDF file"});
 }
 
+TEST(ModelErrors, AnEndlessFileIsRefusedAfterTheLimit) {
+  expectModelError([] { Model::fromUrdfFile("/dev/zero"); }, Code::kMalformedUrdf,
+                   {"/dev/zero: more than 67108864 bytes, larger than any robot's URDF"});
+}
+
 TEST(ModelErrors, MalformedXmlNamesTheSource) {
   expectModelError([] { Model::fromUrdfString("<robot name='x'><link name='a'>", {}, "broken.urdf"); },
                    Code::kMalformedUrdf, {"broken.urdf: malformed URDF"});

@@ -92,6 +92,12 @@ TEST(Scenario, OversizedAndMissingFilesAreRefusedBeforeParsing) {
     EXPECT_NE(std::string(e.what()).find(big + ": the file holds"), std::string::npos) << e.what();
   }
   try {
+    loadScenario("/dev/zero");  // endless, with no size to check first
+    FAIL() << "accepted /dev/zero";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "/dev/zero: the file holds more than the 1048576 bytes a config may");
+  }
+  try {
     loadScenario("/nonexistent/run.yaml");
     FAIL();
   } catch (const ConfigError& e) {

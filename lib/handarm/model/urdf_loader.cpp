@@ -245,13 +245,22 @@ Model Model::fromUrdfString(const std::string& xml, const std::vector<GroupSpec>
   return UrdfLoader(*parsed, source).load(groups);
 }
 
+// Far above any real robot's URDF (meshes are separate files), far below what would exhaust memory.
+constexpr size_t kMaxUrdfBytes = 64 * 1024 * 1024;
+
 Model Model::fromUrdfFile(const std::string& path, const std::vector<GroupSpec>& groups) {
   std::ifstream file(path, std::ios::binary);
   if (!file) throw ModelError(ModelError::Code::kFileNotFound, path + ": cannot open URDF file");
-  std::ostringstream contents;
-  contents << file.rdbuf();
+  // Read at most one byte past the limit: a device or pipe (/dev/zero) has no size to check first.
+  std::string contents(kMaxUrdfBytes + 1, '\0');
+  file.read(contents.data(), static_cast<std::streamsize>(contents.size()));
   if (file.bad()) throw ModelError(ModelError::Code::kFileNotFound, path + ": cannot read URDF file");
-  return fromUrdfString(contents.str(), groups, path);
+  contents.resize(static_cast<size_t>(file.gcount()));
+  if (contents.size() > kMaxUrdfBytes) {
+    throw ModelError(ModelError::Code::kMalformedUrdf,
+                     path + ": more than " + std::to_string(kMaxUrdfBytes) + " bytes, larger than any robot's URDF");
+  }
+  return fromUrdfString(contents, groups, path);
 }
 
 }  // namespace handarm::model
