@@ -138,12 +138,38 @@ def runtime_section(folder, summary):
         lines += ["", f"{len(unseen)} completed run(s) where the launcher's summary saw fewer ticks than were run: "
                   + ", ".join(f"{r['scenario']} {r['mode']} {r['duration_s']} s: {r['ticks_seen']} of {r['ticks']}"
                               for r in unseen) + "."]
-    lines += ["", "Real-time 1 kHz loop (latency p50/p99/max, missed ticks over 60 s; target 0 missed): " + REALTIME, ""]
-    summary.append(("real-time 1 kHz loop over 60 s: missed ticks", "-", "-", "-", "0 missed", REALTIME))
-    return lines
+    return lines + [""] + realtime_section(folder, summary)
 
 
-REALTIME = "not measured: real-time mode not implemented (run.clock: realtime is parsed, nothing runs it)"
+def realtime_section(folder, summary):
+    """The real-time run of tools/bench_runtime.sh: the launcher's state -> command latency and the plant's
+    steps without an on-time command (late: the command came after the step; missing: none came)."""
+    lines = ["## Runtime: the real-time 1 kHz loop (four processes, wall clock)", ""]
+    path = Path(folder) / "realtime.tsv"
+    if not path.exists():
+        summary.append(("real-time 1 kHz loop", "not measured", "-", "-", "p99 <= 500 us, 0 missed", "not measured"))
+        return lines + ["not measured: no build/bench/realtime.tsv (tools/bench_runtime.sh)", ""]
+    r = next(csv.DictReader(path.open(), delimiter="\t"))
+    late, missing = int(r["late"]), int(r["missing"])
+    steps = int(r["on_time"]) + late + missing
+    p99 = float(r["p99_us"])
+    missed = late + missing
+    judged = "; ".join(v for v in (verdict(p99, 500, False),
+                                   "met" if missed == 0 else f"MISSED: {missed} ticks ({100 * missed / steps:.2f} %)")
+                       if v != "met") or "met"
+    ours = (f"latency p50 {r['p50_us']} us, p99 {r['p99_us']} us, max {r['max_us']} us; {missed} of {steps:,} steps "
+            f"without an on-time command ({late} late, {missing} missing)")
+    summary.append((f"real-time 1 kHz loop over {r['duration_s']} s (planar, four processes)", ours, "-", "-",
+                    "p99 <= 500 us, 0 missed", judged))
+    return lines + [f"`{r['scenario']}` at 1 kHz with run.clock: realtime for {r['duration_s']} s, four processes inside "
+                    "`tools/in-netns.sh`. Latency: the launcher's view of state -> command over "
+                    f"{int(r['latency_ticks']):,} ticks. Missed: the plant's steps with a late command or none "
+                    f"(`plant.log`). 1-minute load average before the run: {r['load1']} (the target is for an idle "
+                    "machine).", "",
+                    "| latency p50 (us) | p99 (us) | max (us) | steps | late | missing | target | verdict |",
+                    "|---|---|---|---|---|---|---|---|",
+                    f"| {r['p50_us']} | {r['p99_us']} | {r['max_us']} | {steps:,} | {late} | {missing} | "
+                    f"p99 <= 500 us, 0 missed | {judged} |", ""]
 
 
 def main():

@@ -3,13 +3,17 @@
 # that LCM's multicast never leaves this host) and --inproc, for configs/default.yaml (Puma + finger) and
 # configs/planar_line.yaml, at a 1 kHz tick (controller.period 0.001). Each case runs a short and a long
 # scenario; the wall time of the whole command includes startup, the difference of the two excludes it.
-# Writes one line per run to build/bench/runtime.tsv (tools/bench.sh runs this; bench_report.py reads it).
+# Then the real-time loop: configs/planar_line.yaml at 1 kHz on the wall clock for 60 s, four processes:
+# its state -> command latency and the plant's steps without an on-time command.
+# Writes one line per run to build/bench/runtime.tsv and realtime.tsv (tools/bench.sh runs this;
+# bench_report.py reads them).
 #   usage: tools/bench_runtime.sh [REPETITIONS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 repetitions=${1:-5}
 short=2
 long=10
+realtime=60
 out=build/bench
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -17,25 +21,34 @@ mkdir -p "$out"
 tsv=$out/runtime.tsv
 printf "scenario\tmode\tduration_s\tticks\tticks_seen\twall_us\tload1\n" > "$tsv"
 
-# The scenario at a 1 kHz tick for `duration` s; the robot path made absolute (it is relative to the config).
+# The scenario at a 1 kHz tick for `duration` s on `clock` (default lockstep) as $work/<scenario>-<duration>.yaml;
+# the robot path made absolute (it is relative to the config).
 variant() {
   sed -e "s#^robot: #robot: $PWD/configs/#" \
       -e "/^controller:/,/^[^ ]/ s/^  period: [0-9.]*/  period: 0.001/" \
-      -e "/^run:/,/^[^ ]/ s/^  duration: [0-9.]*/  duration: $2/" "configs/$1.yaml" > "$work/$1-$2.yaml"
+      -e "/^run:/,/^[^ ]/ s/^  duration: [0-9.]*/  duration: $2/" \
+      -e "/^run:/,/^[^ ]/ s/^  clock: [a-z]*/  clock: ${3:-lockstep}/" "configs/$1.yaml" > "$work/$1-$2.yaml"
 }
 
-# One run: prints the scenario's ticks (a completed run steps them all), the ticks the launcher's
+# handarm-run as four processes in a network namespace or --inproc, its output in $log; stops the
+# benchmark if the run did not complete.
+log=$work/run.log
+launch() {
+  local mode=$1 config=$2
+  local launcher=(build/bin/handarm-run "$config" --output "$work/out" --run-id bench)
+  if [ "$mode" = inproc ]; then "${launcher[@]}" --inproc > "$log" 2>&1; else tools/in-netns.sh "${launcher[@]}" > "$log" 2>&1; fi
+  grep -q ': completed$' "$log" || { cat "$log" >&2; echo "bench_runtime: the run failed" >&2; exit 1; }
+}
+
+# One timed run: prints the scenario's ticks (a completed run steps them all), the ticks the launcher's
 # summary saw, the wall time of the whole command (µs) and the 1-minute load average before it (the
 # machine is shared: five processes on its cores feel every other job).
 run() {
-  local mode=$1 config=$2 log=$work/run.log
-  local launcher=(build/bin/handarm-run "$config" --output "$work/out" --run-id bench)
   local begin end load
   read -r load _ < /proc/loadavg
   begin=$(date +%s%N)
-  if [ "$mode" = inproc ]; then "${launcher[@]}" --inproc > "$log" 2>&1; else tools/in-netns.sh "${launcher[@]}" > "$log" 2>&1; fi
+  launch "$@"
   end=$(date +%s%N)
-  grep -q ': completed$' "$log" || { cat "$log" >&2; echo "bench_runtime: the run failed" >&2; exit 1; }
   local seen ticks
   read -r seen ticks < <(sed -n 's/^  ticks *\([0-9]*\) of \([0-9]*\) .*/\1 \2/p' "$log")
   printf "%s\t%s\t%s\t%s\n" "$ticks" "$seen" $(( (end - begin) / 1000 )) "$load"
@@ -55,3 +68,13 @@ for _ in $(seq "$repetitions"); do
     done
   done
 done
+
+# The plant's count of steps (on time, with a late command, without a new one) and the launcher's latency.
+variant planar_line "$realtime" realtime
+read -r load _ < /proc/loadavg
+launch processes "$work/planar_line-$realtime.yaml"
+steps=$(sed -n 's/.*real time: \([0-9]*\) steps on time, \([0-9]*\) with a late command, \([0-9]*\) without a new one.*/\1\t\2\t\3/p' "$log")
+latency=$(sed -n 's/^  loop latency .* p50 \([0-9]*\) us, p99 \([0-9]*\) us, max \([0-9]*\) us (\([0-9]*\) ticks).*/\1\t\2\t\3\t\4/p' "$log")
+[ -n "$steps" ] && [ -n "$latency" ] || { cat "$log" >&2; echo "bench_runtime: no real-time counts in the summary" >&2; exit 1; }
+printf "scenario\tduration_s\ton_time\tlate\tmissing\tp50_us\tp99_us\tmax_us\tlatency_ticks\tload1\n" > "$out/realtime.tsv"
+printf "planar_line\t%s\t%s\t%s\t%s\n" "$realtime" "$steps" "$latency" "$load" | tee -a "$out/realtime.tsv"
