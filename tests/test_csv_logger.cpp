@@ -1,6 +1,8 @@
 // The CSV writer (exact text, round-trip numbers, quoting, a file that survives its writer's death)
 // and the logger role (one table per channel, header then rows, rejections).
 #include <gtest/gtest.h>
+#include <sched.h>
+#include <sys/mount.h>
 
 #include <signal.h>
 #include <sys/wait.h>
@@ -85,6 +87,31 @@ TEST(Csv, FileKeepsEveryLineWhenItsWriterIsKilled) {
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1000);
   EXPECT_EQ(text.rfind("row 0\n", 0), 0u);
   EXPECT_EQ(text.substr(text.size() - 8), "row 999\n");
+}
+
+// A full disk: the write fails with its reason, and the file is cut back to its last whole row.
+TEST(Csv, AFullDiskLeavesTheFileEndingInAWholeRow) {
+  const std::string folder = temporaryDirectory("csv");
+  // A 16 KiB tmpfs, mounted in a mount namespace of this test process's own.
+  if (unshare(CLONE_NEWNS) != 0 || mount(nullptr, "/", nullptr, MS_REC | MS_PRIVATE, nullptr) != 0 ||
+      mount("tmpfs", folder.c_str(), "tmpfs", 0, "size=16k") != 0) {
+    GTEST_SKIP() << "a small tmpfs needs root: " << std::strerror(errno);
+  }
+  const std::string path = folder + "/state.csv";
+  {
+    io::FileLineSink sink(path);
+    const std::string row = std::string(99, 'x') + '\n';
+    try {
+      for (int i = 0; i < 1000; ++i) sink.writeLine(row);
+      ADD_FAILURE() << "100 kB fitted on a 16 kB disk";
+    } catch (const io::IoError& e) {
+      EXPECT_STREQ(e.what(), ("cannot write to '" + path + "': No space left on device").c_str());
+    }
+  }
+  const std::string text = readFile(path);
+  EXPECT_GT(text.size(), 0u);
+  EXPECT_EQ(text.size() % 100, 0u) << "a cut row at the end: " << text.size() << " bytes";
+  umount(folder.c_str());
 }
 
 TEST(Csv, AFileThatCannotBeCreatedIsNamed) {

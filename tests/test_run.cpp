@@ -4,11 +4,14 @@
 // the launcher, and the catalogue of bad configs.
 #include <dirent.h>
 #include <fcntl.h>
+#include <sched.h>
 #include <signal.h>
+#include <sys/mount.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -459,6 +462,27 @@ TEST_F(HandarmRun, AStalledProcessIsNamedAndTheRunStopped) {
   EXPECT_NE(readFile(launcher.output).find("ik stalled"), std::string::npos) << readFile(launcher.output);
   for (const auto& [pid, name] : children) EXPECT_FALSE(alive(pid)) << name;
   expectWholeTicks(folder_ + "/run");
+}
+
+// The disk fills during the run: the logger stops with the reason, the launcher stops the run and names
+// it, and every table ends in a whole row.
+TEST_F(HandarmRun, AFullDiskStopsTheRunCleanlyAndKeepsWholeRows) {
+  const std::string output = folder_ + "/small";
+  fs::create_directories(output);
+  if (unshare(CLONE_NEWNS) != 0 || mount(nullptr, "/", nullptr, MS_REC | MS_PRIVATE, nullptr) != 0 ||
+      mount("tmpfs", output.c_str(), "tmpfs", 0, "size=256k") != 0) {
+    GTEST_SKIP() << "a small tmpfs needs root: " << std::strerror(errno);
+  }
+  const CommandResult r = runCommand({kRun, configVariant("planar_line", folder_, 600.0), "--output", output});
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("No space left on device"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("handarm-run: logger exited with code 1"), std::string::npos) << r.err;
+  for (const std::string table : {"state.csv", "command.csv", "ik_status.csv"}) {
+    const std::string text = readFile(output + "/" + table);
+    ASSERT_FALSE(text.empty()) << table;
+    EXPECT_EQ(text.back(), '\n') << table << " ends in a cut row";
+  }
+  umount(output.c_str());
 }
 
 TEST_F(HandarmRun, AnOutputFolderThatCannotBeMadeIsRefusedBeforeTheRun) {

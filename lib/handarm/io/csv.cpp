@@ -20,14 +20,19 @@ FileLineSink::~FileLineSink() {
 }
 
 void FileLineSink::writeLine(std::string_view line) {
+  const size_t length = line.size();
   while (!line.empty()) {
     const ssize_t written = ::write(fd_, line.data(), line.size());
     if (written < 0) {
       if (errno == EINTR) continue;
-      throw IoError("cannot write to '" + path_ + "': " + std::strerror(errno));
+      const int error = errno;
+      // A full disk may have taken part of the line: cut it off, so that the file ends in a whole row.
+      if (ftruncate(fd_, static_cast<off_t>(complete_bytes_)) == 0) lseek(fd_, 0, SEEK_END);
+      throw IoError("cannot write to '" + path_ + "': " + std::strerror(error));
     }
     line.remove_prefix(static_cast<size_t>(written));
   }
+  complete_bytes_ += length;
 }
 
 namespace {

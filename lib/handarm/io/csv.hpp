@@ -29,11 +29,14 @@ class FileLineSink : public LineSink {
   ~FileLineSink() override;
   FileLineSink(const FileLineSink&) = delete;
   FileLineSink& operator=(const FileLineSink&) = delete;
+  // Each line goes to the kernel before this returns (a killed process loses nothing written). If the
+  // write fails (a full disk), the file is cut back to its last whole line and IoError is thrown.
   void writeLine(std::string_view line) override;
 
  private:
   std::string path_;
   int fd_ = -1;
+  size_t complete_bytes_ = 0;  // the file's length up to its last whole line
 };
 
 // The shortest decimal that reads back as exactly `value` ("0.1", "1e-300", "-0"); "nan", "inf", "-inf".

@@ -350,7 +350,15 @@ void ProcessSupervisor::readOutput(Child& c, int stream) {
   for (size_t end; (end = partial.find('\n', begin)) != std::string::npos; begin = end + 1) {
     const std::string_view line(partial.data() + begin, end - begin);
     terminal_(c.spec.name + " | " + std::string(line) + "\n");
-    if (c.log) c.log->writeLine(std::string_view(partial.data() + begin, end - begin + 1));
+    if (c.log) {
+      try {
+        c.log->writeLine(std::string_view(partial.data() + begin, end - begin + 1));
+      } catch (const io::IoError& e) {
+        // A full disk must not stop the supervision: the terminal still gets every line.
+        terminal_(c.spec.name + " | (" + e.what() + "; its log file ends here)\n");
+        c.log.reset();
+      }
+    }
     if (line_observer_) line_observer_(c.spec.name, line);
   }
   partial.erase(0, begin);
