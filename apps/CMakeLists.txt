@@ -1,6 +1,7 @@
 add_executable(handarm-kin handarm-kin/main.cpp handarm-kin/ik_command.cpp)
 target_link_libraries(handarm-kin PRIVATE handarm_config handarm_ik handarm_io handarm_model CLI11::CLI11)
 target_compile_options(handarm-kin PRIVATE ${HANDARM_WARNINGS})
+target_include_directories(handarm-kin PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # common/command_line.hpp
 
 add_executable(handarm-logger handarm-logger/main.cpp)
 target_link_libraries(handarm-logger PRIVATE handarm_app_common)
@@ -29,6 +30,7 @@ endforeach()
 add_executable(handarm-finger-figures handarm-finger-figures/main.cpp)
 target_link_libraries(handarm-finger-figures PRIVATE handarm_config handarm_ik handarm_io CLI11::CLI11)
 target_compile_options(handarm-finger-figures PRIVATE ${HANDARM_WARNINGS})
+target_include_directories(handarm-finger-figures PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # common/command_line.hpp
 
 add_executable(handarm-run
   handarm-run/main.cpp
@@ -45,3 +47,4 @@ add_dependencies(handarm-run handarm-logger handarm-plant handarm-ik handarm-sup
 add_executable(handarm-whole-hand handarm-whole-hand/main.cpp)
 target_link_libraries(handarm-whole-hand PRIVATE handarm_config handarm_ik handarm_io CLI11::CLI11)
 target_compile_options(handarm-whole-hand PRIVATE ${HANDARM_WARNINGS})
+target_include_directories(handarm-whole-hand PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # common/command_line.hpp

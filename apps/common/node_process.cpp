@@ -1,9 +1,11 @@
+#include "common/command_line.hpp"
 #include "common/node_process.hpp"
 
 #include <algorithm>
 #include <cstdlib>
 #include <functional>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 
 #include <CLI/CLI.hpp>
@@ -60,14 +62,7 @@ int runNodeProcess(int argc, char** argv, const std::string& name, const std::st
   app.add_option("--run-id", arguments.run_id, "The run id every message of this run carries")->required();
   app.add_option("--prefix", arguments.prefix, "The run's channel prefix (capitals, digits, '_')");
   app.add_option("--lcm-url", arguments.lcm_url, "LCM URL (default: $LCM_DEFAULT_URL)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << program << ": " << e.what() << "\n(run '" << program << " --help')\n";
-    return kExitBadInput;
-  }
+  if (const std::optional<int> code = parseCommandLine(app, argc, argv, program)) return *code;
   installStopHandlers();
   std::unique_ptr<NodeProcess> process;
   try {

@@ -11,12 +11,14 @@
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <optional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "common/command_line.hpp"
 #include "handarm/config/robot_config.hpp"
 #include "handarm/ik/msdls.hpp"
 #include "handarm/ik/switched.hpp"
@@ -167,14 +169,7 @@ int run(int argc, char** argv) {
                  "Switched: JT-MSDLS within this distance of the goal (m); the paper gives none")
       ->capture_default_str()
       ->check(CLI::Range(1e-9, 1.0));
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "handarm-finger-figures: " << e.what() << "\n(run 'handarm-finger-figures --help')\n";
-    return kExitBadInput;
-  }
+  if (const std::optional<int> code = parseCommandLine(app, argc, argv, "handarm-finger-figures")) return *code;
   try {
     const model::Model model = config::loadRobotOrUrdf(setup.robot_path);
     std::filesystem::create_directories(setup.out_dir);

@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/command_line.hpp"
 #include "handarm/config/robot_config.hpp"
 #include "handarm/model/kinematics.hpp"
 #include "ik_command.hpp"
@@ -242,14 +243,7 @@ int run(int argc, char** argv) {
   ik->add_option("--switch-distance", ik_query.switch_distance,
                  "switched: JT-MSDLS instead of JT within this distance of the goal (m)");
   ik->add_flag("--ignore-limits", ik_query.ignore_limits, "Let the solve leave the joint limits (as the finger paper does)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "handarm-kin: " << e.what() << "\n(run 'handarm-kin --help')\n";
-    return kExitBadInput;
-  }
+  if (const std::optional<int> code = parseCommandLine(app, argc, argv, "handarm-kin")) return *code;
   try {
     if (ik->parsed()) return runIk(query, ik_query);
     if (fk->parsed()) return runQuery(query, [](KinematicsCalculator& c, const Eigen::VectorXd& q) { return c.fk(q); });

@@ -12,6 +12,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/command_line.hpp"
 #include "common/channel_recorder.hpp"
 #include "common/stop_signal.hpp"
 #include "handarm/config/robot_config.hpp"
@@ -93,14 +94,7 @@ int run(int argc, char** argv) {
   app.add_option("--lcmlog", options.lcmlog, "Also write every message to this .lcmlog (for lcm-logplayer)");
   app.add_option("--config", options.config, "The run's scenario (YAML): also write the figure-shaped figure.csv");
   app.add_option("--name", options.name, "The process name in heartbeats")->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "handarm-logger: " << e.what() << "\n(run 'handarm-logger --help')\n";
-    return kExitBadInput;
-  }
+  if (const std::optional<int> code = parseCommandLine(app, argc, argv, "handarm-logger")) return *code;
   try {
     return runLogger(options);
   } catch (const std::exception& e) {  // before the run: a bad URL, prefix or log path

@@ -20,6 +20,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/command_line.hpp"
 #include "common/channel_recorder.hpp"
 #include "common/stop_signal.hpp"
 #include "handarm-run/isolation.hpp"
@@ -200,14 +201,7 @@ int run(int argc, char** argv) {
   replay_command->add_option("--output", options.output, "Folder for the CSV files (default: <log folder>/replay)");
   replay_command->add_option("--prefix", arguments.prefix, "The run's channel prefix (default: from the first message)");
   replay_command->add_option("--config", arguments.config, "The run's scenario: also write its figure.csv");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "handarm-run: " << e.what() << "\n(run 'handarm-run --help')\n";
-    return kExitBadInput;
-  }
+  if (const std::optional<int> code = parseCommandLine(app, argc, argv, "handarm-run")) return *code;
   try {
     if (check_command->parsed()) return check(arguments);
     if (spy_command->parsed()) return spy(arguments);

@@ -10,10 +10,12 @@
 // (desired, actual) and every joint. The task's weights mix m and rad (K_E = I), as the memo's.
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
+#include "common/command_line.hpp"
 #include "handarm/config/robot_config.hpp"
 #include "handarm/ik/kinematic_loop.hpp"
 #include "handarm/ik/whole_hand_task.hpp"
@@ -91,14 +93,7 @@ int run(int argc, char** argv) {
   std::string robot_path, out_dir = "out/figures";
   app.add_option("--robot", robot_path, "Puma + Salisbury hand (configs/robots/puma560_salisbury.yaml)")->required();
   app.add_option("--out", out_dir, "Directory for whole_hand_case*.csv")->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "handarm-whole-hand: " << e.what() << "\n(run 'handarm-whole-hand --help')\n";
-    return kExitBadInput;
-  }
+  if (const std::optional<int> code = parseCommandLine(app, argc, argv, "handarm-whole-hand")) return *code;
   try {
     const model::Model model = config::loadRobotOrUrdf(robot_path);
     const ik::WholeHandTask task(model, "arm", "palm",

@@ -1,0 +1,26 @@
+// The command line of every handarm program: CLI11's parse, --help (exit 0), and for bad arguments the
+// reason and a pointer to --help on stderr (exit 2, the programs' code for bad input).
+#pragma once
+
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace handarm::apps {
+
+// The exit code to leave with, or nullopt when the program goes on.
+inline std::optional<int> parseCommandLine(CLI::App& app, int argc, char** argv, const std::string& program) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << program << ": " << e.what() << "\n(run '" << program << " --help')\n";
+    return 2;
+  }
+  return std::nullopt;
+}
+
+}  // namespace handarm::apps
