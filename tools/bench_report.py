@@ -179,7 +179,7 @@ def main():
     lines = ["# Benchmark results", "",
              f"Machine: {cpu_model()}, {context.get('num_cpus', '?')} CPUs, load average "
              f"{', '.join(f'{x:.2f}' for x in context.get('load_avg', []))} at the start; {context.get('date', '')}.",
-             "Written by `tools/bench.sh` (Google Benchmark JSON and tools/bench_runtime.sh's runtime.tsv in "
+             "Written by `tools/bench.sh` (Google Benchmark JSON and tools/bench_runtime.sh's runtime.tsv and realtime.tsv in "
              "build/bench/). Ratios compare runs of one binary in one session; absolute times move with the load "
              "of this shared machine. Times are CPU time per iteration unless a section says otherwise.", ""]
 
