@@ -14,8 +14,8 @@ namespace {
 struct Grasp {
   model::Model model = test::pumaWithHand();
   std::unique_ptr<ik::WholeHandTask> task = test::wholeHandTask(model);
-  Eigen::VectorXd q = (Eigen::VectorXd(15) << 0.1, 0.6, -2.4, 0.1, 0.6, 0.2, 0.2, 0.4, 0.8, -0.2, 0.4, 0.8, 0.0, 0.5, 0.9)
-                          .finished();
+  Eigen::VectorXd q =
+      (Eigen::VectorXd(15) << 0.1, 0.6, -2.4, 0.1, 0.6, 0.2, 0.2, 0.4, 0.8, -0.2, 0.4, 0.8, 0.0, 0.5, 0.9).finished();
   ik::Target target;
   Grasp() {
     model::Data data(model);

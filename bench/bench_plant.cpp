@@ -17,7 +17,8 @@ struct Setup {
 };
 // Planar: the memo's start pose (configs/planar_line.yaml), the box ahead of the last link (its x).
 // Puma: nominal pose qn with the hand straight, the box under finger 1 (its tip frame's z points down).
-const Setup kPlanar{"planar4.yaml", "tip", {0.785398163, -1.570796327, 1.047197551, 1.047197551}, Eigen::Vector3d::UnitX()};
+const Setup kPlanar{"planar4.yaml", "tip", {0.785398163, -1.570796327, 1.047197551, 1.047197551},
+                    Eigen::Vector3d::UnitX()};
 const Setup kPumaHand{"puma560_salisbury.yaml", "f1_tip",
                       {0, M_PI / 4, -M_PI, 0, M_PI / 4, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}, Eigen::Vector3d::UnitZ()};
 
@@ -53,7 +54,9 @@ void plant(benchmark::State& state, const Setup& setup) {
     in_contact += s.sensors[0].contact;
   }
   for (const sim::Contact& contact : plant.state().contacts) {
-    if (contact.a.frame != tip) state.SkipWithError(("a link other than " + std::string(setup.tip) + " touches the box").c_str());
+    if (contact.a.frame != tip) {
+      state.SkipWithError(("a link other than " + std::string(setup.tip) + " touches the box").c_str());
+    }
   }
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations()));
   state.counters["contacts_per_step"] = benchmark::Counter(contacts, benchmark::Counter::kAvgIterations);

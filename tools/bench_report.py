@@ -86,9 +86,10 @@ def plant_section(runs, summary):
         b = runs[name]
         rate = 1e9 / ns(b)
         robot = name.split("/", 1)[1]
-        target, judged = ("-", "no target") if robot != "puma560_salisbury" else (">= 20,000", verdict(rate, 20000, True))
-        lines.append(f"| {robot} ({b['nq']:.0f} joints) | {ns(b) / 1e3:.1f} | {rate:,.0f} | {b['contacts_per_step']:.2f} | "
-                     f"{target} | {judged} |")
+        judged_puma = robot == "puma560_salisbury"
+        target, judged = (">= 20,000", verdict(rate, 20000, True)) if judged_puma else ("-", "no target")
+        lines.append(f"| {robot} ({b['nq']:.0f} joints) | {ns(b) / 1e3:.1f} | {rate:,.0f} | "
+                     f"{b['contacts_per_step']:.2f} | {target} | {judged} |")
         if target != "-":
             summary.append((f"plant steps/s, {robot}, one contact", f"{rate:,.0f}", "-", "-", target, judged))
     return lines + [""]
@@ -130,8 +131,8 @@ def runtime_section(folder, summary):
                      f"{with_startup:,.0f} | {steady:,.0f} | {startup:.3f} | {f'>= {target:,}' if target else '-'} | "
                      f"{judged} |")
         if target:
-            summary.append((f"lockstep ticks/s, {scenario}, {mode}", f"{with_startup:,.0f} ({steady:,.0f} without startup)",
-                            "-", "-", f">= {target:,}", judged))
+            summary.append((f"lockstep ticks/s, {scenario}, {mode}",
+                            f"{with_startup:,.0f} ({steady:,.0f} without startup)", "-", "-", f">= {target:,}", judged))
     unseen = [r for by_duration in cases.values() for rows in by_duration.values() for r in rows
               if r["ticks_seen"] != r["ticks"]]
     if unseen:
@@ -161,8 +162,8 @@ def realtime_section(folder, summary):
             f"without an on-time command ({late} late, {missing} missing)")
     summary.append((f"real-time 1 kHz loop over {r['duration_s']} s (planar, four processes)", ours, "-", "-",
                     "p99 <= 500 us, 0 missed", judged))
-    return lines + [f"`{r['scenario']}` at 1 kHz with run.clock: realtime for {r['duration_s']} s, four processes inside "
-                    "`tools/in-netns.sh`. Latency: the launcher's view of state -> command over "
+    return lines + [f"`{r['scenario']}` at 1 kHz with run.clock: realtime for {r['duration_s']} s, four processes "
+                    "inside `tools/in-netns.sh`. Latency: the launcher's view of state -> command over "
                     f"{int(r['latency_ticks']):,} ticks. Missed: the plant's steps with a late command or none "
                     f"(`plant.log`). 1-minute load average before the run: {r['load1']} (the target is for an idle "
                     "machine).", "",
@@ -179,8 +180,8 @@ def main():
     lines = ["# Benchmark results", "",
              f"Machine: {cpu_model()}, {context.get('num_cpus', '?')} CPUs, load average "
              f"{', '.join(f'{x:.2f}' for x in context.get('load_avg', []))} at the start; {context.get('date', '')}.",
-             "Written by `tools/bench.sh` (Google Benchmark JSON and tools/bench_runtime.sh's runtime.tsv and realtime.tsv in "
-             "build/bench/). Ratios compare runs of one binary in one session; absolute times move with the load "
+             "Written by `tools/bench.sh` (Google Benchmark JSON and tools/bench_runtime.sh's runtime.tsv and "
+             "realtime.tsv in build/bench/). Ratios compare runs of one binary in one session; absolute times move with the load "
              "of this shared machine. Times are CPU time per iteration unless a section says otherwise.", ""]
 
     lines += ["## Kinematics: forward kinematics + 6 x N Jacobian of one frame", "",
@@ -238,8 +239,8 @@ def main():
 
     lines += [""] + control_section(runs, summary) + plant_section(runs, summary) + runtime_section(folder, summary)
     header = 5  # title, blank, machine, how it was measured, blank
-    lines[header:header] = ["## Targets", "", "| what | ours | peer | ratio | target | verdict |", "|---|---|---|---|---|---|"] + \
-        [f"| {' | '.join(row)} |" for row in summary] + [""]
+    lines[header:header] = (["## Targets", "", "| what | ours | peer | ratio | target | verdict |",
+                             "|---|---|---|---|---|---|"] + [f"| {' | '.join(row)} |" for row in summary] + [""])
 
     extra = sorted(k for k in runs if not k.startswith(("puma6d/", "finger4dof/", "unreachable/", "ours/", "kdl",
                                                         "control/", "plant/")))

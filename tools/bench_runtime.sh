@@ -36,7 +36,11 @@ log=$work/run.log
 launch() {
   local mode=$1 config=$2
   local launcher=(build/bin/handarm-run "$config" --output "$work/out" --run-id bench)
-  if [ "$mode" = inproc ]; then "${launcher[@]}" --inproc > "$log" 2>&1; else tools/in-netns.sh "${launcher[@]}" > "$log" 2>&1; fi
+  if [ "$mode" = inproc ]; then
+    "${launcher[@]}" --inproc > "$log" 2>&1
+  else
+    tools/in-netns.sh "${launcher[@]}" > "$log" 2>&1
+  fi
   grep -q ': completed$' "$log" || { cat "$log" >&2; echo "bench_runtime: the run failed" >&2; exit 1; }
 }
 
@@ -73,8 +77,14 @@ done
 variant planar_line "$realtime" realtime
 read -r load _ < /proc/loadavg
 launch processes "$work/planar_line-$realtime.yaml"
-steps=$(sed -n 's/.*real time: \([0-9]*\) steps on time, \([0-9]*\) with a late command, \([0-9]*\) without a new one.*/\1\t\2\t\3/p' "$log")
-latency=$(sed -n 's/^  loop latency .* p50 \([0-9]*\) us, p99 \([0-9]*\) us, max \([0-9]*\) us (\([0-9]*\) ticks).*/\1\t\2\t\3\t\4/p' "$log")
-[ -n "$steps" ] && [ -n "$latency" ] || { cat "$log" >&2; echo "bench_runtime: no real-time counts in the summary" >&2; exit 1; }
-printf "scenario\tduration_s\ton_time\tlate\tmissing\tp50_us\tp99_us\tmax_us\tlatency_ticks\tload1\n" > "$out/realtime.tsv"
+n='\([0-9]*\)'
+steps=$(sed -n "s/.*real time: $n steps on time, $n with a late command, $n without a new one.*/\1\t\2\t\3/p" "$log")
+latency=$(sed -n "s/^  loop latency .* p50 $n us, p99 $n us, max $n us ($n ticks).*/\1\t\2\t\3\t\4/p" "$log")
+if [ -z "$steps" ] || [ -z "$latency" ]; then
+  cat "$log" >&2
+  echo "bench_runtime: no real-time counts in the summary" >&2
+  exit 1
+fi
+printf "scenario\tduration_s\ton_time\tlate\tmissing\tp50_us\tp99_us\tmax_us\tlatency_ticks\tload1\n" \
+  > "$out/realtime.tsv"
 printf "planar_line\t%s\t%s\t%s\t%s\n" "$realtime" "$steps" "$latency" "$load" | tee -a "$out/realtime.tsv"
