@@ -103,9 +103,7 @@ void ChannelRecorder::record(const transport::RawMessage& raw) {
     logger_.recordUndecodable(raw.channel, raw.size);
   } else if (!transport::decodeRunMessage(raw.data, raw.size, [&](const auto& message) {
                if (!admit(suffix, message)) return;
-               const int64_t rows = logger_.rowsWritten();
-               logger_.record(suffix, message);
-               if (logger_.rowsWritten() == rows) return;  // it did not fit its table
+               if (!logger_.record(suffix, message)) return;  // it did not fit its table
                take(suffix, message);
                if (figure_) feedFigure(*figure_, message);
              })) {

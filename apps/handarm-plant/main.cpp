@@ -13,12 +13,11 @@ namespace {
 
 int runPlant(NodeProcess& process) {
   node::PlantNode node(process.scenario, process.model, process.run_id);
-  const auto reply_timeout = std::chrono::milliseconds(std::llround(process.scenario.run.reply_timeout * 1000));
   // Re-requests go on for longer than the heartbeat timeout: by then the launcher has seen a stalled
   // process and names it.
   const int attempts = 1 + static_cast<int>(std::ceil(process.scenario.run.heartbeat_timeout /
                                                       process.scenario.run.reply_timeout));
-  PlantRole role(process.bus, node, reply_timeout, attempts);
+  PlantRole role(process.bus, node, process.scenario.run.replyTimeout(), attempts);
 
   // The first tick waits for the run's IK and supervisor: their heartbeats (when they run on other
   // hosts), or the launcher's START, sent once every process it started is ready.
@@ -43,11 +42,7 @@ int runPlant(NodeProcess& process) {
   });
   std::cerr << "handarm-plant: " << (completed ? "completed" : "stopped at") << " tick " << node.tick() << "; commands "
             << node::describe(node.rejected()) << ", " << role.resentStates() << " states re-sent";
-  if (node.realTime()) {
-    const node::PlantNode::RealTimeCounts& counts = node.realTimeCounts();
-    std::cerr << "; real time: " << counts.on_time << " steps on time, " << counts.late << " with a late command, "
-              << counts.missing << " without a new one";
-  }
+  if (node.realTime()) std::cerr << "; real time: " << node::describe(node.realTimeCounts());
   std::cerr << '\n';
   return kExitCompleted;
 }

@@ -26,7 +26,7 @@ RunOutcome runInProcess(const RunPlan& plan, node::RunSummary& summary, Progress
   node::IkNode ik_node(plan.scenario, plan.model, plan.run_id);
   const IkRole ik(bus, ik_node);
   node::PlantNode plant_node(plan.scenario, plan.model, plan.run_id);
-  const auto reply_timeout = std::chrono::milliseconds(std::llround(plan.scenario.run.reply_timeout * 1000));
+  const std::chrono::milliseconds reply_timeout = plan.scenario.run.replyTimeout();
   PlantRole plant(bus, plant_node, reply_timeout, 1);  // nothing is lost in memory: one attempt
 
   RunOutcome outcome;
@@ -53,10 +53,8 @@ RunOutcome runInProcess(const RunPlan& plan, node::RunSummary& summary, Progress
   outcome.notes.push_back("ik inputs        " + node::describe(ik_node.rejected()));
   outcome.notes.push_back("logged tables    " + node::describe(recorder.filtered()));
   if (plant_node.realTime()) {
-    const node::PlantNode::RealTimeCounts& counts = plant_node.realTimeCounts();
-    outcome.notes.push_back("real time        " + std::to_string(counts.on_time) + " steps on time, " +
-                            std::to_string(counts.late) + " with a late command, " + std::to_string(counts.missing) +
-                            " without a new one; ik skipped " + std::to_string(ik_node.skippedTicks()) + " ticks");
+    outcome.notes.push_back("real time        " + node::describe(plant_node.realTimeCounts()) + "; ik skipped " +
+                            std::to_string(ik_node.skippedTicks()) + " ticks");
   }
   return outcome;
 }

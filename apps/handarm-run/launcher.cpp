@@ -24,17 +24,6 @@ namespace {
 namespace fs = std::filesystem;
 using std::chrono::milliseconds;
 
-// The programs are the ones installed next to handarm-run, never looked up on PATH nor named by the
-// config: a config can choose what runs only among our own four programs.
-fs::path programDirectory() {
-  char path[PATH_MAX];
-  const ssize_t length = readlink("/proc/self/exe", path, sizeof path - 1);
-  if (length <= 0) throw launch::LaunchError("cannot find handarm-run's own directory (/proc/self/exe)");
-  return fs::path(std::string(path, static_cast<size_t>(length))).parent_path();
-}
-
-milliseconds toMilliseconds(double seconds) { return milliseconds(std::llround(seconds * 1000)); }
-
 launch::ProcessSpec specFor(const RunPlan& plan, const std::string& name, const fs::path& programs) {
   launch::ProcessSpec spec;
   spec.name = name;
@@ -48,7 +37,7 @@ launch::ProcessSpec specFor(const RunPlan& plan, const std::string& name, const 
   }
   spec.environment = {{"LCM_DEFAULT_URL", plan.url}};
   spec.log_path = (fs::path(plan.output) / (name + ".log")).string();
-  spec.heartbeat_timeout = toMilliseconds(plan.scenario.run.heartbeat_timeout);
+  spec.heartbeat_timeout = plan.scenario.run.heartbeatTimeout();
   return spec;
 }
 
@@ -65,6 +54,15 @@ handarm::run_control_t startMessage(const RunPlan& plan) {
 }
 
 }  // namespace
+
+// The programs are the ones installed next to handarm-run, never looked up on PATH nor named by the
+// config: a config can choose what runs only among our own four programs.
+fs::path programDirectory() {
+  char path[PATH_MAX];
+  const ssize_t length = readlink("/proc/self/exe", path, sizeof path - 1);
+  if (length <= 0) throw launch::LaunchError("cannot find handarm-run's own directory (/proc/self/exe)");
+  return fs::path(std::string(path, static_cast<size_t>(length))).parent_path();
+}
 
 RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress& progress,
                         const std::atomic<bool>& stop) {
@@ -117,7 +115,7 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
     }
     if (finished.size() == workers && !stop_announced) {
       // The STOP may still be on its way (from the supervisor here, or on another host).
-      const auto deadline = std::chrono::steady_clock::now() + toMilliseconds(plan.scenario.run.heartbeat_timeout);
+      const auto deadline = std::chrono::steady_clock::now() + plan.scenario.run.heartbeatTimeout();
       while (!stop_announced && std::chrono::steady_clock::now() < deadline) bus.handle(milliseconds(20));
       if (!stop_announced) return fail("every process exited before the supervisor announced the end of the run");
     }

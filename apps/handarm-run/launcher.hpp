@@ -3,12 +3,16 @@
 #pragma once
 
 #include <atomic>
+#include <filesystem>
 
 #include "handarm-run/report.hpp"
 #include "handarm-run/run_plan.hpp"
 #include "handarm/node/run_summary.hpp"
 
 namespace handarm::apps {
+
+// Where handarm-run itself lies (its fellow programs, and ../share/java/ for the types jar).
+std::filesystem::path programDirectory();
 
 // The memo's processor split: each process of plan.processes as its own program (the handarm-* next
 // to this one), on plan.url, started in order behind readiness gates and stopped in reverse. A

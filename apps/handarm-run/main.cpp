@@ -98,11 +98,7 @@ int spy(const Arguments& arguments) {
   const std::string url = !arguments.options.lcm_url.empty()
                               ? arguments.options.lcm_url
                               : readRunEnv(fs::path(plan.output) / "run.env").at("LCM_DEFAULT_URL");
-  char self[4096];
-  const ssize_t length = readlink("/proc/self/exe", self, sizeof self - 1);
-  const fs::path jar = length > 0 ? fs::path(std::string(self, static_cast<size_t>(length))).parent_path().parent_path() /
-                                        "share/java/handarm_lcmtypes.jar"
-                                  : fs::path();
+  const fs::path jar = programDirectory().parent_path() / "share/java/handarm_lcmtypes.jar";
   if (!fs::exists(jar)) throw std::invalid_argument("cannot find the LCM types jar " + jar.string() + " (build with a JDK)");
   const char* classpath = std::getenv("CLASSPATH");
   const std::string full_classpath = jar.string() + (classpath && *classpath ? ":" + std::string(classpath) : "");

@@ -4,6 +4,9 @@
 // "FILE:LINE:COL: key.path: what". configs/*.yaml are the examples; README.md documents the format.
 #pragma once
 
+#include <chrono>
+#include <cmath>
+
 #include <string>
 #include <vector>
 
@@ -68,6 +71,14 @@ struct RunConfig {
   bool lcmlog = false;    // also write an .lcmlog of every message
   double reply_timeout = 0.5;      // s (wall): a lockstep reply not in by then is re-requested
   double heartbeat_timeout = 2.0;  // s (wall): a process silent that long has stalled
+
+  std::chrono::milliseconds replyTimeout() const { return wholeMilliseconds(reply_timeout); }
+  std::chrono::milliseconds heartbeatTimeout() const { return wholeMilliseconds(heartbeat_timeout); }
+
+ private:
+  static std::chrono::milliseconds wholeMilliseconds(double seconds) {
+    return std::chrono::milliseconds(std::llround(seconds * 1000));
+  }
 };
 
 struct Scenario {

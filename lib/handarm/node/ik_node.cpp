@@ -100,7 +100,7 @@ IkNode::StateResult IkNode::onState(const handarm::joint_state_t& state) {
     ++rejected_.wrong_size;
     return StateResult::kRejected;
   }
-  if (!allFinite(state.position) || !allFinite(state.velocity) || !allFinite(state.effort)) {
+  if (!allFinite(state)) {
     ++rejected_.not_finite;
     return StateResult::kRejected;
   }
@@ -118,7 +118,7 @@ void IkNode::onSetpoint(const handarm::setpoint_t& setpoint) {
     ++rejected_.wrong_size;
     return;
   }
-  if (!allFinite(setpoint.x_d) || !allFinite(setpoint.xdot_d) || !allFinite(setpoint.f_d)) {
+  if (!allFinite(setpoint)) {
     ++rejected_.not_finite;
     return;
   }

@@ -24,11 +24,11 @@ class Logger {
 
   // Appends the row of `message` to the table of `channel`. A message that does not fit the table (a
   // different type, or arrays of another size than the header's) is rejected: not written, counted,
-  // and described by lastRejection(). Sink errors (io::IoError) propagate.
+  // and described by lastRejection(). Sink errors (io::IoError) propagate. True if the row was written.
   template <class Message>
-  void record(const std::string& channel, const Message& message) {
+  bool record(const std::string& channel, const Message& message) {
     Table* table = tableFor(channel, Message::getTypeName(), message);
-    if (table == nullptr) return;
+    if (table == nullptr) return false;
     line_.clear();
     RowWriter row{line_};
     messageColumns(message, row);
@@ -36,10 +36,11 @@ class Logger {
       reject(channel + " tick " + std::to_string(message.tick) + ": " + std::to_string(line_.fieldCount()) +
              " columns where the header has " + std::to_string(table->column_count) +
              " (an array changed its size)");
-      return;
+      return false;
     }
     table->sink->writeLine(line_.finish());
     ++rows_written_;
+    return true;
   }
 
   // Rejects a message of a type the logger does not know (the app could not decode it).

@@ -69,7 +69,7 @@ bool PlantNode::accept(const handarm::joint_command_t& command) {
     ++rejected_.wrong_size;
     return false;
   }
-  if (!allFinite(command.position) || !allFinite(command.velocity)) {
+  if (!allFinite(command)) {
     ++rejected_.not_finite;
     return false;
   }
@@ -103,6 +103,11 @@ void PlantNode::advanceOnTime() {
   command_ready_ = false;
   ++state_.tick;
   publishable(state);
+}
+
+std::string describe(const PlantNode::RealTimeCounts& counts) {
+  return std::to_string(counts.on_time) + " steps on time, " + std::to_string(counts.late) + " with a late command, " +
+         std::to_string(counts.missing) + " without a new one";
 }
 
 }  // namespace handarm::node

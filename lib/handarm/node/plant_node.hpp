@@ -72,4 +72,7 @@ class PlantNode {
   RejectionCounts rejected_;
 };
 
+// "598 steps on time, 1 with a late command, 1 without a new one".
+std::string describe(const PlantNode::RealTimeCounts& counts);
+
 }  // namespace handarm::node
