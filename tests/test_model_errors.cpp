@@ -10,6 +10,8 @@
 #include "handarm/sim/plant.hpp"
 #include "test_support.hpp"
 
+#include "test_files.hpp"
+
 namespace handarm::model {
 namespace {
 
@@ -208,8 +210,15 @@ TEST(ModelGroups, ChainAndListGroupsResolveToSortedJointIndices) {
   EXPECT_EQ(model.group("list"), (std::vector<int>{0, 1}));
 }
 
+// A folder of this process's own: ctest may run this file's tests in parallel processes, which would
+// otherwise overwrite each other's two.urdf.
+const std::string& testFolder() {
+  static const std::string folder = test::temporaryDirectory("model") + "/";
+  return folder;
+}
+
 std::string writeFile(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + name;
+  const std::string path = testFolder() + name;
   std::ofstream(path) << text;
   return path;
 }
@@ -242,7 +251,7 @@ TEST(RobotDescription, ErrorsNameFileLineColumnAndKey) {
                     ":3:8: groups.arm: expected a list of joint names or {from: LINK, to: LINK}");
   expectConfigError("urdf: [two.urdf\n", ":2:1: end of sequence flow not found");
   expectConfigError("urdf: two.urdf\ngroups:\n  arm: [elbow]\n",
-                    ": " + ::testing::TempDir() + "two.urdf: unknown joint 'elbow' (moving joints: shoulder, wrist)");
+                    ": " + testFolder() + "two.urdf: unknown joint 'elbow' (moving joints: shoulder, wrist)");
 }
 
 }  // namespace

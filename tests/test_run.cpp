@@ -402,7 +402,7 @@ TEST_F(HandarmRun, LostMessagesAreAskedForAgainAndTheTablesEqualACleanRun) {
 // Garbage bytes and well-formed but wrong messages on every channel of a running run (another run id,
 // wrong sizes, NaN, ticks far ahead or already past): the run completes with a clean run's tables.
 TEST_F(HandarmRun, HostileMessagesDuringARunChangeNothing) {
-  const std::string config = configVariant("planar_line", folder_, 20.0);  // long enough for 200 rounds
+  const std::string config = configVariant("planar_line", folder_, 60.0);  // long enough for 200 rounds under load
   const Background launcher = start({kRun, config, "--run-id", "target", "--output", folder_ + "/run"}, folder_ + "/run.out");
   awaitRows(launcher, folder_ + "/run", 50);
   const std::string env = readFile(folder_ + "/run/run.env");
