@@ -43,8 +43,3 @@ target_link_libraries(handarm-run PRIVATE handarm_app_common)
 target_compile_options(handarm-run PRIVATE ${HANDARM_WARNINGS})
 # handarm-run starts the other programs from its own directory.
 add_dependencies(handarm-run handarm-logger handarm-plant handarm-ik handarm-supervisor)
-
-add_executable(handarm-whole-hand handarm-whole-hand/main.cpp)
-target_link_libraries(handarm-whole-hand PRIVATE handarm_config handarm_ik handarm_io CLI11::CLI11)
-target_compile_options(handarm-whole-hand PRIVATE ${HANDARM_WARNINGS})
-target_include_directories(handarm-whole-hand PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # common/command_line.hpp

@@ -67,6 +67,16 @@ TEST_F(FigureTableTest, HeaderNamesEveryPlottedQuantityWithItsUnit) {
             "q_joint4_rad,alpha1,alpha2,alpha3");
 }
 
+TEST(FigureTableWholeHand, HeaderHasTheObjectPoseAndTheFingertipDistances) {
+  const config::Scenario scenario = config::loadScenario(std::string(HANDARM_CONFIGS_DIR) + "/whole_hand_case1.yaml");
+  const model::Model model = config::loadRobotOrUrdf(scenario.robot);
+  std::string text;
+  const node::FigureTable table(scenario, model, "run", std::make_unique<StringSink>(text));
+  EXPECT_EQ(text.substr(0, text.find(",error_mm")),
+            "t_s,tick,xd_x_m,xd_y_m,xd_z_m,xd_rx_rad,xd_ry_rad,xd_rz_rad,xd_d12_m,xd_d23_m,xd_d31_m,"
+            "x_x_m,x_y_m,x_z_m,x_rx_rad,x_ry_rad,x_rz_rad,x_d12_m,x_d23_m,x_d31_m");
+}
+
 TEST_F(FigureTableTest, RowsComeInTickOrderWithTheTaskPointAtTheMeasuredQ) {
   table_.onSetpoint(setpoint(0));
   table_.onSetpoint(setpoint(1));

@@ -7,6 +7,7 @@
 #include "handarm/config/scenario.hpp"
 #include "handarm/node/ik_node.hpp"
 #include "handarm/node/plant_node.hpp"
+#include "handarm/node/scenario_task.hpp"
 #include "handarm/node/supervisor_node.hpp"
 
 namespace handarm::test {
@@ -119,6 +120,41 @@ TEST_F(Nodes, RealTimeIkAnswersTheNewestStateAndCountsTheTicksItSkipped) {
     EXPECT_EQ(ik.command().tick, 5);
     EXPECT_EQ(ik.skippedTicks(), 5);
   }
+}
+
+// The whole hand (memo §4.6): the supervisor starts at x(initial_q) = [object pose; d] and moves d by
+// the config's change with the object asked to stay; the IK takes the nine values and answers.
+TEST(WholeHandNodes, SupervisorMovesTheDistancesFromTheGraspAndTheIkAnswersTheNineValues) {
+  const config::Scenario scenario = config::loadScenario(std::string(HANDARM_CONFIGS_DIR) + "/whole_hand_case3_hand.yaml");
+  const model::Model model = config::loadRobotOrUrdf(scenario.robot);
+  model::Data data(model);
+  model::forwardKinematics(model, data, scenario.plant.initial_q);
+  ik::Target grasp;
+  node::makeTask(scenario, model)->valueAt(data, grasp);
+  Eigen::VectorXd x(9);
+  node::taskVector(grasp, 9, x);
+
+  node::SupervisorNode supervisor(scenario, model, "run");
+  handarm::setpoint_t start, end;
+  supervisor.setpointFor(0, start);
+  supervisor.setpointFor(supervisor.lastTick(), end);
+  ASSERT_EQ(start.task_dim, 9);
+  ASSERT_EQ(end.x_d.size(), 9u);
+  for (int i = 0; i < 9; ++i) {
+    EXPECT_NEAR(start.x_d[static_cast<size_t>(i)], x[i], 1e-12) << i;
+    const double change = i < 6 ? 0.0 : scenario.trajectory.distance_change[i - 6];
+    EXPECT_NEAR(end.x_d[static_cast<size_t>(i)], x[i] + change, 1e-12) << i;
+  }
+
+  node::PlantNode plant(scenario, model, "run");
+  node::IkNode ik(scenario, model, "run");
+  EXPECT_EQ(ik.onState(plant.state()), node::IkNode::StateResult::kNew);
+  for (const handarm::setpoint_t& setpoint : supervisor.onState(plant.state())) ik.onSetpoint(setpoint);
+  ASSERT_TRUE(ik.ready());
+  ik.answer();
+  EXPECT_EQ(ik.rejected().total(), 0);
+  EXPECT_EQ(ik.command().tick, 0);
+  EXPECT_EQ(ik.command().position.size(), 15u);
 }
 
 }  // namespace

@@ -218,15 +218,26 @@ TEST_F(HandarmRun, DefaultRunAsFourProcessesEqualsTheInProcessRunByteForByte) {
   EXPECT_EQ(readFile(folder_ + "/processes/summary.txt"), processes.out.substr(processes.out.find("run puma_finger_line")));
 }
 
-TEST_F(HandarmRun, PlanarRunAsFourProcessesEqualsTheInProcessRunByteForByte) {
+// `config` (under configs/) as four processes and in process: the same tables, `ticks` rows each.
+void expectProcessesEqualInProcess(const std::string& folder, const std::string& config, size_t ticks) {
   const CommandResult processes =
-      runCommand({kRun, kConfigs + "/planar_line.yaml", "--run-id", "e2e", "--output", folder_ + "/processes"});
+      runCommand({kRun, kConfigs + "/" + config, "--run-id", "e2e", "--output", folder + "/processes"});
   ASSERT_EQ(processes.exit_code, 0) << processes.out << processes.err;
   const CommandResult inproc =
-      runCommand({kRun, kConfigs + "/planar_line.yaml", "--inproc", "--run-id", "e2e", "--output", folder_ + "/inproc"});
+      runCommand({kRun, kConfigs + "/" + config, "--inproc", "--run-id", "e2e", "--output", folder + "/inproc"});
   ASSERT_EQ(inproc.exit_code, 0) << inproc.out << inproc.err;
-  expectSameTickTables(folder_ + "/processes", folder_ + "/inproc");
-  EXPECT_EQ(rowsIn(folder_ + "/processes/state.csv"), 1u + 1201u);
+  expectSameTickTables(folder + "/processes", folder + "/inproc");
+  EXPECT_EQ(rowsIn(folder + "/processes/state.csv"), 1u + ticks);
+}
+
+TEST_F(HandarmRun, PlanarRunAsFourProcessesEqualsTheInProcessRunByteForByte) {
+  expectProcessesEqualInProcess(folder_, "planar_line.yaml", 1201);
+}
+
+// The whole hand's nine-valued set-points (object pose, fingertip distances) across the processes.
+TEST_F(HandarmRun, WholeHandRunAsFourProcessesEqualsTheInProcessRunByteForByte) {
+  expectProcessesEqualInProcess(folder_, "whole_hand_case3_hand.yaml", 1001);
+  EXPECT_NE(readFile(folder_ + "/processes/figure.csv").find(",x_d12_m,"), std::string::npos);
 }
 
 TEST_F(HandarmRun, TwoRunsAtOnceCompleteAndNeitherHearsTheOther) {

@@ -37,6 +37,21 @@ TEST(Scenario, DefaultConfigIsThePumaFingerStraightLine) {
   EXPECT_EQ(s.run.output, "out/puma_finger_line");
 }
 
+TEST(Scenario, WholeHandConfigNamesTheHandTheThreeFingersAndTheDistanceChange) {
+  const Scenario s = loadScenario(kConfigs + "/whole_hand_case3.yaml");
+  EXPECT_EQ(s.task.kind, TaskKind::kWholeHand);
+  EXPECT_EQ(s.task.dimension(), 9);
+  EXPECT_EQ(s.task.hand_frame, "palm");
+  EXPECT_EQ(s.task.fingers[0].group, "finger1");
+  EXPECT_EQ(s.task.fingers[2].group, "thumb");
+  EXPECT_EQ(s.task.fingers[2].tip_frame, "thumb_tip");
+  EXPECT_EQ(s.task.fingers[2].point, Eigen::Vector3d::Zero());
+  EXPECT_EQ(s.trajectory.distance_change, Eigen::Vector3d(0.003, -0.002, 0.0));
+  EXPECT_EQ(s.trajectory.displacement, Eigen::Vector3d::Zero());
+  EXPECT_EQ(s.controller.hand_group, "hand");
+  EXPECT_EQ(s.controller.hand_arm.schedule.behaviour, ik::Behaviour::kArmOnly);
+}
+
 TEST(Scenario, EveryShippedConfigLoads) {
   int configs = 0;
   for (const auto& entry : std::filesystem::directory_iterator(kConfigs)) {

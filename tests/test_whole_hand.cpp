@@ -45,7 +45,8 @@ class WholeHand : public ::testing::Test {
   // The goal "where the object is now", with optional offsets.
   Target currentTarget(const Eigen::VectorXd& q) {
     Target target;
-    value(q, target.pose, target.distances);
+    model::forwardKinematics(model_, data_, q);
+    task_->valueAt(data_, target);
     return target;
   }
 
@@ -88,6 +89,35 @@ TEST_F(WholeHand, JacobianMatchesCentralDifferencesAndTheArmCannotChangeD) {
 }
 
 // G maps a rigid motion of the three fingertips, ṗ_i = v + ω × (p_i − c), to [v; ω; 0].
+// x(q) as a goal (the supervisor's start, the figure's achieved value): zero error, the object pose and
+// the distances; the quintic trajectory moves d with the same law and gives ḋ in the last three rows.
+TEST_F(WholeHand, ValueAtIsAGoalWithZeroErrorAndTheTrajectoryMovesTheDistances) {
+  const Target here = currentTarget(graspPosture());
+  Eigen::Isometry3d pose;
+  Eigen::Vector3d distances;
+  value(graspPosture(), pose, distances);
+  EXPECT_TRUE(here.pose.isApprox(pose, 1e-15));
+  EXPECT_EQ(here.distances, distances);
+  Eigen::VectorXd error(9);
+  Eigen::MatrixXd jacobian(9, model_.nq());
+  task_->evaluate(data_, here, error, jacobian);
+  EXPECT_LT(error.norm(), 1e-12);
+
+  const Eigen::Vector3d change(0.003, -0.002, 0.0);
+  const QuinticTrajectory deform(here.pose, here.pose, 1.0, 9, here.distances, here.distances + change);
+  Target before, middle, after, end;
+  deform.sample(0.5, middle);
+  EXPECT_TRUE(middle.distances.isApprox(here.distances + 0.5 * change, 1e-12));  // s(1/2) = 1/2
+  deform.sample(0.5 - 1e-6, before);
+  deform.sample(0.5 + 1e-6, after);
+  ASSERT_EQ(middle.velocity.size(), 9);
+  EXPECT_TRUE(middle.velocity.tail<3>().isApprox((after.distances - before.distances) / 2e-6, 1e-6));
+  EXPECT_LT(middle.velocity.head<6>().norm(), 1e-15);  // the object asked to stay
+  deform.sample(2.0, end);
+  EXPECT_TRUE(end.distances.isApprox(here.distances + change, 1e-15));
+  EXPECT_TRUE(end.velocity.isZero());
+}
+
 TEST_F(WholeHand, GraspMatrixRecoversARigidMotion) {
   const std::array<Eigen::Vector3d, 3> tips = {Eigen::Vector3d(0.03, 0.01, 0.1), Eigen::Vector3d(-0.02, 0.03, 0.09),
                                                Eigen::Vector3d(0.0, -0.03, 0.11)};

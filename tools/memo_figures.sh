@@ -5,16 +5,16 @@
 #   memo_fig8.csv      configs/planar_line.yaml   the same with the modified scheme (Figs. 6 and 8)
 #   memo_fig9_10.csv   configs/memo_fig9.yaml     planar force task on the wall at x = 1.05
 #   memo_fig11_13.csv  configs/default.yaml       Puma + finger straight line
-# and the whole-hand cases of §4.6 (no figure in the memo), whole_hand_case*.csv, from handarm-whole-hand
-# (the scenario format has no whole-hand task).
+#   whole_hand_case*.csv configs/whole_hand_case*.yaml  the whole-hand cases of §4.6 (no figure in the memo)
 # Usage: tools/memo_figures.sh BIN_DIR OUT_DIR
 set -euo pipefail
 bin=$1 out=$2
 configs="$(dirname "$0")/../configs"
 mkdir -p "$out/runs"
-for pair in memo_fig7:memo_fig7 planar_line:memo_fig8 memo_fig9:memo_fig9_10 default:memo_fig11_13; do
+for pair in memo_fig7:memo_fig7 planar_line:memo_fig8 memo_fig9:memo_fig9_10 default:memo_fig11_13 \
+  whole_hand_case1:whole_hand_case1 whole_hand_case2:whole_hand_case2 whole_hand_case3:whole_hand_case3 \
+  whole_hand_case3_hand:whole_hand_case3_hand; do
   config=${pair%%:*} figure=${pair#*:}
   "$bin/handarm-run" "$configs/$config.yaml" --inproc --output "$out/runs/$config" >/dev/null
   cp "$out/runs/$config/figure.csv" "$out/$figure.csv"
 done
-"$bin/handarm-whole-hand" --robot "$configs/robots/puma560_salisbury.yaml" --out "$out"

@@ -16,6 +16,7 @@ fx_n, rho_pct); every row is one sample. A spec is JSON:
        "labels": ["x"],                # optional legend entries, one per y column
        "xlabel": "Δx_max", "ylabel": "x",  # optional quantity names (the unit is appended)
        "unit": "mm",                   # optional: show y in this unit (converted from the columns' unit)
+       "relative": true,               # optional: each y column less its first value (change from the start)
        "x_unit": "mm", "xscale": "log", "yscale": "linear",
        "hlines": [{"y": 0}], "vlines": [{"x": 15, "label": "paper: crossover"}]}
     ]
@@ -53,7 +54,8 @@ UNITS = {
 }
 
 FIGURE_KEYS = {"csv", "png", "caption", "panels"}
-PANEL_KEYS = {"title", "x", "y", "labels", "xlabel", "ylabel", "unit", "x_unit", "xscale", "yscale", "hlines", "vlines"}
+PANEL_KEYS = {"title", "x", "y", "labels", "xlabel", "ylabel", "unit", "relative", "x_unit", "xscale", "yscale", "hlines",
+              "vlines"}
 SPEC_KEYS = {"figures", "layout", "panels"}
 
 
@@ -138,6 +140,8 @@ def draw_panel(ax, panel, columns, where, path):
     x = convert(column(columns, panel["x"], f"{where}.x", path), x_unit, panel.get("x_unit"), f"{where}.x_unit")
     for name, label in zip(ys, labels):
         y = convert(column(columns, name, f"{where}.y", path), split_unit(name)[1], panel.get("unit"), f"{where}.unit")
+        if panel.get("relative", False):
+            y = [value - y[0] for value in y]
         ax.plot(x, y, label=label)
     for line in panel.get("hlines", []):
         check_keys(line, {"y", "label"}, f"{where}.hlines", required=("y",))

@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out=out/figures
 mkdir -p "$out"
-cmake --build build -j1 --target handarm-kin handarm-finger-figures handarm-run handarm-whole-hand
+cmake --build build -j1 --target handarm-kin handarm-finger-figures handarm-run
 
 # The finger paper (seeds/001_...): Figs. 2-6.
 tools/finger_figures.sh build/bin "$out" "$@"

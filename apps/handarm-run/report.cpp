@@ -17,10 +17,12 @@ std::string fixed(double value, int digits) {
   return text;
 }
 
-// Position tasks in mm; a pose task's error mixes m and rad, shown as is.
+// The IK's tracking error is the task's translational size (ik::Task::positionError), in mm.
 std::string trackingError(const RunPlan& plan, double value) {
-  if (plan.scenario.task.kind == config::TaskKind::kPosition) return fixed(value * 1e3, 3) + " mm";
-  return fixed(value, 6) + " (m and rad)";
+  const std::string what = plan.scenario.task.kind == config::TaskKind::kPose        ? " (position)"
+                           : plan.scenario.task.kind == config::TaskKind::kWholeHand ? " (object position and distances)"
+                                                                                      : "";
+  return fixed(value * 1e3, 3) + " mm" + what;
 }
 
 }  // namespace

@@ -41,13 +41,13 @@ def finger_stays(rows):
 
 def finger_moves(rows):
     for row in rows[100:]:
-        row["q_f2_joint2_rad"] = str(float(row["q_f2_joint2_rad"]) + 1e-4)
+        row["q_f2_joint2_rad"] = str(float(row["q_f2_joint2_rad"]) + 2e-3)
     return rows
 
 
 def triangle_deformed(rows):
-    for axis in ("12", "23", "31"):
-        rows[-1][f"d_{axis}_m"] = rows[-1][f"dd_{axis}_m"]
+    for side in ("d12", "d23", "d31"):
+        rows[-1][f"x_{side}_m"] = rows[-1][f"xd_{side}_m"]
     return rows
 
 
@@ -57,7 +57,7 @@ def main():
              ("memo_fig7.csv", error_3mm, ["FAIL Figs. 7/8: tracking errors of the same order and < 2 mm"]),
              ("memo_fig9_10.csv", force_short, ["FAIL Fig. 10: the measured force reaches the desired"]),
              ("memo_fig11_13.csv", finger_stays, ["FAIL Fig. 13: the finger restored to its initial position"])]
-    whole_hand = [("whole_hand_case2.csv", finger_moves, ["FAIL case 2 (P_P): the fingers stand still"]),
+    whole_hand = [("whole_hand_case2.csv", finger_moves, ["FAIL case 2 (P_P): the fingers stay still"]),
                   ("whole_hand_case3.csv", triangle_deformed, ["FAIL case 3 (P_P): nothing can be done for d"])]
     memo_ok = fail_as_expected([check, configs], source, cases)
     return 0 if fail_as_expected([check_whole_hand], source, whole_hand) and memo_ok else 1

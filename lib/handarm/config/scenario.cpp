@@ -3,6 +3,7 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <stdexcept>
 
 #include "handarm/config/yaml_reader.hpp"
 
@@ -16,25 +17,47 @@ std::string resolve(const YamlNode& node, const std::string& relative) {
 }
 
 TaskConfig readTask(const YamlNode& node) {
-  node.allowOnly({"type", "frame", "point", "weights"});
   TaskConfig task;
-  task.kind = node.required("type").choice({"position", "pose"}) == "pose" ? TaskKind::kPose : TaskKind::kPosition;
-  task.frame = node.required("frame").string();
-  task.point = node.vector3("point", Eigen::Vector3d::Zero());
-  if (const auto weights = node.optional("weights")) {
-    task.weights = weights->vector(task.kind == TaskKind::kPose ? 6 : 3, 0.0, 1e12);
+  const std::string type = node.required("type").choice({"position", "pose", "whole_hand"});
+  if (type == "whole_hand") {
+    node.allowOnly({"type", "hand_frame", "fingers", "weights"});
+    task.kind = TaskKind::kWholeHand;
+    task.hand_frame = node.required("hand_frame").string();
+    const YamlNode fingers = node.required("fingers");
+    const std::vector<YamlNode> items = fingers.items();
+    if (items.size() != 3) fingers.fail("expected 3 fingers (the grasp triangle), got " + std::to_string(items.size()));
+    for (size_t i = 0; i < 3; ++i) {
+      items[i].allowOnly({"group", "frame", "point"});
+      task.fingers[i] = {items[i].required("group").string(), items[i].required("frame").string(),
+                         items[i].vector3("point", Eigen::Vector3d::Zero())};
+    }
+  } else {
+    node.allowOnly({"type", "frame", "point", "weights"});
+    task.kind = type == "pose" ? TaskKind::kPose : TaskKind::kPosition;
+    task.frame = node.required("frame").string();
+    task.point = node.vector3("point", Eigen::Vector3d::Zero());
   }
+  if (const auto weights = node.optional("weights")) task.weights = weights->vector(task.dimension(), 0.0, 1e12);
   return task;
 }
 
-TrajectoryConfig readTrajectory(const YamlNode& node) {
-  node.allowOnly({"start_time", "duration", "displacement", "rotation"});
+// What the task leaves to move: a rotation needs an orientation in the task, a change of the
+// fingertip distances the whole hand.
+TrajectoryConfig readTrajectory(const YamlNode& node, TaskKind task) {
+  node.allowOnly({"start_time", "duration", "displacement", "rotation", "distance_change"});
   TrajectoryConfig trajectory;
   trajectory.start_time = node.number("start_time", 0.0, 0.0, 1e6);
   trajectory.duration = node.number("duration", 0.0, 0.0, 1e6);
   trajectory.displacement = node.vector3("displacement", Eigen::Vector3d::Zero());
   trajectory.rotation = node.vector3("rotation", Eigen::Vector3d::Zero());
   if (trajectory.rotation.norm() >= M_PI) node.required("rotation").fail("a rotation of π or more is ambiguous");
+  if (task == TaskKind::kPosition && !trajectory.rotation.isZero()) {
+    node.required("rotation").fail("a position task has no orientation to turn (task.type pose or whole_hand has)");
+  }
+  trajectory.distance_change = node.vector3("distance_change", Eigen::Vector3d::Zero());
+  if (task != TaskKind::kWholeHand && !trajectory.distance_change.isZero()) {
+    node.required("distance_change").fail("only a whole_hand task has fingertip distances to change");
+  }
   return trajectory;
 }
 
@@ -205,12 +228,55 @@ RunConfig readRun(const YamlNode& node, const std::string& name) {
   return run;
 }
 
+// The whole-hand task on the model: the arm moves the hand frame, each finger its tip and not the hand
+// frame, and at initial_q the fingertips span a triangle (its frame is the object's).
+void checkWholeHand(const YamlNode& root, const model::Model& model, const Scenario& scenario) {
+  const std::string& arm = scenario.controller.arm_group;
+  if (!model.hasGroup(arm)) {
+    const auto controller = root.optional("controller");
+    (controller && controller->has("arm_group") ? controller->required("arm_group") : root.required("task"))
+        .fail("the whole-hand task needs the arm's joint group '" + arm + "' (controller.arm_group), not in " +
+              scenario.robot);
+  }
+  const ik::WholeHandTask task = [&] {
+    try {
+      return ik::WholeHandTask(model, arm, scenario.task.hand_frame, scenario.task.fingers);
+    } catch (const std::invalid_argument& e) {
+      root.required("task").fail(e.what());
+    }
+  }();
+  model::Data data(model);
+  model::forwardKinematics(model, data, scenario.plant.initial_q);
+  ik::Target start;
+  task.valueAt(data, start);
+  Eigen::VectorXd error(task.dimension());
+  Eigen::MatrixXd jacobian(task.dimension(), model.nq());
+  try {
+    task.evaluate(data, start, error, jacobian);  // throws on a degenerate grasp triangle
+  } catch (const std::invalid_argument& e) {
+    root.required("initial_q").fail(e.what());
+  }
+}
+
 // What only the robot model can check: frames, groups, sizes, limits. A single restoring gain is
 // every hand joint's.
 void checkAgainstModel(const YamlNode& root, const model::Model& model, Scenario& scenario) {
   const YamlNode task = root.required("task");
-  if (!model.hasFrame(scenario.task.frame)) {
-    task.required("frame").fail("unknown frame '" + scenario.task.frame + "' in " + scenario.robot);
+  const auto require_frame = [&](const YamlNode& key, const std::string& frame) {
+    if (!model.hasFrame(frame)) key.fail("unknown frame '" + frame + "' in " + scenario.robot);
+  };
+  if (scenario.task.kind == TaskKind::kWholeHand) {
+    require_frame(task.required("hand_frame"), scenario.task.hand_frame);
+    const std::vector<YamlNode> fingers = task.required("fingers").items();
+    for (size_t i = 0; i < 3; ++i) {
+      require_frame(fingers[i].required("frame"), scenario.task.fingers[i].tip_frame);
+      if (!model.hasGroup(scenario.task.fingers[i].group)) {
+        fingers[i].required("group").fail("unknown joint group '" + scenario.task.fingers[i].group + "' in " +
+                                          scenario.robot + " (a robot description .yaml defines groups)");
+      }
+    }
+  } else {
+    require_frame(task.required("frame"), scenario.task.frame);
   }
   const YamlNode initial = root.required("initial_q");
   if (scenario.plant.initial_q.size() != model.nq()) {
@@ -254,6 +320,9 @@ void checkAgainstModel(const YamlNode& root, const model::Model& model, Scenario
     }
   }
   if (scenario.force.enabled) {
+    if (scenario.task.kind == TaskKind::kWholeHand) {
+      root.required("force").fail("the force loop pushes a point: it needs a position or pose task, not whole_hand");
+    }
     bool sensed = false;
     for (const sim::SensorConfig& sensor : scenario.plant.sensors) sensed = sensed || sensor.link == scenario.force.sensor;
     if (!sensed) {
@@ -261,6 +330,7 @@ void checkAgainstModel(const YamlNode& root, const model::Model& model, Scenario
                                                      "' carries no sensor (list it under plant.sensors)");
     }
   }
+  if (scenario.task.kind == TaskKind::kWholeHand) checkWholeHand(root, model, scenario);
 }
 
 }  // namespace
@@ -282,7 +352,7 @@ Scenario loadScenario(const std::string& path) {
   scenario.robot = resolve(robot, robot.string());
   scenario.plant.initial_q = root.required("initial_q").vector();
   scenario.task = readTask(root.required("task"));
-  if (const auto trajectory = root.optional("trajectory")) scenario.trajectory = readTrajectory(*trajectory);
+  if (const auto trajectory = root.optional("trajectory")) scenario.trajectory = readTrajectory(*trajectory, scenario.task.kind);
   if (const auto force = root.optional("force")) scenario.force = readForce(*force);
   if (const auto controller = root.optional("controller")) scenario.controller = readController(*controller);
   double physics_dt = 1e-3;

@@ -4,6 +4,7 @@
 // "FILE:LINE:COL: key.path: what". configs/*.yaml are the examples; README.md documents the format.
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <cmath>
 
@@ -16,31 +17,42 @@
 #include "handarm/ik/hand_arm_controller.hpp"
 #include "handarm/ik/force_loop.hpp"
 #include "handarm/ik/solver_factory.hpp"
+#include "handarm/ik/whole_hand_task.hpp"
 #include "handarm/sim/plant.hpp"
 
 namespace handarm::config {
 
-enum class TaskKind { kPosition, kPose };
+enum class TaskKind { kPosition, kPose, kWholeHand };
 enum class ControlScheme {
   kHandArm,  // the memo's modified Jacobian transpose (Fig. 3) with the gain schedule
   kSolver,   // any solver of the library, one step per tick
 };
 enum class ClockMode { kLockstep, kRealTime };
 
+// The task: a point `point` of frame `frame` (position, pose), or the memo's whole hand (§4.6): the
+// object held by three fingertips of the hand on frame `hand_frame` (moved by controller.arm_group),
+// x = [object pose; d12, d23, d31] (eq. 23). Its object is the grasp triangle's frame
+// (ik::WholeHandTask): the memo's rigid grasp without slip, with no body of its own in the plant.
 struct TaskConfig {
   TaskKind kind = TaskKind::kPosition;
   std::string frame;
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  std::string hand_frame;
+  std::array<ik::GraspFinger, 3> fingers;
   Eigen::VectorXd weights;  // K_E; empty: ones
+
+  int dimension() const { return kind == TaskKind::kWholeHand ? 9 : kind == TaskKind::kPose ? 6 : 3; }
 };
 
 // x_d(t): held at the start pose until `start_time`, then a straight line (with the quintic time law)
-// by `displacement` (and a rotation `rotation`, axis · angle, base frame) over `duration`, then held.
+// by `displacement` (and a rotation `rotation`, axis · angle, base frame; and for the whole hand the
+// fingertip distances changed by `distance_change`) over `duration`, then held.
 struct TrajectoryConfig {
   double start_time = 0.0;  // s
   double duration = 0.0;    // s; 0: hold the start pose
-  Eigen::Vector3d displacement = Eigen::Vector3d::Zero();  // m
-  Eigen::Vector3d rotation = Eigen::Vector3d::Zero();      // rad
+  Eigen::Vector3d displacement = Eigen::Vector3d::Zero();     // m
+  Eigen::Vector3d rotation = Eigen::Vector3d::Zero();         // rad
+  Eigen::Vector3d distance_change = Eigen::Vector3d::Zero();  // m, added to d12, d23, d31
 };
 
 // F_d(t) and the force loop of Fig. 4, measured by the plant's sensor on `sensor`.

@@ -8,10 +8,12 @@
 namespace handarm::ik {
 
 QuinticTrajectory::QuinticTrajectory(const Eigen::Isometry3d& start, const Eigen::Isometry3d& end, double duration,
-                                     int task_dimension, const Eigen::Vector3d& distances)
+                                     int task_dimension, const Eigen::Vector3d& start_distances,
+                                     const Eigen::Vector3d& end_distances)
     : start_position_(start.translation()),
       end_position_(end.translation()),
-      distances_(distances),
+      start_distances_(start_distances),
+      end_distances_(end_distances),
       start_rotation_(start.linear()),
       end_rotation_(end.linear()),
       angular_axis_(rotationVector(end.linear() * start.linear().transpose())),
@@ -22,7 +24,12 @@ QuinticTrajectory::QuinticTrajectory(const Eigen::Isometry3d& start, const Eigen
     message << "quintic trajectory: duration = " << duration << " must be positive";
     throw std::invalid_argument(message.str());
   }
-  if (!start.matrix().allFinite() || !end.matrix().allFinite() || !distances.allFinite()) {
+  if (task_dimension != 3 && task_dimension != 6 && task_dimension != 9) {
+    throw std::invalid_argument("quintic trajectory: task dimension " + std::to_string(task_dimension) +
+                                " is none of 3 (position), 6 (pose), 9 (whole hand)");
+  }
+  if (!start.matrix().allFinite() || !end.matrix().allFinite() || !start_distances.allFinite() ||
+      !end_distances.allFinite()) {
     throw std::invalid_argument("quintic trajectory: the start, end or distances are not finite");
   }
 }
@@ -34,14 +41,11 @@ void QuinticTrajectory::sample(double time, Target& target) const {
   target.pose = Eigen::Isometry3d::Identity();
   target.pose.linear() = start_rotation_.slerp(s, end_rotation_).toRotationMatrix();
   target.pose.translation() = start_position_ + s * (end_position_ - start_position_);
-  target.distances = distances_;
-  if (task_dimension_ == 3 || task_dimension_ == 6) {
-    target.velocity.resize(task_dimension_);
-    target.velocity.head<3>() = s_dot * (end_position_ - start_position_);
-    if (task_dimension_ == 6) target.velocity.tail<3>() = s_dot * angular_axis_;
-  } else {
-    target.velocity.resize(0);
-  }
+  target.distances = start_distances_ + s * (end_distances_ - start_distances_);
+  target.velocity.resize(task_dimension_);
+  target.velocity.head<3>() = s_dot * (end_position_ - start_position_);
+  if (task_dimension_ >= 6) target.velocity.segment<3>(3) = s_dot * angular_axis_;
+  if (task_dimension_ == 9) target.velocity.tail<3>() = s_dot * (end_distances_ - start_distances_);
 }
 
 SpringWall::SpringWall(const Eigen::Vector3d& point, const Eigen::Vector3d& normal, double stiffness)

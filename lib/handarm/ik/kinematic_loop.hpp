@@ -19,16 +19,18 @@ class TaskTrajectory {
 
 // From one pose to another in `duration` seconds with the quintic time law s(τ) = 10τ³ − 15τ⁴ + 6τ⁵
 // (zero velocity and acceleration at both ends): positions on the straight line, orientations on the
-// geodesic (slerp); fixed fingertip distances. Held at the end pose afterwards. Fills target.velocity
-// with ẋ_d for tasks of dimension 3 (linear) or 6 (linear, angular), for the feed-forward of eq. 8.
+// geodesic (slerp), the fingertip distances of the whole-hand task linearly from their start to their
+// end values. Held at the end afterwards. Fills target.velocity with ẋ_d for the feed-forward of eq. 8:
+// linear (3); linear, angular (6); linear, angular, ḋ (9).
 class QuinticTrajectory : public TaskTrajectory {
  public:
   QuinticTrajectory(const Eigen::Isometry3d& start, const Eigen::Isometry3d& end, double duration,
-                    int task_dimension, const Eigen::Vector3d& distances = Eigen::Vector3d::Zero());
+                    int task_dimension, const Eigen::Vector3d& start_distances = Eigen::Vector3d::Zero(),
+                    const Eigen::Vector3d& end_distances = Eigen::Vector3d::Zero());
   void sample(double time, Target& target) const override;
 
  private:
-  Eigen::Vector3d start_position_, end_position_, distances_;
+  Eigen::Vector3d start_position_, end_position_, start_distances_, end_distances_;
   Eigen::Quaterniond start_rotation_, end_rotation_;
   Eigen::Vector3d angular_axis_;  // unit axis · angle of the whole rotation (base frame)
   double duration_;

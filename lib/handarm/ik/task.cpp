@@ -75,6 +75,12 @@ void PositionTask::evaluate(const model::Data& data, const Target& target, Eigen
 
 double PositionTask::valueNorm(const model::Data& data) const { return (data.oMf[frame_] * point_).norm(); }
 
+void PositionTask::valueAt(const model::Data& data, Target& target) const {
+  target.pose.setIdentity();
+  target.pose.translation() = data.oMf[frame_] * point_;
+  target.distances.setZero();
+}
+
 PoseTask::PoseTask(const model::Model& model, const std::string& frame, const Eigen::Vector3d& point)
     : Task(6), model_(model), frame_(model.frameIndex(frame)), point_(point), reach_(model, frame_, point) {}
 
@@ -88,5 +94,11 @@ void PoseTask::evaluate(const model::Data& data, const Target& target, Eigen::Re
 }
 
 double PoseTask::valueNorm(const model::Data& data) const { return (data.oMf[frame_] * point_).norm(); }
+
+void PoseTask::valueAt(const model::Data& data, Target& target) const {
+  target.pose = data.oMf[frame_];
+  target.pose.translation() = data.oMf[frame_] * point_;
+  target.distances.setZero();
+}
 
 }  // namespace handarm::ik

@@ -31,6 +31,9 @@ class Task {
                         Eigen::Ref<Eigen::MatrixXd> jacobian) const = 0;
   // The task value x(q) that the error is measured from (used for ‖x_current‖, finger paper eq. 7).
   virtual double valueNorm(const model::Data& data) const = 0;
+  // x(q) as a goal: the target this configuration meets with zero error (the start of a trajectory,
+  // the achieved value a figure plots). Velocity untouched.
+  virtual void valueAt(const model::Data& data, Target& target) const = 0;
   // Split of an error into its translational (m) and rotational (rad) size, for convergence tests.
   virtual double positionError(const Eigen::Ref<const Eigen::VectorXd>& error) const = 0;
   virtual double orientationError(const Eigen::Ref<const Eigen::VectorXd>& error) const = 0;
@@ -71,6 +74,7 @@ class PositionTask : public Task {
   void evaluate(const model::Data& data, const Target& target, Eigen::Ref<Eigen::VectorXd> error,
                 Eigen::Ref<Eigen::MatrixXd> jacobian) const override;
   double valueNorm(const model::Data& data) const override;
+  void valueAt(const model::Data& data, Target& target) const override;
   double positionError(const Eigen::Ref<const Eigen::VectorXd>& error) const override { return error.norm(); }
   double orientationError(const Eigen::Ref<const Eigen::VectorXd>&) const override { return 0.0; }
   bool withinReach(const Target& target, std::string& why) const override {
@@ -95,6 +99,7 @@ class PoseTask : public Task {
   void evaluate(const model::Data& data, const Target& target, Eigen::Ref<Eigen::VectorXd> error,
                 Eigen::Ref<Eigen::MatrixXd> jacobian) const override;
   double valueNorm(const model::Data& data) const override;
+  void valueAt(const model::Data& data, Target& target) const override;
   double positionError(const Eigen::Ref<const Eigen::VectorXd>& error) const override { return error.head<3>().norm(); }
   double orientationError(const Eigen::Ref<const Eigen::VectorXd>& error) const override { return error.tail<3>().norm(); }
   bool withinReach(const Target& target, std::string& why) const override {

@@ -162,6 +162,12 @@ void WholeHandTask::evaluate(const model::Data& data, const Target& target, Eige
 
 double WholeHandTask::valueNorm(const model::Data& data) const { return objectPose(data).translation().norm(); }
 
+void WholeHandTask::valueAt(const model::Data& data, Target& target) const {
+  const std::array<Eigen::Vector3d, 3> tips = fingertips(data);
+  target.pose = triangleFrame(tips);
+  target.distances = triangleSides(tips);
+}
+
 double WholeHandTask::positionError(const Eigen::Ref<const Eigen::VectorXd>& error) const {
   return std::sqrt(error.head<3>().squaredNorm() + error.tail<3>().squaredNorm());
 }

@@ -53,6 +53,7 @@ class WholeHandTask : public Task {
   void evaluate(const model::Data& data, const Target& target, Eigen::Ref<Eigen::VectorXd> error,
                 Eigen::Ref<Eigen::MatrixXd> jacobian) const override;
   double valueNorm(const model::Data& data) const override;
+  void valueAt(const model::Data& data, Target& target) const override;  // object pose and distances
   // Translational size: the object position error and the distance errors together (all in m).
   double positionError(const Eigen::Ref<const Eigen::VectorXd>& error) const override;
   double orientationError(const Eigen::Ref<const Eigen::VectorXd>& error) const override {

@@ -1,7 +1,7 @@
 #include "handarm/node/figure_table.hpp"
 
-#include "handarm/ik/task.hpp"
 #include "handarm/node/message_checks.hpp"
+#include "handarm/node/scenario_task.hpp"
 
 namespace handarm::node {
 namespace {
@@ -16,15 +16,15 @@ FigureTable::FigureTable(const config::Scenario& scenario, const model::Model& m
       run_id_(std::move(run_id)),
       sink_(std::move(sink)),
       period_(scenario.controller.period),
-      task_dimension_(scenario.task.kind == config::TaskKind::kPose ? 6 : 3),
-      frame_(model.frameIndex(scenario.task.frame)),
-      point_(scenario.task.point),
+      task_(makeTask(scenario, model)),
+      task_dimension_(task_->dimension()),
       force_sensor_(-1),
       data_(model) {
   for (size_t s = 0; s < scenario.plant.sensors.size(); ++s) {
     if (scenario.force.enabled && scenario.plant.sensors[s].link == scenario.force.sensor) force_sensor_ = static_cast<int>(s);
   }
   force_sensor_name_ = scenario.force.sensor;
+  x_.resize(task_dimension_);
   for (Slot& slot : slots_) {
     slot.q.resize(model.nq());
     slot.x_d.resize(task_dimension_);
@@ -33,14 +33,17 @@ FigureTable::FigureTable(const config::Scenario& scenario, const model::Model& m
   }
   line_.addText("t_s");
   line_.addText("tick");
-  const auto add_pose = [this](const std::string& name) {
+  const auto add_task_vector = [this](const std::string& name) {
     for (const char* axis : kAxes) line_.addText(name + "_" + axis + "_m");
-    if (task_dimension_ == 6) {
+    if (task_dimension_ >= 6) {
       for (const char* axis : kAxes) line_.addText(name + "_r" + axis + "_rad");  // rotation vector
     }
+    if (task_dimension_ == 9) {
+      for (const char* side : {"d12", "d23", "d31"}) line_.addText(name + "_" + side + "_m");  // fingertip distances
+    }
   };
-  add_pose("xd");
-  add_pose("x");
+  add_task_vector("xd");
+  add_task_vector("x");
   line_.addText("error_mm");
   for (int j = 0; j < model.nq(); ++j) {
     line_.addText("q_" + model.jointName(j) + (model.jointType(j) == model::JointType::kPrismatic ? "_m" : "_rad"));
@@ -119,18 +122,14 @@ void FigureTable::writeReadyRows() {
 
 void FigureTable::writeRow(const Slot& slot) {
   model::forwardKinematics(model_, data_, slot.q);
-  const Eigen::Isometry3d& pose = data_.oMf[static_cast<size_t>(frame_)];
-  const Eigen::Vector3d x = pose * point_;
+  task_->valueAt(data_, value_);
+  taskVector(value_, task_dimension_, x_);
   line_.clear();
   line_.addNumber(static_cast<double>(tickUtime(slot.tick, period_)) / 1e6);
   line_.addInteger(slot.tick);
   for (int i = 0; i < task_dimension_; ++i) line_.addNumber(slot.x_d[i]);
-  for (int i = 0; i < 3; ++i) line_.addNumber(x[i]);
-  if (task_dimension_ == 6) {
-    const Eigen::Vector3d rotation = ik::rotationVector(pose.linear());
-    for (int i = 0; i < 3; ++i) line_.addNumber(rotation[i]);
-  }
-  line_.addNumber((slot.x_d.head<3>() - x).norm() * 1e3);
+  for (int i = 0; i < task_dimension_; ++i) line_.addNumber(x_[i]);
+  line_.addNumber((slot.x_d.head<3>() - x_.head<3>()).norm() * 1e3);
   for (int j = 0; j < model_.nq(); ++j) line_.addNumber(slot.q[j]);
   for (int i = 0; i < 3; ++i) line_.addNumber(slot.alpha[i]);
   if (force_sensor_ >= 0) {

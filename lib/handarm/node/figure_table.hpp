@@ -1,6 +1,6 @@
 // The figure-shaped table of a run (figure.csv): one row per tick with what the memo's figures plot,
-// units in the header - time, the goal x_d(t) and the task point x(q) at the measured q (Fig. 6), the
-// error |x_d - x|, every joint (Figs. 7, 8, 11-13), α1..α3 of the schedule and, with a force loop, the
+// units in the header - time, the goal x_d(t) and the task value x(q) at the measured q (Fig. 6; for
+// the whole hand the object pose and the fingertip distances), the position error |x_d - x|, every joint (Figs. 7, 8, 11-13), α1..α3 of the schedule and, with a force loop, the
 // desired and the measured force at the sensor (Figs. 9, 10). A row is written once its tick's state,
 // set-point and gains (and force) have all come, in tick order; a tick that can no longer complete
 // (a lost message) is skipped and counted.
@@ -16,6 +16,7 @@
 #include "handarm/config/scenario.hpp"
 #include "handarm/force_t.hpp"
 #include "handarm/gains_t.hpp"
+#include "handarm/ik/task.hpp"
 #include "handarm/io/csv.hpp"
 #include "handarm/joint_state_t.hpp"
 #include "handarm/model/kinematics.hpp"
@@ -56,15 +57,16 @@ class FigureTable {
   std::string run_id_;
   std::unique_ptr<io::LineSink> sink_;
   double period_;
+  std::unique_ptr<ik::Task> task_;
   int task_dimension_;
-  int frame_;
-  Eigen::Vector3d point_;
   int force_sensor_;  // index in force_t.sensors, -1 without a force loop
   std::string force_sensor_name_;
   std::array<Slot, kSlots> slots_;
   int64_t next_tick_ = 0;
   int64_t skipped_ = 0;
   model::Data data_;
+  ik::Target value_;
+  Eigen::VectorXd x_;  // x(q) packed as x_d
   io::CsvLine line_;
 };
 

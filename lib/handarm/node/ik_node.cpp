@@ -50,8 +50,8 @@ IkNode::IkNode(const config::Scenario& scenario, const model::Model& model, std:
   command_.position.resize(nq);
   command_.velocity.resize(nq);
   for (handarm::setpoint_t& slot : setpoints_) {  // room for every set-point, so that storing one never allocates
-    slot.x_d.reserve(6);
-    slot.xdot_d.reserve(6);
+    slot.x_d.reserve(9);
+    slot.xdot_d.reserve(9);
     slot.f_d.reserve(3);
     slot.run_id.reserve(run_id_.size());
   }

@@ -2,11 +2,16 @@
 
 #include <Eigen/Geometry>
 
+#include "handarm/ik/whole_hand_task.hpp"
+
 namespace handarm::node {
 
 std::unique_ptr<ik::Task> makeTask(const config::Scenario& scenario, const model::Model& model) {
   std::unique_ptr<ik::Task> task;
-  if (scenario.task.kind == config::TaskKind::kPose) {
+  if (scenario.task.kind == config::TaskKind::kWholeHand) {
+    task = std::make_unique<ik::WholeHandTask>(model, scenario.controller.arm_group, scenario.task.hand_frame,
+                                               scenario.task.fingers);
+  } else if (scenario.task.kind == config::TaskKind::kPose) {
     task = std::make_unique<ik::PoseTask>(model, scenario.task.frame, scenario.task.point);
   } else {
     task = std::make_unique<ik::PositionTask>(model, scenario.task.frame, scenario.task.point);
@@ -15,16 +20,17 @@ std::unique_ptr<ik::Task> makeTask(const config::Scenario& scenario, const model
   return task;
 }
 
+void taskVector(const ik::Target& target, int task_dimension, Eigen::Ref<Eigen::VectorXd> x) {
+  x.head<3>() = target.pose.translation();
+  if (task_dimension >= 6) x.segment<3>(3) = ik::rotationVector(target.pose.linear());
+  if (task_dimension == 9) x.tail<3>() = target.distances;
+}
+
 void packGoal(const ik::Target& target, int task_dimension, handarm::setpoint_t& setpoint) {
   setpoint.task_dim = task_dimension;
   setpoint.x_d.resize(static_cast<size_t>(task_dimension));
   setpoint.xdot_d.resize(static_cast<size_t>(task_dimension));
-  const Eigen::Vector3d position = target.pose.translation();
-  for (int i = 0; i < 3; ++i) setpoint.x_d[static_cast<size_t>(i)] = position[i];
-  if (task_dimension == 6) {
-    const Eigen::Vector3d rotation = ik::rotationVector(target.pose.linear());
-    for (int i = 0; i < 3; ++i) setpoint.x_d[static_cast<size_t>(3 + i)] = rotation[i];
-  }
+  taskVector(target, task_dimension, Eigen::Map<Eigen::VectorXd>(setpoint.x_d.data(), task_dimension));
   for (int i = 0; i < task_dimension; ++i) {
     setpoint.xdot_d[static_cast<size_t>(i)] = i < target.velocity.size() ? target.velocity[i] : 0.0;
   }
@@ -33,11 +39,13 @@ void packGoal(const ik::Target& target, int task_dimension, handarm::setpoint_t&
 void unpackGoal(const handarm::setpoint_t& setpoint, ik::Target& target) {
   target.pose.setIdentity();
   target.pose.translation() = Eigen::Vector3d(setpoint.x_d[0], setpoint.x_d[1], setpoint.x_d[2]);
-  if (setpoint.task_dim == 6) {
+  if (setpoint.task_dim >= 6) {
     const Eigen::Vector3d rotation(setpoint.x_d[3], setpoint.x_d[4], setpoint.x_d[5]);
     const double angle = rotation.norm();
     if (angle > 0) target.pose.linear() = Eigen::AngleAxisd(angle, rotation / angle).toRotationMatrix();
   }
+  target.distances.setZero();
+  if (setpoint.task_dim == 9) target.distances = Eigen::Vector3d(setpoint.x_d[6], setpoint.x_d[7], setpoint.x_d[8]);
   target.velocity.resize(setpoint.task_dim);
   for (int i = 0; i < setpoint.task_dim; ++i) target.velocity[i] = setpoint.xdot_d[static_cast<size_t>(i)];
 }

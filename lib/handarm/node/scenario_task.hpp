@@ -1,6 +1,7 @@
-// The task of a scenario and how its goal travels in a setpoint_t: x_d is the position (3) or the
-// position followed by the orientation as a rotation vector, axis · angle in the base frame (6); ẋ_d
-// is the linear (and angular) velocity. The supervisor packs, the IK unpacks.
+// The task of a scenario and how its goal travels in a setpoint_t: x_d is the position (3), the
+// position followed by the orientation as a rotation vector, axis · angle in the base frame (6), or for
+// the whole hand the object's pose so and the fingertip distances d12, d23, d31 (9, memo eq. 23); ẋ_d
+// is the linear (angular, distance) velocity. The supervisor packs, the IK unpacks.
 #pragma once
 
 #include <memory>
@@ -14,10 +15,14 @@ namespace handarm::node {
 // The scenario's position or pose task on `model`, with its weights K_E.
 std::unique_ptr<ik::Task> makeTask(const config::Scenario& scenario, const model::Model& model);
 
+// target -> x as packed in a set-point: position (3), rotation vector (3), distances (3), the first
+// task_dimension of them.
+void taskVector(const ik::Target& target, int task_dimension, Eigen::Ref<Eigen::VectorXd> x);
+
 // target -> setpoint.x_d, xdot_d (sized to the task's dimension); force fields untouched.
 void packGoal(const ik::Target& target, int task_dimension, handarm::setpoint_t& setpoint);
 
-// setpoint.x_d, xdot_d -> target (pose and velocity); sizes as packGoal wrote them.
+// setpoint.x_d, xdot_d -> target (pose, distances and velocity); sizes as packGoal wrote them.
 void unpackGoal(const handarm::setpoint_t& setpoint, ik::Target& target);
 
 }  // namespace handarm::node

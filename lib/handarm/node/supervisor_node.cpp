@@ -9,13 +9,13 @@
 namespace handarm::node {
 namespace {
 
-// The pose of the task's point at q.
-Eigen::Isometry3d taskPose(const config::Scenario& scenario, const model::Model& model, const Eigen::VectorXd& q) {
+// The task's value x(q) at q (a pose; and distances for the whole hand).
+ik::Target taskValue(const config::Scenario& scenario, const model::Model& model, const Eigen::VectorXd& q) {
   model::Data data(model);
   model::forwardKinematics(model, data, q);
-  Eigen::Isometry3d pose = data.oMf[static_cast<size_t>(model.frameIndex(scenario.task.frame))];
-  pose.translation() = pose * scenario.task.point;
-  return pose;
+  ik::Target value;
+  makeTask(scenario, model)->valueAt(data, value);
+  return value;
 }
 
 }  // namespace
@@ -26,18 +26,19 @@ SupervisorNode::SupervisorNode(const config::Scenario& scenario, const model::Mo
       last_tick_(scenario.ticks()),
       real_time_(scenario.run.clock == config::ClockMode::kRealTime),
       trajectory_start_(scenario.trajectory.start_time),
-      task_dimension_(makeTask(scenario, model)->dimension()),
-      start_pose_(taskPose(scenario, model, scenario.plant.initial_q)),
+      task_dimension_(scenario.task.dimension()),
+      start_(taskValue(scenario, model, scenario.plant.initial_q)),
       force_(scenario.force) {
-  if (scenario.trajectory.duration > 0) {
-    Eigen::Isometry3d end = start_pose_;
-    end.translation() += scenario.trajectory.displacement;
-    const double angle = scenario.trajectory.rotation.norm();
-    if (angle > 0) {
-      end.linear() = Eigen::AngleAxisd(angle, scenario.trajectory.rotation / angle).toRotationMatrix() * start_pose_.linear();
-    }
-    trajectory_ = std::make_unique<ik::QuinticTrajectory>(start_pose_, end, scenario.trajectory.duration, task_dimension_);
+  const config::TrajectoryConfig& move = scenario.trajectory;
+  if (move.duration > 0) {
+    Eigen::Isometry3d end = start_.pose;
+    end.translation() += move.displacement;
+    const double angle = move.rotation.norm();
+    if (angle > 0) end.linear() = Eigen::AngleAxisd(angle, move.rotation / angle).toRotationMatrix() * start_.pose.linear();
+    trajectory_ = std::make_unique<ik::QuinticTrajectory>(start_.pose, end, move.duration, task_dimension_,
+                                                          start_.distances, start_.distances + move.distance_change);
   }
+  start_.velocity.setZero(task_dimension_);
   outbox_.reserve(kCatchUpTicks + 3);
 }
 
@@ -46,8 +47,7 @@ void SupervisorNode::setpointFor(int64_t tick, handarm::setpoint_t& setpoint) co
   if (trajectory_) {
     trajectory_->sample(time - trajectory_start_, target_);
   } else {
-    target_.pose = start_pose_;
-    target_.velocity.setZero(task_dimension_);
+    target_ = start_;
   }
   setpoint.utime = tickUtime(tick, period_);
   setpoint.run_id = run_id_;

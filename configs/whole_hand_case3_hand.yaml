@@ -1,0 +1,34 @@
+# The memo's whole hand (section 4.6; no figure in the memo), case 3 with the hand-only projector P_H:
+# the Puma 560 with the Salisbury hand (15 joints) holds an object with three fingertips, x = [object
+# pose; d12, d23, d31] (eq. 23), and deforms the grasp triangle (d12 + 3 mm, d23 - 2 mm) with the
+# fingers, as the memo says P_H can. whole_hand_case3.yaml: the same with P_P.
+# The object is the grasp triangle's frame (centroid of the fingertips, e1 along p2 - p1, e3 normal to
+# the triangle): the memo's rigid grasp without slip; the plant simulates the robot, not the object.
+name: whole_hand_case3_hand
+robot: robots/puma560_salisbury.yaml
+# A grasp posture: the wrist in front of the Puma, the three fingers curled towards each other.
+initial_q: [0.1, 0.6, -2.4, 0.1, 0.6, 0.2, 0.2, 0.4, 0.8, -0.2, 0.4, 0.8, 0.0, 0.5, 0.9]
+task:
+  type: whole_hand
+  hand_frame: palm
+  fingers:
+    - {group: finger1, frame: f1_tip}
+    - {group: finger2, frame: f2_tip}
+    - {group: thumb, frame: thumb_tip}
+trajectory:
+  start_time: 0.2
+  duration: 1.0
+  distance_change: [0.003, -0.002, 0.0]  # m, to d12, d23, d31; the object asked to stay
+controller:
+  scheme: hand_arm
+  period: 0.005
+  arm_group: arm
+  hand_group: hand
+  gain: adaptive
+  feed_forward: true
+  schedule:
+    behaviour: hand_only
+plant:
+  dt: 0.001
+run:
+  duration: 5.0
