@@ -157,5 +157,24 @@ TEST(WholeHandNodes, SupervisorMovesTheDistancesFromTheGraspAndTheIkAnswersTheNi
   EXPECT_EQ(ik.command().position.size(), 15u);
 }
 
+// A trajectory of duration 0 is a step: the finger paper's goal (the tip at q = (-0.38467, 0, 0, 0))
+// from the first tick on, at rest.
+TEST(StepGoal, SupervisorSendsTheFingerPapersGoalFromTheFirstTick) {
+  const config::Scenario scenario = config::loadScenario(std::string(HANDARM_CONFIGS_DIR) + "/finger_fig3.yaml");
+  const model::Model model = config::loadRobotOrUrdf(scenario.robot);
+  model::Data data(model);
+  model::forwardKinematics(model, data, Eigen::Vector4d(-0.38467, 0, 0, 0));
+  const Eigen::Vector3d goal = data.oMf[static_cast<size_t>(model.frameIndex("fftip"))].translation();
+  const node::SupervisorNode supervisor(scenario, model, "run");
+  for (const int64_t tick : {int64_t{0}, supervisor.lastTick()}) {
+    handarm::setpoint_t setpoint;
+    supervisor.setpointFor(tick, setpoint);
+    for (size_t i = 0; i < 3; ++i) {
+      EXPECT_NEAR(setpoint.x_d[i], goal[static_cast<Eigen::Index>(i)], 1e-12) << tick;
+      EXPECT_EQ(setpoint.xdot_d[i], 0.0) << tick;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace handarm::test

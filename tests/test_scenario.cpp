@@ -52,6 +52,19 @@ TEST(Scenario, WholeHandConfigNamesTheHandTheThreeFingersAndTheDistanceChange) {
   EXPECT_EQ(s.controller.hand_arm.schedule.behaviour, ik::Behaviour::kArmOnly);
 }
 
+TEST(Scenario, FingerFigureConfigStepsToTheGoalWithOneSolverStepPerTick) {
+  const Scenario s = loadScenario(kConfigs + "/finger_fig2.yaml");
+  EXPECT_EQ(std::filesystem::path(s.robot).filename(), "shadow_index_unlimited.urdf");
+  EXPECT_DOUBLE_EQ(s.plant.initial_q[0], -3.0);  // outside shadow_index.urdf's knuckle range
+  EXPECT_EQ(s.controller.scheme, ControlScheme::kSolver);
+  EXPECT_EQ(s.controller.solver, "switched");
+  EXPECT_DOUBLE_EQ(s.controller.solver_settings.switched.near.dx_allowable, 0.001);  // Δx_max
+  EXPECT_DOUBLE_EQ(s.controller.solver_settings.msdls.dx_allowable, 0.001);
+  EXPECT_DOUBLE_EQ(s.controller.solver_settings.switched.switch_distance, 0.005);
+  EXPECT_EQ(s.trajectory.duration, 0.0);  // a step
+  EXPECT_EQ(s.plant.gravity, Eigen::Vector3d::Zero());
+}
+
 TEST(Scenario, EveryShippedConfigLoads) {
   int configs = 0;
   for (const auto& entry : std::filesystem::directory_iterator(kConfigs)) {

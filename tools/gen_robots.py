@@ -263,8 +263,11 @@ def joint_xml(j):
             '    <child link="%s"/>' % j["child"], "    " + origin_xml(j["T"])]
     if j["type"] != "fixed":
         lo, hi, eff, vel = j["limit"]
-        out += ['    <axis xyz="0.0 0.0 1.0"/>',
-                '    <limit lower="%s" upper="%s" effort="%s" velocity="%s"/>' % (fmt(lo), fmt(hi), fmt(eff), fmt(vel))]
+        out.append('    <axis xyz="0.0 0.0 1.0"/>')
+        if j["type"] == "continuous":  # no position limits
+            out.append('    <limit effort="%s" velocity="%s"/>' % (fmt(eff), fmt(vel)))
+        else:
+            out.append('    <limit lower="%s" upper="%s" effort="%s" velocity="%s"/>' % (fmt(lo), fmt(hi), fmt(eff), fmt(vel)))
         if j["dynamics"] is not None:
             attrs = " ".join('%s="%s"' % (k, fmt(v)) for k, v in j["dynamics"].items())
             out.append("    <dynamics %s/>" % attrs)
@@ -300,14 +303,16 @@ class DHChain:
         return frames
 
 
-def add_dh_chain(m, parent, chain, bodies, limits, dynamics=None, end_body=None, joint_comments=None):
+def add_dh_chain(m, parent, chain, bodies, limits, dynamics=None, end_body=None, joint_comments=None,
+                 joint_type="revolute"):
     """Append the chain to model m.  bodies[i] is in DH frame i+1; limits[i] = (lower, upper, effort,
-    velocity); dynamics[i] = dict or None; end_body (in the last DH frame) for the fixed end link."""
+    velocity); dynamics[i] = dict or None; end_body (in the last DH frame) for the fixed end link;
+    joint_type "continuous" drops the position limits."""
     n = len(chain.dh)
     prev = parent
     for i in range(n):
         off = chain.dh[i][3]
-        m.add_joint(chain.joint_names[i], "revolute", prev, chain.link_names[i], chain.D(i) @ rotz(off),
+        m.add_joint(chain.joint_names[i], joint_type, prev, chain.link_names[i], chain.D(i) @ rotz(off),
                     limit=limits[i], dynamics=None if dynamics is None else dynamics[i],
                     comment=None if joint_comments is None else joint_comments[i])
         m.add_link(chain.link_names[i], bodies[i], D=chain.D(i + 1),
@@ -574,8 +579,8 @@ def shadow_bodies(chain):
     return bodies
 
 
-def build_shadow():
-    m = Model("shadow_index")
+def build_shadow(joint_type="revolute"):
+    m = Model("shadow_index" if joint_type == "revolute" else "shadow_index_unlimited")
     m.add_link("knuckle_base", Body(0.001, (0, 0, 0), sphere_inertia(0.001, 0.005)),
                comment="knuckle_base = DH frame 0 (static root; token 0.001 kg inertial, C)")
     chain = shadow_chain()
@@ -587,7 +592,7 @@ def build_shadow():
                geoms_link=[geom_sphere((0, 0, 0), SHADOW_R, "red")],
                note="fftip = DH frame 4 (paper a4 = 0.024 m); mass 0.001 (S), inertia sphere r 0.007 (C)")
     add_dh_chain(m, "knuckle_base", chain, shadow_bodies(chain), limits, dynamics=dyn, end_body=tip,
-                 joint_comments=comments)
+                 joint_comments=comments, joint_type=joint_type)
     return m, chain
 
 
@@ -738,6 +743,12 @@ def generate():
         puma_header(), hand_header()))
     m, _ = build_shadow()
     files["shadow_index.urdf"] = m.to_xml(header(shadow_header()))
+    m, _ = build_shadow("continuous")
+    files["shadow_index_unlimited.urdf"] = m.to_xml(header(
+        "The Shadow index finger of shadow_index.urdf with continuous joints: no position limits, as the\n"
+        "  finger paper's simulations (Figs. 2-3 start at q1 = -3 rad, outside the knuckle's range).\n"
+        "  Effort and velocity limits, masses and geometry as in shadow_index.urdf (same generator functions).",
+        shadow_header()))
     m, _ = build_planar()
     files["planar4.urdf"] = m.to_xml(header(planar_header()))
     return files
@@ -832,12 +843,14 @@ def structural_checks(c, path, fk, expected_movable):
         if j.get("type") == "fixed":
             continue
         lim = j.find("limit")
-        ok = lim is not None and all(lim.get(k) is not None for k in ("lower", "upper", "effort", "velocity"))
-        ok = ok and float(lim.get("lower")) < float(lim.get("upper")) and float(lim.get("effort")) > 0 \
+        bounds = ("effort", "velocity") if j.get("type") == "continuous" else ("lower", "upper", "effort", "velocity")
+        ok = lim is not None and all(lim.get(k) is not None for k in bounds)
+        ok = ok and float(lim.get("lower", 0)) <= float(lim.get("upper", 0)) and float(lim.get("effort")) > 0 \
             and float(lim.get("velocity")) > 0 and j.find("axis").get("xyz") == "0.0 0.0 1.0"
+        ok = ok and (j.get("type") == "continuous" or float(lim.get("lower")) < float(lim.get("upper")))
         if not ok:
             bad.append(j.get("name"))
-    c.check(name + " every movable joint has axis z and limit lower<upper, effort>0, velocity>0", not bad,
+    c.check(name + " every movable joint has axis z and limit lower<upper (none if continuous), effort>0, velocity>0", not bad,
             " ".join(bad))
     bad, tri = [], []
     for ln, el in fk.links.items():
@@ -875,7 +888,8 @@ def random_qs(fk, n, seed):
         for j in fk.root_el.findall("joint"):
             if j.get("type") != "fixed":
                 lim = j.find("limit")
-                q[j.get("name")] = rng.uniform(float(lim.get("lower")), float(lim.get("upper")))
+                lower, upper = float(lim.get("lower", -np.pi)), float(lim.get("upper", np.pi))  # continuous: a turn
+                q[j.get("name")] = rng.uniform(lower, upper)
         out.append(q)
     return out
 
@@ -1067,8 +1081,12 @@ def check_shadow(c, path):
     c.check("shadow: DH with a4 = 0.026 == independent sr_common chain (theta1 = FFJ4, theta2..4 = -FFJ3..1)",
             ep < 1e-12 and eo < 1e-12, "max tip pos err %.2e m, frame rot err %.2e" % (ep, eo))
     c.check("shadow: URDF COMs == sr_common COMs through the sr chain", ec < 1e-12, "max err %.2e m" % ec)
-    lims = [(float(j.find("limit").get("lower")), float(j.find("limit").get("upper")))
-            for j in fk.root_el.findall("joint") if j.get("type") != "fixed"]
+    joints = [j for j in fk.root_el.findall("joint") if j.get("type") != "fixed"]
+    if all(j.get("type") == "continuous" for j in joints):
+        c.check("shadow (unlimited): every joint continuous, no position limit, start q1 = -3 rad allowed",
+                all(j.find("limit").get("lower") is None and j.find("limit").get("upper") is None for j in joints))
+        return
+    lims = [(float(j.find("limit").get("lower")), float(j.find("limit").get("upper"))) for j in joints]
     sr = [(-0.349066, 0.349066), (-0.261799, 1.570796), (0.0, 1.570796), (0.0, 1.570796)]  # FFJ4, FFJ3, FFJ2, FFJ1
     mapped = [sr[0]] + [(-hi, -lo) for lo, hi in sr[1:]]
     e = max(abs(a - b) for l, mp in zip(lims, mapped) for a, b in zip(l, mp))
@@ -1129,6 +1147,7 @@ def main():
     check_puma_hand(c, paths["puma560_salisbury.urdf"])
     check_puma_finger(c, paths["puma560_finger.urdf"])
     check_shadow(c, paths["shadow_index.urdf"])
+    check_shadow(c, paths["shadow_index_unlimited.urdf"])
     check_planar(c, paths["planar4.urdf"])
     run_check_urdf(c, list(paths.values()))
     print("%d checks, %d failed" % (len(c.results), len(c.failed)))

@@ -15,11 +15,7 @@ ik::SolverSettings solverSettings(const IkQuery& query) {
   if (query.max_step) {
     const double step = *query.max_step;
     if (!(step > 0)) throw std::invalid_argument("--max-step must be positive");
-    settings.jacobian_transpose.max_error_norm = step;
-    settings.sdls.max_error_norm = step;
-    settings.msdls.dx_allowable = step;
-    settings.jt_msdls.dx_allowable = step;
-    settings.switched.near.dx_allowable = step;
+    settings.setMaxStep(step);
   }
   if (query.switch_distance) {
     if (!(*query.switch_distance > 0)) throw std::invalid_argument("--switch-distance must be positive");

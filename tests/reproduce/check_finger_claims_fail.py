@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """check_finger_figures.py fails on CSVs that break the paper's claims: copies of the produced CSVs with
-MSDLS off the singular arc (q2 = 1e-6 rad from iteration 100 on) and with the switched solve cut short.
+MSDLS off the singular arc (q2 = 1e-6 rad from iteration 100 on), the switched solve cut short, and the
+plant's MSDLS run bending joint 3 (1e-5 rad) and stopping 10 mm short of the goal.
 
 Usage: check_finger_claims_fail.py CHECK_PY DIR
 """
@@ -32,6 +33,13 @@ def cut_short(rows):
     return rows[:-100]
 
 
+def run_bent_and_short(rows):
+    for row in rows[200:]:
+        row["q_ffj_dh3_rad"] = "1e-5"
+        row["error_mm"] = str(max(10.0, float(row["error_mm"])))
+    return rows
+
+
 def fail_as_expected(check, source, cases):
     """Runs CHECK (a list: the script and its arguments after the CSV folder) on copies of the CSVs in
     `source`, one (figure, change, expected failure lines) case at a time; True if each fails as expected."""
@@ -55,7 +63,9 @@ def main():
     check, source = sys.argv[1], sys.argv[2]
     cases = [("finger_fig3.csv", off_arc, ["FAIL MSDLS on the singular arc"]),
              ("finger_fig2.csv", cut_short,
-              ["FAIL switched: reaches the goal", "FAIL similar iteration counts"])]
+              ["FAIL switched: reaches the goal", "FAIL similar iteration counts"]),
+             ("finger_fig3_run.csv", run_bent_and_short,
+              ["FAIL MSDLS through the plant: the measured tip within ε", "FAIL MSDLS through the plant: only q1 moves"])]
     return 0 if fail_as_expected([check], source, cases) else 1
 
 

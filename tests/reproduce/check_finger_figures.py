@@ -5,6 +5,10 @@ Figs. 2-3 (switched, MSDLS; Δx_max = 1 mm): both start 181.5291 mm from the goa
 and iteration counts are similar; MSDLS stays on the singular arc (only q1 changes). The paper's "i ≃ 700"
 is compared, not asserted: on the arc a step advances the tip by the tangential part of the 1 mm step
 towards the goal, which predicts the count from the geometry, and that prediction is asserted.
+The same two solves closed through the ODE plant by handarm-run (configs/finger_fig2.yaml, _fig3.yaml;
+finger_fig2_run.csv, finger_fig3_run.csv, one solver step per tick, the measured joints): both reach the
+goal, within 5 % of the trace's iterations (the servos lag a few ticks); the measured tip stays on the
+trace's path (within Δx_max) and, for both, only q1 moves.
 Figs. 4-6: every timed solve converged, for both goals (the times are measurements, not asserted).
 
 Usage: check_finger_figures.py DIR [--max-step M] [--tol E]; exit 1 with the failed claims listed.
@@ -56,6 +60,38 @@ def distance_to_path(point, path):
     return min(math.dist(point, other) for other in path)
 
 
+def distance_to_polyline(point, path):
+    """The distance from point to the segments joining the path's points."""
+    best = math.inf
+    for a, b in zip(path, path[1:]):
+        ab = [y - x for x, y in zip(a, b)]
+        length2 = sum(c * c for c in ab)
+        t = 0.0 if length2 == 0 else max(0.0, min(1.0, sum((p - x) * c for p, x, c in zip(point, a, ab)) / length2))
+        best = min(best, math.dist(point, [x + t * c for x, c in zip(a, ab)]))
+    return best
+
+
+def check_runs(directory, traces, counts, dx_max, tol):
+    """Figs. 2-3 through handarm-run: the plant's measured tip and joints, one solver step per tick."""
+    columns = ["tick", "x_x_m", "x_y_m", "x_z_m", "error_mm"] + ["q_" + j for j in JOINTS]
+    for (n, name), trace in zip(((2, "switched"), (3, "MSDLS")), traces.values()):
+        run = read(f"{directory}/finger_fig{n}_run.csv", columns)
+        reached = next((int(r["tick"]) for r in run if r["error_mm"] * 1e-3 <= tol), None)
+        claim(reached is not None and abs(reached - counts[name]) <= 0.05 * counts[name],
+              f"{name} through the plant: the measured tip within ε after {reached} ticks "
+              f"(the iteration trace: {counts[name]}; limit 5 %)")
+        path = [(t["x_m"], t["y_m"], t["z_m"]) for t in trace]
+        apart = max(distance_to_polyline((r["x_x_m"], r["x_y_m"], r["x_z_m"]), path) for r in run)
+        claim(apart <= dx_max, f"{name} through the plant: the measured tip stays on the trace's path "
+                               f"({apart * 1e3:.2e} mm off, limit Δx_max)")
+        last_step = next((i for i, r in enumerate(run) if r["error_mm"] < 1.0), None)  # the last 1 mm step
+        if last_step is not None:
+            print(f"info {name} through the plant: when the steps stop the servos carry the tip up to "
+                  f"{max(r['error_mm'] for r in run[last_step + 1:]):.3f} mm past the goal, then settle")
+        off_arc = max(abs(r["q_" + j]) for r in run for j in JOINTS[1:])
+        claim(off_arc <= 1e-6, f"{name} through the plant: only q1 moves (max |q2|, |q3|, |q4| = {off_arc:.1e} rad)")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("dir")
@@ -96,6 +132,7 @@ def main():
               f"{name}: {counts[name]} iterations, the arc-following prediction is {predicted:.1f}")
     print(f"note: the paper reports i ≃ {PAPER_ITERATIONS}; ours is {counts['MSDLS']} "
           f"({counts['MSDLS'] / PAPER_ITERATIONS:.2f} of it)")
+    check_runs(args.dir, traces, counts, args.max_step, args.tol)
 
     for figure, sweep in (("finger_fig4_5", "dx_max_mm"), ("finger_fig6", "epsilon_mm")):
         for goal in ("", "_inside"):

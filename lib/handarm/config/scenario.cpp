@@ -103,7 +103,7 @@ void readSchedule(const YamlNode& node, ik::GainScheduleOptions& schedule) {
 
 ControllerConfig readController(const YamlNode& node) {
   node.allowOnly({"scheme", "period", "arm_group", "hand_group", "gain", "lambda", "feed_forward", "restoring_gain",
-                  "hand_reference", "limit_velocity", "schedule", "solver"});
+                  "hand_reference", "limit_velocity", "schedule", "solver", "max_step", "switch_distance"});
   ControllerConfig controller;
   controller.scheme =
       node.string("scheme", "hand_arm") == "solver" ? ControlScheme::kSolver : ControlScheme::kHandArm;
@@ -137,6 +137,9 @@ ControllerConfig readController(const YamlNode& node) {
       solver->fail("unknown solver '" + controller.solver + "' (solvers: " + list + ")");
     }
   }
+  if (const auto step = node.optional("max_step")) controller.solver_settings.setMaxStep(step->positive());
+  ik::SwitchedOptions& switched = controller.solver_settings.switched;
+  switched.switch_distance = node.positive("switch_distance", switched.switch_distance);
   controller.hand_arm.period = controller.period;
   return controller;
 }

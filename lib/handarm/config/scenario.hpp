@@ -46,10 +46,11 @@ struct TaskConfig {
 
 // x_d(t): held at the start pose until `start_time`, then a straight line (with the quintic time law)
 // by `displacement` (and a rotation `rotation`, axis · angle, base frame; and for the whole hand the
-// fingertip distances changed by `distance_change`) over `duration`, then held.
+// fingertip distances changed by `distance_change`) over `duration`, then held. A duration of 0 is a
+// step to the moved goal at `start_time` (the finger paper's goals).
 struct TrajectoryConfig {
   double start_time = 0.0;  // s
-  double duration = 0.0;    // s; 0: hold the start pose
+  double duration = 0.0;    // s; 0: a step (no move given: hold the start)
   Eigen::Vector3d displacement = Eigen::Vector3d::Zero();     // m
   Eigen::Vector3d rotation = Eigen::Vector3d::Zero();         // rad
   Eigen::Vector3d distance_change = Eigen::Vector3d::Zero();  // m, added to d12, d23, d31

@@ -19,9 +19,9 @@ QuinticTrajectory::QuinticTrajectory(const Eigen::Isometry3d& start, const Eigen
       angular_axis_(rotationVector(end.linear() * start.linear().transpose())),
       duration_(duration),
       task_dimension_(task_dimension) {
-  if (!(duration > 0) || !std::isfinite(duration)) {
+  if (!(duration >= 0) || !std::isfinite(duration)) {
     std::ostringstream message;
-    message << "quintic trajectory: duration = " << duration << " must be positive";
+    message << "quintic trajectory: duration = " << duration << " must be finite and not negative";
     throw std::invalid_argument(message.str());
   }
   if (task_dimension != 3 && task_dimension != 6 && task_dimension != 9) {
@@ -35,9 +35,10 @@ QuinticTrajectory::QuinticTrajectory(const Eigen::Isometry3d& start, const Eigen
 }
 
 void QuinticTrajectory::sample(double time, Target& target) const {
-  const double tau = std::clamp(time / duration_, 0.0, 1.0);
+  const double tau = duration_ > 0 ? std::clamp(time / duration_, 0.0, 1.0) : time >= 0 ? 1.0 : 0.0;
   const double s = tau * tau * tau * (10 - 15 * tau + 6 * tau * tau);
-  const double s_dot = (time >= 0 && time <= duration_) ? 30 * tau * tau * (1 - tau) * (1 - tau) / duration_ : 0.0;
+  const double s_dot =
+      (duration_ > 0 && time >= 0 && time <= duration_) ? 30 * tau * tau * (1 - tau) * (1 - tau) / duration_ : 0.0;
   target.pose = Eigen::Isometry3d::Identity();
   target.pose.linear() = start_rotation_.slerp(s, end_rotation_).toRotationMatrix();
   target.pose.translation() = start_position_ + s * (end_position_ - start_position_);

@@ -21,7 +21,8 @@ class TaskTrajectory {
 // (zero velocity and acceleration at both ends): positions on the straight line, orientations on the
 // geodesic (slerp), the fingertip distances of the whole-hand task linearly from their start to their
 // end values. Held at the end afterwards. Fills target.velocity with ẋ_d for the feed-forward of eq. 8:
-// linear (3); linear, angular (6); linear, angular, ḋ (9).
+// linear (3); linear, angular (6); linear, angular, ḋ (9). A duration of 0 is a step to the end at
+// time 0 (the finger paper's goals), with ẋ_d = 0.
 class QuinticTrajectory : public TaskTrajectory {
  public:
   QuinticTrajectory(const Eigen::Isometry3d& start, const Eigen::Isometry3d& end, double duration,

@@ -4,6 +4,14 @@
 
 namespace handarm::ik {
 
+void SolverSettings::setMaxStep(double step) {
+  jacobian_transpose.max_error_norm = step;
+  sdls.max_error_norm = step;
+  msdls.dx_allowable = step;
+  jt_msdls.dx_allowable = step;
+  switched.near.dx_allowable = step;
+}
+
 const std::vector<std::string>& solverNames() {
   static const std::vector<std::string> names = {"jt",   "jt-fixed", "jt-optimal", "pinv",    "dls",
                                                  "sdls", "msdls",    "jt-msdls",   "switched"};

@@ -25,6 +25,9 @@ struct SolverSettings {
   MsdlsOptions msdls;
   JtMsdlsOptions jt_msdls;
   SwitchedOptions switched;
+
+  // Δx_max (finger paper): the task-error clamp of every solver that has one (m).
+  void setMaxStep(double step);
 };
 
 // "jt" (memo eq. 11), "jt-fixed" (eq. 9/10), "jt-optimal" (finger paper eq. 13), "pinv" (memo eq. 4),

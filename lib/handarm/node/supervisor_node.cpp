@@ -27,28 +27,21 @@ SupervisorNode::SupervisorNode(const config::Scenario& scenario, const model::Mo
       real_time_(scenario.run.clock == config::ClockMode::kRealTime),
       trajectory_start_(scenario.trajectory.start_time),
       task_dimension_(scenario.task.dimension()),
-      start_(taskValue(scenario, model, scenario.plant.initial_q)),
       force_(scenario.force) {
+  const ik::Target start = taskValue(scenario, model, scenario.plant.initial_q);
   const config::TrajectoryConfig& move = scenario.trajectory;
-  if (move.duration > 0) {
-    Eigen::Isometry3d end = start_.pose;
-    end.translation() += move.displacement;
-    const double angle = move.rotation.norm();
-    if (angle > 0) end.linear() = Eigen::AngleAxisd(angle, move.rotation / angle).toRotationMatrix() * start_.pose.linear();
-    trajectory_ = std::make_unique<ik::QuinticTrajectory>(start_.pose, end, move.duration, task_dimension_,
-                                                          start_.distances, start_.distances + move.distance_change);
-  }
-  start_.velocity.setZero(task_dimension_);
+  Eigen::Isometry3d end = start.pose;
+  end.translation() += move.displacement;
+  const double angle = move.rotation.norm();
+  if (angle > 0) end.linear() = Eigen::AngleAxisd(angle, move.rotation / angle).toRotationMatrix() * start.pose.linear();
+  trajectory_ = std::make_unique<ik::QuinticTrajectory>(start.pose, end, move.duration, task_dimension_,
+                                                        start.distances, start.distances + move.distance_change);
   outbox_.reserve(kCatchUpTicks + 3);
 }
 
 void SupervisorNode::setpointFor(int64_t tick, handarm::setpoint_t& setpoint) const {
   const double time = static_cast<double>(tick) * period_;
-  if (trajectory_) {
-    trajectory_->sample(time - trajectory_start_, target_);
-  } else {
-    target_ = start_;
-  }
+  trajectory_->sample(time - trajectory_start_, target_);
   setpoint.utime = tickUtime(tick, period_);
   setpoint.run_id = run_id_;
   setpoint.tick = tick;

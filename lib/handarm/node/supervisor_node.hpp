@@ -1,6 +1,6 @@
 // The supervisor's role: the scenario over time. x_d(t) is held at the start (the task's value at
 // initial_q) until the trajectory's start time, then follows the straight line with the quintic law
-// (ik::QuinticTrajectory; the whole hand's distances with it), then is held; F_d(t) rises linearly from 0 over the ramp time from its start time. The end of the run
+// (ik::QuinticTrajectory; the whole hand's distances with it; a duration of 0 is a step), then is held; F_d(t) rises linearly from 0 over the ramp time from its start time. The end of the run
 // is the IK's status for the last tick.
 //
 // Timing: a set-point for tick j carries x_d(t_j) and F_d(t_j); the IK answers tick k's state with
@@ -60,8 +60,7 @@ class SupervisorNode {
   bool real_time_;
   double trajectory_start_;
   int task_dimension_;
-  ik::Target start_;  // x(initial_q), at rest
-  std::unique_ptr<ik::QuinticTrajectory> trajectory_;  // null: x_d is held at the start
+  std::unique_ptr<ik::QuinticTrajectory> trajectory_;  // x_d(t) from x(initial_q)
   config::ForceConfig force_;
   int64_t next_state_tick_ = 0;
   bool complete_ = false;
