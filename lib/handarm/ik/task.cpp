@@ -64,40 +64,33 @@ bool ReachSphere::contains(const Eigen::Vector3d& position, std::string& why) co
   return false;
 }
 
-PositionTask::PositionTask(const model::Model& model, const std::string& frame, const Eigen::Vector3d& point)
-    : Task(3), model_(model), frame_(model.frameIndex(frame)), point_(point), reach_(model, frame_, point) {}
+PointTask::PointTask(int dimension, const model::Model& model, const std::string& frame, const Eigen::Vector3d& point)
+    : Task(dimension), model_(model), frame_(model.frameIndex(frame)), point_(point), reach_(model, frame_, point) {}
 
 void PositionTask::evaluate(const model::Data& data, const Target& target, Eigen::Ref<Eigen::VectorXd> error,
                             Eigen::Ref<Eigen::MatrixXd> jacobian) const {
-  error = target.pose.translation() - data.oMf[frame_] * point_;  // memo eq. 5
+  error = target.pose.translation() - position(data);  // memo eq. 5
   model::framePositionJacobian(model_, data, frame_, point_, jacobian);
 }
 
-double PositionTask::valueNorm(const model::Data& data) const { return (data.oMf[frame_] * point_).norm(); }
-
 void PositionTask::valueAt(const model::Data& data, Target& target) const {
   target.pose.setIdentity();
-  target.pose.translation() = data.oMf[frame_] * point_;
+  target.pose.translation() = position(data);
   target.distances.setZero();
 }
-
-PoseTask::PoseTask(const model::Model& model, const std::string& frame, const Eigen::Vector3d& point)
-    : Task(6), model_(model), frame_(model.frameIndex(frame)), point_(point), reach_(model, frame_, point) {}
 
 void PoseTask::evaluate(const model::Data& data, const Target& target, Eigen::Ref<Eigen::VectorXd> error,
                         Eigen::Ref<Eigen::MatrixXd> jacobian) const {
   const Eigen::Isometry3d& pose = data.oMf[frame_];
-  error.head<3>() = target.pose.translation() - pose * point_;  // memo eq. 5, linear part
+  error.head<3>() = target.pose.translation() - position(data);  // memo eq. 5, linear part
   // The rotation that takes the current orientation to the goal, as a base-frame rotation vector.
   error.tail<3>() = rotationVector(target.pose.linear() * pose.linear().transpose());
   model::frameJacobian(model_, data, frame_, point_, jacobian);
 }
 
-double PoseTask::valueNorm(const model::Data& data) const { return (data.oMf[frame_] * point_).norm(); }
-
 void PoseTask::valueAt(const model::Data& data, Target& target) const {
   target.pose = data.oMf[frame_];
-  target.pose.translation() = data.oMf[frame_] * point_;
+  target.pose.translation() = position(data);
   target.distances.setZero();
 }
 

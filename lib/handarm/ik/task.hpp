@@ -66,53 +66,54 @@ class ReachSphere {
   double radius_ = 0.0;
 };
 
-// The position of a point fixed in a frame: x ∈ R³.
-class PositionTask : public Task {
+// What the position and the pose task share: a point fixed in a frame, its reach sphere, ‖x‖.
+class PointTask : public Task {
  public:
-  PositionTask(const model::Model& model, const std::string& frame, const Eigen::Vector3d& point = Eigen::Vector3d::Zero());
-  int dimension() const override { return 3; }
-  void evaluate(const model::Data& data, const Target& target, Eigen::Ref<Eigen::VectorXd> error,
-                Eigen::Ref<Eigen::MatrixXd> jacobian) const override;
-  double valueNorm(const model::Data& data) const override;
-  void valueAt(const model::Data& data, Target& target) const override;
-  double positionError(const Eigen::Ref<const Eigen::VectorXd>& error) const override { return error.norm(); }
-  double orientationError(const Eigen::Ref<const Eigen::VectorXd>&) const override { return 0.0; }
+  double valueNorm(const model::Data& data) const override { return (data.oMf[frame_] * point_).norm(); }
   bool withinReach(const Target& target, std::string& why) const override {
     return reach_.contains(target.pose.translation(), why);
   }
   int frame() const { return frame_; }
   const Eigen::Vector3d& point() const { return point_; }
 
- private:
+ protected:
+  PointTask(int dimension, const model::Model& model, const std::string& frame, const Eigen::Vector3d& point);
+  // The point in the base frame at the data.
+  Eigen::Vector3d position(const model::Data& data) const { return data.oMf[frame_] * point_; }
+
   const model::Model& model_;
   int frame_;
   Eigen::Vector3d point_;
+
+ private:
   ReachSphere reach_;
+};
+
+// The position of a point fixed in a frame: x ∈ R³.
+class PositionTask : public PointTask {
+ public:
+  PositionTask(const model::Model& model, const std::string& frame, const Eigen::Vector3d& point = Eigen::Vector3d::Zero())
+      : PointTask(3, model, frame, point) {}
+  int dimension() const override { return 3; }
+  void evaluate(const model::Data& data, const Target& target, Eigen::Ref<Eigen::VectorXd> error,
+                Eigen::Ref<Eigen::MatrixXd> jacobian) const override;
+  void valueAt(const model::Data& data, Target& target) const override;
+  double positionError(const Eigen::Ref<const Eigen::VectorXd>& error) const override { return error.norm(); }
+  double orientationError(const Eigen::Ref<const Eigen::VectorXd>&) const override { return 0.0; }
 };
 
 // The full pose of a frame (with a point offset): e = [p_d − p; log(R_d Rᵀ)] ∈ R⁶, linear part first,
 // matching the geometric Jacobian's rows.
-class PoseTask : public Task {
+class PoseTask : public PointTask {
  public:
-  PoseTask(const model::Model& model, const std::string& frame, const Eigen::Vector3d& point = Eigen::Vector3d::Zero());
+  PoseTask(const model::Model& model, const std::string& frame, const Eigen::Vector3d& point = Eigen::Vector3d::Zero())
+      : PointTask(6, model, frame, point) {}
   int dimension() const override { return 6; }
   void evaluate(const model::Data& data, const Target& target, Eigen::Ref<Eigen::VectorXd> error,
                 Eigen::Ref<Eigen::MatrixXd> jacobian) const override;
-  double valueNorm(const model::Data& data) const override;
   void valueAt(const model::Data& data, Target& target) const override;
   double positionError(const Eigen::Ref<const Eigen::VectorXd>& error) const override { return error.head<3>().norm(); }
   double orientationError(const Eigen::Ref<const Eigen::VectorXd>& error) const override { return error.tail<3>().norm(); }
-  bool withinReach(const Target& target, std::string& why) const override {
-    return reach_.contains(target.pose.translation(), why);
-  }
-  int frame() const { return frame_; }
-  const Eigen::Vector3d& point() const { return point_; }
-
- private:
-  const model::Model& model_;
-  int frame_;
-  Eigen::Vector3d point_;
-  ReachSphere reach_;
 };
 
 // Rotation vector ω with exp([ω]×) = R, |ω| ≤ π; accurate near 0 and π.
