@@ -47,7 +47,7 @@ void ours(benchmark::State& state, const Robot& robot) {
   const auto qs = configurations(model);
   size_t i = 0;
   for (auto _ : state) {
-    model::forwardKinematics(model, data, qs[i++ % qs.size()]);
+    model::forwardKinematics(model, data, qs[i++ % qs.size()], tip);  // the chain to the tip, as KDL's solvers
     model::frameJacobian(model, data, tip, jacobian);
     benchmark::DoNotOptimize(jacobian.data());
     benchmark::DoNotOptimize(data.oMf[tip]);

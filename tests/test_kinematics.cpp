@@ -1,5 +1,6 @@
 // Forward kinematics and Jacobians of every robot in configs/robots: against finite differences,
 // against the DH tables of MODELS.md and the papers, against KDL, and without heap allocation.
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -101,8 +102,43 @@ TEST_P(EveryRobot, ForwardKinematicsAndJacobiansAllocateNothing) {
   for (int i = 0; i < 100; ++i) {
     forwardKinematics(model, data, q);
     frameJacobian(model, data, tip, Eigen::Vector3d(0.01, 0, 0), jacobian);
+    forwardKinematics(model, data, q, tip);
   }
   EXPECT_EQ(test::allocationCount() - before, 0u);
+}
+
+// The FK of one frame's chain gives every frame on it bit for bit what the full FK gives, and the
+// frame's Jacobian with it; frames off the chain are left as they were.
+TEST_P(EveryRobot, ChainForwardKinematicsEqualsTheFullOneOnThePathToTheFrame) {
+  const Model model = Model::fromUrdfFile(robotPath(GetParam()));
+  Data full(model), chain(model);
+  Matrix6Xd expected(6, model.nq()), jacobian(6, model.nq());
+  std::mt19937 rng(11);
+  const Eigen::VectorXd stale = randomConfiguration(model, rng);
+  for (int sample = 0; sample < 20; ++sample) {
+    const Eigen::VectorXd q = randomConfiguration(model, rng);
+    forwardKinematics(model, full, q);
+    for (int frame = 0; frame < model.nframes(); ++frame) {
+      forwardKinematics(model, chain, stale);
+      forwardKinematics(model, chain, q, frame);
+      const std::vector<int>& path = model.pathTo(frame);
+      ASSERT_EQ(path.front(), 0);
+      ASSERT_EQ(path.back(), frame);
+      for (const int f : path) ASSERT_TRUE(chain.oMf[f].isApprox(full.oMf[f], 0.0)) << model.frame(f).name;
+      frameJacobian(model, full, frame, expected);
+      frameJacobian(model, chain, frame, jacobian);
+      ASSERT_EQ(jacobian, expected) << model.frame(frame).name;
+    }
+  }
+  const int tip = model.nframes() - 1;
+  const std::vector<int>& path = model.pathTo(tip);
+  Data untouched(model);
+  forwardKinematics(model, untouched, stale);
+  forwardKinematics(model, chain, stale);
+  forwardKinematics(model, chain, randomConfiguration(model, rng), tip);
+  for (int f = 0; f < model.nframes(); ++f) {
+    if (std::find(path.begin(), path.end(), f) == path.end()) EXPECT_TRUE(chain.oMf[f].isApprox(untouched.oMf[f], 0.0));
+  }
 }
 
 TEST_P(EveryRobot, FramesComeAfterTheirParentsAndEveryJointIsBounded) {

@@ -37,35 +37,49 @@ void rotateAboutAxis(const Eigen::Matrix3d& r, const Eigen::Vector3d& axis, doub
 
 Data::Data(const Model& model) : oMf(model.nframes(), Eigen::Isometry3d::Identity()) {}
 
+namespace {
+
+// oMf[f] of a frame other than the root from its parent's pose, its origin and its joint value.
+inline void updateFrame(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q, int f) {
+  const Frame& frame = model.frame(f);
+  const Eigen::Isometry3d& parent = data.oMf[static_cast<size_t>(frame.parent)];
+  Eigen::Isometry3d& pose = data.oMf[static_cast<size_t>(f)];
+  Eigen::Isometry3d joint_frame;
+  joint_frame.translation().noalias() = parent.translation() + parent.linear() * frame.origin.translation();
+  if (model.originIsTranslation(f)) {
+    joint_frame.linear() = parent.linear();
+  } else {
+    joint_frame.linear().noalias() = parent.linear() * frame.origin.linear();
+  }
+  switch (frame.joint_type) {
+    case JointType::kFixed:
+      pose = joint_frame;
+      break;
+    case JointType::kRevolute:
+    case JointType::kContinuous:
+      rotateAboutAxis(joint_frame.linear(), frame.axis, q[frame.q_index], pose.linear());
+      pose.translation() = joint_frame.translation();
+      break;
+    case JointType::kPrismatic:
+      pose.linear() = joint_frame.linear();
+      pose.translation().noalias() = joint_frame.translation() + joint_frame.linear() * (frame.axis * q[frame.q_index]);
+      break;
+  }
+}
+
+}  // namespace
+
 void forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) {
   model.checkConfiguration(q);
   data.oMf[0] = model.frame(0).origin;
-  for (int f = 1; f < model.nframes(); ++f) {
-    const Frame& frame = model.frame(f);
-    const Eigen::Isometry3d& parent = data.oMf[frame.parent];
-    Eigen::Isometry3d joint_frame;
-    joint_frame.translation().noalias() = parent.translation() + parent.linear() * frame.origin.translation();
-    if (model.originIsTranslation(f)) {
-      joint_frame.linear() = parent.linear();
-    } else {
-      joint_frame.linear().noalias() = parent.linear() * frame.origin.linear();
-    }
-    switch (frame.joint_type) {
-      case JointType::kFixed:
-        data.oMf[f] = joint_frame;
-        break;
-      case JointType::kRevolute:
-      case JointType::kContinuous:
-        rotateAboutAxis(joint_frame.linear(), frame.axis, q[frame.q_index], data.oMf[f].linear());
-        data.oMf[f].translation() = joint_frame.translation();
-        break;
-      case JointType::kPrismatic:
-        data.oMf[f].linear() = joint_frame.linear();
-        data.oMf[f].translation().noalias() =
-            joint_frame.translation() + joint_frame.linear() * (frame.axis * q[frame.q_index]);
-        break;
-    }
-  }
+  for (int f = 1; f < model.nframes(); ++f) updateFrame(model, data, q, f);
+}
+
+void forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q, int frame_index) {
+  model.checkConfiguration(q);
+  data.oMf[0] = model.frame(0).origin;
+  const std::vector<int>& path = model.pathTo(frame_index);  // path[0] is the root
+  for (size_t k = 1; k < path.size(); ++k) updateFrame(model, data, q, path[k]);
 }
 
 namespace {

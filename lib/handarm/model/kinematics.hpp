@@ -19,6 +19,9 @@ struct Data {
 
 // Poses of all frames at q. Throws ModelError (kWrongSize, kNotFinite) on a bad q.
 void forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q);
+// Poses of the frames from the root to `frame_index` only (Model::pathTo), which is all that frame's
+// Jacobian needs: on a tree the other branches are not computed (and keep their last poses).
+void forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q, int frame_index);
 
 // Geometric Jacobian (6 x nq, linear rows first, base frame) of the point `point` fixed in frame
 // `frame_index` (given in that frame's coordinates), at the q of the last forwardKinematics call.

@@ -104,14 +104,19 @@ void Model::finalize(const std::vector<GroupSpec>& groups) {
     effort_[i] = limits_[i].effort;
   }
   support_.assign(frames_.size(), {});
+  path_.assign(frames_.size(), {});
   origin_is_translation_.assign(frames_.size(), 0);
   for (size_t f = 0; f < frames_.size(); ++f) {
     origin_is_translation_[f] = frames_[f].origin.linear() == Eigen::Matrix3d::Identity();
   }
   for (size_t f = 0; f < frames_.size(); ++f) {
     const int parent = frames_[f].parent;
-    if (parent >= 0) support_[f] = support_[parent];
+    if (parent >= 0) {
+      support_[f] = support_[parent];
+      path_[f] = path_[parent];
+    }
     if (isMoving(frames_[f].joint_type)) support_[f].push_back(static_cast<int>(f));
+    path_[f].push_back(static_cast<int>(f));
   }
   for (const GroupSpec& spec : groups) {
     if (spec.name.empty()) {

@@ -122,6 +122,8 @@ class Model {
   bool hasFrame(const std::string& frame_name) const { return frame_index_.count(frame_name) != 0; }
   // Frames whose joints move frame `index`, root first (moving joints only).
   const std::vector<int>& supportOf(int index) const { return support_[index]; }
+  // Every frame from the root to frame `index` (itself included), root first.
+  const std::vector<int>& pathTo(int index) const { return path_[index]; }
   // The frame whose parent joint is joint q_index.
   int jointFrame(int q_index) const { return joint_frames_[q_index]; }
   // Whether frame `index`'s origin only translates (no rotation), which FK can exploit.
@@ -152,6 +154,7 @@ class Model {
   std::vector<JointLimits> limits_;
   Eigen::VectorXd lower_, upper_, velocity_, effort_;
   std::vector<std::vector<int>> support_;
+  std::vector<std::vector<int>> path_;
   std::vector<char> origin_is_translation_;
   std::map<std::string, std::vector<int>> groups_;
 };
