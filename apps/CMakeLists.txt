@@ -16,6 +16,7 @@ add_library(handarm_app_common STATIC
   common/supervisor_role.cpp
   common/node_process.cpp
   common/run_monitor.cpp
+  common/scheduling.cpp
   common/stop_signal.cpp)
 target_include_directories(handarm_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handarm_app_common PUBLIC handarm_node handarm_transport handarm_launch handarm_config CLI11::CLI11)

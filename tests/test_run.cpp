@@ -240,6 +240,26 @@ TEST_F(HandarmRun, WholeHandRunAsFourProcessesEqualsTheInProcessRunByteForByte) 
   EXPECT_NE(readFile(folder_ + "/processes/figure.csv").find(",x_d12_m,"), std::string::npos);
 }
 
+// run.priority: the plant and the IK under SCHED_FIFO (their logs say so, the supervisor's does not);
+// without CAP_SYS_NICE the launcher refuses it before anything starts or is written.
+TEST_F(HandarmRun, RunPriorityPutsThePlantAndTheIkUnderSchedFifoOrIsRefusedFirst) {
+  const std::string config = withRunKeys(configVariant("planar_line", folder_, 0.5), "  priority: 10\n");
+  const CommandResult refused =
+      runCommand({"/usr/bin/setpriv", "--bounding-set=-sys_nice", kRun, config, "--output", folder_ + "/refused"});
+  EXPECT_EQ(refused.exit_code, 2) << refused.out << refused.err;
+  EXPECT_NE(refused.err.find(config + ": run.priority: 10: SCHED_FIFO refused (Operation not permitted)"),
+            std::string::npos)
+      << refused.err;
+  EXPECT_FALSE(fs::exists(folder_ + "/refused"));
+  if (geteuid() != 0) GTEST_SKIP() << "SCHED_FIFO needs root or CAP_SYS_NICE, which this test runs without";
+  const CommandResult run = runCommand({kRun, config, "--output", folder_ + "/run"});
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  for (const char* log : {"plant.log", "ik.log"}) {
+    EXPECT_NE(readFile(folder_ + "/run/" + log).find("scheduling: SCHED_FIFO priority 10"), std::string::npos) << log;
+  }
+  EXPECT_EQ(readFile(folder_ + "/run/supervisor.log").find("scheduling"), std::string::npos);
+}
+
 TEST_F(HandarmRun, TwoRunsAtOnceCompleteAndNeitherHearsTheOther) {
   const Background a = start({kRun, kConfigs + "/planar_line.yaml", "--run-id", "first", "--output", folder_ + "/a"},
                              folder_ + "/a.out");

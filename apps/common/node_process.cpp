@@ -10,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/scheduling.hpp"
 #include "common/stop_signal.hpp"
 #include "handarm/config/robot_config.hpp"
 #include "handarm/sim/plant.hpp"
@@ -68,11 +69,15 @@ int runNodeProcess(int argc, char** argv, const std::string& name, const std::st
   try {
     config::Scenario scenario = config::loadScenario(arguments.config);
     model::Model model = config::loadRobotOrUrdf(scenario.robot);
+    if (name == "plant" || name == "ik") {
+      const std::string scheduling = applyRunPriority(scenario);
+      if (!scheduling.empty()) std::cerr << program << ": " << scheduling << '\n';
+    }
     const std::string url = transport::resolveUrl(arguments.lcm_url);
     process.reset(new NodeProcess{name, arguments.run_id, std::move(scenario), std::move(model),
                                   transport::Bus(url, arguments.prefix), launch::Heartbeat(name, arguments.run_id), -1});
     injectTestLoss(process->bus, name);
-  } catch (const std::exception& e) {  // the config, the robot, the URL, the prefix or the test loss
+  } catch (const std::exception& e) {  // the config, the robot, the priority, the URL, the prefix or the test loss
     std::cerr << program << ": " << e.what() << '\n';
     return kExitBadInput;
   }

@@ -22,6 +22,7 @@
 
 #include "common/command_line.hpp"
 #include "common/channel_recorder.hpp"
+#include "common/scheduling.hpp"
 #include "common/stop_signal.hpp"
 #include "handarm-run/isolation.hpp"
 #include "handarm-run/launcher.hpp"
@@ -55,12 +56,17 @@ int runScenario(const Arguments& arguments) {
     throw std::invalid_argument("--isolated keeps the run on this host: no --only");
   }
   const RunPlan plan = makeRunPlan(arguments.config, arguments.options);
+  // run.priority: in process the roles run in this thread; across processes the plant and the IK set it
+  // themselves, and it is tried here first so that a refusal comes before anything starts.
+  const std::string scheduling = arguments.inproc ? applyRunPriority(plan.scenario) : "";
+  if (!arguments.inproc) checkRunPriority(plan.scenario);
   if (arguments.isolated && !arguments.inproc) enterPrivateNetwork();
   prepareOutput(plan);
   installStopHandlers();
   std::cout << "handarm-run: " << plan.scenario.name << " (" << plan.scenario.ticks() << " ticks of "
             << plan.scenario.controller.period << " s) " << (arguments.inproc ? "in process" : "on " + plan.url)
             << ", output " << plan.output << std::endl;
+  if (!scheduling.empty()) std::cout << "handarm-run: " << scheduling << std::endl;
   node::RunSummary summary(plan.run_id, plan.scenario.ticks(), plan.scenario.force.enabled ? plan.scenario.force.sensor : "");
   Progress progress(plan);
   const RunOutcome outcome = arguments.inproc ? runInProcess(plan, summary, progress, stopRequested())

@@ -84,6 +84,7 @@ struct RunConfig {
   bool lcmlog = false;    // also write an .lcmlog of every message
   double reply_timeout = 0.5;      // s (wall): a lockstep reply not in by then is re-requested
   double heartbeat_timeout = 2.0;  // s (wall): a process silent that long has stalled
+  int priority = 0;  // SCHED_FIFO priority (1-99) of the plant and the IK; 0: the normal scheduler
 
   std::chrono::milliseconds replyTimeout() const { return wholeMilliseconds(reply_timeout); }
   std::chrono::milliseconds heartbeatTimeout() const { return wholeMilliseconds(heartbeat_timeout); }

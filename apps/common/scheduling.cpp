@@ -1,0 +1,48 @@
+#include "common/scheduling.hpp"
+
+#include <sched.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+
+namespace handarm::apps {
+namespace {
+
+int setFifo(int priority) {
+  sched_param parameters{};
+  parameters.sched_priority = priority;
+  return sched_setscheduler(0, SCHED_FIFO, &parameters) == 0 ? 0 : errno;
+}
+
+[[noreturn]] void refused(const config::Scenario& scenario, int error) {
+  throw std::runtime_error(scenario.source + ": run.priority: " + std::to_string(scenario.run.priority) +
+                           ": SCHED_FIFO refused (" + std::strerror(error) +
+                           "); it needs root, CAP_SYS_NICE or an rtprio limit (ulimit -r)");
+}
+
+}  // namespace
+
+std::string applyRunPriority(const config::Scenario& scenario) {
+  if (scenario.run.priority == 0) return "";
+  if (const int error = setFifo(scenario.run.priority)) refused(scenario, error);
+  sched_param parameters{};
+  sched_getparam(0, &parameters);
+  return "scheduling: SCHED_FIFO priority " + std::to_string(parameters.sched_priority);
+}
+
+void checkRunPriority(const config::Scenario& scenario) {
+  if (scenario.run.priority == 0) return;
+  const pid_t child = fork();
+  if (child < 0) throw std::runtime_error(std::string("run.priority: fork: ") + std::strerror(errno));
+  if (child == 0) _exit(setFifo(scenario.run.priority) & 0xff);
+  int status = 0;
+  while (waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  }
+  const int error = WIFEXITED(status) ? WEXITSTATUS(status) : EINVAL;
+  if (error != 0) refused(scenario, error);
+}
+
+}  // namespace handarm::apps

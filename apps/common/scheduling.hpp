@@ -1,0 +1,21 @@
+// run.priority: the plant and the IK, the two processes on a real-time run's critical path, under
+// SCHED_FIFO so that a busy machine (the logger, the supervisor, other jobs) cannot delay them past a
+// period. Set before the bus is opened: LCM's receive thread inherits the policy.
+#pragma once
+
+#include <string>
+
+#include "handarm/config/scenario.hpp"
+
+namespace handarm::apps {
+
+// SCHED_FIFO at scenario.run.priority for the calling thread (and the threads it creates); nothing for
+// priority 0. Throws std::runtime_error naming the config, the key and the value when the system
+// refuses (root, CAP_SYS_NICE or an rtprio limit is needed). Returns a line for the log, or "".
+std::string applyRunPriority(const config::Scenario& scenario);
+
+// Whether applyRunPriority would succeed, tried in a child process so that the caller's own
+// scheduling is untouched (the launcher, before it starts anything); throws as applyRunPriority.
+void checkRunPriority(const config::Scenario& scenario);
+
+}  // namespace handarm::apps
