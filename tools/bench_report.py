@@ -143,34 +143,37 @@ def runtime_section(folder, summary):
 
 
 def realtime_section(folder, summary):
-    """The real-time run of tools/bench_runtime.sh: the launcher's state -> command latency and the plant's
-    steps without an on-time command (late: the command came after the step; missing: none came)."""
+    """The real-time runs of tools/bench_runtime.sh, one per run.priority: the launcher's state -> command
+    latency and the plant's steps without an on-time command (late: the command came after the step;
+    missing: none came)."""
     lines = ["## Runtime: the real-time 1 kHz loop (four processes, wall clock)", ""]
     path = Path(folder) / "realtime.tsv"
-    if not path.exists():
+    rows = list(csv.DictReader(path.open(), delimiter="\t")) if path.exists() else []
+    if not rows:
         summary.append(("real-time 1 kHz loop", "not measured", "-", "-", "p99 <= 500 us, 0 missed", "not measured"))
         return lines + ["not measured: no build/bench/realtime.tsv (tools/bench_runtime.sh)", ""]
-    r = next(csv.DictReader(path.open(), delimiter="\t"))
-    late, missing = int(r["late"]), int(r["missing"])
-    steps = int(r["on_time"]) + late + missing
-    p99 = float(r["p99_us"])
-    missed = late + missing
-    judged = "; ".join(v for v in (verdict(p99, 500, False),
-                                   "met" if missed == 0 else f"MISSED: {missed} ticks ({100 * missed / steps:.2f} %)")
-                       if v != "met") or "met"
-    ours = (f"latency p50 {r['p50_us']} us, p99 {r['p99_us']} us, max {r['max_us']} us; {missed} of {steps:,} steps "
-            f"without an on-time command ({late} late, {missing} missing)")
-    summary.append((f"real-time 1 kHz loop over {r['duration_s']} s (planar, four processes)", ours, "-", "-",
-                    "p99 <= 500 us, 0 missed", judged))
+    table = ["| run.priority | latency p50 (us) | p99 (us) | max (us) | steps | late | missing | load1 | target | verdict |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        late, missing = int(r["late"]), int(r["missing"])
+        steps = int(r["on_time"]) + late + missing
+        missed = late + missing
+        judged = "; ".join(v for v in (verdict(float(r["p99_us"]), 500, False),
+                                       "met" if missed == 0 else f"MISSED: {missed} ticks ({100 * missed / steps:.2f} %)")
+                           if v != "met") or "met"
+        ours = (f"latency p50 {r['p50_us']} us, p99 {r['p99_us']} us, max {r['max_us']} us; {missed} of {steps:,} steps "
+                f"without an on-time command ({late} late, {missing} missing)")
+        summary.append((f"real-time 1 kHz loop over {r['duration_s']} s (planar, four processes, run.priority "
+                        f"{r['priority']})", ours, "-", "-", "p99 <= 500 us, 0 missed", judged))
+        table.append(f"| {r['priority']} | {r['p50_us']} | {r['p99_us']} | {r['max_us']} | {steps:,} | {late} | {missing} | "
+                     f"{r['load1']} | p99 <= 500 us, 0 missed | {judged} |")
+    r = rows[0]
     return lines + [f"`{r['scenario']}` at 1 kHz with run.clock: realtime for {r['duration_s']} s, four processes "
-                    "inside `tools/in-netns.sh`. Latency: the launcher's view of state -> command over "
-                    f"{int(r['latency_ticks']):,} ticks. Missed: the plant's steps with a late command or none "
-                    f"(`plant.log`). 1-minute load average before the run: {r['load1']} (the target is for an idle "
-                    "machine).", "",
-                    "| latency p50 (us) | p99 (us) | max (us) | steps | late | missing | target | verdict |",
-                    "|---|---|---|---|---|---|---|---|",
-                    f"| {r['p50_us']} | {r['p99_us']} | {r['max_us']} | {steps:,} | {late} | {missing} | "
-                    f"p99 <= 500 us, 0 missed | {judged} |", ""]
+                    "inside `tools/in-netns.sh`, at run.priority 0 (the normal scheduler) and 50 (SCHED_FIFO for the "
+                    "plant and the IK; absent where the system refuses it). Latency: the launcher's view of "
+                    "state -> command, which under a priority is a process of normal priority's view and understates "
+                    "the loop's. Missed: the plant's steps with a late command or none (`plant.log`). load1: the "
+                    "1-minute load average before the run (the target is for an idle machine).", ""] + table + [""]
 
 
 def main():

@@ -3,7 +3,8 @@
 # that LCM's multicast never leaves this host) and --inproc, for configs/default.yaml (Puma + finger) and
 # configs/planar_line.yaml, at a 1 kHz tick (controller.period 0.001). Each case runs a short and a long
 # scenario; the wall time of the whole command includes startup, the difference of the two excludes it.
-# Then the real-time loop: configs/planar_line.yaml at 1 kHz on the wall clock for 60 s, four processes:
+# Then the real-time loop: configs/planar_line.yaml at 1 kHz on the wall clock for 60 s, four processes,
+# at run.priority 0 and 50 (SCHED_FIFO for the plant and the IK; skipped where the system refuses it):
 # its state -> command latency and the plant's steps without an on-time command.
 # Writes one line per run to build/bench/runtime.tsv and realtime.tsv (tools/bench.sh runs this;
 # bench_report.py reads them).
@@ -73,18 +74,28 @@ for _ in $(seq "$repetitions"); do
   done
 done
 
-# The plant's count of steps (on time, with a late command, without a new one) and the launcher's latency.
+# The plant's count of steps (on time, with a late command, without a new one) and the launcher's latency,
+# at each run.priority.
 variant planar_line "$realtime" realtime
-read -r load _ < /proc/loadavg
-launch processes "$work/planar_line-$realtime.yaml"
-n='\([0-9]*\)'
-steps=$(sed -n "s/.*real time: $n steps on time, $n with a late command, $n without a new one.*/\1\t\2\t\3/p" "$log")
-latency=$(sed -n "s/^  loop latency .* p50 $n us, p99 $n us, max $n us ($n ticks).*/\1\t\2\t\3\t\4/p" "$log")
-if [ -z "$steps" ] || [ -z "$latency" ]; then
-  cat "$log" >&2
-  echo "bench_runtime: no real-time counts in the summary" >&2
-  exit 1
-fi
-printf "scenario\tduration_s\ton_time\tlate\tmissing\tp50_us\tp99_us\tmax_us\tlatency_ticks\tload1\n" \
+printf "scenario\tduration_s\tpriority\ton_time\tlate\tmissing\tp50_us\tp99_us\tmax_us\tlatency_ticks\tload1\n" \
   > "$out/realtime.tsv"
-printf "planar_line\t%s\t%s\t%s\t%s\n" "$realtime" "$steps" "$latency" "$load" | tee -a "$out/realtime.tsv"
+n='\([0-9]*\)'
+for priority in 0 50; do
+  config=$work/planar_line-$realtime-priority$priority.yaml
+  sed -e "s/^run:$/run:\n  priority: $priority/" "$work/planar_line-$realtime.yaml" > "$config"
+  read -r load _ < /proc/loadavg
+  if ! tools/in-netns.sh build/bin/handarm-run "$config" --output "$work/out" --run-id bench > "$log" 2>&1 &&
+      grep -q 'SCHED_FIFO refused' "$log"; then
+    echo "bench_runtime: run.priority $priority is refused here: not measured" >&2
+    continue
+  fi
+  grep -q ': completed$' "$log" || { cat "$log" >&2; echo "bench_runtime: the run failed" >&2; exit 1; }
+  steps=$(sed -n "s/.*real time: $n steps on time, $n with a late command, $n without a new one.*/\1\t\2\t\3/p" "$log")
+  latency=$(sed -n "s/^  loop latency .* p50 $n us, p99 $n us, max $n us ($n ticks).*/\1\t\2\t\3\t\4/p" "$log")
+  if [ -z "$steps" ] || [ -z "$latency" ]; then
+    cat "$log" >&2
+    echo "bench_runtime: no real-time counts in the summary" >&2
+    exit 1
+  fi
+  printf "planar_line\t%s\t%s\t%s\t%s\t%s\n" "$realtime" "$priority" "$steps" "$latency" "$load" | tee -a "$out/realtime.tsv"
+done
