@@ -54,7 +54,7 @@ bool NodeProcess::handleAndService() {
   return service();
 }
 
-int runNodeProcess(int argc, char** argv, const std::string& name, const std::string& description,
+int runNodeProcess(int argc, char** argv, const std::string& name, const std::string& description, LoopPath loop_path,
                    const std::function<int(NodeProcess&)>& body) {
   const std::string program = "handarm-" + name;
   CLI::App app(program + ": " + description);
@@ -69,7 +69,7 @@ int runNodeProcess(int argc, char** argv, const std::string& name, const std::st
   try {
     config::Scenario scenario = config::loadScenario(arguments.config);
     model::Model model = config::loadRobotOrUrdf(scenario.robot);
-    if (name == "plant" || name == "ik") {
+    if (loop_path == LoopPath::kOn) {
       const std::string scheduling = applyRunPriority(scenario);
       if (!scheduling.empty()) std::cerr << program << ": " << scheduling << '\n';
     }

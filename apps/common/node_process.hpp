@@ -1,7 +1,7 @@
 // What handarm-plant, handarm-ik and handarm-supervisor share: the command line (the scenario file,
 // --run-id, --prefix, --lcm-url; the URL defaults to $LCM_DEFAULT_URL), the scenario and robot, the
 // bus, the 1 Hz heartbeat (the first one at once: the launcher's readiness gate), SIGTERM / SIGINT
-// as a stop request, run.priority for the plant and the IK, and the exit codes: 0 at the end of the
+// as a stop request, run.priority for the processes on the loop's path, and the exit codes: 0 at the end of the
 // run (or when stopped), 2 on bad input (the config, a refused priority, the URL, the prefix), 1 when
 // the run fails.
 #pragma once
@@ -41,7 +41,10 @@ struct NodeProcess {
 // Parses the command line, loads the scenario (exit 2 with the message on bad input), opens the bus
 // and runs `body`, whose exceptions become exit 1 with their message on stderr; the last heartbeat
 // says "exited".
-int runNodeProcess(int argc, char** argv, const std::string& name, const std::string& description,
+// Whether the process takes run.priority: the plant and the IK, on the real-time loop's critical path.
+enum class LoopPath { kOn, kOff };
+
+int runNodeProcess(int argc, char** argv, const std::string& name, const std::string& description, LoopPath loop_path,
                    const std::function<int(NodeProcess&)>& body);
 
 }  // namespace handarm::apps

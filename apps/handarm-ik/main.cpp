@@ -29,5 +29,5 @@ int runIk(NodeProcess& process) {
 
 int main(int argc, char** argv) {
   return handarm::apps::runNodeProcess(argc, argv, "ik", "the IK of a scenario, one command per state over LCM",
-                                       handarm::apps::runIk);
+                                       handarm::apps::LoopPath::kOn, handarm::apps::runIk);
 }

@@ -52,5 +52,5 @@ int runPlant(NodeProcess& process) {
 
 int main(int argc, char** argv) {
   return handarm::apps::runNodeProcess(argc, argv, "plant", "the ODE plant of a scenario, in lockstep over LCM",
-                                       handarm::apps::runPlant);
+                                       handarm::apps::LoopPath::kOn, handarm::apps::runPlant);
 }

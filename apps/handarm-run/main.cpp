@@ -58,8 +58,12 @@ int runScenario(const Arguments& arguments) {
   const RunPlan plan = makeRunPlan(arguments.config, arguments.options);
   // run.priority: in process the roles run in this thread; across processes the plant and the IK set it
   // themselves, and it is tried here first so that a refusal comes before anything starts.
-  const std::string scheduling = arguments.inproc ? applyRunPriority(plan.scenario) : "";
-  if (!arguments.inproc) checkRunPriority(plan.scenario);
+  std::string scheduling;
+  if (arguments.inproc) {
+    scheduling = applyRunPriority(plan.scenario);
+  } else {
+    checkRunPriority(plan.scenario);
+  }
   if (arguments.isolated && !arguments.inproc) enterPrivateNetwork();
   prepareOutput(plan);
   installStopHandlers();

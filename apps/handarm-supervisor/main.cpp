@@ -24,5 +24,5 @@ int runSupervisor(NodeProcess& process) {
 
 int main(int argc, char** argv) {
   return handarm::apps::runNodeProcess(argc, argv, "supervisor", "the scenario's set-points and the end of the run",
-                                       handarm::apps::runSupervisor);
+                                       handarm::apps::LoopPath::kOff, handarm::apps::runSupervisor);
 }

@@ -18,18 +18,12 @@ import csv
 import math
 import sys
 
+from claims import claim, failures  # tests/reproduce/claims.py, beside this script
+
 JOINTS = ["ffj_dh1_rad", "ffj_dh2_rad", "ffj_dh3_rad", "ffj_dh4_rad"]
 TRACE_COLUMNS = ["iteration", "x_m", "y_m", "z_m", "position_error_m"] + JOINTS
 PAPER_DISTANCE_M = 0.1815291  # §V: the initial distance to the goal
 PAPER_ITERATIONS = 700        # §V: "i ≃ 700"
-
-failures = []
-
-
-def claim(ok, text):
-    print(("ok   " if ok else "FAIL ") + text)
-    if not ok:
-        failures.append(text)
 
 
 def read(path, required):

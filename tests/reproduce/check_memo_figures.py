@@ -14,15 +14,10 @@ import xml.etree.ElementTree as ElementTree
 
 import yaml
 
+from claims import claim, failures  # tests/reproduce/claims.py, beside this script
+
 DEG = math.pi / 180
 STILL = 1e-3  # rad: a joint "blocked" by the schedule moves no more than its servo's lag
-failures = []
-
-
-def claim(ok, text):
-    print(("ok   " if ok else "FAIL ") + text)
-    if not ok:
-        failures.append(text)
 
 
 def rows_of(directory, name):
@@ -56,6 +51,16 @@ class Run:
         """Index of the first row with α1 < 1 (the hand -> arm switch of eq. 22), or None."""
         return next((i for i, row in enumerate(self.rows) if row["alpha1"] < 1), None)
 
+    def switch_during_motion(self, label, arm):
+        """Claims that the schedule hands the task to `arm` before the trajectory ends; the switch's row or None."""
+        trajectory = self.config["trajectory"]
+        motion_end = trajectory["start_time"] + trajectory["duration"]
+        s = self.switch()
+        claim(s is not None and self.rows[s]["t_s"] < motion_end,
+              f"{label}: the schedule switches to the {arm} during the motion (t = "
+              f"{self.rows[s]['t_s'] if s is not None else 'never'} s, motion ends at {motion_end:g} s)")
+        return s
+
     def travel(self, rows, joints, reference):
         return max(abs(self.q(row, j) - reference[j]) for row in rows for j in joints)
 
@@ -86,12 +91,7 @@ def planar_line(directory, configs):
     basic = Run(directory, configs, "memo_fig7.csv", "memo_fig7.yaml")
     modified = Run(directory, configs, "memo_fig8.csv", "planar_line.yaml")
     arm, finger = ["joint1", "joint2"], ["joint3", "joint4"]
-    motion_end = modified.config["trajectory"]["start_time"] + modified.config["trajectory"]["duration"]
-
-    s = modified.switch()
-    claim(s is not None and modified.rows[s]["t_s"] < motion_end,
-          f"Fig. 8: the schedule switches to the arm during the motion (t = "
-          f"{modified.rows[s]['t_s'] if s is not None else 'never'} s, motion ends at {motion_end:g} s)")
+    s = modified.switch_during_motion("Fig. 8", "arm")
     if s is None:
         return
     before = modified.rows[:s]
@@ -172,12 +172,7 @@ def puma_finger(directory, configs):
     run = Run(directory, configs, "memo_fig11_13.csv", "default.yaml")
     puma = [j for j in run.joints if not j.startswith("f1_")]
     finger = [j for j in run.joints if j.startswith("f1_")]
-    trajectory = run.config["trajectory"]
-    motion_end = trajectory["start_time"] + trajectory["duration"]
-    s = run.switch()
-    claim(s is not None and run.rows[s]["t_s"] < motion_end,
-          f"Figs. 11-13: the schedule switches to the Puma during the motion (t = "
-          f"{run.rows[s]['t_s'] if s is not None else 'never'} s, motion ends at {motion_end:g} s)")
+    s = run.switch_during_motion("Figs. 11-13", "Puma")
     if s is None:
         return
     puma_before = run.travel(run.rows[:s], puma, run.q0)

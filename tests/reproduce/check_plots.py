@@ -13,13 +13,7 @@ import sys
 import tempfile
 import zlib
 
-failures = []
-
-
-def claim(ok, text):
-    print(("ok   " if ok else "FAIL ") + text)
-    if not ok:
-        failures.append(text)
+from claims import claim, failures  # tests/reproduce/claims.py, beside this script
 
 
 def png_problem(path):

@@ -15,15 +15,10 @@ import math
 import os
 import sys
 
+from claims import claim, failures  # tests/reproduce/claims.py, beside this script
+
 kStill = 1e-3  # rad
 kMoves = 1e-2  # rad
-failures = []
-
-
-def claim(ok, text):
-    print(("ok   " if ok else "FAIL ") + text)
-    if not ok:
-        failures.append(text)
 
 
 def rotation_matrix(v):

@@ -1,6 +1,7 @@
 // The figure-shaped table of a run (figure.csv): one row per tick with what the memo's figures plot,
 // units in the header - time, the goal x_d(t) and the task value x(q) at the measured q (Fig. 6; for
-// the whole hand the object pose and the fingertip distances), the position error |x_d - x|, every joint (Figs. 7, 8, 11-13), α1..α3 of the schedule and, with a force loop, the
+// the whole hand the object pose and the fingertip distances), the position error |x_d - x|, every
+// joint (Figs. 7, 8, 11-13), α1..α3 of the schedule and, with a force loop, the
 // desired and the measured force at the sensor (Figs. 9, 10). A row is written once its tick's state,
 // set-point and gains (and force) have all come, in tick order; a tick that can no longer complete
 // (a lost message) is skipped and counted.

@@ -1,6 +1,6 @@
 // The task of a scenario and how its goal travels in a setpoint_t: x_d is the position (3), the
 // position followed by the orientation as a rotation vector, axis · angle in the base frame (6), or for
-// the whole hand the object's pose so and the fingertip distances d12, d23, d31 (9, memo eq. 23); ẋ_d
+// the whole hand the object's pose and the fingertip distances d12, d23, d31 (9, memo eq. 23); ẋ_d
 // is the linear (angular, distance) velocity. The supervisor packs, the IK unpacks.
 #pragma once
 

@@ -9,13 +9,20 @@
 namespace handarm::node {
 namespace {
 
-// The task's value x(q) at q (a pose; and distances for the whole hand).
-ik::Target taskValue(const config::Scenario& scenario, const model::Model& model, const Eigen::VectorXd& q) {
+// x_d(t): from the task's value at initial_q (a pose; and distances for the whole hand) by the
+// trajectory's displacement, rotation and distance change.
+ik::QuinticTrajectory scenarioTrajectory(const config::Scenario& scenario, const model::Model& model) {
   model::Data data(model);
-  model::forwardKinematics(model, data, q);
-  ik::Target value;
-  makeTask(scenario, model)->valueAt(data, value);
-  return value;
+  model::forwardKinematics(model, data, scenario.plant.initial_q);
+  ik::Target start;
+  makeTask(scenario, model)->valueAt(data, start);
+  const config::TrajectoryConfig& move = scenario.trajectory;
+  Eigen::Isometry3d end = start.pose;
+  end.translation() += move.displacement;
+  const double angle = move.rotation.norm();
+  if (angle > 0) end.linear() = Eigen::AngleAxisd(angle, move.rotation / angle).toRotationMatrix() * start.pose.linear();
+  return ik::QuinticTrajectory(start.pose, end, move.duration, scenario.task.dimension(), start.distances,
+                               start.distances + move.distance_change);
 }
 
 }  // namespace
@@ -27,21 +34,14 @@ SupervisorNode::SupervisorNode(const config::Scenario& scenario, const model::Mo
       real_time_(scenario.run.clock == config::ClockMode::kRealTime),
       trajectory_start_(scenario.trajectory.start_time),
       task_dimension_(scenario.task.dimension()),
+      trajectory_(scenarioTrajectory(scenario, model)),
       force_(scenario.force) {
-  const ik::Target start = taskValue(scenario, model, scenario.plant.initial_q);
-  const config::TrajectoryConfig& move = scenario.trajectory;
-  Eigen::Isometry3d end = start.pose;
-  end.translation() += move.displacement;
-  const double angle = move.rotation.norm();
-  if (angle > 0) end.linear() = Eigen::AngleAxisd(angle, move.rotation / angle).toRotationMatrix() * start.pose.linear();
-  trajectory_ = std::make_unique<ik::QuinticTrajectory>(start.pose, end, move.duration, task_dimension_,
-                                                        start.distances, start.distances + move.distance_change);
   outbox_.reserve(kCatchUpTicks + 3);
 }
 
 void SupervisorNode::setpointFor(int64_t tick, handarm::setpoint_t& setpoint) const {
   const double time = static_cast<double>(tick) * period_;
-  trajectory_->sample(time - trajectory_start_, target_);
+  trajectory_.sample(time - trajectory_start_, target_);
   setpoint.utime = tickUtime(tick, period_);
   setpoint.run_id = run_id_;
   setpoint.tick = tick;

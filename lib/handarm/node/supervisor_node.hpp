@@ -11,7 +11,6 @@
 #pragma once
 
 #include <cstdint>
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -60,7 +59,7 @@ class SupervisorNode {
   bool real_time_;
   double trajectory_start_;
   int task_dimension_;
-  std::unique_ptr<ik::QuinticTrajectory> trajectory_;  // x_d(t) from x(initial_q)
+  ik::QuinticTrajectory trajectory_;  // x_d(t) from x(initial_q)
   config::ForceConfig force_;
   int64_t next_state_tick_ = 0;
   bool complete_ = false;
