@@ -5,7 +5,7 @@ add_library(handarm_model
   handarm/model/kinematics.cpp)
 target_include_directories(handarm_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(handarm_model SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS} ${console_bridge_INCLUDE_DIRS})
-target_link_libraries(handarm_model PUBLIC Eigen3::Eigen PRIVATE ${urdfdom_LIBRARIES} ${console_bridge_LIBRARIES})
+target_link_libraries(handarm_model PUBLIC Eigen3::Eigen PRIVATE handarm_io ${urdfdom_LIBRARIES} ${console_bridge_LIBRARIES})
 target_compile_options(handarm_model PRIVATE ${HANDARM_WARNINGS})
 
 # ik: tasks, the solvers of both papers (one per file), the hand-arm redundancy layer. No LCM, ODE or YAML.
@@ -36,7 +36,7 @@ add_library(handarm_config
   handarm/config/scenario.cpp
   handarm/config/yaml_reader.cpp)
 target_include_directories(handarm_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(handarm_config PUBLIC handarm_model handarm_ik handarm_sim PRIVATE yaml-cpp)
+target_link_libraries(handarm_config PUBLIC handarm_model handarm_ik handarm_sim PRIVATE handarm_io handarm_transport yaml-cpp)
 target_compile_options(handarm_config PRIVATE ${HANDARM_WARNINGS})
 
 # transport: the LCM adapter (typed publish/subscribe on a run's channels, tick barrier). The only
@@ -45,14 +45,16 @@ add_library(handarm_transport
   handarm/transport/bus.cpp
   handarm/transport/channels.cpp
   handarm/transport/event_log.cpp
-  handarm/transport/messages.cpp)
+  handarm/transport/messages.cpp
+  handarm/transport/run_url.cpp)
 target_include_directories(handarm_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handarm_transport PUBLIC handarm_lcmtypes PRIVATE ${LCM_LIBRARY})
 target_compile_options(handarm_transport PRIVATE ${HANDARM_WARNINGS})
 
-# io: file formats written by the processes (CSV).
+# io: file formats written by the processes (CSV), input files read whole.
 add_library(handarm_io
-  handarm/io/csv.cpp)
+  handarm/io/csv.cpp
+  handarm/io/files.cpp)
 target_include_directories(handarm_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(handarm_io PRIVATE ${HANDARM_WARNINGS})
 

@@ -25,4 +25,21 @@ inline std::string readFile(const std::string& path) {
   return text.str();
 }
 
+// A URDF of a serial chain of `links` links (revolute joints j1.., links l0.. with a small mass), written
+// to `path`: a robot as large as the test needs.
+inline void writeChainUrdf(const std::string& path, int links) {
+  std::ofstream out(path);
+  out << "<robot name='chain'>\n";
+  for (int i = 0; i < links; ++i) {
+    out << "<link name='l" << i << "'><inertial><mass value='0.1'/><inertia ixx='0.001' iyy='0.001' izz='0.001' "
+        << "ixy='0' ixz='0' iyz='0'/></inertial></link>\n";
+    if (i > 0) {
+      out << "<joint name='j" << i << "' type='revolute'><parent link='l" << i - 1 << "'/><child link='l" << i
+          << "'/><origin xyz='0 0 0.01'/><axis xyz='0 1 0'/><limit lower='-1' upper='1' effort='1' velocity='1'/>"
+          << "</joint>\n";
+    }
+  }
+  out << "</robot>\n";
+}
+
 }  // namespace handarm::test

@@ -1,4 +1,7 @@
 // handarm-kin as users and scripts call it: its JSON answers, its batch mode and its errors.
+#include <sys/stat.h>
+
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -7,6 +10,7 @@
 
 #include "handarm/model/kinematics.hpp"
 #include "run_command.hpp"
+#include "test_files.hpp"
 #include "test_support.hpp"
 
 namespace handarm::test {
@@ -122,7 +126,7 @@ TEST(HandarmKin, UnknownFrameMissingFileAndMissingOptionsAreRejectedWithExit2) {
   const std::string urdf = robotPath("puma560.urdf");
   expectBadInput(kin({"fk", "--urdf", urdf, "--frame", "hand", "--q", "0,0,0,0,0,0"}), "unknown frame 'hand'");
   expectBadInput(kin({"fk", "--urdf", "/nonexistent.urdf", "--frame", "link6", "--q", "0,0,0,0,0,0"}),
-                 "/nonexistent.urdf: cannot open URDF file");
+                 "/nonexistent.urdf: cannot open URDF file (No such file or directory)");
   expectBadInput(kin({"fk", "--urdf", urdf, "--q", "0,0,0,0,0,0"}), "--frame is required");
   expectBadInput(kin({"fk", "--urdf", urdf, "--frame", "link6"}), "give either --q or --batch");
   expectBadInput(kin({"fk", "--frame", "link6"}), "--urdf is required");
@@ -130,6 +134,19 @@ TEST(HandarmKin, UnknownFrameMissingFileAndMissingOptionsAreRejectedWithExit2) {
   expectBadInput(kin({"fk", "--urdf", urdf, "--frame", "link6", "--q", "0,0,0,0,0,0", "--bogus"}), "--bogus");
   expectBadInput(kin({"fk", "--urdf", urdf, "--frame", "link6", "--batch", "/nonexistent.csv"}),
                  "/nonexistent.csv: cannot open batch file");
+}
+
+// A 10,000-link chain overflowed the stack of the URDF walk (SIGSEGV); a FIFO blocked the read forever.
+TEST(HandarmKin, AModelAboveTheSizeLimitOrAFifoIsRefusedWithExit2) {
+  const std::string folder = temporaryDirectory("kin-huge");
+  writeChainUrdf(folder + "/huge.urdf", 10'000);
+  expectBadInput(kin({"fk", "--urdf", folder + "/huge.urdf", "--frame", "l1", "--q", "0"}),
+                 folder + "/huge.urdf: 10000 links, more than a robot may have (256)");
+  const std::string fifo = folder + "/robot.urdf";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  expectBadInput(kin({"fk", "--urdf", fifo, "--frame", "l1", "--q", "0"}),
+                 fifo + ": cannot open URDF file: not a regular file (a FIFO)");
+  std::filesystem::remove_all(folder);
 }
 
 Eigen::Isometry3d pumaFlange(const Eigen::VectorXd& q) {

@@ -1,6 +1,9 @@
 // Every user mistake in building or querying a model gets a typed error with a message that names
 // the input, the element and the value.
+#include <sys/stat.h>
+
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -53,12 +56,95 @@ void expectModelError(Action action, Code code, std::initializer_list<const char
 
 TEST(ModelErrors, MissingFileNamesThePath) {
   expectModelError([] { Model::fromUrdfFile("/nonexistent/robot.urdf"); }, Code::kFileNotFound,
-                   {"/nonexistent/robot.urdf: cannot open URDF file"});
+                   {"/nonexistent/robot.urdf: cannot open URDF file (No such file or directory)"});
 }
 
-TEST(ModelErrors, AnEndlessFileIsRefusedAfterTheLimit) {
-  expectModelError([] { Model::fromUrdfFile("/dev/zero"); }, Code::kMalformedUrdf,
-                   {"/dev/zero: more than 67108864 bytes, larger than any robot's URDF"});
+// A FIFO would block the reader until a writer comes, a device never ends: neither is opened for reading.
+TEST(ModelErrors, AFileThatIsNotARegularFileIsRefusedBeforeReading) {
+  const std::string folder = test::temporaryDirectory("model-fifo");
+  const std::string fifo = folder + "/robot.urdf";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  expectModelError([&] { Model::fromUrdfFile(fifo); }, Code::kFileNotFound,
+                   {(fifo + ": cannot open URDF file: not a regular file (a FIFO)").c_str()});
+  expectModelError([] { Model::fromUrdfFile("/dev/zero"); }, Code::kFileNotFound,
+                   {"/dev/zero: cannot open URDF file: not a regular file (a character device)"});
+  expectModelError([&] { Model::fromUrdfFile(folder); }, Code::kFileNotFound,
+                   {(folder + ": cannot open URDF file: not a regular file (a directory)").c_str()});
+  std::filesystem::remove_all(folder);
+}
+
+TEST(ModelErrors, AnOversizedFileIsRefusedBeforeReading) {
+  const std::string folder = test::temporaryDirectory("model-big");
+  const std::string big = folder + "/big.urdf";
+  std::ofstream(big).close();
+  std::filesystem::resize_file(big, 64 * 1024 * 1024 + 1);  // sparse: nothing written
+  expectModelError([&] { Model::fromUrdfFile(big); }, Code::kMalformedUrdf,
+                   {(big + ": URDF file holds more than 67108864 bytes").c_str()});
+  std::filesystem::remove_all(folder);
+}
+
+// A 10,000-link chain overflowed the stack of the recursive walk; the walk has its own stack now, and
+// a model of more than 256 links is refused before it is walked.
+TEST(ModelErrors, AModelOfMoreLinksThanTheLimitIsRefusedAndOneAtTheLimitLoads) {
+  const std::string folder = test::temporaryDirectory("model-chain");
+  test::writeChainUrdf(folder + "/huge.urdf", 10'000);
+  expectModelError([&] { Model::fromUrdfFile(folder + "/huge.urdf"); }, Code::kMalformedUrdf,
+                   {(folder + "/huge.urdf: 10000 links, more than a robot may have (256)").c_str()});
+  test::writeChainUrdf(folder + "/largest.urdf", 256);
+  const Model largest = Model::fromUrdfFile(folder + "/largest.urdf");
+  EXPECT_EQ(largest.nq(), 255);
+  EXPECT_EQ(largest.frame(largest.nframes() - 1).name, "l255");  // depth first: the chain in order
+  std::filesystem::remove_all(folder);
+}
+
+TEST(ModelErrors, PhysicalQuantitiesOutsideTheirRangesAreRefused) {
+  const auto with_arm = [](const std::string& arm_link) {
+    return robot(link("base") + arm_link + joint("shoulder", "base", "arm"));
+  };
+  expectModelError([&] { Model::fromUrdfString(with_arm(link("arm", inertial("1e300", "1", "1", "1"))), {}, "m.urdf"); },
+                   Code::kInvalidInertia, {"m.urdf: link 'arm' has the mass 1e+300 kg", "in [0, 10000] kg"});
+  expectModelError([&] { Model::fromUrdfString(with_arm(link("arm", inertial("1", "1e300", "1", "1"))), {}, "i.urdf"); },
+                   Code::kInvalidInertia, {"i.urdf: link 'arm' has the mass 1 kg and inertia (ixx 1e+300"});
+  const std::string far_joint = robot(link("base") + link("arm") +
+                                      "<joint name='shoulder' type='revolute'><parent link='base'/><child link='arm'/>"
+                                      "<origin xyz='1e300 0 0'/><axis xyz='0 0 1'/>"
+                                      "<limit lower='-1' upper='1' effort='1' velocity='1'/></joint>");
+  expectModelError([&] { Model::fromUrdfString(far_joint, {}, "o.urdf"); }, Code::kMalformedUrdf,
+                   {"o.urdf: joint 'shoulder' has the origin (1e+300 0 0) m, outside [-1000, 1000] m"});
+  const std::string huge_box = "<collision><geometry><box size='1e300 1 1'/></geometry></collision>";
+  expectModelError([&] { Model::fromUrdfString(with_arm(link("arm", huge_box)), {}, "b.urdf"); }, Code::kMalformedUrdf,
+                   {"b.urdf: link 'arm' has a collision shape of size 1e+300 m, more than 1000 m"});
+}
+
+TEST(ModelErrors, ANegativeEffortOrVelocityLimitIsRefusedNotTakenAsNone) {
+  const auto limited = [](const std::string& effort, const std::string& velocity) {
+    return robot(link("base") + link("arm") +
+                 joint("shoulder", "base", "arm", "revolute",
+                       "<limit lower='-1' upper='1' effort='" + effort + "' velocity='" + velocity + "'/>"));
+  };
+  expectModelError([&] { Model::fromUrdfString(limited("-5", "1"), {}, "e.urdf"); }, Code::kInvalidLimits,
+                   {"e.urdf: joint 'shoulder' has the velocity limit 1 and effort limit -5: a limit cannot be negative"});
+  expectModelError([&] { Model::fromUrdfString(limited("5", "-1"), {}, "v.urdf"); }, Code::kInvalidLimits,
+                   {"v.urdf: joint 'shoulder' has the velocity limit -1 and effort limit 5"});
+  EXPECT_TRUE(std::isinf(Model::fromUrdfString(limited("0", "0")).limits(0).effort));  // 0: no limit
+}
+
+TEST(ModelErrors, AMeshThatIsNotThereIsRefused) {
+  const std::string folder = test::temporaryDirectory("model-mesh");
+  const auto with_mesh = [](const std::string& file) {
+    return robot(link("base", "<collision><geometry><mesh filename='" + file + "'/></geometry></collision>"));
+  };
+  {
+    std::ofstream(folder + "/robot.urdf") << with_mesh("meshes/base.stl");
+  }
+  expectModelError([&] { Model::fromUrdfFile(folder + "/robot.urdf"); }, Code::kMalformedUrdf,
+                   {"robot.urdf: link 'base' has the mesh 'meshes/base.stl': no such file", "/meshes/base.stl"});
+  std::filesystem::create_directory(folder + "/meshes");
+  std::ofstream(folder + "/meshes/base.stl") << "solid base\nendsolid base\n";
+  EXPECT_NO_THROW(Model::fromUrdfFile(folder + "/robot.urdf"));  // found next to the URDF
+  expectModelError([&] { Model::fromUrdfString(with_mesh("package://robot/base.stl"), {}, "p.urdf"); },
+                   Code::kMalformedUrdf, {"p.urdf: link 'base' has the mesh 'package://robot/base.stl': handarm cannot find"});
+  std::filesystem::remove_all(folder);
 }
 
 TEST(ModelErrors, MalformedXmlNamesTheSource) {

@@ -7,6 +7,7 @@
 #include <sched.h>
 #include <signal.h>
 #include <sys/mount.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -517,13 +518,114 @@ TEST_F(HandarmRun, AFullDiskStopsTheRunCleanlyAndKeepsWholeRows) {
 }
 
 TEST_F(HandarmRun, AnOutputFolderThatCannotBeMadeIsRefusedBeforeTheRun) {
-  const CommandResult r = runCommand({kRun, kConfigs + "/planar_line.yaml", "--output", "/proc/handarm-run"});
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("output folder '/proc/handarm-run':"), std::string::npos) << r.err;
   std::ofstream(folder_ + "/file") << "a file, not a folder\n";
-  const CommandResult file = runCommand({kRun, kConfigs + "/planar_line.yaml", "--output", folder_ + "/file"});
+  const CommandResult file = runCommand({kRun, kConfigs + "/planar_line.yaml", "--output", folder_ + "/file/x"});
   EXPECT_EQ(file.exit_code, 2);
-  EXPECT_NE(file.err.find("output folder '" + folder_ + "/file':"), std::string::npos) << file.err;
+  EXPECT_NE(file.err.find("output folder '" + folder_ + "/file/x':"), std::string::npos) << file.err;
+}
+
+// The CSVs must not go into /, nor a summary.txt replace one there; /proc, /sys and /dev hold no files.
+TEST_F(HandarmRun, AnOutputFolderOnTheRootASystemTreeOrAFileIsRefusedNamingTheOption) {
+  std::ofstream(folder_ + "/file") << "a file, not a folder\n";
+  fs::create_directory_symlink("/proc", folder_ + "/proc_link");
+  const std::vector<std::pair<std::string, std::string>> refused = {
+      {"/", "'/' is the filesystem root: give a folder of its own"},
+      {"/proc/handarm-run", "'/proc/handarm-run' is under /proc, which holds no files of a run"},
+      {folder_ + "/proc_link/x", "'" + folder_ + "/proc_link/x' is under /proc"},
+      {"/sys/x", "'/sys/x' is under /sys"},
+      {"/dev/null", "'/dev/null' is under /dev"},
+      {folder_ + "/file", "'" + folder_ + "/file' exists and is not a folder"}};
+  for (const auto& [output, message] : refused) {
+    const CommandResult r = runCommand({kRun, kConfigs + "/planar_line.yaml", "--output", output});
+    EXPECT_EQ(r.exit_code, 2) << output << r.out << r.err;
+    EXPECT_NE(r.err.find("--output " + message), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(readFile(folder_ + "/file"), "a file, not a folder\n");
+}
+
+// Only the transports a run can use, nothing beyond this host unless asked: file:// would overwrite
+// its file with an event log, memq:// cannot reach other processes, ttl > 0 leaves the host.
+TEST_F(HandarmRun, OnlyUdpmOnThisHostOrMemqInProcessUnlessTheNetworkIsAllowed) {
+  const std::string config = kConfigs + "/planar_line.yaml";
+  const std::string event_log = folder_ + "/events.log";
+  std::ofstream(event_log) << "keep\n";
+  const CommandResult file = runCommand({kRun, config, "--lcm-url", "file://" + event_log + "?mode=w", "--output", folder_ + "/o"});
+  EXPECT_EQ(file.exit_code, 2);
+  EXPECT_NE(file.err.find("--lcm-url: 'file://" + event_log + "?mode=w': a run uses only udpm:// (or memq:// within one process)"),
+            std::string::npos) << file.err;
+  EXPECT_EQ(readFile(event_log), "keep\n");
+  const CommandResult memq = runCommand({kRun, config, "--lcm-url", "memq://", "--output", folder_ + "/o"});
+  EXPECT_EQ(memq.exit_code, 2);
+  EXPECT_NE(memq.err.find("--lcm-url: 'memq://': memq:// works only within one process: run with --inproc"),
+            std::string::npos) << memq.err;
+  const std::string ttl1 = "udpm://239.255.76.67:7813?ttl=1";
+  const CommandResult far = runCommand({kRun, config, "--lcm-url", ttl1, "--output", folder_ + "/o"});
+  EXPECT_EQ(far.exit_code, 2);
+  EXPECT_NE(far.err.find("--lcm-url: '" + ttl1 + "': ttl=1 sends the run's packets beyond this host: pass --allow-network"),
+            std::string::npos) << far.err;
+  const CommandResult wrapped = runCommand({kRun, config, "--lcm-url", "udpm://239.255.76.67:7813?ttl=256", "--allow-network",
+                                            "--output", folder_ + "/o"});
+  EXPECT_EQ(wrapped.exit_code, 2);
+  EXPECT_NE(wrapped.err.find("ttl must be a whole number in 0..255"), std::string::npos) << wrapped.err;
+  EXPECT_FALSE(fs::exists(folder_ + "/o"));
+  // The config's URL follows the same rules; `check` says what the run would do.
+  const std::string planar = configVariant("planar_line", folder_, 6.0);
+  const std::string far_config = withRunKeys(planar, "  lcm_url: \"udpm://239.255.76.67:7813?ttl=255\"\n");
+  const CommandResult refused = runCommand({kRun, "check", far_config});
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find(far_config + ": run.lcm_url: 'udpm://239.255.76.67:7813?ttl=255': ttl=255 sends"),
+            std::string::npos) << refused.err;
+  const CommandResult allowed = runCommand({kRun, "check", far_config, "--allow-network"});
+  EXPECT_EQ(allowed.exit_code, 0) << allowed.err;
+  EXPECT_NE(allowed.err.find("warning: udpm://239.255.76.67:7813?ttl=255 has ttl=255: the run's multicast packets leave "
+                             "this host"),
+            std::string::npos) << allowed.err;
+  const CommandResult in_process = runCommand({kRun, withRunKeys(planar, "  lcm_url: memq://\n"), "--inproc",
+                                               "--output", folder_ + "/memq"});
+  EXPECT_EQ(in_process.exit_code, 0) << in_process.err;
+  const CommandResult empty = runCommand({kRun, "check", withRunKeys(planar, "  lcm_url: \"\"\n")});
+  EXPECT_EQ(empty.exit_code, 0) << empty.err;  // "": the default URL
+}
+
+// LCM channel names end at 63 characters; the longest is <RUN ID>_RUN_CONTROL.
+TEST_F(HandarmRun, ARunIdTooLongForTheChannelNamesIsRefusedBeforeAnythingStarts) {
+  const std::string run_id(52, 'r');
+  const CommandResult r = runCommand({kRun, kConfigs + "/planar_line.yaml", "--run-id", run_id, "--output", folder_ + "/o"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--run-id '" + run_id + "': use 1 to 51 letters, digits, '-', '_' or '.' (LCM channel names end at "
+                       "63 characters)"),
+            std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(folder_ + "/o"));
+}
+
+// A FIFO blocked `check` (and the run) forever, waiting for a writer.
+TEST_F(HandarmRun, AConfigOrRobotThatIsNotARegularFileIsRefusedWithExit2) {
+  const std::string fifo = folder_ + "/fifo.yaml";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const CommandResult config = runCommand({kRun, "check", fifo});
+  EXPECT_EQ(config.exit_code, 2);
+  EXPECT_NE(config.err.find(fifo + ": cannot open the file: not a regular file (a FIFO)"), std::string::npos) << config.err;
+  std::string text = std::regex_replace(readFile(kConfigs + "/planar_line.yaml"), std::regex("robot: [^\n]*"), "robot: robot.urdf");
+  std::ofstream(folder_ + "/robot_fifo.yaml") << text;
+  ASSERT_EQ(mkfifo((folder_ + "/robot.urdf").c_str(), 0600), 0);
+  const CommandResult robot = runCommand({kRun, folder_ + "/robot_fifo.yaml", "--output", folder_ + "/o"});
+  EXPECT_EQ(robot.exit_code, 2);
+  EXPECT_NE(robot.err.find(folder_ + "/robot.urdf: cannot open URDF file: not a regular file (a FIFO)"), std::string::npos)
+      << robot.err;
+  EXPECT_FALSE(fs::exists(folder_ + "/o"));
+}
+
+// A 2,000-link chain took `check` over a minute and 1.8 GB, a 10,000-link one overflowed the stack.
+TEST_F(HandarmRun, ARobotAboveTheModelSizeLimitIsRefusedAtOnce) {
+  writeChainUrdf(folder_ + "/robot.urdf", 2000);
+  std::ofstream(folder_ + "/chain.yaml")
+      << "name: chain\nrobot: robot.urdf\ninitial_q: [0]\ntask: {type: position, frame: l1}\n"
+         "controller: {scheme: solver, solver: dls}\nrun: {duration: 1.0}\n";
+  const auto start = Clock::now();
+  const CommandResult r = runCommand({kRun, "check", folder_ + "/chain.yaml"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(folder_ + "/robot.urdf: 2000 links, more than a robot may have (256)"), std::string::npos) << r.err;
+  EXPECT_LT(Clock::now() - start, 30s);  // a hang guard
 }
 
 TEST_F(HandarmRun, EveryBadConfigIsRefusedWithExit2AndNothingStarted) {

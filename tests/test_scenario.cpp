@@ -1,9 +1,12 @@
 // Run configs: the shipped ones load with the values they say, and every file of the bad-config
 // catalogue (tests/data/bad_configs, each naming its expected message on its first line) is refused
 // with a message that names the file, the line and the key.
+#include <sys/stat.h>
+
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -120,17 +123,69 @@ TEST(Scenario, OversizedAndMissingFilesAreRefusedBeforeParsing) {
     EXPECT_NE(std::string(e.what()).find(big + ": the file holds"), std::string::npos) << e.what();
   }
   try {
-    loadScenario("/dev/zero");  // endless, with no size to check first
-    FAIL() << "accepted /dev/zero";
-  } catch (const ConfigError& e) {
-    EXPECT_EQ(std::string(e.what()), "/dev/zero: the file holds more than the 1048576 bytes a config may");
-  }
-  try {
     loadScenario("/nonexistent/run.yaml");
     FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_EQ(std::string(e.what()), "/nonexistent/run.yaml: cannot open the file");
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/run.yaml: cannot open the file (No such file or directory)");
   }
+}
+
+std::string refusal(const std::string& path) {
+  try {
+    loadScenario(path);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+// A FIFO would block the reader until a writer comes, a device (/dev/zero) never ends.
+TEST(Scenario, AConfigThatIsNotARegularFileIsRefusedBeforeReading) {
+  const std::string fifo = ::testing::TempDir() + "fifo.yaml";
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(refusal(fifo), fifo + ": cannot open the file: not a regular file (a FIFO)");
+  EXPECT_EQ(refusal("/dev/zero"), "/dev/zero: cannot open the file: not a regular file (a character device)");
+  EXPECT_EQ(refusal(kConfigs), kConfigs + ": cannot open the file: not a regular file (a directory)");
+  std::filesystem::remove(fifo);
+}
+
+// planar_line.yaml with its robot's path made absolute, `replace` replaced by `with`.
+std::string planarLine(const std::string& replace = "", const std::string& with = "") {
+  std::ifstream in(kConfigs + "/planar_line.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string config = std::regex_replace(text.str(), std::regex("robot: "), "robot: " + kConfigs + "/");
+  if (!replace.empty()) {
+    const size_t at = config.find(replace);
+    if (at == std::string::npos) throw std::invalid_argument("planar_line.yaml holds no '" + replace + "'");
+    config.replace(at, replace.size(), with);
+  }
+  return config;
+}
+
+std::string writeConfig(const std::string& file, const std::string& text) {
+  const std::string path = ::testing::TempDir() + file;
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(Scenario, WithoutANameTheFileNameGivesOneMadeValid) {
+  const std::string config = std::regex_replace(planarLine(), std::regex("\nname: [^\n]*"), "");
+  const Scenario s = loadScenario(writeConfig("my run.yaml", config));
+  EXPECT_EQ(s.name, "my_run");
+  EXPECT_EQ(s.run.output, "out/my_run");
+  const std::string long_name = std::string(60, 'a') + ".yaml";
+  EXPECT_NE(refusal(writeConfig(long_name, config))
+                .find(": (top level): no key 'name', and the file's name '" + std::string(43, 'a') +
+                      "...' has 60 characters, more than the 43 a run's channel names leave (LCM's end at 63): "
+                      "give a shorter name"),
+            std::string::npos);
+}
+
+TEST(Scenario, AnEmptyLcmUrlMeansTheDefault) {
+  const Scenario s = loadScenario(writeConfig("empty_url.yaml", planarLine("run:\n", "run:\n  lcm_url: \"\"\n")));
+  EXPECT_EQ(s.run.lcm_url, "");
 }
 
 }  // namespace

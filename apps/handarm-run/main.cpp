@@ -2,8 +2,8 @@
 // supervisor, IK, plant) as separate processes talking LCM, runs the scenario to its end and leaves
 // CSV files (one per channel) and a summary in the output folder.
 //
-//   handarm-run CONFIG [--inproc] [--only NAMES] [--lcm-url URL] [--run-id ID] [--output DIR]
-//                      [--lcmlog] [--isolated]
+//   handarm-run CONFIG [--inproc] [--only NAMES] [--lcm-url URL] [--allow-network] [--run-id ID]
+//                      [--output DIR] [--lcmlog] [--isolated]
 //   handarm-run check CONFIG          validate only
 //   handarm-run spy CONFIG            lcm-spy on the URL of CONFIG's (running) run
 //   handarm-run replay LOG.lcmlog     an .lcmlog back into CSV files
@@ -49,6 +49,14 @@ struct Arguments {
   std::string prefix;       // replay
 };
 
+// Allowed, but said: the run's packets leave this host.
+void warnOfNetwork(const RunPlan& plan) {
+  if (plan.ttl > 0) {
+    std::cerr << "handarm-run: warning: " << plan.url << " has ttl=" << plan.ttl
+              << ": the run's multicast packets leave this host (up to " << plan.ttl << " router hops)\n";
+  }
+}
+
 int runScenario(const Arguments& arguments) {
   if (arguments.config.empty()) throw std::invalid_argument("give a config file (run 'handarm-run --help')");
   if (arguments.inproc && !arguments.options.only.empty()) throw std::invalid_argument("--inproc runs every process: no --only");
@@ -56,6 +64,7 @@ int runScenario(const Arguments& arguments) {
     throw std::invalid_argument("--isolated keeps the run on this host: no --only");
   }
   const RunPlan plan = makeRunPlan(arguments.config, arguments.options);
+  warnOfNetwork(plan);
   // run.priority: in process the roles run in this thread; across processes the plant and the IK set it
   // themselves, and it is tried here first so that a refusal comes before anything starts.
   std::string scheduling;
@@ -83,6 +92,7 @@ int runScenario(const Arguments& arguments) {
 
 int check(const Arguments& arguments) {
   const RunPlan plan = makeRunPlan(arguments.config, arguments.options);
+  warnOfNetwork(plan);
   std::cout << arguments.config << ": ok (scenario " << plan.scenario.name << ", robot " << plan.scenario.robot << ", "
             << plan.model.nq() << " joints, " << plan.scenario.ticks() << " ticks of " << plan.scenario.controller.period
             << " s)\n";
@@ -189,7 +199,11 @@ int run(int argc, char** argv) {
   app.add_flag("--inproc", arguments.inproc, "Run the same node classes in this process over memq:// (deterministic, no network)");
   app.add_option("--only", options.only, "Start only these processes (logger,supervisor,ik,plant); the others run on other hosts")
       ->delimiter(',');
-  app.add_option("--lcm-url", options.lcm_url, "LCM URL (default: the config's, else udpm on this host only, ttl=0, a free port)");
+  app.add_option("--lcm-url", options.lcm_url,
+                 "LCM URL: udpm://, or memq:// with --inproc (default: the config's, else udpm on this host only, "
+                 "ttl=0, a free port)");
+  app.add_flag("--allow-network", options.allow_network,
+               "Allow an LCM URL with ttl > 0, whose packets leave this host");
   app.add_option("--run-id", options.run_id, "The run id (default: <scenario name>-<pid>); every host of a run gives the same");
   app.add_option("--output", options.output, "Output folder (default: the config's run.output)");
   app.add_flag("--lcmlog", options.lcmlog, "Also write every message to <output>/run.lcmlog");
@@ -197,6 +211,7 @@ int run(int argc, char** argv) {
 
   CLI::App* check_command = app.add_subcommand("check", "Validate a config (and its robot) and exit");
   check_command->add_option("config", arguments.config, "The run's scenario (YAML)")->required();
+  check_command->add_flag("--allow-network", options.allow_network, "Allow a URL with ttl > 0 (as for a run)");
   CLI::App* spy_command = app.add_subcommand("spy", "Start lcm-spy on the URL of the config's run");
   spy_command->add_option("config", arguments.config, "The run's scenario (YAML)")->required();
   spy_command->add_option("--lcm-url", options.lcm_url, "LCM URL (default: the run's, from <output>/run.env)");
@@ -216,6 +231,7 @@ int run(int argc, char** argv) {
     std::cerr << "handarm-run: " << e.what() << '\n';
     return kExitBadInput;
   }
+  options.inproc = arguments.inproc;
   try {
     return runScenario(arguments);
   } catch (const std::exception& e) {  // before anything started: the config, the options, the folder

@@ -16,11 +16,14 @@
 #include "common/channel_recorder.hpp"
 #include "handarm/config/robot_config.hpp"
 #include "handarm/io/csv.hpp"
+#include "handarm/io/files.hpp"
 #include "handarm/node/ik_node.hpp"
 #include "handarm/node/plant_node.hpp"
 #include "handarm/node/supervisor_node.hpp"
 #include "handarm/transport/channels.hpp"
 #include "handarm/transport/messages.hpp"
+#include "handarm/transport/run_url.hpp"
+#include "handarm/transport/transport_error.hpp"
 
 namespace handarm::apps {
 namespace {
@@ -50,13 +53,38 @@ std::string prefixOf(const std::string& run_id) {
   return prefix + '_';
 }
 
+// The run id and '_' are the prefix of every channel of the run.
+size_t maxRunIdLength() { return transport::maxChannelPrefixLength() - 1; }
+
 void checkRunId(const std::string& run_id) {
-  const bool ok = !run_id.empty() && run_id.size() <= 64 && std::all_of(run_id.begin(), run_id.end(), [](unsigned char c) {
-    return std::isalnum(c) || c == '-' || c == '_' || c == '.';
-  });
+  const bool ok = !run_id.empty() && run_id.size() <= maxRunIdLength() &&
+                  std::all_of(run_id.begin(), run_id.end(), [](unsigned char c) {
+                    return std::isalnum(c) || c == '-' || c == '_' || c == '.';
+                  });
   if (!ok) {
-    throw std::invalid_argument("--run-id '" + run_id + "': use 1 to 64 letters, digits, '-', '_' or '.'");
+    throw std::invalid_argument("--run-id '" + run_id + "': use 1 to " + std::to_string(maxRunIdLength()) +
+                                " letters, digits, '-', '_' or '.' (LCM channel names end at " +
+                                std::to_string(transport::kMaxChannelLength) + " characters)");
   }
+}
+
+// What the run may use: udpm://, memq:// only in process, a TTL above 0 (multicast beyond this host)
+// only when allowed. Returns the TTL the run's packets get. `where` names the key or option.
+int checkUrl(const std::string& url, const std::string& where, const RunOptions& options) {
+  const auto refuse = [&](const std::string& what) { throw std::invalid_argument(where + ": '" + url + "': " + what); };
+  transport::RunUrl parsed;
+  try {
+    parsed = transport::parseRunUrl(url);
+  } catch (const transport::TransportError& e) {
+    refuse(e.what());
+  }
+  if (options.inproc) return 0;  // the in-process run uses its own memq:// bus
+  if (parsed.in_process) refuse("memq:// works only within one process: run with --inproc, or use udpm://");
+  if (parsed.ttl > 0 && !options.allow_network) {
+    refuse("ttl=" + std::to_string(parsed.ttl) + " sends the run's packets beyond this host: pass --allow-network "
+           "if that is meant");
+  }
+  return parsed.ttl;
 }
 
 std::vector<std::string> selectProcesses(const std::vector<std::string>& only) {
@@ -83,7 +111,7 @@ const std::vector<std::string>& processNames() {
 RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options) {
   config::Scenario scenario = config::loadScenario(config_path);
   model::Model model = config::loadRobotOrUrdf(scenario.robot);
-  RunPlan plan{std::move(scenario), std::move(model), {}, {}, {}, {}, {}, {}};
+  RunPlan plan{std::move(scenario), std::move(model), {}, {}, {}, 0, {}, {}, {}};
   // Everything the processes will build, built once here, so that what the loader cannot see (a
   // controller or plant that cannot be made as described) stops the run before anything starts.
   try {
@@ -97,17 +125,27 @@ RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options) {
   if (!options.only.empty() && (options.lcm_url.empty() || options.run_id.empty())) {
     // The processes on the other hosts must be on the same URL and run: nothing can be made up here.
     throw std::invalid_argument(
-        "--only needs --lcm-url (the URL every host uses, with ttl >= 1, e.g. udpm://239.255.76.67:7667?ttl=1) "
-        "and --run-id (the same on every host)");
+        "--only needs --lcm-url (the URL every host uses, with ttl >= 1 and --allow-network, e.g. "
+        "udpm://239.255.76.67:7667?ttl=1) and --run-id (the same on every host)");
   }
   plan.run_id = options.run_id.empty() ? plan.scenario.name + "-" + std::to_string(getpid()) : options.run_id;
   checkRunId(plan.run_id);
   plan.prefix = prefixOf(plan.run_id);
-  plan.url = !options.lcm_url.empty()          ? options.lcm_url
-             : !plan.scenario.run.lcm_url.empty() ? plan.scenario.run.lcm_url
-                                                 : transport::defaultUrl(freeUdpPort());
+  if (!options.lcm_url.empty()) {
+    plan.url = options.lcm_url;
+    plan.ttl = checkUrl(plan.url, "--lcm-url", options);
+  } else if (!plan.scenario.run.lcm_url.empty()) {
+    plan.url = plan.scenario.run.lcm_url;
+    plan.ttl = checkUrl(plan.url, config_path + ": run.lcm_url", options);
+  } else {
+    plan.url = transport::defaultUrl(freeUdpPort());
+  }
   plan.output = options.output.empty() ? plan.scenario.run.output : options.output;
   if (plan.output.empty()) throw std::invalid_argument("--output: the output folder must not be empty");
+  if (!options.output.empty()) {
+    const std::string problem = io::outputFolderProblem(plan.output);
+    if (!problem.empty()) throw std::invalid_argument("--output '" + plan.output + "' " + problem);
+  }
   if (options.lcmlog || plan.scenario.run.lcmlog) plan.lcmlog = (fs::path(plan.output) / "run.lcmlog").string();
   return plan;
 }

@@ -21,6 +21,8 @@ struct RunOptions {
   std::string run_id;   // "": <scenario name>-<pid>
   std::vector<std::string> only;  // the processes to start; empty: all
   bool lcmlog = false;  // also write <output>/run.lcmlog (or the scenario's run.lcmlog)
+  bool inproc = false;  // the run in this process: memq:// is possible, nothing goes on the network
+  bool allow_network = false;  // a URL with ttl > 0 (packets beyond this host) is refused without it
 };
 
 struct RunPlan {
@@ -29,6 +31,7 @@ struct RunPlan {
   std::string run_id;
   std::string prefix;  // the run id in capitals, non-alphanumerics as '_', then '_'
   std::string url;
+  int ttl = 0;  // url's multicast TTL: > 0 (packets leave this host) only when allowed
   std::string output;
   std::string lcmlog;  // "" for none
   std::vector<std::string> processes;  // in start order

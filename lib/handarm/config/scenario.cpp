@@ -2,13 +2,37 @@
 
 #include <cctype>
 #include <cmath>
+#include <algorithm>
 #include <filesystem>
+#include <sstream>
 #include <stdexcept>
 
 #include "handarm/config/yaml_reader.hpp"
+#include "handarm/io/files.hpp"
+#include "handarm/transport/run_url.hpp"
+#include "handarm/transport/transport_error.hpp"
 
 namespace handarm::config {
 namespace {
+
+// The ranges of the physical quantities (README.md, "Ranges"): far beyond any hand-arm task, and far
+// below what overflows the solvers or ODE (which aborts on values near 1e300).
+constexpr double kMaxLength = 1e3;        // m: points, moves, positions, offsets; also rad (joint values)
+constexpr double kMaxAcceleration = 1e3;  // m/s^2, each component of gravity
+constexpr double kMaxForce = 1e4;         // N, each component of the desired force
+constexpr double kMaxContactGain = 1e9;   // N/m, N s/m: contact stiffness and damping
+constexpr double kMaxGain = 1e6;          // lambda and the other controller gains
+// The most ticks a run may have (run.duration / controller.period): 2.8 h at 1 kHz. More fill the disk
+// with tables and the launcher's memory with a latency per tick.
+constexpr long long kMaxTicks = 10'000'000;
+// The digits of the largest process id (Linux's pid_max is at most 2^22): a default run id is <name>-<pid>.
+constexpr size_t kMaxPidDigits = 7;
+
+std::string describe(double value) {
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
 
 std::string resolve(const YamlNode& node, const std::string& relative) {
   const std::filesystem::path path(relative);
@@ -29,13 +53,13 @@ TaskConfig readTask(const YamlNode& node) {
     for (size_t i = 0; i < 3; ++i) {
       items[i].allowOnly({"group", "frame", "point"});
       task.fingers[i] = {items[i].required("group").string(), items[i].required("frame").string(),
-                         items[i].vector3("point", Eigen::Vector3d::Zero())};
+                         items[i].vector3("point", Eigen::Vector3d::Zero(), -kMaxLength, kMaxLength)};
     }
   } else {
     node.allowOnly({"type", "frame", "point", "weights"});
     task.kind = type == "pose" ? TaskKind::kPose : TaskKind::kPosition;
     task.frame = node.required("frame").string();
-    task.point = node.vector3("point", Eigen::Vector3d::Zero());
+    task.point = node.vector3("point", Eigen::Vector3d::Zero(), -kMaxLength, kMaxLength);
   }
   if (const auto weights = node.optional("weights")) task.weights = weights->vector(task.dimension(), 0.0, 1e12);
   return task;
@@ -48,13 +72,13 @@ TrajectoryConfig readTrajectory(const YamlNode& node, TaskKind task) {
   TrajectoryConfig trajectory;
   trajectory.start_time = node.number("start_time", 0.0, 0.0, 1e6);
   trajectory.duration = node.number("duration", 0.0, 0.0, 1e6);
-  trajectory.displacement = node.vector3("displacement", Eigen::Vector3d::Zero());
+  trajectory.displacement = node.vector3("displacement", Eigen::Vector3d::Zero(), -kMaxLength, kMaxLength);
   trajectory.rotation = node.vector3("rotation", Eigen::Vector3d::Zero());
   if (trajectory.rotation.norm() >= M_PI) node.required("rotation").fail("a rotation of π or more is ambiguous");
   if (task == TaskKind::kPosition && !trajectory.rotation.isZero()) {
     node.required("rotation").fail("a position task has no orientation to turn (task.type pose or whole_hand has)");
   }
-  trajectory.distance_change = node.vector3("distance_change", Eigen::Vector3d::Zero());
+  trajectory.distance_change = node.vector3("distance_change", Eigen::Vector3d::Zero(), -kMaxLength, kMaxLength);
   if (task != TaskKind::kWholeHand && !trajectory.distance_change.isZero()) {
     node.required("distance_change").fail("only a whole_hand task has fingertip distances to change");
   }
@@ -66,7 +90,7 @@ ForceConfig readForce(const YamlNode& node) {
   ForceConfig force;
   force.enabled = true;
   force.sensor = node.required("sensor").string();
-  force.desired = node.required("desired").vector3();
+  force.desired = node.required("desired").vector3(-kMaxForce, kMaxForce);
   force.start_time = node.number("start_time", 0.0, 0.0, 1e6);
   force.ramp_time = node.number("ramp_time", 0.0, 0.0, 1e6);
   force.loop.law = node.string("law", "integral") == "integral" ? ik::ForceLoopOptions::Law::kIntegral
@@ -89,16 +113,20 @@ void readSchedule(const YamlNode& node, ik::GainScheduleOptions& schedule) {
                   "beta", "gamma", "latch", "release", "release_band"});
   if (const auto behaviour = node.optional("behaviour")) schedule.behaviour = readBehaviour(*behaviour);
   schedule.threshold_fraction = node.number("threshold_fraction", schedule.threshold_fraction, 1e-6, 1.0);
-  if (const auto lower = node.optional("threshold_lower")) schedule.threshold_lower = lower->vector();
-  if (const auto upper = node.optional("threshold_upper")) schedule.threshold_upper = upper->vector();
-  schedule.max_error = node.positive("max_error", schedule.max_error);
+  if (const auto lower = node.optional("threshold_lower")) {
+    schedule.threshold_lower = lower->vector(-1, -kMaxLength, kMaxLength);
+  }
+  if (const auto upper = node.optional("threshold_upper")) {
+    schedule.threshold_upper = upper->vector(-1, -kMaxLength, kMaxLength);
+  }
+  schedule.max_error = node.positive("max_error", schedule.max_error, kMaxLength);
   schedule.mu = node.number("mu", schedule.mu, 0.0, 1e6);
   schedule.nu = node.number("nu", schedule.nu, 0.0, 1e6);
   schedule.beta = node.number("beta", schedule.beta, 0.0, 1.0);
   schedule.gamma = node.number("gamma", schedule.gamma, 0.0, 1.0);
   schedule.latch = node.boolean("latch", schedule.latch);
   schedule.release = node.boolean("release", schedule.release);
-  schedule.release_band = node.positive("release_band", schedule.release_band);
+  schedule.release_band = node.positive("release_band", schedule.release_band, kMaxLength);
 }
 
 ControllerConfig readController(const YamlNode& node) {
@@ -118,13 +146,15 @@ ControllerConfig readController(const YamlNode& node) {
               : name == "optimal" ? ik::JacobianTransposeOptions::Gain::kOptimalScale
                                   : ik::JacobianTransposeOptions::Gain::kAdaptive;
   }
-  jt.lambda = node.positive("lambda", jt.lambda);
+  jt.lambda = node.positive("lambda", jt.lambda, kMaxGain);
   jt.feed_forward = node.boolean("feed_forward", jt.feed_forward);
   ik::HandArmOptions& redundancy = controller.hand_arm.redundancy;
   if (const auto gain = node.optional("restoring_gain")) {
     redundancy.restoring_gain = gain->isSequence() ? gain->vector(-1, 0.0, 1e6) : Eigen::VectorXd::Constant(1, gain->number(0.0, 1e6));
   }
-  if (const auto reference = node.optional("hand_reference")) redundancy.hand_reference = reference->vector();
+  if (const auto reference = node.optional("hand_reference")) {
+    redundancy.hand_reference = reference->vector(-1, -kMaxLength, kMaxLength);
+  }
   redundancy.limit_velocity = node.boolean("limit_velocity", true);
   if (const auto schedule = node.optional("schedule")) readSchedule(*schedule, controller.hand_arm.schedule);
   if (const auto solver = node.optional("solver")) {
@@ -137,17 +167,17 @@ ControllerConfig readController(const YamlNode& node) {
       solver->fail("unknown solver '" + controller.solver + "' (solvers: " + list + ")");
     }
   }
-  if (const auto step = node.optional("max_step")) controller.solver_settings.setMaxStep(step->positive());
+  if (const auto step = node.optional("max_step")) controller.solver_settings.setMaxStep(step->positive(kMaxLength));
   ik::SwitchedOptions& switched = controller.solver_settings.switched;
-  switched.switch_distance = node.positive("switch_distance", switched.switch_distance);
+  switched.switch_distance = node.positive("switch_distance", switched.switch_distance, kMaxLength);
   controller.hand_arm.period = controller.period;
   return controller;
 }
 
 sim::ContactMaterial readMaterial(const YamlNode& node) {
   sim::ContactMaterial material;
-  material.stiffness = node.positive("stiffness", material.stiffness);
-  material.damping = node.positive("damping", material.damping);
+  material.stiffness = node.positive("stiffness", material.stiffness, kMaxContactGain);
+  material.damping = node.positive("damping", material.damping, kMaxContactGain);
   material.friction = node.number("friction", material.friction, 0.0, 1e3);
   return material;
 }
@@ -162,7 +192,7 @@ sim::Environment readEnvironment(const YamlNode& node) {
       plane.name = item.required("name").string();
       plane.normal = item.required("normal").vector3();
       if (std::abs(plane.normal.norm() - 1.0) > 1e-9) item.required("normal").fail("the normal must be a unit vector");
-      plane.offset = item.required("offset").number();
+      plane.offset = item.required("offset").number(-kMaxLength, kMaxLength);
       plane.material = readMaterial(item);
       environment.planes.push_back(plane);
     }
@@ -172,7 +202,7 @@ sim::Environment readEnvironment(const YamlNode& node) {
       item.allowOnly({"name", "position", "size", "stiffness", "damping", "friction"});
       sim::BoxObject box;
       box.name = item.required("name").string();
-      box.pose.translation() = item.required("position").vector3();
+      box.pose.translation() = item.required("position").vector3(-kMaxLength, kMaxLength);
       box.size = item.required("size").vector(3, 1e-9, 1e3);
       box.material = readMaterial(item);
       environment.boxes.push_back(box);
@@ -183,8 +213,8 @@ sim::Environment readEnvironment(const YamlNode& node) {
       item.allowOnly({"name", "center", "radius", "stiffness", "damping", "friction"});
       sim::SphereObject sphere;
       sphere.name = item.required("name").string();
-      sphere.center = item.required("center").vector3();
-      sphere.radius = item.required("radius").positive();
+      sphere.center = item.required("center").vector3(-kMaxLength, kMaxLength);
+      sphere.radius = item.required("radius").positive(kMaxLength);
       sphere.material = readMaterial(item);
       environment.spheres.push_back(sphere);
     }
@@ -197,7 +227,7 @@ double readPlant(const YamlNode& node, sim::PlantConfig& plant) {
   node.allowOnly({"dt", "gravity", "servo_bandwidth", "gravity_compensation", "self_collision", "watchdog_timeout",
                   "noise_seed", "sensors", "environment"});
   const double dt = node.number("dt", 1e-3, 1e-6, 1.0);
-  plant.gravity = node.vector3("gravity", plant.gravity);
+  plant.gravity = node.vector3("gravity", plant.gravity, -kMaxAcceleration, kMaxAcceleration);
   plant.servo_bandwidth = node.number("servo_bandwidth", 0.0, 0.0, 1e5);
   plant.gravity_compensation = node.boolean("gravity_compensation", plant.gravity_compensation);
   plant.self_collision = node.boolean("self_collision", plant.self_collision);
@@ -218,13 +248,25 @@ double readPlant(const YamlNode& node, sim::PlantConfig& plant) {
 }
 
 RunConfig readRun(const YamlNode& node, const std::string& name) {
-  node.allowOnly({"clock", "duration", "output", "lcm_url", "lcmlog", "reply_timeout", "heartbeat_timeout", "priority"});
+  node.allowOnly(
+      {"clock", "duration", "output", "lcm_url", "lcmlog", "reply_timeout", "heartbeat_timeout", "priority"});
   RunConfig run;
   run.clock = node.string("clock", "lockstep") == "realtime" ? ClockMode::kRealTime : ClockMode::kLockstep;
   if (const auto clock = node.optional("clock")) clock->choice({"lockstep", "realtime"});
   run.duration = node.required("duration").number(1e-6, 1e6);
   run.output = node.string("output", "out/" + name);
-  run.lcm_url = node.string("lcm_url", "");
+  if (const auto output = node.optional("output")) {
+    const std::string problem = io::outputFolderProblem(run.output);
+    if (!problem.empty()) output->fail("'" + run.output + "' " + problem);
+  }
+  if (const auto url = node.optional("lcm_url")) {
+    run.lcm_url = url->isEmptyString() ? "" : url->string();  // "": the default
+    try {
+      if (!run.lcm_url.empty()) transport::parseRunUrl(run.lcm_url);
+    } catch (const transport::TransportError& e) {
+      url->fail("'" + run.lcm_url + "': " + e.what());
+    }
+  }
   run.lcmlog = node.boolean("lcmlog", run.lcmlog);
   run.reply_timeout = node.number("reply_timeout", run.reply_timeout, 1e-3, 60.0);
   run.heartbeat_timeout = node.number("heartbeat_timeout", run.heartbeat_timeout, 0.1, 600.0);
@@ -295,14 +337,17 @@ void checkAgainstModel(const YamlNode& root, const model::Model& model, Scenario
     }
   }
   const auto controller = root.optional("controller");
-  if (scenario.controller.scheme == ControlScheme::kHandArm) {
-    for (const std::string* group : {&scenario.controller.arm_group, &scenario.controller.hand_group}) {
-      if (!model.hasGroup(*group)) {
-        const std::string key = group == &scenario.controller.arm_group ? "arm_group" : "hand_group";
-        (controller && controller->has(key) ? controller->required(key) : root).fail(
-            "unknown joint group '" + *group + "' in " + scenario.robot + " (a robot description .yaml defines groups)");
-      }
+  const bool hand_arm = scenario.controller.scheme == ControlScheme::kHandArm;
+  // The hand-arm scheme needs both groups; a solver uses none, but a group it is given must exist.
+  for (const std::string* group : {&scenario.controller.arm_group, &scenario.controller.hand_group}) {
+    const std::string key = group == &scenario.controller.arm_group ? "arm_group" : "hand_group";
+    const bool given = controller && controller->has(key);
+    if ((hand_arm || given) && !model.hasGroup(*group)) {
+      (given ? controller->required(key) : root).fail("unknown joint group '" + *group + "' in " + scenario.robot +
+                                                      " (a robot description .yaml defines groups)");
     }
+  }
+  if (hand_arm) {
     const auto hand_size = static_cast<Eigen::Index>(model.group(scenario.controller.hand_group).size());
     const std::string per_joint = " (one per joint of group '" + scenario.controller.hand_group + "')";
     ik::HandArmOptions& redundancy = scenario.controller.hand_arm.redundancy;
@@ -337,6 +382,22 @@ void checkAgainstModel(const YamlNode& root, const model::Model& model, Scenario
   if (scenario.task.kind == TaskKind::kWholeHand) checkWholeHand(root, model, scenario);
 }
 
+// A run is whole ticks: a duration of part of a period would be cut or stretched without a word.
+void checkRunLength(const YamlNode& duration, const Scenario& scenario) {
+  const double periods = scenario.run.duration / scenario.controller.period;
+  const std::string period = describe(scenario.controller.period) + " s";
+  if (periods < 1 - 1e-9) duration.fail("shorter than one control period (" + period + "): the run would have no tick");
+  if (std::abs(periods - std::round(periods)) > 1e-9 * periods) {
+    duration.fail("not a whole number of control periods (" + period + "): take " +
+                  describe(std::floor(periods) * scenario.controller.period) + " or " +
+                  describe(std::ceil(periods) * scenario.controller.period) + " s");
+  }
+  if (std::round(periods) > static_cast<double>(kMaxTicks)) {
+    duration.fail(describe(std::round(periods)) + " ticks of " + period + ", more than a run may have (" +
+                  std::to_string(kMaxTicks) + ")");
+  }
+}
+
 }  // namespace
 
 long long Scenario::ticks() const { return std::llround(run.duration / controller.period); }
@@ -346,15 +407,30 @@ Scenario loadScenario(const std::string& path) {
   root.allowOnly({"name", "robot", "initial_q", "task", "trajectory", "force", "controller", "plant", "run"});
   Scenario scenario;
   scenario.source = path;
-  scenario.name = root.string("name", std::filesystem::path(path).stem().string());
-  for (const char c : scenario.name) {
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-') {
-      root.required("name").fail("'" + scenario.name + "' may hold only letters, digits, '_' and '-'");
+  const auto valid_in_name = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'; };
+  if (const auto name = root.optional("name")) {
+    scenario.name = name->string();
+    if (!std::all_of(scenario.name.begin(), scenario.name.end(), valid_in_name)) {
+      name->fail("'" + scenario.name + "' may hold only letters, digits, '_' and '-'");
     }
+  } else {
+    // The file's name, with what a name may not hold as '_' ("my run.yaml": my_run).
+    scenario.name = std::filesystem::path(path).stem().string();
+    for (char& c : scenario.name) c = valid_in_name(c) ? c : '_';
+  }
+  // The run id <name>-<pid> and '_' are the prefix of the run's channels.
+  const size_t max_name = transport::maxChannelPrefixLength() - 2 - kMaxPidDigits;
+  if (scenario.name.size() > max_name) {
+    const std::string what = std::to_string(scenario.name.size()) + " characters, more than the " +
+                             std::to_string(max_name) + " a run's channel names leave (LCM's end at " +
+                             std::to_string(transport::kMaxChannelLength) + ")";
+    const std::string shown = "'" + scenario.name.substr(0, max_name) + "...' has ";
+    if (const auto name = root.optional("name")) name->fail(shown + what);
+    root.fail("no key 'name', and the file's name " + shown + what + ": give a shorter name");
   }
   const YamlNode robot = root.required("robot");
   scenario.robot = resolve(robot, robot.string());
-  scenario.plant.initial_q = root.required("initial_q").vector();
+  scenario.plant.initial_q = root.required("initial_q").vector(-1, -kMaxLength, kMaxLength);
   scenario.task = readTask(root.required("task"));
   if (const auto trajectory = root.optional("trajectory")) scenario.trajectory = readTrajectory(*trajectory, scenario.task.kind);
   if (const auto force = root.optional("force")) scenario.force = readForce(*force);
@@ -371,6 +447,7 @@ Scenario loadScenario(const std::string& path) {
   scenario.plant.substeps = static_cast<int>(std::round(steps));
   scenario.force.loop.period = scenario.controller.period;
   scenario.run = readRun(root.required("run"), scenario.name);
+  checkRunLength(root.required("run").required("duration"), scenario);
   model::Model model = [&] {
     try {
       return loadRobotOrUrdf(scenario.robot);

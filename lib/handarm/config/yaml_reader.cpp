@@ -4,10 +4,10 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
+#include <map>
 #include <sstream>
+
+#include "handarm/io/files.hpp"
 
 namespace handarm::config {
 namespace {
@@ -23,27 +23,40 @@ std::string describe(double value) {
   return text.str();
 }
 
+std::string childPath(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+
+// yaml-cpp keeps every entry of a map and finds the first of a repeated key, where most YAML readers
+// take the last: a repeated key is refused wherever it is, so that no reader sees another config.
+void refuseDuplicateKeys(const std::string& file, const YAML::Node& node, const std::string& path) {
+  if (node.IsSequence()) {
+    for (size_t i = 0; i < node.size(); ++i) refuseDuplicateKeys(file, node[i], path + "[" + std::to_string(i) + "]");
+  }
+  if (!node.IsMap()) return;
+  std::map<std::string, YAML::Mark> seen;
+  for (const auto& entry : node) {
+    const std::string key = entry.first.Scalar();
+    const auto [first, inserted] = seen.emplace(key, entry.first.Mark());
+    if (!inserted) {
+      throw ConfigError(location(file, entry.first.Mark()) + ": " + childPath(path, key) +
+                        ": the key is given twice (first at line " + std::to_string(first->second.line + 1) + ")");
+    }
+    refuseDuplicateKeys(file, entry.second, childPath(path, key));
+  }
+}
+
 }  // namespace
 
 YamlNode::YamlNode(std::string file, YAML::Node node, std::string path)
     : file_(std::move(file)), node_(std::move(node)), path_(std::move(path)) {}
 
 YamlNode YamlNode::loadFile(const std::string& file) {
-  std::error_code error;
-  const auto size = std::filesystem::file_size(file, error);
-  if (!error && size > kMaxFileSize) {
-    throw ConfigError(file + ": the file holds " + std::to_string(size) + " bytes, more than a config may (" +
-                      std::to_string(kMaxFileSize) + ")");
-  }
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw ConfigError(file + ": cannot open the file");
-  // Read at most one byte past the limit: a device or pipe (/dev/zero) has no size to check first.
-  std::string text(kMaxFileSize + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  text.resize(static_cast<size_t>(in.gcount()));
-  if (text.size() > kMaxFileSize) {
-    throw ConfigError(file + ": the file holds more than the " + std::to_string(kMaxFileSize) + " bytes a config may");
-  }
+  const std::string text = [&] {
+    try {
+      return io::readRegularFile(file, "the file", kMaxFileSize);
+    } catch (const io::FileReadError& e) {
+      throw ConfigError(e.what());
+    }
+  }();
   for (size_t i = 0; i < text.size(); ++i) {
     const unsigned char c = static_cast<unsigned char>(text[i]);
     if (c < 0x20 && c != '\n' && c != '\r' && c != '\t') {
@@ -58,6 +71,7 @@ YamlNode YamlNode::loadFile(const std::string& file) {
       const std::string where = root.Mark().line < 0 ? file + ":1:1" : location(file, root.Mark());  // an empty file
       throw ConfigError(where + ": (top level): expected a map of sections");
     }
+    refuseDuplicateKeys(file, root, "");
     return YamlNode(file, root, "");
   } catch (const YAML::Exception& e) {
     throw ConfigError(location(file, e.mark) + ": " + e.msg);
@@ -130,8 +144,8 @@ double YamlNode::number(double min, double max) const {
   return value;
 }
 
-double YamlNode::positive() const {
-  const double value = number();
+double YamlNode::positive(double max) const {
+  const double value = number(-1e300, max);
   if (!(value > 0)) fail(describe(value) + " must be positive");
   return value;
 }
@@ -176,16 +190,16 @@ Eigen::VectorXd YamlNode::vector(int size, double min, double max) const {
   return out;
 }
 
-Eigen::Vector3d YamlNode::vector3() const { return vector(3); }
+Eigen::Vector3d YamlNode::vector3(double min, double max) const { return vector(3, min, max); }
 
 double YamlNode::number(const std::string& key, double fallback, double min, double max) const {
   const auto child = optional(key);
   return child ? child->number(min, max) : fallback;
 }
 
-double YamlNode::positive(const std::string& key, double fallback) const {
+double YamlNode::positive(const std::string& key, double fallback, double max) const {
   const auto child = optional(key);
-  return child ? child->positive() : fallback;
+  return child ? child->positive(max) : fallback;
 }
 
 bool YamlNode::boolean(const std::string& key, bool fallback) const {
@@ -203,9 +217,10 @@ int YamlNode::integer(const std::string& key, int fallback, int min, int max) co
   return child ? child->integer(min, max) : fallback;
 }
 
-Eigen::Vector3d YamlNode::vector3(const std::string& key, const Eigen::Vector3d& fallback) const {
+Eigen::Vector3d YamlNode::vector3(const std::string& key, const Eigen::Vector3d& fallback, double min,
+                                  double max) const {
   const auto child = optional(key);
-  return child ? child->vector3() : fallback;
+  return child ? child->vector3(min, max) : fallback;
 }
 
 }  // namespace handarm::config

@@ -30,6 +30,7 @@ class YamlNode {
 
   bool isMap() const { return node_.IsMap(); }
   bool isSequence() const { return node_.IsSequence(); }
+  bool isEmptyString() const { return node_.IsScalar() && node_.Scalar().empty(); }
   bool has(const std::string& key) const;
   YamlNode required(const std::string& key) const;
   std::optional<YamlNode> optional(const std::string& key) const;
@@ -39,21 +40,22 @@ class YamlNode {
   std::vector<std::pair<std::string, YamlNode>> entries() const;  // of a map, in file order
 
   double number(double min = -1e300, double max = 1e300) const;  // finite, within [min, max]
-  double positive() const;                                        // finite, > 0
+  double positive(double max = 1e300) const;                      // finite, > 0, <= max
   int integer(int min, int max) const;
   bool boolean() const;
   std::string string() const;
   std::string choice(std::initializer_list<const char*> options) const;
   Eigen::VectorXd vector(int size = -1, double min = -1e300, double max = 1e300) const;
-  Eigen::Vector3d vector3() const;
+  Eigen::Vector3d vector3(double min = -1e300, double max = 1e300) const;
 
   // Shorthands for optional keys with defaults.
   double number(const std::string& key, double fallback, double min = -1e300, double max = 1e300) const;
-  double positive(const std::string& key, double fallback) const;
+  double positive(const std::string& key, double fallback, double max = 1e300) const;
   bool boolean(const std::string& key, bool fallback) const;
   std::string string(const std::string& key, const std::string& fallback) const;
   int integer(const std::string& key, int fallback, int min, int max) const;
-  Eigen::Vector3d vector3(const std::string& key, const Eigen::Vector3d& fallback) const;
+  Eigen::Vector3d vector3(const std::string& key, const Eigen::Vector3d& fallback, double min = -1e300,
+                          double max = 1e300) const;
 
  private:
   std::string file_;

@@ -2,19 +2,33 @@
 // null; we capture those messages so that the ModelError names what urdfdom found wrong.
 #include <algorithm>
 #include <cmath>
-#include <fstream>
+#include <filesystem>
 #include <mutex>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include <Eigen/Eigenvalues>
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include "handarm/io/files.hpp"
 #include "handarm/model/model.hpp"
 
 namespace handarm::model {
 namespace {
+
+// The ranges a URDF's quantities must lie in (README.md, "Ranges"): far beyond any robot, far below
+// what overflows ODE (which aborts on a mass near 1e300).
+constexpr double kMaxMass = 1e4;     // kg, a link's mass
+constexpr double kMaxInertia = 1e4;  // kg m^2, each element of a link's inertia tensor
+constexpr double kMaxLength = 1e3;   // m: joint and shape origins, shape sizes, centres of mass
+
+// Far above any real robot's URDF (meshes are separate files), far below what would exhaust memory.
+constexpr size_t kMaxUrdfBytes = 64 * 1024 * 1024;
+// Several times a humanoid with two hands. The plant's ODE step grows with the cube of the links: the
+// one step that `check` takes to build the plant lasts ~1 s at 300 links, 47 s (and 470 MB) at 1,000.
+constexpr size_t kMaxUrdfLinks = 256;
 
 class CapturingHandler : public console_bridge::OutputHandler {
  public:
@@ -59,16 +73,32 @@ ModelError urdfError(const std::string& source, const std::string& what) {
   return ModelError(ModelError::Code::kMalformedUrdf, source + ": " + what);
 }
 
+// Throws unless every coordinate of `pose`'s origin lies within kMaxLength.
+void checkOrigin(const Eigen::Isometry3d& pose, const std::string& source, const std::string& what) {
+  if (!pose.matrix().allFinite() || pose.translation().cwiseAbs().maxCoeff() > kMaxLength) {
+    std::ostringstream message;
+    const Eigen::Vector3d& p = pose.translation();
+    message << source << ": " << what << " has the origin (" << p.x() << " " << p.y() << " " << p.z()
+            << ") m, outside [-" << kMaxLength << ", " << kMaxLength << "] m";
+    throw ModelError(ModelError::Code::kMalformedUrdf, message.str());
+  }
+}
+
 Inertial readInertial(const urdf::Inertial& in, const std::string& source, const std::string& link) {
   Inertial out;
   out.mass = in.mass;
   out.com = toIsometry(in.origin);
   out.inertia << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
-  if (!std::isfinite(in.mass) || in.mass < 0 || !out.inertia.allFinite()) {
+  if (!(in.mass >= 0 && in.mass <= kMaxMass) || !out.inertia.allFinite() ||
+      out.inertia.cwiseAbs().maxCoeff() > kMaxInertia) {
     std::ostringstream message;
-    message << source << ": link '" << link << "' has an invalid mass " << in.mass << " or inertia";
+    message << source << ": link '" << link << "' has the mass " << in.mass << " kg and inertia (ixx " << in.ixx
+            << ", iyy " << in.iyy << ", izz " << in.izz << ", ixy " << in.ixy << ", ixz " << in.ixz
+            << ", iyz " << in.iyz << ") kg m^2: a mass must be in [0, " << kMaxMass
+            << "] kg, each inertia element in [-" << kMaxInertia << ", " << kMaxInertia << "] kg m^2";
     throw ModelError(ModelError::Code::kInvalidInertia, message.str());
   }
+  checkOrigin(out.com, source, "link '" + link + "' <inertial>");
   const double smallest = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(out.inertia).eigenvalues().minCoeff();
   if (smallest < -1e-12 * std::max(1.0, out.inertia.norm())) {
     std::ostringstream message;
@@ -79,10 +109,28 @@ Inertial readInertial(const urdf::Inertial& in, const std::string& source, const
   return out;
 }
 
+// handarm does not load meshes (such a link does not collide), but a mesh the URDF names must exist:
+// a missing one is a wrong path, or a robot other than the one meant.
+void checkMeshExists(const std::string& filename, const std::string& source, const std::string& link) {
+  namespace fs = std::filesystem;
+  const std::string file_scheme = "file://";
+  if (filename.rfind("package://", 0) == 0) {
+    throw urdfError(source, "link '" + link + "' has the mesh '" + filename +
+                                "': handarm cannot find package:// files (give a path relative to the URDF)");
+  }
+  const fs::path path = filename.rfind(file_scheme, 0) == 0 ? filename.substr(file_scheme.size()) : filename;
+  const fs::path resolved = path.is_absolute() ? path : fs::path(source).parent_path() / path;
+  std::error_code error;
+  if (!fs::is_regular_file(resolved, error)) {
+    throw urdfError(source, "link '" + link + "' has the mesh '" + filename + "': no such file " + resolved.string());
+  }
+}
+
 CollisionShape readCollision(const urdf::Collision& collision, const std::string& source, const std::string& link) {
   if (!collision.geometry) throw urdfError(source, "link '" + link + "' has a <collision> without geometry");
   CollisionShape shape;
   shape.origin = toIsometry(collision.origin);
+  checkOrigin(shape.origin, source, "link '" + link + "' <collision>");
   const urdf::Geometry& geometry = *collision.geometry;
   switch (geometry.type) {
     case urdf::Geometry::BOX: {
@@ -107,8 +155,16 @@ CollisionShape readCollision(const urdf::Collision& collision, const std::string
       shape.type = CollisionShape::Type::kMesh;
       shape.mesh_filename = mesh.filename;
       shape.mesh_scale = Eigen::Vector3d(mesh.scale.x, mesh.scale.y, mesh.scale.z);
+      checkMeshExists(mesh.filename, source, link);
       break;
     }
+  }
+  const double size = std::max({shape.box_size.cwiseAbs().maxCoeff(), std::abs(shape.radius), std::abs(shape.length)});
+  if (!(size <= kMaxLength)) {
+    std::ostringstream message;
+    message << source << ": link '" << link << "' has a collision shape of size " << size << " m, more than "
+            << kMaxLength << " m";
+    throw ModelError(ModelError::Code::kMalformedUrdf, message.str());
   }
   return shape;
 }
@@ -141,6 +197,12 @@ JointLimits readLimits(const urdf::Joint& joint, JointType type, const std::stri
         throw ModelError(ModelError::Code::kInvalidLimits, message.str());
       }
     }
+    if (joint.limits->velocity < 0 || joint.limits->effort < 0) {
+      std::ostringstream message;
+      message << source << ": joint '" << joint.name << "' has the velocity limit " << joint.limits->velocity
+              << " and effort limit " << joint.limits->effort << ": a limit cannot be negative (0: none)";
+      throw ModelError(ModelError::Code::kInvalidLimits, message.str());
+    }
     if (joint.limits->velocity > 0) limits.velocity = joint.limits->velocity;
     if (joint.limits->effort > 0) limits.effort = joint.limits->effort;
   }
@@ -153,6 +215,11 @@ class UrdfLoader {
       : urdf_(urdf), source_(source), builder_(urdf.getName(), source) {}
 
   Model load(const std::vector<GroupSpec>& groups) {
+    if (urdf_.links_.size() > kMaxUrdfLinks) {
+      throw ModelError(ModelError::Code::kMalformedUrdf, source_ + ": " + std::to_string(urdf_.links_.size()) +
+                                                             " links, more than a robot may have (" +
+                                                             std::to_string(kMaxUrdfLinks) + ")");
+    }
     const urdf::LinkConstSharedPtr root = urdf_.getRoot();
     if (!root) throw ModelError(ModelError::Code::kNoRoot, source_ + ": the URDF has no root link");
     Frame frame;
@@ -160,7 +227,7 @@ class UrdfLoader {
     addLinkProperties(*root, frame);
     builder_.addFrame(frame);
     visited_.insert(root->name);
-    addChildren(*root, 0);
+    addDescendants(*root);
     checkAllLinksReached();
     return builder_.build(groups);
   }
@@ -176,10 +243,14 @@ class UrdfLoader {
     }
   }
 
-  void addChildren(const urdf::Link& link, int parent_index) {
-    std::vector<urdf::JointSharedPtr> joints = link.child_joints;
-    std::sort(joints.begin(), joints.end(), [](const auto& a, const auto& b) { return a->name < b->name; });
-    for (const urdf::JointSharedPtr& joint : joints) {
+  // Depth first, the children of a link in name order (as frame indices follow), with a stack of its
+  // own: a long chain must not exhaust the call stack.
+  void addDescendants(const urdf::Link& root) {
+    std::vector<std::pair<const urdf::Joint*, int>> pending;  // a joint to add and its parent's frame index
+    pushChildJoints(root, 0, pending);
+    while (!pending.empty()) {
+      const auto [joint, parent_index] = pending.back();
+      pending.pop_back();
       const urdf::LinkConstSharedPtr child = urdf_.getLink(joint->child_link_name);
       if (!child) throw urdfError(source_, "joint '" + joint->name + "' names a missing child link");
       if (!visited_.insert(child->name).second) {
@@ -192,11 +263,21 @@ class UrdfLoader {
       frame.joint_name = joint->name;
       frame.joint_type = readJointType(*joint, source_);
       frame.origin = toIsometry(joint->parent_to_joint_origin_transform);
+      checkOrigin(frame.origin, source_, "joint '" + joint->name + "'");
       frame.axis = Eigen::Vector3d(joint->axis.x, joint->axis.y, joint->axis.z);
       addLinkProperties(*child, frame);
       builder_.addFrame(frame, readLimits(*joint, frame.joint_type, source_));
-      addChildren(*child, builder_index_++);
+      pushChildJoints(*child, builder_index_++, pending);
     }
+  }
+
+  // Pushed in reverse name order, so that the first is taken first.
+  static void pushChildJoints(const urdf::Link& link, int index,
+                              std::vector<std::pair<const urdf::Joint*, int>>& pending) {
+    std::vector<const urdf::Joint*> joints;
+    for (const urdf::JointSharedPtr& joint : link.child_joints) joints.push_back(joint.get());
+    std::sort(joints.begin(), joints.end(), [](const auto* a, const auto* b) { return a->name > b->name; });
+    for (const urdf::Joint* joint : joints) pending.emplace_back(joint, index);
   }
 
   // A link that has a parent but cannot be reached from the root sits on a loop of joints.
@@ -245,22 +326,13 @@ Model Model::fromUrdfString(const std::string& xml, const std::vector<GroupSpec>
   return UrdfLoader(*parsed, source).load(groups);
 }
 
-// Far above any real robot's URDF (meshes are separate files), far below what would exhaust memory.
-constexpr size_t kMaxUrdfBytes = 64 * 1024 * 1024;
-
 Model Model::fromUrdfFile(const std::string& path, const std::vector<GroupSpec>& groups) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw ModelError(ModelError::Code::kFileNotFound, path + ": cannot open URDF file");
-  // Read at most one byte past the limit: a device or pipe (/dev/zero) has no size to check first.
-  std::string contents(kMaxUrdfBytes + 1, '\0');
-  file.read(contents.data(), static_cast<std::streamsize>(contents.size()));
-  if (file.bad()) throw ModelError(ModelError::Code::kFileNotFound, path + ": cannot read URDF file");
-  contents.resize(static_cast<size_t>(file.gcount()));
-  if (contents.size() > kMaxUrdfBytes) {
-    throw ModelError(ModelError::Code::kMalformedUrdf,
-                     path + ": more than " + std::to_string(kMaxUrdfBytes) + " bytes, larger than any robot's URDF");
+  try {
+    return fromUrdfString(io::readRegularFile(path, "URDF file", kMaxUrdfBytes), groups, path);
+  } catch (const io::FileReadError& e) {
+    const bool too_large = e.kind() == io::FileReadError::Kind::kTooLarge;
+    throw ModelError(too_large ? ModelError::Code::kMalformedUrdf : ModelError::Code::kFileNotFound, e.what());
   }
-  return fromUrdfString(contents, groups, path);
 }
 
 }  // namespace handarm::model

@@ -1,0 +1,25 @@
+# expect: run.duration: 1e+11 ticks of 1e-05 s, more than a run may have (10000000)
+name: planar
+robot: ../../../configs/robots/planar4.yaml
+initial_q: [0.7854, -1.5708, 1.0472, 1.0472]
+task:
+  type: position
+  frame: tip
+trajectory:
+  start_time: 0.0
+  duration: 1.0
+  displacement: [0.0, 0.3, 0.0]
+controller:
+  scheme: hand_arm
+  period: 0.00001
+  arm_group: arm
+  hand_group: finger
+  schedule:
+    behaviour: hand_first_then_arm
+plant:
+  dt: 0.00001
+  gravity: [0, 0, 0]
+  sensors:
+    - link: tip
+run:
+  duration: 1e6
