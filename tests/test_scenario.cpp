@@ -183,6 +183,21 @@ TEST(Scenario, WithoutANameTheFileNameGivesOneMadeValid) {
             std::string::npos);
 }
 
+// Each alias level repeats the one before ten times: walked through every alias, the check for repeated
+// keys would visit 10^40 nodes.
+TEST(Scenario, NestedAliasesAreCheckedForRepeatedKeysOnce) {
+  std::string text = "a0: &a0 [{x: 1}, {x: 1}, {x: 1}, {x: 1}, {x: 1}, {x: 1}, {x: 1}, {x: 1}, {x: 1}, {x: 1}]\n";
+  for (int level = 1; level <= 40; ++level) {
+    const std::string previous = "*a" + std::to_string(level - 1);
+    text += "a" + std::to_string(level) + ": &a" + std::to_string(level) + " [" + previous;
+    for (int i = 1; i < 10; ++i) text += ", " + previous;
+    text += "]\n";
+  }
+  const std::string path = writeConfig("aliases.yaml", text);
+  EXPECT_EQ(refusal(path), path + ":1:1: a0: unknown key (expected name, robot, initial_q, task, trajectory, force, "
+                                  "controller, plant, run)");
+}
+
 TEST(Scenario, AnEmptyLcmUrlMeansTheDefault) {
   const Scenario s = loadScenario(writeConfig("empty_url.yaml", planarLine("run:\n", "run:\n  lcm_url: \"\"\n")));
   EXPECT_EQ(s.run.lcm_url, "");

@@ -216,6 +216,7 @@ int run(int argc, char** argv) {
   spy_command->add_option("config", arguments.config, "The run's scenario (YAML)")->required();
   spy_command->add_option("--lcm-url", options.lcm_url, "LCM URL (default: the run's, from <output>/run.env)");
   spy_command->add_option("--output", options.output, "The run's output folder (default: the config's)");
+  spy_command->add_flag("--allow-network", options.allow_network, "Allow a URL with ttl > 0 (as for a run)");
   spy_command->add_flag("--print", arguments.print_only, "Print the environment and command instead of starting them");
   CLI::App* replay_command = app.add_subcommand("replay", "Write the CSV files of a run from its .lcmlog");
   replay_command->add_option("log", arguments.log, "The .lcmlog")->required();

@@ -5,7 +5,9 @@
 #include <cstdlib>
 #include <cstdio>
 #include <map>
+#include <set>
 #include <sstream>
+#include <utility>
 
 #include "handarm/io/files.hpp"
 
@@ -26,21 +28,29 @@ std::string describe(double value) {
 std::string childPath(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
 
 // yaml-cpp keeps every entry of a map and finds the first of a repeated key, where most YAML readers
-// take the last: a repeated key is refused wherever it is, so that no reader sees another config.
-void refuseDuplicateKeys(const std::string& file, const YAML::Node& node, const std::string& path) {
+// take the last: a repeated key is refused wherever it is, so that no reader sees another config. A
+// node reached again through an alias (same place in the file) is not walked again: nested aliases
+// would make the walk exponential.
+void refuseDuplicateKeys(const std::string& file, const YAML::Node& node, const std::string& path,
+                         std::set<std::pair<int, int>>& walked) {
+  if (!(node.IsMap() || node.IsSequence()) || !walked.emplace(node.Mark().line, node.Mark().column).second) return;
   if (node.IsSequence()) {
-    for (size_t i = 0; i < node.size(); ++i) refuseDuplicateKeys(file, node[i], path + "[" + std::to_string(i) + "]");
+    for (size_t i = 0; i < node.size(); ++i) {
+      refuseDuplicateKeys(file, node[i], path + "[" + std::to_string(i) + "]", walked);
+    }
+    return;
   }
-  if (!node.IsMap()) return;
   std::map<std::string, YAML::Mark> seen;
   for (const auto& entry : node) {
     const std::string key = entry.first.Scalar();
-    const auto [first, inserted] = seen.emplace(key, entry.first.Mark());
-    if (!inserted) {
-      throw ConfigError(location(file, entry.first.Mark()) + ": " + childPath(path, key) +
-                        ": the key is given twice (first at line " + std::to_string(first->second.line + 1) + ")");
+    if (entry.first.IsScalar()) {
+      const auto [first, inserted] = seen.emplace(key, entry.first.Mark());
+      if (!inserted) {
+        throw ConfigError(location(file, entry.first.Mark()) + ": " + childPath(path, key) +
+                          ": the key is given twice (first at line " + std::to_string(first->second.line + 1) + ")");
+      }
     }
-    refuseDuplicateKeys(file, entry.second, childPath(path, key));
+    refuseDuplicateKeys(file, entry.second, childPath(path, key), walked);
   }
 }
 
@@ -71,7 +81,8 @@ YamlNode YamlNode::loadFile(const std::string& file) {
       const std::string where = root.Mark().line < 0 ? file + ":1:1" : location(file, root.Mark());  // an empty file
       throw ConfigError(where + ": (top level): expected a map of sections");
     }
-    refuseDuplicateKeys(file, root, "");
+    std::set<std::pair<int, int>> walked;
+    refuseDuplicateKeys(file, root, "", walked);
     return YamlNode(file, root, "");
   } catch (const YAML::Exception& e) {
     throw ConfigError(location(file, e.mark) + ": " + e.msg);
