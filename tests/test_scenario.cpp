@@ -183,6 +183,18 @@ TEST(Scenario, WithoutANameTheFileNameGivesOneMadeValid) {
             std::string::npos);
 }
 
+// LCM channel names end at 63 characters: a long name failed only after the processes had started.
+TEST(Scenario, ANameLongerThanTheChannelNamesLeaveIsRefusedShortened) {
+  const std::string name(900'000, 'n');
+  const std::string path = writeConfig("long_name.yaml", planarLine("name: planar_line", "name: " + name));
+  const std::string message = refusal(path);
+  EXPECT_EQ(message, path + ":6:7: name: '" + std::string(43, 'n') + "...' has 900000 characters, more than the 43 a "
+                     "run's channel names leave (LCM's end at 63)");
+  EXPECT_EQ(loadScenario(writeConfig("longest_name.yaml", planarLine("name: planar_line", "name: " + name.substr(0, 43))))
+                .name.size(),
+            43u);
+}
+
 // Each alias level repeats the one before ten times: walked through every alias, the check for repeated
 // keys would visit 10^40 nodes.
 TEST(Scenario, NestedAliasesAreCheckedForRepeatedKeysOnce) {
