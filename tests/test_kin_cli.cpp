@@ -1,4 +1,7 @@
 // handarm-kin as users and scripts call it: its JSON answers, its batch mode and its errors.
+#include <sys/stat.h>
+
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -103,7 +106,57 @@ TEST(HandarmKin, BatchAnswersEveryGoodRowAndReportsTheBadOne) {
   EXPECT_EQ(lines[1]["error"], path + ":3: value 2 'abc' is not a number");
   EXPECT_TRUE(lines[2].contains("position"));
   EXPECT_EQ(lines[3]["error"], path + ":6: expected 4 values, got 3");
-  EXPECT_NE(r.err.find(path + ":3:"), std::string::npos) << r.err;
+  // The location once, as the message gives it.
+  EXPECT_EQ(r.err, "handarm-kin: " + path + ":3: value 2 'abc' is not a number\nhandarm-kin: " + path +
+                       ":6: expected 4 values, got 3\n");
+}
+
+// A header row of column names is skipped; a value that is not a number in any other row is an error.
+TEST(HandarmKin, BatchSkipsAHeaderRow) {
+  const std::string path = ::testing::TempDir() + "with_header.csv";
+  std::ofstream(path) << "# joints\nq1, q2, q3, q4\n0,0,0,0\nq1,q2,q3,q4\n";
+  const CommandResult r = kin({"fk", "--urdf", robotPath("planar4.urdf"), "--frame", "tip", "--batch", path});
+  EXPECT_EQ(r.exit_code, 2);
+  std::vector<json> lines;
+  std::istringstream out(r.out);
+  for (std::string line; std::getline(out, line);) lines.push_back(json::parse(line));
+  ASSERT_EQ(lines.size(), 2u) << r.out;
+  EXPECT_NEAR(lines[0]["position"][0].get<double>(), 1.2, 1e-12);
+  EXPECT_EQ(lines[1]["error"], path + ":4: value 1 'q1' is not a number");
+  const std::string targets = ::testing::TempDir() + "targets_with_header.csv";
+  std::ofstream(targets) << "x,y,z\n0.8,0.3,0\n";
+  const CommandResult ik = kin({"ik", "--urdf", robotPath("planar4.urdf"), "--frame", "tip", "--position-only",
+                                "--batch", targets});
+  EXPECT_EQ(ik.exit_code, 0) << ik.err;
+  EXPECT_EQ(json::parse(ik.out)["status"], "converged");
+}
+
+// A device (/dev/zero never ends), a directory and a FIFO (its read would block) are refused before any
+// read; a file without line ends at its first row, a NUL byte in a row as not a number.
+TEST(HandarmKin, BatchRefusesWhatIsNotACsvFile) {
+  const std::string urdf = robotPath("planar4.urdf");
+  const std::string fifo = ::testing::TempDir() + "batch.fifo";
+  std::remove(fifo.c_str());
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  for (const std::string& path : {std::string("/dev/zero"), ::testing::TempDir(), fifo}) {
+    for (const char* command : {"fk", "ik"}) {
+      const CommandResult r = kin({command, "--urdf", urdf, "--frame", "tip", "--batch", path});
+      EXPECT_EQ(r.exit_code, 2) << path;
+      EXPECT_EQ(r.err, "handarm-kin: " + path + ": not a regular file; --batch takes a CSV file\n");
+      EXPECT_EQ(r.out, "");
+    }
+  }
+  const std::string zeros = ::testing::TempDir() + "zeros.csv";
+  std::ofstream(zeros) << std::string(100000, '\0');
+  const CommandResult binary = kin({"ik", "--urdf", urdf, "--frame", "tip", "--batch", zeros});
+  EXPECT_EQ(binary.exit_code, 2);
+  EXPECT_EQ(binary.err, "handarm-kin: " + zeros + ":1: the row is longer than 65536 bytes, more than any batch row\n");
+  EXPECT_EQ(binary.out, "");
+  const std::string nul = ::testing::TempDir() + "nul.csv";
+  std::ofstream(nul) << std::string("0,0,0\0,0\n", 9);
+  const CommandResult with_nul = kin({"fk", "--urdf", urdf, "--frame", "tip", "--batch", nul});
+  EXPECT_EQ(with_nul.exit_code, 2);
+  EXPECT_EQ(with_nul.err, "handarm-kin: " + nul + ":1: value 3 '0?' is not a number\n");
 }
 
 TEST(HandarmKin, BadNumbersCountsAndNaNAreRejectedWithExit2) {
@@ -196,7 +249,7 @@ TEST(HandarmKin, IkRejectsBadSolverTargetAndQuaternionWithExit2) {
                  "--seed: expected 6 values, got 2");
   expectBadInput(kin({"ik", "--urdf", urdf, "--frame", "flange"}), "give either --target or --batch");
   expectBadInput(kin({"ik", "--urdf", urdf, "--frame", "flange", "--target", "0.5,0,1", "--tol", "0"}),
-                 "--tol must be positive");
+                 "--tol is 0; it must be a positive number");
 }
 
 TEST(HandarmKin, IkOfAnUnreachableGoalSaysSoAndExits1) {
@@ -241,6 +294,33 @@ TEST(HandarmKin, IkTraceRecordsEveryIterationFromTheSeedToTheAnswer) {
                  "--trace traces one --target solve, not a --batch");
 }
 
+// Every number option must be finite and within its range; the message names the option and the value.
+TEST(HandarmKin, IkRefusesNumberOptionsThatAreNotFiniteOrOutOfRange) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--time-budget-us", "nan"}, "--time-budget-us is nan; it must be a positive number"},
+      {{"--time-budget-us", "-5"}, "--time-budget-us is -5; it must be a positive number"},
+      {{"--time-budget-us", "inf"}, "--time-budget-us is inf; it must be a positive number"},
+      {{"--tol", "nan"}, "--tol is nan; it must be a positive number"},
+      {{"--angle-tol", "nan"}, "--angle-tol is nan; it must be a positive number"},
+      {{"--angle-tol", "-1"}, "--angle-tol is -1; it must be a positive number"},
+      {{"--max-step", "inf"}, "--max-step is inf; it must be a positive number"},
+      {{"--switch-distance", "nan"}, "--switch-distance is nan; it must be a positive number"},
+      {{"--stall-decrease", "nan"}, "--stall-decrease is nan; it must lie in (0, 1)"},
+      {{"--max-iter", "0"}, "--max-iter is 0; it must be at least 1"},
+      {{"--restarts", "-1"}, "--restarts is -1; it must be at least 0"},
+      {{"--stall-iterations", "-2"}, "--stall-iterations is -2; it must be at least 0"},
+  };
+  for (const auto& [option, message] : cases) {
+    std::vector<std::string> args = {"ik", "--urdf", robotPath("planar4.urdf"), "--frame", "tip", "--position-only",
+                                     "--target", "0.8,0.3,0"};
+    args.insert(args.end(), option.begin(), option.end());
+    const CommandResult r = kin(args);
+    EXPECT_EQ(r.exit_code, 2) << option[0] << " " << option[1];
+    EXPECT_EQ(r.err, "handarm-kin: " + message + "\n");
+    EXPECT_EQ(r.out, "");
+  }
+}
+
 // --max-step is the finger paper's Δx_max: the finger follows its arc at most that far per iteration, so
 // doubling it about halves the iterations; --switch-distance only moves where the switched method changes.
 TEST(HandarmKin, IkMaxStepSetsTheIncrementAndSwitchDistanceIsChecked) {
@@ -263,8 +343,8 @@ TEST(HandarmKin, IkMaxStepSetsTheIncrementAndSwitchDistanceIsChecked) {
   std::vector<std::string> zero_step = base, zero_switch = base;
   zero_step.insert(zero_step.end(), {"--max-step", "0"});
   zero_switch.insert(zero_switch.end(), {"--switch-distance", "0"});
-  expectBadInput(kin(zero_step), "--max-step must be positive");
-  expectBadInput(kin(zero_switch), "--switch-distance must be positive");
+  expectBadInput(kin(zero_step), "--max-step is 0; it must be a positive number");
+  expectBadInput(kin(zero_switch), "--switch-distance is 0; it must be a positive number");
 }
 
 TEST(HandarmKin, HelpDocumentsEveryOption) {

@@ -1,6 +1,8 @@
 #include "ik_command.hpp"
 
+#include <cmath>
 #include <iostream>
+#include <sstream>
 #include <stdexcept>
 
 #include "handarm/io/csv.hpp"
@@ -10,17 +12,32 @@
 namespace handarm::apps {
 namespace {
 
+std::string describe(double value) {
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
+
+// The value of a number option, refused (naming the option and the value) unless finite and positive.
+double positive(double value, const char* option) {
+  if (!(std::isfinite(value) && value > 0)) {
+    throw std::invalid_argument(std::string(option) + " is " + describe(value) + "; it must be a positive number");
+  }
+  return value;
+}
+
+int atLeast(int value, int least, const char* option) {
+  if (value < least) {
+    throw std::invalid_argument(std::string(option) + " is " + std::to_string(value) + "; it must be at least " +
+                                std::to_string(least));
+  }
+  return value;
+}
+
 ik::SolverSettings solverSettings(const IkQuery& query) {
   ik::SolverSettings settings;
-  if (query.max_step) {
-    const double step = *query.max_step;
-    if (!(step > 0)) throw std::invalid_argument("--max-step must be positive");
-    settings.setMaxStep(step);
-  }
-  if (query.switch_distance) {
-    if (!(*query.switch_distance > 0)) throw std::invalid_argument("--switch-distance must be positive");
-    settings.switched.switch_distance = *query.switch_distance;
-  }
+  if (query.max_step) settings.setMaxStep(positive(*query.max_step, "--max-step"));
+  if (query.switch_distance) settings.switched.switch_distance = positive(*query.switch_distance, "--switch-distance");
   return settings;
 }
 
@@ -35,19 +52,16 @@ IkCalculator::IkCalculator(const model::Model& model, const std::string& frame, 
       position_solver_(ik::makeSolver(query.solver, model, 3, solverSettings(query))),
       pose_solver_(ik::makeSolver(query.solver, model, 6, solverSettings(query))),
       default_seed_(Eigen::VectorXd::Zero(model.nq())) {
-  if (!(query.tolerance > 0)) throw std::invalid_argument("--tol must be positive");
-  if (query.max_iterations < 1) throw std::invalid_argument("--max-iter must be at least 1");
-  if (query.restarts < 0) throw std::invalid_argument("--restarts must not be negative");
-  options_.position_tolerance = query.tolerance;
-  options_.orientation_tolerance = query.angle_tolerance < 0 ? query.tolerance : query.angle_tolerance;
-  options_.max_iterations = query.max_iterations;
-  options_.restarts = query.restarts;
-  if (query.time_budget_us >= 0) options_.time_budget_us = query.time_budget_us;
-  if (query.stall_iterations < 0) throw std::invalid_argument("--stall-iterations must not be negative");
+  options_.position_tolerance = positive(query.tolerance, "--tol");
+  options_.orientation_tolerance =
+      query.angle_tolerance ? positive(*query.angle_tolerance, "--angle-tol") : query.tolerance;
+  options_.max_iterations = atLeast(query.max_iterations, 1, "--max-iter");
+  options_.restarts = atLeast(query.restarts, 0, "--restarts");
+  if (query.time_budget_us) options_.time_budget_us = positive(*query.time_budget_us, "--time-budget-us");
+  options_.stall_iterations = atLeast(query.stall_iterations, 0, "--stall-iterations");
   if (!(query.stall_decrease > 0 && query.stall_decrease < 1)) {
-    throw std::invalid_argument("--stall-decrease must lie in (0, 1)");
+    throw std::invalid_argument("--stall-decrease is " + describe(query.stall_decrease) + "; it must lie in (0, 1)");
   }
-  options_.stall_iterations = query.stall_iterations;
   options_.stall_decrease = query.stall_decrease;
   options_.respect_position_limits = !query.ignore_limits;
 }

@@ -14,10 +14,10 @@ struct IkQuery {
   std::string solver = "dls";
   std::string seed_text;
   double tolerance = 1e-6;
-  double angle_tolerance = -1;  // rad; negative: same as tolerance
+  std::optional<double> angle_tolerance;  // rad; unset: same as tolerance
   int max_iterations = 1000;
   int restarts = 0;
-  double time_budget_us = -1;  // negative: none
+  std::optional<double> time_budget_us;  // unset: none
   int stall_iterations = 0;
   double stall_decrease = 0.1;
   std::string trace_path;  // CSV of every iteration of a --target solve

@@ -1,11 +1,14 @@
 // handarm-kin: the kinematics calculator. One JSON object per answer on stdout; exit 0 on success,
 // 2 on bad input with the reason on stderr.
+#include <sys/stat.h>
+
 #include <cstdio>
 #include <fstream>
 #include <functional>
 #include <iostream>
 #include <optional>
 #include <sstream>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -127,22 +130,42 @@ std::string errorLine(int row, const std::string& message) {
   return json.str();
 }
 
-// One query per CSV row (blank lines and '#' comments skipped). A bad row prints an error line in its
-// place and the others still run. Returns the worst exit code of the rows.
+// Far above any row (a pose and the seed of a robot with hundreds of joints), far below what would
+// exhaust memory: a file without line ends (a binary file) is refused at its first row.
+constexpr std::streamsize kMaxRowBytes = 64 * 1024;
+
+// One query per CSV row (blank lines, '#' comments and a header row of column names skipped). A bad
+// row prints an error line in its place and the others still run. Returns the worst exit code of the rows.
 int runBatch(const std::string& path, const std::function<int(const std::string& row, const std::string& where)>& answer) {
-  std::ifstream file(path);
+  struct stat info {};
+  if (stat(path.c_str(), &info) != 0) throw std::invalid_argument(path + ": cannot open batch file");
+  // A FIFO would block the read, a device (/dev/zero) never end, a directory read as empty.
+  if (!S_ISREG(info.st_mode)) throw std::invalid_argument(path + ": not a regular file; --batch takes a CSV file");
+  std::ifstream file(path, std::ios::binary);
   if (!file) throw std::invalid_argument(path + ": cannot open batch file");
   int status = 0;
-  std::string line;
-  for (int row = 1; std::getline(file, line); ++row) {
+  bool first_row = true;
+  std::vector<char> buffer(kMaxRowBytes + 1);
+  for (int row = 1;; ++row) {
+    file.getline(buffer.data(), kMaxRowBytes + 1);
+    const std::string where = path + ":" + std::to_string(row);
+    if (file.bad()) throw std::invalid_argument(where + ": cannot read batch file");
+    if (file.fail() && !file.eof()) {
+      throw std::invalid_argument(where + ": the row is longer than " + std::to_string(kMaxRowBytes) +
+                                  " bytes, more than any batch row");
+    }
+    if (file.fail()) break;  // the end, with nothing left to read
+    const std::string line(buffer.data(), static_cast<size_t>(file.gcount()) - (file.eof() ? 0 : 1));
     const size_t first = line.find_first_not_of(" \t\r");
     if (first == std::string::npos || line[first] == '#') continue;
-    const std::string where = path + ":" + std::to_string(row);
+    const bool header = first_row && isHeaderRow(line);
+    first_row = false;
+    if (header) continue;
     try {
       status = std::max(status, answer(line, where));
-    } catch (const std::exception& e) {
+    } catch (const std::exception& e) {  // e.what() names the row
       std::cout << errorLine(row, e.what()) << '\n';
-      std::cerr << "handarm-kin: " << where << ": " << e.what() << '\n';
+      std::cerr << "handarm-kin: " << e.what() << '\n';
       status = kExitBadInput;
     }
   }
