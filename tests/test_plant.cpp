@@ -83,20 +83,15 @@ TEST(PlantServo, APrismaticJointLiftsItsLoadAndHoldsIt) {
   EXPECT_NEAR(plant.state().torque[0], 2.0 * 9.81, 1e-6);  // the servo carries the weight, in N
 }
 
-struct RobotCase {
-  const char* file;
-  double velocity_overshoot;  // peak |q̇| / velocity limit allowed
-};
-
-class PlantStepResponse : public ::testing::TestWithParam<RobotCase> {};
+class PlantStepResponse : public ::testing::TestWithParam<const char*> {};
 
 // Every joint steps by a fifth of its range (from 40 % to 60 %; ±0.5 rad for joints without limits)
 // at once; every joint must come within 1e-3 rad of its set-point and stay there, never over its
-// effort limit. The servos never ask for more than the velocity limit and brake at it, but a joint
-// can still be driven past it by its neighbours harder than its effort limit resists: the Puma's
-// wrist, without its rotor inertia (not in the URDF), swings the light fingers about.
+// effort limit nor its velocity limit (which the plant enforces even where the neighbours drive a joint
+// harder than its effort limit resists: the Puma's wrist, without its rotor inertia, swings the light
+// fingers about).
 TEST_P(PlantStepResponse, EveryJointSettlesWithinItsLimits) {
-  const Model model = Model::fromUrdfFile(robotPath(GetParam().file));
+  const Model model = Model::fromUrdfFile(robotPath(GetParam()));
   const int nq = model.nq();
   Eigen::VectorXd start(nq), target(nq);
   for (int i = 0; i < nq; ++i) {
@@ -121,11 +116,11 @@ TEST_P(PlantStepResponse, EveryJointSettlesWithinItsLimits) {
     torque_share = std::max(torque_share, state.torque.cwiseQuotient(model.effortLimits()).cwiseAbs().maxCoeff());
     velocity_share = std::max(velocity_share, state.velocity.cwiseQuotient(model.velocityLimits()).cwiseAbs().maxCoeff());
   }
-  std::cout << GetParam().file << ": settle times (s) " << settled_at.transpose() << "; peak torque "
+  std::cout << GetParam() << ": settle times (s) " << settled_at.transpose() << "; peak torque "
             << torque_share * 100 << " % and peak velocity " << velocity_share * 100 << " % of the limits\n";
   EXPECT_LT(settled_at.maxCoeff(), duration - 0.5) << "a joint had not settled 0.5 s before the end";
   EXPECT_LE(torque_share, 1.0 + 1e-9);
-  EXPECT_LE(velocity_share, GetParam().velocity_overshoot);
+  EXPECT_LE(velocity_share, 1.0 + 1e-9);
   EXPECT_LT((plant.state().q - target).cwiseAbs().maxCoeff(), tolerance);
 }
 
@@ -141,12 +136,51 @@ TEST(PlantServo, AJointCruisesAtItsVelocityLimit) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, PlantStepResponse,
-                         ::testing::Values(RobotCase{"planar4.urdf", 1.15}, RobotCase{"puma560.urdf", 1.05},
-                                           RobotCase{"salisbury_hand.urdf", 1.05},
-                                           RobotCase{"puma560_salisbury.urdf", 7.0},
-                                           RobotCase{"shadow_index.urdf", 1.05}),
+                         ::testing::Values("planar4.urdf", "puma560.urdf", "salisbury_hand.urdf",
+                                           "puma560_salisbury.urdf", "shadow_index.urdf"),
                          [](const auto& robot) {
-                           std::string name = robot.param.file;
+                           std::string name = robot.param;
+                           return name.substr(0, name.find('.'));
+                         });
+
+class PlantLimits : public ::testing::TestWithParam<const char*> {};
+
+// Forged commands (set-points of ±1e6 rad, velocity feed-forwards of ±1e300 rad/s, their sign flipping
+// every 0.1 to 0.5 s, at a different period for every joint) slam every joint into its stops at full
+// speed and its neighbours into it, for 3 s. The plant holds the robot itself, not only its
+// set-points, within the joint limits: positions within 1e-9 rad (the rounding of the angle ODE reads
+// back after putting a joint on its limit: 1e-12 at most here) and velocities within the velocity limit.
+TEST_P(PlantLimits, ForgedCommandsNeverDriveAJointPastItsLimits) {
+  const Model model = Model::fromUrdfFile(robotPath(GetParam()));
+  const int nq = model.nq();
+  Plant plant(model);
+  Command forged{Eigen::VectorXd(nq), Eigen::VectorXd(nq)};
+  Eigen::VectorXd beyond = Eigen::VectorXd::Zero(nq), fastest = Eigen::VectorXd::Zero(nq);
+  for (int k = 0; k < 3000; ++k) {
+    for (int i = 0; i < nq; ++i) {
+      const double sign = (k / (100 + 37 * i)) % 2 == 0 ? 1.0 : -1.0;
+      forged.q[i] = sign * 1e6;
+      forged.velocity[i] = sign * 1e300;
+    }
+    const State& state = plant.step(forged);
+    for (int i = 0; i < nq; ++i) {
+      const model::JointLimits& limits = model.limits(i);
+      beyond[i] = std::max({beyond[i], state.q[i] - limits.upper, limits.lower - state.q[i]});
+      fastest[i] = std::max(fastest[i], std::abs(state.velocity[i]) / limits.velocity);
+    }
+  }
+  std::cout << GetParam() << ": largest excursion past a limit " << beyond.transpose() << " rad; peak velocity "
+            << fastest.transpose() << " of the limit\n";
+  EXPECT_LE(beyond.maxCoeff(), 1e-9);
+  EXPECT_LE(fastest.maxCoeff(), 1.0 + 1e-9);
+  EXPECT_TRUE(plant.state().q.allFinite());
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, PlantLimits,
+                         ::testing::Values("planar4.urdf", "puma560.urdf", "salisbury_hand.urdf",
+                                           "puma560_salisbury.urdf", "shadow_index.urdf"),
+                         [](const auto& robot) {
+                           std::string name = robot.param;
                            return name.substr(0, name.find('.'));
                          });
 

@@ -130,6 +130,27 @@ TEST_F(PlantErrorsPlanar, AnEnvironmentObjectWithAnImpossiblePlaneOrMaterial) {
   expect(Code::kInvalidEnvironment, "environment plane 'wall' friction coefficient is -0.5; it must be zero or positive");
 }
 
+// The outstretched arm (q = 0) lies along x, the 5 mm tip sphere at 1.2 m: the deepest link is named.
+TEST_F(PlantErrorsPlanar, ARobotThatStartsInsideAnObject) {
+  config.environment.planes = {{"wall", -Eigen::Vector3d::UnitX(), -1.05, {}}};
+  expect(Code::kStartsInCollision,
+         "environment plane 'wall' intersects link 'tip' at the start pose (initial_q), 155 mm deep; a link may "
+         "only rest on an object at the start (at most 1 mm deep)");
+  config.environment.planes.clear();
+  config.environment.boxes = {{"", Eigen::Isometry3d(Eigen::Translation3d(1.2, 0, 0)), Eigen::Vector3d(0.1, 0.1, 0.1), {}}};
+  expect(Code::kStartsInCollision,
+         "environment box 'box#0' intersects link 'tip' at the start pose (initial_q), 55 mm deep; a link may "
+         "only rest on an object at the start (at most 1 mm deep)");
+  config.environment.boxes.clear();
+  config.environment.planes = {{"wall", -Eigen::Vector3d::UnitX(), -1.2035, {}}};
+  expect(Code::kStartsInCollision,
+         "environment plane 'wall' intersects link 'tip' at the start pose (initial_q), 1.5 mm deep; a link may "
+         "only rest on an object at the start (at most 1 mm deep)");
+  // Resting on it (a fingertip that is to press on a surface) is allowed.
+  config.environment.planes = {{"wall", -Eigen::Vector3d::UnitX(), -1.2045, {}}};
+  EXPECT_NO_THROW(Plant(model, config));
+}
+
 TEST_F(PlantErrorsPlanar, ATimeStepThatIsNotPositive) {
   config.dt = 0.0;
   expect(Code::kInvalidTimeStep, "PlantConfig.dt is 0 s; the time step must be positive");

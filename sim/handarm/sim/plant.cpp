@@ -5,8 +5,13 @@
 // Bodies sit at their centre of mass (ODE requires it) with the axes of their link. Hinges are built
 // with the robot at a reference configuration q_ref (mid-range), so that ODE's hinge angle,
 // q - q_ref, stays within ODE's stop range (-π, π] for every joint whose range is at most 2π; a
-// joint with a wider range (the Puma's joint 6, ±266°) gets no stop and is kept in range by the
-// clamped set-point alone. The angle is unwrapped every substep.
+// joint with a wider range (the Puma's joint 6, ±266°) gets no stop. The angle is unwrapped every substep.
+//
+// ODE's stops act only once a joint is past them and then push it back softly, and a servo at its
+// effort limit cannot keep its neighbours from driving its joint faster than its velocity limit. So
+// after every substep a joint past a position limit is put back on it, and one past its velocity
+// limit (or moving out of a limit) slowed to it, its links and all beyond them moved as one rigid body
+// (holdWithinLimits): the robot, not only its set-points, stays within the URDF's limits.
 #include "handarm/sim/plant.hpp"
 
 #include <algorithm>
@@ -31,6 +36,9 @@ using model::JointType;
 constexpr int kMaxContactsPerPair = 4;
 constexpr double kUnboundedMotorShare = 0.5;  // of the effort limit, see applyServos
 constexpr double kTouchMargin = 1e-3;         // m, see excludeSelfCollisions
+// A link resting on an object at the start sinks F / k into it: 0.5 mm under the memo's 5 N on the
+// default 1e4 N/m. Deeper, the robot starts inside the object (a plane through the arm).
+constexpr double kRestingDepth = 1e-3;  // m
 constexpr double kPi = 3.14159265358979323846;
 
 std::string text(const Eigen::Vector3d& v) {
@@ -423,6 +431,7 @@ struct Plant::World {
     bool prismatic = false;
     double reference = 0.0;  // q at which the joint was built (ODE's zero)
     double relative = 0.0;   // unwrapped q - reference
+    std::vector<int> moved;  // the layout bodies the joint moves: its link's and every one beyond it
   };
   struct Sensor {
     dJointID joint = nullptr;
@@ -433,7 +442,10 @@ struct Plant::World {
   World(const model::Model& model_in, const PlantConfig& config_in);
   ~World();
 
+  void destroy();
   void build();
+  void checkStartIsClear();
+  std::string staticObjectLabel(int object) const;
   void buildRobot();
   void buildEnvironment();
   void placeRobotBodies();
@@ -442,6 +454,8 @@ struct Plant::World {
   void addGeom(dGeomID geom, const GeomInfo& info, dSpaceID space);
   const GeomInfo& infoOf(dGeomID geom) const { return geoms[reinterpret_cast<std::intptr_t>(dGeomGetData(geom))]; }
   void readJoints();
+  bool holdWithinLimits();
+  void moveBeyond(const Servo& servo, double displacement, double rate_change);
   void applyServos();
   void collide();
   static void nearCallback(void* data, dGeomID a, dGeomID b);
@@ -506,14 +520,24 @@ Plant::World::World(const model::Model& model_in, const PlantConfig& config_in)
   rng.seed(config.noise_seed);
   // Rounded so that a timeout that is a whole number of steps is not cut short by rounding.
   watchdog_steps = static_cast<std::uint64_t>(std::ceil(config.watchdog_timeout / config.dt - 1e-9));
-  build();
+  try {
+    build();
+  } catch (...) {  // a half-built world has no destructor to run
+    destroy();
+    throw;
+  }
 }
 
-Plant::World::~World() {
+Plant::World::~World() { destroy(); }
+
+void Plant::World::destroy() {
   if (contact_group) dJointGroupDestroy(contact_group);
   if (robot_space) dSpaceDestroy(robot_space);
   if (environment_space) dSpaceDestroy(environment_space);
   if (world) dWorldDestroy(world);
+  contact_group = nullptr;
+  robot_space = environment_space = nullptr;
+  world = nullptr;
 }
 
 void Plant::World::build() {
@@ -531,6 +555,7 @@ void Plant::World::build() {
   buildRobot();
   buildEnvironment();
   placeAtStart();
+  checkStartIsClear();
   if (config.self_collision) excludeSelfCollisions();
 
   velocity_feedforward = Eigen::VectorXd::Zero(nq);
@@ -546,6 +571,7 @@ void Plant::World::build() {
   const size_t first_free_object = object_names.size() - state.objects.size();  // they come last
   for (size_t o = 0; o < state.objects.size(); ++o) state.objects[o].name = object_names[first_free_object + o];
   allocateStepMemory();
+  readJoints();
   readOutputs();
 }
 
@@ -636,6 +662,10 @@ void Plant::World::buildRobot() {
       dJointSetAMotorAxis(servo.motor, 0, 1, axis.x(), axis.y(), axis.z());
     }
     dJointSetFeedback(servo.motor, &motor_feedback[i]);
+    for (size_t b = 0; b < layout.bodies.size(); ++b) {
+      const std::vector<int>& support = model.supportOf(layout.bodies[b].link);
+      if (std::find(support.begin(), support.end(), f) != support.end()) servo.moved.push_back(static_cast<int>(b));
+    }
   }
 
   sensors.resize(config.sensors.size());
@@ -698,6 +728,42 @@ void Plant::World::placeAtStart() {
   placeRobotBodies();
   for (size_t o = 0; o < object_bodies.size(); ++o) placeBody(object_bodies[o], config.environment.free_objects[o].pose);
   for (int i = 0; i < model.nq(); ++i) servos[i].relative = initial_q[i] - servos[i].reference;
+}
+
+// Refuses a robot that starts inside a static environment object, naming the deepest intersection;
+// resting on one (a fingertip on a surface it is to press) is allowed. Links fixed to the root never
+// collide with static objects, and a free object the robot overlaps is pushed away (a grasp that
+// starts with a squeeze).
+void Plant::World::checkStartIsClear() {
+  double deepest = 0.0;
+  dGeomID deepest_link = nullptr, deepest_object = nullptr;
+  for (int i = 0; i < dSpaceGetNumGeoms(robot_space); ++i) {
+    const dGeomID link = dSpaceGetGeom(robot_space, i);
+    for (int j = 0; j < dSpaceGetNumGeoms(environment_space); ++j) {
+      const dGeomID object = dSpaceGetGeom(environment_space, j);
+      if (infoOf(link).is_static || !infoOf(object).is_static) continue;
+      const int found = dCollide(link, object, kMaxContactsPerPair, pair_contacts, sizeof(dContactGeom));
+      for (int k = 0; k < found; ++k) {
+        if (pair_contacts[k].depth <= deepest) continue;
+        deepest = pair_contacts[k].depth;
+        deepest_link = link;
+        deepest_object = object;
+      }
+    }
+  }
+  if (deepest > kRestingDepth) {
+    throw error(Code::kStartsInCollision, staticObjectLabel(infoOf(deepest_object).side.object), " intersects link '",
+                model.frame(infoOf(deepest_link).side.frame).name, "' at the start pose (initial_q), ", deepest * 1e3,
+                " mm deep; a link may only rest on an object at the start (at most ", kRestingDepth * 1e3,
+                " mm deep)");
+  }
+}
+
+// "environment plane 'wall'" for a static object: they are numbered planes, boxes, then spheres.
+std::string Plant::World::staticObjectLabel(int object) const {
+  const size_t planes = config.environment.planes.size(), boxes = config.environment.boxes.size();
+  const size_t index = static_cast<size_t>(object);
+  return label(index < planes ? "plane" : index < planes + boxes ? "box" : "sphere", object_names[object]);
 }
 
 // Links joined by a joint overlap at the joint, and links that touch where the robot starts (a
@@ -782,6 +848,58 @@ void Plant::World::readJoints() {
       state.velocity[i] = dJointGetHingeAngleRate(servo.joint);
     }
     state.q[i] = servo.reference + servo.relative;
+  }
+}
+
+// Puts every joint past a position limit back on it and slows every joint past its velocity limit, or
+// moving out of a limit, to within it (see the top of the file). Returns whether it moved anything.
+bool Plant::World::holdWithinLimits() {
+  bool changed = false;
+  for (int i = 0; i < model.nq(); ++i) {
+    const model::JointLimits& limits = model.limits(i);
+    const double q = state.q[i], rate = state.velocity[i];
+    const double past = q > limits.upper ? q - limits.upper : q < limits.lower ? q - limits.lower : 0.0;
+    double allowed = std::clamp(rate, -limits.velocity, limits.velocity);
+    if (past > 0) allowed = std::min(allowed, 0.0);
+    if (past < 0) allowed = std::max(allowed, 0.0);
+    if (past == 0 && allowed == rate) continue;
+    moveBeyond(servos[i], -past, allowed - rate);
+    servos[i].relative -= past;
+    changed = true;
+  }
+  return changed;
+}
+
+// Turns (slides) the bodies a joint moves by `displacement` about (along) its axis and adds `rate_change`
+// to their motion about (along) it: the joint's q and q̇ change by these, every other joint's stay.
+void Plant::World::moveBeyond(const Servo& servo, double displacement, double rate_change) {
+  dVector3 axis_ode, anchor_ode = {0, 0, 0};
+  if (servo.prismatic) {
+    dJointGetSliderAxis(servo.joint, axis_ode);
+  } else {
+    dJointGetHingeAxis(servo.joint, axis_ode);
+    dJointGetHingeAnchor(servo.joint, anchor_ode);
+  }
+  const Eigen::Vector3d axis = vector(axis_ode), anchor = vector(anchor_ode);
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(servo.prismatic ? 0.0 : displacement, axis).toRotationMatrix();
+  for (const int b : servo.moved) {
+    const dBodyID body = bodies[b];
+    Eigen::Vector3d position = vector(dBodyGetPosition(body));
+    Eigen::Vector3d linear = vector(dBodyGetLinearVel(body)), angular = vector(dBodyGetAngularVel(body));
+    if (servo.prismatic) {
+      position += displacement * axis;
+      linear += rate_change * axis;
+    } else {
+      position = anchor + turn * (position - anchor);
+      dMatrix3 rotation;
+      toOde(turn * fromOde(dBodyGetRotation(body)), rotation);
+      dBodySetRotation(body, rotation);
+      angular += rate_change * axis;
+      linear += rate_change * axis.cross(position - anchor);
+    }
+    dBodySetPosition(body, position.x(), position.y(), position.z());
+    dBodySetLinearVel(body, linear.x(), linear.y(), linear.z());
+    dBodySetAngularVel(body, angular.x(), angular.y(), angular.z());
   }
 }
 
@@ -882,8 +1000,8 @@ void Plant::World::collide() {
   if (config.self_collision) dSpaceCollide(robot_space, this, &nearCallback);
 }
 
+// After readJoints (the angle is unwrapped once per substep: a second unwrap can change q by a bit).
 void Plant::World::readOutputs() {
-  readJoints();
   for (int i = 0; i < model.nq(); ++i) {
     // The motor's constraint force is a pure torque (force) along the axis on the link it moves.
     const dJointFeedback& feedback = motor_feedback[i];
@@ -937,10 +1055,11 @@ const State& Plant::World::advance() {
   state.watchdog_hold = hold;
   for (SensorReading& reading : state.sensors) reading.contact = false;
   for (int k = 0; k < config.substeps; ++k) {
-    if (k > 0) readJoints();
     applyServos();
     collide();
     dWorldStep(world, h);
+    readJoints();
+    if (holdWithinLimits()) readJoints();
   }
   readOutputs();
   ++state.steps;

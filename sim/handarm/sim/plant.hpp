@@ -34,6 +34,7 @@ class PlantError : public std::runtime_error {
     kInvalidGeometry,    // a URDF collision shape with a zero or negative size
     kInvalidGains,       // wrong number of gains, a negative one, a zero damping gain
     kInvalidJointVector, // a command or initial_q of the wrong size or not finite
+    kStartsInCollision,  // a robot link inside a static environment object at initial_q
   };
   PlantError(Code code, const std::string& message) : std::runtime_error(message), code_(code) {}
   Code code() const { return code_; }
@@ -124,8 +125,8 @@ struct PlantConfig {
   double servo_bandwidth = 0.0;  // rad/s; 0: kDefaultServoBandwidth; at most 0.5 / substep
   bool gravity_compensation = true;  // feed-forward of the model's gravity torques
 
-  // Within the joint limits. Empty: every joint at 0, or at the nearest limit when 0 lies outside
-  // its range.
+  // Within the joint limits, and no link inside a static environment object (resting on one, at most
+  // 1 mm deep, is allowed). Empty: every joint at 0, or at the nearest limit when 0 lies outside its range.
   Eigen::VectorXd initial_q;
 
   std::vector<SensorConfig> sensors;

@@ -1,0 +1,28 @@
+# expect: environment plane 'wall' intersects link 'link4' at the start pose (initial_q)
+name: planar
+robot: ../../../configs/robots/planar4.yaml
+initial_q: [0.7854, -1.5708, 1.0472, 1.0472]
+task:
+  type: position
+  frame: tip
+trajectory:
+  start_time: 0.0
+  duration: 1.0
+  displacement: [0.0, 0.3, 0.0]
+controller:
+  scheme: hand_arm
+  period: 0.005
+  arm_group: arm
+  hand_group: finger
+  schedule:
+    behaviour: hand_first_then_arm
+plant:
+  dt: 0.001
+  gravity: [0, 0, 0]
+  environment:
+    planes:
+      - {name: wall, normal: [-1, 0, 0], offset: -0.75}   # x >= 0.75: through the finger (the tip is at x = 0.83)
+  sensors:
+    - link: tip
+run:
+  duration: 1.0
