@@ -1,13 +1,16 @@
 // Run configs: the shipped ones load with the values they say, and every file of the bad-config
 // catalogue (tests/data/bad_configs, each naming its expected message on its first line) is refused
-// with a message that names the file, the line and the key.
+// with a message that names the file, the line and the key (or, what only the plant can see, by the
+// plant built from it).
 #include <filesystem>
 #include <fstream>
 #include <regex>
 
 #include <gtest/gtest.h>
 
+#include "handarm/config/robot_config.hpp"
 #include "handarm/config/scenario.hpp"
+#include "handarm/sim/plant.hpp"
 
 namespace handarm::config {
 namespace {
@@ -90,8 +93,13 @@ TEST(Scenario, EveryBadConfigIsRefusedNamingFileLineAndKey) {
     ++cases;
     const std::string path = entry.path().string();
     try {
-      loadScenario(path);
-      ADD_FAILURE() << path << " was accepted";
+      const Scenario scenario = loadScenario(path);
+      try {  // a robot that starts inside an obstacle: handarm-run adds the file name
+        const sim::Plant plant(loadRobotOrUrdf(scenario.robot), scenario.plant);
+        ADD_FAILURE() << path << " was accepted";
+      } catch (const sim::PlantError& e) {
+        EXPECT_NE(std::string(e.what()).find(expectedMessage(entry.path())), std::string::npos) << path << ": " << e.what();
+      }
     } catch (const ConfigError& e) {
       const std::string message = e.what();
       // file:line:col, or for a file that is no YAML text at all, the file and the offending byte
