@@ -455,7 +455,7 @@ struct Plant::World {
   const GeomInfo& infoOf(dGeomID geom) const { return geoms[reinterpret_cast<std::intptr_t>(dGeomGetData(geom))]; }
   void readJoints();
   bool holdWithinLimits();
-  void moveBeyond(const Servo& servo, double displacement, double rate_change);
+  void moveSubtree(const Servo& servo, double displacement, double rate_change);
   void applyServos();
   void collide();
   static void nearCallback(void* data, dGeomID a, dGeomID b);
@@ -863,7 +863,7 @@ bool Plant::World::holdWithinLimits() {
     if (past > 0) allowed = std::min(allowed, 0.0);
     if (past < 0) allowed = std::max(allowed, 0.0);
     if (past == 0 && allowed == rate) continue;
-    moveBeyond(servos[i], -past, allowed - rate);
+    moveSubtree(servos[i], -past, allowed - rate);
     servos[i].relative -= past;
     changed = true;
   }
@@ -872,7 +872,7 @@ bool Plant::World::holdWithinLimits() {
 
 // Turns (slides) the bodies a joint moves by `displacement` about (along) its axis and adds `rate_change`
 // to their motion about (along) it: the joint's q and q̇ change by these, every other joint's stay.
-void Plant::World::moveBeyond(const Servo& servo, double displacement, double rate_change) {
+void Plant::World::moveSubtree(const Servo& servo, double displacement, double rate_change) {
   dVector3 axis_ode, anchor_ode = {0, 0, 0};
   if (servo.prismatic) {
     dJointGetSliderAxis(servo.joint, axis_ode);
