@@ -67,7 +67,8 @@ add_library(handarm_node
   handarm/node/ik_node.cpp
   handarm/node/supervisor_node.cpp
   handarm/node/run_summary.cpp
-  handarm/node/figure_table.cpp)
+  handarm/node/figure_table.cpp
+  handarm/node/tick_window.cpp)
 target_include_directories(handarm_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handarm_node PUBLIC handarm_lcmtypes handarm_io handarm_config handarm_ik handarm_sim)
 target_compile_options(handarm_node PRIVATE ${HANDARM_WARNINGS})

@@ -11,10 +11,6 @@
 namespace handarm::apps {
 namespace {
 
-// How far a message's tick may run ahead of the newest tick taken: the set-points run two ticks ahead
-// of the state, and in real time the IK may skip a few.
-constexpr int64_t kFutureTicks = 16;
-
 // Every tick's message once: all types but the heartbeats and the run control.
 template <class Message>
 constexpr bool isTickTable() {
@@ -52,8 +48,10 @@ ChannelRecorder::ChannelRecorder(std::string folder, std::string prefix, std::st
         return std::make_unique<io::FileLineSink>(path);
       }) {}
 
-void ChannelRecorder::addFigureTable(const config::Scenario& scenario, const model::Model& model,
-                                     const std::string& run_id) {
+void ChannelRecorder::followRun(const config::Scenario& scenario, const model::Model& model,
+                                const std::string& run_id) {
+  shape_ = node::messageShape(scenario, model);
+  real_time_ = scenario.run.clock == config::ClockMode::kRealTime;
   const std::string path = (std::filesystem::path(folder_) / "figure.csv").string();
   figure_ = std::make_unique<node::FigureTable>(scenario, model, run_id, std::make_unique<io::FileLineSink>(path));
   files_.push_back(path);
@@ -65,8 +63,9 @@ bool ChannelRecorder::admit(const std::string& suffix, const Message& message) {
     ++filtered_.other_run;
     return false;
   }
-  if (suffix != transport::ChannelOf<Message>::suffix) {
-    ++filtered_.wrong_size;  // a message on another type's channel: its table has other columns
+  // A message on another type's channel (its table has other columns), or of another size than the run's.
+  if (suffix != transport::ChannelOf<Message>::suffix || (shape_ && !node::fitsShape(*shape_, message))) {
+    ++filtered_.wrong_size;
     return false;
   }
   if (!node::allFinite(message)) {
@@ -74,8 +73,16 @@ bool ChannelRecorder::admit(const std::string& suffix, const Message& message) {
     return false;
   }
   if (!isTickTable<Message>()) return true;
-  if (message.tick < 0 || message.tick > last_tick_ + kFutureTicks) {
-    ++filtered_.future_tick;
+  if (message.tick < 0 || (shape_ && message.tick > node::lastTickOf<Message>(*shape_))) {
+    ++(message.tick < 0 ? filtered_.past_tick : filtered_.future_tick);
+    return false;
+  }
+  const int64_t catch_ups = window_.catchUps();
+  const node::TickWindow::Verdict verdict = window_.check(message.tick);
+  // The window moved on to the run: the figure's rows before it can no longer complete.
+  if (figure_ && window_.catchUps() != catch_ups) figure_->moveOn(window_.reached());
+  if (verdict != node::TickWindow::Verdict::kInside) {
+    ++(verdict == node::TickWindow::Verdict::kBehind ? filtered_.past_tick : filtered_.future_tick);
     return false;
   }
   const std::vector<bool>& taken = taken_[suffix];
@@ -93,7 +100,43 @@ void ChannelRecorder::take(const std::string& suffix, const Message& message) {
   const auto tick = static_cast<size_t>(message.tick);
   if (tick >= taken.size()) taken.resize(std::max(2 * taken.size(), tick + 1), false);
   taken[tick] = true;
-  last_tick_ = std::max(last_tick_, static_cast<int64_t>(message.tick));
+  window_.take(message.tick);
+}
+
+std::vector<std::string> ChannelRecorder::gaps() const {
+  std::vector<std::string> gaps;
+  if (!shape_) return gaps;
+  const auto check = [&](const std::string& suffix, int64_t last_tick) {
+    const auto found = taken_.find(suffix);
+    int64_t missing = 0, first = -1;
+    for (int64_t tick = 0; tick <= last_tick; ++tick) {
+      const bool taken = found != taken_.end() && static_cast<size_t>(tick) < found->second.size() &&
+                         found->second[static_cast<size_t>(tick)];
+      if (taken) continue;
+      if (missing++ == 0) first = tick;
+    }
+    if (missing > 0) {
+      gaps.push_back(*csvFileName(suffix) + " misses " + std::to_string(missing) + " of " +
+                     std::to_string(last_tick + 1) + " ticks, the first " + std::to_string(first));
+    }
+  };
+  const auto check_type = [&](auto message) {
+    using Message = decltype(message);
+    check(transport::ChannelOf<Message>::suffix, node::lastTickOf<Message>(*shape_));
+  };
+  check_type(handarm::joint_state_t{});
+  check_type(handarm::force_t{});
+  if (real_time_) return gaps;
+  check_type(handarm::setpoint_t{});
+  check_type(handarm::joint_command_t{});
+  check_type(handarm::ik_status_t{});
+  check_type(handarm::gains_t{});
+  const int64_t figure_rows = shape_->last_tick + 1;
+  if (figure_ && figure_->rowsWritten() < figure_rows) {
+    gaps.push_back("figure.csv misses " + std::to_string(figure_rows - figure_->rowsWritten()) + " of " +
+                   std::to_string(figure_rows) + " rows");
+  }
+  return gaps;
 }
 
 void ChannelRecorder::record(const transport::RawMessage& raw) {

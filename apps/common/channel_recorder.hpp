@@ -1,9 +1,11 @@
 // The logger's wiring: every message of a run -> node::Logger -> one CSV file per channel
 // (<folder>/<suffix in lower case>.csv, e.g. state.csv), each row written as it arrives, and
 // optionally every message to an .lcmlog and the figure-shaped table of the run (figure.csv). The
-// tables take each tick's message once, so that a run with stray, hostile or re-sent messages leaves
-// the same tables as a clean run. Used by handarm-logger, by handarm-run --inproc and by
-// handarm-run replay (which feeds it the events of a log).
+// tables take each tick's message once, within the window of ticks the run is at (node::TickWindow),
+// so that a run with stray, hostile or re-sent messages leaves the same tables as a clean run. Given
+// the run's scenario, a table takes only messages of the run's sizes and ticks (its layout is the
+// scenario's, not the first message's), and gaps() names the ticks the tables miss. Used by
+// handarm-logger, by handarm-run --inproc and by handarm-run replay (which feeds it the events of a log).
 #pragma once
 
 #include <cstdint>
@@ -17,6 +19,7 @@
 #include "handarm/node/figure_table.hpp"
 #include "handarm/node/logger.hpp"
 #include "handarm/node/message_checks.hpp"
+#include "handarm/node/tick_window.hpp"
 #include "handarm/transport/bus.hpp"
 #include "handarm/transport/event_log.hpp"
 
@@ -32,9 +35,9 @@ class ChannelRecorder {
   // tables take ("" for any run). `lcmlog`: "" for none.
   ChannelRecorder(std::string folder, std::string prefix, std::string run_id, const std::string& lcmlog);
 
-  // Also writes <folder>/figure.csv (node::FigureTable) for this scenario's run `run_id`; `model`
-  // must outlive the recorder.
-  void addFigureTable(const config::Scenario& scenario, const model::Model& model, const std::string& run_id);
+  // The run is this scenario's run `run_id`: its messages' sizes and ticks are known, and
+  // <folder>/figure.csv (node::FigureTable) is written too; `model` must outlive the recorder.
+  void followRun(const config::Scenario& scenario, const model::Model& model, const std::string& run_id);
 
   // One message of the run (its channel starts with the prefix). io::IoError if writing fails.
   void record(const transport::RawMessage& message);
@@ -44,10 +47,14 @@ class ChannelRecorder {
 
   const node::Logger& logger() const { return logger_; }
   // Messages kept out of the tables (the .lcmlog has them): another run, the wrong channel for their
-  // type, non-finite numbers, a tick the table holds already (a re-sent message) or too far ahead of
-  // the newest.
+  // type or another size than the run's, non-finite numbers, a tick outside the run, one the table holds
+  // already (a re-sent message) or one outside the window of the run's ticks.
   const node::RejectionCounts& filtered() const { return filtered_; }
-  int64_t lastTick() const { return last_tick_; }
+  int64_t lastTick() const { return window_.reached(); }
+  // After followRun: what the tables miss of the ticks the run sends, one line per table ("state.csv
+  // misses 120 of 6001 ticks, the first 2001"); empty when none. Every tick table in lockstep, in real
+  // time the plant's (the IK and the supervisor skip ticks there by design).
+  std::vector<std::string> gaps() const;
   std::vector<std::string> files() const { return files_; }  // written so far, in order of creation
 
  private:
@@ -58,7 +65,9 @@ class ChannelRecorder {
   std::unique_ptr<transport::EventLogWriter> event_log_;
   node::Logger logger_;
   std::unique_ptr<node::FigureTable> figure_;
-  int64_t last_tick_ = -1;
+  std::optional<node::MessageShape> shape_;
+  bool real_time_ = false;
+  node::TickWindow window_;
   std::map<std::string, std::vector<bool>> taken_;  // per tick table, the ticks it holds
   node::RejectionCounts filtered_;
 

@@ -1,8 +1,9 @@
 // handarm-logger: every channel of a run to CSV, one file per channel (<output>/<suffix>.csv in lower
 // case, e.g. state.csv), each row written as it arrives; optionally an .lcmlog for lcm-logplayer.
 // With --config also the run's figure-shaped figure.csv. Sends its heartbeat at 1 Hz (the first one
-// at once: the launcher's readiness gate). Stops on SIGTERM or SIGINT with exit 0; exit 2 on bad
-// input, 1 if writing fails during the run.
+// at once: the launcher's readiness gate). Stops on SIGTERM or SIGINT with exit 0, or 3 when (with
+// --config) its tables miss ticks of the run, each table's gap named on stderr; exit 2 on bad input, 1
+// if writing fails during the run.
 
 #include <algorithm>
 #include <filesystem>
@@ -25,6 +26,7 @@ namespace {
 
 constexpr int kExitBadInput = 2;
 constexpr int kExitRunFailed = 1;
+constexpr int kExitGaps = 3;
 constexpr int kMaxRejectionsShown = 20;  // a misbehaving publisher must not flood the terminal
 
 struct Options {
@@ -52,7 +54,7 @@ int runLogger(const Options& options) {
   if (!options.config.empty()) {
     scenario = config::loadScenario(options.config);
     model = config::loadRobotOrUrdf(scenario->robot);
-    recorder.addFigureTable(*scenario, *model, options.run_id);
+    recorder.followRun(*scenario, *model, options.run_id);
   }
   const node::Logger& logger = recorder.logger();
   int64_t rejections_shown = 0;
@@ -81,7 +83,9 @@ int runLogger(const Options& options) {
   std::cerr << "handarm-logger: " << logger.rowsWritten() << " rows written to " << options.output << ", "
             << logger.rejectedCount() << " messages rejected; kept out of the tables: "
             << node::describe(recorder.filtered()) << '\n';
-  return 0;
+  const std::vector<std::string> gaps = recorder.gaps();
+  for (const std::string& gap : gaps) std::cerr << "handarm-logger: gap: " << gap << '\n';
+  return gaps.empty() ? 0 : kExitGaps;
 }
 
 int run(int argc, char** argv) {

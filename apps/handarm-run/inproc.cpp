@@ -18,7 +18,7 @@ RunOutcome runInProcess(const RunPlan& plan, node::RunSummary& summary, Progress
   transport::Bus bus("memq://", plan.prefix);
   // Subscribed first: it sees every message before a role answers it, as the logger process does.
   ChannelRecorder recorder(plan.output, plan.prefix, plan.run_id, plan.lcmlog);
-  recorder.addFigureTable(plan.scenario, plan.model, plan.run_id);
+  recorder.followRun(plan.scenario, plan.model, plan.run_id);
   const transport::Subscription recording = recorder.attach(bus);
   const RunMonitor monitor(bus, summary);
   node::SupervisorNode supervisor_node(plan.scenario, plan.model, plan.run_id);
@@ -46,6 +46,7 @@ RunOutcome runInProcess(const RunPlan& plan, node::RunSummary& summary, Progress
   }
   progress.finish();
   outcome.completed = supervisor.complete() && outcome.failure.empty();
+  if (outcome.completed) outcome.gaps = recorder.gaps();
   if (!outcome.completed && outcome.failure.empty()) outcome.failure = stop ? "stopped by a signal" : "the run ended early";
   outcome.wall_seconds = progress.wallSeconds();
   outcome.notes.push_back("plant commands   " + node::describe(plant_node.rejected()));

@@ -6,7 +6,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <set>
 
@@ -23,6 +25,20 @@ namespace {
 
 namespace fs = std::filesystem;
 using std::chrono::milliseconds;
+
+// handarm-logger's exit when its tables miss ticks; it names each table's gap on stderr (its log).
+constexpr int kLoggerExitGaps = 3;
+constexpr const char* kLoggerGapLine = "handarm-logger: gap: ";
+
+std::vector<std::string> loggedGaps(const std::string& log_path) {
+  std::vector<std::string> gaps;
+  std::ifstream log(log_path);
+  for (std::string line; std::getline(log, line);) {
+    if (line.rfind(kLoggerGapLine, 0) == 0) gaps.push_back(line.substr(std::strlen(kLoggerGapLine)));
+  }
+  if (gaps.empty()) gaps.push_back("the logger's tables miss ticks (" + log_path + ")");
+  return gaps;
+}
 
 launch::ProcessSpec specFor(const RunPlan& plan, const std::string& name, const fs::path& programs) {
   launch::ProcessSpec spec;
@@ -125,7 +141,9 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
   progress.finish();
   supervisor.stopAll();
   for (const launch::ProcessStatus& status : supervisor.statuses()) {
-    if (status.exit_signal != 0 || status.exit_code != 0) {
+    if (status.name == "logger" && status.exit_signal == 0 && status.exit_code == kLoggerExitGaps) {
+      outcome.gaps = loggedGaps(specFor(plan, status.name, programs).log_path);
+    } else if (status.exit_signal != 0 || status.exit_code != 0) {
       outcome.failure = status.name + " " + launch::describeExit(status.exit_code, status.exit_signal);
     }
   }

@@ -9,7 +9,8 @@
 //   handarm-run replay LOG.lcmlog     an .lcmlog back into CSV files
 //
 // Exit codes: 0 the run completed, 1 it failed (the failing process and its exit status are printed),
-// 2 bad input (nothing started), 130 stopped by SIGINT or SIGTERM.
+// 2 bad input (nothing started), 3 it completed with gaps (every process finished, but a table misses
+// ticks: the summary names them), 130 stopped by SIGINT or SIGTERM.
 #include <unistd.h>
 
 #include <filesystem>
@@ -37,6 +38,7 @@ namespace fs = std::filesystem;
 constexpr int kExitCompleted = 0;
 constexpr int kExitFailed = 1;
 constexpr int kExitBadInput = 2;
+constexpr int kExitCompletedWithGaps = 3;
 constexpr int kExitStopped = 130;
 
 struct Arguments {
@@ -71,12 +73,13 @@ int runScenario(const Arguments& arguments) {
             << plan.scenario.controller.period << " s) " << (arguments.inproc ? "in process" : "on " + plan.url)
             << ", output " << plan.output << std::endl;
   if (!scheduling.empty()) std::cout << "handarm-run: " << scheduling << std::endl;
-  node::RunSummary summary(plan.run_id, plan.scenario.ticks(), plan.scenario.force.enabled ? plan.scenario.force.sensor : "");
+  node::RunSummary summary(plan.run_id, node::messageShape(plan.scenario, plan.model),
+                           plan.scenario.force.enabled ? plan.scenario.force.sensor : "");
   Progress progress(plan);
   const RunOutcome outcome = arguments.inproc ? runInProcess(plan, summary, progress, stopRequested())
                                               : runProcesses(plan, summary, progress, stopRequested());
   reportSummary(plan, summary, outcome);
-  if (outcome.completed) return kExitCompleted;
+  if (outcome.completed) return outcome.gaps.empty() ? kExitCompleted : kExitCompletedWithGaps;
   std::cerr << "handarm-run: " << outcome.failure << '\n';
   return stopRequested() ? kExitStopped : kExitFailed;
 }
@@ -161,7 +164,7 @@ int replay(const Arguments& arguments) {
       if (replayed) {
         // The figure table filters by run id: the log's first message of the run names it.
         transport::decodeRunMessage(raw.data, raw.size, [&](const auto& message) {
-          recorder->addFigureTable(replayed->scenario, replayed->model, message.run_id);
+          recorder->followRun(replayed->scenario, replayed->model, message.run_id);
         });
       }
     }

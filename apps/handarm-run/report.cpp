@@ -59,7 +59,10 @@ std::string summaryText(const RunPlan& plan, const node::RunSummary& summary, co
   std::ostringstream text;
   const double simulated = static_cast<double>(std::max<int64_t>(summary.lastTickSeen(), 0)) * plan.scenario.controller.period;
   text << "run " << plan.scenario.name << " (run id " << plan.run_id << "): "
-       << (outcome.completed ? "completed" : "FAILED: " + outcome.failure) << '\n';
+       << (!outcome.completed     ? "FAILED: " + outcome.failure
+           : outcome.gaps.empty() ? std::string("completed")
+                                  : "completed with gaps")
+       << '\n';
   text << "  ticks            " << summary.ticks() << " of " << plan.scenario.ticks() + 1 << " (" << fixed(simulated, 3)
        << " s simulated) in " << fixed(outcome.wall_seconds, 2) << " s wall";
   if (outcome.wall_seconds > 0) text << ", " << fixed(simulated / outcome.wall_seconds, 1) << "x real time";
@@ -80,6 +83,7 @@ std::string summaryText(const RunPlan& plan, const node::RunSummary& summary, co
   text << "  loop latency     state -> command p50 " << fixed(latency.p50_us, 0) << " us, p99 " << fixed(latency.p99_us, 0)
        << " us, max " << fixed(latency.max_us, 0) << " us (" << latency.samples << " ticks); " << latency.unanswered
        << " states unanswered before the next\n";
+  for (const std::string& gap : outcome.gaps) text << "  gap              " << gap << '\n';
   for (const std::string& note : outcome.notes) text << "  " << note << '\n';
   text << "  files            " << plan.output << '/';
   for (const std::string& file : files) text << ' ' << std::filesystem::path(file).filename().string();

@@ -32,6 +32,7 @@ class Progress {
 struct RunOutcome {
   bool completed = false;
   std::string failure;  // e.g. "ik exited with code 1"; "" when completed
+  std::vector<std::string> gaps;  // what the tables miss of the run's ticks (completed with gaps)
   double wall_seconds = 0.0;
   std::vector<std::string> notes;  // e.g. rejected inputs of each process
 };

@@ -103,6 +103,14 @@ void FigureTable::onForce(const handarm::force_t& force) {
   writeReadyRows();
 }
 
+void FigureTable::moveOn(int64_t reached) {
+  const int64_t first = reached - kSlots + 1;
+  if (first <= next_tick_) return;
+  skipped_ += first - next_tick_;
+  next_tick_ = first;
+  writeReadyRows();
+}
+
 void FigureTable::writeReadyRows() {
   for (;;) {
     Slot& next = slots_[static_cast<size_t>(next_tick_ % kSlots)];

@@ -37,6 +37,10 @@ class FigureTable {
   void onGains(const handarm::gains_t& gains);
   void onForce(const handarm::force_t& force);
 
+  // The run is at tick `reached` (an observer that lost messages caught up): the rows too old to be
+  // gathered beside it are given up (skipped).
+  void moveOn(int64_t reached);
+
   int64_t rowsWritten() const { return next_tick_ - skipped_; }
   int64_t skippedTicks() const { return skipped_; }
 

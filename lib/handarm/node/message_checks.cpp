@@ -17,6 +17,40 @@ std::string describe(const RejectionCounts& counts) {
   return parts.empty() ? text : text + " (" + parts + ")";
 }
 
+MessageShape messageShape(const config::Scenario& scenario, const model::Model& model) {
+  MessageShape shape;
+  shape.joints = model.nq();
+  shape.task_dimension = scenario.task.dimension();
+  shape.force_dimension = scenario.force.enabled ? 3 : 0;
+  for (const sim::SensorConfig& sensor : scenario.plant.sensors) shape.sensors.push_back(sensor.link);
+  shape.last_tick = scenario.ticks();
+  return shape;
+}
+
+bool fitsShape(const MessageShape& shape, const handarm::joint_state_t& m) {
+  const auto n = static_cast<size_t>(shape.joints);
+  return m.num_joints == shape.joints && m.position.size() == n && m.velocity.size() == n && m.effort.size() == n;
+}
+
+bool fitsShape(const MessageShape& shape, const handarm::joint_command_t& m) {
+  const auto n = static_cast<size_t>(shape.joints);
+  return m.num_joints == shape.joints && m.position.size() == n && m.velocity.size() == n;
+}
+
+bool fitsShape(const MessageShape& shape, const handarm::force_t& m) {
+  if (m.num_sensors != static_cast<int32_t>(shape.sensors.size()) || m.sensors.size() != shape.sensors.size()) return false;
+  for (size_t s = 0; s < shape.sensors.size(); ++s) {
+    if (m.sensors[s].name != shape.sensors[s]) return false;
+  }
+  return true;
+}
+
+bool fitsShape(const MessageShape& shape, const handarm::setpoint_t& m) {
+  const auto dim = static_cast<size_t>(shape.task_dimension);
+  return m.task_dim == shape.task_dimension && m.x_d.size() == dim && m.xdot_d.size() == dim &&
+         m.force_dim == shape.force_dimension && m.f_d.size() == static_cast<size_t>(shape.force_dimension);
+}
+
 bool allFinite(const handarm::joint_state_t& m) {
   return allFinite(m.position) && allFinite(m.velocity) && allFinite(m.effort);
 }

@@ -5,8 +5,10 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <type_traits>
 #include <vector>
 
+#include "handarm/config/scenario.hpp"
 #include "handarm/force_t.hpp"
 #include "handarm/gains_t.hpp"
 #include "handarm/ik_status_t.hpp"
@@ -14,6 +16,7 @@
 #include "handarm/joint_state_t.hpp"
 #include "handarm/process_status_t.hpp"
 #include "handarm/run_control_t.hpp"
+#include "handarm/model/model.hpp"
 #include "handarm/setpoint_t.hpp"
 
 namespace handarm::node {
@@ -54,6 +57,34 @@ bool allFinite(const handarm::gains_t& message);
 bool allFinite(const handarm::ik_status_t& message);
 bool allFinite(const handarm::process_status_t& message);
 inline bool allFinite(const handarm::run_control_t&) { return true; }
+
+// The sizes of a run's messages and its ticks, known from its validated scenario and model (never from a
+// message): a message of another size or outside [0, last tick] is none of the run's.
+struct MessageShape {
+  int joints = 0;
+  int task_dimension = 0;
+  int force_dimension = 0;           // 3 with a force loop, else 0
+  std::vector<std::string> sensors;  // the plant's force sensors (their links), in order
+  int64_t last_tick = 0;             // the run's final tick; set-points go one further
+};
+
+MessageShape messageShape(const config::Scenario& scenario, const model::Model& model);
+
+// Every array of a message has the run's size (the types without arrays: true).
+bool fitsShape(const MessageShape& shape, const handarm::joint_state_t& message);
+bool fitsShape(const MessageShape& shape, const handarm::joint_command_t& message);
+bool fitsShape(const MessageShape& shape, const handarm::force_t& message);
+bool fitsShape(const MessageShape& shape, const handarm::setpoint_t& message);
+template <class Message>
+bool fitsShape(const MessageShape&, const Message&) {
+  return true;
+}
+
+// The newest tick a message of this type may carry: the supervisor sends the set-point for last + 1.
+template <class Message>
+int64_t lastTickOf(const MessageShape& shape) {
+  return std::is_same_v<Message, handarm::setpoint_t> ? shape.last_tick + 1 : shape.last_tick;
+}
 
 // Simulated time of tick `tick` in µs, the utime of every per-tick message.
 inline int64_t tickUtime(int64_t tick, double period) {

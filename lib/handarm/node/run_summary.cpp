@@ -3,16 +3,35 @@
 #include <algorithm>
 #include <cmath>
 
+#include "handarm/node/message_checks.hpp"
+
 namespace handarm::node {
 
-RunSummary::RunSummary(std::string run_id, int64_t last_tick, std::string force_sensor)
-    : run_id_(std::move(run_id)), last_tick_(last_tick), force_sensor_(std::move(force_sensor)) {
-  latencies_us_.reserve(static_cast<size_t>(std::max<int64_t>(last_tick + 1, 0)));
+RunSummary::RunSummary(std::string run_id, MessageShape shape, std::string force_sensor)
+    : run_id_(std::move(run_id)),
+      shape_(std::move(shape)),
+      last_tick_(shape_.last_tick),
+      force_sensor_(std::move(force_sensor)),
+      status_seen_(static_cast<size_t>(std::max<int64_t>(last_tick_ + 1, 0)), false) {
+  latencies_us_.reserve(static_cast<size_t>(std::max<int64_t>(last_tick_ + 1, 0)));
+}
+
+template <class Message>
+bool RunSummary::admit(const Message& message) {
+  if (message.run_id != run_id_ || !fitsShape(shape_, message) || !allFinite(message) || message.tick < 0 ||
+      message.tick > lastTickOf<Message>(shape_) || window_.check(message.tick) != TickWindow::Verdict::kInside) {
+    return false;
+  }
+  window_.take(message.tick);
+  return true;
 }
 
 void RunSummary::onIkStatus(const handarm::ik_status_t& status) {
-  if (status.run_id != run_id_ || status.tick <= last_tick_seen_) return;  // another run, or a repeat
-  last_tick_seen_ = status.tick;
+  if (!admit(status)) return;
+  const auto tick = static_cast<size_t>(status.tick);
+  if (status_seen_[tick]) return;  // a repeat
+  status_seen_[tick] = true;
+  last_tick_seen_ = std::max(last_tick_seen_, static_cast<int64_t>(status.tick));
   ++ticks_;
   max_error_ = std::max(max_error_, status.tracking_error);
   sum_squared_error_ += status.tracking_error * status.tracking_error;
@@ -24,8 +43,8 @@ double RunSummary::rmsTrackingError() const {
 }
 
 void RunSummary::onGains(const handarm::gains_t& gains) {
-  // Another run's, a repeat, or a tick beyond the run (a stray publisher's) would fake a switch.
-  if (gains.run_id != run_id_ || gains.tick <= last_gains_tick_ || gains.tick > last_tick_) return;
+  // Another run's, a repeat, or a stray publisher's tick would fake a switch.
+  if (gains.tick <= last_gains_tick_ || !admit(gains)) return;
   last_gains_tick_ = gains.tick;
   const std::string phase = gains.alpha1 >= 0.5 ? "hand" : "arm";
   if (phase_ && *phase_ != phase) switches_.push_back({static_cast<double>(gains.utime) / 1e6, phase});
@@ -33,13 +52,11 @@ void RunSummary::onGains(const handarm::gains_t& gains) {
 }
 
 void RunSummary::onSetpoint(const handarm::setpoint_t& setpoint) {
-  if (setpoint.run_id == run_id_ && setpoint.tick == last_tick_ && setpoint.force_dim == 3) {
-    final_desired_force_ = setpoint.f_d;
-  }
+  if (admit(setpoint) && setpoint.tick == last_tick_ && setpoint.force_dim == 3) final_desired_force_ = setpoint.f_d;
 }
 
 void RunSummary::onForce(const handarm::force_t& force) {
-  if (force.run_id != run_id_ || force.tick != last_tick_ || force_sensor_.empty()) return;
+  if (!admit(force) || force.tick != last_tick_ || force_sensor_.empty()) return;
   for (const handarm::force_sensor_t& sensor : force.sensors) {
     if (sensor.name == force_sensor_) final_force_ = std::vector<double>(sensor.force_base, sensor.force_base + 3);
   }
@@ -56,7 +73,7 @@ std::optional<double> RunSummary::finalForceError() const {
 }
 
 void RunSummary::onStateReceived(const handarm::joint_state_t& state, double wall_seconds) {
-  if (state.run_id != run_id_ || state.tick <= latest_state_tick_) return;  // another run, or a repeat
+  if (state.tick <= latest_state_tick_ || !admit(state)) return;  // a repeat, or none of ours
   if (!latest_state_answered_) ++unanswered_;
   latest_state_tick_ = state.tick;
   latest_state_time_ = wall_seconds;
@@ -65,7 +82,7 @@ void RunSummary::onStateReceived(const handarm::joint_state_t& state, double wal
 }
 
 void RunSummary::onCommandReceived(const handarm::joint_command_t& command, double wall_seconds) {
-  if (command.run_id != run_id_ || command.tick != latest_state_tick_ || latest_state_answered_) return;
+  if (command.tick != latest_state_tick_ || latest_state_answered_ || !admit(command)) return;
   latest_state_answered_ = true;
   if (latencies_us_.size() < latencies_us_.capacity()) latencies_us_.push_back((wall_seconds - latest_state_time_) * 1e6);
 }

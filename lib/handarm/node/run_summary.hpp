@@ -1,7 +1,8 @@
 // What the launcher reports at the end of a run, gathered from the run's messages: the tracking error
 // (max and RMS over the ticks) from the IK status, the final force error |F_d − F| at the last tick,
 // the phase switches of the α schedule (hand: α1 ≥ ½, arm: α1 < ½), the IK's dropped inputs and the
-// loop latency state -> command.
+// loop latency state -> command. A message of another run, with NaN or inf, outside the run's ticks or
+// outside the window of ticks the run is at (TickWindow: a forged far-ahead or stale tick) is ignored.
 #pragma once
 
 #include <cstdint>
@@ -15,6 +16,8 @@
 #include "handarm/joint_command_t.hpp"
 #include "handarm/joint_state_t.hpp"
 #include "handarm/setpoint_t.hpp"
+#include "handarm/node/message_checks.hpp"
+#include "handarm/node/tick_window.hpp"
 
 namespace handarm::node {
 
@@ -25,8 +28,9 @@ struct PhaseSwitch {
 
 class RunSummary {
  public:
-  // `force_sensor`: the sensor of the force loop, "" for none; `last_tick`: the run's final tick.
-  RunSummary(std::string run_id, int64_t last_tick, std::string force_sensor);
+  // `shape`: the run's message sizes and ticks (messageShape); `force_sensor`: the sensor of the force
+  // loop, "" for none.
+  RunSummary(std::string run_id, MessageShape shape, std::string force_sensor);
 
   void onIkStatus(const handarm::ik_status_t& status);
   void onGains(const handarm::gains_t& gains);
@@ -37,7 +41,7 @@ class RunSummary {
   void onStateReceived(const handarm::joint_state_t& state, double wall_seconds);
   void onCommandReceived(const handarm::joint_command_t& command, double wall_seconds);
 
-  int64_t ticks() const { return ticks_; }           // IK statuses seen
+  int64_t ticks() const { return ticks_; }           // ticks with an IK status
   int64_t lastTickSeen() const { return last_tick_seen_; }
   double maxTrackingError() const { return max_error_; }
   double rmsTrackingError() const;
@@ -53,9 +57,16 @@ class RunSummary {
   LoopLatency loopLatency() const;
 
  private:
+  // Of this run and its sizes, finite, within its ticks and the window; takes the tick into the window.
+  template <class Message>
+  bool admit(const Message& message);
+
   std::string run_id_;
+  MessageShape shape_;
   int64_t last_tick_;
   std::string force_sensor_;
+  TickWindow window_;
+  std::vector<bool> status_seen_;  // per tick: its IK status was counted
   int64_t ticks_ = 0;
   int64_t last_tick_seen_ = -1;
   double max_error_ = 0.0, sum_squared_error_ = 0.0;

@@ -29,6 +29,7 @@ ik::QuinticTrajectory scenarioTrajectory(const config::Scenario& scenario, const
 
 SupervisorNode::SupervisorNode(const config::Scenario& scenario, const model::Model& model, std::string run_id)
     : run_id_(std::move(run_id)),
+      shape_(messageShape(scenario, model)),
       period_(scenario.controller.period),
       last_tick_(scenario.ticks()),
       real_time_(scenario.run.clock == config::ClockMode::kRealTime),
@@ -66,6 +67,18 @@ bool SupervisorNode::fromThisRun(const std::string& run_id) {
 const std::vector<handarm::setpoint_t>& SupervisorNode::onState(const handarm::joint_state_t& state) {
   outbox_.clear();
   if (!fromThisRun(state.run_id)) return outbox_;
+  if (!fitsShape(shape_, state)) {
+    ++rejected_.wrong_size;
+    return outbox_;
+  }
+  if (!allFinite(state)) {
+    ++rejected_.not_finite;
+    return outbox_;
+  }
+  if (state.tick < 0) {
+    ++rejected_.past_tick;
+    return outbox_;
+  }
   const auto add = [this](int64_t tick) {
     if (tick > last_tick_ + 1) return;  // the IK's last answer (tick last_tick_) uses last_tick_ + 1
     outbox_.emplace_back();
@@ -97,7 +110,12 @@ const std::vector<handarm::setpoint_t>& SupervisorNode::onState(const handarm::j
 
 bool SupervisorNode::onIkStatus(const handarm::ik_status_t& status) {
   if (!fromThisRun(status.run_id)) return complete_;
-  if (status.tick == last_tick_) complete_ = true;
+  if (!allFinite(status)) {
+    ++rejected_.not_finite;
+    return complete_;
+  }
+  // The IK answers the last tick with the set-point for last + 1, which goes out for the state of last - 1.
+  if (status.tick == last_tick_ && next_state_tick_ >= last_tick_) complete_ = true;
   return complete_;
 }
 

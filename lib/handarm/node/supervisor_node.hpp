@@ -28,11 +28,12 @@ class SupervisorNode {
  public:
   SupervisorNode(const config::Scenario& scenario, const model::Model& model, std::string run_id);
 
-  // The set-points to publish in answer to `state` (none for a message of another run, a repeat or
-  // after the end); valid until the next call.
+  // The set-points to publish in answer to `state` (none for a message of another run, of another size
+  // than the robot's, with NaN or inf, a repeat or after the end); valid until the next call.
   const std::vector<handarm::setpoint_t>& onState(const handarm::joint_state_t& state);
 
-  // True once the status of the last tick has come: the run is complete.
+  // True once the status of the last tick has come (after the state that asks for its set-points: a
+  // status for the last tick sooner is none of ours): the run is complete.
   bool onIkStatus(const handarm::ik_status_t& status);
 
   bool complete() const { return complete_; }
@@ -54,6 +55,7 @@ class SupervisorNode {
   bool fromThisRun(const std::string& run_id);
 
   std::string run_id_;
+  MessageShape shape_;
   double period_;
   int64_t last_tick_;
   bool real_time_;
