@@ -121,5 +121,8 @@ target_compile_definitions(test_run PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURC
 add_dependencies(test_run handarm-run)
 handarm_add_test(test_figure_table test_figure_table.cpp LIBS handarm_node)
 target_compile_definitions(test_figure_table PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
+handarm_add_test(test_recorder test_recorder.cpp LIBS handarm_app_common)
+target_compile_definitions(test_recorder PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
+add_dependencies(test_recorder handarm-run)
 handarm_add_test(test_nodes test_nodes.cpp LIBS handarm_node)
 target_compile_definitions(test_nodes PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
