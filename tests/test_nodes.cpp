@@ -1,6 +1,8 @@
 // The node classes without a bus: the plant in lockstep and in real time (late and missing commands),
 // the supervisor making good a lost state or set-point, the IK skipping to the newest state in real
 // time - each as its messages would come.
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "handarm/config/robot_config.hpp"
@@ -81,9 +83,7 @@ TEST_F(Nodes, RealTimePlantStepsWithTheNewestCommandLateOrNone) {
 
 TEST_F(Nodes, SupervisorSendsTheSetpointsOfALostStateAndAgainForARepeatedOne) {
   node::SupervisorNode supervisor(lockstep_, model_, "run");
-  handarm::joint_state_t state;
-  state.run_id = "run";
-  state.tick = 0;
+  handarm::joint_state_t state = node::PlantNode(lockstep_, model_, "run").state();
   auto ticks = [&] {
     std::vector<int64_t> sent;
     for (const handarm::setpoint_t& setpoint : supervisor.onState(state)) sent.push_back(setpoint.tick);
@@ -101,6 +101,47 @@ TEST_F(Nodes, SupervisorSendsTheSetpointsOfALostStateAndAgainForARepeatedOne) {
   std::vector<int64_t> sent;
   for (const handarm::setpoint_t& setpoint : real_time.onState(state)) sent.push_back(setpoint.tick);
   EXPECT_EQ(sent, (std::vector<int64_t>{40, 41, 42}));
+}
+
+// A state of another size, with NaN or before tick 0 (one before the start would move the supervisor past
+// tick 0's set-points), and an IK status for the last tick that has NaN or comes before the state that
+// asks for its set-points (which would end the run at once): none of them changes anything.
+TEST_F(Nodes, SupervisorActsOnlyOnSoundStatesAndOnTheRealEndOfTheRun) {
+  node::SupervisorNode supervisor(lockstep_, model_, "run");
+  const handarm::joint_state_t real = node::PlantNode(lockstep_, model_, "run").state();
+  handarm::joint_state_t state = real;
+  state.num_joints = 1;
+  state.position = state.velocity = state.effort = {0.1};
+  EXPECT_TRUE(supervisor.onState(state).empty());
+  state = real;
+  state.position[1] = std::nan("");
+  EXPECT_TRUE(supervisor.onState(state).empty());
+  state = real;
+  state.tick = -1;
+  EXPECT_TRUE(supervisor.onState(state).empty());
+  EXPECT_EQ(supervisor.rejected().wrong_size, 1);
+  EXPECT_EQ(supervisor.rejected().not_finite, 1);
+  EXPECT_EQ(supervisor.rejected().past_tick, 1);
+
+  handarm::ik_status_t status;
+  status.run_id = "run";
+  status.tick = supervisor.lastTick();
+  status.tracking_error = 0.001;
+  status.solver_us = 2.0;
+  EXPECT_FALSE(supervisor.onIkStatus(status));  // before the run has come near its end
+  status.tracking_error = std::nan("");
+  EXPECT_FALSE(supervisor.onIkStatus(status));
+
+  state = real;
+  std::vector<int64_t> sent;
+  for (; state.tick < supervisor.lastTick(); ++state.tick) {
+    for (const handarm::setpoint_t& setpoint : supervisor.onState(state)) sent.push_back(setpoint.tick);
+  }
+  ASSERT_EQ(sent.size(), static_cast<size_t>(supervisor.lastTick() + 2));  // ticks 0 .. last + 1, in order
+  for (size_t k = 0; k < sent.size(); ++k) EXPECT_EQ(sent[k], static_cast<int64_t>(k));
+  EXPECT_FALSE(supervisor.onIkStatus(status));  // NaN
+  status.tracking_error = 0.001;
+  EXPECT_TRUE(supervisor.onIkStatus(status));
 }
 
 TEST_F(Nodes, RealTimeIkAnswersTheNewestStateAndCountsTheTicksItSkipped) {

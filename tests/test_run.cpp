@@ -11,9 +11,11 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <regex>
 #include <sstream>
@@ -465,17 +467,85 @@ TEST_F(HandarmRun, HostileMessagesDuringARunChangeNothing) {
     bus.publish(ours(sampleForce(round), 1));
     bus.publish(ours(sampleIkStatus(round), -5));
     bus.publish(sampleRunControl(round));                       // another run's STOP
+    // Of the run's sizes but malformed, beyond the run or far from where it is (it is at tick 50 to
+    // some thousands of 12000): a 9-valued set-point, a 1-joint state, the last tick's IK status with
+    // NaN and a sound one long before the end, inf, huge ticks, far-ahead and stale ticks.
+    handarm::setpoint_t nine = ours(sampleSetpoint(round), 40);
+    nine.task_dim = 9;
+    nine.x_d.assign(9, 0.5);
+    nine.xdot_d.assign(9, 0.0);
+    nine.force_dim = 0;
+    nine.f_d.clear();
+    bus.publish(nine);
+    handarm::joint_state_t one_joint = ours(sampleJointState(round), 1 + round % 3);
+    one_joint.num_joints = 1;
+    one_joint.position = one_joint.velocity = one_joint.effort = {0.1};
+    bus.publish(one_joint);
+    handarm::ik_status_t last = ours(sampleIkStatus(round), 12000);
+    bus.publish(last);
+    last.tracking_error = std::nan("");
+    bus.publish(last);
+    last.tracking_error = std::numeric_limits<double>::infinity();
+    last.tick = 11000;
+    bus.publish(last);
+    for (const int64_t tick : {int64_t{11000}, int64_t{1} << 60, std::numeric_limits<int64_t>::max(), int64_t{round % 40}}) {
+      handarm::joint_state_t state = ours(sampleJointState(round), tick);
+      state.num_joints = 4;
+      state.position = state.velocity = state.effort = {0.1, 0.2, 0.3, 0.4};
+      bus.publish(state);
+      handarm::joint_command_t command = ours(sampleJointCommand(round), tick);
+      command.num_joints = 4;
+      command.position = command.velocity = {0.1, 0.2, 0.3, 0.4};
+      bus.publish(command);
+      handarm::setpoint_t setpoint = ours(sampleSetpoint(round), tick);
+      setpoint.force_dim = 0;
+      setpoint.f_d.clear();
+      bus.publish(setpoint);
+      handarm::gains_t gains = ours(sampleGains(round), tick);
+      gains.alpha1 = 1.0;
+      bus.publish(gains);
+      handarm::ik_status_t status = ours(sampleIkStatus(round), tick);
+      bus.publish(status);
+      handarm::force_t force = ours(sampleForce(round), tick);
+      force.num_sensors = 0;
+      force.sensors.clear();
+      bus.publish(force);
+    }
     std::this_thread::sleep_for(2ms);
   }
   EXPECT_EQ(rounds, 200) << "the run ended before the hostile messages did";
   ASSERT_EQ(waitFor(launcher.pid, 60s), 0) << readFile(launcher.output);
   EXPECT_NE(readFile(launcher.output).find("schedule         to arm at 0.955 s\n"), std::string::npos)
       << readFile(launcher.output);
+  EXPECT_NE(readFile(launcher.output).find("ticks            12001 of 12001 (60.000 s simulated)"), std::string::npos)
+      << readFile(launcher.output);
+  EXPECT_NE(readFile(launcher.output).find("tracking error   max 0.847 mm"), std::string::npos) << readFile(launcher.output);
   const CommandResult clean = runCommand({kRun, config, "--inproc", "--run-id", "target", "--output", folder_ + "/clean"});
   ASSERT_EQ(clean.exit_code, 0) << clean.out << clean.err;
   expectSameLoopTables(folder_ + "/run", folder_ + "/clean");
   EXPECT_EQ(readFile(folder_ + "/run/logger.log").find("kept out of the tables: 0 rejected"), std::string::npos)
       << "nothing hostile arrived: the test tests nothing";
+}
+
+// A logger that cannot keep every message (SIGSTOPped until the end of the run, its receive buffer far
+// smaller than the rest of the run): every process finishes, but the run is "completed with gaps", exit 3,
+// and the summary names what each table misses.
+TEST_F(HandarmRun, ALoggerThatLostMessagesMakesTheRunCompletedWithGapsExit3) {
+  const std::string config = withRunKeys(configVariant("planar_line", folder_, 6.0), "  heartbeat_timeout: 30.0\n");
+  const Background launcher = start({kRun, config, "--lcm-url", "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=100000",
+                                     "--output", folder_ + "/run"},
+                                    folder_ + "/run.out");
+  awaitRows(launcher, folder_ + "/run", 20);
+  pid_t logger = -1;
+  for (const auto& [pid, name] : childrenOf(launcher.pid)) logger = name == "handarm-logger" ? pid : logger;
+  ASSERT_GT(logger, 0);
+  ASSERT_EQ(kill(logger, SIGSTOP), 0);  // the launcher's stop at the end wakes it (SIGTERM, SIGCONT)
+  EXPECT_EQ(waitFor(launcher.pid, 60s), 3) << readFile(launcher.output);
+  const std::string output = readFile(launcher.output);
+  EXPECT_NE(output.find("): completed with gaps\n"), std::string::npos) << output;
+  EXPECT_NE(output.find("  gap              state.csv misses "), std::string::npos) << output;
+  EXPECT_NE(output.find(" of 1201 ticks, the first "), std::string::npos) << output;
+  EXPECT_LT(rowsIn(folder_ + "/run/state.csv"), 1u + 1201u);
 }
 
 // A stalled process (SIGSTOP) sends no heartbeat: the launcher names it and stops the run.
