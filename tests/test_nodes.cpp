@@ -81,6 +81,22 @@ TEST_F(Nodes, RealTimePlantStepsWithTheNewestCommandLateOrNone) {
   EXPECT_EQ(plant.tick(), 3);
 }
 
+// Late and missing commands count as missed; above run.max_missed_share the loop fails, and says so.
+TEST(MissedSteps, AboveTheMaxMissedShareTheRealTimeLoopFails) {
+  node::PlantNode::RealTimeCounts counts;
+  counts.on_time = 380;
+  counts.late = 10;
+  counts.missing = 10;
+  const node::MissedSteps within = node::judgeMissedSteps(counts, 0.05);
+  EXPECT_FALSE(within.failed);
+  EXPECT_EQ(within.text, "5.0 % of the steps without an on-time command (run.max_missed_share 5.0 %)");
+  counts.missing = 11;
+  const node::MissedSteps over = node::judgeMissedSteps(counts, 0.05);
+  EXPECT_TRUE(over.failed);
+  EXPECT_EQ(over.text, "5.2 % of the steps without an on-time command - more than run.max_missed_share 5.0 %");
+  EXPECT_FALSE(node::judgeMissedSteps(node::PlantNode::RealTimeCounts{}, 0.0).failed);
+}
+
 TEST_F(Nodes, SupervisorSendsTheSetpointsOfALostStateAndAgainForARepeatedOne) {
   node::SupervisorNode supervisor(lockstep_, model_, "run");
   handarm::joint_state_t state = node::PlantNode(lockstep_, model_, "run").state();

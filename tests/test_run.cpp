@@ -397,6 +397,7 @@ TEST_F(HandarmRun, SigintStopsTheRunCleanlyWithExit130) {
 TEST_F(HandarmRun, RealTimeRunKeepsTheWallClockAndCountsEveryStep) {
   std::string text = readFile(configVariant("planar_line", folder_, 2.0));
   text = std::regex_replace(text, std::regex("clock: lockstep"), "clock: realtime");
+  text.replace(text.find("\nrun:\n") + 6, 0, "  max_missed_share: 1.0\n");  // a loaded machine misses steps
   std::ofstream(folder_ + "/realtime.yaml") << text;
   const auto started = Clock::now();
   const CommandResult r = runCommand({kRun, folder_ + "/realtime.yaml", "--output", folder_ + "/run"});
@@ -412,7 +413,32 @@ TEST_F(HandarmRun, RealTimeRunKeepsTheWallClockAndCountsEveryStep) {
   EXPECT_EQ(std::stoi(counts[1]) + std::stoi(counts[2]) + std::stoi(counts[3]), 400);
   EXPECT_GT(std::stoi(counts[1]), 0);
   EXPECT_NE(r.out.find("loop latency     state -> command p50"), std::string::npos) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("real time        \\d+\\.\\d % of the steps without an on-time command "
+                                                  "\\(run.max_missed_share 100.0 %\\)")))
+      << r.out;
   EXPECT_EQ(rowsIn(folder_ + "/run/state.csv"), 1u + 401u);
+}
+
+// A real-time loop that misses more steps than run.max_missed_share (its IK stopped for a while) fails the
+// run, exit 1, and the summary says why.
+TEST_F(HandarmRun, RealTimeRunMissingMoreThanMaxMissedShareFails) {
+  std::string text = readFile(configVariant("planar_line", folder_, 2.0));
+  text = std::regex_replace(text, std::regex("clock: lockstep"), "clock: realtime");
+  std::ofstream(folder_ + "/realtime.yaml") << text;
+  const Background launcher = start({kRun, folder_ + "/realtime.yaml", "--output", folder_ + "/run"}, folder_ + "/run.out");
+  awaitRows(launcher, folder_ + "/run", 20);
+  pid_t ik = -1;
+  for (const auto& [pid, name] : childrenOf(launcher.pid)) ik = name == "handarm-ik" ? pid : ik;
+  ASSERT_GT(ik, 0);
+  ASSERT_EQ(kill(ik, SIGSTOP), 0);  // 0.5 s of the 2 s run without a command: 100 of 400 steps at least
+  std::this_thread::sleep_for(500ms);
+  ASSERT_EQ(kill(ik, SIGCONT), 0);
+  EXPECT_EQ(waitFor(launcher.pid, 30s), 1) << readFile(launcher.output);
+  const std::string output = readFile(launcher.output);
+  EXPECT_NE(output.find("FAILED: plant exited with code 1"), std::string::npos) << output;
+  EXPECT_TRUE(std::regex_search(output, std::regex("real time        \\d+\\.\\d % of the steps without an on-time command "
+                                                   "- more than run.max_missed_share 5.0 %")))
+      << output;
 }
 
 // A lossy link (HANDARM_TEST_RECEIVE_LOSS: 3 % of the loop's messages dropped on reception): every lost

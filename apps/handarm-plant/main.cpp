@@ -1,6 +1,7 @@
 // handarm-plant: the ODE plant of a scenario in lockstep. Waits until the run's IK and supervisor
 // have sent a heartbeat (or the launcher says START), then publishes tick k's force and state and
-// steps on tick k's command, to the last tick. Exit 0 at the end of the run, 2 on bad input, 1 when the IK stops answering.
+// steps on tick k's command, to the last tick. Exit 0 at the end of the run, 2 on bad input, 1 when the IK stops answering
+// or, in real time, when more than run.max_missed_share of the steps went without an on-time command.
 #include <cmath>
 #include <iostream>
 #include <set>
@@ -42,9 +43,14 @@ int runPlant(NodeProcess& process) {
   });
   std::cerr << "handarm-plant: " << (completed ? "completed" : "stopped at") << " tick " << node.tick() << "; commands "
             << node::describe(node.rejected()) << ", " << role.resentStates() << " states re-sent";
-  if (node.realTime()) std::cerr << "; real time: " << node::describe(node.realTimeCounts());
-  std::cerr << '\n';
-  return kExitCompleted;
+  if (!node.realTime()) {
+    std::cerr << '\n';
+    return kExitCompleted;
+  }
+  const node::MissedSteps missed = node::judgeMissedSteps(node.realTimeCounts(), process.scenario.run.max_missed_share);
+  std::cerr << "; real time: " << node::describe(node.realTimeCounts()) << '\n'
+            << "handarm-plant: real time: " << missed.text << '\n';
+  return completed && missed.failed ? kExitRunFailed : kExitCompleted;
 }
 
 }  // namespace

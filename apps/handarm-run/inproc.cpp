@@ -54,8 +54,14 @@ RunOutcome runInProcess(const RunPlan& plan, node::RunSummary& summary, Progress
   outcome.notes.push_back("ik inputs        " + node::describe(ik_node.rejected()));
   outcome.notes.push_back("logged tables    " + node::describe(recorder.filtered()));
   if (plant_node.realTime()) {
-    outcome.notes.push_back("real time        " + node::describe(plant_node.realTimeCounts()) + "; ik skipped " +
-                            std::to_string(ik_node.skippedTicks()) + " ticks");
+    const node::MissedSteps missed = node::judgeMissedSteps(plant_node.realTimeCounts(), plan.scenario.run.max_missed_share);
+    outcome.notes.push_back("real time        " + missed.text + ": " + node::describe(plant_node.realTimeCounts()) +
+                            "; ik skipped " + std::to_string(ik_node.skippedTicks()) + " ticks");
+    if (outcome.completed && missed.failed) {
+      outcome.completed = false;
+      outcome.failure = "real time: " + missed.text;
+      outcome.gaps.clear();
+    }
   }
   return outcome;
 }

@@ -6,7 +6,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -28,16 +27,15 @@ using std::chrono::milliseconds;
 
 // handarm-logger's exit when its tables miss ticks; it names each table's gap on stderr (its log).
 constexpr int kLoggerExitGaps = 3;
-constexpr const char* kLoggerGapLine = "handarm-logger: gap: ";
 
-std::vector<std::string> loggedGaps(const std::string& log_path) {
-  std::vector<std::string> gaps;
+// What a process said at its end: the lines of its log that start with `prefix`, without it.
+std::vector<std::string> linesAfter(const std::string& log_path, const std::string& prefix) {
+  std::vector<std::string> found;
   std::ifstream log(log_path);
   for (std::string line; std::getline(log, line);) {
-    if (line.rfind(kLoggerGapLine, 0) == 0) gaps.push_back(line.substr(std::strlen(kLoggerGapLine)));
+    if (line.rfind(prefix, 0) == 0) found.push_back(line.substr(prefix.size()));
   }
-  if (gaps.empty()) gaps.push_back("the logger's tables miss ticks (" + log_path + ")");
-  return gaps;
+  return found;
 }
 
 launch::ProcessSpec specFor(const RunPlan& plan, const std::string& name, const fs::path& programs) {
@@ -101,10 +99,17 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
   supervisor.watch(bus.fileDescriptor(), [&] { bus.handlePending(); });
 
   RunOutcome outcome;
+  // In real time the plant's verdict on its loop (run.max_missed_share), from its log.
+  const auto note_real_time = [&] {
+    if (plan.scenario.run.clock != config::ClockMode::kRealTime) return;
+    const std::string log = specFor(plan, "plant", programs).log_path;
+    for (const std::string& line : linesAfter(log, "handarm-plant: real time: ")) outcome.notes.push_back("real time        " + line);
+  };
   const auto fail = [&](const std::string& failure) {
     progress.finish();
     outcome.failure = failure;
     supervisor.stopAll();
+    note_real_time();
     outcome.wall_seconds = progress.wallSeconds();
     return outcome;
   };
@@ -142,11 +147,14 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
   supervisor.stopAll();
   for (const launch::ProcessStatus& status : supervisor.statuses()) {
     if (status.name == "logger" && status.exit_signal == 0 && status.exit_code == kLoggerExitGaps) {
-      outcome.gaps = loggedGaps(specFor(plan, status.name, programs).log_path);
+      const std::string log = specFor(plan, status.name, programs).log_path;
+      outcome.gaps = linesAfter(log, "handarm-logger: gap: ");
+      if (outcome.gaps.empty()) outcome.gaps.push_back("the logger's tables miss ticks (" + log + ")");
     } else if (status.exit_signal != 0 || status.exit_code != 0) {
       outcome.failure = status.name + " " + launch::describeExit(status.exit_code, status.exit_signal);
     }
   }
+  note_real_time();
   outcome.completed = outcome.failure.empty();
   outcome.wall_seconds = progress.wallSeconds();
   return outcome;

@@ -218,7 +218,8 @@ double readPlant(const YamlNode& node, sim::PlantConfig& plant) {
 }
 
 RunConfig readRun(const YamlNode& node, const std::string& name) {
-  node.allowOnly({"clock", "duration", "output", "lcm_url", "lcmlog", "reply_timeout", "heartbeat_timeout", "priority"});
+  node.allowOnly({"clock", "duration", "output", "lcm_url", "lcmlog", "reply_timeout", "heartbeat_timeout", "priority",
+                  "max_missed_share"});
   RunConfig run;
   run.clock = node.string("clock", "lockstep") == "realtime" ? ClockMode::kRealTime : ClockMode::kLockstep;
   if (const auto clock = node.optional("clock")) clock->choice({"lockstep", "realtime"});
@@ -229,6 +230,7 @@ RunConfig readRun(const YamlNode& node, const std::string& name) {
   run.reply_timeout = node.number("reply_timeout", run.reply_timeout, 1e-3, 60.0);
   run.heartbeat_timeout = node.number("heartbeat_timeout", run.heartbeat_timeout, 0.1, 600.0);
   run.priority = node.integer("priority", run.priority, 0, 99);
+  run.max_missed_share = node.number("max_missed_share", run.max_missed_share, 0.0, 1.0);
   return run;
 }
 

@@ -85,6 +85,7 @@ struct RunConfig {
   double reply_timeout = 0.5;      // s (wall): a lockstep reply not in by then is re-requested
   double heartbeat_timeout = 2.0;  // s (wall): a process silent that long has stalled
   int priority = 0;  // SCHED_FIFO priority (1-99) of the plant and the IK; 0: the normal scheduler
+  double max_missed_share = 0.05;  // real time: above this share of steps without an on-time command the run fails
 
   std::chrono::milliseconds replyTimeout() const { return wholeMilliseconds(reply_timeout); }
   std::chrono::milliseconds heartbeatTimeout() const { return wholeMilliseconds(heartbeat_timeout); }

@@ -1,6 +1,7 @@
 #include "handarm/node/plant_node.hpp"
 
 #include <cassert>
+#include <cstdio>
 
 namespace handarm::node {
 
@@ -108,6 +109,22 @@ void PlantNode::advanceOnTime() {
 std::string describe(const PlantNode::RealTimeCounts& counts) {
   return std::to_string(counts.on_time) + " steps on time, " + std::to_string(counts.late) + " with a late command, " +
          std::to_string(counts.missing) + " without a new one";
+}
+
+MissedSteps judgeMissedSteps(const PlantNode::RealTimeCounts& counts, double max_missed_share) {
+  const int64_t steps = counts.on_time + counts.late + counts.missing;
+  const double share = steps == 0 ? 0.0 : static_cast<double>(counts.late + counts.missing) / static_cast<double>(steps);
+  const auto percent = [](double fraction) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.1f %%", 100 * fraction);
+    return std::string(text);
+  };
+  MissedSteps verdict;
+  verdict.failed = share > max_missed_share;
+  verdict.text = percent(share) + " of the steps without an on-time command " +
+                 (verdict.failed ? "- more than run.max_missed_share " : "(run.max_missed_share ") +
+                 percent(max_missed_share) + (verdict.failed ? "" : ")");
+  return verdict;
 }
 
 }  // namespace handarm::node

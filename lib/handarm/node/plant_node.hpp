@@ -75,4 +75,12 @@ class PlantNode {
 // "598 steps on time, 1 with a late command, 1 without a new one".
 std::string describe(const PlantNode::RealTimeCounts& counts);
 
+// The verdict on a real-time loop: "0.3 % of the steps without an on-time command (at most 5 %)", or with
+// `failed` set, "... more than run.max_missed_share 5 %".
+struct MissedSteps {
+  bool failed = false;
+  std::string text;
+};
+MissedSteps judgeMissedSteps(const PlantNode::RealTimeCounts& counts, double max_missed_share);
+
 }  // namespace handarm::node
