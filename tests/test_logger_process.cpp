@@ -162,6 +162,48 @@ TEST(LoggerProcess, AKilledLoggerLeavesEveryRowItReceived) {
   EXPECT_EQ(lcmlogEventsPerChannel(logger.directory + "/run.lcmlog").at("RUN1_STATE"), 50);
 }
 
+// The last line of a file.
+std::string lastLine(const std::string& path) {
+  std::istringstream in(readFile(path));
+  std::string last;
+  for (std::string line; std::getline(in, line);) last = line;
+  return last;
+}
+
+// A logger stopped (SIGSTOP) while its run goes on loses what overflows its socket buffer; once it runs
+// again it finds the run far ahead and must keep logging it, not reject it to the end as "future".
+TEST(LoggerProcess, ALoggerThatWasStoppedCatchesUpWithTheRun) {
+  LoggerProcess logger(7833);
+  logger.url += "&recv_buf_size=100000";  // small, so that the pause surely overflows it
+  ASSERT_FALSE(logger.start());
+  for (int tick = 0; tick < 100; ++tick) logger.bus.publish(sampleJointState(tick));
+  ASSERT_TRUE(logger.waitForLines("state.csv", 101));
+  const pid_t pid = logger.supervisor.status("logger").pid;
+  ASSERT_EQ(kill(pid, SIGSTOP), 0);
+  int64_t tick = 100;
+  for (; tick < 5000; ++tick) logger.bus.publish(sampleJointState(tick));  // ~700 kB: far more than its buffer
+  ASSERT_EQ(kill(pid, SIGCONT), 0);
+  // The run goes on until the logger has found it again.
+  const auto deadline = Clock::now() + 20s;
+  const auto lastTick = [&] {
+    const std::string line = lastLine(logger.directory + "/state.csv");
+    const size_t second = line.find(',', line.find(',') + 1);
+    return std::stoll(line.substr(second + 1, line.find(',', second + 1) - second - 1));
+  };
+  while (lastTick() < 5000 && Clock::now() < deadline) {
+    logger.bus.publish(sampleJointState(tick++));
+    logger.supervisor.poll(2ms);
+  }
+  ASSERT_GE(lastTick(), 5000) << "the logger did not catch up; its last row: " << lastLine(logger.directory + "/state.csv");
+  const size_t rows = lineCount(logger.directory + "/state.csv");
+  const int64_t first_after = tick;
+  for (int k = 0; k < 50; ++k) logger.bus.publish(sampleJointState(tick++));
+  ASSERT_TRUE(logger.waitForLines("state.csv", rows + 50));
+  EXPECT_EQ(lastTick(), first_after + 49);
+  logger.supervisor.stopAll();
+  EXPECT_EQ(logger.supervisor.status("logger").exit_code, 0);
+}
+
 void expectBadInput(const std::vector<std::string>& arguments, const std::string& expected_error) {
   std::vector<std::string> argv = {kLogger};
   argv.insert(argv.end(), arguments.begin(), arguments.end());
