@@ -160,6 +160,24 @@ TEST_F(Nodes, SupervisorActsOnlyOnSoundStatesAndOnTheRealEndOfTheRun) {
   EXPECT_TRUE(supervisor.onIkStatus(status));
 }
 
+// In real time a newer state moves the IK on; one of another size or with NaN must not.
+TEST_F(Nodes, RealTimeIkIsNotMovedOnByAMalformedState) {
+  node::IkNode ik(real_time_, model_, "run");
+  handarm::joint_state_t state = node::PlantNode(real_time_, model_, "run").state();
+  state.tick = 500;
+  state.num_joints = 1;
+  state.position = state.velocity = state.effort = {0.1};
+  EXPECT_EQ(ik.onState(state), node::IkNode::StateResult::kRejected);
+  state = node::PlantNode(real_time_, model_, "run").state();
+  state.tick = 600;
+  state.velocity[0] = std::nan("");
+  EXPECT_EQ(ik.onState(state), node::IkNode::StateResult::kRejected);
+  EXPECT_EQ(ik.nextTick(), 0);
+  EXPECT_EQ(ik.skippedTicks(), 0);
+  EXPECT_EQ(ik.rejected().wrong_size, 1);
+  EXPECT_EQ(ik.rejected().not_finite, 1);
+}
+
 TEST_F(Nodes, RealTimeIkAnswersTheNewestStateAndCountsTheTicksItSkipped) {
   for (const config::Scenario* scenario : {&lockstep_, &real_time_}) {
     node::IkNode ik(*scenario, model_, "run");

@@ -19,8 +19,7 @@ IkNode::IkNode(const config::Scenario& scenario, const model::Model& model, std:
       last_tick_(scenario.ticks()),
       real_time_(scenario.run.clock == config::ClockMode::kRealTime),
       task_(makeTask(scenario, model)),
-      sensor_count_(static_cast<int>(scenario.plant.sensors.size())),
-      force_dim_(scenario.force.enabled ? 3 : 0),
+      shape_(messageShape(scenario, model)),
       q_measured_(model.nq()),
       q_command_(model.nq()),
       qdot_(model.nq()),
@@ -39,7 +38,7 @@ IkNode::IkNode(const config::Scenario& scenario, const model::Model& model, std:
   }
   if (scenario.force.enabled) {
     force_loop_ = std::make_unique<ik::ForceLoop>(scenario.force.loop);
-    for (int s = 0; s < sensor_count_; ++s) {
+    for (int s = 0; s < static_cast<int>(scenario.plant.sensors.size()); ++s) {
       if (scenario.plant.sensors[static_cast<size_t>(s)].link == scenario.force.sensor) force_sensor_ = s;
     }
     assert(force_sensor_ >= 0);  // loadScenario checks that the force sensor is a plant sensor
@@ -91,12 +90,8 @@ bool IkNode::admitTick(int64_t tick) {
 
 IkNode::StateResult IkNode::onState(const handarm::joint_state_t& state) {
   if (!fromThisRun(state.run_id)) return StateResult::kRejected;
-  if (state.tick == next_tick_ - 1) return StateResult::kRepeat;  // our reply was lost
-  if (state.tick == next_tick_ && state_ready_) return StateResult::kRejected;  // already waiting on it
-  if (!admitTick(state.tick)) return StateResult::kRejected;
-  const auto n = static_cast<size_t>(model_.nq());
-  if (state.num_joints != model_.nq() || state.position.size() != n || state.velocity.size() != n ||
-      state.effort.size() != n) {
+  // Checked before its tick can move the node on (in real time).
+  if (!fitsShape(shape_, state)) {
     ++rejected_.wrong_size;
     return StateResult::kRejected;
   }
@@ -104,7 +99,10 @@ IkNode::StateResult IkNode::onState(const handarm::joint_state_t& state) {
     ++rejected_.not_finite;
     return StateResult::kRejected;
   }
-  for (size_t j = 0; j < n; ++j) q_measured_[static_cast<Eigen::Index>(j)] = state.position[j];
+  if (state.tick == next_tick_ - 1) return StateResult::kRepeat;  // our reply was lost
+  if (state.tick == next_tick_ && state_ready_) return StateResult::kRejected;  // already waiting on it
+  if (!admitTick(state.tick)) return StateResult::kRejected;
+  for (size_t j = 0; j < state.position.size(); ++j) q_measured_[static_cast<Eigen::Index>(j)] = state.position[j];
   state_ready_ = true;
   return StateResult::kNew;
 }
@@ -112,9 +110,7 @@ IkNode::StateResult IkNode::onState(const handarm::joint_state_t& state) {
 void IkNode::onSetpoint(const handarm::setpoint_t& setpoint) {
   if (!fromThisRun(setpoint.run_id)) return;
   if (!inWindow(setpoint.tick, next_tick_, next_tick_ + kSetpointSlots - 1)) return;
-  const auto dim = static_cast<size_t>(task_->dimension());
-  if (setpoint.task_dim != task_->dimension() || setpoint.x_d.size() != dim || setpoint.xdot_d.size() != dim ||
-      setpoint.force_dim != force_dim_ || setpoint.f_d.size() != static_cast<size_t>(force_dim_)) {
+  if (!fitsShape(shape_, setpoint)) {
     ++rejected_.wrong_size;
     return;
   }
@@ -129,9 +125,7 @@ void IkNode::onSetpoint(const handarm::setpoint_t& setpoint) {
 
 void IkNode::onForce(const handarm::force_t& force) {
   if (!force_loop_ || !fromThisRun(force.run_id)) return;
-  if (force.tick == next_tick_ - 1) return;  // re-sent with a repeated state
-  if (!admitTick(force.tick)) return;
-  if (force.num_sensors != sensor_count_ || force.sensors.size() != static_cast<size_t>(sensor_count_)) {
+  if (!fitsShape(shape_, force)) {
     ++rejected_.wrong_size;
     return;
   }
@@ -140,6 +134,8 @@ void IkNode::onForce(const handarm::force_t& force) {
     ++rejected_.not_finite;
     return;
   }
+  if (force.tick == next_tick_ - 1) return;  // re-sent with a repeated state
+  if (!admitTick(force.tick)) return;
   measured_force_ = Eigen::Vector3d(sensor.force_base[0], sensor.force_base[1], sensor.force_base[2]);
   force_ready_ = true;
 }

@@ -79,8 +79,7 @@ class IkNode {
   std::unique_ptr<ik::Solver> solver_;
   std::unique_ptr<ik::ForceLoop> force_loop_;
   int force_sensor_ = -1;  // index in force_t.sensors
-  int sensor_count_;
-  int force_dim_;
+  MessageShape shape_;
 
   int64_t next_tick_ = 0;
   int64_t skipped_ticks_ = 0;

@@ -7,6 +7,7 @@ namespace handarm::node {
 
 PlantNode::PlantNode(const config::Scenario& scenario, const model::Model& model, std::string run_id)
     : run_id_(std::move(run_id)),
+      shape_(messageShape(scenario, model)),
       period_(scenario.controller.period),
       last_tick_(scenario.ticks()),
       plant_(model, scenario.plant),
@@ -65,8 +66,7 @@ bool PlantNode::accept(const handarm::joint_command_t& command) {
     ++rejected_.future_tick;
     return false;
   }
-  const auto n = static_cast<size_t>(state_.num_joints);
-  if (command.num_joints != state_.num_joints || command.position.size() != n || command.velocity.size() != n) {
+  if (!fitsShape(shape_, command)) {
     ++rejected_.wrong_size;
     return false;
   }
@@ -74,7 +74,7 @@ bool PlantNode::accept(const handarm::joint_command_t& command) {
     ++rejected_.not_finite;
     return false;
   }
-  for (size_t j = 0; j < n; ++j) {
+  for (size_t j = 0; j < command.position.size(); ++j) {
     command_.q[static_cast<Eigen::Index>(j)] = command.position[j];
     command_.velocity[static_cast<Eigen::Index>(j)] = command.velocity[j];
   }

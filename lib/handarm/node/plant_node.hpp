@@ -59,6 +59,7 @@ class PlantNode {
   void publishable(const sim::State& state);
 
   std::string run_id_;
+  MessageShape shape_;
   double period_;
   int64_t last_tick_;
   sim::Plant plant_;
