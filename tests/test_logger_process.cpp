@@ -12,8 +12,10 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "handarm/launch/process_supervisor.hpp"
 #include "handarm/node/logger.hpp"
@@ -71,6 +73,7 @@ class LoggerProcess {
     spec.name = "logger";
     spec.argv = {kLogger,    "--output", directory, "--lcm-url", url, "--prefix", "RUN1_", "--run-id", "run-a",
                  "--lcmlog", directory + "/run.lcmlog"};
+    spec.argv.insert(spec.argv.end(), extra_arguments.begin(), extra_arguments.end());
     spec.log_path = directory + "/logger.log";
     spec.ready_timeout = 5000ms;
     return supervisor.startInOrder({spec});
@@ -85,6 +88,7 @@ class LoggerProcess {
 
   std::string directory;
   std::string url;
+  std::vector<std::string> extra_arguments;
   transport::Bus bus;
   launch::ProcessSupervisor supervisor;
 
@@ -170,18 +174,33 @@ std::string lastLine(const std::string& path) {
   return last;
 }
 
+// A state of the planar robot (4 joints) of run-a.
+handarm::joint_state_t planarState(int64_t tick) {
+  handarm::joint_state_t state = sampleJointState(tick);
+  state.num_joints = 4;
+  state.position = state.velocity = state.effort = {0.1, 0.2, 0.3, 0.4};
+  return state;
+}
+
 // A logger stopped (SIGSTOP) while its run goes on loses what overflows its socket buffer; once it runs
-// again it finds the run far ahead and must keep logging it, not reject it to the end as "future".
-TEST(LoggerProcess, ALoggerThatWasStoppedCatchesUpWithTheRun) {
+// again it finds the run far ahead and must keep logging it, not reject it to the end as "future". At
+// its end it names the ticks it lost and exits with 3.
+TEST(LoggerProcess, ALoggerThatWasStoppedCatchesUpWithTheRunAndNamesItsGap) {
   LoggerProcess logger(7833);
   logger.url += "&recv_buf_size=100000";  // small, so that the pause surely overflows it
+  // The run's scenario: the planar robot for 60 s, 12000 ticks.
+  std::string config = readFile(std::string(HANDARM_ROBOTS_DIR) + "/../planar_line.yaml");
+  config.replace(config.find("robot: robots/"), 14, "robot: " + std::string(HANDARM_ROBOTS_DIR) + "/");
+  config.replace(config.find("duration: 6.0"), 13, "duration: 60.0");
+  std::ofstream(logger.directory + "/planar.yaml") << config;
+  logger.extra_arguments = {"--config", logger.directory + "/planar.yaml"};
   ASSERT_FALSE(logger.start());
-  for (int tick = 0; tick < 100; ++tick) logger.bus.publish(sampleJointState(tick));
+  for (int tick = 0; tick < 100; ++tick) logger.bus.publish(planarState(tick));
   ASSERT_TRUE(logger.waitForLines("state.csv", 101));
   const pid_t pid = logger.supervisor.status("logger").pid;
   ASSERT_EQ(kill(pid, SIGSTOP), 0);
   int64_t tick = 100;
-  for (; tick < 5000; ++tick) logger.bus.publish(sampleJointState(tick));  // ~700 kB: far more than its buffer
+  for (; tick < 5000; ++tick) logger.bus.publish(planarState(tick));  // ~800 kB: far more than its buffer
   ASSERT_EQ(kill(pid, SIGCONT), 0);
   // The run goes on until the logger has found it again.
   const auto deadline = Clock::now() + 20s;
@@ -191,17 +210,20 @@ TEST(LoggerProcess, ALoggerThatWasStoppedCatchesUpWithTheRun) {
     return std::stoll(line.substr(second + 1, line.find(',', second + 1) - second - 1));
   };
   while (lastTick() < 5000 && Clock::now() < deadline) {
-    logger.bus.publish(sampleJointState(tick++));
+    logger.bus.publish(planarState(tick++));
     logger.supervisor.poll(2ms);
   }
   ASSERT_GE(lastTick(), 5000) << "the logger did not catch up; its last row: " << lastLine(logger.directory + "/state.csv");
   const size_t rows = lineCount(logger.directory + "/state.csv");
   const int64_t first_after = tick;
-  for (int k = 0; k < 50; ++k) logger.bus.publish(sampleJointState(tick++));
+  for (int k = 0; k < 50; ++k) logger.bus.publish(planarState(tick++));
   ASSERT_TRUE(logger.waitForLines("state.csv", rows + 50));
   EXPECT_EQ(lastTick(), first_after + 49);
   logger.supervisor.stopAll();
-  EXPECT_EQ(logger.supervisor.status("logger").exit_code, 0);
+  EXPECT_EQ(logger.supervisor.status("logger").exit_code, 3);
+  const std::string output = readFile(logger.directory + "/logger.log");
+  EXPECT_TRUE(std::regex_search(output, std::regex("handarm-logger: gap: state.csv misses \\d+ of 12001 ticks, the first \\d+\n")))
+      << output;
 }
 
 void expectBadInput(const std::vector<std::string>& arguments, const std::string& expected_error) {

@@ -7,6 +7,7 @@ namespace handarm::node {
 TickWindow::Verdict TickWindow::check(int64_t tick) {
   if (tick < reached_ - behind_) return Verdict::kBehind;
   if (tick <= reached_ + ahead_) return Verdict::kInside;
+  if (!catch_up_) return Verdict::kAhead;
   // Ahead: a run this observer lost track of, or a stray. Only a run's ticks keep growing there.
   if (ahead_tick_ >= 0 && tick > ahead_tick_ && tick <= ahead_tick_ + ahead_) {
     ahead_tick_ = tick;

@@ -21,7 +21,10 @@ class TickWindow {
   static constexpr int64_t kAheadTicks = 16;
   static constexpr int64_t kBehindTicks = 256;
 
-  TickWindow(int64_t behind = kBehindTicks, int64_t ahead = kAheadTicks) : behind_(behind), ahead_(ahead) {}
+  // `catch_up`: whether the window may move on to ticks far ahead; only where the run's last tick bounds
+  // them (a forged run of ever newer ticks could otherwise take it anywhere).
+  explicit TickWindow(bool catch_up = true, int64_t behind = kBehindTicks, int64_t ahead = kAheadTicks)
+      : catch_up_(catch_up), behind_(behind), ahead_(ahead) {}
 
   enum class Verdict { kInside, kBehind, kAhead };
   // Where `tick` lies; a tick ahead may move the window on to the run (then it lies inside).
@@ -33,6 +36,7 @@ class TickWindow {
   int64_t catchUps() const { return catch_ups_; }  // how often the window moved on to the run
 
  private:
+  bool catch_up_;
   int64_t behind_, ahead_;
   int64_t reached_ = -1;
   int64_t ahead_tick_ = -1;  // the newest tick of the messages ahead since the last take
