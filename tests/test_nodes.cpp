@@ -11,6 +11,7 @@
 #include "handarm/node/plant_node.hpp"
 #include "handarm/node/scenario_task.hpp"
 #include "handarm/node/supervisor_node.hpp"
+#include "handarm/node/tick_window.hpp"
 
 namespace handarm::test {
 namespace {
@@ -79,6 +80,35 @@ TEST_F(Nodes, RealTimePlantStepsWithTheNewestCommandLateOrNone) {
   EXPECT_EQ(counts.missing, 1);
   EXPECT_EQ(counts.late, 1);
   EXPECT_EQ(plant.tick(), 3);
+}
+
+// The window follows the run: a lone far-ahead tick, or ahead ticks between the run's own, never move it;
+// ever newer ticks ahead with nothing taken in the window (an observer that lost messages) do.
+TEST(TickWindow, FollowsTheRunButNoStrayTick) {
+  using Verdict = node::TickWindow::Verdict;
+  node::TickWindow window;
+  for (int64_t tick = 0; tick < 100; ++tick) {
+    ASSERT_EQ(window.check(tick), Verdict::kInside);
+    window.take(tick);
+    EXPECT_EQ(window.check(5000), Verdict::kAhead);           // a fixed forged tick
+    EXPECT_EQ(window.check(tick + 200), Verdict::kAhead);     // one moving with the run
+  }
+  EXPECT_EQ(window.check(99 - 257), Verdict::kBehind);
+  EXPECT_EQ(window.reached(), 99);
+  EXPECT_EQ(window.catchUps(), 0);
+  // The run is at 1000 now: its messages come for ticks 1000, 1000, 1002, 1001, 1001, 1003, ...
+  std::vector<Verdict> verdicts;
+  for (int64_t tick = 1000; tick < 1006; ++tick) {
+    for (const int64_t message : {tick, tick + 2}) {
+      verdicts.push_back(window.check(message));
+      if (verdicts.back() == Verdict::kInside) window.take(message);
+    }
+  }
+  EXPECT_EQ(window.catchUps(), 1);
+  EXPECT_EQ(verdicts.back(), Verdict::kInside);
+  EXPECT_GE(window.reached(), 1007);
+  node::TickWindow fixed(false);  // without the run's last tick to bound them, it stays
+  for (int64_t tick = 1000; tick < 1100; ++tick) EXPECT_EQ(fixed.check(tick), Verdict::kAhead);
 }
 
 // Late and missing commands count as missed; above run.max_missed_share the loop fails, and says so.
