@@ -1,6 +1,8 @@
 // The node classes without a bus: the plant in lockstep and in real time (late and missing commands),
 // the supervisor making good a lost state or set-point, the IK skipping to the newest state in real
 // time - each as its messages would come.
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "handarm/config/robot_config.hpp"
@@ -9,6 +11,7 @@
 #include "handarm/node/plant_node.hpp"
 #include "handarm/node/scenario_task.hpp"
 #include "handarm/node/supervisor_node.hpp"
+#include "handarm/node/tick_window.hpp"
 
 namespace handarm::test {
 namespace {
@@ -79,11 +82,54 @@ TEST_F(Nodes, RealTimePlantStepsWithTheNewestCommandLateOrNone) {
   EXPECT_EQ(plant.tick(), 3);
 }
 
+// The window follows the run: a lone far-ahead tick, or ahead ticks between the run's own, never move it;
+// ever newer ticks ahead with nothing taken in the window (an observer that lost messages) do.
+TEST(TickWindow, FollowsTheRunButNoStrayTick) {
+  using Verdict = node::TickWindow::Verdict;
+  node::TickWindow window;
+  for (int64_t tick = 0; tick < 100; ++tick) {
+    ASSERT_EQ(window.check(tick), Verdict::kInside);
+    window.take(tick);
+    EXPECT_EQ(window.check(5000), Verdict::kAhead);           // a fixed forged tick
+    EXPECT_EQ(window.check(tick + 200), Verdict::kAhead);     // one moving with the run
+  }
+  EXPECT_EQ(window.check(99 - 257), Verdict::kBehind);
+  EXPECT_EQ(window.reached(), 99);
+  EXPECT_EQ(window.catchUps(), 0);
+  // The run is at 1000 now: its messages come for ticks 1000, 1000, 1002, 1001, 1001, 1003, ...
+  std::vector<Verdict> verdicts;
+  for (int64_t tick = 1000; tick < 1006; ++tick) {
+    for (const int64_t message : {tick, tick + 2}) {
+      verdicts.push_back(window.check(message));
+      if (verdicts.back() == Verdict::kInside) window.take(message);
+    }
+  }
+  EXPECT_EQ(window.catchUps(), 1);
+  EXPECT_EQ(verdicts.back(), Verdict::kInside);
+  EXPECT_GE(window.reached(), 1007);
+  node::TickWindow fixed(false);  // without the run's last tick to bound them, it stays
+  for (int64_t tick = 1000; tick < 1100; ++tick) EXPECT_EQ(fixed.check(tick), Verdict::kAhead);
+}
+
+// Late and missing commands count as missed; above run.max_missed_share the loop fails, and says so.
+TEST(MissedSteps, AboveTheMaxMissedShareTheRealTimeLoopFails) {
+  node::PlantNode::RealTimeCounts counts;
+  counts.on_time = 380;
+  counts.late = 10;
+  counts.missing = 10;
+  const node::MissedSteps within = node::judgeMissedSteps(counts, 0.05);
+  EXPECT_FALSE(within.failed);
+  EXPECT_EQ(within.text, "5.0 % of the steps without an on-time command (run.max_missed_share 5.0 %)");
+  counts.missing = 11;
+  const node::MissedSteps over = node::judgeMissedSteps(counts, 0.05);
+  EXPECT_TRUE(over.failed);
+  EXPECT_EQ(over.text, "5.2 % of the steps without an on-time command - more than run.max_missed_share 5.0 %");
+  EXPECT_FALSE(node::judgeMissedSteps(node::PlantNode::RealTimeCounts{}, 0.0).failed);
+}
+
 TEST_F(Nodes, SupervisorSendsTheSetpointsOfALostStateAndAgainForARepeatedOne) {
   node::SupervisorNode supervisor(lockstep_, model_, "run");
-  handarm::joint_state_t state;
-  state.run_id = "run";
-  state.tick = 0;
+  handarm::joint_state_t state = node::PlantNode(lockstep_, model_, "run").state();
   auto ticks = [&] {
     std::vector<int64_t> sent;
     for (const handarm::setpoint_t& setpoint : supervisor.onState(state)) sent.push_back(setpoint.tick);
@@ -101,6 +147,65 @@ TEST_F(Nodes, SupervisorSendsTheSetpointsOfALostStateAndAgainForARepeatedOne) {
   std::vector<int64_t> sent;
   for (const handarm::setpoint_t& setpoint : real_time.onState(state)) sent.push_back(setpoint.tick);
   EXPECT_EQ(sent, (std::vector<int64_t>{40, 41, 42}));
+}
+
+// A state of another size, with NaN or before tick 0 (one before the start would move the supervisor past
+// tick 0's set-points), and an IK status for the last tick that has NaN or comes before the state that
+// asks for its set-points (which would end the run at once): none of them changes anything.
+TEST_F(Nodes, SupervisorActsOnlyOnSoundStatesAndOnTheRealEndOfTheRun) {
+  node::SupervisorNode supervisor(lockstep_, model_, "run");
+  const handarm::joint_state_t real = node::PlantNode(lockstep_, model_, "run").state();
+  handarm::joint_state_t state = real;
+  state.num_joints = 1;
+  state.position = state.velocity = state.effort = {0.1};
+  EXPECT_TRUE(supervisor.onState(state).empty());
+  state = real;
+  state.position[1] = std::nan("");
+  EXPECT_TRUE(supervisor.onState(state).empty());
+  state = real;
+  state.tick = -1;
+  EXPECT_TRUE(supervisor.onState(state).empty());
+  EXPECT_EQ(supervisor.rejected().wrong_size, 1);
+  EXPECT_EQ(supervisor.rejected().not_finite, 1);
+  EXPECT_EQ(supervisor.rejected().past_tick, 1);
+
+  handarm::ik_status_t status;
+  status.run_id = "run";
+  status.tick = supervisor.lastTick();
+  status.tracking_error = 0.001;
+  status.solver_us = 2.0;
+  EXPECT_FALSE(supervisor.onIkStatus(status));  // before the run has come near its end
+  status.tracking_error = std::nan("");
+  EXPECT_FALSE(supervisor.onIkStatus(status));
+
+  state = real;
+  std::vector<int64_t> sent;
+  for (; state.tick < supervisor.lastTick(); ++state.tick) {
+    for (const handarm::setpoint_t& setpoint : supervisor.onState(state)) sent.push_back(setpoint.tick);
+  }
+  ASSERT_EQ(sent.size(), static_cast<size_t>(supervisor.lastTick() + 2));  // ticks 0 .. last + 1, in order
+  for (size_t k = 0; k < sent.size(); ++k) EXPECT_EQ(sent[k], static_cast<int64_t>(k));
+  EXPECT_FALSE(supervisor.onIkStatus(status));  // NaN
+  status.tracking_error = 0.001;
+  EXPECT_TRUE(supervisor.onIkStatus(status));
+}
+
+// In real time a newer state moves the IK on; one of another size or with NaN must not.
+TEST_F(Nodes, RealTimeIkIsNotMovedOnByAMalformedState) {
+  node::IkNode ik(real_time_, model_, "run");
+  handarm::joint_state_t state = node::PlantNode(real_time_, model_, "run").state();
+  state.tick = 500;
+  state.num_joints = 1;
+  state.position = state.velocity = state.effort = {0.1};
+  EXPECT_EQ(ik.onState(state), node::IkNode::StateResult::kRejected);
+  state = node::PlantNode(real_time_, model_, "run").state();
+  state.tick = 600;
+  state.velocity[0] = std::nan("");
+  EXPECT_EQ(ik.onState(state), node::IkNode::StateResult::kRejected);
+  EXPECT_EQ(ik.nextTick(), 0);
+  EXPECT_EQ(ik.skippedTicks(), 0);
+  EXPECT_EQ(ik.rejected().wrong_size, 1);
+  EXPECT_EQ(ik.rejected().not_finite, 1);
 }
 
 TEST_F(Nodes, RealTimeIkAnswersTheNewestStateAndCountsTheTicksItSkipped) {

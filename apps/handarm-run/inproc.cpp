@@ -18,7 +18,7 @@ RunOutcome runInProcess(const RunPlan& plan, node::RunSummary& summary, Progress
   transport::Bus bus("memq://", plan.prefix);
   // Subscribed first: it sees every message before a role answers it, as the logger process does.
   ChannelRecorder recorder(plan.output, plan.prefix, plan.run_id, plan.lcmlog);
-  recorder.addFigureTable(plan.scenario, plan.model, plan.run_id);
+  recorder.followRun(plan.scenario, plan.model, plan.run_id);
   const transport::Subscription recording = recorder.attach(bus);
   const RunMonitor monitor(bus, summary);
   node::SupervisorNode supervisor_node(plan.scenario, plan.model, plan.run_id);
@@ -46,6 +46,7 @@ RunOutcome runInProcess(const RunPlan& plan, node::RunSummary& summary, Progress
   }
   progress.finish();
   outcome.completed = supervisor.complete() && outcome.failure.empty();
+  if (outcome.completed) outcome.gaps = recorder.gaps();
   if (!outcome.completed && outcome.failure.empty()) outcome.failure = stop ? "stopped by a signal" : "the run ended early";
   outcome.wall_seconds = progress.wallSeconds();
   outcome.notes.push_back("plant commands   " + node::describe(plant_node.rejected()));
@@ -53,8 +54,14 @@ RunOutcome runInProcess(const RunPlan& plan, node::RunSummary& summary, Progress
   outcome.notes.push_back("ik inputs        " + node::describe(ik_node.rejected()));
   outcome.notes.push_back("logged tables    " + node::describe(recorder.filtered()));
   if (plant_node.realTime()) {
-    outcome.notes.push_back("real time        " + node::describe(plant_node.realTimeCounts()) + "; ik skipped " +
-                            std::to_string(ik_node.skippedTicks()) + " ticks");
+    const node::MissedSteps missed = node::judgeMissedSteps(plant_node.realTimeCounts(), plan.scenario.run.max_missed_share);
+    outcome.notes.push_back("real time        " + missed.text + ": " + node::describe(plant_node.realTimeCounts()) +
+                            "; ik skipped " + std::to_string(ik_node.skippedTicks()) + " ticks");
+    if (outcome.completed && missed.failed) {
+      outcome.completed = false;
+      outcome.failure = "real time: " + missed.text;
+      outcome.gaps.clear();
+    }
   }
   return outcome;
 }

@@ -1,11 +1,13 @@
 #include "handarm/node/plant_node.hpp"
 
 #include <cassert>
+#include <cstdio>
 
 namespace handarm::node {
 
 PlantNode::PlantNode(const config::Scenario& scenario, const model::Model& model, std::string run_id)
     : run_id_(std::move(run_id)),
+      shape_(messageShape(scenario, model)),
       period_(scenario.controller.period),
       last_tick_(scenario.ticks()),
       plant_(model, scenario.plant),
@@ -64,8 +66,7 @@ bool PlantNode::accept(const handarm::joint_command_t& command) {
     ++rejected_.future_tick;
     return false;
   }
-  const auto n = static_cast<size_t>(state_.num_joints);
-  if (command.num_joints != state_.num_joints || command.position.size() != n || command.velocity.size() != n) {
+  if (!fitsShape(shape_, command)) {
     ++rejected_.wrong_size;
     return false;
   }
@@ -73,7 +74,7 @@ bool PlantNode::accept(const handarm::joint_command_t& command) {
     ++rejected_.not_finite;
     return false;
   }
-  for (size_t j = 0; j < n; ++j) {
+  for (size_t j = 0; j < command.position.size(); ++j) {
     command_.q[static_cast<Eigen::Index>(j)] = command.position[j];
     command_.velocity[static_cast<Eigen::Index>(j)] = command.velocity[j];
   }
@@ -108,6 +109,22 @@ void PlantNode::advanceOnTime() {
 std::string describe(const PlantNode::RealTimeCounts& counts) {
   return std::to_string(counts.on_time) + " steps on time, " + std::to_string(counts.late) + " with a late command, " +
          std::to_string(counts.missing) + " without a new one";
+}
+
+MissedSteps judgeMissedSteps(const PlantNode::RealTimeCounts& counts, double max_missed_share) {
+  const int64_t steps = counts.on_time + counts.late + counts.missing;
+  const double share = steps == 0 ? 0.0 : static_cast<double>(counts.late + counts.missing) / static_cast<double>(steps);
+  const auto percent = [](double fraction) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.1f %%", 100 * fraction);
+    return std::string(text);
+  };
+  MissedSteps verdict;
+  verdict.failed = share > max_missed_share;
+  verdict.text = percent(share) + " of the steps without an on-time command " +
+                 (verdict.failed ? "- more than run.max_missed_share " : "(run.max_missed_share ") +
+                 percent(max_missed_share) + (verdict.failed ? "" : ")");
+  return verdict;
 }
 
 }  // namespace handarm::node
