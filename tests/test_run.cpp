@@ -495,6 +495,60 @@ TEST_F(HandarmRun, AStalledProcessIsNamedAndTheRunStopped) {
   expectWholeTicks(folder_ + "/run");
 }
 
+// The pid of the launcher's child `program` (e.g. "handarm-ik"), or -1.
+pid_t childNamed(const Background& launcher, const std::string& program) {
+  pid_t found = -1;
+  for (const auto& [pid, name] : childrenOf(launcher.pid)) found = name == program.substr(0, 15) ? pid : found;
+  return found;
+}
+
+// A process asked to stop (SIGTERM: it exits 0, "stopped") before the end of the run fails the run,
+// named, within the heartbeat timeout: the others are not left waiting for it.
+TEST_F(HandarmRun, AProcessThatStopsBeforeTheEndFailsTheRunAndIsNamed) {
+  const std::string config = configVariant("planar_line", folder_, 600.0);
+  for (const std::string victim : {"plant", "ik"}) {
+    SCOPED_TRACE(victim);
+    const fs::path output = fs::path(folder_) / victim;
+    const Background launcher = start({kRun, config, "--output", output.string()}, folder_ + "/" + victim + ".out");
+    awaitRows(launcher, output, 100);
+    const auto children = childrenOf(launcher.pid);
+    const pid_t target = childNamed(launcher, "handarm-" + victim);
+    ASSERT_GT(target, 0);
+    ASSERT_EQ(kill(target, SIGTERM), 0);
+    const int code = waitFor(launcher.pid, 20s);  // a hang guard: the heartbeat timeout is 2 s
+    if (code == -1) kill(launcher.pid, SIGKILL), waitFor(launcher.pid, 5s);
+    EXPECT_EQ(code, 1) << readFile(launcher.output);
+    EXPECT_NE(readFile(launcher.output).find("handarm-run: " + victim + " exited with code 0 before the end of the run"),
+              std::string::npos)
+        << readFile(launcher.output);
+    for (const auto& [pid, name] : children) EXPECT_FALSE(alive(pid)) << name;
+    expectWholeTicks(output);
+  }
+}
+
+// The launcher itself paused (SIGSTOP) for less than the heartbeat timeout: it hears nothing meanwhile
+// (and may lose what came), which is no process's stall: the run completes.
+TEST_F(HandarmRun, ALauncherPausedForLessThanTheHeartbeatTimeoutStillCompletes) {
+  const std::string config = configVariant("planar_line", folder_, 60.0);
+  const Background launcher = start({kRun, config, "--output", folder_ + "/run"}, folder_ + "/run.out");
+  awaitRows(launcher, folder_ + "/run", 100);
+  ASSERT_EQ(kill(launcher.pid, SIGSTOP), 0);
+  std::this_thread::sleep_for(1500ms);
+  const bool plant_ran_through_the_pause = childNamed(launcher, "handarm-plant") > 0;
+  ASSERT_EQ(kill(launcher.pid, SIGCONT), 0);
+  ASSERT_TRUE(plant_ran_through_the_pause) << "the run ended during the pause: the test tests nothing";
+  EXPECT_EQ(waitFor(launcher.pid, 60s), 0) << readFile(launcher.output);
+  EXPECT_EQ(rowsIn(folder_ + "/run/state.csv"), 1u + 12001u);
+}
+
+// Heartbeats come four times per heartbeat_timeout, so a short timeout is no false stall.
+TEST_F(HandarmRun, AShortHeartbeatTimeoutIsNoFalseStall) {
+  const std::string config = withRunKeys(configVariant("planar_line", folder_, 2.0), "  heartbeat_timeout: 0.3\n");
+  const CommandResult r = runCommand({kRun, config, "--output", folder_ + "/run"});
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(rowsIn(folder_ + "/run/state.csv"), 1u + 401u);
+}
+
 // The disk fills during the run: the logger stops with the reason, the launcher stops the run and names
 // it, and every table ends in a whole row.
 TEST_F(HandarmRun, AFullDiskStopsTheRunCleanlyAndKeepsWholeRows) {

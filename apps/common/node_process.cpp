@@ -74,8 +74,9 @@ int runNodeProcess(int argc, char** argv, const std::string& name, const std::st
       if (!scheduling.empty()) std::cerr << program << ": " << scheduling << '\n';
     }
     const std::string url = transport::resolveUrl(arguments.lcm_url);
+    launch::Heartbeat heartbeat(name, arguments.run_id, scenario.run.heartbeatPeriod());
     process.reset(new NodeProcess{name, arguments.run_id, std::move(scenario), std::move(model),
-                                  transport::Bus(url, arguments.prefix), launch::Heartbeat(name, arguments.run_id), -1});
+                                  transport::Bus(url, arguments.prefix), std::move(heartbeat), -1});
     injectTestLoss(process->bus, name);
   } catch (const std::exception& e) {  // the config, the robot, the priority, the URL, the prefix or the test loss
     std::cerr << program << ": " << e.what() << '\n';

@@ -1,9 +1,9 @@
 // What handarm-plant, handarm-ik and handarm-supervisor share: the command line (the scenario file,
 // --run-id, --prefix, --lcm-url; the URL defaults to $LCM_DEFAULT_URL), the scenario and robot, the
-// bus, the 1 Hz heartbeat (the first one at once: the launcher's readiness gate), SIGTERM / SIGINT
-// as a stop request, run.priority for the processes on the loop's path, and the exit codes: 0 at the end of the
-// run (or when stopped), 2 on bad input (the config, a refused priority, the URL, the prefix), 1 when
-// the run fails.
+// bus, the heartbeat (4 per run.heartbeat_timeout; the first one at once: the launcher's readiness
+// gate), SIGTERM / SIGINT as a stop request, run.priority for the processes on the loop's path, and the
+// exit codes: 0 at the end of the run (or when stopped), 2 on bad input (the config, a refused
+// priority, the URL, the prefix), 1 when the run fails.
 #pragma once
 
 #include <chrono>

@@ -1,8 +1,8 @@
 // handarm-logger: every channel of a run to CSV, one file per channel (<output>/<suffix>.csv in lower
 // case, e.g. state.csv), each row written as it arrives; optionally an .lcmlog for lcm-logplayer.
-// With --config also the run's figure-shaped figure.csv. Sends its heartbeat at 1 Hz (the first one
-// at once: the launcher's readiness gate). Stops on SIGTERM or SIGINT with exit 0; exit 2 on bad
-// input, 1 if writing fails during the run.
+// With --config also the run's figure-shaped figure.csv. Sends its heartbeat (4 per the config's
+// run.heartbeat_timeout, else 1 Hz; the first one at once: the launcher's readiness gate). Stops on
+// SIGTERM or SIGINT with exit 0; exit 2 on bad input, 1 if writing fails during the run.
 
 #include <algorithm>
 #include <filesystem>
@@ -65,7 +65,8 @@ int runLogger(const Options& options) {
       },
       transport::kUnboundedQueue);
 
-  launch::Heartbeat heartbeat(options.name, options.run_id);
+  launch::Heartbeat heartbeat(options.name, options.run_id,
+                              scenario ? scenario->run.heartbeatPeriod() : std::chrono::milliseconds(1000));
   installStopHandlers();
   try {
     while (!stopRequested()) {

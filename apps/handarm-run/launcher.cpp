@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <set>
 
 #include "common/run_monitor.hpp"
@@ -100,9 +101,16 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
   if (plan.processes.size() == processNames().size()) bus.publish(startMessage(plan));
 
   // The run is over when the supervisor announced its end and every process but the logger has exited
-  // with 0; the logger is stopped then (it writes what it has on SIGTERM).
+  // with 0; the logger is stopped then (it writes what it has on SIGTERM). Every process ends with the
+  // run: one that exits before the end was announced (whatever its code) fails the run unless the end
+  // follows within the heartbeat timeout (the plant exits after its last tick, before the STOP), and so
+  // does one still running that long after the end.
   std::set<std::string> finished;
   const size_t workers = plan.processes.size() - (plan.processes.front() == "logger" ? 1 : 0);
+  const auto patience = plan.scenario.run.heartbeatTimeout();
+  std::string first_exit;  // the first process that exited before the end was announced
+  std::string early_exit;  // the same but the plant, whose last tick comes before the end
+  std::optional<std::chrono::steady_clock::time_point> first_exit_at, end_at;
   while (!(stop_announced && finished.size() == workers)) {
     if (stop) return fail("stopped by a signal");
     for (const launch::ProcessEvent& event : supervisor.poll(milliseconds(100))) {
@@ -110,14 +118,24 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
       const launch::ProcessStatus& status = supervisor.status(event.name);
       const bool clean_exit = event.kind == launch::ProcessEvent::Kind::kExited && status.exit_signal == 0 &&
                               status.exit_code == 0 && event.name != "logger";
-      if (!clean_exit) return fail(event.description);
+      if (!clean_exit) return fail(early_exit.empty() ? event.description : early_exit);
       finished.insert(event.name);
+      if (stop_announced) continue;
+      if (first_exit.empty()) first_exit = event.description + " before the end of the run";
+      if (early_exit.empty() && event.name != "plant") early_exit = event.description + " before the end of the run";
     }
-    if (finished.size() == workers && !stop_announced) {
-      // The STOP may still be on its way (from the supervisor here, or on another host).
-      const auto deadline = std::chrono::steady_clock::now() + plan.scenario.run.heartbeatTimeout();
-      while (!stop_announced && std::chrono::steady_clock::now() < deadline) bus.handle(milliseconds(20));
-      if (!stop_announced) return fail("every process exited before the supervisor announced the end of the run");
+    const auto now = std::chrono::steady_clock::now();
+    if (!first_exit.empty() && !first_exit_at) first_exit_at = now;
+    if (stop_announced && !end_at) end_at = now;
+    if (!stop_announced && first_exit_at && now - *first_exit_at > patience) {
+      return fail(early_exit.empty() ? first_exit : early_exit);
+    }
+    if (end_at && now - *end_at > patience) {
+      std::string running;
+      for (const std::string& name : plan.processes) {
+        if (name != "logger" && !finished.count(name)) running += (running.empty() ? "" : ", ") + name;
+      }
+      return fail(running + " still running " + std::to_string(patience.count()) + " ms after the end of the run");
     }
     progress.update(summary);
   }

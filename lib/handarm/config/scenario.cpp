@@ -10,6 +10,8 @@
 namespace handarm::config {
 namespace {
 
+constexpr double kPlantStepsPerHeartbeatSecond = 5000;
+
 std::string resolve(const YamlNode& node, const std::string& relative) {
   const std::filesystem::path path(relative);
   if (path.is_absolute()) return path.string();
@@ -371,6 +373,18 @@ Scenario loadScenario(const std::string& path) {
   scenario.plant.substeps = static_cast<int>(std::round(steps));
   scenario.force.loop.period = scenario.controller.period;
   scenario.run = readRun(root.required("run"), scenario.name);
+  // The plant sends its heartbeat between ticks: one tick's ODE steps must fit well inside a heartbeat
+  // period (at ~50 us a step, 5000 steps per second of heartbeat_timeout).
+  const double max_steps = kPlantStepsPerHeartbeatSecond * scenario.run.heartbeat_timeout;
+  if (scenario.plant.substeps > max_steps) {
+    const auto plant = root.optional("plant");
+    const auto dt = plant ? plant->optional("dt") : std::nullopt;
+    (dt ? *dt : plant ? *plant : root)
+        .fail(std::to_string(physics_dt) + " s gives " + std::to_string(scenario.plant.substeps) +
+              " ODE steps per control period of " + std::to_string(scenario.controller.period) + " s, more than the " +
+              std::to_string(std::llround(max_steps)) + " a plant may take between heartbeats (" +
+              std::to_string(std::llround(kPlantStepsPerHeartbeatSecond)) + " per second of run.heartbeat_timeout)");
+  }
   model::Model model = [&] {
     try {
       return loadRobotOrUrdf(scenario.robot);

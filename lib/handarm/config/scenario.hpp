@@ -88,6 +88,8 @@ struct RunConfig {
 
   std::chrono::milliseconds replyTimeout() const { return wholeMilliseconds(reply_timeout); }
   std::chrono::milliseconds heartbeatTimeout() const { return wholeMilliseconds(heartbeat_timeout); }
+  // Four heartbeats per timeout: a late one or two is no stall.
+  std::chrono::milliseconds heartbeatPeriod() const { return heartbeatTimeout() / 4; }
 
  private:
   static std::chrono::milliseconds wholeMilliseconds(double seconds) {

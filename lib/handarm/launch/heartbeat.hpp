@@ -1,4 +1,4 @@
-// A process's own heartbeat (process_status_t at 1 Hz, like procman's): who it is, how it is, and
+// A process's own heartbeat (process_status_t, by default at 1 Hz like procman's): who it is, how it is, and
 // what it costs (CPU share since the previous heartbeat, resident memory), read from /proc.
 #pragma once
 

@@ -27,6 +27,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
 
+// The longest wait of one poll(2): heartbeat deadlines are checked at least this often.
+constexpr milliseconds kSlice{50};
+
 std::string errnoText(int error) { return std::strerror(error); }
 
 // argv[0] as the path to exec: as given if it holds a '/', else the first executable match on PATH.
@@ -289,7 +292,7 @@ std::vector<ProcessEvent> ProcessSupervisor::poll(milliseconds timeout) {
   do {
     // Short slices, so that heartbeat deadlines are checked even while nothing arrives.
     const auto left = std::chrono::ceil<milliseconds>(deadline - Clock::now());
-    serviceOnce(std::clamp(left, milliseconds(0), milliseconds(50)));
+    serviceOnce(std::clamp(left, milliseconds(0), kSlice));
     checkHeartbeats();
   } while (pending_.empty() && Clock::now() < deadline);
   std::vector<ProcessEvent> events;
@@ -384,6 +387,19 @@ void ProcessSupervisor::reap(Child& c) {
 
 void ProcessSupervisor::checkHeartbeats() {
   const auto now = Clock::now();
+  // While this process did not run (SIGSTOPped, starved by a busy machine, or the caller away from
+  // poll()) it heard nothing, and what came meanwhile may be lost (a full socket buffer): its own pause
+  // is no child's silence, so the deadlines skip the time beyond one slice.
+  if (last_check_) {
+    const auto pause = now - *last_check_ - kSlice;
+    if (pause > Clock::duration::zero()) {
+      for (auto& c : children_) {
+        c->started += pause;
+        c->last_heartbeat += pause;
+      }
+    }
+  }
+  last_check_ = now;
   for (auto& c : children_) {
     if (!c->spec.needs_heartbeat) continue;
     if (c->status.state == ProcessState::kStarting && !c->not_ready_reported &&

@@ -6,7 +6,8 @@
 // - ordered start with readiness gates: a child is ready when its first heartbeat arrives (the app
 //   calls onHeartbeat() for every status message it receives), not after a sleep;
 // - detection of a child's death (name and exit status) and of a stalled child (no heartbeat for
-//   heartbeat_timeout: hung, or SIGSTOPped);
+//   heartbeat_timeout: hung, or SIGSTOPped), counted only while the supervisor watches (a pause of
+//   the launcher itself is no child's silence);
 // - stop in reverse start order: SIGTERM (and SIGCONT) to the group, a grace period, then SIGKILL.
 //
 //   ProcessSupervisor supervisor;
@@ -120,6 +121,7 @@ class ProcessSupervisor {
   std::vector<std::unique_ptr<Child>> children_;  // in start order
   std::vector<std::pair<int, std::function<void()>>> watched_;
   std::vector<ProcessEvent> pending_;  // what happened since the last poll()
+  std::optional<std::chrono::steady_clock::time_point> last_check_;  // of the heartbeat deadlines
 };
 
 // "exited with code 3", "killed by signal 9 (Killed)".
