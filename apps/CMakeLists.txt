@@ -36,6 +36,7 @@ target_include_directories(handarm-finger-figures PRIVATE ${CMAKE_CURRENT_SOURCE
 add_executable(handarm-run
   handarm-run/main.cpp
   handarm-run/run_plan.cpp
+  handarm-run/output_folder.cpp
   handarm-run/report.cpp
   handarm-run/inproc.cpp
   handarm-run/launcher.cpp

@@ -14,6 +14,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <regex>
 #include <sstream>
@@ -547,6 +548,66 @@ TEST_F(HandarmRun, AShortHeartbeatTimeoutIsNoFalseStall) {
   const CommandResult r = runCommand({kRun, config, "--output", folder_ + "/run"});
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_EQ(rowsIn(folder_ + "/run/state.csv"), 1u + 401u);
+}
+
+// The files of a run's output folder (hidden ones too) with their contents.
+std::map<std::string, std::string> folderContents(const fs::path& folder) {
+  std::map<std::string, std::string> contents;
+  for (const fs::directory_entry& entry : fs::directory_iterator(folder)) {
+    contents[entry.path().filename().string()] = entry.is_regular_file() ? readFile(entry.path()) : "(a folder)";
+  }
+  return contents;
+}
+
+// A second run into the folder of a running one is refused (exit 2, naming the folder and the run) and
+// touches nothing of it.
+TEST_F(HandarmRun, ASecondRunIntoTheFolderOfARunningOneIsRefused) {
+  const std::string config = configVariant("planar_line", folder_, 600.0);
+  const std::string output = folder_ + "/run";
+  const Background first = start({kRun, config, "--run-id", "first", "--output", output}, folder_ + "/first.out");
+  awaitRows(first, output, 100);
+  for (const std::vector<std::string>& how : {std::vector<std::string>{}, std::vector<std::string>{"--inproc"}}) {
+    std::vector<std::string> argv = {kRun, config, "--run-id", "second", "--output", output};
+    argv.insert(argv.end(), how.begin(), how.end());
+    const Background second = start(argv, folder_ + "/second.out");
+    const int code = waitFor(second.pid, 20s);  // a hang guard: the second run is refused at once
+    if (code == -1) kill(second.pid, SIGKILL), waitFor(second.pid, 5s);
+    EXPECT_EQ(code, 2) << readFile(second.output);
+    EXPECT_NE(readFile(second.output).find("handarm-run: output folder '" + output + "' is in use by run first (pid " +
+                                           std::to_string(first.pid) + ")"),
+              std::string::npos)
+        << readFile(second.output);
+  }
+  const size_t rows = rowsIn(output + "/state.csv");
+  std::this_thread::sleep_for(100ms);
+  EXPECT_GT(rowsIn(output + "/state.csv"), rows) << "the first run's table no longer grows";
+  ASSERT_EQ(kill(first.pid, SIGINT), 0);
+  EXPECT_EQ(waitFor(first.pid, 10s), 130) << readFile(first.output);
+  EXPECT_EQ(column(output + "/state.csv", "run_id").front(), "first");
+  expectWholeTicks(output);
+}
+
+// A run that fails before its first tick (here the supervisor refuses its start) leaves the previous
+// run's files exactly as they were; a run that ticked replaces them.
+TEST_F(HandarmRun, ARunThatFailsBeforeItsFirstTickKeepsThePreviousRunsFiles) {
+  const std::string config = configVariant("planar_line", folder_, 0.5);
+  const std::string output = folder_ + "/run";
+  const CommandResult previous = runCommand({kRun, config, "--run-id", "previous", "--output", output});
+  ASSERT_EQ(previous.exit_code, 0) << previous.out << previous.err;
+  const auto before = folderContents(output);
+  setenv("HANDARM_TEST_RECEIVE_LOSS", "not-a-number", 1);  // every node process refuses to start
+  const CommandResult failed = runCommand({kRun, config, "--run-id", "failed", "--output", output});
+  unsetenv("HANDARM_TEST_RECEIVE_LOSS");
+  EXPECT_EQ(failed.exit_code, 1) << failed.out << failed.err;
+  EXPECT_NE(failed.err.find("handarm-run: supervisor exited with code 2\nhandarm-run: no tick was run: " + output +
+                            " keeps the previous run's files\n"),
+            std::string::npos)
+      << failed.err;
+  EXPECT_EQ(folderContents(output), before);
+  const CommandResult next = runCommand({kRun, config, "--run-id", "next", "--output", output});
+  ASSERT_EQ(next.exit_code, 0) << next.out << next.err;
+  EXPECT_EQ(column(output + "/state.csv", "run_id").front(), "next");
+  EXPECT_FALSE(fs::exists(output + "/.previous"));
 }
 
 // The disk fills during the run: the logger stops with the reason, the launcher stops the run and names

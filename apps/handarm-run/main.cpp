@@ -9,7 +9,8 @@
 //   handarm-run replay LOG.lcmlog     an .lcmlog back into CSV files
 //
 // Exit codes: 0 the run completed, 1 it failed (the failing process and its exit status are printed),
-// 2 bad input (nothing started), 130 stopped by SIGINT or SIGTERM.
+// 2 bad input or the output folder in use by another run (nothing started), 130 stopped by SIGINT or
+// SIGTERM.
 #include <unistd.h>
 
 #include <filesystem>
@@ -26,6 +27,7 @@
 #include "common/stop_signal.hpp"
 #include "handarm-run/isolation.hpp"
 #include "handarm-run/launcher.hpp"
+#include "handarm-run/output_folder.hpp"
 #include "handarm/transport/event_log.hpp"
 #include "handarm/transport/messages.hpp"
 
@@ -65,7 +67,7 @@ int runScenario(const Arguments& arguments) {
     checkRunPriority(plan.scenario);
   }
   if (arguments.isolated && !arguments.inproc) enterPrivateNetwork();
-  prepareOutput(plan);
+  OutputFolder output(plan);
   installStopHandlers();
   std::cout << "handarm-run: " << plan.scenario.name << " (" << plan.scenario.ticks() << " ticks of "
             << plan.scenario.controller.period << " s) " << (arguments.inproc ? "in process" : "on " + plan.url)
@@ -73,11 +75,21 @@ int runScenario(const Arguments& arguments) {
   if (!scheduling.empty()) std::cout << "handarm-run: " << scheduling << std::endl;
   node::RunSummary summary(plan.run_id, plan.scenario.ticks(), plan.scenario.force.enabled ? plan.scenario.force.sensor : "");
   Progress progress(plan);
-  const RunOutcome outcome = arguments.inproc ? runInProcess(plan, summary, progress, stopRequested())
-                                              : runProcesses(plan, summary, progress, stopRequested());
-  reportSummary(plan, summary, outcome);
+  RunOutcome outcome;
+  try {
+    outcome = arguments.inproc ? runInProcess(plan, summary, progress, stopRequested())
+                               : runProcesses(plan, summary, progress, stopRequested());
+  } catch (const std::exception&) {
+    output.finish(output.ticked(summary));
+    throw;
+  }
+  // A run that failed before its first tick leaves the folder to the previous run.
+  const bool ticked = output.ticked(summary);
+  output.finish(ticked);
+  if (ticked) reportSummary(plan, summary, outcome);
   if (outcome.completed) return kExitCompleted;
   std::cerr << "handarm-run: " << outcome.failure << '\n';
+  if (!ticked) std::cerr << "handarm-run: no tick was run: " << plan.output << " keeps the previous run's files\n";
   return stopRequested() ? kExitStopped : kExitFailed;
 }
 

@@ -112,26 +112,18 @@ RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options) {
   return plan;
 }
 
-void prepareOutput(const RunPlan& plan) {
-  const fs::path folder(plan.output);
-  std::error_code error;
-  fs::create_directories(folder, error);
-  if (error) throw io::IoError("output folder '" + plan.output + "': " + error.message());
-  std::vector<std::string> stale = {"run.lcmlog", "summary.txt", "run.env", "figure.csv"};
-  for (const std::string& suffix : transport::channelSuffixes(transport::RunMessages{})) stale.push_back(*csvFileName(suffix));
-  for (const std::string& name : processNames()) stale.push_back(name + ".log");
-  for (const std::string& name : stale) fs::remove(folder / name, error);
-  std::ofstream env(folder / "run.env");
-  env << "LCM_DEFAULT_URL=" << plan.url << "\nHANDARM_RUN_ID=" << plan.run_id << "\nHANDARM_PREFIX=" << plan.prefix
-      << '\n';
-  if (!env.flush()) throw io::IoError("output folder '" + plan.output + "': cannot write run.env");
+std::vector<std::string> runFileNames() {
+  std::vector<std::string> names = {"run.lcmlog", "summary.txt", "run.env", "figure.csv"};
+  for (const std::string& suffix : transport::channelSuffixes(transport::RunMessages{})) names.push_back(*csvFileName(suffix));
+  for (const std::string& name : processNames()) names.push_back(name + ".log");
+  return names;
 }
 
 std::vector<std::string> outputFiles(const RunPlan& plan) {
   std::vector<std::string> files;
   std::error_code error;
   for (const fs::directory_entry& entry : fs::directory_iterator(plan.output, error)) {
-    if (entry.is_regular_file()) files.push_back(entry.path().string());
+    if (entry.is_regular_file() && entry.path().filename().string()[0] != '.') files.push_back(entry.path().string());
   }
   std::sort(files.begin(), files.end());
   return files;

@@ -38,12 +38,11 @@ struct RunPlan {
 // file, key or option and the value.
 RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options);
 
-// Creates the output folder and removes the files a previous run left there (only the run's own:
-// channel CSVs, figure.csv, process logs, run.lcmlog, summary.txt, run.env); then writes run.env (the URL, run id
-// and prefix, for `handarm-run spy` and for users). Throws io::IoError naming the folder.
-void prepareOutput(const RunPlan& plan);
+// The names of the files a run writes into its output folder (channel CSVs, figure.csv, process logs,
+// run.lcmlog, summary.txt, run.env): what a next run into the same folder replaces, and nothing else.
+std::vector<std::string> runFileNames();
 
-// The files of the output folder, sorted.
+// The files of the output folder, sorted (not its hidden ones: the lock, the previous run set aside).
 std::vector<std::string> outputFiles(const RunPlan& plan);
 
 }  // namespace handarm::apps
