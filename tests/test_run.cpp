@@ -610,6 +610,28 @@ TEST_F(HandarmRun, ARunThatFailsBeforeItsFirstTickKeepsThePreviousRunsFiles) {
   EXPECT_FALSE(fs::exists(output + "/.previous"));
 }
 
+// The config edited as soon as the launcher checked it (while its processes start): every process runs
+// the checked config, the copy in the output folder, with the robot found from the original's folder.
+TEST_F(HandarmRun, AConfigEditedDuringTheStartChangesNothingOfTheRun) {
+  fs::create_directories(folder_ + "/configs");
+  std::string text = readFile(kConfigs + "/planar_line.yaml");
+  const std::string robots = fs::relative(kConfigs, folder_ + "/configs").string() + "/robots/";
+  text = std::regex_replace(text, std::regex("robot: robots/"), "robot: " + robots);  // relative, from elsewhere
+  const std::string config = folder_ + "/configs/planar_line.yaml";
+  std::ofstream(config) << text;
+  const Background launcher = start({kRun, config, "--output", folder_ + "/run"}, folder_ + "/run.out");
+  const auto deadline = Clock::now() + 20s;
+  const auto checked = [&] {
+    return readFile(launcher.output).find("handarm-run: planar_line (1200 ticks") != std::string::npos;
+  };
+  while (!checked() && Clock::now() < deadline) std::this_thread::sleep_for(1ms);
+  std::ofstream(config) << std::regex_replace(text, std::regex("\n  duration: 6.0"), "\n  duration: 1.0");
+  ASSERT_NE(readFile(config), text);
+  EXPECT_EQ(waitFor(launcher.pid, 60s), 0) << readFile(launcher.output);
+  EXPECT_EQ(rowsIn(folder_ + "/run/state.csv"), 1u + 1201u);
+  EXPECT_EQ(readFile(folder_ + "/run/run.yaml"), text);
+}
+
 // The disk fills during the run: the logger stops with the reason, the launcher stops the run and names
 // it, and every table ends in a whole row.
 TEST_F(HandarmRun, AFullDiskStopsTheRunCleanlyAndKeepsWholeRows) {

@@ -23,6 +23,7 @@ constexpr std::chrono::milliseconds kLongestWait{100};
 
 struct Arguments {
   std::string config;
+  std::string config_directory;
   std::string run_id;
   std::string prefix;
   std::string lcm_url;
@@ -60,6 +61,8 @@ int runNodeProcess(int argc, char** argv, const std::string& name, const std::st
   CLI::App app(program + ": " + description);
   Arguments arguments;
   app.add_option("config", arguments.config, "The run's scenario (YAML)")->required();
+  app.add_option("--config-dir", arguments.config_directory,
+                 "Where the scenario's relative paths start (default: its own folder; handarm-run gives a copy)");
   app.add_option("--run-id", arguments.run_id, "The run id every message of this run carries")->required();
   app.add_option("--prefix", arguments.prefix, "The run's channel prefix (capitals, digits, '_')");
   app.add_option("--lcm-url", arguments.lcm_url, "LCM URL (default: $LCM_DEFAULT_URL)");
@@ -67,7 +70,7 @@ int runNodeProcess(int argc, char** argv, const std::string& name, const std::st
   installStopHandlers();
   std::unique_ptr<NodeProcess> process;
   try {
-    config::Scenario scenario = config::loadScenario(arguments.config);
+    config::Scenario scenario = config::loadScenario(arguments.config, arguments.config_directory);
     model::Model model = config::loadRobotOrUrdf(scenario.robot);
     if (loop_path == LoopPath::kOn) {
       const std::string scheduling = applyRunPriority(scenario);

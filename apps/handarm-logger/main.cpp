@@ -34,6 +34,7 @@ struct Options {
   std::string run_id;
   std::string lcmlog;
   std::string config;  // the run's scenario: also write figure.csv
+  std::string config_directory;
   std::string name = "logger";
 };
 
@@ -50,7 +51,7 @@ int runLogger(const Options& options) {
   std::optional<config::Scenario> scenario;
   std::optional<model::Model> model;
   if (!options.config.empty()) {
-    scenario = config::loadScenario(options.config);
+    scenario = config::loadScenario(options.config, options.config_directory);
     model = config::loadRobotOrUrdf(scenario->robot);
     recorder.addFigureTable(*scenario, *model, options.run_id);
   }
@@ -94,6 +95,8 @@ int run(int argc, char** argv) {
   app.add_option("--run-id", options.run_id, "The run id put in this process's heartbeats");
   app.add_option("--lcmlog", options.lcmlog, "Also write every message to this .lcmlog (for lcm-logplayer)");
   app.add_option("--config", options.config, "The run's scenario (YAML): also write the figure-shaped figure.csv");
+  app.add_option("--config-dir", options.config_directory,
+                 "Where the scenario's relative paths start (default: its own folder)");
   app.add_option("--name", options.name, "The process name in heartbeats")->capture_default_str();
   if (const std::optional<int> code = parseCommandLine(app, argc, argv, "handarm-logger")) return *code;
   try {

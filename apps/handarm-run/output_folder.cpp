@@ -82,6 +82,9 @@ OutputFolder::OutputFolder(const RunPlan& plan) : folder_(plan.output) {
   env << "LCM_DEFAULT_URL=" << plan.url << "\nHANDARM_RUN_ID=" << plan.run_id << "\nHANDARM_PREFIX=" << plan.prefix
       << '\n';
   if (!env.flush()) throw io::IoError("output folder '" + plan.output + "': cannot write run.env");
+  std::ofstream config(runConfigPath(plan), std::ios::binary);
+  config << plan.config_text;
+  if (!config.flush()) throw io::IoError("output folder '" + plan.output + "': cannot write run.yaml");
 }
 
 OutputFolder::~OutputFolder() {

@@ -2,7 +2,7 @@
 // folder, and the previous run's files kept aside until this run has ticked, so that a run that fails
 // before its first tick leaves them as they were (and one that ticked is never mixed with them).
 //
-//   OutputFolder output(plan);        // locks, sets the previous run's files aside, writes run.env
+//   OutputFolder output(plan);        // locks, sets the previous run's files aside, writes run.env, run.yaml
 //   ... the run ...
 //   output.finish(loggedAnyTick);     // this run's files stay, or the previous run's come back
 #pragma once
@@ -19,7 +19,8 @@ class OutputFolder {
   // Creates the folder and takes <output>/.lock (flock: the kernel releases it however this process
   // ends), which records this run's id and pid; throws std::invalid_argument naming the folder and
   // the run holding it. Finishes what a launcher that died left (a .previous/ folder), then moves the
-  // previous run's files (only the run's own, see runFileNames()) into .previous/ and writes run.env.
+  // previous run's files (only the run's own, see runFileNames()) into .previous/ and writes run.env
+  // and the validated config (runConfigPath()).
   // Throws io::IoError naming the folder when it cannot.
   explicit OutputFolder(const RunPlan& plan);
   ~OutputFolder();

@@ -11,6 +11,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <optional>
 #include <stdexcept>
 
 #include "common/channel_recorder.hpp"
@@ -59,6 +61,19 @@ void checkRunId(const std::string& run_id) {
   }
 }
 
+struct FileVersion {
+  std::uintmax_t size;
+  fs::file_time_type modified;
+  bool operator!=(const FileVersion& other) const { return size != other.size || modified != other.modified; }
+};
+
+std::optional<FileVersion> fileVersion(const std::string& path) {
+  std::error_code size_error, time_error;
+  const FileVersion version{fs::file_size(path, size_error), fs::last_write_time(path, time_error)};
+  if (size_error || time_error) return std::nullopt;
+  return version;
+}
+
 std::vector<std::string> selectProcesses(const std::vector<std::string>& only) {
   if (only.empty()) return processNames();
   for (const std::string& name : only) {
@@ -81,9 +96,17 @@ const std::vector<std::string>& processNames() {
 }
 
 RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options) {
+  const std::optional<FileVersion> checked = fileVersion(config_path);
   config::Scenario scenario = config::loadScenario(config_path);
+  // The bytes the processes get are the ones checked: an edit during the check is refused.
+  std::ifstream file(config_path, std::ios::binary);
+  const std::string text(std::istreambuf_iterator<char>(file), {});
+  if (!checked || fileVersion(config_path) != checked || text.size() != checked->size) {
+    throw std::invalid_argument(config_path + ": the file changed while it was being checked; start the run again");
+  }
   model::Model model = config::loadRobotOrUrdf(scenario.robot);
-  RunPlan plan{std::move(scenario), std::move(model), {}, {}, {}, {}, {}, {}};
+  RunPlan plan{std::move(scenario), std::move(model), {}, {}, {}, {}, {}, {}, text,
+               fs::absolute(config_path).parent_path().string()};
   // Everything the processes will build, built once here, so that what the loader cannot see (a
   // controller or plant that cannot be made as described) stops the run before anything starts.
   try {
@@ -112,8 +135,10 @@ RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options) {
   return plan;
 }
 
+std::string runConfigPath(const RunPlan& plan) { return (fs::path(plan.output) / "run.yaml").string(); }
+
 std::vector<std::string> runFileNames() {
-  std::vector<std::string> names = {"run.lcmlog", "summary.txt", "run.env", "figure.csv"};
+  std::vector<std::string> names = {"run.lcmlog", "summary.txt", "run.env", "run.yaml", "figure.csv"};
   for (const std::string& suffix : transport::channelSuffixes(transport::RunMessages{})) names.push_back(*csvFileName(suffix));
   for (const std::string& name : processNames()) names.push_back(name + ".log");
   return names;

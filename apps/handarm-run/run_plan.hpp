@@ -32,14 +32,21 @@ struct RunPlan {
   std::string output;
   std::string lcmlog;  // "" for none
   std::vector<std::string> processes;  // in start order
+  // The config's bytes as validated: the processes load this copy (<output>/run.yaml), its relative
+  // paths from the original's folder, so that an edit after the check changes nothing of the run.
+  std::string config_text;
+  std::string config_directory;
 };
+
+// The copy of the validated config in the output folder, which every process loads.
+std::string runConfigPath(const RunPlan& plan);
 
 // Loads and checks everything. Throws std::invalid_argument (or the loaders' errors) naming the
 // file, key or option and the value.
 RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options);
 
 // The names of the files a run writes into its output folder (channel CSVs, figure.csv, process logs,
-// run.lcmlog, summary.txt, run.env): what a next run into the same folder replaces, and nothing else.
+// run.lcmlog, summary.txt, run.env, run.yaml): what a next run into the same folder replaces, and nothing else.
 std::vector<std::string> runFileNames();
 
 // The files of the output folder, sorted (not its hidden ones: the lock, the previous run set aside).

@@ -12,10 +12,10 @@ namespace {
 
 constexpr double kPlantStepsPerHeartbeatSecond = 5000;
 
-std::string resolve(const YamlNode& node, const std::string& relative) {
+std::string resolve(const std::filesystem::path& directory, const std::string& relative) {
   const std::filesystem::path path(relative);
   if (path.is_absolute()) return path.string();
-  return (std::filesystem::path(node.file()).parent_path() / path).lexically_normal().string();
+  return (directory / path).lexically_normal().string();
 }
 
 TaskConfig readTask(const YamlNode& node) {
@@ -343,7 +343,7 @@ void checkAgainstModel(const YamlNode& root, const model::Model& model, Scenario
 
 long long Scenario::ticks() const { return std::llround(run.duration / controller.period); }
 
-Scenario loadScenario(const std::string& path) {
+Scenario loadScenario(const std::string& path, const std::string& directory) {
   const YamlNode root = YamlNode::loadFile(path);
   root.allowOnly({"name", "robot", "initial_q", "task", "trajectory", "force", "controller", "plant", "run"});
   Scenario scenario;
@@ -355,7 +355,8 @@ Scenario loadScenario(const std::string& path) {
     }
   }
   const YamlNode robot = root.required("robot");
-  scenario.robot = resolve(robot, robot.string());
+  const std::filesystem::path base(directory.empty() ? std::filesystem::path(path).parent_path().string() : directory);
+  scenario.robot = resolve(base, robot.string());
   scenario.plant.initial_q = root.required("initial_q").vector();
   scenario.task = readTask(root.required("task"));
   if (const auto trajectory = root.optional("trajectory")) scenario.trajectory = readTrajectory(*trajectory, scenario.task.kind);

@@ -114,6 +114,8 @@ struct Scenario {
 };
 
 // Loads and validates everything, including against the robot model (frames, groups, sizes).
-Scenario loadScenario(const std::string& path);
+// `directory`: where the file's relative paths (the robot) start; "" for the file's own folder (a copy
+// of a config elsewhere gives the original's).
+Scenario loadScenario(const std::string& path, const std::string& directory = "");
 
 }  // namespace handarm::config
