@@ -496,6 +496,18 @@ TEST_F(HandarmRun, AStalledProcessIsNamedAndTheRunStopped) {
   expectWholeTicks(folder_ + "/run");
 }
 
+// Real time with a control period longer than the heartbeat timeout: the plant's wait for the next
+// tick still sends its heartbeats.
+TEST_F(HandarmRun, ARealTimePeriodLongerThanTheHeartbeatTimeoutIsNoStall) {
+  std::string text = readFile(configVariant("planar_line", folder_, 2.0));
+  text = std::regex_replace(text, std::regex("clock: lockstep"), "clock: realtime\n  heartbeat_timeout: 0.3");
+  text = std::regex_replace(text, std::regex("period: 0.005"), "period: 0.5");
+  std::ofstream(folder_ + "/slow.yaml") << text;
+  const CommandResult r = runCommand({kRun, folder_ + "/slow.yaml", "--output", folder_ + "/run"});
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(rowsIn(folder_ + "/run/state.csv"), 1u + 5u);
+}
+
 // The pid of the launcher's child `program` (e.g. "handarm-ik"), or -1.
 pid_t childNamed(const Background& launcher, const std::string& program) {
   pid_t found = -1;
