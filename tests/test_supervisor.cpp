@@ -15,6 +15,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "handarm/launch/process_supervisor.hpp"
@@ -189,6 +190,26 @@ TEST(Supervisor, ASigstoppedChildIsReportedStalledAndStillStops) {
   supervisor.stopAll();
   EXPECT_LT(Clock::now() - stop_start, 900ms);  // SIGCONT let it act on SIGTERM within the grace
   EXPECT_EQ(supervisor.status("frozen").exit_signal, SIGTERM);
+}
+
+// The supervisor itself away longer than the heartbeat timeout (a paused launcher), and what the child
+// sent meanwhile lost (a full socket buffer): its own pause is no stall of the child, which beats on.
+TEST(Supervisor, ThePausedSupervisorsOwnSilenceIsNoStall) {
+  ProcessSupervisor supervisor([](std::string_view) {});
+  Clock::time_point lost_until{};
+  supervisor.setLineObserver([&](const std::string& name, std::string_view line) {
+    if (line == "beat" && Clock::now() >= lost_until) supervisor.onHeartbeat(name);
+  });
+  ProcessSpec beating = shell("beating", kBeating, true);
+  beating.heartbeat_timeout = 500ms;
+  ASSERT_FALSE(supervisor.startInOrder({beating}));
+  EXPECT_FALSE(waitFor(supervisor, ProcessEvent::Kind::kStalled, "beating", 300ms));
+  std::this_thread::sleep_for(1000ms);  // no poll: the supervisor hears nothing
+  lost_until = Clock::now() + 20ms;     // the beats of the pause are lost
+  EXPECT_FALSE(waitFor(supervisor, ProcessEvent::Kind::kStalled, "beating", 1000ms));
+  ASSERT_EQ(kill(supervisor.status("beating").pid, SIGSTOP), 0);  // and a real stall is still seen
+  EXPECT_TRUE(waitFor(supervisor, ProcessEvent::Kind::kStalled, "beating", 2000ms));
+  supervisor.stopAll();
 }
 
 TEST(Supervisor, AChildThatIgnoresSigtermIsKilledAfterTheGrace) {
