@@ -378,6 +378,17 @@ TEST_F(HandarmRun, KillingTheLauncherTakesEveryProcessWithItWithinOneSecond) {
   };
   while (any_alive() && Clock::now() < deadline) std::this_thread::sleep_for(5ms);
   for (const auto& [pid, name] : children) EXPECT_FALSE(alive(pid)) << name << " outlived the launcher by 1 s";
+  // The next run into the folder takes the killed run's files for the previous run's: one that fails
+  // before its first tick leaves them (every row logged) as they are.
+  const size_t rows = rowsIn(folder_ + "/run/state.csv");
+  EXPECT_GE(rows, 100u);
+  setenv("HANDARM_TEST_RECEIVE_LOSS", "not-a-number", 1);
+  const CommandResult failed = runCommand({kRun, config, "--run-id", "failed", "--output", folder_ + "/run"});
+  unsetenv("HANDARM_TEST_RECEIVE_LOSS");
+  EXPECT_EQ(failed.exit_code, 1) << failed.out << failed.err;
+  EXPECT_EQ(rowsIn(folder_ + "/run/state.csv"), rows);
+  EXPECT_EQ(readFile(folder_ + "/run/run.env").find("HANDARM_RUN_ID=failed"), std::string::npos);
+  EXPECT_FALSE(fs::exists(folder_ + "/run/.previous"));
 }
 
 TEST_F(HandarmRun, SigintStopsTheRunCleanlyWithExit130) {
