@@ -542,9 +542,8 @@ TEST_F(HandarmRun, AProcessThatStopsBeforeTheEndFailsTheRunAndIsNamed) {
     const int code = waitFor(launcher.pid, 20s);  // a hang guard: the heartbeat timeout is 2 s
     if (code == -1) kill(launcher.pid, SIGKILL), waitFor(launcher.pid, 5s);
     EXPECT_EQ(code, 1) << readFile(launcher.output);
-    EXPECT_NE(readFile(launcher.output).find("handarm-run: " + victim + " exited with code 0 before the end of the run"),
-              std::string::npos)
-        << readFile(launcher.output);
+    const std::string named = "handarm-run: " + victim + " exited with code 0 before the end of the run";
+    EXPECT_NE(readFile(launcher.output).find(named), std::string::npos) << readFile(launcher.output);
     for (const auto& [pid, name] : children) EXPECT_FALSE(alive(pid)) << name;
     expectWholeTicks(output);
   }

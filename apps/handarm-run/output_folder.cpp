@@ -20,6 +20,10 @@ namespace fs = std::filesystem;
 constexpr const char* kLockName = ".lock";
 constexpr const char* kPreviousName = ".previous";
 
+io::IoError folderError(const fs::path& folder, const std::string& what) {
+  return io::IoError("output folder '" + folder.string() + "': " + what);
+}
+
 // The folder's state table holds a row (a tick of the run that wrote it).
 bool stateTableHasARow(const fs::path& folder) {
   std::ifstream table(folder / "state.csv");
@@ -33,7 +37,7 @@ void moveRunFiles(const fs::path& from, const fs::path& to) {
     std::error_code error;
     if (!fs::exists(fs::symlink_status(from / name))) continue;
     fs::rename(from / name, to / name, error);
-    if (error) throw io::IoError("output folder '" + from.string() + "': cannot move " + name + ": " + error.message());
+    if (error) throw folderError(from, "cannot move " + name + ": " + error.message());
   }
 }
 
@@ -41,7 +45,7 @@ void removeRunFiles(const fs::path& folder) {
   for (const std::string& name : runFileNames()) {
     std::error_code error;
     fs::remove(folder / name, error);
-    if (error) throw io::IoError("output folder '" + folder.string() + "': cannot remove " + name + ": " + error.message());
+    if (error) throw folderError(folder, "cannot remove " + name + ": " + error.message());
   }
 }
 
@@ -50,10 +54,10 @@ void removeRunFiles(const fs::path& folder) {
 OutputFolder::OutputFolder(const RunPlan& plan) : folder_(plan.output) {
   std::error_code error;
   fs::create_directories(folder_, error);
-  if (error) throw io::IoError("output folder '" + plan.output + "': " + error.message());
+  if (error) throw folderError(folder_, error.message());
   const std::string lock_path = (folder_ / kLockName).string();
   lock_fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (lock_fd_ < 0) throw io::IoError("output folder '" + plan.output + "': " + lock_path + ": " + std::strerror(errno));
+  if (lock_fd_ < 0) throw folderError(folder_, lock_path + ": " + std::strerror(errno));
   if (flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
     const int lock_error = errno;
     std::string holder(256, '\0');
@@ -63,35 +67,35 @@ OutputFolder::OutputFolder(const RunPlan& plan) : folder_(plan.output) {
     ::close(lock_fd_);
     lock_fd_ = -1;
     if (lock_error != EWOULDBLOCK) {
-      throw io::IoError("output folder '" + plan.output + "': cannot lock " + lock_path + ": " + std::strerror(lock_error));
+      throw folderError(folder_, "cannot lock " + lock_path + ": " + std::strerror(lock_error));
     }
     throw std::invalid_argument("output folder '" + plan.output + "' is in use by " +
                                 (holder.empty() ? std::string("another run") : holder) +
                                 ": give another --output, or wait for that run to end");
   }
   const std::string holder = "run " + plan.run_id + " (pid " + std::to_string(getpid()) + ")\n";
-  if (ftruncate(lock_fd_, 0) != 0 || ::pwrite(lock_fd_, holder.data(), holder.size(), 0) != static_cast<ssize_t>(holder.size())) {
-    throw io::IoError("output folder '" + plan.output + "': cannot write " + lock_path + ": " + std::strerror(errno));
+  const auto written = ftruncate(lock_fd_, 0) == 0 ? ::pwrite(lock_fd_, holder.data(), holder.size(), 0) : -1;
+  if (written != static_cast<ssize_t>(holder.size())) {
+    throw folderError(folder_, "cannot write " + lock_path + ": " + std::strerror(errno));
   }
   // A launcher that died during its run left the previous run's files aside: its own stay if it ticked.
   if (fs::exists(folder_ / kPreviousName)) finish(stateTableHasARow(folder_));
   fs::create_directory(folder_ / kPreviousName, error);
-  if (error) throw io::IoError("output folder '" + plan.output + "': " + error.message());
+  if (error) throw folderError(folder_, error.message());
   moveRunFiles(folder_, folder_ / kPreviousName);
   std::ofstream env(folder_ / "run.env");
   env << "LCM_DEFAULT_URL=" << plan.url << "\nHANDARM_RUN_ID=" << plan.run_id << "\nHANDARM_PREFIX=" << plan.prefix
       << '\n';
-  if (!env.flush()) throw io::IoError("output folder '" + plan.output + "': cannot write run.env");
+  if (!env.flush()) throw folderError(folder_, "cannot write run.env");
   std::ofstream config(runConfigPath(plan), std::ios::binary);
   config << plan.config_text;
-  if (!config.flush()) throw io::IoError("output folder '" + plan.output + "': cannot write run.yaml");
+  if (!config.flush()) throw folderError(folder_, "cannot write run.yaml");
 }
 
 OutputFolder::~OutputFolder() {
   if (lock_fd_ < 0) return;
-  if (ftruncate(lock_fd_, 0) != 0) {
-    // The next holder overwrites the stale name anyway.
-  }
+  const int ignored = ftruncate(lock_fd_, 0);  // the holder's name goes with its hold (the next one writes its own)
+  (void)ignored;
   ::close(lock_fd_);
 }
 
@@ -107,7 +111,7 @@ void OutputFolder::finish(bool keep_this_run) {
   }
   std::error_code error;
   fs::remove_all(previous, error);
-  if (error) throw io::IoError("output folder '" + folder_.string() + "': cannot remove " + previous.string() + ": " + error.message());
+  if (error) throw folderError(folder_, "cannot remove " + previous.string() + ": " + error.message());
 }
 
 }  // namespace handarm::apps

@@ -101,7 +101,8 @@ RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options) {
   // The bytes the processes get are the ones checked: an edit during the check is refused.
   std::ifstream file(config_path, std::ios::binary);
   const std::string text(std::istreambuf_iterator<char>(file), {});
-  if (!checked || fileVersion(config_path) != checked || text.size() != checked->size) {
+  if (!checked) throw std::invalid_argument(config_path + ": not a regular file (the processes read a copy of it)");
+  if (fileVersion(config_path) != checked || text.size() != checked->size) {
     throw std::invalid_argument(config_path + ": the file changed while it was being checked; start the run again");
   }
   model::Model model = config::loadRobotOrUrdf(scenario.robot);
