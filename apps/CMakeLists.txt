@@ -15,6 +15,7 @@ add_library(handarm_app_common STATIC
   common/ik_role.cpp
   common/supervisor_role.cpp
   common/node_process.cpp
+  common/robot_fingerprint.cpp
   common/run_monitor.cpp
   common/scheduling.cpp
   common/stop_signal.cpp)

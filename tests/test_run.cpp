@@ -654,6 +654,24 @@ TEST_F(HandarmRun, AConfigEditedDuringTheStartChangesNothingOfTheRun) {
   EXPECT_EQ(readFile(folder_ + "/run/run.yaml"), text);
 }
 
+// A process handed the fingerprint of the robot the launcher checked refuses another robot (one edited
+// during the start) with exit 2, naming the robot file.
+TEST_F(HandarmRun, AProcessRefusesARobotOtherThanTheOneChecked) {
+  const std::string robot = kConfigs + "/robots/planar4.yaml";
+  for (const std::string program : {"handarm-plant", "handarm-ik", "handarm-supervisor"}) {
+    const CommandResult r = runCommand({std::string(HANDARM_BIN_DIR) + "/" + program, kConfigs + "/planar_line.yaml",
+                                        "--robot-fingerprint", "0123456789abcdef", "--run-id", "x"});
+    EXPECT_EQ(r.exit_code, 2) << program << r.err;
+    EXPECT_NE(r.err.find(robot + ": the robot changed since handarm-run checked it"), std::string::npos) << r.err;
+  }
+  const CommandResult logger =
+      runCommand({std::string(HANDARM_BIN_DIR) + "/handarm-logger", "--output", folder_ + "/log", "--lcm-url",
+                  "memq://", "--config", kConfigs + "/planar_line.yaml", "--robot-fingerprint", "0"});
+  EXPECT_EQ(logger.exit_code, 2) << logger.err;
+  EXPECT_NE(logger.err.find(robot + ": the robot changed since handarm-run checked it"), std::string::npos)
+      << logger.err;
+}
+
 // The disk fills during the run: the logger stops with the reason, the launcher stops the run and names
 // it, and every table ends in a whole row.
 TEST_F(HandarmRun, AFullDiskStopsTheRunCleanlyAndKeepsWholeRows) {

@@ -10,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/robot_fingerprint.hpp"
 #include "common/scheduling.hpp"
 #include "common/stop_signal.hpp"
 #include "handarm/config/robot_config.hpp"
@@ -24,6 +25,7 @@ constexpr std::chrono::milliseconds kLongestWait{100};
 struct Arguments {
   std::string config;
   std::string config_directory;
+  std::string robot_fingerprint;
   std::string run_id;
   std::string prefix;
   std::string lcm_url;
@@ -63,6 +65,7 @@ int runNodeProcess(int argc, char** argv, const std::string& name, const std::st
   app.add_option("config", arguments.config, "The run's scenario (YAML)")->required();
   app.add_option("--config-dir", arguments.config_directory,
                  "Where the scenario's relative paths start (default: its own folder; handarm-run gives a copy)");
+  app.add_option("--robot-fingerprint", arguments.robot_fingerprint, "Refuse a robot other than the one checked");
   app.add_option("--run-id", arguments.run_id, "The run id every message of this run carries")->required();
   app.add_option("--prefix", arguments.prefix, "The run's channel prefix (capitals, digits, '_')");
   app.add_option("--lcm-url", arguments.lcm_url, "LCM URL (default: $LCM_DEFAULT_URL)");
@@ -72,6 +75,7 @@ int runNodeProcess(int argc, char** argv, const std::string& name, const std::st
   try {
     config::Scenario scenario = config::loadScenario(arguments.config, arguments.config_directory);
     model::Model model = config::loadRobotOrUrdf(scenario.robot);
+    checkRobotFingerprint(scenario.robot, arguments.robot_fingerprint);  // after loading: an edit meanwhile shows
     if (loop_path == LoopPath::kOn) {
       const std::string scheduling = applyRunPriority(scenario);
       if (!scheduling.empty()) std::cerr << program << ": " << scheduling << '\n';

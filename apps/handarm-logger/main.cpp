@@ -14,6 +14,7 @@
 
 #include "common/command_line.hpp"
 #include "common/channel_recorder.hpp"
+#include "common/robot_fingerprint.hpp"
 #include "common/stop_signal.hpp"
 #include "handarm/config/robot_config.hpp"
 #include "handarm/launch/heartbeat.hpp"
@@ -35,6 +36,7 @@ struct Options {
   std::string lcmlog;
   std::string config;  // the run's scenario: also write figure.csv
   std::string config_directory;
+  std::string robot_fingerprint;
   std::string name = "logger";
 };
 
@@ -53,6 +55,7 @@ int runLogger(const Options& options) {
   if (!options.config.empty()) {
     scenario = config::loadScenario(options.config, options.config_directory);
     model = config::loadRobotOrUrdf(scenario->robot);
+    checkRobotFingerprint(scenario->robot, options.robot_fingerprint);
     recorder.addFigureTable(*scenario, *model, options.run_id);
   }
   const node::Logger& logger = recorder.logger();
@@ -97,6 +100,7 @@ int run(int argc, char** argv) {
   app.add_option("--config", options.config, "The run's scenario (YAML): also write the figure-shaped figure.csv");
   app.add_option("--config-dir", options.config_directory,
                  "Where the scenario's relative paths start (default: its own folder)");
+  app.add_option("--robot-fingerprint", options.robot_fingerprint, "Refuse a robot other than the one checked");
   app.add_option("--name", options.name, "The process name in heartbeats")->capture_default_str();
   if (const std::optional<int> code = parseCommandLine(app, argc, argv, "handarm-logger")) return *code;
   try {

@@ -29,14 +29,17 @@ launch::ProcessSpec specFor(const RunPlan& plan, const std::string& name, const 
   launch::ProcessSpec spec;
   spec.name = name;
   spec.argv = {(programs / ("handarm-" + name)).string()};
-  // Every process loads the validated copy of the config, not the file that may have changed since.
+  // Every process loads the validated copy of the config, not the file that may have changed since,
+  // and refuses a robot other than the one checked.
   if (name == "logger") {
     spec.argv.insert(spec.argv.end(), {"--output", plan.output, "--run-id", plan.run_id, "--prefix", plan.prefix,
-                                       "--config", runConfigPath(plan), "--config-dir", plan.config_directory});
+                                       "--config", runConfigPath(plan), "--config-dir", plan.config_directory,
+                                       "--robot-fingerprint", plan.robot_fingerprint});
     if (!plan.lcmlog.empty()) spec.argv.insert(spec.argv.end(), {"--lcmlog", plan.lcmlog});
   } else {
-    spec.argv.insert(spec.argv.end(), {runConfigPath(plan), "--config-dir", plan.config_directory, "--run-id",
-                                       plan.run_id, "--prefix", plan.prefix});
+    spec.argv.insert(spec.argv.end(), {runConfigPath(plan), "--config-dir", plan.config_directory,
+                                       "--robot-fingerprint", plan.robot_fingerprint, "--run-id", plan.run_id,
+                                       "--prefix", plan.prefix});
   }
   spec.environment = {{"LCM_DEFAULT_URL", plan.url}};
   spec.log_path = (fs::path(plan.output) / (name + ".log")).string();

@@ -16,6 +16,7 @@
 #include <stdexcept>
 
 #include "common/channel_recorder.hpp"
+#include "common/robot_fingerprint.hpp"
 #include "handarm/config/robot_config.hpp"
 #include "handarm/io/csv.hpp"
 #include "handarm/node/ik_node.hpp"
@@ -105,9 +106,14 @@ RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options) {
   if (fileVersion(config_path) != checked || text.size() != checked->size) {
     throw std::invalid_argument(config_path + ": the file changed while it was being checked; start the run again");
   }
+  // So is the robot: its files before and after the model was made are the same.
+  const std::string robot = robotFingerprint(scenario.robot);
   model::Model model = config::loadRobotOrUrdf(scenario.robot);
+  if (robotFingerprint(scenario.robot) != robot) {
+    throw std::invalid_argument(scenario.robot + ": the file changed while it was being checked; start the run again");
+  }
   RunPlan plan{std::move(scenario), std::move(model), {}, {}, {}, {}, {}, {}, text,
-               fs::absolute(config_path).parent_path().string()};
+               fs::absolute(config_path).parent_path().string(), robot};
   // Everything the processes will build, built once here, so that what the loader cannot see (a
   // controller or plant that cannot be made as described) stops the run before anything starts.
   try {

@@ -36,6 +36,7 @@ struct RunPlan {
   // paths from the original's folder, so that an edit after the check changes nothing of the run.
   std::string config_text;
   std::string config_directory;
+  std::string robot_fingerprint;  // of the robot as checked (robotFingerprint())
 };
 
 // The copy of the validated config in the output folder, which every process loads.
