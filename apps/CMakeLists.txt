@@ -15,6 +15,7 @@ add_library(handarm_app_common STATIC
   common/ik_role.cpp
   common/supervisor_role.cpp
   common/node_process.cpp
+  common/robot_fingerprint.cpp
   common/run_monitor.cpp
   common/scheduling.cpp
   common/stop_signal.cpp)
@@ -36,6 +37,7 @@ target_include_directories(handarm-finger-figures PRIVATE ${CMAKE_CURRENT_SOURCE
 add_executable(handarm-run
   handarm-run/main.cpp
   handarm-run/run_plan.cpp
+  handarm-run/output_folder.cpp
   handarm-run/report.cpp
   handarm-run/inproc.cpp
   handarm-run/launcher.cpp

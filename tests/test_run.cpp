@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <random>
 #include <regex>
 #include <sstream>
@@ -380,6 +381,17 @@ TEST_F(HandarmRun, KillingTheLauncherTakesEveryProcessWithItWithinOneSecond) {
   };
   while (any_alive() && Clock::now() < deadline) std::this_thread::sleep_for(5ms);
   for (const auto& [pid, name] : children) EXPECT_FALSE(alive(pid)) << name << " outlived the launcher by 1 s";
+  // The next run into the folder takes the killed run's files for the previous run's: one that fails
+  // before its first tick leaves them (every row logged) as they are.
+  const size_t rows = rowsIn(folder_ + "/run/state.csv");
+  EXPECT_GE(rows, 100u);
+  setenv("HANDARM_TEST_RECEIVE_LOSS", "not-a-number", 1);
+  const CommandResult failed = runCommand({kRun, config, "--run-id", "failed", "--output", folder_ + "/run"});
+  unsetenv("HANDARM_TEST_RECEIVE_LOSS");
+  EXPECT_EQ(failed.exit_code, 1) << failed.out << failed.err;
+  EXPECT_EQ(rowsIn(folder_ + "/run/state.csv"), rows);
+  EXPECT_EQ(readFile(folder_ + "/run/run.env").find("HANDARM_RUN_ID=failed"), std::string::npos);
+  EXPECT_FALSE(fs::exists(folder_ + "/run/.previous"));
 }
 
 TEST_F(HandarmRun, SigintStopsTheRunCleanlyWithExit130) {
@@ -590,6 +602,171 @@ TEST_F(HandarmRun, AStalledProcessIsNamedAndTheRunStopped) {
   EXPECT_NE(readFile(launcher.output).find("ik stalled"), std::string::npos) << readFile(launcher.output);
   for (const auto& [pid, name] : children) EXPECT_FALSE(alive(pid)) << name;
   expectWholeTicks(folder_ + "/run");
+}
+
+// Real time with a control period longer than the heartbeat timeout: the plant's wait for the next
+// tick still sends its heartbeats.
+TEST_F(HandarmRun, ARealTimePeriodLongerThanTheHeartbeatTimeoutIsNoStall) {
+  std::string text = readFile(configVariant("planar_line", folder_, 2.0));
+  text = std::regex_replace(text, std::regex("clock: lockstep"), "clock: realtime\n  heartbeat_timeout: 0.3");
+  text = std::regex_replace(text, std::regex("period: 0.005"), "period: 0.5");
+  std::ofstream(folder_ + "/slow.yaml") << text;
+  const CommandResult r = runCommand({kRun, folder_ + "/slow.yaml", "--output", folder_ + "/run"});
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(rowsIn(folder_ + "/run/state.csv"), 1u + 5u);
+}
+
+// The pid of the launcher's child `program` (e.g. "handarm-ik"), or -1.
+pid_t childNamed(const Background& launcher, const std::string& program) {
+  pid_t found = -1;
+  for (const auto& [pid, name] : childrenOf(launcher.pid)) found = name == program.substr(0, 15) ? pid : found;
+  return found;
+}
+
+// A process asked to stop (SIGTERM: it exits 0, "stopped") before the end of the run fails the run,
+// named, within the heartbeat timeout: the others are not left waiting for it.
+TEST_F(HandarmRun, AProcessThatStopsBeforeTheEndFailsTheRunAndIsNamed) {
+  const std::string config = configVariant("planar_line", folder_, 600.0);
+  for (const std::string victim : {"plant", "ik"}) {
+    SCOPED_TRACE(victim);
+    const fs::path output = fs::path(folder_) / victim;
+    const Background launcher = start({kRun, config, "--output", output.string()}, folder_ + "/" + victim + ".out");
+    awaitRows(launcher, output, 100);
+    const auto children = childrenOf(launcher.pid);
+    const pid_t target = childNamed(launcher, "handarm-" + victim);
+    ASSERT_GT(target, 0);
+    ASSERT_EQ(kill(target, SIGTERM), 0);
+    const int code = waitFor(launcher.pid, 20s);  // a hang guard: the heartbeat timeout is 2 s
+    if (code == -1) kill(launcher.pid, SIGKILL), waitFor(launcher.pid, 5s);
+    EXPECT_EQ(code, 1) << readFile(launcher.output);
+    const std::string named = "handarm-run: " + victim + " exited with code 0 before the end of the run";
+    EXPECT_NE(readFile(launcher.output).find(named), std::string::npos) << readFile(launcher.output);
+    for (const auto& [pid, name] : children) EXPECT_FALSE(alive(pid)) << name;
+    expectWholeTicks(output);
+  }
+}
+
+// The launcher itself paused (SIGSTOP) for less than the heartbeat timeout: it hears nothing meanwhile
+// (and may lose what came), which is no process's stall: the run completes.
+TEST_F(HandarmRun, ALauncherPausedForLessThanTheHeartbeatTimeoutStillCompletes) {
+  const std::string config = configVariant("planar_line", folder_, 60.0);
+  const Background launcher = start({kRun, config, "--output", folder_ + "/run"}, folder_ + "/run.out");
+  awaitRows(launcher, folder_ + "/run", 100);
+  ASSERT_EQ(kill(launcher.pid, SIGSTOP), 0);
+  std::this_thread::sleep_for(1500ms);
+  const bool plant_ran_through_the_pause = childNamed(launcher, "handarm-plant") > 0;
+  ASSERT_EQ(kill(launcher.pid, SIGCONT), 0);
+  ASSERT_TRUE(plant_ran_through_the_pause) << "the run ended during the pause: the test tests nothing";
+  EXPECT_EQ(waitFor(launcher.pid, 60s), 0) << readFile(launcher.output);
+  EXPECT_EQ(rowsIn(folder_ + "/run/state.csv"), 1u + 12001u);
+}
+
+// Heartbeats come four times per heartbeat_timeout, so a short timeout is no false stall.
+TEST_F(HandarmRun, AShortHeartbeatTimeoutIsNoFalseStall) {
+  const std::string config = withRunKeys(configVariant("planar_line", folder_, 2.0), "  heartbeat_timeout: 0.3\n");
+  const CommandResult r = runCommand({kRun, config, "--output", folder_ + "/run"});
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(rowsIn(folder_ + "/run/state.csv"), 1u + 401u);
+}
+
+// The files of a run's output folder (hidden ones too) with their contents.
+std::map<std::string, std::string> folderContents(const fs::path& folder) {
+  std::map<std::string, std::string> contents;
+  for (const fs::directory_entry& entry : fs::directory_iterator(folder)) {
+    contents[entry.path().filename().string()] = entry.is_regular_file() ? readFile(entry.path()) : "(a folder)";
+  }
+  return contents;
+}
+
+// A second run into the folder of a running one is refused (exit 2, naming the folder and the run) and
+// touches nothing of it.
+TEST_F(HandarmRun, ASecondRunIntoTheFolderOfARunningOneIsRefused) {
+  const std::string config = configVariant("planar_line", folder_, 600.0);
+  const std::string output = folder_ + "/run";
+  const Background first = start({kRun, config, "--run-id", "first", "--output", output}, folder_ + "/first.out");
+  awaitRows(first, output, 100);
+  for (const std::vector<std::string>& how : {std::vector<std::string>{}, std::vector<std::string>{"--inproc"}}) {
+    std::vector<std::string> argv = {kRun, config, "--run-id", "second", "--output", output};
+    argv.insert(argv.end(), how.begin(), how.end());
+    const Background second = start(argv, folder_ + "/second.out");
+    const int code = waitFor(second.pid, 20s);  // a hang guard: the second run is refused at once
+    if (code == -1) kill(second.pid, SIGKILL), waitFor(second.pid, 5s);
+    EXPECT_EQ(code, 2) << readFile(second.output);
+    EXPECT_NE(readFile(second.output).find("handarm-run: output folder '" + output + "' is in use by run first (pid " +
+                                           std::to_string(first.pid) + ")"),
+              std::string::npos)
+        << readFile(second.output);
+  }
+  const size_t rows = rowsIn(output + "/state.csv");
+  std::this_thread::sleep_for(100ms);
+  EXPECT_GT(rowsIn(output + "/state.csv"), rows) << "the first run's table no longer grows";
+  ASSERT_EQ(kill(first.pid, SIGINT), 0);
+  EXPECT_EQ(waitFor(first.pid, 10s), 130) << readFile(first.output);
+  EXPECT_EQ(column(output + "/state.csv", "run_id").front(), "first");
+  expectWholeTicks(output);
+}
+
+// A run that fails before its first tick (here the supervisor refuses its start) leaves the previous
+// run's files exactly as they were; a run that ticked replaces them.
+TEST_F(HandarmRun, ARunThatFailsBeforeItsFirstTickKeepsThePreviousRunsFiles) {
+  const std::string config = configVariant("planar_line", folder_, 0.5);
+  const std::string output = folder_ + "/run";
+  const CommandResult previous = runCommand({kRun, config, "--run-id", "previous", "--output", output});
+  ASSERT_EQ(previous.exit_code, 0) << previous.out << previous.err;
+  const auto before = folderContents(output);
+  setenv("HANDARM_TEST_RECEIVE_LOSS", "not-a-number", 1);  // every node process refuses to start
+  const CommandResult failed = runCommand({kRun, config, "--run-id", "failed", "--output", output});
+  unsetenv("HANDARM_TEST_RECEIVE_LOSS");
+  EXPECT_EQ(failed.exit_code, 1) << failed.out << failed.err;
+  EXPECT_NE(failed.err.find("handarm-run: supervisor exited with code 2\nhandarm-run: no tick was run: " + output +
+                            " keeps the previous run's files\n"),
+            std::string::npos)
+      << failed.err;
+  EXPECT_EQ(folderContents(output), before);
+  const CommandResult next = runCommand({kRun, config, "--run-id", "next", "--output", output});
+  ASSERT_EQ(next.exit_code, 0) << next.out << next.err;
+  EXPECT_EQ(column(output + "/state.csv", "run_id").front(), "next");
+  EXPECT_FALSE(fs::exists(output + "/.previous"));
+}
+
+// The config edited as soon as the launcher checked it (while its processes start): every process runs
+// the checked config, the copy in the output folder, with the robot found from the original's folder.
+TEST_F(HandarmRun, AConfigEditedDuringTheStartChangesNothingOfTheRun) {
+  fs::create_directories(folder_ + "/configs");
+  std::string text = readFile(kConfigs + "/planar_line.yaml");
+  const std::string robots = fs::relative(kConfigs, folder_ + "/configs").string() + "/robots/";
+  text = std::regex_replace(text, std::regex("robot: robots/"), "robot: " + robots);  // relative, from elsewhere
+  const std::string config = folder_ + "/configs/planar_line.yaml";
+  std::ofstream(config) << text;
+  const Background launcher = start({kRun, config, "--output", folder_ + "/run"}, folder_ + "/run.out");
+  const auto deadline = Clock::now() + 20s;
+  const auto checked = [&] {
+    return readFile(launcher.output).find("handarm-run: planar_line (1200 ticks") != std::string::npos;
+  };
+  while (!checked() && Clock::now() < deadline) std::this_thread::sleep_for(1ms);
+  std::ofstream(config) << std::regex_replace(text, std::regex("\n  duration: 6.0"), "\n  duration: 1.0");
+  ASSERT_NE(readFile(config), text);
+  EXPECT_EQ(waitFor(launcher.pid, 60s), 0) << readFile(launcher.output);
+  EXPECT_EQ(rowsIn(folder_ + "/run/state.csv"), 1u + 1201u);
+  EXPECT_EQ(readFile(folder_ + "/run/run.yaml"), text);
+}
+
+// A process handed the fingerprint of the robot the launcher checked refuses another robot (one edited
+// during the start) with exit 2, naming the robot file.
+TEST_F(HandarmRun, AProcessRefusesARobotOtherThanTheOneChecked) {
+  const std::string robot = kConfigs + "/robots/planar4.yaml";
+  for (const std::string program : {"handarm-plant", "handarm-ik", "handarm-supervisor"}) {
+    const CommandResult r = runCommand({std::string(HANDARM_BIN_DIR) + "/" + program, kConfigs + "/planar_line.yaml",
+                                        "--robot-fingerprint", "0123456789abcdef", "--run-id", "x"});
+    EXPECT_EQ(r.exit_code, 2) << program << r.err;
+    EXPECT_NE(r.err.find(robot + ": the robot changed since handarm-run checked it"), std::string::npos) << r.err;
+  }
+  const CommandResult logger =
+      runCommand({std::string(HANDARM_BIN_DIR) + "/handarm-logger", "--output", folder_ + "/log", "--lcm-url",
+                  "memq://", "--config", kConfigs + "/planar_line.yaml", "--robot-fingerprint", "0"});
+  EXPECT_EQ(logger.exit_code, 2) << logger.err;
+  EXPECT_NE(logger.err.find(robot + ": the robot changed since handarm-run checked it"), std::string::npos)
+      << logger.err;
 }
 
 // The disk fills during the run: the logger stops with the reason, the launcher stops the run and names

@@ -10,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/robot_fingerprint.hpp"
 #include "common/scheduling.hpp"
 #include "common/stop_signal.hpp"
 #include "handarm/config/robot_config.hpp"
@@ -23,6 +24,8 @@ constexpr std::chrono::milliseconds kLongestWait{100};
 
 struct Arguments {
   std::string config;
+  std::string config_directory;
+  std::string robot_fingerprint;
   std::string run_id;
   std::string prefix;
   std::string lcm_url;
@@ -60,6 +63,9 @@ int runNodeProcess(int argc, char** argv, const std::string& name, const std::st
   CLI::App app(program + ": " + description);
   Arguments arguments;
   app.add_option("config", arguments.config, "The run's scenario (YAML)")->required();
+  app.add_option("--config-dir", arguments.config_directory,
+                 "Where the scenario's relative paths start (default: its own folder; handarm-run gives a copy)");
+  app.add_option("--robot-fingerprint", arguments.robot_fingerprint, "Refuse a robot other than the one checked");
   app.add_option("--run-id", arguments.run_id, "The run id every message of this run carries")->required();
   app.add_option("--prefix", arguments.prefix, "The run's channel prefix (capitals, digits, '_')");
   app.add_option("--lcm-url", arguments.lcm_url, "LCM URL (default: $LCM_DEFAULT_URL)");
@@ -67,15 +73,17 @@ int runNodeProcess(int argc, char** argv, const std::string& name, const std::st
   installStopHandlers();
   std::unique_ptr<NodeProcess> process;
   try {
-    config::Scenario scenario = config::loadScenario(arguments.config);
+    config::Scenario scenario = config::loadScenario(arguments.config, arguments.config_directory);
     model::Model model = config::loadRobotOrUrdf(scenario.robot);
+    checkRobotFingerprint(scenario.robot, arguments.robot_fingerprint);  // after loading: an edit meanwhile shows
     if (loop_path == LoopPath::kOn) {
       const std::string scheduling = applyRunPriority(scenario);
       if (!scheduling.empty()) std::cerr << program << ": " << scheduling << '\n';
     }
     const std::string url = transport::resolveUrl(arguments.lcm_url);
+    launch::Heartbeat heartbeat(name, arguments.run_id, scenario.run.heartbeatPeriod());
     process.reset(new NodeProcess{name, arguments.run_id, std::move(scenario), std::move(model),
-                                  transport::Bus(url, arguments.prefix), launch::Heartbeat(name, arguments.run_id), -1});
+                                  transport::Bus(url, arguments.prefix), std::move(heartbeat), -1});
     injectTestLoss(process->bus, name);
   } catch (const std::exception& e) {  // the config, the robot, the priority, the URL, the prefix or the test loss
     std::cerr << program << ": " << e.what() << '\n';

@@ -1,9 +1,9 @@
 // handarm-logger: every channel of a run to CSV, one file per channel (<output>/<suffix>.csv in lower
 // case, e.g. state.csv), each row written as it arrives; optionally an .lcmlog for lcm-logplayer.
-// With --config also the run's figure-shaped figure.csv. Sends its heartbeat at 1 Hz (the first one
-// at once: the launcher's readiness gate). Stops on SIGTERM or SIGINT with exit 0, or 3 when (with
-// --config) its tables miss ticks of the run, each table's gap named on stderr; exit 2 on bad input, 1
-// if writing fails during the run.
+// With --config also the run's figure-shaped figure.csv. Sends its heartbeat (4 per the config's
+// run.heartbeat_timeout, else 1 Hz; the first one at once: the launcher's readiness gate). Stops on
+// SIGTERM or SIGINT with exit 0, or 3 when (with --config) its tables miss ticks of the run, each
+// table's gap named on stderr; exit 2 on bad input, 1 if writing fails during the run.
 
 #include <algorithm>
 #include <filesystem>
@@ -15,6 +15,7 @@
 
 #include "common/command_line.hpp"
 #include "common/channel_recorder.hpp"
+#include "common/robot_fingerprint.hpp"
 #include "common/stop_signal.hpp"
 #include "handarm/config/robot_config.hpp"
 #include "handarm/launch/heartbeat.hpp"
@@ -36,6 +37,8 @@ struct Options {
   std::string run_id;
   std::string lcmlog;
   std::string config;  // the run's scenario: also write figure.csv
+  std::string config_directory;
+  std::string robot_fingerprint;
   std::string name = "logger";
 };
 
@@ -52,8 +55,9 @@ int runLogger(const Options& options) {
   std::optional<config::Scenario> scenario;
   std::optional<model::Model> model;
   if (!options.config.empty()) {
-    scenario = config::loadScenario(options.config);
+    scenario = config::loadScenario(options.config, options.config_directory);
     model = config::loadRobotOrUrdf(scenario->robot);
+    checkRobotFingerprint(scenario->robot, options.robot_fingerprint);
     recorder.followRun(*scenario, *model, options.run_id);
   }
   const node::Logger& logger = recorder.logger();
@@ -67,7 +71,8 @@ int runLogger(const Options& options) {
       },
       transport::kUnboundedQueue);
 
-  launch::Heartbeat heartbeat(options.name, options.run_id);
+  launch::Heartbeat heartbeat(options.name, options.run_id,
+                              scenario ? scenario->run.heartbeatPeriod() : std::chrono::milliseconds(1000));
   installStopHandlers();
   try {
     while (!stopRequested()) {
@@ -97,6 +102,9 @@ int run(int argc, char** argv) {
   app.add_option("--run-id", options.run_id, "The run id put in this process's heartbeats");
   app.add_option("--lcmlog", options.lcmlog, "Also write every message to this .lcmlog (for lcm-logplayer)");
   app.add_option("--config", options.config, "The run's scenario (YAML): also write the figure-shaped figure.csv");
+  app.add_option("--config-dir", options.config_directory,
+                 "Where the scenario's relative paths start (default: its own folder)");
+  app.add_option("--robot-fingerprint", options.robot_fingerprint, "Refuse a robot other than the one checked");
   app.add_option("--name", options.name, "The process name in heartbeats")->capture_default_str();
   if (const std::optional<int> code = parseCommandLine(app, argc, argv, "handarm-logger")) return *code;
   try {

@@ -9,8 +9,9 @@
 //   handarm-run replay LOG.lcmlog     an .lcmlog back into CSV files
 //
 // Exit codes: 0 the run completed, 1 it failed (the failing process and its exit status are printed),
-// 2 bad input (nothing started), 3 it completed with gaps (every process finished, but a table misses
-// ticks: the summary names them), 130 stopped by SIGINT or SIGTERM.
+// 2 bad input or the output folder in use by another run (nothing started), 3 it completed with gaps
+// (every process finished, but a table misses ticks: the summary names them), 130 stopped by SIGINT or
+// SIGTERM.
 #include <unistd.h>
 
 #include <filesystem>
@@ -27,6 +28,7 @@
 #include "common/stop_signal.hpp"
 #include "handarm-run/isolation.hpp"
 #include "handarm-run/launcher.hpp"
+#include "handarm-run/output_folder.hpp"
 #include "handarm/transport/event_log.hpp"
 #include "handarm/transport/messages.hpp"
 
@@ -76,7 +78,7 @@ int runScenario(const Arguments& arguments) {
     checkRunPriority(plan.scenario);
   }
   if (arguments.isolated && !arguments.inproc) enterPrivateNetwork();
-  prepareOutput(plan);
+  OutputFolder output(plan);
   installStopHandlers();
   std::cout << "handarm-run: " << plan.scenario.name << " (" << plan.scenario.ticks() << " ticks of "
             << plan.scenario.controller.period << " s) " << (arguments.inproc ? "in process" : "on " + plan.url)
@@ -85,11 +87,21 @@ int runScenario(const Arguments& arguments) {
   node::RunSummary summary(plan.run_id, node::messageShape(plan.scenario, plan.model),
                            plan.scenario.force.enabled ? plan.scenario.force.sensor : "");
   Progress progress(plan);
-  const RunOutcome outcome = arguments.inproc ? runInProcess(plan, summary, progress, stopRequested())
-                                              : runProcesses(plan, summary, progress, stopRequested());
-  reportSummary(plan, summary, outcome);
+  RunOutcome outcome;
+  try {
+    outcome = arguments.inproc ? runInProcess(plan, summary, progress, stopRequested())
+                               : runProcesses(plan, summary, progress, stopRequested());
+  } catch (const std::exception&) {
+    output.finish(output.ticked(summary));
+    throw;
+  }
+  // A run that failed before its first tick leaves the folder to the previous run.
+  const bool ticked = output.ticked(summary);
+  output.finish(ticked);
+  if (ticked) reportSummary(plan, summary, outcome);
   if (outcome.completed) return outcome.gaps.empty() ? kExitCompleted : kExitCompletedWithGaps;
   std::cerr << "handarm-run: " << outcome.failure << '\n';
+  if (!ticked) std::cerr << "handarm-run: no tick was run: " << plan.output << " keeps the previous run's files\n";
   return stopRequested() ? kExitStopped : kExitFailed;
 }
 

@@ -11,9 +11,12 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <optional>
 #include <stdexcept>
 
 #include "common/channel_recorder.hpp"
+#include "common/robot_fingerprint.hpp"
 #include "handarm/config/robot_config.hpp"
 #include "handarm/io/csv.hpp"
 #include "handarm/io/files.hpp"
@@ -87,6 +90,19 @@ int checkUrl(const std::string& url, const std::string& where, const RunOptions&
   return parsed.ttl;
 }
 
+struct FileVersion {
+  std::uintmax_t size;
+  fs::file_time_type modified;
+  bool operator!=(const FileVersion& other) const { return size != other.size || modified != other.modified; }
+};
+
+std::optional<FileVersion> fileVersion(const std::string& path) {
+  std::error_code size_error, time_error;
+  const FileVersion version{fs::file_size(path, size_error), fs::last_write_time(path, time_error)};
+  if (size_error || time_error) return std::nullopt;
+  return version;
+}
+
 std::vector<std::string> selectProcesses(const std::vector<std::string>& only) {
   if (only.empty()) return processNames();
   for (const std::string& name : only) {
@@ -109,9 +125,23 @@ const std::vector<std::string>& processNames() {
 }
 
 RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options) {
+  const std::optional<FileVersion> checked = fileVersion(config_path);
   config::Scenario scenario = config::loadScenario(config_path);
+  // The bytes the processes get are the ones checked: an edit during the check is refused.
+  std::ifstream file(config_path, std::ios::binary);
+  const std::string text(std::istreambuf_iterator<char>(file), {});
+  if (!checked) throw std::invalid_argument(config_path + ": not a regular file (the processes read a copy of it)");
+  if (fileVersion(config_path) != checked || text.size() != checked->size) {
+    throw std::invalid_argument(config_path + ": the file changed while it was being checked; start the run again");
+  }
+  // So is the robot: its files before and after the model was made are the same.
+  const std::string robot = robotFingerprint(scenario.robot);
   model::Model model = config::loadRobotOrUrdf(scenario.robot);
-  RunPlan plan{std::move(scenario), std::move(model), {}, {}, {}, 0, {}, {}, {}};
+  if (robotFingerprint(scenario.robot) != robot) {
+    throw std::invalid_argument(scenario.robot + ": the file changed while it was being checked; start the run again");
+  }
+  RunPlan plan{std::move(scenario), std::move(model), {}, {}, {}, 0, {}, {}, {}, text,
+               fs::absolute(config_path).parent_path().string(), robot};
   // Everything the processes will build, built once here, so that what the loader cannot see (a
   // controller or plant that cannot be made as described) stops the run before anything starts.
   try {
@@ -150,26 +180,20 @@ RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options) {
   return plan;
 }
 
-void prepareOutput(const RunPlan& plan) {
-  const fs::path folder(plan.output);
-  std::error_code error;
-  fs::create_directories(folder, error);
-  if (error) throw io::IoError("output folder '" + plan.output + "': " + error.message());
-  std::vector<std::string> stale = {"run.lcmlog", "summary.txt", "run.env", "figure.csv"};
-  for (const std::string& suffix : transport::channelSuffixes(transport::RunMessages{})) stale.push_back(*csvFileName(suffix));
-  for (const std::string& name : processNames()) stale.push_back(name + ".log");
-  for (const std::string& name : stale) fs::remove(folder / name, error);
-  std::ofstream env(folder / "run.env");
-  env << "LCM_DEFAULT_URL=" << plan.url << "\nHANDARM_RUN_ID=" << plan.run_id << "\nHANDARM_PREFIX=" << plan.prefix
-      << '\n';
-  if (!env.flush()) throw io::IoError("output folder '" + plan.output + "': cannot write run.env");
+std::string runConfigPath(const RunPlan& plan) { return (fs::path(plan.output) / "run.yaml").string(); }
+
+std::vector<std::string> runFileNames() {
+  std::vector<std::string> names = {"run.lcmlog", "summary.txt", "run.env", "run.yaml", "figure.csv"};
+  for (const std::string& suffix : transport::channelSuffixes(transport::RunMessages{})) names.push_back(*csvFileName(suffix));
+  for (const std::string& name : processNames()) names.push_back(name + ".log");
+  return names;
 }
 
 std::vector<std::string> outputFiles(const RunPlan& plan) {
   std::vector<std::string> files;
   std::error_code error;
   for (const fs::directory_entry& entry : fs::directory_iterator(plan.output, error)) {
-    if (entry.is_regular_file()) files.push_back(entry.path().string());
+    if (entry.is_regular_file() && entry.path().filename().string()[0] != '.') files.push_back(entry.path().string());
   }
   std::sort(files.begin(), files.end());
   return files;

@@ -34,10 +34,12 @@ std::string describe(double value) {
   return text.str();
 }
 
-std::string resolve(const YamlNode& node, const std::string& relative) {
+constexpr double kPlantStepsPerHeartbeatSecond = 5000;
+
+std::string resolve(const std::filesystem::path& directory, const std::string& relative) {
   const std::filesystem::path path(relative);
   if (path.is_absolute()) return path.string();
-  return (std::filesystem::path(node.file()).parent_path() / path).lexically_normal().string();
+  return (directory / path).lexically_normal().string();
 }
 
 TaskConfig readTask(const YamlNode& node) {
@@ -403,7 +405,7 @@ void checkRunLength(const YamlNode& duration, const Scenario& scenario) {
 
 long long Scenario::ticks() const { return std::llround(run.duration / controller.period); }
 
-Scenario loadScenario(const std::string& path) {
+Scenario loadScenario(const std::string& path, const std::string& directory) {
   const YamlNode root = YamlNode::loadFile(path);
   root.allowOnly({"name", "robot", "initial_q", "task", "trajectory", "force", "controller", "plant", "run"});
   Scenario scenario;
@@ -430,7 +432,8 @@ Scenario loadScenario(const std::string& path) {
     root.fail("no key 'name', and the file's name " + shown + what + ": give a shorter name");
   }
   const YamlNode robot = root.required("robot");
-  scenario.robot = resolve(robot, robot.string());
+  const std::filesystem::path base(directory.empty() ? std::filesystem::path(path).parent_path().string() : directory);
+  scenario.robot = resolve(base, robot.string());
   scenario.plant.initial_q = root.required("initial_q").vector(-1, -kMaxLength, kMaxLength);
   scenario.task = readTask(root.required("task"));
   if (const auto trajectory = root.optional("trajectory")) scenario.trajectory = readTrajectory(*trajectory, scenario.task.kind);
@@ -449,6 +452,18 @@ Scenario loadScenario(const std::string& path) {
   scenario.force.loop.period = scenario.controller.period;
   scenario.run = readRun(root.required("run"), scenario.name);
   checkRunLength(root.required("run").required("duration"), scenario);
+  // The plant sends its heartbeat between ticks: one tick's ODE steps must fit well inside a heartbeat
+  // period (at ~50 us a step, 5000 steps per second of heartbeat_timeout).
+  const double max_steps = kPlantStepsPerHeartbeatSecond * scenario.run.heartbeat_timeout;
+  if (scenario.plant.substeps > max_steps) {
+    const auto plant = root.optional("plant");
+    const auto dt = plant ? plant->optional("dt") : std::nullopt;
+    (dt ? *dt : plant ? *plant : root)
+        .fail(std::to_string(physics_dt) + " s gives " + std::to_string(scenario.plant.substeps) +
+              " ODE steps per control period of " + std::to_string(scenario.controller.period) + " s, more than the " +
+              std::to_string(std::llround(max_steps)) + " a plant may take between heartbeats (" +
+              std::to_string(std::llround(kPlantStepsPerHeartbeatSecond)) + " per second of run.heartbeat_timeout)");
+  }
   model::Model model = [&] {
     try {
       return loadRobotOrUrdf(scenario.robot);

@@ -89,6 +89,8 @@ struct RunConfig {
 
   std::chrono::milliseconds replyTimeout() const { return wholeMilliseconds(reply_timeout); }
   std::chrono::milliseconds heartbeatTimeout() const { return wholeMilliseconds(heartbeat_timeout); }
+  // Four heartbeats per timeout: a late one or two is no stall.
+  std::chrono::milliseconds heartbeatPeriod() const { return heartbeatTimeout() / 4; }
 
  private:
   static std::chrono::milliseconds wholeMilliseconds(double seconds) {
@@ -113,6 +115,8 @@ struct Scenario {
 };
 
 // Loads and validates everything, including against the robot model (frames, groups, sizes).
-Scenario loadScenario(const std::string& path);
+// `directory`: where the file's relative paths (the robot) start; "" for the file's own folder (a copy
+// of a config elsewhere gives the original's).
+Scenario loadScenario(const std::string& path, const std::string& directory = "");
 
 }  // namespace handarm::config
