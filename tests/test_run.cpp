@@ -222,6 +222,16 @@ TEST_F(HandarmRun, DefaultRunAsFourProcessesEqualsTheInProcessRunByteForByte) {
   EXPECT_EQ(readFile(folder_ + "/processes/summary.txt"), processes.out.substr(processes.out.find("run puma_finger_line")));
 }
 
+// As the README's first command runs it: the config by a path relative to the working folder (the
+// processes resolve the robot from --config-dir, an absolute path: the same robot all the same).
+TEST_F(HandarmRun, AConfigGivenByARelativePathRunsAsFourProcesses) {
+  const std::string repository = fs::path(kConfigs).parent_path().string();
+  const CommandResult r = runCommand({"/bin/sh", "-c", "cd '" + repository + "' && '" + kRun +
+                                                           "' configs/planar_line.yaml --output '" + folder_ + "/run'"});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(rowsIn(folder_ + "/run/state.csv"), 1u + 1201u);
+}
+
 // `config` (under configs/) as four processes and in process: the same tables, `ticks` rows each.
 void expectProcessesEqualInProcess(const std::string& folder, const std::string& config, size_t ticks) {
   const CommandResult processes =

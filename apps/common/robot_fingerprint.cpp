@@ -30,8 +30,9 @@ std::string robotFingerprint(const std::string& robot) {
   if (extension == ".yaml" || extension == ".yml") files.push_back(config::loadRobotDescription(robot).urdf_path);
   uint64_t hash = 0xcbf29ce484222325ULL;
   for (const std::string& file : files) {
+    // The bytes alone: the launcher and the processes may name the same file by different paths (a
+    // relative config path, resolved from the launcher's folder there and from --config-dir here).
     std::ifstream in(file, std::ios::binary);
-    mix(hash, file);
     mix(hash, std::string(std::istreambuf_iterator<char>(in), {}));
   }
   char text[17];
