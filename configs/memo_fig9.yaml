@@ -1,4 +1,4 @@
-# The memo's force task (section 5, Figs. 9-10) on the planar robot of Fig. 5 (MODELS.md section 4): no
+# The memo's force task (section 5, Figs. 9-10) on the planar robot of Fig. 5 (docs/models.md section 4): no
 # motion is specified (x_d stays at the start), only a force along -x on a rigid surface at x = 1.05 m
 # (the plane below; the 5 mm tip sphere touches it with the tip frame at x = 1.045). The force loop of
 # Fig. 4 drives the reference towards the wall: the finger (joints 3, 4) moves first, joint 4 reaches
@@ -12,7 +12,7 @@ task:
   frame: tip
 force:
   sensor: tip
-  desired: [-5, 0, 0]              # N on the robot: it pushes +x into the wall (MODELS.md section 4)
+  desired: [-5, 0, 0]              # N on the robot: it pushes +x into the wall (docs/models.md section 4)
   ramp_time: 1.0                   # s
   # K_F, m/(N s) with the integral law: 0.05 m/s towards the wall in free space. The y entry holds
   # F_y at F_d's 0; without it the servo deflection leaves 0.86 N of friction along the wall.

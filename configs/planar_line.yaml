@@ -1,5 +1,5 @@
 # The memo's planar simulation (section 5, Figs. 6-8): a 2-link arm carrying a 2-link finger (Fig. 5,
-# parameters of MODELS.md section 4) moves its tip along a straight line, 0.3 m in +y in 4 s, with the
+# parameters of docs/models.md section 4) moves its tip along a straight line, 0.3 m in +y in 4 s, with the
 # modified Jacobian transpose: joints 3 and 4 (the finger) move first; when a condition of eq. 20 fails,
 # joints 1 and 2 (the arm) carry the task and the finger returns to its initial posture. The robot lies
 # in a horizontal plane: no gravity acts on its joints.

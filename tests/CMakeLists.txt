@@ -41,7 +41,7 @@ handarm_add_test(test_scenario test_scenario.cpp LIBS handarm_config)
 target_compile_definitions(test_scenario PRIVATE HANDARM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # The robot files: each passes urdfdom's check_urdf, and they are what tools/gen_robots.py generates
-# (whose own checks compare them with MODELS.md's tables).
+# (whose own checks compare them with docs/models.md's tables).
 find_program(CHECK_URDF check_urdf)
 if(NOT CHECK_URDF)
   handarm_missing("check_urdf" "liburdfdom-tools")

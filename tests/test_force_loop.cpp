@@ -1,6 +1,6 @@
 // The force loop of memo Fig. 4 (§4.5): e_F = F_d − F through the compliance K_F into the task
 // reference. On an ideal positioner against a spring (the memo's "ideal system" with a stiffness model
-// of the environment), and on the planar robot of MODELS.md §4 pushing on the wall at x = 1.05 (Fig. 9).
+// of the environment), and on the planar robot of docs/models.md §4 pushing on the wall at x = 1.05 (Fig. 9).
 #include <cmath>
 #include <cstdio>
 
@@ -14,7 +14,7 @@
 namespace handarm::ik {
 namespace {
 
-constexpr double kStiffness = 1e4;  // N/m, MODELS.md §4
+constexpr double kStiffness = 1e4;  // N/m, docs/models.md §4
 const SpringWall kWall(Eigen::Vector3d(1.05, 0, 0), -Eigen::Vector3d::UnitX(), kStiffness);
 const Eigen::Vector3d kDesiredForce(-5, 0, 0);  // on the robot: it pushes +x into the wall
 

@@ -1,4 +1,4 @@
-// The memo's §5 simulation (Figs. 7, 8) of the planar 2+2 robot with the parameters of MODELS.md §4,
+// The memo's §5 simulation (Figs. 7, 8) of the planar 2+2 robot with the parameters of docs/models.md §4,
 // integrated kinematically (T = 5 ms, no physics): q0 = (45°, −90°, 60°, 60°), the tip on the straight
 // line (0.8296, 0.1225) → (0.8296, 0.4225) m in 4 s with a quintic time law, then held for 2 s; λ per
 // step from eq. 11, K_E = I.

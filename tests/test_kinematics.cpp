@@ -1,5 +1,5 @@
 // Forward kinematics and Jacobians of every robot in configs/robots: against finite differences,
-// against the DH tables of MODELS.md and the papers, against KDL, and without heap allocation.
+// against the DH tables of docs/models.md and the papers, against KDL, and without heap allocation.
 #include <algorithm>
 #include <cmath>
 #include <random>

@@ -17,7 +17,7 @@ namespace {
 using model::Model;
 using test::robotPath;
 
-// The Puma's nominal pose qn = (0, π/4, π, 0, π/4, 0) of MODELS.md. Its joint-3 value π lies outside
+// The Puma's nominal pose qn = (0, π/4, π, 0, π/4, 0) of docs/models.md. Its joint-3 value π lies outside
 // RTB's joint-3 range [-225°, 45°]; the same pose inside the range is q3 = -π.
 Eigen::VectorXd pumaNominal(int nq) {
   Eigen::VectorXd q = Eigen::VectorXd::Zero(nq);

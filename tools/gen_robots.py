@@ -1,12 +1,12 @@
 #!/usr/bin/python3
-"""Generate the URDF robot models in configs/robots/ from /work/shared/models/MODELS.md.
+"""Generate the URDF robot models in configs/robots/ from docs/models.md.
 
     /usr/bin/python3 tools/gen_robots.py           write every file, then run every check
     /usr/bin/python3 tools/gen_robots.py --check   write nothing; check the files on disk and that
                                                    they are byte-identical to what this script makes
 
-The numbers are copied from MODELS.md (section and status next to each one below); angles that
-MODELS.md writes as multiples of pi are computed with numpy.pi, never typed as rounded decimals.
+The numbers are copied from docs/models.md (section and status next to each one below); angles that
+docs/models.md writes as multiples of pi are computed with numpy.pi, never typed as rounded decimals.
 
 Frame convention for every standard DH chain (T_i = Rz(theta_i + offset_i) Tz(d_i) Tx(a_i) Rx(alpha_i)):
 URDF link <prefix>link{i} is the frame F_{i-1} Rz(theta_i + offset_i); joint i has axis (0 0 1) and its
@@ -328,10 +328,10 @@ def add_dh_chain(m, parent, chain, bodies, limits, dynamics=None, end_body=None,
 
 
 # ----------------------------------------------------------------------------------------------------
-# 1. Puma 560 (MODELS.md section 1)
+# 1. Puma 560 (docs/models.md section 1)
 # ----------------------------------------------------------------------------------------------------
 
-PUMA_DH = [  # (d, a, alpha, offset), MODELS.md 1.1 (S); d1 = 0.67183 pedestal (1.1 Base height, S)
+PUMA_DH = [  # (d, a, alpha, offset), docs/models.md 1.1 (S); d1 = 0.67183 pedestal (1.1 Base height, S)
     (0.67183, 0.0, PI / 2, 0.0),
     (0.0, 0.4318, 0.0, 0.0),
     (0.15005, 0.0203, -PI / 2, 0.0),
@@ -413,10 +413,10 @@ def puma_header():
     dmp = ", ".join("%.4g" % x for x in PUMA_DAMPING)
     fr = ", ".join("%.4g" % x for x in PUMA_FRICTION)
     return "\n".join([
-        "Unimation Puma 560 (MODELS.md section 1).",
+        "Unimation Puma 560 (docs/models.md section 1).",
         "  joints joint1..joint6 (revolute); links base_link, link1..link6, flange (fixed).",
         "  Frames of interest: link6 = DH frame 6 = wrist centre (D_6 = I); flange = link6 Tz(0.05625).",
-        "  Numbers (MODELS.md section, status):",
+        "  Numbers (docs/models.md section, status):",
         "    DH d = (0.67183, 0, 0.15005, 0.4318, 0, 0), a = (0, 0.4318, 0.0203, 0, 0, 0),",
         "       alpha = (pi/2, 0, -pi/2, pi/2, -pi/2, 0), offsets 0: 1.1 (S); d1 = 0.67183 pedestal: 1.1 (S).",
         "    Flange d6 = 0.05625: 1.1 Flange (Q).",
@@ -438,7 +438,7 @@ def puma_header():
 
 
 # ----------------------------------------------------------------------------------------------------
-# 2. Salisbury hand (MODELS.md section 2, proposed finger model, all C)
+# 2. Salisbury hand (docs/models.md section 2, proposed finger model, all C)
 # ----------------------------------------------------------------------------------------------------
 
 HAND_DH = [(0.0, 0.0, PI / 2, 0.0), (0.0, 0.0508, 0.0, PI / 2), (0.0, 0.0359, 0.0, 0.0)]  # (d, a, alpha, offset)
@@ -505,11 +505,11 @@ def add_hand(m, parent=None, T_mount=None, fingers=None):
 
 def hand_header():
     return "\n".join([
-        "Salisbury (Stanford/JPL) hand (MODELS.md section 2, 'Proposed finger model'; every number is C,",
+        "Salisbury (Stanford/JPL) hand (docs/models.md section 2, 'Proposed finger model'; every number is C,",
         "  no dimensioned public model exists).",
         "  joints f1_joint1..3, f2_joint1..3, thumb_joint1..3 (revolute); fixed fingertip links f1_tip,",
         "  f2_tip, thumb_tip = DH frame 3 of each finger (fingertip / force-sensor frame).",
-        "  Numbers (MODELS.md section, status):",
+        "  Numbers (docs/models.md section, status):",
         "    Per finger standard DH a = (0, 0.0508, 0.0359), d = 0, alpha = (pi/2, 0, 0),",
         "       theta offset = (0, pi/2, 0): section 2 Proposed finger model (C). Zero angles: finger straight",
         "       along +z_H, tip 0.0867 m from its base (D, checked by the generator).",
@@ -530,7 +530,7 @@ def hand_header():
 
 
 # ----------------------------------------------------------------------------------------------------
-# 4. Shadow index finger (MODELS.md section 3)
+# 4. Shadow index finger (docs/models.md section 3)
 # ----------------------------------------------------------------------------------------------------
 
 SHADOW_DH = [(0.0, 0.0, -PI / 2, 0.0), (0.0, 0.045, 0.0, 0.0), (0.0, 0.025, 0.0, 0.0), (0.0, 0.024, 0.0, 0.0)]
@@ -598,11 +598,11 @@ def build_shadow(joint_type="revolute"):
 
 def shadow_header():
     return "\n".join([
-        "Shadow Hand index finger FF (MODELS.md section 3; Bensalah et al. Table I).",
+        "Shadow Hand index finger FF (docs/models.md section 3; Bensalah et al. Table I).",
         "  joints ffj_dh1..ffj_dh4 (revolute) whose values ARE the paper's DH angles theta1..theta4, so the",
         "  paper's configurations (e.g. q = (-3, 0, 0, 0)) can be used directly. Links knuckle_base = DH frame 0,",
         "  ff_link1..4; fixed fftip = DH frame 4 (D_4 = Tx(0.024) is not identity).",
-        "  Numbers (MODELS.md section, status):",
+        "  Numbers (docs/models.md section, status):",
         "    DH a = (0, 0.045, 0.025, 0.024), d = 0, alpha = (-pi/2, 0, 0, 0), offsets 0: section 3 Table I (S).",
         "    The paper's last link is 24 mm; the Shadow URDF (sr_common) puts fftip 26 mm from FFJ1 (S).",
         "       This file follows the paper (a4 = 0.024).",
@@ -624,7 +624,7 @@ def shadow_header():
 
 
 # ----------------------------------------------------------------------------------------------------
-# 5. Planar 4-DOF (MODELS.md section 4, proposed model, C)
+# 5. Planar 4-DOF (docs/models.md section 4, proposed model, C)
 # ----------------------------------------------------------------------------------------------------
 
 PLANAR_L = [0.5, 0.5, 0.1, 0.1]
@@ -663,12 +663,12 @@ def build_planar():
 
 def planar_header():
     return "\n".join([
-        "Planar 4-DOF arm + finger of memo Fig. 5 (MODELS.md section 4, proposed model: every number C).",
+        "Planar 4-DOF arm + finger of memo Fig. 5 (docs/models.md section 4, proposed model: every number C).",
         "  joints joint1..joint4 (revolute about z; horizontal plane, gravity along -z does no work);",
         "  links base_link, link1..link4; fixed tip = end of link4 (x = 0.1 in link4 frame).",
         "  As a DH chain: a = (0.5, 0.5, 0.1, 0.1), d = 0, alpha = 0, offsets 0, so link{i} sits at joint i",
         "  with x along the link and tip = DH frame 4.",
-        "  Numbers (MODELS.md section 4, all C): lengths 0.5, 0.5, 0.1, 0.1 m; limits q1, q2 +-170 deg,",
+        "  Numbers (docs/models.md section 4, all C): lengths 0.5, 0.5, 0.1, 0.1 m; limits q1, q2 +-170 deg,",
         "    q3 -90..90 deg, q4 0..120 deg; velocity 1, 1, 5, 5 rad/s; effort 100, 60, 2, 2 N m; masses 2, 2,",
         "    0.05, 0.05 kg as uniform rods, Izz = Iyy = m l^2/12 about the COM at the link midpoint, Ixx = m r^2/2",
         "    with rod radius r = 0.03, 0.03, 0.01, 0.01 m (C). Tip sphere r 0.005, 0.001 kg (C).",
@@ -697,7 +697,7 @@ def header(*parts):
     top = "\n".join([
         "GENERATED by tools/gen_robots.py; do not edit by hand, regenerate with",
         "  /usr/bin/python3 tools/gen_robots.py",
-        "Numbers from /work/shared/models/MODELS.md (section per number below). Status codes: S well sourced,",
+        "Numbers from docs/models.md (section per number below). Status codes: S well sourced,",
         "Q quoted by a third party, A approximate, C our choice, D derived here.",
     ])
     return "\n\n".join([top] + list(parts) + [CONVENTION])
@@ -732,7 +732,7 @@ def generate():
     files["puma560_salisbury.urdf"] = m.to_xml(header(
         "Puma 560 + Salisbury hand, 15 movable joints in this order: joint1..6, f1_joint1..3, f2_joint1..3,\n"
         "  thumb_joint1..3. The hand is attached by the fixed joint flange_to_palm: palm (frame H) =\n"
-        "  flange Tz(0.10), MODELS.md section 2 Palm layout (C). Arm and hand are identical to\n"
+        "  flange Tz(0.10), docs/models.md section 2 Palm layout (C). Arm and hand are identical to\n"
         "  puma560.urdf and salisbury_hand.urdf (same generator functions).",
         puma_header(), hand_header()))
     m, _, _ = build_puma_hand("puma560_finger", fingers=("f1_",))
@@ -941,7 +941,7 @@ def check_puma(c, path, rng_seed=1):
         exact = name != "qn"
         tol = 1e-9 if exact else 1e-4
         err = float(np.abs(p - np.array(PUMA_KNOWN[name])).max())
-        c.check("puma %s: link6 == MODELS.md known answer %s to %g m" % (name, PUMA_KNOWN[name], tol),
+        c.check("puma %s: link6 == docs/models.md known answer %s to %g m" % (name, PUMA_KNOWN[name], tol),
                 err < tol and float(np.abs(p - p_dh).max()) < 1e-12,
                 "link6 = (%.6f, %.6f, %.6f), err %.1e, |URDF - DH| %.1e"
                 % (p[0], p[1], p[2], err, float(np.abs(p - p_dh).max())))
@@ -1054,7 +1054,7 @@ def check_shadow(c, path):
     p = fk.pose("fftip", zero)[:3, 3]
     c.check("shadow: fftip at zero = (0.094, 0, 0) in DH frame 0", float(np.abs(p - [0.094, 0, 0]).max()) < 1e-12,
             "(%.12g, %.3g, %.3g)" % tuple(p))
-    # Re-verify the DH <-> sr_common mapping of MODELS.md section 3 with an independent sr chain.
+    # Re-verify the DH <-> sr_common mapping of docs/models.md section 3 with an independent sr chain.
     Bi = np.linalg.inv(SHADOW_B)
     ch26 = shadow_chain(SHADOW_A4_URDF)
     ep = eo = ec = 0.0

@@ -60,7 +60,7 @@ struct TrajectoryConfig {
 struct ForceConfig {
   bool enabled = false;
   std::string sensor;  // a link with a force sensor
-  Eigen::Vector3d desired = Eigen::Vector3d::Zero();  // N, force on the robot (MODELS.md §4 sign)
+  Eigen::Vector3d desired = Eigen::Vector3d::Zero();  // N, force on the robot (docs/models.md §4 sign)
   double start_time = 0.0;
   double ramp_time = 0.0;  // F_d rises linearly from 0 over this time
   ik::ForceLoopOptions loop;

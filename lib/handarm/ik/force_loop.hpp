@@ -13,7 +13,7 @@
 //                  has "no motion specifications at the task level: only the requirement to exert a
 //                  force". This is the default.
 //
-// Sign convention (MODELS.md §4): F and F_d are the force the environment exerts on the robot (the
+// Sign convention (docs/models.md §4): F and F_d are the force the environment exerts on the robot (the
 // fingertip sensor's reading; the memo's "force along the negative x direction" against a wall at
 // x = 1.05 reached by moving +x). Pushing further into a surface makes that reaction more negative
 // along the motion, so a positive compliance needs the minus sign: Δx = −K_F e_F (integrated or not).

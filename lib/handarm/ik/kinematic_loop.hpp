@@ -84,7 +84,7 @@ struct KinematicLoopOptions {
   // (x_d − e, the first three components) and e_F = F_d − F moves the goal. Both or neither.
   ForceLoop* force_loop = nullptr;
   const Environment* environment = nullptr;
-  Eigen::Vector3d desired_force = Eigen::Vector3d::Zero();  // F_d on the robot (MODELS.md §4 sign)
+  Eigen::Vector3d desired_force = Eigen::Vector3d::Zero();  // F_d on the robot (docs/models.md §4 sign)
   double force_ramp_time = 0.0;  // F_d rises linearly from 0 over this time (s)
 };
 

@@ -49,7 +49,7 @@ class PlantError : public std::runtime_error {
 // the material of its environment object; between two objects, the softer one's; between two robot
 // links (self-collision), the default.
 struct ContactMaterial {
-  double stiffness = 1e4;  // N/m (the memo's planar force task, MODELS.md section 4)
+  double stiffness = 1e4;  // N/m (the memo's planar force task, docs/models.md section 4)
   double damping = 50.0;   // N s/m
   double friction = 0.5;   // Coulomb coefficient
 };
