@@ -8,15 +8,15 @@
 // Tikhonov). Each refinement multiplies the error by ρ ≈ κ² ε + δ/σ_min² (κ the condition number); we
 // stop once the relative residual b − A y is below 1e-12 (wide A, which has an exact solution), once a
 // correction is below 1e-8 ‖y‖ (tall A, least squares: the error left is about its square), or after
-// three. Well-conditioned sub-Jacobians need no refinement, and up to κ ~ 1e6 the
-// result is the pseudoinverse's to that tolerance, while a direction with σ = 0 gets zero (as in the
-// pseudoinverse) instead of a division by zero; near such a direction the result is the damped one. Cost for 9 × 9: a 9³ product, a 9³/3
-// factorisation and a few matrix-vector products and triangular solves — cheaper than an SVD or a
-// complete orthogonal decomposition (whose `solve` also allocates temporaries for dynamic sizes), and
-// than forming P = A⁺ explicitly, which we measured slower for one to three right-hand sides. The
-// Cholesky factorisation and its triangular solves are plain loops: at these sizes Eigen's LLT goes
-// through blocked triangular kernels whose overhead exceeded the arithmetic (a quarter of a 15-DOF
-// control step, measured with perf).
+// three. Well-conditioned sub-Jacobians need no refinement, and up to κ ~ 1e6 the result is the
+// pseudoinverse's to that tolerance, while a direction with σ = 0 gets zero (as in the pseudoinverse)
+// instead of a division by zero; near such a direction the result is the damped one.
+//
+// Cost for 9 × 9: a 9³ product, a 9³/3 factorisation and a few matrix-vector products and triangular
+// solves — cheaper than an SVD or a complete orthogonal decomposition (whose `solve` also allocates
+// temporaries for dynamic sizes), and than forming P = A⁺ explicitly for one to three right-hand sides.
+// The Cholesky factorisation and its triangular solves are plain loops: at these sizes the overhead of
+// Eigen's blocked triangular kernels (LLT) exceeds the arithmetic.
 #pragma once
 
 #include <Eigen/Core>
