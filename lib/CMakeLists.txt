@@ -79,7 +79,7 @@ target_compile_options(handarm_node PRIVATE ${HANDARM_WARNINGS})
 # and every process's own heartbeat.
 add_library(handarm_launch
   handarm/launch/heartbeat.cpp
-  handarm/launch/process_supervisor.cpp)
+  handarm/launch/process_manager.cpp)
 target_include_directories(handarm_launch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handarm_launch PUBLIC handarm_lcmtypes PRIVATE handarm_io)
 target_compile_options(handarm_launch PRIVATE ${HANDARM_WARNINGS})

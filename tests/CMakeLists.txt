@@ -60,7 +60,7 @@ if(TARGET handarm_lcmtypes_java)
 endif()
 handarm_add_test(test_transport_udpm test_transport_udpm.cpp NETNS LIBS handarm_transport)
 handarm_add_test(test_csv_logger test_csv_logger.cpp LIBS handarm_node)
-handarm_add_test(test_supervisor test_supervisor.cpp LIBS handarm_launch)
+handarm_add_test(test_process_manager test_process_manager.cpp LIBS handarm_launch)
 handarm_add_test(test_logger_process test_logger_process.cpp NETNS
   LIBS handarm_launch handarm_node handarm_transport ${LCM_LIBRARY})
 target_include_directories(test_logger_process SYSTEM PRIVATE ${LCM_INCLUDE_DIR})

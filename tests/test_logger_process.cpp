@@ -1,4 +1,4 @@
-// handarm-logger as a real process on real UDP multicast, started by the ProcessSupervisor and gated
+// handarm-logger as a real process on real UDP multicast, started by the ProcessManager and gated
 // on its first heartbeat, inside the private network namespace ctest gives this test
 // (tools/in-netns.sh). Its CSV files must equal the Logger's output for the same messages, byte for
 // byte, and survive a SIGKILL.
@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "handarm/launch/process_supervisor.hpp"
+#include "handarm/launch/process_manager.hpp"
 #include "handarm/node/logger.hpp"
 #include "string_sink.hpp"
 #include "handarm/transport/bus.hpp"
@@ -54,7 +54,7 @@ class ExpectedTables {
   node::Logger logger_;
 };
 
-// A logger process of run prefix RUN1_ on `port`, started and gated by a supervisor that hears the
+// A logger process of run prefix RUN1_ on `port`, started and gated by a process manager that hears the
 // run's heartbeats on its own bus.
 class LoggerProcess {
  public:
@@ -62,10 +62,10 @@ class LoggerProcess {
       : directory(temporaryDirectory("logger")),
         url(transport::defaultUrl(port)),
         bus(url, "RUN1_"),
-        supervisor([](std::string_view) {}) {
+        processes([](std::string_view) {}) {
     heartbeats_ = bus.subscribe<handarm::process_status_t>(
-        [this](const handarm::process_status_t& status) { supervisor.onHeartbeat(status.name); }, 0);
-    supervisor.watch(bus.fileDescriptor(), [this] { bus.handlePending(); });
+        [this](const handarm::process_status_t& status) { processes.onHeartbeat(status.name); }, 0);
+    processes.watch(bus.fileDescriptor(), [this] { bus.handlePending(); });
   }
 
   std::optional<launch::ProcessEvent> start() {
@@ -76,13 +76,13 @@ class LoggerProcess {
     spec.argv.insert(spec.argv.end(), extra_arguments.begin(), extra_arguments.end());
     spec.log_path = directory + "/logger.log";
     spec.ready_timeout = 5000ms;
-    return supervisor.startInOrder({spec});
+    return processes.startInOrder({spec});
   }
 
   // Polls (keeping the logger's output and heartbeats flowing) until `file` has `lines` lines.
   bool waitForLines(const std::string& file, size_t lines) {
     const auto deadline = Clock::now() + 5s;
-    while (lineCount(directory + "/" + file) < lines && Clock::now() < deadline) supervisor.poll(20ms);
+    while (lineCount(directory + "/" + file) < lines && Clock::now() < deadline) processes.poll(20ms);
     return lineCount(directory + "/" + file) == lines;
   }
 
@@ -90,7 +90,7 @@ class LoggerProcess {
   std::string url;
   std::vector<std::string> extra_arguments;
   transport::Bus bus;
-  launch::ProcessSupervisor supervisor;
+  launch::ProcessManager processes;
 
  private:
   transport::Subscription heartbeats_;
@@ -126,8 +126,8 @@ TEST(LoggerProcess, WritesEveryMessageOfItsRunExactlyAsTheLoggerClassDoes) {
   ASSERT_TRUE(logger.waitForLines("state.csv", 101));
   ASSERT_TRUE(logger.waitForLines("ik_status.csv", 101));
   ASSERT_TRUE(logger.waitForLines("force.csv", 2));
-  logger.supervisor.stopAll();
-  EXPECT_EQ(logger.supervisor.status("logger").exit_code, 0);  // SIGTERM is its normal stop
+  logger.processes.stopAll();
+  EXPECT_EQ(logger.processes.status("logger").exit_code, 0);  // SIGTERM is its normal stop
 
   EXPECT_EQ(readFile(logger.directory + "/state.csv"), expected.text("STATE"));
   EXPECT_EQ(readFile(logger.directory + "/ik_status.csv"), expected.text("IK_STATUS"));
@@ -158,10 +158,10 @@ TEST(LoggerProcess, AKilledLoggerLeavesEveryRowItReceived) {
     expected.add("STATE", sampleJointState(tick));
   }
   ASSERT_TRUE(logger.waitForLines("state.csv", 51));
-  ASSERT_EQ(kill(logger.supervisor.status("logger").pid, SIGKILL), 0);
+  ASSERT_EQ(kill(logger.processes.status("logger").pid, SIGKILL), 0);
   const auto deadline = Clock::now() + 2s;
-  while (logger.supervisor.anyRunning() && Clock::now() < deadline) logger.supervisor.poll(20ms);
-  EXPECT_EQ(logger.supervisor.status("logger").exit_signal, SIGKILL);
+  while (logger.processes.anyRunning() && Clock::now() < deadline) logger.processes.poll(20ms);
+  EXPECT_EQ(logger.processes.status("logger").exit_signal, SIGKILL);
   EXPECT_EQ(readFile(logger.directory + "/state.csv"), expected.text("STATE"));
   EXPECT_EQ(lcmlogEventsPerChannel(logger.directory + "/run.lcmlog").at("RUN1_STATE"), 50);
 }
@@ -197,7 +197,7 @@ TEST(LoggerProcess, ALoggerThatWasStoppedCatchesUpWithTheRunAndNamesItsGap) {
   ASSERT_FALSE(logger.start());
   for (int tick = 0; tick < 100; ++tick) logger.bus.publish(planarState(tick));
   ASSERT_TRUE(logger.waitForLines("state.csv", 101));
-  const pid_t pid = logger.supervisor.status("logger").pid;
+  const pid_t pid = logger.processes.status("logger").pid;
   ASSERT_EQ(kill(pid, SIGSTOP), 0);
   int64_t tick = 100;
   for (; tick < 5000; ++tick) logger.bus.publish(planarState(tick));  // ~800 kB: far more than its buffer
@@ -211,7 +211,7 @@ TEST(LoggerProcess, ALoggerThatWasStoppedCatchesUpWithTheRunAndNamesItsGap) {
   };
   while (lastTick() < 5000 && Clock::now() < deadline) {
     logger.bus.publish(planarState(tick++));
-    logger.supervisor.poll(2ms);
+    logger.processes.poll(2ms);
   }
   ASSERT_GE(lastTick(), 5000) << "the logger did not catch up; its last row: " << lastLine(logger.directory + "/state.csv");
   const size_t rows = lineCount(logger.directory + "/state.csv");
@@ -219,8 +219,8 @@ TEST(LoggerProcess, ALoggerThatWasStoppedCatchesUpWithTheRunAndNamesItsGap) {
   for (int k = 0; k < 50; ++k) logger.bus.publish(planarState(tick++));
   ASSERT_TRUE(logger.waitForLines("state.csv", rows + 50));
   EXPECT_EQ(lastTick(), first_after + 49);
-  logger.supervisor.stopAll();
-  EXPECT_EQ(logger.supervisor.status("logger").exit_code, 3);
+  logger.processes.stopAll();
+  EXPECT_EQ(logger.processes.status("logger").exit_code, 3);
   const std::string output = readFile(logger.directory + "/logger.log");
   EXPECT_TRUE(std::regex_search(output, std::regex("handarm-logger: gap: state.csv misses \\d+ of 12001 ticks, the first \\d+\n")))
       << output;

@@ -1,4 +1,4 @@
-// handarm-run's processes: the launcher starts them (ProcessSupervisor: own process groups,
+// handarm-run's processes: the launcher starts them (ProcessManager: own process groups,
 // PR_SET_PDEATHSIG, prefixed output and a log file each, readiness by heartbeat), watches the run on
 // its own bus (heartbeats, the summary's messages, the supervisor's STOP) and stops them in reverse.
 #include <limits.h>
@@ -14,7 +14,7 @@
 
 #include "common/run_monitor.hpp"
 #include "handarm-run/launcher.hpp"
-#include "handarm/launch/process_supervisor.hpp"
+#include "handarm/launch/process_manager.hpp"
 #include "handarm/process_status_t.hpp"
 #include "handarm/run_control_t.hpp"
 #include "handarm/transport/bus.hpp"
@@ -88,10 +88,10 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
                         const std::atomic<bool>& stop) {
   const fs::path programs = programDirectory();
   transport::Bus bus(transport::withReceiveBuffer(plan.url, transport::kObserverReceiveBufferBytes), plan.prefix);
-  launch::ProcessSupervisor supervisor;
+  launch::ProcessManager processes;
   const transport::Subscription heartbeats = bus.subscribe<handarm::process_status_t>(
       [&](const handarm::process_status_t& status) {
-        if (status.run_id == plan.run_id) supervisor.onHeartbeat(status.name);
+        if (status.run_id == plan.run_id) processes.onHeartbeat(status.name);
       },
       transport::kUnboundedQueue);
   bool stop_announced = false;
@@ -102,7 +102,7 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
       },
       transport::kUnboundedQueue);
   const RunMonitor monitor(bus, summary);
-  supervisor.watch(bus.fileDescriptor(), [&] { bus.handlePending(); });
+  processes.watch(bus.fileDescriptor(), [&] { bus.handlePending(); });
 
   RunOutcome outcome;
   // In real time the plant's verdict on its loop (run.max_missed_share), from its log.
@@ -114,14 +114,14 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
   const auto fail = [&](const std::string& failure) {
     progress.finish();
     outcome.failure = failure;
-    supervisor.stopAll();
+    processes.stopAll();
     note_real_time();
     outcome.wall_seconds = progress.wallSeconds();
     return outcome;
   };
   std::vector<launch::ProcessSpec> specs;
   for (const std::string& name : plan.processes) specs.push_back(specFor(plan, name, programs));
-  if (const auto failure = supervisor.startInOrder(specs)) return fail(failure->description);
+  if (const auto failure = processes.startInOrder(specs)) return fail(failure->description);
   // With every process here, the plant need not wait for the others' next heartbeats. With --only the
   // others run elsewhere: the plant waits for their heartbeats instead.
   if (plan.processes.size() == processNames().size()) bus.publish(startMessage(plan));
@@ -139,9 +139,9 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
   std::optional<std::chrono::steady_clock::time_point> first_exit_at, end_at;
   while (!(stop_announced && finished.size() == workers)) {
     if (stop) return fail("stopped by a signal");
-    for (const launch::ProcessEvent& event : supervisor.poll(milliseconds(100))) {
+    for (const launch::ProcessEvent& event : processes.poll(milliseconds(100))) {
       if (event.kind == launch::ProcessEvent::Kind::kReady) continue;
-      const launch::ProcessStatus& status = supervisor.status(event.name);
+      const launch::ProcessStatus& status = processes.status(event.name);
       const bool clean_exit = event.kind == launch::ProcessEvent::Kind::kExited && status.exit_signal == 0 &&
                               status.exit_code == 0 && event.name != "logger";
       if (!clean_exit) return fail(early_exit.empty() ? event.description : early_exit);
@@ -167,8 +167,8 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
   }
   bus.handlePending();
   progress.finish();
-  supervisor.stopAll();
-  for (const launch::ProcessStatus& status : supervisor.statuses()) {
+  processes.stopAll();
+  for (const launch::ProcessStatus& status : processes.statuses()) {
     if (status.name == "logger" && status.exit_signal == 0 && status.exit_code == kLoggerExitGaps) {
       const std::string log = specFor(plan, status.name, programs).log_path;
       outcome.gaps = linesAfter(log, "handarm-logger: gap: ");

@@ -184,9 +184,9 @@ sim::ContactMaterial readMaterial(const YamlNode& node) {
   return material;
 }
 
-sim::Environment readEnvironment(const YamlNode& node) {
+sim::Scene readEnvironment(const YamlNode& node) {
   node.allowOnly({"planes", "boxes", "spheres"});
-  sim::Environment environment;
+  sim::Scene environment;
   if (const auto planes = node.optional("planes")) {
     for (const YamlNode& item : planes->items()) {
       item.allowOnly({"name", "normal", "offset", "stiffness", "damping", "friction"});

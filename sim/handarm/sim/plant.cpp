@@ -98,7 +98,7 @@ std::string objectName(const std::string& given, const char* kind, size_t index)
 std::string label(const char* kind, const std::string& name) { return std::string("environment ") + kind + " '" + name + "'"; }
 
 // Checks every object and returns their names: planes, boxes, spheres, then free objects.
-std::vector<std::string> checkEnvironment(const Environment& environment) {
+std::vector<std::string> checkScene(const Scene& environment) {
   std::vector<std::string> names;
   for (size_t i = 0; i < environment.planes.size(); ++i) {
     const PlaneObject& plane = environment.planes[i];
@@ -516,7 +516,7 @@ Plant::World::World(const model::Model& model_in, const PlantConfig& config_in)
   sensor_of_frame = sensorOfFrame(model, config.sensors);
   checkGeometry(model);
   layout = layBodies(model, sensor_of_frame);
-  object_names = checkEnvironment(config.environment);
+  object_names = checkScene(config.environment);
   rng.seed(config.noise_seed);
   // Rounded so that a timeout that is a whole number of steps is not cut short by rounding.
   watchdog_steps = static_cast<std::uint64_t>(std::ceil(config.watchdog_timeout / config.dt - 1e-9));
@@ -798,7 +798,7 @@ void Plant::World::excludeSelfCollisions() {
 }
 
 void Plant::World::buildEnvironment() {
-  const Environment& environment = config.environment;
+  const Scene& environment = config.environment;
   int object = 0;
   const auto add_static = [&](dGeomID geom, const ContactMaterial& material) {
     addGeom(geom, GeomInfo{ContactSide{-1, object++}, &material, -1, true}, environment_space);

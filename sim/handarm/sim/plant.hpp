@@ -91,7 +91,9 @@ struct FreeObject {
   ContactMaterial material;
 };
 
-struct Environment {
+// The objects around the robot (the config's `environment`): static planes, boxes and spheres, and free
+// bodies to be grasped.
+struct Scene {
   std::vector<PlaneObject> planes;
   std::vector<BoxObject> boxes;
   std::vector<SphereObject> spheres;
@@ -130,7 +132,7 @@ struct PlantConfig {
   Eigen::VectorXd initial_q;
 
   std::vector<SensorConfig> sensors;
-  Environment environment;
+  Scene environment;
   // Robot links collide with each other, except links joined by a joint and links that touch (or
   // nearly) at initial_q. Off: the robot collides only with the environment.
   bool self_collision = false;

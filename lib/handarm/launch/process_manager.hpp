@@ -1,4 +1,4 @@
-// The launcher's process supervision, as libbot's procman and Drake's lcm tools do it:
+// The launcher's process management, as libbot's procman and Drake's lcm tools do it:
 // - each child is fork/exec'd into its own process group with PR_SET_PDEATHSIG(SIGKILL), so no child
 //   outlives the launcher, however the launcher dies;
 // - its stdout and stderr go to the terminal line by line prefixed with its name ("ik | ...") and to
@@ -6,15 +6,15 @@
 // - ordered start with readiness gates: a child is ready when its first heartbeat arrives (the app
 //   calls onHeartbeat() for every status message it receives), not after a sleep;
 // - detection of a child's death (name and exit status) and of a stalled child (no heartbeat for
-//   heartbeat_timeout: hung, or SIGSTOPped), counted only while the supervisor watches (a pause of
+//   heartbeat_timeout: hung, or SIGSTOPped), counted only while the manager watches (a pause of
 //   the launcher itself is no child's silence);
 // - stop in reverse start order: SIGTERM (and SIGCONT) to the group, a grace period, then SIGKILL.
 //
-//   ProcessSupervisor supervisor;
-//   supervisor.watch(bus.fileDescriptor(), [&] { bus.handlePending(); });  // heartbeats -> onHeartbeat
-//   if (auto failure = supervisor.startInOrder(specs)) { ...failure->description... }
-//   while (!done) for (const ProcessEvent& event : supervisor.poll(100ms)) { ... }
-//   supervisor.stopAll();
+//   ProcessManager processes;
+//   processes.watch(bus.fileDescriptor(), [&] { bus.handlePending(); });  // heartbeats -> onHeartbeat
+//   if (auto failure = processes.startInOrder(specs)) { ...failure->description... }
+//   while (!done) for (const ProcessEvent& event : processes.poll(100ms)) { ... }
+//   processes.stopAll();
 //
 // Single-threaded: call everything from one thread.
 #pragma once
@@ -67,17 +67,17 @@ struct ProcessStatus {
   int exit_signal = 0;   // when killed by a signal
 };
 
-class ProcessSupervisor {
+class ProcessManager {
  public:
   // Where the children's prefixed lines go; by default the launcher's stdout.
   using TerminalSink = std::function<void(std::string_view text)>;
   // Sees every complete line of every child (e.g. to take a line as a heartbeat in a test).
   using LineObserver = std::function<void(const std::string& name, std::string_view line)>;
 
-  explicit ProcessSupervisor(TerminalSink terminal = {});
-  ~ProcessSupervisor();  // stops whatever still runs
-  ProcessSupervisor(const ProcessSupervisor&) = delete;
-  ProcessSupervisor& operator=(const ProcessSupervisor&) = delete;
+  explicit ProcessManager(TerminalSink terminal = {});
+  ~ProcessManager();  // stops whatever still runs
+  ProcessManager(const ProcessManager&) = delete;
+  ProcessManager& operator=(const ProcessManager&) = delete;
 
   // Starts one child. Throws LaunchError naming the process and the reason if the name is bad or
   // taken, argv is empty, the program is not found, or exec fails.

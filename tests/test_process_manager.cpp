@@ -1,4 +1,4 @@
-// The launcher's process supervision with real child processes (/bin/sh scripts): output prefixing
+// The launcher's process management with real child processes (/bin/sh scripts): output prefixing
 // and log files, exit statuses, readiness gates and ordered start, stalls (SIGSTOP), hung children,
 // reverse-order stop, bad specs, and no child outliving a SIGKILLed launcher.
 #include <gtest/gtest.h>
@@ -18,7 +18,7 @@
 #include <thread>
 #include <vector>
 
-#include "handarm/launch/process_supervisor.hpp"
+#include "handarm/launch/process_manager.hpp"
 
 #include "test_files.hpp"
 
@@ -29,7 +29,7 @@ using launch::LaunchError;
 using launch::ProcessEvent;
 using launch::ProcessSpec;
 using launch::ProcessState;
-using launch::ProcessSupervisor;
+using launch::ProcessManager;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
@@ -47,18 +47,18 @@ ProcessSpec shell(const std::string& name, const std::string& script, bool needs
 // A child that sends a heartbeat (a "beat" line, which the observer below passes on) every 50 ms.
 const char* const kBeating = "while :; do echo beat; sleep 0.05; done";
 
-void beatsOnLines(ProcessSupervisor& supervisor) {
-  supervisor.setLineObserver([&supervisor](const std::string& name, std::string_view line) {
-    if (line == "beat") supervisor.onHeartbeat(name);
+void beatsOnLines(ProcessManager& processes) {
+  processes.setLineObserver([&processes](const std::string& name, std::string_view line) {
+    if (line == "beat") processes.onHeartbeat(name);
   });
 }
 
 // Polls until an event of `kind` for `name` or `timeout`.
-std::optional<ProcessEvent> waitFor(ProcessSupervisor& supervisor, ProcessEvent::Kind kind, const std::string& name,
+std::optional<ProcessEvent> waitFor(ProcessManager& processes, ProcessEvent::Kind kind, const std::string& name,
                                     std::chrono::milliseconds timeout = 3000ms) {
   const auto deadline = Clock::now() + timeout;
   while (Clock::now() < deadline) {
-    for (const ProcessEvent& event : supervisor.poll(50ms)) {
+    for (const ProcessEvent& event : processes.poll(50ms)) {
       if (event.kind == kind && event.name == name) return event;
     }
   }
@@ -67,27 +67,27 @@ std::optional<ProcessEvent> waitFor(ProcessSupervisor& supervisor, ProcessEvent:
 
 // Polls until `done()` or `timeout`.
 template <class Done>
-void pollUntil(ProcessSupervisor& supervisor, Done done, std::chrono::milliseconds timeout = 3000ms) {
+void pollUntil(ProcessManager& processes, Done done, std::chrono::milliseconds timeout = 3000ms) {
   const auto deadline = Clock::now() + timeout;
-  while (!done() && Clock::now() < deadline) supervisor.poll(20ms);
+  while (!done() && Clock::now() < deadline) processes.poll(20ms);
 }
 
 // Counts the "armed" lines that the scripts below print once their trap is set.
-void countArmed(ProcessSupervisor& supervisor, int& armed) {
-  supervisor.setLineObserver([&armed](const std::string&, std::string_view line) { armed += line == "armed"; });
+void countArmed(ProcessManager& processes, int& armed) {
+  processes.setLineObserver([&armed](const std::string&, std::string_view line) { armed += line == "armed"; });
 }
 
-TEST(Supervisor, OutputIsPrefixedOnTheTerminalAndCopiedToTheLog) {
+TEST(ProcessManager, OutputIsPrefixedOnTheTerminalAndCopiedToTheLog) {
   std::string terminal;
-  ProcessSupervisor supervisor([&](std::string_view text) { terminal += text; });
+  ProcessManager processes([&](std::string_view text) { terminal += text; });
   ProcessSpec spec = shell("talker", "echo hello; echo oops >&2; echo \"x=$HANDARM_X\"; printf partial");
   spec.environment = {{"HANDARM_X", "42"}};
   spec.log_path = temporaryDirectory("launch") + "/talker.log";
-  supervisor.start(spec);
-  const auto exited = waitFor(supervisor, ProcessEvent::Kind::kExited, "talker");
+  processes.start(spec);
+  const auto exited = waitFor(processes, ProcessEvent::Kind::kExited, "talker");
   ASSERT_TRUE(exited);
   EXPECT_EQ(exited->description, "talker exited with code 0");
-  supervisor.stopAll();  // drains the pipes to their end
+  processes.stopAll();  // drains the pipes to their end
   for (const char* line : {"talker | hello\n", "talker | oops\n", "talker | x=42\n", "talker | partial\n"}) {
     EXPECT_NE(terminal.find(line), std::string::npos) << line << " missing from:\n" << terminal;
   }
@@ -98,36 +98,36 @@ TEST(Supervisor, OutputIsPrefixedOnTheTerminalAndCopiedToTheLog) {
   EXPECT_EQ(log.find("talker |"), std::string::npos);
 }
 
-TEST(Supervisor, ADeadChildIsReportedWithItsNameAndStatus) {
-  ProcessSupervisor supervisor([](std::string_view) {});
-  supervisor.start(shell("failing", "exit 3"));
-  supervisor.start(shell("crashing", "kill -SEGV $$"));
+TEST(ProcessManager, ADeadChildIsReportedWithItsNameAndStatus) {
+  ProcessManager processes([](std::string_view) {});
+  processes.start(shell("failing", "exit 3"));
+  processes.start(shell("crashing", "kill -SEGV $$"));
   std::vector<std::string> exits;
   const auto deadline = Clock::now() + 3s;
   while (exits.size() < 2 && Clock::now() < deadline) {
-    for (const ProcessEvent& event : supervisor.poll(50ms)) {
+    for (const ProcessEvent& event : processes.poll(50ms)) {
       if (event.kind == ProcessEvent::Kind::kExited) exits.push_back(event.description);
     }
   }
   std::sort(exits.begin(), exits.end());
   EXPECT_EQ(exits, (std::vector<std::string>{"crashing killed by signal 11 (Segmentation fault)",
                                              "failing exited with code 3"}));
-  EXPECT_EQ(supervisor.status("failing").exit_code, 3);
-  EXPECT_EQ(supervisor.status("crashing").exit_signal, SIGSEGV);
-  EXPECT_FALSE(supervisor.anyRunning());
+  EXPECT_EQ(processes.status("failing").exit_code, 3);
+  EXPECT_EQ(processes.status("crashing").exit_signal, SIGSEGV);
+  EXPECT_FALSE(processes.anyRunning());
 }
 
-TEST(Supervisor, OrderedStartWaitsForEachFirstHeartbeat) {
-  ProcessSupervisor supervisor([](std::string_view) {});
+TEST(ProcessManager, OrderedStartWaitsForEachFirstHeartbeat) {
+  ProcessManager processes([](std::string_view) {});
   std::vector<std::string> lines;
-  supervisor.setLineObserver([&](const std::string& name, std::string_view line) {
+  processes.setLineObserver([&](const std::string& name, std::string_view line) {
     lines.push_back(name + ":" + std::string(line));
-    if (line == "beat") supervisor.onHeartbeat(name);
+    if (line == "beat") processes.onHeartbeat(name);
   });
   // Each says "up" at once and sends its first heartbeat only after 0.3 s.
   const std::string slow_start = "echo up; sleep 0.3; " + std::string(kBeating);
   const auto start = Clock::now();
-  EXPECT_FALSE(supervisor.startInOrder({shell("a", slow_start, true), shell("b", slow_start, true),
+  EXPECT_FALSE(processes.startInOrder({shell("a", slow_start, true), shell("b", slow_start, true),
                                         shell("c", slow_start, true)}));
   EXPECT_GE(Clock::now() - start, 900ms);
   const auto position = [&](const std::string& line) {
@@ -135,130 +135,130 @@ TEST(Supervisor, OrderedStartWaitsForEachFirstHeartbeat) {
   };
   EXPECT_LT(position("a:beat"), position("b:up"));
   EXPECT_LT(position("b:beat"), position("c:up"));
-  for (const auto& status : supervisor.statuses()) EXPECT_EQ(status.state, ProcessState::kReady) << status.name;
+  for (const auto& status : processes.statuses()) EXPECT_EQ(status.state, ProcessState::kReady) << status.name;
 }
 
-TEST(Supervisor, AChildWithoutHeartbeatFailsTheStartAndNothingAfterItStarts) {
-  ProcessSupervisor supervisor([](std::string_view) {});
+TEST(ProcessManager, AChildWithoutHeartbeatFailsTheStartAndNothingAfterItStarts) {
+  ProcessManager processes([](std::string_view) {});
   ProcessSpec silent = shell("silent", "sleep 30", true);
   silent.ready_timeout = 300ms;
-  const auto failure = supervisor.startInOrder({silent, shell("never", "sleep 30")});
+  const auto failure = processes.startInOrder({silent, shell("never", "sleep 30")});
   ASSERT_TRUE(failure);
   EXPECT_EQ(failure->kind, ProcessEvent::Kind::kNotReady);
   EXPECT_EQ(failure->description, "silent not ready: no heartbeat within 300 ms");
-  EXPECT_EQ(supervisor.statuses().size(), 1u);
+  EXPECT_EQ(processes.statuses().size(), 1u);
 }
 
-TEST(Supervisor, AChildThatDiesWhileStartingFailsTheStart) {
-  ProcessSupervisor supervisor([](std::string_view) {});
-  const auto failure = supervisor.startInOrder({shell("early", "exit 4", true), shell("never", "sleep 30")});
+TEST(ProcessManager, AChildThatDiesWhileStartingFailsTheStart) {
+  ProcessManager processes([](std::string_view) {});
+  const auto failure = processes.startInOrder({shell("early", "exit 4", true), shell("never", "sleep 30")});
   ASSERT_TRUE(failure);
   EXPECT_EQ(failure->kind, ProcessEvent::Kind::kExited);
   EXPECT_EQ(failure->description, "early exited with code 4");
-  EXPECT_EQ(supervisor.statuses().size(), 1u);
+  EXPECT_EQ(processes.statuses().size(), 1u);
 }
 
-TEST(Supervisor, AWatchedDescriptorCanCarryTheHeartbeats) {
-  ProcessSupervisor supervisor([](std::string_view) {});
+TEST(ProcessManager, AWatchedDescriptorCanCarryTheHeartbeats) {
+  ProcessManager processes([](std::string_view) {});
   int heartbeat_pipe[2];
   ASSERT_EQ(pipe(heartbeat_pipe), 0);
-  supervisor.watch(heartbeat_pipe[0], [&] {
+  processes.watch(heartbeat_pipe[0], [&] {
     char name[16] = {};
     const ssize_t got = read(heartbeat_pipe[0], name, sizeof name - 1);
-    if (got > 0) supervisor.onHeartbeat(std::string(name, static_cast<size_t>(got)));
+    if (got > 0) processes.onHeartbeat(std::string(name, static_cast<size_t>(got)));
   });
-  supervisor.start(shell("worker", "sleep 30", true));
-  EXPECT_FALSE(waitFor(supervisor, ProcessEvent::Kind::kReady, "worker", 200ms));
+  processes.start(shell("worker", "sleep 30", true));
+  EXPECT_FALSE(waitFor(processes, ProcessEvent::Kind::kReady, "worker", 200ms));
   ASSERT_EQ(write(heartbeat_pipe[1], "worker", 6), 6);
-  EXPECT_TRUE(waitFor(supervisor, ProcessEvent::Kind::kReady, "worker", 1000ms));
+  EXPECT_TRUE(waitFor(processes, ProcessEvent::Kind::kReady, "worker", 1000ms));
   close(heartbeat_pipe[0]);
   close(heartbeat_pipe[1]);
 }
 
-TEST(Supervisor, ASigstoppedChildIsReportedStalledAndStillStops) {
-  ProcessSupervisor supervisor([](std::string_view) {});
-  beatsOnLines(supervisor);
+TEST(ProcessManager, ASigstoppedChildIsReportedStalledAndStillStops) {
+  ProcessManager processes([](std::string_view) {});
+  beatsOnLines(processes);
   ProcessSpec frozen = shell("frozen", kBeating, true);
   frozen.heartbeat_timeout = 500ms;  // ten beats: a loaded machine may delay a few
-  ASSERT_FALSE(supervisor.startInOrder({frozen}));
-  EXPECT_FALSE(waitFor(supervisor, ProcessEvent::Kind::kStalled, "frozen", 1000ms));  // beating: not stalled
-  ASSERT_EQ(kill(supervisor.status("frozen").pid, SIGSTOP), 0);
-  const auto stalled = waitFor(supervisor, ProcessEvent::Kind::kStalled, "frozen", 2000ms);
+  ASSERT_FALSE(processes.startInOrder({frozen}));
+  EXPECT_FALSE(waitFor(processes, ProcessEvent::Kind::kStalled, "frozen", 1000ms));  // beating: not stalled
+  ASSERT_EQ(kill(processes.status("frozen").pid, SIGSTOP), 0);
+  const auto stalled = waitFor(processes, ProcessEvent::Kind::kStalled, "frozen", 2000ms);
   ASSERT_TRUE(stalled);
   EXPECT_EQ(stalled->description, "frozen stalled: no heartbeat for 500 ms");
   const auto stop_start = Clock::now();
-  supervisor.stopAll();
+  processes.stopAll();
   EXPECT_LT(Clock::now() - stop_start, 900ms);  // SIGCONT let it act on SIGTERM within the grace
-  EXPECT_EQ(supervisor.status("frozen").exit_signal, SIGTERM);
+  EXPECT_EQ(processes.status("frozen").exit_signal, SIGTERM);
 }
 
-// The supervisor itself away longer than the heartbeat timeout (a paused launcher), and what the child
+// The manager itself away longer than the heartbeat timeout (a paused launcher), and what the child
 // sent meanwhile lost (a full socket buffer): its own pause is no stall of the child, which beats on.
-TEST(Supervisor, ThePausedSupervisorsOwnSilenceIsNoStall) {
-  ProcessSupervisor supervisor([](std::string_view) {});
+TEST(ProcessManager, ThePausedManagersOwnSilenceIsNoStall) {
+  ProcessManager processes([](std::string_view) {});
   Clock::time_point lost_until{};
-  supervisor.setLineObserver([&](const std::string& name, std::string_view line) {
-    if (line == "beat" && Clock::now() >= lost_until) supervisor.onHeartbeat(name);
+  processes.setLineObserver([&](const std::string& name, std::string_view line) {
+    if (line == "beat" && Clock::now() >= lost_until) processes.onHeartbeat(name);
   });
   ProcessSpec beating = shell("beating", kBeating, true);
   beating.heartbeat_timeout = 500ms;
-  ASSERT_FALSE(supervisor.startInOrder({beating}));
-  EXPECT_FALSE(waitFor(supervisor, ProcessEvent::Kind::kStalled, "beating", 300ms));
-  std::this_thread::sleep_for(1000ms);  // no poll: the supervisor hears nothing
+  ASSERT_FALSE(processes.startInOrder({beating}));
+  EXPECT_FALSE(waitFor(processes, ProcessEvent::Kind::kStalled, "beating", 300ms));
+  std::this_thread::sleep_for(1000ms);  // no poll: the manager hears nothing
   lost_until = Clock::now() + 20ms;     // the beats of the pause are lost
-  EXPECT_FALSE(waitFor(supervisor, ProcessEvent::Kind::kStalled, "beating", 1000ms));
-  ASSERT_EQ(kill(supervisor.status("beating").pid, SIGSTOP), 0);  // and a real stall is still seen
-  EXPECT_TRUE(waitFor(supervisor, ProcessEvent::Kind::kStalled, "beating", 2000ms));
-  supervisor.stopAll();
+  EXPECT_FALSE(waitFor(processes, ProcessEvent::Kind::kStalled, "beating", 1000ms));
+  ASSERT_EQ(kill(processes.status("beating").pid, SIGSTOP), 0);  // and a real stall is still seen
+  EXPECT_TRUE(waitFor(processes, ProcessEvent::Kind::kStalled, "beating", 2000ms));
+  processes.stopAll();
 }
 
-TEST(Supervisor, AChildThatIgnoresSigtermIsKilledAfterTheGrace) {
-  ProcessSupervisor supervisor([](std::string_view) {});
+TEST(ProcessManager, AChildThatIgnoresSigtermIsKilledAfterTheGrace) {
+  ProcessManager processes([](std::string_view) {});
   int armed = 0;
-  countArmed(supervisor, armed);
+  countArmed(processes, armed);
   ProcessSpec stubborn = shell("stubborn", "trap '' TERM; echo armed; while :; do sleep 0.05; done");
   stubborn.stop_grace = 400ms;
-  supervisor.start(stubborn);
-  pollUntil(supervisor, [&] { return armed == 1; });
+  processes.start(stubborn);
+  pollUntil(processes, [&] { return armed == 1; });
   const auto stop_start = Clock::now();
-  supervisor.stopAll();
+  processes.stopAll();
   const auto took = Clock::now() - stop_start;
   EXPECT_GE(took, 400ms);
   EXPECT_LT(took, 1500ms);
-  EXPECT_EQ(supervisor.status("stubborn").exit_signal, SIGKILL);
+  EXPECT_EQ(processes.status("stubborn").exit_signal, SIGKILL);
 }
 
-TEST(Supervisor, StopGoesInReverseStartOrder) {
-  ProcessSupervisor supervisor([](std::string_view) {});
+TEST(ProcessManager, StopGoesInReverseStartOrder) {
+  ProcessManager processes([](std::string_view) {});
   std::vector<std::string> stopped;
   int armed = 0;
-  supervisor.setLineObserver([&](const std::string& name, std::string_view line) {
+  processes.setLineObserver([&](const std::string& name, std::string_view line) {
     if (line == "stopping") stopped.push_back(name);
     armed += line == "armed";
   });
   const std::string polite = "trap 'echo stopping; exit 0' TERM; echo armed; while :; do sleep 0.05; done";
-  for (const char* name : {"first", "second", "third"}) supervisor.start(shell(name, polite));
-  pollUntil(supervisor, [&] { return armed == 3; });
-  supervisor.stopAll();
+  for (const char* name : {"first", "second", "third"}) processes.start(shell(name, polite));
+  pollUntil(processes, [&] { return armed == 3; });
+  processes.stopAll();
   EXPECT_EQ(stopped, (std::vector<std::string>{"third", "second", "first"}));
-  for (const auto& status : supervisor.statuses()) {
+  for (const auto& status : processes.statuses()) {
     EXPECT_EQ(status.state, ProcessState::kExited);
     EXPECT_EQ(status.exit_code, 0) << status.name;
   }
 }
 
 void expectLaunchError(const ProcessSpec& spec, const std::string& expected) {
-  ProcessSupervisor supervisor([](std::string_view) {});
-  supervisor.start(shell("taken", "sleep 30"));
+  ProcessManager processes([](std::string_view) {});
+  processes.start(shell("taken", "sleep 30"));
   try {
-    supervisor.start(spec);
+    processes.start(spec);
     ADD_FAILURE() << "no LaunchError for " << spec.name;
   } catch (const LaunchError& e) {
     EXPECT_EQ(std::string(e.what()), expected);
   }
 }
 
-TEST(Supervisor, BadSpecsAreReportedByName) {
+TEST(ProcessManager, BadSpecsAreReportedByName) {
   expectLaunchError(shell("two words", "true"), "process name 'two words' must be letters, digits, '_' or '-'");
   expectLaunchError(shell("", "true"), "process name '' must be letters, digits, '_' or '-'");
   expectLaunchError(shell("taken", "true"), "process name 'taken' is used twice");
@@ -288,7 +288,7 @@ TEST(Supervisor, BadSpecsAreReportedByName) {
   expectLaunchError(bad_log, "logless: cannot create '/nonexistent-dir/logless.log': No such file or directory");
 }
 
-TEST(Supervisor, NoChildOutlivesAKilledLauncher) {
+TEST(ProcessManager, NoChildOutlivesAKilledLauncher) {
   // The test process adopts the orphans (subreaper), so that it can see them die and reap them.
   ASSERT_EQ(prctl(PR_SET_CHILD_SUBREAPER, 1), 0);
   int pid_pipe[2];
@@ -296,15 +296,15 @@ TEST(Supervisor, NoChildOutlivesAKilledLauncher) {
   const pid_t launcher = fork();
   ASSERT_GE(launcher, 0);
   if (launcher == 0) {
-    ProcessSupervisor supervisor([](std::string_view) {});
+    ProcessManager processes([](std::string_view) {});
     for (const char* name : {"plant", "ik", "logger"}) {
       ProcessSpec spec;
       spec.name = name;
       spec.argv = {"/bin/sleep", "1000"};
       spec.needs_heartbeat = false;
-      supervisor.start(spec);
+      processes.start(spec);
     }
-    for (const auto& status : supervisor.statuses()) {
+    for (const auto& status : processes.statuses()) {
       if (write(pid_pipe[1], &status.pid, sizeof status.pid) != sizeof status.pid) _exit(1);
     }
     pause();

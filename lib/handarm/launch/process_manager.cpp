@@ -1,4 +1,4 @@
-#include "handarm/launch/process_supervisor.hpp"
+#include "handarm/launch/process_manager.hpp"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -148,7 +148,7 @@ std::string describeExit(int exit_code, int exit_signal) {
   return "exited with code " + std::to_string(exit_code);
 }
 
-struct ProcessSupervisor::Child {
+struct ProcessManager::Child {
   ProcessSpec spec;
   ProcessStatus status;
   int pidfd = -1;
@@ -168,7 +168,7 @@ struct ProcessSupervisor::Child {
   }
 };
 
-ProcessSupervisor::ProcessSupervisor(TerminalSink terminal) : terminal_(std::move(terminal)) {
+ProcessManager::ProcessManager(TerminalSink terminal) : terminal_(std::move(terminal)) {
   if (!terminal_) {
     terminal_ = [](std::string_view text) {
       while (!text.empty()) {
@@ -180,9 +180,9 @@ ProcessSupervisor::ProcessSupervisor(TerminalSink terminal) : terminal_(std::mov
   }
 }
 
-ProcessSupervisor::~ProcessSupervisor() { stopAll(); }
+ProcessManager::~ProcessManager() { stopAll(); }
 
-void ProcessSupervisor::start(const ProcessSpec& spec) {
+void ProcessManager::start(const ProcessSpec& spec) {
   if (!validName(spec.name)) {
     throw LaunchError("process name '" + spec.name + "' must be letters, digits, '_' or '-'");
   }
@@ -257,7 +257,7 @@ void ProcessSupervisor::start(const ProcessSpec& spec) {
   children_.push_back(std::move(child));
 }
 
-std::optional<ProcessEvent> ProcessSupervisor::startInOrder(const std::vector<ProcessSpec>& specs) {
+std::optional<ProcessEvent> ProcessManager::startInOrder(const std::vector<ProcessSpec>& specs) {
   for (const ProcessSpec& spec : specs) {
     start(spec);
     const Child& started = child(spec.name);
@@ -272,7 +272,7 @@ std::optional<ProcessEvent> ProcessSupervisor::startInOrder(const std::vector<Pr
   return std::nullopt;
 }
 
-void ProcessSupervisor::onHeartbeat(const std::string& name) {
+void ProcessManager::onHeartbeat(const std::string& name) {
   for (auto& c : children_) {
     if (c->spec.name != name || c->exited() || c->status.state == ProcessState::kStopping) continue;
     c->last_heartbeat = Clock::now();
@@ -283,11 +283,11 @@ void ProcessSupervisor::onHeartbeat(const std::string& name) {
   }
 }
 
-void ProcessSupervisor::watch(int fd, std::function<void()> on_readable) {
+void ProcessManager::watch(int fd, std::function<void()> on_readable) {
   watched_.emplace_back(fd, std::move(on_readable));
 }
 
-std::vector<ProcessEvent> ProcessSupervisor::poll(milliseconds timeout) {
+std::vector<ProcessEvent> ProcessManager::poll(milliseconds timeout) {
   const auto deadline = Clock::now() + timeout;
   do {
     // Short slices, so that heartbeat deadlines are checked even while nothing arrives.
@@ -300,7 +300,7 @@ std::vector<ProcessEvent> ProcessSupervisor::poll(milliseconds timeout) {
   return events;
 }
 
-void ProcessSupervisor::serviceOnce(milliseconds timeout) {
+void ProcessManager::serviceOnce(milliseconds timeout) {
   struct Target {
     Child* child;
     int stream;  // 0, 1: output streams; 2: the pidfd; -1: a watched descriptor
@@ -338,7 +338,7 @@ void ProcessSupervisor::serviceOnce(milliseconds timeout) {
   }
 }
 
-void ProcessSupervisor::readOutput(Child& c, int stream) {
+void ProcessManager::readOutput(Child& c, int stream) {
   char buffer[65536];
   const ssize_t got = ::read(c.streams[stream], buffer, sizeof buffer);
   if (got < 0 && (errno == EAGAIN || errno == EINTR)) return;
@@ -357,7 +357,7 @@ void ProcessSupervisor::readOutput(Child& c, int stream) {
       try {
         c.log->writeLine(std::string_view(partial.data() + begin, end - begin + 1));
       } catch (const io::IoError& e) {
-        // A full disk must not stop the supervision: the terminal still gets every line.
+        // A full disk must not stop the management: the terminal still gets every line.
         terminal_(c.spec.name + " | (" + e.what() + "; its log file ends here)\n");
         c.log.reset();
       }
@@ -367,7 +367,7 @@ void ProcessSupervisor::readOutput(Child& c, int stream) {
   partial.erase(0, begin);
 }
 
-void ProcessSupervisor::reap(Child& c) {
+void ProcessManager::reap(Child& c) {
   int status = 0;
   const pid_t result = waitpid(c.status.pid, &status, WNOHANG);
   if (result != c.status.pid) return;
@@ -385,7 +385,7 @@ void ProcessSupervisor::reap(Child& c) {
   }
 }
 
-void ProcessSupervisor::checkHeartbeats() {
+void ProcessManager::checkHeartbeats() {
   const auto now = Clock::now();
   // While this process did not run (SIGSTOPped, starved by a busy machine, or the caller away from
   // poll()) it heard nothing, and what came meanwhile may be lost (a full socket buffer): its own pause
@@ -417,7 +417,7 @@ void ProcessSupervisor::checkHeartbeats() {
   }
 }
 
-void ProcessSupervisor::stop(Child& c) {
+void ProcessManager::stop(Child& c) {
   const pid_t group = c.status.pid;
   if (!c.exited()) {
     c.status.state = ProcessState::kStopping;
@@ -436,7 +436,7 @@ void ProcessSupervisor::stop(Child& c) {
   killpg(group, SIGKILL);  // whatever the child left behind in its group
 }
 
-void ProcessSupervisor::stopAll() {
+void ProcessManager::stopAll() {
   for (auto it = children_.rbegin(); it != children_.rend(); ++it) stop(**it);
   // Drain what the children wrote before they exited (their pipes are at end of file now, unless a
   // grandchild outside the group still holds them).
@@ -449,22 +449,22 @@ void ProcessSupervisor::stopAll() {
   pending_.clear();
 }
 
-std::vector<ProcessStatus> ProcessSupervisor::statuses() const {
+std::vector<ProcessStatus> ProcessManager::statuses() const {
   std::vector<ProcessStatus> result;
   for (const auto& c : children_) result.push_back(c->status);
   return result;
 }
 
-ProcessSupervisor::Child& ProcessSupervisor::child(const std::string& name) const {
+ProcessManager::Child& ProcessManager::child(const std::string& name) const {
   for (const auto& c : children_) {
     if (c->spec.name == name) return *c;
   }
   throw LaunchError("no process named '" + name + "'");
 }
 
-const ProcessStatus& ProcessSupervisor::status(const std::string& name) const { return child(name).status; }
+const ProcessStatus& ProcessManager::status(const std::string& name) const { return child(name).status; }
 
-bool ProcessSupervisor::anyRunning() const {
+bool ProcessManager::anyRunning() const {
   return std::any_of(children_.begin(), children_.end(), [](const auto& c) { return !c->exited(); });
 }
 
