@@ -52,6 +52,8 @@ endforeach()
 find_program(DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 add_test(NAME robots.generated_files_up_to_date
          COMMAND ${DEBIAN_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/gen_robots.py --check)
+# Every C++ file as .clang-format says (clang-format-14).
+add_test(NAME format.clang_format COMMAND ${PROJECT_SOURCE_DIR}/tests/check_format.sh ${PROJECT_SOURCE_DIR})
 handarm_add_test(test_transport test_transport.cpp LIBS handarm_transport)
 target_compile_definitions(test_transport PRIVATE
   HANDARM_LCMTYPES_JAR="${HANDARM_LCMTYPES_JAR}" HANDARM_JAR_TOOL="${HANDARM_JAR_TOOL}")

@@ -13,6 +13,7 @@ packages=(
   python3 python3-matplotlib python3-numpy python3-yaml
   iproute2 util-linux
   clang libclang-rt-14-dev  # libFuzzer, for tools/fuzz.sh only
+  clang-format-14           # the format check (tests/check_format.sh)
 )
 
 missing=()
