@@ -1,7 +1,12 @@
 # sim: the ODE plant (world from the model, joint servos, force sensors, environment). The only
 # library that knows ODE; its public headers hold no ODE type.
 add_library(handarm_sim
+  handarm/sim/body_layout.cpp
   handarm/sim/plant.cpp
+  handarm/sim/plant_checks.cpp
+  handarm/sim/plant_contacts.cpp
+  handarm/sim/plant_dynamics.cpp
+  handarm/sim/plant_world.cpp
   handarm/sim/servo.cpp)
 target_include_directories(handarm_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handarm_sim PUBLIC handarm_model PRIVATE PkgConfig::ODE)

@@ -1,0 +1,117 @@
+// Inside the plant: the ODE world behind Plant (plant_world.cpp builds it, plant_dynamics.cpp steps it,
+// plant_contacts.cpp makes its contacts and reads its sensors).
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <ode/ode.h>
+
+#include "handarm/model/kinematics.hpp"
+#include "handarm/model/model.hpp"
+#include "handarm/sim/body_layout.hpp"
+#include "handarm/sim/plant.hpp"
+
+namespace handarm::sim {
+namespace detail {
+
+constexpr int kMaxContactsPerPair = 4;
+constexpr double kPi = 3.14159265358979323846;
+
+}  // namespace detail
+
+struct Plant::World {
+  // What a geom belongs to (dGeomSetData holds its index in `geoms`).
+  struct GeomInfo {
+    ContactSide side;
+    const ContactMaterial* material = nullptr;  // environment objects only
+    int sensor = -1;
+    bool is_static = false;
+    int body = -1;  // robot links: the layout body, -1 for links fixed to the root
+  };
+  // A joint is an ODE hinge or slider, which also holds the joint's stops, and a motor beside it
+  // that is the servo (ODE applies a hinge's own motor as a full-force kick at a stop).
+  struct Servo {
+    dJointID joint = nullptr;
+    dJointID motor = nullptr;
+    bool prismatic = false;
+    double reference = 0.0;  // q at which the joint was built (ODE's zero)
+    double relative = 0.0;   // unwrapped q - reference
+    std::vector<int> moved;  // the layout bodies the joint moves: its link's and every one beyond it
+  };
+  struct Sensor {
+    dJointID joint = nullptr;
+    dBodyID body = nullptr;
+    Eigen::Vector3d link_in_body = Eigen::Vector3d::Zero();  // sensor origin in body coordinates (-com)
+  };
+
+  World(const model::Model& model_in, const PlantConfig& config_in);
+  ~World();
+
+  void destroy();
+  void build();
+  void checkStartIsClear();
+  std::string staticObjectLabel(int object) const;
+  void buildRobot();
+  void buildEnvironment();
+  void placeRobotBodies();
+  void placeAtStart();
+  void allocateStepMemory();
+  void addGeom(dGeomID geom, const GeomInfo& info, dSpaceID space);
+  const GeomInfo& infoOf(dGeomID geom) const { return geoms[reinterpret_cast<std::intptr_t>(dGeomGetData(geom))]; }
+  void readJoints();
+  bool holdWithinLimits();
+  void moveSubtree(const Servo& servo, double displacement, double rate_change);
+  void applyServos();
+  void collide();
+  static void nearCallback(void* data, dGeomID a, dGeomID b);
+  void excludeSelfCollisions();
+  char& selfCollisionOff(int body_a, int body_b) {
+    const size_t side = layout.bodies.size() + 1;  // body -1, the static links, is row 0
+    return self_collision_off[(body_a + 1) * side + (body_b + 1)];
+  }
+  void addContacts(dGeomID a, dGeomID b);
+  void readOutputs();
+  const State& advance();
+
+  model::Model model;
+  PlantConfig config;
+  double h;  // substep, s
+  ServoGains gains;
+  Eigen::VectorXd initial_q;
+  std::vector<int> sensor_of_frame;
+  detail::BodyLayout layout;
+  std::vector<std::string> object_names;
+
+  // ODE
+  dWorldID world = nullptr;
+  dSpaceID robot_space = nullptr;
+  dSpaceID environment_space = nullptr;
+  dJointGroupID contact_group = nullptr;
+  std::vector<dBodyID> bodies;         // per layout body
+  std::vector<dBodyID> object_bodies;  // per free object
+  std::vector<Servo> servos;           // per joint
+  std::vector<Sensor> sensors;         // per sensor
+  std::vector<GeomInfo> geoms;
+  std::vector<char> self_collision_off;  // per pair of bodies
+  std::vector<dJointFeedback> motor_feedback;    // per joint
+  std::vector<dJointFeedback> sensor_feedback;   // per sensor
+  std::vector<dJointFeedback> contact_feedback;  // per contact of the current substep
+  std::vector<char> contact_reversed;            // side a is body 2 of the contact joint
+  dContactGeom pair_contacts[detail::kMaxContactsPerPair];
+
+  // Servo and output state
+  model::Data data;
+  Eigen::VectorXd velocity_feedforward;
+  Eigen::VectorXd gravity_torque;
+  std::uint64_t steps_since_command = 0;
+  std::uint64_t watchdog_steps = 0;  // steps without a command before the hold; 0: never
+  std::mt19937_64 rng;
+  std::normal_distribution<double> normal{0.0, 1.0};
+  State state;
+};
+
+}  // namespace handarm::sim
