@@ -41,7 +41,7 @@ handarm_add_test(test_scenario test_scenario.cpp LIBS handarm_config)
 target_compile_definitions(test_scenario PRIVATE HANDARM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # The robot files: each passes urdfdom's check_urdf, and they are what tools/gen_robots.py generates
-# (whose own checks compare them with MODELS.md's tables).
+# (whose own checks compare them with docs/models.md's tables).
 find_program(CHECK_URDF check_urdf)
 if(NOT CHECK_URDF)
   handarm_missing("check_urdf" "liburdfdom-tools")
@@ -52,6 +52,8 @@ endforeach()
 find_program(DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 add_test(NAME robots.generated_files_up_to_date
          COMMAND ${DEBIAN_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/gen_robots.py --check)
+# Every C++ file as .clang-format says (clang-format-14).
+add_test(NAME format.clang_format COMMAND ${PROJECT_SOURCE_DIR}/tests/check_format.sh ${PROJECT_SOURCE_DIR})
 handarm_add_test(test_transport test_transport.cpp LIBS handarm_transport)
 target_compile_definitions(test_transport PRIVATE
   HANDARM_LCMTYPES_JAR="${HANDARM_LCMTYPES_JAR}" HANDARM_JAR_TOOL="${HANDARM_JAR_TOOL}")
@@ -60,7 +62,7 @@ if(TARGET handarm_lcmtypes_java)
 endif()
 handarm_add_test(test_transport_udpm test_transport_udpm.cpp NETNS LIBS handarm_transport)
 handarm_add_test(test_csv_logger test_csv_logger.cpp LIBS handarm_node)
-handarm_add_test(test_supervisor test_supervisor.cpp LIBS handarm_launch)
+handarm_add_test(test_process_manager test_process_manager.cpp LIBS handarm_launch)
 handarm_add_test(test_logger_process test_logger_process.cpp NETNS
   LIBS handarm_launch handarm_node handarm_transport ${LCM_LIBRARY})
 target_include_directories(test_logger_process SYSTEM PRIVATE ${LCM_INCLUDE_DIR})

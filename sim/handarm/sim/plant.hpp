@@ -49,7 +49,7 @@ class PlantError : public std::runtime_error {
 // the material of its environment object; between two objects, the softer one's; between two robot
 // links (self-collision), the default.
 struct ContactMaterial {
-  double stiffness = 1e4;  // N/m (the memo's planar force task, MODELS.md section 4)
+  double stiffness = 1e4;  // N/m (the memo's planar force task, docs/models.md section 4)
   double damping = 50.0;   // N s/m
   double friction = 0.5;   // Coulomb coefficient
 };
@@ -91,7 +91,9 @@ struct FreeObject {
   ContactMaterial material;
 };
 
-struct Environment {
+// The objects around the robot (the config's `environment`): static planes, boxes and spheres, and free
+// bodies to be grasped.
+struct Scene {
   std::vector<PlaneObject> planes;
   std::vector<BoxObject> boxes;
   std::vector<SphereObject> spheres;
@@ -130,7 +132,7 @@ struct PlantConfig {
   Eigen::VectorXd initial_q;
 
   std::vector<SensorConfig> sensors;
-  Environment environment;
+  Scene environment;
   // Robot links collide with each other, except links joined by a joint and links that touch (or
   // nearly) at initial_q. Off: the robot collides only with the environment.
   bool self_collision = false;
