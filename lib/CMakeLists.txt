@@ -25,7 +25,10 @@ add_library(handarm_ik
   handarm/ik/gain_schedule.cpp
   handarm/ik/force_loop.cpp
   handarm/ik/whole_hand_task.cpp
+  handarm/ik/weighted_task.cpp
+  handarm/ik/velocity_controller.cpp
   handarm/ik/hand_arm_controller.cpp
+  handarm/ik/control_step.cpp
   handarm/ik/kinematic_loop.cpp)
 target_link_libraries(handarm_ik PUBLIC handarm_model)
 target_compile_options(handarm_ik PRIVATE ${HANDARM_WARNINGS})

@@ -11,7 +11,9 @@
 #include <gtest/gtest.h>
 
 #include "handarm/ik/hand_arm.hpp"
+#include "handarm/ik/control_step.hpp"
 #include "handarm/ik/hand_arm_controller.hpp"
+#include "handarm/ik/solver_factory.hpp"
 #include "handarm/model/kinematics.hpp"
 #include "hand_arm_fixtures.hpp"
 
@@ -330,6 +332,77 @@ TEST(HandArmController, FifteenDofControlStepDoesNotAllocate) {
   EXPECT_THROW(controller.step(0.0, q, target, qdot), model::ModelError);  // kNotFinite
   std::nth_element(times_ns.begin(), times_ns.begin() + 10000, times_ns.end());
   std::printf("[ timing ] 15-DOF control step median %.2f us (this build, not a benchmark)\n", times_ns[10000] / 1000);
+}
+
+// The grasp of the 15-DOF Puma + hand and a goal a few mm from it.
+struct Grasp {
+  model::Model model = test::pumaWithHand();
+  std::unique_ptr<WholeHandTask> task = test::wholeHandTask(model);
+  Eigen::VectorXd q =
+      (Eigen::VectorXd(15) << 0.1, 0.6, -2.4, 0.1, 0.6, 0.2, 0.2, 0.4, 0.8, -0.2, 0.4, 0.8, 0.0, 0.5, 0.9).finished();
+  Target target;
+  Grasp() {
+    model::Data data(model);
+    model::forwardKinematics(model, data, q);
+    target.pose = task->objectPose(data);
+    target.pose.translation() += Eigen::Vector3d(0.002, -0.001, 0.003);
+    target.distances = task->distances(data) + Eigen::Vector3d(0.001, 0.0, -0.001);
+  }
+};
+
+// The whole control period of the IK node and the kinematic loop (tracking error at the measured q,
+// force loop, q̇_S, integration and clamping) allocates nothing, with the hand-arm scheme and with a
+// solver behind the same interface.
+TEST(ControlStep, FifteenDofPeriodWithAForceLoopDoesNotAllocate) {
+  const Grasp grasp;
+  HandArmControllerOptions options;
+  options.schedule.max_error = 0.05;
+  HandArmController hand_arm(grasp.model, *grasp.task, JointPartition(grasp.model, "arm", "hand"), options);
+  SolverController dls(makeSolver("dls", grasp.model, grasp.task->dimension()), *grasp.task, options.period, "dls");
+  for (VelocityController* controller : std::initializer_list<VelocityController*>{&hand_arm, &dls}) {
+    ForceLoopOptions force_options;
+    force_options.compliance = Eigen::Vector3d(1e-4, 0.0, 0.0);
+    ForceLoop force_loop(force_options);
+    ControlStep control(*controller, &force_loop);
+    Eigen::VectorXd q_measured = grasp.q, q_command = grasp.q;
+    Target now = grasp.target, next = grasp.target;
+    control.measure(q_measured, now);  // warm-up
+    control.command(0.0, next, Eigen::Vector3d(-1.0, 0.0, 0.0), Eigen::Vector3d::Zero(), q_command);
+    const std::size_t before = test::allocationCount();
+    for (int n = 1; n < 2000; ++n) {
+      now = grasp.target;
+      next = grasp.target;
+      control.measure(q_measured, now);
+      control.command(0.005 * n, next, Eigen::Vector3d(-1.0, 0.0, 0.0), Eigen::Vector3d(-0.5, 0.0, 0.0), q_command);
+      q_measured = q_command;
+    }
+    EXPECT_EQ(test::allocationCount() - before, 0u) << controller->behaviour();
+    EXPECT_TRUE(q_command.allFinite());
+    EXPECT_NE(force_loop.offset().x(), 0.0);
+  }
+}
+
+// The adapter is the solver's one step over the period, q̇ = Δq / T, and reports no gains; the
+// hand-arm scheme reports its phase and gains through the same interface.
+TEST(ControlStep, ASolverAndTheHandArmSchemeShareTheInterface) {
+  const Grasp grasp;
+  auto solver = makeSolver("sdls", grasp.model, grasp.task->dimension());
+  Eigen::VectorXd dq(15), qdot(15);
+  solver->step(*grasp.task, grasp.target, grasp.q, dq);
+  SolverController sdls(makeSolver("sdls", grasp.model, grasp.task->dimension()), *grasp.task, 0.01, "sdls");
+  sdls.step(0.0, grasp.q, grasp.target, qdot);
+  EXPECT_TRUE(qdot == Eigen::VectorXd(dq / 0.01));
+  EXPECT_STREQ(sdls.status().name, "step");
+  EXPECT_EQ(sdls.status().gains.alpha1, 0.0);
+  EXPECT_EQ(sdls.behaviour(), "solver sdls");
+  EXPECT_THROW(SolverController(makeSolver("dls", grasp.model, 9), *grasp.task, 0.0, "dls"), std::invalid_argument);
+
+  HandArmController hand_arm(grasp.model, *grasp.task, JointPartition(grasp.model, "arm", "hand"));
+  VelocityController& controller = hand_arm;
+  controller.step(0.0, grasp.q, grasp.target, qdot);
+  EXPECT_STREQ(controller.status().name, phaseName(hand_arm.schedule().phase()));
+  EXPECT_EQ(controller.status().gains.alpha2, hand_arm.schedule().gains().alpha2);
+  EXPECT_EQ(controller.behaviour(), "hand_first_then_arm");
 }
 
 }  // namespace

@@ -29,15 +29,12 @@ HandArmController::HandArmController(const model::Model& model, const Task& task
       jacobian_transpose_(model, task.dimension(), withPeriod(options.jacobian_transpose, options.period)),
       redundancy_(model, partition, task.dimension(), options.redundancy),
       schedule_(model, partition, options.schedule),
+      weighted_(task.dimension(), model.nq()),
       q_(model.nq()),
-      raw_error_(task.dimension()),
-      weighted_error_(task.dimension()),
-      sqrt_weights_(task.weights().cwiseSqrt()),
-      velocity_(Eigen::VectorXd::Zero(task.dimension())),
       step_(model.nq()),
-      hand_q_(partition.handSize()),
-      jacobian_(task.dimension(), model.nq()),
-      weighted_jacobian_(task.dimension(), model.nq()) {}
+      hand_q_(partition.handSize()) {}
+
+ControlStatus HandArmController::status() const { return {phaseName(schedule_.phase()), schedule_.gains()}; }
 
 void HandArmController::reset() {
   schedule_.reset();
@@ -51,19 +48,9 @@ void HandArmController::step(double time, const Eigen::Ref<const Eigen::VectorXd
   }
   q_ = q;  // (checked by forwardKinematics: size and finiteness)
   model::forwardKinematics(model_, data_, q_);
-  task_.evaluate(data_, target, raw_error_, jacobian_);  // e (eq. 5) and J_S (eq. 12)
-
-  // The solver sees √K_E e and √K_E J, so that its Jᵀ e is J_Sᵀ K_E e (eq. 9).
-  weighted_error_ = sqrt_weights_.cwiseProduct(raw_error_);
-  weighted_jacobian_ = jacobian_;
-  weighted_jacobian_.array().colwise() *= sqrt_weights_.array();
-  if (target.velocity.size() == task_.dimension()) {
-    velocity_ = sqrt_weights_.cwiseProduct(target.velocity);
-  } else {
-    velocity_.setZero();
-  }
-  jacobian_transpose_.computeStep(StepInput{q_, weighted_error_, weighted_jacobian_, velocity_, task_.valueNorm(data_)},
-                                  step_);
+  // e (eq. 5) and J_S (eq. 12); the solver sees √K_E e and √K_E J, so that its Jᵀ e is J_Sᵀ K_E e (eq. 9).
+  weighted_.evaluate(task_, data_, target);
+  jacobian_transpose_.computeStep(weighted_.stepInput(q_), step_);
   step_ /= period_;  // the solver returns T q̇_A (eqs. 10, 11)
 
   const std::vector<int>& hand = redundancy_.partition().hand();
@@ -72,8 +59,8 @@ void HandArmController::step(double time, const Eigen::Ref<const Eigen::VectorXd
     redundancy_.setHandReference(hand_q_);  // q_Fd: the hand's initial posture (Fig. 8 restores it)
     hand_reference_set_ = true;
   }
-  redundancy_.update(jacobian_, step_, q_);
-  phase_switched_ = schedule_.update(time, q_, raw_error_.norm(), redundancy_.handReference());
+  redundancy_.update(weighted_.jacobian(), step_, q_);
+  phase_switched_ = schedule_.update(time, q_, weighted_.error().norm(), redundancy_.handReference());
   velocity_scale_ = redundancy_.combine(schedule_.gains(), qdot);
 }
 

@@ -80,48 +80,38 @@ KinematicRun runKinematicLoop(HandArmController& controller, const TaskTrajector
   if (!options.desired_force.allFinite() || !(options.force_ramp_time >= 0)) {
     throw std::invalid_argument("kinematic loop: desired_force must be finite and force_ramp_time >= 0");
   }
-  if (options.force_loop != nullptr) options.force_loop->reset();
   const double period = controller.period();
   const auto steps = static_cast<long>(std::floor(options.duration / period + 1e-9));
   KinematicRun run;
   run.samples.reserve(static_cast<size_t>(steps) + 1);
 
-  model::Data data(model);
-  Eigen::VectorXd q = q0, qdot(model.nq());
-  Eigen::VectorXd error(task.dimension());
-  Eigen::MatrixXd jacobian(task.dimension(), model.nq());
+  ControlStep control(controller, options.force_loop, options.clamp_to_limits);
+  control.reset();
+  Eigen::VectorXd q = q0;
   Target now, next;
-  controller.reset();
   for (long n = 0; n <= steps; ++n) {
     const double time = static_cast<double>(n) * period;
     trajectory.sample(time, now);
-    if (options.force_loop != nullptr) options.force_loop->apply(now);  // x_ref(t_n), which q_n was sent to
-    model::forwardKinematics(model, data, q);
-    task.evaluate(data, now, error, jacobian);
+    control.measure(q, now);  // against x_ref(t_n), which q_n was sent to
     KinematicSample sample;
     sample.time = time;
     sample.q = q;
-    sample.position_error = task.positionError(error);
-    sample.orientation_error = task.orientationError(error);
+    sample.position_error = task.positionError(control.error());
+    sample.orientation_error = task.orientationError(control.error());
 
     trajectory.sample(time + period, next);
     if (options.force_loop != nullptr) {
       const double ramp = options.force_ramp_time > 0 ? std::min(1.0, time / options.force_ramp_time) : 1.0;
       sample.desired_force = ramp * options.desired_force;
-      sample.force = options.environment->force(now.pose.translation() - error.head<3>());
-      options.force_loop->update(sample.desired_force, sample.force);
-      options.force_loop->apply(next);
+      sample.force = options.environment->force(now.pose.translation() - control.error().head<3>());
     }
-    controller.step(time, q, next, qdot);
-    sample.qdot = qdot;
+    control.command(time, next, sample.desired_force, sample.force, q);
+    sample.qdot = control.qdot();
     sample.gains = controller.schedule().gains();
     sample.phase = controller.schedule().phase();
     sample.velocity_scale = controller.velocityScale();
     if (controller.phaseSwitched()) run.switches.push_back(controller.schedule().lastSwitch());
     run.samples.push_back(std::move(sample));
-
-    q += period * qdot;
-    if (options.clamp_to_limits) q = q.cwiseMax(model.lowerLimits()).cwiseMin(model.upperLimits());
   }
   return run;
 }

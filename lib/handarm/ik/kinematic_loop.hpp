@@ -1,10 +1,12 @@
 // The kinematic simulation of the memo's §5: the commanded joint velocities are integrated without
 // physics, q_{n+1} = q_n + T q̇_S,n, with the controller of Fig. 3 in the loop. The figure reproductions
-// and the tests drive it; it is not a control step (it records, and so allocates).
+// and the tests drive it; each period is one ControlStep, as in the IK node (the loop around it records,
+// and so allocates).
 #pragma once
 
 #include <vector>
 
+#include "handarm/ik/control_step.hpp"
 #include "handarm/ik/force_loop.hpp"
 #include "handarm/ik/hand_arm_controller.hpp"
 

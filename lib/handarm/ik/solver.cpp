@@ -19,38 +19,25 @@ Solver::Solver(const model::Model& model, int task_dimension)
     : model_(model),
       task_dimension_(task_dimension),
       data_(model),
+      weighted_(task_dimension, model.nq()),
       q_(model.nq()),
       q_previous_(model.nq()),
       best_q_(model.nq()),
-      dq_(model.nq()),
-      error_(task_dimension),
-      raw_error_(task_dimension),
-      sqrt_weights_(task_dimension),
-      velocity_(task_dimension),
-      jacobian_(task_dimension, model.nq()) {}
+      dq_(model.nq()) {}
 
 void Solver::evaluate(const Task& task, const Target& target, const Eigen::VectorXd& q) {
   model::forwardKinematics(model_, data_, q);
-  task.evaluate(data_, target, raw_error_, jacobian_);
-  sqrt_weights_ = task.weights().cwiseSqrt();
-  error_ = sqrt_weights_.cwiseProduct(raw_error_);
-  jacobian_.array().colwise() *= sqrt_weights_.array();
-  if (target.velocity.size() == task_dimension_) {
-    velocity_ = sqrt_weights_.cwiseProduct(target.velocity);
-  } else {
-    velocity_.setZero();
-  }
-  task_value_norm_ = task.valueNorm(data_);
+  weighted_.evaluate(task, data_, target);
 }
 
 bool Solver::converged(const Task& task, const SolveOptions& options) const {
-  return task.positionError(raw_error_) <= options.position_tolerance &&
-         task.orientationError(raw_error_) <= options.orientation_tolerance;
+  return task.positionError(weighted_.error()) <= options.position_tolerance &&
+         task.orientationError(weighted_.error()) <= options.orientation_tolerance;
 }
 
 void Solver::step(const Task& task, const Target& target, const Eigen::VectorXd& q, Eigen::Ref<Eigen::VectorXd> dq) {
   evaluate(task, target, q);
-  computeStep(StepInput{q, error_, jacobian_, velocity_, task_value_norm_}, dq);
+  computeStep(weighted_.stepInput(q), dq);
 }
 
 void Solver::clampToLimits(Eigen::VectorXd& q) const {
@@ -72,13 +59,13 @@ Status Solver::attempt(const Task& task, const Target& target, const SolveOption
   int escapes = 0;
   int stalled = 0;
   evaluate(task, target, q_);
-  if (options.observer && result.iterations == 0) (*options.observer)(0, q_, raw_error_);
+  if (options.observer && result.iterations == 0) (*options.observer)(0, q_, weighted_.error());
   for (int iteration = 0;; ++iteration) {
     if (converged(task, options)) return Status::kConverged;
     if (iteration >= options.max_iterations || std::chrono::steady_clock::now() > deadline) {
       return Status::kIterationLimit;
     }
-    computeStep(StepInput{q_, error_, jacobian_, velocity_, task_value_norm_}, dq_);
+    computeStep(weighted_.stepInput(q_), dq_);
     q_previous_ = q_;
     q_ += dq_;
     if (options.respect_position_limits) clampToLimits(q_);
@@ -97,17 +84,17 @@ Status Solver::attempt(const Task& task, const Target& target, const SolveOption
       evaluate(task, target, q_);
       continue;
     }
-    const double previous_v = error_.squaredNorm();
+    const double previous_v = weighted_.weightedError().squaredNorm();
     evaluate(task, target, q_);
-    for (int halving = 0; halving < options.max_backtracks && error_.squaredNorm() > previous_v; ++halving) {
+    for (int halving = 0; halving < options.max_backtracks && weighted_.weightedError().squaredNorm() > previous_v; ++halving) {
       dq_ *= 0.5;
       q_ = q_previous_ + dq_;
       if (options.respect_position_limits) clampToLimits(q_);
       evaluate(task, target, q_);
     }
     ++result.iterations;
-    if (options.observer) (*options.observer)(result.iterations, q_, raw_error_);
-    stalled = error_.squaredNorm() > (1.0 - options.stall_decrease) * previous_v ? stalled + 1 : 0;
+    if (options.observer) (*options.observer)(result.iterations, q_, weighted_.error());
+    stalled = weighted_.weightedError().squaredNorm() > (1.0 - options.stall_decrease) * previous_v ? stalled + 1 : 0;
     if (!last_attempt && options.stall_iterations > 0 && stalled >= options.stall_iterations) return Status::kStuck;
   }
 }
@@ -118,8 +105,8 @@ SolveResult Solver::solve(const Task& task, const Target& target, Eigen::Ref<Eig
   SolveResult result;
   const auto finish = [&](Status status) {
     result.status = status;
-    result.position_error = task.positionError(raw_error_);
-    result.orientation_error = task.orientationError(raw_error_);
+    result.position_error = task.positionError(weighted_.error());
+    result.orientation_error = task.orientationError(weighted_.error());
     result.time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
     return result;
   };
@@ -160,8 +147,8 @@ SolveResult Solver::solve(const Task& task, const Target& target, Eigen::Ref<Eig
       q = q_;
       return finish(Status::kConverged);
     }
-    if (error_.squaredNorm() < best_v) {
-      best_v = error_.squaredNorm();
+    if (weighted_.weightedError().squaredNorm() < best_v) {
+      best_v = weighted_.weightedError().squaredNorm();
       best_q_ = q_;
       status = attempt_status;
     }

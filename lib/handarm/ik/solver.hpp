@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include "handarm/ik/task.hpp"
+#include "handarm/ik/weighted_task.hpp"
 #include "handarm/model/kinematics.hpp"
 
 namespace handarm::ik {
@@ -66,7 +67,7 @@ struct SolveResult {
 };
 
 // What a step sees: everything weighted by K_E, i.e. e_w = √K_E e and J_w = √K_E J, so that
-// J_wᵀ e_w = Jᵀ K_E e (memo eq. 9) and ‖e_w‖² = 2 V (eq. 6).
+// J_wᵀ e_w = Jᵀ K_E e (memo eq. 9) and ‖e_w‖² = 2 V (eq. 6); WeightedTask computes them.
 struct StepInput {
   const Eigen::VectorXd& q;
   const Eigen::VectorXd& error;
@@ -98,7 +99,7 @@ class Solver {
   int taskDimension() const { return task_dimension_; }
 
  private:
-  // Forward kinematics at q, then the weighted error and Jacobian into the workspace.
+  // Forward kinematics at q, then the weighted error and Jacobian into weighted_.
   void evaluate(const Task& task, const Target& target, const Eigen::VectorXd& q);
   bool converged(const Task& task, const SolveOptions& options) const;
   Status attempt(const Task& task, const Target& target, const SolveOptions& options, bool last_attempt,
@@ -109,9 +110,8 @@ class Solver {
   const model::Model& model_;
   int task_dimension_;
   model::Data data_;
-  Eigen::VectorXd q_, q_previous_, best_q_, dq_, error_, raw_error_, sqrt_weights_, velocity_;
-  Eigen::MatrixXd jacobian_;
-  double task_value_norm_ = 0.0;
+  WeightedTask weighted_;
+  Eigen::VectorXd q_, q_previous_, best_q_, dq_;
 };
 
 }  // namespace handarm::ik

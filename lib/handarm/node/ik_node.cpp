@@ -2,7 +2,6 @@
 
 #include <cassert>
 
-#include "handarm/ik/solver_factory.hpp"
 #include "handarm/node/scenario_task.hpp"
 
 namespace handarm::node {
@@ -19,25 +18,14 @@ IkNode::IkNode(const config::Scenario& scenario, const model::Model& model, std:
       last_tick_(scenario.ticks()),
       real_time_(scenario.run.clock == config::ClockMode::kRealTime),
       task_(makeTask(scenario, model)),
+      controller_(makeController(scenario, model, *task_)),
+      force_loop_(scenario.force.enabled ? std::make_unique<ik::ForceLoop>(scenario.force.loop) : nullptr),
+      control_(*controller_, force_loop_.get()),
       shape_(messageShape(scenario, model)),
       q_measured_(model.nq()),
-      q_command_(model.nq()),
-      qdot_(model.nq()),
-      step_(model.nq()),
-      error_(task_->dimension()),
-      jacobian_(task_->dimension(), model.nq()),
-      data_(model) {
-  const config::ControllerConfig& controller = scenario.controller;
-  if (controller.scheme == config::ControlScheme::kHandArm) {
-    partition_ = std::make_unique<ik::JointPartition>(model, controller.arm_group, controller.hand_group);
-    controller_ = std::make_unique<ik::HandArmController>(model, *task_, *partition_, controller.hand_arm);
-    gains_.behaviour = ik::behaviourName(controller.hand_arm.schedule.behaviour);
-  } else {
-    solver_ = ik::makeSolver(controller.solver, model, task_->dimension(), controller.solver_settings);
-    gains_.behaviour = "solver " + controller.solver;
-  }
-  if (scenario.force.enabled) {
-    force_loop_ = std::make_unique<ik::ForceLoop>(scenario.force.loop);
+      q_command_(model.nq()) {
+  gains_.behaviour = controller_->behaviour();
+  if (force_loop_) {
     for (int s = 0; s < static_cast<int>(scenario.plant.sensors.size()); ++s) {
       if (scenario.plant.sensors[static_cast<size_t>(s)].link == scenario.force.sensor) force_sensor_ = s;
     }
@@ -159,46 +147,32 @@ void IkNode::answer() {
 
   // The tracking error: x_d(t_k) (with the force loop's offset, which q_cmd,k was sent to) at the measured q.
   unpackGoal(current, now_);
-  if (force_loop_) force_loop_->apply(now_);
-  model::forwardKinematics(model_, data_, q_measured_);
-  task_->evaluate(data_, now_, error_, jacobian_);
+  control_.measure(q_measured_, now_);
 
   unpackGoal(*setpoint(tick + 1), next_);
-  if (force_loop_) {
-    force_loop_->update(Eigen::Vector3d(current.f_d[0], current.f_d[1], current.f_d[2]), measured_force_);
-    force_loop_->apply(next_);
-  }
+  const Eigen::Vector3d desired_force =
+      force_loop_ ? Eigen::Vector3d(current.f_d[0], current.f_d[1], current.f_d[2]) : Eigen::Vector3d::Zero();
   const auto start = std::chrono::steady_clock::now();
-  if (controller_) {
-    controller_->step(time, q_command_, next_, qdot_);
-  } else {
-    solver_->step(*task_, next_, q_command_, step_);
-    qdot_ = step_ / period_;
-  }
+  control_.command(time, next_, desired_force, measured_force_, q_command_);
   const double solver_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
-  q_command_ += period_ * qdot_;
-  q_command_ = q_command_.cwiseMax(model_.lowerLimits()).cwiseMin(model_.upperLimits());
 
   const int64_t utime = tickUtime(tick, period_);
   command_.utime = status_.utime = gains_.utime = utime;
   command_.tick = status_.tick = gains_.tick = tick;
+  const Eigen::VectorXd& qdot = control_.qdot();
   for (int j = 0; j < model_.nq(); ++j) {
     command_.position[static_cast<size_t>(j)] = q_command_[j];
-    command_.velocity[static_cast<size_t>(j)] = qdot_[j];
+    command_.velocity[static_cast<size_t>(j)] = qdot[j];
   }
-  status_.tracking_error = task_->positionError(error_);
+  const ik::ControlStatus control_status = controller_->status();
+  status_.tracking_error = task_->positionError(control_.error());
   status_.iterations = 1;
   status_.solver_us = solver_us;
-  status_.status = controller_ ? ik::phaseName(controller_->schedule().phase()) : "step";
+  status_.status = control_status.name;
   status_.dropped_messages = rejected_.total();
-  if (controller_) {
-    const ik::HandArmGains& gains = controller_->schedule().gains();
-    gains_.alpha1 = gains.alpha1;
-    gains_.alpha2 = gains.alpha2;
-    gains_.alpha3 = gains.alpha3;
-  } else {
-    gains_.alpha1 = gains_.alpha2 = gains_.alpha3 = 0.0;
-  }
+  gains_.alpha1 = control_status.gains.alpha1;
+  gains_.alpha2 = control_status.gains.alpha2;
+  gains_.alpha3 = control_status.gains.alpha3;
 
   setpoint_valid_[slotOf(tick, kSetpointSlots)] = false;
   state_ready_ = force_ready_ = false;

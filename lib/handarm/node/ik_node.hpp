@@ -1,8 +1,8 @@
 // The IK's role: tick k's state (with tick k's force when the scenario has a force loop) and the
 // set-points for ticks k and k+1 in -> tick k's joint command, IK status and gains out.
 //
-// The kinematic scheme is the memo's, as in ik::runKinematicLoop: the controller (the hand-arm scheme
-// of Fig. 3, or one step of a solver) runs on the commanded configuration q_cmd, which is integrated
+// The kinematic scheme is the memo's, the ik::ControlStep that ik::runKinematicLoop runs: the controller
+// (the hand-arm scheme of Fig. 3, or one step of a solver) runs on the commanded configuration q_cmd, which is integrated
 // as q_cmd,k+1 = q_cmd,k + T q̇_S,k (clamped into the joint limits) towards x_d(t_{k+1}); the plant's
 // servos track q_cmd. The measured q only gives the reported tracking error ‖x_d(t_k) − x(q_k)‖ (and
 // q_cmd,0). With a force loop (Fig. 4) the measured force of tick k and F_d(t_k) move the reference.
@@ -23,9 +23,9 @@
 #include "handarm/config/scenario.hpp"
 #include "handarm/force_t.hpp"
 #include "handarm/gains_t.hpp"
+#include "handarm/ik/control_step.hpp"
 #include "handarm/ik/force_loop.hpp"
-#include "handarm/ik/hand_arm_controller.hpp"
-#include "handarm/ik/solver.hpp"
+#include "handarm/ik/velocity_controller.hpp"
 #include "handarm/ik_status_t.hpp"
 #include "handarm/joint_command_t.hpp"
 #include "handarm/joint_state_t.hpp"
@@ -74,10 +74,9 @@ class IkNode {
   int64_t last_tick_;
   bool real_time_;
   std::unique_ptr<ik::Task> task_;
-  std::unique_ptr<ik::JointPartition> partition_;
-  std::unique_ptr<ik::HandArmController> controller_;
-  std::unique_ptr<ik::Solver> solver_;
+  std::unique_ptr<ik::VelocityController> controller_;
   std::unique_ptr<ik::ForceLoop> force_loop_;
+  ik::ControlStep control_;
   int force_sensor_ = -1;  // index in force_t.sensors
   MessageShape shape_;
 
@@ -86,10 +85,8 @@ class IkNode {
   bool state_ready_ = false, force_ready_ = false;
   std::array<handarm::setpoint_t, kSetpointSlots> setpoints_;
   std::array<bool, kSetpointSlots> setpoint_valid_{};
-  Eigen::VectorXd q_measured_, q_command_, qdot_, step_, error_;
-  Eigen::MatrixXd jacobian_;
+  Eigen::VectorXd q_measured_, q_command_;
   Eigen::Vector3d measured_force_ = Eigen::Vector3d::Zero();
-  model::Data data_;
   ik::Target now_, next_;
 
   handarm::joint_command_t command_;

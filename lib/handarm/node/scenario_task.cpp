@@ -2,6 +2,8 @@
 
 #include <Eigen/Geometry>
 
+#include "handarm/ik/hand_arm_controller.hpp"
+#include "handarm/ik/solver_factory.hpp"
 #include "handarm/ik/whole_hand_task.hpp"
 
 namespace handarm::node {
@@ -18,6 +20,18 @@ std::unique_ptr<ik::Task> makeTask(const config::Scenario& scenario, const model
   }
   if (scenario.task.weights.size() != 0) task->setWeights(scenario.task.weights);
   return task;
+}
+
+std::unique_ptr<ik::VelocityController> makeController(const config::Scenario& scenario, const model::Model& model,
+                                                       const ik::Task& task) {
+  const config::ControllerConfig& controller = scenario.controller;
+  if (controller.scheme == config::ControlScheme::kHandArm) {
+    return std::make_unique<ik::HandArmController>(
+        model, task, ik::JointPartition(model, controller.arm_group, controller.hand_group), controller.hand_arm);
+  }
+  return std::make_unique<ik::SolverController>(
+      ik::makeSolver(controller.solver, model, task.dimension(), controller.solver_settings), task, controller.period,
+      controller.solver);
 }
 
 void taskVector(const ik::Target& target, int task_dimension, Eigen::Ref<Eigen::VectorXd> x) {

@@ -8,12 +8,18 @@
 
 #include "handarm/config/scenario.hpp"
 #include "handarm/ik/task.hpp"
+#include "handarm/ik/velocity_controller.hpp"
 #include "handarm/setpoint_t.hpp"
 
 namespace handarm::node {
 
 // The scenario's position or pose task on `model`, with its weights K_E.
 std::unique_ptr<ik::Task> makeTask(const config::Scenario& scenario, const model::Model& model);
+
+// The scenario's controller on `task` (which must outlive it): the memo's hand-arm scheme or one step of
+// a solver per period.
+std::unique_ptr<ik::VelocityController> makeController(const config::Scenario& scenario, const model::Model& model,
+                                                       const ik::Task& task);
 
 // target -> x as packed in a set-point: position (3), rotation vector (3), distances (3), the first
 // task_dimension of them.
