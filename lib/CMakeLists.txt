@@ -42,7 +42,7 @@ target_include_directories(handarm_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handarm_config PUBLIC handarm_model handarm_ik handarm_sim PRIVATE handarm_io handarm_transport yaml-cpp)
 target_compile_options(handarm_config PRIVATE ${HANDARM_WARNINGS})
 
-# transport: the LCM adapter (typed publish/subscribe on a run's channels, tick barrier). The only
+# transport: the LCM adapter (typed publish/subscribe on a run's channels). The only
 # library that links LCM.
 add_library(handarm_transport
   handarm/transport/bus.cpp

@@ -126,3 +126,5 @@ target_compile_definitions(test_recorder PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_
 add_dependencies(test_recorder handarm-run)
 handarm_add_test(test_nodes test_nodes.cpp LIBS handarm_node)
 target_compile_definitions(test_nodes PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
+handarm_add_test(test_roles test_roles.cpp LIBS handarm_app_common)
+target_compile_definitions(test_roles PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")

@@ -1,6 +1,6 @@
 // The LCM adapter over memq:// (real LCM, one process): typed round trips of every message type,
-// channel prefixes, regex escaping, decode failures, bad input, the tick barrier. (memq ignores queue
-// capacities: test_transport_udpm checks them.)
+// channel prefixes, regex escaping, decode failures, bad input. (memq ignores queue capacities:
+// test_transport_udpm checks them.) The lockstep loop on the bus: tests/test_roles.cpp.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -11,7 +11,6 @@
 
 #include "handarm/transport/bus.hpp"
 #include "handarm/transport/channels.hpp"
-#include "handarm/transport/tick_barrier.hpp"
 #include "lcm_samples.hpp"
 #include "run_command.hpp"
 
@@ -307,88 +306,6 @@ TEST(LcmTypes, TheJavaJarHoldsEveryType) {
                            "ik_status_t", "process_status_t", "run_control_t"}) {
     EXPECT_NE(listing.out.find("handarm/" + std::string(type) + ".class"), std::string::npos) << type;
   }
-}
-
-// ---- tick barrier ----
-
-using Barrier = transport::TickBarrier<handarm::joint_state_t, handarm::joint_command_t>;
-using Responder = transport::TickResponder<handarm::joint_state_t, handarm::joint_command_t>;
-
-handarm::joint_command_t commandFor(const handarm::joint_state_t& state) {
-  handarm::joint_command_t command = sampleJointCommand(state.tick);
-  command.position[0] = state.position[0] + 1.0;
-  return command;
-}
-
-TEST(TickBarrier, EachTickGetsItsOwnReplyComputedOnce) {
-  Bus bus("memq://", "RUN1_");
-  int answers = 0;
-  Responder responder(bus, [&](const handarm::joint_state_t& s) { ++answers; return commandFor(s); }, 0);
-  Barrier barrier(bus, 0);
-  for (int tick = 0; tick < 20; ++tick) {
-    handarm::joint_state_t state = sampleJointState(tick);
-    state.position[0] = tick;
-    const handarm::joint_command_t& command = barrier.exchange(state);
-    EXPECT_EQ(command.tick, tick);
-    EXPECT_EQ(command.position[0], tick + 1.0);
-  }
-  EXPECT_EQ(answers, 20);
-  EXPECT_EQ(barrier.resentRequests(), 0);
-}
-
-TEST(TickBarrier, ARepeatedRequestGetsTheCachedReplyAndAnOldOneNone) {
-  Bus bus("memq://", "");
-  int answers = 0;
-  std::vector<int64_t> replies;
-  Responder responder(bus, [&](const handarm::joint_state_t& s) { ++answers; return commandFor(s); }, 0);
-  Subscription s = bus.subscribe<handarm::joint_command_t>(
-      [&](const handarm::joint_command_t& c) { replies.push_back(c.tick); }, 0);
-  for (int tick : {4, 4, 3, 5}) bus.publish(sampleJointState(tick));
-  bus.handlePending();
-  EXPECT_EQ(answers, 2);
-  EXPECT_EQ(replies, (std::vector<int64_t>{4, 4, 5}));
-  EXPECT_EQ(responder.repeatedRequests(), 1);
-  EXPECT_EQ(responder.staleRequests(), 1);
-}
-
-TEST(TickBarrier, ALostReplyIsRequestedAgain) {
-  Bus bus("memq://", "");
-  int requests_seen = 0;
-  // Stands in for a responder whose first reply is lost: it answers only the second request.
-  Subscription lossy = bus.subscribe<handarm::joint_state_t>(
-      [&](const handarm::joint_state_t& state) {
-        if (++requests_seen == 2) bus.publish(commandFor(state));
-      },
-      0);
-  Barrier barrier(bus, 0, {20ms, 3});
-  EXPECT_EQ(barrier.exchange(sampleJointState(7)).tick, 7);
-  EXPECT_EQ(requests_seen, 2);
-  EXPECT_EQ(barrier.resentRequests(), 1);
-}
-
-TEST(TickBarrier, RepliesForOtherTicksAreIgnored) {
-  Bus bus("memq://", "");
-  Subscription early = bus.subscribe<handarm::joint_state_t>(
-      [&](const handarm::joint_state_t& state) {
-        bus.publish(sampleJointCommand(state.tick - 1));
-        bus.publish(commandFor(state));
-      },
-      0);
-  Barrier barrier(bus, 0);
-  EXPECT_EQ(barrier.exchange(sampleJointState(2)).tick, 2);
-  EXPECT_EQ(barrier.staleReplies(), 1);
-}
-
-TEST(TickBarrier, NoReplyAtAllFailsNamingTheTickAfterEveryAttempt) {
-  Bus bus("memq://", "RUN1_");
-  Barrier barrier(bus, 0, {30ms, 3});
-  const auto start = std::chrono::steady_clock::now();
-  expectError([&] { barrier.exchange(sampleJointState(7)); },
-              "no RUN1_COMMAND for tick 7 after 3 x 30 ms of RUN1_STATE");
-  const auto elapsed = std::chrono::steady_clock::now() - start;
-  EXPECT_GE(elapsed, 85ms);
-  EXPECT_LT(elapsed, 1s);
-  expectError([&] { Barrier(bus, 0, {0ms, 1}); }, "at least 1 attempt of at least 1 ms");
 }
 
 }  // namespace
