@@ -43,6 +43,8 @@ endif()
 # Our own code builds without warnings; third-party headers are included as SYSTEM.
 set(HANDARM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 
+# The layers, each using only those above it: lib (the core: model, ik, io, robot description,
+# transport, launch) -> sim (the ODE plant) -> runtime (scenario, nodes, roles, handarm-run) -> apps (mains).
 add_subdirectory(lcmtypes)
 add_subdirectory(lib)
 if(HANDARM_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
@@ -52,6 +54,7 @@ if(HANDARM_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(lib/handarm/transport/bus.cpp DIRECTORY lib PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
 endif()
 add_subdirectory(sim)
+add_subdirectory(runtime)
 add_subdirectory(apps)
 if(HANDARM_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -20,10 +20,10 @@ function(handarm_add_fuzzer name source)
                    ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
 endfunction()
 
-handarm_add_fuzzer(scenario fuzz_scenario.cpp LIBS handarm_config)
+handarm_add_fuzzer(scenario fuzz_scenario.cpp LIBS handarm_runtime)
 target_compile_definitions(fuzz_scenario PRIVATE HANDARM_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/configs/robots")
 handarm_add_fuzzer(urdf fuzz_urdf.cpp LIBS handarm_model)
-handarm_add_fuzzer(lcm_messages fuzz_lcm_messages.cpp LIBS handarm_transport handarm_node)
+handarm_add_fuzzer(lcm_messages fuzz_lcm_messages.cpp LIBS handarm_runtime)
 
 # Writes one encoded sample of every message type (tests/lcm_samples.hpp) into a folder: how
 # corpus/lcm_messages/ was made (`build-fuzz/bin/write_lcm_seeds fuzz/corpus/lcm_messages`).

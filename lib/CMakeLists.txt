@@ -30,13 +30,12 @@ add_library(handarm_ik
 target_link_libraries(handarm_ik PUBLIC handarm_model)
 target_compile_options(handarm_ik PRIVATE ${HANDARM_WARNINGS})
 
-# config: YAML -> validated structs (robot description with joint groups), errors with file:line:col.
+# config: the robot description (YAML: a URDF and its joint groups) -> model, errors with file:line:col.
 add_library(handarm_config
   handarm/config/robot_config.cpp
-  handarm/config/scenario.cpp
   handarm/config/yaml_reader.cpp)
 target_include_directories(handarm_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(handarm_config PUBLIC handarm_model handarm_ik handarm_sim PRIVATE handarm_io handarm_transport yaml-cpp)
+target_link_libraries(handarm_config PUBLIC handarm_model PRIVATE handarm_io yaml-cpp)
 target_compile_options(handarm_config PRIVATE ${HANDARM_WARNINGS})
 
 # transport: the LCM adapter (typed publish/subscribe on a run's channels, tick barrier). The only
@@ -57,23 +56,6 @@ add_library(handarm_io
   handarm/io/files.cpp)
 target_include_directories(handarm_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(handarm_io PRIVATE ${HANDARM_WARNINGS})
-
-# node: the processes' roles as plain classes, messages in -> messages (or rows) out. Knows the message
-# types, not the transport.
-add_library(handarm_node
-  handarm/node/logger.cpp
-  handarm/node/message_columns.cpp
-  handarm/node/message_checks.cpp
-  handarm/node/scenario_task.cpp
-  handarm/node/plant_node.cpp
-  handarm/node/ik_node.cpp
-  handarm/node/supervisor_node.cpp
-  handarm/node/run_summary.cpp
-  handarm/node/figure_table.cpp
-  handarm/node/tick_window.cpp)
-target_include_directories(handarm_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(handarm_node PUBLIC handarm_lcmtypes handarm_io handarm_config handarm_ik handarm_sim)
-target_compile_options(handarm_node PRIVATE ${HANDARM_WARNINGS})
 
 # launch: process supervision for the launcher (fork/exec, process groups, output, readiness, stop)
 # and every process's own heartbeat.

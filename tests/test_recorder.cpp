@@ -12,7 +12,7 @@
 
 #include <gtest/gtest.h>
 
-#include "common/channel_recorder.hpp"
+#include "handarm/runtime/channel_recorder.hpp"
 #include "handarm/config/robot_config.hpp"
 #include "handarm/node/run_summary.hpp"
 #include "handarm/transport/event_log.hpp"

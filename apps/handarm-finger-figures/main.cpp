@@ -18,16 +18,15 @@
 
 #include <CLI/CLI.hpp>
 
-#include "common/command_line.hpp"
+#include "handarm/runtime/command_line.hpp"
 #include "handarm/config/robot_config.hpp"
+#include "handarm/launch/exit_codes.hpp"
 #include "handarm/ik/msdls.hpp"
 #include "handarm/ik/switched.hpp"
 #include "handarm/io/csv.hpp"
 
 namespace handarm::apps {
 namespace {
-
-constexpr int kExitBadInput = 2;
 
 struct Setup {
   std::string robot_path;

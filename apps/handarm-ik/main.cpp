@@ -3,8 +3,8 @@
 // run (RUN_CONTROL STOP), 2 on bad input.
 #include <iostream>
 
-#include "common/ik_role.hpp"
-#include "common/node_process.hpp"
+#include "handarm/runtime/ik_role.hpp"
+#include "handarm/runtime/node_process.hpp"
 
 namespace handarm::apps {
 namespace {

@@ -12,8 +12,9 @@
 
 #include <CLI/CLI.hpp>
 
-#include "common/command_line.hpp"
+#include "handarm/runtime/command_line.hpp"
 #include "handarm/config/robot_config.hpp"
+#include "handarm/launch/exit_codes.hpp"
 #include "handarm/model/kinematics.hpp"
 #include "ik_command.hpp"
 #include "json_writer.hpp"
@@ -23,8 +24,6 @@ namespace handarm::apps {
 namespace {
 
 using model::Model;
-
-constexpr int kExitBadInput = 2;
 
 const char* jointTypeName(model::JointType type) {
   switch (type) {

@@ -13,11 +13,12 @@
 
 #include <CLI/CLI.hpp>
 
-#include "common/command_line.hpp"
-#include "common/channel_recorder.hpp"
-#include "common/robot_fingerprint.hpp"
-#include "common/stop_signal.hpp"
+#include "handarm/runtime/command_line.hpp"
+#include "handarm/runtime/channel_recorder.hpp"
+#include "handarm/runtime/robot_fingerprint.hpp"
+#include "handarm/runtime/stop_signal.hpp"
 #include "handarm/config/robot_config.hpp"
+#include "handarm/launch/exit_codes.hpp"
 #include "handarm/launch/heartbeat.hpp"
 #include "handarm/transport/bus.hpp"
 #include "handarm/transport/channels.hpp"
@@ -25,9 +26,6 @@
 namespace handarm::apps {
 namespace {
 
-constexpr int kExitBadInput = 2;
-constexpr int kExitRunFailed = 1;
-constexpr int kExitGaps = 3;
 constexpr int kMaxRejectionsShown = 20;  // a misbehaving publisher must not flood the terminal
 
 struct Options {
@@ -83,14 +81,14 @@ int runLogger(const Options& options) {
     bus.publish(heartbeat.make(recorder.lastTick(), "exited", 0));
   } catch (const std::exception& e) {  // a full disk, a failing bus: the rows so far are on disk
     std::cerr << "handarm-logger: " << e.what() << '\n';
-    return kExitRunFailed;
+    return kExitFailed;
   }
   std::cerr << "handarm-logger: " << logger.rowsWritten() << " rows written to " << options.output << ", "
             << logger.rejectedCount() << " messages rejected; kept out of the tables: "
             << node::describe(recorder.filtered()) << '\n';
   const std::vector<std::string> gaps = recorder.gaps();
   for (const std::string& gap : gaps) std::cerr << "handarm-logger: gap: " << gap << '\n';
-  return gaps.empty() ? 0 : kExitGaps;
+  return gaps.empty() ? kExitCompleted : kExitCompletedWithGaps;
 }
 
 int run(int argc, char** argv) {

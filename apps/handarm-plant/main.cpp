@@ -6,8 +6,8 @@
 #include <iostream>
 #include <set>
 
-#include "common/node_process.hpp"
-#include "common/plant_role.hpp"
+#include "handarm/runtime/node_process.hpp"
+#include "handarm/runtime/plant_role.hpp"
 
 namespace handarm::apps {
 namespace {
@@ -50,7 +50,7 @@ int runPlant(NodeProcess& process) {
   const node::MissedSteps missed = node::judgeMissedSteps(node.realTimeCounts(), process.scenario.run.max_missed_share);
   std::cerr << "; real time: " << node::describe(node.realTimeCounts()) << '\n'
             << "handarm-plant: real time: " << missed.text << '\n';
-  return completed && missed.failed ? kExitRunFailed : kExitCompleted;
+  return completed && missed.failed ? kExitFailed : kExitCompleted;
 }
 
 }  // namespace

@@ -12,36 +12,23 @@
 // 2 bad input or the output folder in use by another run (nothing started), 3 it completed with gaps
 // (every process finished, but a table misses ticks: the summary names them), 130 stopped by SIGINT or
 // SIGTERM.
-#include <unistd.h>
-
-#include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <map>
 #include <optional>
 
 #include <CLI/CLI.hpp>
 
-#include "common/command_line.hpp"
-#include "common/channel_recorder.hpp"
-#include "common/scheduling.hpp"
-#include "common/stop_signal.hpp"
-#include "handarm-run/isolation.hpp"
-#include "handarm-run/launcher.hpp"
-#include "handarm-run/output_folder.hpp"
-#include "handarm/transport/event_log.hpp"
-#include "handarm/transport/messages.hpp"
+#include "handarm/launch/exit_codes.hpp"
+#include "handarm/runtime/command_line.hpp"
+#include "handarm/runtime/isolation.hpp"
+#include "handarm/runtime/launcher.hpp"
+#include "handarm/runtime/output_folder.hpp"
+#include "handarm/runtime/replay.hpp"
+#include "handarm/runtime/scheduling.hpp"
+#include "handarm/runtime/spy.hpp"
+#include "handarm/runtime/stop_signal.hpp"
 
 namespace handarm::apps {
 namespace {
-
-namespace fs = std::filesystem;
-
-constexpr int kExitCompleted = 0;
-constexpr int kExitFailed = 1;
-constexpr int kExitBadInput = 2;
-constexpr int kExitCompletedWithGaps = 3;
-constexpr int kExitStopped = 130;
 
 struct Arguments {
   std::string config;
@@ -114,94 +101,16 @@ int check(const Arguments& arguments) {
   return kExitCompleted;
 }
 
-// KEY=value lines of <output>/run.env.
-std::map<std::string, std::string> readRunEnv(const fs::path& path) {
-  std::ifstream file(path);
-  if (!file) {
-    throw std::invalid_argument(path.string() + ": no run found (start the run first, or give --lcm-url)");
-  }
-  std::map<std::string, std::string> values;
-  for (std::string line; std::getline(file, line);) {
-    const size_t equals = line.find('=');
-    if (equals != std::string::npos) values[line.substr(0, equals)] = line.substr(equals + 1);
-  }
-  return values;
-}
-
 int spy(const Arguments& arguments) {
-  const RunPlan plan = makeRunPlan(arguments.config, arguments.options);
-  const std::string url = !arguments.options.lcm_url.empty()
-                              ? arguments.options.lcm_url
-                              : readRunEnv(fs::path(plan.output) / "run.env").at("LCM_DEFAULT_URL");
-  const fs::path jar = programDirectory().parent_path() / "share/java/handarm_lcmtypes.jar";
-  if (!fs::exists(jar)) throw std::invalid_argument("cannot find the LCM types jar " + jar.string() + " (build with a JDK)");
-  const char* classpath = std::getenv("CLASSPATH");
-  const std::string full_classpath = jar.string() + (classpath && *classpath ? ":" + std::string(classpath) : "");
-  // Debian's lcm-spy passes JVM options Java 17 no longer knows.
-  const std::map<std::string, std::string> environment = {{"CLASSPATH", full_classpath},
-                                                          {"LCM_DEFAULT_URL", url},
-                                                          {"JAVA_TOOL_OPTIONS", "-XX:+IgnoreUnrecognizedVMOptions"}};
-  if (arguments.print_only) {
-    for (const auto& [key, value] : environment) std::cout << key << '=' << value << '\n';
-    std::cout << "lcm-spy\n";
-    return kExitCompleted;
-  }
-  for (const auto& [key, value] : environment) setenv(key.c_str(), value.c_str(), 1);
-  execlp("lcm-spy", "lcm-spy", static_cast<char*>(nullptr));
-  throw std::runtime_error(std::string("cannot start lcm-spy (apt-get install liblcm-bin): ") + std::strerror(errno));
-}
-
-// The prefix of a run's channel: the channel without the suffix of a message type; "" if none fits.
-std::string prefixOfChannel(const std::string& channel) {
-  for (const std::string& suffix : transport::channelSuffixes(transport::RunMessages{})) {
-    if (channel.size() > suffix.size() && channel.compare(channel.size() - suffix.size(), suffix.size(), suffix) == 0) {
-      return channel.substr(0, channel.size() - suffix.size());
-    }
-  }
-  return "";
+  spyOnRun(makeRunPlan(arguments.config, arguments.options), arguments.options.lcm_url, arguments.print_only);
+  return kExitCompleted;
 }
 
 int replay(const Arguments& arguments) {
-  transport::EventLogReader reader(arguments.log);
-  const std::string output =
-      arguments.options.output.empty() ? (fs::path(arguments.log).parent_path() / "replay").string() : arguments.options.output;
-  std::error_code error;
-  fs::create_directories(output, error);
-  if (error) throw std::invalid_argument("--output '" + output + "': " + error.message());
-  std::string prefix = arguments.prefix;
   // With the run's config, also its figure.csv.
   const std::optional<RunPlan> replayed =
       arguments.config.empty() ? std::nullopt : std::optional<RunPlan>(makeRunPlan(arguments.config, RunOptions{}));
-  std::unique_ptr<ChannelRecorder> recorder;
-  int64_t events = 0, skipped = 0;
-  while (reader.next([&](const transport::RawMessage& raw) {
-    ++events;
-    if (!recorder) {
-      if (prefix.empty()) prefix = prefixOfChannel(raw.channel);
-      if (prefix.empty()) {
-        ++skipped;
-        return;
-      }
-      recorder = std::make_unique<ChannelRecorder>(output, prefix, "", "");
-      if (replayed) {
-        // The figure table filters by run id: the log's first message of the run names it.
-        transport::decodeRunMessage(raw.data, raw.size, [&](const auto& message) {
-          recorder->followRun(replayed->scenario, replayed->model, message.run_id);
-        });
-      }
-    }
-    if (raw.channel.compare(0, prefix.size(), prefix) != 0) {
-      ++skipped;  // another run's channel in the same log
-      return;
-    }
-    recorder->record(raw);
-  })) {
-  }
-  if (!recorder) throw std::invalid_argument(arguments.log + ": no message of a handarm run in " + std::to_string(events) + " events");
-  std::cout << "handarm-run replay: " << events << " events, " << recorder->logger().rowsWritten() << " rows written to "
-            << output << " (prefix " << prefix << "), " << recorder->logger().rejectedCount() << " rejected, " << skipped
-            << " of other channels\n";
-  for (const std::string& file : recorder->files()) std::cout << "  " << file << '\n';
+  replayLog(arguments.log, arguments.options.output, arguments.prefix, replayed);
   return kExitCompleted;
 }
 

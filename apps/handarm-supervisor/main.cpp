@@ -3,8 +3,8 @@
 // 2 on bad input.
 #include <iostream>
 
-#include "common/node_process.hpp"
-#include "common/supervisor_role.hpp"
+#include "handarm/runtime/node_process.hpp"
+#include "handarm/runtime/supervisor_role.hpp"
 
 namespace handarm::apps {
 namespace {

@@ -1,4 +1,4 @@
-#include "common/scheduling.hpp"
+#include "handarm/runtime/scheduling.hpp"
 
 #include <sched.h>
 #include <sys/wait.h>

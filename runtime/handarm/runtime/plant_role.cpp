@@ -1,4 +1,4 @@
-#include "common/plant_role.hpp"
+#include "handarm/runtime/plant_role.hpp"
 
 #include <poll.h>
 

@@ -1,4 +1,4 @@
-#include "handarm-run/output_folder.hpp"
+#include "handarm/runtime/output_folder.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>

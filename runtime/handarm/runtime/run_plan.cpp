@@ -1,4 +1,4 @@
-#include "handarm-run/run_plan.hpp"
+#include "handarm/runtime/run_plan.hpp"
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
@@ -15,8 +15,8 @@
 #include <optional>
 #include <stdexcept>
 
-#include "common/channel_recorder.hpp"
-#include "common/robot_fingerprint.hpp"
+#include "handarm/runtime/channel_recorder.hpp"
+#include "handarm/runtime/robot_fingerprint.hpp"
 #include "handarm/config/robot_config.hpp"
 #include "handarm/io/csv.hpp"
 #include "handarm/io/files.hpp"

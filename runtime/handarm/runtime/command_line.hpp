@@ -8,6 +8,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "handarm/launch/exit_codes.hpp"
+
 namespace handarm::apps {
 
 // The exit code to leave with, or nullopt when the program goes on.
@@ -18,7 +20,7 @@ inline std::optional<int> parseCommandLine(CLI::App& app, int argc, char** argv,
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::cerr << program << ": " << e.what() << "\n(run '" << program << " --help')\n";
-    return 2;
+    return kExitBadInput;
   }
   return std::nullopt;
 }

@@ -1,4 +1,4 @@
-#include "handarm-run/report.hpp"
+#include "handarm/runtime/report.hpp"
 
 #include <unistd.h>
 

@@ -5,8 +5,8 @@
 #include <atomic>
 #include <filesystem>
 
-#include "handarm-run/report.hpp"
-#include "handarm-run/run_plan.hpp"
+#include "handarm/runtime/report.hpp"
+#include "handarm/runtime/run_plan.hpp"
 #include "handarm/node/run_summary.hpp"
 
 namespace handarm::apps {

@@ -12,8 +12,9 @@
 #include <optional>
 #include <set>
 
-#include "common/run_monitor.hpp"
-#include "handarm-run/launcher.hpp"
+#include "handarm/launch/exit_codes.hpp"
+#include "handarm/runtime/run_monitor.hpp"
+#include "handarm/runtime/launcher.hpp"
 #include "handarm/launch/process_supervisor.hpp"
 #include "handarm/process_status_t.hpp"
 #include "handarm/run_control_t.hpp"
@@ -25,9 +26,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using std::chrono::milliseconds;
-
-// handarm-logger's exit when its tables miss ticks; it names each table's gap on stderr (its log).
-constexpr int kLoggerExitGaps = 3;
 
 // What a process said at its end: the lines of its log that start with `prefix`, without it.
 std::vector<std::string> linesAfter(const std::string& log_path, const std::string& prefix) {
@@ -169,7 +167,7 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
   progress.finish();
   supervisor.stopAll();
   for (const launch::ProcessStatus& status : supervisor.statuses()) {
-    if (status.name == "logger" && status.exit_signal == 0 && status.exit_code == kLoggerExitGaps) {
+    if (status.name == "logger" && status.exit_signal == 0 && status.exit_code == kExitCompletedWithGaps) {
       const std::string log = specFor(plan, status.name, programs).log_path;
       outcome.gaps = linesAfter(log, "handarm-logger: gap: ");
       if (outcome.gaps.empty()) outcome.gaps.push_back("the logger's tables miss ticks (" + log + ")");

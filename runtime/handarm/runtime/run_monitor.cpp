@@ -1,4 +1,4 @@
-#include "common/run_monitor.hpp"
+#include "handarm/runtime/run_monitor.hpp"
 
 #include <chrono>
 

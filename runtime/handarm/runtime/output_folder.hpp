@@ -9,7 +9,7 @@
 
 #include <filesystem>
 
-#include "handarm-run/run_plan.hpp"
+#include "handarm/runtime/run_plan.hpp"
 #include "handarm/node/run_summary.hpp"
 
 namespace handarm::apps {

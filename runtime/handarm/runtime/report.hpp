@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "handarm-run/run_plan.hpp"
+#include "handarm/runtime/run_plan.hpp"
 #include "handarm/node/run_summary.hpp"
 
 namespace handarm::apps {

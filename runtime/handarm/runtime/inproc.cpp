@@ -4,12 +4,12 @@
 #include <chrono>
 #include <cmath>
 
-#include "common/channel_recorder.hpp"
-#include "common/ik_role.hpp"
-#include "common/plant_role.hpp"
-#include "common/run_monitor.hpp"
-#include "common/supervisor_role.hpp"
-#include "handarm-run/launcher.hpp"
+#include "handarm/runtime/channel_recorder.hpp"
+#include "handarm/runtime/ik_role.hpp"
+#include "handarm/runtime/plant_role.hpp"
+#include "handarm/runtime/run_monitor.hpp"
+#include "handarm/runtime/supervisor_role.hpp"
+#include "handarm/runtime/launcher.hpp"
 
 namespace handarm::apps {
 

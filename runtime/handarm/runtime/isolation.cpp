@@ -1,4 +1,4 @@
-#include "handarm-run/isolation.hpp"
+#include "handarm/runtime/isolation.hpp"
 
 #include <arpa/inet.h>
 #include <net/if.h>

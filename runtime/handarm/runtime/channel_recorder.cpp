@@ -1,4 +1,4 @@
-#include "common/channel_recorder.hpp"
+#include "handarm/runtime/channel_recorder.hpp"
 
 #include <algorithm>
 #include <cctype>

@@ -1,5 +1,5 @@
-#include "common/command_line.hpp"
-#include "common/node_process.hpp"
+#include "handarm/runtime/command_line.hpp"
+#include "handarm/runtime/node_process.hpp"
 
 #include <algorithm>
 #include <cstdlib>
@@ -10,9 +10,9 @@
 
 #include <CLI/CLI.hpp>
 
-#include "common/robot_fingerprint.hpp"
-#include "common/scheduling.hpp"
-#include "common/stop_signal.hpp"
+#include "handarm/runtime/robot_fingerprint.hpp"
+#include "handarm/runtime/scheduling.hpp"
+#include "handarm/runtime/stop_signal.hpp"
 #include "handarm/config/robot_config.hpp"
 #include "handarm/sim/plant.hpp"
 #include "handarm/transport/channels.hpp"
@@ -89,7 +89,7 @@ int runNodeProcess(int argc, char** argv, const std::string& name, const std::st
     std::cerr << program << ": " << e.what() << '\n';
     return kExitBadInput;
   }
-  int code = kExitRunFailed;
+  int code = kExitFailed;
   try {
     code = body(*process);
   } catch (const sim::PlantError& e) {  // a plant the scenario describes but ODE cannot build
@@ -97,7 +97,7 @@ int runNodeProcess(int argc, char** argv, const std::string& name, const std::st
     code = kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << program << ": " << e.what() << '\n';
-    code = kExitRunFailed;
+    code = kExitFailed;
   }
   try {
     process->bus.publish(process->heartbeat.make(process->tick, "exited", code));

@@ -1,4 +1,4 @@
-#include "common/robot_fingerprint.hpp"
+#include "handarm/runtime/robot_fingerprint.hpp"
 
 #include <cstdint>
 #include <cstdio>

@@ -13,15 +13,12 @@
 #include <string>
 
 #include "handarm/config/scenario.hpp"
+#include "handarm/launch/exit_codes.hpp"
 #include "handarm/launch/heartbeat.hpp"
 #include "handarm/model/model.hpp"
 #include "handarm/transport/bus.hpp"
 
 namespace handarm::apps {
-
-constexpr int kExitCompleted = 0;
-constexpr int kExitRunFailed = 1;
-constexpr int kExitBadInput = 2;
 
 struct NodeProcess {
   std::string name;  // "plant", "ik", "supervisor": the heartbeat's and the messages' process name

@@ -1,4 +1,4 @@
-#include "common/supervisor_role.hpp"
+#include "handarm/runtime/supervisor_role.hpp"
 
 #include <chrono>
 

@@ -1,4 +1,4 @@
-#include "common/ik_role.hpp"
+#include "handarm/runtime/ik_role.hpp"
 
 namespace handarm::apps {
 

@@ -1,4 +1,4 @@
-#include "common/stop_signal.hpp"
+#include "handarm/runtime/stop_signal.hpp"
 
 #include <signal.h>
 

@@ -1,0 +1,57 @@
+#include "handarm/runtime/spy.hpp"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <stdexcept>
+
+#include "handarm/runtime/launcher.hpp"
+
+namespace handarm::apps {
+namespace {
+
+namespace fs = std::filesystem;
+
+// KEY=value lines of <output>/run.env.
+std::map<std::string, std::string> readRunEnv(const fs::path& path) {
+  std::ifstream file(path);
+  if (!file) {
+    throw std::invalid_argument(path.string() + ": no run found (start the run first, or give --lcm-url)");
+  }
+  std::map<std::string, std::string> values;
+  for (std::string line; std::getline(file, line);) {
+    const size_t equals = line.find('=');
+    if (equals != std::string::npos) values[line.substr(0, equals)] = line.substr(equals + 1);
+  }
+  return values;
+}
+
+}  // namespace
+
+void spyOnRun(const RunPlan& plan, const std::string& lcm_url, bool print_only) {
+  const std::string url = !lcm_url.empty() ? lcm_url : readRunEnv(fs::path(plan.output) / "run.env").at("LCM_DEFAULT_URL");
+  const fs::path jar = programDirectory().parent_path() / "share/java/handarm_lcmtypes.jar";
+  if (!fs::exists(jar)) throw std::invalid_argument("cannot find the LCM types jar " + jar.string() + " (build with a JDK)");
+  const char* classpath = std::getenv("CLASSPATH");
+  const std::string full_classpath = jar.string() + (classpath && *classpath ? ":" + std::string(classpath) : "");
+  // Debian's lcm-spy passes JVM options Java 17 no longer knows.
+  const std::map<std::string, std::string> environment = {{"CLASSPATH", full_classpath},
+                                                          {"LCM_DEFAULT_URL", url},
+                                                          {"JAVA_TOOL_OPTIONS", "-XX:+IgnoreUnrecognizedVMOptions"}};
+  if (print_only) {
+    for (const auto& [key, value] : environment) std::cout << key << '=' << value << '\n';
+    std::cout << "lcm-spy\n";
+    return;
+  }
+  for (const auto& [key, value] : environment) setenv(key.c_str(), value.c_str(), 1);
+  execlp("lcm-spy", "lcm-spy", static_cast<char*>(nullptr));
+  throw std::runtime_error(std::string("cannot start lcm-spy (apt-get install liblcm-bin): ") + std::strerror(errno));
+}
+
+}  // namespace handarm::apps
