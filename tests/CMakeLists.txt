@@ -38,6 +38,9 @@ handarm_add_test(test_kin_cli test_kin_cli.cpp LIBS nlohmann_json::nlohmann_json
 add_dependencies(test_kin_cli handarm-kin)
 handarm_add_test(test_solvers test_solvers.cpp LIBS handarm_ik)
 # The layers (apps -> runtime -> sim -> lib): no include against the arrows, and handarm-kin without ODE and LCM.
+# No test hooks in production code: no HANDARM_TEST_ variable is read outside the tests.
+add_test(NAME production.no_test_hooks COMMAND sh -c "! grep -rn HANDARM_TEST_ lib sim runtime apps"
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_test(NAME layers.one_way COMMAND ${PROJECT_SOURCE_DIR}/tools/check_layers.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:handarm-kin>)
 handarm_add_test(test_scenario test_scenario.cpp LIBS handarm_runtime)
 target_compile_definitions(test_scenario PRIVATE HANDARM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -105,6 +105,21 @@ std::string withRunKeys(const std::string& config, const std::string& keys) {
   return path;
 }
 
+// handarm-run and its programs in a folder of their own, with a supervisor that refuses its start as on
+// bad input (exit 2): a start that fails after handarm-run's own checks passed.
+std::string runWithARefusingSupervisor(const std::string& folder) {
+  const fs::path bin = fs::path(folder) / "bin";
+  fs::create_directories(bin);
+  for (const char* program : {"handarm-run", "handarm-logger", "handarm-plant", "handarm-ik"}) {
+    std::error_code error;
+    fs::create_hard_link(fs::path(HANDARM_BIN_DIR) / program, bin / program, error);
+    if (error) fs::copy_file(fs::path(HANDARM_BIN_DIR) / program, bin / program);
+  }
+  std::ofstream(bin / "handarm-supervisor") << "#!/bin/sh\necho 'handarm-supervisor: refused' >&2\nexit 2\n";
+  fs::permissions(bin / "handarm-supervisor", fs::perms::owner_all);
+  return (bin / "handarm-run").string();
+}
+
 // The tables a clean run and a run with lost or hostile messages share exactly (ik_status counts the
 // dropped inputs, run_control holds wall-clock stamps).
 void expectSameLoopTables(const fs::path& a, const fs::path& b) {
@@ -385,9 +400,8 @@ TEST_F(HandarmRun, KillingTheLauncherTakesEveryProcessWithItWithinOneSecond) {
   // before its first tick leaves them (every row logged) as they are.
   const size_t rows = rowsIn(folder_ + "/run/state.csv");
   EXPECT_GE(rows, 100u);
-  setenv("HANDARM_TEST_RECEIVE_LOSS", "not-a-number", 1);
-  const CommandResult failed = runCommand({kRun, config, "--run-id", "failed", "--output", folder_ + "/run"});
-  unsetenv("HANDARM_TEST_RECEIVE_LOSS");
+  const std::string refused_run = runWithARefusingSupervisor(folder_);
+  const CommandResult failed = runCommand({refused_run, config, "--run-id", "failed", "--output", folder_ + "/run"});
   EXPECT_EQ(failed.exit_code, 1) << failed.out << failed.err;
   EXPECT_EQ(rowsIn(folder_ + "/run/state.csv"), rows);
   EXPECT_EQ(readFile(folder_ + "/run/run.env").find("HANDARM_RUN_ID=failed"), std::string::npos);
@@ -454,14 +468,22 @@ TEST_F(HandarmRun, RealTimeRunMissingMoreThanMaxMissedShareFails) {
       << output;
 }
 
-// A lossy link (HANDARM_TEST_RECEIVE_LOSS: 3 % of the loop's messages dropped on reception): every lost
-// reply is asked for again by tick, and the tables equal those of a clean run.
+// A lossy network (run.receive_loss: 3 % of the loop's messages dropped on reception): every lost reply
+// is asked for again by tick, and the tables equal those of a clean run. In process there is no network
+// to lose messages on: refused.
 TEST_F(HandarmRun, LostMessagesAreAskedForAgainAndTheTablesEqualACleanRun) {
   const std::string config = withRunKeys(configVariant("planar_line", folder_, 1.0), "  reply_timeout: 0.02\n");
-  setenv("HANDARM_TEST_RECEIVE_LOSS", "0.03", 1);
-  const CommandResult lossy = runCommand({kRun, config, "--run-id", "lossy", "--output", folder_ + "/lossy"});
-  unsetenv("HANDARM_TEST_RECEIVE_LOSS");
+  const std::string lossy_config = withRunKeys(config, "  receive_loss: 0.03\n");
+  const CommandResult lossy = runCommand({kRun, lossy_config, "--run-id", "lossy", "--output", folder_ + "/lossy"});
   ASSERT_EQ(lossy.exit_code, 0) << lossy.out << lossy.err;
+  EXPECT_NE(lossy.out.find("  receive loss     3.0 % of the loop's received messages dropped on purpose "
+                           "(run.receive_loss)\n"),
+            std::string::npos)
+      << lossy.out;
+  const CommandResult inproc = runCommand({kRun, lossy_config, "--inproc", "--output", folder_ + "/inproc"});
+  EXPECT_EQ(inproc.exit_code, 2) << inproc.out << inproc.err;
+  EXPECT_EQ(inproc.err, "handarm-run: " + lossy_config + ": run.receive_loss simulates a lossy network between the "
+                        "processes, and --inproc has none: run without --inproc, or without the key\n");
   const CommandResult clean = runCommand({kRun, config, "--inproc", "--run-id", "lossy", "--output", folder_ + "/clean"});
   ASSERT_EQ(clean.exit_code, 0) << clean.out << clean.err;
   expectSameLoopTables(folder_ + "/lossy", folder_ + "/clean");
@@ -714,9 +736,8 @@ TEST_F(HandarmRun, ARunThatFailsBeforeItsFirstTickKeepsThePreviousRunsFiles) {
   const CommandResult previous = runCommand({kRun, config, "--run-id", "previous", "--output", output});
   ASSERT_EQ(previous.exit_code, 0) << previous.out << previous.err;
   const auto before = folderContents(output);
-  setenv("HANDARM_TEST_RECEIVE_LOSS", "not-a-number", 1);  // every node process refuses to start
-  const CommandResult failed = runCommand({kRun, config, "--run-id", "failed", "--output", output});
-  unsetenv("HANDARM_TEST_RECEIVE_LOSS");
+  const CommandResult failed =
+      runCommand({runWithARefusingSupervisor(folder_), config, "--run-id", "failed", "--output", output});
   EXPECT_EQ(failed.exit_code, 1) << failed.out << failed.err;
   EXPECT_NE(failed.err.find("handarm-run: supervisor exited with code 2\nhandarm-run: no tick was run: " + output +
                             " keeps the previous run's files\n"),

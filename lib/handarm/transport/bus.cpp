@@ -112,7 +112,7 @@ Subscription Bus::subscribeRegex(const std::string& channel_regex, std::function
   return Subscription(this, id);
 }
 
-void Bus::injectReceiveLoss(double fraction, std::vector<std::string> suffixes, uint64_t seed) {
+void Bus::simulateReceiveLoss(double fraction, std::vector<std::string> suffixes, uint64_t seed) {
   if (!(fraction >= 0.0 && fraction < 1.0)) {
     throw TransportError("receive loss " + std::to_string(fraction) + " is outside [0, 1)");
   }

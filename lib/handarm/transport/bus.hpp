@@ -126,10 +126,10 @@ class Bus {
 
   int64_t decodeFailures() const { return decode_failures_; }
 
-  // For fault tests: from now on drops `fraction` of the messages received on channels ending in one
-  // of `suffixes` (a random choice from `seed`), as a lossy network would. Throws TransportError if
+  // A simulated lossy network (run.receive_loss): from now on drops `fraction` of the messages received
+  // on channels ending in one of `suffixes` (a random choice from `seed`). Throws TransportError if
   // `fraction` is not in [0, 1).
-  void injectReceiveLoss(double fraction, std::vector<std::string> suffixes, uint64_t seed);
+  void simulateReceiveLoss(double fraction, std::vector<std::string> suffixes, uint64_t seed);
 
  private:
   friend class Subscription;

@@ -251,7 +251,7 @@ double readPlant(const YamlNode& node, sim::PlantConfig& plant) {
 
 RunConfig readRun(const YamlNode& node, const std::string& name) {
   node.allowOnly({"clock", "duration", "output", "lcm_url", "lcmlog", "reply_timeout", "heartbeat_timeout", "priority",
-                  "max_missed_share"});
+                  "max_missed_share", "receive_loss"});
   RunConfig run;
   run.clock = node.string("clock", "lockstep") == "realtime" ? ClockMode::kRealTime : ClockMode::kLockstep;
   if (const auto clock = node.optional("clock")) clock->choice({"lockstep", "realtime"});
@@ -274,6 +274,7 @@ RunConfig readRun(const YamlNode& node, const std::string& name) {
   run.heartbeat_timeout = node.number("heartbeat_timeout", run.heartbeat_timeout, 0.1, 600.0);
   run.priority = node.integer("priority", run.priority, 0, 99);
   run.max_missed_share = node.number("max_missed_share", run.max_missed_share, 0.0, 1.0);
+  run.receive_loss = node.number("receive_loss", run.receive_loss, 0.0, 0.5);
   return run;
 }
 

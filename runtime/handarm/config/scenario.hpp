@@ -86,6 +86,9 @@ struct RunConfig {
   double heartbeat_timeout = 2.0;  // s (wall): a process silent that long has stalled
   int priority = 0;  // SCHED_FIFO priority (1-99) of the plant and the IK; 0: the normal scheduler
   double max_missed_share = 0.05;  // real time: above this share of steps without an on-time command the run fails
+  // A simulated lossy network (robustness experiments): each process drops this share of the lockstep
+  // loop's messages it receives (state, force, command, set-point), which the loop asks for again.
+  double receive_loss = 0.0;
 
   std::chrono::milliseconds replyTimeout() const { return wholeMilliseconds(reply_timeout); }
   std::chrono::milliseconds heartbeatTimeout() const { return wholeMilliseconds(heartbeat_timeout); }

@@ -2,7 +2,6 @@
 #include "handarm/runtime/node_process.hpp"
 
 #include <algorithm>
-#include <cstdlib>
 #include <functional>
 #include <iostream>
 #include <optional>
@@ -31,18 +30,13 @@ struct Arguments {
   std::string lcm_url;
 };
 
-// HANDARM_TEST_RECEIVE_LOSS=<fraction>: the fault tests' lossy link. It drops received messages of the
-// lockstep loop (state, force, command, set-point), the ones the loop asks for again; the end of the
-// run (the last IK status, RUN_CONTROL) and heartbeats are not re-sent and so are spared.
-void injectTestLoss(transport::Bus& bus, const std::string& name) {
-  const char* text = std::getenv("HANDARM_TEST_RECEIVE_LOSS");
-  if (text == nullptr) return;
-  char* end = nullptr;
-  const double fraction = std::strtod(text, &end);
-  if (end == text || *end != '\0') {
-    throw std::invalid_argument(std::string("HANDARM_TEST_RECEIVE_LOSS='") + text + "' is not a number");
+// run.receive_loss: drops received messages of the lockstep loop (state, force, command, set-point), the
+// ones the loop asks for again; the end of the run (the last IK status, RUN_CONTROL) and heartbeats are
+// not re-sent and so are spared. Each process draws its own losses.
+void simulateReceiveLoss(transport::Bus& bus, double fraction, const std::string& name) {
+  if (fraction > 0.0) {
+    bus.simulateReceiveLoss(fraction, {"STATE", "FORCE", "COMMAND", "SETPOINT"}, std::hash<std::string>{}(name));
   }
-  bus.injectReceiveLoss(fraction, {"STATE", "FORCE", "COMMAND", "SETPOINT"}, std::hash<std::string>{}(name));
 }
 
 }  // namespace
@@ -84,8 +78,8 @@ int runNodeProcess(int argc, char** argv, const std::string& name, const std::st
     launch::Heartbeat heartbeat(name, arguments.run_id, scenario.run.heartbeatPeriod());
     process.reset(new NodeProcess{name, arguments.run_id, std::move(scenario), std::move(model),
                                   transport::Bus(url, arguments.prefix), std::move(heartbeat), -1});
-    injectTestLoss(process->bus, name);
-  } catch (const std::exception& e) {  // the config, the robot, the priority, the URL, the prefix or the test loss
+    simulateReceiveLoss(process->bus, process->scenario.run.receive_loss, name);
+  } catch (const std::exception& e) {  // the config, the robot, the priority, the URL or the prefix
     std::cerr << program << ": " << e.what() << '\n';
     return kExitBadInput;
   }

@@ -79,6 +79,10 @@ std::string summaryText(const RunPlan& plan, const node::RunSummary& summary, co
   }
   text << '\n';
   text << "  dropped inputs   ik " << summary.ikDroppedMessages() << '\n';
+  if (plan.scenario.run.receive_loss > 0) {
+    text << "  receive loss     " << fixed(plan.scenario.run.receive_loss * 100, 1)
+         << " % of the loop's received messages dropped on purpose (run.receive_loss)\n";
+  }
   const node::RunSummary::LoopLatency latency = summary.loopLatency();
   text << "  loop latency     state -> command p50 " << fixed(latency.p50_us, 0) << " us, p99 " << fixed(latency.p99_us, 0)
        << " us, max " << fixed(latency.max_us, 0) << " us (" << latency.samples << " ticks); " << latency.unanswered

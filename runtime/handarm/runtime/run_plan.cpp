@@ -152,6 +152,10 @@ RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options) {
     throw std::invalid_argument(config_path + ": " + e.what());
   }
   plan.processes = selectProcesses(options.only);
+  if (options.inproc && plan.scenario.run.receive_loss > 0) {
+    throw std::invalid_argument(config_path + ": run.receive_loss simulates a lossy network between the processes, "
+                                "and --inproc has none: run without --inproc, or without the key");
+  }
   if (!options.only.empty() && (options.lcm_url.empty() || options.run_id.empty())) {
     // The processes on the other hosts must be on the same URL and run: nothing can be made up here.
     throw std::invalid_argument(
