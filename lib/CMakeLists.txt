@@ -3,7 +3,7 @@ add_library(handarm_model
   handarm/model/model.cpp
   handarm/model/urdf_loader.cpp
   handarm/model/kinematics.cpp)
-target_include_directories(handarm_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(handarm_model PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
 target_include_directories(handarm_model SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS} ${console_bridge_INCLUDE_DIRS})
 target_link_libraries(handarm_model PUBLIC Eigen3::Eigen PRIVATE handarm_io ${urdfdom_LIBRARIES} ${console_bridge_LIBRARIES})
 target_compile_options(handarm_model PRIVATE ${HANDARM_WARNINGS})
@@ -34,7 +34,7 @@ target_compile_options(handarm_ik PRIVATE ${HANDARM_WARNINGS})
 add_library(handarm_config
   handarm/config/robot_config.cpp
   handarm/config/yaml_reader.cpp)
-target_include_directories(handarm_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(handarm_config PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
 target_link_libraries(handarm_config PUBLIC handarm_model PRIVATE handarm_io yaml-cpp)
 target_compile_options(handarm_config PRIVATE ${HANDARM_WARNINGS})
 
@@ -54,7 +54,7 @@ target_compile_options(handarm_transport PRIVATE ${HANDARM_WARNINGS})
 add_library(handarm_io
   handarm/io/csv.cpp
   handarm/io/files.cpp)
-target_include_directories(handarm_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(handarm_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
 target_compile_options(handarm_io PRIVATE ${HANDARM_WARNINGS})
 
 # launch: process supervision for the launcher (fork/exec, process groups, output, readiness, stop)
@@ -65,3 +65,8 @@ add_library(handarm_launch
 target_include_directories(handarm_launch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handarm_launch PUBLIC handarm_lcmtypes PRIVATE handarm_io)
 target_compile_options(handarm_launch PRIVATE ${HANDARM_WARNINGS})
+
+# The installed package's names: handarm::model, handarm::ik, handarm::io, handarm::config (cmake/Install.cmake).
+foreach(part model ik io config)
+  set_target_properties(handarm_${part} PROPERTIES EXPORT_NAME ${part})
+endforeach()

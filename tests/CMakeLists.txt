@@ -38,6 +38,13 @@ handarm_add_test(test_kin_cli test_kin_cli.cpp LIBS nlohmann_json::nlohmann_json
 add_dependencies(test_kin_cli handarm-kin)
 handarm_add_test(test_solvers test_solvers.cpp LIBS handarm_ik)
 # The layers (apps -> runtime -> sim -> lib): no include against the arrows, and handarm-kin without ODE and LCM.
+# The installed library: cmake --install into a prefix under the build tree, then examples/ configured with
+# find_package(handarm), built and run against it (the Puma's IK, solved).
+add_test(NAME install.find_package_consumer
+         COMMAND ${CMAKE_COMMAND} -E env HANDARM_EXPECT_JAR=${HANDARM_LCMTYPES_JAR}
+                 ${PROJECT_SOURCE_DIR}/tools/check_install.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}
+                 ${CMAKE_GENERATOR} ${CMAKE_CXX_COMPILER})
+set_tests_properties(install.find_package_consumer PROPERTIES TIMEOUT 300)
 # No test hooks in production code: no HANDARM_TEST_ variable is read outside the tests.
 add_test(NAME production.no_test_hooks COMMAND sh -c "! grep -rn HANDARM_TEST_ lib sim runtime apps"
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
