@@ -5,7 +5,6 @@
 // SIGTERM or SIGINT with exit 0, or 3 when (with --config) its tables miss ticks of the run, each
 // table's gap named on stderr; exit 2 on bad input, 1 if writing fails during the run.
 
-#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -14,6 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "handarm/runtime/command_line.hpp"
+#include "handarm/runtime/node_process.hpp"
 #include "handarm/runtime/channel_recorder.hpp"
 #include "handarm/runtime/robot_fingerprint.hpp"
 #include "handarm/runtime/stop_signal.hpp"
@@ -73,9 +73,9 @@ int runLogger(const Options& options) {
                               scenario ? scenario->run.heartbeatPeriod() : std::chrono::milliseconds(1000));
   installStopHandlers();
   try {
-    while (!stopRequested()) {
-      if (heartbeat.due(launch::Heartbeat::Clock::now())) bus.publish(heartbeat.make(recorder.lastTick(), "running"));
-      bus.handle(std::min(heartbeat.untilDue(launch::Heartbeat::Clock::now()), std::chrono::milliseconds(100)));
+    // The first heartbeat at once: the launcher's readiness gate.
+    for (bool running = serviceHeartbeat(bus, heartbeat, recorder.lastTick()); running;) {
+      running = handleUntilHeartbeat(bus, heartbeat, recorder.lastTick());
     }
     bus.handlePending();  // what had already arrived when the stop came
     bus.publish(heartbeat.make(recorder.lastTick(), "exited", 0));

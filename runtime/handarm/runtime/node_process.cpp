@@ -41,15 +41,19 @@ void simulateReceiveLoss(transport::Bus& bus, double fraction, const std::string
 
 }  // namespace
 
-bool NodeProcess::service() {
+bool serviceHeartbeat(transport::Bus& bus, launch::Heartbeat& heartbeat, int64_t tick) {
   if (heartbeat.due(launch::Heartbeat::Clock::now())) bus.publish(heartbeat.make(tick, "running"));
   return !stopRequested();
 }
 
-bool NodeProcess::handleAndService() {
+bool handleUntilHeartbeat(transport::Bus& bus, launch::Heartbeat& heartbeat, int64_t tick) {
   bus.handle(std::min(heartbeat.untilDue(launch::Heartbeat::Clock::now()), kLongestWait));
-  return service();
+  return serviceHeartbeat(bus, heartbeat, tick);
 }
+
+bool NodeProcess::service() { return serviceHeartbeat(bus, heartbeat, tick); }
+
+bool NodeProcess::handleAndService() { return handleUntilHeartbeat(bus, heartbeat, tick); }
 
 int runNodeProcess(int argc, char** argv, const std::string& name, const std::string& description, LoopPath loop_path,
                    const std::function<int(NodeProcess&)>& body) {

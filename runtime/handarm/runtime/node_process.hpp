@@ -20,6 +20,12 @@
 
 namespace handarm::apps {
 
+// The heartbeat loop of every process of a run (the node processes and the logger): sends `heartbeat` with
+// `tick` if it is due; false once a stop was requested.
+bool serviceHeartbeat(transport::Bus& bus, launch::Heartbeat& heartbeat, int64_t tick);
+// Handles the bus for up to the next heartbeat (at most 100 ms), then serviceHeartbeat.
+bool handleUntilHeartbeat(transport::Bus& bus, launch::Heartbeat& heartbeat, int64_t tick);
+
 struct NodeProcess {
   std::string name;  // "plant", "ik", "supervisor": the heartbeat's and the messages' process name
   std::string run_id;
