@@ -3,7 +3,7 @@ add_library(handarm_model
   handarm/model/model.cpp
   handarm/model/urdf_loader.cpp
   handarm/model/kinematics.cpp)
-target_include_directories(handarm_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(handarm_model PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
 target_include_directories(handarm_model SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS} ${console_bridge_INCLUDE_DIRS})
 target_link_libraries(handarm_model PUBLIC Eigen3::Eigen PRIVATE handarm_io ${urdfdom_LIBRARIES} ${console_bridge_LIBRARIES})
 target_compile_options(handarm_model PRIVATE ${HANDARM_WARNINGS})
@@ -33,13 +33,12 @@ add_library(handarm_ik
 target_link_libraries(handarm_ik PUBLIC handarm_model)
 target_compile_options(handarm_ik PRIVATE ${HANDARM_WARNINGS})
 
-# config: YAML -> validated structs (robot description with joint groups), errors with file:line:col.
+# config: the robot description (YAML: a URDF and its joint groups) -> model, errors with file:line:col.
 add_library(handarm_config
   handarm/config/robot_config.cpp
-  handarm/config/scenario.cpp
   handarm/config/yaml_reader.cpp)
-target_include_directories(handarm_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(handarm_config PUBLIC handarm_model handarm_ik handarm_sim PRIVATE handarm_io handarm_transport yaml-cpp)
+target_include_directories(handarm_config PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
+target_link_libraries(handarm_config PUBLIC handarm_model PRIVATE handarm_io yaml-cpp)
 target_compile_options(handarm_config PRIVATE ${HANDARM_WARNINGS})
 
 # transport: the LCM adapter (typed publish/subscribe on a run's channels). The only
@@ -58,25 +57,8 @@ target_compile_options(handarm_transport PRIVATE ${HANDARM_WARNINGS})
 add_library(handarm_io
   handarm/io/csv.cpp
   handarm/io/files.cpp)
-target_include_directories(handarm_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(handarm_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
 target_compile_options(handarm_io PRIVATE ${HANDARM_WARNINGS})
-
-# node: the processes' roles as plain classes, messages in -> messages (or rows) out. Knows the message
-# types, not the transport.
-add_library(handarm_node
-  handarm/node/logger.cpp
-  handarm/node/message_columns.cpp
-  handarm/node/message_checks.cpp
-  handarm/node/scenario_task.cpp
-  handarm/node/plant_node.cpp
-  handarm/node/ik_node.cpp
-  handarm/node/supervisor_node.cpp
-  handarm/node/run_summary.cpp
-  handarm/node/figure_table.cpp
-  handarm/node/tick_window.cpp)
-target_include_directories(handarm_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(handarm_node PUBLIC handarm_lcmtypes handarm_io handarm_config handarm_ik handarm_sim)
-target_compile_options(handarm_node PRIVATE ${HANDARM_WARNINGS})
 
 # launch: process supervision for the launcher (fork/exec, process groups, output, readiness, stop)
 # and every process's own heartbeat.
@@ -86,3 +68,8 @@ add_library(handarm_launch
 target_include_directories(handarm_launch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handarm_launch PUBLIC handarm_lcmtypes PRIVATE handarm_io)
 target_compile_options(handarm_launch PRIVATE ${HANDARM_WARNINGS})
+
+# The installed package's names: handarm::model, handarm::ik, handarm::io, handarm::config (cmake/Install.cmake).
+foreach(part model ik io config)
+  set_target_properties(handarm_${part} PROPERTIES EXPORT_NAME ${part})
+endforeach()

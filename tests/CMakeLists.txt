@@ -33,11 +33,23 @@ endfunction()
 
 handarm_add_test(test_kinematics test_kinematics.cpp LIBS ${orocos_kdl_LIBRARIES})
 target_include_directories(test_kinematics SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
-handarm_add_test(test_model_errors test_model_errors.cpp LIBS handarm_config)
+handarm_add_test(test_model_errors test_model_errors.cpp LIBS handarm_config handarm_sim)
 handarm_add_test(test_kin_cli test_kin_cli.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_kin_cli handarm-kin)
 handarm_add_test(test_solvers test_solvers.cpp LIBS handarm_ik)
-handarm_add_test(test_scenario test_scenario.cpp LIBS handarm_config)
+# The layers (apps -> runtime -> sim -> lib): no include against the arrows, and handarm-kin without ODE and LCM.
+# The installed library: cmake --install into a prefix under the build tree, then examples/ configured with
+# find_package(handarm), built and run against it (the Puma's IK, solved).
+add_test(NAME install.find_package_consumer
+         COMMAND ${CMAKE_COMMAND} -E env HANDARM_EXPECT_JAR=${HANDARM_LCMTYPES_JAR}
+                 ${PROJECT_SOURCE_DIR}/tools/check_install.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}
+                 ${CMAKE_GENERATOR} ${CMAKE_CXX_COMPILER})
+set_tests_properties(install.find_package_consumer PROPERTIES TIMEOUT 300)
+# No test hooks in production code: no HANDARM_TEST_ variable is read outside the tests.
+add_test(NAME production.no_test_hooks COMMAND sh -c "! grep -rn HANDARM_TEST_ lib sim runtime apps"
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME layers.one_way COMMAND ${PROJECT_SOURCE_DIR}/tools/check_layers.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:handarm-kin>)
+handarm_add_test(test_scenario test_scenario.cpp LIBS handarm_runtime)
 target_compile_definitions(test_scenario PRIVATE HANDARM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # The robot files: each passes urdfdom's check_urdf, and they are what tools/gen_robots.py generates
@@ -61,10 +73,10 @@ if(TARGET handarm_lcmtypes_java)
   add_dependencies(test_transport handarm_lcmtypes_java)
 endif()
 handarm_add_test(test_transport_udpm test_transport_udpm.cpp NETNS LIBS handarm_transport)
-handarm_add_test(test_csv_logger test_csv_logger.cpp LIBS handarm_node)
+handarm_add_test(test_csv_logger test_csv_logger.cpp LIBS handarm_runtime)
 handarm_add_test(test_process_manager test_process_manager.cpp LIBS handarm_launch)
 handarm_add_test(test_logger_process test_logger_process.cpp NETNS
-  LIBS handarm_launch handarm_node handarm_transport ${LCM_LIBRARY})
+  LIBS handarm_runtime ${LCM_LIBRARY})
 target_include_directories(test_logger_process SYSTEM PRIVATE ${LCM_INCLUDE_DIR})
 add_dependencies(test_logger_process handarm-logger)
 handarm_add_test(test_heartbeat test_heartbeat.cpp LIBS handarm_launch)
@@ -121,12 +133,12 @@ handarm_add_test(test_run test_run.cpp NETNS LIBS handarm_transport)
 target_compile_definitions(test_run PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs"
                                             HANDARM_BAD_CONFIGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/bad_configs")
 add_dependencies(test_run handarm-run)
-handarm_add_test(test_figure_table test_figure_table.cpp LIBS handarm_node)
+handarm_add_test(test_figure_table test_figure_table.cpp LIBS handarm_runtime)
 target_compile_definitions(test_figure_table PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
-handarm_add_test(test_recorder test_recorder.cpp LIBS handarm_app_common)
+handarm_add_test(test_recorder test_recorder.cpp LIBS handarm_runtime)
 target_compile_definitions(test_recorder PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
 add_dependencies(test_recorder handarm-run)
-handarm_add_test(test_nodes test_nodes.cpp LIBS handarm_node)
+handarm_add_test(test_nodes test_nodes.cpp LIBS handarm_runtime)
 target_compile_definitions(test_nodes PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
-handarm_add_test(test_roles test_roles.cpp LIBS handarm_app_common)
+handarm_add_test(test_roles test_roles.cpp LIBS handarm_runtime)
 target_compile_definitions(test_roles PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")

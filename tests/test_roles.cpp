@@ -9,9 +9,9 @@
 
 #include <gtest/gtest.h>
 
-#include "common/ik_role.hpp"
-#include "common/plant_role.hpp"
-#include "common/supervisor_role.hpp"
+#include "handarm/runtime/ik_role.hpp"
+#include "handarm/runtime/plant_role.hpp"
+#include "handarm/runtime/supervisor_role.hpp"
 #include "handarm/config/robot_config.hpp"
 #include "handarm/config/scenario.hpp"
 #include "handarm/run_control_t.hpp"

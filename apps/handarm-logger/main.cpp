@@ -5,7 +5,6 @@
 // SIGTERM or SIGINT with exit 0, or 3 when (with --config) its tables miss ticks of the run, each
 // table's gap named on stderr; exit 2 on bad input, 1 if writing fails during the run.
 
-#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -13,11 +12,13 @@
 
 #include <CLI/CLI.hpp>
 
-#include "common/command_line.hpp"
-#include "common/channel_recorder.hpp"
-#include "common/robot_fingerprint.hpp"
-#include "common/stop_signal.hpp"
+#include "handarm/runtime/command_line.hpp"
+#include "handarm/runtime/node_process.hpp"
+#include "handarm/runtime/channel_recorder.hpp"
+#include "handarm/runtime/robot_fingerprint.hpp"
+#include "handarm/runtime/stop_signal.hpp"
 #include "handarm/config/robot_config.hpp"
+#include "handarm/launch/exit_codes.hpp"
 #include "handarm/launch/heartbeat.hpp"
 #include "handarm/transport/bus.hpp"
 #include "handarm/transport/channels.hpp"
@@ -25,9 +26,6 @@
 namespace handarm::apps {
 namespace {
 
-constexpr int kExitBadInput = 2;
-constexpr int kExitRunFailed = 1;
-constexpr int kExitGaps = 3;
 constexpr int kMaxRejectionsShown = 20;  // a misbehaving publisher must not flood the terminal
 
 struct Options {
@@ -75,22 +73,22 @@ int runLogger(const Options& options) {
                               scenario ? scenario->run.heartbeatPeriod() : std::chrono::milliseconds(1000));
   installStopHandlers();
   try {
-    while (!stopRequested()) {
-      if (heartbeat.due(launch::Heartbeat::Clock::now())) bus.publish(heartbeat.make(recorder.lastTick(), "running"));
-      bus.handle(std::min(heartbeat.untilDue(launch::Heartbeat::Clock::now()), std::chrono::milliseconds(100)));
+    // The first heartbeat at once: the launcher's readiness gate.
+    for (bool running = serviceHeartbeat(bus, heartbeat, recorder.lastTick()); running;) {
+      running = handleUntilHeartbeat(bus, heartbeat, recorder.lastTick());
     }
     bus.handlePending();  // what had already arrived when the stop came
     bus.publish(heartbeat.make(recorder.lastTick(), "exited", 0));
   } catch (const std::exception& e) {  // a full disk, a failing bus: the rows so far are on disk
     std::cerr << "handarm-logger: " << e.what() << '\n';
-    return kExitRunFailed;
+    return kExitFailed;
   }
   std::cerr << "handarm-logger: " << logger.rowsWritten() << " rows written to " << options.output << ", "
             << logger.rejectedCount() << " messages rejected; kept out of the tables: "
             << node::describe(recorder.filtered()) << '\n';
   const std::vector<std::string> gaps = recorder.gaps();
   for (const std::string& gap : gaps) std::cerr << "handarm-logger: gap: " << gap << '\n';
-  return gaps.empty() ? 0 : kExitGaps;
+  return gaps.empty() ? kExitCompleted : kExitCompletedWithGaps;
 }
 
 int run(int argc, char** argv) {

@@ -1,8 +1,7 @@
-#include "common/command_line.hpp"
-#include "common/node_process.hpp"
+#include "handarm/runtime/command_line.hpp"
+#include "handarm/runtime/node_process.hpp"
 
 #include <algorithm>
-#include <cstdlib>
 #include <functional>
 #include <iostream>
 #include <optional>
@@ -10,9 +9,9 @@
 
 #include <CLI/CLI.hpp>
 
-#include "common/robot_fingerprint.hpp"
-#include "common/scheduling.hpp"
-#include "common/stop_signal.hpp"
+#include "handarm/runtime/robot_fingerprint.hpp"
+#include "handarm/runtime/scheduling.hpp"
+#include "handarm/runtime/stop_signal.hpp"
 #include "handarm/config/robot_config.hpp"
 #include "handarm/sim/plant.hpp"
 #include "handarm/transport/channels.hpp"
@@ -31,31 +30,30 @@ struct Arguments {
   std::string lcm_url;
 };
 
-// HANDARM_TEST_RECEIVE_LOSS=<fraction>: the fault tests' lossy link. It drops received messages of the
-// lockstep loop (state, force, command, set-point), the ones the loop asks for again; the end of the
-// run (the last IK status, RUN_CONTROL) and heartbeats are not re-sent and so are spared.
-void injectTestLoss(transport::Bus& bus, const std::string& name) {
-  const char* text = std::getenv("HANDARM_TEST_RECEIVE_LOSS");
-  if (text == nullptr) return;
-  char* end = nullptr;
-  const double fraction = std::strtod(text, &end);
-  if (end == text || *end != '\0') {
-    throw std::invalid_argument(std::string("HANDARM_TEST_RECEIVE_LOSS='") + text + "' is not a number");
+// run.receive_loss: drops received messages of the lockstep loop (state, force, command, set-point), the
+// ones the loop asks for again; the end of the run (the last IK status, RUN_CONTROL) and heartbeats are
+// not re-sent and so are spared. Each process draws its own losses.
+void simulateReceiveLoss(transport::Bus& bus, double fraction, const std::string& name) {
+  if (fraction > 0.0) {
+    bus.simulateReceiveLoss(fraction, {"STATE", "FORCE", "COMMAND", "SETPOINT"}, std::hash<std::string>{}(name));
   }
-  bus.injectReceiveLoss(fraction, {"STATE", "FORCE", "COMMAND", "SETPOINT"}, std::hash<std::string>{}(name));
 }
 
 }  // namespace
 
-bool NodeProcess::service() {
+bool serviceHeartbeat(transport::Bus& bus, launch::Heartbeat& heartbeat, int64_t tick) {
   if (heartbeat.due(launch::Heartbeat::Clock::now())) bus.publish(heartbeat.make(tick, "running"));
   return !stopRequested();
 }
 
-bool NodeProcess::handleAndService() {
+bool handleUntilHeartbeat(transport::Bus& bus, launch::Heartbeat& heartbeat, int64_t tick) {
   bus.handle(std::min(heartbeat.untilDue(launch::Heartbeat::Clock::now()), kLongestWait));
-  return service();
+  return serviceHeartbeat(bus, heartbeat, tick);
 }
+
+bool NodeProcess::service() { return serviceHeartbeat(bus, heartbeat, tick); }
+
+bool NodeProcess::handleAndService() { return handleUntilHeartbeat(bus, heartbeat, tick); }
 
 int runNodeProcess(int argc, char** argv, const std::string& name, const std::string& description, LoopPath loop_path,
                    const std::function<int(NodeProcess&)>& body) {
@@ -84,12 +82,12 @@ int runNodeProcess(int argc, char** argv, const std::string& name, const std::st
     launch::Heartbeat heartbeat(name, arguments.run_id, scenario.run.heartbeatPeriod());
     process.reset(new NodeProcess{name, arguments.run_id, std::move(scenario), std::move(model),
                                   transport::Bus(url, arguments.prefix), std::move(heartbeat), -1});
-    injectTestLoss(process->bus, name);
-  } catch (const std::exception& e) {  // the config, the robot, the priority, the URL, the prefix or the test loss
+    simulateReceiveLoss(process->bus, process->scenario.run.receive_loss, name);
+  } catch (const std::exception& e) {  // the config, the robot, the priority, the URL or the prefix
     std::cerr << program << ": " << e.what() << '\n';
     return kExitBadInput;
   }
-  int code = kExitRunFailed;
+  int code = kExitFailed;
   try {
     code = body(*process);
   } catch (const sim::PlantError& e) {  // a plant the scenario describes but ODE cannot build
@@ -97,7 +95,7 @@ int runNodeProcess(int argc, char** argv, const std::string& name, const std::st
     code = kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << program << ": " << e.what() << '\n';
-    code = kExitRunFailed;
+    code = kExitFailed;
   }
   try {
     process->bus.publish(process->heartbeat.make(process->tick, "exited", code));

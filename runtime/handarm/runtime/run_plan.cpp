@@ -1,4 +1,4 @@
-#include "handarm-run/run_plan.hpp"
+#include "handarm/runtime/run_plan.hpp"
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
@@ -15,8 +15,8 @@
 #include <optional>
 #include <stdexcept>
 
-#include "common/channel_recorder.hpp"
-#include "common/robot_fingerprint.hpp"
+#include "handarm/runtime/channel_recorder.hpp"
+#include "handarm/runtime/robot_fingerprint.hpp"
 #include "handarm/config/robot_config.hpp"
 #include "handarm/io/csv.hpp"
 #include "handarm/io/files.hpp"
@@ -152,6 +152,10 @@ RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options) {
     throw std::invalid_argument(config_path + ": " + e.what());
   }
   plan.processes = selectProcesses(options.only);
+  if (options.inproc && plan.scenario.run.receive_loss > 0) {
+    throw std::invalid_argument(config_path + ": run.receive_loss simulates a lossy network between the processes, "
+                                "and --inproc has none: run without --inproc, or without the key");
+  }
   if (!options.only.empty() && (options.lcm_url.empty() || options.run_id.empty())) {
     // The processes on the other hosts must be on the same URL and run: nothing can be made up here.
     throw std::invalid_argument(
