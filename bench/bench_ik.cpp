@@ -34,11 +34,14 @@ std::vector<Problem> pumaProblems(const model::Model& model, int start_kind) {
   model::Data data(model);
   const auto draw = [&] {
     Eigen::VectorXd q(6);
-    for (int j = 0; j < 6; ++j) q[j] = std::uniform_real_distribution<double>(model.lowerLimits()[j], model.upperLimits()[j])(rng);
+    for (int j = 0; j < 6; ++j)
+      q[j] = std::uniform_real_distribution<double>(model.lowerLimits()[j], model.upperLimits()[j])(rng);
     return q;
   };
-  const Eigen::VectorXd nominal = (Eigen::VectorXd(6) << 0, M_PI / 4, M_PI, 0, M_PI / 4, 0).finished()
-                                      .cwiseMax(model.lowerLimits()).cwiseMin(model.upperLimits());
+  const Eigen::VectorXd nominal = (Eigen::VectorXd(6) << 0, M_PI / 4, M_PI, 0, M_PI / 4, 0)
+                                      .finished()
+                                      .cwiseMax(model.lowerLimits())
+                                      .cwiseMin(model.upperLimits());
   std::vector<Problem> problems;
   for (int i = 0; i < kTargets; ++i) {
     model::forwardKinematics(model, data, draw());
@@ -56,8 +59,8 @@ void report(benchmark::State& state, std::vector<double>& times, int solved) {
   state.counters["max_us"] = times.back();
 }
 
-// Our solvers: restarts within a 20 ms budget per solve (wall time: generous, as the machine is shared); DLS with the stall detection that hands a
-// stalled descent over to the next restart.
+// Our solvers: restarts within a 20 ms budget per solve (wall time: generous, as the machine is shared); DLS with the
+// stall detection that hands a stalled descent over to the next restart.
 ik::SolveOptions optionsFor(const std::string& solver) {
   ik::SolveOptions options;
   options.position_tolerance = kTolerance;
@@ -124,7 +127,9 @@ void kdl(benchmark::State& state, int start_kind, MakeSolver make_solver) {
 
 struct KdlLma {
   std::unique_ptr<KDL::ChainIkSolverPos_LMA> solver;
-  int CartToJnt(const KDL::JntArray& q, const KDL::Frame& goal, KDL::JntArray& out) { return solver->CartToJnt(q, goal, out); }
+  int CartToJnt(const KDL::JntArray& q, const KDL::Frame& goal, KDL::JntArray& out) {
+    return solver->CartToJnt(q, goal, out);
+  }
 };
 
 void kdlLma(benchmark::State& state, int start_kind) {
@@ -139,7 +144,9 @@ struct KdlNrJl {
   KDL::ChainIkSolverPos_NR_JL pos;
   KdlNrJl(const KDL::Chain& chain, const KDL::JntArray& lower, const KDL::JntArray& upper)
       : fk(chain), vel(chain), pos(chain, lower, upper, fk, vel, 100, 1e-6) {}
-  int CartToJnt(const KDL::JntArray& q, const KDL::Frame& goal, KDL::JntArray& out) { return pos.CartToJnt(q, goal, out); }
+  int CartToJnt(const KDL::JntArray& q, const KDL::Frame& goal, KDL::JntArray& out) {
+    return pos.CartToJnt(q, goal, out);
+  }
 };
 
 void kdlNrJl(benchmark::State& state, int start_kind) {
@@ -193,12 +200,15 @@ void registerAll() {
   for (int start = 0; start < 3; ++start) {
     for (const std::string& name : ik::solverNames()) {
       benchmark::RegisterBenchmark(("puma6d/" + name + "/" + starts[start]).c_str(), ours, name, start)
-          ->Iterations(1)->Unit(benchmark::kMillisecond);
+          ->Iterations(1)
+          ->Unit(benchmark::kMillisecond);
     }
     benchmark::RegisterBenchmark((std::string("puma6d/kdl-lma/") + starts[start]).c_str(), kdlLma, start)
-        ->Iterations(1)->Unit(benchmark::kMillisecond);
+        ->Iterations(1)
+        ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark((std::string("puma6d/kdl-nr-jl/") + starts[start]).c_str(), kdlNrJl, start)
-        ->Iterations(1)->Unit(benchmark::kMillisecond);
+        ->Iterations(1)
+        ->Unit(benchmark::kMillisecond);
   }
   for (const std::string& name : ik::solverNames()) {
     benchmark::RegisterBenchmark(("finger4dof/" + name).c_str(), finger, name)->Unit(benchmark::kMicrosecond);

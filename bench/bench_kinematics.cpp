@@ -24,7 +24,9 @@ struct Robot {
 const Robot kPuma{"puma560.urdf", "link6"};
 const Robot kPumaHand{"puma560_salisbury.urdf", "f1_tip"};
 
-model::Model load(const Robot& robot) { return model::Model::fromUrdfFile(std::string(HANDARM_ROBOTS_DIR) + "/" + robot.urdf); }
+model::Model load(const Robot& robot) {
+  return model::Model::fromUrdfFile(std::string(HANDARM_ROBOTS_DIR) + "/" + robot.urdf);
+}
 
 std::vector<Eigen::VectorXd> configurations(const model::Model& model) {
   std::mt19937 rng(7);
@@ -60,7 +62,8 @@ Eigen::VectorXi kdlOrder(const model::Model& model, const KDL::Tree& tree) {
   Eigen::VectorXi order(model.nq());
   for (const auto& [name, element] : tree.getSegments()) {
     const KDL::Segment& segment = GetTreeElementSegment(element);
-    if (segment.getJoint().getType() != KDL::Joint::Fixed) order[model.jointIndex(segment.getJoint().getName())] = GetTreeElementQNr(element);
+    if (segment.getJoint().getType() != KDL::Joint::Fixed)
+      order[model.jointIndex(segment.getJoint().getName())] = GetTreeElementQNr(element);
   }
   return order;
 }
@@ -83,7 +86,8 @@ void kdl(benchmark::State& state, const Robot& robot) {
   model::Data data(model);
   model::forwardKinematics(model, data, configurations(model)[3]);
   fk.JntToCart(qs[3], pose, robot.tip);
-  if ((Eigen::Vector3d(pose.p.x(), pose.p.y(), pose.p.z()) - data.oMf[model.frameIndex(robot.tip)].translation()).norm() > 1e-12) {
+  if ((Eigen::Vector3d(pose.p.x(), pose.p.y(), pose.p.z()) - data.oMf[model.frameIndex(robot.tip)].translation())
+          .norm() > 1e-12) {
     state.SkipWithError("KDL and handarm disagree on the forward kinematics");
     return;
   }

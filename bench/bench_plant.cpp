@@ -17,12 +17,14 @@ struct Setup {
 };
 // Planar: the memo's start pose (configs/planar_line.yaml), the box ahead of the last link (its x).
 // Puma: nominal pose qn with the hand straight, the box under finger 1 (its tip frame's z points down).
-const Setup kPlanar{"planar4.yaml", "tip", {0.785398163, -1.570796327, 1.047197551, 1.047197551},
-                    Eigen::Vector3d::UnitX()};
-const Setup kPumaHand{"puma560_salisbury.yaml", "f1_tip",
-                      {0, M_PI / 4, -M_PI, 0, M_PI / 4, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}, Eigen::Vector3d::UnitZ()};
+const Setup kPlanar{
+    "planar4.yaml", "tip", {0.785398163, -1.570796327, 1.047197551, 1.047197551}, Eigen::Vector3d::UnitX()};
+const Setup kPumaHand{"puma560_salisbury.yaml",
+                      "f1_tip",
+                      {0, M_PI / 4, -M_PI, 0, M_PI / 4, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0},
+                      Eigen::Vector3d::UnitZ()};
 
-constexpr double kBoxSize = 0.03;     // m, small enough that only the fingertip reaches it
+constexpr double kBoxSize = 0.03;      // m, small enough that only the fingertip reaches it
 constexpr double kPenetration = 1e-3;  // m at the start: the servo holds the tip pressed into the box
 
 double tipRadius(const model::Model& model, int tip) {

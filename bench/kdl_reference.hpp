@@ -30,8 +30,7 @@ inline KDL::Segment toKdlSegment(const model::Frame& frame) {
       return KDL::Segment(frame.name, KDL::Joint(frame.joint_name, KDL::Joint::Fixed), origin);
     case model::JointType::kPrismatic:
       return KDL::Segment(frame.name, KDL::Joint(frame.joint_name, origin.p, axis, KDL::Joint::TransAxis), origin);
-    default:
-      return KDL::Segment(frame.name, KDL::Joint(frame.joint_name, origin.p, axis, KDL::Joint::RotAxis), origin);
+    default: return KDL::Segment(frame.name, KDL::Joint(frame.joint_name, origin.p, axis, KDL::Joint::RotAxis), origin);
   }
 }
 

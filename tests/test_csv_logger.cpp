@@ -22,8 +22,8 @@
 
 #include "handarm/io/csv.hpp"
 #include "handarm/node/logger.hpp"
-#include "string_sink.hpp"
 #include "lcm_samples.hpp"
+#include "string_sink.hpp"
 
 #include "test_files.hpp"
 

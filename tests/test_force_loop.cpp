@@ -6,10 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include "hand_arm_fixtures.hpp"
 #include "handarm/ik/force_loop.hpp"
 #include "handarm/ik/kinematic_loop.hpp"
 #include "handarm/model/kinematics.hpp"
-#include "hand_arm_fixtures.hpp"
 
 namespace handarm::ik {
 namespace {
@@ -116,10 +116,11 @@ TEST(ForceLoop, PlanarRobotPushesOnTheWallFingerFirstThenArm) {
   double worst_error = 0;
   for (const KinematicSample& sample : run.samples) worst_error = std::max(worst_error, sample.position_error);
   const double finger_offset = (last.q.tail<2>() - finger_reference).cwiseAbs().maxCoeff();
-  std::printf("[ fig 9 ] hand -> arm at t = %.3f s (%s, joint %d), contact at t = %.3f s, F(10 s) = %.4f N, finger "
-              "offset from q_Fd %.2e rad, max |x_ref - x| %.3f mm\n",
-              run.switches.front().time, switchReasonName(run.switches.front().reason), run.switches.front().joint + 1,
-              contact_time, last.force.x(), finger_offset, worst_error * 1e3);
+  std::printf(
+      "[ fig 9 ] hand -> arm at t = %.3f s (%s, joint %d), contact at t = %.3f s, F(10 s) = %.4f N, finger "
+      "offset from q_Fd %.2e rad, max |x_ref - x| %.3f mm\n",
+      run.switches.front().time, switchReasonName(run.switches.front().reason), run.switches.front().joint + 1,
+      contact_time, last.force.x(), finger_offset, worst_error * 1e3);
   EXPECT_GT(contact_time, run.switches.front().time);  // the finger alone cannot reach the wall
   EXPECT_NEAR(last.force.x(), -5.0, 1e-3);
   EXPECT_NEAR(last.force.y(), 0.0, 1e-12);

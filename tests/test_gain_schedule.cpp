@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "handarm/ik/gain_schedule.hpp"
 #include "hand_arm_fixtures.hpp"
+#include "handarm/ik/gain_schedule.hpp"
 
 namespace handarm::ik {
 namespace {
@@ -146,7 +146,7 @@ TEST_F(Schedule, LatchKeepsTheArmOnTheTaskUntilReleased) {
   EXPECT_FALSE(schedule.update(0.5, finger(70, 60), 0.0, reference_));
   expectGains(schedule.gains(), 1, 0, 0);
   EXPECT_TRUE(schedule.update(0.9, finger(81.5, 60), 0.0, reference_));  // just past the threshold
-  expectGains(schedule.gains(), 0, 1, 0.8);  // the arm takes over at once
+  expectGains(schedule.gains(), 0, 1, 0.8);                              // the arm takes over at once
   EXPECT_EQ(schedule.lastSwitch().time, 0.9);
   EXPECT_FALSE(schedule.update(1.0, finger(75, 60), 0.0, reference_));  // back inside: still latched
   expectGains(schedule.gains(), 0, 1, 0.8);

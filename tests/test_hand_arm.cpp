@@ -7,15 +7,15 @@
 #include <cstdio>
 #include <random>
 
-#include <Eigen/SVD>
 #include <gtest/gtest.h>
+#include <Eigen/SVD>
 
-#include "handarm/ik/hand_arm.hpp"
+#include "hand_arm_fixtures.hpp"
 #include "handarm/ik/control_step.hpp"
+#include "handarm/ik/hand_arm.hpp"
 #include "handarm/ik/hand_arm_controller.hpp"
 #include "handarm/ik/solver_factory.hpp"
 #include "handarm/model/kinematics.hpp"
-#include "hand_arm_fixtures.hpp"
 
 namespace handarm::ik {
 namespace {
@@ -74,8 +74,9 @@ Residuals worstResiduals(const model::Model& model, const Task& task, const Join
     worst.restoring = std::max(worst.restoring, (s.jacobian * redundancy.restoring()).norm() /
                                                     std::max(redundancy.restoring().norm(), 1e-300));
   }
-  std::printf("[ residual ] max |J q_N1|/|q_A| %.2e, |J q_N2|/|q_A| %.2e, |J q_N3|/|q_N3| %.2e over %d configurations\n",
-              worst.hand_only, worst.arm_only, worst.restoring, samples);
+  std::printf(
+      "[ residual ] max |J q_N1|/|q_A| %.2e, |J q_N2|/|q_A| %.2e, |J q_N3|/|q_N3| %.2e over %d configurations\n",
+      worst.hand_only, worst.arm_only, worst.restoring, samples);
   return worst;
 }
 
@@ -126,13 +127,14 @@ TEST(HandArmProjectors, WholeHandTermsAreExactWhereTheMemoSaysTheyAre) {
     const Eigen::VectorXd restoring_motion = s.jacobian * redundancy.restoring();
     worst_object_rows = std::max({worst_object_rows, arm_only_motion.head<6>().norm() / s.qdot_a.norm(),
                                   restoring_motion.head<6>().norm() / restore.norm()});
-    worst_d_rows = std::max({worst_d_rows,
-                             (arm_only_motion.tail<3>() + (s.jacobian * hand_a).tail<3>()).norm() / s.qdot_a.norm(),
-                             (restoring_motion.tail<3>() - (s.jacobian * restore).tail<3>()).norm() / restore.norm()});
+    worst_d_rows =
+        std::max({worst_d_rows, (arm_only_motion.tail<3>() + (s.jacobian * hand_a).tail<3>()).norm() / s.qdot_a.norm(),
+                  (restoring_motion.tail<3>() - (s.jacobian * restore).tail<3>()).norm() / restore.norm()});
   }
-  std::printf("[ residual ] 9-D: max |J q_N1|/|q_A| %.2e where cond(J_H) <= 1e5 (%d of 300 configurations above, "
-              "worst cond %.1e); object rows of J q_N2, J q_N3 %.2e; d rows minus the memo's 4.6.3 value %.2e\n",
-              worst_hand_only, ill_conditioned, worst_condition, worst_object_rows, worst_d_rows);
+  std::printf(
+      "[ residual ] 9-D: max |J q_N1|/|q_A| %.2e where cond(J_H) <= 1e5 (%d of 300 configurations above, "
+      "worst cond %.1e); object rows of J q_N2, J q_N3 %.2e; d rows minus the memo's 4.6.3 value %.2e\n",
+      worst_hand_only, ill_conditioned, worst_condition, worst_object_rows, worst_d_rows);
   EXPECT_LE(worst_hand_only, 1e-10);
   EXPECT_LE(worst_object_rows, 1e-10);
   EXPECT_LE(worst_d_rows, 1e-10);
@@ -161,8 +163,9 @@ class EverySystem : public ::testing::TestWithParam<int> {};
 
 // With α1 = 1 the arm stands exactly still, with α2 = 1 the hand does; the task motion is that of q̇_A.
 TEST_P(EverySystem, FixedGainsStopOnePartExactly) {
-  const model::Model model = GetParam() == 0 ? test::planarRobot() : GetParam() == 1 ? test::pumaWithOneFinger()
-                                                                                    : test::pumaWithHand();
+  const model::Model model = GetParam() == 0   ? test::planarRobot()
+                             : GetParam() == 1 ? test::pumaWithOneFinger()
+                                               : test::pumaWithHand();
   std::unique_ptr<Task> task;
   if (GetParam() == 0) task = std::make_unique<PositionTask>(model, "tip");
   if (GetParam() == 1) task = std::make_unique<PositionTask>(model, "f1_tip");
@@ -230,9 +233,10 @@ TEST(HandArmProjectors, RestoringTermMovesTheFingerTowardsItsReference) {
   // Euler steps of q̇_F = K (q_Fd − q_F): the offset decays by (1 − K_i T) per step, joint by joint.
   const Eigen::Vector2d expected(start_offset[0] * std::pow(1 - 2.0 * 0.005, 2000),
                                  start_offset[1] * std::pow(1 - 0.5 * 0.005, 2000));
-  std::printf("[ restoring ] after 10 s: q_F - q_Fd = (%.3e, %.3e) rad, expected (%.3e, %.3e); tip drift %.2e m "
-              "(first-order integration of a null-space motion)\n",
-              q[2] - reference[0], q[3] - reference[1], expected[0], expected[1], tip_drift);
+  std::printf(
+      "[ restoring ] after 10 s: q_F - q_Fd = (%.3e, %.3e) rad, expected (%.3e, %.3e); tip drift %.2e m "
+      "(first-order integration of a null-space motion)\n",
+      q[2] - reference[0], q[3] - reference[1], expected[0], expected[1], tip_drift);
   EXPECT_NEAR(q[2] - reference[0], expected[0], 1e-12);
   EXPECT_NEAR(q[3] - reference[1], expected[1], 1e-12);
   EXPECT_LE(tip_drift, 1e-3);
@@ -270,7 +274,9 @@ TEST(HandArmProjectors, BadInputIsRejectedWithTheItemNamed) {
     }
     return std::string("no exception");
   };
-  EXPECT_NE(message([&] { JointPartition(4, {0, 1}, {1, 2, 3}); }).find("joint 1 is in the arm group and again in the hand"),
+  EXPECT_NE(message([&] {
+              JointPartition(4, {0, 1}, {1, 2, 3});
+            }).find("joint 1 is in the arm group and again in the hand"),
             std::string::npos);
   EXPECT_NE(message([&] { JointPartition(4, {0, 1}, {2}); }).find("joint 3 is in neither"), std::string::npos);
   EXPECT_NE(message([&] { JointPartition(4, {0, 7}, {2, 3}); }).find("index 7"), std::string::npos);
@@ -285,12 +291,14 @@ TEST(HandArmProjectors, BadInputIsRejectedWithTheItemNamed) {
   EXPECT_NE(message([&] { redundancy.update(jacobian, q, q); }).find("Jacobian is not finite"), std::string::npos);
   Eigen::VectorXd qdot(4);
   EXPECT_NE(message([&] { redundancy.combine({1.5, 0, 0}, qdot); }).find("alpha1 = 1.5"), std::string::npos);
-  EXPECT_NE(message([&] { redundancy.setHandReference(Eigen::VectorXd::Zero(3)); }).find("hand_reference (q_Fd) has size 3"),
-            std::string::npos);
+  EXPECT_NE(
+      message([&] { redundancy.setHandReference(Eigen::VectorXd::Zero(3)); }).find("hand_reference (q_Fd) has size 3"),
+      std::string::npos);
   HandArmOptions options;
   options.restoring_gain = Eigen::Vector2d(1.0, -2.0);
-  EXPECT_NE(message([&] { HandArmRedundancy(model, JointPartition(model, "arm", "finger"), 3, options); })
-                .find("restoring_gain[1] = -2"),
+  EXPECT_NE(message([&] {
+              HandArmRedundancy(model, JointPartition(model, "arm", "finger"), 3, options);
+            }).find("restoring_gain[1] = -2"),
             std::string::npos);
 }
 

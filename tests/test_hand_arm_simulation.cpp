@@ -8,9 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include "hand_arm_fixtures.hpp"
 #include "handarm/ik/kinematic_loop.hpp"
 #include "handarm/model/kinematics.hpp"
-#include "hand_arm_fixtures.hpp"
 
 namespace handarm::ik {
 namespace {
@@ -36,7 +36,7 @@ class PlanarFigure8 : public ::testing::Test {
     options.period = 0.005;
     options.schedule.behaviour = behaviour;
     options.schedule.latch = latch;
-    options.schedule.max_error = 0.005;  // ‖e‖_max (m)
+    options.schedule.max_error = 0.005;                             // ‖e‖_max (m)
     options.redundancy.restoring_gain = Eigen::Vector2d(2.0, 2.0);  // K of eq. 19 (1/s)
     options.redundancy.limit_velocity = true;
     HandArmController controller(model_, task_, JointPartition(model_, "arm", "finger"), options);
@@ -112,9 +112,10 @@ TEST_F(PlanarFigure8, HandFirstThenArmReproducesFigure8) {
 
   const KinematicSample& last = result.samples.back();
   const double finger_offset = (last.q.tail<2>() - q0_.tail<2>()).cwiseAbs().maxCoeff();
-  std::printf("[ fig 8 ] finger travel before the switch %.1f deg, arm travel %.1f deg, finger offset from q0 at "
-              "t = %.0f s: %.2e rad\n",
-              finger_travel / kDegree, arm_travel / kDegree, last.time, finger_offset);
+  std::printf(
+      "[ fig 8 ] finger travel before the switch %.1f deg, arm travel %.1f deg, finger offset from q0 at "
+      "t = %.0f s: %.2e rad\n",
+      finger_travel / kDegree, arm_travel / kDegree, last.time, finger_offset);
   EXPECT_LT(finger_offset, 1e-3);  // joints 3, 4 back at their initial position
   // After the switch the finger's own velocity is the restoring term alone: K (q_Fd − q_F).
   for (const KinematicSample& sample : result.samples) {
@@ -136,10 +137,11 @@ TEST_F(PlanarFigure8, LiteralEquationsLeaveTheFingerAtItsThreshold) {
   const double finger_offset = (finger - q0_.tail<2>()).cwiseAbs().maxCoeff();
   double smallest_alpha1 = 1;
   for (const KinematicSample& sample : result.samples) smallest_alpha1 = std::min(smallest_alpha1, sample.gains.alpha1);
-  std::printf("[ literal ] %zu phase switches, first at t = %.3f s; smallest alpha1 %.4f; at t = %.0f s the finger "
-              "is %.3f deg from its threshold and %.1f deg from q0; max |e| %.3f mm\n",
-              result.switches.size(), result.switches.front().time, smallest_alpha1, last.time,
-              to_threshold / kDegree, finger_offset / kDegree, maxError(result) * 1e3);
+  std::printf(
+      "[ literal ] %zu phase switches, first at t = %.3f s; smallest alpha1 %.4f; at t = %.0f s the finger "
+      "is %.3f deg from its threshold and %.1f deg from q0; max |e| %.3f mm\n",
+      result.switches.size(), result.switches.front().time, smallest_alpha1, last.time, to_threshold / kDegree,
+      finger_offset / kDegree, maxError(result) * 1e3);
   EXPECT_LT(to_threshold, 1 * kDegree);
   EXPECT_GT(finger_offset, 10 * kDegree);
 }

@@ -16,7 +16,7 @@ using launch::Heartbeat;
 using namespace std::chrono_literals;
 
 double processCpuSeconds() {
-  timespec now {};
+  timespec now{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &now);
   return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
 }
@@ -36,7 +36,7 @@ TEST(Heartbeat, ProcessUsageComesFromProc) {
   const auto after = launch::readProcessUsage(getpid());
   ASSERT_TRUE(after);
   EXPECT_NEAR(after->cpu_seconds - before->cpu_seconds, 0.2, 0.03);  // /proc counts in 10 ms ticks
-  EXPECT_FALSE(launch::readProcessUsage(0x3ffffff0));         // above pid_max: no such process
+  EXPECT_FALSE(launch::readProcessUsage(0x3ffffff0));                // above pid_max: no such process
 }
 
 TEST(Heartbeat, IsDueOncePerPeriodAndSaysWhoAndHowBusy) {
@@ -50,8 +50,9 @@ TEST(Heartbeat, IsDueOncePerPeriodAndSaysWhoAndHowBusy) {
   EXPECT_EQ(first.tick, -1);
   EXPECT_EQ(first.cpu_usage, 0.0);  // no previous heartbeat to measure from
   EXPECT_GT(first.rss_bytes, 0);
-  const auto wall_now_us = std::chrono::duration_cast<std::chrono::microseconds>(
-                               std::chrono::system_clock::now().time_since_epoch()).count();
+  const auto wall_now_us =
+      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count();
   EXPECT_LT(std::abs(first.utime - wall_now_us), 1000000);
   EXPECT_FALSE(heartbeat.due(Heartbeat::Clock::now()));
   EXPECT_GT(heartbeat.untilDue(Heartbeat::Clock::now()).count(), 100);

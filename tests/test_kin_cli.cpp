@@ -52,8 +52,8 @@ TEST(HandarmKin, FkPrintsPositionRotationAndQuaternion) {
 }
 
 TEST(HandarmKin, FkAcceptsNegativeValuesAndAPointInTheFrame) {
-  const CommandResult r = kin({"fk", "--urdf", robotPath("shadow_index.urdf"), "--frame", "fftip", "--q",
-                               "-3,0,0,0", "--point", "0,0,0"});
+  const CommandResult r =
+      kin({"fk", "--urdf", robotPath("shadow_index.urdf"), "--frame", "fftip", "--q", "-3,0,0,0", "--point", "0,0,0"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::vector<double> p = json::parse(r.out)["position"];
   // Outstretched finger turned by q1 = −3 rad about z0: a planar arc of radius 94 mm (Table I).
@@ -127,8 +127,8 @@ TEST(HandarmKin, BatchSkipsAHeaderRow) {
   EXPECT_EQ(lines[1]["error"], path + ":4: value 1 'q1' is not a number");
   const std::string targets = ::testing::TempDir() + "targets_with_header.csv";
   std::ofstream(targets) << "x,y,z\n0.8,0.3,0\n";
-  const CommandResult ik = kin({"ik", "--urdf", robotPath("planar4.urdf"), "--frame", "tip", "--position-only",
-                                "--batch", targets});
+  const CommandResult ik =
+      kin({"ik", "--urdf", robotPath("planar4.urdf"), "--frame", "tip", "--position-only", "--batch", targets});
   EXPECT_EQ(ik.exit_code, 0) << ik.err;
   EXPECT_EQ(json::parse(ik.out)["status"], "converged");
 }
@@ -165,8 +165,7 @@ TEST(HandarmKin, BadNumbersCountsAndNaNAreRejectedWithExit2) {
   const std::string urdf = robotPath("puma560.urdf");
   expectBadInput(kin({"fk", "--urdf", urdf, "--frame", "link6", "--q", "0,1x,0,0,0,0"}),
                  "--q: value 2 '1x' is not a number");
-  expectBadInput(kin({"fk", "--urdf", urdf, "--frame", "link6", "--q", "0,0,0,0,0"}),
-                 "--q: expected 6 values, got 5");
+  expectBadInput(kin({"fk", "--urdf", urdf, "--frame", "link6", "--q", "0,0,0,0,0"}), "--q: expected 6 values, got 5");
   expectBadInput(kin({"jacobian", "--urdf", urdf, "--frame", "link6", "--q", "0,0,nan,0,0,0"}),
                  "--q: value 3 is nan, not a finite number");
   expectBadInput(kin({"fk", "--urdf", urdf, "--frame", "link6", "--q", "0,0,,0,0,0"}),
@@ -254,8 +253,9 @@ TEST(HandarmKin, IkBatchSolvesEveryRowWithItsSeedAndReportsBadRows) {
 
 TEST(HandarmKin, IkRejectsBadSolverTargetAndQuaternionWithExit2) {
   const std::string urdf = robotPath("puma560.urdf");
-  expectBadInput(kin({"ik", "--urdf", urdf, "--frame", "flange", "--target", "0.5,0,1", "--solver", "newton"}),
-                 "unknown solver 'newton' (solvers: jt, jt-fixed, jt-optimal, pinv, dls, sdls, msdls, jt-msdls, switched)");
+  expectBadInput(
+      kin({"ik", "--urdf", urdf, "--frame", "flange", "--target", "0.5,0,1", "--solver", "newton"}),
+      "unknown solver 'newton' (solvers: jt, jt-fixed, jt-optimal, pinv, dls, sdls, msdls, jt-msdls, switched)");
   expectBadInput(kin({"ik", "--urdf", urdf, "--frame", "flange", "--target", "0.5,0,1,0"}),
                  "--target: expected x,y,z or x,y,z,qw,qx,qy,qz, got 4 values");
   expectBadInput(kin({"ik", "--urdf", urdf, "--frame", "flange", "--target", "0.5,0,1,2,0,0,0"}),
@@ -287,8 +287,9 @@ TEST(HandarmKin, IkTraceRecordsEveryIterationFromTheSeedToTheAnswer) {
   std::ifstream in(trace);
   std::string header;
   std::getline(in, header);
-  EXPECT_EQ(header, "iteration,x_m,y_m,z_m,position_error_m,orientation_error_rad,ffj_dh1_rad,ffj_dh2_rad,"
-                    "ffj_dh3_rad,ffj_dh4_rad");
+  EXPECT_EQ(header,
+            "iteration,x_m,y_m,z_m,position_error_m,orientation_error_rad,ffj_dh1_rad,ffj_dh2_rad,"
+            "ffj_dh3_rad,ffj_dh4_rad");
   std::vector<std::vector<double>> rows;
   for (std::string line; std::getline(in, line);) {
     std::vector<double> row;
@@ -304,8 +305,8 @@ TEST(HandarmKin, IkTraceRecordsEveryIterationFromTheSeedToTheAnswer) {
   EXPECT_NEAR(rows.back()[4], answer["position_error"].get<double>(), 1e-12);
   const std::vector<double> q = answer["q"];
   for (int j = 0; j < 4; ++j) EXPECT_NEAR(rows.back()[6 + j], q[j], 1e-12);
-  expectBadInput(kin({"ik", "--urdf", robotPath("planar4.urdf"), "--frame", "tip", "--position-only", "--batch",
-                      trace, "--trace", trace}),
+  expectBadInput(kin({"ik", "--urdf", robotPath("planar4.urdf"), "--frame", "tip", "--position-only", "--batch", trace,
+                      "--trace", trace}),
                  "--trace traces one --target solve, not a --batch");
 }
 
@@ -326,8 +327,8 @@ TEST(HandarmKin, IkRefusesNumberOptionsThatAreNotFiniteOrOutOfRange) {
       {{"--stall-iterations", "-2"}, "--stall-iterations is -2; it must be at least 0"},
   };
   for (const auto& [option, message] : cases) {
-    std::vector<std::string> args = {"ik", "--urdf", robotPath("planar4.urdf"), "--frame", "tip", "--position-only",
-                                     "--target", "0.8,0.3,0"};
+    std::vector<std::string> args = {
+        "ik", "--urdf", robotPath("planar4.urdf"), "--frame", "tip", "--position-only", "--target", "0.8,0.3,0"};
     args.insert(args.end(), option.begin(), option.end());
     const CommandResult r = kin(args);
     EXPECT_EQ(r.exit_code, 2) << option[0] << " " << option[1];
@@ -339,10 +340,27 @@ TEST(HandarmKin, IkRefusesNumberOptionsThatAreNotFiniteOrOutOfRange) {
 // --max-step is the finger paper's Δx_max: the finger follows its arc at most that far per iteration, so
 // doubling it about halves the iterations; --switch-distance only moves where the switched method changes.
 TEST(HandarmKin, IkMaxStepSetsTheIncrementAndSwitchDistanceIsChecked) {
-  const auto iterations = [](const std::string& solver, const std::string& max_step, const std::string& switch_distance) {
-    std::vector<std::string> args = {"ik", "--urdf", robotPath("shadow_index.urdf"), "--frame", "fftip", "--position-only",
-                                     "--target", "0.0802491,0.0407441,0", "--seed", "-3,0,0,0", "--solver", solver,
-                                     "--ignore-limits", "--tol", "1e-4", "--max-iter", "3000", "--max-step", max_step};
+  const auto iterations = [](const std::string& solver, const std::string& max_step,
+                             const std::string& switch_distance) {
+    std::vector<std::string> args = {"ik",
+                                     "--urdf",
+                                     robotPath("shadow_index.urdf"),
+                                     "--frame",
+                                     "fftip",
+                                     "--position-only",
+                                     "--target",
+                                     "0.0802491,0.0407441,0",
+                                     "--seed",
+                                     "-3,0,0,0",
+                                     "--solver",
+                                     solver,
+                                     "--ignore-limits",
+                                     "--tol",
+                                     "1e-4",
+                                     "--max-iter",
+                                     "3000",
+                                     "--max-step",
+                                     max_step};
     if (!switch_distance.empty()) args.insert(args.end(), {"--switch-distance", switch_distance});
     const CommandResult r = kin(args);
     EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
@@ -353,8 +371,10 @@ TEST(HandarmKin, IkMaxStepSetsTheIncrementAndSwitchDistanceIsChecked) {
     EXPECT_NEAR(coarse, fine / 2.0, 0.05 * fine) << solver;
   }
   EXPECT_NE(iterations("switched", "0.001", "0.05"), iterations("switched", "0.001", "0.0001"));
-  const std::vector<std::string> base = {"ik", "--urdf", robotPath("shadow_index.urdf"), "--frame", "fftip",
-                                         "--position-only", "--target", "0.05,0,0", "--solver", "switched"};
+  const std::vector<std::string> base = {"ik",       "--urdf",   robotPath("shadow_index.urdf"),
+                                         "--frame",  "fftip",    "--position-only",
+                                         "--target", "0.05,0,0", "--solver",
+                                         "switched"};
   std::vector<std::string> zero_step = base, zero_switch = base;
   zero_step.insert(zero_step.end(), {"--max-step", "0"});
   zero_switch.insert(zero_switch.end(), {"--switch-distance", "0"});
@@ -371,8 +391,8 @@ TEST(HandarmKin, HelpDocumentsEveryOption) {
   const CommandResult ik = kin({"ik", "--help"});
   EXPECT_EQ(ik.exit_code, 0);
   for (const char* option : {"--target", "--solver", "--seed", "--tol", "--angle-tol", "--max-iter", "--restarts",
-                             "--time-budget-us", "--stall-iterations", "--stall-decrease", "--position-only", "--ignore-limits", "--batch",
-                             "--max-step", "--switch-distance"}) {
+                             "--time-budget-us", "--stall-iterations", "--stall-decrease", "--position-only",
+                             "--ignore-limits", "--batch", "--max-step", "--switch-distance"}) {
     EXPECT_NE(ik.out.find(option), std::string::npos) << option;
   }
 }

@@ -31,7 +31,7 @@ Eigen::Isometry3d dhForward(const std::vector<DhRow>& table, const Eigen::Vector
   return t;
 }
 
-const std::vector<DhRow> kPumaDh = {{0, M_PI / 2, 0.67183, 0}, {0.4318, 0, 0, 0},     {0.0203, -M_PI / 2, 0.15005, 0},
+const std::vector<DhRow> kPumaDh = {{0, M_PI / 2, 0.67183, 0}, {0.4318, 0, 0, 0},    {0.0203, -M_PI / 2, 0.15005, 0},
                                     {0, M_PI / 2, 0.4318, 0},  {0, -M_PI / 2, 0, 0}, {0, 0, 0, 0}};
 // The finger paper's Table I (a in m), the last link 24 mm as printed.
 const std::vector<DhRow> kShadowDh = {{0, -M_PI / 2, 0, 0}, {0.045, 0, 0, 0}, {0.025, 0, 0, 0}, {0.024, 0, 0, 0}};
@@ -249,8 +249,8 @@ TEST(SalisburyHand, StraightFingersPointAlongThePalmNormalWithTheTipAt86Point7Mi
 TEST(PumaSalisbury, HasFifteenJointsArmFirstThenTheThreeFingers) {
   const Model model = Model::fromUrdfFile(robotPath("puma560_salisbury.urdf"));
   ASSERT_EQ(model.nq(), 15);
-  const char* expected[] = {"joint1",    "joint2",    "joint3",    "joint4",       "joint5",
-                            "joint6",    "f1_joint1", "f1_joint2", "f1_joint3",    "f2_joint1",
+  const char* expected[] = {"joint1",    "joint2",    "joint3",       "joint4",       "joint5",
+                            "joint6",    "f1_joint1", "f1_joint2",    "f1_joint3",    "f2_joint1",
                             "f2_joint2", "f2_joint3", "thumb_joint1", "thumb_joint2", "thumb_joint3"};
   for (int i = 0; i < 15; ++i) EXPECT_EQ(model.jointName(i), expected[i]);
   EXPECT_EQ(model.chainJoints("base_link", "flange"), (std::vector<int>{0, 1, 2, 3, 4, 5}));

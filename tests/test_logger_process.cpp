@@ -4,9 +4,9 @@
 // byte, and survive a SIGKILL.
 #include <gtest/gtest.h>
 
-#include <lcm/lcm-cpp.hpp>
 #include <signal.h>
 #include <sys/stat.h>
+#include <lcm/lcm-cpp.hpp>
 
 #include <chrono>
 #include <cstdlib>
@@ -19,11 +19,11 @@
 
 #include "handarm/launch/process_manager.hpp"
 #include "handarm/node/logger.hpp"
-#include "string_sink.hpp"
 #include "handarm/transport/bus.hpp"
 #include "handarm/transport/channels.hpp"
 #include "lcm_samples.hpp"
 #include "run_command.hpp"
+#include "string_sink.hpp"
 #include "test_files.hpp"
 
 namespace handarm::test {
@@ -42,7 +42,8 @@ size_t lineCount(const std::string& path) {
 // What the Logger class writes for the same messages: the reference for the process's files.
 class ExpectedTables {
  public:
-  ExpectedTables() : logger_([this](const std::string& channel) { return std::make_unique<StringSink>(texts_[channel]); }) {}
+  ExpectedTables()
+      : logger_([this](const std::string& channel) { return std::make_unique<StringSink>(texts_[channel]); }) {}
   template <class Message>
   void add(const std::string& channel, const Message& message) {
     logger_.record(channel, message);
@@ -71,8 +72,17 @@ class LoggerProcess {
   std::optional<launch::ProcessEvent> start() {
     launch::ProcessSpec spec;
     spec.name = "logger";
-    spec.argv = {kLogger,    "--output", directory, "--lcm-url", url, "--prefix", "RUN1_", "--run-id", "run-a",
-                 "--lcmlog", directory + "/run.lcmlog"};
+    spec.argv = {kLogger,
+                 "--output",
+                 directory,
+                 "--lcm-url",
+                 url,
+                 "--prefix",
+                 "RUN1_",
+                 "--run-id",
+                 "run-a",
+                 "--lcmlog",
+                 directory + "/run.lcmlog"};
     spec.argv.insert(spec.argv.end(), extra_arguments.begin(), extra_arguments.end());
     spec.log_path = directory + "/logger.log";
     spec.ready_timeout = 5000ms;
@@ -213,7 +223,8 @@ TEST(LoggerProcess, ALoggerThatWasStoppedCatchesUpWithTheRunAndNamesItsGap) {
     logger.bus.publish(planarState(tick++));
     logger.processes.poll(2ms);
   }
-  ASSERT_GE(lastTick(), 5000) << "the logger did not catch up; its last row: " << lastLine(logger.directory + "/state.csv");
+  ASSERT_GE(lastTick(), 5000) << "the logger did not catch up; its last row: "
+                              << lastLine(logger.directory + "/state.csv");
   const size_t rows = lineCount(logger.directory + "/state.csv");
   const int64_t first_after = tick;
   for (int k = 0; k < 50; ++k) logger.bus.publish(planarState(tick++));
@@ -222,7 +233,8 @@ TEST(LoggerProcess, ALoggerThatWasStoppedCatchesUpWithTheRunAndNamesItsGap) {
   logger.processes.stopAll();
   EXPECT_EQ(logger.processes.status("logger").exit_code, 3);
   const std::string output = readFile(logger.directory + "/logger.log");
-  EXPECT_TRUE(std::regex_search(output, std::regex("handarm-logger: gap: state.csv misses \\d+ of 12001 ticks, the first \\d+\n")))
+  EXPECT_TRUE(std::regex_search(
+      output, std::regex("handarm-logger: gap: state.csv misses \\d+ of 12001 ticks, the first \\d+\n")))
       << output;
 }
 

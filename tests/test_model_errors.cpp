@@ -39,8 +39,8 @@ std::string inertial(const std::string& mass, const std::string& ixx, const std:
          "' ixy='0' ixz='0' iyz='0'/></inertial>";
 }
 
-const std::string kTwoLinks = robot(link("base") + link("arm") + link("tip") + joint("shoulder", "base", "arm") +
-                                    joint("wrist", "arm", "tip"));
+const std::string kTwoLinks =
+    robot(link("base") + link("arm") + link("tip") + joint("shoulder", "base", "arm") + joint("wrist", "arm", "tip"));
 
 // Runs `action`, expects a ModelError of `code` whose message contains every one of `parts`.
 template <typename Action>
@@ -101,10 +101,12 @@ TEST(ModelErrors, PhysicalQuantitiesOutsideTheirRangesAreRefused) {
   const auto with_arm = [](const std::string& arm_link) {
     return robot(link("base") + arm_link + joint("shoulder", "base", "arm"));
   };
-  expectModelError([&] { Model::fromUrdfString(with_arm(link("arm", inertial("1e300", "1", "1", "1"))), {}, "m.urdf"); },
-                   Code::kInvalidInertia, {"m.urdf: link 'arm' has the mass 1e+300 kg", "in [0, 10000] kg"});
-  expectModelError([&] { Model::fromUrdfString(with_arm(link("arm", inertial("1", "1e300", "1", "1"))), {}, "i.urdf"); },
-                   Code::kInvalidInertia, {"i.urdf: link 'arm' has the mass 1 kg and inertia (ixx 1e+300"});
+  expectModelError(
+      [&] { Model::fromUrdfString(with_arm(link("arm", inertial("1e300", "1", "1", "1"))), {}, "m.urdf"); },
+      Code::kInvalidInertia, {"m.urdf: link 'arm' has the mass 1e+300 kg", "in [0, 10000] kg"});
+  expectModelError(
+      [&] { Model::fromUrdfString(with_arm(link("arm", inertial("1", "1e300", "1", "1"))), {}, "i.urdf"); },
+      Code::kInvalidInertia, {"i.urdf: link 'arm' has the mass 1 kg and inertia (ixx 1e+300"});
   const std::string far_joint = robot(link("base") + link("arm") +
                                       "<joint name='shoulder' type='revolute'><parent link='base'/><child link='arm'/>"
                                       "<origin xyz='1e300 0 0'/><axis xyz='0 0 1'/>"
@@ -122,8 +124,9 @@ TEST(ModelErrors, ANegativeEffortOrVelocityLimitIsRefusedNotTakenAsNone) {
                  joint("shoulder", "base", "arm", "revolute",
                        "<limit lower='-1' upper='1' effort='" + effort + "' velocity='" + velocity + "'/>"));
   };
-  expectModelError([&] { Model::fromUrdfString(limited("-5", "1"), {}, "e.urdf"); }, Code::kInvalidLimits,
-                   {"e.urdf: joint 'shoulder' has the velocity limit 1 and effort limit -5: a limit cannot be negative"});
+  expectModelError(
+      [&] { Model::fromUrdfString(limited("-5", "1"), {}, "e.urdf"); }, Code::kInvalidLimits,
+      {"e.urdf: joint 'shoulder' has the velocity limit 1 and effort limit -5: a limit cannot be negative"});
   expectModelError([&] { Model::fromUrdfString(limited("5", "-1"), {}, "v.urdf"); }, Code::kInvalidLimits,
                    {"v.urdf: joint 'shoulder' has the velocity limit -1 and effort limit 5"});
   EXPECT_TRUE(std::isinf(Model::fromUrdfString(limited("0", "0")).limits(0).effort));  // 0: no limit
@@ -134,16 +137,15 @@ TEST(ModelErrors, AMeshThatIsNotThereIsRefused) {
   const auto with_mesh = [](const std::string& file) {
     return robot(link("base", "<collision><geometry><mesh filename='" + file + "'/></geometry></collision>"));
   };
-  {
-    std::ofstream(folder + "/robot.urdf") << with_mesh("meshes/base.stl");
-  }
+  { std::ofstream(folder + "/robot.urdf") << with_mesh("meshes/base.stl"); }
   expectModelError([&] { Model::fromUrdfFile(folder + "/robot.urdf"); }, Code::kMalformedUrdf,
                    {"robot.urdf: link 'base' has the mesh 'meshes/base.stl': no such file", "/meshes/base.stl"});
   std::filesystem::create_directory(folder + "/meshes");
   std::ofstream(folder + "/meshes/base.stl") << "solid base\nendsolid base\n";
   EXPECT_NO_THROW(Model::fromUrdfFile(folder + "/robot.urdf"));  // found next to the URDF
   expectModelError([&] { Model::fromUrdfString(with_mesh("package://robot/base.stl"), {}, "p.urdf"); },
-                   Code::kMalformedUrdf, {"p.urdf: link 'base' has the mesh 'package://robot/base.stl': handarm cannot find"});
+                   Code::kMalformedUrdf,
+                   {"p.urdf: link 'base' has the mesh 'package://robot/base.stl': handarm cannot find"});
   std::filesystem::remove_all(folder);
 }
 
@@ -175,10 +177,12 @@ TEST(ModelErrors, JointsThatFormALoopAreRejected) {
 }
 
 TEST(ModelErrors, NegativeMassOrIndefiniteInertiaIsRejected) {
-  const std::string negative_mass = robot(link("base") + link("arm", inertial("-1", "1", "1", "1")) + joint("j", "base", "arm"));
+  const std::string negative_mass =
+      robot(link("base") + link("arm", inertial("-1", "1", "1", "1")) + joint("j", "base", "arm"));
   expectModelError([&] { Model::fromUrdfString(negative_mass, {}, "mass.urdf"); }, Code::kInvalidInertia,
                    {"mass.urdf", "'arm'", "-1"});
-  const std::string indefinite = robot(link("base") + link("arm", inertial("1", "1", "-1", "1")) + joint("j", "base", "arm"));
+  const std::string indefinite =
+      robot(link("base") + link("arm", inertial("1", "1", "-1", "1")) + joint("j", "base", "arm"));
   expectModelError([&] { Model::fromUrdfString(indefinite, {}, "inertia.urdf"); }, Code::kInvalidInertia,
                    {"inertia.urdf", "'arm'", "not positive semi-definite"});
 }
@@ -188,12 +192,18 @@ TEST(ModelErrors, NegativeMassOrIndefiniteInertiaIsRejected) {
 TEST(ModelErrors, AnElementUrdfdomCannotParseIsRejectedNotDropped) {
   for (const char* mass : {"nan", "inf", "heavy"}) {
     expectModelError(
-        [&] { Model::fromUrdfString(robot(link("base") + link("arm", inertial(mass, "1", "1", "1")) + joint("j", "base", "arm")), {}, "m.urdf"); },
+        [&] {
+          Model::fromUrdfString(
+              robot(link("base") + link("arm", inertial(mass, "1", "1", "1")) + joint("j", "base", "arm")), {},
+              "m.urdf");
+        },
         Code::kMalformedUrdf, {"m.urdf: malformed URDF", "mass [", "inertial element for Link [arm]"});
   }
   const std::string no_radius = "<collision><geometry><sphere/></geometry></collision>";
   expectModelError(
-      [&] { Model::fromUrdfString(robot(link("base") + link("arm", no_radius) + joint("j", "base", "arm")), {}, "c.urdf"); },
+      [&] {
+        Model::fromUrdfString(robot(link("base") + link("arm", no_radius) + joint("j", "base", "arm")), {}, "c.urdf");
+      },
       Code::kMalformedUrdf, {"c.urdf: malformed URDF", "collision element for Link [arm]"});
 }
 
@@ -224,14 +234,17 @@ TEST(ModelErrors, ZeroMassOrInertiaLoadsButThePlantRefusesItOnAMovingLink) {
 TEST(ModelErrors, RevoluteOrPrismaticJointWithoutLimitsIsRejected) {
   for (const char* type : {"revolute", "prismatic"}) {
     expectModelError(
-        [&] { Model::fromUrdfString(robot(link("base") + link("arm") + joint("j", "base", "arm", type, "")), {}, "nolimit.urdf"); },
+        [&] {
+          Model::fromUrdfString(robot(link("base") + link("arm") + joint("j", "base", "arm", type, "")), {},
+                                "nolimit.urdf");
+        },
         Code::kMalformedUrdf, {"nolimit.urdf: malformed URDF", "Joint [j]", "limits"});
     // urdfdom reads a missing lower and upper as 0, which would freeze the joint.
     expectModelError(
         [&] {
-          Model::fromUrdfString(robot(link("base") + link("arm") +
-                                      joint("j", "base", "arm", type, "<limit effort='1' velocity='1'/>")),
-                                {}, "nolimit.urdf");
+          Model::fromUrdfString(
+              robot(link("base") + link("arm") + joint("j", "base", "arm", type, "<limit effort='1' velocity='1'/>")),
+              {}, "nolimit.urdf");
         },
         Code::kInvalidLimits, {"nolimit.urdf: joint 'j' has the empty range [0, 0]: its <limit> needs lower < upper"});
   }
@@ -246,9 +259,9 @@ TEST(ModelErrors, ContinuousJointNeedsNoLimits) {
 }
 
 TEST(ModelErrors, InvertedLimitsAreImpossible) {
-  const std::string inverted = robot(link("base") + link("arm") +
-                                     joint("j", "base", "arm", "revolute",
-                                           "<limit lower='1' upper='-1' effort='1' velocity='1'/>"));
+  const std::string inverted =
+      robot(link("base") + link("arm") +
+            joint("j", "base", "arm", "revolute", "<limit lower='1' upper='-1' effort='1' velocity='1'/>"));
   expectModelError([&] { Model::fromUrdfString(inverted, {}, "limits.urdf"); }, Code::kInvalidLimits,
                    {"limits.urdf: joint 'j' has impossible limits (lower 1, upper -1, velocity 1, effort 1)"});
 }
@@ -277,16 +290,31 @@ TEST(ModelErrors, ConfigurationOfWrongSizeOrWithNaNIsRejected) {
 }
 
 TEST(ModelErrors, GroupsMustBeWellFormed) {
-  expectModelError([] { Model::fromUrdfString(kTwoLinks, {{"g", {}, "", ""}}, "two.urdf"); }, Code::kInvalidGroup,
-                   {"joint group 'g' needs either a list of joints or a chain (from, to), not neither"});
-  expectModelError([] { Model::fromUrdfString(kTwoLinks, {{"g", {"wrist"}, "base", "tip"}}, "two.urdf"); },
-                   Code::kInvalidGroup, {"not both"});
-  expectModelError([] { Model::fromUrdfString(kTwoLinks, {{"g", {}, "tip", "base"}}, "two.urdf"); },
-                   Code::kInvalidGroup, {"'tip' is not an ancestor of 'base'"});
-  expectModelError([] { Model::fromUrdfString(kTwoLinks, {{"g", {"wrist", "wrist"}, "", ""}}, "two.urdf"); },
-                   Code::kInvalidGroup, {"names a joint twice"});
-  expectModelError([] { Model::fromUrdfString(kTwoLinks, {{"g", {"elbow"}, "", ""}}, "two.urdf"); },
-                   Code::kUnknownJoint, {"unknown joint 'elbow'"});
+  expectModelError(
+      [] {
+        Model::fromUrdfString(kTwoLinks, {{"g", {}, "", ""}}, "two.urdf");
+      },
+      Code::kInvalidGroup, {"joint group 'g' needs either a list of joints or a chain (from, to), not neither"});
+  expectModelError(
+      [] {
+        Model::fromUrdfString(kTwoLinks, {{"g", {"wrist"}, "base", "tip"}}, "two.urdf");
+      },
+      Code::kInvalidGroup, {"not both"});
+  expectModelError(
+      [] {
+        Model::fromUrdfString(kTwoLinks, {{"g", {}, "tip", "base"}}, "two.urdf");
+      },
+      Code::kInvalidGroup, {"'tip' is not an ancestor of 'base'"});
+  expectModelError(
+      [] {
+        Model::fromUrdfString(kTwoLinks, {{"g", {"wrist", "wrist"}, "", ""}}, "two.urdf");
+      },
+      Code::kInvalidGroup, {"names a joint twice"});
+  expectModelError(
+      [] {
+        Model::fromUrdfString(kTwoLinks, {{"g", {"elbow"}, "", ""}}, "two.urdf");
+      },
+      Code::kUnknownJoint, {"unknown joint 'elbow'"});
 }
 
 TEST(ModelGroups, ChainAndListGroupsResolveToSortedJointIndices) {
@@ -311,7 +339,8 @@ std::string writeFile(const std::string& name, const std::string& text) {
 
 TEST(RobotDescription, LoadsGroupsFromYaml) {
   const std::string urdf = writeFile("two.urdf", kTwoLinks);
-  const std::string yaml = writeFile("two.yaml", "urdf: two.urdf\ngroups:\n  arm: {from: base, to: arm}\n  hand: [wrist]\n");
+  const std::string yaml =
+      writeFile("two.yaml", "urdf: two.urdf\ngroups:\n  arm: {from: base, to: arm}\n  hand: [wrist]\n");
   const Model model = config::loadRobot(yaml);
   EXPECT_EQ(model.group("arm"), (std::vector<int>{0}));
   EXPECT_EQ(model.group("hand"), (std::vector<int>{1}));

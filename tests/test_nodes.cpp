@@ -35,8 +35,10 @@ handarm::joint_command_t commandFor(const handarm::joint_state_t& state) {
 
 class Nodes : public ::testing::Test {
  protected:
-  Nodes() : lockstep_(planar(config::ClockMode::kLockstep)), real_time_(planar(config::ClockMode::kRealTime)),
-            model_(config::loadRobotOrUrdf(lockstep_.robot)) {}
+  Nodes()
+      : lockstep_(planar(config::ClockMode::kLockstep)),
+        real_time_(planar(config::ClockMode::kRealTime)),
+        model_(config::loadRobotOrUrdf(lockstep_.robot)) {}
   const config::Scenario lockstep_, real_time_;
   const model::Model model_;
 };
@@ -68,8 +70,8 @@ TEST_F(Nodes, RealTimePlantStepsWithTheNewestCommandLateOrNone) {
   node::PlantNode plant(real_time_, model_, "run");
   const handarm::joint_command_t first = commandFor(plant.state());
   EXPECT_TRUE(plant.accept(first));
-  plant.advanceOnTime();  // on time
-  plant.advanceOnTime();  // nothing new: the servos hold
+  plant.advanceOnTime();              // on time
+  plant.advanceOnTime();              // nothing new: the servos hold
   EXPECT_FALSE(plant.accept(first));  // older than the command in use
   handarm::joint_command_t late = first;
   late.tick = 1;  // answers tick 1, the plant is at tick 2
@@ -90,8 +92,8 @@ TEST(TickWindow, FollowsTheRunButNoStrayTick) {
   for (int64_t tick = 0; tick < 100; ++tick) {
     ASSERT_EQ(window.check(tick), Verdict::kInside);
     window.take(tick);
-    EXPECT_EQ(window.check(5000), Verdict::kAhead);           // a fixed forged tick
-    EXPECT_EQ(window.check(tick + 200), Verdict::kAhead);     // one moving with the run
+    EXPECT_EQ(window.check(5000), Verdict::kAhead);        // a fixed forged tick
+    EXPECT_EQ(window.check(tick + 200), Verdict::kAhead);  // one moving with the run
   }
   EXPECT_EQ(window.check(99 - 257), Verdict::kBehind);
   EXPECT_EQ(window.reached(), 99);
@@ -230,7 +232,8 @@ TEST_F(Nodes, RealTimeIkAnswersTheNewestStateAndCountsTheTicksItSkipped) {
 // The whole hand (memo §4.6): the supervisor starts at x(initial_q) = [object pose; d] and moves d by
 // the config's change with the object asked to stay; the IK takes the nine values and answers.
 TEST(WholeHandNodes, SupervisorMovesTheDistancesFromTheGraspAndTheIkAnswersTheNineValues) {
-  const config::Scenario scenario = config::loadScenario(std::string(HANDARM_CONFIGS_DIR) + "/whole_hand_case3_hand.yaml");
+  const config::Scenario scenario =
+      config::loadScenario(std::string(HANDARM_CONFIGS_DIR) + "/whole_hand_case3_hand.yaml");
   const model::Model model = config::loadRobotOrUrdf(scenario.robot);
   model::Data data(model);
   model::forwardKinematics(model, data, scenario.plant.initial_q);

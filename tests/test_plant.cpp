@@ -36,7 +36,8 @@ TEST(PlantServo, PumaHoldsItsNominalPoseUnderGravityForFiveSeconds) {
   for (int k = 0; k < 5000; ++k) {
     const State& state = plant.step(hold);
     worst = std::max(worst, (state.q - config.initial_q).cwiseAbs().maxCoeff());
-    worst_torque_share = std::max(worst_torque_share, state.torque.cwiseQuotient(model.effortLimits()).cwiseAbs().maxCoeff());
+    worst_torque_share =
+        std::max(worst_torque_share, state.torque.cwiseQuotient(model.effortLimits()).cwiseAbs().maxCoeff());
   }
   std::cout << "Puma at qn for 5 s: largest joint error " << worst << " rad, largest torque "
             << worst_torque_share * 100 << " % of the effort limit\n";
@@ -54,7 +55,8 @@ TEST(PlantServo, WithoutGravityCompensationThePumaSagsBeforeThePdCatchesIt) {
   config.gravity_compensation = false;
   Plant plant(model, config);
   double worst = 0.0;
-  for (int k = 0; k < 1000; ++k) worst = std::max(worst, (plant.step({config.initial_q, {}}).q - config.initial_q).cwiseAbs().maxCoeff());
+  for (int k = 0; k < 1000; ++k)
+    worst = std::max(worst, (plant.step({config.initial_q, {}}).q - config.initial_q).cwiseAbs().maxCoeff());
   EXPECT_GT(worst, 1e-3);  // what the compensation is for
 }
 
@@ -114,10 +116,11 @@ TEST_P(PlantStepResponse, EveryJointSettlesWithinItsLimits) {
       if (std::abs(state.q[i] - target[i]) > tolerance) settled_at[i] = state.time;
     }
     torque_share = std::max(torque_share, state.torque.cwiseQuotient(model.effortLimits()).cwiseAbs().maxCoeff());
-    velocity_share = std::max(velocity_share, state.velocity.cwiseQuotient(model.velocityLimits()).cwiseAbs().maxCoeff());
+    velocity_share =
+        std::max(velocity_share, state.velocity.cwiseQuotient(model.velocityLimits()).cwiseAbs().maxCoeff());
   }
-  std::cout << GetParam() << ": settle times (s) " << settled_at.transpose() << "; peak torque "
-            << torque_share * 100 << " % and peak velocity " << velocity_share * 100 << " % of the limits\n";
+  std::cout << GetParam() << ": settle times (s) " << settled_at.transpose() << "; peak torque " << torque_share * 100
+            << " % and peak velocity " << velocity_share * 100 << " % of the limits\n";
   EXPECT_LT(settled_at.maxCoeff(), duration - 0.5) << "a joint had not settled 0.5 s before the end";
   EXPECT_LE(torque_share, 1.0 + 1e-9);
   EXPECT_LE(velocity_share, 1.0 + 1e-9);
@@ -226,7 +229,7 @@ TEST(PlantServo, VelocityFeedForwardTracksARampWithoutLag) {
     lag_without = q[0] - without.step({q, {}}).q[0];
   }
   EXPECT_LT(std::abs(lag_with), 0.2 * 1e-3 * 1.01);  // one step of the ramp: the state comes after the step
-  EXPECT_GT(lag_without, 1e-3);  // the PD alone lags v kd / kp = 2 v / ω behind
+  EXPECT_GT(lag_without, 1e-3);                      // the PD alone lags v kd / kp = 2 v / ω behind
 }
 
 TEST(PlantServo, WatchdogHoldsTheLastSetPointWhenCommandsStop) {
@@ -251,9 +254,14 @@ State runPumaHandOnTable(int steps) {
   config.sensors = {{"f1_tip", 0.01, 0.001}, {"thumb_tip"}};
   config.noise_seed = 7;
   config.environment.planes.push_back({"table", Eigen::Vector3d::UnitZ(), 0.3, {}});
-  config.environment.free_objects.push_back({"block", FreeObject::Shape::kBox,
+  config.environment.free_objects.push_back({"block",
+                                             FreeObject::Shape::kBox,
                                              Eigen::Isometry3d(Eigen::Translation3d(0.6, -0.15, 0.33)),
-                                             Eigen::Vector3d(0.05, 0.05, 0.05), 0, 0, 0.2, {}});
+                                             Eigen::Vector3d(0.05, 0.05, 0.05),
+                                             0,
+                                             0,
+                                             0.2,
+                                             {}});
   Plant plant(model, config);
   Command command{config.initial_q, {}};
   for (int k = 0; k < steps; ++k) {
@@ -297,9 +305,14 @@ TEST(PlantWorld, StepDoesNotAllocate) {
   PlantConfig config;
   config.initial_q = pumaNominal(model.nq());
   config.sensors = {{"f1_tip"}, {"f2_tip"}, {"thumb_tip"}};
-  config.environment.free_objects.push_back({"block", FreeObject::Shape::kBox,
+  config.environment.free_objects.push_back({"block",
+                                             FreeObject::Shape::kBox,
                                              Eigen::Isometry3d(Eigen::Translation3d(0.6, -0.15, 0.3)),
-                                             Eigen::Vector3d(0.05, 0.05, 0.05), 0, 0, 0.2, {}});
+                                             Eigen::Vector3d(0.05, 0.05, 0.05),
+                                             0,
+                                             0,
+                                             0.2,
+                                             {}});
   config.environment.planes.push_back({"floor", Eigen::Vector3d::UnitZ(), 0.27, {}});
   Plant plant(model, config);
   const Command command{config.initial_q, {}};
@@ -397,7 +410,7 @@ TEST(PlantWorld, AFreeBoxComesToRestOnTheFloorCarriedByItsContacts) {
   EXPECT_LT(state.objects[0].linear_velocity.norm(), 1e-3);
   Eigen::Vector3d on_box = Eigen::Vector3d::Zero();
   for (const Contact& contact : state.contacts) {
-    if (contact.a.object == 1) on_box += contact.force_on_a;   // box (object 1) on the floor (object 0)
+    if (contact.a.object == 1) on_box += contact.force_on_a;  // box (object 1) on the floor (object 0)
     if (contact.b.object == 1) on_box -= contact.force_on_a;
   }
   EXPECT_NEAR(on_box.z(), 0.5 * 9.81, 0.5 * 9.81 * 0.01);
@@ -407,15 +420,27 @@ TEST(PlantWorld, AFreeBoxComesToRestOnTheFloorCarriedByItsContacts) {
 TEST(PlantWorld, StaticBoxesAndSpheresCarryWhatFallsOnThem) {
   const Model model = Model::fromUrdfFile(robotPath("planar4.urdf"));
   PlantConfig config;
-  config.environment.boxes.push_back({"table", Eigen::Isometry3d(Eigen::Translation3d(0.5, 0.5, -0.6)),
-                                      Eigen::Vector3d(0.4, 0.4, 0.2), {1e5, 500, 0.8}});
+  config.environment.boxes.push_back({"table",
+                                      Eigen::Isometry3d(Eigen::Translation3d(0.5, 0.5, -0.6)),
+                                      Eigen::Vector3d(0.4, 0.4, 0.2),
+                                      {1e5, 500, 0.8}});
   config.environment.spheres.push_back({"boulder", Eigen::Vector3d(-0.5, 0.5, -0.6), 0.1, {1e5, 500, 0.8}});
-  config.environment.free_objects.push_back({"box", FreeObject::Shape::kBox,
+  config.environment.free_objects.push_back({"box",
+                                             FreeObject::Shape::kBox,
                                              Eigen::Isometry3d(Eigen::Translation3d(0.5, 0.5, -0.45)),
-                                             Eigen::Vector3d(0.1, 0.1, 0.1), 0, 0, 0.5, {}});
-  config.environment.free_objects.push_back({"ball-top box", FreeObject::Shape::kBox,
+                                             Eigen::Vector3d(0.1, 0.1, 0.1),
+                                             0,
+                                             0,
+                                             0.5,
+                                             {}});
+  config.environment.free_objects.push_back({"ball-top box",
+                                             FreeObject::Shape::kBox,
                                              Eigen::Isometry3d(Eigen::Translation3d(-0.5, 0.5, -0.45)),
-                                             Eigen::Vector3d(0.02, 0.02, 0.02), 0, 0, 0.1, {}});
+                                             Eigen::Vector3d(0.02, 0.02, 0.02),
+                                             0,
+                                             0,
+                                             0.1,
+                                             {}});
   Plant plant(model, config);
   bool touched_sphere = false;
   for (int k = 0; k < 1000; ++k) {

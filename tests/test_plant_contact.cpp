@@ -40,9 +40,9 @@ struct PressResult {
   double static_residual;         // |Jᵀ F - τ| / |τ| of that fit
   double speed;                   // largest joint speed at the end, rad/s
   bool contact_flag;
-  double depth;                   // deepest penetration, m
-  Eigen::Vector3d normal;         // of the deepest contact
-  double servo_law_error;         // |τ - kp (q_d - q)| / |τ| at the end
+  double depth;            // deepest penetration, m
+  Eigen::Vector3d normal;  // of the deepest contact
+  double servo_law_error;  // |τ - kp (q_d - q)| / |τ| at the end
 };
 
 // Presses with the robot's force `push` (N, on the wall) at the contact point: set-point
@@ -102,8 +102,8 @@ TEST(PlantContact, FingertipSensorReadsTheStaticEquilibriumOfTheServoForce) {
   const double wall_error = (result.wall_force.head<2>() - result.static_force).norm() / result.static_force.norm();
   std::cout << "sensor " << result.sensor_force.transpose() << " N; Jᵀ F equilibrium "
             << result.static_force.transpose() << " N (fit residual " << result.static_residual * 100
-            << " %); sensor error " << error * 100 << " %; wall " << result.wall_force.transpose()
-            << " N, error " << wall_error * 100 << " %\n";
+            << " %); sensor error " << error * 100 << " %; wall " << result.wall_force.transpose() << " N, error "
+            << wall_error * 100 << " %\n";
   EXPECT_LT(result.speed, 1e-3) << "not at rest yet";
   EXPECT_LT(result.static_residual, 0.02) << "the torques are not a static equilibrium with a tip force";
   EXPECT_LT(error, 0.02);
@@ -134,7 +134,8 @@ TEST(PlantContact, ContactStiffnessAndDampingBecomeErpAndCfm) {
     const PressResult result = press(Eigen::Vector2d(4.0, 0.0), 2.0, {stiffness, 20, 0.5});
     EXPECT_NEAR(result.depth, result.wall_force.x() / stiffness, 0.01 * result.wall_force.x() / stiffness)
         << "k = " << stiffness;
-    EXPECT_TRUE(result.normal.isApprox(-Eigen::Vector3d::UnitX(), 1e-9)) << "the normal points from the wall into the robot";
+    EXPECT_TRUE(result.normal.isApprox(-Eigen::Vector3d::UnitX(), 1e-9))
+        << "the normal points from the wall into the robot";
   }
 }
 

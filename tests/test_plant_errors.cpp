@@ -83,7 +83,8 @@ class PlantErrorsPlanar : public ::testing::Test {
 TEST_F(PlantErrorsPlanar, ASensorOnALinkThatDoesNotExist) {
   config.sensors = {{"fingertip"}};
   expect(Code::kUnknownLink,
-         "sensor on link 'fingertip': model 'planar4' has no such link (links: base_link, link1, link2, link3, link4, tip)");
+         "sensor on link 'fingertip': model 'planar4' has no such link (links: base_link, link1, link2, link3, link4, "
+         "tip)");
 }
 
 TEST_F(PlantErrorsPlanar, ASensorOnALinkThatIsNotFixedToTheLinkBeforeIt) {
@@ -108,8 +109,8 @@ TEST_F(PlantErrorsPlanar, AnEnvironmentObjectWithANegativeSize) {
   config.environment.spheres.push_back({"ball", Eigen::Vector3d::Zero(), -0.1, {}});
   expect(Code::kInvalidEnvironment, "environment sphere 'ball' radius is -0.1 m; it must be positive");
   config.environment.spheres.clear();
-  FreeObject cup{"cup", FreeObject::Shape::kCylinder, Eigen::Isometry3d::Identity(), Eigen::Vector3d::Zero(),
-                 0.03, -0.1, 0.2, {}};
+  FreeObject cup{
+      "cup", FreeObject::Shape::kCylinder, Eigen::Isometry3d::Identity(), Eigen::Vector3d::Zero(), 0.03, -0.1, 0.2, {}};
   config.environment.free_objects = {cup};
   expect(Code::kInvalidEnvironment, "environment free object 'cup' length is -0.1 m; it must be positive");
   cup.length = 0.1;
@@ -121,13 +122,16 @@ TEST_F(PlantErrorsPlanar, AnEnvironmentObjectWithANegativeSize) {
 TEST_F(PlantErrorsPlanar, AnEnvironmentObjectWithAnImpossiblePlaneOrMaterial) {
   config.environment.planes.push_back({"wall", Eigen::Vector3d(-2, 0, 0), -1.05, {}});
   expect(Code::kInvalidEnvironment,
-         "environment plane 'wall' has normal (-2, 0, 0) and offset -1.05 m; the normal must be a unit vector and the offset finite");
+         "environment plane 'wall' has normal (-2, 0, 0) and offset -1.05 m; the normal must be a unit vector and the "
+         "offset finite");
   config.environment.planes = {{"wall", -Eigen::Vector3d::UnitX(), -1.05, {0.0, 50, 0.5}}};
   expect(Code::kInvalidEnvironment, "environment plane 'wall' contact stiffness is 0 N/m; it must be positive");
   config.environment.planes = {{"wall", -Eigen::Vector3d::UnitX(), -1.05, {1e4, -1, 0.5}}};
-  expect(Code::kInvalidEnvironment, "environment plane 'wall' contact damping is -1 N s/m; it must be zero or positive");
+  expect(Code::kInvalidEnvironment,
+         "environment plane 'wall' contact damping is -1 N s/m; it must be zero or positive");
   config.environment.planes = {{"wall", -Eigen::Vector3d::UnitX(), -1.05, {1e4, 50, -0.5}}};
-  expect(Code::kInvalidEnvironment, "environment plane 'wall' friction coefficient is -0.5; it must be zero or positive");
+  expect(Code::kInvalidEnvironment,
+         "environment plane 'wall' friction coefficient is -0.5; it must be zero or positive");
 }
 
 // The outstretched arm (q = 0) lies along x, the 5 mm tip sphere at 1.2 m: the deepest link is named.
@@ -137,7 +141,8 @@ TEST_F(PlantErrorsPlanar, ARobotThatStartsInsideAnObject) {
          "environment plane 'wall' intersects link 'tip' at the start pose (initial_q), 155 mm deep; a link may "
          "only rest on an object at the start (at most 1 mm deep)");
   config.environment.planes.clear();
-  config.environment.boxes = {{"", Eigen::Isometry3d(Eigen::Translation3d(1.2, 0, 0)), Eigen::Vector3d(0.1, 0.1, 0.1), {}}};
+  config.environment.boxes = {
+      {"", Eigen::Isometry3d(Eigen::Translation3d(1.2, 0, 0)), Eigen::Vector3d(0.1, 0.1, 0.1), {}}};
   expect(Code::kStartsInCollision,
          "environment box 'box#0' intersects link 'tip' at the start pose (initial_q), 55 mm deep; a link may "
          "only rest on an object at the start (at most 1 mm deep)");
@@ -181,21 +186,31 @@ TEST_F(PlantErrorsPlanar, GainsOfTheWrongSizeOrSign) {
 TEST_F(PlantErrorsPlanar, AnInitialConfigurationOutsideTheLimits) {
   config.initial_q = Eigen::VectorXd::Zero(4);
   config.initial_q[3] = -0.5;
-  expect(Code::kInvalidJointVector, "PlantConfig.initial_q[3] (joint 'joint4') is -0.5, outside the joint's limits [0, 2.0944]");
+  expect(Code::kInvalidJointVector,
+         "PlantConfig.initial_q[3] (joint 'joint4') is -0.5, outside the joint's limits [0, 2.0944]");
   config.initial_q = Eigen::VectorXd::Zero(5);
   expect(Code::kInvalidJointVector, "PlantConfig.initial_q has 5 values but model 'planar4' has 4 moving joints");
 }
 
 TEST_F(PlantErrorsPlanar, ABadCommandIsRefusedBeforeTheStep) {
   Plant plant(model);
-  expectError([&] { plant.step({Eigen::VectorXd::Zero(3), {}}); }, Code::kInvalidJointVector,
-              "Command.q has 3 values but model 'planar4' has 4 moving joints");
+  expectError(
+      [&] {
+        plant.step({Eigen::VectorXd::Zero(3), {}});
+      },
+      Code::kInvalidJointVector, "Command.q has 3 values but model 'planar4' has 4 moving joints");
   Eigen::VectorXd q = Eigen::VectorXd::Zero(4);
   q[2] = std::nan("");
-  expectError([&] { plant.step({q, {}}); }, Code::kInvalidJointVector,
-              "Command.q[2] (joint 'joint3') is nan, not a finite number");
-  expectError([&] { plant.step({Eigen::VectorXd::Zero(4), Eigen::VectorXd::Zero(2)}); }, Code::kInvalidJointVector,
-              "Command.velocity has 2 values but model 'planar4' has 4 moving joints");
+  expectError(
+      [&] {
+        plant.step({q, {}});
+      },
+      Code::kInvalidJointVector, "Command.q[2] (joint 'joint3') is nan, not a finite number");
+  expectError(
+      [&] {
+        plant.step({Eigen::VectorXd::Zero(4), Eigen::VectorXd::Zero(2)});
+      },
+      Code::kInvalidJointVector, "Command.velocity has 2 values but model 'planar4' has 4 moving joints");
   EXPECT_EQ(plant.state().steps, 0u);
   EXPECT_TRUE(plant.state().setpoint.isZero());
 }

@@ -45,7 +45,8 @@ std::array<bool, 3> fingersTouching(const model::Model& model, const State& stat
   for (const Contact& contact : state.contacts) {
     if (contact.a.frame < 0 || contact.b.object != 0) continue;
     const std::string& link = model.frame(contact.a.frame).name;
-    for (size_t f = 0; f < 3; ++f) touching[f] = touching[f] || link.rfind(std::array{"f1_", "f2_", "thumb_"}[f], 0) == 0;
+    for (size_t f = 0; f < 3; ++f)
+      touching[f] = touching[f] || link.rfind(std::array{"f1_", "f2_", "thumb_"}[f], 0) == 0;
   }
   return touching;
 }

@@ -27,9 +27,9 @@ namespace {
 
 using launch::LaunchError;
 using launch::ProcessEvent;
+using launch::ProcessManager;
 using launch::ProcessSpec;
 using launch::ProcessState;
-using launch::ProcessManager;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
@@ -127,8 +127,8 @@ TEST(ProcessManager, OrderedStartWaitsForEachFirstHeartbeat) {
   // Each says "up" at once and sends its first heartbeat only after 0.3 s.
   const std::string slow_start = "echo up; sleep 0.3; " + std::string(kBeating);
   const auto start = Clock::now();
-  EXPECT_FALSE(processes.startInOrder({shell("a", slow_start, true), shell("b", slow_start, true),
-                                        shell("c", slow_start, true)}));
+  EXPECT_FALSE(processes.startInOrder(
+      {shell("a", slow_start, true), shell("b", slow_start, true), shell("c", slow_start, true)}));
   EXPECT_GE(Clock::now() - start, 900ms);
   const auto position = [&](const std::string& line) {
     return std::find(lines.begin(), lines.end(), line) - lines.begin();
@@ -277,7 +277,8 @@ TEST(ProcessManager, BadSpecsAreReportedByName) {
   expectLaunchError(not_executable, "text: cannot execute '" + text + "': Permission denied");
   const std::string bogus = directory + "/bogus";
   {
-    std::ofstream(bogus) << "\x7f" << "ELF not really";
+    std::ofstream(bogus) << "\x7f"
+                         << "ELF not really";
   }
   chmod(bogus.c_str(), 0755);
   ProcessSpec bad_format = shell("bogus", "");

@@ -12,9 +12,9 @@
 
 #include <gtest/gtest.h>
 
-#include "handarm/runtime/channel_recorder.hpp"
 #include "handarm/config/robot_config.hpp"
 #include "handarm/node/run_summary.hpp"
+#include "handarm/runtime/channel_recorder.hpp"
 #include "handarm/transport/event_log.hpp"
 #include "handarm/transport/messages.hpp"
 #include "run_command.hpp"
@@ -28,7 +28,7 @@ namespace fs = std::filesystem;
 const std::string kConfig = std::string(HANDARM_CONFIGS_DIR) + "/planar_line.yaml";  // 1200 ticks, 4 joints
 const std::string kRunId = "target";
 const std::string kPrefix = "TARGET_";
-const std::vector<std::string> kTables = {"state.csv",    "command.csv", "setpoint.csv", "gains.csv",
+const std::vector<std::string> kTables = {"state.csv",     "command.csv", "setpoint.csv", "gains.csv",
                                           "ik_status.csv", "force.csv",   "figure.csv"};
 
 struct Event {
@@ -39,8 +39,8 @@ struct Event {
 
 template <class Message>
 Event encoded(const Message& message) {
-  Event event{kPrefix + transport::ChannelOf<Message>::suffix, std::vector<uint8_t>(static_cast<size_t>(message.getEncodedSize())),
-              message.tick};
+  Event event{kPrefix + transport::ChannelOf<Message>::suffix,
+              std::vector<uint8_t>(static_cast<size_t>(message.getEncodedSize())), message.tick};
   message.encode(event.bytes.data(), 0, static_cast<int>(event.bytes.size()));
   return event;
 }
@@ -49,8 +49,8 @@ Event encoded(const Message& message) {
 const std::vector<Event>& cleanRun() {
   static const std::vector<Event> events = [] {
     const std::string folder = temporaryDirectory("recorder-clean");
-    const CommandResult run = runCommand({std::string(HANDARM_BIN_DIR) + "/handarm-run", kConfig, "--inproc", "--run-id",
-                                          kRunId, "--lcmlog", "--output", folder});
+    const CommandResult run = runCommand({std::string(HANDARM_BIN_DIR) + "/handarm-run", kConfig, "--inproc",
+                                          "--run-id", kRunId, "--lcmlog", "--output", folder});
     if (run.exit_code != 0) throw std::runtime_error("the clean run failed: " + run.out + run.err);
     std::vector<Event> read;
     transport::EventLogReader log(folder + "/run.lcmlog");

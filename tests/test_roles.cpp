@@ -9,12 +9,12 @@
 
 #include <gtest/gtest.h>
 
-#include "handarm/runtime/ik_role.hpp"
-#include "handarm/runtime/plant_role.hpp"
-#include "handarm/runtime/supervisor_role.hpp"
 #include "handarm/config/robot_config.hpp"
 #include "handarm/config/scenario.hpp"
 #include "handarm/run_control_t.hpp"
+#include "handarm/runtime/ik_role.hpp"
+#include "handarm/runtime/plant_role.hpp"
+#include "handarm/runtime/supervisor_role.hpp"
 
 namespace handarm::test {
 namespace {
@@ -36,7 +36,8 @@ class Roles : public ::testing::Test {
   // Every message of type M on the bus, in order.
   template <class M>
   transport::Subscription record(std::vector<M>& messages) {
-    return bus_.subscribe<M>([&messages](const M& message) { messages.push_back(message); }, transport::kUnboundedQueue);
+    return bus_.subscribe<M>([&messages](const M& message) { messages.push_back(message); },
+                             transport::kUnboundedQueue);
   }
 
   const config::Scenario scenario_;

@@ -45,8 +45,8 @@ const std::string kConfigs = HANDARM_CONFIGS_DIR;
 
 // The per-tick tables that must not depend on how the run was split (run_control.csv holds the
 // launcher's START and wall-clock stamps; ik_status.csv the solver's wall time).
-const std::vector<std::string> kTickTables = {"state.csv", "command.csv", "setpoint.csv", "gains.csv", "force.csv",
-                                              "figure.csv"};
+const std::vector<std::string> kTickTables = {"state.csv", "command.csv", "setpoint.csv",
+                                              "gains.csv", "force.csv",   "figure.csv"};
 
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> result;
@@ -78,7 +78,8 @@ std::vector<std::string> column(const fs::path& path, const std::string& name) {
 // ik_status.csv without its solver_us column (wall time).
 std::string withoutSolverTime(const fs::path& path) {
   std::string text;
-  for (const std::string& row : lines(readFile(path))) text += std::regex_replace(row, std::regex("^(([^,]*,){5})[^,]*,"), "$1") + '\n';
+  for (const std::string& row : lines(readFile(path)))
+    text += std::regex_replace(row, std::regex("^(([^,]*,){5})[^,]*,"), "$1") + '\n';
   return text;
 }
 
@@ -234,15 +235,17 @@ TEST_F(HandarmRun, DefaultRunAsFourProcessesEqualsTheInProcessRunByteForByte) {
   for (const char* log : {"plant.log", "ik.log", "supervisor.log", "logger.log"}) {
     EXPECT_TRUE(fs::exists(fs::path(folder_) / "processes" / log)) << log;
   }
-  EXPECT_EQ(readFile(folder_ + "/processes/summary.txt"), processes.out.substr(processes.out.find("run puma_finger_line")));
+  EXPECT_EQ(readFile(folder_ + "/processes/summary.txt"),
+            processes.out.substr(processes.out.find("run puma_finger_line")));
 }
 
 // As the README's first command runs it: the config by a path relative to the working folder (the
 // processes resolve the robot from --config-dir, an absolute path: the same robot all the same).
 TEST_F(HandarmRun, AConfigGivenByARelativePathRunsAsFourProcesses) {
   const std::string repository = fs::path(kConfigs).parent_path().string();
-  const CommandResult r = runCommand({"/bin/sh", "-c", "cd '" + repository + "' && '" + kRun +
-                                                           "' configs/planar_line.yaml --output '" + folder_ + "/run'"});
+  const CommandResult r =
+      runCommand({"/bin/sh", "-c",
+                  "cd '" + repository + "' && '" + kRun + "' configs/planar_line.yaml --output '" + folder_ + "/run'"});
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_EQ(rowsIn(folder_ + "/run/state.csv"), 1u + 1201u);
 }
@@ -319,28 +322,31 @@ TEST_F(HandarmRun, OnlySplitsOneRunBetweenTwoLaunchers) {
                                    folder_ + "/ik_side.out");
   EXPECT_EQ(waitFor(plant_side.pid, 60s), 0) << readFile(plant_side.output);
   EXPECT_EQ(waitFor(ik_side.pid, 60s), 0) << readFile(ik_side.output);
-  const CommandResult inproc =
-      runCommand({kRun, kConfigs + "/planar_line.yaml", "--inproc", "--run-id", "split", "--output", folder_ + "/inproc"});
+  const CommandResult inproc = runCommand(
+      {kRun, kConfigs + "/planar_line.yaml", "--inproc", "--run-id", "split", "--output", folder_ + "/inproc"});
   ASSERT_EQ(inproc.exit_code, 0) << inproc.out << inproc.err;
   expectSameTickTables(folder_ + "/plant_side", folder_ + "/inproc");
   EXPECT_FALSE(fs::exists(folder_ + "/ik_side/state.csv"));  // its logger ran on the other side
 }
 
 TEST_F(HandarmRun, OnlyWithoutTheSharedUrlAndRunIdIsRefused) {
-  const CommandResult r = runCommand({kRun, kConfigs + "/planar_line.yaml", "--only", "plant", "--output", folder_ + "/o"});
+  const CommandResult r =
+      runCommand({kRun, kConfigs + "/planar_line.yaml", "--only", "plant", "--output", folder_ + "/o"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--only needs --lcm-url"), std::string::npos) << r.err;
-  const CommandResult unknown = runCommand({kRun, kConfigs + "/planar_line.yaml", "--only", "camera", "--lcm-url",
-                                            "udpm://239.255.76.67:7812?ttl=0", "--run-id", "x", "--output", folder_ + "/o"});
+  const CommandResult unknown =
+      runCommand({kRun, kConfigs + "/planar_line.yaml", "--only", "camera", "--lcm-url",
+                  "udpm://239.255.76.67:7812?ttl=0", "--run-id", "x", "--output", folder_ + "/o"});
   EXPECT_EQ(unknown.exit_code, 2);
-  EXPECT_NE(unknown.err.find("--only: unknown process 'camera' (processes: logger, supervisor, ik, plant)"), std::string::npos)
+  EXPECT_NE(unknown.err.find("--only: unknown process 'camera' (processes: logger, supervisor, ik, plant)"),
+            std::string::npos)
       << unknown.err;
   EXPECT_FALSE(fs::exists(folder_ + "/o"));
 }
 
 TEST_F(HandarmRun, ReplayOfTheLcmlogWritesTheSameTables) {
-  const CommandResult run = runCommand({kRun, kConfigs + "/planar_line.yaml", "--lcmlog", "--run-id", "logged", "--output",
-                                        folder_ + "/run"});
+  const CommandResult run = runCommand(
+      {kRun, kConfigs + "/planar_line.yaml", "--lcmlog", "--run-id", "logged", "--output", folder_ + "/run"});
   ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
   const CommandResult replay = runCommand({kRun, "replay", folder_ + "/run/run.lcmlog", "--config",
                                            kConfigs + "/planar_line.yaml", "--output", folder_ + "/replay"});
@@ -359,7 +365,8 @@ TEST_F(HandarmRun, SpyUsesTheRunsUrlAndTheTypesJar) {
   const std::string url = lines(env)[0];
   EXPECT_EQ(url.rfind("LCM_DEFAULT_URL=udpm://239.255.76.67:", 0), 0u) << env;
   EXPECT_NE(url.find("?ttl=0"), std::string::npos) << env;
-  const CommandResult spy = runCommand({kRun, "spy", kConfigs + "/planar_line.yaml", "--output", folder_ + "/run", "--print"});
+  const CommandResult spy =
+      runCommand({kRun, "spy", kConfigs + "/planar_line.yaml", "--output", folder_ + "/run", "--print"});
   ASSERT_EQ(spy.exit_code, 0) << spy.err;
   EXPECT_NE(spy.out.find(url + "\n"), std::string::npos) << spy.out;
   EXPECT_NE(spy.out.find("share/java/handarm_lcmtypes.jar"), std::string::npos) << spy.out;
@@ -386,7 +393,8 @@ TEST_F(HandarmRun, KillingAnyProcessStopsTheRunWithinTwoSecondsAndKeepsEveryTick
     EXPECT_NE(code, 0);
     EXPECT_NE(code, -1) << "the launcher did not stop within 2 s";
     if (code == -1) kill(launcher.pid, SIGKILL), waitFor(launcher.pid, 5s);
-    EXPECT_NE(readFile(launcher.output).find(victim + " killed by signal 9"), std::string::npos) << readFile(launcher.output);
+    EXPECT_NE(readFile(launcher.output).find(victim + " killed by signal 9"), std::string::npos)
+        << readFile(launcher.output);
     for (const auto& [pid, name] : children) EXPECT_FALSE(alive(pid)) << name << " outlived the launcher";
     expectWholeTicks(output);
   }
@@ -444,14 +452,15 @@ TEST_F(HandarmRun, RealTimeRunKeepsTheWallClockAndCountsEveryStep) {
   EXPECT_LT(wall, 4.0);
   std::smatch counts;
   const std::string plant_log = readFile(folder_ + "/run/plant.log");
-  ASSERT_TRUE(std::regex_search(plant_log, counts,
-                                std::regex("real time: (\\d+) steps on time, (\\d+) with a late command, (\\d+) without")))
+  ASSERT_TRUE(std::regex_search(
+      plant_log, counts, std::regex("real time: (\\d+) steps on time, (\\d+) with a late command, (\\d+) without")))
       << plant_log;
   EXPECT_EQ(std::stoi(counts[1]) + std::stoi(counts[2]) + std::stoi(counts[3]), 400);
   EXPECT_GT(std::stoi(counts[1]), 0);
   EXPECT_NE(r.out.find("loop latency     state -> command p50"), std::string::npos) << r.out;
-  EXPECT_TRUE(std::regex_search(r.out, std::regex("real time        \\d+\\.\\d % of the steps without an on-time command "
-                                                  "\\(run.max_missed_share 100.0 %\\)")))
+  EXPECT_TRUE(
+      std::regex_search(r.out, std::regex("real time        \\d+\\.\\d % of the steps without an on-time command "
+                                          "\\(run.max_missed_share 100.0 %\\)")))
       << r.out;
   EXPECT_EQ(rowsIn(folder_ + "/run/state.csv"), 1u + 401u);
 }
@@ -462,7 +471,8 @@ TEST_F(HandarmRun, RealTimeRunMissingMoreThanMaxMissedShareFails) {
   std::string text = readFile(configVariant("planar_line", folder_, 2.0));
   text = std::regex_replace(text, std::regex("clock: lockstep"), "clock: realtime");
   std::ofstream(folder_ + "/realtime.yaml") << text;
-  const Background launcher = start({kRun, folder_ + "/realtime.yaml", "--output", folder_ + "/run"}, folder_ + "/run.out");
+  const Background launcher =
+      start({kRun, folder_ + "/realtime.yaml", "--output", folder_ + "/run"}, folder_ + "/run.out");
   awaitRows(launcher, folder_ + "/run", 20);
   pid_t ik = -1;
   for (const auto& [pid, name] : childrenOf(launcher.pid)) ik = name == "handarm-ik" ? pid : ik;
@@ -473,8 +483,9 @@ TEST_F(HandarmRun, RealTimeRunMissingMoreThanMaxMissedShareFails) {
   EXPECT_EQ(waitFor(launcher.pid, 30s), 1) << readFile(launcher.output);
   const std::string output = readFile(launcher.output);
   EXPECT_NE(output.find("FAILED: plant exited with code 1"), std::string::npos) << output;
-  EXPECT_TRUE(std::regex_search(output, std::regex("real time        \\d+\\.\\d % of the steps without an on-time command "
-                                                   "- more than run.max_missed_share 5.0 %")))
+  EXPECT_TRUE(
+      std::regex_search(output, std::regex("real time        \\d+\\.\\d % of the steps without an on-time command "
+                                           "- more than run.max_missed_share 5.0 %")))
       << output;
 }
 
@@ -492,9 +503,11 @@ TEST_F(HandarmRun, LostMessagesAreAskedForAgainAndTheTablesEqualACleanRun) {
       << lossy.out;
   const CommandResult inproc = runCommand({kRun, lossy_config, "--inproc", "--output", folder_ + "/inproc"});
   EXPECT_EQ(inproc.exit_code, 2) << inproc.out << inproc.err;
-  EXPECT_EQ(inproc.err, "handarm-run: " + lossy_config + ": run.receive_loss simulates a lossy network between the "
-                        "processes, and --inproc has none: run without --inproc, or without the key\n");
-  const CommandResult clean = runCommand({kRun, config, "--inproc", "--run-id", "lossy", "--output", folder_ + "/clean"});
+  EXPECT_EQ(inproc.err, "handarm-run: " + lossy_config +
+                            ": run.receive_loss simulates a lossy network between the "
+                            "processes, and --inproc has none: run without --inproc, or without the key\n");
+  const CommandResult clean =
+      runCommand({kRun, config, "--inproc", "--run-id", "lossy", "--output", folder_ + "/clean"});
   ASSERT_EQ(clean.exit_code, 0) << clean.out << clean.err;
   expectSameLoopTables(folder_ + "/lossy", folder_ + "/clean");
   std::smatch resent;
@@ -507,7 +520,8 @@ TEST_F(HandarmRun, LostMessagesAreAskedForAgainAndTheTablesEqualACleanRun) {
 // wrong sizes, NaN, ticks far ahead or already past): the run completes with a clean run's tables.
 TEST_F(HandarmRun, HostileMessagesDuringARunChangeNothing) {
   const std::string config = configVariant("planar_line", folder_, 60.0);  // long enough for 200 rounds under load
-  const Background launcher = start({kRun, config, "--run-id", "target", "--output", folder_ + "/run"}, folder_ + "/run.out");
+  const Background launcher =
+      start({kRun, config, "--run-id", "target", "--output", folder_ + "/run"}, folder_ + "/run.out");
   awaitRows(launcher, folder_ + "/run", 50);
   const std::string env = readFile(folder_ + "/run/run.env");
   transport::Bus bus(lines(env)[0].substr(std::string("LCM_DEFAULT_URL=").size()), "TARGET_");
@@ -525,9 +539,9 @@ TEST_F(HandarmRun, HostileMessagesDuringARunChangeNothing) {
     for (const std::string& suffix : transport::channelSuffixes(transport::RunMessages{})) {
       bus.publishRaw(bus.channel(suffix), garbage.data(), static_cast<int>(garbage.size()));
     }
-    bus.publish(sampleJointState(round));                       // another run
-    bus.publish(ours(sampleJointState(round), 1'000'000));      // far ahead, and 3 joints of 4
-    bus.publish(ours(sampleJointCommand(round), 0));            // tick 0 is long past, 2 joints of 4
+    bus.publish(sampleJointState(round));                   // another run
+    bus.publish(ours(sampleJointState(round), 1'000'000));  // far ahead, and 3 joints of 4
+    bus.publish(ours(sampleJointCommand(round), 0));        // tick 0 is long past, 2 joints of 4
     handarm::joint_command_t nan_command = ours(sampleJointCommand(round), 1'000'000);
     nan_command.position.assign(4, std::nan(""));
     nan_command.velocity.assign(4, 0.0);
@@ -537,7 +551,7 @@ TEST_F(HandarmRun, HostileMessagesDuringARunChangeNothing) {
     bus.publish(ours(sampleGains(round), 2'000'000));
     bus.publish(ours(sampleForce(round), 1));
     bus.publish(ours(sampleIkStatus(round), -5));
-    bus.publish(sampleRunControl(round));                       // another run's STOP
+    bus.publish(sampleRunControl(round));  // another run's STOP
     // Of the run's sizes but malformed, beyond the run or far from where it is (it is at tick 50 to
     // some thousands of 12000): a 9-valued set-point, a 1-joint state, the last tick's IK status with
     // NaN and a sound one long before the end, inf, huge ticks, far-ahead and stale ticks.
@@ -559,7 +573,8 @@ TEST_F(HandarmRun, HostileMessagesDuringARunChangeNothing) {
     last.tracking_error = std::numeric_limits<double>::infinity();
     last.tick = 11000;
     bus.publish(last);
-    for (const int64_t tick : {int64_t{11000}, int64_t{1} << 60, std::numeric_limits<int64_t>::max(), int64_t{round % 40}}) {
+    for (const int64_t tick :
+         {int64_t{11000}, int64_t{1} << 60, std::numeric_limits<int64_t>::max(), int64_t{round % 40}}) {
       handarm::joint_state_t state = ours(sampleJointState(round), tick);
       state.num_joints = 4;
       state.position = state.velocity = state.effort = {0.1, 0.2, 0.3, 0.4};
@@ -590,8 +605,10 @@ TEST_F(HandarmRun, HostileMessagesDuringARunChangeNothing) {
       << readFile(launcher.output);
   EXPECT_NE(readFile(launcher.output).find("ticks            12001 of 12001 (60.000 s simulated)"), std::string::npos)
       << readFile(launcher.output);
-  EXPECT_NE(readFile(launcher.output).find("tracking error   max 0.847 mm"), std::string::npos) << readFile(launcher.output);
-  const CommandResult clean = runCommand({kRun, config, "--inproc", "--run-id", "target", "--output", folder_ + "/clean"});
+  EXPECT_NE(readFile(launcher.output).find("tracking error   max 0.847 mm"), std::string::npos)
+      << readFile(launcher.output);
+  const CommandResult clean =
+      runCommand({kRun, config, "--inproc", "--run-id", "target", "--output", folder_ + "/clean"});
   ASSERT_EQ(clean.exit_code, 0) << clean.out << clean.err;
   expectSameLoopTables(folder_ + "/run", folder_ + "/clean");
   EXPECT_EQ(readFile(folder_ + "/run/logger.log").find("kept out of the tables: 0 rejected"), std::string::npos)
@@ -603,9 +620,9 @@ TEST_F(HandarmRun, HostileMessagesDuringARunChangeNothing) {
 // and the summary names what each table misses.
 TEST_F(HandarmRun, ALoggerThatLostMessagesMakesTheRunCompletedWithGapsExit3) {
   const std::string config = withRunKeys(configVariant("planar_line", folder_, 6.0), "  heartbeat_timeout: 30.0\n");
-  const Background launcher = start({kRun, config, "--lcm-url", "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=100000",
-                                     "--output", folder_ + "/run"},
-                                    folder_ + "/run.out");
+  const Background launcher = start(
+      {kRun, config, "--lcm-url", "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=100000", "--output", folder_ + "/run"},
+      folder_ + "/run.out");
   awaitRows(launcher, folder_ + "/run", 20);
   pid_t logger = -1;
   for (const auto& [pid, name] : childrenOf(launcher.pid)) logger = name == "handarm-logger" ? pid : logger;
@@ -724,8 +741,9 @@ TEST_F(HandarmRun, ASecondRunIntoTheFolderOfARunningOneIsRefused) {
     const int code = waitFor(second.pid, 20s);  // a hang guard: the second run is refused at once
     if (code == -1) kill(second.pid, SIGKILL), waitFor(second.pid, 5s);
     EXPECT_EQ(code, 2) << readFile(second.output);
-    EXPECT_NE(readFile(second.output).find("handarm-run: output folder '" + output + "' is in use by run first (pid " +
-                                           std::to_string(first.pid) + ")"),
+    EXPECT_NE(readFile(second.output)
+                  .find("handarm-run: output folder '" + output + "' is in use by run first (pid " +
+                        std::to_string(first.pid) + ")"),
               std::string::npos)
         << readFile(second.output);
   }
@@ -853,22 +871,28 @@ TEST_F(HandarmRun, OnlyUdpmOnThisHostOrMemqInProcessUnlessTheNetworkIsAllowed) {
   const std::string config = kConfigs + "/planar_line.yaml";
   const std::string event_log = folder_ + "/events.log";
   std::ofstream(event_log) << "keep\n";
-  const CommandResult file = runCommand({kRun, config, "--lcm-url", "file://" + event_log + "?mode=w", "--output", folder_ + "/o"});
+  const CommandResult file =
+      runCommand({kRun, config, "--lcm-url", "file://" + event_log + "?mode=w", "--output", folder_ + "/o"});
   EXPECT_EQ(file.exit_code, 2);
-  EXPECT_NE(file.err.find("--lcm-url: 'file://" + event_log + "?mode=w': a run uses only udpm:// (or memq:// within one process)"),
-            std::string::npos) << file.err;
+  EXPECT_NE(file.err.find("--lcm-url: 'file://" + event_log +
+                          "?mode=w': a run uses only udpm:// (or memq:// within one process)"),
+            std::string::npos)
+      << file.err;
   EXPECT_EQ(readFile(event_log), "keep\n");
   const CommandResult memq = runCommand({kRun, config, "--lcm-url", "memq://", "--output", folder_ + "/o"});
   EXPECT_EQ(memq.exit_code, 2);
   EXPECT_NE(memq.err.find("--lcm-url: 'memq://': memq:// works only within one process: run with --inproc"),
-            std::string::npos) << memq.err;
+            std::string::npos)
+      << memq.err;
   const std::string ttl1 = "udpm://239.255.76.67:7813?ttl=1";
   const CommandResult far = runCommand({kRun, config, "--lcm-url", ttl1, "--output", folder_ + "/o"});
   EXPECT_EQ(far.exit_code, 2);
-  EXPECT_NE(far.err.find("--lcm-url: '" + ttl1 + "': ttl=1 sends the run's packets beyond this host: pass --allow-network"),
-            std::string::npos) << far.err;
-  const CommandResult wrapped = runCommand({kRun, config, "--lcm-url", "udpm://239.255.76.67:7813?ttl=256", "--allow-network",
-                                            "--output", folder_ + "/o"});
+  EXPECT_NE(
+      far.err.find("--lcm-url: '" + ttl1 + "': ttl=1 sends the run's packets beyond this host: pass --allow-network"),
+      std::string::npos)
+      << far.err;
+  const CommandResult wrapped = runCommand(
+      {kRun, config, "--lcm-url", "udpm://239.255.76.67:7813?ttl=256", "--allow-network", "--output", folder_ + "/o"});
   EXPECT_EQ(wrapped.exit_code, 2);
   EXPECT_NE(wrapped.err.find("ttl must be a whole number in 0..255"), std::string::npos) << wrapped.err;
   EXPECT_FALSE(fs::exists(folder_ + "/o"));
@@ -878,14 +902,17 @@ TEST_F(HandarmRun, OnlyUdpmOnThisHostOrMemqInProcessUnlessTheNetworkIsAllowed) {
   const CommandResult refused = runCommand({kRun, "check", far_config});
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_NE(refused.err.find(far_config + ": run.lcm_url: 'udpm://239.255.76.67:7813?ttl=255': ttl=255 sends"),
-            std::string::npos) << refused.err;
+            std::string::npos)
+      << refused.err;
   const CommandResult allowed = runCommand({kRun, "check", far_config, "--allow-network"});
   EXPECT_EQ(allowed.exit_code, 0) << allowed.err;
-  EXPECT_NE(allowed.err.find("warning: udpm://239.255.76.67:7813?ttl=255 has ttl=255: the run's multicast packets leave "
-                             "this host"),
-            std::string::npos) << allowed.err;
-  const CommandResult in_process = runCommand({kRun, withRunKeys(planar, "  lcm_url: memq://\n"), "--inproc",
-                                               "--output", folder_ + "/memq"});
+  EXPECT_NE(
+      allowed.err.find("warning: udpm://239.255.76.67:7813?ttl=255 has ttl=255: the run's multicast packets leave "
+                       "this host"),
+      std::string::npos)
+      << allowed.err;
+  const CommandResult in_process =
+      runCommand({kRun, withRunKeys(planar, "  lcm_url: memq://\n"), "--inproc", "--output", folder_ + "/memq"});
   EXPECT_EQ(in_process.exit_code, 0) << in_process.err;
   const CommandResult empty = runCommand({kRun, "check", withRunKeys(planar, "  lcm_url: \"\"\n")});
   EXPECT_EQ(empty.exit_code, 0) << empty.err;  // "": the default URL
@@ -894,11 +921,14 @@ TEST_F(HandarmRun, OnlyUdpmOnThisHostOrMemqInProcessUnlessTheNetworkIsAllowed) {
 // LCM channel names end at 63 characters; the longest is <RUN ID>_RUN_CONTROL.
 TEST_F(HandarmRun, ARunIdTooLongForTheChannelNamesIsRefusedBeforeAnythingStarts) {
   const std::string run_id(52, 'r');
-  const CommandResult r = runCommand({kRun, kConfigs + "/planar_line.yaml", "--run-id", run_id, "--output", folder_ + "/o"});
+  const CommandResult r =
+      runCommand({kRun, kConfigs + "/planar_line.yaml", "--run-id", run_id, "--output", folder_ + "/o"});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("--run-id '" + run_id + "': use 1 to 51 letters, digits, '-', '_' or '.' (LCM channel names end at "
+  EXPECT_NE(r.err.find("--run-id '" + run_id +
+                       "': use 1 to 51 letters, digits, '-', '_' or '.' (LCM channel names end at "
                        "63 characters)"),
-            std::string::npos) << r.err;
+            std::string::npos)
+      << r.err;
   EXPECT_FALSE(fs::exists(folder_ + "/o"));
 }
 
@@ -908,13 +938,16 @@ TEST_F(HandarmRun, AConfigOrRobotThatIsNotARegularFileIsRefusedWithExit2) {
   ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
   const CommandResult config = runCommand({kRun, "check", fifo});
   EXPECT_EQ(config.exit_code, 2);
-  EXPECT_NE(config.err.find(fifo + ": cannot open the file: not a regular file (a FIFO)"), std::string::npos) << config.err;
-  std::string text = std::regex_replace(readFile(kConfigs + "/planar_line.yaml"), std::regex("robot: [^\n]*"), "robot: robot.urdf");
+  EXPECT_NE(config.err.find(fifo + ": cannot open the file: not a regular file (a FIFO)"), std::string::npos)
+      << config.err;
+  std::string text =
+      std::regex_replace(readFile(kConfigs + "/planar_line.yaml"), std::regex("robot: [^\n]*"), "robot: robot.urdf");
   std::ofstream(folder_ + "/robot_fifo.yaml") << text;
   ASSERT_EQ(mkfifo((folder_ + "/robot.urdf").c_str(), 0600), 0);
   const CommandResult robot = runCommand({kRun, folder_ + "/robot_fifo.yaml", "--output", folder_ + "/o"});
   EXPECT_EQ(robot.exit_code, 2);
-  EXPECT_NE(robot.err.find(folder_ + "/robot.urdf: cannot open URDF file: not a regular file (a FIFO)"), std::string::npos)
+  EXPECT_NE(robot.err.find(folder_ + "/robot.urdf: cannot open URDF file: not a regular file (a FIFO)"),
+            std::string::npos)
       << robot.err;
   EXPECT_FALSE(fs::exists(folder_ + "/o"));
 }
@@ -928,7 +961,8 @@ TEST_F(HandarmRun, ARobotAboveTheModelSizeLimitIsRefusedAtOnce) {
   const auto start = Clock::now();
   const CommandResult r = runCommand({kRun, "check", folder_ + "/chain.yaml"});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find(folder_ + "/robot.urdf: 2000 links, more than a robot may have (256)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(folder_ + "/robot.urdf: 2000 links, more than a robot may have (256)"), std::string::npos)
+      << r.err;
   EXPECT_LT(Clock::now() - start, 30s);  // a hang guard
 }
 
@@ -956,11 +990,11 @@ TEST_F(HandarmRun, EveryBadConfigIsRefusedWithExit2AndNothingStarted) {
 }
 
 TEST_F(HandarmRun, IsolatedRunCompletesInItsOwnNetworkNamespace) {
-  const CommandResult r = runCommand({kRun, kConfigs + "/planar_line.yaml", "--isolated", "--run-id", "iso", "--output",
-                                      folder_ + "/iso"});
+  const CommandResult r =
+      runCommand({kRun, kConfigs + "/planar_line.yaml", "--isolated", "--run-id", "iso", "--output", folder_ + "/iso"});
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  const CommandResult inproc =
-      runCommand({kRun, kConfigs + "/planar_line.yaml", "--inproc", "--run-id", "iso", "--output", folder_ + "/inproc"});
+  const CommandResult inproc = runCommand(
+      {kRun, kConfigs + "/planar_line.yaml", "--inproc", "--run-id", "iso", "--output", folder_ + "/inproc"});
   expectSameTickTables(folder_ + "/iso", folder_ + "/inproc");
 }
 

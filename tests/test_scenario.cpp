@@ -101,7 +101,8 @@ TEST(Scenario, EveryBadConfigIsRefusedNamingFileLineAndKey) {
         const sim::Plant plant(loadRobotOrUrdf(scenario.robot), scenario.plant);
         ADD_FAILURE() << path << " was accepted";
       } catch (const sim::PlantError& e) {
-        EXPECT_NE(std::string(e.what()).find(expectedMessage(entry.path())), std::string::npos) << path << ": " << e.what();
+        EXPECT_NE(std::string(e.what()).find(expectedMessage(entry.path())), std::string::npos)
+            << path << ": " << e.what();
       }
     } catch (const ConfigError& e) {
       const std::string message = e.what();
@@ -196,11 +197,13 @@ TEST(Scenario, ANameLongerThanTheChannelNamesLeaveIsRefusedShortened) {
   const std::string name(900'000, 'n');
   const std::string path = writeConfig("long_name.yaml", planarLine("name: planar_line", "name: " + name));
   const std::string message = refusal(path);
-  EXPECT_EQ(message, path + ":6:7: name: '" + std::string(43, 'n') + "...' has 900000 characters, more than the 43 a "
-                     "run's channel names leave (LCM's end at 63)");
-  EXPECT_EQ(loadScenario(writeConfig("longest_name.yaml", planarLine("name: planar_line", "name: " + name.substr(0, 43))))
-                .name.size(),
-            43u);
+  EXPECT_EQ(message, path + ":6:7: name: '" + std::string(43, 'n') +
+                         "...' has 900000 characters, more than the 43 a "
+                         "run's channel names leave (LCM's end at 63)");
+  EXPECT_EQ(
+      loadScenario(writeConfig("longest_name.yaml", planarLine("name: planar_line", "name: " + name.substr(0, 43))))
+          .name.size(),
+      43u);
 }
 
 // Each alias level repeats the one before ten times: walked through every alias, the check for repeated
@@ -214,8 +217,9 @@ TEST(Scenario, NestedAliasesAreCheckedForRepeatedKeysOnce) {
     text += "]\n";
   }
   const std::string path = writeConfig("aliases.yaml", text);
-  EXPECT_EQ(refusal(path), path + ":1:1: a0: unknown key (expected name, robot, initial_q, task, trajectory, force, "
-                                  "controller, plant, run)");
+  EXPECT_EQ(refusal(path), path +
+                               ":1:1: a0: unknown key (expected name, robot, initial_q, task, trajectory, force, "
+                               "controller, plant, run)");
 }
 
 TEST(Scenario, AnEmptyLcmUrlMeansTheDefault) {

@@ -144,8 +144,8 @@ TEST_P(FingerPaperStarts, JacobianTransposeBasedSolversConvergeFromTheSingularSt
   options.position_tolerance = 8e-5;  // the paper's ε = 0.08 mm
   options.max_iterations = 5000;
   const SolveResult result = solver->solve(task, target, q, options);
-  EXPECT_EQ(result.status, Status::kConverged) << name << " from start " << which << ": " << statusName(result.status)
-                                                << " error " << result.position_error;
+  EXPECT_EQ(result.status, Status::kConverged)
+      << name << " from start " << which << ": " << statusName(result.status) << " error " << result.position_error;
   EXPECT_LE(result.position_error, 8e-5);
 }
 
@@ -211,7 +211,9 @@ TEST(Solve, Puma6dRandomTargetsAreAllSolvedWithinTheJointLimitsFromThreeStarts) 
   for (int sample = 0; sample < 2000; ++sample) {
     const Target target = fkTarget(model, "flange", randomConfiguration(model, rng));
     for (int start = 0; start < 3; ++start) {
-      Eigen::VectorXd q = start == 0 ? Eigen::VectorXd::Zero(6) : start == 1 ? nominal_clamped : randomConfiguration(model, rng);
+      Eigen::VectorXd q = start == 0   ? Eigen::VectorXd::Zero(6)
+                          : start == 1 ? nominal_clamped
+                                       : randomConfiguration(model, rng);
       options.seed = static_cast<std::uint64_t>(sample * 3 + start + 1);
       const SolveResult result = dls.solve(task, target, q, options);
       ++total;
@@ -300,8 +302,8 @@ TEST(Solve, EverySolverReachesAPumaPositionGoalWithinTheLimits) {
     options.max_iterations = 20000;
     options.restarts = 5;
     const SolveResult result = solver->solve(task, target, q, options);
-    EXPECT_EQ(result.status, Status::kConverged) << name << ": " << statusName(result.status) << " error "
-                                                  << result.position_error;
+    EXPECT_EQ(result.status, Status::kConverged)
+        << name << ": " << statusName(result.status) << " error " << result.position_error;
     EXPECT_TRUE(model.withinLimits(q)) << name;
   }
 }

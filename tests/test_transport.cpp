@@ -60,7 +60,9 @@ TEST(Transport, AnEmptyArrayAfterAFullOneArrivesEmpty) {
   Subscription setpoints = bus.subscribe<handarm::setpoint_t>(
       [&](const handarm::setpoint_t& m) { force_sizes.push_back(m.f_d.size()); }, kUnboundedQueue);
   Subscription states = bus.subscribe<handarm::joint_state_t>(
-      [&](const handarm::joint_state_t& m) { joint_counts.push_back(m.position.size() + m.velocity.size() + m.effort.size()); },
+      [&](const handarm::joint_state_t& m) {
+        joint_counts.push_back(m.position.size() + m.velocity.size() + m.effort.size());
+      },
       kUnboundedQueue);
   handarm::setpoint_t with_force = sampleSetpoint(1);
   handarm::setpoint_t without_force = with_force;
@@ -104,7 +106,8 @@ TEST(Transport, DecodeRunMessageFindsTheTypeByFingerprint) {
   EXPECT_EQ(type_name, "ik_status_t");
   const uint8_t garbage[12] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};
   EXPECT_FALSE(transport::decodeRunMessage(garbage, sizeof garbage, [&](const auto&) { FAIL(); }));
-  EXPECT_FALSE(transport::decodeRunMessage(bytes.data(), static_cast<int>(bytes.size()) - 1, [&](const auto&) { FAIL(); }));
+  EXPECT_FALSE(
+      transport::decodeRunMessage(bytes.data(), static_cast<int>(bytes.size()) - 1, [&](const auto&) { FAIL(); }));
 }
 
 TEST(Transport, APrefixSeesOnlyItsOwnRun) {
@@ -126,7 +129,8 @@ TEST(Transport, RegexMetacharactersAreEscaped) {
   EXPECT_EQ(transport::escapeRegex("A.B*C"), "A\\.B\\*C");
   Bus bus("memq://", "");
   std::vector<std::string> seen;
-  Subscription s = bus.subscribeRegex(transport::escapeRegex("A.B"), [&](const RawMessage& m) { seen.push_back(m.channel); }, 0);
+  Subscription s = bus.subscribeRegex(
+      transport::escapeRegex("A.B"), [&](const RawMessage& m) { seen.push_back(m.channel); }, 0);
   const uint8_t byte = 0;
   bus.publishRaw("AXB", &byte, 1);
   bus.publishRaw("A.B", &byte, 1);
@@ -268,7 +272,8 @@ TEST(Transport, BadInputIsReportedByName) {
   expectError(
       [] {
         Bus bus("memq://", "");
-        Subscription s = bus.subscribeRegex("X", [](const RawMessage&) {}, -1);
+        Subscription s = bus.subscribeRegex(
+            "X", [](const RawMessage&) {}, -1);
       },
       "queue capacity -1 for 'X' is negative");
   expectError(

@@ -28,9 +28,10 @@ TEST(TransportUdpm, UnboundedQueueKeepsEveryMessageTheDefaultBoundDrops) {
   Bus publisher(transport::defaultUrl(7811), "RUN1_");
   Bus subscriber(transport::defaultUrl(7811), "RUN1_");
   int unbounded = 0, bounded = 0;
-  Subscription all = subscriber.subscribe<handarm::joint_state_t>(
-      [&](const handarm::joint_state_t&) { ++unbounded; }, transport::kUnboundedQueue);
-  Subscription few = subscriber.subscribe<handarm::joint_state_t>([&](const handarm::joint_state_t&) { ++bounded; }, 30);
+  Subscription all = subscriber.subscribe<handarm::joint_state_t>([&](const handarm::joint_state_t&) { ++unbounded; },
+                                                                  transport::kUnboundedQueue);
+  Subscription few =
+      subscriber.subscribe<handarm::joint_state_t>([&](const handarm::joint_state_t&) { ++bounded; }, 30);
   // LCM's receive thread queues what arrives while nobody calls handle(): up to the capacity for the
   // bounded subscription, every message for the unbounded one.
   for (int tick = 0; tick < 200; ++tick) publisher.publish(sampleJointState(tick));
@@ -47,14 +48,18 @@ TEST(TransportUdpm, TwoRunsOnTwoPortsNeverMix) {
   Bus run_a(transport::defaultUrl(7812), "RUN_");
   Bus run_b(transport::defaultUrl(7813), "RUN_");
   int a_states = 0, b_states = 0;
-  Subscription sa = run_a.subscribe<handarm::joint_state_t>([&](const handarm::joint_state_t& m) {
-    EXPECT_EQ(m.run_id, "a");
-    ++a_states;
-  }, 0);
-  Subscription sb = run_b.subscribe<handarm::joint_state_t>([&](const handarm::joint_state_t& m) {
-    EXPECT_EQ(m.run_id, "b");
-    ++b_states;
-  }, 0);
+  Subscription sa = run_a.subscribe<handarm::joint_state_t>(
+      [&](const handarm::joint_state_t& m) {
+        EXPECT_EQ(m.run_id, "a");
+        ++a_states;
+      },
+      0);
+  Subscription sb = run_b.subscribe<handarm::joint_state_t>(
+      [&](const handarm::joint_state_t& m) {
+        EXPECT_EQ(m.run_id, "b");
+        ++b_states;
+      },
+      0);
   handarm::joint_state_t state = sampleJointState(0);
   for (int i = 0; i < 10; ++i) {
     state.run_id = "a";

@@ -5,13 +5,13 @@
 #include <cstdio>
 #include <random>
 
-#include <Eigen/SVD>
 #include <gtest/gtest.h>
+#include <Eigen/SVD>
 
+#include "hand_arm_fixtures.hpp"
 #include "handarm/ik/hand_arm_controller.hpp"
 #include "handarm/ik/kinematic_loop.hpp"
 #include "handarm/model/kinematics.hpp"
-#include "hand_arm_fixtures.hpp"
 
 namespace handarm::ik {
 namespace {
@@ -143,8 +143,8 @@ struct CaseResult {
   double initial_error = 0, final_error = 0;
 };
 
-CaseResult runCase(const model::Model& model, const WholeHandTask& task, Behaviour behaviour,
-                   const Eigen::VectorXd& q, const Target& target) {
+CaseResult runCase(const model::Model& model, const WholeHandTask& task, Behaviour behaviour, const Eigen::VectorXd& q,
+                   const Target& target) {
   HandArmControllerOptions options;
   options.schedule.behaviour = behaviour;
   HandArmController controller(model, task, JointPartition(model, "arm", "hand"), options);

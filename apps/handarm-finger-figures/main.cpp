@@ -11,19 +11,19 @@
 #include <filesystem>
 #include <functional>
 #include <iostream>
-#include <optional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
-#include "handarm/runtime/command_line.hpp"
 #include "handarm/config/robot_config.hpp"
-#include "handarm/launch/exit_codes.hpp"
 #include "handarm/ik/msdls.hpp"
 #include "handarm/ik/switched.hpp"
 #include "handarm/io/csv.hpp"
+#include "handarm/launch/exit_codes.hpp"
+#include "handarm/runtime/command_line.hpp"
 
 namespace handarm::apps {
 namespace {
@@ -94,7 +94,9 @@ class FingerTimer {
     // Untimed: how many of the switched method's iterations JT-MSDLS took (the observer costs time).
     for (Case* c : cases) {
       const std::function<void(int, const Eigen::VectorXd&, const Eigen::VectorXd&)> count =
-          [&](int, const Eigen::VectorXd&, const Eigen::VectorXd&) { c->near_iterations_switched += c->switched.nearPhase(); };
+          [&](int, const Eigen::VectorXd&, const Eigen::VectorXd&) {
+            c->near_iterations_switched += c->switched.nearPhase();
+          };
       ik::SolveOptions options = c->options;
       options.observer = &count;
       solve(c->switched, *c, options);
@@ -131,8 +133,8 @@ void writeFigure(const Figure& figure, const std::vector<Goal>& goals) {
   io::CsvLine line;
   line.addText(figure.sweep_column);
   for (const Goal& goal : goals) {
-    for (const char* column : {"t_msdls%_us", "t_switched%_us", "rho%_pct", "iterations_msdls%",
-                               "iterations_switched%", "near_iterations_switched%", "converged%"}) {
+    for (const char* column : {"t_msdls%_us", "t_switched%_us", "rho%_pct", "iterations_msdls%", "iterations_switched%",
+                               "near_iterations_switched%", "converged%"}) {
       std::string name = column;
       line.addText(name.replace(name.find('%'), 1, goal.suffix));
     }
@@ -180,10 +182,14 @@ int run(int argc, char** argv) {
         // As far from the start, 90 mm from the knuckle: the finger must bend, MSDLS leaves the arc.
         {"_inside", Eigen::Vector3d(0.0802491, 0.0407441, 0)}};
     // Fig. 4's axis runs past the paper's crossover at ≈ 15 mm; Fig. 6 brackets its ε ≈ 0.08 mm.
-    Figure fig4_5{setup.out_dir + "/finger_fig4_5.csv", "dx_max_mm",
-                  {0.1, 0.2, 0.5, 1, 2, 3, 4, 5, 6, 8, 10, 12, 14, 15, 16, 18, 20, 25, 30, 40, 50}, {}};
-    Figure fig6{setup.out_dir + "/finger_fig6.csv", "epsilon_mm",
-                {0.001, 0.002, 0.005, 0.01, 0.02, 0.04, 0.06, 0.08, 0.1, 0.15, 0.2, 0.3, 0.5, 1}, {}};
+    Figure fig4_5{setup.out_dir + "/finger_fig4_5.csv",
+                  "dx_max_mm",
+                  {0.1, 0.2, 0.5, 1, 2, 3, 4, 5, 6, 8, 10, 12, 14, 15, 16, 18, 20, 25, 30, 40, 50},
+                  {}};
+    Figure fig6{setup.out_dir + "/finger_fig6.csv",
+                "epsilon_mm",
+                {0.001, 0.002, 0.005, 0.01, 0.02, 0.04, 0.06, 0.08, 0.1, 0.15, 0.2, 0.3, 0.5, 1},
+                {}};
     std::vector<Case*> cases;
     const auto addCases = [&](Figure& figure, double dx_max, double epsilon) {
       figure.cases.emplace_back();

@@ -98,7 +98,8 @@ int IkCalculator::solve(const Eigen::VectorXd& target_values, const Eigen::Vecto
     trace = std::make_unique<io::FileLineSink>(query_.trace_path);
     line.addText("iteration");
     for (const char* column : {"x_m", "y_m", "z_m", "position_error_m", "orientation_error_rad"}) line.addText(column);
-    for (int j = 0; j < model_.nq(); ++j) line.addText(model_.jointName(j) + (model_.jointType(j) == model::JointType::kPrismatic ? "_m" : "_rad"));
+    for (int j = 0; j < model_.nq(); ++j)
+      line.addText(model_.jointName(j) + (model_.jointType(j) == model::JointType::kPrismatic ? "_m" : "_rad"));
     trace->writeLine(line.finish());
     options.observer = &record;
   }

@@ -12,10 +12,10 @@
 
 #include <CLI/CLI.hpp>
 
-#include "handarm/runtime/command_line.hpp"
 #include "handarm/config/robot_config.hpp"
 #include "handarm/launch/exit_codes.hpp"
 #include "handarm/model/kinematics.hpp"
+#include "handarm/runtime/command_line.hpp"
 #include "ik_command.hpp"
 #include "json_writer.hpp"
 #include "number_list.hpp"
@@ -41,14 +41,22 @@ std::string listJoints(const Model& model) {
   for (int i = 0; i < model.nq(); ++i) {
     const model::JointLimits& limits = model.limits(i);
     json.beginObject()
-        .key("index").value(i)
-        .key("name").value(model.jointName(i))
-        .key("type").value(jointTypeName(model.jointType(i)))
-        .key("child_frame").value(model.frame(model.jointFrame(i)).name)
-        .key("lower").value(limits.lower)
-        .key("upper").value(limits.upper)
-        .key("velocity").value(limits.velocity)
-        .key("effort").value(limits.effort)
+        .key("index")
+        .value(i)
+        .key("name")
+        .value(model.jointName(i))
+        .key("type")
+        .value(jointTypeName(model.jointType(i)))
+        .key("child_frame")
+        .value(model.frame(model.jointFrame(i)).name)
+        .key("lower")
+        .value(limits.lower)
+        .key("upper")
+        .value(limits.upper)
+        .key("velocity")
+        .value(limits.velocity)
+        .key("effort")
+        .value(limits.effort)
         .endObject();
   }
   json.endArray().key("groups").beginObject();
@@ -67,9 +75,12 @@ std::string listFrames(const Model& model) {
   for (int f = 0; f < model.nframes(); ++f) {
     const model::Frame& frame = model.frame(f);
     json.beginObject()
-        .key("name").value(frame.name)
-        .key("parent").value(frame.parent < 0 ? std::string() : model.frame(frame.parent).name)
-        .key("joint").value(frame.joint_name)
+        .key("name")
+        .value(frame.name)
+        .key("parent")
+        .value(frame.parent < 0 ? std::string() : model.frame(frame.parent).name)
+        .key("joint")
+        .value(frame.joint_name)
         .endObject();
   }
   json.endArray().endObject();
@@ -90,7 +101,10 @@ struct Query {
 class KinematicsCalculator {
  public:
   KinematicsCalculator(const Model& model, const Query& query)
-      : model_(model), data_(model), frame_(model.frameIndex(query.frame)), point_(Eigen::Vector3d::Zero()),
+      : model_(model),
+        data_(model),
+        frame_(model.frameIndex(query.frame)),
+        point_(Eigen::Vector3d::Zero()),
         jacobian_(6, model.nq()) {
     if (!query.point_text.empty()) point_ = parseNumbers(query.point_text, "--point", 3);
   }
@@ -135,7 +149,8 @@ constexpr std::streamsize kMaxRowBytes = 64 * 1024;
 
 // One query per CSV row (blank lines, '#' comments and a header row of column names skipped). A bad
 // row prints an error line in its place and the others still run. Returns the worst exit code of the rows.
-int runBatch(const std::string& path, const std::function<int(const std::string& row, const std::string& where)>& answer) {
+int runBatch(const std::string& path,
+             const std::function<int(const std::string& row, const std::string& where)>& answer) {
   struct stat info {};
   if (stat(path.c_str(), &info) != 0) throw std::invalid_argument(path + ": cannot open batch file");
   // A FIFO would block the read, a device (/dev/zero) never end, a directory read as empty.
@@ -181,8 +196,9 @@ void addQueryOptions(CLI::App& command, Query& query, bool joint_input) {
   }
   command.add_option("--point", query.point_text, "A point x,y,z fixed in the frame (m; default: its origin)");
   command.add_option("--batch", query.batch_path,
-                     joint_input ? "CSV file with one q per row: one JSON line per row"
-                                 : "CSV file with one target per row (x,y,z[,qw,qx,qy,qz][,seed q...]): one JSON line per row");
+                     joint_input
+                         ? "CSV file with one q per row: one JSON line per row"
+                         : "CSV file with one target per row (x,y,z[,qw,qx,qy,qz][,seed q...]): one JSON line per row");
   command.add_flag("--list-joints", query.list_joints, "Print the moving joints, their limits and the groups");
   command.add_flag("--list-frames", query.list_frames, "Print every frame with its parent and joint");
 }
@@ -207,18 +223,19 @@ int runIk(const Query& query, const IkQuery& ik_query) {
   if (!ik_query.trace_path.empty() && !query.batch_path.empty()) {
     throw std::invalid_argument("--trace traces one --target solve, not a --batch");
   }
-  const Eigen::Vector3d point = query.point_text.empty() ? Eigen::Vector3d::Zero()
-                                                         : Eigen::Vector3d(parseNumbers(query.point_text, "--point", 3));
+  const Eigen::Vector3d point = query.point_text.empty()
+                                    ? Eigen::Vector3d::Zero()
+                                    : Eigen::Vector3d(parseNumbers(query.point_text, "--point", 3));
   IkCalculator calculator(model, query.frame, point, ik_query);
   if (!query.batch_path.empty()) {
-    return runBatch(query.batch_path, [&](const std::string& row, const std::string& where) {
-      return calculator.solveRow(row, where);
-    });
+    return runBatch(query.batch_path,
+                    [&](const std::string& row, const std::string& where) { return calculator.solveRow(row, where); });
   }
   return calculator.solveQuery(ik_query);
 }
 
-int runQuery(const Query& query, const std::function<std::string(KinematicsCalculator&, const Eigen::VectorXd&)>& command) {
+int runQuery(const Query& query,
+             const std::function<std::string(KinematicsCalculator&, const Eigen::VectorXd&)>& command) {
   const Model model = config::loadRobotOrUrdf(query.robot_path);
   if (listed(query, model)) return 0;
   if (query.q_text.empty() == query.batch_path.empty()) throw std::invalid_argument("give either --q or --batch");
@@ -238,7 +255,8 @@ int run(int argc, char** argv) {
   Query query;
   CLI::App* fk = app.add_subcommand("fk", "Pose of a frame: position, rotation matrix, quaternion [w, x, y, z]");
   CLI::App* jacobian = app.add_subcommand("jacobian", "6 x N geometric Jacobian of a frame, linear rows first");
-  CLI::App* ik = app.add_subcommand("ik", "Joint values that put a frame at a position or pose (exit 1 if not converged)");
+  CLI::App* ik =
+      app.add_subcommand("ik", "Joint values that put a frame at a position or pose (exit 1 if not converged)");
   addQueryOptions(*fk, query, true);
   addQueryOptions(*jacobian, query, true);
   addQueryOptions(*ik, query, false);
@@ -259,12 +277,14 @@ int run(int argc, char** argv) {
   ik->add_option("--stall-decrease", ik_query.stall_decrease, "Fraction of V a step must remove to count as progress")
       ->capture_default_str();
   ik->add_flag("--position-only", ik_query.position_only, "Solve for the frame's position alone");
-  ik->add_option("--trace", ik_query.trace_path, "Write every iteration (position, errors, q) of the solve to this CSV");
+  ik->add_option("--trace", ik_query.trace_path,
+                 "Write every iteration (position, errors, q) of the solve to this CSV");
   ik->add_option("--max-step", ik_query.max_step,
                  "Largest task-error step (m; the finger paper's Dx_max): jt*, sdls, msdls, jt-msdls, switched");
   ik->add_option("--switch-distance", ik_query.switch_distance,
                  "switched: JT-MSDLS instead of JT within this distance of the goal (m)");
-  ik->add_flag("--ignore-limits", ik_query.ignore_limits, "Let the solve leave the joint limits (as the finger paper does)");
+  ik->add_flag("--ignore-limits", ik_query.ignore_limits,
+               "Let the solve leave the joint limits (as the finger paper does)");
   if (const std::optional<int> code = parseCommandLine(app, argc, argv, "handarm-kin")) return *code;
   try {
     if (ik->parsed()) return runIk(query, ik_query);

@@ -12,14 +12,14 @@
 
 #include <CLI/CLI.hpp>
 
-#include "handarm/runtime/command_line.hpp"
-#include "handarm/runtime/node_process.hpp"
-#include "handarm/runtime/channel_recorder.hpp"
-#include "handarm/runtime/robot_fingerprint.hpp"
-#include "handarm/runtime/stop_signal.hpp"
 #include "handarm/config/robot_config.hpp"
 #include "handarm/launch/exit_codes.hpp"
 #include "handarm/launch/heartbeat.hpp"
+#include "handarm/runtime/channel_recorder.hpp"
+#include "handarm/runtime/command_line.hpp"
+#include "handarm/runtime/node_process.hpp"
+#include "handarm/runtime/robot_fingerprint.hpp"
+#include "handarm/runtime/stop_signal.hpp"
 #include "handarm/transport/bus.hpp"
 #include "handarm/transport/channels.hpp"
 
@@ -47,8 +47,9 @@ int runLogger(const Options& options) {
     std::cerr << "handarm-logger: --output '" << options.output << "': " << error.message() << '\n';
     return kExitBadInput;
   }
-  transport::Bus bus(transport::withReceiveBuffer(transport::resolveUrl(options.lcm_url), transport::kObserverReceiveBufferBytes),
-                     options.prefix);
+  transport::Bus bus(
+      transport::withReceiveBuffer(transport::resolveUrl(options.lcm_url), transport::kObserverReceiveBufferBytes),
+      options.prefix);
   ChannelRecorder recorder(options.output, bus.prefix(), options.run_id, options.lcmlog);
   std::optional<config::Scenario> scenario;
   std::optional<model::Model> model;
@@ -63,7 +64,8 @@ int runLogger(const Options& options) {
   transport::Subscription everything = bus.subscribeRun(
       [&](const transport::RawMessage& raw) {
         recorder.record(raw);
-        for (; rejections_shown < logger.rejectedCount() && rejections_shown < kMaxRejectionsShown; ++rejections_shown) {
+        for (; rejections_shown < logger.rejectedCount() && rejections_shown < kMaxRejectionsShown;
+             ++rejections_shown) {
           std::cerr << "handarm-logger: rejected " << logger.lastRejection() << '\n';
         }
       },
@@ -84,8 +86,8 @@ int runLogger(const Options& options) {
     return kExitFailed;
   }
   std::cerr << "handarm-logger: " << logger.rowsWritten() << " rows written to " << options.output << ", "
-            << logger.rejectedCount() << " messages rejected; kept out of the tables: "
-            << node::describe(recorder.filtered()) << '\n';
+            << logger.rejectedCount()
+            << " messages rejected; kept out of the tables: " << node::describe(recorder.filtered()) << '\n';
   const std::vector<std::string> gaps = recorder.gaps();
   for (const std::string& gap : gaps) std::cerr << "handarm-logger: gap: " << gap << '\n';
   return gaps.empty() ? kExitCompleted : kExitCompletedWithGaps;

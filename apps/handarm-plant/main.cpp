@@ -1,7 +1,7 @@
 // handarm-plant: the ODE plant of a scenario in lockstep. Waits until the run's IK and supervisor
 // have sent a heartbeat (or the launcher says START), then publishes tick k's force and state and
-// steps on tick k's command, to the last tick. Exit 0 at the end of the run, 2 on bad input, 1 when the IK stops answering
-// or, in real time, when more than run.max_missed_share of the steps went without an on-time command.
+// steps on tick k's command, to the last tick. Exit 0 at the end of the run, 2 on bad input, 1 when the IK stops
+// answering or, in real time, when more than run.max_missed_share of the steps went without an on-time command.
 #include <cmath>
 #include <iostream>
 #include <set>
@@ -16,8 +16,8 @@ int runPlant(NodeProcess& process) {
   node::PlantNode node(process.scenario, process.model, process.run_id);
   // Re-requests go on for longer than the heartbeat timeout: by then the launcher has seen a stalled
   // process and names it.
-  const int attempts = 1 + static_cast<int>(std::ceil(process.scenario.run.heartbeat_timeout /
-                                                      process.scenario.run.reply_timeout));
+  const int attempts =
+      1 + static_cast<int>(std::ceil(process.scenario.run.heartbeat_timeout / process.scenario.run.reply_timeout));
   PlantRole role(process.bus, node, process.scenario.run.replyTimeout(), attempts);
 
   // The first tick waits for the run's IK and supervisor: their heartbeats (when they run on other

@@ -50,7 +50,8 @@ void warnOfNetwork(const RunPlan& plan) {
 
 int runScenario(const Arguments& arguments) {
   if (arguments.config.empty()) throw std::invalid_argument("give a config file (run 'handarm-run --help')");
-  if (arguments.inproc && !arguments.options.only.empty()) throw std::invalid_argument("--inproc runs every process: no --only");
+  if (arguments.inproc && !arguments.options.only.empty())
+    throw std::invalid_argument("--inproc runs every process: no --only");
   if (arguments.isolated && !arguments.options.only.empty()) {
     throw std::invalid_argument("--isolated keeps the run on this host: no --only");
   }
@@ -96,8 +97,8 @@ int check(const Arguments& arguments) {
   const RunPlan plan = makeRunPlan(arguments.config, arguments.options);
   warnOfNetwork(plan);
   std::cout << arguments.config << ": ok (scenario " << plan.scenario.name << ", robot " << plan.scenario.robot << ", "
-            << plan.model.nq() << " joints, " << plan.scenario.ticks() << " ticks of " << plan.scenario.controller.period
-            << " s)\n";
+            << plan.model.nq() << " joints, " << plan.scenario.ticks() << " ticks of "
+            << plan.scenario.controller.period << " s)\n";
   return kExitCompleted;
 }
 
@@ -120,15 +121,18 @@ int run(int argc, char** argv) {
   RunOptions& options = arguments.options;
   app.require_subcommand(0, 1);
   app.add_option("config", arguments.config, "The run's scenario (YAML)");
-  app.add_flag("--inproc", arguments.inproc, "Run the same node classes in this process over memq:// (deterministic, no network)");
-  app.add_option("--only", options.only, "Start only these processes (logger,supervisor,ik,plant); the others run on other hosts")
+  app.add_flag("--inproc", arguments.inproc,
+               "Run the same node classes in this process over memq:// (deterministic, no network)");
+  app.add_option("--only", options.only,
+                 "Start only these processes (logger,supervisor,ik,plant); the others run on other hosts")
       ->delimiter(',');
   app.add_option("--lcm-url", options.lcm_url,
                  "LCM URL: udpm://, or memq:// with --inproc (default: the config's, else udpm on this host only, "
                  "ttl=0, a free port)");
   app.add_flag("--allow-network", options.allow_network,
                "Allow an LCM URL with ttl > 0, whose packets leave this host");
-  app.add_option("--run-id", options.run_id, "The run id (default: <scenario name>-<pid>); every host of a run gives the same");
+  app.add_option("--run-id", options.run_id,
+                 "The run id (default: <scenario name>-<pid>); every host of a run gives the same");
   app.add_option("--output", options.output, "Output folder (default: the config's run.output)");
   app.add_flag("--lcmlog", options.lcmlog, "Also write every message to <output>/run.lcmlog");
   app.add_flag("--isolated", arguments.isolated, "Run in a private network namespace (needs root or user namespaces)");
@@ -145,7 +149,8 @@ int run(int argc, char** argv) {
   CLI::App* replay_command = app.add_subcommand("replay", "Write the CSV files of a run from its .lcmlog");
   replay_command->add_option("log", arguments.log, "The .lcmlog")->required();
   replay_command->add_option("--output", options.output, "Folder for the CSV files (default: <log folder>/replay)");
-  replay_command->add_option("--prefix", arguments.prefix, "The run's channel prefix (default: from the first message)");
+  replay_command->add_option("--prefix", arguments.prefix,
+                             "The run's channel prefix (default: from the first message)");
   replay_command->add_option("--config", arguments.config, "The run's scenario: also write its figure.csv");
   if (const std::optional<int> code = parseCommandLine(app, argc, argv, "handarm-run")) return *code;
   try {

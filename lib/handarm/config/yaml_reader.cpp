@@ -2,8 +2,8 @@
 
 #include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <set>
 #include <sstream>
@@ -144,8 +144,9 @@ double YamlNode::number(double min, double max) const {
   char* end = nullptr;
   errno = 0;
   const double value = std::strtod(text.c_str(), &end);
-  const bool yaml_special = text == ".nan" || text == ".NaN" || text == ".NAN" || text.find(".inf") != std::string::npos ||
-                            text.find(".Inf") != std::string::npos || text.find(".INF") != std::string::npos;
+  const bool yaml_special = text == ".nan" || text == ".NaN" || text == ".NAN" ||
+                            text.find(".inf") != std::string::npos || text.find(".Inf") != std::string::npos ||
+                            text.find(".INF") != std::string::npos;
   if (yaml_special) fail("'" + text + "' is not a finite number");
   if (text.empty() || *end != '\0' || errno == ERANGE) fail("'" + text + "' is not a number");
   if (!std::isfinite(value)) fail("'" + text + "' is not a finite number");

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
+#include <Eigen/Core>
 
 #include "handarm/config/robot_config.hpp"
 
@@ -36,11 +36,11 @@ class YamlNode {
   std::optional<YamlNode> optional(const std::string& key) const;
   // Fails on the first key of this map that is not in `known`.
   void allowOnly(std::initializer_list<const char*> known) const;
-  std::vector<YamlNode> items() const;  // of a sequence
+  std::vector<YamlNode> items() const;                            // of a sequence
   std::vector<std::pair<std::string, YamlNode>> entries() const;  // of a map, in file order
 
   double number(double min = -1e300, double max = 1e300) const;  // finite, within [min, max]
-  double positive(double max = 1e300) const;                      // finite, > 0, <= max
+  double positive(double max = 1e300) const;                     // finite, > 0, <= max
   int integer(int min, int max) const;
   bool boolean() const;
   std::string string() const;

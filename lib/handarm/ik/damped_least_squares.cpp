@@ -16,8 +16,8 @@ DampedLeastSquares::DampedLeastSquares(const model::Model& model, int task_dimen
 
 void DampedLeastSquares::computeStep(const StepInput& input, Eigen::Ref<Eigen::VectorXd> dq) {
   const Eigen::MatrixXd& j = input.jacobian;
-  const double lambda_squared =
-      options_.damping * options_.damping + (options_.adaptive ? options_.error_weight * input.error.squaredNorm() : 0.0);
+  const double lambda_squared = options_.damping * options_.damping +
+                                (options_.adaptive ? options_.error_weight * input.error.squaredNorm() : 0.0);
   if (task_side_) {
     normal_.noalias() = j * j.transpose();
     normal_.diagonal().array() += lambda_squared;

@@ -25,7 +25,7 @@ void ForceLoop::update(const Eigen::Vector3d& desired_force, const Eigen::Vector
     throw std::invalid_argument(std::string("force loop: the ") + (desired_force.allFinite() ? "measured" : "desired") +
                                 " force is not finite");
   }
-  force_error_ = desired_force - measured_force;  // e_F of §4.5
+  force_error_ = desired_force - measured_force;                                       // e_F of §4.5
   const Eigen::Vector3d correction = -options_.compliance.cwiseProduct(force_error_);  // minus: reaction convention
   if (options_.law == ForceLoopOptions::Law::kIntegral) {
     offset_ += options_.period * correction;

@@ -53,8 +53,8 @@ const char* switchReasonName(ScheduleSwitch::Reason reason) {
 
 GainSchedule::GainSchedule(const model::Model& model, const JointPartition& partition, GainScheduleOptions options)
     : options_(std::move(options)), nq_(model.nq()), hand_(partition.hand()) {
-  require(partition.nq() == model.nq(), "the partition has " + std::to_string(partition.nq()) +
-                                            " joints, the model " + std::to_string(model.nq()));
+  require(partition.nq() == model.nq(),
+          "the partition has " + std::to_string(partition.nq()) + " joints, the model " + std::to_string(model.nq()));
   const auto n = static_cast<Eigen::Index>(hand_.size());
   limit_lower_.resize(n);
   limit_upper_.resize(n);

@@ -44,10 +44,10 @@ struct GainScheduleOptions {
   Behaviour behaviour = Behaviour::kHandFirstThenArm;
   // q_T per hand joint (partition order). Empty: the middle `threshold_fraction` of each joint's range.
   Eigen::VectorXd threshold_lower, threshold_upper;
-  double threshold_fraction = 0.9;  // docs/models.md §4: thresholds at 0.9 of the range
+  double threshold_fraction = 0.9;                             // docs/models.md §4: thresholds at 0.9 of the range
   double max_error = std::numeric_limits<double>::infinity();  // ‖e‖_max of eq. 20
-  double mu = 1.0, nu = 1.0;    // weights of Δq and Δe (see above)
-  double beta = 1.0, gamma = 1.0;  // eqs. 21, 22
+  double mu = 1.0, nu = 1.0;                                   // weights of Δq and Δe (see above)
+  double beta = 1.0, gamma = 1.0;                              // eqs. 21, 22
   bool latch = true;
   bool release = false;
   double release_band = 0.02;  // rad (m for prismatic joints), max |q_F,i − q_Fd,i| for the release

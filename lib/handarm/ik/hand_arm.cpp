@@ -81,8 +81,8 @@ HandArmRedundancy::HandArmRedundancy(const model::Model& model, JointPartition p
   }
   for (int i = 0; i < n_hand; ++i) {
     if (!(options_.restoring_gain[i] >= 0) || !std::isfinite(options_.restoring_gain[i])) {
-      throw std::invalid_argument("hand-arm redundancy: restoring_gain[" + std::to_string(i) + "] = " +
-                                  std::to_string(options_.restoring_gain[i]) + " must be finite and >= 0");
+      throw std::invalid_argument("hand-arm redundancy: restoring_gain[" + std::to_string(i) +
+                                  "] = " + std::to_string(options_.restoring_gain[i]) + " must be finite and >= 0");
     }
   }
   if (options_.hand_reference.size() == 0) {
@@ -96,16 +96,18 @@ void HandArmRedundancy::setHandReference(const Eigen::Ref<const Eigen::VectorXd>
   if (hand_reference.size() != partition_.handSize()) {
     throw std::invalid_argument(sizeMismatch("hand_reference (q_Fd)", partition_.handSize(), hand_reference.size()));
   }
-  if (!hand_reference.allFinite()) throw std::invalid_argument("hand-arm redundancy: hand_reference (q_Fd) is not finite");
+  if (!hand_reference.allFinite())
+    throw std::invalid_argument("hand-arm redundancy: hand_reference (q_Fd) is not finite");
   options_.hand_reference = hand_reference;
 }
 
 void HandArmRedundancy::update(const Eigen::Ref<const Eigen::MatrixXd>& task_jacobian,
-                               const Eigen::Ref<const Eigen::VectorXd>& qdot_a, const Eigen::Ref<const Eigen::VectorXd>& q) {
+                               const Eigen::Ref<const Eigen::VectorXd>& qdot_a,
+                               const Eigen::Ref<const Eigen::VectorXd>& q) {
   if (task_jacobian.rows() != task_dimension_ || task_jacobian.cols() != model_.nq()) {
-    throw std::invalid_argument("hand-arm redundancy: task Jacobian is " + std::to_string(task_jacobian.rows()) + " x " +
-                                std::to_string(task_jacobian.cols()) + ", expected " + std::to_string(task_dimension_) +
-                                " x " + std::to_string(model_.nq()));
+    throw std::invalid_argument("hand-arm redundancy: task Jacobian is " + std::to_string(task_jacobian.rows()) +
+                                " x " + std::to_string(task_jacobian.cols()) + ", expected " +
+                                std::to_string(task_dimension_) + " x " + std::to_string(model_.nq()));
   }
   if (qdot_a.size() != model_.nq()) throw std::invalid_argument(sizeMismatch("qdot_a", model_.nq(), qdot_a.size()));
   if (q.size() != model_.nq()) throw std::invalid_argument(sizeMismatch("q", model_.nq(), q.size()));

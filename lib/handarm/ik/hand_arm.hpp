@@ -91,7 +91,7 @@ class HandArmRedundancy {
   JointPartition partition_;
   int task_dimension_;
   HandArmOptions options_;
-  MinimumNormSolver arm_solver_, hand_solver_;  // J_P⁺ and J_F⁺
+  MinimumNormSolver arm_solver_, hand_solver_;    // J_P⁺ and J_F⁺
   Eigen::MatrixXd arm_jacobian_, hand_jacobian_;  // J_P, J_F: the columns of J_S
   Eigen::VectorXd qdot_a_, hand_only_, arm_only_, restoring_;
   Eigen::VectorXd task_motion_, arm_velocity_, hand_velocity_;  // workspaces

@@ -1,7 +1,7 @@
 // One control step of the memo's modified Jacobian-transpose scheme (Fig. 3), a VelocityController:
-// forward kinematics, the task's error and Jacobian, q̇_A = λ_n J_Sᵀ K_E e (eqs. 10, 11), the three null-space terms (eqs. 15, 18,
-// 19), the gains (eqs. 20-22 or a fixed behaviour) and their combination q̇_S. Everything is allocated
-// at construction; a step allocates nothing (tests/test_hand_arm.cpp counts).
+// forward kinematics, the task's error and Jacobian, q̇_A = λ_n J_Sᵀ K_E e (eqs. 10, 11), the three null-space terms
+// (eqs. 15, 18, 19), the gains (eqs. 20-22 or a fixed behaviour) and their combination q̇_S. Everything is allocated at
+// construction; a step allocates nothing (tests/test_hand_arm.cpp counts).
 #pragma once
 
 #include "handarm/ik/gain_schedule.hpp"
@@ -14,9 +14,9 @@
 namespace handarm::ik {
 
 struct HandArmControllerOptions {
-  double period = 0.005;  // T (s); also the T of eq. 11 (overrides jacobian_transpose.period)
+  double period = 0.005;                        // T (s); also the T of eq. 11 (overrides jacobian_transpose.period)
   JacobianTransposeOptions jacobian_transpose;  // K_E comes from the task's weights
-  HandArmOptions redundancy;  // an empty hand_reference means: q_Fd = the hand's q at the first step
+  HandArmOptions redundancy;                    // an empty hand_reference means: q_Fd = the hand's q at the first step
   GainScheduleOptions schedule;
 };
 
@@ -32,9 +32,9 @@ class HandArmController : public VelocityController {
   ControlStatus status() const override;
   std::string behaviour() const override { return behaviourName(schedule_.options().behaviour); }
 
-  const Eigen::VectorXd& error() const { return weighted_.error(); }  // e = x_d − x(q) of the last step
+  const Eigen::VectorXd& error() const { return weighted_.error(); }            // e = x_d − x(q) of the last step
   const Eigen::MatrixXd& taskJacobian() const { return weighted_.jacobian(); }  // J_S of the last step
-  double velocityScale() const { return velocity_scale_; }  // of the last step (1: no limit hit)
+  double velocityScale() const { return velocity_scale_; }                      // of the last step (1: no limit hit)
   bool phaseSwitched() const { return phase_switched_; }  // in the last step (see schedule().lastSwitch())
   const HandArmRedundancy& redundancy() const { return redundancy_; }
   HandArmRedundancy& redundancy() { return redundancy_; }

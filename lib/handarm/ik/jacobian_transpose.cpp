@@ -18,10 +18,12 @@ JacobianTranspose::JacobianTranspose(const model::Model& model, int task_dimensi
       task_motion_(task_dimension) {
   const int n = model.nq();
   if (options_.torque_limit.size() != 0 && options_.torque_limit.size() != n) {
-    throw std::invalid_argument("jacobian transpose: torque_limit needs one value per joint (" + std::to_string(n) + ")");
+    throw std::invalid_argument("jacobian transpose: torque_limit needs one value per joint (" + std::to_string(n) +
+                                ")");
   }
   if (options_.gain_matrix.size() != 0 && (options_.gain_matrix.rows() != n || options_.gain_matrix.cols() != n)) {
-    throw std::invalid_argument("jacobian transpose: gain_matrix must be " + std::to_string(n) + " x " + std::to_string(n));
+    throw std::invalid_argument("jacobian transpose: gain_matrix must be " + std::to_string(n) + " x " +
+                                std::to_string(n));
   }
   if (!(options_.lambda > 0) || !(options_.period > 0)) {
     throw std::invalid_argument("jacobian transpose: lambda and period must be positive");
@@ -47,8 +49,7 @@ void JacobianTranspose::computeStep(const StepInput& input, Eigen::Ref<Eigen::Ve
     direction_.noalias() = options_.gain_matrix * tau_;  // memo §7: q̇ = Λ Jᵀ K_E e
   } else if (options_.gain == JacobianTransposeOptions::Gain::kAdaptive && options_.torque_limit.size() != 0) {
     // S_n: scale down the joints whose τ exceeds its limit (eq. 11).
-    direction_ = tau_.cwiseProduct(
-        (options_.torque_limit.array() / tau_.array().abs().max(kTiny)).min(1.0).matrix());
+    direction_ = tau_.cwiseProduct((options_.torque_limit.array() / tau_.array().abs().max(kTiny)).min(1.0).matrix());
   } else {
     direction_ = tau_;
   }

@@ -51,7 +51,8 @@ void QuinticTrajectory::sample(double time, Target& target) const {
 
 SpringWall::SpringWall(const Eigen::Vector3d& point, const Eigen::Vector3d& normal, double stiffness)
     : point_(point), normal_(normal.normalized()), stiffness_(stiffness) {
-  if (!point.allFinite() || !(normal.norm() > 0) || !normal.allFinite() || !(stiffness > 0) || !std::isfinite(stiffness)) {
+  if (!point.allFinite() || !(normal.norm() > 0) || !normal.allFinite() || !(stiffness > 0) ||
+      !std::isfinite(stiffness)) {
     std::ostringstream message;
     message << "spring wall: needs a finite point, a non-zero normal and a positive stiffness (got point ("
             << point.transpose() << "), normal (" << normal.transpose() << "), stiffness " << stiffness << ")";

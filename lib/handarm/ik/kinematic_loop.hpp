@@ -27,8 +27,8 @@ class TaskTrajectory {
 // time 0 (the finger paper's goals), with ẋ_d = 0.
 class QuinticTrajectory : public TaskTrajectory {
  public:
-  QuinticTrajectory(const Eigen::Isometry3d& start, const Eigen::Isometry3d& end, double duration,
-                    int task_dimension, const Eigen::Vector3d& start_distances = Eigen::Vector3d::Zero(),
+  QuinticTrajectory(const Eigen::Isometry3d& start, const Eigen::Isometry3d& end, double duration, int task_dimension,
+                    const Eigen::Vector3d& start_distances = Eigen::Vector3d::Zero(),
                     const Eigen::Vector3d& end_distances = Eigen::Vector3d::Zero());
   void sample(double time, Target& target) const override;
 
@@ -75,19 +75,19 @@ struct KinematicSample {
 };
 
 struct KinematicRun {
-  std::vector<KinematicSample> samples;   // one per period, t = 0, T, 2T, … up to the duration
-  std::vector<ScheduleSwitch> switches;   // every phase change of the gain schedule, in order
+  std::vector<KinematicSample> samples;  // one per period, t = 0, T, 2T, … up to the duration
+  std::vector<ScheduleSwitch> switches;  // every phase change of the gain schedule, in order
 };
 
 struct KinematicLoopOptions {
-  double duration = 1.0;          // s
-  bool clamp_to_limits = true;    // keep q inside the position limits after each integration step
+  double duration = 1.0;        // s
+  bool clamp_to_limits = true;  // keep q inside the position limits after each integration step
   // Optional force loop (Fig. 4): every step F is read from the environment at the task's position
   // (x_d − e, the first three components) and e_F = F_d − F moves the goal. Both or neither.
   ForceLoop* force_loop = nullptr;
   const Environment* environment = nullptr;
   Eigen::Vector3d desired_force = Eigen::Vector3d::Zero();  // F_d on the robot (docs/models.md §4 sign)
-  double force_ramp_time = 0.0;  // F_d rises linearly from 0 over this time (s)
+  double force_ramp_time = 0.0;                             // F_d rises linearly from 0 over this time (s)
 };
 
 // Runs the loop from q0. At step n the controller gets the goal x_d(t_{n+1}) (plus the force loop's

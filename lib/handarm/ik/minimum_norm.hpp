@@ -40,7 +40,7 @@ class MinimumNormSolver {
 
   bool wide_;  // rows ≤ cols: Gram matrix A Aᵀ (rows × rows); otherwise Aᵀ A (cols × cols)
   Eigen::MatrixXd a_;
-  Eigen::MatrixXd gram_;  // the damped Gram matrix, overwritten by its Cholesky factor L (lower triangle)
+  Eigen::MatrixXd gram_;              // the damped Gram matrix, overwritten by its Cholesky factor L (lower triangle)
   Eigen::VectorXd inverse_diagonal_;  // 1 / L(i, i)
   Eigen::VectorXd gram_vector_, residual_, correction_;
 };

@@ -5,8 +5,8 @@
 
 namespace handarm::ik {
 
-double optimalIncrement(const Eigen::VectorXd& singular_values, double singular_threshold, double dq_max,
-                        double q_norm, double x_norm, double dx_allowable) {
+double optimalIncrement(const Eigen::VectorXd& singular_values, double singular_threshold, double dq_max, double q_norm,
+                        double x_norm, double dx_allowable) {
   if (singular_values.size() == 0 || !(singular_values[0] > 0)) return dx_allowable;
   double smallest = singular_values[0];  // σ_r: the smallest singular value of the rank
   for (Eigen::Index i = 0; i < singular_values.size(); ++i) {
@@ -18,8 +18,8 @@ double optimalIncrement(const Eigen::VectorXd& singular_values, double singular_
 }
 
 Msdls::Msdls(const model::Model& model, int task_dimension, MsdlsOptions options)
-    : Sdls(model, task_dimension, SdlsOptions{options.dq_max, std::numeric_limits<double>::infinity(),
-                                              options.singular_threshold}),
+    : Sdls(model, task_dimension,
+           SdlsOptions{options.dq_max, std::numeric_limits<double>::infinity(), options.singular_threshold}),
       options_(options) {
   if (!(options_.dx_allowable > 0) || !(options_.dq_max > 0)) {
     throw std::invalid_argument("msdls: dx_allowable and dq_max must be positive");
@@ -28,8 +28,8 @@ Msdls::Msdls(const model::Model& model, int task_dimension, MsdlsOptions options
 
 void Msdls::computeStep(const StepInput& input, Eigen::Ref<Eigen::VectorXd> dq) {
   decompose(input.jacobian);
-  const double dx_max = optimalIncrement(svd().singularValues(), options_.singular_threshold,
-                                         options_.dq_max, input.q.norm(), input.task_value_norm, options_.dx_allowable);
+  const double dx_max = optimalIncrement(svd().singularValues(), options_.singular_threshold, options_.dq_max,
+                                         input.q.norm(), input.task_value_norm, options_.dx_allowable);
   clamped_error_ = input.error;
   clampNorm(clamped_error_, dx_max);
   selectivelyDampedStep(input.jacobian, clamped_error_, options_.dq_max, dq);

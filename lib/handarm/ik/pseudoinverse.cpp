@@ -18,7 +18,8 @@ void Pseudoinverse::computeStep(const StepInput& input, Eigen::Ref<Eigen::Vector
   const double cutoff = options_.singular_threshold * (sigma.size() ? sigma[0] : 0.0);
   // J⁺ e = Σ_i (1/σ_i) v_i u_iᵀ e over the singular values above the cutoff (finger paper eq. 3).
   coefficients_.noalias() = svd_.matrixU().transpose() * input.error;
-  for (Eigen::Index i = 0; i < sigma.size(); ++i) coefficients_[i] = sigma[i] > cutoff ? coefficients_[i] / sigma[i] : 0.0;
+  for (Eigen::Index i = 0; i < sigma.size(); ++i)
+    coefficients_[i] = sigma[i] > cutoff ? coefficients_[i] / sigma[i] : 0.0;
   dq.noalias() = svd_.matrixV() * coefficients_;
   if (options_.nullspace_gain == 0.0) return;
   if (options_.objective_gradient) {

@@ -17,7 +17,8 @@ void clampNorm(Eigen::Ref<Eigen::VectorXd> v, double bound) {
 
 double blockNormSum(const Eigen::Ref<const Eigen::VectorXd>& v) {
   double sum = 0.0;
-  for (Eigen::Index start = 0; start < v.size(); start += 3) sum += v.segment(start, std::min<Eigen::Index>(3, v.size() - start)).norm();
+  for (Eigen::Index start = 0; start < v.size(); start += 3)
+    sum += v.segment(start, std::min<Eigen::Index>(3, v.size() - start)).norm();
   return sum;
 }
 
@@ -49,11 +50,11 @@ void Sdls::selectivelyDampedStep(const Eigen::MatrixXd& jacobian, const Eigen::V
   const double cutoff = options_.singular_threshold * (sigma.size() ? sigma[0] : 0.0);
   for (Eigen::Index i = 0; i < sigma.size(); ++i) {
     if (!(sigma[i] > cutoff)) continue;
-    const double alpha = u.col(i).dot(error);                    // α_i = u_iᵀ e
-    const double n = blockNormSum(u.col(i));                     // N_i = Σ_l ‖u_{l,i}‖
-    const double m = v.col(i).cwiseAbs().dot(rho_) / sigma[i];   // M_i = σ_i⁻¹ Σ_j |v_{j,i}| ρ_j
-    const double gamma = std::min(1.0, n / m) * gamma_max;        // γ_i = min(1, N_i / M_i) γ_max
-    phi_ = (alpha / sigma[i]) * v.col(i);                        // φ_i = σ_i⁻¹ α_i v_i
+    const double alpha = u.col(i).dot(error);                   // α_i = u_iᵀ e
+    const double n = blockNormSum(u.col(i));                    // N_i = Σ_l ‖u_{l,i}‖
+    const double m = v.col(i).cwiseAbs().dot(rho_) / sigma[i];  // M_i = σ_i⁻¹ Σ_j |v_{j,i}| ρ_j
+    const double gamma = std::min(1.0, n / m) * gamma_max;      // γ_i = min(1, N_i / M_i) γ_max
+    phi_ = (alpha / sigma[i]) * v.col(i);                       // φ_i = σ_i⁻¹ α_i v_i
     clampMaxAbs(phi_, gamma);
     dq += phi_;
   }

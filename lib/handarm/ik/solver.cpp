@@ -86,7 +86,8 @@ Status Solver::attempt(const Task& task, const Target& target, const SolveOption
     }
     const double previous_v = weighted_.weightedError().squaredNorm();
     evaluate(task, target, q_);
-    for (int halving = 0; halving < options.max_backtracks && weighted_.weightedError().squaredNorm() > previous_v; ++halving) {
+    for (int halving = 0; halving < options.max_backtracks && weighted_.weightedError().squaredNorm() > previous_v;
+         ++halving) {
       dq_ *= 0.5;
       q_ = q_previous_ + dq_;
       if (options.respect_position_limits) clampToLimits(q_);
@@ -113,9 +114,9 @@ SolveResult Solver::solve(const Task& task, const Target& target, Eigen::Ref<Eig
   if (task.dimension() != task_dimension_ || q.size() != model_.nq() || !q.allFinite() ||
       !target.pose.matrix().allFinite() || !target.distances.allFinite() || !target.velocity.allFinite()) {
     result.message = task.dimension() != task_dimension_ ? "the task's dimension differs from the solver's"
-                     : q.size() != model_.nq()             ? "q has the wrong size"
-                     : !q.allFinite()                      ? "q is not finite"
-                                                           : "the target is not finite";
+                     : q.size() != model_.nq()           ? "q has the wrong size"
+                     : !q.allFinite()                    ? "q is not finite"
+                                                         : "the target is not finite";
     result.status = Status::kInvalidInput;
     result.time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
     return result;
@@ -127,11 +128,10 @@ SolveResult Solver::solve(const Task& task, const Target& target, Eigen::Ref<Eig
     q = q_;
     return finish(Status::kUnreachable);
   }
-  const auto deadline =
-      std::isfinite(options.time_budget_us)
-          ? start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                        std::chrono::duration<double, std::micro>(options.time_budget_us))
-          : std::chrono::steady_clock::time_point::max();
+  const auto deadline = std::isfinite(options.time_budget_us)
+                            ? start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                          std::chrono::duration<double, std::micro>(options.time_budget_us))
+                            : std::chrono::steady_clock::time_point::max();
   std::mt19937_64 rng(options.seed);
   Status status = Status::kIterationLimit;
   double best_v = std::numeric_limits<double>::infinity();

@@ -58,8 +58,8 @@ struct SolveOptions {
 
 struct SolveResult {
   Status status = Status::kInvalidInput;
-  int iterations = 0;  // steps taken, over all attempts
-  int restarts = 0;    // attempts after the first
+  int iterations = 0;                                                  // steps taken, over all attempts
+  int restarts = 0;                                                    // attempts after the first
   double position_error = std::numeric_limits<double>::infinity();     // m, of the returned q
   double orientation_error = std::numeric_limits<double>::infinity();  // rad
   double time_us = 0.0;

@@ -58,8 +58,8 @@ bool ReachSphere::contains(const Eigen::Vector3d& position, std::string& why) co
   const double distance = (position - centre_).norm();
   if (distance <= radius_ * (1 + 1e-9) + 1e-12) return true;
   std::ostringstream message;
-  message << "the target is " << distance << " m from the first moving joint, beyond the chain's reach of "
-          << radius_ << " m";
+  message << "the target is " << distance << " m from the first moving joint, beyond the chain's reach of " << radius_
+          << " m";
   why = message.str();
   return false;
 }

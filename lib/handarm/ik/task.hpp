@@ -92,7 +92,8 @@ class PointTask : public Task {
 // The position of a point fixed in a frame: x ∈ R³.
 class PositionTask : public PointTask {
  public:
-  PositionTask(const model::Model& model, const std::string& frame, const Eigen::Vector3d& point = Eigen::Vector3d::Zero())
+  PositionTask(const model::Model& model, const std::string& frame,
+               const Eigen::Vector3d& point = Eigen::Vector3d::Zero())
       : PointTask(3, model, frame, point) {}
   int dimension() const override { return 3; }
   void evaluate(const model::Data& data, const Target& target, Eigen::Ref<Eigen::VectorXd> error,
@@ -113,7 +114,9 @@ class PoseTask : public PointTask {
                 Eigen::Ref<Eigen::MatrixXd> jacobian) const override;
   void valueAt(const model::Data& data, Target& target) const override;
   double positionError(const Eigen::Ref<const Eigen::VectorXd>& error) const override { return error.head<3>().norm(); }
-  double orientationError(const Eigen::Ref<const Eigen::VectorXd>& error) const override { return error.tail<3>().norm(); }
+  double orientationError(const Eigen::Ref<const Eigen::VectorXd>& error) const override {
+    return error.tail<3>().norm();
+  }
 };
 
 // Rotation vector ω with exp([ω]×) = R, |ω| ≤ π; accurate near 0 and π.

@@ -28,7 +28,7 @@ class WeightedTask {
   const Eigen::VectorXd& weightedError() const { return weighted_error_; }
   const Eigen::MatrixXd& weightedJacobian() const { return weighted_jacobian_; }
   const Eigen::VectorXd& weightedVelocity() const { return weighted_velocity_; }  // zero without ẋ_d
-  double valueNorm() const { return value_norm_; }                                  // ‖x(q)‖ (finger paper eq. 7)
+  double valueNorm() const { return value_norm_; }                                // ‖x(q)‖ (finger paper eq. 7)
 
  private:
   Eigen::VectorXd error_, sqrt_weights_, weighted_error_, weighted_velocity_;

@@ -68,8 +68,10 @@ WholeHandTask::WholeHandTask(const model::Model& model, const std::string& arm_g
     }
     const std::vector<int> moving_tip = jointsMoving(model, tip_frames_[k]);
     for (const int joint : finger_joints_[k]) {
-      const std::string name = "whole-hand task: joint '" + model.jointName(joint) + "' of finger '" + fingers[k].group + "'";
-      if (contains(moving_hand, joint)) throw std::invalid_argument(name + " moves the hand frame '" + hand_frame + "'");
+      const std::string name =
+          "whole-hand task: joint '" + model.jointName(joint) + "' of finger '" + fingers[k].group + "'";
+      if (contains(moving_hand, joint))
+        throw std::invalid_argument(name + " moves the hand frame '" + hand_frame + "'");
       if (!contains(moving_tip, joint)) {
         throw std::invalid_argument(name + " does not move its tip frame '" + fingers[k].tip_frame + "'");
       }
@@ -104,7 +106,8 @@ Matrix9d WholeHandTask::graspMatrix(const std::array<Eigen::Vector3d, 3>& p) {
   const Eigen::Vector3d e2 = e3.cross(e1);
   // ω of the triangle frame from ė1 = ω × e1 and ė3 = ω × e3, with ṅ = ȧ × b + a × ḃ:
   //   ω·e3 = e2ᵀ ȧ / |a|,  ω·e2 = −e3ᵀ ȧ / |a|,  ω·e1 = −e2ᵀ ṅ / |n| = −((b × e2)ᵀ ȧ − |a| e3ᵀ ḃ) / |n|.
-  const Eigen::Matrix3d w_a = -e1 * b.cross(e2).transpose() / length_n + (e3 * e2.transpose() - e2 * e3.transpose()) / length_a;
+  const Eigen::Matrix3d w_a =
+      -e1 * b.cross(e2).transpose() / length_n + (e3 * e2.transpose() - e2 * e3.transpose()) / length_a;
   const Eigen::Matrix3d w_b = e1 * e3.transpose() * (length_a / length_n);
   const Eigen::Vector3d u12 = (p[0] - p[1]).normalized();
   const Eigen::Vector3d u23 = (p[1] - p[2]).normalized();
@@ -155,7 +158,8 @@ void WholeHandTask::evaluate(const model::Data& data, const Target& target, Eige
   model::frameJacobian(model_, data, hand_frame_, hand_jacobian_);
   const Eigen::Matrix3d object_offset = skew(object.translation() - hand.translation());
   for (const int joint : arm_) {
-    jacobian.col(joint).head<3>() = hand_jacobian_.col(joint).head<3>() - object_offset * hand_jacobian_.col(joint).tail<3>();
+    jacobian.col(joint).head<3>() =
+        hand_jacobian_.col(joint).head<3>() - object_offset * hand_jacobian_.col(joint).tail<3>();
     jacobian.col(joint).segment<3>(3) = hand_jacobian_.col(joint).tail<3>();
   }
 }

@@ -35,8 +35,8 @@
 namespace handarm::ik {
 
 struct GraspFinger {
-  std::string group;      // the finger's joint group, e.g. "finger1"
-  std::string tip_frame;  // the frame holding the contact point, e.g. "f1_tip"
+  std::string group;                                // the finger's joint group, e.g. "finger1"
+  std::string tip_frame;                            // the frame holding the contact point, e.g. "f1_tip"
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  // the contact point in the tip frame
 };
 

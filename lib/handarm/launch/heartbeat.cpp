@@ -39,9 +39,9 @@ handarm::process_status_t Heartbeat::make(int64_t tick, const std::string& state
   const Clock::time_point now = Clock::now();
   const ProcessUsage usage = readProcessUsage(getpid()).value_or(ProcessUsage{});
   handarm::process_status_t status;
-  status.utime = std::chrono::duration_cast<std::chrono::microseconds>(
-                     std::chrono::system_clock::now().time_since_epoch())
-                     .count();
+  status.utime =
+      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count();
   status.run_id = run_id_;
   status.tick = tick;
   status.name = name_;

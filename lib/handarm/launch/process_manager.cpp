@@ -3,9 +3,9 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <sys/syscall.h>
 #include <sys/prctl.h>
 #include <sys/stat.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -405,14 +405,14 @@ void ProcessManager::checkHeartbeats() {
     if (c->status.state == ProcessState::kStarting && !c->not_ready_reported &&
         now - c->started > c->spec.ready_timeout) {
       c->not_ready_reported = true;
-      pending_.push_back({ProcessEvent::Kind::kNotReady, c->spec.name,
-                          c->spec.name + " not ready: no heartbeat within " +
-                              std::to_string(c->spec.ready_timeout.count()) + " ms"});
+      pending_.push_back(
+          {ProcessEvent::Kind::kNotReady, c->spec.name,
+           c->spec.name + " not ready: no heartbeat within " + std::to_string(c->spec.ready_timeout.count()) + " ms"});
     } else if (c->status.state == ProcessState::kReady && now - c->last_heartbeat > c->spec.heartbeat_timeout) {
       c->status.state = ProcessState::kStalled;
-      pending_.push_back({ProcessEvent::Kind::kStalled, c->spec.name,
-                          c->spec.name + " stalled: no heartbeat for " +
-                              std::to_string(c->spec.heartbeat_timeout.count()) + " ms"});
+      pending_.push_back(
+          {ProcessEvent::Kind::kStalled, c->spec.name,
+           c->spec.name + " stalled: no heartbeat for " + std::to_string(c->spec.heartbeat_timeout.count()) + " ms"});
     }
   }
 }

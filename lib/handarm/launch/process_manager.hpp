@@ -40,14 +40,14 @@ class LaunchError : public std::runtime_error {
 };
 
 struct ProcessSpec {
-  std::string name;               // the terminal prefix; letters, digits, '_' and '-'
-  std::vector<std::string> argv;  // argv[0]: a path, or a program looked up on PATH
+  std::string name;                                              // the terminal prefix; letters, digits, '_' and '-'
+  std::vector<std::string> argv;                                 // argv[0]: a path, or a program looked up on PATH
   std::vector<std::pair<std::string, std::string>> environment;  // set on top of the launcher's
-  std::string log_path;           // a copy of its stdout and stderr; "" for none
-  bool needs_heartbeat = true;    // false: ready as soon as it runs, never stalled
-  std::chrono::milliseconds ready_timeout{5000};      // the first heartbeat must come this soon
-  std::chrono::milliseconds heartbeat_timeout{3000};  // a ready child silent this long has stalled
-  std::chrono::milliseconds stop_grace{2000};         // between SIGTERM and SIGKILL
+  std::string log_path;                                          // a copy of its stdout and stderr; "" for none
+  bool needs_heartbeat = true;                                   // false: ready as soon as it runs, never stalled
+  std::chrono::milliseconds ready_timeout{5000};                 // the first heartbeat must come this soon
+  std::chrono::milliseconds heartbeat_timeout{3000};             // a ready child silent this long has stalled
+  std::chrono::milliseconds stop_grace{2000};                    // between SIGTERM and SIGKILL
 };
 
 enum class ProcessState { kStarting, kReady, kStalled, kStopping, kExited };
@@ -63,8 +63,8 @@ struct ProcessStatus {
   std::string name;
   pid_t pid = -1;
   ProcessState state = ProcessState::kStarting;
-  int exit_code = -1;    // when exited normally
-  int exit_signal = 0;   // when killed by a signal
+  int exit_code = -1;   // when exited normally
+  int exit_signal = 0;  // when killed by a signal
 };
 
 class ProcessManager {
@@ -120,7 +120,7 @@ class ProcessManager {
   LineObserver line_observer_;
   std::vector<std::unique_ptr<Child>> children_;  // in start order
   std::vector<std::pair<int, std::function<void()>>> watched_;
-  std::vector<ProcessEvent> pending_;  // what happened since the last poll()
+  std::vector<ProcessEvent> pending_;                                // what happened since the last poll()
   std::optional<std::chrono::steady_clock::time_point> last_check_;  // of the heartbeat deadlines
 };
 

@@ -19,7 +19,8 @@ Eigen::Matrix3d axisRotation(const Eigen::Vector3d& a, double angle) {
 
 // R · Rot(axis, angle) written into `out`. Joints about a coordinate axis (every joint of the robots
 // here) take a plane rotation of two columns instead of a full 3 x 3 product.
-void rotateAboutAxis(const Eigen::Matrix3d& r, const Eigen::Vector3d& axis, double angle, Eigen::Ref<Eigen::Matrix3d> out) {
+void rotateAboutAxis(const Eigen::Matrix3d& r, const Eigen::Vector3d& axis, double angle,
+                     Eigen::Ref<Eigen::Matrix3d> out) {
   for (int k = 0; k < 3; ++k) {
     const double sign = axis[k];
     if (std::abs(sign) != 1.0) continue;
@@ -52,9 +53,7 @@ inline void updateFrame(const Model& model, Data& data, const Eigen::Ref<const E
     joint_frame.linear().noalias() = parent.linear() * frame.origin.linear();
   }
   switch (frame.joint_type) {
-    case JointType::kFixed:
-      pose = joint_frame;
-      break;
+    case JointType::kFixed: pose = joint_frame; break;
     case JointType::kRevolute:
     case JointType::kContinuous:
       rotateAboutAxis(joint_frame.linear(), frame.axis, q[frame.q_index], pose.linear());
@@ -116,10 +115,9 @@ void frameJacobian(const Model& model, const Data& data, int frame_index, const 
 void framePositionJacobian(const Model& model, const Data& data, int frame_index, const Eigen::Vector3d& point,
                            Eigen::Ref<Eigen::Matrix3Xd> jacobian) {
   jacobian.setZero();
-  forEachJacobianColumn(model, data, frame_index, point,
-                        [&](int column, const Eigen::Vector3d& linear, const Eigen::Vector3d&) {
-                          jacobian.col(column) = linear;
-                        });
+  forEachJacobianColumn(
+      model, data, frame_index, point,
+      [&](int column, const Eigen::Vector3d& linear, const Eigen::Vector3d&) { jacobian.col(column) = linear; });
 }
 
 }  // namespace handarm::model

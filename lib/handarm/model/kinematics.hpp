@@ -35,7 +35,4 @@ inline void frameJacobian(const Model& model, const Data& data, int frame_index,
 void framePositionJacobian(const Model& model, const Data& data, int frame_index, const Eigen::Vector3d& point,
                            Eigen::Ref<Eigen::Matrix3Xd> jacobian);
 
-
-
-
 }  // namespace handarm::model

@@ -26,15 +26,15 @@ int Model::jointIndex(const std::string& joint_name) const {
   }
   std::string known;
   for (int i = 0; i < nq(); ++i) known += (i ? ", " : "") + jointName(i);
-  throw ModelError(ModelError::Code::kUnknownJoint, source_ + ": unknown joint '" + joint_name +
-                                                        "' (moving joints: " + known + ")");
+  throw ModelError(ModelError::Code::kUnknownJoint,
+                   source_ + ": unknown joint '" + joint_name + "' (moving joints: " + known + ")");
 }
 
 int Model::frameIndex(const std::string& frame_name) const {
   const auto it = frame_index_.find(frame_name);
   if (it == frame_index_.end()) {
-    throw ModelError(ModelError::Code::kUnknownFrame, source_ + ": unknown frame '" + frame_name +
-                                                          "' (frames: " + joinNames(frame_index_) + ")");
+    throw ModelError(ModelError::Code::kUnknownFrame,
+                     source_ + ": unknown frame '" + frame_name + "' (frames: " + joinNames(frame_index_) + ")");
   }
   return it->second;
 }
@@ -47,9 +47,8 @@ const std::vector<int>& Model::group(const std::string& group_name) const {
       (void)joints;
       known += known.empty() ? name : ", " + name;
     }
-    throw ModelError(ModelError::Code::kUnknownGroup,
-                     source_ + ": unknown joint group '" + group_name + "' (groups: " +
-                         (known.empty() ? "none defined" : known) + ")");
+    throw ModelError(ModelError::Code::kUnknownGroup, source_ + ": unknown joint group '" + group_name + "' (groups: " +
+                                                          (known.empty() ? "none defined" : known) + ")");
   }
   return it->second;
 }
@@ -60,9 +59,9 @@ std::vector<int> Model::chainJoints(const std::string& from, const std::string& 
   int f = frameIndex(to);
   while (f != ancestor) {
     if (f < 0) {
-      throw ModelError(ModelError::Code::kInvalidGroup, source_ + ": no chain from frame '" + from +
-                                                            "' to frame '" + to + "': '" + from +
-                                                            "' is not an ancestor of '" + to + "'");
+      throw ModelError(ModelError::Code::kInvalidGroup, source_ + ": no chain from frame '" + from + "' to frame '" +
+                                                            to + "': '" + from + "' is not an ancestor of '" + to +
+                                                            "'");
     }
     if (frames_[f].q_index >= 0) joints.push_back(frames_[f].q_index);
     f = frames_[f].parent;
@@ -73,15 +72,14 @@ std::vector<int> Model::chainJoints(const std::string& from, const std::string& 
 
 void Model::checkConfiguration(const Eigen::Ref<const Eigen::VectorXd>& q, const char* what) const {
   if (q.size() != nq()) {
-    throw ModelError(ModelError::Code::kWrongSize,
-                     std::string(what) + " has " + std::to_string(q.size()) + " values but model '" +
-                         name_ + "' has " + std::to_string(nq()) + " moving joints");
+    throw ModelError(ModelError::Code::kWrongSize, std::string(what) + " has " + std::to_string(q.size()) +
+                                                       " values but model '" + name_ + "' has " + std::to_string(nq()) +
+                                                       " moving joints");
   }
   for (int i = 0; i < nq(); ++i) {
     if (!std::isfinite(q[i])) {
       std::ostringstream message;
-      message << what << "[" << i << "] (joint '" << jointName(i) << "') is " << q[i]
-              << ", not a finite number";
+      message << what << "[" << i << "] (joint '" << jointName(i) << "') is " << q[i] << ", not a finite number";
       throw ModelError(ModelError::Code::kNotFinite, message.str());
     }
   }
@@ -123,8 +121,7 @@ void Model::finalize(const std::vector<GroupSpec>& groups) {
       throw ModelError(ModelError::Code::kInvalidGroup, source_ + ": a joint group has no name");
     }
     if (groups_.count(spec.name)) {
-      throw ModelError(ModelError::Code::kInvalidGroup,
-                       source_ + ": joint group '" + spec.name + "' is defined twice");
+      throw ModelError(ModelError::Code::kInvalidGroup, source_ + ": joint group '" + spec.name + "' is defined twice");
     }
     const bool by_chain = !spec.chain_from.empty() || !spec.chain_to.empty();
     if (by_chain == !spec.joints.empty()) {
@@ -177,8 +174,7 @@ ModelBuilder& ModelBuilder::addFrame(Frame frame, const JointLimits& limits) {
     if (!(limits.lower <= limits.upper) || !(limits.velocity > 0) || !(limits.effort > 0)) {
       std::ostringstream message;
       message << where << ": joint '" << frame.joint_name << "' has impossible limits (lower " << limits.lower
-              << ", upper " << limits.upper << ", velocity " << limits.velocity << ", effort "
-              << limits.effort << ")";
+              << ", upper " << limits.upper << ", velocity " << limits.velocity << ", effort " << limits.effort << ")";
       throw ModelError(ModelError::Code::kInvalidLimits, message.str());
     }
     frame.q_index = static_cast<int>(model_.joint_frames_.size());

@@ -54,7 +54,7 @@ struct JointLimits {
 struct Inertial {
   double mass = 0.0;
   Eigen::Isometry3d com = Eigen::Isometry3d::Identity();  // link frame -> inertia frame
-  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();       // about the COM, in the inertia frame
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();      // about the COM, in the inertia frame
 };
 
 // A collision shape of a link (a URDF <collision> element), placed in the link frame. As in URDF, a
@@ -63,22 +63,22 @@ struct CollisionShape {
   enum class Type { kBox, kCylinder, kSphere, kMesh };
   Type type = Type::kSphere;
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // link frame -> shape frame
-  Eigen::Vector3d box_size = Eigen::Vector3d::Zero();         // full edge lengths (kBox)
-  double radius = 0.0;                                        // kCylinder, kSphere
-  double length = 0.0;                                        // kCylinder
-  std::string mesh_filename;                                  // kMesh, as written in the URDF
-  Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();       // kMesh
+  Eigen::Vector3d box_size = Eigen::Vector3d::Zero();        // full edge lengths (kBox)
+  double radius = 0.0;                                       // kCylinder, kSphere
+  double length = 0.0;                                       // kCylinder
+  std::string mesh_filename;                                 // kMesh, as written in the URDF
+  Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();      // kMesh
 };
 
 // One named frame: a URDF link, placed relative to its parent through its parent joint.
 struct Frame {
   std::string name;
-  int parent = -1;                // frame index; -1 for the root
-  std::string joint_name;         // the URDF joint from the parent ("" for the root)
+  int parent = -1;         // frame index; -1 for the root
+  std::string joint_name;  // the URDF joint from the parent ("" for the root)
   JointType joint_type = JointType::kFixed;
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // parent frame -> joint frame at q = 0
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();            // unit joint axis, joint frame
-  int q_index = -1;               // index into q for moving joints, -1 for fixed ones
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();           // unit joint axis, joint frame
+  int q_index = -1;                                          // index into q for moving joints, -1 for fixed ones
   bool has_inertial = false;
   Inertial inertial;
   std::vector<CollisionShape> collisions;  // in URDF order

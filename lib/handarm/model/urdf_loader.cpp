@@ -8,9 +8,9 @@
 #include <sstream>
 #include <utility>
 
-#include <Eigen/Eigenvalues>
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
+#include <Eigen/Eigenvalues>
 
 #include "handarm/io/files.hpp"
 #include "handarm/model/model.hpp"
@@ -93,9 +93,9 @@ Inertial readInertial(const urdf::Inertial& in, const std::string& source, const
       out.inertia.cwiseAbs().maxCoeff() > kMaxInertia) {
     std::ostringstream message;
     message << source << ": link '" << link << "' has the mass " << in.mass << " kg and inertia (ixx " << in.ixx
-            << ", iyy " << in.iyy << ", izz " << in.izz << ", ixy " << in.ixy << ", ixz " << in.ixz
-            << ", iyz " << in.iyz << ") kg m^2: a mass must be in [0, " << kMaxMass
-            << "] kg, each inertia element in [-" << kMaxInertia << ", " << kMaxInertia << "] kg m^2";
+            << ", iyy " << in.iyy << ", izz " << in.izz << ", ixy " << in.ixy << ", ixz " << in.ixz << ", iyz "
+            << in.iyz << ") kg m^2: a mass must be in [0, " << kMaxMass << "] kg, each inertia element in [-"
+            << kMaxInertia << ", " << kMaxInertia << "] kg m^2";
     throw ModelError(ModelError::Code::kInvalidInertia, message.str());
   }
   checkOrigin(out.com, source, "link '" + link + "' <inertial>");
@@ -254,8 +254,8 @@ class UrdfLoader {
       const urdf::LinkConstSharedPtr child = urdf_.getLink(joint->child_link_name);
       if (!child) throw urdfError(source_, "joint '" + joint->name + "' names a missing child link");
       if (!visited_.insert(child->name).second) {
-        throw ModelError(ModelError::Code::kLoop, source_ + ": link '" + child->name +
-                                                      "' is reached twice: the joints form a loop");
+        throw ModelError(ModelError::Code::kLoop,
+                         source_ + ": link '" + child->name + "' is reached twice: the joints form a loop");
       }
       Frame frame;
       frame.name = child->name;
@@ -290,8 +290,8 @@ class UrdfLoader {
     }
     if (!unreached.empty()) {
       throw ModelError(ModelError::Code::kLoop, source_ + ": links not connected to the root '" +
-                                                    urdf_.getRoot()->name + "' (their joints form a loop): " +
-                                                    unreached);
+                                                    urdf_.getRoot()->name +
+                                                    "' (their joints form a loop): " + unreached);
     }
   }
 
@@ -316,8 +316,7 @@ ModelError parseFailure(const std::string& source, const std::vector<std::string
 
 }  // namespace
 
-Model Model::fromUrdfString(const std::string& xml, const std::vector<GroupSpec>& groups,
-                            const std::string& source) {
+Model Model::fromUrdfString(const std::string& xml, const std::vector<GroupSpec>& groups, const std::string& source) {
   std::vector<std::string> errors;
   const urdf::ModelInterfaceSharedPtr parsed = parseCapturingErrors(xml, errors);
   // urdfdom logs an error and carries on without the element for a bad <inertial>, <visual> or

@@ -24,7 +24,8 @@ struct ReceiveLoss {
   bool drops(const std::string& channel) {
     if (fraction <= 0.0) return false;
     for (const std::string& suffix : suffixes) {
-      if (channel.size() >= suffix.size() && channel.compare(channel.size() - suffix.size(), suffix.size(), suffix) == 0) {
+      if (channel.size() >= suffix.size() &&
+          channel.compare(channel.size() - suffix.size(), suffix.size(), suffix) == 0) {
         return std::uniform_real_distribution<double>(0.0, 1.0)(random) < fraction;
       }
     }
@@ -61,9 +62,7 @@ struct Bus::Impl {
   ReceiveLoss loss;
 };
 
-Subscription::Subscription(Subscription&& other) noexcept : bus_(other.bus_), id_(other.id_) {
-  other.bus_ = nullptr;
-}
+Subscription::Subscription(Subscription&& other) noexcept : bus_(other.bus_), id_(other.id_) { other.bus_ = nullptr; }
 
 Subscription& Subscription::operator=(Subscription&& other) noexcept {
   if (this != &other) {

@@ -17,7 +17,8 @@ EventLogWriter::EventLogWriter(const std::string& path) : path_(path) {
   errno = 0;
   impl_ = std::make_unique<Impl>(path);
   if (!impl_->file.good()) {
-    throw TransportError("cannot create LCM log '" + path + "'" + (errno != 0 ? ": " + std::string(std::strerror(errno)) : ""));
+    throw TransportError("cannot create LCM log '" + path + "'" +
+                         (errno != 0 ? ": " + std::string(std::strerror(errno)) : ""));
   }
 }
 
@@ -44,7 +45,8 @@ EventLogReader::EventLogReader(const std::string& path) {
   errno = 0;
   impl_ = std::make_unique<Impl>(path);
   if (!impl_->file.good()) {
-    throw TransportError("cannot open LCM log '" + path + "'" + (errno != 0 ? ": " + std::string(std::strerror(errno)) : ""));
+    throw TransportError("cannot open LCM log '" + path + "'" +
+                         (errno != 0 ? ": " + std::string(std::strerror(errno)) : ""));
   }
 }
 

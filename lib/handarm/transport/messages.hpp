@@ -21,9 +21,9 @@ namespace handarm::transport {
 template <class Message>
 struct ChannelOf;  // every message type of a run specialises this with its channel suffix
 
-#define HANDARM_CHANNEL(Message, suffix_text) \
-  template <>                                 \
-  struct ChannelOf<Message> {                 \
+#define HANDARM_CHANNEL(Message, suffix_text)          \
+  template <>                                          \
+  struct ChannelOf<Message> {                          \
     static constexpr const char* suffix = suffix_text; \
   }
 
@@ -87,9 +87,9 @@ template <class... Messages>
 struct MessageList {};
 
 // Every top-level message type (force_sensor_t is only ever nested in force_t).
-using RunMessages = MessageList<handarm::joint_state_t, handarm::joint_command_t, handarm::force_t,
-                                handarm::setpoint_t, handarm::gains_t, handarm::ik_status_t,
-                                handarm::process_status_t, handarm::run_control_t>;
+using RunMessages =
+    MessageList<handarm::joint_state_t, handarm::joint_command_t, handarm::force_t, handarm::setpoint_t,
+                handarm::gains_t, handarm::ik_status_t, handarm::process_status_t, handarm::run_control_t>;
 
 // The channel suffixes of a list of types, e.g. channelSuffixes(RunMessages{}).
 template <class... Messages>

@@ -1,8 +1,8 @@
 #include "handarm/config/scenario.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <algorithm>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
@@ -96,7 +96,7 @@ ForceConfig readForce(const YamlNode& node) {
   force.start_time = node.number("start_time", 0.0, 0.0, 1e6);
   force.ramp_time = node.number("ramp_time", 0.0, 0.0, 1e6);
   force.loop.law = node.string("law", "integral") == "integral" ? ik::ForceLoopOptions::Law::kIntegral
-                                                                 : ik::ForceLoopOptions::Law::kProportional;
+                                                                : ik::ForceLoopOptions::Law::kProportional;
   if (const auto law = node.optional("law")) law->choice({"integral", "proportional"});
   force.loop.compliance = node.required("compliance").vector(3, 0.0, 1e3);
   return force;
@@ -135,8 +135,7 @@ ControllerConfig readController(const YamlNode& node) {
   node.allowOnly({"scheme", "period", "arm_group", "hand_group", "gain", "lambda", "feed_forward", "restoring_gain",
                   "hand_reference", "limit_velocity", "schedule", "solver", "max_step", "switch_distance"});
   ControllerConfig controller;
-  controller.scheme =
-      node.string("scheme", "hand_arm") == "solver" ? ControlScheme::kSolver : ControlScheme::kHandArm;
+  controller.scheme = node.string("scheme", "hand_arm") == "solver" ? ControlScheme::kSolver : ControlScheme::kHandArm;
   if (const auto scheme = node.optional("scheme")) scheme->choice({"hand_arm", "solver"});
   controller.period = node.number("period", controller.period, 1e-5, 10.0);
   controller.arm_group = node.string("arm_group", controller.arm_group);
@@ -152,7 +151,8 @@ ControllerConfig readController(const YamlNode& node) {
   jt.feed_forward = node.boolean("feed_forward", jt.feed_forward);
   ik::HandArmOptions& redundancy = controller.hand_arm.redundancy;
   if (const auto gain = node.optional("restoring_gain")) {
-    redundancy.restoring_gain = gain->isSequence() ? gain->vector(-1, 0.0, 1e6) : Eigen::VectorXd::Constant(1, gain->number(0.0, 1e6));
+    redundancy.restoring_gain =
+        gain->isSequence() ? gain->vector(-1, 0.0, 1e6) : Eigen::VectorXd::Constant(1, gain->number(0.0, 1e6));
   }
   if (const auto reference = node.optional("hand_reference")) {
     redundancy.hand_reference = reference->vector(-1, -kMaxLength, kMaxLength);
@@ -347,8 +347,9 @@ void checkAgainstModel(const YamlNode& root, const model::Model& model, Scenario
     const std::string key = group == &scenario.controller.arm_group ? "arm_group" : "hand_group";
     const bool given = controller && controller->has(key);
     if ((hand_arm || given) && !model.hasGroup(*group)) {
-      (given ? controller->required(key) : root).fail("unknown joint group '" + *group + "' in " + scenario.robot +
-                                                      " (a robot description .yaml defines groups)");
+      (given ? controller->required(key) : root)
+          .fail("unknown joint group '" + *group + "' in " + scenario.robot +
+                " (a robot description .yaml defines groups)");
     }
   }
   if (hand_arm) {
@@ -358,12 +359,14 @@ void checkAgainstModel(const YamlNode& root, const model::Model& model, Scenario
     if (controller && controller->has("restoring_gain") && !controller->required("restoring_gain").isSequence()) {
       redundancy.restoring_gain = Eigen::VectorXd::Constant(hand_size, redundancy.restoring_gain[0]);
     } else if (redundancy.restoring_gain.size() != 0 && redundancy.restoring_gain.size() != hand_size) {
-      controller->required("restoring_gain").fail("expected one value or " + std::to_string(hand_size) + per_joint +
-                                                  ", got " + std::to_string(redundancy.restoring_gain.size()));
+      controller->required("restoring_gain")
+          .fail("expected one value or " + std::to_string(hand_size) + per_joint + ", got " +
+                std::to_string(redundancy.restoring_gain.size()));
     }
     if (redundancy.hand_reference.size() != 0 && redundancy.hand_reference.size() != hand_size) {
-      controller->required("hand_reference").fail("expected " + std::to_string(hand_size) + " values" + per_joint +
-                                                   ", got " + std::to_string(redundancy.hand_reference.size()));
+      controller->required("hand_reference")
+          .fail("expected " + std::to_string(hand_size) + " values" + per_joint + ", got " +
+                std::to_string(redundancy.hand_reference.size()));
     }
   }
   for (size_t i = 0; i < scenario.plant.sensors.size(); ++i) {
@@ -377,7 +380,8 @@ void checkAgainstModel(const YamlNode& root, const model::Model& model, Scenario
       root.required("force").fail("the force loop pushes a point: it needs a position or pose task, not whole_hand");
     }
     bool sensed = false;
-    for (const sim::SensorConfig& sensor : scenario.plant.sensors) sensed = sensed || sensor.link == scenario.force.sensor;
+    for (const sim::SensorConfig& sensor : scenario.plant.sensors)
+      sensed = sensed || sensor.link == scenario.force.sensor;
     if (!sensed) {
       root.required("force").required("sensor").fail("'" + scenario.force.sensor +
                                                      "' carries no sensor (list it under plant.sensors)");
@@ -437,7 +441,8 @@ Scenario loadScenario(const std::string& path, const std::string& directory) {
   scenario.robot = resolve(base, robot.string());
   scenario.plant.initial_q = root.required("initial_q").vector(-1, -kMaxLength, kMaxLength);
   scenario.task = readTask(root.required("task"));
-  if (const auto trajectory = root.optional("trajectory")) scenario.trajectory = readTrajectory(*trajectory, scenario.task.kind);
+  if (const auto trajectory = root.optional("trajectory"))
+    scenario.trajectory = readTrajectory(*trajectory, scenario.task.kind);
   if (const auto force = root.optional("force")) scenario.force = readForce(*force);
   if (const auto controller = root.optional("controller")) scenario.controller = readController(*controller);
   double physics_dt = 1e-3;
@@ -445,8 +450,8 @@ Scenario loadScenario(const std::string& path, const std::string& directory) {
   const double steps = scenario.controller.period / physics_dt;
   if (std::abs(steps - std::round(steps)) > 1e-9 * steps || std::round(steps) < 1) {
     (root.has("plant") ? root.required("plant") : root)
-        .fail("the control period " + std::to_string(scenario.controller.period) + " s is not a whole number of plant steps of " +
-              std::to_string(physics_dt) + " s");
+        .fail("the control period " + std::to_string(scenario.controller.period) +
+              " s is not a whole number of plant steps of " + std::to_string(physics_dt) + " s");
   }
   scenario.plant.dt = scenario.controller.period;
   scenario.plant.substeps = static_cast<int>(std::round(steps));
@@ -459,7 +464,9 @@ Scenario loadScenario(const std::string& path, const std::string& directory) {
   if (scenario.plant.substeps > max_steps) {
     const auto plant = root.optional("plant");
     const auto dt = plant ? plant->optional("dt") : std::nullopt;
-    (dt ? *dt : plant ? *plant : root)
+    (dt      ? *dt
+     : plant ? *plant
+             : root)
         .fail(std::to_string(physics_dt) + " s gives " + std::to_string(scenario.plant.substeps) +
               " ODE steps per control period of " + std::to_string(scenario.controller.period) + " s, more than the " +
               std::to_string(std::llround(max_steps)) + " a plant may take between heartbeats (" +

@@ -14,8 +14,8 @@
 #include <Eigen/Core>
 
 #include "handarm/config/robot_config.hpp"
-#include "handarm/ik/hand_arm_controller.hpp"
 #include "handarm/ik/force_loop.hpp"
+#include "handarm/ik/hand_arm_controller.hpp"
 #include "handarm/ik/solver_factory.hpp"
 #include "handarm/ik/whole_hand_task.hpp"
 #include "handarm/sim/plant.hpp"
@@ -49,8 +49,8 @@ struct TaskConfig {
 // fingertip distances changed by `distance_change`) over `duration`, then held. A duration of 0 is a
 // step to the moved goal at `start_time` (the finger paper's goals).
 struct TrajectoryConfig {
-  double start_time = 0.0;  // s
-  double duration = 0.0;    // s; 0: a step (no move given: hold the start)
+  double start_time = 0.0;                                    // s
+  double duration = 0.0;                                      // s; 0: a step (no move given: hold the start)
   Eigen::Vector3d displacement = Eigen::Vector3d::Zero();     // m
   Eigen::Vector3d rotation = Eigen::Vector3d::Zero();         // rad
   Eigen::Vector3d distance_change = Eigen::Vector3d::Zero();  // m, added to d12, d23, d31
@@ -59,7 +59,7 @@ struct TrajectoryConfig {
 // F_d(t) and the force loop of Fig. 4, measured by the plant's sensor on `sensor`.
 struct ForceConfig {
   bool enabled = false;
-  std::string sensor;  // a link with a force sensor
+  std::string sensor;                                 // a link with a force sensor
   Eigen::Vector3d desired = Eigen::Vector3d::Zero();  // N, force on the robot (docs/models.md §4 sign)
   double start_time = 0.0;
   double ramp_time = 0.0;  // F_d rises linearly from 0 over this time
@@ -78,13 +78,13 @@ struct ControllerConfig {
 
 struct RunConfig {
   ClockMode clock = ClockMode::kLockstep;
-  double duration = 1.0;  // s of simulated time
-  std::string output;     // the output folder (relative to the working directory)
-  std::string lcm_url;    // empty: udpm://239.255.76.67:<a free port>?ttl=0
-  bool lcmlog = false;    // also write an .lcmlog of every message
+  double duration = 1.0;           // s of simulated time
+  std::string output;              // the output folder (relative to the working directory)
+  std::string lcm_url;             // empty: udpm://239.255.76.67:<a free port>?ttl=0
+  bool lcmlog = false;             // also write an .lcmlog of every message
   double reply_timeout = 0.5;      // s (wall): a lockstep reply not in by then is re-requested
   double heartbeat_timeout = 2.0;  // s (wall): a process silent that long has stalled
-  int priority = 0;  // SCHED_FIFO priority (1-99) of the plant and the IK; 0: the normal scheduler
+  int priority = 0;                // SCHED_FIFO priority (1-99) of the plant and the IK; 0: the normal scheduler
   double max_missed_share = 0.05;  // real time: above this share of steps without an on-time command the run fails
   // A simulated lossy network (robustness experiments): each process drops this share of the lockstep
   // loop's messages it receives (state, force, command, set-point), which the loop asks for again.
@@ -104,7 +104,7 @@ struct RunConfig {
 struct Scenario {
   std::string source;  // the YAML file
   std::string name;
-  std::string robot;   // the robot description (.yaml) or URDF, resolved
+  std::string robot;  // the robot description (.yaml) or URDF, resolved
   TaskConfig task;
   TrajectoryConfig trajectory;
   ForceConfig force;

@@ -21,7 +21,8 @@ FigureTable::FigureTable(const config::Scenario& scenario, const model::Model& m
       force_sensor_(-1),
       data_(model) {
   for (size_t s = 0; s < scenario.plant.sensors.size(); ++s) {
-    if (scenario.force.enabled && scenario.plant.sensors[s].link == scenario.force.sensor) force_sensor_ = static_cast<int>(s);
+    if (scenario.force.enabled && scenario.plant.sensors[s].link == scenario.force.sensor)
+      force_sensor_ = static_cast<int>(s);
   }
   force_sensor_name_ = scenario.force.sensor;
   x_.resize(task_dimension_);
@@ -68,7 +69,8 @@ FigureTable::Slot* FigureTable::slotFor(const std::string& run_id, int64_t tick)
 
 void FigureTable::onState(const handarm::joint_state_t& state) {
   Slot* slot = slotFor(state.run_id, state.tick);
-  if (slot == nullptr || state.position.size() != static_cast<size_t>(model_.nq()) || !allFinite(state.position)) return;
+  if (slot == nullptr || state.position.size() != static_cast<size_t>(model_.nq()) || !allFinite(state.position))
+    return;
   for (int j = 0; j < model_.nq(); ++j) slot->q[j] = state.position[static_cast<size_t>(j)];
   slot->state = true;
   writeReadyRows();
@@ -114,8 +116,8 @@ void FigureTable::moveOn(int64_t reached) {
 void FigureTable::writeReadyRows() {
   for (;;) {
     Slot& next = slots_[static_cast<size_t>(next_tick_ % kSlots)];
-    const bool complete = next.tick == next_tick_ && next.state && next.setpoint && next.gains &&
-                          (force_sensor_ < 0 || next.force);
+    const bool complete =
+        next.tick == next_tick_ && next.state && next.setpoint && next.gains && (force_sensor_ < 0 || next.force);
     if (complete) {
       writeRow(next);
     } else {

@@ -87,7 +87,7 @@ IkNode::StateResult IkNode::onState(const handarm::joint_state_t& state) {
     ++rejected_.not_finite;
     return StateResult::kRejected;
   }
-  if (state.tick == next_tick_ - 1) return StateResult::kRepeat;  // our reply was lost
+  if (state.tick == next_tick_ - 1) return StateResult::kRepeat;                // our reply was lost
   if (state.tick == next_tick_ && state_ready_) return StateResult::kRejected;  // already waiting on it
   if (!admitTick(state.tick)) return StateResult::kRejected;
   for (size_t j = 0; j < state.position.size(); ++j) q_measured_[static_cast<Eigen::Index>(j)] = state.position[j];

@@ -2,10 +2,10 @@
 // set-points for ticks k and k+1 in -> tick k's joint command, IK status and gains out.
 //
 // The kinematic scheme is the memo's, the ik::ControlStep that ik::runKinematicLoop runs: the controller
-// (the hand-arm scheme of Fig. 3, or one step of a solver) runs on the commanded configuration q_cmd, which is integrated
-// as q_cmd,k+1 = q_cmd,k + T q̇_S,k (clamped into the joint limits) towards x_d(t_{k+1}); the plant's
-// servos track q_cmd. The measured q only gives the reported tracking error ‖x_d(t_k) − x(q_k)‖ (and
-// q_cmd,0). With a force loop (Fig. 4) the measured force of tick k and F_d(t_k) move the reference.
+// (the hand-arm scheme of Fig. 3, or one step of a solver) runs on the commanded configuration q_cmd, which is
+// integrated as q_cmd,k+1 = q_cmd,k + T q̇_S,k (clamped into the joint limits) towards x_d(t_{k+1}); the plant's servos
+// track q_cmd. The measured q only gives the reported tracking error ‖x_d(t_k) − x(q_k)‖ (and q_cmd,0). With a force
+// loop (Fig. 4) the measured force of tick k and F_d(t_k) move the reference.
 //
 // Inputs are checked (another run id, wrong sizes, NaN or inf, a tick outside the window the node is
 // waiting for) and dropped with a count; a repeated state of the tick just answered asks for the same

@@ -34,8 +34,7 @@ class Logger {
     messageColumns(message, row);
     if (line_.fieldCount() != table->column_count) {
       reject(channel + " tick " + std::to_string(message.tick) + ": " + std::to_string(line_.fieldCount()) +
-             " columns where the header has " + std::to_string(table->column_count) +
-             " (an array changed its size)");
+             " columns where the header has " + std::to_string(table->column_count) + " (an array changed its size)");
       return false;
     }
     table->sink->writeLine(line_.finish());

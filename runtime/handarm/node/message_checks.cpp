@@ -38,7 +38,8 @@ bool fitsShape(const MessageShape& shape, const handarm::joint_command_t& m) {
 }
 
 bool fitsShape(const MessageShape& shape, const handarm::force_t& m) {
-  if (m.num_sensors != static_cast<int32_t>(shape.sensors.size()) || m.sensors.size() != shape.sensors.size()) return false;
+  if (m.num_sensors != static_cast<int32_t>(shape.sensors.size()) || m.sensors.size() != shape.sensors.size())
+    return false;
   for (size_t s = 0; s < shape.sensors.size(); ++s) {
     if (m.sensors[s].name != shape.sensors[s]) return false;
   }

@@ -14,19 +14,19 @@
 #include "handarm/ik_status_t.hpp"
 #include "handarm/joint_command_t.hpp"
 #include "handarm/joint_state_t.hpp"
+#include "handarm/model/model.hpp"
 #include "handarm/process_status_t.hpp"
 #include "handarm/run_control_t.hpp"
-#include "handarm/model/model.hpp"
 #include "handarm/setpoint_t.hpp"
 
 namespace handarm::node {
 
 struct RejectionCounts {
-  int64_t other_run = 0;   // another run id
-  int64_t wrong_size = 0;  // arrays of another size than the robot's or the task's
-  int64_t not_finite = 0;  // NaN or inf
-  int64_t past_tick = 0;   // a tick already handled (not a repeat the node answers)
-  int64_t future_tick = 0; // a tick too far ahead
+  int64_t other_run = 0;    // another run id
+  int64_t wrong_size = 0;   // arrays of another size than the robot's or the task's
+  int64_t not_finite = 0;   // NaN or inf
+  int64_t past_tick = 0;    // a tick already handled (not a repeat the node answers)
+  int64_t future_tick = 0;  // a tick too far ahead
   int64_t total() const { return other_run + wrong_size + not_finite + past_tick + future_tick; }
 };
 
@@ -87,8 +87,6 @@ int64_t lastTickOf(const MessageShape& shape) {
 }
 
 // Simulated time of tick `tick` in µs, the utime of every per-tick message.
-inline int64_t tickUtime(int64_t tick, double period) {
-  return std::llround(static_cast<double>(tick) * period * 1e6);
-}
+inline int64_t tickUtime(int64_t tick, double period) { return std::llround(static_cast<double>(tick) * period * 1e6); }
 
 }  // namespace handarm::node

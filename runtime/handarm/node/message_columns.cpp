@@ -20,14 +20,10 @@ std::string ColumnName::text() const {
 
 std::string_view runCommandName(int8_t command) {
   switch (command) {
-    case handarm::run_control_t::START:
-      return "start";
-    case handarm::run_control_t::STOP:
-      return "stop";
-    case handarm::run_control_t::REREQUEST:
-      return "rerequest";
-    default:
-      return "";
+    case handarm::run_control_t::START: return "start";
+    case handarm::run_control_t::STOP: return "stop";
+    case handarm::run_control_t::REREQUEST: return "rerequest";
+    default: return "";
   }
 }
 

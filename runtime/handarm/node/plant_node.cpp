@@ -113,7 +113,8 @@ std::string describe(const PlantNode::RealTimeCounts& counts) {
 
 MissedSteps judgeMissedSteps(const PlantNode::RealTimeCounts& counts, double max_missed_share) {
   const int64_t steps = counts.on_time + counts.late + counts.missing;
-  const double share = steps == 0 ? 0.0 : static_cast<double>(counts.late + counts.missing) / static_cast<double>(steps);
+  const double share =
+      steps == 0 ? 0.0 : static_cast<double>(counts.late + counts.missing) / static_cast<double>(steps);
   const auto percent = [](double fraction) {
     char text[32];
     std::snprintf(text, sizeof text, "%.1f %%", 100 * fraction);

@@ -84,7 +84,8 @@ void RunSummary::onStateReceived(const handarm::joint_state_t& state, double wal
 void RunSummary::onCommandReceived(const handarm::joint_command_t& command, double wall_seconds) {
   if (command.tick != latest_state_tick_ || latest_state_answered_ || !admit(command)) return;
   latest_state_answered_ = true;
-  if (latencies_us_.size() < latencies_us_.capacity()) latencies_us_.push_back((wall_seconds - latest_state_time_) * 1e6);
+  if (latencies_us_.size() < latencies_us_.capacity())
+    latencies_us_.push_back((wall_seconds - latest_state_time_) * 1e6);
 }
 
 RunSummary::LoopLatency RunSummary::loopLatency() const {

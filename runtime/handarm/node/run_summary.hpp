@@ -15,9 +15,9 @@
 #include "handarm/ik_status_t.hpp"
 #include "handarm/joint_command_t.hpp"
 #include "handarm/joint_state_t.hpp"
-#include "handarm/setpoint_t.hpp"
 #include "handarm/node/message_checks.hpp"
 #include "handarm/node/tick_window.hpp"
+#include "handarm/setpoint_t.hpp"
 
 namespace handarm::node {
 
@@ -41,7 +41,7 @@ class RunSummary {
   void onStateReceived(const handarm::joint_state_t& state, double wall_seconds);
   void onCommandReceived(const handarm::joint_command_t& command, double wall_seconds);
 
-  int64_t ticks() const { return ticks_; }           // ticks with an IK status
+  int64_t ticks() const { return ticks_; }  // ticks with an IK status
   int64_t lastTickSeen() const { return last_tick_seen_; }
   double maxTrackingError() const { return max_error_; }
   double rmsTrackingError() const;

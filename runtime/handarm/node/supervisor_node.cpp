@@ -20,7 +20,8 @@ ik::QuinticTrajectory scenarioTrajectory(const config::Scenario& scenario, const
   Eigen::Isometry3d end = start.pose;
   end.translation() += move.displacement;
   const double angle = move.rotation.norm();
-  if (angle > 0) end.linear() = Eigen::AngleAxisd(angle, move.rotation / angle).toRotationMatrix() * start.pose.linear();
+  if (angle > 0)
+    end.linear() = Eigen::AngleAxisd(angle, move.rotation / angle).toRotationMatrix() * start.pose.linear();
   return ik::QuinticTrajectory(start.pose, end, move.duration, scenario.task.dimension(), start.distances,
                                start.distances + move.distance_change);
 }

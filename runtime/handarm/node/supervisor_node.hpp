@@ -1,7 +1,7 @@
 // The supervisor's role: the scenario over time. x_d(t) is held at the start (the task's value at
 // initial_q) until the trajectory's start time, then follows the straight line with the quintic law
-// (ik::QuinticTrajectory; the whole hand's distances with it; a duration of 0 is a step), then is held; F_d(t) rises linearly from 0 over the ramp time from its start time. The end of the run
-// is the IK's status for the last tick.
+// (ik::QuinticTrajectory; the whole hand's distances with it; a duration of 0 is a step), then is held; F_d(t) rises
+// linearly from 0 over the ramp time from its start time. The end of the run is the IK's status for the last tick.
 //
 // Timing: a set-point for tick j carries x_d(t_j) and F_d(t_j); the IK answers tick k's state with
 // x_d(t_{k+1}) (as ik::runKinematicLoop does). So that the supervisor stays off the per-tick critical

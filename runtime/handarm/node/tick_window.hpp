@@ -32,7 +32,7 @@ class TickWindow {
   // A message of `tick` (inside) was taken.
   void take(int64_t tick);
 
-  int64_t reached() const { return reached_; }  // the newest tick taken, -1 before the first
+  int64_t reached() const { return reached_; }     // the newest tick taken, -1 before the first
   int64_t catchUps() const { return catch_ups_; }  // how often the window moved on to the run
 
  private:

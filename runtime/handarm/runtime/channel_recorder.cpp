@@ -142,7 +142,8 @@ std::vector<std::string> ChannelRecorder::gaps() const {
 
 void ChannelRecorder::record(const transport::RawMessage& raw) {
   if (event_log_) event_log_->write(raw);
-  const std::string suffix = raw.channel.compare(0, prefix_.size(), prefix_) == 0 ? raw.channel.substr(prefix_.size()) : "";
+  const std::string suffix =
+      raw.channel.compare(0, prefix_.size(), prefix_) == 0 ? raw.channel.substr(prefix_.size()) : "";
   if (!csvFileName(suffix)) {
     logger_.recordUndecodable(raw.channel, raw.size);
   } else if (!transport::decodeRunMessage(raw.data, raw.size, [&](const auto& message) {

@@ -67,7 +67,7 @@ class ChannelRecorder {
   std::unique_ptr<node::FigureTable> figure_;
   std::optional<node::MessageShape> shape_;
   bool real_time_ = false;
-  node::TickWindow window_{false};  // catches up once followRun bounds the ticks
+  node::TickWindow window_{false};                  // catches up once followRun bounds the ticks
   std::map<std::string, std::vector<bool>> taken_;  // per tick table, the ticks it holds
   node::RejectionCounts filtered_;
 

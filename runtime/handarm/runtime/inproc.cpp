@@ -6,10 +6,10 @@
 
 #include "handarm/runtime/channel_recorder.hpp"
 #include "handarm/runtime/ik_role.hpp"
+#include "handarm/runtime/launcher.hpp"
 #include "handarm/runtime/plant_role.hpp"
 #include "handarm/runtime/run_monitor.hpp"
 #include "handarm/runtime/supervisor_role.hpp"
-#include "handarm/runtime/launcher.hpp"
 
 namespace handarm::apps {
 
@@ -47,14 +47,16 @@ RunOutcome runInProcess(const RunPlan& plan, node::RunSummary& summary, Progress
   progress.finish();
   outcome.completed = supervisor.complete() && outcome.failure.empty();
   if (outcome.completed) outcome.gaps = recorder.gaps();
-  if (!outcome.completed && outcome.failure.empty()) outcome.failure = stop ? "stopped by a signal" : "the run ended early";
+  if (!outcome.completed && outcome.failure.empty())
+    outcome.failure = stop ? "stopped by a signal" : "the run ended early";
   outcome.wall_seconds = progress.wallSeconds();
   outcome.notes.push_back("plant commands   " + node::describe(plant_node.rejected()));
   outcome.notes.push_back("supervisor       " + node::describe(supervisor_node.rejected()));
   outcome.notes.push_back("ik inputs        " + node::describe(ik_node.rejected()));
   outcome.notes.push_back("logged tables    " + node::describe(recorder.filtered()));
   if (plant_node.realTime()) {
-    const node::MissedSteps missed = node::judgeMissedSteps(plant_node.realTimeCounts(), plan.scenario.run.max_missed_share);
+    const node::MissedSteps missed =
+        node::judgeMissedSteps(plant_node.realTimeCounts(), plan.scenario.run.max_missed_share);
     outcome.notes.push_back("real time        " + missed.text + ": " + node::describe(plant_node.realTimeCounts()) +
                             "; ik skipped " + std::to_string(ik_node.skippedTicks()) + " ticks");
     if (outcome.completed && missed.failed) {

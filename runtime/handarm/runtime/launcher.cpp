@@ -13,11 +13,11 @@
 #include <set>
 
 #include "handarm/launch/exit_codes.hpp"
-#include "handarm/runtime/run_monitor.hpp"
-#include "handarm/runtime/launcher.hpp"
 #include "handarm/launch/process_manager.hpp"
 #include "handarm/process_status_t.hpp"
 #include "handarm/run_control_t.hpp"
+#include "handarm/runtime/launcher.hpp"
+#include "handarm/runtime/run_monitor.hpp"
 #include "handarm/transport/bus.hpp"
 #include "handarm/transport/channels.hpp"
 
@@ -49,9 +49,9 @@ launch::ProcessSpec specFor(const RunPlan& plan, const std::string& name, const 
                                        "--robot-fingerprint", plan.robot_fingerprint});
     if (!plan.lcmlog.empty()) spec.argv.insert(spec.argv.end(), {"--lcmlog", plan.lcmlog});
   } else {
-    spec.argv.insert(spec.argv.end(), {runConfigPath(plan), "--config-dir", plan.config_directory,
-                                       "--robot-fingerprint", plan.robot_fingerprint, "--run-id", plan.run_id,
-                                       "--prefix", plan.prefix});
+    spec.argv.insert(spec.argv.end(),
+                     {runConfigPath(plan), "--config-dir", plan.config_directory, "--robot-fingerprint",
+                      plan.robot_fingerprint, "--run-id", plan.run_id, "--prefix", plan.prefix});
   }
   spec.environment = {{"LCM_DEFAULT_URL", plan.url}};
   spec.log_path = (fs::path(plan.output) / (name + ".log")).string();
@@ -61,9 +61,9 @@ launch::ProcessSpec specFor(const RunPlan& plan, const std::string& name, const 
 
 handarm::run_control_t startMessage(const RunPlan& plan) {
   handarm::run_control_t start;
-  start.utime = std::chrono::duration_cast<std::chrono::microseconds>(
-                    std::chrono::system_clock::now().time_since_epoch())
-                    .count();
+  start.utime =
+      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count();
   start.run_id = plan.run_id;
   start.tick = 0;
   start.command = handarm::run_control_t::START;
@@ -95,8 +95,8 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
   bool stop_announced = false;
   const transport::Subscription control = bus.subscribe<handarm::run_control_t>(
       [&](const handarm::run_control_t& message) {
-        stop_announced = stop_announced ||
-                         (message.run_id == plan.run_id && message.command == handarm::run_control_t::STOP);
+        stop_announced =
+            stop_announced || (message.run_id == plan.run_id && message.command == handarm::run_control_t::STOP);
       },
       transport::kUnboundedQueue);
   const RunMonitor monitor(bus, summary);
@@ -107,7 +107,8 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
   const auto note_real_time = [&] {
     if (plan.scenario.run.clock != config::ClockMode::kRealTime) return;
     const std::string log = specFor(plan, "plant", programs).log_path;
-    for (const std::string& line : linesAfter(log, "handarm-plant: real time: ")) outcome.notes.push_back("real time        " + line);
+    for (const std::string& line : linesAfter(log, "handarm-plant: real time: "))
+      outcome.notes.push_back("real time        " + line);
   };
   const auto fail = [&](const std::string& failure) {
     progress.finish();

@@ -5,9 +5,9 @@
 #include <atomic>
 #include <filesystem>
 
+#include "handarm/node/run_summary.hpp"
 #include "handarm/runtime/report.hpp"
 #include "handarm/runtime/run_plan.hpp"
-#include "handarm/node/run_summary.hpp"
 
 namespace handarm::apps {
 

@@ -1,5 +1,5 @@
-#include "handarm/runtime/command_line.hpp"
 #include "handarm/runtime/node_process.hpp"
+#include "handarm/runtime/command_line.hpp"
 
 #include <algorithm>
 #include <functional>
@@ -9,10 +9,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include "handarm/config/robot_config.hpp"
 #include "handarm/runtime/robot_fingerprint.hpp"
 #include "handarm/runtime/scheduling.hpp"
 #include "handarm/runtime/stop_signal.hpp"
-#include "handarm/config/robot_config.hpp"
 #include "handarm/sim/plant.hpp"
 #include "handarm/transport/channels.hpp"
 

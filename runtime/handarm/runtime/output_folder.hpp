@@ -9,8 +9,8 @@
 
 #include <filesystem>
 
-#include "handarm/runtime/run_plan.hpp"
 #include "handarm/node/run_summary.hpp"
+#include "handarm/runtime/run_plan.hpp"
 
 namespace handarm::apps {
 

@@ -72,7 +72,8 @@ bool PlantRole::runRealTime(const std::function<bool()>& keep_going) {
     for (Clock::time_point now = Clock::now(); now < deadline; now = Clock::now()) {
       const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(
           std::min(deadline - now, Clock::duration(kServicePeriod)));
-      const timespec timeout{static_cast<time_t>(left.count() / 1000000000), static_cast<long>(left.count() % 1000000000)};
+      const timespec timeout{static_cast<time_t>(left.count() / 1000000000),
+                             static_cast<long>(left.count() % 1000000000)};
       if (ppoll(&readable, 1, &timeout, nullptr) > 0) bus_.handlePending();
       if (!keep_going()) return false;
     }

@@ -17,9 +17,9 @@ class PlantRole {
  public:
   PlantRole(transport::Bus& bus, node::PlantNode& node, std::chrono::milliseconds reply_timeout, int attempts);
 
-  // Runs every remaining tick, in lockstep or (as the scenario says) in real time. `keep_going` is called between ticks and while waiting (the process's
-  // heartbeat and stop check); false ends the run early and run() returns false. Throws
-  // TransportError when a command did not come after every attempt.
+  // Runs every remaining tick, in lockstep or (as the scenario says) in real time. `keep_going` is called between ticks
+  // and while waiting (the process's heartbeat and stop check); false ends the run early and run() returns false.
+  // Throws TransportError when a command did not come after every attempt.
   bool run(const std::function<bool()>& keep_going);
 
   // Real time: tick k's state goes out at start + k T on the wall clock and the plant steps at

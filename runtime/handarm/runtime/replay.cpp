@@ -58,10 +58,11 @@ void replayLog(const std::string& log, const std::string& output_option, std::st
     recorder->record(raw);
   })) {
   }
-  if (!recorder) throw std::invalid_argument(log + ": no message of a handarm run in " + std::to_string(events) + " events");
-  std::cout << "handarm-run replay: " << events << " events, " << recorder->logger().rowsWritten() << " rows written to "
-            << output << " (prefix " << prefix << "), " << recorder->logger().rejectedCount() << " rejected, " << skipped
-            << " of other channels\n";
+  if (!recorder)
+    throw std::invalid_argument(log + ": no message of a handarm run in " + std::to_string(events) + " events");
+  std::cout << "handarm-run replay: " << events << " events, " << recorder->logger().rowsWritten()
+            << " rows written to " << output << " (prefix " << prefix << "), " << recorder->logger().rejectedCount()
+            << " rejected, " << skipped << " of other channels\n";
   for (const std::string& file : recorder->files()) std::cout << "  " << file << '\n';
 }
 

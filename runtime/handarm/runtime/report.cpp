@@ -19,9 +19,10 @@ std::string fixed(double value, int digits) {
 
 // The IK's tracking error is the task's translational size (ik::Task::positionError), in mm.
 std::string trackingError(const RunPlan& plan, double value) {
-  const std::string what = plan.scenario.task.kind == config::TaskKind::kPose        ? " (position)"
-                           : plan.scenario.task.kind == config::TaskKind::kWholeHand ? " (object position and distances)"
-                                                                                      : "";
+  const std::string what = plan.scenario.task.kind == config::TaskKind::kPose ? " (position)"
+                           : plan.scenario.task.kind == config::TaskKind::kWholeHand
+                               ? " (object position and distances)"
+                               : "";
   return fixed(value * 1e3, 3) + " mm" + what;
 }
 
@@ -57,7 +58,8 @@ void Progress::finish() {
 std::string summaryText(const RunPlan& plan, const node::RunSummary& summary, const RunOutcome& outcome,
                         const std::vector<std::string>& files) {
   std::ostringstream text;
-  const double simulated = static_cast<double>(std::max<int64_t>(summary.lastTickSeen(), 0)) * plan.scenario.controller.period;
+  const double simulated =
+      static_cast<double>(std::max<int64_t>(summary.lastTickSeen(), 0)) * plan.scenario.controller.period;
   text << "run " << plan.scenario.name << " (run id " << plan.run_id << "): "
        << (!outcome.completed     ? "FAILED: " + outcome.failure
            : outcome.gaps.empty() ? std::string("completed")
@@ -75,7 +77,8 @@ std::string summaryText(const RunPlan& plan, const node::RunSummary& summary, co
   text << "  schedule         ";
   if (summary.switches().empty()) text << "no switch";
   for (size_t i = 0; i < summary.switches().size(); ++i) {
-    text << (i ? ", " : "") << "to " << summary.switches()[i].to << " at " << fixed(summary.switches()[i].time, 3) << " s";
+    text << (i ? ", " : "") << "to " << summary.switches()[i].to << " at " << fixed(summary.switches()[i].time, 3)
+         << " s";
   }
   text << '\n';
   text << "  dropped inputs   ik " << summary.ikDroppedMessages() << '\n';
@@ -84,9 +87,9 @@ std::string summaryText(const RunPlan& plan, const node::RunSummary& summary, co
          << " % of the loop's received messages dropped on purpose (run.receive_loss)\n";
   }
   const node::RunSummary::LoopLatency latency = summary.loopLatency();
-  text << "  loop latency     state -> command p50 " << fixed(latency.p50_us, 0) << " us, p99 " << fixed(latency.p99_us, 0)
-       << " us, max " << fixed(latency.max_us, 0) << " us (" << latency.samples << " ticks); " << latency.unanswered
-       << " states unanswered before the next\n";
+  text << "  loop latency     state -> command p50 " << fixed(latency.p50_us, 0) << " us, p99 "
+       << fixed(latency.p99_us, 0) << " us, max " << fixed(latency.max_us, 0) << " us (" << latency.samples
+       << " ticks); " << latency.unanswered << " states unanswered before the next\n";
   for (const std::string& gap : outcome.gaps) text << "  gap              " << gap << '\n';
   for (const std::string& note : outcome.notes) text << "  " << note << '\n';
   text << "  files            " << plan.output << '/';

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "handarm/runtime/run_plan.hpp"
 #include "handarm/node/run_summary.hpp"
+#include "handarm/runtime/run_plan.hpp"
 
 namespace handarm::apps {
 
@@ -31,7 +31,7 @@ class Progress {
 
 struct RunOutcome {
   bool completed = false;
-  std::string failure;  // e.g. "ik exited with code 1"; "" when completed
+  std::string failure;            // e.g. "ik exited with code 1"; "" when completed
   std::vector<std::string> gaps;  // what the tables miss of the run's ticks (completed with gaps)
   double wall_seconds = 0.0;
   std::vector<std::string> notes;  // e.g. rejected inputs of each process

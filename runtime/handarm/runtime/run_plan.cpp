@@ -15,14 +15,14 @@
 #include <optional>
 #include <stdexcept>
 
-#include "handarm/runtime/channel_recorder.hpp"
-#include "handarm/runtime/robot_fingerprint.hpp"
 #include "handarm/config/robot_config.hpp"
 #include "handarm/io/csv.hpp"
 #include "handarm/io/files.hpp"
 #include "handarm/node/ik_node.hpp"
 #include "handarm/node/plant_node.hpp"
 #include "handarm/node/supervisor_node.hpp"
+#include "handarm/runtime/channel_recorder.hpp"
+#include "handarm/runtime/robot_fingerprint.hpp"
 #include "handarm/transport/channels.hpp"
 #include "handarm/transport/messages.hpp"
 #include "handarm/transport/run_url.hpp"
@@ -61,9 +61,8 @@ size_t maxRunIdLength() { return transport::maxChannelPrefixLength() - 1; }
 
 void checkRunId(const std::string& run_id) {
   const bool ok = !run_id.empty() && run_id.size() <= maxRunIdLength() &&
-                  std::all_of(run_id.begin(), run_id.end(), [](unsigned char c) {
-                    return std::isalnum(c) || c == '-' || c == '_' || c == '.';
-                  });
+                  std::all_of(run_id.begin(), run_id.end(),
+                              [](unsigned char c) { return std::isalnum(c) || c == '-' || c == '_' || c == '.'; });
   if (!ok) {
     throw std::invalid_argument("--run-id '" + run_id + "': use 1 to " + std::to_string(maxRunIdLength()) +
                                 " letters, digits, '-', '_' or '.' (LCM channel names end at " +
@@ -84,7 +83,8 @@ int checkUrl(const std::string& url, const std::string& where, const RunOptions&
   if (options.inproc) return 0;  // the in-process run uses its own memq:// bus
   if (parsed.in_process) refuse("memq:// works only within one process: run with --inproc, or use udpm://");
   if (parsed.ttl > 0 && !options.allow_network) {
-    refuse("ttl=" + std::to_string(parsed.ttl) + " sends the run's packets beyond this host: pass --allow-network "
+    refuse("ttl=" + std::to_string(parsed.ttl) +
+           " sends the run's packets beyond this host: pass --allow-network "
            "if that is meant");
   }
   return parsed.ttl;
@@ -140,8 +140,18 @@ RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options) {
   if (robotFingerprint(scenario.robot) != robot) {
     throw std::invalid_argument(scenario.robot + ": the file changed while it was being checked; start the run again");
   }
-  RunPlan plan{std::move(scenario), std::move(model), {}, {}, {}, 0, {}, {}, {}, text,
-               fs::absolute(config_path).parent_path().string(), robot};
+  RunPlan plan{std::move(scenario),
+               std::move(model),
+               {},
+               {},
+               {},
+               0,
+               {},
+               {},
+               {},
+               text,
+               fs::absolute(config_path).parent_path().string(),
+               robot};
   // Everything the processes will build, built once here, so that what the loader cannot see (a
   // controller or plant that cannot be made as described) stops the run before anything starts.
   try {
@@ -153,7 +163,8 @@ RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options) {
   }
   plan.processes = selectProcesses(options.only);
   if (options.inproc && plan.scenario.run.receive_loss > 0) {
-    throw std::invalid_argument(config_path + ": run.receive_loss simulates a lossy network between the processes, "
+    throw std::invalid_argument(config_path +
+                                ": run.receive_loss simulates a lossy network between the processes, "
                                 "and --inproc has none: run without --inproc, or without the key");
   }
   if (!options.only.empty() && (options.lcm_url.empty() || options.run_id.empty())) {
@@ -188,7 +199,8 @@ std::string runConfigPath(const RunPlan& plan) { return (fs::path(plan.output) /
 
 std::vector<std::string> runFileNames() {
   std::vector<std::string> names = {"run.lcmlog", "summary.txt", "run.env", "run.yaml", "figure.csv"};
-  for (const std::string& suffix : transport::channelSuffixes(transport::RunMessages{})) names.push_back(*csvFileName(suffix));
+  for (const std::string& suffix : transport::channelSuffixes(transport::RunMessages{}))
+    names.push_back(*csvFileName(suffix));
   for (const std::string& name : processNames()) names.push_back(name + ".log");
   return names;
 }

@@ -16,13 +16,13 @@ namespace handarm::apps {
 const std::vector<std::string>& processNames();
 
 struct RunOptions {
-  std::string lcm_url;  // "": the scenario's, else udpm on this host (ttl=0) on a free port
-  std::string output;   // "": the scenario's run.output
-  std::string run_id;   // "": <scenario name>-<pid>
+  std::string lcm_url;            // "": the scenario's, else udpm on this host (ttl=0) on a free port
+  std::string output;             // "": the scenario's run.output
+  std::string run_id;             // "": <scenario name>-<pid>
   std::vector<std::string> only;  // the processes to start; empty: all
-  bool lcmlog = false;  // also write <output>/run.lcmlog (or the scenario's run.lcmlog)
-  bool inproc = false;  // the run in this process: memq:// is possible, nothing goes on the network
-  bool allow_network = false;  // a URL with ttl > 0 (packets beyond this host) is refused without it
+  bool lcmlog = false;            // also write <output>/run.lcmlog (or the scenario's run.lcmlog)
+  bool inproc = false;            // the run in this process: memq:// is possible, nothing goes on the network
+  bool allow_network = false;     // a URL with ttl > 0 (packets beyond this host) is refused without it
 };
 
 struct RunPlan {
@@ -33,7 +33,7 @@ struct RunPlan {
   std::string url;
   int ttl = 0;  // url's multicast TTL: > 0 (packets leave this host) only when allowed
   std::string output;
-  std::string lcmlog;  // "" for none
+  std::string lcmlog;                  // "" for none
   std::vector<std::string> processes;  // in start order
   // The config's bytes as validated: the processes load this copy (<output>/run.yaml), its relative
   // paths from the original's folder, so that an edit after the check changes nothing of the run.

@@ -35,9 +35,11 @@ std::map<std::string, std::string> readRunEnv(const fs::path& path) {
 }  // namespace
 
 void spyOnRun(const RunPlan& plan, const std::string& lcm_url, bool print_only) {
-  const std::string url = !lcm_url.empty() ? lcm_url : readRunEnv(fs::path(plan.output) / "run.env").at("LCM_DEFAULT_URL");
+  const std::string url =
+      !lcm_url.empty() ? lcm_url : readRunEnv(fs::path(plan.output) / "run.env").at("LCM_DEFAULT_URL");
   const fs::path jar = programDirectory().parent_path() / "share/java/handarm_lcmtypes.jar";
-  if (!fs::exists(jar)) throw std::invalid_argument("cannot find the LCM types jar " + jar.string() + " (build with a JDK)");
+  if (!fs::exists(jar))
+    throw std::invalid_argument("cannot find the LCM types jar " + jar.string() + " (build with a JDK)");
   const char* classpath = std::getenv("CLASSPATH");
   const std::string full_classpath = jar.string() + (classpath && *classpath ? ":" + std::string(classpath) : "");
   // Debian's lcm-spy passes JVM options Java 17 no longer knows.

@@ -55,8 +55,8 @@ BodyLayout layBodies(const model::Model& model, const std::vector<int>& sensor_o
     }
     const Eigen::Vector3d eigenvalues = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(body.inertia).eigenvalues();
     if (!body.inertia.allFinite() || !(eigenvalues.minCoeff() > 0)) {
-      throw error(Code::kInvalidInertia, model.source(), ": link '", owner.name, "' moves (joint '",
-                  owner.joint_name, "') but its inertia", body.merged.size() > 1 ? " with its fixed links" : "",
+      throw error(Code::kInvalidInertia, model.source(), ": link '", owner.name, "' moves (joint '", owner.joint_name,
+                  "') but its inertia", body.merged.size() > 1 ? " with its fixed links" : "",
                   " is not positive definite (principal moments ", text(eigenvalues),
                   " kg m^2); a moving link needs every principal moment positive");
     }

@@ -15,11 +15,11 @@
 namespace handarm::sim::detail {
 
 struct Body {
-  int link = -1;                  // the frame that owns the body (moved by a joint, or a sensor link)
-  std::vector<int> merged;        // frames fixed to it, `link` first
+  int link = -1;            // the frame that owns the body (moved by a joint, or a sensor link)
+  std::vector<int> merged;  // frames fixed to it, `link` first
   double mass = 0.0;
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();          // link frame
-  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();      // about com, link axes
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();      // link frame
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  // about com, link axes
 };
 
 struct BodyLayout {

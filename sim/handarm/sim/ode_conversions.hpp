@@ -1,9 +1,9 @@
 // Inside the plant: Eigen <-> ODE (rotations, vectors, the poses of geoms and bodies).
 #pragma once
 
+#include <ode/ode.h>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <ode/ode.h>
 
 namespace handarm::sim::detail {
 

@@ -25,16 +25,16 @@ namespace handarm::sim {
 class PlantError : public std::runtime_error {
  public:
   enum class Code {
-    kInvalidTimeStep,    // dt <= 0, substeps < 1, watchdog timeout < 0
-    kInvalidMass,        // a moving body with zero or negative mass
-    kInvalidInertia,     // a moving body whose inertia is not positive definite
-    kUnknownLink,        // a sensor on a link the model does not have
-    kInvalidSensor,      // a sensor on a link that is not fixed to the link before it, or twice
-    kInvalidEnvironment, // negative or zero size, non-unit normal, bad contact material, ...
-    kInvalidGeometry,    // a URDF collision shape with a zero or negative size
-    kInvalidGains,       // wrong number of gains, a negative one, a zero damping gain
-    kInvalidJointVector, // a command or initial_q of the wrong size or not finite
-    kStartsInCollision,  // a robot link inside a static environment object at initial_q
+    kInvalidTimeStep,     // dt <= 0, substeps < 1, watchdog timeout < 0
+    kInvalidMass,         // a moving body with zero or negative mass
+    kInvalidInertia,      // a moving body whose inertia is not positive definite
+    kUnknownLink,         // a sensor on a link the model does not have
+    kInvalidSensor,       // a sensor on a link that is not fixed to the link before it, or twice
+    kInvalidEnvironment,  // negative or zero size, non-unit normal, bad contact material, ...
+    kInvalidGeometry,     // a URDF collision shape with a zero or negative size
+    kInvalidGains,        // wrong number of gains, a negative one, a zero damping gain
+    kInvalidJointVector,  // a command or initial_q of the wrong size or not finite
+    kStartsInCollision,   // a robot link inside a static environment object at initial_q
   };
   PlantError(Code code, const std::string& message) : std::runtime_error(message), code_(code) {}
   Code code() const { return code_; }
@@ -66,7 +66,7 @@ struct PlaneObject {
 struct BoxObject {
   std::string name;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // base frame -> box centre
-  Eigen::Vector3d size = Eigen::Vector3d::Zero();           // full edge lengths
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();          // full edge lengths
   ContactMaterial material;
 };
 
@@ -84,10 +84,10 @@ struct FreeObject {
   std::string name;
   Shape shape = Shape::kBox;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // base frame -> object centre
-  Eigen::Vector3d box_size = Eigen::Vector3d::Zero();       // kBox: full edge lengths
-  double radius = 0.0;                                      // kCylinder
-  double length = 0.0;                                      // kCylinder
-  double mass = 0.0;                                        // kg
+  Eigen::Vector3d box_size = Eigen::Vector3d::Zero();      // kBox: full edge lengths
+  double radius = 0.0;                                     // kCylinder
+  double length = 0.0;                                     // kCylinder
+  double mass = 0.0;                                       // kg
   ContactMaterial material;
 };
 
@@ -118,13 +118,13 @@ struct ServoGains {
 };
 
 struct PlantConfig {
-  double dt = 1e-3;  // s, the time one step() advances
-  int substeps = 1;  // ODE steps (and servo updates) per step()
+  double dt = 1e-3;                                            // s, the time one step() advances
+  int substeps = 1;                                            // ODE steps (and servo updates) per step()
   Eigen::Vector3d gravity = Eigen::Vector3d(0.0, 0.0, -9.81);  // m/s^2, base frame
 
   // Empty: defaults from the model (servo.hpp, defaultServoGains) with `servo_bandwidth`.
   ServoGains gains;
-  double servo_bandwidth = 0.0;  // rad/s; 0: kDefaultServoBandwidth; at most 0.5 / substep
+  double servo_bandwidth = 0.0;      // rad/s; 0: kDefaultServoBandwidth; at most 0.5 / substep
   bool gravity_compensation = true;  // feed-forward of the model's gravity torques
 
   // Within the joint limits, and no link inside a static environment object (resting on one, at most
@@ -159,7 +159,7 @@ struct SensorReading {
   Eigen::Vector3d torque_sensor = Eigen::Vector3d::Zero();  // N m, sensor frame
   Eigen::Vector3d force_base = Eigen::Vector3d::Zero();     // N, base frame
   Eigen::Vector3d torque_base = Eigen::Vector3d::Zero();    // N m, base frame axes, about the sensor origin
-  bool contact = false;  // the fingertip touched something during the last step
+  bool contact = false;                                     // the fingertip touched something during the last step
 };
 
 // One side of a contact: a robot link (model frame index) or an environment object (index into
@@ -174,9 +174,9 @@ struct Contact {
   ContactSide a;
   ContactSide b;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
-  Eigen::Vector3d normal = Eigen::Vector3d::Zero();    // unit, pointing from b into a
-  double depth = 0.0;                                   // m, penetration
-  Eigen::Vector3d force_on_a = Eigen::Vector3d::Zero(); // N; b receives the opposite force
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();      // unit, pointing from b into a
+  double depth = 0.0;                                    // m, penetration
+  Eigen::Vector3d force_on_a = Eigen::Vector3d::Zero();  // N; b receives the opposite force
 };
 
 struct ObjectState {
@@ -189,15 +189,15 @@ struct ObjectState {
 struct State {
   double time = 0.0;  // s of simulated time
   std::uint64_t steps = 0;
-  Eigen::VectorXd q;         // rad or m
-  Eigen::VectorXd velocity;  // rad/s or m/s
-  Eigen::VectorXd torque;    // N m or N the servo applied in the last substep (PD + gravity compensation);
-                             // a joint stop's reaction is not part of it
-  Eigen::VectorXd setpoint;  // the set-point in use, after clamping into the joint limits
+  Eigen::VectorXd q;                   // rad or m
+  Eigen::VectorXd velocity;            // rad/s or m/s
+  Eigen::VectorXd torque;              // N m or N the servo applied in the last substep (PD + gravity compensation);
+                                       // a joint stop's reaction is not part of it
+  Eigen::VectorXd setpoint;            // the set-point in use, after clamping into the joint limits
   std::vector<SensorReading> sensors;  // in PlantConfig::sensors order
   std::vector<Contact> contacts;
-  std::vector<ObjectState> objects;  // the free objects, in PlantConfig order
-  bool watchdog_hold = false;  // no fresh command for longer than the watchdog timeout
+  std::vector<ObjectState> objects;     // the free objects, in PlantConfig order
+  bool watchdog_hold = false;           // no fresh command for longer than the watchdog timeout
   std::uint64_t clamped_setpoints = 0;  // set-point values clamped into the joint limits so far
   std::uint64_t dropped_contacts = 0;   // contact points beyond max_contacts so far
 };
@@ -222,7 +222,7 @@ class Plant {
   const State& state() const;
   const model::Model& model() const;
   const PlantConfig& config() const;
-  const ServoGains& gains() const;  // the gains in use (given or defaulted)
+  const ServoGains& gains() const;                      // the gains in use (given or defaulted)
   const std::vector<std::string>& objectNames() const;  // planes, boxes, spheres, free objects
 
  private:

@@ -142,8 +142,8 @@ void checkSettings(const PlantConfig& config) {
 
 void checkJointVector(const model::Model& model, const Eigen::VectorXd& values, const char* what) {
   if (values.size() != model.nq()) {
-    throw error(Code::kInvalidJointVector, what, " has ", values.size(), " values but model '", model.name(),
-                "' has ", model.nq(), " moving joints");
+    throw error(Code::kInvalidJointVector, what, " has ", values.size(), " values but model '", model.name(), "' has ",
+                model.nq(), " moving joints");
   }
   for (int i = 0; i < model.nq(); ++i) {
     if (!std::isfinite(values[i])) {

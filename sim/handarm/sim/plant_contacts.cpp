@@ -29,9 +29,7 @@ void setSurface(dSurfaceParameters& surface, const ContactMaterial& material, do
 
 }  // namespace
 
-void Plant::World::nearCallback(void* data, dGeomID a, dGeomID b) {
-  static_cast<World*>(data)->addContacts(a, b);
-}
+void Plant::World::nearCallback(void* data, dGeomID a, dGeomID b) { static_cast<World*>(data)->addContacts(a, b); }
 
 void Plant::World::addContacts(dGeomID a, dGeomID b) {
   const GeomInfo* info_a = &infoOf(a);

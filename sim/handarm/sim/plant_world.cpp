@@ -221,14 +221,9 @@ void Plant::World::buildRobot() {
         case model::CollisionShape::Type::kBox:
           geom = dCreateBox(nullptr, shape.box_size.x(), shape.box_size.y(), shape.box_size.z());
           break;
-        case model::CollisionShape::Type::kCylinder:
-          geom = dCreateCylinder(nullptr, shape.radius, shape.length);
-          break;
-        case model::CollisionShape::Type::kSphere:
-          geom = dCreateSphere(nullptr, shape.radius);
-          break;
-        case model::CollisionShape::Type::kMesh:
-          continue;  // meshes are not loaded: such a link does not collide
+        case model::CollisionShape::Type::kCylinder: geom = dCreateCylinder(nullptr, shape.radius, shape.length); break;
+        case model::CollisionShape::Type::kSphere: geom = dCreateSphere(nullptr, shape.radius); break;
+        case model::CollisionShape::Type::kMesh: continue;  // meshes are not loaded: such a link does not collide
       }
       addGeom(geom, GeomInfo{ContactSide{f, -1}, nullptr, sensor_of_frame[f], b < 0, b}, robot_space);
       if (b < 0) {
@@ -287,8 +282,7 @@ void Plant::World::checkStartIsClear() {
   if (deepest > kRestingDepth) {
     throw error(Code::kStartsInCollision, staticObjectLabel(infoOf(deepest_object).side.object), " intersects link '",
                 model.frame(infoOf(deepest_link).side.frame).name, "' at the start pose (initial_q), ", deepest * 1e3,
-                " mm deep; a link may only rest on an object at the start (at most ", kRestingDepth * 1e3,
-                " mm deep)");
+                " mm deep; a link may only rest on an object at the start (at most ", kRestingDepth * 1e3, " mm deep)");
   }
 }
 

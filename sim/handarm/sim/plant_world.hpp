@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
 #include <ode/ode.h>
+#include <Eigen/Core>
 
 #include "handarm/model/kinematics.hpp"
 #include "handarm/model/model.hpp"
@@ -96,7 +96,7 @@ struct Plant::World {
   std::vector<Servo> servos;           // per joint
   std::vector<Sensor> sensors;         // per sensor
   std::vector<GeomInfo> geoms;
-  std::vector<char> self_collision_off;  // per pair of bodies
+  std::vector<char> self_collision_off;          // per pair of bodies
   std::vector<dJointFeedback> motor_feedback;    // per joint
   std::vector<dJointFeedback> sensor_feedback;   // per sensor
   std::vector<dJointFeedback> contact_feedback;  // per contact of the current substep

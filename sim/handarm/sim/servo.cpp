@@ -43,8 +43,9 @@ Eigen::VectorXd largestJointInertia(const model::Model& model) {
         continue;
       }
       const double distance = largestReach(model, joint_frame, f) + inertial.com.translation().norm();
-      const double principal =
-          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(inertial.inertia, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+      const double principal = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(inertial.inertia, Eigen::EigenvaluesOnly)
+                                   .eigenvalues()
+                                   .maxCoeff();
       inertia[i] += inertial.mass * distance * distance + principal;
     }
   }
