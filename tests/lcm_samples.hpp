@@ -21,6 +21,18 @@ inline handarm::joint_state_t sampleJointState(int64_t tick) {
   return m;
 }
 
+// The command that holds the joints where `state` measured them: what a stand-in IK answers.
+inline handarm::joint_command_t holdingCommandFor(const handarm::joint_state_t& state) {
+  handarm::joint_command_t command;
+  command.utime = state.utime;
+  command.run_id = state.run_id;
+  command.tick = state.tick;
+  command.num_joints = state.num_joints;
+  command.position = state.position;
+  command.velocity.assign(state.position.size(), 0.0);
+  return command;
+}
+
 inline handarm::joint_command_t sampleJointCommand(int64_t tick) {
   handarm::joint_command_t m;
   m.utime = 1000 * tick;

@@ -12,6 +12,7 @@
 #include "handarm/node/scenario_task.hpp"
 #include "handarm/node/supervisor_node.hpp"
 #include "handarm/node/tick_window.hpp"
+#include "lcm_samples.hpp"
 
 namespace handarm::test {
 namespace {
@@ -20,17 +21,6 @@ config::Scenario planar(config::ClockMode clock) {
   config::Scenario scenario = config::loadScenario(std::string(HANDARM_CONFIGS_DIR) + "/planar_line.yaml");
   scenario.run.clock = clock;
   return scenario;
-}
-
-handarm::joint_command_t commandFor(const handarm::joint_state_t& state) {
-  handarm::joint_command_t command;
-  command.utime = state.utime;
-  command.run_id = state.run_id;
-  command.tick = state.tick;
-  command.num_joints = state.num_joints;
-  command.position = state.position;
-  command.velocity.assign(state.position.size(), 0.0);
-  return command;
 }
 
 class Nodes : public ::testing::Test {
@@ -45,7 +35,7 @@ class Nodes : public ::testing::Test {
 
 TEST_F(Nodes, LockstepPlantTakesOnlyTheCommandOfItsTick) {
   node::PlantNode plant(lockstep_, model_, "run");
-  handarm::joint_command_t command = commandFor(plant.state());
+  handarm::joint_command_t command = holdingCommandFor(plant.state());
   command.tick = 1;
   EXPECT_FALSE(plant.accept(command));
   EXPECT_EQ(plant.rejected().future_tick, 1);
@@ -56,7 +46,7 @@ TEST_F(Nodes, LockstepPlantTakesOnlyTheCommandOfItsTick) {
   command.position[2] = std::nan("");
   EXPECT_FALSE(plant.accept(command));
   EXPECT_EQ(plant.rejected().not_finite, 1);
-  command = commandFor(plant.state());
+  command = holdingCommandFor(plant.state());
   EXPECT_TRUE(plant.accept(command));
   EXPECT_FALSE(plant.accept(command));  // the same reply again is no second command
   EXPECT_EQ(plant.rejected().total(), 3);
@@ -68,7 +58,7 @@ TEST_F(Nodes, LockstepPlantTakesOnlyTheCommandOfItsTick) {
 
 TEST_F(Nodes, RealTimePlantStepsWithTheNewestCommandLateOrNone) {
   node::PlantNode plant(real_time_, model_, "run");
-  const handarm::joint_command_t first = commandFor(plant.state());
+  const handarm::joint_command_t first = holdingCommandFor(plant.state());
   EXPECT_TRUE(plant.accept(first));
   plant.advanceOnTime();              // on time
   plant.advanceOnTime();              // nothing new: the servos hold

@@ -15,6 +15,7 @@
 #include "handarm/runtime/ik_role.hpp"
 #include "handarm/runtime/plant_role.hpp"
 #include "handarm/runtime/supervisor_role.hpp"
+#include "lcm_samples.hpp"
 
 namespace handarm::test {
 namespace {
@@ -104,14 +105,7 @@ TEST_F(Roles, ThePlantAsksAgainForACommandThatDidNotCome) {
   const transport::Subscription lossy = bus_.subscribe<handarm::joint_state_t>(
       [&](const handarm::joint_state_t& state) {
         if (++states_seen % 2 == 1) return;
-        handarm::joint_command_t command;
-        command.utime = state.utime;
-        command.run_id = state.run_id;
-        command.tick = state.tick;
-        command.num_joints = state.num_joints;
-        command.position = state.position;
-        command.velocity.assign(state.position.size(), 0.0);
-        bus_.publish(command);
+        bus_.publish(holdingCommandFor(state));
       },
       transport::kUnboundedQueue);
   node::PlantNode plant_node(scenario_, model_, kRun);
