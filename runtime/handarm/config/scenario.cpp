@@ -193,7 +193,7 @@ sim::Scene readEnvironment(const YamlNode& node) {
       sim::PlaneObject plane;
       plane.name = item.required("name").string();
       plane.normal = item.required("normal").vector3();
-      if (std::abs(plane.normal.norm() - 1.0) > 1e-9) item.required("normal").fail("the normal must be a unit vector");
+      if (!sim::isUnitNormal(plane.normal)) item.required("normal").fail("the normal must be a unit vector");
       plane.offset = item.required("offset").number(-kMaxLength, kMaxLength);
       plane.material = readMaterial(item);
       environment.planes.push_back(plane);

@@ -8,6 +8,7 @@
 // unless a name says otherwise.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
@@ -62,6 +63,12 @@ struct PlaneObject {
   double offset = 0.0;
   ContactMaterial material;
 };
+
+// The one test of a plane's normal, shared by the plant's checks and the config loader (which names
+// the file and line): finite and of unit length to 1e-9.
+inline bool isUnitNormal(const Eigen::Vector3d& normal) {
+  return normal.allFinite() && std::abs(normal.norm() - 1.0) <= 1e-9;
+}
 
 struct BoxObject {
   std::string name;

@@ -62,7 +62,7 @@ std::vector<std::string> checkScene(const Scene& environment) {
     const PlaneObject& plane = environment.planes[i];
     names.push_back(objectName(plane.name, "plane", i));
     const std::string what = objectLabel("plane", names.back());
-    if (!plane.normal.allFinite() || std::abs(plane.normal.norm() - 1.0) > 1e-9 || !std::isfinite(plane.offset)) {
+    if (!isUnitNormal(plane.normal) || !std::isfinite(plane.offset)) {
       throw error(Code::kInvalidEnvironment, what, " has normal ", text(plane.normal), " and offset ", plane.offset,
                   " m; the normal must be a unit vector and the offset finite");
     }
