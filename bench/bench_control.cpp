@@ -10,22 +10,6 @@
 namespace handarm::bench {
 namespace {
 
-// A grasp of tests/test_hand_arm.cpp and a goal a few mm and a few tenths of a degree from it.
-struct Grasp {
-  model::Model model = test::pumaWithHand();
-  std::unique_ptr<ik::WholeHandTask> task = test::wholeHandTask(model);
-  Eigen::VectorXd q =
-      (Eigen::VectorXd(15) << 0.1, 0.6, -2.4, 0.1, 0.6, 0.2, 0.2, 0.4, 0.8, -0.2, 0.4, 0.8, 0.0, 0.5, 0.9).finished();
-  ik::Target target;
-  Grasp() {
-    model::Data data(model);
-    model::forwardKinematics(model, data, q);
-    target.pose = task->objectPose(data);
-    target.pose.translation() += Eigen::Vector3d(0.002, -0.001, 0.003);
-    target.distances = task->distances(data) + Eigen::Vector3d(0.001, 0.0, -0.001);
-  }
-};
-
 // Allocations over the timed loop, reported per step.
 void countAllocations(benchmark::State& state, std::size_t before) {
   state.counters["allocs_per_step"] =
@@ -33,7 +17,7 @@ void countAllocations(benchmark::State& state, std::size_t before) {
 }
 
 void controlStep(benchmark::State& state) {
-  const Grasp grasp;
+  const test::WholeHandGrasp grasp;
   ik::HandArmControllerOptions options;
   options.schedule.max_error = 0.05;
   ik::HandArmController controller(grasp.model, *grasp.task, ik::JointPartition(grasp.model, "arm", "hand"), options);
@@ -49,7 +33,7 @@ void controlStep(benchmark::State& state) {
 }
 
 void solverStep(benchmark::State& state, const std::string& name) {
-  const Grasp grasp;
+  const test::WholeHandGrasp grasp;
   auto solver = ik::makeSolver(name, grasp.model, grasp.task->dimension());
   Eigen::VectorXd dq(15);
   solver->step(*grasp.task, grasp.target, grasp.q, dq);

@@ -8,6 +8,7 @@
 
 #include "handarm/config/robot_config.hpp"
 #include "handarm/ik/whole_hand_task.hpp"
+#include "handarm/model/kinematics.hpp"
 #include "handarm/model/model.hpp"
 #include "test_support.hpp"
 
@@ -44,5 +45,22 @@ inline std::unique_ptr<ik::WholeHandTask> wholeHandTask(const model::Model& puma
       std::array<ik::GraspFinger, 3>{ik::GraspFinger{"finger1", "f1_tip"}, ik::GraspFinger{"finger2", "f2_tip"},
                                      ik::GraspFinger{"thumb", "thumb_tip"}});
 }
+
+// The 15-DOF Puma + hand holding an object, and a goal a few mm and a few tenths of a degree from it:
+// the control step's test and benchmark case.
+struct WholeHandGrasp {
+  model::Model model = pumaWithHand();
+  std::unique_ptr<ik::WholeHandTask> task = wholeHandTask(model);
+  Eigen::VectorXd q =
+      (Eigen::VectorXd(15) << 0.1, 0.6, -2.4, 0.1, 0.6, 0.2, 0.2, 0.4, 0.8, -0.2, 0.4, 0.8, 0.0, 0.5, 0.9).finished();
+  ik::Target target;
+  WholeHandGrasp() {
+    model::Data data(model);
+    model::forwardKinematics(model, data, q);
+    target.pose = task->objectPose(data);
+    target.pose.translation() += Eigen::Vector3d(0.002, -0.001, 0.003);
+    target.distances = task->distances(data) + Eigen::Vector3d(0.001, 0.0, -0.001);
+  }
+};
 
 }  // namespace handarm::test

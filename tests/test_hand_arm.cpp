@@ -342,27 +342,11 @@ TEST(HandArmController, FifteenDofControlStepDoesNotAllocate) {
   std::printf("[ timing ] 15-DOF control step median %.2f us (this build, not a benchmark)\n", times_ns[10000] / 1000);
 }
 
-// The grasp of the 15-DOF Puma + hand and a goal a few mm from it.
-struct Grasp {
-  model::Model model = test::pumaWithHand();
-  std::unique_ptr<WholeHandTask> task = test::wholeHandTask(model);
-  Eigen::VectorXd q =
-      (Eigen::VectorXd(15) << 0.1, 0.6, -2.4, 0.1, 0.6, 0.2, 0.2, 0.4, 0.8, -0.2, 0.4, 0.8, 0.0, 0.5, 0.9).finished();
-  Target target;
-  Grasp() {
-    model::Data data(model);
-    model::forwardKinematics(model, data, q);
-    target.pose = task->objectPose(data);
-    target.pose.translation() += Eigen::Vector3d(0.002, -0.001, 0.003);
-    target.distances = task->distances(data) + Eigen::Vector3d(0.001, 0.0, -0.001);
-  }
-};
-
 // The whole control period of the IK node and the kinematic loop (tracking error at the measured q,
 // force loop, q̇_S, integration and clamping) allocates nothing, with the hand-arm scheme and with a
 // solver behind the same interface.
 TEST(ControlStep, FifteenDofPeriodWithAForceLoopDoesNotAllocate) {
-  const Grasp grasp;
+  const test::WholeHandGrasp grasp;
   HandArmControllerOptions options;
   options.schedule.max_error = 0.05;
   HandArmController hand_arm(grasp.model, *grasp.task, JointPartition(grasp.model, "arm", "hand"), options);
@@ -393,7 +377,7 @@ TEST(ControlStep, FifteenDofPeriodWithAForceLoopDoesNotAllocate) {
 // The adapter is the solver's one step over the period, q̇ = Δq / T, and reports no gains; the
 // hand-arm scheme reports its phase and gains through the same interface.
 TEST(ControlStep, ASolverAndTheHandArmSchemeShareTheInterface) {
-  const Grasp grasp;
+  const test::WholeHandGrasp grasp;
   auto solver = makeSolver("sdls", grasp.model, grasp.task->dimension());
   Eigen::VectorXd dq(15), qdot(15);
   solver->step(*grasp.task, grasp.target, grasp.q, dq);

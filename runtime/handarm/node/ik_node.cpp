@@ -79,14 +79,7 @@ bool IkNode::admitTick(int64_t tick) {
 IkNode::StateResult IkNode::onState(const handarm::joint_state_t& state) {
   if (!fromThisRun(state.run_id)) return StateResult::kRejected;
   // Checked before its tick can move the node on (in real time).
-  if (!fitsShape(shape_, state)) {
-    ++rejected_.wrong_size;
-    return StateResult::kRejected;
-  }
-  if (!allFinite(state)) {
-    ++rejected_.not_finite;
-    return StateResult::kRejected;
-  }
+  if (!isSound(shape_, state, rejected_)) return StateResult::kRejected;
   if (state.tick == next_tick_ - 1) return StateResult::kRepeat;                // our reply was lost
   if (state.tick == next_tick_ && state_ready_) return StateResult::kRejected;  // already waiting on it
   if (!admitTick(state.tick)) return StateResult::kRejected;
@@ -98,14 +91,7 @@ IkNode::StateResult IkNode::onState(const handarm::joint_state_t& state) {
 void IkNode::onSetpoint(const handarm::setpoint_t& setpoint) {
   if (!fromThisRun(setpoint.run_id)) return;
   if (!inWindow(setpoint.tick, next_tick_, next_tick_ + kSetpointSlots - 1)) return;
-  if (!fitsShape(shape_, setpoint)) {
-    ++rejected_.wrong_size;
-    return;
-  }
-  if (!allFinite(setpoint)) {
-    ++rejected_.not_finite;
-    return;
-  }
+  if (!isSound(shape_, setpoint, rejected_)) return;
   const size_t slot = slotOf(setpoint.tick, kSetpointSlots);
   setpoints_[slot] = setpoint;
   setpoint_valid_[slot] = true;

@@ -80,6 +80,20 @@ bool fitsShape(const MessageShape&, const Message&) {
   return true;
 }
 
+// Whether `message` has the run's shape and only finite numbers; if not, counted in `rejected`.
+template <class Message>
+bool isSound(const MessageShape& shape, const Message& message, RejectionCounts& rejected) {
+  if (!fitsShape(shape, message)) {
+    ++rejected.wrong_size;
+    return false;
+  }
+  if (!allFinite(message)) {
+    ++rejected.not_finite;
+    return false;
+  }
+  return true;
+}
+
 // The newest tick a message of this type may carry: the supervisor sends the set-point for last + 1.
 template <class Message>
 int64_t lastTickOf(const MessageShape& shape) {

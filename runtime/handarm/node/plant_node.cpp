@@ -66,14 +66,7 @@ bool PlantNode::accept(const handarm::joint_command_t& command) {
     ++rejected_.future_tick;
     return false;
   }
-  if (!fitsShape(shape_, command)) {
-    ++rejected_.wrong_size;
-    return false;
-  }
-  if (!allFinite(command)) {
-    ++rejected_.not_finite;
-    return false;
-  }
+  if (!isSound(shape_, command, rejected_)) return false;
   for (size_t j = 0; j < command.position.size(); ++j) {
     command_.q[static_cast<Eigen::Index>(j)] = command.position[j];
     command_.velocity[static_cast<Eigen::Index>(j)] = command.velocity[j];

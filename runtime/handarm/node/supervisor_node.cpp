@@ -68,14 +68,7 @@ bool SupervisorNode::fromThisRun(const std::string& run_id) {
 const std::vector<handarm::setpoint_t>& SupervisorNode::onState(const handarm::joint_state_t& state) {
   outbox_.clear();
   if (!fromThisRun(state.run_id)) return outbox_;
-  if (!fitsShape(shape_, state)) {
-    ++rejected_.wrong_size;
-    return outbox_;
-  }
-  if (!allFinite(state)) {
-    ++rejected_.not_finite;
-    return outbox_;
-  }
+  if (!isSound(shape_, state, rejected_)) return outbox_;
   if (state.tick < 0) {
     ++rejected_.past_tick;
     return outbox_;
