@@ -74,7 +74,7 @@ class Recorder : public ::testing::Test {
   std::vector<std::string> record(const std::vector<Event>& events, const std::string& name) {
     const std::string folder = folder_ + "/" + name;
     fs::create_directories(folder);
-    apps::ChannelRecorder recorder(folder, kPrefix, kRunId, "");
+    runtime::ChannelRecorder recorder(folder, kPrefix, kRunId, "");
     recorder.followRun(scenario_, model_, kRunId);
     for (const Event& event : events) {
       recorder.record({event.channel, event.bytes.data(), static_cast<int>(event.bytes.size()), 0});

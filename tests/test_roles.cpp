@@ -53,11 +53,11 @@ TEST_F(Roles, TheThreeRolesRunEveryTickOnceAndTheSupervisorStopsOnce) {
   const transport::Subscription command_log = record(commands);
   const transport::Subscription control_log = record(controls);
   node::SupervisorNode supervisor_node(scenario_, model_, kRun);
-  const apps::SupervisorRole supervisor(bus_, supervisor_node);
+  const runtime::SupervisorRole supervisor(bus_, supervisor_node);
   node::IkNode ik_node(scenario_, model_, kRun);
-  const apps::IkRole ik(bus_, ik_node);
+  const runtime::IkRole ik(bus_, ik_node);
   node::PlantNode plant_node(scenario_, model_, kRun);
-  apps::PlantRole plant(bus_, plant_node, 1000ms, 1);
+  runtime::PlantRole plant(bus_, plant_node, 1000ms, 1);
 
   ASSERT_TRUE(plant.run(always_));
   while (!supervisor.complete() && bus_.handle(1000ms)) {
@@ -80,9 +80,9 @@ TEST_F(Roles, ARepeatedStateGetsTheSameCommandAgainComputedOnce) {
   std::vector<handarm::joint_command_t> commands;
   const transport::Subscription command_log = record(commands);
   node::SupervisorNode supervisor_node(scenario_, model_, kRun);
-  const apps::SupervisorRole supervisor(bus_, supervisor_node);
+  const runtime::SupervisorRole supervisor(bus_, supervisor_node);
   node::IkNode ik_node(scenario_, model_, kRun);
-  const apps::IkRole ik(bus_, ik_node);
+  const runtime::IkRole ik(bus_, ik_node);
   const node::PlantNode plant_node(scenario_, model_, kRun);
 
   bus_.publish(plant_node.state());
@@ -109,7 +109,7 @@ TEST_F(Roles, ThePlantAsksAgainForACommandThatDidNotCome) {
       },
       transport::kUnboundedQueue);
   node::PlantNode plant_node(scenario_, model_, kRun);
-  apps::PlantRole plant(bus_, plant_node, 20ms, 3);
+  runtime::PlantRole plant(bus_, plant_node, 20ms, 3);
   ASSERT_TRUE(plant.run(always_));
   bus_.handlePending();
   EXPECT_EQ(plant_node.tick(), 20);
@@ -121,7 +121,7 @@ TEST_F(Roles, NoCommandAtAllFailsNamingTheTickAfterEveryAttempt) {
   std::vector<handarm::joint_state_t> states;
   const transport::Subscription state_log = record(states);
   node::PlantNode plant_node(scenario_, model_, kRun);
-  apps::PlantRole plant(bus_, plant_node, 30ms, 3);
+  runtime::PlantRole plant(bus_, plant_node, 30ms, 3);
   try {
     plant.run(always_);
     FAIL() << "no error";
@@ -134,7 +134,7 @@ TEST_F(Roles, NoCommandAtAllFailsNamingTheTickAfterEveryAttempt) {
 
 TEST_F(Roles, ThePlantStopsWhenToldWhileWaiting) {
   node::PlantNode plant_node(scenario_, model_, kRun);
-  apps::PlantRole plant(bus_, plant_node, 1000ms, 3);
+  runtime::PlantRole plant(bus_, plant_node, 1000ms, 3);
   int turns = 0;
   EXPECT_FALSE(plant.run([&] { return ++turns < 3; }));
   EXPECT_EQ(plant_node.tick(), 0);
@@ -146,7 +146,7 @@ TEST_F(Roles, TheSupervisorAnswersAStateWithTheSetpointsAhead) {
   std::vector<handarm::setpoint_t> setpoints;
   const transport::Subscription setpoint_log = record(setpoints);
   node::SupervisorNode supervisor_node(scenario_, model_, kRun);
-  const apps::SupervisorRole supervisor(bus_, supervisor_node);
+  const runtime::SupervisorRole supervisor(bus_, supervisor_node);
   const node::PlantNode plant_node(scenario_, model_, kRun);
   handarm::joint_state_t state = plant_node.state();
   state.run_id = "other";

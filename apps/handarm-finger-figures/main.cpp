@@ -170,7 +170,8 @@ int run(int argc, char** argv) {
                  "Switched: JT-MSDLS within this distance of the goal (m); the paper gives none")
       ->capture_default_str()
       ->check(CLI::Range(1e-9, 1.0));
-  if (const std::optional<int> code = parseCommandLine(app, argc, argv, "handarm-finger-figures")) return *code;
+  if (const std::optional<int> code = runtime::parseCommandLine(app, argc, argv, "handarm-finger-figures"))
+    return *code;
   try {
     const model::Model model = config::loadRobotOrUrdf(setup.robot_path);
     std::filesystem::create_directories(setup.out_dir);

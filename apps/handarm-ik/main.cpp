@@ -9,9 +9,9 @@
 namespace handarm::apps {
 namespace {
 
-int runIk(NodeProcess& process) {
+int runIk(runtime::NodeProcess& process) {
   node::IkNode node(process.scenario, process.model, process.run_id);
-  IkRole role(process.bus, node);
+  runtime::IkRole role(process.bus, node);
   bool stopped = false;
   transport::Subscription control = process.bus.subscribe<handarm::run_control_t>(
       [&](const handarm::run_control_t& message) {
@@ -28,6 +28,6 @@ int runIk(NodeProcess& process) {
 }  // namespace handarm::apps
 
 int main(int argc, char** argv) {
-  return handarm::apps::runNodeProcess(argc, argv, "ik", "the IK of a scenario, one command per state over LCM",
-                                       handarm::apps::LoopPath::kOn, handarm::apps::runIk);
+  return handarm::runtime::runNodeProcess(argc, argv, "ik", "the IK of a scenario, one command per state over LCM",
+                                          handarm::runtime::LoopPath::kOn, handarm::apps::runIk);
 }

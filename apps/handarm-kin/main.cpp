@@ -285,7 +285,7 @@ int run(int argc, char** argv) {
                  "switched: JT-MSDLS instead of JT within this distance of the goal (m)");
   ik->add_flag("--ignore-limits", ik_query.ignore_limits,
                "Let the solve leave the joint limits (as the finger paper does)");
-  if (const std::optional<int> code = parseCommandLine(app, argc, argv, "handarm-kin")) return *code;
+  if (const std::optional<int> code = runtime::parseCommandLine(app, argc, argv, "handarm-kin")) return *code;
   try {
     if (ik->parsed()) return runIk(query, ik_query);
     if (fk->parsed()) return runQuery(query, [](KinematicsCalculator& c, const Eigen::VectorXd& q) { return c.fk(q); });

@@ -50,13 +50,13 @@ int runLogger(const Options& options) {
   transport::Bus bus(
       transport::withReceiveBuffer(transport::resolveUrl(options.lcm_url), transport::kObserverReceiveBufferBytes),
       options.prefix);
-  ChannelRecorder recorder(options.output, bus.prefix(), options.run_id, options.lcmlog);
+  runtime::ChannelRecorder recorder(options.output, bus.prefix(), options.run_id, options.lcmlog);
   std::optional<config::Scenario> scenario;
   std::optional<model::Model> model;
   if (!options.config.empty()) {
     scenario = config::loadScenario(options.config, options.config_directory);
     model = config::loadRobotOrUrdf(scenario->robot);
-    checkRobotFingerprint(scenario->robot, options.robot_fingerprint);
+    runtime::checkRobotFingerprint(scenario->robot, options.robot_fingerprint);
     recorder.followRun(*scenario, *model, options.run_id);
   }
   const node::Logger& logger = recorder.logger();
@@ -73,11 +73,11 @@ int runLogger(const Options& options) {
 
   launch::Heartbeat heartbeat(options.name, options.run_id,
                               scenario ? scenario->run.heartbeatPeriod() : std::chrono::milliseconds(1000));
-  installStopHandlers();
+  runtime::installStopHandlers();
   try {
     // The first heartbeat at once: the launcher's readiness gate.
-    for (bool running = serviceHeartbeat(bus, heartbeat, recorder.lastTick()); running;) {
-      running = handleUntilHeartbeat(bus, heartbeat, recorder.lastTick());
+    for (bool running = runtime::serviceHeartbeat(bus, heartbeat, recorder.lastTick()); running;) {
+      running = runtime::handleUntilHeartbeat(bus, heartbeat, recorder.lastTick());
     }
     bus.handlePending();  // what had already arrived when the stop came
     bus.publish(heartbeat.make(recorder.lastTick(), "exited", 0));
@@ -106,7 +106,7 @@ int run(int argc, char** argv) {
                  "Where the scenario's relative paths start (default: its own folder)");
   app.add_option("--robot-fingerprint", options.robot_fingerprint, "Refuse a robot other than the one checked");
   app.add_option("--name", options.name, "The process name in heartbeats")->capture_default_str();
-  if (const std::optional<int> code = parseCommandLine(app, argc, argv, "handarm-logger")) return *code;
+  if (const std::optional<int> code = runtime::parseCommandLine(app, argc, argv, "handarm-logger")) return *code;
   try {
     return runLogger(options);
   } catch (const std::exception& e) {  // before the run: a bad URL, prefix or log path

@@ -12,13 +12,13 @@
 namespace handarm::apps {
 namespace {
 
-int runPlant(NodeProcess& process) {
+int runPlant(runtime::NodeProcess& process) {
   node::PlantNode node(process.scenario, process.model, process.run_id);
   // Re-requests go on for longer than the heartbeat timeout: by then the launcher has seen a stalled
   // process and names it.
   const int attempts =
       1 + static_cast<int>(std::ceil(process.scenario.run.heartbeat_timeout / process.scenario.run.reply_timeout));
-  PlantRole role(process.bus, node, process.scenario.run.replyTimeout(), attempts);
+  runtime::PlantRole role(process.bus, node, process.scenario.run.replyTimeout(), attempts);
 
   // The first tick waits for the run's IK and supervisor: their heartbeats (when they run on other
   // hosts), or the launcher's START, sent once every process it started is ready.
@@ -57,6 +57,6 @@ int runPlant(NodeProcess& process) {
 }  // namespace handarm::apps
 
 int main(int argc, char** argv) {
-  return handarm::apps::runNodeProcess(argc, argv, "plant", "the ODE plant of a scenario, in lockstep over LCM",
-                                       handarm::apps::LoopPath::kOn, handarm::apps::runPlant);
+  return handarm::runtime::runNodeProcess(argc, argv, "plant", "the ODE plant of a scenario, in lockstep over LCM",
+                                          handarm::runtime::LoopPath::kOn, handarm::apps::runPlant);
 }

@@ -32,7 +32,7 @@ namespace {
 
 struct Arguments {
   std::string config;
-  RunOptions options;
+  runtime::RunOptions options;
   bool inproc = false;
   bool isolated = false;
   bool print_only = false;  // spy: print the command instead of starting it
@@ -41,7 +41,7 @@ struct Arguments {
 };
 
 // Allowed, but said: the run's packets leave this host.
-void warnOfNetwork(const RunPlan& plan) {
+void warnOfNetwork(const runtime::RunPlan& plan) {
   if (plan.ttl > 0) {
     std::cerr << "handarm-run: warning: " << plan.url << " has ttl=" << plan.ttl
               << ": the run's multicast packets leave this host (up to " << plan.ttl << " router hops)\n";
@@ -55,30 +55,30 @@ int runScenario(const Arguments& arguments) {
   if (arguments.isolated && !arguments.options.only.empty()) {
     throw std::invalid_argument("--isolated keeps the run on this host: no --only");
   }
-  const RunPlan plan = makeRunPlan(arguments.config, arguments.options);
+  const runtime::RunPlan plan = runtime::makeRunPlan(arguments.config, arguments.options);
   warnOfNetwork(plan);
   // run.priority: in process the roles run in this thread; across processes the plant and the IK set it
   // themselves, and it is tried here first so that a refusal comes before anything starts.
   std::string scheduling;
   if (arguments.inproc) {
-    scheduling = applyRunPriority(plan.scenario);
+    scheduling = runtime::applyRunPriority(plan.scenario);
   } else {
-    checkRunPriority(plan.scenario);
+    runtime::checkRunPriority(plan.scenario);
   }
-  if (arguments.isolated && !arguments.inproc) enterPrivateNetwork();
-  OutputFolder output(plan);
-  installStopHandlers();
+  if (arguments.isolated && !arguments.inproc) runtime::enterPrivateNetwork();
+  runtime::OutputFolder output(plan);
+  runtime::installStopHandlers();
   std::cout << "handarm-run: " << plan.scenario.name << " (" << plan.scenario.ticks() << " ticks of "
             << plan.scenario.controller.period << " s) " << (arguments.inproc ? "in process" : "on " + plan.url)
             << ", output " << plan.output << std::endl;
   if (!scheduling.empty()) std::cout << "handarm-run: " << scheduling << std::endl;
   node::RunSummary summary(plan.run_id, node::messageShape(plan.scenario, plan.model),
                            plan.scenario.force.enabled ? plan.scenario.force.sensor : "");
-  Progress progress(plan);
-  RunOutcome outcome;
+  runtime::Progress progress(plan);
+  runtime::RunOutcome outcome;
   try {
-    outcome = arguments.inproc ? runInProcess(plan, summary, progress, stopRequested())
-                               : runProcesses(plan, summary, progress, stopRequested());
+    outcome = arguments.inproc ? runtime::runInProcess(plan, summary, progress, runtime::stopRequested())
+                               : runtime::runProcesses(plan, summary, progress, runtime::stopRequested());
   } catch (const std::exception&) {
     output.finish(output.ticked(summary));
     throw;
@@ -86,15 +86,15 @@ int runScenario(const Arguments& arguments) {
   // A run that failed before its first tick leaves the folder to the previous run.
   const bool ticked = output.ticked(summary);
   output.finish(ticked);
-  if (ticked) reportSummary(plan, summary, outcome);
+  if (ticked) runtime::reportSummary(plan, summary, outcome);
   if (outcome.completed) return outcome.gaps.empty() ? kExitCompleted : kExitCompletedWithGaps;
   std::cerr << "handarm-run: " << outcome.failure << '\n';
   if (!ticked) std::cerr << "handarm-run: no tick was run: " << plan.output << " keeps the previous run's files\n";
-  return stopRequested() ? kExitStopped : kExitFailed;
+  return runtime::stopRequested() ? kExitStopped : kExitFailed;
 }
 
 int check(const Arguments& arguments) {
-  const RunPlan plan = makeRunPlan(arguments.config, arguments.options);
+  const runtime::RunPlan plan = runtime::makeRunPlan(arguments.config, arguments.options);
   warnOfNetwork(plan);
   std::cout << arguments.config << ": ok (scenario " << plan.scenario.name << ", robot " << plan.scenario.robot << ", "
             << plan.model.nq() << " joints, " << plan.scenario.ticks() << " ticks of "
@@ -103,22 +103,25 @@ int check(const Arguments& arguments) {
 }
 
 int spy(const Arguments& arguments) {
-  spyOnRun(makeRunPlan(arguments.config, arguments.options), arguments.options.lcm_url, arguments.print_only);
+  runtime::spyOnRun(runtime::makeRunPlan(arguments.config, arguments.options), arguments.options.lcm_url,
+                    arguments.print_only);
   return kExitCompleted;
 }
 
 int replay(const Arguments& arguments) {
   // With the run's config, also its figure.csv.
-  const std::optional<RunPlan> replayed =
-      arguments.config.empty() ? std::nullopt : std::optional<RunPlan>(makeRunPlan(arguments.config, RunOptions{}));
-  replayLog(arguments.log, arguments.options.output, arguments.prefix, replayed);
+  const std::optional<runtime::RunPlan> replayed =
+      arguments.config.empty()
+          ? std::nullopt
+          : std::optional<runtime::RunPlan>(runtime::makeRunPlan(arguments.config, runtime::RunOptions{}));
+  runtime::replayLog(arguments.log, arguments.options.output, arguments.prefix, replayed);
   return kExitCompleted;
 }
 
 int run(int argc, char** argv) {
   CLI::App app("handarm-run: a hand-arm scenario as the memo's processes (logger, supervisor, IK, plant) over LCM");
   Arguments arguments;
-  RunOptions& options = arguments.options;
+  runtime::RunOptions& options = arguments.options;
   app.require_subcommand(0, 1);
   app.add_option("config", arguments.config, "The run's scenario (YAML)");
   app.add_flag("--inproc", arguments.inproc,
@@ -152,7 +155,7 @@ int run(int argc, char** argv) {
   replay_command->add_option("--prefix", arguments.prefix,
                              "The run's channel prefix (default: from the first message)");
   replay_command->add_option("--config", arguments.config, "The run's scenario: also write its figure.csv");
-  if (const std::optional<int> code = parseCommandLine(app, argc, argv, "handarm-run")) return *code;
+  if (const std::optional<int> code = runtime::parseCommandLine(app, argc, argv, "handarm-run")) return *code;
   try {
     if (check_command->parsed()) return check(arguments);
     if (spy_command->parsed()) return spy(arguments);

@@ -9,9 +9,9 @@
 namespace handarm::apps {
 namespace {
 
-int runSupervisor(NodeProcess& process) {
+int runSupervisor(runtime::NodeProcess& process) {
   node::SupervisorNode node(process.scenario, process.model, process.run_id);
-  SupervisorRole role(process.bus, node);
+  runtime::SupervisorRole role(process.bus, node);
   while (!role.complete() && process.handleAndService()) {
   }
   std::cerr << "handarm-supervisor: " << (role.complete() ? "run complete" : "stopped") << "; inputs "
@@ -23,6 +23,6 @@ int runSupervisor(NodeProcess& process) {
 }  // namespace handarm::apps
 
 int main(int argc, char** argv) {
-  return handarm::apps::runNodeProcess(argc, argv, "supervisor", "the scenario's set-points and the end of the run",
-                                       handarm::apps::LoopPath::kOff, handarm::apps::runSupervisor);
+  return handarm::runtime::runNodeProcess(argc, argv, "supervisor", "the scenario's set-points and the end of the run",
+                                          handarm::runtime::LoopPath::kOff, handarm::apps::runSupervisor);
 }

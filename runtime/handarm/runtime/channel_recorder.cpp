@@ -8,7 +8,7 @@
 
 #include "handarm/io/csv.hpp"
 
-namespace handarm::apps {
+namespace handarm::runtime {
 namespace {
 
 // Every tick's message once: all types but the heartbeats and the run control.
@@ -160,4 +160,4 @@ transport::Subscription ChannelRecorder::attach(transport::Bus& bus) {
   return bus.subscribeRun([this](const transport::RawMessage& raw) { record(raw); }, transport::kUnboundedQueue);
 }
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

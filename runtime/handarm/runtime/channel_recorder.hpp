@@ -23,7 +23,7 @@
 #include "handarm/transport/bus.hpp"
 #include "handarm/transport/event_log.hpp"
 
-namespace handarm::apps {
+namespace handarm::runtime {
 
 // "STATE" -> "state.csv". Suffixes are capitals, digits and '_', so every file name is safe; other
 // channels of the run (a stray publisher's) get no file: nullopt.
@@ -78,4 +78,4 @@ class ChannelRecorder {
   void take(const std::string& suffix, const Message& message);
 };
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

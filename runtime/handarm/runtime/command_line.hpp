@@ -10,7 +10,7 @@
 
 #include "handarm/launch/exit_codes.hpp"
 
-namespace handarm::apps {
+namespace handarm::runtime {
 
 // The exit code to leave with, or nullopt when the program goes on.
 inline std::optional<int> parseCommandLine(CLI::App& app, int argc, char** argv, const std::string& program) {
@@ -25,4 +25,4 @@ inline std::optional<int> parseCommandLine(CLI::App& app, int argc, char** argv,
   return std::nullopt;
 }
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

@@ -1,6 +1,6 @@
 #include "handarm/runtime/ik_role.hpp"
 
-namespace handarm::apps {
+namespace handarm::runtime {
 
 IkRole::IkRole(transport::Bus& bus, node::IkNode& node)
     : bus_(bus),
@@ -35,4 +35,4 @@ void IkRole::answerIfReady() {
   bus_.publish(node_.gains());
 }
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

@@ -6,7 +6,7 @@
 #include "handarm/node/ik_node.hpp"
 #include "handarm/transport/bus.hpp"
 
-namespace handarm::apps {
+namespace handarm::runtime {
 
 class IkRole {
  public:
@@ -23,4 +23,4 @@ class IkRole {
   transport::Subscription states_, forces_, setpoints_;
 };
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

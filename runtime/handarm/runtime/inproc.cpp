@@ -11,7 +11,7 @@
 #include "handarm/runtime/run_monitor.hpp"
 #include "handarm/runtime/supervisor_role.hpp"
 
-namespace handarm::apps {
+namespace handarm::runtime {
 
 RunOutcome runInProcess(const RunPlan& plan, node::RunSummary& summary, Progress& progress,
                         const std::atomic<bool>& stop) {
@@ -68,4 +68,4 @@ RunOutcome runInProcess(const RunPlan& plan, node::RunSummary& summary, Progress
   return outcome;
 }
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

@@ -14,7 +14,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace handarm::apps {
+namespace handarm::runtime {
 namespace {
 
 [[noreturn]] void fail(const std::string& what, int error) {
@@ -63,4 +63,4 @@ void enterPrivateNetwork() {
   if (error != 0) fail("cannot route 224.0.0.0/4 to lo", error);
 }
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

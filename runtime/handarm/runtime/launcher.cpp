@@ -21,7 +21,7 @@
 #include "handarm/transport/bus.hpp"
 #include "handarm/transport/channels.hpp"
 
-namespace handarm::apps {
+namespace handarm::runtime {
 namespace {
 
 namespace fs = std::filesystem;
@@ -182,4 +182,4 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
   return outcome;
 }
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

@@ -9,7 +9,7 @@
 #include "handarm/runtime/report.hpp"
 #include "handarm/runtime/run_plan.hpp"
 
-namespace handarm::apps {
+namespace handarm::runtime {
 
 // Where handarm-run itself lies (its fellow programs, and ../share/java/ for the types jar).
 std::filesystem::path programDirectory();
@@ -24,4 +24,4 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
 RunOutcome runInProcess(const RunPlan& plan, node::RunSummary& summary, Progress& progress,
                         const std::atomic<bool>& stop);
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

@@ -16,7 +16,7 @@
 #include "handarm/sim/plant.hpp"
 #include "handarm/transport/channels.hpp"
 
-namespace handarm::apps {
+namespace handarm::runtime {
 namespace {
 
 constexpr std::chrono::milliseconds kLongestWait{100};
@@ -104,4 +104,4 @@ int runNodeProcess(int argc, char** argv, const std::string& name, const std::st
   return code;
 }
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

@@ -18,7 +18,7 @@
 #include "handarm/model/model.hpp"
 #include "handarm/transport/bus.hpp"
 
-namespace handarm::apps {
+namespace handarm::runtime {
 
 // The heartbeat loop of every process of a run (the node processes and the logger): sends `heartbeat` with
 // `tick` if it is due; false once a stop was requested.
@@ -50,4 +50,4 @@ enum class LoopPath { kOn, kOff };
 int runNodeProcess(int argc, char** argv, const std::string& name, const std::string& description, LoopPath loop_path,
                    const std::function<int(NodeProcess&)>& body);
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

@@ -12,7 +12,7 @@
 
 #include "handarm/io/csv.hpp"
 
-namespace handarm::apps {
+namespace handarm::runtime {
 namespace {
 
 namespace fs = std::filesystem;
@@ -114,4 +114,4 @@ void OutputFolder::finish(bool keep_this_run) {
   if (error) throw folderError(folder_, "cannot remove " + previous.string() + ": " + error.message());
 }
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

@@ -12,7 +12,7 @@
 #include "handarm/node/run_summary.hpp"
 #include "handarm/runtime/run_plan.hpp"
 
-namespace handarm::apps {
+namespace handarm::runtime {
 
 class OutputFolder {
  public:
@@ -38,4 +38,4 @@ class OutputFolder {
   int lock_fd_ = -1;
 };
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

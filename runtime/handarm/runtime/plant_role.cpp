@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <string>
 
-namespace handarm::apps {
+namespace handarm::runtime {
 namespace {
 
 // How often a waiting plant gives `keep_going` a turn (heartbeats, stop requests).
@@ -84,4 +84,4 @@ bool PlantRole::runRealTime(const std::function<bool()>& keep_going) {
   return true;
 }
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

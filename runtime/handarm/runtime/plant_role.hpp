@@ -11,7 +11,7 @@
 #include "handarm/node/plant_node.hpp"
 #include "handarm/transport/bus.hpp"
 
-namespace handarm::apps {
+namespace handarm::runtime {
 
 class PlantRole {
  public:
@@ -41,4 +41,4 @@ class PlantRole {
   int64_t resent_states_ = 0;
 };
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

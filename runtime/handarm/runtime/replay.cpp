@@ -9,7 +9,7 @@
 #include "handarm/transport/event_log.hpp"
 #include "handarm/transport/messages.hpp"
 
-namespace handarm::apps {
+namespace handarm::runtime {
 namespace {
 
 namespace fs = std::filesystem;
@@ -66,4 +66,4 @@ void replayLog(const std::string& log, const std::string& output_option, std::st
   for (const std::string& file : recorder->files()) std::cout << "  " << file << '\n';
 }
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

@@ -6,7 +6,7 @@
 
 #include "handarm/runtime/run_plan.hpp"
 
-namespace handarm::apps {
+namespace handarm::runtime {
 
 // Writes the CSV files of the run in `log` into `output` ("": <log folder>/replay) and prints what it
 // wrote. `prefix`: the run's channel prefix ("": from the first message). With the run's plan also its
@@ -14,4 +14,4 @@ namespace handarm::apps {
 void replayLog(const std::string& log, const std::string& output, std::string prefix,
                const std::optional<RunPlan>& replayed);
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

@@ -8,7 +8,7 @@
 #include <iostream>
 #include <sstream>
 
-namespace handarm::apps {
+namespace handarm::runtime {
 namespace {
 
 std::string fixed(double value, int digits) {
@@ -110,4 +110,4 @@ void reportSummary(const RunPlan& plan, const node::RunSummary& summary, const R
   if (!file.flush()) std::cerr << "handarm-run: cannot write " << path << '\n';
 }
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

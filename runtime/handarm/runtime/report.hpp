@@ -9,7 +9,7 @@
 #include "handarm/node/run_summary.hpp"
 #include "handarm/runtime/run_plan.hpp"
 
-namespace handarm::apps {
+namespace handarm::runtime {
 
 class Progress {
  public:
@@ -45,4 +45,4 @@ std::string summaryText(const RunPlan& plan, const node::RunSummary& summary, co
 // thrown: the run's data is already on disk).
 void reportSummary(const RunPlan& plan, const node::RunSummary& summary, const RunOutcome& outcome);
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

@@ -10,7 +10,7 @@
 
 #include "handarm/config/robot_config.hpp"
 
-namespace handarm::apps {
+namespace handarm::runtime {
 namespace {
 
 void mix(uint64_t& hash, const std::string& bytes) {
@@ -46,4 +46,4 @@ void checkRobotFingerprint(const std::string& robot, const std::string& expected
   }
 }
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

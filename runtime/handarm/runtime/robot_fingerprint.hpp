@@ -5,7 +5,7 @@
 
 #include <string>
 
-namespace handarm::apps {
+namespace handarm::runtime {
 
 // 16 hex digits (FNV-1a over the files' paths and bytes).
 std::string robotFingerprint(const std::string& robot);
@@ -14,4 +14,4 @@ std::string robotFingerprint(const std::string& robot);
 // nothing (a process started by hand).
 void checkRobotFingerprint(const std::string& robot, const std::string& expected);
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

@@ -2,7 +2,7 @@
 
 #include <chrono>
 
-namespace handarm::apps {
+namespace handarm::runtime {
 namespace {
 
 double wallSeconds() {
@@ -28,4 +28,4 @@ RunMonitor::RunMonitor(transport::Bus& bus, node::RunSummary& summary)
           [&summary](const handarm::joint_command_t& command) { summary.onCommandReceived(command, wallSeconds()); },
           transport::kUnboundedQueue)) {}
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

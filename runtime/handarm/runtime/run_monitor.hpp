@@ -6,7 +6,7 @@
 #include "handarm/node/run_summary.hpp"
 #include "handarm/transport/bus.hpp"
 
-namespace handarm::apps {
+namespace handarm::runtime {
 
 class RunMonitor {
  public:
@@ -17,4 +17,4 @@ class RunMonitor {
   transport::Subscription statuses_, gains_, setpoints_, forces_, states_, commands_;
 };
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

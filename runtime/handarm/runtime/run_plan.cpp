@@ -28,7 +28,7 @@
 #include "handarm/transport/run_url.hpp"
 #include "handarm/transport/transport_error.hpp"
 
-namespace handarm::apps {
+namespace handarm::runtime {
 namespace {
 
 namespace fs = std::filesystem;
@@ -215,4 +215,4 @@ std::vector<std::string> outputFiles(const RunPlan& plan) {
   return files;
 }
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

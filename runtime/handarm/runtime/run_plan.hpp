@@ -9,7 +9,7 @@
 #include "handarm/config/scenario.hpp"
 #include "handarm/model/model.hpp"
 
-namespace handarm::apps {
+namespace handarm::runtime {
 
 // The processes of a run in start order (stopped in reverse): the logger first, so that it hears
 // everything; the plant last, since its first state starts the ticks.
@@ -56,4 +56,4 @@ std::vector<std::string> runFileNames();
 // The files of the output folder, sorted (not its hidden ones: the lock, the previous run set aside).
 std::vector<std::string> outputFiles(const RunPlan& plan);
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

@@ -8,7 +8,7 @@
 #include <cstring>
 #include <stdexcept>
 
-namespace handarm::apps {
+namespace handarm::runtime {
 namespace {
 
 int setFifo(int priority) {
@@ -45,4 +45,4 @@ void checkRunPriority(const config::Scenario& scenario) {
   if (error != 0) refused(scenario, error);
 }
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

@@ -7,7 +7,7 @@
 
 #include "handarm/config/scenario.hpp"
 
-namespace handarm::apps {
+namespace handarm::runtime {
 
 // SCHED_FIFO at scenario.run.priority for the calling thread (and the threads it creates); nothing for
 // priority 0. Throws std::runtime_error naming the config, the key and the value when the system
@@ -18,4 +18,4 @@ std::string applyRunPriority(const config::Scenario& scenario);
 // scheduling is untouched (the launcher, before it starts anything); throws as applyRunPriority.
 void checkRunPriority(const config::Scenario& scenario);
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

@@ -13,7 +13,7 @@
 
 #include "handarm/runtime/launcher.hpp"
 
-namespace handarm::apps {
+namespace handarm::runtime {
 namespace {
 
 namespace fs = std::filesystem;
@@ -56,4 +56,4 @@ void spyOnRun(const RunPlan& plan, const std::string& lcm_url, bool print_only) 
   throw std::runtime_error(std::string("cannot start lcm-spy (apt-get install liblcm-bin): ") + std::strerror(errno));
 }
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

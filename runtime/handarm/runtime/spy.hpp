@@ -5,11 +5,11 @@
 
 #include "handarm/runtime/run_plan.hpp"
 
-namespace handarm::apps {
+namespace handarm::runtime {
 
 // Starts lcm-spy in place of this process on `lcm_url`, or when that is "" on the URL the run wrote to
 // <output>/run.env. `print_only`: prints the environment and the command instead. Throws
 // std::invalid_argument when no run or no types jar is found, std::runtime_error when lcm-spy cannot start.
 void spyOnRun(const RunPlan& plan, const std::string& lcm_url, bool print_only);
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

@@ -2,7 +2,7 @@
 
 #include <signal.h>
 
-namespace handarm::apps {
+namespace handarm::runtime {
 namespace {
 
 std::atomic<bool> stop_requested{false};
@@ -21,4 +21,4 @@ void installStopHandlers() {
 
 const std::atomic<bool>& stopRequested() { return stop_requested; }
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

@@ -4,11 +4,11 @@
 
 #include <atomic>
 
-namespace handarm::apps {
+namespace handarm::runtime {
 
 void installStopHandlers();
 
 // Set once SIGTERM or SIGINT came.
 const std::atomic<bool>& stopRequested();
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

@@ -2,7 +2,7 @@
 
 #include <chrono>
 
-namespace handarm::apps {
+namespace handarm::runtime {
 
 SupervisorRole::SupervisorRole(transport::Bus& bus, node::SupervisorNode& node)
     : bus_(bus),
@@ -22,4 +22,4 @@ SupervisorRole::SupervisorRole(transport::Bus& bus, node::SupervisorNode& node)
           },
           transport::kUnboundedQueue)) {}
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime

@@ -5,7 +5,7 @@
 #include "handarm/node/supervisor_node.hpp"
 #include "handarm/transport/bus.hpp"
 
-namespace handarm::apps {
+namespace handarm::runtime {
 
 class SupervisorRole {
  public:
@@ -18,4 +18,4 @@ class SupervisorRole {
   transport::Subscription states_, statuses_;
 };
 
-}  // namespace handarm::apps
+}  // namespace handarm::runtime
