@@ -17,8 +17,8 @@ class FigureTableTest : public ::testing::Test {
  protected:
   FigureTableTest()
       : scenario_(config::loadScenario(std::string(HANDARM_CONFIGS_DIR) + "/planar_line.yaml")),
-        model_(config::loadRobotOrUrdf(scenario_.robot)),
-        table_(scenario_, model_, "run", std::make_unique<StringSink>(text_)) {}
+        model_(*scenario_.model),
+        table_(scenario_, "run", std::make_unique<StringSink>(text_)) {}
 
   handarm::joint_state_t state(int64_t tick, double q1, const std::string& run_id = "run") const {
     handarm::joint_state_t message;
@@ -57,7 +57,7 @@ class FigureTableTest : public ::testing::Test {
 
   std::string text_;
   const config::Scenario scenario_;
-  const model::Model model_;
+  const model::Model& model_;
   node::FigureTable table_;
 };
 
@@ -69,9 +69,8 @@ TEST_F(FigureTableTest, HeaderNamesEveryPlottedQuantityWithItsUnit) {
 
 TEST(FigureTableWholeHand, HeaderHasTheObjectPoseAndTheFingertipDistances) {
   const config::Scenario scenario = config::loadScenario(std::string(HANDARM_CONFIGS_DIR) + "/whole_hand_case1.yaml");
-  const model::Model model = config::loadRobotOrUrdf(scenario.robot);
   std::string text;
-  const node::FigureTable table(scenario, model, "run", std::make_unique<StringSink>(text));
+  const node::FigureTable table(scenario, "run", std::make_unique<StringSink>(text));
   EXPECT_EQ(text.substr(0, text.find(",error_mm")),
             "t_s,tick,xd_x_m,xd_y_m,xd_z_m,xd_rx_rad,xd_ry_rad,xd_rz_rad,xd_d12_m,xd_d23_m,xd_d31_m,"
             "x_x_m,x_y_m,x_z_m,x_rx_rad,x_ry_rad,x_rz_rad,x_d12_m,x_d23_m,x_d31_m");

@@ -25,16 +25,12 @@ config::Scenario planar(config::ClockMode clock) {
 
 class Nodes : public ::testing::Test {
  protected:
-  Nodes()
-      : lockstep_(planar(config::ClockMode::kLockstep)),
-        real_time_(planar(config::ClockMode::kRealTime)),
-        model_(config::loadRobotOrUrdf(lockstep_.robot)) {}
+  Nodes() : lockstep_(planar(config::ClockMode::kLockstep)), real_time_(planar(config::ClockMode::kRealTime)) {}
   const config::Scenario lockstep_, real_time_;
-  const model::Model model_;
 };
 
 TEST_F(Nodes, LockstepPlantTakesOnlyTheCommandOfItsTick) {
-  node::PlantNode plant(lockstep_, model_, "run");
+  node::PlantNode plant(node::plantPart(lockstep_), "run");
   handarm::joint_command_t command = holdingCommandFor(plant.state());
   command.tick = 1;
   EXPECT_FALSE(plant.accept(command));
@@ -57,7 +53,7 @@ TEST_F(Nodes, LockstepPlantTakesOnlyTheCommandOfItsTick) {
 }
 
 TEST_F(Nodes, RealTimePlantStepsWithTheNewestCommandLateOrNone) {
-  node::PlantNode plant(real_time_, model_, "run");
+  node::PlantNode plant(node::plantPart(real_time_), "run");
   const handarm::joint_command_t first = holdingCommandFor(plant.state());
   EXPECT_TRUE(plant.accept(first));
   plant.advanceOnTime();              // on time
@@ -120,8 +116,8 @@ TEST(MissedSteps, AboveTheMaxMissedShareTheRealTimeLoopFails) {
 }
 
 TEST_F(Nodes, SupervisorSendsTheSetpointsOfALostStateAndAgainForARepeatedOne) {
-  node::SupervisorNode supervisor(lockstep_, model_, "run");
-  handarm::joint_state_t state = node::PlantNode(lockstep_, model_, "run").state();
+  node::SupervisorNode supervisor(node::supervisorPart(lockstep_), "run");
+  handarm::joint_state_t state = node::PlantNode(node::plantPart(lockstep_), "run").state();
   auto ticks = [&] {
     std::vector<int64_t> sent;
     for (const handarm::setpoint_t& setpoint : supervisor.onState(state)) sent.push_back(setpoint.tick);
@@ -134,7 +130,7 @@ TEST_F(Nodes, SupervisorSendsTheSetpointsOfALostStateAndAgainForARepeatedOne) {
   state.tick = 9;
   EXPECT_TRUE(ticks().empty());
   EXPECT_EQ(supervisor.rejected().future_tick, 1);
-  node::SupervisorNode real_time(real_time_, model_, "run");
+  node::SupervisorNode real_time(node::supervisorPart(real_time_), "run");
   state.tick = 40;  // in real time a gap is no error: the newest ticks' set-points go out
   std::vector<int64_t> sent;
   for (const handarm::setpoint_t& setpoint : real_time.onState(state)) sent.push_back(setpoint.tick);
@@ -145,8 +141,8 @@ TEST_F(Nodes, SupervisorSendsTheSetpointsOfALostStateAndAgainForARepeatedOne) {
 // tick 0's set-points), and an IK status for the last tick that has NaN or comes before the state that
 // asks for its set-points (which would end the run at once): none of them changes anything.
 TEST_F(Nodes, SupervisorActsOnlyOnSoundStatesAndOnTheRealEndOfTheRun) {
-  node::SupervisorNode supervisor(lockstep_, model_, "run");
-  const handarm::joint_state_t real = node::PlantNode(lockstep_, model_, "run").state();
+  node::SupervisorNode supervisor(node::supervisorPart(lockstep_), "run");
+  const handarm::joint_state_t real = node::PlantNode(node::plantPart(lockstep_), "run").state();
   handarm::joint_state_t state = real;
   state.num_joints = 1;
   state.position = state.velocity = state.effort = {0.1};
@@ -184,13 +180,13 @@ TEST_F(Nodes, SupervisorActsOnlyOnSoundStatesAndOnTheRealEndOfTheRun) {
 
 // In real time a newer state moves the IK on; one of another size or with NaN must not.
 TEST_F(Nodes, RealTimeIkIsNotMovedOnByAMalformedState) {
-  node::IkNode ik(real_time_, model_, "run");
-  handarm::joint_state_t state = node::PlantNode(real_time_, model_, "run").state();
+  node::IkNode ik(node::ikPart(real_time_), "run");
+  handarm::joint_state_t state = node::PlantNode(node::plantPart(real_time_), "run").state();
   state.tick = 500;
   state.num_joints = 1;
   state.position = state.velocity = state.effort = {0.1};
   EXPECT_EQ(ik.onState(state), node::IkNode::StateResult::kRejected);
-  state = node::PlantNode(real_time_, model_, "run").state();
+  state = node::PlantNode(node::plantPart(real_time_), "run").state();
   state.tick = 600;
   state.velocity[0] = std::nan("");
   EXPECT_EQ(ik.onState(state), node::IkNode::StateResult::kRejected);
@@ -202,9 +198,9 @@ TEST_F(Nodes, RealTimeIkIsNotMovedOnByAMalformedState) {
 
 TEST_F(Nodes, RealTimeIkAnswersTheNewestStateAndCountsTheTicksItSkipped) {
   for (const config::Scenario* scenario : {&lockstep_, &real_time_}) {
-    node::IkNode ik(*scenario, model_, "run");
-    node::SupervisorNode supervisor(*scenario, model_, "run");
-    node::PlantNode plant(*scenario, model_, "run");
+    node::IkNode ik(node::ikPart(*scenario), "run");
+    node::SupervisorNode supervisor(node::supervisorPart(*scenario), "run");
+    node::PlantNode plant(node::plantPart(*scenario), "run");
     handarm::joint_state_t state = plant.state();
     state.tick = 5;
     const bool real_time = scenario == &real_time_;
@@ -224,15 +220,15 @@ TEST_F(Nodes, RealTimeIkAnswersTheNewestStateAndCountsTheTicksItSkipped) {
 TEST(WholeHandNodes, SupervisorMovesTheDistancesFromTheGraspAndTheIkAnswersTheNineValues) {
   const config::Scenario scenario =
       config::loadScenario(std::string(HANDARM_CONFIGS_DIR) + "/whole_hand_case3_hand.yaml");
-  const model::Model model = config::loadRobotOrUrdf(scenario.robot);
+  const model::Model& model = *scenario.model;
   model::Data data(model);
   model::forwardKinematics(model, data, scenario.plant.initial_q);
   ik::Target grasp;
-  node::makeTask(scenario, model)->valueAt(data, grasp);
+  node::makeTask(scenario.task, scenario.controller.arm_group, model)->valueAt(data, grasp);
   Eigen::VectorXd x(9);
   node::taskVector(grasp, 9, x);
 
-  node::SupervisorNode supervisor(scenario, model, "run");
+  node::SupervisorNode supervisor(node::supervisorPart(scenario), "run");
   handarm::setpoint_t start, end;
   supervisor.setpointFor(0, start);
   supervisor.setpointFor(supervisor.lastTick(), end);
@@ -244,8 +240,8 @@ TEST(WholeHandNodes, SupervisorMovesTheDistancesFromTheGraspAndTheIkAnswersTheNi
     EXPECT_NEAR(end.x_d[static_cast<size_t>(i)], x[i] + change, 1e-12) << i;
   }
 
-  node::PlantNode plant(scenario, model, "run");
-  node::IkNode ik(scenario, model, "run");
+  node::PlantNode plant(node::plantPart(scenario), "run");
+  node::IkNode ik(node::ikPart(scenario), "run");
   EXPECT_EQ(ik.onState(plant.state()), node::IkNode::StateResult::kNew);
   for (const handarm::setpoint_t& setpoint : supervisor.onState(plant.state())) ik.onSetpoint(setpoint);
   ASSERT_TRUE(ik.ready());
@@ -259,11 +255,11 @@ TEST(WholeHandNodes, SupervisorMovesTheDistancesFromTheGraspAndTheIkAnswersTheNi
 // from the first tick on, at rest.
 TEST(StepGoal, SupervisorSendsTheFingerPapersGoalFromTheFirstTick) {
   const config::Scenario scenario = config::loadScenario(std::string(HANDARM_CONFIGS_DIR) + "/finger_fig3.yaml");
-  const model::Model model = config::loadRobotOrUrdf(scenario.robot);
+  const model::Model& model = *scenario.model;
   model::Data data(model);
   model::forwardKinematics(model, data, Eigen::Vector4d(-0.38467, 0, 0, 0));
   const Eigen::Vector3d goal = data.oMf[static_cast<size_t>(model.frameIndex("fftip"))].translation();
-  const node::SupervisorNode supervisor(scenario, model, "run");
+  const node::SupervisorNode supervisor(node::supervisorPart(scenario), "run");
   for (const int64_t tick : {int64_t{0}, supervisor.lastTick()}) {
     handarm::setpoint_t setpoint;
     supervisor.setpointFor(tick, setpoint);

@@ -68,14 +68,14 @@ const std::vector<Event>& cleanRun() {
 
 class Recorder : public ::testing::Test {
  protected:
-  Recorder() : scenario_(config::loadScenario(kConfig)), model_(config::loadRobotOrUrdf(scenario_.robot)) {}
+  Recorder() : scenario_(config::loadScenario(kConfig)) {}
 
   // The tables of `events` recorded into <folder_>/<name>; the recorder's gaps.
   std::vector<std::string> record(const std::vector<Event>& events, const std::string& name) {
     const std::string folder = folder_ + "/" + name;
     fs::create_directories(folder);
     runtime::ChannelRecorder recorder(folder, kPrefix, kRunId, "");
-    recorder.followRun(scenario_, model_, kRunId);
+    recorder.followRun(scenario_, kRunId);
     for (const Event& event : events) {
       recorder.record({event.channel, event.bytes.data(), static_cast<int>(event.bytes.size()), 0});
     }
@@ -84,7 +84,7 @@ class Recorder : public ::testing::Test {
   }
 
   node::RunSummary summarize(const std::vector<Event>& events) const {
-    node::RunSummary summary(kRunId, node::messageShape(scenario_, model_), "");
+    node::RunSummary summary(kRunId, node::messageShape(scenario_), "");
     for (const Event& event : events) {
       transport::decodeRunMessage(event.bytes.data(), static_cast<int>(event.bytes.size()), [&](const auto& message) {
         using Message = std::decay_t<decltype(message)>;
@@ -177,7 +177,6 @@ class Recorder : public ::testing::Test {
 
   const std::string folder_ = temporaryDirectory("recorder");
   const config::Scenario scenario_;
-  const model::Model model_;
   node::RejectionCounts filtered_;
 };
 

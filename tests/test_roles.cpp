@@ -32,7 +32,7 @@ config::Scenario planar() {
 
 class Roles : public ::testing::Test {
  protected:
-  Roles() : scenario_(planar()), model_(config::loadRobotOrUrdf(scenario_.robot)), bus_("memq://", "RUN1_") {}
+  Roles() : scenario_(planar()), bus_("memq://", "RUN1_") {}
 
   // Every message of type M on the bus, in order.
   template <class M>
@@ -42,7 +42,6 @@ class Roles : public ::testing::Test {
   }
 
   const config::Scenario scenario_;
-  const model::Model model_;
   transport::Bus bus_;
   const std::function<bool()> always_ = [] { return true; };
 };
@@ -52,11 +51,11 @@ TEST_F(Roles, TheThreeRolesRunEveryTickOnceAndTheSupervisorStopsOnce) {
   std::vector<handarm::run_control_t> controls;
   const transport::Subscription command_log = record(commands);
   const transport::Subscription control_log = record(controls);
-  node::SupervisorNode supervisor_node(scenario_, model_, kRun);
+  node::SupervisorNode supervisor_node(node::supervisorPart(scenario_), kRun);
   const runtime::SupervisorRole supervisor(bus_, supervisor_node);
-  node::IkNode ik_node(scenario_, model_, kRun);
+  node::IkNode ik_node(node::ikPart(scenario_), kRun);
   const runtime::IkRole ik(bus_, ik_node);
-  node::PlantNode plant_node(scenario_, model_, kRun);
+  node::PlantNode plant_node(node::plantPart(scenario_), kRun);
   runtime::PlantRole plant(bus_, plant_node, 1000ms, 1);
 
   ASSERT_TRUE(plant.run(always_));
@@ -79,11 +78,11 @@ TEST_F(Roles, TheThreeRolesRunEveryTickOnceAndTheSupervisorStopsOnce) {
 TEST_F(Roles, ARepeatedStateGetsTheSameCommandAgainComputedOnce) {
   std::vector<handarm::joint_command_t> commands;
   const transport::Subscription command_log = record(commands);
-  node::SupervisorNode supervisor_node(scenario_, model_, kRun);
+  node::SupervisorNode supervisor_node(node::supervisorPart(scenario_), kRun);
   const runtime::SupervisorRole supervisor(bus_, supervisor_node);
-  node::IkNode ik_node(scenario_, model_, kRun);
+  node::IkNode ik_node(node::ikPart(scenario_), kRun);
   const runtime::IkRole ik(bus_, ik_node);
-  const node::PlantNode plant_node(scenario_, model_, kRun);
+  const node::PlantNode plant_node(node::plantPart(scenario_), kRun);
 
   bus_.publish(plant_node.state());
   bus_.handlePending();
@@ -108,7 +107,7 @@ TEST_F(Roles, ThePlantAsksAgainForACommandThatDidNotCome) {
         bus_.publish(holdingCommandFor(state));
       },
       transport::kUnboundedQueue);
-  node::PlantNode plant_node(scenario_, model_, kRun);
+  node::PlantNode plant_node(node::plantPart(scenario_), kRun);
   runtime::PlantRole plant(bus_, plant_node, 20ms, 3);
   ASSERT_TRUE(plant.run(always_));
   bus_.handlePending();
@@ -120,7 +119,7 @@ TEST_F(Roles, ThePlantAsksAgainForACommandThatDidNotCome) {
 TEST_F(Roles, NoCommandAtAllFailsNamingTheTickAfterEveryAttempt) {
   std::vector<handarm::joint_state_t> states;
   const transport::Subscription state_log = record(states);
-  node::PlantNode plant_node(scenario_, model_, kRun);
+  node::PlantNode plant_node(node::plantPart(scenario_), kRun);
   runtime::PlantRole plant(bus_, plant_node, 30ms, 3);
   try {
     plant.run(always_);
@@ -133,7 +132,7 @@ TEST_F(Roles, NoCommandAtAllFailsNamingTheTickAfterEveryAttempt) {
 }
 
 TEST_F(Roles, ThePlantStopsWhenToldWhileWaiting) {
-  node::PlantNode plant_node(scenario_, model_, kRun);
+  node::PlantNode plant_node(node::plantPart(scenario_), kRun);
   runtime::PlantRole plant(bus_, plant_node, 1000ms, 3);
   int turns = 0;
   EXPECT_FALSE(plant.run([&] { return ++turns < 3; }));
@@ -145,9 +144,9 @@ TEST_F(Roles, ThePlantStopsWhenToldWhileWaiting) {
 TEST_F(Roles, TheSupervisorAnswersAStateWithTheSetpointsAhead) {
   std::vector<handarm::setpoint_t> setpoints;
   const transport::Subscription setpoint_log = record(setpoints);
-  node::SupervisorNode supervisor_node(scenario_, model_, kRun);
+  node::SupervisorNode supervisor_node(node::supervisorPart(scenario_), kRun);
   const runtime::SupervisorRole supervisor(bus_, supervisor_node);
-  const node::PlantNode plant_node(scenario_, model_, kRun);
+  const node::PlantNode plant_node(node::plantPart(scenario_), kRun);
   handarm::joint_state_t state = plant_node.state();
   state.run_id = "other";
   bus_.publish(state);

@@ -10,7 +10,7 @@ namespace handarm::apps {
 namespace {
 
 int runIk(runtime::NodeProcess& process) {
-  node::IkNode node(process.scenario, process.model, process.run_id);
+  node::IkNode node(node::ikPart(process.scenario), process.run_id);
   runtime::IkRole role(process.bus, node);
   bool stopped = false;
   transport::Subscription control = process.bus.subscribe<handarm::run_control_t>(

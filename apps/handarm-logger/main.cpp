@@ -52,12 +52,10 @@ int runLogger(const Options& options) {
       options.prefix);
   runtime::ChannelRecorder recorder(options.output, bus.prefix(), options.run_id, options.lcmlog);
   std::optional<config::Scenario> scenario;
-  std::optional<model::Model> model;
   if (!options.config.empty()) {
     scenario = config::loadScenario(options.config, options.config_directory);
-    model = config::loadRobotOrUrdf(scenario->robot);
     runtime::checkRobotFingerprint(scenario->robot, options.robot_fingerprint);
-    recorder.followRun(*scenario, *model, options.run_id);
+    recorder.followRun(*scenario, options.run_id);
   }
   const node::Logger& logger = recorder.logger();
   int64_t rejections_shown = 0;

@@ -13,7 +13,7 @@ namespace handarm::apps {
 namespace {
 
 int runPlant(runtime::NodeProcess& process) {
-  node::PlantNode node(process.scenario, process.model, process.run_id);
+  node::PlantNode node(node::plantPart(process.scenario), process.run_id);
   // Re-requests go on for longer than the heartbeat timeout: by then the launcher has seen a stalled
   // process and names it.
   const int attempts =

@@ -72,7 +72,7 @@ int runScenario(const Arguments& arguments) {
             << plan.scenario.controller.period << " s) " << (arguments.inproc ? "in process" : "on " + plan.url)
             << ", output " << plan.output << std::endl;
   if (!scheduling.empty()) std::cout << "handarm-run: " << scheduling << std::endl;
-  node::RunSummary summary(plan.run_id, node::messageShape(plan.scenario, plan.model),
+  node::RunSummary summary(plan.run_id, node::messageShape(plan.scenario),
                            plan.scenario.force.enabled ? plan.scenario.force.sensor : "");
   runtime::Progress progress(plan);
   runtime::RunOutcome outcome;
@@ -97,7 +97,7 @@ int check(const Arguments& arguments) {
   const runtime::RunPlan plan = runtime::makeRunPlan(arguments.config, arguments.options);
   warnOfNetwork(plan);
   std::cout << arguments.config << ": ok (scenario " << plan.scenario.name << ", robot " << plan.scenario.robot << ", "
-            << plan.model.nq() << " joints, " << plan.scenario.ticks() << " ticks of "
+            << plan.scenario.model->nq() << " joints, " << plan.scenario.ticks() << " ticks of "
             << plan.scenario.controller.period << " s)\n";
   return kExitCompleted;
 }

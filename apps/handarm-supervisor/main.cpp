@@ -10,7 +10,7 @@ namespace handarm::apps {
 namespace {
 
 int runSupervisor(runtime::NodeProcess& process) {
-  node::SupervisorNode node(process.scenario, process.model, process.run_id);
+  node::SupervisorNode node(node::supervisorPart(process.scenario), process.run_id);
   runtime::SupervisorRole role(process.bus, node);
   while (!role.complete() && process.handleAndService()) {
   }

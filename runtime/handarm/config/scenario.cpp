@@ -472,16 +472,16 @@ Scenario loadScenario(const std::string& path, const std::string& directory) {
               std::to_string(std::llround(max_steps)) + " a plant may take between heartbeats (" +
               std::to_string(std::llround(kPlantStepsPerHeartbeatSecond)) + " per second of run.heartbeat_timeout)");
   }
-  model::Model model = [&] {
+  scenario.model = [&] {
     try {
-      return loadRobotOrUrdf(scenario.robot);
+      return std::make_shared<const model::Model>(loadRobotOrUrdf(scenario.robot));
     } catch (const ConfigError& e) {
       robot.fail(e.what());
     } catch (const model::ModelError& e) {
       robot.fail(e.what());
     }
   }();
-  checkAgainstModel(root, model, scenario);
+  checkAgainstModel(root, *scenario.model, scenario);
   return scenario;
 }
 

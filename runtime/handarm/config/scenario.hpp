@@ -7,7 +7,8 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-
+#include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -101,10 +102,17 @@ struct RunConfig {
   }
 };
 
+// A node's view of the run's clock: one tick per control period, in lockstep or real time.
+struct RunClock {
+  double period = 0.0;  // s
+  bool real_time = false;
+};
+
 struct Scenario {
   std::string source;  // the YAML file
   std::string name;
-  std::string robot;  // the robot description (.yaml) or URDF, resolved
+  std::string robot;                          // the robot description (.yaml) or URDF, resolved
+  std::shared_ptr<const model::Model> model;  // the robot, loaded once and checked against the rest
   TaskConfig task;
   TrajectoryConfig trajectory;
   ForceConfig force;
@@ -115,9 +123,10 @@ struct Scenario {
   RunConfig run;
 
   long long ticks() const;  // run.duration / controller.period
+  RunClock clock() const { return {controller.period, run.clock == ClockMode::kRealTime}; }
 };
 
-// Loads and validates everything, including against the robot model (frames, groups, sizes).
+// Loads and validates everything, including against the robot model (frames, groups, sizes), which it keeps.
 // `directory`: where the file's relative paths (the robot) start; "" for the file's own folder (a copy
 // of a config elsewhere gives the original's).
 Scenario loadScenario(const std::string& path, const std::string& directory = "");

@@ -10,16 +10,15 @@ constexpr const char* kAxes[] = {"x", "y", "z"};
 
 }  // namespace
 
-FigureTable::FigureTable(const config::Scenario& scenario, const model::Model& model, std::string run_id,
-                         std::unique_ptr<io::LineSink> sink)
-    : model_(model),
+FigureTable::FigureTable(const config::Scenario& scenario, std::string run_id, std::unique_ptr<io::LineSink> sink)
+    : model_(scenario.model),
       run_id_(std::move(run_id)),
       sink_(std::move(sink)),
       period_(scenario.controller.period),
-      task_(makeTask(scenario, model)),
+      task_(makeTask(scenario.task, scenario.controller.arm_group, *model_)),
       task_dimension_(task_->dimension()),
       force_sensor_(-1),
-      data_(model) {
+      data_(*model_) {
   for (size_t s = 0; s < scenario.plant.sensors.size(); ++s) {
     if (scenario.force.enabled && scenario.plant.sensors[s].link == scenario.force.sensor)
       force_sensor_ = static_cast<int>(s);
@@ -27,7 +26,7 @@ FigureTable::FigureTable(const config::Scenario& scenario, const model::Model& m
   force_sensor_name_ = scenario.force.sensor;
   x_.resize(task_dimension_);
   for (Slot& slot : slots_) {
-    slot.q.resize(model.nq());
+    slot.q.resize(model_->nq());
     slot.x_d.resize(task_dimension_);
     slot.f_d.resize(3);
     slot.f.resize(3);
@@ -46,8 +45,8 @@ FigureTable::FigureTable(const config::Scenario& scenario, const model::Model& m
   add_task_vector("xd");
   add_task_vector("x");
   line_.addText("error_mm");
-  for (int j = 0; j < model.nq(); ++j) {
-    line_.addText("q_" + model.jointName(j) + (model.jointType(j) == model::JointType::kPrismatic ? "_m" : "_rad"));
+  for (int j = 0; j < model_->nq(); ++j) {
+    line_.addText("q_" + model_->jointName(j) + (model_->jointType(j) == model::JointType::kPrismatic ? "_m" : "_rad"));
   }
   for (const char* alpha : {"alpha1", "alpha2", "alpha3"}) line_.addText(alpha);
   if (force_sensor_ >= 0) {
@@ -69,9 +68,9 @@ FigureTable::Slot* FigureTable::slotFor(const std::string& run_id, int64_t tick)
 
 void FigureTable::onState(const handarm::joint_state_t& state) {
   Slot* slot = slotFor(state.run_id, state.tick);
-  if (slot == nullptr || state.position.size() != static_cast<size_t>(model_.nq()) || !allFinite(state.position))
+  if (slot == nullptr || state.position.size() != static_cast<size_t>(model_->nq()) || !allFinite(state.position))
     return;
-  for (int j = 0; j < model_.nq(); ++j) slot->q[j] = state.position[static_cast<size_t>(j)];
+  for (int j = 0; j < model_->nq(); ++j) slot->q[j] = state.position[static_cast<size_t>(j)];
   slot->state = true;
   writeReadyRows();
 }
@@ -131,7 +130,7 @@ void FigureTable::writeReadyRows() {
 }
 
 void FigureTable::writeRow(const Slot& slot) {
-  model::forwardKinematics(model_, data_, slot.q);
+  model::forwardKinematics(*model_, data_, slot.q);
   task_->valueAt(data_, value_);
   taskVector(value_, task_dimension_, x_);
   line_.clear();
@@ -140,7 +139,7 @@ void FigureTable::writeRow(const Slot& slot) {
   for (int i = 0; i < task_dimension_; ++i) line_.addNumber(slot.x_d[i]);
   for (int i = 0; i < task_dimension_; ++i) line_.addNumber(x_[i]);
   line_.addNumber((slot.x_d.head<3>() - x_.head<3>()).norm() * 1e3);
-  for (int j = 0; j < model_.nq(); ++j) line_.addNumber(slot.q[j]);
+  for (int j = 0; j < model_->nq(); ++j) line_.addNumber(slot.q[j]);
   for (int i = 0; i < 3; ++i) line_.addNumber(slot.alpha[i]);
   if (force_sensor_ >= 0) {
     for (int i = 0; i < 3; ++i) line_.addNumber(slot.f_d[i]);

@@ -27,9 +27,8 @@ namespace handarm::node {
 
 class FigureTable {
  public:
-  // Writes the header at once. The model must outlive the table.
-  FigureTable(const config::Scenario& scenario, const model::Model& model, std::string run_id,
-              std::unique_ptr<io::LineSink> sink);
+  // Writes the header at once.
+  FigureTable(const config::Scenario& scenario, std::string run_id, std::unique_ptr<io::LineSink> sink);
 
   // Messages of other runs, of another size or too far from the rows being gathered are ignored.
   void onState(const handarm::joint_state_t& state);
@@ -58,7 +57,7 @@ class FigureTable {
   void writeReadyRows();
   void writeRow(const Slot& slot);
 
-  const model::Model& model_;
+  std::shared_ptr<const model::Model> model_;
   std::string run_id_;
   std::unique_ptr<io::LineSink> sink_;
   double period_;

@@ -1,5 +1,6 @@
 #include "handarm/node/ik_node.hpp"
 
+#include <algorithm>
 #include <cassert>
 
 #include "handarm/node/scenario_task.hpp"
@@ -11,29 +12,36 @@ size_t slotOf(int64_t tick, int slots) { return static_cast<size_t>(tick % slots
 
 }  // namespace
 
-IkNode::IkNode(const config::Scenario& scenario, const model::Model& model, std::string run_id)
-    : model_(model),
-      run_id_(std::move(run_id)),
-      period_(scenario.controller.period),
-      last_tick_(scenario.ticks()),
-      real_time_(scenario.run.clock == config::ClockMode::kRealTime),
-      task_(makeTask(scenario, model)),
-      controller_(makeController(scenario, model, *task_)),
-      force_loop_(scenario.force.enabled ? std::make_unique<ik::ForceLoop>(scenario.force.loop) : nullptr),
-      control_(*controller_, force_loop_.get()),
-      shape_(messageShape(scenario, model)),
-      q_measured_(model.nq()),
-      q_command_(model.nq()) {
-  gains_.behaviour = controller_->behaviour();
-  if (force_loop_) {
-    for (int s = 0; s < static_cast<int>(scenario.plant.sensors.size()); ++s) {
-      if (scenario.plant.sensors[static_cast<size_t>(s)].link == scenario.force.sensor) force_sensor_ = s;
-    }
-    assert(force_sensor_ >= 0);  // loadScenario checks that the force sensor is a plant sensor
+IkPart ikPart(const config::Scenario& scenario) {
+  IkPart part{scenario.model, scenario.task, scenario.controller, {}, -1, scenario.clock(), messageShape(scenario)};
+  if (scenario.force.enabled) {
+    part.force_loop = scenario.force.loop;
+    const auto& sensors = part.shape.sensors;
+    part.force_sensor =
+        static_cast<int>(std::find(sensors.begin(), sensors.end(), scenario.force.sensor) - sensors.begin());
+    assert(part.force_sensor < static_cast<int>(sensors.size()));  // loadScenario checks that it is a plant sensor
   }
-  const auto nq = static_cast<size_t>(model.nq());
+  return part;
+}
+
+IkNode::IkNode(IkPart part, std::string run_id)
+    : model_(std::move(part.model)),
+      run_id_(std::move(run_id)),
+      period_(part.clock.period),
+      last_tick_(part.shape.last_tick),
+      real_time_(part.clock.real_time),
+      task_(makeTask(part.task, part.controller.arm_group, *model_)),
+      controller_(makeController(part.controller, *model_, *task_)),
+      force_loop_(part.force_loop ? std::make_unique<ik::ForceLoop>(*part.force_loop) : nullptr),
+      control_(*controller_, force_loop_.get()),
+      force_sensor_(part.force_sensor),
+      shape_(std::move(part.shape)),
+      q_measured_(model_->nq()),
+      q_command_(model_->nq()) {
+  gains_.behaviour = controller_->behaviour();
+  const auto nq = static_cast<size_t>(model_->nq());
   command_.run_id = status_.run_id = gains_.run_id = run_id_;
-  command_.num_joints = model.nq();
+  command_.num_joints = model_->nq();
   command_.position.resize(nq);
   command_.velocity.resize(nq);
   for (handarm::setpoint_t& slot : setpoints_) {  // room for every set-point, so that storing one never allocates
@@ -146,7 +154,7 @@ void IkNode::answer() {
   command_.utime = status_.utime = gains_.utime = utime;
   command_.tick = status_.tick = gains_.tick = tick;
   const Eigen::VectorXd& qdot = control_.qdot();
-  for (int j = 0; j < model_.nq(); ++j) {
+  for (int j = 0; j < model_->nq(); ++j) {
     command_.position[static_cast<size_t>(j)] = q_command_[j];
     command_.velocity[static_cast<size_t>(j)] = qdot[j];
   }

@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "handarm/config/scenario.hpp"
@@ -34,9 +35,21 @@
 
 namespace handarm::node {
 
+// What the IK node uses of a run.
+struct IkPart {
+  std::shared_ptr<const model::Model> model;
+  config::TaskConfig task;
+  config::ControllerConfig controller;
+  std::optional<ik::ForceLoopOptions> force_loop;  // with a force task
+  int force_sensor = -1;                           // the force loop's sensor, its index in force_t.sensors
+  config::RunClock clock;
+  MessageShape shape;
+};
+IkPart ikPart(const config::Scenario& scenario);
+
 class IkNode {
  public:
-  IkNode(const config::Scenario& scenario, const model::Model& model, std::string run_id);
+  IkNode(IkPart part, std::string run_id);
 
   enum class StateResult { kNew, kRepeat, kRejected };
   StateResult onState(const handarm::joint_state_t& state);
@@ -68,7 +81,7 @@ class IkNode {
   bool admitTick(int64_t tick);
   const handarm::setpoint_t* setpoint(int64_t tick) const;
 
-  const model::Model& model_;
+  std::shared_ptr<const model::Model> model_;
   std::string run_id_;
   double period_;
   int64_t last_tick_;

@@ -17,9 +17,9 @@ std::string describe(const RejectionCounts& counts) {
   return parts.empty() ? text : text + " (" + parts + ")";
 }
 
-MessageShape messageShape(const config::Scenario& scenario, const model::Model& model) {
+MessageShape messageShape(const config::Scenario& scenario) {
   MessageShape shape;
-  shape.joints = model.nq();
+  shape.joints = scenario.model->nq();
   shape.task_dimension = scenario.task.dimension();
   shape.force_dimension = scenario.force.enabled ? 3 : 0;
   for (const sim::SensorConfig& sensor : scenario.plant.sensors) shape.sensors.push_back(sensor.link);

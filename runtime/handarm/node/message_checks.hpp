@@ -68,7 +68,7 @@ struct MessageShape {
   int64_t last_tick = 0;             // the run's final tick; set-points go one further
 };
 
-MessageShape messageShape(const config::Scenario& scenario, const model::Model& model);
+MessageShape messageShape(const config::Scenario& scenario);
 
 // Every array of a message has the run's size (the types without arrays: true).
 bool fitsShape(const MessageShape& shape, const handarm::joint_state_t& message);

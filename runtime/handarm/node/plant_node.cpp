@@ -5,14 +5,19 @@
 
 namespace handarm::node {
 
-PlantNode::PlantNode(const config::Scenario& scenario, const model::Model& model, std::string run_id)
-    : run_id_(std::move(run_id)),
-      shape_(messageShape(scenario, model)),
-      period_(scenario.controller.period),
-      last_tick_(scenario.ticks()),
-      plant_(model, scenario.plant),
-      real_time_mode_(scenario.run.clock == config::ClockMode::kRealTime) {
-  const int nq = model.nq();
+PlantPart plantPart(const config::Scenario& scenario) {
+  return {scenario.model, scenario.plant, scenario.clock(), messageShape(scenario)};
+}
+
+PlantNode::PlantNode(PlantPart part, std::string run_id)
+    : model_(std::move(part.model)),
+      run_id_(std::move(run_id)),
+      shape_(std::move(part.shape)),
+      period_(part.clock.period),
+      last_tick_(shape_.last_tick),
+      plant_(*model_, part.plant),
+      real_time_mode_(part.clock.real_time) {
+  const int nq = model_->nq();
   command_.q.resize(nq);
   command_.velocity.resize(nq);
   state_.run_id = run_id_;
@@ -21,9 +26,9 @@ PlantNode::PlantNode(const config::Scenario& scenario, const model::Model& model
   state_.velocity.resize(static_cast<size_t>(nq));
   state_.effort.resize(static_cast<size_t>(nq));
   force_.run_id = run_id_;
-  force_.num_sensors = static_cast<int32_t>(scenario.plant.sensors.size());
-  force_.sensors.resize(scenario.plant.sensors.size());
-  for (size_t i = 0; i < force_.sensors.size(); ++i) force_.sensors[i].name = scenario.plant.sensors[i].link;
+  force_.num_sensors = static_cast<int32_t>(shape_.sensors.size());
+  force_.sensors.resize(shape_.sensors.size());
+  for (size_t i = 0; i < force_.sensors.size(); ++i) force_.sensors[i].name = shape_.sensors[i];
   state_.tick = 0;
   publishable(plant_.state());
 }

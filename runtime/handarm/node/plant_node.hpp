@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include "handarm/config/scenario.hpp"
@@ -20,9 +21,18 @@
 
 namespace handarm::node {
 
+// What the plant node uses of a run.
+struct PlantPart {
+  std::shared_ptr<const model::Model> model;
+  sim::PlantConfig plant;
+  config::RunClock clock;
+  MessageShape shape;
+};
+PlantPart plantPart(const config::Scenario& scenario);
+
 class PlantNode {
  public:
-  PlantNode(const config::Scenario& scenario, const model::Model& model, std::string run_id);
+  PlantNode(PlantPart part, std::string run_id);
 
   // Of the current tick.
   int64_t tick() const { return state_.tick; }
@@ -58,6 +68,7 @@ class PlantNode {
  private:
   void publishable(const sim::State& state);
 
+  std::shared_ptr<const model::Model> model_;  // the plant's
   std::string run_id_;
   MessageShape shape_;
   double period_;

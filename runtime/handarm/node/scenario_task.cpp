@@ -8,23 +8,22 @@
 
 namespace handarm::node {
 
-std::unique_ptr<ik::Task> makeTask(const config::Scenario& scenario, const model::Model& model) {
+std::unique_ptr<ik::Task> makeTask(const config::TaskConfig& configured, const std::string& arm_group,
+                                   const model::Model& model) {
   std::unique_ptr<ik::Task> task;
-  if (scenario.task.kind == config::TaskKind::kWholeHand) {
-    task = std::make_unique<ik::WholeHandTask>(model, scenario.controller.arm_group, scenario.task.hand_frame,
-                                               scenario.task.fingers);
-  } else if (scenario.task.kind == config::TaskKind::kPose) {
-    task = std::make_unique<ik::PoseTask>(model, scenario.task.frame, scenario.task.point);
+  if (configured.kind == config::TaskKind::kWholeHand) {
+    task = std::make_unique<ik::WholeHandTask>(model, arm_group, configured.hand_frame, configured.fingers);
+  } else if (configured.kind == config::TaskKind::kPose) {
+    task = std::make_unique<ik::PoseTask>(model, configured.frame, configured.point);
   } else {
-    task = std::make_unique<ik::PositionTask>(model, scenario.task.frame, scenario.task.point);
+    task = std::make_unique<ik::PositionTask>(model, configured.frame, configured.point);
   }
-  if (scenario.task.weights.size() != 0) task->setWeights(scenario.task.weights);
+  if (configured.weights.size() != 0) task->setWeights(configured.weights);
   return task;
 }
 
-std::unique_ptr<ik::VelocityController> makeController(const config::Scenario& scenario, const model::Model& model,
-                                                       const ik::Task& task) {
-  const config::ControllerConfig& controller = scenario.controller;
+std::unique_ptr<ik::VelocityController> makeController(const config::ControllerConfig& controller,
+                                                       const model::Model& model, const ik::Task& task) {
   if (controller.scheme == config::ControlScheme::kHandArm) {
     return std::make_unique<ik::HandArmController>(
         model, task, ik::JointPartition(model, controller.arm_group, controller.hand_group), controller.hand_arm);

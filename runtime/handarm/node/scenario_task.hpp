@@ -13,13 +13,15 @@
 
 namespace handarm::node {
 
-// The scenario's position or pose task on `model`, with its weights K_E.
-std::unique_ptr<ik::Task> makeTask(const config::Scenario& scenario, const model::Model& model);
+// The configured position, pose or whole-hand task on `model` (the whole hand's arm: `arm_group`), with its
+// weights K_E.
+std::unique_ptr<ik::Task> makeTask(const config::TaskConfig& task, const std::string& arm_group,
+                                   const model::Model& model);
 
-// The scenario's controller on `task` (which must outlive it): the memo's hand-arm scheme or one step of
+// The configured controller on `task` (which must outlive it): the memo's hand-arm scheme or one step of
 // a solver per period.
-std::unique_ptr<ik::VelocityController> makeController(const config::Scenario& scenario, const model::Model& model,
-                                                       const ik::Task& task);
+std::unique_ptr<ik::VelocityController> makeController(const config::ControllerConfig& controller,
+                                                       const model::Model& model, const ik::Task& task);
 
 // target -> x as packed in a set-point: position (3), rotation vector (3), distances (3), the first
 // task_dimension of them.

@@ -11,11 +11,12 @@ namespace {
 
 // x_d(t): from the task's value at initial_q (a pose; and distances for the whole hand) by the
 // trajectory's displacement, rotation and distance change.
-ik::QuinticTrajectory scenarioTrajectory(const config::Scenario& scenario, const model::Model& model) {
+ik::QuinticTrajectory scenarioTrajectory(const config::Scenario& scenario) {
+  const model::Model& model = *scenario.model;
   model::Data data(model);
   model::forwardKinematics(model, data, scenario.plant.initial_q);
   ik::Target start;
-  makeTask(scenario, model)->valueAt(data, start);
+  makeTask(scenario.task, scenario.controller.arm_group, model)->valueAt(data, start);
   const config::TrajectoryConfig& move = scenario.trajectory;
   Eigen::Isometry3d end = start.pose;
   end.translation() += move.displacement;
@@ -28,16 +29,21 @@ ik::QuinticTrajectory scenarioTrajectory(const config::Scenario& scenario, const
 
 }  // namespace
 
-SupervisorNode::SupervisorNode(const config::Scenario& scenario, const model::Model& model, std::string run_id)
+SupervisorPart supervisorPart(const config::Scenario& scenario) {
+  return {scenarioTrajectory(scenario), scenario.trajectory.start_time, scenario.force, scenario.clock(),
+          messageShape(scenario)};
+}
+
+SupervisorNode::SupervisorNode(SupervisorPart part, std::string run_id)
     : run_id_(std::move(run_id)),
-      shape_(messageShape(scenario, model)),
-      period_(scenario.controller.period),
-      last_tick_(scenario.ticks()),
-      real_time_(scenario.run.clock == config::ClockMode::kRealTime),
-      trajectory_start_(scenario.trajectory.start_time),
-      task_dimension_(scenario.task.dimension()),
-      trajectory_(scenarioTrajectory(scenario, model)),
-      force_(scenario.force) {
+      shape_(std::move(part.shape)),
+      period_(part.clock.period),
+      last_tick_(shape_.last_tick),
+      real_time_(part.clock.real_time),
+      trajectory_start_(part.trajectory_start),
+      task_dimension_(shape_.task_dimension),
+      trajectory_(std::move(part.trajectory)),
+      force_(std::move(part.force)) {
   outbox_.reserve(kCatchUpTicks + 3);
 }
 

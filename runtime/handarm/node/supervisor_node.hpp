@@ -24,9 +24,19 @@
 
 namespace handarm::node {
 
+// What the supervisor node uses of a run.
+struct SupervisorPart {
+  ik::QuinticTrajectory trajectory;  // x_d(t) from the task's value at plant.initial_q
+  double trajectory_start = 0.0;     // s
+  config::ForceConfig force;
+  config::RunClock clock;
+  MessageShape shape;
+};
+SupervisorPart supervisorPart(const config::Scenario& scenario);
+
 class SupervisorNode {
  public:
-  SupervisorNode(const config::Scenario& scenario, const model::Model& model, std::string run_id);
+  SupervisorNode(SupervisorPart part, std::string run_id);
 
   // The set-points to publish in answer to `state` (none for a message of another run, of another size
   // than the robot's, with NaN or inf, a repeat or after the end); valid until the next call.

@@ -48,13 +48,12 @@ ChannelRecorder::ChannelRecorder(std::string folder, std::string prefix, std::st
         return std::make_unique<io::FileLineSink>(path);
       }) {}
 
-void ChannelRecorder::followRun(const config::Scenario& scenario, const model::Model& model,
-                                const std::string& run_id) {
-  shape_ = node::messageShape(scenario, model);
+void ChannelRecorder::followRun(const config::Scenario& scenario, const std::string& run_id) {
+  shape_ = node::messageShape(scenario);
   window_ = node::TickWindow();
   real_time_ = scenario.run.clock == config::ClockMode::kRealTime;
   const std::string path = (std::filesystem::path(folder_) / "figure.csv").string();
-  figure_ = std::make_unique<node::FigureTable>(scenario, model, run_id, std::make_unique<io::FileLineSink>(path));
+  figure_ = std::make_unique<node::FigureTable>(scenario, run_id, std::make_unique<io::FileLineSink>(path));
   files_.push_back(path);
 }
 

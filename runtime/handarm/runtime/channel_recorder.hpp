@@ -36,8 +36,8 @@ class ChannelRecorder {
   ChannelRecorder(std::string folder, std::string prefix, std::string run_id, const std::string& lcmlog);
 
   // The run is this scenario's run `run_id`: its messages' sizes and ticks are known, and
-  // <folder>/figure.csv (node::FigureTable) is written too; `model` must outlive the recorder.
-  void followRun(const config::Scenario& scenario, const model::Model& model, const std::string& run_id);
+  // <folder>/figure.csv (node::FigureTable) is written too.
+  void followRun(const config::Scenario& scenario, const std::string& run_id);
 
   // One message of the run (its channel starts with the prefix). io::IoError if writing fails.
   void record(const transport::RawMessage& message);

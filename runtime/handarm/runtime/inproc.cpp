@@ -18,14 +18,14 @@ RunOutcome runInProcess(const RunPlan& plan, node::RunSummary& summary, Progress
   transport::Bus bus("memq://", plan.prefix);
   // Subscribed first: it sees every message before a role answers it, as the logger process does.
   ChannelRecorder recorder(plan.output, plan.prefix, plan.run_id, plan.lcmlog);
-  recorder.followRun(plan.scenario, plan.model, plan.run_id);
+  recorder.followRun(plan.scenario, plan.run_id);
   const transport::Subscription recording = recorder.attach(bus);
   const RunMonitor monitor(bus, summary);
-  node::SupervisorNode supervisor_node(plan.scenario, plan.model, plan.run_id);
+  node::SupervisorNode supervisor_node(node::supervisorPart(plan.scenario), plan.run_id);
   const SupervisorRole supervisor(bus, supervisor_node);
-  node::IkNode ik_node(plan.scenario, plan.model, plan.run_id);
+  node::IkNode ik_node(node::ikPart(plan.scenario), plan.run_id);
   const IkRole ik(bus, ik_node);
-  node::PlantNode plant_node(plan.scenario, plan.model, plan.run_id);
+  node::PlantNode plant_node(node::plantPart(plan.scenario), plan.run_id);
   const std::chrono::milliseconds reply_timeout = plan.scenario.run.replyTimeout();
   PlantRole plant(bus, plant_node, reply_timeout, 1);  // nothing is lost in memory: one attempt
 

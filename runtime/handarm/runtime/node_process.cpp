@@ -72,7 +72,6 @@ int runNodeProcess(int argc, char** argv, const std::string& name, const std::st
   std::unique_ptr<NodeProcess> process;
   try {
     config::Scenario scenario = config::loadScenario(arguments.config, arguments.config_directory);
-    model::Model model = config::loadRobotOrUrdf(scenario.robot);
     checkRobotFingerprint(scenario.robot, arguments.robot_fingerprint);  // after loading: an edit meanwhile shows
     if (loop_path == LoopPath::kOn) {
       const std::string scheduling = applyRunPriority(scenario);
@@ -80,8 +79,8 @@ int runNodeProcess(int argc, char** argv, const std::string& name, const std::st
     }
     const std::string url = transport::resolveUrl(arguments.lcm_url);
     launch::Heartbeat heartbeat(name, arguments.run_id, scenario.run.heartbeatPeriod());
-    process.reset(new NodeProcess{name, arguments.run_id, std::move(scenario), std::move(model),
-                                  transport::Bus(url, arguments.prefix), std::move(heartbeat), -1});
+    process.reset(new NodeProcess{name, arguments.run_id, std::move(scenario), transport::Bus(url, arguments.prefix),
+                                  std::move(heartbeat), -1});
     simulateReceiveLoss(process->bus, process->scenario.run.receive_loss, name);
   } catch (const std::exception& e) {  // the config, the robot, the priority, the URL or the prefix
     std::cerr << program << ": " << e.what() << '\n';

@@ -29,8 +29,7 @@ bool handleUntilHeartbeat(transport::Bus& bus, launch::Heartbeat& heartbeat, int
 struct NodeProcess {
   std::string name;  // "plant", "ik", "supervisor": the heartbeat's and the messages' process name
   std::string run_id;
-  config::Scenario scenario;
-  model::Model model;
+  config::Scenario scenario;  // with its robot model
   transport::Bus bus;
   launch::Heartbeat heartbeat;
   int64_t tick = -1;  // the last tick handled, for the heartbeat

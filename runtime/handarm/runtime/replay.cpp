@@ -46,9 +46,8 @@ void replayLog(const std::string& log, const std::string& output_option, std::st
       recorder = std::make_unique<ChannelRecorder>(output, prefix, "", "");
       if (replayed) {
         // The figure table filters by run id: the log's first message of the run names it.
-        transport::decodeRunMessage(raw.data, raw.size, [&](const auto& message) {
-          recorder->followRun(replayed->scenario, replayed->model, message.run_id);
-        });
+        transport::decodeRunMessage(
+            raw.data, raw.size, [&](const auto& message) { recorder->followRun(replayed->scenario, message.run_id); });
       }
     }
     if (raw.channel.compare(0, prefix.size(), prefix) != 0) {

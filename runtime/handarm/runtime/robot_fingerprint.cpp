@@ -24,12 +24,16 @@ void mix(uint64_t& hash, const std::string& bytes) {
 
 }  // namespace
 
-std::string robotFingerprint(const std::string& robot) {
+std::vector<std::string> robotFiles(const std::string& robot) {
   std::vector<std::string> files = {robot};
   const std::string extension = std::filesystem::path(robot).extension().string();
   if (extension == ".yaml" || extension == ".yml") files.push_back(config::loadRobotDescription(robot).urdf_path);
+  return files;
+}
+
+std::string robotFingerprint(const std::string& robot) {
   uint64_t hash = 0xcbf29ce484222325ULL;
-  for (const std::string& file : files) {
+  for (const std::string& file : robotFiles(robot)) {
     // The bytes alone: the launcher and the processes may name the same file by different paths (a
     // relative config path, resolved from the launcher's folder there and from --config-dir here).
     std::ifstream in(file, std::ios::binary);

@@ -4,10 +4,14 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace handarm::runtime {
 
-// 16 hex digits (FNV-1a over the files' paths and bytes).
+// The robot file, and for a robot description the URDF it names.
+std::vector<std::string> robotFiles(const std::string& robot);
+
+// 16 hex digits (FNV-1a over the files' bytes).
 std::string robotFingerprint(const std::string& robot);
 
 // Throws std::invalid_argument naming the robot file if its fingerprint is not `expected`; "" checks

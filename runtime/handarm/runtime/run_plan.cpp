@@ -126,6 +126,7 @@ const std::vector<std::string>& processNames() {
 
 RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options) {
   const std::optional<FileVersion> checked = fileVersion(config_path);
+  const fs::file_time_type check_start = fs::file_time_type::clock::now();
   config::Scenario scenario = config::loadScenario(config_path);
   // The bytes the processes get are the ones checked: an edit during the check is refused.
   std::ifstream file(config_path, std::ios::binary);
@@ -134,30 +135,22 @@ RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options) {
   if (fileVersion(config_path) != checked || text.size() != checked->size) {
     throw std::invalid_argument(config_path + ": the file changed while it was being checked; start the run again");
   }
-  // So is the robot: its files before and after the model was made are the same.
+  // So is the robot: the fingerprint is of the files the model was made from, none written since the check began.
   const std::string robot = robotFingerprint(scenario.robot);
-  model::Model model = config::loadRobotOrUrdf(scenario.robot);
-  if (robotFingerprint(scenario.robot) != robot) {
-    throw std::invalid_argument(scenario.robot + ": the file changed while it was being checked; start the run again");
+  for (const std::string& file : robotFiles(scenario.robot)) {
+    std::error_code error;
+    if (fs::last_write_time(file, error) >= check_start || error) {
+      throw std::invalid_argument(file + ": the file changed while it was being checked; start the run again");
+    }
   }
-  RunPlan plan{std::move(scenario),
-               std::move(model),
-               {},
-               {},
-               {},
-               0,
-               {},
-               {},
-               {},
-               text,
-               fs::absolute(config_path).parent_path().string(),
-               robot};
+  RunPlan plan{
+      std::move(scenario), {}, {}, {}, 0, {}, {}, {}, text, fs::absolute(config_path).parent_path().string(), robot};
   // Everything the processes will build, built once here, so that what the loader cannot see (a
   // controller or plant that cannot be made as described) stops the run before anything starts.
   try {
-    const node::PlantNode plant(plan.scenario, plan.model, "check");
-    const node::IkNode ik(plan.scenario, plan.model, "check");
-    const node::SupervisorNode supervisor(plan.scenario, plan.model, "check");
+    const node::PlantNode plant(node::plantPart(plan.scenario), "check");
+    const node::IkNode ik(node::ikPart(plan.scenario), "check");
+    const node::SupervisorNode supervisor(node::supervisorPart(plan.scenario), "check");
   } catch (const std::exception& e) {
     throw std::invalid_argument(config_path + ": " + e.what());
   }

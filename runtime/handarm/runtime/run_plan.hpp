@@ -26,8 +26,7 @@ struct RunOptions {
 };
 
 struct RunPlan {
-  config::Scenario scenario;
-  model::Model model;
+  config::Scenario scenario;  // with its robot model
   std::string run_id;
   std::string prefix;  // the run id in capitals, non-alphanumerics as '_', then '_'
   std::string url;
