@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdint>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -114,6 +115,22 @@ TEST_F(Roles, ThePlantAsksAgainForACommandThatDidNotCome) {
   EXPECT_EQ(plant_node.tick(), 20);
   EXPECT_EQ(plant.resentStates(), 20);
   EXPECT_EQ(states_seen, 41);  // two per tick stepped, and the last tick's
+}
+
+// A loaded machine: the plant was not scheduled until after its reply timeout, and the command came
+// meanwhile. It is read, not taken for lost (in process, with one attempt, that failed the run).
+TEST_F(Roles, ACommandWaitingWhenTheReplyTimeoutPassesIsTakenNotLost) {
+  const transport::Subscription slow = bus_.subscribe<handarm::joint_state_t>(
+      [&](const handarm::joint_state_t& state) {
+        bus_.publish(holdingCommandFor(state));
+        std::this_thread::sleep_for(40ms);  // the plant's timeout passes before it reads the command
+      },
+      transport::kUnboundedQueue);
+  node::PlantNode plant_node(node::plantPart(scenario_), kRun);
+  runtime::PlantRole plant(bus_, plant_node, 10ms, 1);
+  ASSERT_TRUE(plant.run(always_));
+  EXPECT_EQ(plant_node.tick(), 20);
+  EXPECT_EQ(plant.resentStates(), 0);
 }
 
 TEST_F(Roles, NoCommandAtAllFailsNamingTheTickAfterEveryAttempt) {

@@ -5,6 +5,7 @@
 // SIGTERM or SIGINT with exit 0, or 3 when (with --config) its tables miss ticks of the run, each
 // table's gap named on stderr; exit 2 on bad input, 1 if writing fails during the run.
 
+#include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -27,6 +28,7 @@ namespace handarm::apps {
 namespace {
 
 constexpr int kMaxRejectionsShown = 20;  // a misbehaving publisher must not flood the terminal
+constexpr std::chrono::milliseconds kDrainQuiet{250}, kDrainLimit{2000};  // after the stop: see runLogger
 
 struct Options {
   std::string output;
@@ -77,7 +79,12 @@ int runLogger(const Options& options) {
     for (bool running = runtime::serviceHeartbeat(bus, heartbeat, recorder.lastTick()); running;) {
       running = runtime::handleUntilHeartbeat(bus, heartbeat, recorder.lastTick());
     }
-    bus.handlePending();  // what had already arrived when the stop came
+    // The run's last messages may still be on their way when the stop comes (LCM reads its socket in a
+    // thread of its own): read on until the tables are complete, or nothing comes for a while.
+    const auto give_up = std::chrono::steady_clock::now() + kDrainLimit;
+    while (!recorder.gaps().empty() && std::chrono::steady_clock::now() < give_up && bus.handle(kDrainQuiet)) {
+    }
+    bus.handlePending();
     bus.publish(heartbeat.make(recorder.lastTick(), "exited", 0));
   } catch (const std::exception& e) {  // a full disk, a failing bus: the rows so far are on disk
     std::cerr << "handarm-logger: " << e.what() << '\n';

@@ -35,7 +35,11 @@ bool PlantRole::awaitCommand(const std::function<bool()>& keep_going) {
     const auto deadline = std::chrono::steady_clock::now() + reply_timeout_;
     while (!node_.commandReady()) {
       const auto left = std::chrono::ceil<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
-      if (left.count() <= 0) break;
+      if (left.count() <= 0) {
+        // Late only if nothing is waiting: a process that was not scheduled first reads what came meanwhile.
+        if (bus_.handlePending() == 0) break;
+        continue;
+      }
       bus_.handle(std::min(left, kServicePeriod));
       if (!keep_going()) return false;
     }
