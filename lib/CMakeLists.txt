@@ -70,6 +70,7 @@ target_link_libraries(handarm_launch PUBLIC handarm_lcmtypes PRIVATE handarm_io)
 target_compile_options(handarm_launch PRIVATE ${HANDARM_WARNINGS})
 
 # The installed package's names: handarm::model, handarm::ik, handarm::io, handarm::config (cmake/Install.cmake).
+# Position-independent, so that the Python module (python/) links them.
 foreach(part model ik io config)
-  set_target_properties(handarm_${part} PROPERTIES EXPORT_NAME ${part})
+  set_target_properties(handarm_${part} PROPERTIES EXPORT_NAME ${part} POSITION_INDEPENDENT_CODE ON)
 endforeach()

@@ -142,3 +142,11 @@ handarm_add_test(test_nodes test_nodes.cpp LIBS handarm_runtime)
 target_compile_definitions(test_nodes PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
 handarm_add_test(test_roles test_roles.cpp LIBS handarm_runtime)
 target_compile_definitions(test_roles PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
+
+# The Python bindings (python/): pytest on the module in build/python, against handarm-kin on the same library.
+if(TARGET _handarm)
+  add_test(NAME python.bindings
+           COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${HANDARM_PYTHON_DIR} HANDARM_KIN=$<TARGET_FILE:handarm-kin>
+                   HANDARM_CONFIGS=${PROJECT_SOURCE_DIR}/configs
+                   /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+endif()
