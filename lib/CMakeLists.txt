@@ -56,7 +56,8 @@ target_compile_options(handarm_transport PRIVATE ${HANDARM_WARNINGS})
 # io: file formats written by the processes (CSV), input files read whole.
 add_library(handarm_io
   handarm/io/csv.cpp
-  handarm/io/files.cpp)
+  handarm/io/files.cpp
+  handarm/io/sha256.cpp)
 target_include_directories(handarm_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
 target_compile_options(handarm_io PRIVATE ${HANDARM_WARNINGS})
 

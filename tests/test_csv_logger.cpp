@@ -19,8 +19,10 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <type_traits>
 
 #include "handarm/io/csv.hpp"
+#include "handarm/io/sha256.hpp"
 #include "handarm/node/logger.hpp"
 #include "lcm_samples.hpp"
 #include "string_sink.hpp"
@@ -123,6 +125,19 @@ TEST(Csv, AFileThatCannotBeCreatedIsNamed) {
   }
 }
 
+// FIPS 180-4's examples, and the lengths around the padding's block boundary (as sha256sum says).
+TEST(Sha256, KnownAnswers) {
+  EXPECT_EQ(io::sha256Hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(io::sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(io::sha256Hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
+            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  EXPECT_EQ(io::sha256Hex(std::string(1000000, 'a')),
+            "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+  EXPECT_EQ(io::sha256Hex(std::string(55, 'x')), "d5e285683cd4efc02d021a5c62014694958901005d6f71e89e0989fac77e4072");
+  EXPECT_EQ(io::sha256Hex(std::string(63, 'x')), "75220b47218278e656f2013bb8f0c455a25eaf01e86c64924e9d48d89776d6f2");
+  EXPECT_EQ(io::sha256Hex(std::string(64, 'x')), "7ce100971f64e7001e8fe5a51973ecdfe1ced42befe7ee8d5fd6219506b5393c");
+}
+
 // Collects each channel's lines in memory.
 class MemorySinks {
  public:
@@ -145,15 +160,33 @@ TEST(Logger, JointStateTableIsExact) {
   node::Logger logger(sinks.factory());
   logger.record("STATE", sampleJointState(3));
   logger.record("STATE", sampleJointState(4));
-  EXPECT_EQ(sinks.text("STATE"),
-            "t_s,run_id,tick,q1_rad,q2_rad,q3_rad,qd1_rad_s,qd2_rad_s,qd3_rad_s,tau1_nm,tau2_nm,tau3_nm\n"
-            "0.003,run-a,3,0.1,-0.2,0.3333333333333333,1e-300,-0,2.5,3,4,-5.25\n"
-            "0.004,run-a,4,0.1,-0.2,0.3333333333333333,1e-300,-0,2.5,3,4,-5.25\n");
+  EXPECT_EQ(
+      sinks.text("STATE"),
+      "t_s,run_id,tick,q_j1_rad,q_j2_rad,q_j3_rad,qd_j1_rad_s,qd_j2_rad_s,qd_j3_rad_s,tau_j1_nm,tau_j2_nm,tau_j3_nm\n"
+      "0.003,run-a,3,0.1,-0.2,0.3333333333333333,1e-300,-0,2.5,3,4,-5.25\n"
+      "0.004,run-a,4,0.1,-0.2,0.3333333333333333,1e-300,-0,2.5,3,4,-5.25\n");
   EXPECT_EQ(logger.rowsWritten(), 2);
   EXPECT_EQ(sinks.opened("STATE"), 1);
 }
 
-TEST(Logger, ForceTableNamesEverySensorsColumns) {
+// The robot's joints name the columns, each in the unit of its kind (a prismatic joint in m, m/s, N).
+TEST(Logger, JointColumnsTakeTheRobotsJointNamesAndUnits) {
+  MemorySinks sinks;
+  node::TableLabels labels;
+  labels.joints = {{"shoulder", false}, {"slide", true}, {"wrist", false}};
+  node::Logger logger(sinks.factory(), labels);
+  logger.record("STATE", sampleJointState(3));
+  logger.record("COMMAND", sampleJointCommand(3));
+  EXPECT_EQ(sinks.text("STATE").substr(0, sinks.text("STATE").find('\n')),
+            "t_s,run_id,tick,q_shoulder_rad,q_slide_m,q_wrist_rad,qd_shoulder_rad_s,qd_slide_m_s,qd_wrist_rad_s,"
+            "tau_shoulder_nm,tau_slide_n,tau_wrist_nm");
+  // Two joints of the command: the first two names.
+  EXPECT_EQ(sinks.text("COMMAND"),
+            "t_s,run_id,tick,q_shoulder_rad,q_slide_m,qd_shoulder_rad_s,qd_slide_m_s\n"
+            "0.003,run-a,3,0.5,0.25,-0.125,0.0625\n");
+}
+
+TEST(Logger, ForceTableNamesEverySensorsColumnsByItsFrame) {
   MemorySinks sinks;
   node::Logger logger(sinks.factory());
   handarm::force_t force = sampleForce(1);
@@ -161,9 +194,10 @@ TEST(Logger, ForceTableNamesEverySensorsColumns) {
   force.num_sensors = 1;
   logger.record("FORCE", force);
   EXPECT_EQ(sinks.text("FORCE"),
-            "t_s,run_id,tick,s1_name,s1_fx_n,s1_fy_n,s1_fz_n,s1_tx_nm,s1_ty_nm,s1_tz_nm,"
-            "s1_base_fx_n,s1_base_fy_n,s1_base_fz_n,s1_base_tx_nm,s1_base_ty_nm,s1_base_tz_nm,s1_contact\n"
-            "0.001,run-a,1,f1_tip,0.1,0.2,0.30000000000000004,0.01,0.02,0.03,-0.1,-0.2,-0.30000000000000004,"
+            "t_s,run_id,tick,f1_tip_fx_n,f1_tip_fy_n,f1_tip_fz_n,f1_tip_tx_nm,f1_tip_ty_nm,f1_tip_tz_nm,"
+            "f1_tip_base_fx_n,f1_tip_base_fy_n,f1_tip_base_fz_n,f1_tip_base_tx_nm,f1_tip_base_ty_nm,f1_tip_base_tz_nm,"
+            "f1_tip_contact_count\n"
+            "0.001,run-a,1,0.1,0.2,0.30000000000000004,0.01,0.02,0.03,-0.1,-0.2,-0.30000000000000004,"
             "-0.01,-0.02,-0.03,1\n");
 }
 
@@ -171,17 +205,61 @@ TEST(Logger, ScalarTablesAreExact) {
   MemorySinks sinks;
   node::Logger logger(sinks.factory());
   logger.record("IK_STATUS", sampleIkStatus(2));
-  logger.record("RUN_CONTROL", sampleRunControl(9));
   logger.record("SETPOINT", sampleSetpoint(2));
+  logger.record("GAINS", sampleGains(2));
   EXPECT_EQ(sinks.text("IK_STATUS"),
-            "t_s,run_id,tick,tracking_error,iterations,solver_us,status,dropped_messages\n"
+            "t_s,run_id,tick,tracking_error_m,iterations_count,solver_time_us,phase_name,dropped_messages_count\n"
             "0.002,run-a,2,0.000125,7,12.5,converged,2\n");
-  EXPECT_EQ(sinks.text("RUN_CONTROL"),
-            "t_s,run_id,tick,command,command_name,reason\n"
-            "1765584000.000009,run-a,9,2,stop,\"scenario complete, \"\"all\"\" done\"\n");
   EXPECT_EQ(sinks.text("SETPOINT"),
-            "t_s,run_id,tick,x1_d,x2_d,x3_d,xdot1_d,xdot2_d,xdot3_d,f1_d\n"
+            "t_s,run_id,tick,xd_x_m,xd_y_m,xd_z_m,xdotd_x_m_s,xdotd_y_m_s,xdotd_z_m_s,fd_x_n\n"
             "0.002,run-a,2,0.4,0.1,0.9,0.01,0,-0.02,2\n");
+  EXPECT_EQ(sinks.text("GAINS"),
+            "t_s,run_id,tick,alpha1_ratio,alpha2_ratio,alpha3_ratio,behaviour_name\n"
+            "0.002,run-a,2,0,1,0.5,arm_only\n");
+}
+
+// A pose task's set-point: positions in m, the rotation vector in rad (and their rates per second).
+TEST(Logger, SetpointColumnsCarryTheUnitOfTheirTaskCoordinate) {
+  MemorySinks sinks;
+  node::Logger logger(sinks.factory());
+  handarm::setpoint_t pose = sampleSetpoint(2);
+  pose.task_dim = 6;
+  pose.x_d = {0.4, 0.1, 0.9, 0, 0, 1};
+  pose.xdot_d = {0, 0, 0, 0, 0, 0};
+  pose.force_dim = 0;
+  pose.f_d.clear();
+  logger.record("SETPOINT", pose);
+  EXPECT_EQ(sinks.text("SETPOINT").substr(0, sinks.text("SETPOINT").find('\n')),
+            "t_s,run_id,tick,xd_x_m,xd_y_m,xd_z_m,xd_rx_rad,xd_ry_rad,xd_rz_rad,"
+            "xdotd_x_m_s,xdotd_y_m_s,xdotd_z_m_s,xdotd_rx_rad_s,xdotd_ry_rad_s,xdotd_rz_rad_s");
+}
+
+// Heartbeats and run commands carry the wall clock: in wall_time_s, and t_s is their tick's simulated time.
+TEST(Logger, WallClockTablesHaveTheSimulatedTimeOfTheirTick) {
+  MemorySinks sinks;
+  node::TableLabels labels;
+  labels.period = 0.005;
+  node::Logger logger(sinks.factory(), labels);
+  logger.record("RUN_CONTROL", sampleRunControl(9));
+  logger.record("HEARTBEAT", sampleProcessStatus(400));
+  handarm::process_status_t before_the_first_tick = sampleProcessStatus(-1);
+  logger.record("HEARTBEAT", before_the_first_tick);
+  EXPECT_EQ(sinks.text("RUN_CONTROL"),
+            "t_s,wall_time_s,run_id,tick,command_code,command_name,reason\n"
+            "0.045,1765584000.000009,run-a,9,2,stop,\"scenario complete, \"\"all\"\" done\"\n");
+  EXPECT_EQ(sinks.text("HEARTBEAT"),
+            "t_s,wall_time_s,run_id,tick,process_name,pid,state_name,exit_code,restarts_count,cpu_usage_ratio,"
+            "rss_bytes\n"
+            "2,1765584000.0004,run-a,400,ik,4242,running,0,1,0.75,10485760\n"
+            "nan,1765583999.999999,run-a,-1,ik,4242,running,0,1,0.75,10485760\n");
+}
+
+// The run folder's vocabulary (docs/data.md): a unit on every number, names on every text column.
+bool hasUnitOrIsExempt(const std::string& name) {
+  static const std::regex unit(".*_(s|us|m|mm|rad|deg|rad_s|m_s|n|nm|bytes|pct|ratio|count)");
+  static const std::set<std::string> exempt = {"t_s", "wall_time_s", "tick", "run_id", "pid", "exit_code", "reason"};
+  static const std::regex text_name(".*_(name|code)");
+  return exempt.count(name) > 0 || std::regex_match(name, unit) || std::regex_match(name, text_name);
 }
 
 template <class Message>
@@ -199,13 +277,16 @@ void expectWellFormedTable(const Message& message) {
   for (std::string name; std::getline(fields, name, ',');) {
     EXPECT_TRUE(std::regex_match(name, snake_case)) << Message::getTypeName() << ": " << name;
     EXPECT_TRUE(names.insert(name).second) << Message::getTypeName() << ": " << name << " twice";
+    EXPECT_TRUE(hasUnitOrIsExempt(name)) << Message::getTypeName() << ": " << name << " has no unit";
   }
-  EXPECT_EQ(header.rfind("t_s,run_id,tick,", 0), 0u) << header;
+  const bool wall_clock =
+      std::is_same_v<Message, handarm::process_status_t> || std::is_same_v<Message, handarm::run_control_t>;
+  EXPECT_EQ(header.rfind(wall_clock ? "t_s,wall_time_s,run_id,tick," : "t_s,run_id,tick,", 0), 0u) << header;
   EXPECT_EQ(logger.rejectedCount(), 0);
   EXPECT_FALSE(row.empty());
 }
 
-TEST(Logger, EveryTypeHasUniqueSnakeCaseColumnsStampedTheSameWay) {
+TEST(Logger, EveryTypeHasUniqueSnakeCaseColumnsWithUnitsStampedTheSameWay) {
   expectWellFormedTable(sampleJointState(1));
   expectWellFormedTable(sampleJointCommand(1));
   expectWellFormedTable(sampleForce(1));

@@ -64,7 +64,7 @@ class FigureTableTest : public ::testing::Test {
 TEST_F(FigureTableTest, HeaderNamesEveryPlottedQuantityWithItsUnit) {
   EXPECT_EQ(rows().at(0),
             "t_s,tick,xd_x_m,xd_y_m,xd_z_m,x_x_m,x_y_m,x_z_m,error_mm,q_joint1_rad,q_joint2_rad,q_joint3_rad,"
-            "q_joint4_rad,alpha1,alpha2,alpha3");
+            "q_joint4_rad,alpha1_ratio,alpha2_ratio,alpha3_ratio");
 }
 
 TEST(FigureTableWholeHand, HeaderHasTheObjectPoseAndTheFingertipDistances) {

@@ -148,7 +148,10 @@ TEST(LoggerProcess, WritesEveryMessageOfItsRunExactlyAsTheLoggerClassDoes) {
   EXPECT_NE(output.find("handarm-logger: rejected JUNK: 7 bytes that are no handarm message"), std::string::npos)
       << output;
   const std::string heartbeats = readFile(logger.directory + "/heartbeat.csv");
-  EXPECT_EQ(heartbeats.rfind("t_s,run_id,tick,name,pid,state,exit_code,restarts,cpu_usage,rss_bytes\n", 0), 0u);
+  EXPECT_EQ(heartbeats.rfind("t_s,wall_time_s,run_id,tick,process_name,pid,state_name,exit_code,restarts_count,cpu_"
+                             "usage_ratio,rss_bytes\n",
+                             0),
+            0u);
   EXPECT_NE(heartbeats.find(",run-a,"), std::string::npos);
   EXPECT_NE(heartbeats.find(",logger,"), std::string::npos);
 

@@ -27,12 +27,12 @@ def error_3mm(rows):
 
 def force_short(rows):
     for row in rows:
-        row["f_x_N"] = str(0.9 * float(row["f_x_N"]))
+        row["f_x_n"] = str(0.9 * float(row["f_x_n"]))
     return rows
 
 
 def finger_stays(rows):
-    switch = next(i for i, row in enumerate(rows) if float(row["alpha1"]) < 1)
+    switch = next(i for i, row in enumerate(rows) if float(row["alpha1_ratio"]) < 1)
     for row in rows[switch:]:
         for joint in ("f1_joint1", "f1_joint2", "f1_joint3"):
             row[f"q_{joint}_rad"] = rows[switch][f"q_{joint}_rad"]

@@ -49,7 +49,7 @@ class Run:
 
     def switch(self):
         """Index of the first row with α1 < 1 (the hand -> arm switch of eq. 22), or None."""
-        return next((i for i, row in enumerate(self.rows) if row["alpha1"] < 1), None)
+        return next((i for i, row in enumerate(self.rows) if row["alpha1_ratio"] < 1), None)
 
     def switch_during_motion(self, label, arm):
         """Claims that the schedule hands the task to `arm` before the trajectory ends; the switch's row or None."""
@@ -111,7 +111,7 @@ def planar_line(directory, configs):
           f"max |e| {max_error(modified, s):.3f} mm)")
     modified.restored("Fig. 8: joints 3, 4 back at q0", finger, modified.q0, s)
 
-    claim(basic.switch() is None or all(row["alpha1"] == 0 for row in basic.rows),
+    claim(basic.switch() is None or all(row["alpha1_ratio"] == 0 for row in basic.rows),
           "Fig. 7: the basic scheme has no schedule (α1 = 0 throughout)")
     early = [row for row in basic.rows if row["t_s"] < at["t_s"]]
     arm_early = basic.travel(early, arm, basic.q0)
@@ -142,7 +142,7 @@ def force_task(directory, configs):
     claim(bool(broken), f"Fig. 9: the switch comes when a finger joint reaches its threshold (t = "
           f"{rows[s]['t_s']:g} s: {broken or 'none'})")
 
-    contact = next((i for i, row in enumerate(rows) if math.hypot(row["f_x_N"], row["f_y_N"]) > 0.5), None)
+    contact = next((i for i, row in enumerate(rows) if math.hypot(row["f_x_n"], row["f_y_n"]) > 0.5), None)
     claim(contact is not None and contact > s, f"Fig. 9: contact after the switch (t = "
           f"{rows[contact]['t_s'] if contact else 'never'} s)")
     if contact is None:
@@ -161,8 +161,8 @@ def force_task(directory, configs):
 
     desired = run.config["force"]["desired"]
     last = [row for row in rows if row["t_s"] > rows[-1]["t_s"] - 1.0]
-    worst = max(math.dist([row["f_x_N"], row["f_y_N"], row["f_z_N"]], desired) for row in last)
-    reached_desired = all(row["fd_x_N"] == desired[0] for row in last)
+    worst = max(math.dist([row["f_x_n"], row["f_y_n"], row["f_z_n"]], desired) for row in last)
+    reached_desired = all(row["fd_x_n"] == desired[0] for row in last)
     claim(reached_desired and worst < 0.01 * math.hypot(*desired),
           f"Fig. 10: the measured force reaches the desired {desired} N: over the last 1 s |F − F_d| <= "
           f"{worst:.2e} N")

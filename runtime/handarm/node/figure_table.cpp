@@ -1,14 +1,10 @@
 #include "handarm/node/figure_table.hpp"
 
 #include "handarm/node/message_checks.hpp"
+#include "handarm/node/message_columns.hpp"
 #include "handarm/node/scenario_task.hpp"
 
 namespace handarm::node {
-namespace {
-
-constexpr const char* kAxes[] = {"x", "y", "z"};
-
-}  // namespace
 
 FigureTable::FigureTable(const config::Scenario& scenario, const model::Model& model, std::string run_id,
                          std::unique_ptr<io::LineSink> sink)
@@ -34,25 +30,20 @@ FigureTable::FigureTable(const config::Scenario& scenario, const model::Model& m
   }
   line_.addText("t_s");
   line_.addText("tick");
-  const auto add_task_vector = [this](const std::string& name) {
-    for (const char* axis : kAxes) line_.addText(name + "_" + axis + "_m");
-    if (task_dimension_ >= 6) {
-      for (const char* axis : kAxes) line_.addText(name + "_r" + axis + "_rad");  // rotation vector
-    }
-    if (task_dimension_ == 9) {
-      for (const char* side : {"d12", "d23", "d31"}) line_.addText(name + "_" + side + "_m");  // fingertip distances
-    }
-  };
-  add_task_vector("xd");
-  add_task_vector("x");
+  // The set-point table's names (node::messageColumns), with the logger's joint names.
+  struct HeaderWriter {
+    io::CsvLine& line;
+    void number(const ColumnName& name, double) { line.addText(name.text()); }
+  } header{line_};
+  detail::taskVector("xd", false, std::vector<double>(static_cast<size_t>(task_dimension_)), header);
+  detail::taskVector("x", false, std::vector<double>(static_cast<size_t>(task_dimension_)), header);
   line_.addText("error_mm");
-  for (int j = 0; j < model.nq(); ++j) {
-    line_.addText("q_" + model.jointName(j) + (model.jointType(j) == model::JointType::kPrismatic ? "_m" : "_rad"));
-  }
-  for (const char* alpha : {"alpha1", "alpha2", "alpha3"}) line_.addText(alpha);
+  detail::joints("q", "rad", "m", std::vector<double>(static_cast<size_t>(model.nq())), TableLabels::of(model, period_),
+                 header);
+  for (const char* alpha : {"alpha1_ratio", "alpha2_ratio", "alpha3_ratio"}) line_.addText(alpha);
   if (force_sensor_ >= 0) {
-    for (const char* axis : kAxes) line_.addText(std::string("fd_") + axis + "_N");
-    for (const char* axis : kAxes) line_.addText(std::string("f_") + axis + "_N");
+    for (const char* axis : detail::kAxes) line_.addText(std::string("fd_") + axis + "_n");
+    for (const char* axis : detail::kAxes) line_.addText(std::string("f_") + axis + "_n");
   }
   sink_->writeLine(line_.finish());
 }

@@ -20,7 +20,11 @@ class Logger {
   // Opens the sink of a channel's table, called once per channel with the channel's suffix ("STATE").
   using SinkFactory = std::function<std::unique_ptr<io::LineSink>(const std::string& channel)>;
 
-  explicit Logger(SinkFactory open_sink) : open_sink_(std::move(open_sink)) {}
+  explicit Logger(SinkFactory open_sink, TableLabels labels = {})
+      : open_sink_(std::move(open_sink)), labels_(std::move(labels)) {}
+
+  // Names the columns of the tables made from now on (the run's robot and period became known).
+  void setLabels(TableLabels labels) { labels_ = std::move(labels); }
 
   // Appends the row of `message` to the table of `channel`. A message that does not fit the table (a
   // different type, or arrays of another size than the header's) is rejected: not written, counted,
@@ -31,7 +35,7 @@ class Logger {
     if (table == nullptr) return false;
     line_.clear();
     RowWriter row{line_};
-    messageColumns(message, row);
+    messageColumns(message, labels_, row);
     if (line_.fieldCount() != table->column_count) {
       reject(channel + " tick " + std::to_string(message.tick) + ": " + std::to_string(line_.fieldCount()) +
              " columns where the header has " + std::to_string(table->column_count) + " (an array changed its size)");
@@ -81,7 +85,7 @@ class Logger {
       table.type_name = type_name;
       line_.clear();
       HeaderWriter header{line_};
-      messageColumns(first, header);
+      messageColumns(first, labels_, header);
       table.column_count = line_.fieldCount();
       table.sink->writeLine(line_.finish());
       it = tables_.emplace(channel, std::move(table)).first;
@@ -96,6 +100,7 @@ class Logger {
   void reject(std::string reason);
 
   SinkFactory open_sink_;
+  TableLabels labels_;
   std::map<std::string, Table, std::less<>> tables_;
   io::CsvLine line_;
   int64_t rows_written_ = 0;

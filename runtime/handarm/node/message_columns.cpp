@@ -4,18 +4,29 @@ namespace handarm::node {
 
 std::string ColumnName::text() const {
   std::string name;
-  if (!group.empty()) {
-    name += group;
-    if (group_index > 0) name += std::to_string(group_index);
-    name += '_';
-  }
-  name += base;
-  if (index > 0) name += std::to_string(index);
-  if (!unit.empty()) {
-    name += '_';
-    name += unit;
+  for (const std::string_view part : {prefix, base, unit}) {
+    if (part.empty()) continue;
+    if (!name.empty()) name += '_';
+    name += part;
   }
   return name;
+}
+
+TableLabels TableLabels::of(const model::Model& model, double period) {
+  TableLabels labels;
+  for (int j = 0; j < model.nq(); ++j)
+    labels.joints.push_back({model.jointName(j), model.jointType(j) == model::JointType::kPrismatic});
+  labels.period = period;
+  return labels;
+}
+
+TaskCoordinate taskCoordinate(int index) {
+  static constexpr TaskCoordinate kCoordinates[] = {
+      {"x", "m", "m_s"},      {"y", "m", "m_s"},      {"z", "m", "m_s"},       // position
+      {"rx", "rad", "rad_s"}, {"ry", "rad", "rad_s"}, {"rz", "rad", "rad_s"},  // rotation vector
+      {"d12", "m", "m_s"},    {"d23", "m", "m_s"},    {"d31", "m", "m_s"}};    // the whole hand's fingertip distances
+  if (index >= 0 && index < 9) return kCoordinates[index];
+  return {};  // no task has more
 }
 
 std::string_view runCommandName(int8_t command) {

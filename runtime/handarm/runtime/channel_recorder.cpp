@@ -53,6 +53,7 @@ void ChannelRecorder::followRun(const config::Scenario& scenario, const model::M
   shape_ = node::messageShape(scenario, model);
   window_ = node::TickWindow();
   real_time_ = scenario.run.clock == config::ClockMode::kRealTime;
+  logger_.setLabels(node::TableLabels::of(model, scenario.controller.period));
   const std::string path = (std::filesystem::path(folder_) / "figure.csv").string();
   figure_ = std::make_unique<node::FigureTable>(scenario, model, run_id, std::make_unique<io::FileLineSink>(path));
   files_.push_back(path);
