@@ -24,6 +24,12 @@ if(NOT yaml-cpp_FOUND)
   handarm_missing("yaml-cpp" "libyaml-cpp-dev")
 endif()
 
+# run.json (handarm-run) and the tests that read it and handarm-kin's JSON.
+find_package(nlohmann_json QUIET)
+if(NOT nlohmann_json_FOUND)
+  handarm_missing("nlohmann_json" "nlohmann-json3-dev")
+endif()
+
 find_package(CLI11 QUIET)
 if(NOT CLI11_FOUND)
   handarm_missing("CLI11" "libcli11-dev")

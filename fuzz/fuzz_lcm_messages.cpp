@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <memory>
 #include <string>
+#include <type_traits>
 
 #include "handarm/node/logger.hpp"
 #include "handarm/transport/messages.hpp"
@@ -25,7 +26,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   handarm::node::Logger logger([](const std::string&) { return std::make_unique<NullSink>(); });
   handarm::transport::decodeRunMessage(data, static_cast<int>(size), [&](const auto& message) {
     if (!handarm::transport::sizeMismatch(message).empty()) std::abort();
-    logger.record("FUZZ", message);
+    // The run description has no table (the recorder keeps it aside).
+    if constexpr (!std::is_same_v<std::decay_t<decltype(message)>, handarm::run_description_t>) {
+      logger.record("FUZZ", message);
+    }
   });
   return 0;
 }

@@ -6,6 +6,7 @@ add_library(handarm_runtime STATIC
   handarm/config/scenario.cpp
   handarm/node/logger.cpp
   handarm/node/message_columns.cpp
+  handarm/node/run_description.cpp
   handarm/node/message_checks.cpp
   handarm/node/scenario_task.cpp
   handarm/node/plant_node.cpp
@@ -26,6 +27,7 @@ add_library(handarm_runtime STATIC
   handarm/runtime/run_plan.cpp
   handarm/runtime/output_folder.cpp
   handarm/runtime/report.cpp
+  handarm/runtime/run_record.cpp
   handarm/runtime/inproc.cpp
   handarm/runtime/launcher.cpp
   handarm/runtime/isolation.cpp
@@ -43,3 +45,16 @@ target_compile_options(handarm_runtime PRIVATE ${HANDARM_WARNINGS})
 add_library(handarm_command_line INTERFACE)
 target_include_directories(handarm_command_line INTERFACE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(handarm_command_line INTERFACE CLI11::CLI11)
+
+# The versions a run records in run.json: the project's, git describe of the source tree when it was
+# configured (empty outside a git checkout), and ODE's from pkg-config (LCM's and Eigen's come from their headers).
+find_package(Git QUIET)
+set(HANDARM_GIT_DESCRIBE "")
+if(GIT_EXECUTABLE)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty --tags WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                  OUTPUT_VARIABLE HANDARM_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+endif()
+configure_file(handarm/runtime/build_versions.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/handarm/runtime/build_versions.hpp
+               @ONLY)
+target_include_directories(handarm_runtime PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(handarm_runtime PRIVATE nlohmann_json::nlohmann_json)

@@ -1,8 +1,3 @@
-find_package(nlohmann_json QUIET)
-if(NOT nlohmann_json_FOUND)
-  handarm_missing("nlohmann_json (tests parse handarm-kin's JSON)" "nlohmann-json3-dev")
-endif()
-
 include(GoogleTest)
 
 add_library(handarm_test_support STATIC alloc_counter.cpp run_command.cpp)
@@ -129,7 +124,7 @@ set_tests_properties(reproduce.memo_claims reproduce.whole_hand_claims reproduce
                      PROPERTIES FIXTURES_REQUIRED memo_csv LABELS reproduce)
 
 # handarm-run end to end: real processes on UDP multicast in the test's own network namespace.
-handarm_add_test(test_run test_run.cpp NETNS LIBS handarm_transport)
+handarm_add_test(test_run test_run.cpp NETNS LIBS handarm_transport nlohmann_json::nlohmann_json)
 target_compile_definitions(test_run PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs"
                                             HANDARM_BAD_CONFIGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/bad_configs")
 add_dependencies(test_run handarm-run)

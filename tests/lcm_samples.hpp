@@ -128,6 +128,26 @@ inline handarm::run_control_t sampleRunControl(int64_t tick) {
   return m;
 }
 
+inline handarm::run_description_t sampleRunDescription(int64_t tick) {
+  handarm::run_description_t m;
+  m.utime = 1765584000000000 + tick;
+  m.run_id = "run-a";
+  m.tick = tick;
+  m.scenario = "planar";
+  m.config_sha256 = std::string(64, 'a');
+  m.tick_period = 0.005;
+  m.last_tick = 800;
+  m.num_joints = 2;
+  m.joint_names = {"shoulder", "slide"};
+  m.joint_types = {"revolute", "prismatic"};
+  m.lower_limits = {-1.5, 0.0};
+  m.upper_limits = {1.5, 0.25};
+  m.num_groups = 1;
+  m.group_names = {"arm"};
+  m.group_joints = {"shoulder,slide"};
+  return m;
+}
+
 template <class Message>
 std::vector<uint8_t> encoded(const Message& message) {
   std::vector<uint8_t> bytes(static_cast<size_t>(message.getEncodedSize()));

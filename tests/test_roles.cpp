@@ -11,6 +11,7 @@
 
 #include "handarm/config/robot_config.hpp"
 #include "handarm/config/scenario.hpp"
+#include "handarm/node/run_description.hpp"
 #include "handarm/run_control_t.hpp"
 #include "handarm/runtime/ik_role.hpp"
 #include "handarm/runtime/plant_role.hpp"
@@ -41,6 +42,10 @@ class Roles : public ::testing::Test {
                              transport::kUnboundedQueue);
   }
 
+  handarm::run_description_t description() const {
+    return node::describeRun(scenario_, model_, kRun, std::string(64, '0'));
+  }
+
   const config::Scenario scenario_;
   const model::Model model_;
   transport::Bus bus_;
@@ -50,10 +55,12 @@ class Roles : public ::testing::Test {
 TEST_F(Roles, TheThreeRolesRunEveryTickOnceAndTheSupervisorStopsOnce) {
   std::vector<handarm::joint_command_t> commands;
   std::vector<handarm::run_control_t> controls;
+  std::vector<handarm::run_description_t> descriptions;
   const transport::Subscription command_log = record(commands);
   const transport::Subscription control_log = record(controls);
+  const transport::Subscription description_log = record(descriptions);
   node::SupervisorNode supervisor_node(scenario_, model_, kRun);
-  const runtime::SupervisorRole supervisor(bus_, supervisor_node);
+  const runtime::SupervisorRole supervisor(bus_, supervisor_node, description());
   node::IkNode ik_node(scenario_, model_, kRun);
   const runtime::IkRole ik(bus_, ik_node);
   node::PlantNode plant_node(scenario_, model_, kRun);
@@ -69,6 +76,12 @@ TEST_F(Roles, TheThreeRolesRunEveryTickOnceAndTheSupervisorStopsOnce) {
   for (size_t k = 0; k < commands.size(); ++k) EXPECT_EQ(commands[k].tick, static_cast<int64_t>(k));
   ASSERT_EQ(controls.size(), 1u);
   EXPECT_EQ(controls[0].command, int8_t{handarm::run_control_t::STOP});
+  // The run's description once, at its first state.
+  ASSERT_EQ(descriptions.size(), 1u);
+  EXPECT_EQ(descriptions[0].tick, 0);
+  EXPECT_EQ(descriptions[0].run_id, kRun);
+  EXPECT_EQ(descriptions[0].joint_names.size(), static_cast<size_t>(model_.nq()));
+  EXPECT_EQ(descriptions[0].joint_names[0], model_.jointName(0));
   EXPECT_EQ(plant.resentStates(), 0);
   EXPECT_EQ(ik.resentCommands(), 0);
   EXPECT_EQ(ik_node.rejected().total(), 0);
@@ -80,7 +93,7 @@ TEST_F(Roles, ARepeatedStateGetsTheSameCommandAgainComputedOnce) {
   std::vector<handarm::joint_command_t> commands;
   const transport::Subscription command_log = record(commands);
   node::SupervisorNode supervisor_node(scenario_, model_, kRun);
-  const runtime::SupervisorRole supervisor(bus_, supervisor_node);
+  const runtime::SupervisorRole supervisor(bus_, supervisor_node, description());
   node::IkNode ik_node(scenario_, model_, kRun);
   const runtime::IkRole ik(bus_, ik_node);
   const node::PlantNode plant_node(scenario_, model_, kRun);
@@ -146,7 +159,7 @@ TEST_F(Roles, TheSupervisorAnswersAStateWithTheSetpointsAhead) {
   std::vector<handarm::setpoint_t> setpoints;
   const transport::Subscription setpoint_log = record(setpoints);
   node::SupervisorNode supervisor_node(scenario_, model_, kRun);
-  const runtime::SupervisorRole supervisor(bus_, supervisor_node);
+  const runtime::SupervisorRole supervisor(bus_, supervisor_node, description());
   const node::PlantNode plant_node(scenario_, model_, kRun);
   handarm::joint_state_t state = plant_node.state();
   state.run_id = "other";

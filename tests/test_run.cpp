@@ -26,8 +26,10 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "handarm/transport/bus.hpp"
+#include "handarm/transport/event_log.hpp"
 #include "handarm/transport/messages.hpp"
 #include "lcm_samples.hpp"
 #include "run_command.hpp"
@@ -239,6 +241,98 @@ TEST_F(HandarmRun, DefaultRunAsFourProcessesEqualsTheInProcessRunByteForByte) {
             processes.out.substr(processes.out.find("run puma_finger_line")));
 }
 
+// The header of a CSV file, split at its commas.
+std::vector<std::string> headerOf(const fs::path& path) {
+  std::vector<std::string> names;
+  std::istringstream in(lines(readFile(path)).at(0));
+  for (std::string name; std::getline(in, name, ',');) names.push_back(name);
+  return names;
+}
+
+// run.json of a four-process and of an in-process run: what the config, the robot and the tables say.
+TEST_F(HandarmRun, RunJsonSaysWhatTheRunWasAsTheConfigAndTheTablesDo) {
+  const std::string config = configVariant("planar_line", folder_, 0.5);
+  for (const std::string mode : {"processes", "inproc"}) {
+    SCOPED_TRACE(mode);
+    const fs::path output = fs::path(folder_) / mode;
+    std::vector<std::string> argv = {kRun, config, "--run-id", "record", "--output", output.string()};
+    if (mode == "inproc") argv.push_back("--inproc");
+    const double before = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    const CommandResult r = runCommand(argv);
+    ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+    const nlohmann::json record = nlohmann::json::parse(readFile(output / "run.json"));
+    EXPECT_EQ(record.at("format"), "handarm-run/1");
+    EXPECT_EQ(record.at("run_id"), "record");
+    EXPECT_EQ(record.at("scenario"), "planar_line");
+    EXPECT_EQ(record.at("mode"), mode);
+    // The hash of the validated copy's bytes, as sha256sum says.
+    const CommandResult sum = runCommand({"/usr/bin/sha256sum", (output / "run.yaml").string()});
+    EXPECT_EQ(record.at("config").at("sha256"), sum.out.substr(0, 64));
+    EXPECT_EQ(record.at("config").at("resolved").at("controller").at("period"), 0.005);
+    EXPECT_EQ(record.at("config").at("resolved").at("run").at("duration"), 0.5);
+    // The robot's joints in the order and with the names of the state table's columns.
+    std::vector<std::string> joints;
+    for (const auto& joint : record.at("robot").at("joints")) {
+      joints.push_back(joint.at("name"));
+      EXPECT_EQ(joint.at("type"), "revolute");
+      EXPECT_LT(joint.at("lower").get<double>(), joint.at("upper").get<double>());
+    }
+    std::vector<std::string> state_positions;
+    for (const std::string& name : headerOf(output / "state.csv")) {
+      if (name.rfind("q_", 0) == 0) state_positions.push_back(name.substr(2, name.size() - 6));
+    }
+    EXPECT_EQ(joints, state_positions);
+    EXPECT_EQ(joints, (std::vector<std::string>{"joint1", "joint2", "joint3", "joint4"}));
+    EXPECT_EQ(record.at("robot").at("groups").at("arm"), (std::vector<std::string>{"joint1", "joint2"}));
+    EXPECT_EQ(record.at("robot").at("groups").at("finger"), (std::vector<std::string>{"joint3", "joint4"}));
+    EXPECT_NE(std::find(record.at("robot").at("frames").begin(), record.at("robot").at("frames").end(), "tip"),
+              record.at("robot").at("frames").end());
+    EXPECT_TRUE(
+        std::regex_match(record.at("versions").at("handarm").get<std::string>(), std::regex("\\d+\\.\\d+\\.\\d+")));
+    EXPECT_EQ(record.at("versions").at("lcm"), "1.3.1");
+    for (const char* library : {"ode", "eigen"})
+      EXPECT_FALSE(record.at("versions").at(library).get<std::string>().empty());
+    const double start = record.at("start_wall_time_s"), end = record.at("end_wall_time_s");
+    EXPECT_GE(start, before - 1);
+    EXPECT_LE(start, end);
+    EXPECT_EQ(record.at("exit").at("code"), 0);
+    EXPECT_EQ(record.at("exit").at("name"), "completed");
+    // The summary's numbers: the ticks of the IK's table, its largest tracking error.
+    const nlohmann::json& summary = record.at("summary");
+    EXPECT_EQ(summary.at("ticks_count").get<size_t>(), rowsIn(output / "ik_status.csv") - 1);
+    EXPECT_EQ(summary.at("expected_ticks_count"), 101);
+    double max_error = 0;
+    for (const std::string& value : column(output / "ik_status.csv", "tracking_error_m"))
+      max_error = std::max(max_error, std::stod(value));
+    EXPECT_DOUBLE_EQ(summary.at("max_tracking_error_m").get<double>(), max_error);
+    EXPECT_EQ(summary.at("ik_dropped_messages_count"), 0);
+    EXPECT_TRUE(summary.at("gaps").empty());
+    EXPECT_FALSE(summary.contains("real_time"));  // lockstep
+    std::vector<std::string> files;
+    for (const auto& entry : fs::directory_iterator(output)) {
+      if (entry.path().filename().string()[0] != '.') files.push_back(entry.path().filename().string());
+    }
+    std::sort(files.begin(), files.end());
+    EXPECT_EQ(record.at("files"), files);
+    // The wall clock in wall_time_s, t_s the simulated time of the tick.
+    const std::vector<std::string> starts = column(output / "run_control.csv", "t_s");
+    if (mode == "processes") {
+      ASSERT_FALSE(starts.empty());
+      EXPECT_EQ(starts.front(), "0");
+      EXPECT_GE(std::stod(column(output / "run_control.csv", "wall_time_s").front()), before - 1);
+    }
+    const std::vector<std::string> beats = column(output / "heartbeat.csv", "t_s");
+    const std::vector<std::string> beat_ticks = column(output / "heartbeat.csv", "tick");
+    for (size_t i = 0; i < beats.size(); ++i) {
+      if (beat_ticks[i] == "-1") {
+        EXPECT_EQ(beats[i], "nan");
+      } else {
+        EXPECT_NEAR(std::stod(beats[i]), std::stod(beat_ticks[i]) * 0.005, 1e-12);
+      }
+    }
+  }
+}
+
 // As the README's first command runs it: the config by a path relative to the working folder (the
 // processes resolve the robot from --config-dir, an absolute path: the same robot all the same).
 TEST_F(HandarmRun, AConfigGivenByARelativePathRunsAsFourProcesses) {
@@ -358,6 +452,68 @@ TEST_F(HandarmRun, ReplayOfTheLcmlogWritesTheSameTables) {
   EXPECT_NE(missing.err.find("cannot open LCM log '" + folder_ + "/none.lcmlog'"), std::string::npos) << missing.err;
 }
 
+// The run description in the .lcmlog: once, from the supervisor; replay names the joints from it (no
+// --config needed), and refuses a log without it (an older handarm's) unless --config names them.
+TEST_F(HandarmRun, TheLcmlogCarriesTheRunDescriptionAndReplayNamesTheJointsFromIt) {
+  const std::string config = configVariant("planar_line", folder_, 0.5);
+  const CommandResult run =
+      runCommand({kRun, config, "--lcmlog", "--run-id", "described", "--output", folder_ + "/run"});
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  int descriptions = 0;
+  {
+    transport::EventLogReader log(folder_ + "/run/run.lcmlog");
+    transport::EventLogWriter old_log(folder_ + "/old.lcmlog");  // as a handarm without the description wrote it
+    while (log.next([&](const transport::RawMessage& raw) {
+      if (raw.channel != "DESCRIBED_DESCRIPTION") {
+        old_log.write(raw);
+        return;
+      }
+      ++descriptions;
+      handarm::run_description_t description;
+      ASSERT_TRUE(transport::decodeExactly(description, raw.data, raw.size));
+      EXPECT_EQ(description.run_id, "described");
+      EXPECT_EQ(description.scenario, "planar_line");
+      EXPECT_EQ(description.joint_names, (std::vector<std::string>{"joint1", "joint2", "joint3", "joint4"}));
+      EXPECT_EQ(description.joint_types, std::vector<std::string>(4, "revolute"));
+      EXPECT_EQ(description.group_names, (std::vector<std::string>{"arm", "finger"}));
+      EXPECT_EQ(description.group_joints, (std::vector<std::string>{"joint1,joint2", "joint3,joint4"}));
+      EXPECT_EQ(description.tick_period, 0.005);
+      EXPECT_EQ(description.last_tick, 100);
+      const CommandResult sum = runCommand({"/usr/bin/sha256sum", folder_ + "/run/run.yaml"});
+      EXPECT_EQ(description.config_sha256, sum.out.substr(0, 64));
+    })) {
+    }
+  }
+  EXPECT_EQ(descriptions, 1);
+
+  const CommandResult replay =
+      runCommand({kRun, "replay", folder_ + "/run/run.lcmlog", "--output", folder_ + "/replay"});
+  ASSERT_EQ(replay.exit_code, 0) << replay.out << replay.err;
+  for (const char* table : {"state.csv", "command.csv", "setpoint.csv", "gains.csv", "force.csv", "run_control.csv"}) {
+    EXPECT_EQ(readFile(folder_ + "/replay/" + table), readFile(folder_ + "/run/" + table)) << table;
+  }
+  EXPECT_EQ(headerOf(folder_ + "/replay/state.csv").at(3), "q_joint1_rad");
+  EXPECT_FALSE(fs::exists(folder_ + "/replay/description.csv"));
+  const nlohmann::json record = nlohmann::json::parse(readFile(folder_ + "/replay/run.json"));
+  EXPECT_EQ(record.at("mode"), "replay");
+  EXPECT_EQ(record.at("run_id"), "described");
+  EXPECT_EQ(record.at("config").at("sha256"),
+            nlohmann::json::parse(readFile(folder_ + "/run/run.json")).at("config").at("sha256"));
+  EXPECT_EQ(record.at("robot").at("joints").at(3).at("name"), "joint4");
+  EXPECT_EQ(record.at("robot").at("groups").at("finger"), (std::vector<std::string>{"joint3", "joint4"}));
+
+  const CommandResult refused = runCommand({kRun, "replay", folder_ + "/old.lcmlog", "--output", folder_ + "/old"});
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find(folder_ + "/old.lcmlog: no run description in the log (a log of an older handarm): "
+                                       "give the run's config with --config to name its joints"),
+            std::string::npos)
+      << refused.err;
+  const CommandResult old =
+      runCommand({kRun, "replay", folder_ + "/old.lcmlog", "--config", config, "--output", folder_ + "/old"});
+  ASSERT_EQ(old.exit_code, 0) << old.out << old.err;
+  expectSameTickTables(folder_ + "/run", folder_ + "/old");
+}
+
 TEST_F(HandarmRun, SpyUsesTheRunsUrlAndTheTypesJar) {
   const CommandResult run = runCommand({kRun, kConfigs + "/planar_line.yaml", "--output", folder_ + "/run"});
   ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
@@ -450,13 +606,20 @@ TEST_F(HandarmRun, RealTimeRunKeepsTheWallClockAndCountsEveryStep) {
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_GE(wall, 2.0);
   EXPECT_LT(wall, 4.0);
+  // The late and missing steps in the summary (not only in plant.log) and in run.json.
   std::smatch counts;
-  const std::string plant_log = readFile(folder_ + "/run/plant.log");
+  const std::string summary = readFile(folder_ + "/run/summary.txt");
   ASSERT_TRUE(std::regex_search(
-      plant_log, counts, std::regex("real time: (\\d+) steps on time, (\\d+) with a late command, (\\d+) without")))
-      << plant_log;
+      summary, counts,
+      std::regex("real time        .*: (\\d+) steps on time, (\\d+) with a late command, (\\d+) without a new one")))
+      << summary;
   EXPECT_EQ(std::stoi(counts[1]) + std::stoi(counts[2]) + std::stoi(counts[3]), 400);
   EXPECT_GT(std::stoi(counts[1]), 0);
+  const nlohmann::json real_time =
+      nlohmann::json::parse(readFile(folder_ + "/run/run.json")).at("summary").at("real_time");
+  EXPECT_EQ(real_time.at("on_time_steps_count"), std::stoi(counts[1]));
+  EXPECT_EQ(real_time.at("late_steps_count"), std::stoi(counts[2]));
+  EXPECT_EQ(real_time.at("missing_steps_count"), std::stoi(counts[3]));
   EXPECT_NE(r.out.find("loop latency     state -> command p50"), std::string::npos) << r.out;
   EXPECT_TRUE(
       std::regex_search(r.out, std::regex("real time        \\d+\\.\\d % of the steps without an on-time command "

@@ -49,6 +49,7 @@ TEST(Transport, EveryMessageTypeRoundTripsOnItsOwnChannel) {
   expectRoundTrip(sampleIkStatus(3), "RUN1_IK_STATUS");
   expectRoundTrip(sampleProcessStatus(3), "RUN1_HEARTBEAT");
   expectRoundTrip(sampleRunControl(3), "RUN1_RUN_CONTROL");
+  expectRoundTrip(sampleRunDescription(3), "RUN1_DESCRIPTION");
 }
 
 // lcm-gen resizes an array only for a count other than 0: a subscription's reused message must not
@@ -205,6 +206,22 @@ TEST(Transport, AStringLengthBelowOneIsRefused) {
   }
 }
 
+// The run description's string arrays: every cut of it, and counts its bytes cannot hold, are refused.
+TEST(Transport, ARunDescriptionDecodesOnlyWhole) {
+  const std::vector<uint8_t> bytes = encoded(sampleRunDescription(1));
+  ASSERT_TRUE(decodesAsRunMessage(bytes));
+  for (size_t size = 0; size < bytes.size(); ++size) {
+    EXPECT_FALSE(decodesAsRunMessage(std::vector<uint8_t>(bytes.begin(), bytes.begin() + static_cast<long>(size))))
+        << size;
+  }
+  // num_joints: after the header, scenario ("planar"), config_sha256 (64 digits), tick_period, last_tick
+  const size_t num_joints = kFirstCountOffset + 4 + sizeof("planar") + 4 + 65 + 8 + 8;
+  ASSERT_EQ(withInt32(sampleRunDescription(1), num_joints, 2), bytes);
+  for (const int32_t count : {3, -1, 1 << 28, INT32_MAX}) {
+    EXPECT_FALSE(decodesAsRunMessage(withInt32(sampleRunDescription(1), num_joints, count))) << count;
+  }
+}
+
 TEST(Transport, AnEndedSubscriptionDeliversNothing) {
   Bus bus("memq://", "");
   int delivered = 0;
@@ -308,7 +325,7 @@ TEST(LcmTypes, TheJavaJarHoldsEveryType) {
   const CommandResult listing = runCommand({HANDARM_JAR_TOOL, "tf", HANDARM_LCMTYPES_JAR});
   ASSERT_EQ(listing.exit_code, 0) << listing.err;
   for (const char* type : {"joint_state_t", "joint_command_t", "force_sensor_t", "force_t", "setpoint_t", "gains_t",
-                           "ik_status_t", "process_status_t", "run_control_t"}) {
+                           "ik_status_t", "process_status_t", "run_control_t", "run_description_t"}) {
     EXPECT_NE(listing.out.find("handarm/" + std::string(type) + ".class"), std::string::npos) << type;
   }
 }

@@ -48,8 +48,8 @@ int runPlant(runtime::NodeProcess& process) {
     return kExitCompleted;
   }
   const node::MissedSteps missed = node::judgeMissedSteps(node.realTimeCounts(), process.scenario.run.max_missed_share);
-  std::cerr << "; real time: " << node::describe(node.realTimeCounts()) << '\n'
-            << "handarm-plant: real time: " << missed.text << '\n';
+  std::cerr << '\n'
+            << "handarm-plant: real time: " << missed.text << ": " << node::describe(node.realTimeCounts()) << '\n';
   return completed && missed.failed ? kExitFailed : kExitCompleted;
 }
 

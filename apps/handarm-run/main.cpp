@@ -23,6 +23,7 @@
 #include "handarm/runtime/launcher.hpp"
 #include "handarm/runtime/output_folder.hpp"
 #include "handarm/runtime/replay.hpp"
+#include "handarm/runtime/run_record.hpp"
 #include "handarm/runtime/scheduling.hpp"
 #include "handarm/runtime/spy.hpp"
 #include "handarm/runtime/stop_signal.hpp"
@@ -76,6 +77,8 @@ int runScenario(const Arguments& arguments) {
                            plan.scenario.force.enabled ? plan.scenario.force.sensor : "");
   runtime::Progress progress(plan);
   runtime::RunOutcome outcome;
+  runtime::RunTimes times;
+  times.start_wall_s = runtime::wallTimeNow();
   try {
     outcome = arguments.inproc ? runtime::runInProcess(plan, summary, progress, runtime::stopRequested())
                                : runtime::runProcesses(plan, summary, progress, runtime::stopRequested());
@@ -83,14 +86,20 @@ int runScenario(const Arguments& arguments) {
     output.finish(output.ticked(summary));
     throw;
   }
+  times.end_wall_s = runtime::wallTimeNow();
+  const int exit_code = outcome.completed          ? (outcome.gaps.empty() ? kExitCompleted : kExitCompletedWithGaps)
+                        : runtime::stopRequested() ? kExitStopped
+                                                   : kExitFailed;
   // A run that failed before its first tick leaves the folder to the previous run.
   const bool ticked = output.ticked(summary);
   output.finish(ticked);
-  if (ticked) runtime::reportSummary(plan, summary, outcome);
-  if (outcome.completed) return outcome.gaps.empty() ? kExitCompleted : kExitCompletedWithGaps;
-  std::cerr << "handarm-run: " << outcome.failure << '\n';
+  if (ticked) {
+    runtime::writeRunRecord(plan, summary, outcome, arguments.inproc ? "inproc" : "processes", times, exit_code);
+    runtime::reportSummary(plan, summary, outcome);
+  }
+  if (!outcome.completed) std::cerr << "handarm-run: " << outcome.failure << '\n';
   if (!ticked) std::cerr << "handarm-run: no tick was run: " << plan.output << " keeps the previous run's files\n";
-  return runtime::stopRequested() ? kExitStopped : kExitFailed;
+  return exit_code;
 }
 
 int check(const Arguments& arguments) {

@@ -3,6 +3,7 @@
 // 2 on bad input.
 #include <iostream>
 
+#include "handarm/node/run_description.hpp"
 #include "handarm/runtime/node_process.hpp"
 #include "handarm/runtime/supervisor_role.hpp"
 
@@ -11,7 +12,8 @@ namespace {
 
 int runSupervisor(runtime::NodeProcess& process) {
   node::SupervisorNode node(process.scenario, process.model, process.run_id);
-  runtime::SupervisorRole role(process.bus, node);
+  runtime::SupervisorRole role(
+      process.bus, node, node::describeRun(process.scenario, process.model, process.run_id, process.config_sha256));
   while (!role.complete() && process.handleAndService()) {
   }
   std::cerr << "handarm-supervisor: " << (role.complete() ? "run complete" : "stopped") << "; inputs "

@@ -10,4 +10,14 @@ constexpr int kExitBadInput = 2;           // bad input: the config, an option, 
 constexpr int kExitCompletedWithGaps = 3;  // every process finished, but a table misses ticks
 constexpr int kExitStopped = 130;          // stopped by SIGINT or SIGTERM (128 + SIGINT)
 
+// The code's meaning as a word (run.json's exit.name), "" for another code.
+constexpr const char* exitCodeName(int code) {
+  return code == kExitCompleted           ? "completed"
+         : code == kExitFailed            ? "failed"
+         : code == kExitBadInput          ? "bad_input"
+         : code == kExitCompletedWithGaps ? "completed_with_gaps"
+         : code == kExitStopped           ? "stopped"
+                                          : "";
+}
+
 }  // namespace handarm

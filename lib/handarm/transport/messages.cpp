@@ -94,6 +94,17 @@ void fitArraysToCounts(handarm::joint_command_t& message) {
 
 void fitArraysToCounts(handarm::force_t& message) { message.sensors.resize(static_cast<size_t>(message.num_sensors)); }
 
+void fitArraysToCounts(handarm::run_description_t& message) {
+  const auto joints = static_cast<size_t>(message.num_joints);
+  message.joint_names.resize(joints);
+  message.joint_types.resize(joints);
+  message.lower_limits.resize(joints);
+  message.upper_limits.resize(joints);
+  const auto groups = static_cast<size_t>(message.num_groups);
+  message.group_names.resize(groups);
+  message.group_joints.resize(groups);
+}
+
 void fitArraysToCounts(handarm::setpoint_t& message) {
   message.x_d.resize(static_cast<size_t>(message.task_dim));
   message.xdot_d.resize(static_cast<size_t>(message.task_dim));
@@ -142,6 +153,29 @@ int wireLength(const handarm::process_status_t&, const void* data, int size) {
 
 int wireLength(const handarm::run_control_t&, const void* data, int size) {
   return WireReader(data, size).header().skip(1).string().length();  // command, reason
+}
+
+int wireLength(const handarm::run_description_t&, const void* data, int size) {
+  WireReader wire(data, size);
+  wire.header().string().string().doubles(1).int64s(1);  // scenario, config_sha256, tick_period, last_tick
+  // joint_names, joint_types (a string is at least 5 bytes), lower_limits, upper_limits
+  const int32_t joints = wire.count(2 * 5 + 2 * 8);
+  for (int32_t i = 0; i < 2 * joints && wire.ok(); ++i) wire.string();
+  const int32_t groups = wire.doubles(2 * int64_t{joints}).count(2 * 5);
+  for (int32_t i = 0; i < 2 * groups && wire.ok(); ++i) wire.string();  // group_names, group_joints
+  return wire.length();
+}
+
+std::string sizeMismatch(const handarm::run_description_t& m) {
+  const std::string joints = firstMismatch("num_joints", m.num_joints,
+                                           {{"joint_names", m.joint_names.size()},
+                                            {"joint_types", m.joint_types.size()},
+                                            {"lower_limits", m.lower_limits.size()},
+                                            {"upper_limits", m.upper_limits.size()}});
+  return joints.empty()
+             ? firstMismatch("num_groups", m.num_groups,
+                             {{"group_names", m.group_names.size()}, {"group_joints", m.group_joints.size()}})
+             : joints;
 }
 
 std::string sizeMismatch(const handarm::joint_state_t& m) {

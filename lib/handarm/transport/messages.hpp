@@ -14,6 +14,7 @@
 #include "handarm/joint_state_t.hpp"
 #include "handarm/process_status_t.hpp"
 #include "handarm/run_control_t.hpp"
+#include "handarm/run_description_t.hpp"
 #include "handarm/setpoint_t.hpp"
 
 namespace handarm::transport {
@@ -35,6 +36,8 @@ HANDARM_CHANNEL(handarm::gains_t, "GAINS");
 HANDARM_CHANNEL(handarm::ik_status_t, "IK_STATUS");
 HANDARM_CHANNEL(handarm::process_status_t, "HEARTBEAT");
 HANDARM_CHANNEL(handarm::run_control_t, "RUN_CONTROL");
+// No longer than the longest suffix above: a longer one would shorten the longest run id.
+HANDARM_CHANNEL(handarm::run_description_t, "DESCRIPTION");
 
 #undef HANDARM_CHANNEL
 
@@ -44,6 +47,7 @@ std::string sizeMismatch(const handarm::joint_state_t& message);
 std::string sizeMismatch(const handarm::joint_command_t& message);
 std::string sizeMismatch(const handarm::force_t& message);
 std::string sizeMismatch(const handarm::setpoint_t& message);
+std::string sizeMismatch(const handarm::run_description_t& message);
 template <class Message>
 std::string sizeMismatch(const Message&) {  // the types without variable-length arrays
   return {};
@@ -63,6 +67,7 @@ int wireLength(const handarm::gains_t&, const void* data, int size);
 int wireLength(const handarm::ik_status_t&, const void* data, int size);
 int wireLength(const handarm::process_status_t&, const void* data, int size);
 int wireLength(const handarm::run_control_t&, const void* data, int size);
+int wireLength(const handarm::run_description_t&, const void* data, int size);
 
 // Decodes `message` from exactly `size` received bytes; false if they are anything else: another type,
 // too few or too many bytes, or length fields they cannot hold. Every decode of received bytes goes
@@ -73,6 +78,7 @@ void fitArraysToCounts(handarm::joint_state_t& message);
 void fitArraysToCounts(handarm::joint_command_t& message);
 void fitArraysToCounts(handarm::force_t& message);
 void fitArraysToCounts(handarm::setpoint_t& message);
+void fitArraysToCounts(handarm::run_description_t& message);
 template <class Message>
 void fitArraysToCounts(Message&) {}  // the types without variable-length arrays
 
@@ -86,10 +92,11 @@ bool decodeExactly(Message& message, const void* data, int size) {
 template <class... Messages>
 struct MessageList {};
 
-// Every top-level message type (force_sensor_t is only ever nested in force_t).
-using RunMessages =
-    MessageList<handarm::joint_state_t, handarm::joint_command_t, handarm::force_t, handarm::setpoint_t,
-                handarm::gains_t, handarm::ik_status_t, handarm::process_status_t, handarm::run_control_t>;
+// Every top-level message type (force_sensor_t is only ever nested in force_t). Each but the run
+// description has a table of its own in the run folder.
+using RunMessages = MessageList<handarm::joint_state_t, handarm::joint_command_t, handarm::force_t, handarm::setpoint_t,
+                                handarm::gains_t, handarm::ik_status_t, handarm::process_status_t,
+                                handarm::run_control_t, handarm::run_description_t>;
 
 // The channel suffixes of a list of types, e.g. channelSuffixes(RunMessages{}).
 template <class... Messages>

@@ -2,6 +2,7 @@
 
 #include <cassert>
 #include <cstdio>
+#include <regex>
 
 namespace handarm::node {
 
@@ -102,6 +103,13 @@ void PlantNode::advanceOnTime() {
 std::string describe(const PlantNode::RealTimeCounts& counts) {
   return std::to_string(counts.on_time) + " steps on time, " + std::to_string(counts.late) + " with a late command, " +
          std::to_string(counts.missing) + " without a new one";
+}
+
+std::optional<PlantNode::RealTimeCounts> findRealTimeCounts(const std::string& text) {
+  static const std::regex counts("(\\d+) steps on time, (\\d+) with a late command, (\\d+) without a new one");
+  std::smatch found;
+  if (!std::regex_search(text, found, counts)) return std::nullopt;
+  return PlantNode::RealTimeCounts{std::stoll(found[1]), std::stoll(found[2]), std::stoll(found[3])};
 }
 
 MissedSteps judgeMissedSteps(const PlantNode::RealTimeCounts& counts, double max_missed_share) {

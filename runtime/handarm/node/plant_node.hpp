@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "handarm/config/scenario.hpp"
@@ -75,6 +76,8 @@ class PlantNode {
 
 // "598 steps on time, 1 with a late command, 1 without a new one".
 std::string describe(const PlantNode::RealTimeCounts& counts);
+// The counts of a text that holds describe()'s (the plant's log line), nullopt if it holds none.
+std::optional<PlantNode::RealTimeCounts> findRealTimeCounts(const std::string& text);
 
 // The verdict on a real-time loop: "0.3 % of the steps without an on-time command (at most 5 %)", or with
 // `failed` set, "... more than run.max_missed_share 5 %".

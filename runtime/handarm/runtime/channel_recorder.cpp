@@ -105,6 +105,16 @@ void ChannelRecorder::take(const std::string& suffix, const Message& message) {
   window_.take(message.tick);
 }
 
+void ChannelRecorder::takeDescription(const std::string& suffix, const handarm::run_description_t& description) {
+  if (!run_id_.empty() && description.run_id != run_id_) {
+    ++filtered_.other_run;
+  } else if (suffix != transport::ChannelOf<handarm::run_description_t>::suffix) {
+    ++filtered_.wrong_size;
+  } else if (!description_) {
+    description_ = description;
+  }
+}
+
 std::vector<std::string> ChannelRecorder::gaps() const {
   std::vector<std::string> gaps;
   if (!shape_) return gaps;
@@ -148,10 +158,13 @@ void ChannelRecorder::record(const transport::RawMessage& raw) {
   if (!csvFileName(suffix)) {
     logger_.recordUndecodable(raw.channel, raw.size);
   } else if (!transport::decodeRunMessage(raw.data, raw.size, [&](const auto& message) {
-               if (!admit(suffix, message)) return;
-               if (!logger_.record(suffix, message)) return;  // it did not fit its table
-               take(suffix, message);
-               if (figure_) feedFigure(*figure_, message);
+               using Message = std::decay_t<decltype(message)>;
+               if constexpr (std::is_same_v<Message, handarm::run_description_t>) {
+                 takeDescription(suffix, message);
+               } else if (admit(suffix, message) && logger_.record(suffix, message)) {  // else it did not fit
+                 take(suffix, message);
+                 if (figure_) feedFigure(*figure_, message);
+               }
              })) {
     logger_.recordUndecodable(suffix, raw.size);
   }

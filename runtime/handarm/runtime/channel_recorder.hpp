@@ -39,6 +39,9 @@ class ChannelRecorder {
   // <folder>/figure.csv (node::FigureTable) is written too; `model` must outlive the recorder.
   void followRun(const config::Scenario& scenario, const model::Model& model, const std::string& run_id);
 
+  // Names the tables' columns (node::Logger::setLabels); followRun names them from the scenario's robot.
+  void setLabels(node::TableLabels labels) { logger_.setLabels(std::move(labels)); }
+
   // One message of the run (its channel starts with the prefix). io::IoError if writing fails.
   void record(const transport::RawMessage& message);
 
@@ -46,6 +49,8 @@ class ChannelRecorder {
   [[nodiscard]] transport::Subscription attach(transport::Bus& bus);
 
   const node::Logger& logger() const { return logger_; }
+  // The run's description (no table: run.json has it), the first one of the run; nullopt until it came.
+  const std::optional<handarm::run_description_t>& description() const { return description_; }
   // Messages kept out of the tables (the .lcmlog has them): another run, the wrong channel for their
   // type or another size than the run's, non-finite numbers, a tick outside the run, one the table holds
   // already (a re-sent message) or one outside the window of the run's ticks.
@@ -70,6 +75,9 @@ class ChannelRecorder {
   node::TickWindow window_{false};                  // catches up once followRun bounds the ticks
   std::map<std::string, std::vector<bool>> taken_;  // per tick table, the ticks it holds
   node::RejectionCounts filtered_;
+  std::optional<handarm::run_description_t> description_;
+
+  void takeDescription(const std::string& suffix, const handarm::run_description_t& description);
 
   // Whether a message may go into its table; take() notes a row that went in.
   template <class Message>

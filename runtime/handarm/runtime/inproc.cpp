@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "handarm/io/sha256.hpp"
+#include "handarm/node/run_description.hpp"
 #include "handarm/runtime/channel_recorder.hpp"
 #include "handarm/runtime/ik_role.hpp"
 #include "handarm/runtime/launcher.hpp"
@@ -22,7 +24,8 @@ RunOutcome runInProcess(const RunPlan& plan, node::RunSummary& summary, Progress
   const transport::Subscription recording = recorder.attach(bus);
   const RunMonitor monitor(bus, summary);
   node::SupervisorNode supervisor_node(plan.scenario, plan.model, plan.run_id);
-  const SupervisorRole supervisor(bus, supervisor_node);
+  const SupervisorRole supervisor(
+      bus, supervisor_node, node::describeRun(plan.scenario, plan.model, plan.run_id, io::sha256Hex(plan.config_text)));
   node::IkNode ik_node(plan.scenario, plan.model, plan.run_id);
   const IkRole ik(bus, ik_node);
   node::PlantNode plant_node(plan.scenario, plan.model, plan.run_id);
@@ -55,6 +58,7 @@ RunOutcome runInProcess(const RunPlan& plan, node::RunSummary& summary, Progress
   outcome.notes.push_back("ik inputs        " + node::describe(ik_node.rejected()));
   outcome.notes.push_back("logged tables    " + node::describe(recorder.filtered()));
   if (plant_node.realTime()) {
+    outcome.real_time = plant_node.realTimeCounts();
     const node::MissedSteps missed =
         node::judgeMissedSteps(plant_node.realTimeCounts(), plan.scenario.run.max_missed_share);
     outcome.notes.push_back("real time        " + missed.text + ": " + node::describe(plant_node.realTimeCounts()) +

@@ -103,12 +103,15 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
   processes.watch(bus.fileDescriptor(), [&] { bus.handlePending(); });
 
   RunOutcome outcome;
-  // In real time the plant's verdict on its loop (run.max_missed_share), from its log.
+  // In real time the plant's verdict on its loop (run.max_missed_share) and its counts of late and
+  // missing steps, from its log.
   const auto note_real_time = [&] {
     if (plan.scenario.run.clock != config::ClockMode::kRealTime) return;
     const std::string log = specFor(plan, "plant", programs).log_path;
-    for (const std::string& line : linesAfter(log, "handarm-plant: real time: "))
+    for (const std::string& line : linesAfter(log, "handarm-plant: real time: ")) {
       outcome.notes.push_back("real time        " + line);
+      outcome.real_time = node::findRealTimeCounts(line);
+    }
   };
   const auto fail = [&](const std::string& failure) {
     progress.finish();

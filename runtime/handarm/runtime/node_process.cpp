@@ -10,6 +10,9 @@
 #include <CLI/CLI.hpp>
 
 #include "handarm/config/robot_config.hpp"
+#include "handarm/config/yaml_reader.hpp"
+#include "handarm/io/files.hpp"
+#include "handarm/io/sha256.hpp"
 #include "handarm/runtime/robot_fingerprint.hpp"
 #include "handarm/runtime/scheduling.hpp"
 #include "handarm/runtime/stop_signal.hpp"
@@ -80,7 +83,10 @@ int runNodeProcess(int argc, char** argv, const std::string& name, const std::st
     }
     const std::string url = transport::resolveUrl(arguments.lcm_url);
     launch::Heartbeat heartbeat(name, arguments.run_id, scenario.run.heartbeatPeriod());
-    process.reset(new NodeProcess{name, arguments.run_id, std::move(scenario), std::move(model),
+    // The hash of the bytes loaded: handarm-run's copy (run.yaml), which nothing writes during the run.
+    const std::string config_sha256 =
+        io::sha256Hex(io::readRegularFile(arguments.config, "the file", config::YamlNode::kMaxFileSize));
+    process.reset(new NodeProcess{name, arguments.run_id, std::move(scenario), std::move(model), config_sha256,
                                   transport::Bus(url, arguments.prefix), std::move(heartbeat), -1});
     simulateReceiveLoss(process->bus, process->scenario.run.receive_loss, name);
   } catch (const std::exception& e) {  // the config, the robot, the priority, the URL or the prefix

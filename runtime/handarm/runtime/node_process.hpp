@@ -31,6 +31,7 @@ struct NodeProcess {
   std::string run_id;
   config::Scenario scenario;
   model::Model model;
+  std::string config_sha256;  // of the scenario file's bytes (io::sha256Hex)
   transport::Bus bus;
   launch::Heartbeat heartbeat;
   int64_t tick = -1;  // the last tick handled, for the heartbeat

@@ -3,9 +3,11 @@
 #pragma once
 
 #include <chrono>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "handarm/node/plant_node.hpp"
 #include "handarm/node/run_summary.hpp"
 #include "handarm/runtime/run_plan.hpp"
 
@@ -34,7 +36,8 @@ struct RunOutcome {
   std::string failure;            // e.g. "ik exited with code 1"; "" when completed
   std::vector<std::string> gaps;  // what the tables miss of the run's ticks (completed with gaps)
   double wall_seconds = 0.0;
-  std::vector<std::string> notes;  // e.g. rejected inputs of each process
+  std::vector<std::string> notes;                            // e.g. rejected inputs of each process
+  std::optional<node::PlantNode::RealTimeCounts> real_time;  // the plant's steps, in real time
 };
 
 // The summary text; `files` are the output folder's files.

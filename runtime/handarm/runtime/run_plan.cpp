@@ -198,9 +198,10 @@ RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options) {
 std::string runConfigPath(const RunPlan& plan) { return (fs::path(plan.output) / "run.yaml").string(); }
 
 std::vector<std::string> runFileNames() {
-  std::vector<std::string> names = {"run.lcmlog", "summary.txt", "run.env", "run.yaml", "figure.csv"};
-  for (const std::string& suffix : transport::channelSuffixes(transport::RunMessages{}))
-    names.push_back(*csvFileName(suffix));
+  std::vector<std::string> names = {"run.lcmlog", "summary.txt", "run.json", "run.env", "run.yaml", "figure.csv"};
+  for (const std::string& suffix : transport::channelSuffixes(transport::RunMessages{})) {
+    if (suffix != transport::ChannelOf<handarm::run_description_t>::suffix) names.push_back(*csvFileName(suffix));
+  }
   for (const std::string& name : processNames()) names.push_back(name + ".log");
   return names;
 }

@@ -50,7 +50,8 @@ std::string runConfigPath(const RunPlan& plan);
 RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options);
 
 // The names of the files a run writes into its output folder (channel CSVs, figure.csv, process logs,
-// run.lcmlog, summary.txt, run.env, run.yaml): what a next run into the same folder replaces, and nothing else.
+// run.lcmlog, summary.txt, run.json, run.env, run.yaml): what a next run into the same folder replaces, and nothing
+// else.
 std::vector<std::string> runFileNames();
 
 // The files of the output folder, sorted (not its hidden ones: the lock, the previous run set aside).

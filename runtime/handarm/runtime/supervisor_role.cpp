@@ -4,11 +4,27 @@
 
 namespace handarm::runtime {
 
-SupervisorRole::SupervisorRole(transport::Bus& bus, node::SupervisorNode& node)
+namespace {
+
+int64_t wallMicroseconds() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+}  // namespace
+
+SupervisorRole::SupervisorRole(transport::Bus& bus, node::SupervisorNode& node, handarm::run_description_t description)
     : bus_(bus),
       node_(node),
+      description_(std::move(description)),
       states_(bus.subscribe<handarm::joint_state_t>(
           [this](const handarm::joint_state_t& state) {
+            if (!described_ && state.run_id == description_.run_id) {
+              description_.utime = wallMicroseconds();
+              description_.tick = state.tick;
+              bus_.publish(description_);
+              described_ = true;
+            }
             for (const handarm::setpoint_t& setpoint : node_.onState(state)) bus_.publish(setpoint);
           },
           transport::kUnboundedQueue)),
@@ -16,8 +32,7 @@ SupervisorRole::SupervisorRole(transport::Bus& bus, node::SupervisorNode& node)
           [this](const handarm::ik_status_t& status) {
             const bool was_complete = node_.complete();
             if (node_.onIkStatus(status) && !was_complete) {
-              const auto now = std::chrono::system_clock::now().time_since_epoch();
-              bus_.publish(node_.stopMessage(std::chrono::duration_cast<std::chrono::microseconds>(now).count()));
+              bus_.publish(node_.stopMessage(wallMicroseconds()));
             }
           },
           transport::kUnboundedQueue)) {}
