@@ -30,6 +30,7 @@ struct NodeProcess {
   std::string name;  // "plant", "ik", "supervisor": the heartbeat's and the messages' process name
   std::string run_id;
   config::Scenario scenario;  // with its robot model
+  std::string config_sha256;  // of the scenario file's bytes (io::sha256Hex)
   transport::Bus bus;
   launch::Heartbeat heartbeat;
   int64_t tick = -1;  // the last tick handled, for the heartbeat
