@@ -124,8 +124,25 @@ TEST_F(Roles, ThePlantAsksAgainForACommandThatDidNotCome) {
   ASSERT_TRUE(plant.run(always_));
   bus_.handlePending();
   EXPECT_EQ(plant_node.tick(), 20);
-  EXPECT_EQ(plant.resentStates(), 20);
-  EXPECT_EQ(states_seen, 41);  // two per tick stepped, and the last tick's
+  EXPECT_EQ(plant.resentStates(), 21);
+  EXPECT_EQ(states_seen, 42);  // two per tick: the last tick's state is answered too
+}
+
+// The answer to the last state is lost: the plant asks again, or the run's end (the IK's status of the last
+// tick, which the supervisor waits for) would never come.
+TEST_F(Roles, TheLastStateIsAskedForAgainWhenItsAnswerIsLost) {
+  int64_t last_tick_states = 0;
+  const transport::Subscription lossy = bus_.subscribe<handarm::joint_state_t>(
+      [&](const handarm::joint_state_t& state) {
+        if (state.tick == 20 && ++last_tick_states == 1) return;
+        bus_.publish(holdingCommandFor(state));
+      },
+      transport::kUnboundedQueue);
+  node::PlantNode plant_node(node::plantPart(scenario_), kRun);
+  runtime::PlantRole plant(bus_, plant_node, 20ms, 3);
+  ASSERT_TRUE(plant.run(always_));
+  EXPECT_EQ(last_tick_states, 2);
+  EXPECT_EQ(plant.resentStates(), 1);
 }
 
 // A loaded machine: the plant was not scheduled until after its reply timeout, and the command came

@@ -58,8 +58,10 @@ bool PlantRole::run(const std::function<bool()>& keep_going) {
     node_.advance();
     if (!keep_going()) return false;
   }
+  // The last state is answered too (its command is not applied): a lost one is asked for again, or the run's
+  // end (the IK's status of the last tick) would never come.
   publishTick();
-  return true;
+  return awaitCommand(keep_going);
 }
 
 bool PlantRole::runRealTime(const std::function<bool()>& keep_going) {
