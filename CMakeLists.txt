@@ -56,6 +56,7 @@ endif()
 add_subdirectory(sim)
 add_subdirectory(runtime)
 add_subdirectory(apps)
+add_subdirectory(examples/plant)  # the plant contract's second implementation
 include(cmake/Install.cmake)
 if(HANDARM_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -129,10 +129,10 @@ set_tests_properties(reproduce.memo_claims reproduce.whole_hand_claims reproduce
                      PROPERTIES FIXTURES_REQUIRED memo_csv LABELS reproduce)
 
 # handarm-run end to end: real processes on UDP multicast in the test's own network namespace.
-handarm_add_test(test_run test_run.cpp NETNS LIBS handarm_transport)
+handarm_add_test(test_run test_run.cpp NETNS LIBS handarm_config handarm_transport)
 target_compile_definitions(test_run PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs"
                                             HANDARM_BAD_CONFIGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/bad_configs")
-add_dependencies(test_run handarm-run)
+add_dependencies(test_run handarm-run example_plant)
 handarm_add_test(test_figure_table test_figure_table.cpp LIBS handarm_runtime)
 target_compile_definitions(test_figure_table PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
 handarm_add_test(test_recorder test_recorder.cpp LIBS handarm_runtime)

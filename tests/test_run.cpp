@@ -27,6 +27,7 @@
 
 #include <gtest/gtest.h>
 
+#include "handarm/config/robot_config.hpp"
 #include "handarm/transport/bus.hpp"
 #include "handarm/transport/messages.hpp"
 #include "lcm_samples.hpp"
@@ -327,6 +328,55 @@ TEST_F(HandarmRun, OnlySplitsOneRunBetweenTwoLaunchers) {
   ASSERT_EQ(inproc.exit_code, 0) << inproc.out << inproc.err;
   expectSameTickTables(folder_ + "/plant_side", folder_ + "/inproc");
   EXPECT_FALSE(fs::exists(folder_ + "/ik_side/state.csv"));  // its logger ran on the other side
+}
+
+// docs/plant-contract.md proved by a second implementation: examples/plant's robot (LCM and the message
+// types only, a first-order lag) in the plant's place, the other three processes started by handarm-run.
+TEST_F(HandarmRun, AnExamplePlantOutsideTheSimulatorTakesThePlantsPlace) {
+  const std::string config = configVariant("planar_line", folder_, 1.0);
+  const model::Model model = config::loadRobotOrUrdf(kConfigs + "/robots/planar4.yaml");
+  const auto list = [](const Eigen::VectorXd& values) {
+    std::ostringstream text;
+    text.precision(17);
+    for (Eigen::Index i = 0; i < values.size(); ++i) text << (i ? "," : "") << values[i];
+    return text.str();
+  };
+  const std::string url = "udpm://239.255.76.67:7813?ttl=0";
+  const Background plant = start({std::string(HANDARM_BIN_DIR) + "/example_plant",
+                                  "--run-id",
+                                  "example",
+                                  "--prefix",
+                                  "EXAMPLE_",
+                                  "--lcm-url",
+                                  url,
+                                  "--period",
+                                  "0.005",
+                                  "--duration",
+                                  "1.0",
+                                  "--initial-q",
+                                  "0.785398163,-1.570796327,1.047197551,1.047197551",  // planar_line.yaml's initial_q
+                                  "--lower",
+                                  list(model.lowerLimits()),
+                                  "--upper",
+                                  list(model.upperLimits()),
+                                  "--max-velocity",
+                                  list(model.velocityLimits()),
+                                  "--sensors",
+                                  "tip"},
+                                 folder_ + "/plant.out");
+  const CommandResult run = runCommand({kRun, config, "--only", "logger,supervisor,ik", "--lcm-url", url, "--run-id",
+                                        "example", "--output", folder_ + "/run"});
+  EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_NE(run.out.find("run planar_line (run id example): completed\n  ticks            201 of 201"),
+            std::string::npos)
+      << run.out;
+  EXPECT_EQ(waitFor(plant.pid, 60s), 0) << readFile(plant.output);
+  EXPECT_NE(readFile(plant.output).find("example_plant: completed tick 200; 0 commands rejected"), std::string::npos)
+      << readFile(plant.output);
+  for (const std::string& table : kTickTables) {  // the set-points go one tick further
+    EXPECT_EQ(rowsIn(folder_ + "/run/" + table), table == "setpoint.csv" ? 1u + 202u : 1u + 201u) << table;
+  }
+  EXPECT_NE(readFile(folder_ + "/run/logger.log").find(", 0 messages rejected"), std::string::npos);
 }
 
 TEST_F(HandarmRun, OnlyWithoutTheSharedUrlAndRunIdIsRefused) {
