@@ -40,6 +40,19 @@ target_compile_options(handarm_runtime PRIVATE ${HANDARM_WARNINGS})
 
 # The command line every handarm program shares (header only: CLI11 and the exit codes), also for the
 # tools that do not run the runtime (handarm-kin, handarm-finger-figures).
+# --version says the project's version and, known at configure time, the git commit.
+find_package(Git QUIET)
+set(HANDARM_VERSION_TEXT ${PROJECT_VERSION})
+if(GIT_EXECUTABLE)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --tags --dirty WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                  OUTPUT_VARIABLE git_description OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE git_result
+                  ERROR_QUIET)
+  if(git_result EQUAL 0 AND git_description)
+    set(HANDARM_VERSION_TEXT "${PROJECT_VERSION} (git ${git_description})")
+  endif()
+endif()
+configure_file(handarm/runtime/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/handarm/runtime/version.hpp @ONLY)
 add_library(handarm_command_line INTERFACE)
-target_include_directories(handarm_command_line INTERFACE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/lib)
+target_include_directories(handarm_command_line INTERFACE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/lib
+                                                          ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(handarm_command_line INTERFACE CLI11::CLI11)

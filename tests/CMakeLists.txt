@@ -37,6 +37,9 @@ handarm_add_test(test_model_errors test_model_errors.cpp LIBS handarm_config han
 handarm_add_test(test_kin_cli test_kin_cli.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_kin_cli handarm-kin)
 handarm_add_test(test_solvers test_solvers.cpp LIBS handarm_ik)
+handarm_add_test(test_version test_version.cpp)
+target_compile_definitions(test_version PRIVATE HANDARM_VERSION="${PROJECT_VERSION}")
+add_dependencies(test_version handarm-run handarm-kin handarm-finger-figures)  # handarm-run needs the other four
 # The layers (apps -> runtime -> sim -> lib): no include against the arrows, and handarm-kin without ODE and LCM.
 # The installed library: cmake --install into a prefix under the build tree, then examples/ configured with
 # find_package(handarm), built and run against it (the Puma's IK, solved).
