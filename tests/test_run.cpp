@@ -408,6 +408,15 @@ TEST_F(HandarmRun, ReplayOfTheLcmlogWritesTheSameTables) {
   EXPECT_NE(missing.err.find("cannot open LCM log '" + folder_ + "/none.lcmlog'"), std::string::npos) << missing.err;
 }
 
+TEST_F(HandarmRun, ReplayOfAFileThatIsNoLcmLogSaysSo) {
+  const std::string csv = folder_ + "/state.csv";
+  std::ofstream(csv) << "t_s,run_id,tick\n0,x,0\n";
+  const CommandResult replay = runCommand({kRun, "replay", csv, "--output", folder_ + "/replay"});
+  EXPECT_EQ(replay.exit_code, 2);
+  EXPECT_EQ(replay.err, "handarm-run: '" + csv + "' is not an LCM log (it does not start with an LCM event)\n");
+  EXPECT_FALSE(fs::exists(folder_ + "/replay"));
+}
+
 TEST_F(HandarmRun, SpyUsesTheRunsUrlAndTheTypesJar) {
   const CommandResult run = runCommand({kRun, kConfigs + "/planar_line.yaml", "--output", folder_ + "/run"});
   ASSERT_EQ(run.exit_code, 0) << run.out << run.err;

@@ -7,6 +7,12 @@
 #include <cstring>
 
 namespace handarm::transport {
+namespace {
+
+// Every event of an LCM log starts with this word, big-endian (lcm/eventlog.c's MAGIC).
+constexpr unsigned char kEventSyncWord[4] = {0xED, 0xA1, 0xDA, 0x01};
+
+}  // namespace
 
 struct EventLogWriter::Impl {
   explicit Impl(const std::string& path) : file(path, "w") {}
@@ -48,6 +54,14 @@ EventLogReader::EventLogReader(const std::string& path) {
     throw TransportError("cannot open LCM log '" + path + "'" +
                          (errno != 0 ? ": " + std::string(std::strerror(errno)) : ""));
   }
+  // LCM's reader skips any bytes up to the next event's sync word: a CSV would read as a log of 0 events.
+  std::FILE* file = impl_->file.getFilePtr();
+  unsigned char start[4] = {};
+  const size_t read = std::fread(start, 1, sizeof start, file);
+  if (read > 0 && (read < sizeof start || std::memcmp(start, kEventSyncWord, sizeof start) != 0)) {
+    throw TransportError("'" + path + "' is not an LCM log (it does not start with an LCM event)");
+  }
+  std::rewind(file);
 }
 
 EventLogReader::~EventLogReader() = default;
