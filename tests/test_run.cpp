@@ -379,6 +379,22 @@ TEST_F(HandarmRun, AnExamplePlantOutsideTheSimulatorTakesThePlantsPlace) {
   EXPECT_NE(readFile(folder_ + "/run/logger.log").find(", 0 messages rejected"), std::string::npos);
 }
 
+TEST_F(HandarmRun, OnlySaysWhichProcessesItWaitsFor) {
+  const std::string url = "udpm://239.255.76.67:7814?ttl=0";
+  const Background launcher = start({kRun, kConfigs + "/planar_line.yaml", "--only", "supervisor,ik", "--lcm-url", url,
+                                     "--run-id", "lonely", "--output", folder_ + "/run"},
+                                    folder_ + "/run.out");
+  const std::string expected =
+      "handarm-run: waiting for plant, logger (started elsewhere on " + url + " with --run-id lonely)\n";
+  const auto deadline = Clock::now() + 20s;
+  while (readFile(launcher.output).find(expected) == std::string::npos && Clock::now() < deadline) {
+    std::this_thread::sleep_for(10ms);
+  }
+  EXPECT_NE(readFile(launcher.output).find(expected), std::string::npos) << readFile(launcher.output);
+  kill(launcher.pid, SIGTERM);
+  EXPECT_EQ(waitFor(launcher.pid, 30s), 130) << readFile(launcher.output);
+}
+
 TEST_F(HandarmRun, OnlyWithoutTheSharedUrlAndRunIdIsRefused) {
   const CommandResult r =
       runCommand({kRun, kConfigs + "/planar_line.yaml", "--only", "plant", "--output", folder_ + "/o"});

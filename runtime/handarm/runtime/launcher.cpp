@@ -4,6 +4,7 @@
 #include <limits.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -87,11 +88,25 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
   const fs::path programs = programDirectory();
   transport::Bus bus(transport::withReceiveBuffer(plan.url, transport::kObserverReceiveBufferBytes), plan.prefix);
   launch::ProcessManager processes;
+  // With --only, the processes started elsewhere that have not sent a heartbeat yet; the plant first (its
+  // first state starts the ticks).
+  std::vector<std::string> elsewhere;
+  for (auto name = processNames().rbegin(); name != processNames().rend(); ++name) {
+    if (std::find(plan.processes.begin(), plan.processes.end(), *name) == plan.processes.end())
+      elsewhere.push_back(*name);
+  }
   const transport::Subscription heartbeats = bus.subscribe<handarm::process_status_t>(
       [&](const handarm::process_status_t& status) {
-        if (status.run_id == plan.run_id) processes.onHeartbeat(status.name);
+        if (status.run_id != plan.run_id) return;
+        processes.onHeartbeat(status.name);
+        elsewhere.erase(std::remove(elsewhere.begin(), elsewhere.end(), status.name), elsewhere.end());
       },
       transport::kUnboundedQueue);
+  const auto waiting = [&] {
+    std::string names;
+    for (const std::string& name : elsewhere) names += (names.empty() ? "" : ", ") + name;
+    return names;
+  };
   bool stop_announced = false;
   const transport::Subscription control = bus.subscribe<handarm::run_control_t>(
       [&](const handarm::run_control_t& message) {
@@ -124,6 +139,11 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
   // With every process here, the plant need not wait for the others' next heartbeats. With --only the
   // others run elsewhere: the plant waits for their heartbeats instead.
   if (plan.processes.size() == processNames().size()) bus.publish(startMessage(plan));
+  bus.handlePending();
+  if (!elsewhere.empty()) {
+    std::cerr << "handarm-run: waiting for " << waiting() << " (started elsewhere on " << plan.url << " with --run-id "
+              << plan.run_id << ")" << std::endl;
+  }
 
   // The run is over when the supervisor announced its end and every process but the logger has exited
   // with 0; the logger is stopped then (it writes what it has on SIGTERM). Every process ends with the
@@ -162,7 +182,7 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
       }
       return fail(running + " still running " + std::to_string(patience.count()) + " ms after the end of the run");
     }
-    progress.update(summary);
+    progress.update(summary, waiting());
   }
   bus.handlePending();
   progress.finish();

@@ -39,15 +39,19 @@ double Progress::wallSeconds() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
-void Progress::update(const node::RunSummary& summary) {
+void Progress::update(const node::RunSummary& summary, const std::string& waiting) {
   const auto now = std::chrono::steady_clock::now();
   if (!terminal_ || now - last_draw_ < std::chrono::milliseconds(200)) return;
   last_draw_ = now;
+  drawn_ = true;
+  if (!waiting.empty()) {
+    std::cerr << "\rhandarm-run: waiting for " << waiting << std::flush;  // shorter than the time line after it
+    return;
+  }
   const double simulated = static_cast<double>(std::max<int64_t>(summary.lastTickSeen(), 0)) * period_;
   const double wall = wallSeconds();
   std::cerr << "\rhandarm-run: t = " << fixed(simulated, 2) << " / " << fixed(duration_, 2) << " s, "
             << fixed(wall > 0 ? simulated / wall : 0.0, 1) << "x real time   " << std::flush;
-  drawn_ = true;
 }
 
 void Progress::finish() {

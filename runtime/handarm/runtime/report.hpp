@@ -15,8 +15,9 @@ class Progress {
  public:
   // Draws only when stderr is a terminal.
   explicit Progress(const RunPlan& plan);
-  // Redraws at most 5 times a second.
-  void update(const node::RunSummary& summary);
+  // Redraws at most 5 times a second: the simulated time, or while `waiting` is not empty "waiting for <waiting>"
+  // (the processes that run elsewhere, not heard from yet).
+  void update(const node::RunSummary& summary, const std::string& waiting = "");
   // Ends the line (if one was drawn).
   void finish();
   double wallSeconds() const;
