@@ -14,6 +14,7 @@
 #include <map>
 #include <regex>
 #include <sstream>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -259,6 +260,14 @@ TEST(LoggerProcess, BadInputExitsWithTwoAndSaysWhat) {
   expectBadInput({"--output", directory, "--lcm-url", url, "--lcmlog", "/nonexistent-dir/run.lcmlog"},
                  "cannot create LCM log '/nonexistent-dir/run.lcmlog'");
   expectBadInput({"--output", directory, "--lcm-url", url, "--colour", "red"}, "--colour");
+  const CommandResult without_run_id =
+      runCommand({kLogger, "--output", directory + "/figure", "--lcm-url", url, "--prefix", "RUN_", "--config",
+                  std::string(HANDARM_ROBOTS_DIR) + "/../planar_line.yaml"});
+  EXPECT_EQ(without_run_id.exit_code, 2);
+  EXPECT_EQ(without_run_id.err,
+            "handarm-logger: --config needs --run-id: figure.csv and the check for missing ticks take the messages of "
+            "one run, the one with that id\n");
+  EXPECT_FALSE(std::filesystem::exists(directory + "/figure"));
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 // handarm-logger: every channel of a run to CSV, one file per channel (<output>/<suffix>.csv in lower
 // case, e.g. state.csv), each row written as it arrives; optionally an .lcmlog for lcm-logplayer.
-// With --config also the run's figure-shaped figure.csv. Sends its heartbeat (4 per the config's
+// With --config (and then --run-id) also the run's figure-shaped figure.csv. Sends its heartbeat (4 per the config's
 // run.heartbeat_timeout, else 1 Hz; the first one at once: the launcher's readiness gate). Stops on
 // SIGTERM or SIGINT with exit 0, or 3 when (with --config) its tables miss ticks of the run, each
 // table's gap named on stderr; exit 2 on bad input, 1 if writing fails during the run.
@@ -101,12 +101,20 @@ int run(int argc, char** argv) {
   app.add_option("--prefix", options.prefix, "The run's channel prefix (capitals, digits, '_')");
   app.add_option("--run-id", options.run_id, "The run id put in this process's heartbeats");
   app.add_option("--lcmlog", options.lcmlog, "Also write every message to this .lcmlog (for lcm-logplayer)");
-  app.add_option("--config", options.config, "The run's scenario (YAML): also write the figure-shaped figure.csv");
+  app.add_option("--config", options.config,
+                 "The run's scenario (YAML): also write the figure-shaped figure.csv (needs --run-id)");
   app.add_option("--config-dir", options.config_directory,
                  "Where the scenario's relative paths start (default: its own folder)");
   app.add_option("--robot-fingerprint", options.robot_fingerprint, "Refuse a robot other than the one checked");
   app.add_option("--name", options.name, "The process name in heartbeats")->capture_default_str();
   if (const std::optional<int> code = runtime::parseCommandLine(app, argc, argv, "handarm-logger")) return *code;
+  // Refused before the run rather than found out after it: without the id no message is the run's, and
+  // figure.csv would stay a header.
+  if (!options.config.empty() && options.run_id.empty()) {
+    std::cerr << "handarm-logger: --config needs --run-id: figure.csv and the check for missing ticks take the "
+                 "messages of one run, the one with that id\n";
+    return kExitBadInput;
+  }
   try {
     return runLogger(options);
   } catch (const std::exception& e) {  // before the run: a bad URL, prefix or log path
