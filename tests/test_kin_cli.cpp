@@ -382,6 +382,49 @@ TEST(HandarmKin, IkMaxStepSetsTheIncrementAndSwitchDistanceIsChecked) {
   expectBadInput(kin(zero_switch), "--switch-distance is 0; it must be a positive number");
 }
 
+// Every `$ build/bin/handarm-kin ...` line of the README and docs/figures.md runs as written (from the source
+// folder; a --trace file goes to a temporary folder) and answers what the line after it shows: the same
+// status and iterations, the same q and position to the digits shown.
+TEST(HandarmKin, TheDocumentedCommandsAnswerAsShown) {
+  const std::filesystem::path source = std::filesystem::path(HANDARM_ROBOTS_DIR).parent_path().parent_path();
+  const std::string traces = temporaryDirectory("documented");
+  int commands = 0;
+  for (const std::string document : {"README.md", "docs/figures.md"}) {
+    std::istringstream text(readFile(source / document));
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(text, line);) lines.push_back(line);
+    for (size_t i = 0; i < lines.size(); ++i) {
+      const std::string prompt = "$ build/bin/handarm-kin ";
+      if (lines[i].rfind(prompt, 0) != 0) continue;
+      ++commands;
+      std::vector<std::string> argv = {kKin};
+      std::istringstream words(lines[i].substr(prompt.size()));
+      for (std::string word; words >> word;) {
+        if (word.rfind("configs/", 0) == 0) word = (source / word).string();
+        if (argv.back() == "--trace") word = traces + "/" + word;
+        argv.push_back(word);
+      }
+      const CommandResult result = runCommand(argv);
+      ASSERT_EQ(result.exit_code, 0) << document << ": " << lines[i] << '\n' << result.out << result.err;
+      ASSERT_LT(i + 1, lines.size());
+      const json shown = json::parse(lines[i + 1]), answer = json::parse(result.out);
+      for (const char* key : {"status", "iterations", "frame"}) {
+        if (shown.contains(key)) {
+          EXPECT_EQ(answer[key], shown[key]) << document << ": " << lines[i];
+        }
+      }
+      for (const char* key : {"q", "position"}) {
+        if (!shown.contains(key)) continue;
+        ASSERT_EQ(answer[key].size(), shown[key].size()) << lines[i];
+        for (size_t j = 0; j < shown[key].size(); ++j) {
+          EXPECT_NEAR(answer[key][j].get<double>(), shown[key][j].get<double>(), 1e-5) << key << " in " << lines[i];
+        }
+      }
+    }
+  }
+  EXPECT_EQ(commands, 4);
+}
+
 TEST(HandarmKin, HelpDocumentsEveryOption) {
   const CommandResult r = kin({"fk", "--help"});
   EXPECT_EQ(r.exit_code, 0);

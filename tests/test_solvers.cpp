@@ -241,17 +241,21 @@ TEST(Solve, UnreachableGoalReturnsAtOnceWithoutNaN) {
 }
 
 // The finger paper's goal lies on the outstretched finger's circle, exactly at the reach: the reach check
-// tolerates the round-off of the goal's forward kinematics (1e-9 of the reach), not a micrometre more.
+// tolerates the round-off of the goal's forward kinematics (1e-9 of the reach) and the solve's position
+// tolerance, not a micrometre more.
 TEST(Solve, GoalOnTheOutstretchedCircleIsWithinReachAndJustBeyondItIsNot) {
   const Model model = Model::fromUrdfFile(robotPath("shadow_index.urdf"));
   const PositionTask task(model, "fftip");
   std::string why;
   for (const double q1 : {-0.38467, -3.0, 0.1, 1.0}) {
     const Eigen::Vector3d on_circle = fkTarget(model, "fftip", Eigen::Vector4d(q1, 0, 0, 0)).pose.translation();
-    EXPECT_TRUE(task.withinReach(positionTarget(on_circle), why)) << q1 << ": " << why;
-    EXPECT_TRUE(task.withinReach(positionTarget(on_circle * (1 + 1e-12)), why)) << q1 << ": " << why;
-    EXPECT_FALSE(task.withinReach(positionTarget(on_circle * (1 + 1e-6)), why)) << q1;
+    EXPECT_TRUE(task.withinReach(positionTarget(on_circle), 0.0, why)) << q1 << ": " << why;
+    EXPECT_TRUE(task.withinReach(positionTarget(on_circle * (1 + 1e-12)), 0.0, why)) << q1 << ": " << why;
+    EXPECT_FALSE(task.withinReach(positionTarget(on_circle * (1 + 1e-6)), 0.0, why)) << q1;
     EXPECT_NE(why.find("beyond the chain's reach"), std::string::npos) << why;
+    // Within the solve's tolerance of the reach: a goal rounded to whole micrometres (docs/figures.md's).
+    EXPECT_TRUE(task.withinReach(positionTarget(on_circle * (1 + 1e-6)), 1e-6, why)) << q1 << ": " << why;
+    EXPECT_FALSE(task.withinReach(positionTarget(on_circle * (1 + 1e-3)), 1e-6, why)) << q1;
   }
 }
 

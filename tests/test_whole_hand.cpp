@@ -254,13 +254,13 @@ TEST_F(WholeHand, BadConstructionAndUnreachableGoalsAreReported) {
   EXPECT_NE(message("arm", "palm", twice).find("belongs to two fingers"), std::string::npos);
   std::string why;
   Target target = currentTarget(graspPosture());
-  EXPECT_TRUE(task_->withinReach(target, why)) << why;
+  EXPECT_TRUE(task_->withinReach(target, 0.0, why)) << why;
   target.distances = Eigen::Vector3d(0.01, 0.01, 0.05);
-  EXPECT_FALSE(task_->withinReach(target, why));
+  EXPECT_FALSE(task_->withinReach(target, 0.0, why));
   EXPECT_NE(why.find("not the sides of a triangle"), std::string::npos);
   target = currentTarget(graspPosture());
   target.pose.translation() = Eigen::Vector3d(5, 0, 0);
-  EXPECT_FALSE(task_->withinReach(target, why));
+  EXPECT_FALSE(task_->withinReach(target, 0.0, why));
 }
 
 }  // namespace

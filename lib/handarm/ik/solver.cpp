@@ -123,7 +123,7 @@ SolveResult Solver::solve(const Task& task, const Target& target, Eigen::Ref<Eig
   }
   q_ = q;
   if (options.respect_position_limits) clampToLimits(q_);
-  if (!task.withinReach(target, result.message)) {
+  if (!task.withinReach(target, options.position_tolerance, result.message)) {
     evaluate(task, target, q_);
     q = q_;
     return finish(Status::kUnreachable);

@@ -54,12 +54,12 @@ ReachSphere::ReachSphere(const model::Model& model, int frame, const Eigen::Vect
   radius_ += point.norm();
 }
 
-bool ReachSphere::contains(const Eigen::Vector3d& position, std::string& why) const {
+bool ReachSphere::contains(const Eigen::Vector3d& position, double tolerance, std::string& why) const {
   const double distance = (position - centre_).norm();
-  if (distance <= radius_ * (1 + 1e-9) + 1e-12) return true;
+  if (distance <= radius_ * (1 + 1e-9) + 1e-12 + tolerance) return true;
   std::ostringstream message;
   message << "the target is " << distance << " m from the first moving joint, beyond the chain's reach of " << radius_
-          << " m";
+          << " m (and the tolerance " << tolerance << " m)";
   why = message.str();
   return false;
 }

@@ -38,9 +38,10 @@ class Task {
   virtual double positionError(const Eigen::Ref<const Eigen::VectorXd>& error) const = 0;
   virtual double orientationError(const Eigen::Ref<const Eigen::VectorXd>& error) const = 0;
 
-  // False, with the reason, when the target lies provably outside the workspace (so that a solve can
-  // answer "unreachable" at once instead of iterating).
-  virtual bool withinReach(const Target& target, std::string& why) const = 0;
+  // False, with the reason, when the target lies provably outside the workspace by more than `tolerance` (m,
+  // the solve's position tolerance: a goal that close to the reach can still converge), so that a solve can
+  // answer "unreachable" at once instead of iterating.
+  virtual bool withinReach(const Target& target, double tolerance, std::string& why) const = 0;
 
   // The memo's K_E: one non-negative weight per task component (diagonal stiffness). Default 1.
   const Eigen::VectorXd& weights() const { return weights_; }
@@ -59,7 +60,8 @@ class Task {
 class ReachSphere {
  public:
   ReachSphere(const model::Model& model, int frame, const Eigen::Vector3d& point);
-  bool contains(const Eigen::Vector3d& position, std::string& why) const;
+  // Within the sphere grown by `tolerance` (m) and the round-off of its radius.
+  bool contains(const Eigen::Vector3d& position, double tolerance, std::string& why) const;
 
  private:
   Eigen::Vector3d centre_ = Eigen::Vector3d::Zero();
@@ -70,8 +72,8 @@ class ReachSphere {
 class PointTask : public Task {
  public:
   double valueNorm(const model::Data& data) const override { return (data.oMf[frame_] * point_).norm(); }
-  bool withinReach(const Target& target, std::string& why) const override {
-    return reach_.contains(target.pose.translation(), why);
+  bool withinReach(const Target& target, double tolerance, std::string& why) const override {
+    return reach_.contains(target.pose.translation(), tolerance, why);
   }
   int frame() const { return frame_; }
   const Eigen::Vector3d& point() const { return point_; }

@@ -176,7 +176,7 @@ double WholeHandTask::positionError(const Eigen::Ref<const Eigen::VectorXd>& err
   return std::sqrt(error.head<3>().squaredNorm() + error.tail<3>().squaredNorm());
 }
 
-bool WholeHandTask::withinReach(const Target& target, std::string& why) const {
+bool WholeHandTask::withinReach(const Target& target, double tolerance, std::string& why) const {
   const Eigen::Vector3d& d = target.distances;
   if (!d.allFinite() || (d.array() <= 0).any() || d[0] > d[1] + d[2] || d[1] > d[2] + d[0] || d[2] > d[0] + d[1]) {
     std::ostringstream message;
@@ -188,7 +188,7 @@ bool WholeHandTask::withinReach(const Target& target, std::string& why) const {
   // the largest one.
   std::string reason;
   for (const ReachSphere& sphere : reach_) {
-    if (sphere.contains(target.pose.translation(), reason)) return true;
+    if (sphere.contains(target.pose.translation(), tolerance, reason)) return true;
   }
   why = "the object position: " + reason;
   return false;

@@ -61,7 +61,7 @@ class WholeHandTask : public Task {
   }
   // False when the object position is outside every fingertip's reach sphere, or the distances are not
   // the sides of a triangle (positive, each at most the sum of the others).
-  bool withinReach(const Target& target, std::string& why) const override;
+  bool withinReach(const Target& target, double tolerance, std::string& why) const override;
 
   // x(q) of eq. 23 at the data: the object pose and the distances.
   Eigen::Isometry3d objectPose(const model::Data& data) const;
