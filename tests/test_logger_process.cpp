@@ -10,11 +10,11 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <regex>
 #include <sstream>
-#include <filesystem>
 #include <string>
 #include <vector>
 
