@@ -887,7 +887,7 @@ TEST_F(HandarmRun, AProcessRefusesARobotOtherThanTheOneChecked) {
   }
   const CommandResult logger =
       runCommand({std::string(HANDARM_BIN_DIR) + "/handarm-logger", "--output", folder_ + "/log", "--lcm-url",
-                  "memq://", "--config", kConfigs + "/planar_line.yaml", "--robot-fingerprint", "0"});
+                  "memq://", "--config", kConfigs + "/planar_line.yaml", "--run-id", "x", "--robot-fingerprint", "0"});
   EXPECT_EQ(logger.exit_code, 2) << logger.err;
   EXPECT_NE(logger.err.find(robot + ": the robot changed since handarm-run checked it"), std::string::npos)
       << logger.err;
