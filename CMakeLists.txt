@@ -59,6 +59,7 @@ add_subdirectory(apps)
 if(NOT HANDARM_SANITIZE AND NOT HANDARM_FUZZ)  # an instrumented module needs an instrumented interpreter
   add_subdirectory(python)
 endif()
+add_subdirectory(examples/plant)  # the plant contract's second implementation
 include(cmake/Install.cmake)
 if(HANDARM_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -32,6 +32,9 @@ handarm_add_test(test_model_errors test_model_errors.cpp LIBS handarm_config han
 handarm_add_test(test_kin_cli test_kin_cli.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_kin_cli handarm-kin)
 handarm_add_test(test_solvers test_solvers.cpp LIBS handarm_ik)
+handarm_add_test(test_version test_version.cpp)
+target_compile_definitions(test_version PRIVATE HANDARM_VERSION="${PROJECT_VERSION}")
+add_dependencies(test_version handarm-run handarm-kin handarm-finger-figures)  # handarm-run needs the other four
 # The layers (apps -> runtime -> sim -> lib): no include against the arrows, and handarm-kin without ODE and LCM.
 # The installed library: cmake --install into a prefix under the build tree, then examples/ configured with
 # find_package(handarm), built and run against it (the Puma's IK, solved).
@@ -124,10 +127,10 @@ set_tests_properties(reproduce.memo_claims reproduce.whole_hand_claims reproduce
                      PROPERTIES FIXTURES_REQUIRED memo_csv LABELS reproduce)
 
 # handarm-run end to end: real processes on UDP multicast in the test's own network namespace.
-handarm_add_test(test_run test_run.cpp NETNS LIBS handarm_transport nlohmann_json::nlohmann_json)
+handarm_add_test(test_run test_run.cpp NETNS LIBS handarm_config handarm_transport nlohmann_json::nlohmann_json)
 target_compile_definitions(test_run PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs"
                                             HANDARM_BAD_CONFIGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/bad_configs")
-add_dependencies(test_run handarm-run)
+add_dependencies(test_run handarm-run example_plant)
 handarm_add_test(test_figure_table test_figure_table.cpp LIBS handarm_runtime)
 target_compile_definitions(test_figure_table PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
 handarm_add_test(test_recorder test_recorder.cpp LIBS handarm_runtime)

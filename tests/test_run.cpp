@@ -28,6 +28,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "handarm/config/robot_config.hpp"
 #include "handarm/transport/bus.hpp"
 #include "handarm/transport/event_log.hpp"
 #include "handarm/transport/messages.hpp"
@@ -423,6 +424,71 @@ TEST_F(HandarmRun, OnlySplitsOneRunBetweenTwoLaunchers) {
   EXPECT_FALSE(fs::exists(folder_ + "/ik_side/state.csv"));  // its logger ran on the other side
 }
 
+// docs/plant-contract.md proved by a second implementation: examples/plant's robot (LCM and the message
+// types only, a first-order lag) in the plant's place, the other three processes started by handarm-run.
+TEST_F(HandarmRun, AnExamplePlantOutsideTheSimulatorTakesThePlantsPlace) {
+  const std::string config = configVariant("planar_line", folder_, 1.0);
+  const model::Model model = config::loadRobotOrUrdf(kConfigs + "/robots/planar4.yaml");
+  const auto list = [](const Eigen::VectorXd& values) {
+    std::ostringstream text;
+    text.precision(17);
+    for (Eigen::Index i = 0; i < values.size(); ++i) text << (i ? "," : "") << values[i];
+    return text.str();
+  };
+  const std::string url = "udpm://239.255.76.67:7813?ttl=0";
+  const Background plant = start({std::string(HANDARM_BIN_DIR) + "/example_plant",
+                                  "--run-id",
+                                  "example",
+                                  "--prefix",
+                                  "EXAMPLE_",
+                                  "--lcm-url",
+                                  url,
+                                  "--period",
+                                  "0.005",
+                                  "--duration",
+                                  "1.0",
+                                  "--initial-q",
+                                  "0.785398163,-1.570796327,1.047197551,1.047197551",  // planar_line.yaml's initial_q
+                                  "--lower",
+                                  list(model.lowerLimits()),
+                                  "--upper",
+                                  list(model.upperLimits()),
+                                  "--max-velocity",
+                                  list(model.velocityLimits()),
+                                  "--sensors",
+                                  "tip"},
+                                 folder_ + "/plant.out");
+  const CommandResult run = runCommand({kRun, config, "--only", "logger,supervisor,ik", "--lcm-url", url, "--run-id",
+                                        "example", "--output", folder_ + "/run"});
+  EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_NE(run.out.find("run planar_line (run id example): completed\n  ticks            201 of 201"),
+            std::string::npos)
+      << run.out;
+  EXPECT_EQ(waitFor(plant.pid, 60s), 0) << readFile(plant.output);
+  EXPECT_NE(readFile(plant.output).find("example_plant: completed tick 200; 0 commands rejected"), std::string::npos)
+      << readFile(plant.output);
+  for (const std::string& table : kTickTables) {  // the set-points go one tick further
+    EXPECT_EQ(rowsIn(folder_ + "/run/" + table), table == "setpoint.csv" ? 1u + 202u : 1u + 201u) << table;
+  }
+  EXPECT_NE(readFile(folder_ + "/run/logger.log").find(", 0 messages rejected"), std::string::npos);
+}
+
+TEST_F(HandarmRun, OnlySaysWhichProcessesItWaitsFor) {
+  const std::string url = "udpm://239.255.76.67:7814?ttl=0";
+  const Background launcher = start({kRun, kConfigs + "/planar_line.yaml", "--only", "supervisor,ik", "--lcm-url", url,
+                                     "--run-id", "lonely", "--output", folder_ + "/run"},
+                                    folder_ + "/run.out");
+  const std::string expected =
+      "handarm-run: waiting for plant, logger (started elsewhere on " + url + " with --run-id lonely)\n";
+  const auto deadline = Clock::now() + 20s;
+  while (readFile(launcher.output).find(expected) == std::string::npos && Clock::now() < deadline) {
+    std::this_thread::sleep_for(10ms);
+  }
+  EXPECT_NE(readFile(launcher.output).find(expected), std::string::npos) << readFile(launcher.output);
+  kill(launcher.pid, SIGTERM);
+  EXPECT_EQ(waitFor(launcher.pid, 30s), 130) << readFile(launcher.output);
+}
+
 TEST_F(HandarmRun, OnlyWithoutTheSharedUrlAndRunIdIsRefused) {
   const CommandResult r =
       runCommand({kRun, kConfigs + "/planar_line.yaml", "--only", "plant", "--output", folder_ + "/o"});
@@ -512,6 +578,15 @@ TEST_F(HandarmRun, TheLcmlogCarriesTheRunDescriptionAndReplayNamesTheJointsFromI
       runCommand({kRun, "replay", folder_ + "/old.lcmlog", "--config", config, "--output", folder_ + "/old"});
   ASSERT_EQ(old.exit_code, 0) << old.out << old.err;
   expectSameTickTables(folder_ + "/run", folder_ + "/old");
+}
+
+TEST_F(HandarmRun, ReplayOfAFileThatIsNoLcmLogSaysSo) {
+  const std::string csv = folder_ + "/state.csv";
+  std::ofstream(csv) << "t_s,run_id,tick\n0,x,0\n";
+  const CommandResult replay = runCommand({kRun, "replay", csv, "--output", folder_ + "/replay"});
+  EXPECT_EQ(replay.exit_code, 2);
+  EXPECT_EQ(replay.err, "handarm-run: '" + csv + "' is not an LCM log (it does not start with an LCM event)\n");
+  EXPECT_FALSE(fs::exists(folder_ + "/replay"));
 }
 
 TEST_F(HandarmRun, SpyUsesTheRunsUrlAndTheTypesJar) {
@@ -975,7 +1050,7 @@ TEST_F(HandarmRun, AProcessRefusesARobotOtherThanTheOneChecked) {
   }
   const CommandResult logger =
       runCommand({std::string(HANDARM_BIN_DIR) + "/handarm-logger", "--output", folder_ + "/log", "--lcm-url",
-                  "memq://", "--config", kConfigs + "/planar_line.yaml", "--robot-fingerprint", "0"});
+                  "memq://", "--config", kConfigs + "/planar_line.yaml", "--run-id", "x", "--robot-fingerprint", "0"});
   EXPECT_EQ(logger.exit_code, 2) << logger.err;
   EXPECT_NE(logger.err.find(robot + ": the robot changed since handarm-run checked it"), std::string::npos)
       << logger.err;
