@@ -142,3 +142,7 @@ handarm_add_test(test_nodes test_nodes.cpp LIBS handarm_runtime)
 target_compile_definitions(test_nodes PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
 handarm_add_test(test_roles test_roles.cpp LIBS handarm_runtime)
 target_compile_definitions(test_roles PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
+# --set overrides, sweeps and the quick plot through handarm-run (in process: no network).
+handarm_add_test(test_experiments test_experiments.cpp)
+target_compile_definitions(test_experiments PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
+add_dependencies(test_experiments handarm-run)

@@ -2,9 +2,9 @@
 // supervisor, IK, plant) as separate processes talking LCM, runs the scenario to its end and leaves
 // CSV files (one per channel) and a summary in the output folder.
 //
-//   handarm-run CONFIG [--inproc] [--only NAMES] [--lcm-url URL] [--allow-network] [--run-id ID]
-//                      [--output DIR] [--lcmlog] [--isolated]
-//   handarm-run check CONFIG          validate only
+//   handarm-run CONFIG [--set KEY.PATH=VALUE ...] [--inproc] [--only NAMES] [--lcm-url URL] [--allow-network]
+//                      [--run-id ID] [--output DIR] [--lcmlog] [--isolated]
+//   handarm-run check CONFIG [--set ...]   validate only
 //   handarm-run spy CONFIG            lcm-spy on the URL of CONFIG's (running) run
 //   handarm-run replay LOG.lcmlog     an .lcmlog back into CSV files
 //
@@ -124,6 +124,9 @@ int run(int argc, char** argv) {
   runtime::RunOptions& options = arguments.options;
   app.require_subcommand(0, 1);
   app.add_option("config", arguments.config, "The run's scenario (YAML)");
+  const std::string set_help =
+      "KEY.PATH=VALUE: a config value (YAML) in place of the file's, checked as the file's (repeatable)";
+  app.add_option("--set", options.settings, set_help)->take_all();
   app.add_flag("--inproc", arguments.inproc,
                "Run the same node classes in this process over memq:// (deterministic, no network)");
   app.add_option("--only", options.only,
@@ -143,6 +146,7 @@ int run(int argc, char** argv) {
   CLI::App* check_command = app.add_subcommand("check", "Validate a config (and its robot) and exit");
   check_command->add_option("config", arguments.config, "The run's scenario (YAML)")->required();
   check_command->add_flag("--allow-network", options.allow_network, "Allow a URL with ttl > 0 (as for a run)");
+  check_command->add_option("--set", options.settings, set_help)->take_all();
   CLI::App* spy_command = app.add_subcommand("spy", "Start lcm-spy on the URL of the config's run");
   spy_command->add_option("config", arguments.config, "The run's scenario (YAML)")->required();
   spy_command->add_option("--lcm-url", options.lcm_url, "LCM URL (default: the run's, from <output>/run.env)");

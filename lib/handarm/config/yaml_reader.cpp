@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <utility>
@@ -54,12 +55,99 @@ void refuseDuplicateKeys(const std::string& file, const YAML::Node& node, const 
   }
 }
 
+// The parts of an override's key path: map keys and list indices ("[0]").
+std::vector<std::string> pathParts(const Override& override_) {
+  static const std::regex grammar(R"([^.\[\]\s]+(\.[^.\[\]\s]+|\[[0-9]{1,6}\])*)");
+  static const std::regex part(R"([^.\[\]\s]+|\[[0-9]{1,6}\])");
+  if (!std::regex_match(override_.path, grammar)) {
+    throw ConfigError("--set " + override_.setting + ": '" + override_.path +
+                      "' is not a key path (keys separated by '.', list items as [i]: plant.sensors[0].link)");
+  }
+  std::vector<std::string> parts;
+  for (auto it = std::sregex_iterator(override_.path.begin(), override_.path.end(), part); it != std::sregex_iterator();
+       ++it) {
+    parts.push_back(it->str());
+  }
+  return parts;
+}
+
+std::string joinPath(const std::string& path, const std::string& part) {
+  return part[0] == '[' ? path + part : childPath(path, part);
+}
+
+// Puts the override's value at its path of `root`; returns the path of the topmost node it put there
+// (a map it made on the way, or the value).
+std::string applyOverride(const std::string& file, YAML::Node& root, const Override& override_) {
+  const std::string where = "--set " + override_.setting;
+  YAML::Node value;
+  try {
+    value = YAML::Load(override_.value);
+    std::set<std::pair<int, int>> walked;
+    refuseDuplicateKeys(where, value, override_.path, walked);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(where + ": " + override_.path + ": the value is not YAML: " + e.msg);
+  }
+  const std::vector<std::string> parts = pathParts(override_);
+  YAML::Node node = root;  // rebound below with reset(): assigning to a Node would overwrite what it refers to
+  std::string path, origin;
+  for (size_t i = 0; i < parts.size(); ++i) {
+    const std::string& part = parts[i];
+    const bool last = i + 1 == parts.size();
+    const std::string at = path.empty() ? "(top level)" : path;
+    path = joinPath(path, part);
+    if (part[0] == '[') {
+      const size_t index = std::stoul(part.substr(1));
+      if (!node.IsSequence() || index >= node.size()) {
+        throw ConfigError(where + ": " + path + ": " + file + " has no such item (" + at +
+                          (node.IsSequence() ? " has " + std::to_string(node.size()) + " items" : " is not a list") +
+                          ")");
+      }
+      if (last) node[index] = value;
+      YAML::Node item = node[index];
+      node.reset(item);
+      continue;
+    }
+    if (!node.IsMap()) {
+      throw ConfigError(where + ": " + path + ": " + at + " in " + file + " is not a map, it holds no keys");
+    }
+    if (!node[part]) {
+      if (origin.empty()) origin = path;
+      if (!last) node[part] = YAML::Node(YAML::NodeType::Map);
+    }
+    if (last) node[part] = value;
+    YAML::Node next = node[part];
+    node.reset(next);
+  }
+  return origin.empty() ? path : origin;
+}
+
 }  // namespace
 
-YamlNode::YamlNode(std::string file, YAML::Node node, std::string path)
-    : file_(std::move(file)), node_(std::move(node)), path_(std::move(path)) {}
+Override parseOverride(const std::string& setting) {
+  const size_t equals = setting.find('=');
+  if (equals == std::string::npos || equals == 0) {
+    throw ConfigError("--set " + setting + ": expected key.path=value (e.g. --set run.duration=2)");
+  }
+  return {setting, setting.substr(0, equals), setting.substr(equals + 1)};
+}
 
-YamlNode YamlNode::loadFile(const std::string& file) {
+YamlNode::YamlNode(std::string file, YAML::Node node, std::string path)
+    : YamlNode(std::move(file), std::move(node), std::move(path), nullptr) {}
+
+YamlNode::YamlNode(std::string file, YAML::Node node, std::string path, std::shared_ptr<const Origins> origins)
+    : file_(std::move(file)), node_(std::move(node)), path_(std::move(path)), origins_(std::move(origins)) {}
+
+YamlNode YamlNode::child(YAML::Node node, std::string path) const {
+  return YamlNode(file_, std::move(node), std::move(path), origins_);
+}
+
+std::string YamlNode::text() const {
+  YAML::Emitter out;
+  out << node_;
+  return std::string(out.c_str()) + '\n';
+}
+
+YamlNode YamlNode::loadFile(const std::string& file, const std::vector<Override>& overrides) {
   const std::string text = [&] {
     try {
       return io::readRegularFile(file, "the file", kMaxFileSize);
@@ -83,14 +171,36 @@ YamlNode YamlNode::loadFile(const std::string& file) {
     }
     std::set<std::pair<int, int>> walked;
     refuseDuplicateKeys(file, root, "", walked);
-    return YamlNode(file, root, "");
+    auto origins = std::make_shared<Origins>();
+    for (size_t i = 0; i < overrides.size(); ++i) {
+      for (size_t j = 0; j < i; ++j) {
+        if (overrides[j].path == overrides[i].path) {
+          throw ConfigError("--set " + overrides[i].setting + ": " + overrides[i].path + ": given twice (also --set " +
+                            overrides[j].setting + ")");
+        }
+      }
+      origins->emplace_back(applyOverride(file, root, overrides[i]), overrides[i].setting);
+    }
+    return YamlNode(file, root, "", std::move(origins));
   } catch (const YAML::Exception& e) {
     throw ConfigError(location(file, e.mark) + ": " + e.msg);
   }
 }
 
 void YamlNode::fail(const std::string& what) const {
-  throw ConfigError(location(file_, node_.Mark()) + ": " + (path_.empty() ? "(top level)" : path_) + ": " + what);
+  const std::string path = path_.empty() ? "(top level)" : path_;
+  // A node an override put there is named by the override, the deepest that holds it (a later
+  // --set task.frame=x within an earlier --set task={...}).
+  const std::pair<std::string, std::string>* from = nullptr;
+  static const Origins none;
+  for (const auto& origin : origins_ ? *origins_ : none) {
+    const std::string& put = origin.first;
+    const bool within = path_.compare(0, put.size(), put) == 0 &&
+                        (path_.size() == put.size() || path_[put.size()] == '.' || path_[put.size()] == '[');
+    if (within && (!from || put.size() >= from->first.size())) from = &origin;
+  }
+  if (from) throw ConfigError("--set " + from->second + ": " + path + ": " + what);
+  throw ConfigError(location(file_, node_.Mark()) + ": " + path + ": " + what);
 }
 
 bool YamlNode::has(const std::string& key) const { return node_.IsMap() && node_[key]; }
@@ -99,7 +209,7 @@ YamlNode YamlNode::required(const std::string& key) const {
   if (!node_.IsMap()) fail("expected a map");
   const YAML::Node child = node_[key];
   if (!child) fail("missing key '" + key + "'");
-  return YamlNode(file_, child, path_.empty() ? key : path_ + "." + key);
+  return this->child(child, path_.empty() ? key : path_ + "." + key);
 }
 
 std::optional<YamlNode> YamlNode::optional(const std::string& key) const {
@@ -116,7 +226,7 @@ void YamlNode::allowOnly(std::initializer_list<const char*> known) const {
     if (!found) {
       std::string list;
       for (const char* k : known) list += (list.empty() ? "" : ", ") + std::string(k);
-      YamlNode(file_, entry.first, path_.empty() ? key : path_ + "." + key).fail("unknown key (expected " + list + ")");
+      child(entry.first, path_.empty() ? key : path_ + "." + key).fail("unknown key (expected " + list + ")");
     }
   }
 }
@@ -124,7 +234,7 @@ void YamlNode::allowOnly(std::initializer_list<const char*> known) const {
 std::vector<YamlNode> YamlNode::items() const {
   if (!node_.IsSequence()) fail("expected a list");
   std::vector<YamlNode> out;
-  for (size_t i = 0; i < node_.size(); ++i) out.emplace_back(file_, node_[i], path_ + "[" + std::to_string(i) + "]");
+  for (size_t i = 0; i < node_.size(); ++i) out.push_back(child(node_[i], path_ + "[" + std::to_string(i) + "]"));
   return out;
 }
 
@@ -133,7 +243,7 @@ std::vector<std::pair<std::string, YamlNode>> YamlNode::entries() const {
   std::vector<std::pair<std::string, YamlNode>> out;
   for (const auto& entry : node_) {
     const std::string key = entry.first.Scalar();
-    out.emplace_back(key, YamlNode(file_, entry.second, path_.empty() ? key : path_ + "." + key));
+    out.emplace_back(key, child(entry.second, path_.empty() ? key : path_ + "." + key));
   }
   return out;
 }

@@ -1,9 +1,11 @@
 // Strict reading of a YAML tree: every value checked for type and range, every map for unknown keys,
-// and every error named "FILE:LINE:COL: key.path: what" (line and column 1-based).
+// and every error named "FILE:LINE:COL: key.path: what" (line and column 1-based), or for a value
+// given on the command line "--set key.path=value: key.path: what".
 #pragma once
 
 #include <cstdint>
 #include <initializer_list>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,14 +17,30 @@
 
 namespace handarm::config {
 
+// A command line's `--set key.path=value`: the value (YAML: 0.5, abc, [1, 2], {a: 1}) put at key.path of
+// the file's tree before it is read, so that it is checked exactly as if the file held it. Map keys are
+// separated by '.', a list's items are [i] (plant.sensors[0].link).
+struct Override {
+  std::string setting;  // as given, for the errors
+  std::string path;
+  std::string value;
+};
+
+// Splits "key.path=value"; throws ConfigError naming the setting when it is not of that form.
+Override parseOverride(const std::string& setting);
+
 class YamlNode {
  public:
   // A config larger than this is refused before parsing (no config of ours comes near it).
   static constexpr std::uintmax_t kMaxFileSize = 1 << 20;
 
   YamlNode(std::string file, YAML::Node node, std::string path);
-  // Parses a whole file; syntax errors become ConfigErrors with their line and column.
-  static YamlNode loadFile(const std::string& file);
+  // Parses a whole file and puts the overrides into it (in order; a path given twice is refused);
+  // syntax errors become ConfigErrors with their line and column.
+  static YamlNode loadFile(const std::string& file, const std::vector<Override>& overrides = {});
+
+  // The tree as YAML text (the file with its overrides: what was checked).
+  std::string text() const;
 
   [[noreturn]] void fail(const std::string& what) const;
   const std::string& path() const { return path_; }
@@ -58,9 +76,16 @@ class YamlNode {
                           double max = 1e300) const;
 
  private:
+  // The key paths the overrides put (or made, for a map they created on the way) and their settings.
+  using Origins = std::vector<std::pair<std::string, std::string>>;
+
+  YamlNode(std::string file, YAML::Node node, std::string path, std::shared_ptr<const Origins> origins);
+  YamlNode child(YAML::Node node, std::string path) const;
+
   std::string file_;
   YAML::Node node_;
   std::string path_;
+  std::shared_ptr<const Origins> origins_;
 };
 
 }  // namespace handarm::config

@@ -410,8 +410,8 @@ void checkRunLength(const YamlNode& duration, const Scenario& scenario) {
 
 long long Scenario::ticks() const { return std::llround(run.duration / controller.period); }
 
-Scenario loadScenario(const std::string& path, const std::string& directory) {
-  const YamlNode root = YamlNode::loadFile(path);
+Scenario loadScenario(const std::string& path, const std::string& directory, const std::vector<Override>& overrides) {
+  const YamlNode root = YamlNode::loadFile(path, overrides);
   root.allowOnly({"name", "robot", "initial_q", "task", "trajectory", "force", "controller", "plant", "run"});
   Scenario scenario;
   scenario.source = path;

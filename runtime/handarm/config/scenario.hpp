@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include "handarm/config/robot_config.hpp"
+#include "handarm/config/yaml_reader.hpp"
 #include "handarm/ik/force_loop.hpp"
 #include "handarm/ik/hand_arm_controller.hpp"
 #include "handarm/ik/solver_factory.hpp"
@@ -119,7 +120,8 @@ struct Scenario {
 
 // Loads and validates everything, including against the robot model (frames, groups, sizes).
 // `directory`: where the file's relative paths (the robot) start; "" for the file's own folder (a copy
-// of a config elsewhere gives the original's).
-Scenario loadScenario(const std::string& path, const std::string& directory = "");
+// of a config elsewhere gives the original's). `overrides` (--set) go into the file's tree first.
+Scenario loadScenario(const std::string& path, const std::string& directory = "",
+                      const std::vector<Override>& overrides = {});
 
 }  // namespace handarm::config

@@ -16,6 +16,7 @@
 #include <stdexcept>
 
 #include "handarm/config/robot_config.hpp"
+#include "handarm/config/yaml_reader.hpp"
 #include "handarm/io/csv.hpp"
 #include "handarm/io/files.hpp"
 #include "handarm/node/ik_node.hpp"
@@ -125,13 +126,22 @@ const std::vector<std::string>& processNames() {
 }
 
 RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options) {
+  std::vector<config::Override> overrides;
+  for (const std::string& setting : options.settings) overrides.push_back(config::parseOverride(setting));
   const std::optional<FileVersion> checked = fileVersion(config_path);
-  config::Scenario scenario = config::loadScenario(config_path);
+  config::Scenario scenario = config::loadScenario(config_path, "", overrides);
   // The bytes the processes get are the ones checked: an edit during the check is refused.
   std::ifstream file(config_path, std::ios::binary);
-  const std::string text(std::istreambuf_iterator<char>(file), {});
+  const std::string bytes(std::istreambuf_iterator<char>(file), {});
+  std::string text = bytes;
+  if (!overrides.empty()) {
+    text = "# " + config_path;
+    for (const config::Override& override_ : overrides) text += " --set " + override_.setting;
+    std::replace(text.begin(), text.end(), '\n', ' ');  // the comment is one line
+    text += "\n" + config::YamlNode::loadFile(config_path, overrides).text();
+  }
   if (!checked) throw std::invalid_argument(config_path + ": not a regular file (the processes read a copy of it)");
-  if (fileVersion(config_path) != checked || text.size() != checked->size) {
+  if (fileVersion(config_path) != checked || bytes.size() != checked->size) {
     throw std::invalid_argument(config_path + ": the file changed while it was being checked; start the run again");
   }
   // So is the robot: its files before and after the model was made are the same.

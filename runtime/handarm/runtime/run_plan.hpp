@@ -16,13 +16,14 @@ namespace handarm::runtime {
 const std::vector<std::string>& processNames();
 
 struct RunOptions {
-  std::string lcm_url;            // "": the scenario's, else udpm on this host (ttl=0) on a free port
-  std::string output;             // "": the scenario's run.output
-  std::string run_id;             // "": <scenario name>-<pid>
-  std::vector<std::string> only;  // the processes to start; empty: all
-  bool lcmlog = false;            // also write <output>/run.lcmlog (or the scenario's run.lcmlog)
-  bool inproc = false;            // the run in this process: memq:// is possible, nothing goes on the network
-  bool allow_network = false;     // a URL with ttl > 0 (packets beyond this host) is refused without it
+  std::string lcm_url;                // "": the scenario's, else udpm on this host (ttl=0) on a free port
+  std::string output;                 // "": the scenario's run.output
+  std::string run_id;                 // "": <scenario name>-<pid>
+  std::vector<std::string> only;      // the processes to start; empty: all
+  std::vector<std::string> settings;  // --set key.path=value, put into the config before it is checked
+  bool lcmlog = false;                // also write <output>/run.lcmlog (or the scenario's run.lcmlog)
+  bool inproc = false;                // the run in this process: memq:// is possible, nothing goes on the network
+  bool allow_network = false;         // a URL with ttl > 0 (packets beyond this host) is refused without it
 };
 
 struct RunPlan {
@@ -35,8 +36,9 @@ struct RunPlan {
   std::string output;
   std::string lcmlog;                  // "" for none
   std::vector<std::string> processes;  // in start order
-  // The config's bytes as validated: the processes load this copy (<output>/run.yaml), its relative
-  // paths from the original's folder, so that an edit after the check changes nothing of the run.
+  // The config's bytes as validated (with the --set values in it: then as YAML written anew): the
+  // processes load this copy (<output>/run.yaml), its relative paths from the original's folder, so
+  // that an edit after the check changes nothing of the run.
   std::string config_text;
   std::string config_directory;
   std::string robot_fingerprint;  // of the robot as checked (robotFingerprint())
