@@ -15,3 +15,5 @@ foreach(program logger plant ik supervisor run)
 endforeach()
 # handarm-run starts the other programs from its own directory.
 add_dependencies(handarm-run handarm-logger handarm-plant handarm-ik handarm-supervisor)
+# handarm-run plot and sweep --plot run tools/plot.py from share/handarm/ beside bin/ (as installed).
+configure_file(${PROJECT_SOURCE_DIR}/tools/plot.py ${CMAKE_BINARY_DIR}/share/handarm/plot.py COPYONLY)

@@ -27,3 +27,4 @@ install(TARGETS handarm-kin handarm-finger-figures handarm-run handarm-logger ha
 if(HANDARM_LCMTYPES_JAR)
   install(FILES ${HANDARM_LCMTYPES_JAR} DESTINATION ${CMAKE_INSTALL_DATADIR}/java)
 endif()
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/handarm)

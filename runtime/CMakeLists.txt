@@ -28,6 +28,9 @@ add_library(handarm_runtime STATIC
   handarm/runtime/report.cpp
   handarm/runtime/inproc.cpp
   handarm/runtime/launcher.cpp
+  handarm/runtime/run.cpp
+  handarm/runtime/sweep.cpp
+  handarm/runtime/plot_tool.cpp
   handarm/runtime/isolation.cpp
   handarm/runtime/replay.cpp
   handarm/runtime/spy.cpp)

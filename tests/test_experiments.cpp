@@ -1,7 +1,9 @@
 // Runs as experiments, end to end through handarm-run: --set overrides (checked exactly like the file,
 // errors naming the override, the resolved config in run.yaml) and sweeps over a grid of them (one run
 // and folder per point, sweep.csv, the plot, the job lists for Slurm and GNU parallel).
-#include <sys/stat.h>
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -114,6 +116,160 @@ TEST_F(Experiments, SetChangesTheRunAndTheResolvedConfigIsSavedAsRunYaml) {
   const CommandResult again = runCommand({kRun, "check", output + "/run.yaml"});
   EXPECT_EQ(again.exit_code, 0) << again.err;
   EXPECT_NE(again.out.find("10 ticks of 0.005 s"), std::string::npos) << again.out;
+}
+
+// The fields of a CSV row without quotes (the sweep's values here hold no comma).
+std::vector<std::string> fields(const std::string& row) {
+  std::vector<std::string> cells;
+  std::istringstream in(row);
+  for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
+  if (!row.empty() && row.back() == ',') cells.emplace_back();
+  return cells;
+}
+
+TEST_F(Experiments, SweepRunsEveryPointInItsOwnFolderAndTabulatesThem) {
+  const std::string config = planar(0.05);
+  const std::string output = folder_ + "/sweep";
+  const CommandResult r = runCommand({kRun, "sweep", config, "--grid", "controller.restoring_gain=0.5,2", "--grid",
+                                      "trajectory.displacement=[0, 0.3, 0],[0, 0.1, 0]", "--jobs", "2", "--output",
+                                      output, "--plot", "max_error_m:trajectory.displacement"});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const std::vector<std::string> rows = lines(readFile(output + "/sweep.csv"));
+  ASSERT_EQ(rows.size(), 5u) << readFile(output + "/sweep.csv");
+  EXPECT_EQ(rows[0],
+            "point_name,controller.restoring_gain,trajectory.displacement,status_name,exit_code,wall_duration_s,"
+            "max_error_m,rms_error_m,force_error_n,switch_count,first_switch_s,last_switch_s");
+  const std::vector<std::string> names = {
+      "0_restoring_gain-0.5_displacement-0__0.3__0", "1_restoring_gain-0.5_displacement-0__0.1__0",
+      "2_restoring_gain-2_displacement-0__0.3__0", "3_restoring_gain-2_displacement-0__0.1__0"};
+  std::vector<std::string> run_ids;
+  for (size_t i = 0; i < names.size(); ++i) {
+    const std::string row = rows[i + 1];
+    EXPECT_EQ(
+        row.rfind(names[i] + "," + (i < 2 ? "0.5" : "2") + ",\"[0, 0." + (i % 2 ? "1" : "3") + ", 0]\",completed,0,",
+                  0),
+        0u)
+        << row;
+    const fs::path point = fs::path(output) / "sweep" / names[i];
+    EXPECT_EQ(lines(readFile(point / "state.csv")).size(), 1u + 11u) << point;
+    EXPECT_NE(readFile(point / "run.yaml").find("restoring_gain: " + std::string(i < 2 ? "0.5" : "2")),
+              std::string::npos);
+    run_ids.push_back(lines(readFile(point / "state.csv"))[1]);
+    // The tracking error is the summary's (its headline in mm, the table in m).
+    const std::vector<std::string> cells = fields(row.substr(row.find("completed")));
+    ASSERT_EQ(cells.size(), 9u) << row;
+    EXPECT_GE(std::stod(cells[3]), std::stod(cells[4])) << "max below RMS: " << row;
+    EXPECT_EQ(cells[5], "") << "no force loop, no force error: " << row;
+  }
+  EXPECT_NE(run_ids[0], run_ids[1]);  // each point a run id of its own (in state.csv's run_id column)
+  EXPECT_NE(r.out.find("plot.py: " + output +
+                       "/sweep_max_error_m.png: 2 curves of max_error_m against "
+                       "trajectory.displacement"),
+            std::string::npos)
+      << r.out;
+  EXPECT_GT(fs::file_size(output + "/sweep_max_error_m.png"), 5000u);
+}
+
+TEST_F(Experiments, ASweepPointThatFailsIsNamedAndTheSweepExits1) {
+  const std::string config = planar(0.05);
+  const std::string output = folder_ + "/sweep";
+  // Another run holds the folder of point 1: that point is refused, the others run.
+  const fs::path held = fs::path(output) / "sweep" / "1_restoring_gain-2";
+  fs::create_directories(held);
+  const int lock = ::open((held / ".lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_EQ(flock(lock, LOCK_EX), 0);
+  const CommandResult r =
+      runCommand({kRun, "sweep", config, "--grid", "controller.restoring_gain=0.5,2", "--output", output});
+  close(lock);
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("handarm-run: sweep point 1_restoring_gain-2: bad_input (exit 2), see " + output +
+                       "/sweep/1_restoring_gain-2.log"),
+            std::string::npos)
+      << r.err;
+  const std::vector<std::string> rows = lines(readFile(output + "/sweep.csv"));
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[1].rfind("0_restoring_gain-0.5,0.5,completed,0,", 0), 0u) << rows[1];
+  EXPECT_EQ(rows[2].rfind("1_restoring_gain-2,2,bad_input,2,", 0), 0u) << rows[2];
+}
+
+TEST_F(Experiments, EveryPointIsCheckedBeforeAnyStartsAndABadGridIsNamed) {
+  const std::string config = planar(0.05);
+  const std::string output = folder_ + "/sweep";
+  const auto expectRefused = [&](const std::vector<std::string>& arguments, const std::string& message) {
+    std::vector<std::string> command = {kRun, "sweep", config, "--output", output};
+    command.insert(command.end(), arguments.begin(), arguments.end());
+    const CommandResult r = runCommand(command);
+    EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+    EXPECT_EQ(r.err, "handarm-run: " + message + "\n");
+    EXPECT_FALSE(fs::exists(output)) << "a point started";
+  };
+  expectRefused({"--grid", "controller.restoring_gain=0.5,1", "--grid", "controller.schedule.max_error=0.01,-1"},
+                "--grid controller.schedule.max_error=0.01,-1 (point 1_restoring_gain-0.5_max_error--1): "
+                "controller.schedule.max_error: -1 must be positive");
+  expectRefused({"--grid", "controller.restoring_gainz=1,2"},
+                "--grid controller.restoring_gainz=1,2 (point 0_restoring_gainz-1): controller.restoring_gainz: "
+                "unknown key (expected scheme, period, arm_group, hand_group, gain, lambda, feed_forward, "
+                "restoring_gain, hand_reference, limit_velocity, schedule, solver, max_step, switch_distance)");
+  expectRefused({"--grid", "controller.restoring_gain"},
+                "--grid controller.restoring_gain: expected KEY.PATH=V1,V2,... (e.g. --grid "
+                "controller.restoring_gain=0.5,1,2)");
+  expectRefused({"--grid", "controller.restoring_gain=1,,2"},
+                "--grid controller.restoring_gain=1,,2: value 2 is empty");
+  expectRefused({"--grid", "run.duration=0.05,0.1", "--grid", "run.duration=0.2"},
+                "--grid run.duration=0.2: run.duration has a --grid already");
+  expectRefused({"--grid", "run.duration=0.05,0.1", "--plot", "max_errors"},
+                "--plot max_errors: unknown metric 'max_errors' (metrics: max_error_m, rms_error_m, force_error_n, "
+                "switch_count, first_switch_s, last_switch_s)");
+  expectRefused({"--grid", "run.duration=0.05,0.1", "--plot", "max_error_m:run.output"},
+                "--plot max_error_m:run.output: 'run.output' is no --grid's key path");
+}
+
+TEST_F(Experiments, EmitWritesTheJobListsOfASchedulerInsteadOfRunning) {
+  const std::string config = planar(0.05);
+  const std::string output = folder_ + "/sweep";
+  const CommandResult parallel = runCommand({kRun, "sweep", config, "--grid", "controller.restoring_gain=0.5,2",
+                                             "--set", "run.duration=0.1", "--emit", "parallel", "--output", output});
+  ASSERT_EQ(parallel.exit_code, 0) << parallel.err;
+  EXPECT_FALSE(fs::exists(output + "/sweep.csv"));
+  const std::vector<std::string> jobs = lines(readFile(output + "/sweep.parallel"));
+  ASSERT_EQ(jobs.size(), 2u);
+  EXPECT_EQ(jobs[1], "'" + kRun + "' '" + config + "' --set 'run.duration=0.1' --set 'controller.restoring_gain=2' " +
+                         "--run-id 'planar-1' --output '" + output + "/sweep/1_restoring_gain-2' --inproc");
+  const CommandResult slurm = runCommand({kRun, "sweep", config, "--grid", "controller.restoring_gain=0.5,2", "--jobs",
+                                          "2", "--emit", "slurm", "--output", output});
+  ASSERT_EQ(slurm.exit_code, 0) << slurm.err;
+  const std::string script = readFile(output + "/sweep.slurm");
+  EXPECT_NE(script.find("#SBATCH --array=0-1%2\n"), std::string::npos) << script;
+  // The array task runs its point as the job list's line does.
+  const CommandResult task = runCommand({"/usr/bin/env", "SLURM_ARRAY_TASK_ID=1", output + "/sweep.slurm"});
+  EXPECT_EQ(task.exit_code, 0) << task.out << task.err;
+  EXPECT_EQ(lines(readFile(output + "/sweep/1_restoring_gain-2/state.csv")).size(), 1u + 11u);
+  EXPECT_FALSE(fs::exists(output + "/sweep/0_restoring_gain-0.5/state.csv"));
+}
+
+TEST_F(Experiments, PlotDrawsARunsTableAgainstTimeOrSaysWhatIsWrong) {
+  const std::string output = folder_ + "/run";
+  ASSERT_EQ(runCommand({kRun, planar(0.05), "--inproc", "--output", output}).exit_code, 0);
+  // The joint angles: every column that ends in _rad (q1_rad or q_joint1_rad, as the vocabulary has them).
+  const CommandResult r = runCommand({kRun, "plot", output, "--y", "q*_rad", "--output", folder_ + "/q.png"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("plot.py: " + folder_ + "/q.png: 4 curves of " + output + "/state.csv against t_s"),
+            std::string::npos)
+      << r.out;
+  EXPECT_GT(fs::file_size(folder_ + "/q.png"), 5000u);
+  const CommandResult table = runCommand({kRun, "plot", output, "--table", "states"});
+  EXPECT_EQ(table.exit_code, 2);
+  EXPECT_EQ(table.err, "plot.py: " + output +
+                           ": no table 'states' (its tables: command, figure, force, gains, ik_status, run_control, "
+                           "setpoint, state)\n");
+  const CommandResult column = runCommand({kRun, "plot", output, "--y", "zz_*"});
+  EXPECT_EQ(column.exit_code, 2);
+  EXPECT_EQ(column.err.rfind("plot.py: " + output +
+                                 "/state.csv: --y 'zz_*' matches no number column (its number "
+                                 "columns: ",
+                             0),
+            0u)
+      << column.err;
 }
 
 }  // namespace

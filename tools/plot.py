@@ -1,12 +1,23 @@
 #!/usr/bin/python3
-"""Draws PNG figures from figure-shaped CSVs, as a figure spec (configs/figures/*.json) describes them.
+"""Draws PNG figures from the CSV tables of handarm: a run's tables against time, or figures as a spec describes them.
 
-A CSV has one header row of snake_case names whose last part is the unit (x_m, q1_rad, t_switched_us,
-fx_n, rho_pct); every row is one sample. A spec is JSON:
+  tools/plot.py run RUN_DIR [--table state] [--y 'q_*' ...] [--output PNG]   (handarm-run plot)
+      the table's number columns (or those the --y names or shell patterns match) against t_s, one panel
+      per unit; PNG default RUN_DIR/<table>.png
+  tools/plot.py quick CSV --x COLUMN --y COLUMN [--group COLUMN ...] --output PNG   (handarm-run sweep --plot)
+      one curve per value of the --group columns
+  tools/plot.py SPEC RUN_DIR ...   the spec's figures, the i-th from the i-th run folder's figure.csv (or
+      the figure's "table"), each PNG into its run folder
+  tools/plot.py SPEC [--dir DIR]   the spec's figures from the CSVs its figures name, in DIR
+
+A CSV has one header row of snake_case names whose last one or two parts are the unit (x_m, q_joint1_rad,
+qd_joint1_rad_s, t_switched_us, fx_n, rho_pct; UNITS below); every row is one sample. Each plot prints
+what it drew. A spec is JSON:
 
   {
     "figures": [                       # one PNG each; figures that share panels share a spec
       {"csv": "finger_fig2.csv", "png": "finger_fig2.png", "caption": "Fig. 2. ...",
+       "table": "figure",               # with run folders: the table read (default figure, the csv key unused)
        "panels": [...]}                # optional: overrides the spec's panels for this figure
     ],
     "layout": [2, 2],                  # optional rows, columns (default: one row per panel)
@@ -22,11 +33,11 @@ fx_n, rho_pct); every row is one sample. A spec is JSON:
     ]
   }
 
-Usage: tools/plot.py SPEC [--dir DIR]: reads each figure's CSV from DIR and writes its PNG there.
-Exit 2, with the spec, key and value named, on a bad spec or a CSV that lacks a column.
+Exit 2, with the spec, file, key or value named, on a bad spec, a missing table or a CSV that lacks a column.
 """
 import argparse
 import csv
+import fnmatch
 import json
 import math
 import os
@@ -37,23 +48,29 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402 (the backend must be chosen first)
 
-# Unit suffix -> (what the axis says, dimension, factor to the SI unit of that dimension).
+# The unit suffixes of the data vocabulary (docs/data.md): a column is <what it holds>_<unit>, the unit the
+# last one or two parts of the name, the longest match winning (qd_joint1_rad_s is in rad/s, not s).
+# Suffix -> (what the axis says, dimension, factor to the SI unit of that dimension); "ms" is only a
+# unit to show ("unit": "ms").
 UNITS = {
+    "s": ("s", "time", 1.0),
+    "ms": ("ms", "time", 1e-3),
+    "us": ("µs", "time", 1e-6),
     "m": ("m", "length", 1.0),
     "mm": ("mm", "length", 1e-3),
     "rad": ("rad", "angle", 1.0),
     "deg": ("deg", "angle", math.pi / 180),
-    "s": ("s", "time", 1.0),
-    "ms": ("ms", "time", 1e-3),
-    "us": ("µs", "time", 1e-6),
+    "rad_s": ("rad/s", "angular velocity", 1.0),
+    "m_s": ("m/s", "velocity", 1.0),
     "n": ("N", "force", 1.0),
     "nm": ("N m", "torque", 1.0),
-    "mps": ("m/s", "velocity", 1.0),
-    "radps": ("rad/s", "angular velocity", 1.0),
-    "pct": ("%", "ratio", 1.0),
+    "bytes": ("bytes", "size", 1.0),
+    "pct": ("%", "ratio", 0.01),
+    "ratio": ("ratio", "ratio", 1.0),
+    "count": ("count", "count", 1.0),
 }
 
-FIGURE_KEYS = {"csv", "png", "caption", "panels"}
+FIGURE_KEYS = {"csv", "table", "png", "caption", "panels"}
 PANEL_KEYS = {"title", "x", "y", "labels", "xlabel", "ylabel", "unit", "relative", "x_unit", "xscale", "yscale", "hlines",
               "vlines"}
 SPEC_KEYS = {"figures", "layout", "panels"}
@@ -64,10 +81,13 @@ class SpecError(Exception):
 
 
 def split_unit(column):
-    """'t_msdls_us' -> ('t msdls', 'us'); a name without a known unit suffix has none."""
-    stem, _, suffix = column.rpartition("_")
-    if stem and suffix.lower() in UNITS:
-        return stem.replace("_", " "), suffix.lower()
+    """'qd_joint1_rad_s' -> ('qd joint1', 'rad_s'), 't_s' -> ('t', 's'); a name without a unit suffix has none."""
+    parts = column.split("_")
+    for length in (2, 1):
+        if len(parts) > length:
+            suffix = "_".join(parts[-length:]).lower()
+            if suffix in UNITS:
+                return " ".join(parts[:-length]), suffix
     return column.replace("_", " "), None
 
 
@@ -159,40 +179,193 @@ def draw_panel(ax, panel, columns, where, path):
         ax.legend(fontsize=8)
 
 
-def draw_figure(figure, spec, directory, where):
-    check_keys(figure, FIGURE_KEYS, where, required=("csv", "png", "caption"))
+def draw_figure(figure, spec, csv_path, png, where):
+    check_keys(figure, FIGURE_KEYS, where, required=("png", "caption"))
     panels = figure.get("panels", spec.get("panels"))
     if not panels:
         raise SpecError(f"{where}: no panels (give 'panels' in the figure or the spec)")
     rows, cols = spec.get("layout", [len(panels), 1])
     if rows * cols < len(panels):
         raise SpecError(f"{where}: layout {rows} x {cols} holds fewer than {len(panels)} panels")
-    path = os.path.join(directory, figure["csv"])
-    columns = read_csv(path)
+    columns = read_csv(csv_path)
     fig, axes = plt.subplots(rows, cols, figsize=(5.5 * cols, 3.6 * rows + 0.8), squeeze=False)
     for index, panel in enumerate(panels):
-        draw_panel(axes.flat[index], panel, columns, f"{where}.panels[{index}]", path)
+        draw_panel(axes.flat[index], panel, columns, f"{where}.panels[{index}]", csv_path)
     for ax in list(axes.flat)[len(panels):]:
         ax.set_visible(False)
     fig.suptitle(figure["caption"], wrap=True)
     fig.tight_layout()
-    png = os.path.join(directory, figure["png"])
     fig.savefig(png, dpi=100)
     plt.close(fig)
     return png
 
 
+def draw_spec(spec_path, run_dirs, directory):
+    with open(spec_path) as f:
+        spec = json.load(f)
+    check_keys(spec, SPEC_KEYS, spec_path, required=("figures",))
+    figures = spec["figures"]
+    if run_dirs and len(run_dirs) != len(figures):
+        raise SpecError(f"{spec_path}: {len(figures)} figures, so {len(figures)} run folders (one each), "
+                        f"not {len(run_dirs)}")
+    for index, figure in enumerate(figures):
+        where = f"{spec_path}: figures[{index}]"
+        check_keys(figure, FIGURE_KEYS, where, required=("png", "caption"))
+        if run_dirs:
+            csv_path = table_path(run_dirs[index], figure.get("table", "figure"))
+            png = os.path.join(run_dirs[index], figure["png"])
+        else:
+            check_keys(figure, FIGURE_KEYS, where, required=("csv",))
+            csv_path, png = os.path.join(directory, figure["csv"]), os.path.join(directory, figure["png"])
+        print(draw_figure(figure, spec, csv_path, png, where))
+
+
+def table_path(run_dir, table):
+    """RUN_DIR/<table>.csv, or a SpecError naming the folder's tables."""
+    if not os.path.isdir(run_dir):
+        raise SpecError(f"{run_dir}: not a run folder (no such directory)")
+    path = os.path.join(run_dir, table if table.endswith(".csv") else table + ".csv")
+    if not os.path.isfile(path):
+        tables = sorted(name[:-4] for name in os.listdir(run_dir) if name.endswith(".csv"))
+        raise SpecError(f"{run_dir}: no table '{table}' (its tables: {', '.join(tables) or 'none'})")
+    return path
+
+
+def read_table(path):
+    """The header and the columns of any table: a cell is a float, or its text; '' is None."""
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    if not rows:
+        raise SpecError(f"{path}: empty (no header)")
+    header = rows[0]
+    columns = {name: [] for name in header}
+    for line, row in enumerate(rows[1:], start=2):
+        if len(row) != len(header):
+            raise SpecError(f"{path}:{line}: {len(row)} fields, the header has {len(header)}")
+        for name, text in zip(header, row):
+            try:
+                columns[name].append(float(text) if text != "" else None)
+            except ValueError:
+                columns[name].append(text)
+    return header, columns
+
+
+def numeric(values):
+    return all(v is None or isinstance(v, float) for v in values) and any(v is not None for v in values)
+
+
+def chosen_columns(header, columns, patterns, path, exclude):
+    """The number columns the patterns name or match (every number column but `exclude` without any)."""
+    numbers = [name for name in header if numeric(columns[name]) and name not in exclude]
+    if not patterns:
+        if not numbers:
+            raise SpecError(f"{path}: no number column to draw")
+        return numbers
+    chosen = []
+    for pattern in patterns:
+        matched = [name for name in numbers if fnmatch.fnmatchcase(name, pattern)]
+        if not matched:
+            raise SpecError(f"{path}: --y '{pattern}' matches no number column (its number columns: "
+                            f"{', '.join(numbers) or 'none'})")
+        chosen += [name for name in matched if name not in chosen]
+    return chosen
+
+
+def plot_run(args):
+    """handarm-run plot: the table's columns against t_s, one panel per unit."""
+    path = table_path(args.run_dir, args.table)
+    header, columns = read_table(path)
+    if "t_s" not in columns or not numeric(columns["t_s"]):
+        raise SpecError(f"{path}: no t_s column (simulated time) to draw against")
+    chosen = chosen_columns(header, columns, args.y, path, {"t_s", "tick", "wall_time_s"})
+    units = []
+    for name in chosen:
+        if split_unit(name)[1] not in units:
+            units.append(split_unit(name)[1])
+    fig, axes = plt.subplots(len(units), 1, figsize=(8, 2.6 * len(units) + 0.8), squeeze=False, sharex=True)
+    for ax, unit in zip(axes.flat, units):
+        names = [name for name in chosen if split_unit(name)[1] == unit]
+        for name in names:
+            points = [(t, v) for t, v in zip(columns["t_s"], columns[name]) if t is not None and v is not None]
+            ax.plot([t for t, _ in points], [v for _, v in points], label=name)
+        ax.set_ylabel(UNITS[unit][0] if unit else "(no unit)")
+        ax.grid(True, linewidth=0.3)
+        if len(names) <= 12:
+            ax.legend(fontsize=7, loc="best")
+    axes.flat[-1].set_xlabel(axis_label(["t_s"], None, "simulated time"))
+    fig.suptitle(path, fontsize=9)
+    fig.tight_layout()
+    png = args.output or os.path.join(args.run_dir, os.path.splitext(os.path.basename(path))[0] + ".png")
+    fig.savefig(png, dpi=100)
+    plt.close(fig)
+    print(f"plot.py: {png}: {len(chosen)} curves of {path} against t_s: {', '.join(chosen)}")
+
+
+def plot_quick(args):
+    """One column against another (numbers, or texts in their order), one curve per value of the groups."""
+    header, columns = read_table(args.csv)
+    for name in [args.x, args.y] + args.group:
+        if name not in columns:
+            raise SpecError(f"{args.csv}: no column '{name}' (its columns: {', '.join(header)})")
+    if not numeric(columns[args.y]):
+        raise SpecError(f"{args.csv}: column '{args.y}' holds no numbers")
+    xs = columns[args.x]
+    categorical = not numeric(xs)
+    categories = list(dict.fromkeys(str(x) for x in xs))
+    curves = {}
+    for row in range(len(xs)):
+        if columns[args.y][row] is None or xs[row] is None:
+            continue
+        key = ", ".join(f"{g}={columns[g][row]:g}" if isinstance(columns[g][row], float) else f"{g}={columns[g][row]}"
+                        for g in args.group)
+        x = categories.index(str(xs[row])) if categorical else xs[row]
+        curves.setdefault(key, []).append((x, columns[args.y][row]))
+    fig, ax = plt.subplots(figsize=(6.5, 4.2))
+    for key, points in curves.items():
+        points.sort()
+        ax.plot([x for x, _ in points], [y for _, y in points], marker="o", label=key or None)
+    if categorical:
+        ax.set_xticks(range(len(categories)))
+        ax.set_xticklabels(categories)
+    ax.set_xlabel(args.x if categorical else axis_label([args.x], None, args.x))
+    ax.set_ylabel(axis_label([args.y], None, None))
+    ax.grid(True, linewidth=0.3)
+    if args.group:
+        ax.legend(fontsize=8)
+    ax.set_title(args.csv, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(args.output, dpi=100)
+    plt.close(fig)
+    print(f"plot.py: {args.output}: {len(curves)} curves of {args.y} against {args.x}")
+
+
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("spec", help="figure spec (JSON), e.g. configs/figures/finger_fig2_3.json")
-    parser.add_argument("--dir", default="out/figures", help="where the CSVs are and the PNGs go")
-    args = parser.parse_args()
+    modes = {"run": plot_run, "quick": plot_quick}
+    if len(sys.argv) > 1 and sys.argv[1] in modes:
+        parser = argparse.ArgumentParser(prog=f"plot.py {sys.argv[1]}", description=__doc__.split("\n")[0])
+        if sys.argv[1] == "run":
+            parser.add_argument("run_dir", help="a run's output folder")
+            parser.add_argument("--table", default="state", help="the table (state, command, force, ...)")
+            parser.add_argument("--y", action="append", default=[], help="a column or shell pattern (repeatable)")
+            parser.add_argument("--output", help="the PNG (default RUN_DIR/<table>.png)")
+        else:
+            parser.add_argument("csv")
+            parser.add_argument("--x", required=True)
+            parser.add_argument("--y", required=True)
+            parser.add_argument("--group", action="append", default=[])
+            parser.add_argument("--output", required=True)
+        args = parser.parse_args(sys.argv[2:])
+        draw = lambda: modes[sys.argv[1]](args)  # noqa: E731
+    else:
+        parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+        parser.add_argument("spec", help="figure spec (JSON), e.g. configs/figures/finger_fig2_3.json")
+        parser.add_argument("run_dirs", nargs="*", help="run folders, one per figure of the spec")
+        parser.add_argument("--dir", default="out/figures", help="without run folders: where the CSVs are and the "
+                            "PNGs go")
+        args = parser.parse_args()
+        draw = lambda: draw_spec(args.spec, args.run_dirs, args.dir)  # noqa: E731
     try:
-        with open(args.spec) as f:
-            spec = json.load(f)
-        check_keys(spec, SPEC_KEYS, args.spec, required=("figures",))
-        for index, figure in enumerate(spec["figures"]):
-            print(draw_figure(figure, spec, args.dir, f"{args.spec}: figures[{index}]"))
+        draw()
     except (OSError, ValueError, SpecError) as e:
         print(f"plot.py: {e}", file=sys.stderr)
         return 2

@@ -5,6 +5,9 @@
 //   handarm-run CONFIG [--set KEY.PATH=VALUE ...] [--inproc] [--only NAMES] [--lcm-url URL] [--allow-network]
 //                      [--run-id ID] [--output DIR] [--lcmlog] [--isolated]
 //   handarm-run check CONFIG [--set ...]   validate only
+//   handarm-run sweep CONFIG --grid KEY.PATH=V1,V2,... [--grid ...] [--set ...] [--jobs N] [--output DIR]
+//                    [--isolated] [--plot METRIC[:KEY.PATH]] [--emit slurm|parallel]
+//   handarm-run plot RUN_DIR [--table NAME] [--y PATTERN ...] [--output PNG]   a table against t_s
 //   handarm-run spy CONFIG            lcm-spy on the URL of CONFIG's (running) run
 //   handarm-run replay LOG.lcmlog     an .lcmlog back into CSV files
 //
@@ -19,25 +22,30 @@
 
 #include "handarm/launch/exit_codes.hpp"
 #include "handarm/runtime/command_line.hpp"
-#include "handarm/runtime/isolation.hpp"
-#include "handarm/runtime/launcher.hpp"
-#include "handarm/runtime/output_folder.hpp"
+#include "handarm/runtime/plot_tool.hpp"
 #include "handarm/runtime/replay.hpp"
-#include "handarm/runtime/scheduling.hpp"
+#include "handarm/runtime/run.hpp"
 #include "handarm/runtime/spy.hpp"
-#include "handarm/runtime/stop_signal.hpp"
+#include "handarm/runtime/sweep.hpp"
 
 namespace handarm::apps {
 namespace {
 
 struct Arguments {
   std::string config;
+  std::vector<std::string> settings;  // --set
   runtime::RunOptions options;
   bool inproc = false;
   bool isolated = false;
-  bool print_only = false;  // spy: print the command instead of starting it
-  std::string log;          // replay
-  std::string prefix;       // replay
+  bool print_only = false;         // spy: print the command instead of starting it
+  std::string log;                 // replay
+  std::string prefix;              // replay
+  std::vector<std::string> grids;  // sweep
+  runtime::SweepOptions sweep;
+  std::string run_folder;  // plot
+  std::string table = "state";
+  std::vector<std::string> columns;
+  std::string png;
 };
 
 // Allowed, but said: the run's packets leave this host.
@@ -57,40 +65,8 @@ int runScenario(const Arguments& arguments) {
   }
   const runtime::RunPlan plan = runtime::makeRunPlan(arguments.config, arguments.options);
   warnOfNetwork(plan);
-  // run.priority: in process the roles run in this thread; across processes the plant and the IK set it
-  // themselves, and it is tried here first so that a refusal comes before anything starts.
-  std::string scheduling;
-  if (arguments.inproc) {
-    scheduling = runtime::applyRunPriority(plan.scenario);
-  } else {
-    runtime::checkRunPriority(plan.scenario);
-  }
-  if (arguments.isolated && !arguments.inproc) runtime::enterPrivateNetwork();
-  runtime::OutputFolder output(plan);
-  runtime::installStopHandlers();
-  std::cout << "handarm-run: " << plan.scenario.name << " (" << plan.scenario.ticks() << " ticks of "
-            << plan.scenario.controller.period << " s) " << (arguments.inproc ? "in process" : "on " + plan.url)
-            << ", output " << plan.output << std::endl;
-  if (!scheduling.empty()) std::cout << "handarm-run: " << scheduling << std::endl;
-  node::RunSummary summary(plan.run_id, node::messageShape(plan.scenario, plan.model),
-                           plan.scenario.force.enabled ? plan.scenario.force.sensor : "");
-  runtime::Progress progress(plan);
-  runtime::RunOutcome outcome;
-  try {
-    outcome = arguments.inproc ? runtime::runInProcess(plan, summary, progress, runtime::stopRequested())
-                               : runtime::runProcesses(plan, summary, progress, runtime::stopRequested());
-  } catch (const std::exception&) {
-    output.finish(output.ticked(summary));
-    throw;
-  }
-  // A run that failed before its first tick leaves the folder to the previous run.
-  const bool ticked = output.ticked(summary);
-  output.finish(ticked);
-  if (ticked) runtime::reportSummary(plan, summary, outcome);
-  if (outcome.completed) return outcome.gaps.empty() ? kExitCompleted : kExitCompletedWithGaps;
-  std::cerr << "handarm-run: " << outcome.failure << '\n';
-  if (!ticked) std::cerr << "handarm-run: no tick was run: " << plan.output << " keeps the previous run's files\n";
-  return runtime::stopRequested() ? kExitStopped : kExitFailed;
+  node::RunSummary summary = runtime::emptySummary(plan);
+  return runtime::executeRun(plan, {arguments.inproc, arguments.isolated}, summary);
 }
 
 int check(const Arguments& arguments) {
@@ -106,6 +82,21 @@ int spy(const Arguments& arguments) {
   runtime::spyOnRun(runtime::makeRunPlan(arguments.config, arguments.options), arguments.options.lcm_url,
                     arguments.print_only);
   return kExitCompleted;
+}
+
+int sweep(Arguments& arguments) {
+  runtime::SweepOptions& sweep = arguments.sweep;
+  sweep.config = arguments.config;
+  sweep.run = arguments.options;
+  for (const std::string& grid : arguments.grids) sweep.grids.push_back(runtime::parseGrid(grid));
+  return runtime::runSweep(sweep);
+}
+
+int plot(const Arguments& arguments) {
+  std::vector<std::string> tool = {"run", arguments.run_folder, "--table", arguments.table};
+  for (const std::string& pattern : arguments.columns) tool.insert(tool.end(), {"--y", pattern});
+  if (!arguments.png.empty()) tool.insert(tool.end(), {"--output", arguments.png});
+  return runtime::runPlotTool(tool);
 }
 
 int replay(const Arguments& arguments) {
@@ -126,7 +117,7 @@ int run(int argc, char** argv) {
   app.add_option("config", arguments.config, "The run's scenario (YAML)");
   const std::string set_help =
       "KEY.PATH=VALUE: a config value (YAML) in place of the file's, checked as the file's (repeatable)";
-  app.add_option("--set", options.settings, set_help)->take_all();
+  app.add_option("--set", arguments.settings, set_help)->take_all();
   app.add_flag("--inproc", arguments.inproc,
                "Run the same node classes in this process over memq:// (deterministic, no network)");
   app.add_option("--only", options.only,
@@ -146,7 +137,7 @@ int run(int argc, char** argv) {
   CLI::App* check_command = app.add_subcommand("check", "Validate a config (and its robot) and exit");
   check_command->add_option("config", arguments.config, "The run's scenario (YAML)")->required();
   check_command->add_flag("--allow-network", options.allow_network, "Allow a URL with ttl > 0 (as for a run)");
-  check_command->add_option("--set", options.settings, set_help)->take_all();
+  check_command->add_option("--set", arguments.settings, set_help)->take_all();
   CLI::App* spy_command = app.add_subcommand("spy", "Start lcm-spy on the URL of the config's run");
   spy_command->add_option("config", arguments.config, "The run's scenario (YAML)")->required();
   spy_command->add_option("--lcm-url", options.lcm_url, "LCM URL (default: the run's, from <output>/run.env)");
@@ -159,9 +150,43 @@ int run(int argc, char** argv) {
   replay_command->add_option("--prefix", arguments.prefix,
                              "The run's channel prefix (default: from the first message)");
   replay_command->add_option("--config", arguments.config, "The run's scenario: also write its figure.csv");
+  CLI::App* sweep_command =
+      app.add_subcommand("sweep", "Run every point of a grid of config values (one run and folder each)");
+  sweep_command->add_option("config", arguments.config, "The runs' scenario (YAML)")->required();
+  sweep_command->add_option("--grid", arguments.grids, "KEY.PATH=V1,V2,...: the values of one key (repeatable)")
+      ->take_all()
+      ->required();
+  sweep_command->add_option("--set", arguments.settings, set_help)->take_all();
+  sweep_command->add_option("--jobs", arguments.sweep.jobs, "Points run at once (default 1)");
+  sweep_command->add_option("--output", options.output,
+                            "The sweep's folder: OUTPUT/sweep/<point>/, OUTPUT/sweep.csv (default: the config's "
+                            "run.output)");
+  sweep_command->add_flag("--isolated", arguments.sweep.isolated,
+                          "Each point as the four processes in its own network namespace (default: in process)");
+  sweep_command->add_flag("--lcmlog", options.lcmlog, "Also write every point's run.lcmlog");
+  sweep_command->add_option("--plot", arguments.sweep.plot,
+                            "METRIC[:KEY.PATH]: OUTPUT/sweep_METRIC.png of a sweep.csv metric against a grid's "
+                            "values (default: the first grid's)");
+  sweep_command
+      ->add_option("--emit", arguments.sweep.emit,
+                   "Write the points as a job list instead of running them: OUTPUT/sweep.slurm (a Slurm "
+                   "array script) or OUTPUT/sweep.parallel (GNU parallel's input)")
+      ->check(CLI::IsMember({"slurm", "parallel"}));
+  CLI::App* plot_command = app.add_subcommand("plot", "Draw a run table's columns against t_s into a PNG");
+  plot_command->add_option("run", arguments.run_folder, "The run's output folder")->required();
+  plot_command->add_option("--table", arguments.table, "The table (state, command, force, ...; default state)");
+  plot_command
+      ->add_option("--y", arguments.columns,
+                   "Columns to draw, by name or shell pattern ('q_*'; repeatable; default: every number "
+                   "column)")
+      ->take_all();
+  plot_command->add_option("--output", arguments.png, "The PNG (default: RUN_DIR/<table>.png)");
   if (const std::optional<int> code = runtime::parseCommandLine(app, argc, argv, "handarm-run")) return *code;
   try {
+    for (const std::string& setting : arguments.settings) options.overrides.push_back(config::parseOverride(setting));
     if (check_command->parsed()) return check(arguments);
+    if (sweep_command->parsed()) return sweep(arguments);
+    if (plot_command->parsed()) return plot(arguments);
     if (spy_command->parsed()) return spy(arguments);
     if (replay_command->parsed()) return replay(arguments);
   } catch (const std::exception& e) {

@@ -60,7 +60,7 @@ std::vector<std::string> pathParts(const Override& override_) {
   static const std::regex grammar(R"([^.\[\]\s]+(\.[^.\[\]\s]+|\[[0-9]{1,6}\])*)");
   static const std::regex part(R"([^.\[\]\s]+|\[[0-9]{1,6}\])");
   if (!std::regex_match(override_.path, grammar)) {
-    throw ConfigError("--set " + override_.setting + ": '" + override_.path +
+    throw ConfigError(override_.origin + ": '" + override_.path +
                       "' is not a key path (keys separated by '.', list items as [i]: plant.sensors[0].link)");
   }
   std::vector<std::string> parts;
@@ -78,7 +78,7 @@ std::string joinPath(const std::string& path, const std::string& part) {
 // Puts the override's value at its path of `root`; returns the path of the topmost node it put there
 // (a map it made on the way, or the value).
 std::string applyOverride(const std::string& file, YAML::Node& root, const Override& override_) {
-  const std::string where = "--set " + override_.setting;
+  const std::string& where = override_.origin;
   YAML::Node value;
   try {
     value = YAML::Load(override_.value);
@@ -123,12 +123,13 @@ std::string applyOverride(const std::string& file, YAML::Node& root, const Overr
 
 }  // namespace
 
-Override parseOverride(const std::string& setting) {
+Override parseOverride(const std::string& setting, const std::string& origin) {
+  const std::string given = origin.empty() ? "--set " + setting : origin;
   const size_t equals = setting.find('=');
   if (equals == std::string::npos || equals == 0) {
-    throw ConfigError("--set " + setting + ": expected key.path=value (e.g. --set run.duration=2)");
+    throw ConfigError(given + ": expected key.path=value (e.g. --set run.duration=2)");
   }
-  return {setting, setting.substr(0, equals), setting.substr(equals + 1)};
+  return {given, setting.substr(0, equals), setting.substr(equals + 1)};
 }
 
 YamlNode::YamlNode(std::string file, YAML::Node node, std::string path)
@@ -175,11 +176,11 @@ YamlNode YamlNode::loadFile(const std::string& file, const std::vector<Override>
     for (size_t i = 0; i < overrides.size(); ++i) {
       for (size_t j = 0; j < i; ++j) {
         if (overrides[j].path == overrides[i].path) {
-          throw ConfigError("--set " + overrides[i].setting + ": " + overrides[i].path + ": given twice (also --set " +
-                            overrides[j].setting + ")");
+          throw ConfigError(overrides[i].origin + ": " + overrides[i].path + ": given twice (also " +
+                            overrides[j].origin + ")");
         }
       }
-      origins->emplace_back(applyOverride(file, root, overrides[i]), overrides[i].setting);
+      origins->emplace_back(applyOverride(file, root, overrides[i]), overrides[i].origin);
     }
     return YamlNode(file, root, "", std::move(origins));
   } catch (const YAML::Exception& e) {
@@ -199,7 +200,7 @@ void YamlNode::fail(const std::string& what) const {
                         (path_.size() == put.size() || path_[put.size()] == '.' || path_[put.size()] == '[');
     if (within && (!from || put.size() >= from->first.size())) from = &origin;
   }
-  if (from) throw ConfigError("--set " + from->second + ": " + path + ": " + what);
+  if (from) throw ConfigError(from->second + ": " + path + ": " + what);
   throw ConfigError(location(file_, node_.Mark()) + ": " + path + ": " + what);
 }
 

@@ -21,13 +21,14 @@ namespace handarm::config {
 // the file's tree before it is read, so that it is checked exactly as if the file held it. Map keys are
 // separated by '.', a list's items are [i] (plant.sensors[0].link).
 struct Override {
-  std::string setting;  // as given, for the errors
+  std::string origin;  // what gave it, for the errors: "--set key.path=value"
   std::string path;
   std::string value;
 };
 
-// Splits "key.path=value"; throws ConfigError naming the setting when it is not of that form.
-Override parseOverride(const std::string& setting);
+// Splits "key.path=value" (`origin`: what gave it, "" for "--set SETTING"); throws ConfigError naming
+// the origin when it is not of that form.
+Override parseOverride(const std::string& setting, const std::string& origin = "");
 
 class YamlNode {
  public:
@@ -76,7 +77,7 @@ class YamlNode {
                           double max = 1e300) const;
 
  private:
-  // The key paths the overrides put (or made, for a map they created on the way) and their settings.
+  // The key paths the overrides put (or made, for a map they created on the way) and their origins.
   using Origins = std::vector<std::pair<std::string, std::string>>;
 
   YamlNode(std::string file, YAML::Node node, std::string path, std::shared_ptr<const Origins> origins);

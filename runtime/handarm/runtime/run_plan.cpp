@@ -126,8 +126,7 @@ const std::vector<std::string>& processNames() {
 }
 
 RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options) {
-  std::vector<config::Override> overrides;
-  for (const std::string& setting : options.settings) overrides.push_back(config::parseOverride(setting));
+  const std::vector<config::Override>& overrides = options.overrides;
   const std::optional<FileVersion> checked = fileVersion(config_path);
   config::Scenario scenario = config::loadScenario(config_path, "", overrides);
   // The bytes the processes get are the ones checked: an edit during the check is refused.
@@ -136,7 +135,7 @@ RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options) {
   std::string text = bytes;
   if (!overrides.empty()) {
     text = "# " + config_path;
-    for (const config::Override& override_ : overrides) text += " --set " + override_.setting;
+    for (const config::Override& override_ : overrides) text += " --set " + override_.path + "=" + override_.value;
     std::replace(text.begin(), text.end(), '\n', ' ');  // the comment is one line
     text += "\n" + config::YamlNode::loadFile(config_path, overrides).text();
   }

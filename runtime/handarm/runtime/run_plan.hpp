@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "handarm/config/scenario.hpp"
+#include "handarm/config/yaml_reader.hpp"
 #include "handarm/model/model.hpp"
 
 namespace handarm::runtime {
@@ -16,14 +17,14 @@ namespace handarm::runtime {
 const std::vector<std::string>& processNames();
 
 struct RunOptions {
-  std::string lcm_url;                // "": the scenario's, else udpm on this host (ttl=0) on a free port
-  std::string output;                 // "": the scenario's run.output
-  std::string run_id;                 // "": <scenario name>-<pid>
-  std::vector<std::string> only;      // the processes to start; empty: all
-  std::vector<std::string> settings;  // --set key.path=value, put into the config before it is checked
-  bool lcmlog = false;                // also write <output>/run.lcmlog (or the scenario's run.lcmlog)
-  bool inproc = false;                // the run in this process: memq:// is possible, nothing goes on the network
-  bool allow_network = false;         // a URL with ttl > 0 (packets beyond this host) is refused without it
+  std::string lcm_url;                      // "": the scenario's, else udpm on this host (ttl=0) on a free port
+  std::string output;                       // "": the scenario's run.output
+  std::string run_id;                       // "": <scenario name>-<pid>
+  std::vector<std::string> only;            // the processes to start; empty: all
+  std::vector<config::Override> overrides;  // --set key.path=value, put into the config before it is checked
+  bool lcmlog = false;                      // also write <output>/run.lcmlog (or the scenario's run.lcmlog)
+  bool inproc = false;                      // the run in this process: memq:// is possible, nothing goes on the network
+  bool allow_network = false;               // a URL with ttl > 0 (packets beyond this host) is refused without it
 };
 
 struct RunPlan {

@@ -1,0 +1,55 @@
+#include "handarm/runtime/run.hpp"
+
+#include <iostream>
+
+#include "handarm/launch/exit_codes.hpp"
+#include "handarm/runtime/isolation.hpp"
+#include "handarm/runtime/launcher.hpp"
+#include "handarm/runtime/output_folder.hpp"
+#include "handarm/runtime/report.hpp"
+#include "handarm/runtime/scheduling.hpp"
+#include "handarm/runtime/stop_signal.hpp"
+
+namespace handarm::runtime {
+
+node::RunSummary emptySummary(const RunPlan& plan) {
+  return node::RunSummary(plan.run_id, node::messageShape(plan.scenario, plan.model),
+                          plan.scenario.force.enabled ? plan.scenario.force.sensor : "");
+}
+
+int executeRun(const RunPlan& plan, const RunMode& mode, node::RunSummary& summary) {
+  // run.priority: in process the roles run in this thread; across processes the plant and the IK set it
+  // themselves, and it is tried here first so that a refusal comes before anything starts.
+  std::string scheduling;
+  if (mode.inproc) {
+    scheduling = applyRunPriority(plan.scenario);
+  } else {
+    checkRunPriority(plan.scenario);
+  }
+  if (mode.isolated && !mode.inproc) enterPrivateNetwork();
+  OutputFolder output(plan);
+  installStopHandlers();
+  std::cout << "handarm-run: " << plan.scenario.name << " (" << plan.scenario.ticks() << " ticks of "
+            << plan.scenario.controller.period << " s) " << (mode.inproc ? "in process" : "on " + plan.url)
+            << ", output " << plan.output << std::endl;
+  if (!scheduling.empty()) std::cout << "handarm-run: " << scheduling << std::endl;
+  Progress progress(plan);
+  RunOutcome outcome;
+  try {
+    outcome = mode.inproc ? runInProcess(plan, summary, progress, stopRequested())
+                          : runProcesses(plan, summary, progress, stopRequested());
+  } catch (const std::exception&) {
+    output.finish(output.ticked(summary));
+    throw;
+  }
+  // A run that failed before its first tick leaves the folder to the previous run.
+  const bool ticked = output.ticked(summary);
+  output.finish(ticked);
+  if (ticked) reportSummary(plan, summary, outcome);
+  if (outcome.completed) return outcome.gaps.empty() ? kExitCompleted : kExitCompletedWithGaps;
+  std::cerr << "handarm-run: " << outcome.failure << '\n';
+  if (!ticked) std::cerr << "handarm-run: no tick was run: " << plan.output << " keeps the previous run's files\n";
+  return stopRequested() ? kExitStopped : kExitFailed;
+}
+
+}  // namespace handarm::runtime

@@ -1,0 +1,387 @@
+#include "handarm/runtime/sweep.hpp"
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <stdexcept>
+
+#include "handarm/io/files.hpp"
+#include "handarm/launch/exit_codes.hpp"
+#include "handarm/runtime/launcher.hpp"
+#include "handarm/runtime/plot_tool.hpp"
+#include "handarm/runtime/run.hpp"
+#include "handarm/runtime/stop_signal.hpp"
+#include "handarm/transport/run_url.hpp"
+
+namespace handarm::runtime {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+struct Point {
+  std::string name;
+  std::vector<std::string> values;  // one per grid
+  RunPlan plan;
+};
+
+// "0.5,[1, 2],{a: 1}" -> 0.5 | [1, 2] | {a: 1}: a comma within brackets is the value's.
+std::vector<std::string> splitValues(const std::string& text) {
+  std::vector<std::string> values(1);
+  int depth = 0;
+  for (const char c : text) {
+    if (c == '[' || c == '{') ++depth;
+    if ((c == ']' || c == '}') && depth > 0) --depth;
+    if (c == ',' && depth == 0) {
+      values.emplace_back();
+    } else {
+      values.back() += c;
+    }
+  }
+  return values;
+}
+
+// A value as part of a folder name: what a run id may not hold as '_'.
+std::string nameable(const std::string& text) {
+  std::string name;
+  for (const unsigned char c : text) name += std::isalnum(c) || c == '.' || c == '-' ? static_cast<char>(c) : '_';
+  return name;
+}
+
+std::string leafKey(const std::string& path) {
+  const size_t dot = path.find_last_of('.');
+  return dot == std::string::npos ? path : path.substr(dot + 1);
+}
+
+std::string number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.9g", value);
+  return text;
+}
+
+std::string csvField(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (const char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + '"';
+}
+
+std::string shellQuoted(const std::string& text) {
+  std::string quoted = "'";
+  for (const char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+std::string statusName(int code) {
+  switch (code) {
+    case kExitCompleted: return "completed";
+    case kExitFailed: return "failed";
+    case kExitBadInput: return "bad_input";
+    case kExitCompletedWithGaps: return "completed_with_gaps";
+    case kExitStopped: return "stopped";
+    default: return "killed";
+  }
+}
+
+// The summary's numbers in sweepMetrics()'s order; empty fields for a run without a tick.
+std::string metricsRow(const node::RunSummary& summary) {
+  const std::vector<node::PhaseSwitch>& switches = summary.switches();
+  const auto force = summary.finalForceError();
+  return number(summary.maxTrackingError()) + ',' + number(summary.rmsTrackingError()) + ',' +
+         (force ? number(*force) : "") + ',' + std::to_string(switches.size()) + ',' +
+         (switches.empty() ? "" : number(switches.front().time)) + ',' +
+         (switches.empty() ? "" : number(switches.back().time));
+}
+
+// Every point of the grids' product, in odometer order (the last grid changes fastest), planned and
+// checked: the overrides are the common --set and the point's values, the folder OUTPUT/sweep/<name>/.
+std::vector<Point> planPoints(const SweepOptions& options) {
+  size_t count = 1;
+  for (const Grid& grid : options.grids) count *= grid.values.size();
+  const size_t width = std::to_string(count - 1).size();
+  // The run id: the config's name and the point's number, within what the channel names allow.
+  const std::string number_part = "-" + std::to_string(count - 1);
+  std::string stem = nameable(fs::path(options.config).stem().string());
+  stem = stem.substr(0, std::min(stem.size(), transport::maxChannelPrefixLength() - 1 - number_part.size()));
+  std::string output = options.run.output;
+  std::vector<Point> points;
+  std::vector<size_t> digits(options.grids.size(), 0);
+  for (size_t index = 0; index < count; ++index) {
+    std::string name = std::to_string(index);
+    name.insert(0, width - name.size(), '0');
+    RunOptions run = options.run;
+    std::vector<std::string> values;
+    for (size_t g = 0; g < options.grids.size(); ++g) {
+      values.push_back(options.grids[g].values[digits[g]]);
+      std::string value = nameable(values.back());  // [0.1, 0] -> 0.1__0
+      value = value.substr(value.find_first_not_of('_') == std::string::npos ? 0 : value.find_first_not_of('_'));
+      value.erase(value.find_last_not_of('_') + 1);
+      name += "_" + nameable(leafKey(options.grids[g].path)) + "-" + value;
+    }
+    for (size_t g = 0; g < options.grids.size(); ++g) {
+      run.overrides.push_back(config::parseOverride(options.grids[g].path + "=" + values[g],
+                                                    options.grids[g].option + " (point " + name + ")"));
+    }
+    run.run_id = stem + "-" + std::to_string(index);
+    run.inproc = !options.isolated;
+    if (output.empty()) output = makeRunPlan(options.config, run).scenario.run.output;  // the config's run.output
+    run.output = (fs::path(output) / "sweep" / name).string();
+    points.push_back({name, values, makeRunPlan(options.config, run)});
+    for (size_t g = options.grids.size(); g-- > 0;) {
+      if (++digits[g] < options.grids[g].values.size()) break;
+      digits[g] = 0;
+    }
+  }
+  return points;
+}
+
+fs::path sweepFolder(const std::vector<Point>& points) {
+  return fs::path(points.front().plan.output).parent_path().parent_path();
+}
+
+// handarm-run's command line for one point, as the scheduler runs it.
+std::string commandLine(const SweepOptions& options, const Point& point) {
+  std::string line = shellQuoted((programDirectory() / "handarm-run").string()) + ' ' +
+                     shellQuoted(fs::absolute(options.config).string());
+  for (const config::Override& override_ : options.run.overrides) {
+    line += " --set " + shellQuoted(override_.path + "=" + override_.value);
+  }
+  for (size_t g = 0; g < options.grids.size(); ++g) {
+    line += " --set " + shellQuoted(options.grids[g].path + "=" + point.values[g]);
+  }
+  line += " --run-id " + shellQuoted(point.plan.run_id) + " --output " +
+          shellQuoted(fs::absolute(point.plan.output).string()) + (options.isolated ? " --isolated" : " --inproc");
+  if (options.run.lcmlog) line += " --lcmlog";
+  return line;
+}
+
+void writeText(const fs::path& path, const std::string& text) {
+  std::ofstream file(path);
+  file << text;
+  if (!file.flush()) throw std::invalid_argument("cannot write " + path.string());
+}
+
+int emitJobs(const SweepOptions& options, const std::vector<Point>& points) {
+  const fs::path folder = sweepFolder(points);
+  fs::create_directories(folder / "sweep");
+  std::string text;
+  fs::path path;
+  if (options.emit == "parallel") {
+    path = folder / "sweep.parallel";
+    for (const Point& point : points) text += commandLine(options, point) + '\n';
+    writeText(path, text);
+    std::cout << "handarm-run: " << points.size() << " points in " << path.string() << ": run them with parallel -j "
+              << options.jobs << " < " << path.string() << '\n';
+    return kExitCompleted;
+  }
+  path = folder / "sweep.slurm";
+  text =
+      "#!/bin/bash\n# handarm-run sweep of " + fs::absolute(options.config).string() + ": one array task per point\n";
+  text += "#SBATCH --job-name=" + nameable(fs::path(options.config).stem().string()) + "-sweep\n";
+  text += "#SBATCH --array=0-" + std::to_string(points.size() - 1) + "%" + std::to_string(options.jobs) + "\n";
+  text += "#SBATCH --output=" + fs::absolute(folder / "sweep").string() + "/%a.slurm.log\n";
+  text += "case \"$SLURM_ARRAY_TASK_ID\" in\n";
+  for (size_t i = 0; i < points.size(); ++i)
+    text += "  " + std::to_string(i) + ") exec " + commandLine(options, points[i]) + " ;;\n";
+  text += "  *) echo \"no point $SLURM_ARRAY_TASK_ID\" >&2; exit 2 ;;\nesac\n";
+  writeText(path, text);
+  fs::permissions(path, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add);
+  std::cout << "handarm-run: " << points.size() << " points in " << path.string() << ": submit it with sbatch "
+            << path.string() << '\n';
+  return kExitCompleted;
+}
+
+struct Running {
+  size_t point;
+  int metrics_fd;
+  Clock::time_point start;
+};
+
+// The point in a child of this process, its stdout and stderr in OUTPUT/sweep/<name>.log; its summary's
+// numbers come back on `metrics_fd`.
+[[noreturn]] void runPoint(const Point& point, bool isolated, const fs::path& log, int metrics_fd) {
+  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd >= 0) {
+    dup2(fd, STDOUT_FILENO);
+    dup2(fd, STDERR_FILENO);
+  }
+  int code = kExitBadInput;
+  std::string row;
+  try {
+    node::RunSummary summary = emptySummary(point.plan);
+    code = executeRun(point.plan, {!isolated, isolated}, summary);
+    if (summary.ticks() > 0) row = metricsRow(summary);
+  } catch (const std::exception& e) {
+    std::cerr << "handarm-run: " << e.what() << '\n';
+  }
+  std::cout.flush();
+  std::cerr.flush();
+  if (!row.empty() && write(metrics_fd, row.data(), row.size()) < 0) code = kExitFailed;
+  _exit(code);
+}
+
+std::string readAll(int fd) {
+  std::string text;
+  char buffer[4096];
+  for (ssize_t n; (n = read(fd, buffer, sizeof buffer)) != 0;) {
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) break;
+    text.append(buffer, static_cast<size_t>(n));
+  }
+  return text;
+}
+
+// The plot's column pair: METRIC[:KEY.PATH], checked before anything runs.
+std::pair<std::string, std::string> plotColumns(const SweepOptions& options) {
+  const size_t colon = options.plot.find(':');
+  const std::string metric = options.plot.substr(0, colon);
+  const std::string parameter =
+      colon == std::string::npos ? options.grids.front().path : options.plot.substr(colon + 1);
+  const std::vector<std::string>& metrics = sweepMetrics();
+  if (std::find(metrics.begin(), metrics.end(), metric) == metrics.end()) {
+    std::string list;
+    for (const std::string& name : metrics) list += (list.empty() ? "" : ", ") + name;
+    throw std::invalid_argument("--plot " + options.plot + ": unknown metric '" + metric + "' (metrics: " + list + ")");
+  }
+  const bool gridded =
+      std::any_of(options.grids.begin(), options.grids.end(), [&](const Grid& grid) { return grid.path == parameter; });
+  if (!gridded) throw std::invalid_argument("--plot " + options.plot + ": '" + parameter + "' is no --grid's key path");
+  return {metric, parameter};
+}
+
+}  // namespace
+
+Grid parseGrid(const std::string& text) {
+  const std::string option = "--grid " + text;
+  const size_t equals = text.find('=');
+  if (equals == std::string::npos || equals == 0) {
+    throw std::invalid_argument(option +
+                                ": expected KEY.PATH=V1,V2,... (e.g. --grid controller.restoring_gain=0.5,1,2)");
+  }
+  Grid grid{option, text.substr(0, equals), splitValues(text.substr(equals + 1))};
+  for (size_t i = 0; i < grid.values.size(); ++i) {
+    if (grid.values[i].empty()) throw std::invalid_argument(option + ": value " + std::to_string(i + 1) + " is empty");
+    for (size_t j = 0; j < i; ++j) {
+      if (grid.values[j] == grid.values[i]) {
+        throw std::invalid_argument(option + ": the value '" + grid.values[i] + "' is given twice");
+      }
+    }
+  }
+  return grid;
+}
+
+const std::vector<std::string>& sweepMetrics() {
+  static const std::vector<std::string> metrics = {"max_error_m",  "rms_error_m",    "force_error_n",
+                                                   "switch_count", "first_switch_s", "last_switch_s"};
+  return metrics;
+}
+
+int runSweep(const SweepOptions& options) {
+  if (options.grids.empty()) throw std::invalid_argument("sweep: give at least one --grid KEY.PATH=V1,V2,...");
+  for (size_t i = 0; i < options.grids.size(); ++i) {
+    for (size_t j = 0; j < i; ++j) {
+      if (options.grids[i].path == options.grids[j].path) {
+        throw std::invalid_argument(options.grids[i].option + ": " + options.grids[i].path + " has a --grid already");
+      }
+    }
+  }
+  if (options.jobs < 1) throw std::invalid_argument("--jobs " + std::to_string(options.jobs) + ": at least 1");
+  const std::pair<std::string, std::string> plot =
+      options.plot.empty() ? std::pair<std::string, std::string>() : plotColumns(options);
+  const std::vector<Point> points = planPoints(options);
+  if (!options.emit.empty()) return emitJobs(options, points);
+
+  const fs::path folder = sweepFolder(points);
+  fs::create_directories(folder / "sweep");
+  installStopHandlers();
+  std::cout << "handarm-run: sweep of " << points.size() << " points, " << options.jobs << " at once, "
+            << (options.isolated ? "each in its own network namespace" : "each in process") << ", into "
+            << (folder / "sweep").string() << std::endl;
+  std::vector<int> codes(points.size(), -1);
+  std::vector<double> wall(points.size(), 0.0);
+  std::vector<std::string> metrics(points.size());
+  std::map<pid_t, Running> running;
+  size_t next = 0, done = 0;
+  while (true) {
+    while (running.size() < static_cast<size_t>(options.jobs) && next < points.size() && !stopRequested()) {
+      int channel[2];
+      if (pipe2(channel, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+      const fs::path log = folder / "sweep" / (points[next].name + ".log");
+      std::cout.flush();
+      const pid_t pid = fork();
+      if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+      if (pid == 0) {
+        close(channel[0]);
+        runPoint(points[next], options.isolated, log, channel[1]);
+      }
+      close(channel[1]);
+      running[pid] = {next++, channel[0], Clock::now()};
+    }
+    if (running.empty()) break;
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
+    }
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const Running point = it->second;
+    running.erase(it);
+    codes[point.point] = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    wall[point.point] = std::chrono::duration<double>(Clock::now() - point.start).count();
+    metrics[point.point] = readAll(point.metrics_fd);
+    close(point.metrics_fd);
+    std::cout << "handarm-run: point " << ++done << "/" << points.size() << " " << points[point.point].name << ": "
+              << statusName(codes[point.point]) << " in " << number(wall[point.point]) << " s" << std::endl;
+  }
+
+  std::string table = "point_name";
+  for (const Grid& grid : options.grids) table += "," + csvField(grid.path);
+  table += ",status_name,exit_code,wall_duration_s";
+  for (const std::string& metric : sweepMetrics()) table += "," + metric;
+  table += '\n';
+  bool failed = false, stopped = false;
+  for (size_t i = 0; i < points.size(); ++i) {
+    table += points[i].name;
+    for (const std::string& value : points[i].values) table += "," + csvField(value);
+    const bool ran = codes[i] >= 0;
+    table += "," + (ran ? statusName(codes[i]) : "not_started") + "," + (ran ? std::to_string(codes[i]) : "") + "," +
+             (ran ? number(wall[i]) : "") + "," + (metrics[i].empty() ? ",,,,," : metrics[i]) + '\n';
+    if (codes[i] != kExitCompleted) {
+      failed = true;
+      stopped = stopped || codes[i] == kExitStopped || !ran;
+      std::cerr << "handarm-run: sweep point " << points[i].name << ": "
+                << (ran ? statusName(codes[i]) + " (exit " + std::to_string(codes[i]) + "), see " +
+                              (folder / "sweep" / (points[i].name + ".log")).string()
+                        : std::string("not started (stopped)"))
+                << '\n';
+    }
+  }
+  const fs::path csv = folder / "sweep.csv";
+  writeText(csv, table);
+  std::cout << "handarm-run: " << csv.string() << std::endl;
+  if (!plot.first.empty()) {
+    std::vector<std::string> arguments = {"quick", csv.string(), "--x", plot.second, "--y", plot.first};
+    for (const Grid& grid : options.grids) {
+      if (grid.path != plot.second) arguments.insert(arguments.end(), {"--group", grid.path});
+    }
+    arguments.insert(arguments.end(), {"--output", (folder / ("sweep_" + plot.first + ".png")).string()});
+    if (runPlotTool(arguments) != 0) failed = true;
+  }
+  if (stopped && stopRequested()) return kExitStopped;
+  return failed ? kExitFailed : kExitCompleted;
+}
+
+}  // namespace handarm::runtime
