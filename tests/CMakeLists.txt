@@ -146,3 +146,5 @@ target_compile_definitions(test_roles PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOU
 handarm_add_test(test_experiments test_experiments.cpp)
 target_compile_definitions(test_experiments PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
 add_dependencies(test_experiments handarm-run)
+add_test(NAME plot.units_and_quick_plot
+         COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot.py ${PROJECT_SOURCE_DIR}/tools/plot.py)
