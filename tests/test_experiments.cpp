@@ -170,6 +170,51 @@ TEST_F(Experiments, SweepRunsEveryPointInItsOwnFolderAndTabulatesThem) {
   EXPECT_GT(fs::file_size(output + "/sweep_max_error_m.png"), 5000u);
 }
 
+// The whole planar line (6 s): the schedule switches to the arm, at the time summary.txt says.
+TEST_F(Experiments, SweepTabulatesTheScheduleSwitchesOfTheSummary) {
+  const std::string output = folder_ + "/sweep";
+  const CommandResult r = runCommand(
+      {kRun, "sweep", planar(6.0), "--grid", "controller.schedule.max_error=0.005,0.01", "--output", output});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const std::vector<std::string> rows = lines(readFile(output + "/sweep.csv"));
+  ASSERT_EQ(rows.size(), 3u);
+  for (const std::string& row : {rows[1], rows[2]}) {
+    const std::vector<std::string> cells = fields(row);
+    ASSERT_EQ(cells.size(), 11u) << row;
+    EXPECT_EQ(cells[8], "1") << "one switch: " << row;
+    const std::string summary = readFile(output + "/sweep/" + cells[0] + "/summary.txt");
+    std::smatch at;
+    ASSERT_TRUE(std::regex_search(summary, at, std::regex("to arm at ([0-9.]+) s"))) << summary;
+    EXPECT_NEAR(std::stod(cells[9]), std::stod(at[1]), 5e-4) << row;
+    EXPECT_EQ(cells[9], cells[10]);
+  }
+}
+
+// --isolated: each point as the four processes in its own network namespace, with the numbers of the
+// in-process run.
+TEST_F(Experiments, IsolatedSweepPointsRunAsProcessesAndMatchTheInProcessSweep) {
+  const std::string config = planar(0.05);
+  const std::vector<std::string> grid = {"--grid", "controller.restoring_gain=0.5,2", "--jobs", "2"};
+  std::vector<std::string> isolated = {kRun, "sweep", config, "--isolated", "--output", folder_ + "/iso"};
+  std::vector<std::string> inproc = {kRun, "sweep", config, "--output", folder_ + "/inproc"};
+  isolated.insert(isolated.end(), grid.begin(), grid.end());
+  inproc.insert(inproc.end(), grid.begin(), grid.end());
+  const CommandResult a = runCommand(isolated);
+  ASSERT_EQ(a.exit_code, 0) << a.out << a.err;
+  ASSERT_EQ(runCommand(inproc).exit_code, 0);
+  EXPECT_NE(readFile(folder_ + "/iso/sweep/0_restoring_gain-0.5.log").find(" on udpm://"), std::string::npos);
+  const std::vector<std::string> a_rows = lines(readFile(folder_ + "/iso/sweep.csv"));
+  const std::vector<std::string> b_rows = lines(readFile(folder_ + "/inproc/sweep.csv"));
+  ASSERT_EQ(a_rows.size(), 3u);
+  ASSERT_EQ(b_rows.size(), 3u);
+  for (size_t i = 1; i < 3; ++i) {
+    std::vector<std::string> x = fields(a_rows[i]), y = fields(b_rows[i]);
+    x.erase(x.begin() + 4);  // wall_duration_s
+    y.erase(y.begin() + 4);
+    EXPECT_EQ(x, y) << a_rows[i] << '\n' << b_rows[i];
+  }
+}
+
 TEST_F(Experiments, ASweepPointThatFailsIsNamedAndTheSweepExits1) {
   const std::string config = planar(0.05);
   const std::string output = folder_ + "/sweep";
