@@ -30,6 +30,9 @@ add_library(handarm_runtime STATIC
   handarm/runtime/run_record.cpp
   handarm/runtime/inproc.cpp
   handarm/runtime/launcher.cpp
+  handarm/runtime/run.cpp
+  handarm/runtime/sweep.cpp
+  handarm/runtime/plot_tool.cpp
   handarm/runtime/isolation.cpp
   handarm/runtime/replay.cpp
   handarm/runtime/spy.cpp)

@@ -148,3 +148,10 @@ if(TARGET _handarm)
                    HANDARM_CONFIGS=${PROJECT_SOURCE_DIR}/configs
                    /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
 endif()
+
+# --set overrides, sweeps and the quick plot through handarm-run (in process: no network).
+handarm_add_test(test_experiments test_experiments.cpp)
+target_compile_definitions(test_experiments PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
+add_dependencies(test_experiments handarm-run)
+add_test(NAME plot.units_and_quick_plot
+         COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot.py ${PROJECT_SOURCE_DIR}/tools/plot.py)

@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 
 #include "handarm/config/robot_config.hpp"
+#include "handarm/config/yaml_reader.hpp"
 #include "handarm/ik/force_loop.hpp"
 #include "handarm/ik/hand_arm_controller.hpp"
 #include "handarm/ik/solver_factory.hpp"
@@ -128,7 +129,8 @@ struct Scenario {
 
 // Loads and validates everything, including against the robot model (frames, groups, sizes), which it keeps.
 // `directory`: where the file's relative paths (the robot) start; "" for the file's own folder (a copy
-// of a config elsewhere gives the original's).
-Scenario loadScenario(const std::string& path, const std::string& directory = "");
+// of a config elsewhere gives the original's). `overrides` (--set) go into the file's tree first.
+Scenario loadScenario(const std::string& path, const std::string& directory = "",
+                      const std::vector<Override>& overrides = {});
 
 }  // namespace handarm::config
