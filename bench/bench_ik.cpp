@@ -1,9 +1,11 @@
 // IK on the Puma's 6-D problem (2000 random in-limit targets, fixed seed, three starts: q = 0, the
-// nominal pose qn, random) for every solver of ours and for KDL's LMA and NR_JL; the finger paper's
-// 4-DOF position problem from q = 0; and the time to give up on an unreachable target. Each benchmark
+// nominal pose qn, random) for every solver of ours with its default settings and for KDL's LMA and NR_JL;
+// the finger paper's 4-DOF position problem from q = 0 with the paper's settings, and 2000 random fingertip
+// positions from q = 0 with the default settings; and the time to give up on an unreachable target. Each benchmark
 // runs its whole sweep once and reports the solve rate within the joint limits, the median and p95 µs.
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <random>
 
 #include <benchmark/benchmark.h>
@@ -59,37 +61,21 @@ void report(benchmark::State& state, std::vector<double>& times, int solved) {
   state.counters["max_us"] = times.back();
 }
 
-// Our solvers: restarts within a 20 ms budget per solve (wall time: generous, as the machine is shared); DLS with the
-// stall detection that hands a stalled descent over to the next restart.
-ik::SolveOptions optionsFor(const std::string& solver) {
-  ik::SolveOptions options;
-  options.position_tolerance = kTolerance;
-  options.orientation_tolerance = kTolerance;
-  options.restarts = 1000;
-  options.time_budget_us = 20000;
-  if (solver == "dls") {
-    options.max_iterations = 20;
-    options.stall_iterations = 2;
-    options.stall_decrease = 0.1;
-  }
-  return options;
-}
-
+// Our solvers as a user calls them: solve(task, target, q) with no options (restarts within the default
+// 20 ms wall-time budget, each solver's own iteration cap and stall detection, tolerance 1e-6).
 void ours(benchmark::State& state, const std::string& solver_name, int start_kind) {
   const model::Model model = puma();
   const auto problems = pumaProblems(model, start_kind);
   ik::PoseTask task(model, "flange");
   auto solver = ik::makeSolver(solver_name, model, 6);
-  ik::SolveOptions options = optionsFor(solver_name);
   for (auto _ : state) {
     std::vector<double> times;
     int solved = 0;
-    for (size_t i = 0; i < problems.size(); ++i) {
+    for (const Problem& problem : problems) {
       ik::Target target;
-      target.pose = problems[i].goal;
-      Eigen::VectorXd q = problems[i].start;
-      options.seed = i + 1;
-      const ik::SolveResult result = solver->solve(task, target, q, options);
+      target.pose = problem.goal;
+      Eigen::VectorXd q = problem.start;
+      const ik::SolveResult result = solver->solve(task, target, q);
       times.push_back(result.time_us);
       solved += result.status == ik::Status::kConverged && model.withinLimits(q);
     }
@@ -172,6 +158,9 @@ void finger(benchmark::State& state, const std::string& solver_name) {
   options.position_tolerance = 8e-5;
   options.respect_position_limits = false;
   options.max_iterations = 5000;
+  options.restarts = 0;  // one descent, as the paper's
+  options.time_budget_us = std::numeric_limits<double>::infinity();
+  options.stall_iterations = 0;
   int iterations = 0, converged = 0;
   for (auto _ : state) {
     Eigen::VectorXd q = Eigen::Vector4d::Zero();
@@ -183,6 +172,36 @@ void finger(benchmark::State& state, const std::string& solver_name) {
   state.counters["converged"] = converged;
 }
 
+// The default call on the Shadow index finger's fingertip position: 2000 random in-limit targets from q = 0
+// (the outstretched, singular finger), within the joint limits.
+void fingerDefault(benchmark::State& state, const std::string& solver_name) {
+  const model::Model model = model::Model::fromUrdfFile(std::string(HANDARM_ROBOTS_DIR) + "/shadow_index.urdf");
+  ik::PositionTask task(model, "fftip");
+  model::Data data(model);
+  std::mt19937 rng(2000);
+  std::vector<ik::Target> targets(kTargets);
+  for (ik::Target& target : targets) {
+    Eigen::VectorXd q(model.nq());
+    for (int j = 0; j < model.nq(); ++j)
+      q[j] = std::uniform_real_distribution<double>(model.lowerLimits()[j], model.upperLimits()[j])(rng);
+    model::forwardKinematics(model, data, q);
+    target.pose.translation() = data.oMf[model.frameIndex("fftip")].translation();
+  }
+  auto solver = ik::makeSolver(solver_name, model, 3);
+  for (auto _ : state) {
+    std::vector<double> times;
+    int solved = 0;
+    for (const ik::Target& target : targets) {
+      Eigen::VectorXd q = Eigen::VectorXd::Zero(model.nq());
+      const ik::SolveResult result = solver->solve(task, target, q);
+      times.push_back(result.time_us);
+      solved += result.status == ik::Status::kConverged && model.withinLimits(q);
+    }
+    report(state, times, solved);
+  }
+}
+
+// The default call on a pose 2.5 m away, beyond the Puma's reach.
 void unreachable(benchmark::State& state, const std::string& solver_name) {
   const model::Model model = puma();
   ik::PoseTask task(model, "flange");
@@ -191,7 +210,9 @@ void unreachable(benchmark::State& state, const std::string& solver_name) {
   auto solver = ik::makeSolver(solver_name, model, 6);
   for (auto _ : state) {
     Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
-    benchmark::DoNotOptimize(solver->solve(task, target, q, optionsFor(solver_name)));
+    const ik::SolveResult result = solver->solve(task, target, q);
+    if (result.status != ik::Status::kUnreachable) state.SkipWithError("not answered unreachable");
+    benchmark::DoNotOptimize(result);
   }
 }
 
@@ -212,6 +233,9 @@ void registerAll() {
   }
   for (const std::string& name : ik::solverNames()) {
     benchmark::RegisterBenchmark(("finger4dof/" + name).c_str(), finger, name)->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("finger_default/" + name).c_str(), fingerDefault, name)
+        ->Iterations(1)
+        ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("unreachable/" + name).c_str(), unreachable, name)->Unit(benchmark::kMicrosecond);
   }
 }

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -235,6 +236,37 @@ TEST(HandarmKin, IkSolvesAPumaPoseWithinTheLimitsAndReportsTheSolve) {
   EXPECT_LT((reached.matrix() - pumaFlange(goal).matrix()).norm(), 1e-7);
 }
 
+// handarm-kin ik with no solver options: random Puma poses from the default seed q = 0 all converge (with
+// the defaults before, one descent without restarts, about 4 in 10 ended "stuck").
+TEST(HandarmKin, IkWithNoOptionsSolvesRandomPumaPosesFromZero) {
+  const model::Model model = model::Model::fromUrdfFile(robotPath("puma560.urdf"));
+  std::mt19937 rng(7);
+  const std::string path = ::testing::TempDir() + "puma_poses.csv";
+  {
+    std::ofstream batch(path);
+    for (int row = 0; row < 40; ++row) {
+      Eigen::VectorXd q(6);
+      for (int j = 0; j < 6; ++j)
+        q[j] = std::uniform_real_distribution<double>(model.lowerLimits()[j], model.upperLimits()[j])(rng);
+      batch << pumaPoseText(q) << "\n";
+    }
+  }
+  const CommandResult r = kin({"ik", "--urdf", robotPath("puma560.urdf"), "--frame", "flange", "--batch", path});
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  std::istringstream lines(r.out);
+  int converged = 0;
+  for (std::string line; std::getline(lines, line);) converged += json::parse(line)["status"] == "converged";
+  EXPECT_EQ(converged, 40) << r.out;
+}
+
+// --time-budget-us inf: no budget (one descent to the iteration cap, as the finger figures ask for).
+TEST(HandarmKin, IkTimeBudgetInfIsNone) {
+  const CommandResult r = kin({"ik", "--urdf", robotPath("planar4.urdf"), "--frame", "tip", "--position-only",
+                               "--target", "0.8,0.3,0", "--time-budget-us", "inf", "--restarts", "0"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out)["status"], "converged");
+}
+
 TEST(HandarmKin, IkBatchSolvesEveryRowWithItsSeedAndReportsBadRows) {
   const std::string path = ::testing::TempDir() + "targets.csv";
   std::ofstream(path) << "0.8,0.3,0\n0.5,0.5,0,0.1,0.2,0.3,0.4\n0.5,0.5\n9,9,0\n";
@@ -315,7 +347,7 @@ TEST(HandarmKin, IkRefusesNumberOptionsThatAreNotFiniteOrOutOfRange) {
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
       {{"--time-budget-us", "nan"}, "--time-budget-us is nan; it must be a positive number"},
       {{"--time-budget-us", "-5"}, "--time-budget-us is -5; it must be a positive number"},
-      {{"--time-budget-us", "inf"}, "--time-budget-us is inf; it must be a positive number"},
+      {{"--time-budget-us", "-inf"}, "--time-budget-us is -inf; it must be a positive number"},
       {{"--tol", "nan"}, "--tol is nan; it must be a positive number"},
       {{"--angle-tol", "nan"}, "--angle-tol is nan; it must be a positive number"},
       {{"--angle-tol", "-1"}, "--angle-tol is -1; it must be a positive number"},

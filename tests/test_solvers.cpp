@@ -170,6 +170,7 @@ TEST(Pseudoinverse, UntruncatedPseudoinverseDivergesFromTheFingerPapersStart) {
   options.position_tolerance = 8e-5;
   options.max_iterations = 5000;
   options.max_escapes = 0;
+  options.restarts = 0;  // the one descent the paper describes
   Eigen::VectorXd q = fingerStart(1);
   const SolveResult result = pinv.solve(task, target, q, options);
   EXPECT_NE(result.status, Status::kConverged) << "error " << result.position_error;
@@ -187,6 +188,7 @@ TEST(Solve, StuckCaseIsDetectedAndEscaped) {
   options.respect_position_limits = false;
   options.position_tolerance = 1e-5;
   options.max_escapes = 0;
+  options.restarts = 0;  // the escape, not a restart, is what is tested
   Eigen::VectorXd q = Eigen::Vector4d::Zero();
   EXPECT_EQ(jt.solve(task, target, q, options).status, Status::kStuck);
   options.max_escapes = 3;
@@ -223,6 +225,63 @@ TEST(Solve, Puma6dRandomTargetsAreAllSolvedWithinTheJointLimitsFromThreeStarts) 
     }
   }
   EXPECT_EQ(solved, total) << "solve rate " << 100.0 * solved / total << " %";
+}
+
+// What a user gets who passes nothing: solve(task, target, q) from q = 0 (the stretched, singular arm)
+// solves every pose of a fixed random set within the joint limits and the default tolerance (1e-6). With
+// one 1000-iteration descent and no restarts (the defaults before) 56 % of such poses were solved.
+TEST(Solve, TheDefaultCallSolvesEveryRandomPumaPoseWithinTheLimits) {
+  const Model model = Model::fromUrdfFile(robotPath("puma560.urdf"));
+  PoseTask task(model, "flange");
+  DampedLeastSquares dls(model, 6);
+  std::mt19937 rng(16);
+  int solved = 0;
+  const int total = 200;
+  for (int sample = 0; sample < total; ++sample) {
+    const Target target = fkTarget(model, "flange", randomConfiguration(model, rng));
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
+    const SolveResult result = dls.solve(task, target, q);
+    const bool ok = result.status == Status::kConverged && model.withinLimits(q) && result.position_error <= 1e-6 &&
+                    result.orientation_error <= 1e-6;
+    EXPECT_TRUE(ok) << "target " << sample << ": " << statusName(result.status) << " |dp| " << result.position_error
+                    << " angle " << result.orientation_error << " after " << result.restarts << " restarts";
+    solved += ok;
+  }
+  EXPECT_EQ(solved, total);
+}
+
+// Near-singular targets: the wrist nearly straight (q5 = −0.054, the case of issue 16, and 5e-4), where q4
+// and q6 almost align. The default call solves every one, and a descent started 0.05 rad from the answer
+// converges in a few iterations: the adaptive damping λ² = λ_min² + w‖e‖² vanishes with the error (with
+// λ_min = 1e-3, the floor before, the q5 = 5e-4 targets took 15 iterations on average, up to the cap).
+TEST(Solve, NearSingularWristTargetsConvergeInAFewIterations) {
+  const Model model = Model::fromUrdfFile(robotPath("puma560.urdf"));
+  PoseTask task(model, "flange");
+  DampedLeastSquares dls(model, 6);
+  std::mt19937 rng(54);
+  for (const double q5 : {-0.054, 5e-4}) {
+    int solved = 0, local_iterations = 0;
+    const int total = 50;
+    for (int sample = 0; sample < total; ++sample) {
+      Eigen::VectorXd goal = randomConfiguration(model, rng);
+      goal[4] = q5;
+      const Target target = fkTarget(model, "flange", goal);
+      Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
+      const SolveResult result = dls.solve(task, target, q);
+      solved += result.status == Status::kConverged && model.withinLimits(q);
+      Eigen::VectorXd near = goal + 0.05 * Eigen::VectorXd::Ones(6);
+      SolveOptions one_descent;
+      one_descent.restarts = 0;
+      one_descent.respect_position_limits = false;  // the start may lie just past a limit
+      const SolveResult local = dls.solve(task, target, near, one_descent);
+      EXPECT_EQ(local.status, Status::kConverged) << "q5 " << q5 << ", target " << sample;
+      EXPECT_LE(local.iterations, 6) << "q5 " << q5 << ", target " << sample << ": " << statusName(local.status)
+                                     << " |dp| " << local.position_error << " angle " << local.orientation_error;
+      local_iterations += local.iterations;
+    }
+    EXPECT_EQ(solved, total) << "q5 " << q5;
+    EXPECT_LE(local_iterations, 4 * total) << "q5 " << q5;
+  }
 }
 
 TEST(Solve, UnreachableGoalReturnsAtOnceWithoutNaN) {

@@ -24,11 +24,12 @@ goal=$("$bin/handarm-kin" fk --urdf "$urdf" --frame fftip --q -0.38467,0,0,0 |
 inside=0.0802491,0.0407441,0
 
 # Figs. 2-3: Δx_max = 1 mm, the convergence threshold ε = 0.08 mm; the paper ignores the joint limits
-# (q1 = -3 lies outside the knuckle's).
+# (q1 = -3 lies outside the knuckle's). One descent, as in the paper: no restarts, budget or stall detection.
 for pair in 2:switched 3:msdls; do
   for target in "$goal:" "$inside:_inside"; do
     "$bin/handarm-kin" ik --urdf "$urdf" --frame fftip --position-only --seed -3,0,0,0 --solver "${pair#*:}" \
-      --ignore-limits --max-step 0.001 --tol 8e-5 --max-iter 100000 --target "${target%%:*}" \
+      --ignore-limits --max-step 0.001 --tol 8e-5 --max-iter 100000 \
+      --restarts 0 --time-budget-us inf --stall-iterations 0 --target "${target%%:*}" \
       --trace "$out/finger_fig${pair%%:*}${target#*:}.csv" >/dev/null
   done
 done

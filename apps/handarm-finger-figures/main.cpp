@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -50,6 +51,10 @@ struct Case {
     options.position_tolerance = epsilon;
     options.max_iterations = 1000000;
     options.respect_position_limits = false;  // q1 = −3 lies outside the knuckle's limits, as in the paper
+    // One descent, as the paper times it: no restarts, no time budget, no stall detection.
+    options.restarts = 0;
+    options.time_budget_us = std::numeric_limits<double>::infinity();
+    options.stall_iterations = 0;
   }
   static ik::MsdlsOptions msdlsOptions(double dx_max) {
     ik::MsdlsOptions options;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -55,10 +56,14 @@ IkCalculator::IkCalculator(const model::Model& model, const std::string& frame, 
   options_.position_tolerance = positive(query.tolerance, "--tol");
   options_.orientation_tolerance =
       query.angle_tolerance ? positive(*query.angle_tolerance, "--angle-tol") : query.tolerance;
-  options_.max_iterations = atLeast(query.max_iterations, 1, "--max-iter");
-  options_.restarts = atLeast(query.restarts, 0, "--restarts");
-  if (query.time_budget_us) options_.time_budget_us = positive(*query.time_budget_us, "--time-budget-us");
-  options_.stall_iterations = atLeast(query.stall_iterations, 0, "--stall-iterations");
+  if (query.max_iterations) options_.max_iterations = atLeast(*query.max_iterations, 1, "--max-iter");
+  if (query.restarts) options_.restarts = atLeast(*query.restarts, 0, "--restarts");
+  if (query.time_budget_us) {
+    const double budget = *query.time_budget_us;
+    options_.time_budget_us =
+        budget == std::numeric_limits<double>::infinity() ? budget : positive(budget, "--time-budget-us");
+  }
+  if (query.stall_iterations) options_.stall_iterations = atLeast(*query.stall_iterations, 0, "--stall-iterations");
   if (!(query.stall_decrease > 0 && query.stall_decrease < 1)) {
     throw std::invalid_argument("--stall-decrease is " + describe(query.stall_decrease) + "; it must lie in (0, 1)");
   }

@@ -13,13 +13,14 @@ struct IkQuery {
   std::string target_text;  // x,y,z[,qw,qx,qy,qz]
   std::string solver = "dls";
   std::string seed_text;
-  double tolerance = 1e-6;
+  // Unset values: the library's defaults (ik::SolveOptions, the solver's attempt limits).
+  double tolerance = ik::SolveOptions{}.position_tolerance;
   std::optional<double> angle_tolerance;  // rad; unset: same as tolerance
-  int max_iterations = 1000;
-  int restarts = 0;
-  std::optional<double> time_budget_us;  // unset: none
-  int stall_iterations = 0;
-  double stall_decrease = 0.1;
+  std::optional<int> max_iterations;
+  std::optional<int> restarts;
+  std::optional<double> time_budget_us;  // inf: none
+  std::optional<int> stall_iterations;
+  double stall_decrease = ik::SolveOptions{}.stall_decrease;
   std::string trace_path;  // CSV of every iteration of a --target solve
   bool position_only = false;
   bool ignore_limits = false;

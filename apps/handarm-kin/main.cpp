@@ -268,12 +268,14 @@ int run(int argc, char** argv) {
   ik->add_option("--seed", ik_query.seed_text, "Start q1,q2,... (default: zeros, clamped into the limits)");
   ik->add_option("--tol", ik_query.tolerance, "Position tolerance (m)")->capture_default_str();
   ik->add_option("--angle-tol", ik_query.angle_tolerance, "Orientation tolerance (rad; default: --tol)");
-  ik->add_option("--max-iter", ik_query.max_iterations, "Iterations per attempt")->capture_default_str();
-  ik->add_option("--restarts", ik_query.restarts, "Random restarts within the joint limits")->capture_default_str();
-  ik->add_option("--time-budget-us", ik_query.time_budget_us, "Time budget for all attempts (us)");
+  ik->add_option("--max-iter", ik_query.max_iterations, "Iterations per attempt (default: dls 20, the others 1000)");
+  ik->add_option("--restarts", ik_query.restarts,
+                 "Random restarts within the joint limits (default: as many as the time budget allows)");
+  ik->add_option("--time-budget-us", ik_query.time_budget_us, "Wall-time budget for all attempts (us; inf: none)")
+      ->default_str(std::to_string(static_cast<int>(ik::SolveOptions{}.time_budget_us)));
   ik->add_option("--stall-iterations", ik_query.stall_iterations,
-                 "Restart when V fell by less than --stall-decrease in this many steps in a row (0: never)")
-      ->capture_default_str();
+                 "Restart when V fell by less than --stall-decrease in this many steps in a row (0: never; default: "
+                 "dls 2, the others 0)");
   ik->add_option("--stall-decrease", ik_query.stall_decrease, "Fraction of V a step must remove to count as progress")
       ->capture_default_str();
   ik->add_flag("--position-only", ik_query.position_only, "Solve for the frame's position alone");

@@ -11,13 +11,16 @@ DampedLeastSquares::DampedLeastSquares(const model::Model& model, int task_dimen
       normal_(task_side_ ? task_dimension : model.nq(), task_side_ ? task_dimension : model.nq()),
       llt_(normal_.rows()),
       rhs_(normal_.rows()) {
-  if (!(options_.damping > 0)) throw std::invalid_argument("damped least squares: damping must be positive");
+  if (!(options_.damping > 0) || !(options_.min_damping > 0)) {
+    throw std::invalid_argument("damped least squares: damping and min_damping must be positive");
+  }
 }
 
 void DampedLeastSquares::computeStep(const StepInput& input, Eigen::Ref<Eigen::VectorXd> dq) {
   const Eigen::MatrixXd& j = input.jacobian;
-  const double lambda_squared = options_.damping * options_.damping +
-                                (options_.adaptive ? options_.error_weight * input.error.squaredNorm() : 0.0);
+  const double lambda_squared = options_.adaptive ? options_.min_damping * options_.min_damping +
+                                                        options_.error_weight * input.error.squaredNorm()
+                                                  : options_.damping * options_.damping;
   if (task_side_) {
     normal_.noalias() = j * j.transpose();
     normal_.diagonal().array() += lambda_squared;

@@ -54,15 +54,16 @@ void Solver::drawConfiguration(std::mt19937_64& rng, Eigen::VectorXd& q) const {
 
 // One descent from q_: the solver's steps, clamped into the limits, with the optional line search on
 // V (eq. 6) and the escape from stuck points.
-Status Solver::attempt(const Task& task, const Target& target, const SolveOptions& options, bool last_attempt,
-                       std::chrono::steady_clock::time_point deadline, std::mt19937_64& rng, SolveResult& result) {
+Status Solver::attempt(const Task& task, const Target& target, const SolveOptions& options, const AttemptLimits& limits,
+                       bool last_attempt, std::chrono::steady_clock::time_point deadline, std::mt19937_64& rng,
+                       SolveResult& result) {
   int escapes = 0;
   int stalled = 0;
   evaluate(task, target, q_);
   if (options.observer && result.iterations == 0) (*options.observer)(0, q_, weighted_.error());
   for (int iteration = 0;; ++iteration) {
     if (converged(task, options)) return Status::kConverged;
-    if (iteration >= options.max_iterations || std::chrono::steady_clock::now() > deadline) {
+    if (iteration >= limits.max_iterations || std::chrono::steady_clock::now() > deadline) {
       return Status::kIterationLimit;
     }
     computeStep(weighted_.stepInput(q_), dq_);
@@ -96,7 +97,7 @@ Status Solver::attempt(const Task& task, const Target& target, const SolveOption
     ++result.iterations;
     if (options.observer) (*options.observer)(result.iterations, q_, weighted_.error());
     stalled = weighted_.weightedError().squaredNorm() > (1.0 - options.stall_decrease) * previous_v ? stalled + 1 : 0;
-    if (!last_attempt && options.stall_iterations > 0 && stalled >= options.stall_iterations) return Status::kStuck;
+    if (!last_attempt && limits.stall_iterations > 0 && stalled >= limits.stall_iterations) return Status::kStuck;
   }
 }
 
@@ -132,17 +133,20 @@ SolveResult Solver::solve(const Task& task, const Target& target, Eigen::Ref<Eig
                             ? start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                           std::chrono::duration<double, std::micro>(options.time_budget_us))
                             : std::chrono::steady_clock::time_point::max();
+  const AttemptLimits defaults = defaultAttemptLimits();
+  const AttemptLimits limits{options.max_iterations.value_or(defaults.max_iterations),
+                             options.stall_iterations.value_or(defaults.stall_iterations)};
   std::mt19937_64 rng(options.seed);
   Status status = Status::kIterationLimit;
   double best_v = std::numeric_limits<double>::infinity();
-  for (int attempt_index = 0; attempt_index <= options.restarts; ++attempt_index) {
+  for (long long attempt_index = 0; attempt_index <= options.restarts; ++attempt_index) {
     if (attempt_index > 0) {
       if (std::chrono::steady_clock::now() > deadline) break;
       drawConfiguration(rng, q_);
       ++result.restarts;
     }
     const Status attempt_status =
-        attempt(task, target, options, attempt_index == options.restarts, deadline, rng, result);
+        attempt(task, target, options, limits, attempt_index == options.restarts, deadline, rng, result);
     if (attempt_status == Status::kConverged) {
       q = q_;
       return finish(Status::kConverged);

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <random>
 #include <string>
 
@@ -28,10 +29,15 @@ enum class Status {
 };
 const char* statusName(Status status);  // "converged", "iteration_limit", "stuck", "unreachable", "invalid_input"
 
+// The defaults are the settings that solve fastest with every target solved (bench/RESULTS.md,
+// docs/benchmarks.md): short attempts, a stalled attempt handed over to a random restart, restarts
+// while the time budget lasts.
 struct SolveOptions {
   double position_tolerance = 1e-6;     // m
   double orientation_tolerance = 1e-6;  // rad
-  int max_iterations = 1000;            // per attempt
+  // Per attempt; unset: the solver's own cap (Solver::defaultAttemptLimits: 20 for dls, whose descent either
+  // converges in a few steps or is better restarted; 1000 for the others, which converge linearly).
+  std::optional<int> max_iterations;
   bool respect_position_limits = true;  // every iterate is clamped into [lower, upper]
   // A line search on V = ½ eᵀ K_E e (memo eq. 6): a step that increases V is halved, up to this many
   // times. 0 takes every step as the solver gives it.
@@ -43,17 +49,26 @@ struct SolveOptions {
   double escape_perturbation = 0.1;
   int max_escapes = 3;
   // Stalled: V fell by less than this fraction in each of `stall_iterations` consecutive steps. While
-  // restarts are left, a stalled attempt gives way to the next one. 0 iterations: never.
-  double stall_decrease = 1e-4;
-  int stall_iterations = 0;
+  // restarts are left, a stalled attempt gives way to the next one. 0 iterations: never; unset: the
+  // solver's own (2 for dls, 0 for the others).
+  double stall_decrease = 0.1;
+  std::optional<int> stall_iterations;
   // Random restarts within the joint limits while time is left (TRAC-IK-style): the first attempt
-  // starts from the given q, each restart from a uniformly drawn configuration.
-  int restarts = 0;
-  double time_budget_us = std::numeric_limits<double>::infinity();
+  // starts from the given q, each restart from a uniformly drawn configuration. By default as many as
+  // the time budget allows. The budget is wall time for all attempts (infinity: none); 20 ms is ~7x the
+  // slowest of 2,000 random Puma poses on an idle machine, and leaves room for a busy one.
+  int restarts = std::numeric_limits<int>::max();
+  double time_budget_us = 20000;
   std::uint64_t seed = 1;
   // Called after every iteration with the attempt's q and raw task error e (for traces of a solve,
   // as the finger paper's figures plot them per iteration); null: nothing is called.
   const std::function<void(int iteration, const Eigen::VectorXd& q, const Eigen::VectorXd& error)>* observer = nullptr;
+};
+
+// The iteration cap and stall detection of one attempt.
+struct AttemptLimits {
+  int max_iterations = 1000;
+  int stall_iterations = 0;
 };
 
 struct SolveResult {
@@ -97,13 +112,16 @@ class Solver {
   // The solver's own equation: Δq from the weighted error and Jacobian.
   virtual void computeStep(const StepInput& input, Eigen::Ref<Eigen::VectorXd> dq) = 0;
   int taskDimension() const { return task_dimension_; }
+  // The iteration cap and stall detection of this solver's attempts where SolveOptions leaves them unset.
+  virtual AttemptLimits defaultAttemptLimits() const { return {}; }
 
  private:
   // Forward kinematics at q, then the weighted error and Jacobian into weighted_.
   void evaluate(const Task& task, const Target& target, const Eigen::VectorXd& q);
   bool converged(const Task& task, const SolveOptions& options) const;
-  Status attempt(const Task& task, const Target& target, const SolveOptions& options, bool last_attempt,
-                 std::chrono::steady_clock::time_point deadline, std::mt19937_64& rng, SolveResult& result);
+  Status attempt(const Task& task, const Target& target, const SolveOptions& options, const AttemptLimits& limits,
+                 bool last_attempt, std::chrono::steady_clock::time_point deadline, std::mt19937_64& rng,
+                 SolveResult& result);
   void drawConfiguration(std::mt19937_64& rng, Eigen::VectorXd& q) const;
   void clampToLimits(Eigen::VectorXd& q) const;
 
