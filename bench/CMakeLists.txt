@@ -16,3 +16,17 @@ handarm_add_benchmark(bench_control bench_control.cpp ${PROJECT_SOURCE_DIR}/test
                       LIBS handarm_ik handarm_config)
 target_include_directories(bench_control PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 handarm_add_benchmark(bench_plant bench_plant.cpp LIBS handarm_sim handarm_config)
+# How cost grows with the joints: the synthetic 30- and 60-joint chains are generated at build time.
+set(HANDARM_SCALING_CHAINS_DIR ${CMAKE_CURRENT_BINARY_DIR}/chains)
+set(HANDARM_SCALING_CHAINS)
+foreach(joints 30 60)
+  set(chain ${HANDARM_SCALING_CHAINS_DIR}/chain${joints}.urdf)
+  add_custom_command(OUTPUT ${chain} COMMAND ${CMAKE_COMMAND} -E make_directory ${HANDARM_SCALING_CHAINS_DIR}
+                     COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/gen_robots.py --chain ${joints} --out ${chain}
+                     DEPENDS ${PROJECT_SOURCE_DIR}/tools/gen_robots.py VERBATIM)
+  list(APPEND HANDARM_SCALING_CHAINS ${chain})
+endforeach()
+add_custom_target(bench_scaling_chains DEPENDS ${HANDARM_SCALING_CHAINS})
+handarm_add_benchmark(bench_scaling bench_scaling.cpp LIBS handarm_ik)
+target_compile_definitions(bench_scaling PRIVATE HANDARM_SCALING_CHAINS_DIR="${HANDARM_SCALING_CHAINS_DIR}")
+add_dependencies(bench_scaling bench_scaling_chains)

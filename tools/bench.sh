@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Runs every benchmark in build/ and the runtime's lockstep runs (tools/bench_runtime.sh), and writes
+# Runs every benchmark in build/, the runtime's lockstep runs (tools/bench_runtime.sh) and the scaling
+# tables and plot (tools/scaling.py: docs/figures/scaling.png), and writes
 # bench/RESULTS.md (a table: what, ours, peer, ratio, target, machine) from their JSON and TSV output.
 # Takes a few minutes; run it on an otherwise idle machine. Needs root or user namespaces (the
 # multi-process runs go through tools/in-netns.sh).
@@ -14,5 +15,7 @@ for b in build/bin/bench_*; do
 done
 echo "bench: runtime"
 tools/bench_runtime.sh
+echo "bench: scaling"
+/usr/bin/python3 tools/scaling.py "$out"
 /usr/bin/python3 tools/bench_report.py "$out" bench/RESULTS.md
 echo "bench: wrote bench/RESULTS.md"

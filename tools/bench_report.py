@@ -202,7 +202,8 @@ def main():
 
     lines += ["## IK: Puma 560, 6-D pose of the flange, 2000 random in-limit targets", "",
               "Solved = converged with |dp| <= 1e-5 m, angle <= 1e-5 rad and every joint within its limits. Ours: "
-              "random restarts within 20 ms per solve; KDL: one attempt from the start "
+              "the default call, `solve(task, target, q)` with no options (tolerance 1e-6, restarts while the 20 ms "
+              "budget lasts, each solver's own iteration cap and stall detection); KDL: one attempt from the start "
               "(it has no restarts). Times are wall-clock per solve.", "",
               "| solver | start | solved (%) | median (us) | p95 (us) | max (us) |", "|---|---|---|---|---|---|"]
     for start in ("zero", "nominal", "random"):
@@ -211,27 +212,53 @@ def main():
             lines.append(f"| {name.split('/')[1]} | {start} | {b['solve_rate_pct']:.2f} | {b['median_us']:.1f} | "
                          f"{b['p95_us']:.1f} | {b['max_us']:.0f} |")
     lines.append("")
-    dls = runs.get("puma6d/dls/nominal")
-    lma = runs.get("puma6d/kdl-lma/nominal")
+    dls = runs.get("puma6d/dls/zero")
+    lma = runs.get("puma6d/kdl-lma/zero")
+    finger = runs.get("finger_default/dls")
+    far = runs.get("unreachable/dls")
     if dls:
-        lines += ["| target (issue 3) | measured | verdict |", "|---|---|---|",
-                  f"| Puma 6-D from the nominal start, median <= 15 us | {dls['median_us']:.1f} us (dls) | "
-                  f"{verdict(dls['median_us'], 15, False)} |",
-                  f"| p95 <= 60 us | {dls['p95_us']:.1f} us | {verdict(dls['p95_us'], 60, False)} |",
+        lines += ["| target (issue 16, the default call) | measured | verdict |", "|---|---|---|",
+                  f"| Puma 6-D from q = 0, median <= 8 us | {dls['median_us']:.1f} us (dls) | "
+                  f"{verdict(dls['median_us'], 8, False)} |",
+                  f"| p95 <= 50 us | {dls['p95_us']:.1f} us | {verdict(dls['p95_us'], 50, False)} |",
                   f"| 100 % within the limits | {dls['solve_rate_pct']:.2f} % | {verdict(dls['solve_rate_pct'], 100, True)} |"]
+        if finger:
+            lines += [f"| Shadow finger position from q = 0, median <= 4 us | {finger['median_us']:.1f} us, "
+                      f"{finger['solve_rate_pct']:.2f} % | {verdict(finger['median_us'], 4, False)} |"]
+        if far:
+            lines += [f"| unreachable answered in <= 30 us | {ns(far) / 1e3:.2f} us | {verdict(ns(far) / 1e3, 30, False)} |"]
         if lma:
             lines.append(f"| (peer) KDL LMA median | {lma['median_us']:.1f} us, {lma['solve_rate_pct']:.1f} % within limits | "
                          f"ours {lma['median_us'] / dls['median_us']:.1f}x faster |")
         lines.append("")
-        judged = "; ".join(v for v in (verdict(dls["median_us"], 15, False), verdict(dls["solve_rate_pct"], 100, True))
-                           if v != "met") or "met"
-        summary.append(("Puma 6-D IK from the nominal start (dls)",
-                        f"median {dls['median_us']:.1f} us, {dls['solve_rate_pct']:.2f} % within limits",
+        judged = "; ".join(v for v in (verdict(dls["median_us"], 8, False), verdict(dls["p95_us"], 50, False),
+                                       verdict(dls["solve_rate_pct"], 100, True)) if v != "met") or "met"
+        summary.append(("Puma 6-D IK from q = 0, the default call (dls)",
+                        f"median {dls['median_us']:.1f} us, p95 {dls['p95_us']:.1f} us, "
+                        f"{dls['solve_rate_pct']:.2f} % within limits",
                         f"median {lma['median_us']:.1f} us, {lma['solve_rate_pct']:.1f} % (KDL LMA)" if lma else "-",
                         f"{lma['median_us'] / dls['median_us']:.1f}x faster" if lma else "-",
-                        "median <= 15 us, 100 % within limits", judged))
+                        "median <= 8 us, p95 <= 50 us, 100 % within limits", judged))
+    if finger:
+        summary.append(("Shadow finger position IK from q = 0, the default call (dls)",
+                        f"median {finger['median_us']:.1f} us, {finger['solve_rate_pct']:.2f} % within limits", "-", "-",
+                        "median <= 4 us, 100 %", "; ".join(v for v in (verdict(finger["median_us"], 4, False),
+                                                                        verdict(finger["solve_rate_pct"], 100, True))
+                                                             if v != "met") or "met"))
+    if far:
+        summary.append(("unreachable target answered (dls, default call)", f"{ns(far) / 1e3:.2f} us", "-", "-",
+                        "<= 30 us", verdict(ns(far) / 1e3, 30, False)))
 
-    lines += ["## IK: the finger paper's 4-DOF position problem from the singular q = 0", "",
+    lines += ["## IK: the Shadow finger's fingertip position, 2000 random in-limit targets from q = 0", "",
+              "The default call, position task, within the joint limits; wall-clock per solve.", "",
+              "| solver | solved (%) | median (us) | p95 (us) | max (us) |", "|---|---|---|---|---|"]
+    for name in sorted(k for k in runs if k.startswith("finger_default/")):
+        b = runs[name]
+        lines.append(f"| {name.split('/')[1]} | {b['solve_rate_pct']:.2f} | {b['median_us']:.1f} | {b['p95_us']:.1f} | "
+                     f"{b['max_us']:.0f} |")
+    lines.append("")
+
+    lines += ["## IK: the finger paper's 4-DOF position problem from the singular q = 0 (the paper's settings, one descent)", "",
               "| solver | time (us) | iterations | converged |", "|---|---|---|---|"]
     for name in sorted(k for k in runs if k.startswith("finger4dof/")):
         b = runs[name]
@@ -241,12 +268,15 @@ def main():
         lines.append(f"| {name.split('/')[1]} | {ns(runs[name]) / 1e3:.2f} |")
 
     lines += [""] + control_section(runs, summary) + plant_section(runs, summary) + runtime_section(folder, summary)
+    scaling = Path(folder) / "scaling.md"  # tools/scaling.py
+    if scaling.exists():
+        lines += scaling.read_text().splitlines()
     header = 5  # title, blank, machine, how it was measured, blank
     lines[header:header] = (["## Targets", "", "| what | ours | peer | ratio | target | verdict |",
                              "|---|---|---|---|---|---|"] + [f"| {' | '.join(row)} |" for row in summary] + [""])
 
-    extra = sorted(k for k in runs if not k.startswith(("puma6d/", "finger4dof/", "unreachable/", "ours/", "kdl",
-                                                        "control/", "plant/")))
+    extra = sorted(k for k in runs if not k.startswith(("puma6d/", "finger4dof/", "finger_default/", "unreachable/",
+                                                        "ours/", "kdl", "control/", "plant/", "scaling/")))
     if extra:
         lines += ["", "## Other benchmarks", "", "| benchmark | time | counters |", "|---|---|---|"]
         for name in extra:
