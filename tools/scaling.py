@@ -81,6 +81,11 @@ def main():
              "|---|---|---|---|---|---|"]
     for n, robot, step_us, median, p95, rate in joints:
         lines.append(f"| {n} | {robot} | {step_us:.2f} | {median:.1f} | {p95:.1f} | {rate:.1f} |")
+    step_ratio = joints[-1][2] / joints[0][2]
+    lines += ["", f"The control step grows {step_ratio:.1f}x from {joints[0][0]} to {joints[-1][0]} joints: about "
+              "linearly (forward kinematics and the 6 x N Jacobian are O(N); the dls step solves a 6 x 6 system "
+              "whatever N). The IK solve depends more on the robot's geometry than on N: a redundant chain has many "
+              "solutions, so fewer restarts."]
     lines += ["", "Against the run's length: `handarm-run --inproc` on `configs/planar_line.yaml` at a 1 kHz tick "
               f"(whole command, median of {REPEATS}).", "",
               "| ticks | wall (s) | ticks/s |", "|---|---|---|"]
