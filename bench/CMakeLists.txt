@@ -16,3 +16,21 @@ handarm_add_benchmark(bench_control bench_control.cpp ${PROJECT_SOURCE_DIR}/test
                       LIBS handarm_ik handarm_config)
 target_include_directories(bench_control PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 handarm_add_benchmark(bench_plant bench_plant.cpp LIBS handarm_sim handarm_config)
+# Pinocchio, the second peer of the kinematics benchmark: header-only use of the headers of the `pin` wheel,
+# found only where HANDARM_PINOCCHIO_PREFIX points to its cmeel prefix (tools/bench.sh installs it into a
+# bench-only virtual environment); never a dependency of the library or the tests.
+set(HANDARM_PINOCCHIO_PREFIX "" CACHE PATH "cmeel.prefix of an installed pin wheel (kinematics benchmark peer)")
+if(HANDARM_PINOCCHIO_PREFIX)
+  if(NOT EXISTS "${HANDARM_PINOCCHIO_PREFIX}/include/pinocchio/multibody.hpp")
+    message(FATAL_ERROR "HANDARM_PINOCCHIO_PREFIX=${HANDARM_PINOCCHIO_PREFIX} holds no include/pinocchio/multibody.hpp")
+  endif()
+  target_include_directories(bench_kinematics SYSTEM BEFORE PRIVATE "${HANDARM_PINOCCHIO_PREFIX}/include")
+  # The definitions of Pinocchio's header-only target (pinocchio::pinocchio_headers): its joint variant has more
+  # alternatives than Boost.MPL's default list size.
+  target_compile_definitions(bench_kinematics PRIVATE HANDARM_WITH_PINOCCHIO BOOST_MPL_LIMIT_LIST_SIZE=30
+                                                      BOOST_MPL_LIMIT_VECTOR_SIZE=30 BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS
+                                                      BOOST_FUSION_INVOKE_MAX_ARITY=12)
+  message(STATUS "bench_kinematics: Pinocchio from ${HANDARM_PINOCCHIO_PREFIX}")
+else()
+  message(STATUS "bench_kinematics: Pinocchio skipped (no HANDARM_PINOCCHIO_PREFIX)")
+endif()

@@ -209,6 +209,33 @@ TEST(Puma560, ForwardKinematicsEqualsKdlDhChainAtRandomConfigurations) {
   }
 }
 
+// A continuous joint turns through any angle: the joint rotation equals Eigen's AngleAxis (libm's sin and cos)
+// in every quadrant, at the multiples of pi/4 and far from zero, for a coordinate axis and a skew one.
+TEST(ContinuousJoint, RotationEqualsAngleAxisAtAnyAngle) {
+  for (const Eigen::Vector3d& axis : {Eigen::Vector3d(0, 0, -1), Eigen::Vector3d(1.0 / 3, 2.0 / 3, -2.0 / 3)}) {
+    ModelBuilder builder("wheel", "wheel.urdf");
+    Frame base;
+    base.name = "base";
+    builder.addFrame(base);
+    Frame wheel;
+    wheel.name = "wheel";
+    wheel.parent = 0;
+    wheel.joint_name = "spin";
+    wheel.joint_type = JointType::kContinuous;
+    wheel.axis = axis;
+    builder.addFrame(wheel);
+    const Model model = builder.build();
+    Data data(model);
+    std::vector<double> angles{0.0, 1.0, -2.5, 100.0, 1e4, 524287.9, 524288.0, -6e5, 1e9, -3e15};
+    for (int k = -8; k <= 8; ++k) angles.push_back(k * M_PI / 4);
+    for (const double angle : angles) {
+      forwardKinematics(model, data, Eigen::VectorXd::Constant(1, angle));
+      const Eigen::Matrix3d expected = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+      EXPECT_LT((data.oMf[1].linear() - expected).cwiseAbs().maxCoeff(), 1e-15) << "angle " << angle;
+    }
+  }
+}
+
 TEST(Puma560, FlangeSitsOnTheToolAxis56MillimetresBeyondTheWristCentre) {
   const Model model = Model::fromUrdfFile(robotPath("puma560.urdf"));
   Data data(model);

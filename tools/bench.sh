@@ -7,6 +7,22 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out=build/bench
 mkdir -p "$out"
+
+# Pinocchio, the kinematics benchmark's second peer: the headers of the `pin` wheel (and of its cmeel-boost
+# dependency) in a bench-only virtual environment; bench_kinematics is rebuilt against them. Without network
+# or pip the benchmark runs without it and RESULTS.md says so.
+venv=$out/venv
+pin_version=4.1.0
+if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -m pip show -q pin 2>/dev/null; then
+  echo "bench: installing pin $pin_version into $venv (Pinocchio's headers)"
+  python3 -m venv "$venv" && "$venv/bin/python" -m pip install -q "pin==$pin_version" ||
+    echo "bench: could not install pin; bench_kinematics runs without Pinocchio"
+fi
+if [ -x "$venv/bin/python" ] && "$venv/bin/python" -m pip show -q pin 2>/dev/null; then
+  prefix=$("$venv/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')/cmeel.prefix
+  cmake -S . -B build -DHANDARM_PINOCCHIO_PREFIX="$(realpath "$prefix")" > /dev/null
+  cmake --build build --target bench_kinematics
+fi
 for b in build/bin/bench_*; do
   name=$(basename "$b")
   echo "bench: $name"

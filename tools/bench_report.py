@@ -5,6 +5,7 @@ import csv
 import json
 import os
 import platform
+import re
 import statistics
 import sys
 from pathlib import Path
@@ -16,7 +17,7 @@ def load(folder):
         data = json.loads(path.read_text())
         context = data["context"]
         for b in data["benchmarks"]:
-            name = b["name"].replace("/iterations:1", "")
+            name = re.sub(r"/(iterations|min_time):[0-9.]+$", "", b["name"])
             runs[name] = b
     return runs, context
 
@@ -45,6 +46,42 @@ def verdict(value, target, higher_is_better):
         return "met"
     miss = (target / value if higher_is_better else value / target)
     return f"MISSED by {miss:.2f}x"
+
+
+def kinematics_section(runs, summary):
+    """bench_kinematics' peers/<robot>: the median ns per call of each library over interleaved rounds."""
+    lines = ["## Kinematics: forward kinematics + 6 x N Jacobian of one frame", "",
+             "One binary, one loop: each round runs every library once over the same 1,024 random in-limit "
+             "configurations, the order rotating; a library's time is the median over the rounds of its wall time "
+             "per call. Pinocchio: `computeFrameJacobian` (LOCAL_WORLD_ALIGNED, the tip's pose in `data.oMf`), "
+             "header-only from the `pin` wheel. KDL: the chain solvers for the Puma (its fast path), the tree "
+             "solvers for the 15-joint tree.", "",
+             "| robot | rounds | ours (ns) | Pinocchio (ns) | ours / Pinocchio | KDL (ns) | KDL / ours | target | verdict |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for robot, kdl_key, kdl_name in (("puma560", "kdl_chain_ns", "chain"), ("puma560_salisbury", "kdl_tree_ns", "tree")):
+        b = runs.get(f"peers/{robot}")
+        if not b:
+            continue
+        ours = b["ours_ns"]
+        kdl_ratio = b[kdl_key] / ours
+        verdicts = [verdict(kdl_ratio, 4.0, True)]
+        pin = b.get("pinocchio_ns")
+        if pin is None:
+            pin_cells = ["skipped (" + b.get("label", "no Pinocchio") + ")", "-"]
+            verdicts.append("Pinocchio not measured")
+        else:
+            pin_cells = [f"{pin:.0f}", f"{ours / pin:.2f}"]
+            verdicts.insert(0, verdict(ours / pin, 0.7, False))
+        judged = "; ".join(v for v in verdicts if v != "met") or "met"
+        lines.append(f"| {robot} ({b['nq']:.0f} joints) | {b['rounds']:.0f} | {ours:.0f} | {' | '.join(pin_cells)} | "
+                     f"{b[kdl_key]:.0f} ({kdl_name}) | {kdl_ratio:.2f}x | <= 0.7 x Pinocchio, >= 4 x faster than KDL | "
+                     f"{judged} |")
+        summary.append((f"FK + Jacobian, {robot}", f"{ours:.0f} ns",
+                        (f"{pin:.0f} ns (Pinocchio); " if pin is not None else "Pinocchio skipped; ")
+                        + f"{b[kdl_key]:.0f} ns (KDL {kdl_name} solvers)",
+                        (f"{ours / pin:.2f} x Pinocchio; " if pin is not None else "") + f"{kdl_ratio:.2f}x faster than KDL",
+                        "<= 0.7 x Pinocchio, >= 4x faster than KDL", judged))
+    return lines + [""]
 
 
 def control_section(runs, summary):
@@ -187,18 +224,7 @@ def main():
              "realtime.tsv in build/bench/). Ratios compare runs of one binary in one session; absolute times move with the load "
              "of this shared machine. Times are CPU time per iteration unless a section says otherwise.", ""]
 
-    lines += ["## Kinematics: forward kinematics + 6 x N Jacobian of one frame", "",
-              "| robot | ours (ns) | KDL (ns) | ratio | target | verdict |", "|---|---|---|---|---|---|"]
-    for robot, peer in (("puma560", "kdlChain/puma560"), ("puma560_salisbury", "kdl/puma560_salisbury")):
-        o, p = runs.get(f"ours/{robot}"), runs.get(peer)
-        if o and p:
-            ratio = ns(p) / ns(o)
-            lines.append(f"| {robot} ({int(o.get('nq', 0))} joints) | {ns(o):.0f} | {ns(p):.0f} ({peer.split('/')[0]}) | "
-                         f"{ratio:.2f}x faster | >= 3x | {verdict(ratio, 3.0, True)} |")
-            solvers = "chain" if peer.startswith("kdlChain") else "tree"
-            summary.append((f"FK + Jacobian, {robot}", f"{ns(o):.0f} ns", f"{ns(p):.0f} ns (KDL {solvers} solvers)",
-                            f"{ratio:.2f}x faster", ">= 3x faster", verdict(ratio, 3.0, True)))
-    lines.append("")
+    lines += kinematics_section(runs, summary)
 
     lines += ["## IK: Puma 560, 6-D pose of the flange, 2000 random in-limit targets", "",
               "Solved = converged with |dp| <= 1e-5 m, angle <= 1e-5 rad and every joint within its limits. Ours: "
@@ -245,7 +271,7 @@ def main():
     lines[header:header] = (["## Targets", "", "| what | ours | peer | ratio | target | verdict |",
                              "|---|---|---|---|---|---|"] + [f"| {' | '.join(row)} |" for row in summary] + [""])
 
-    extra = sorted(k for k in runs if not k.startswith(("puma6d/", "finger4dof/", "unreachable/", "ours/", "kdl",
+    extra = sorted(k for k in runs if not k.startswith(("puma6d/", "finger4dof/", "unreachable/", "peers/",
                                                         "control/", "plant/")))
     if extra:
         lines += ["", "## Other benchmarks", "", "| benchmark | time | counters |", "|---|---|---|"]

@@ -1,14 +1,56 @@
 #include "handarm/model/kinematics.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace handarm::model {
 namespace {
 
-// Rodrigues' formula for a unit axis, cheaper than going through Eigen::AngleAxis.
-Eigen::Matrix3d axisRotation(const Eigen::Vector3d& a, double angle) {
-  const double s = std::sin(angle);
-  const double c = std::cos(angle);
+// sin and cos of one angle, inline: libm's sincos is a call that cost two thirds of FK + Jacobian. The angle is
+// reduced to r in [-pi/4, pi/4] by the nearest multiple of pi/2 (pi/2 split in three parts, each product with
+// the multiple exact below 2^20), then fdlibm's kernels (__kernel_sin, __kernel_cos: within 1 ulp on that
+// interval). Beyond 2^19 rad, or not finite, libm's own functions.
+inline void sinCos(double x, double& s, double& c) {
+  constexpr double kPio2Part1 = 1.57079632673412561417e+00, kPio2Part2 = 6.07710050630396597660e-11,
+                   kPio2Part3 = 2.02226624871116645580e-21;
+  if (!(std::abs(x) < 524288.0)) {
+    s = std::sin(x);
+    c = std::cos(x);
+    return;
+  }
+  // The nearest integer n to x · 2/pi by adding and subtracting 1.5 · 2^52 (std::nearbyint is a call without
+  // SSE4.1); the low bits of the sum are n's.
+  const double shifted = x * 0.636619772367581343076 + 6755399441055744.0;
+  const double n = shifted - 6755399441055744.0;
+  std::int64_t quadrant;
+  std::memcpy(&quadrant, &shifted, sizeof quadrant);
+  const double r = ((x - n * kPio2Part1) - n * kPio2Part2) - n * kPio2Part3;
+  const double z = r * r;
+  const double sin_r = r + z * r *
+                               (-1.66666666666666324348e-01 +
+                                z * (8.33333333332248946124e-03 +
+                                     z * (-1.98412698298579493134e-04 +
+                                          z * (2.75573137070700676789e-06 +
+                                               z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10)))));
+  const double tail = z * (4.16666666666666019037e-02 +
+                           z * (-1.38888888888741095749e-03 +
+                                z * (2.48015872894767294178e-05 +
+                                     z * (-2.75573143513906633035e-07 +
+                                          z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
+  const double half_z = 0.5 * z, w = 1.0 - half_z;
+  const double cos_r = w + (((1.0 - w) - half_z) + z * tail);
+  switch (quadrant & 3) {
+    case 0: s = sin_r, c = cos_r; break;
+    case 1: s = cos_r, c = -sin_r; break;
+    case 2: s = -sin_r, c = -cos_r; break;
+    default: s = -cos_r, c = sin_r; break;
+  }
+}
+
+// Rodrigues' formula for a unit axis and the sine and cosine of the angle.
+Eigen::Matrix3d axisRotation(const Eigen::Vector3d& a, double s, double c) {
   const double v = 1.0 - c;
   Eigen::Matrix3d r;
   r << c + a.x() * a.x() * v, a.x() * a.y() * v - a.z() * s, a.x() * a.z() * v + a.y() * s,
@@ -17,21 +59,35 @@ Eigen::Matrix3d axisRotation(const Eigen::Vector3d& a, double angle) {
   return r;
 }
 
-// R · Rot(axis, angle) written into `out`. Joints about a coordinate axis (every joint of the robots
-// here) take a plane rotation of two columns instead of a full 3 x 3 product.
-void rotateAboutAxis(const Eigen::Matrix3d& r, const Eigen::Vector3d& axis, double angle,
-                     Eigen::Ref<Eigen::Matrix3d> out) {
+// The poses are worked on in Eigen's storage of an Isometry3d, a column-major 4 x 4 matrix (R(r, c) at
+// [4 c + r], t at [12 + r]), with loops of constant bounds the compiler unrolls: Eigen's products of 3 x 3
+// blocks of 4 x 4 matrices are not inlined and cost as much as the arithmetic.
+constexpr int kT = 12;
+inline int at(int r, int c) { return 4 * c + r; }
+
+// out = R · Rot(axis, angle) from the angle's sine and cosine, R and out 4 x 4 storages. Joints about a
+// coordinate axis (every joint of the robots here) take a plane rotation of two columns instead of a full
+// 3 x 3 product.
+void rotateAboutAxis(const double* r, const Eigen::Vector3d& axis, double s, double c, double* out) {
   for (int k = 0; k < 3; ++k) {
     const double sign = axis[k];
     if (std::abs(sign) != 1.0) continue;
     const int i = (k + 1) % 3, j = (k + 2) % 3;
-    const double s = std::sin(sign * angle), c = std::cos(sign * angle);
-    out.col(k) = r.col(k);
-    out.col(i) = c * r.col(i) + s * r.col(j);
-    out.col(j) = c * r.col(j) - s * r.col(i);
+    const double signed_s = sign * s;
+    for (int row = 0; row < 3; ++row) {
+      const double ri = r[at(row, i)], rj = r[at(row, j)];
+      out[at(row, k)] = r[at(row, k)];
+      out[at(row, i)] = c * ri + signed_s * rj;
+      out[at(row, j)] = c * rj - signed_s * ri;
+    }
     return;
   }
-  out.noalias() = r * axisRotation(axis, angle);
+  const Eigen::Matrix3d turn = axisRotation(axis, s, c);
+  for (int row = 0; row < 3; ++row) {
+    for (int col = 0; col < 3; ++col) {
+      out[at(row, col)] = r[at(row, 0)] * turn(0, col) + r[at(row, 1)] * turn(1, col) + r[at(row, 2)] * turn(2, col);
+    }
+  }
 }
 
 }  // namespace
@@ -41,28 +97,62 @@ Data::Data(const Model& model) : oMf(model.nframes(), Eigen::Isometry3d::Identit
 namespace {
 
 // oMf[f] of a frame other than the root from its parent's pose, its origin and its joint value.
-inline void updateFrame(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q, int f) {
+// `s` and `c`: the sine and cosine of the frame's joint value (used by revolute joints).
+inline void updateFrame(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q, int f, double s,
+                        double c) {
   const Frame& frame = model.frame(f);
-  const Eigen::Isometry3d& parent = data.oMf[static_cast<size_t>(frame.parent)];
-  Eigen::Isometry3d& pose = data.oMf[static_cast<size_t>(f)];
-  Eigen::Isometry3d joint_frame;
-  joint_frame.translation().noalias() = parent.translation() + parent.linear() * frame.origin.translation();
-  if (model.originIsTranslation(f)) {
-    joint_frame.linear() = parent.linear();
-  } else {
-    joint_frame.linear().noalias() = parent.linear() * frame.origin.linear();
+  const double* parent = data.oMf[static_cast<size_t>(frame.parent)].data();
+  const double* origin = frame.origin.data();
+  double* pose = data.oMf[static_cast<size_t>(f)].data();
+  // The joint frame at q = 0: parent · origin (into `pose`, which the joint then turns or shifts).
+  double joint_frame[16];
+  double* linear =
+      frame.joint_type == JointType::kFixed || frame.joint_type == JointType::kPrismatic ? pose : joint_frame;
+  for (int row = 0; row < 3; ++row) {
+    const double r0 = parent[at(row, 0)], r1 = parent[at(row, 1)], r2 = parent[at(row, 2)];
+    pose[kT + row] = parent[kT + row] + r0 * origin[kT] + r1 * origin[kT + 1] + r2 * origin[kT + 2];
+    if (model.originIsTranslation(f)) {
+      for (int col = 0; col < 3; ++col) linear[at(row, col)] = parent[at(row, col)];
+    } else {
+      for (int col = 0; col < 3; ++col) {
+        linear[at(row, col)] = r0 * origin[at(0, col)] + r1 * origin[at(1, col)] + r2 * origin[at(2, col)];
+      }
+    }
   }
   switch (frame.joint_type) {
-    case JointType::kFixed: pose = joint_frame; break;
+    case JointType::kFixed: break;
     case JointType::kRevolute:
-    case JointType::kContinuous:
-      rotateAboutAxis(joint_frame.linear(), frame.axis, q[frame.q_index], pose.linear());
-      pose.translation() = joint_frame.translation();
+    case JointType::kContinuous: rotateAboutAxis(joint_frame, frame.axis, s, c, pose); break;
+    case JointType::kPrismatic: {
+      const Eigen::Vector3d shift = frame.axis * q[frame.q_index];
+      for (int row = 0; row < 3; ++row) {
+        pose[kT + row] += pose[at(row, 0)] * shift.x() + pose[at(row, 1)] * shift.y() + pose[at(row, 2)] * shift.z();
+      }
       break;
-    case JointType::kPrismatic:
-      pose.linear() = joint_frame.linear();
-      pose.translation().noalias() = joint_frame.translation() + joint_frame.linear() * (frame.axis * q[frame.q_index]);
-      break;
+    }
+  }
+}
+
+// The poses of `frames` (each after its parent) in blocks: first the sines and cosines of a block's joints, in a
+// pass of their own since they do not depend on each other (the processor overlaps them, where inside the chain
+// of poses each would wait for the previous pose), then the block's poses.
+// `frame_at(k)` for k in [0, count).
+template <typename FrameAt>
+void updateFrames(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q, size_t count,
+                  FrameAt&& frame_at) {
+  constexpr size_t kBlock = 32;
+  double sines[kBlock], cosines[kBlock];
+  for (size_t begin = 0; begin < count; begin += kBlock) {
+    const size_t end = std::min(count, begin + kBlock);
+    for (size_t k = begin; k < end; ++k) {
+      const int j = model.frame(frame_at(k)).q_index;
+      if (j >= 0) {
+        sinCos(q[j], sines[k - begin], cosines[k - begin]);
+      } else {
+        sines[k - begin] = 0.0, cosines[k - begin] = 1.0;
+      }
+    }
+    for (size_t k = begin; k < end; ++k) updateFrame(model, data, q, frame_at(k), sines[k - begin], cosines[k - begin]);
   }
 }
 
@@ -71,32 +161,44 @@ inline void updateFrame(const Model& model, Data& data, const Eigen::Ref<const E
 void forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) {
   model.checkConfiguration(q);
   data.oMf[0] = model.frame(0).origin;
-  for (int f = 1; f < model.nframes(); ++f) updateFrame(model, data, q, f);
+  updateFrames(model, data, q, static_cast<size_t>(model.nframes() - 1),
+               [](size_t k) { return static_cast<int>(k + 1); });
 }
 
 void forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q, int frame_index) {
   model.checkConfiguration(q);
   data.oMf[0] = model.frame(0).origin;
   const std::vector<int>& path = model.pathTo(frame_index);  // path[0] is the root
-  for (size_t k = 1; k < path.size(); ++k) updateFrame(model, data, q, path[k]);
+  updateFrames(model, data, q, path.size() - 1, [&path](size_t k) { return path[k + 1]; });
 }
 
 namespace {
 
 // Visits the joints that move frame `frame_index` and hands each one's Jacobian column (memo eq. 3,
-// ẋ = J(q) q̇) to `write(q_index, linear, angular)`: a revolute joint with world axis z through o moves
+// ẋ = J(q) q̇) to `write(q_index, linear x y z, angular x y z)`: a revolute joint with world axis z through o moves
 // the point p with velocity z × (p − o) and turns it with z; a prismatic joint translates it along z.
 template <typename Write>
 void forEachJacobianColumn(const Model& model, const Data& data, int frame_index, const Eigen::Vector3d& point,
                            Write&& write) {
-  const Eigen::Vector3d p = data.oMf[frame_index] * point;
+  const double* tip = data.oMf[frame_index].data();
+  const auto tipPoint = [&](int row) {
+    return tip[kT + row] + tip[at(row, 0)] * point.x() + tip[at(row, 1)] * point.y() + tip[at(row, 2)] * point.z();
+  };
+  const double p0 = tipPoint(0), p1 = tipPoint(1), p2 = tipPoint(2);
+  // Named scalars rather than small arrays: the compiler packs arrays into vector loads of what was just
+  // stored lane by lane, a store-forwarding stall that cost more than the arithmetic.
   for (const int k : model.supportOf(frame_index)) {
     const Frame& frame = model.frame(k);
-    const Eigen::Vector3d z = data.oMf[k].linear() * frame.axis;
+    const double* pose = data.oMf[k].data();
+    const double ax = frame.axis.x(), ay = frame.axis.y(), az = frame.axis.z();
+    const double z0 = pose[at(0, 0)] * ax + pose[at(0, 1)] * ay + pose[at(0, 2)] * az;
+    const double z1 = pose[at(1, 0)] * ax + pose[at(1, 1)] * ay + pose[at(1, 2)] * az;
+    const double z2 = pose[at(2, 0)] * ax + pose[at(2, 1)] * ay + pose[at(2, 2)] * az;
     if (frame.joint_type == JointType::kPrismatic) {
-      write(frame.q_index, z, Eigen::Vector3d::Zero());
+      write(frame.q_index, z0, z1, z2, 0.0, 0.0, 0.0);
     } else {
-      write(frame.q_index, z.cross(p - data.oMf[k].translation()), z);
+      const double r0 = p0 - pose[kT], r1 = p1 - pose[kT + 1], r2 = p2 - pose[kT + 2];
+      write(frame.q_index, z1 * r2 - z2 * r1, z2 * r0 - z0 * r2, z0 * r1 - z1 * r0, z0, z1, z2);
     }
   }
 }
@@ -107,17 +209,20 @@ void frameJacobian(const Model& model, const Data& data, int frame_index, const 
                    Eigen::Ref<Matrix6Xd> jacobian) {
   jacobian.setZero();
   forEachJacobianColumn(model, data, frame_index, point,
-                        [&](int column, const Eigen::Vector3d& linear, const Eigen::Vector3d& angular) {
-                          jacobian.col(column) << linear, angular;
+                        [&](int column, double l0, double l1, double l2, double a0, double a1, double a2) {
+                          double* out = &jacobian(0, column);
+                          out[0] = l0, out[1] = l1, out[2] = l2, out[3] = a0, out[4] = a1, out[5] = a2;
                         });
 }
 
 void framePositionJacobian(const Model& model, const Data& data, int frame_index, const Eigen::Vector3d& point,
                            Eigen::Ref<Eigen::Matrix3Xd> jacobian) {
   jacobian.setZero();
-  forEachJacobianColumn(
-      model, data, frame_index, point,
-      [&](int column, const Eigen::Vector3d& linear, const Eigen::Vector3d&) { jacobian.col(column) = linear; });
+  forEachJacobianColumn(model, data, frame_index, point,
+                        [&](int column, double l0, double l1, double l2, double, double, double) {
+                          double* out = &jacobian(0, column);
+                          out[0] = l0, out[1] = l1, out[2] = l2;
+                        });
 }
 
 }  // namespace handarm::model
