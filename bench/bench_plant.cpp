@@ -24,8 +24,8 @@ const Setup kPumaHand{"puma560_salisbury.yaml",
                       {0, M_PI / 4, -M_PI, 0, M_PI / 4, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0},
                       Eigen::Vector3d::UnitZ()};
 
-constexpr double kBoxSize = 0.03;      // m, small enough that only the fingertip reaches it
-constexpr double kPenetration = 1e-3;  // m at the start: the servo holds the tip pressed into the box
+constexpr double kBoxSize = 0.03;        // m, small enough that only the fingertip reaches it
+constexpr double kPenetration = 0.9e-3;  // m at the start, within the plant's 1 mm: the servo holds the tip pressed in
 
 double tipRadius(const model::Model& model, int tip) {
   for (const model::CollisionShape& shape : model.frame(tip).collisions) {
