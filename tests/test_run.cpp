@@ -292,6 +292,20 @@ TEST_F(HandarmRun, RunPriorityPutsThePlantAndTheIkUnderSchedFifoOrIsRefusedFirst
   EXPECT_EQ(readFile(folder_ + "/run/supervisor.log").find("scheduling"), std::string::npos);
 }
 
+// run.cpus: each process the config names runs on its CPUs, as the kernel reports in the process itself
+// (its /proc/self/status, in its log); the others keep every CPU.
+TEST_F(HandarmRun, RunCpusPinsTheNamedProcessesToTheirCpus) {
+  const std::string config =
+      withRunKeys(configVariant("planar_line", folder_, 0.5), "  cpus: {plant: [0], ik: [0], logger: [0]}\n");
+  const CommandResult run = runCommand({kRun, config, "--output", folder_ + "/run"});
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  for (const char* log : {"plant.log", "ik.log", "logger.log"}) {
+    EXPECT_NE(readFile(folder_ + "/run/" + log).find("scheduling: CPUs 0 (Cpus_allowed_list 0)"), std::string::npos)
+        << log << ": " << readFile(folder_ + "/run/" + log);
+  }
+  EXPECT_EQ(readFile(folder_ + "/run/supervisor.log").find("Cpus_allowed_list"), std::string::npos);
+}
+
 TEST_F(HandarmRun, TwoRunsAtOnceCompleteAndNeitherHearsTheOther) {
   const Background a = start({kRun, kConfigs + "/planar_line.yaml", "--run-id", "first", "--output", folder_ + "/a"},
                              folder_ + "/a.out");

@@ -19,6 +19,7 @@
 #include "handarm/runtime/command_line.hpp"
 #include "handarm/runtime/node_process.hpp"
 #include "handarm/runtime/robot_fingerprint.hpp"
+#include "handarm/runtime/scheduling.hpp"
 #include "handarm/runtime/stop_signal.hpp"
 #include "handarm/transport/bus.hpp"
 #include "handarm/transport/channels.hpp"
@@ -58,6 +59,8 @@ int runLogger(const Options& options) {
     model = config::loadRobotOrUrdf(scenario->robot);
     runtime::checkRobotFingerprint(scenario->robot, options.robot_fingerprint);
     recorder.followRun(*scenario, *model, options.run_id);
+    const std::string scheduling = runtime::applyRunCpus(*scenario, "logger");
+    if (!scheduling.empty()) std::cerr << "handarm-logger: " << scheduling << '\n';
   }
   const node::Logger& logger = recorder.logger();
   int64_t rejections_shown = 0;

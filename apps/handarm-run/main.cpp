@@ -59,9 +59,12 @@ int runScenario(const Arguments& arguments) {
   warnOfNetwork(plan);
   // run.priority: in process the roles run in this thread; across processes the plant and the IK set it
   // themselves, and it is tried here first so that a refusal comes before anything starts.
+  // run.cpus: in process the plant's CPUs (its loop is this thread's); across processes each sets its own.
   std::string scheduling;
   if (arguments.inproc) {
+    const std::string cpus = runtime::applyRunCpus(plan.scenario, "plant");
     scheduling = runtime::applyRunPriority(plan.scenario);
+    if (!cpus.empty()) scheduling = cpus + (scheduling.empty() ? "" : "; " + scheduling);
   } else {
     runtime::checkRunPriority(plan.scenario);
   }

@@ -1,8 +1,12 @@
 #include "handarm/config/scenario.hpp"
 
+#include <sched.h>
+
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
@@ -249,9 +253,35 @@ double readPlant(const YamlNode& node, sim::PlantConfig& plant) {
   return dt;
 }
 
+// run.cpus: per process, the CPUs it may run on, each one this process may run on (sched_getaffinity), so
+// that a CPU the machine does not have (or a container withholds) is refused before anything starts.
+std::map<std::string, std::vector<int>> readCpus(const YamlNode& node) {
+  node.allowOnly({"plant", "ik", "supervisor", "logger"});
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  if (sched_getaffinity(0, sizeof allowed, &allowed) != 0)
+    node.fail(std::string("sched_getaffinity: ") + std::strerror(errno));
+  std::string available;
+  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
+    if (CPU_ISSET(cpu, &allowed)) available += (available.empty() ? "" : ",") + std::to_string(cpu);
+  }
+  std::map<std::string, std::vector<int>> cpus;
+  for (const auto& [process, list] : node.entries()) {
+    if (!list.isSequence() || list.items().empty()) list.fail("give a list of CPU numbers, e.g. [1]");
+    std::vector<int>& set = cpus[process];
+    for (const YamlNode& item : list.items()) {
+      const int cpu = item.integer(0, CPU_SETSIZE - 1);
+      if (!CPU_ISSET(cpu, &allowed))
+        item.fail("CPU " + std::to_string(cpu) + " does not exist here (CPUs " + available + ")");
+      set.push_back(cpu);
+    }
+  }
+  return cpus;
+}
+
 RunConfig readRun(const YamlNode& node, const std::string& name) {
   node.allowOnly({"clock", "duration", "output", "lcm_url", "lcmlog", "reply_timeout", "heartbeat_timeout", "priority",
-                  "max_missed_share", "receive_loss"});
+                  "cpus", "max_missed_share", "receive_loss"});
   RunConfig run;
   run.clock = node.string("clock", "lockstep") == "realtime" ? ClockMode::kRealTime : ClockMode::kLockstep;
   if (const auto clock = node.optional("clock")) clock->choice({"lockstep", "realtime"});
@@ -273,6 +303,7 @@ RunConfig readRun(const YamlNode& node, const std::string& name) {
   run.reply_timeout = node.number("reply_timeout", run.reply_timeout, 1e-3, 60.0);
   run.heartbeat_timeout = node.number("heartbeat_timeout", run.heartbeat_timeout, 0.1, 600.0);
   run.priority = node.integer("priority", run.priority, 0, 99);
+  if (const auto cpus = node.optional("cpus")) run.cpus = readCpus(*cpus);
   run.max_missed_share = node.number("max_missed_share", run.max_missed_share, 0.0, 1.0);
   run.receive_loss = node.number("receive_loss", run.receive_loss, 0.0, 0.5);
   return run;

@@ -74,8 +74,8 @@ int runNodeProcess(int argc, char** argv, const std::string& name, const std::st
     config::Scenario scenario = config::loadScenario(arguments.config, arguments.config_directory);
     model::Model model = config::loadRobotOrUrdf(scenario.robot);
     checkRobotFingerprint(scenario.robot, arguments.robot_fingerprint);  // after loading: an edit meanwhile shows
-    if (loop_path == LoopPath::kOn) {
-      const std::string scheduling = applyRunPriority(scenario);
+    for (const std::string& scheduling :
+         {applyRunCpus(scenario, name), loop_path == LoopPath::kOn ? applyRunPriority(scenario) : std::string()}) {
       if (!scheduling.empty()) std::cerr << program << ": " << scheduling << '\n';
     }
     const std::string url = transport::resolveUrl(arguments.lcm_url);

@@ -6,7 +6,9 @@
 
 #include <cerrno>
 #include <cstring>
+#include <fstream>
 #include <stdexcept>
+#include <vector>
 
 namespace handarm::runtime {
 namespace {
@@ -23,7 +25,36 @@ int setFifo(int priority) {
                            "); it needs root, CAP_SYS_NICE or an rtprio limit (ulimit -r)");
 }
 
+std::string joined(const std::vector<int>& cpus) {
+  std::string text;
+  for (const int cpu : cpus) text += (text.empty() ? "" : ",") + std::to_string(cpu);
+  return text;
+}
+
+// The kernel's view of this process's affinity (/proc/self/status), "?" where it cannot be read.
+std::string cpusAllowedList() {
+  std::ifstream status("/proc/self/status");
+  const std::string key = "Cpus_allowed_list:";
+  for (std::string line; std::getline(status, line);) {
+    if (line.compare(0, key.size(), key) == 0) return line.substr(line.find_first_not_of(" \t", key.size()));
+  }
+  return "?";
+}
+
 }  // namespace
+
+std::string applyRunCpus(const config::Scenario& scenario, const std::string& process) {
+  const auto found = scenario.run.cpus.find(process);
+  if (found == scenario.run.cpus.end()) return "";
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  for (const int cpu : found->second) CPU_SET(cpu, &set);
+  if (sched_setaffinity(0, sizeof set, &set) != 0) {
+    throw std::runtime_error(scenario.source + ": run.cpus." + process + ": [" + joined(found->second) +
+                             "]: sched_setaffinity refused (" + std::strerror(errno) + ")");
+  }
+  return "scheduling: CPUs " + joined(found->second) + " (Cpus_allowed_list " + cpusAllowedList() + ")";
+}
 
 std::string applyRunPriority(const config::Scenario& scenario) {
   if (scenario.run.priority == 0) return "";

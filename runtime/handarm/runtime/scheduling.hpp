@@ -1,6 +1,7 @@
 // run.priority: the plant and the IK, the two processes on a real-time run's critical path, under
 // SCHED_FIFO so that a busy machine (the logger, the supervisor, other jobs) cannot delay them past a
-// period. Set before the bus is opened: LCM's receive thread inherits the policy.
+// period; run.cpus: each process on the CPUs its config gives. Both set before the bus is opened: LCM's
+// receive thread inherits them.
 #pragma once
 
 #include <string>
@@ -17,5 +18,11 @@ std::string applyRunPriority(const config::Scenario& scenario);
 // Whether applyRunPriority would succeed, tried in a child process so that the caller's own
 // scheduling is untouched (the launcher, before it starts anything); throws as applyRunPriority.
 void checkRunPriority(const config::Scenario& scenario);
+
+// run.cpus: the calling thread (and the threads it creates) on the CPUs the scenario gives `process`
+// ("plant", "ik", "supervisor", "logger"); nothing when it gives none. Returns a line for the log with the
+// kernel's Cpus_allowed_list of this process afterwards, or "". Throws std::runtime_error naming the config,
+// the key and the CPUs when the system refuses.
+std::string applyRunCpus(const config::Scenario& scenario, const std::string& process);
 
 }  // namespace handarm::runtime
