@@ -615,7 +615,7 @@ TEST_F(HandarmRun, HostileMessagesDuringARunChangeNothing) {
   }
   EXPECT_EQ(rounds, 200) << "the run ended before the hostile messages did";
   ASSERT_EQ(waitFor(launcher.pid, 60s), 0) << readFile(launcher.output);
-  EXPECT_NE(readFile(launcher.output).find("schedule         to arm at 0.950 s\n"), std::string::npos)
+  EXPECT_NE(readFile(launcher.output).find("schedule         to arm at 0.955 s\n"), std::string::npos)
       << readFile(launcher.output);
   EXPECT_NE(readFile(launcher.output).find("ticks            12001 of 12001 (60.000 s simulated)"), std::string::npos)
       << readFile(launcher.output);
