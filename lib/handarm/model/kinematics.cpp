@@ -2,51 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
-#include <cstring>
 
 namespace handarm::model {
 namespace {
 
-// sin and cos of one angle, inline: libm's sincos is a call that cost two thirds of FK + Jacobian. The angle is
-// reduced to r in [-pi/4, pi/4] by the nearest multiple of pi/2 (pi/2 split in three parts, each product with
-// the multiple exact below 2^20), then fdlibm's kernels (__kernel_sin, __kernel_cos: within 1 ulp on that
-// interval). Beyond 2^19 rad, or not finite, libm's own functions.
+// sin and cos of one angle (libm's, which the compiler fuses into one sincos call).
 inline void sinCos(double x, double& s, double& c) {
-  constexpr double kPio2Part1 = 1.57079632673412561417e+00, kPio2Part2 = 6.07710050630396597660e-11,
-                   kPio2Part3 = 2.02226624871116645580e-21;
-  if (!(std::abs(x) < 524288.0)) {
-    s = std::sin(x);
-    c = std::cos(x);
-    return;
-  }
-  // The nearest integer n to x · 2/pi by adding and subtracting 1.5 · 2^52 (std::nearbyint is a call without
-  // SSE4.1); the low bits of the sum are n's.
-  const double shifted = x * 0.636619772367581343076 + 6755399441055744.0;
-  const double n = shifted - 6755399441055744.0;
-  std::int64_t quadrant;
-  std::memcpy(&quadrant, &shifted, sizeof quadrant);
-  const double r = ((x - n * kPio2Part1) - n * kPio2Part2) - n * kPio2Part3;
-  const double z = r * r;
-  const double sin_r = r + z * r *
-                               (-1.66666666666666324348e-01 +
-                                z * (8.33333333332248946124e-03 +
-                                     z * (-1.98412698298579493134e-04 +
-                                          z * (2.75573137070700676789e-06 +
-                                               z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10)))));
-  const double tail = z * (4.16666666666666019037e-02 +
-                           z * (-1.38888888888741095749e-03 +
-                                z * (2.48015872894767294178e-05 +
-                                     z * (-2.75573143513906633035e-07 +
-                                          z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
-  const double half_z = 0.5 * z, w = 1.0 - half_z;
-  const double cos_r = w + (((1.0 - w) - half_z) + z * tail);
-  switch (quadrant & 3) {
-    case 0: s = sin_r, c = cos_r; break;
-    case 1: s = cos_r, c = -sin_r; break;
-    case 2: s = -sin_r, c = -cos_r; break;
-    default: s = -cos_r, c = sin_r; break;
-  }
+  s = std::sin(x);
+  c = std::cos(x);
 }
 
 // Rodrigues' formula for a unit axis and the sine and cosine of the angle.
