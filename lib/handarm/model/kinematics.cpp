@@ -28,6 +28,11 @@ Eigen::Matrix3d axisRotation(const Eigen::Vector3d& a, double s, double c) {
 constexpr int kT = 12;
 inline int at(int r, int c) { return 4 * c + r; }
 
+// Row `row` of a 3 x 3 matrix times a 3-vector, a0 + a1 + a2, summed in the order Eigen sums it for a 3 x 3 block
+// of a 4 x 4 matrix (rows 0 and 1 as one packet, row 2 on its own), so that the results stay bit for bit
+// what they were with Eigen's products.
+inline double sum3(int row, double a0, double a1, double a2) { return row < 2 ? (a0 + a1) + a2 : a0 + (a1 + a2); }
+
 // out = R · Rot(axis, angle) from the angle's sine and cosine, R and out 4 x 4 storages. Joints about a
 // coordinate axis (every joint of the robots here) take a plane rotation of two columns instead of a full
 // 3 x 3 product.
@@ -48,7 +53,8 @@ void rotateAboutAxis(const double* r, const Eigen::Vector3d& axis, double s, dou
   const Eigen::Matrix3d turn = axisRotation(axis, s, c);
   for (int row = 0; row < 3; ++row) {
     for (int col = 0; col < 3; ++col) {
-      out[at(row, col)] = r[at(row, 0)] * turn(0, col) + r[at(row, 1)] * turn(1, col) + r[at(row, 2)] * turn(2, col);
+      out[at(row, col)] =
+          sum3(row, r[at(row, 0)] * turn(0, col), r[at(row, 1)] * turn(1, col), r[at(row, 2)] * turn(2, col));
     }
   }
 }
@@ -73,12 +79,12 @@ inline void updateFrame(const Model& model, Data& data, const Eigen::Ref<const E
       frame.joint_type == JointType::kFixed || frame.joint_type == JointType::kPrismatic ? pose : joint_frame;
   for (int row = 0; row < 3; ++row) {
     const double r0 = parent[at(row, 0)], r1 = parent[at(row, 1)], r2 = parent[at(row, 2)];
-    pose[kT + row] = parent[kT + row] + r0 * origin[kT] + r1 * origin[kT + 1] + r2 * origin[kT + 2];
+    pose[kT + row] = parent[kT + row] + sum3(row, r0 * origin[kT], r1 * origin[kT + 1], r2 * origin[kT + 2]);
     if (model.originIsTranslation(f)) {
       for (int col = 0; col < 3; ++col) linear[at(row, col)] = parent[at(row, col)];
     } else {
       for (int col = 0; col < 3; ++col) {
-        linear[at(row, col)] = r0 * origin[at(0, col)] + r1 * origin[at(1, col)] + r2 * origin[at(2, col)];
+        linear[at(row, col)] = sum3(row, r0 * origin[at(0, col)], r1 * origin[at(1, col)], r2 * origin[at(2, col)]);
       }
     }
   }
@@ -89,7 +95,8 @@ inline void updateFrame(const Model& model, Data& data, const Eigen::Ref<const E
     case JointType::kPrismatic: {
       const Eigen::Vector3d shift = frame.axis * q[frame.q_index];
       for (int row = 0; row < 3; ++row) {
-        pose[kT + row] += pose[at(row, 0)] * shift.x() + pose[at(row, 1)] * shift.y() + pose[at(row, 2)] * shift.z();
+        pose[kT + row] +=
+            sum3(row, pose[at(row, 0)] * shift.x(), pose[at(row, 1)] * shift.y(), pose[at(row, 2)] * shift.z());
       }
       break;
     }
@@ -145,7 +152,8 @@ void forEachJacobianColumn(const Model& model, const Data& data, int frame_index
                            Write&& write) {
   const double* tip = data.oMf[frame_index].data();
   const auto tipPoint = [&](int row) {
-    return tip[kT + row] + tip[at(row, 0)] * point.x() + tip[at(row, 1)] * point.y() + tip[at(row, 2)] * point.z();
+    return sum3(row, tip[at(row, 0)] * point.x(), tip[at(row, 1)] * point.y(), tip[at(row, 2)] * point.z()) +
+           tip[kT + row];
   };
   const double p0 = tipPoint(0), p1 = tipPoint(1), p2 = tipPoint(2);
   // Named scalars rather than small arrays: the compiler packs arrays into vector loads of what was just
@@ -154,9 +162,9 @@ void forEachJacobianColumn(const Model& model, const Data& data, int frame_index
     const Frame& frame = model.frame(k);
     const double* pose = data.oMf[k].data();
     const double ax = frame.axis.x(), ay = frame.axis.y(), az = frame.axis.z();
-    const double z0 = pose[at(0, 0)] * ax + pose[at(0, 1)] * ay + pose[at(0, 2)] * az;
-    const double z1 = pose[at(1, 0)] * ax + pose[at(1, 1)] * ay + pose[at(1, 2)] * az;
-    const double z2 = pose[at(2, 0)] * ax + pose[at(2, 1)] * ay + pose[at(2, 2)] * az;
+    const double z0 = sum3(0, pose[at(0, 0)] * ax, pose[at(0, 1)] * ay, pose[at(0, 2)] * az);
+    const double z1 = sum3(1, pose[at(1, 0)] * ax, pose[at(1, 1)] * ay, pose[at(1, 2)] * az);
+    const double z2 = sum3(2, pose[at(2, 0)] * ax, pose[at(2, 1)] * ay, pose[at(2, 2)] * az);
     if (frame.joint_type == JointType::kPrismatic) {
       write(frame.q_index, z0, z1, z2, 0.0, 0.0, 0.0);
     } else {
