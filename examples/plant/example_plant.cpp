@@ -11,7 +11,7 @@
 //                 --lower L1,... --upper U1,... --max-velocity V1,... [--sensors LINK,...] [--time-constant tau]
 //                 [--reply-timeout S] [--heartbeat-timeout S] [--lcm-url URL]
 //
-// Exit 0 after the last tick's state, 2 on bad arguments, 1 when the IK stops answering, 130 when stopped
+// Exit 0 after the answer to the last tick's state, 2 on bad arguments, 1 when the IK stops answering, 130 when stopped
 // by SIGINT or SIGTERM.
 #include <signal.h>
 #include <unistd.h>
@@ -177,8 +177,9 @@ class PlantProcess {
     }
     for (tick_ = 0;; ++tick_) {
       publishTick();
-      if (tick_ == last_tick_) break;
+      // The last state is answered too (its command is not applied): the IK's status of it ends the run.
       if (!awaitCommand()) return stop_requested ? stopped() : unanswered();
+      if (tick_ == last_tick_) break;
       robot_.step(command_.position);
     }
     std::cerr << "example_plant: completed tick " << tick_ << "; " << rejected_ << " commands rejected, " << resent_
