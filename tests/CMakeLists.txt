@@ -145,6 +145,7 @@ target_compile_definitions(test_roles PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOU
 if(TARGET _handarm)
   add_test(NAME python.bindings
            COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${HANDARM_PYTHON_DIR} HANDARM_KIN=$<TARGET_FILE:handarm-kin>
+                   HANDARM_RUN=$<TARGET_FILE:handarm-run>
                    HANDARM_CONFIGS=${PROJECT_SOURCE_DIR}/configs
                    /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
 endif()

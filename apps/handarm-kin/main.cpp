@@ -25,16 +25,6 @@ namespace {
 
 using model::Model;
 
-const char* jointTypeName(model::JointType type) {
-  switch (type) {
-    case model::JointType::kRevolute: return "revolute";
-    case model::JointType::kContinuous: return "continuous";
-    case model::JointType::kPrismatic: return "prismatic";
-    case model::JointType::kFixed: return "fixed";
-  }
-  return "unknown";
-}
-
 std::string listJoints(const Model& model) {
   JsonWriter json;
   json.beginObject().key("model").value(model.name()).key("nq").value(model.nq()).key("joints").beginArray();
@@ -46,7 +36,7 @@ std::string listJoints(const Model& model) {
         .key("name")
         .value(model.jointName(i))
         .key("type")
-        .value(jointTypeName(model.jointType(i)))
+        .value(model::jointTypeName(model.jointType(i)))
         .key("child_frame")
         .value(model.frame(model.jointFrame(i)).name)
         .key("lower")

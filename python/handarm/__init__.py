@@ -8,6 +8,7 @@
 
 Errors are Python exceptions with the CLI's messages: handarm.ModelError (unknown frame, wrong size, NaN),
 handarm.ConfigError (a robot description), ValueError for a bad argument; all derive from ValueError.
+handarm.read_run(folder) reads any run folder (run.json and every table, docs/data.md) into numpy arrays.
 """
 from ._handarm import (  # noqa: F401
     ConfigError,
@@ -19,5 +20,9 @@ from ._handarm import (  # noqa: F401
     ik_batch,
     solvers,
 )
+from .runs import Run, RunError, read_run, read_table  # noqa: F401
 
-__all__ = ["ConfigError", "IkResult", "InvalidArgument", "Model", "ModelError", "ik", "ik_batch", "solvers"]
+__all__ = [
+    "ConfigError", "IkResult", "InvalidArgument", "Model", "ModelError", "Run", "RunError", "ik", "ik_batch",
+    "read_run", "read_table", "solvers",
+]

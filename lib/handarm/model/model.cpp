@@ -5,6 +5,17 @@
 #include <sstream>
 
 namespace handarm::model {
+
+const char* jointTypeName(JointType type) {
+  switch (type) {
+    case JointType::kRevolute: return "revolute";
+    case JointType::kContinuous: return "continuous";
+    case JointType::kPrismatic: return "prismatic";
+    case JointType::kFixed: return "fixed";
+  }
+  return "";
+}
+
 namespace {
 
 std::string joinNames(const std::map<std::string, int>& names) {

@@ -40,6 +40,7 @@ class ModelError : public std::runtime_error {
 };
 
 enum class JointType { kFixed, kRevolute, kContinuous, kPrismatic };
+const char* jointTypeName(JointType type);  // "revolute", "continuous", "prismatic" or "fixed", as in URDF
 
 // Position limits are ±infinity for continuous joints; velocity and effort limits are +infinity
 // where the URDF gives none (or gives 0, which urdfdom also uses for "absent").

@@ -2,16 +2,6 @@
 
 namespace handarm::node {
 
-const char* jointTypeName(model::JointType type) {
-  switch (type) {
-    case model::JointType::kRevolute: return "revolute";
-    case model::JointType::kContinuous: return "continuous";
-    case model::JointType::kPrismatic: return "prismatic";
-    case model::JointType::kFixed: return "fixed";
-  }
-  return "";
-}
-
 handarm::run_description_t describeRun(const config::Scenario& scenario, const std::string& run_id,
                                        const std::string& config_sha256) {
   const model::Model& model = *scenario.model;
@@ -26,7 +16,7 @@ handarm::run_description_t describeRun(const config::Scenario& scenario, const s
   description.num_joints = model.nq();
   for (int j = 0; j < model.nq(); ++j) {
     description.joint_names.push_back(model.jointName(j));
-    description.joint_types.push_back(jointTypeName(model.jointType(j)));
+    description.joint_types.push_back(model::jointTypeName(model.jointType(j)));
     description.lower_limits.push_back(model.lowerLimits()[j]);
     description.upper_limits.push_back(model.upperLimits()[j]);
   }

@@ -19,7 +19,4 @@ handarm::run_description_t describeRun(const config::Scenario& scenario, const s
 // The columns' names a description gives: its joints and its period.
 TableLabels tableLabels(const handarm::run_description_t& description);
 
-// "revolute", "continuous", "prismatic" or "fixed".
-const char* jointTypeName(model::JointType type);
-
 }  // namespace handarm::node

@@ -60,7 +60,7 @@ json robotJson(const RunPlan& plan) {
   json joints = json::array();
   for (int j = 0; j < model.nq(); ++j) {
     joints.push_back({{"name", model.jointName(j)},
-                      {"type", node::jointTypeName(model.jointType(j))},
+                      {"type", model::jointTypeName(model.jointType(j))},
                       {"lower", model.lowerLimits()[j]},
                       {"upper", model.upperLimits()[j]}});
   }
