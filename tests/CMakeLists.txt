@@ -88,15 +88,18 @@ handarm_add_test(test_gain_schedule test_gain_schedule.cpp LIBS handarm_ik handa
 handarm_add_test(test_whole_hand test_whole_hand.cpp LIBS handarm_ik handarm_config)
 handarm_add_test(test_force_loop test_force_loop.cpp LIBS handarm_ik handarm_config)
 
-# The finger paper's figures (issue 6): tools/finger_figures.sh writes the CSVs once (one solve per timed
-# point: the times are not checked), then the paper's claims are asserted on them and they are plotted.
+# The finger paper's figures (issue 6): tools/finger_figures.sh writes the CSVs once (the median of three solves
+# per timed point: only signs of ρ with a large margin are asserted), then the paper's claims are checked on
+# them and they are plotted.
 add_test(NAME reproduce.finger_csv
-         COMMAND ${PROJECT_SOURCE_DIR}/tools/finger_figures.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_BINARY_DIR}/figures --repeats 1)
+         COMMAND ${PROJECT_SOURCE_DIR}/tools/finger_figures.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_BINARY_DIR}/figures --repeats 3)
 add_test(NAME reproduce.finger_claims
-         COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/check_finger_figures.py ${CMAKE_BINARY_DIR}/figures)
+         COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/check_finger_figures.py ${CMAKE_BINARY_DIR}/figures
+                 ${PROJECT_SOURCE_DIR}/configs)
 add_test(NAME reproduce.finger_claims_can_fail
          COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/check_finger_claims_fail.py
-                 ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/check_finger_figures.py ${CMAKE_BINARY_DIR}/figures)
+                 ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/check_finger_figures.py ${CMAKE_BINARY_DIR}/figures
+                 ${PROJECT_SOURCE_DIR}/configs)
 file(GLOB HANDARM_FINGER_FIGURE_SPECS ${PROJECT_SOURCE_DIR}/configs/figures/finger_*.json)
 add_test(NAME reproduce.finger_plots
          COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/check_plots.py ${PROJECT_SOURCE_DIR}/tools/plot.py

@@ -62,7 +62,7 @@ TEST_F(Experiments, SetIsCheckedExactlyLikeTheFileAndErrorsNameTheOverride) {
   expectRefused("controller.restoring_gainz=1",
                 "--set controller.restoring_gainz=1: controller.restoring_gainz: unknown key (expected scheme, "
                 "period, arm_group, hand_group, gain, lambda, feed_forward, restoring_gain, hand_reference, "
-                "limit_velocity, schedule, solver, max_step, switch_distance)");
+                "limit_velocity, schedule, solver, max_step, max_joint_step, increment_evaluation, switch_distance)");
   expectRefused("task.frame=palm",
                 "--set task.frame=palm: task.frame: unknown frame 'palm' in " + kConfigs + "/robots/planar4.yaml");
   expectRefused("run.duration=0.0123",
@@ -254,7 +254,8 @@ TEST_F(Experiments, EveryPointIsCheckedBeforeAnyStartsAndABadGridIsNamed) {
   expectRefused({"--grid", "controller.restoring_gainz=1,2"},
                 "--grid controller.restoring_gainz=1,2 (point 0_restoring_gainz-1): controller.restoring_gainz: "
                 "unknown key (expected scheme, period, arm_group, hand_group, gain, lambda, feed_forward, "
-                "restoring_gain, hand_reference, limit_velocity, schedule, solver, max_step, switch_distance)");
+                "restoring_gain, hand_reference, limit_velocity, schedule, solver, max_step, max_joint_step, "
+                "increment_evaluation, switch_distance)");
   expectRefused({"--grid", "controller.restoring_gain"},
                 "--grid controller.restoring_gain: expected KEY.PATH=V1,V2,... (e.g. --grid "
                 "controller.restoring_gain=0.5,1,2)");

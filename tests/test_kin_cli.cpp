@@ -419,6 +419,49 @@ TEST(HandarmKin, IkMaxStepSetsTheIncrementAndSwitchDistanceIsChecked) {
   expectBadInput(kin(zero_switch), "--switch-distance is 0; it must be a positive number");
 }
 
+// --max-joint-step is Δq_max of the finger paper's eq. 7: at π/4 (the default) the 1 mm Δx_max wins on the arc
+// of Figs. 2-3 (381 iterations); at 0.01 rad eq. 7 limits the step (more iterations), and evaluated once
+// (Algorithm 1 lines 1-5) it keeps the start's increment, the smallest of the arc (more still).
+TEST(HandarmKin, IkMaxJointStepActivatesEquation7AndIncrementEvaluationChoosesItsReading) {
+  const auto run = [](const std::vector<std::string>& extra) {
+    std::vector<std::string> args = {"ik",
+                                     "--urdf",
+                                     robotPath("shadow_index.urdf"),
+                                     "--frame",
+                                     "fftip",
+                                     "--position-only",
+                                     "--target",
+                                     "0.087131,-0.035274,0",
+                                     "--seed",
+                                     "-3,0,0,0",
+                                     "--solver",
+                                     "msdls",
+                                     "--ignore-limits",
+                                     "--tol",
+                                     "8e-5",
+                                     "--max-iter",
+                                     "100000",
+                                     "--max-step",
+                                     "0.001",
+                                     "--restarts",
+                                     "0"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return kin(args);
+  };
+  const auto iterations = [&](const std::vector<std::string>& extra) {
+    const CommandResult r = run(extra);
+    EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+    return json::parse(r.out)["iterations"].get<int>();
+  };
+  const int plain = iterations({}), eq7 = iterations({"--max-joint-step", "0.01"});
+  EXPECT_EQ(plain, iterations({"--max-joint-step", "0.785398163397448"}));
+  EXPECT_GT(eq7, plain + 200);
+  EXPECT_GT(iterations({"--max-joint-step", "0.01", "--increment-evaluation", "once"}), eq7);
+  expectBadInput(run({"--max-joint-step", "0"}), "--max-joint-step is 0; it must be a positive number");
+  expectBadInput(run({"--increment-evaluation", "sometimes"}),
+                 "--increment-evaluation is 'sometimes'; it must be every_iteration or once");
+}
+
 // Every `$ build/bin/handarm-kin ...` line of the README and docs/figures.md runs as written (from the source
 // folder; a --trace file goes to a temporary folder) and answers what the line after it shows: the same
 // status and iterations, the same q and position to the digits shown.

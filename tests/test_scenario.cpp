@@ -71,6 +71,27 @@ TEST(Scenario, FingerFigureConfigStepsToTheGoalWithOneSolverStepPerTick) {
   EXPECT_EQ(s.plant.gravity, Eigen::Vector3d::Zero());
 }
 
+// controller.max_joint_step and increment_evaluation (the finger paper's eq. 7) reach msdls, jt-msdls and both
+// phases of switched; by default Δq_max = π/4, evaluated every iteration.
+TEST(Scenario, MaxJointStepAndIncrementEvaluationReachTheSolversOfEquation7) {
+  const Scenario plain = loadScenario(kConfigs + "/finger_fig2.yaml");
+  EXPECT_DOUBLE_EQ(plain.controller.solver_settings.switched.near.max_joint_step, M_PI / 4);
+  EXPECT_EQ(plain.controller.solver_settings.msdls.increment_evaluation, ik::IncrementEvaluation::kEveryIteration);
+  const Scenario s =
+      loadScenario(kConfigs + "/finger_fig2.yaml", "",
+                   {{"", "controller.max_joint_step", "0.01"}, {"", "controller.increment_evaluation", "once"}});
+  const ik::SolverSettings& settings = s.controller.solver_settings;
+  for (const double step :
+       {settings.msdls.max_joint_step, settings.jt_msdls.max_joint_step, settings.switched.near.max_joint_step}) {
+    EXPECT_DOUBLE_EQ(step, 0.01);
+  }
+  for (const ik::IncrementEvaluation evaluation :
+       {settings.msdls.increment_evaluation, settings.jt_msdls.increment_evaluation,
+        settings.switched.near.increment_evaluation}) {
+    EXPECT_EQ(evaluation, ik::IncrementEvaluation::kOnce);
+  }
+}
+
 TEST(Scenario, EveryShippedConfigLoads) {
   int configs = 0;
   for (const auto& entry : std::filesystem::directory_iterator(kConfigs)) {

@@ -179,6 +179,97 @@ TEST(Pseudoinverse, UntruncatedPseudoinverseDivergesFromTheFingerPapersStart) {
   EXPECT_GT(q.cwiseAbs().maxCoeff(), 1e6) << q.transpose();
 }
 
+// Finger paper eq. 7: Δx_max = κ Δq_max / ‖q‖ · ‖x‖ with κ = σ_1 / σ_r over the nonzero singular values
+// (r = rank J), clamped to Δx_allowable; evaluated every step, or once per descent (Algorithm 1 lines 1-5).
+TEST(Msdls, OptimalIncrementIsEquation7OverTheNonzeroSingularValues) {
+  const Eigen::VectorXd sigma = Eigen::Vector3d(2.0, 0.5, 0.0);  // rank 2: κ = 4, not infinite
+  EXPECT_DOUBLE_EQ(optimalIncrement(sigma, 1e-12, 0.01, 2.0, 0.1, 1.0), 4 * 0.01 / 2.0 * 0.1);
+  EXPECT_DOUBLE_EQ(optimalIncrement(sigma, 1e-12, 0.01, 2.0, 0.1, 1e-3), 1e-3);  // Δx_allowable wins
+  EXPECT_DOUBLE_EQ(optimalIncrement(sigma, 1e-12, 0.01, 0.0, 0.1, 1e-3), 1e-3);  // ‖q‖ = 0: unbounded
+
+  OptimalIncrement every(3, 4, 0.01, 1.0, IncrementEvaluation::kEveryIteration, 1e-12);
+  OptimalIncrement once(3, 4, 0.01, 1.0, IncrementEvaluation::kOnce, 1e-12);
+  EXPECT_DOUBLE_EQ(every.fromSingularValues(sigma, 2.0, 0.1), 0.002);
+  EXPECT_DOUBLE_EQ(once.fromSingularValues(sigma, 2.0, 0.1), 0.002);
+  EXPECT_DOUBLE_EQ(every.fromSingularValues(sigma, 1.0, 0.1), 0.004);  // ‖q‖ halved: twice the increment
+  EXPECT_DOUBLE_EQ(once.fromSingularValues(sigma, 1.0, 0.1), 0.002);   // still the first step's
+  once.reset();
+  EXPECT_DOUBLE_EQ(once.fromSingularValues(sigma, 1.0, 0.1), 0.004);
+
+  // From J: the same value, the SVD skipped only where κ = 1 already exceeds Δx_allowable.
+  Eigen::MatrixXd j(3, 4);
+  j << 0.1, 0.02, 0.0, 0.03, -0.05, 0.04, 0.01, 0.0, 0.0, 0.06, 0.02, 0.01;
+  const Eigen::VectorXd values = Eigen::JacobiSVD<Eigen::MatrixXd>(j).singularValues();
+  OptimalIncrement from_j(3, 4, 0.01, 1.0, IncrementEvaluation::kEveryIteration, 1e-12);
+  EXPECT_DOUBLE_EQ(from_j.fromJacobian(j, 2.0, 0.1), values[0] / values[2] * 0.01 / 2.0 * 0.1);
+  OptimalIncrement capped(3, 4, 0.01, 1e-4, IncrementEvaluation::kEveryIteration, 1e-12);
+  EXPECT_DOUBLE_EQ(capped.fromJacobian(j, 2.0, 0.1), 1e-4);
+}
+
+// The solve of the finger paper's Figs. 2-3 (Δx_allowable = 1 mm, ε = 0.08 mm) on the singular arc, for a
+// Δq_max and a reading of eq. 7: its iterations.
+int arcIterations(const std::string& name, double max_joint_step, IncrementEvaluation evaluation,
+                  const Eigen::Vector4d& start = Eigen::Vector4d(-3, 0, 0, 0)) {
+  const Model model = Model::fromUrdfFile(robotPath("shadow_index.urdf"));
+  PositionTask task(model, "fftip");
+  SolverSettings settings;
+  settings.setMaxStep(1e-3);
+  settings.setMaxJointStep(max_joint_step);
+  settings.setIncrementEvaluation(evaluation);
+  auto solver = makeSolver(name, model, 3, settings);
+  SolveOptions options;
+  options.respect_position_limits = false;
+  options.position_tolerance = 8e-5;
+  options.max_iterations = 100000;
+  options.restarts = 0;
+  options.time_budget_us = std::numeric_limits<double>::infinity();
+  options.stall_iterations = 0;
+  Eigen::VectorXd q = start;
+  const SolveResult result =
+      solver->solve(task, fkTarget(model, "fftip", Eigen::Vector4d(-0.38467, 0, 0, 0)), q, options);
+  EXPECT_EQ(result.status, Status::kConverged) << name << " " << max_joint_step;
+  return result.iterations;
+}
+
+// With the default Δq_max = π/4 eq. 7 allows ≈ 28 mm and the 1 mm Δx_allowable decides (381 steps on the
+// arc, both methods); with Δq_max = 0.01 rad eq. 7 limits the step and the count nears the paper's 700.
+TEST(Msdls, Equation7LimitsTheStepOfBothFingerMethodsWithASmallMaxJointStep) {
+  for (const char* name : {"msdls", "switched"}) {
+    EXPECT_EQ(arcIterations(name, M_PI / 4, IncrementEvaluation::kEveryIteration), 381) << name;
+    const int every = arcIterations(name, 0.01, IncrementEvaluation::kEveryIteration);
+    EXPECT_GT(every, 600) << name;
+    EXPECT_LT(every, 800) << name;
+    // Once per descent: the start's Δx_max (the largest ‖q‖ of the arc, so the smallest increment) throughout.
+    EXPECT_GT(arcIterations(name, 0.01, IncrementEvaluation::kOnce), every) << name;
+  }
+}
+
+// Evaluated once, eq. 7 is evaluated again at every descent: a second solve from another start takes
+// what a fresh solver takes, not the first solve's increment.
+TEST(Msdls, EvaluatedOnceEquation7IsEvaluatedAgainForEachSolve) {
+  for (const char* name : {"msdls", "jt-msdls", "switched"}) {
+    const Model model = Model::fromUrdfFile(robotPath("shadow_index.urdf"));
+    PositionTask task(model, "fftip");
+    SolverSettings settings;
+    settings.setMaxJointStep(0.01);
+    settings.setIncrementEvaluation(IncrementEvaluation::kOnce);
+    SolveOptions options;
+    options.respect_position_limits = false;
+    options.position_tolerance = 8e-5;
+    options.max_iterations = 100000;
+    options.restarts = 0;
+    options.time_budget_us = std::numeric_limits<double>::infinity();
+    const Target target = fkTarget(model, "fftip", Eigen::Vector4d(-0.38467, 0, 0, 0));
+    auto used = makeSolver(name, model, 3, settings), fresh = makeSolver(name, model, 3, settings);
+    Eigen::VectorXd q = Eigen::Vector4d(-3, 0, 0, 0);
+    used->solve(task, target, q, options);
+    q = Eigen::Vector4d(-1.5, 0, 0, 0);
+    const int again = used->solve(task, target, q, options).iterations;
+    q = Eigen::Vector4d(-1.5, 0, 0, 0);
+    EXPECT_EQ(again, fresh->solve(task, target, q, options).iterations) << name;
+  }
+}
+
 TEST(Solve, StuckCaseIsDetectedAndEscaped) {
   // The outstretched finger (q = 0) with the goal on its own axis: every joint moves the tip across the
   // axis, so K_E e ∈ Null(Jᵀ) and the Jacobian transpose gives q̇ = 0 while e ≠ 0 (memo §3).

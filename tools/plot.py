@@ -30,8 +30,13 @@ what it drew. A spec is JSON:
        "relative": true,               # optional: each y column less its first value (change from the start)
        "x_unit": "mm", "xscale": "log", "yscale": "linear",
        "hlines": [{"y": 0}], "vlines": [{"x": 15, "label": "paper: crossover"}]}
-    ]
-  }
+    ],
+    "settings": {...}                  # optional: what the figures are made with and the limits of the claims
+  }                                    # checked on them (read by tools/*_figures.sh and tests/reproduce; ignored here)
+
+A panel whose curves are all round-off (nonzero, but at most ROUND_OFF of the largest value of the same
+dimension in the figure, e.g. the fingertip's z of 1e-14 mm beside x, y of 90 mm) draws no curve: it says
+"round-off" and the largest magnitude instead, and the plot prints so.
 
 Exit 2, with the spec, file, key or value named, on a bad spec, a missing table or a CSV that lacks a column.
 """
@@ -73,7 +78,10 @@ UNITS = {
 FIGURE_KEYS = {"csv", "table", "png", "caption", "panels"}
 PANEL_KEYS = {"title", "x", "y", "labels", "xlabel", "ylabel", "unit", "relative", "x_unit", "xscale", "yscale", "hlines",
               "vlines"}
-SPEC_KEYS = {"figures", "layout", "panels"}
+SPEC_KEYS = {"figures", "layout", "panels", "settings"}
+# Values this small against the figure's largest of the same dimension are a computation's round-off, not data
+# (a double carries 16 digits; 1e-9 leaves room for the round-off of many iterations).
+ROUND_OFF = 1e-9
 
 
 class SpecError(Exception):
@@ -147,7 +155,41 @@ def axis_label(names, shown, quantity):
     return f"{text} ({UNITS[unit][0]})".strip()
 
 
-def draw_panel(ax, panel, columns, where, path):
+def panel_values(panel, columns, where, path):
+    """The panel's y columns: (name, values in the shown unit, the shown unit), `relative` applied."""
+    ys = panel["y"] if isinstance(panel["y"], list) else [panel["y"]]
+    curves = []
+    for name in ys:
+        unit = split_unit(name)[1]
+        y = convert(column(columns, name, f"{where}.y", path), unit, panel.get("unit"), f"{where}.unit")
+        if panel.get("relative", False):
+            y = [value - y[0] for value in y]
+        curves.append((name, y, panel.get("unit") or unit))
+    return curves
+
+
+def largest_si(curves):
+    """{dimension: the largest magnitude in SI units} over (name, values, unit) curves."""
+    largest = {}
+    for _, values, unit in curves:
+        if unit in UNITS and values:
+            dimension = UNITS[unit][1]
+            largest[dimension] = max(largest.get(dimension, 0.0), max(abs(v) for v in values) * UNITS[unit][2])
+    return largest
+
+
+def round_off(curves, scale):
+    """The largest magnitude of the curves (shown unit) if all of them are round-off against `scale`, else None."""
+    unit = curves[0][2]
+    if unit not in UNITS:
+        return None
+    largest = max((abs(v) for _, values, _ in curves for v in values), default=0.0)
+    dimension_scale = scale.get(UNITS[unit][1], 0.0)
+    return largest if 0 < largest * UNITS[unit][2] <= ROUND_OFF * dimension_scale else None
+
+
+def draw_panel(ax, panel, columns, where, path, scale):
+    """Draws one panel; returns a note when its curves are round-off (and not drawn), else None."""
     check_keys(panel, PANEL_KEYS, where, required=("x", "y"))
     ys = panel["y"] if isinstance(panel["y"], list) else [panel["y"]]
     labels = panel.get("labels", [None] * len(ys))
@@ -158,11 +200,18 @@ def draw_panel(ax, panel, columns, where, path):
         raise SpecError(f"{where}.y: the columns have different units ({', '.join(map(str, y_units))})")
     x_unit = split_unit(panel["x"])[1]
     x = convert(column(columns, panel["x"], f"{where}.x", path), x_unit, panel.get("x_unit"), f"{where}.x_unit")
-    for name, label in zip(ys, labels):
-        y = convert(column(columns, name, f"{where}.y", path), split_unit(name)[1], panel.get("unit"), f"{where}.unit")
-        if panel.get("relative", False):
-            y = [value - y[0] for value in y]
-        ax.plot(x, y, label=label)
+    curves = panel_values(panel, columns, where, path)
+    noise = round_off(curves, scale)
+    if noise is None:
+        for (_, y, _), label in zip(curves, labels):
+            ax.plot(x, y, label=label)
+    else:
+        labels = [None] * len(ys)
+        text = f"round-off: |values| ≤ {noise:.1e} {UNITS[curves[0][2]][0]}"
+        ax.text(0.5, 0.5, text + "\n(zero up to the computation's precision)", transform=ax.transAxes,
+                ha="center", va="center")
+        ax.set_xlim(min(x), max(x))
+        ax.set_yticks([])
     for line in panel.get("hlines", []):
         check_keys(line, {"y", "label"}, f"{where}.hlines", required=("y",))
         ax.axhline(line["y"], color="grey", linestyle="--", linewidth=0.8, label=line.get("label"))
@@ -177,6 +226,9 @@ def draw_panel(ax, panel, columns, where, path):
     ax.grid(True, linewidth=0.3)
     if any(labels) or any("label" in line for line in panel.get("hlines", []) + panel.get("vlines", [])):
         ax.legend(fontsize=8)
+    if noise is not None:
+        return f"{where} ({panel.get('title', '')}): {text}, not drawn"
+    return None
 
 
 def draw_figure(figure, spec, csv_path, png, where):
@@ -189,15 +241,23 @@ def draw_figure(figure, spec, csv_path, png, where):
         raise SpecError(f"{where}: layout {rows} x {cols} holds fewer than {len(panels)} panels")
     columns = read_csv(csv_path)
     fig, axes = plt.subplots(rows, cols, figsize=(5.5 * cols, 3.6 * rows + 0.8), squeeze=False)
+    scale = {}
     for index, panel in enumerate(panels):
-        draw_panel(axes.flat[index], panel, columns, f"{where}.panels[{index}]", csv_path)
+        check_keys(panel, PANEL_KEYS, f"{where}.panels[{index}]", required=("x", "y"))
+        for dimension, value in largest_si(panel_values(panel, columns, f"{where}.panels[{index}]", csv_path)).items():
+            scale[dimension] = max(scale.get(dimension, 0.0), value)
+    notes = []
+    for index, panel in enumerate(panels):
+        note = draw_panel(axes.flat[index], panel, columns, f"{where}.panels[{index}]", csv_path, scale)
+        if note:
+            notes.append(note)
     for ax in list(axes.flat)[len(panels):]:
         ax.set_visible(False)
     fig.suptitle(figure["caption"], wrap=True)
     fig.tight_layout()
     fig.savefig(png, dpi=100)
     plt.close(fig)
-    return png
+    return "\n".join([png] + [f"  {note}" for note in notes])
 
 
 def draw_spec(spec_path, run_dirs, directory):

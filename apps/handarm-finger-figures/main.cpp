@@ -3,11 +3,14 @@
 // timed for MSDLS and the switched method:
 //   finger_fig4_5.csv  against Δx_max at ε = 0.08 mm (Fig. 4: both times; Fig. 5: ρ)
 //   finger_fig6.csv    against ε at Δx_max = 0.1 mm
-// with ρ = (t_MSDLS − t_switched) / t_MSDLS · 100 (§V). The paper does not print its goal; two goals
+// (with --suffix S: finger_fig4_5S.csv, finger_fig6S.csv), for one Δq_max and reading of eq. 7.
+// with ρ = (t_MSDLS − t_switched) / t_MSDLS · 100 (§V). A time is the CPU time of the solving thread, so that
+// the time slices other processes take on a loaded machine do not count. The paper does not print its goal; two goals
 // 181.5291 mm from the start are timed: the end of the singular arc (columns without a goal name) and a
 // point the bent finger reaches (columns with "_inside"). A time is the median of repeated solves, the
 // methods, goals and points interleaved so that load on the machine falls on all alike.
 #include <algorithm>
+#include <ctime>
 #include <filesystem>
 #include <functional>
 #include <iostream>
@@ -15,6 +18,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -35,6 +39,9 @@ struct Setup {
   std::string out_dir = "out/figures";
   int repeats = 31;
   double switch_distance = ik::SwitchedOptions{}.switch_distance;
+  double max_joint_step = ik::MsdlsOptions{}.max_joint_step;  // Δq_max of eq. 7 (rad)
+  ik::IncrementEvaluation increment_evaluation = ik::MsdlsOptions{}.increment_evaluation;
+  std::string suffix;  // of the CSV files' names
 };
 
 double median(std::vector<double> values) {
@@ -46,7 +53,7 @@ double median(std::vector<double> values) {
 // eq. 7) and the convergence threshold ε, and the times of their solves so far.
 struct Case {
   Case(const model::Model& model, const Setup& setup, const Eigen::Vector3d& goal, double dx_max, double epsilon)
-      : msdls(model, 3, msdlsOptions(dx_max)), switched(model, 3, switchedOptions(setup, dx_max)) {
+      : msdls(model, 3, msdlsOptions(setup, dx_max)), switched(model, 3, switchedOptions(setup, dx_max)) {
     target.pose.translation() = goal;
     options.position_tolerance = epsilon;
     options.max_iterations = 1000000;
@@ -56,14 +63,18 @@ struct Case {
     options.time_budget_us = std::numeric_limits<double>::infinity();
     options.stall_iterations = 0;
   }
-  static ik::MsdlsOptions msdlsOptions(double dx_max) {
+  static ik::MsdlsOptions msdlsOptions(const Setup& setup, double dx_max) {
     ik::MsdlsOptions options;
     options.dx_allowable = dx_max;
+    options.max_joint_step = setup.max_joint_step;
+    options.increment_evaluation = setup.increment_evaluation;
     return options;
   }
   static ik::SwitchedOptions switchedOptions(const Setup& setup, double dx_max) {
     ik::SwitchedOptions options;
     options.near.dx_allowable = dx_max;
+    options.near.max_joint_step = setup.max_joint_step;
+    options.near.increment_evaluation = setup.increment_evaluation;
     options.switch_distance = setup.switch_distance;
     return options;
   }
@@ -88,9 +99,10 @@ class FingerTimer {
   void measure(const std::vector<Case*>& cases, int repeats) {
     for (int round = 0; round < repeats; ++round) {
       for (Case* c : cases) {
-        const ik::SolveResult a = solve(c->msdls, *c, c->options), b = solve(c->switched, *c, c->options);
-        c->t_msdls_us.push_back(a.time_us);
-        c->t_switched_us.push_back(b.time_us);
+        const auto [a, a_us] = timedSolve(c->msdls, *c);
+        const auto [b, b_us] = timedSolve(c->switched, *c);
+        c->t_msdls_us.push_back(a_us);
+        c->t_switched_us.push_back(b_us);
         c->iterations_msdls = a.iterations;
         c->iterations_switched = b.iterations;
         c->converged = c->converged && a.status == ik::Status::kConverged && b.status == ik::Status::kConverged;
@@ -109,6 +121,17 @@ class FingerTimer {
   }
 
  private:
+  // The solve and the CPU time (µs) the thread spent in it.
+  std::pair<ik::SolveResult, double> timedSolve(ik::Solver& solver, const Case& c) {
+    const double start = threadCpuMicroseconds();
+    const ik::SolveResult result = solve(solver, c, c.options);
+    return {result, threadCpuMicroseconds() - start};
+  }
+  static double threadCpuMicroseconds() {
+    timespec now{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+    return now.tv_sec * 1e6 + now.tv_nsec * 1e-3;
+  }
   ik::SolveResult solve(ik::Solver& solver, const Case& c, const ik::SolveOptions& options) {
     Eigen::VectorXd q = seed_;
     return solver.solve(task_, c.target, q, options);
@@ -175,9 +198,19 @@ int run(int argc, char** argv) {
                  "Switched: JT-MSDLS within this distance of the goal (m); the paper gives none")
       ->capture_default_str()
       ->check(CLI::Range(1e-9, 1.0));
+  app.add_option("--max-joint-step", setup.max_joint_step, "Dq_max of eq. 7 (rad)")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-9, 10.0));
+  std::string evaluation = ik::incrementEvaluationName(setup.increment_evaluation);
+  app.add_option("--increment-evaluation", evaluation,
+                 "When eq. 7 is evaluated: every_iteration, or once per solve (Algorithm 1 lines 1-5)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"every_iteration", "once"}));
+  app.add_option("--suffix", setup.suffix, "Appended to the CSV files' names (finger_fig4_5SUFFIX.csv, ...)");
   if (const std::optional<int> code = runtime::parseCommandLine(app, argc, argv, "handarm-finger-figures"))
     return *code;
   try {
+    setup.increment_evaluation = ik::parseIncrementEvaluation(evaluation, "--increment-evaluation");
     const model::Model model = config::loadRobotOrUrdf(setup.robot_path);
     std::filesystem::create_directories(setup.out_dir);
     model::Data data(model);
@@ -188,11 +221,11 @@ int run(int argc, char** argv) {
         // As far from the start, 90 mm from the knuckle: the finger must bend, MSDLS leaves the arc.
         {"_inside", Eigen::Vector3d(0.0802491, 0.0407441, 0)}};
     // Fig. 4's axis runs past the paper's crossover at ≈ 15 mm; Fig. 6 brackets its ε ≈ 0.08 mm.
-    Figure fig4_5{setup.out_dir + "/finger_fig4_5.csv",
+    Figure fig4_5{setup.out_dir + "/finger_fig4_5" + setup.suffix + ".csv",
                   "dx_max_mm",
                   {0.1, 0.2, 0.5, 1, 2, 3, 4, 5, 6, 8, 10, 12, 14, 15, 16, 18, 20, 25, 30, 40, 50},
                   {}};
-    Figure fig6{setup.out_dir + "/finger_fig6.csv",
+    Figure fig6{setup.out_dir + "/finger_fig6" + setup.suffix + ".csv",
                 "epsilon_mm",
                 {0.001, 0.002, 0.005, 0.01, 0.02, 0.04, 0.06, 0.08, 0.1, 0.15, 0.2, 0.3, 0.5, 1},
                 {}};

@@ -38,6 +38,10 @@ int atLeast(int value, int least, const char* option) {
 ik::SolverSettings solverSettings(const IkQuery& query) {
   ik::SolverSettings settings;
   if (query.max_step) settings.setMaxStep(positive(*query.max_step, "--max-step"));
+  if (query.max_joint_step) settings.setMaxJointStep(positive(*query.max_joint_step, "--max-joint-step"));
+  if (!query.increment_evaluation.empty()) {
+    settings.setIncrementEvaluation(ik::parseIncrementEvaluation(query.increment_evaluation, "--increment-evaluation"));
+  }
   if (query.switch_distance) settings.switched.switch_distance = positive(*query.switch_distance, "--switch-distance");
   return settings;
 }

@@ -28,6 +28,8 @@ struct IkQuery {
   // msdls / jt-msdls / switched the Δx_allowable that eq. 7's optimal increment is clamped to. Unset:
   // each solver's default.
   std::optional<double> max_step;
+  std::optional<double> max_joint_step;   // rad, Δq_max of eq. 7 (msdls, jt-msdls, switched)
+  std::string increment_evaluation;       // every_iteration | once (Algorithm 1 lines 1-5); empty: the default
   std::optional<double> switch_distance;  // m, switched: JT-MSDLS within this distance of the goal
 };
 

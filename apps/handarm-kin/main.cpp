@@ -273,6 +273,13 @@ int run(int argc, char** argv) {
                  "Write every iteration (position, errors, q) of the solve to this CSV");
   ik->add_option("--max-step", ik_query.max_step,
                  "Largest task-error step (m; the finger paper's Dx_max): jt*, sdls, msdls, jt-msdls, switched");
+  ik->add_option("--max-joint-step", ik_query.max_joint_step,
+                 "Largest joint step (rad; the finger paper's Dq_max of eq. 7): msdls, jt-msdls, switched")
+      ->default_str("0.785398 (pi/4)");
+  ik->add_option("--increment-evaluation", ik_query.increment_evaluation,
+                 "When msdls, jt-msdls, switched evaluate eq. 7: every_iteration, or once per descent (Algorithm 1 "
+                 "lines 1-5)")
+      ->default_str("every_iteration");
   ik->add_option("--switch-distance", ik_query.switch_distance,
                  "switched: JT-MSDLS instead of JT within this distance of the goal (m)");
   ik->add_flag("--ignore-limits", ik_query.ignore_limits,

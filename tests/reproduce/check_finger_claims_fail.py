@@ -1,16 +1,23 @@
 #!/usr/bin/python3
-"""check_finger_figures.py fails on CSVs that break the paper's claims: copies of the produced CSVs with
-MSDLS off the singular arc (q2 = 1e-6 rad from iteration 100 on), the switched solve cut short, and the
-plant's MSDLS run bending joint 3 (1e-5 rad) and stopping 10 mm short of the goal.
+"""check_finger_figures.py fails on CSVs just past each limit it asserts: copies of the produced CSVs, each
+doctored so that one claim misses its limit (read from the configs, as the check reads it) by a little:
+a final error 1 % above ε, an iteration count one past the paper's 700 ± tolerance, q2 or z 1.5 × its
+limit at one iteration, q1 still for one iteration, the plant's tip within ε one tick after the tolerance,
+1.01 × Δx_max off the path, a plant joint 1.5 × its limit, one timed point not converged, and the median
+ρ at each end the figures' settings assert just across zero.
 
-Usage: check_finger_claims_fail.py CHECK_PY DIR
+Usage: check_finger_claims_fail.py CHECK_PY DIR CONFIGS
 """
 import csv
+import json
+import math
 import os
 import shutil
 import subprocess
 import sys
 import tempfile
+
+import yaml
 
 
 def doctored(directory, figure, change):
@@ -21,23 +28,6 @@ def doctored(directory, figure, change):
         writer = csv.DictWriter(f, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
-
-
-def off_arc(rows):
-    for row in rows[100:]:
-        row["ffj_dh2_rad"] = "1e-6"
-    return rows
-
-
-def cut_short(rows):
-    return rows[:-100]
-
-
-def run_bent_and_short(rows):
-    for row in rows[200:]:
-        row["q_ffj_dh3_rad"] = "1e-5"
-        row["error_mm"] = str(max(10.0, float(row["error_mm"])))
-    return rows
 
 
 def fail_as_expected(check, source, cases):
@@ -59,14 +49,102 @@ def fail_as_expected(check, source, cases):
     return ok
 
 
+def change(name, function):
+    function.__name__ = name
+    return function
+
+
+def set_row(index, column, value):
+    def apply(rows):
+        rows[index][column] = repr(value)
+        return rows
+    return apply
+
+
+def trace_cases(s, reading, directory):
+    limits, suffix = s["limits"], reading["suffix"]
+    where = f"reading '{suffix or 'default'}'"
+    cases = [(f"finger_fig3{suffix}.csv", change("final_error_past_epsilon", set_row(-1, "position_error_m",
+                                                                                    s["epsilon_m"] * 1.01)),
+              [f"FAIL MSDLS, {where}, goal on the arc: reaches the goal"]),
+             (f"finger_fig3{suffix}.csv", change("q2_past_the_arc_limit", set_row(50, "ffj_dh2_rad",
+                                                                                 limits["off_arc_rad"] * 1.5)),
+              [f"FAIL MSDLS, {where}: on the singular arc"]),
+             (f"finger_fig3{suffix}.csv", change("z_past_the_circle_limit", set_row(50, "z_m", limits["circle_m"] * 1.5)),
+              [f"FAIL MSDLS, {where}: the tip stays on the circle"])]
+
+    def q1_still(rows):
+        rows[51]["ffj_dh1_rad"] = rows[50]["ffj_dh1_rad"]
+        return rows
+    cases.append((f"finger_fig3{suffix}.csv", change("q1_still_for_one_iteration", q1_still),
+                  [f"FAIL MSDLS, {where}: q1 changes monotonically"]))
+    if "iterations" in reading["reproduces"]:
+        paper, ratio = limits["paper_iterations"], limits["iterations_tolerance_ratio"]
+        for method, count in (("finger_fig2", math.floor(paper * (1 + ratio)) + 1),
+                              ("finger_fig3", math.ceil(paper * (1 - ratio)) - 1)):
+            cases.append((f"{method}{suffix}.csv", change(f"{count}_iterations", set_row(-1, "iteration", count)),
+                          [f"FAIL {where}", f"i ≃ {paper} for both methods"]))
+    return cases
+
+
+def run_cases(s, directory, configs):
+    limits, cases = s["limits"], []
+    for n, name in ((2, "switched"), (3, "MSDLS")):
+        with open(os.path.join(directory, f"finger_fig{n}.csv"), newline="") as f:
+            count = int(list(csv.DictReader(f))[-1]["iteration"])
+        with open(os.path.join(configs, f"finger_fig{n}.yaml")) as f:
+            dx_max = yaml.safe_load(f)["controller"]["max_step"]
+        late = math.floor(count * (1 + limits["run_ticks_tolerance_ratio"])) + 1
+
+        def reached_late(rows, late=late):
+            for row in rows:
+                if int(float(row["tick"])) < late:
+                    row["error_mm"] = repr(max(float(row["error_mm"]), s["epsilon_m"] * 1e3 * 1.01))
+            return rows
+
+        def off_path(rows, dx_max=dx_max):
+            rows[100]["x_z_m"] = repr(float(rows[100]["x_z_m"]) + dx_max * 1.01)
+            return rows
+        cases += [(f"finger_fig{n}_run.csv", change(f"within_epsilon_at_tick_{late}", reached_late),
+                   [f"FAIL {name} through the plant: the measured tip within ε"]),
+                  (f"finger_fig{n}_run.csv", change("off_the_path_by_1.01_dx_max", off_path),
+                   [f"FAIL {name} through the plant: the measured tip stays on the trace's path"]),
+                  (f"finger_fig{n}_run.csv", change("q3_past_its_limit", set_row(200, "q_ffj_dh3_rad",
+                                                                                limits["run_off_arc_rad"] * 1.5)),
+                   [f"FAIL {name} through the plant: only q1 moves"])]
+    return cases
+
+
+def timing_cases(name, t, readings):
+    cases = []
+    for reading in readings:
+        csv_name = f"{name}{reading['suffix']}.csv"
+        for goal, goal_name in (("", "on the arc"), ("_inside", "inside")):
+            where = f"{name}, reading '{reading['suffix'] or 'default'}'"
+            cases.append((csv_name, change(f"one_point{goal}_not_converged", set_row(0, f"converged{goal}", 0)),
+                          [f"FAIL {where}", f"goal {goal_name}: all"]))
+            for end, sign in t["shows"].get(reading["suffix"] + goal, {}).items():
+                def across(rows, end=end, sign=sign, goal=goal):
+                    for row in rows:
+                        x = float(row[t["sweep_column"]])
+                        if (x <= t["small_end"]) if end == "small" else (x >= t["large_end"]):
+                            row[f"rho{goal}_pct"] = "-0.01" if sign == "+" else "0.01"
+                    return rows
+                cases.append((csv_name, change(f"rho{goal}_just_across_zero_at_the_{end}_end", across),
+                              [f"FAIL {where}", f"goal {goal_name}: ρ {'>' if sign == '+' else '<'} 0 at the {end} end"]))
+    return cases
+
+
 def main():
-    check, source = sys.argv[1], sys.argv[2]
-    cases = [("finger_fig3.csv", off_arc, ["FAIL MSDLS on the singular arc"]),
-             ("finger_fig2.csv", cut_short,
-              ["FAIL switched: reaches the goal", "FAIL similar iteration counts"]),
-             ("finger_fig3_run.csv", run_bent_and_short,
-              ["FAIL MSDLS through the plant: the measured tip within ε", "FAIL MSDLS through the plant: only q1 moves"])]
-    return 0 if fail_as_expected([check], source, cases) else 1
+    check, directory, configs = sys.argv[1], sys.argv[2], sys.argv[3]
+    with open(os.path.join(configs, "figures", "finger_fig2_3.json")) as f:
+        s = json.load(f)["settings"]
+    cases = [case for reading in s["readings"] for case in trace_cases(s, reading, directory)]
+    cases += run_cases(s, directory, configs)
+    for name, spec in (("finger_fig4_5", "finger_fig4_5.json"), ("finger_fig6", "finger_fig6.json")):
+        with open(os.path.join(configs, "figures", spec)) as f:
+            cases += timing_cases(name, json.load(f)["settings"], s["readings"])
+    return 0 if fail_as_expected([check, configs], directory, cases) else 1
 
 
 if __name__ == "__main__":

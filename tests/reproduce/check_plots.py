@@ -1,7 +1,9 @@
 #!/usr/bin/python3
 """tools/plot.py on produced CSVs: every figure of each spec becomes a valid PNG (signature, chunks with
-good CRCs, IHDR first, IEND last, image data that inflates to the size IHDR declares), and a spec naming
-a column the CSV lacks is refused with exit 2 and the column named.
+good CRCs, IHDR first, IEND last, image data that inflates to the size IHDR declares), a spec naming
+a column the CSV lacks is refused with exit 2 and the column named, and a panel of round-off (values at
+most 1e-9 of the figure's largest of their dimension: the finger's z in Fig. 3) says "round-off" instead
+of drawing noise, while exact zeros and small real values are drawn.
 
 Usage: check_plots.py PLOT_PY DIR SPEC...
 """
@@ -53,6 +55,10 @@ def main():
                 os.remove(png)
         run = subprocess.run([sys.executable, plot, spec, "--dir", directory], capture_output=True, text=True)
         claim(run.returncode == 0, f"{os.path.basename(spec)}: plot.py exits 0 {run.stderr.strip()}".strip())
+        if os.path.basename(spec) == "finger_fig2_3.json":
+            figure = next(i for i, fig in enumerate(json.load(open(spec))["figures"]) if fig["png"] == "finger_fig3.png")
+            said = f"figures[{figure}].panels[2] (fingertip position in z-axis): round-off"
+            claim(said in run.stdout, f"finger_fig3.png: the z panel is marked round-off ('{said}' in plot.py's output)")
         for png in expected:
             problem = png_problem(png) if os.path.exists(png) else "missing"
             claim(problem is None, f"{png}: a valid PNG{'' if problem is None else ' - ' + problem}")
@@ -67,6 +73,20 @@ def main():
         run = subprocess.run([sys.executable, plot, bad, "--dir", tmp], capture_output=True, text=True)
         claim(run.returncode == 2 and "column 'q1_rad' is not in" in run.stderr,
               f"a spec naming a missing column is refused: exit {run.returncode}, {run.stderr.strip()}")
+
+    with tempfile.TemporaryDirectory() as tmp:
+        with open(os.path.join(tmp, "r.csv"), "w") as f:
+            f.write("iteration,x_m,z_m,zero_m,small_m\n0,0.09,1e-17,0,1e-6\n1,0.08,-2e-17,0,-1e-6\n")
+        spec = os.path.join(tmp, "r.json")
+        with open(spec, "w") as f:
+            json.dump({"figures": [{"csv": "r.csv", "png": "r.png", "caption": "c"}],
+                       "panels": [{"x": "iteration", "y": [name], "unit": "mm"}
+                                  for name in ("x_m", "z_m", "zero_m", "small_m")]}, f)
+        run = subprocess.run([sys.executable, plot, spec, "--dir", tmp], capture_output=True, text=True)
+        marked = [i for i in range(4) if f"panels[{i}] (): round-off" in run.stdout]
+        claim(run.returncode == 0 and marked == [1] and "|values| ≤ 2.0e-14 mm" in run.stdout,
+              f"round-off (z of 2e-17 m beside x of 0.09 m) is marked, zeros and 1e-6 m are drawn: panels {marked} "
+              f"marked; {run.stdout.strip()}")
 
     if failures:
         print(f"{len(failures)} check(s) failed", file=sys.stderr)

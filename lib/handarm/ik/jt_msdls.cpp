@@ -3,7 +3,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "handarm/ik/msdls.hpp"
 #include "handarm/ik/sdls.hpp"
 
 namespace handarm::ik {
@@ -11,14 +10,16 @@ namespace handarm::ik {
 JtMsdls::JtMsdls(const model::Model& model, int task_dimension, JtMsdlsOptions options)
     : Solver(model, task_dimension),
       options_(options),
+      increment_(task_dimension, model.nq(), options.max_joint_step, options.dx_allowable, options.increment_evaluation,
+                 options.singular_threshold),
       svd_(task_dimension, model.nq(), Eigen::ComputeThinU | Eigen::ComputeThinV),
       dx_(task_dimension),
       rho_(model.nq()),
       phi_(model.nq()),
       jjt_dx_(task_dimension),
       jt_dx_(model.nq()) {
-  if (!(options_.dq_max > 0) || !(options_.dx_allowable > 0) || !(options_.exponent > 0)) {
-    throw std::invalid_argument("jt-msdls: dq_max, dx_allowable and exponent must be positive");
+  if (!(options_.max_joint_step > 0) || !(options_.dx_allowable > 0) || !(options_.exponent > 0)) {
+    throw std::invalid_argument("jt-msdls: max_joint_step, dx_allowable and exponent must be positive");
   }
 }
 
@@ -29,9 +30,8 @@ void JtMsdls::computeStep(const StepInput& input, Eigen::Ref<Eigen::VectorXd> dq
   const Eigen::MatrixXd& j = input.jacobian;
   svd_.compute(j);
   const Eigen::VectorXd& sigma = svd_.singularValues();
-  // Lines 1-5: κ, Δx_max of eq. 7, clamped to Δx_allowable.
-  const double dx_max = optimalIncrement(sigma, options_.singular_threshold, options_.dq_max, input.q.norm(),
-                                         input.task_value_norm, options_.dx_allowable);
+  // Lines 1-5: κ, Δx_max of eq. 7, clamped to Δx_allowable (every step, or once per descent).
+  const double dx_max = increment_.fromSingularValues(sigma, input.q.norm(), input.task_value_norm);
   // Lines 6-10: Δx = x_goal − x_current, clamped to Δx_max.
   dx_ = input.error;
   clampNorm(dx_, dx_max);
@@ -52,7 +52,8 @@ void JtMsdls::computeStep(const StepInput& input, Eigen::Ref<Eigen::VectorXd> dq
     const double d_i = spread > 0 ? 1.0 / spread : std::numeric_limits<double>::infinity();
     // Lines 17-21: damp when D_i ≤ 1. (Eq. 19 prints the opposite inequality; Algorithm 1's is the one
     // that damps the components that would overshoot.)
-    const double gamma_i = d_i <= 1.0 ? std::pow(d_i, options_.exponent) * options_.dq_max : options_.dq_max;
+    const double gamma_i =
+        d_i <= 1.0 ? std::pow(d_i, options_.exponent) * options_.max_joint_step : options_.max_joint_step;
     // Line 22: φ_i = σ_i N_i v_i, the i-th singular component of Jᵀ Δx. We scale it by α as the JT step
     // of eq. 13 is: line 15 predicts the motion of the α-scaled step, and without α the step would be
     // 1/α (≈ 1/σ², hundreds of times for a finger) shorter than the Δx it is meant to produce.
@@ -60,7 +61,7 @@ void JtMsdls::computeStep(const StepInput& input, Eigen::Ref<Eigen::VectorXd> dq
     clampMaxAbs(phi_, gamma_i);  // lines 23-26
     dq += phi_;                  // line 28
   }
-  clampNorm(dq, options_.dq_max);  // lines 29-31
+  clampNorm(dq, options_.max_joint_step);  // lines 29-31
 }
 
 }  // namespace handarm::ik

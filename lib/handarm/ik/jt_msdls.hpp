@@ -4,13 +4,15 @@
 
 #include <Eigen/SVD>
 
+#include "handarm/ik/msdls.hpp"
 #include "handarm/ik/solver.hpp"
 
 namespace handarm::ik {
 
 struct JtMsdlsOptions {
-  double dq_max = M_PI / 4;           // Δq_max (rad)
-  double dx_allowable = 1e-3;         // Δx_allowable (m)
+  double max_joint_step = M_PI / 4;  // Δq_max (rad): eq. 7, lines 18-20 and 29-31 (MsdlsOptions says why π/4)
+  double dx_allowable = 1e-3;        // Δx_allowable (m)
+  IncrementEvaluation increment_evaluation = IncrementEvaluation::kEveryIteration;  // lines 1-5: when
   double exponent = 2.0;              // n of eq. 19 (the paper gives no value: our choice)
   double singular_threshold = 1e-12;  // relative to σ_1
 };
@@ -20,9 +22,11 @@ class JtMsdls : public Solver {
   JtMsdls(const model::Model& model, int task_dimension, JtMsdlsOptions options = {});
   const char* name() const override { return "jt-msdls"; }
   void computeStep(const StepInput& input, Eigen::Ref<Eigen::VectorXd> dq) override;
+  void startDescent() override { increment_.reset(); }
 
  private:
   JtMsdlsOptions options_;
+  OptimalIncrement increment_;
   Eigen::JacobiSVD<Eigen::MatrixXd> svd_;
   Eigen::VectorXd dx_, rho_, phi_, jjt_dx_, jt_dx_;
 };

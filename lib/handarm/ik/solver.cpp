@@ -59,6 +59,7 @@ Status Solver::attempt(const Task& task, const Target& target, const SolveOption
                        SolveResult& result) {
   int escapes = 0;
   int stalled = 0;
+  startDescent();
   evaluate(task, target, q_);
   if (options.observer && result.iterations == 0) (*options.observer)(0, q_, weighted_.error());
   for (int iteration = 0;; ++iteration) {

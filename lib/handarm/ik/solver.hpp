@@ -114,6 +114,9 @@ class Solver {
   int taskDimension() const { return task_dimension_; }
   // The iteration cap and stall detection of this solver's attempts where SolveOptions leaves them unset.
   virtual AttemptLimits defaultAttemptLimits() const { return {}; }
+  // A descent begins (each attempt of a solve): a solver that keeps something from one step to the next
+  // (the finger paper's Δx_max evaluated once, Algorithm 1 lines 1-5) starts afresh.
+  virtual void startDescent() {}
 
  private:
   // Forward kinematics at q, then the weighted error and Jacobian into weighted_.

@@ -12,6 +12,18 @@ void SolverSettings::setMaxStep(double step) {
   switched.near.dx_allowable = step;
 }
 
+void SolverSettings::setMaxJointStep(double step) {
+  msdls.max_joint_step = step;
+  jt_msdls.max_joint_step = step;
+  switched.near.max_joint_step = step;
+}
+
+void SolverSettings::setIncrementEvaluation(IncrementEvaluation evaluation) {
+  msdls.increment_evaluation = evaluation;
+  jt_msdls.increment_evaluation = evaluation;
+  switched.near.increment_evaluation = evaluation;
+}
+
 const std::vector<std::string>& solverNames() {
   static const std::vector<std::string> names = {"jt",   "jt-fixed", "jt-optimal", "pinv",    "dls",
                                                  "sdls", "msdls",    "jt-msdls",   "switched"};

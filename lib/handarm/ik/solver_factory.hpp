@@ -28,6 +28,10 @@ struct SolverSettings {
 
   // Δx_max (finger paper): the task-error clamp of every solver that has one (m).
   void setMaxStep(double step);
+  // Δq_max (finger paper eq. 7, rad): the joint-step bound of msdls, jt-msdls and switched.
+  void setMaxJointStep(double step);
+  // When those three evaluate eq. 7.
+  void setIncrementEvaluation(IncrementEvaluation evaluation);
 };
 
 // "jt" (memo eq. 11), "jt-fixed" (eq. 9/10), "jt-optimal" (finger paper eq. 13), "pinv" (memo eq. 4),

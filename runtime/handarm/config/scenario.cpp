@@ -137,7 +137,8 @@ void readSchedule(const YamlNode& node, ik::GainScheduleOptions& schedule) {
 
 ControllerConfig readController(const YamlNode& node) {
   node.allowOnly({"scheme", "period", "arm_group", "hand_group", "gain", "lambda", "feed_forward", "restoring_gain",
-                  "hand_reference", "limit_velocity", "schedule", "solver", "max_step", "switch_distance"});
+                  "hand_reference", "limit_velocity", "schedule", "solver", "max_step", "max_joint_step",
+                  "increment_evaluation", "switch_distance"});
   ControllerConfig controller;
   controller.scheme = node.string("scheme", "hand_arm") == "solver" ? ControlScheme::kSolver : ControlScheme::kHandArm;
   if (const auto scheme = node.optional("scheme")) scheme->choice({"hand_arm", "solver"});
@@ -174,6 +175,13 @@ ControllerConfig readController(const YamlNode& node) {
     }
   }
   if (const auto step = node.optional("max_step")) controller.solver_settings.setMaxStep(step->positive(kMaxLength));
+  if (const auto step = node.optional("max_joint_step")) {
+    controller.solver_settings.setMaxJointStep(step->positive(kMaxLength));
+  }
+  if (const auto evaluation = node.optional("increment_evaluation")) {
+    controller.solver_settings.setIncrementEvaluation(
+        ik::parseIncrementEvaluation(evaluation->choice({"every_iteration", "once"}), "increment_evaluation"));
+  }
   ik::SwitchedOptions& switched = controller.solver_settings.switched;
   switched.switch_distance = node.positive("switch_distance", switched.switch_distance, kMaxLength);
   controller.hand_arm.period = controller.period;
