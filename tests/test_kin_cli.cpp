@@ -502,7 +502,7 @@ TEST(HandarmKin, TheDocumentedCommandsAnswerAsShown) {
       }
     }
   }
-  EXPECT_EQ(commands, 4);
+  EXPECT_EQ(commands, 6);
 }
 
 TEST(HandarmKin, HelpDocumentsEveryOption) {

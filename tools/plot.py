@@ -211,7 +211,6 @@ def draw_panel(ax, panel, columns, where, path, scale):
         ax.text(0.5, 0.5, text + "\n(zero up to the computation's precision)", transform=ax.transAxes,
                 ha="center", va="center")
         ax.set_xlim(min(x), max(x))
-        ax.set_yticks([])
     for line in panel.get("hlines", []):
         check_keys(line, {"y", "label"}, f"{where}.hlines", required=("y",))
         ax.axhline(line["y"], color="grey", linestyle="--", linewidth=0.8, label=line.get("label"))
@@ -220,6 +219,8 @@ def draw_panel(ax, panel, columns, where, path, scale):
         ax.axvline(line["x"], color="grey", linestyle=":", linewidth=0.8, label=line.get("label"))
     ax.set_xscale(panel.get("xscale", "linear"))
     ax.set_yscale(panel.get("yscale", "linear"))
+    if noise is not None:
+        ax.set_yticks([])
     ax.set_xlabel(axis_label([panel["x"]], panel.get("x_unit"), panel.get("xlabel")))
     ax.set_ylabel(axis_label(ys, panel.get("unit"), panel.get("ylabel")))
     ax.set_title(panel.get("title", ""), fontsize=10, wrap=True)

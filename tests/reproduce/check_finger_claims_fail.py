@@ -19,6 +19,8 @@ import tempfile
 
 import yaml
 
+from check_finger_figures import describe  # beside this script: the check's own names of the readings
+
 
 def doctored(directory, figure, change):
     with open(os.path.join(directory, figure), newline="") as f:
@@ -62,8 +64,7 @@ def set_row(index, column, value):
 
 
 def trace_cases(s, reading, directory):
-    limits, suffix = s["limits"], reading["suffix"]
-    where = f"reading '{suffix or 'default'}'"
+    limits, suffix, where = s["limits"], reading["suffix"], describe(reading)
     cases = [(f"finger_fig3{suffix}.csv", change("final_error_past_epsilon", set_row(-1, "position_error_m",
                                                                                     s["epsilon_m"] * 1.01)),
               [f"FAIL MSDLS, {where}, goal on the arc: reaches the goal"]),
@@ -120,7 +121,7 @@ def timing_cases(name, t, readings):
     for reading in readings:
         csv_name = f"{name}{reading['suffix']}.csv"
         for goal, goal_name in (("", "on the arc"), ("_inside", "inside")):
-            where = f"{name}, reading '{reading['suffix'] or 'default'}'"
+            where = f"{name}, {describe(reading)}"
             cases.append((csv_name, change(f"one_point{goal}_not_converged", set_row(0, f"converged{goal}", 0)),
                           [f"FAIL {where}", f"goal {goal_name}: all"]))
             for end, sign in t["shows"].get(reading["suffix"] + goal, {}).items():

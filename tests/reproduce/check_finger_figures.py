@@ -28,6 +28,7 @@ import os
 import statistics
 import sys
 
+import numpy
 import yaml
 
 from claims import claim, failures  # tests/reproduce/claims.py, beside this script
@@ -68,15 +69,14 @@ def describe(reading):
            f"eq. 7 {evaluation})"
 
 
-def distance_to_polyline(point, path):
-    """The distance from point to the segments joining the path's points."""
-    best = math.inf
-    for a, b in zip(path, path[1:]):
-        ab = [y - x for x, y in zip(a, b)]
-        length2 = sum(c * c for c in ab)
-        t = 0.0 if length2 == 0 else max(0.0, min(1.0, sum((p - x) * c for p, x, c in zip(point, a, ab)) / length2))
-        best = min(best, math.dist(point, [x + t * c for x, c in zip(a, ab)]))
-    return best
+def distance_to_polyline(points, path):
+    """The largest distance of the points from the segments joining the path's points."""
+    a, b, p = numpy.array(path[:-1]), numpy.array(path[1:]), numpy.array(points)
+    ab = b - a
+    length2 = numpy.maximum((ab * ab).sum(axis=1), 1e-300)
+    t = numpy.clip(((p[:, None, :] - a[None]) * ab[None]).sum(axis=2) / length2, 0.0, 1.0)
+    nearest = a[None] + t[:, :, None] * ab[None]
+    return float(numpy.linalg.norm(p[:, None, :] - nearest, axis=2).min(axis=1).max())
 
 
 def check_traces(directory, s, reading):
@@ -130,7 +130,7 @@ def check_runs(directory, configs, s, traces):
               f"{name} through the plant: the measured tip within ε after {reached} ticks "
               f"(the iteration trace: {count}; limit {tolerance:.0%})")
         path = [(t["x_m"], t["y_m"], t["z_m"]) for t in trace]
-        apart = max(distance_to_polyline((r["x_x_m"], r["x_y_m"], r["x_z_m"]), path) for r in run)
+        apart = distance_to_polyline([(r["x_x_m"], r["x_y_m"], r["x_z_m"]) for r in run], path)
         claim(apart <= dx_max, f"{name} through the plant: the measured tip stays on the trace's path "
                                f"({apart * 1e3:.2e} mm off, limit Δx_max = {dx_max * 1e3:g} mm)")
         last_step = next((i for i, r in enumerate(run) if r["error_mm"] < dx_max * 1e3), None)
