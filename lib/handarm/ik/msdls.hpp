@@ -50,7 +50,6 @@ class OptimalIncrement {
   // Δq_max / ‖q‖ · ‖x‖ ≥ Δx_allowable already, the clamp wins whatever J is (the plain JT phase of the
   // switched method needs no SVD then).
   double fromJacobian(const Eigen::MatrixXd& jacobian, double q_norm, double x_norm);
-  double dxAllowable() const { return dx_allowable_; }
 
  private:
   double max_joint_step_, dx_allowable_;
