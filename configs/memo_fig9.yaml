@@ -2,11 +2,14 @@
 # motion is specified (x_d stays at the start), only a force along -x on a rigid surface at x = 1.05 m
 # (the plane below; the 5 mm tip sphere touches it with the tip frame at x = 1.045). The force loop of
 # Fig. 4 drives the reference towards the wall: the finger (joints 3, 4) moves first, joint 4 reaches
-# its threshold (eq. 20), the arm carries the tip to the wall and presses, and the finger is restored to
-# q_Fd (eq. 19).
+# its threshold (eq. 20), the arm carries the tip to the wall and presses, and once contact is detected
+# the finger is restored to its initial posture q0 = q_Fd (eq. 19).
 name: memo_fig9
 robot: robots/planar4.yaml
-initial_q: [0.785398163, -1.570796327, 1.047197551, 1.047197551]   # (45, -90, 60, 60) degrees
+# (45, -90, 20, 20) degrees: Fig. 8's arm with the finger at 20 deg, not 60: with the finger at (60, 60) the
+# tip reaches at most 1.015 m from the base, never the wall, so the finger could not be restored to q0
+# literally in contact (tests/test_force_loop.cpp). q_Fd is q0's finger (the default).
+initial_q: [0.785398163, -1.570796327, 0.349065850, 0.349065850]
 task:
   type: position
   frame: tip
@@ -24,16 +27,15 @@ controller:
   hand_group: finger
   gain: adaptive                   # lambda_n of eq. 11
   feed_forward: true               # eq. 8
-  # K of eq. 19, 1/s: slower than Fig. 8's 2/s, so that, as in the memo, the finger is restored during
-  # the force phase; at 2/s it is back at q_Fd (0.1 deg) before the 3.65 s approach ends.
-  restoring_gain: 0.5
-  # q_Fd = (20, 20) degrees, not q0's (60, 60): with that finger the tip reaches at most 1.015 m from
-  # the base and never the wall (tests/test_force_loop.cpp).
-  hand_reference: [0.349065850, 0.349065850]
+  restoring_gain: 2.0              # K of eq. 19, 1/s, as in Fig. 8
   schedule:
     behaviour: hand_first_then_arm
     max_error: 0.005               # ||e||_max of eq. 20, m
     latch: true
+    # "the arm begins to move until contact with the surface is detected. Finally, during the force
+    # application phase, joints 3 and 4 are restored": alpha3 = 0 until |F| first exceeds 0.5 N (in free
+    # space the sensor reads up to 0.11 N, the links' accelerations).
+    restore_after_contact: 0.5       # N
 plant:
   dt: 0.001
   # A stiff servo (80 Hz, the largest the 1 ms step allows): the 5 N push deflects the finger servos by

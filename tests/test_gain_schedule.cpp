@@ -167,6 +167,34 @@ TEST_F(Schedule, LatchKeepsTheArmOnTheTaskUntilReleased) {
   expectGains(held.gains(), 1, 0, 0);
 }
 
+// Fig. 9: "the arm begins to move until contact with the surface is detected. Finally, during the force
+// application phase, joints 3 and 4 are restored".
+TEST_F(Schedule, RestoringWaitsForContactWhenAsked) {
+  GainScheduleOptions options;
+  options.gamma = 0.8;
+  options.restore_after_contact = 0.5;  // N
+  GainSchedule schedule(model_, partition_, options);
+  schedule.measureForce(0.1);  // free space: the links' accelerations
+  EXPECT_TRUE(schedule.update(0.9, finger(85, 60), 0.0, reference_));
+  expectGains(schedule.gains(), 0, 1, 0);  // the arm moves, the hand is not restored yet
+  schedule.measureForce(0.5);              // not above the contact force
+  schedule.update(1.0, finger(85, 60), 0.0, reference_);
+  expectGains(schedule.gains(), 0, 1, 0);
+  EXPECT_FALSE(schedule.contactDetected());
+  schedule.measureForce(0.6);
+  schedule.update(1.1, finger(85, 60), 0.0, reference_);
+  expectGains(schedule.gains(), 0, 1, 0.8);  // eq. 22 from contact on
+  schedule.measureForce(0.0);                // contact detected for good (a bounce does not stop it)
+  schedule.update(1.2, finger(84, 60), 0.0, reference_);
+  expectGains(schedule.gains(), 0, 1, 0.8);
+  schedule.reset();
+  EXPECT_FALSE(schedule.contactDetected());
+  // Off (0, the default): restored from the switch on whatever the force.
+  GainSchedule plain(model_, partition_, GainScheduleOptions{});
+  plain.update(0.9, finger(85, 60), 0.0, reference_);
+  expectGains(plain.gains(), 0, 1, 1);
+}
+
 TEST_F(Schedule, FixedBehavioursIgnoreTheConfiguration) {
   for (const auto& [behaviour, alpha1, alpha2] :
        {std::tuple{Behaviour::kFree, 0.0, 0.0}, std::tuple{Behaviour::kHandOnly, 1.0, 0.0},
@@ -206,6 +234,9 @@ TEST_F(Schedule, BadOptionsAndInputAreRejectedWithTheItemNamed) {
   options = {};
   options.max_error = 0;
   EXPECT_NE(message(options).find("max_error = 0"), std::string::npos);
+  options = {};
+  options.restore_after_contact = -1;
+  EXPECT_NE(message(options).find("restore_after_contact = -1"), std::string::npos);
   GainSchedule schedule(model_, partition_);
   EXPECT_THROW(schedule.update(0.0, finger(0, 60), std::nan(""), reference_), std::invalid_argument);
   EXPECT_THROW(schedule.update(0.0, Eigen::VectorXd::Zero(3), 0.0, reference_), std::invalid_argument);

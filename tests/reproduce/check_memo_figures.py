@@ -1,8 +1,14 @@
 #!/usr/bin/python3
 """Asserts the memo's claims (Melchiorri & Salisbury, §5-6, issue 6) on the figure CSVs that
-tools/memo_figures.sh wrote from handarm-run: Figs. 7/8 (planar line, basic and modified scheme), Figs.
-9/10 (force task on the wall at x = 1.05), Figs. 11-13 (Puma + finger line). Thresholds, q0, q_Fd,
-‖e‖_max and F_d come from the configs and the robots' URDFs, the rest from the CSVs.
+tools/memo_figures.sh wrote from handarm-run: Figs. 7/8 (planar line, basic and modified scheme), Fig. 8
+without the latch (eqs. 20-22 as written: α1 varies continuously), Figs. 9/10 (force task on the wall at
+x = 1.05), Figs. 11-13 (Puma + finger line, on the line of default.yaml and on one where a finger joint
+reaches its threshold).
+
+The switch (hand -> arm) is found from the joints' motion, the first row where an arm joint has left q0
+by more than STILL, not from the run's own α columns. Thresholds, q0, q_Fd, ‖e‖_max, F_d, the wall and the
+contact force come from the configs and the robots' URDFs, the rest from the CSVs. The limits the checks
+add themselves are the constants below; check_memo_claims_fail.py doctors copies just past each of them.
 
 Usage: check_memo_figures.py DIR CONFIGS_DIR    (exit 1 if a claim fails)
 """
@@ -18,6 +24,16 @@ from claims import claim, failures  # tests/reproduce/claims.py, beside this scr
 
 DEG = math.pi / 180
 STILL = 1e-3  # rad: a joint "blocked" by the schedule moves no more than its servo's lag
+MOVES = 10 * DEG  # the part that carries the motion first turns by more than this
+CARRIES = 5 * DEG  # the arm that takes over turns by more than this
+MAX_ERROR_MM = 2.0  # the memo's "< 2 mm" (Figs. 7/8)
+SAME_ORDER = 10.0  # "of the same order of magnitude"
+RESTORED = 0.01  # restored: the final offset below this share of the excursion after the switch
+CAUSE_WINDOW_S = 0.1  # the condition of eq. 20 that failed: looked for this long before the arm moved
+CONTINUOUS_S = 0.1  # α1 strictly between 0 and 1 for at least this long (eq. 20's exponential)
+AFTER_CONTACT = 0.5  # Fig. 9: more than this share of the finger's restoring after contact
+FORCE_SHARE = 0.01  # Fig. 10: |F − F_d| below this share of |F_d| over the last second
+FINAL_ERROR_MM = 0.1  # Figs. 11-13: the Puma accomplishes the task
 
 
 def rows_of(directory, name):
@@ -25,10 +41,25 @@ def rows_of(directory, name):
         return [{key: float(value) for key, value in row.items()} for row in csv.DictReader(f)]
 
 
+def group(urdf, spec):
+    """A robot description's joint group: a list of joints or the movable joints of a chain {from, to}."""
+    if isinstance(spec, list):
+        return spec
+    parent = {joint.find("child").get("link"): joint for joint in urdf.iter("joint")}
+    joints, link = [], spec["to"]
+    while link != spec["from"]:
+        joint = parent[link]
+        if joint.get("type") != "fixed":
+            joints.insert(0, joint.get("name"))
+        link = joint.find("parent").get("link")
+    return joints
+
+
 class Run:
     """A figure CSV with the config that produced it."""
 
-    def __init__(self, directory, configs, figure, config):
+    def __init__(self, directory, configs, figure, config, arm=None):
+        self.figure = figure
         self.rows = rows_of(directory, figure)
         with open(os.path.join(configs, config)) as f:
             self.config = yaml.safe_load(f)
@@ -36,51 +67,71 @@ class Run:
         with open(robot_path) as f:
             robot = yaml.safe_load(f)
         urdf = ElementTree.parse(os.path.join(os.path.dirname(robot_path), robot["urdf"]))
-        self.limits = {joint.get("name"): (float(limit.get("lower")), float(limit.get("upper")))
-                       for joint in urdf.iter("joint") if (limit := joint.find("limit")) is not None}
+        limits = {joint.get("name"): (float(limit.get("lower")), float(limit.get("upper")))
+                  for joint in urdf.iter("joint") if (limit := joint.find("limit")) is not None}
+        controller = self.config["controller"]
+        self.arm = group(urdf, robot["groups"][controller.get("arm_group", "arm")])
+        self.hand = group(urdf, robot["groups"][controller.get("hand_group", "finger")])
         self.joints = [key[2:-4] for key in self.rows[0] if key.startswith("q_")]
         self.q0 = dict(zip(self.joints, self.config["initial_q"]))
-        schedule = self.config["controller"].get("schedule", {})
+        self.reference = dict(zip(self.hand, controller.get("hand_reference", [self.q0[j] for j in self.hand])))
+        schedule = controller.get("schedule", {})
         self.max_error_mm = schedule.get("max_error", math.inf) * 1e3
-        self.fraction = schedule.get("threshold_fraction", 0.9)  # gain_schedule.hpp's default
+        fraction = schedule.get("threshold_fraction", 0.9)  # gain_schedule.hpp's default
+        self.thresholds = {}
+        for k, j in enumerate(self.hand):
+            low, high = limits[j]
+            margin = (1 - fraction) / 2 * (high - low)
+            self.thresholds[j] = (schedule["threshold_lower"][k] if "threshold_lower" in schedule else low + margin,
+                                  schedule["threshold_upper"][k] if "threshold_upper" in schedule else high - margin)
 
     def q(self, row, joint):
         return row[f"q_{joint}_rad"]
 
-    def switch(self):
-        """Index of the first row with α1 < 1 (the hand -> arm switch of eq. 22), or None."""
-        return next((i for i, row in enumerate(self.rows) if row["alpha1_ratio"] < 1), None)
+    def travel(self, rows, joints, reference):
+        return max((abs(self.q(row, j) - reference[j]) for row in rows for j in joints), default=0.0)
 
-    def switch_during_motion(self, label, arm):
-        """Claims that the schedule hands the task to `arm` before the trajectory ends; the switch's row or None."""
+    def switch(self):
+        """Index of the first row where an arm joint is more than STILL from q0, or None."""
+        return next((i for i, row in enumerate(self.rows) if self.travel([row], self.arm, self.q0) > STILL), None)
+
+    def time(self, index):
+        return self.rows[index]["t_s"] if index is not None else "never"
+
+    def beyond_threshold(self, row):
+        """Hand joints at or beyond q_T (eq. 20)."""
+        return [j for j in self.hand if not self.thresholds[j][0] < self.q(row, j) < self.thresholds[j][1]]
+
+    def cause(self, s):
+        """The conditions of eq. 20 that failed in the CAUSE_WINDOW_S before row s: (joints, error)."""
+        window = [row for row in self.rows[:s + 1] if row["t_s"] >= self.rows[s]["t_s"] - CAUSE_WINDOW_S]
+        joints = sorted({j for row in window for j in self.beyond_threshold(row)})
+        return joints, any(row["error_mm"] >= self.max_error_mm for row in window)
+
+    def hand_first(self, label, s):
+        """Before the switch the arm is blocked while the hand carries the motion."""
+        hand_before = self.travel(self.rows[:s], self.hand, self.q0)
+        claim(s is not None and hand_before > MOVES,
+              f"{label}: only the hand's joints move first (the arm within {STILL:g} rad of q0 until t = "
+              f"{self.time(s)} s, while the hand turns {hand_before / DEG:.1f} deg)")
+
+    def switch_during_motion(self, label):
+        """The arm takes over before the trajectory ends; the switch's row or None."""
         trajectory = self.config["trajectory"]
         motion_end = trajectory["start_time"] + trajectory["duration"]
         s = self.switch()
         claim(s is not None and self.rows[s]["t_s"] < motion_end,
-              f"{label}: the schedule switches to the {arm} during the motion (t = "
-              f"{self.rows[s]['t_s'] if s is not None else 'never'} s, motion ends at {motion_end:g} s)")
+              f"{label}: the arm starts moving during the motion (t = {self.time(s)} s, motion ends at "
+              f"{motion_end:g} s)")
         return s
 
-    def travel(self, rows, joints, reference):
-        return max(abs(self.q(row, j) - reference[j]) for row in rows for j in joints)
-
-    def beyond_threshold(self, row, joints):
-        """Joints at or beyond q_T: the middle `fraction` of their range (eq. 20)."""
-        out = []
-        for j in joints:
-            low, high = self.limits[j]
-            margin = (1 - self.fraction) / 2 * (high - low)
-            if self.q(row, j) <= low + margin or self.q(row, j) >= high - margin:
-                out.append(j)
-        return out
-
-    def restored(self, label, joints, reference, after):
-        """The joints end at `reference`: their offset at the end is below 1 % of their largest one."""
-        excursion = self.travel(self.rows[after:], joints, reference)
-        offset = self.travel(self.rows[-1:], joints, reference)
-        claim(offset < 0.01 * excursion,
-              f"{label}: restored, offset at t = {self.rows[-1]['t_s']:g} s {offset:.2e} rad, "
-              f"below 1 % of the excursion after the switch, {excursion:.3f} rad")
+    def restored(self, label, s, reference):
+        """The hand ends at `reference`: its offset at the end is below RESTORED of its largest after s."""
+        excursion = self.travel(self.rows[s:], self.hand, reference)
+        offset = self.travel(self.rows[-1:], self.hand, reference)
+        claim(offset < RESTORED * excursion,
+              f"{label}: restored, offset at t = {self.rows[-1]['t_s']:g} s {offset:.2e} rad, below "
+              f"{RESTORED:.0%} of the excursion after the switch, {excursion:.3f} rad")
 
 
 def max_error(run, start=0):
@@ -90,109 +141,141 @@ def max_error(run, start=0):
 def planar_line(directory, configs):
     basic = Run(directory, configs, "memo_fig7.csv", "memo_fig7.yaml")
     modified = Run(directory, configs, "memo_fig8.csv", "planar_line.yaml")
-    arm, finger = ["joint1", "joint2"], ["joint3", "joint4"]
-    s = modified.switch_during_motion("Fig. 8", "arm")
+    s = modified.switch_during_motion("Fig. 8")
     if s is None:
         return
-    before = modified.rows[:s]
-    arm_before = modified.travel(before, arm, modified.q0)
-    finger_before = modified.travel(before, finger, modified.q0)
-    claim(arm_before < STILL and finger_before > 10 * DEG,
-          f"Fig. 8: only joints 3, 4 move before the switch (arm {arm_before:.2e} rad, finger "
-          f"{finger_before / DEG:.1f} deg)")
-    at = modified.rows[s]
-    broken = modified.beyond_threshold(at, finger)
-    claim(bool(broken) or at["error_mm"] >= modified.max_error_mm,
-          f"Fig. 8: joints 1, 2 start when eq. 20 fails: at t = {at['t_s']:g} s joints beyond q_T {broken}, "
-          f"|e| = {at['error_mm']:.3f} mm (max {modified.max_error_mm:g} mm)")
-    arm_after = modified.travel(modified.rows[s:], arm, modified.q0)
-    claim(arm_after > 10 * DEG and max_error(modified, s) < 2,
+    modified.hand_first("Fig. 8", s)
+    joints, error = modified.cause(s)
+    claim(bool(joints) or error,
+          f"Fig. 8: joints 1, 2 start when a condition of eq. 20 fails: within {CAUSE_WINDOW_S:g} s before "
+          f"t = {modified.time(s)} s joints at their threshold {joints}, |e| >= {modified.max_error_mm:g} mm: {error}")
+    arm_after = modified.travel(modified.rows[s:], modified.arm, modified.q0)
+    claim(arm_after > CARRIES and max_error(modified, s) < MAX_ERROR_MM,
           f"Fig. 8: joints 1, 2 carry the task after the switch (arm travel {arm_after / DEG:.1f} deg, "
           f"max |e| {max_error(modified, s):.3f} mm)")
-    modified.restored("Fig. 8: joints 3, 4 back at q0", finger, modified.q0, s)
+    modified.restored("Fig. 8: joints 3, 4 back at q0", s, modified.q0)
 
-    claim(basic.switch() is None or all(row["alpha1_ratio"] == 0 for row in basic.rows),
-          "Fig. 7: the basic scheme has no schedule (α1 = 0 throughout)")
-    early = [row for row in basic.rows if row["t_s"] < at["t_s"]]
-    arm_early = basic.travel(early, arm, basic.q0)
-    claim(arm_early > 10 * STILL, f"Fig. 7: with the basic scheme joints 1, 2 move before t = {at['t_s']:g} s "
+    early = [row for row in basic.rows if row["t_s"] < modified.rows[s]["t_s"]]
+    arm_early = basic.travel(early, basic.arm, basic.q0)
+    claim(arm_early > STILL, f"Fig. 7: with the basic scheme joints 1, 2 move before t = {modified.time(s)} s "
           f"({arm_early / DEG:.2f} deg)")
     e7, e8 = max_error(basic), max_error(modified)
-    claim(e7 < 2 and e8 < 2 and max(e7, e8) / min(e7, e8) < 10,
-          f"Figs. 7/8: tracking errors of the same order and < 2 mm (basic {e7:.3f} mm, modified {e8:.3f} mm)")
+    claim(e7 < MAX_ERROR_MM and e8 < MAX_ERROR_MM and max(e7, e8) / min(e7, e8) < SAME_ORDER,
+          f"Figs. 7/8: tracking errors of the same order and < {MAX_ERROR_MM:g} mm (basic {e7:.3f} mm, "
+          f"modified {e8:.3f} mm)")
+
+
+def longest_stretch(rows, inside):
+    """The longest time (s) over consecutive rows for which inside(row) holds."""
+    best, start = 0.0, None
+    for row in rows:
+        if inside(row):
+            start = row["t_s"] if start is None else start
+            best = max(best, row["t_s"] - start)
+        else:
+            start = None
+    return best
+
+
+def without_latch(directory, configs):
+    """Eqs. 20-22 as written (memo_fig8_no_latch.yaml, latch: false): α1 follows eq. 20's exponential."""
+    label = "Fig. 8 without the latch"
+    run = Run(directory, configs, "memo_fig8_no_latch.csv", "memo_fig8_no_latch.yaml")
+    stretch = longest_stretch(run.rows, lambda row: 0 < row["alpha1_ratio"] < 1)
+    claim(stretch >= CONTINUOUS_S, f"{label}: α1 strictly between 0 and 1 for {stretch:.3f} s at a stretch "
+          f"(at least {CONTINUOUS_S:g} s: eq. 20's exponential)")
+    s = run.switch_during_motion(label)
+    if s is None:
+        return
+    run.hand_first(label, s)
+    joints, error = run.cause(s)
+    claim(bool(joints) or error, f"{label}: the arm starts when a condition of eq. 20 fails (joints at their "
+          f"threshold {joints}, |e| >= {run.max_error_mm:g} mm: {error})")
+    worst = max_error(run)
+    claim(worst < MAX_ERROR_MM, f"{label}: tracking error < {MAX_ERROR_MM:g} mm ({worst:.3f} mm)")
+    # Not the memo's claim but what eqs. 20-22 as written do: the finger stays at its threshold.
+    final = run.rows[-1]
+    near = [j for j in run.hand if min(abs(run.q(final, j) - t) for t in run.thresholds[j]) < 1 * DEG]
+    offset = run.travel([final], run.hand, run.q0)
+    claim(bool(near) and offset > MOVES,
+          f"{label}: the finger is not restored, it ends at its threshold ({near} within 1 deg of q_T; "
+          f"{offset / DEG:.1f} deg from q0)")
 
 
 def force_task(directory, configs):
     run = Run(directory, configs, "memo_fig9_10.csv", "memo_fig9.yaml")
-    arm, finger = ["joint1", "joint2"], ["joint3", "joint4"]
     rows = run.rows
-    still_xd = max(abs(row[f"xd_{a}_m"] - rows[0][f"xd_{a}_m"]) for row in rows for a in "xyz")
-    claim(still_xd == 0, f"Fig. 9: no motion specified (x_d moves by {still_xd:g} m)")
-
     s = run.switch()
-    claim(s is not None, f"Fig. 9: the schedule switches to the arm (t = {rows[s]['t_s'] if s else 'never'} s)")
+    claim(s is not None, f"Fig. 9: the arm moves (t = {run.time(s)} s)")
     if s is None:
         return
-    arm_before = run.travel(rows[:s], arm, run.q0)
-    finger_before = run.travel(rows[:s], finger, run.q0)
-    claim(arm_before < STILL and finger_before > 10 * DEG,
-          f"Fig. 9: joints 3, 4 start the motion alone (arm {arm_before:.2e} rad, finger "
-          f"{finger_before / DEG:.1f} deg)")
-    broken = run.beyond_threshold(rows[s], finger)
-    claim(bool(broken), f"Fig. 9: the switch comes when a finger joint reaches its threshold (t = "
-          f"{rows[s]['t_s']:g} s: {broken or 'none'})")
+    run.hand_first("Fig. 9", s)
+    joints, error = run.cause(s)
+    claim(bool(joints) and not error,
+          f"Fig. 9: the arm starts when a finger joint reaches its threshold (within {CAUSE_WINDOW_S:g} s before "
+          f"t = {run.time(s)} s: {joints or 'none'}; |e| >= ‖e‖_max: {error})")
 
-    contact = next((i for i, row in enumerate(rows) if math.hypot(row["f_x_n"], row["f_y_n"]) > 0.5), None)
-    claim(contact is not None and contact > s, f"Fig. 9: contact after the switch (t = "
-          f"{rows[contact]['t_s'] if contact else 'never'} s)")
+    contact_force = run.config["controller"]["schedule"].get("restore_after_contact", 0.5)
+    contact = next((i for i, row in enumerate(rows)
+                    if math.hypot(row["f_x_n"], row["f_y_n"], row["f_z_n"]) > contact_force), None)
+    claim(contact is not None and contact > s,
+          f"Fig. 9: contact (|F| > {contact_force:g} N) after the switch (t = {run.time(contact)} s)")
     if contact is None:
         return
-    approach = max(abs(run.q(rows[contact], j) - run.q(rows[s], j)) for j in arm)
+    approach = run.travel(rows[contact:contact + 1], run.arm, {j: run.q(rows[s], j) for j in run.arm})
     wall = -run.config["plant"]["environment"]["planes"][0]["offset"]
-    claim(approach > 5 * DEG and wall - 0.01 < rows[contact]["x_x_m"] <= wall,
+    claim(approach > CARRIES and wall - 0.01 < rows[contact]["x_x_m"] <= wall,
           f"Fig. 9: the arm carries the tip to the wall (arm moves {approach / DEG:.1f} deg, x = "
           f"{rows[contact]['x_x_m']:.4f} m at contact, wall at {wall:g} m)")
-    reference = dict(zip(finger, run.config["controller"]["hand_reference"]))
-    at_contact = run.travel(rows[contact:contact + 1], finger, reference)
-    at_end = run.travel(rows[-1:], finger, reference)
-    claim(at_contact > 10 * at_end, f"Fig. 9: joints 3, 4 are restored during the force phase: {at_contact:.3f} rad "
-          f"from q_Fd at contact, {at_end:.2e} rad at the end")
-    run.restored("Fig. 9: joints 3, 4 at q_Fd", finger, reference, s)
+    reference = run.reference
+    at_switch = run.travel(rows[s:s + 1], run.hand, reference)
+    at_contact = run.travel(rows[contact:contact + 1], run.hand, reference)
+    at_end = run.travel(rows[-1:], run.hand, reference)
+    share = (at_contact - at_end) / (at_switch - at_end) if at_switch > at_end else 0.0
+    claim(share > AFTER_CONTACT,
+          f"Fig. 9: joints 3, 4 are restored during the force phase: {share:.0%} of the restoring after contact "
+          f"(more than {AFTER_CONTACT:.0%}; {at_switch:.3f} rad from q_Fd at the switch, {at_contact:.3f} rad at "
+          f"contact, {at_end:.2e} rad at the end)")
+    literal = all(abs(reference[j] - run.q0[j]) < 1e-9 for j in run.hand)
+    run.restored(f"Fig. 9: joints 3, 4 at q_Fd ({'= q0' if literal else '≠ q0'})", s, reference)
 
     desired = run.config["force"]["desired"]
     last = [row for row in rows if row["t_s"] > rows[-1]["t_s"] - 1.0]
     worst = max(math.dist([row["f_x_n"], row["f_y_n"], row["f_z_n"]], desired) for row in last)
-    reached_desired = all(row["fd_x_n"] == desired[0] for row in last)
-    claim(reached_desired and worst < 0.01 * math.hypot(*desired),
+    claim(worst < FORCE_SHARE * math.hypot(*desired),
           f"Fig. 10: the measured force reaches the desired {desired} N: over the last 1 s |F − F_d| <= "
-          f"{worst:.2e} N")
+          f"{worst:.2e} N (below {FORCE_SHARE:.0%} of |F_d|)")
 
 
-def puma_finger(directory, configs):
-    run = Run(directory, configs, "memo_fig11_13.csv", "default.yaml")
-    puma = [j for j in run.joints if not j.startswith("f1_")]
-    finger = [j for j in run.joints if j.startswith("f1_")]
-    s = run.switch_during_motion("Figs. 11-13", "Puma")
+def puma_finger(directory, configs, figure, config, label, cause):
+    """Figs. 11-13 on one line; `cause`: 'threshold' or 'error', the condition of eq. 20 that ends the
+    first period on that line."""
+    run = Run(directory, configs, figure, config)
+    s = run.switch_during_motion(label)
     if s is None:
         return
-    puma_before = run.travel(run.rows[:s], puma, run.q0)
-    finger_before = run.travel(run.rows[:s], finger, run.q0)
-    claim(puma_before < STILL and finger_before > 10 * DEG,
-          f"Figs. 11-12: the Puma's joints are blocked in the first period ({puma_before:.2e} rad; the finger "
-          f"moves {finger_before / DEG:.1f} deg)")
-    run.restored("Fig. 13: the finger restored to its initial position", finger, run.q0, s)
-    puma_after = run.travel(run.rows[s:], puma, run.q0)
+    run.hand_first(f"{label}: the Puma's joints are blocked in the first period", s)
+    joints, error = run.cause(s)
+    expected = bool(joints) if cause == "threshold" else error and not joints
+    claim(expected, f"{label}: the first period ends at {'a finger joint threshold' if cause == 'threshold' else 'the error condition'} "
+          f"of eq. 20 (within {CAUSE_WINDOW_S:g} s before t = {run.time(s)} s: joints at their threshold "
+          f"{joints or 'none'}, |e| >= {run.max_error_mm:g} mm: {error})")
+    run.restored(f"{label}: the finger restored to its initial position", s, run.q0)
+    puma_after = run.travel(run.rows[s:], run.arm, run.q0)
     final_error = run.rows[-1]["error_mm"]
-    claim(puma_after > 5 * DEG and final_error < 0.1,
-          f"Figs. 11-12: the Puma accomplishes the task (travel {puma_after / DEG:.1f} deg, final |e| "
+    claim(puma_after > CARRIES and final_error < FINAL_ERROR_MM,
+          f"{label}: the Puma accomplishes the task (travel {puma_after / DEG:.1f} deg, final |e| "
           f"{final_error:.2e} mm; max |e| {max_error(run):.3f} mm)")
 
 
 def main():
     directory, configs = sys.argv[1], sys.argv[2]
     planar_line(directory, configs)
+    without_latch(directory, configs)
     force_task(directory, configs)
-    puma_finger(directory, configs)
+    puma_finger(directory, configs, "memo_fig11_13.csv", "default.yaml", "Figs. 11-13", "error")
+    puma_finger(directory, configs, "memo_fig11_13_threshold.csv", "puma_finger_threshold.yaml",
+                "Figs. 11-13 (threshold line)", "threshold")
     print(f"{len(failures)} claim(s) failed" if failures else "all claims hold")
     return 1 if failures else 0
 

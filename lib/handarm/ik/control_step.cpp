@@ -27,6 +27,7 @@ void ControlStep::command(double time, Target& next, const Eigen::Vector3d& desi
   if (force_loop_ != nullptr) {
     force_loop_->update(desired_force, measured_force);
     force_loop_->apply(next);
+    controller_.measureForce(measured_force);
   }
   controller_.step(time, q_command, next, qdot_);
   q_command += controller_.period() * qdot_;

@@ -71,6 +71,8 @@ GainSchedule::GainSchedule(const model::Model& model, const JointPartition& part
   require(options_.beta <= 1 && options_.gamma <= 1, "beta and gamma must be <= 1 (0 <= alpha_i <= 1)");
   require(options_.max_error > 0, describe("max_error", options_.max_error) + " must be positive");
   require(options_.release_band >= 0, describe("release_band", options_.release_band) + " must be >= 0");
+  require(options_.restore_after_contact >= 0 && std::isfinite(options_.restore_after_contact),
+          describe("restore_after_contact", options_.restore_after_contact) + " must be finite and >= 0");
 
   const bool defaults = options_.threshold_lower.size() == 0 && options_.threshold_upper.size() == 0;
   if (defaults) {
@@ -106,6 +108,7 @@ void GainSchedule::reset() {
   phase_ = Phase::kHand;
   last_switch_ = ScheduleSwitch{};
   delta_q_ = delta_e_ = 0.0;
+  contact_detected_ = false;
   gains_ = HandArmGains{};
   switch (options_.behaviour) {
     case Behaviour::kFree: break;
@@ -141,10 +144,15 @@ double GainSchedule::equation20(const Eigen::Ref<const Eigen::VectorXd>& q, doub
   return std::exp(exponent);
 }
 
+void GainSchedule::measureForce(double force_norm) {
+  if (options_.restore_after_contact > 0 && force_norm > options_.restore_after_contact) contact_detected_ = true;
+}
+
 void GainSchedule::setFromAlpha1(double alpha1) {
+  const bool restoring = options_.restore_after_contact == 0 || contact_detected_;
   gains_.alpha1 = alpha1;
-  gains_.alpha2 = (1.0 - alpha1) * options_.beta;   // eq. 21
-  gains_.alpha3 = (1.0 - alpha1) * options_.gamma;  // eq. 22
+  gains_.alpha2 = (1.0 - alpha1) * options_.beta;                     // eq. 21
+  gains_.alpha3 = restoring ? (1.0 - alpha1) * options_.gamma : 0.0;  // eq. 22
 }
 
 void GainSchedule::switchTo(Phase phase, double time, ScheduleSwitch::Reason reason, int joint) {

@@ -22,6 +22,10 @@
 // until reset() or, with `release`, until every hand joint is back within `release_band` of q_Fd
 // and eq. 20 holds, which returns the task to the hand (a cycle: the hand takes the small motions, the
 // arm the large ones).
+//
+// Restoring after contact (`restore_after_contact`, our reading of §5's force task: "the arm begins to move
+// until contact with the surface is detected. Finally, during the force application phase, joints 3 and 4 are
+// restored"): α3 is held at 0 until the measured force first exceeds this many newtons (measureForce()).
 #pragma once
 
 #include <limits>
@@ -50,7 +54,8 @@ struct GainScheduleOptions {
   double beta = 1.0, gamma = 1.0;                              // eqs. 21, 22
   bool latch = true;
   bool release = false;
-  double release_band = 0.02;  // rad (m for prismatic joints), max |q_F,i − q_Fd,i| for the release
+  double release_band = 0.02;          // rad (m for prismatic joints), max |q_F,i − q_Fd,i| for the release
+  double restore_after_contact = 0.0;  // N: α3 = 0 until |F| first exceeds it (0: restore from the switch)
 };
 
 // Which part of the system carries the task.
@@ -85,6 +90,10 @@ class GainSchedule {
   const Eigen::VectorXd& thresholdLower() const { return threshold_lower_; }
   const Eigen::VectorXd& thresholdUpper() const { return threshold_upper_; }
   const GainScheduleOptions& options() const { return options_; }
+  // The measured contact force's norm |F| (N) of this period, before update(): contact is detected (for
+  // good, until reset()) once it exceeds options().restore_after_contact.
+  void measureForce(double force_norm);
+  bool contactDetected() const { return contact_detected_; }
   // Back to the hand phase with α from the behaviour (the start of a task).
   void reset();
 
@@ -103,6 +112,7 @@ class GainSchedule {
   Phase phase_ = Phase::kHand;
   ScheduleSwitch last_switch_;
   double delta_q_ = 0.0, delta_e_ = 0.0;
+  bool contact_detected_ = false;
 };
 
 }  // namespace handarm::ik

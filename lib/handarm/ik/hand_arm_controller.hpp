@@ -31,6 +31,7 @@ class HandArmController : public VelocityController {
   // The schedule's phase and gains.
   ControlStatus status() const override;
   std::string behaviour() const override { return behaviourName(schedule_.options().behaviour); }
+  void measureForce(const Eigen::Vector3d& force) override { schedule_.measureForce(force.norm()); }
 
   const Eigen::VectorXd& error() const { return weighted_.error(); }            // e = x_d − x(q) of the last step
   const Eigen::MatrixXd& taskJacobian() const { return weighted_.jacobian(); }  // J_S of the last step

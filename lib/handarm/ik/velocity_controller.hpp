@@ -34,6 +34,9 @@ class VelocityController {
   virtual double period() const = 0;  // T (s) the q̇ is meant to be integrated over
   virtual const Task& task() const = 0;
   virtual const model::Model& model() const = 0;
+  // The force the sensor measured in this period, before step() (a force task; the hand-arm scheme may
+  // wait for contact before restoring the hand). Ignored by default.
+  virtual void measureForce(const Eigen::Vector3d& /*force*/) {}
   // Back to the start of a task.
   virtual void reset() = 0;
 };

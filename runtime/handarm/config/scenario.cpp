@@ -116,7 +116,7 @@ ik::Behaviour readBehaviour(const YamlNode& node) {
 
 void readSchedule(const YamlNode& node, ik::GainScheduleOptions& schedule) {
   node.allowOnly({"behaviour", "threshold_fraction", "threshold_lower", "threshold_upper", "max_error", "mu", "nu",
-                  "beta", "gamma", "latch", "release", "release_band"});
+                  "beta", "gamma", "latch", "release", "release_band", "restore_after_contact"});
   if (const auto behaviour = node.optional("behaviour")) schedule.behaviour = readBehaviour(*behaviour);
   schedule.threshold_fraction = node.number("threshold_fraction", schedule.threshold_fraction, 1e-6, 1.0);
   if (const auto lower = node.optional("threshold_lower")) {
@@ -133,6 +133,7 @@ void readSchedule(const YamlNode& node, ik::GainScheduleOptions& schedule) {
   schedule.latch = node.boolean("latch", schedule.latch);
   schedule.release = node.boolean("release", schedule.release);
   schedule.release_band = node.positive("release_band", schedule.release_band, kMaxLength);
+  schedule.restore_after_contact = node.number("restore_after_contact", schedule.restore_after_contact, 0.0, 1e4);
 }
 
 ControllerConfig readController(const YamlNode& node) {
@@ -417,6 +418,11 @@ void checkAgainstModel(const YamlNode& root, const model::Model& model, Scenario
       root.required("force").required("sensor").fail("'" + scenario.force.sensor +
                                                      "' carries no sensor (list it under plant.sensors)");
     }
+  }
+  if (hand_arm && !scenario.force.enabled && scenario.controller.hand_arm.schedule.restore_after_contact > 0) {
+    controller->required("schedule")
+        .required("restore_after_contact")
+        .fail("needs a force section: without a measured force the hand would never be restored");
   }
   if (scenario.task.kind == TaskKind::kWholeHand) checkWholeHand(root, model, scenario);
 }
