@@ -45,6 +45,35 @@ def final_offset(run, reference, s, share):
     return change
 
 
+def off_the_singularity(run, s):
+    """The hand's joints over the cause window moved from the most singular row towards q0, to where the
+    Jacobian's smallest singular value is just over SINGULAR of q0's."""
+    start = run.rows[s]["t_s"] - memo.CAUSE_WINDOW_S
+    window = [i for i in range(s + 1) if run.rows[i]["t_s"] >= start]
+    chain = run.hand_chain
+    floor = chain.smallest_singular_value(run.q0)
+    worst = min(window, key=lambda i: chain.smallest_singular_value({j: run.q(run.rows[i], j) for j in run.hand}))
+    singular = {j: run.q(run.rows[worst], j) for j in run.hand}
+
+    def between(share):
+        return {j: singular[j] + share * (run.q0[j] - singular[j]) for j in run.hand}
+    low, high = 0.0, 1.0
+    for _ in range(60):  # bisection on the share of the way to q0
+        middle = (low + high) / 2
+        if chain.smallest_singular_value(between(middle)) / floor < JUST * memo.SINGULAR:
+            low = middle
+        else:
+            high = middle
+    q = between(high)
+
+    def change(rows):
+        for i in window:
+            for j in run.hand:
+                set_q(rows[i], j, q[j])
+        return rows
+    return change
+
+
 class Cases:
     """The doctored copies of one figure, built from the produced run."""
 
@@ -228,6 +257,7 @@ def puma(source, configs, figure, config, label, cause):
                     row["error_mm"] = repr(min(float(row["error_mm"]), cases.run.max_error_mm - TINY))
             return rows
         cases.add("error_below_its_maximum", error_below, "the first period ends at the error condition")
+        cases.add("finger_off_the_singularity", off_the_singularity(cases.run, cases.s), "at a singularity of the finger")
     else:
         cases.nothing_broken_before_the_switch("the first period ends at a finger joint threshold")
     cases.not_restored(cases.run.q0, "the finger restored to its initial position")

@@ -18,6 +18,7 @@ import os
 import sys
 import xml.etree.ElementTree as ElementTree
 
+import numpy
 import yaml
 
 from claims import claim, failures  # tests/reproduce/claims.py, beside this script
@@ -34,6 +35,7 @@ CONTINUOUS_S = 0.1  # α1 strictly between 0 and 1 for at least this long (eq. 2
 AFTER_CONTACT = 0.5  # Fig. 9: more than this share of the finger's restoring after contact
 FORCE_SHARE = 0.01  # Fig. 10: |F − F_d| below this share of |F_d| over the last second
 FINAL_ERROR_MM = 0.1  # Figs. 11-13: the Puma accomplishes the task
+SINGULAR = 0.01  # a singularity of the hand: its Jacobian's smallest singular value below this share of q0's
 
 
 def rows_of(directory, name):
@@ -53,6 +55,57 @@ def group(urdf, spec):
             joints.insert(0, joint.get("name"))
         link = joint.find("parent").get("link")
     return joints
+
+
+def rotation(rpy):
+    (cr, sr), (cp, sp), (cy, sy) = ((math.cos(a), math.sin(a)) for a in rpy)
+    return numpy.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+                        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+                        [-sp, cp * sr, cp * cr]])
+
+
+def axis_rotation(axis, angle):
+    """Rodrigues: the rotation by `angle` about the unit `axis`."""
+    k = numpy.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    return numpy.eye(3) + math.sin(angle) * k + (1 - math.cos(angle)) * k @ k
+
+
+class HandChain:
+    """The task frame's position in the frame of the hand's first joint's parent, as a function of the hand's
+    joints (revolute and fixed joints, from the URDF): our own forward kinematics, for the hand's Jacobian."""
+
+    def __init__(self, urdf, hand, frame):
+        parent = {joint.find("child").get("link"): joint for joint in urdf.iter("joint")}
+        root = next(j for j in urdf.iter("joint") if j.get("name") == hand[0]).find("parent").get("link")
+        self.chain, link = [], frame
+        while link != root:
+            joint = parent[link]
+            origin = joint.find("origin")
+            xyz = [float(v) for v in origin.get("xyz", "0 0 0").split()] if origin is not None else [0, 0, 0]
+            rpy = [float(v) for v in origin.get("rpy", "0 0 0").split()] if origin is not None else [0, 0, 0]
+            axis = joint.find("axis")
+            self.chain.insert(0, (joint.get("name") if joint.get("type") != "fixed" else None, numpy.array(xyz),
+                                  rotation(rpy), numpy.array([float(v) for v in axis.get("xyz").split()])
+                                  if axis is not None else None))
+            link = joint.find("parent").get("link")
+        self.hand = hand
+
+    def position(self, q):
+        p, r = numpy.zeros(3), numpy.eye(3)
+        for name, xyz, fixed, axis in self.chain:
+            p, r = p + r @ xyz, r @ fixed
+            if name is not None:
+                r = r @ axis_rotation(axis, q[name])
+        return p
+
+    def smallest_singular_value(self, q, h=1e-7):
+        columns = []
+        for j in self.hand:
+            plus, minus = dict(q), dict(q)
+            plus[j] += h
+            minus[j] -= h
+            columns.append((self.position(plus) - self.position(minus)) / (2 * h))
+        return numpy.linalg.svd(numpy.array(columns).T, compute_uv=False)[-1]
 
 
 class Run:
@@ -84,6 +137,7 @@ class Run:
             margin = (1 - fraction) / 2 * (high - low)
             self.thresholds[j] = (schedule["threshold_lower"][k] if "threshold_lower" in schedule else low + margin,
                                   schedule["threshold_upper"][k] if "threshold_upper" in schedule else high - margin)
+        self.hand_chain = HandChain(urdf, self.hand, self.config["task"]["frame"])
 
     def q(self, row, joint):
         return row[f"q_{joint}_rad"]
@@ -107,6 +161,13 @@ class Run:
         window = [row for row in self.rows[:s + 1] if row["t_s"] >= self.rows[s]["t_s"] - CAUSE_WINDOW_S]
         joints = sorted({j for row in window for j in self.beyond_threshold(row)})
         return joints, any(row["error_mm"] >= self.max_error_mm for row in window)
+
+    def singularity(self, s):
+        """The smallest singular value of the hand's Jacobian, least over the CAUSE_WINDOW_S before row s, as a
+        share of its value at q0."""
+        window = [row for row in self.rows[:s + 1] if row["t_s"] >= self.rows[s]["t_s"] - CAUSE_WINDOW_S]
+        least = min(self.hand_chain.smallest_singular_value({j: self.q(row, j) for j in self.hand}) for row in window)
+        return least / self.hand_chain.smallest_singular_value(self.q0)
 
     def hand_first(self, label, s):
         """Before the switch the arm is blocked while the hand carries the motion."""
@@ -260,6 +321,11 @@ def puma_finger(directory, configs, figure, config, label, cause):
     claim(expected, f"{label}: the first period ends at {'a finger joint threshold' if cause == 'threshold' else 'the error condition'} "
           f"of eq. 20 (within {CAUSE_WINDOW_S:g} s before t = {run.time(s)} s: joints at their threshold "
           f"{joints or 'none'}, |e| >= {run.max_error_mm:g} mm: {error})")
+    share = run.singularity(s)
+    singular = share < SINGULAR
+    claim(singular == (cause == "error"),
+          f"{label}: {'at' if cause == 'error' else 'away from'} a singularity of the finger: its Jacobian's smallest "
+          f"singular value at {share:.2%} of q0's (a singularity below {SINGULAR:.0%})")
     run.restored(f"{label}: the finger restored to its initial position", s, run.q0)
     puma_after = run.travel(run.rows[s:], run.arm, run.q0)
     final_error = run.rows[-1]["error_mm"]
