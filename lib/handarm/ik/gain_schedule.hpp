@@ -21,7 +21,7 @@
 // With `latch` the first failure of eq. 20 hands the task to the arm for good: α1 = 0, α2 = β, α3 = γ,
 // until reset() or, with `release`, until every hand joint is back within `release_band` of q_Fd
 // and eq. 20 holds, which returns the task to the hand (a cycle: the hand takes the small motions, the
-// arm the large ones).
+// arm the large ones). Latched, α1 is only ever 0 or 1: eq. 20's exponential acts only without the latch.
 //
 // Restoring after contact (`restore_after_contact`, our reading of §5's force task: "the arm begins to move
 // until contact with the surface is detected. Finally, during the force application phase, joints 3 and 4 are
