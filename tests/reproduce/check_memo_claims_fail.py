@@ -104,6 +104,16 @@ class Cases:
         self.add("hand_moves_less_first",
                  lambda rows: scale_offsets(rows, self.run.hand, self.run.q0, 0, self.s, factor) or rows, claim)
 
+    def arm_travels_less(self, claim, end=None, from_switch=False):
+        """After the switch (up to row `end`), the arm's travel from q0 (or from its q at the switch) just
+        under CARRIES."""
+        rows = self.run.rows
+        reference = {j: self.run.q(rows[self.s], j) for j in self.run.arm} if from_switch else self.run.q0
+        end = len(rows) if end is None else end
+        factor = memo.CARRIES / JUST / self.run.travel(rows[self.s:end], self.run.arm, reference)
+        self.add("arm_travels_less",
+                 lambda rows: scale_offsets(rows, self.run.arm, reference, self.s, len(rows), factor) or rows, claim)
+
     def arm_moves_early(self, claim):
         """An arm joint just past STILL from q0 while the hand has moved less than MOVES."""
         early = next(i for i, row in enumerate(self.run.rows)
@@ -148,6 +158,7 @@ def planar(source, configs):
     fig8.hand_moves_less_first("only the hand's joints move first")
     fig8.nothing_broken_before_the_switch("joints 1, 2 start when a condition of eq. 20 fails")
     fig8.error_just_over("error_after_switch", fig8.s + 10, memo.MAX_ERROR_MM, "joints 1, 2 carry the task")
+    fig8.arm_travels_less("joints 1, 2 carry the task")
     fig8.not_restored(fig8.run.q0, "joints 3, 4 back at q0")
 
     fig7 = Cases(source, configs, "memo_fig7.csv", "memo_fig7.yaml", "Fig. 7")
@@ -216,6 +227,7 @@ def force(source, configs):
         rows[contact]["x_x_m"] = repr(wall + TINY)
         return rows
     cases.add("tip_beyond_the_wall_at_contact", beyond_wall, "the arm carries the tip to the wall")
+    cases.arm_travels_less("the arm carries the tip to the wall", end=contact + 1, from_switch=True)
 
     # The finger's offset at contact shrunk so that just under AFTER_CONTACT of its restoring is left.
     reference = run.reference
@@ -262,6 +274,7 @@ def puma(source, configs, figure, config, label, cause):
         cases.nothing_broken_before_the_switch("the first period ends at a finger joint threshold")
     cases.not_restored(cases.run.q0, "the finger restored to its initial position")
     cases.error_just_over("final_error", len(cases.run.rows) - 1, memo.FINAL_ERROR_MM, "the Puma accomplishes the task")
+    cases.arm_travels_less("the Puma accomplishes the task")
     return cases.cases
 
 
