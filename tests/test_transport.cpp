@@ -11,6 +11,7 @@
 
 #include "handarm/transport/bus.hpp"
 #include "handarm/transport/channels.hpp"
+#include "handarm/transport/run_url.hpp"
 #include "lcm_samples.hpp"
 #include "run_command.hpp"
 
@@ -280,9 +281,27 @@ void expectError(const std::function<void()>& action, const std::string& expecte
   }
 }
 
+// The delivery ports of a run (channels.hpp): the same group and options, the port moved up.
+TEST(Transport, DeliveryPortsAreTheRunsPortPlusTheirOffset) {
+  EXPECT_EQ(transport::udpmPort("udpm://239.255.76.67:7667?ttl=0"), 7667);
+  EXPECT_EQ(transport::udpmPort("udpm://239.255.76.67"), 7667);  // LCM's default port
+  EXPECT_EQ(transport::udpmPort("memq://"), -1);
+  EXPECT_EQ(transport::withPortOffset("udpm://239.255.76.67:7667?ttl=1&recv_buf_size=4096", 4),
+            "udpm://239.255.76.67:7671?ttl=1&recv_buf_size=4096");
+  EXPECT_EQ(transport::withPortOffset("udpm://239.255.76.68?ttl=0", 2), "udpm://239.255.76.68:7669?ttl=0");
+  EXPECT_EQ(transport::withPortOffset("udpm://", 1), "udpm://239.255.76.67:7668");
+  EXPECT_EQ(transport::deliveryPortOffset("COMMAND"), 4);
+  EXPECT_EQ(transport::deliveryPortOffset("GAINS"), 0);
+  EXPECT_EQ(transport::deliveryPortOffset("CAMERA"), 0);
+}
+
 TEST(Transport, BadInputIsReportedByName) {
-  expectError([] { transport::defaultUrl(0); }, "LCM port 0 is outside 1..65535");
-  expectError([] { transport::defaultUrl(65536); }, "LCM port 65536");
+  expectError([] { transport::defaultUrl(0); },
+              "LCM port 0 is outside 1..65530 (a run also uses the 5 ports after its own)");
+  expectError([] { transport::defaultUrl(65531); }, "LCM port 65531 is outside 1..65530");
+  expectError([] { transport::parseRunUrl("udpm://239.255.76.67:65533?ttl=0"); },
+              "the port must be a number in 1..65530 (a run also uses the 5 ports after its own)");
+  expectError([] { transport::parseRunUrl("udpm://239.255.76.67:x?ttl=0"); }, "the port must be a number");
   expectError([] { Bus("memq://", "run-1"); }, "channel prefix 'run-1'");
   expectError([] { Bus("bogus://nowhere", ""); }, "cannot open LCM URL 'bogus://nowhere'");
   expectError([] { Bus("", ""); }, "empty LCM URL");

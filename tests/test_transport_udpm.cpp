@@ -1,10 +1,14 @@
 // The LCM adapter over real UDP multicast (ttl=0), run by ctest inside a private network namespace
-// (tools/in-netns.sh): queue capacities, and the per-run port that keeps two runs apart.
+// (tools/in-netns.sh): queue capacities, the per-run port that keeps two runs apart, and the delivery
+// ports that keep a process from waking for the others' messages.
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <memory>
+#include <set>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "handarm/transport/bus.hpp"
 #include "handarm/transport/channels.hpp"
@@ -73,6 +77,70 @@ TEST(TransportUdpm, TwoRunsOnTwoPortsNeverMix) {
   EXPECT_FALSE(run_b.handle(100ms));
   EXPECT_EQ(a_states, 10);
   EXPECT_EQ(b_states, 10);
+}
+
+// The run's port carries every message (the logger's, lcm-spy's view); each delivery port only the channels
+// of the processes that listen there (docs/plant-contract.md).
+TEST(TransportUdpm, TheRunPortCarriesEveryMessageEachDeliveryPortOnlyItsOwn) {
+  const std::string url = transport::defaultUrl(7820);
+  std::vector<std::unique_ptr<Bus>> ports;
+  std::vector<std::set<std::string>> heard(transport::kDeliveryPorts + 1);
+  std::vector<Subscription> listening;
+  for (int offset = 0; offset <= transport::kDeliveryPorts; ++offset) {
+    ports.push_back(std::make_unique<Bus>(transport::withPortOffset(url, offset), "RUN_"));
+    listening.push_back(ports.back()->subscribeRun(
+        [&heard, offset](const transport::RawMessage& raw) { heard[static_cast<size_t>(offset)].insert(raw.channel); },
+        transport::kUnboundedQueue));
+  }
+  Bus publisher(url, "RUN_");
+  publisher.publish(sampleJointState(0));
+  publisher.publish(sampleJointCommand(0));
+  publisher.publish(sampleForce(0));
+  publisher.publish(sampleSetpoint(0));
+  publisher.publish(sampleGains(0));
+  publisher.publish(sampleIkStatus(0));
+  publisher.publish(sampleProcessStatus(0));
+  publisher.publish(sampleRunControl(0));
+  publisher.publish(sampleRunDescription(0));
+  const std::vector<std::set<std::string>> expected = {
+      {"RUN_STATE", "RUN_COMMAND", "RUN_FORCE", "RUN_SETPOINT", "RUN_GAINS", "RUN_IK_STATUS", "RUN_HEARTBEAT",
+       "RUN_RUN_CONTROL", "RUN_DESCRIPTION"},
+      {"RUN_HEARTBEAT", "RUN_RUN_CONTROL", "RUN_DESCRIPTION"},
+      {"RUN_STATE"},
+      {"RUN_FORCE", "RUN_SETPOINT"},
+      {"RUN_COMMAND"},
+      {"RUN_IK_STATUS"}};
+  for (size_t offset = 0; offset < ports.size(); ++offset) {
+    handleUntil(*ports[offset], [&] { return heard[offset].size() >= expected[offset].size(); });
+    EXPECT_FALSE(ports[offset]->handle(100ms)) << "port +" << offset;
+    EXPECT_EQ(heard[offset], expected[offset]) << "port +" << offset;
+  }
+}
+
+// A process's typed subscriptions listen on the delivery ports, an observer's (Listen::kRunPort) on the run's
+// port: both get the message once.
+TEST(TransportUdpm, ProcessesAndObserversBothGetEveryMessageOnce) {
+  const std::string url = transport::defaultUrl(7830);
+  Bus plant(url, "RUN_");
+  Bus ik(url, "RUN_");
+  Bus observer(url, "RUN_", transport::Listen::kRunPort);
+  int commands_at_plant = 0, states_at_ik = 0, states_seen = 0, commands_seen = 0;
+  const Subscription a = plant.subscribe<handarm::joint_command_t>([&](const auto&) { ++commands_at_plant; }, 0);
+  const Subscription b = ik.subscribe<handarm::joint_state_t>([&](const auto&) { ++states_at_ik; }, 0);
+  const Subscription c = observer.subscribe<handarm::joint_state_t>([&](const auto&) { ++states_seen; }, 0);
+  const Subscription d = observer.subscribe<handarm::joint_command_t>([&](const auto&) { ++commands_seen; }, 0);
+  for (int tick = 0; tick < 5; ++tick) {
+    plant.publish(sampleJointState(tick));
+    ik.publish(sampleJointCommand(tick));
+  }
+  handleUntil(plant, [&] { return commands_at_plant == 5; });
+  handleUntil(ik, [&] { return states_at_ik == 5; });
+  handleUntil(observer, [&] { return states_seen == 5 && commands_seen == 5; });
+  for (Bus* bus : {&plant, &ik, &observer}) EXPECT_FALSE(bus->handle(100ms));
+  EXPECT_EQ(commands_at_plant, 5);
+  EXPECT_EQ(states_at_ik, 5);
+  EXPECT_EQ(states_seen, 5);
+  EXPECT_EQ(commands_seen, 5);
 }
 
 }  // namespace

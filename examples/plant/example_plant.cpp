@@ -6,6 +6,8 @@
 // joints follow the commanded positions with a first-order lag of time constant tau, q_{k+1} = q_k + (1 - e^{-T/tau})
 // (q_cmd - q_k), the set-point clamped into the position limits and each step's motion into the velocity limits. It
 // measures no torque (effort 0) and no force (its force sensors read 0, without contact).
+// It listens on the run's port P, which carries every message, and sends each message both there and on its
+// delivery port (P+2 the state, P+3 the force, P+1 the heartbeat), where the IK and the others listen.
 //
 //   example_plant --run-id ID --prefix PREFIX --period T --duration D --initial-q Q1,Q2,...
 //                 --lower L1,... --upper U1,... --max-velocity V1,... [--sensors LINK,...] [--time-constant tau]
@@ -122,6 +124,17 @@ Options parse(int argc, char** argv) {
   return options;
 }
 
+// `url` (udpm://GROUP:PORT?OPTIONS) on PORT + offset: one of the run's delivery ports.
+std::string deliveryUrl(const std::string& url, int offset) {
+  const size_t end = std::min(url.find('?'), url.size());
+  const size_t colon = url.rfind(':', end);
+  if (url.rfind("udpm://", 0) != 0 || colon < 7 || colon == std::string::npos) {
+    throw std::invalid_argument("--lcm-url '" + url + "': give udpm://GROUP:PORT");
+  }
+  return url.substr(0, colon + 1) + std::to_string(std::stoi(url.substr(colon + 1, end - colon - 1)) + offset) +
+         url.substr(end);
+}
+
 int64_t wallMicroseconds() {
   return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
       .count();
@@ -160,11 +173,16 @@ class PlantProcess {
   explicit PlantProcess(const Options& options)
       : options_(options),
         lcm_(options.lcm_url),
+        heartbeat_port_(deliveryUrl(options.lcm_url, 1)),
+        state_port_(deliveryUrl(options.lcm_url, 2)),
+        force_port_(deliveryUrl(options.lcm_url, 3)),
         robot_(options),
         last_tick_(std::llround(options.duration / options.period)),
         heartbeat_period_(
             std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.heartbeat_timeout / 4))) {
-    if (!lcm_.good()) throw std::invalid_argument("cannot open LCM on '" + options.lcm_url + "'");
+    for (lcm::LCM* port : {&lcm_, &heartbeat_port_, &state_port_, &force_port_}) {
+      if (!port->good()) throw std::invalid_argument("cannot open LCM on '" + options.lcm_url + "'");
+    }
     lcm_.subscribe(options.prefix + "HEARTBEAT", &PlantProcess::onHeartbeat, this);
     lcm_.subscribe(options.prefix + "RUN_CONTROL", &PlantProcess::onRunControl, this);
     lcm_.subscribe(options.prefix + "COMMAND", &PlantProcess::onCommand, this);
@@ -222,8 +240,16 @@ class PlantProcess {
     status.restarts = 0;
     status.cpu_usage = 0;
     status.rss_bytes = 0;
-    lcm_.publish(options_.prefix + "HEARTBEAT", &status);
+    publish(heartbeat_port_, "HEARTBEAT", status);
     last_heartbeat_ = Clock::now();
+  }
+
+  // On the run's port (where the logger hears it) first, so that the answer cannot come before it there; then
+  // on the delivery port, where the IK waits for it.
+  template <class Message>
+  void publish(lcm::LCM& delivery_port, const std::string& suffix, const Message& message) {
+    lcm_.publish(options_.prefix + suffix, &message);
+    delivery_port.publish(options_.prefix + suffix, &message);
   }
 
   // Handles LCM until `until` (at most to the next heartbeat, which it then sends); false once stopped.
@@ -248,7 +274,7 @@ class PlantProcess {
       sensor.contact = false;
       force.sensors.push_back(sensor);
     }
-    lcm_.publish(options_.prefix + "FORCE", &force);
+    publish(force_port_, "FORCE", force);
     handarm::joint_state_t state;
     state.utime = utime;
     state.run_id = options_.run_id;
@@ -257,7 +283,7 @@ class PlantProcess {
     state.position = robot_.q();
     state.velocity = robot_.qdot();
     state.effort.assign(robot_.q().size(), 0.0);
-    lcm_.publish(options_.prefix + "STATE", &state);
+    publish(state_port_, "STATE", state);
   }
 
   // Tick k's command; the state goes out again after each reply timeout, for as long as the heartbeat
@@ -293,7 +319,8 @@ class PlantProcess {
   }
 
   const Options& options_;
-  lcm::LCM lcm_;
+  lcm::LCM lcm_;                                       // the run's port: every message in, and out again
+  lcm::LCM heartbeat_port_, state_port_, force_port_;  // send only: LCM opens no receiving socket for them
   Robot robot_;
   int64_t last_tick_;
   Clock::duration heartbeat_period_;

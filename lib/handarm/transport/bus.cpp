@@ -1,11 +1,15 @@
 #include "handarm/transport/bus.hpp"
 
+#include <sys/epoll.h>
+#include <unistd.h>
 #include <lcm/lcm-cpp.hpp>
 
+#include <array>
 #include <cerrno>
 #include <exception>
 #include <map>
 #include <random>
+#include <set>
 #include <utility>
 
 #include "handarm/transport/channels.hpp"
@@ -37,6 +41,7 @@ struct ReceiveLoss {
 // An exception must not unwind through LCM's C code: it is kept and rethrown by Bus::handle.
 struct RawHandler {
   std::function<void(const RawMessage&)> handler;
+  lcm::LCM* lcm = nullptr;  // the instance (port) it listens on
   lcm::Subscription* lcm_subscription = nullptr;
   std::exception_ptr* handler_error = nullptr;
   ReceiveLoss* loss = nullptr;
@@ -53,9 +58,47 @@ struct RawHandler {
 
 }  // namespace
 
+// One LCM instance per port in use, opened when first used. LCM sets up a receiving socket (and its reader
+// thread) only for an instance that is subscribed to: the ports a process only sends on never wake it.
 struct Bus::Impl {
-  explicit Impl(const std::string& url) : lcm(url) {}
-  lcm::LCM lcm;
+  explicit Impl(const std::string& url) : run_url(url), routed(udpmPort(url) > 0) {
+    if (routed) {
+      epoll_fd = epoll_create1(EPOLL_CLOEXEC);
+      if (epoll_fd < 0) throw TransportError("cannot create an epoll descriptor for " + url);
+    }
+    instance(0);
+  }
+  ~Impl() {
+    for (auto& port : ports) port.reset();  // before the descriptor they are registered with
+    if (epoll_fd >= 0) close(epoll_fd);
+  }
+
+  lcm::LCM& instance(int port_offset) {
+    std::unique_ptr<lcm::LCM>& port = ports.at(routed ? static_cast<size_t>(port_offset) : 0);
+    if (!port) {
+      const std::string url = port_offset == 0 || !routed ? run_url : withPortOffset(run_url, port_offset);
+      port = std::make_unique<lcm::LCM>(url);
+      if (!port->good()) throw TransportError("cannot open LCM URL '" + url + "'");
+    }
+    return *port;
+  }
+
+  // The instance of `port_offset` after its first subscription: a descriptor handle() waits on.
+  void listen(lcm::LCM& lcm) {
+    if (!routed || !listening.insert(&lcm).second) return;
+    epoll_event event{};
+    event.events = EPOLLIN;
+    event.data.ptr = &lcm;
+    if (epoll_ctl(epoll_fd, EPOLL_CTL_ADD, lcm.getFileno(), &event) != 0) {
+      throw TransportError("cannot watch an LCM port of " + run_url);
+    }
+  }
+
+  std::string run_url;
+  bool routed;  // udpm://: a port per delivery group; else one instance for everything
+  std::array<std::unique_ptr<lcm::LCM>, kDeliveryPorts + 1> ports;
+  std::set<lcm::LCM*> listening;
+  int epoll_fd = -1;  // readable when any listening instance has a message
   std::map<int, std::unique_ptr<RawHandler>> handlers;
   int next_id = 0;
   std::exception_ptr handler_error;  // the first exception a handler threw during handle()
@@ -78,11 +121,11 @@ Subscription::~Subscription() {
   if (bus_ != nullptr) bus_->unsubscribe(id_);
 }
 
-Bus::Bus(const std::string& url, std::string prefix) : url_(url), prefix_(std::move(prefix)) {
+Bus::Bus(const std::string& url, std::string prefix, Listen listen)
+    : url_(url), prefix_(std::move(prefix)), listen_(listen) {
   checkChannelPrefix(prefix_);
   if (url_.empty()) throw TransportError("empty LCM URL");
   impl_ = std::make_unique<Impl>(url_);
-  if (!impl_->lcm.good()) throw TransportError("cannot open LCM URL '" + url_ + "'");
 }
 
 Bus::~Bus() = default;
@@ -93,6 +136,11 @@ Subscription Bus::subscribeRun(std::function<void(const RawMessage&)> handler, i
 
 Subscription Bus::subscribeRegex(const std::string& channel_regex, std::function<void(const RawMessage&)> handler,
                                  int queue_capacity) {
+  return subscribeOn(0, channel_regex, std::move(handler), queue_capacity);
+}
+
+Subscription Bus::subscribeOn(int port_offset, const std::string& channel_regex,
+                              std::function<void(const RawMessage&)> handler, int queue_capacity) {
   if (queue_capacity < 0) {
     throw TransportError("queue capacity " + std::to_string(queue_capacity) + " for '" + channel_regex +
                          "' is negative (0 means unbounded)");
@@ -101,11 +149,13 @@ Subscription Bus::subscribeRegex(const std::string& channel_regex, std::function
   raw_handler->handler = std::move(handler);
   raw_handler->handler_error = &impl_->handler_error;
   raw_handler->loss = &impl_->loss;
-  raw_handler->lcm_subscription = impl_->lcm.subscribe(channel_regex, &RawHandler::onMessage, raw_handler.get());
+  raw_handler->lcm = &impl_->instance(port_offset);
+  raw_handler->lcm_subscription = raw_handler->lcm->subscribe(channel_regex, &RawHandler::onMessage, raw_handler.get());
   if (raw_handler->lcm_subscription == nullptr) {
     throw TransportError("cannot subscribe to '" + channel_regex + "' on " + url_);
   }
   raw_handler->lcm_subscription->setQueueCapacity(queue_capacity);
+  impl_->listen(*raw_handler->lcm);
   const int id = impl_->next_id++;
   impl_->handlers.emplace(id, std::move(raw_handler));
   return Subscription(this, id);
@@ -123,18 +173,40 @@ void Bus::simulateReceiveLoss(double fraction, std::vector<std::string> suffixes
 void Bus::unsubscribe(int id) {
   const auto it = impl_->handlers.find(id);
   if (it == impl_->handlers.end()) return;
-  impl_->lcm.unsubscribe(it->second->lcm_subscription);
+  it->second->lcm->unsubscribe(it->second->lcm_subscription);
   impl_->handlers.erase(it);
 }
 
 void Bus::publishRaw(const std::string& channel, const void* data, int size) {
-  if (impl_->lcm.publish(channel, data, static_cast<unsigned int>(size)) != 0) {
-    throw TransportError("cannot publish " + std::to_string(size) + " bytes on '" + channel + "' (" + url_ + ")");
-  }
+  const bool run_channel = channel.size() > prefix_.size() && channel.compare(0, prefix_.size(), prefix_) == 0;
+  publishOn(run_channel ? deliveryPortOffset(std::string_view(channel).substr(prefix_.size())) : 0, channel, data,
+            size);
+}
+
+void Bus::publishOn(int port_offset, const std::string& channel, const void* data, int size) {
+  const auto send = [&](lcm::LCM& lcm) {
+    if (lcm.publish(channel, data, static_cast<unsigned int>(size)) != 0) {
+      throw TransportError("cannot publish " + std::to_string(size) + " bytes on '" + channel + "' (" + url_ + ")");
+    }
+  };
+  // The run's port first: there every message comes after the ones that caused it (the launcher's latency,
+  // the logger's order), as the answer to a delivered message cannot overtake its copy on the run's port.
+  send(impl_->instance(0));
+  if (impl_->routed && port_offset != 0) send(impl_->instance(port_offset));
 }
 
 bool Bus::handle(std::chrono::milliseconds timeout) {
-  const int result = impl_->lcm.handleTimeout(static_cast<int>(std::max<int64_t>(0, timeout.count())));
+  const int timeout_ms = static_cast<int>(std::max<int64_t>(0, timeout.count()));
+  int result = 0;
+  if (!impl_->routed) {
+    result = impl_->ports[0]->handleTimeout(timeout_ms);
+  } else {
+    std::array<epoll_event, kDeliveryPorts + 1> ready;
+    result = epoll_wait(impl_->epoll_fd, ready.data(), static_cast<int>(ready.size()), timeout_ms);
+    for (int i = 0; i < result; ++i) {
+      if (static_cast<lcm::LCM*>(ready[static_cast<size_t>(i)].data.ptr)->handle() != 0) result = -1;
+    }
+  }
   if (impl_->handler_error) std::rethrow_exception(std::exchange(impl_->handler_error, nullptr));
   if (result < 0 && errno == EINTR) return false;  // a signal (e.g. the stop request) woke the wait
   if (result < 0) throw TransportError("LCM failed while receiving on " + url_);
@@ -147,6 +219,6 @@ int Bus::handlePending() {
   return handled;
 }
 
-int Bus::fileDescriptor() { return impl_->lcm.getFileno(); }
+int Bus::fileDescriptor() { return impl_->routed ? impl_->epoll_fd : impl_->ports[0]->getFileno(); }
 
 }  // namespace handarm::transport

@@ -10,6 +10,11 @@
 //
 // A memq:// bus is private to its Bus object: the nodes of an in-process run share one. Handlers run
 // inside handle(), on the calling thread; a Bus is not thread-safe.
+//
+// On udpm:// a Bus sends each message on the run's port and on its delivery port (channels.hpp), and
+// opens one LCM instance per port it uses: a typed subscription listens on its type's delivery port
+// (Listen::kOwnPorts), every other one (subscribeRun, subscribeRegex), and every one of a
+// Listen::kRunPort bus, on the run's port.
 #pragma once
 
 #include <chrono>
@@ -40,6 +45,11 @@ struct RawMessage {
 
 class Bus;
 
+// Where a udpm:// Bus's typed subscriptions listen: a process of the loop on the delivery ports, so that
+// it hears only its own messages; an observer (the launcher's summary) on the run's port, which carries
+// every message.
+enum class Listen { kOwnPorts, kRunPort };
+
 // Ends its subscription when destroyed. Must not outlive the Bus that made it, nor be destroyed by its
 // own handler.
 class Subscription {
@@ -62,7 +72,7 @@ class Bus {
  public:
   // Opens `url` (e.g. defaultUrl(port), "memq://"); throws TransportError naming the URL if LCM cannot,
   // or if `prefix` is not a valid channel prefix (channels.hpp).
-  Bus(const std::string& url, std::string prefix);
+  Bus(const std::string& url, std::string prefix, Listen listen = Listen::kOwnPorts);
   ~Bus();
   Bus(const Bus&) = delete;
   Bus& operator=(const Bus&) = delete;
@@ -84,14 +94,15 @@ class Bus {
     if (message.encode(encode_buffer_.data(), 0, size) != size) {
       throw TransportError(std::string("cannot encode a ") + Message::getTypeName());
     }
-    publishRaw(channel(ChannelOf<Message>::suffix), encode_buffer_.data(), size);
+    publishOn(ChannelOf<Message>::delivery_port, channel(ChannelOf<Message>::suffix), encode_buffer_.data(), size);
   }
 
   // Calls `handler` with every message on this run's channel for `Message`. Bytes that do not decode
   // as a `Message` are counted (decodeFailures) and skipped.
   template <class Message>
   [[nodiscard]] Subscription subscribe(std::function<void(const Message&)> handler, int queue_capacity) {
-    return subscribeRegex(
+    return subscribeOn(
+        listen_ == Listen::kRunPort ? 0 : ChannelOf<Message>::delivery_port,
         escapeRegex(channel(ChannelOf<Message>::suffix)),
         [this, handler = std::move(handler), message = Message()](const RawMessage& raw) mutable {
           if (!decodeExactly(message, raw.data, raw.size)) {
@@ -110,6 +121,7 @@ class Bus {
   [[nodiscard]] Subscription subscribeRegex(const std::string& channel_regex,
                                             std::function<void(const RawMessage&)> handler, int queue_capacity);
 
+  // Sends on the run's port, and on the delivery port of `channel` if it is a run channel that has one.
   void publishRaw(const std::string& channel, const void* data, int size);
 
   // Waits up to `timeout` for a message and dispatches it to its handlers. Returns true if one was
@@ -120,8 +132,8 @@ class Bus {
   // Dispatches every message that is already waiting, without blocking. Returns how many.
   int handlePending();
 
-  // A file descriptor that becomes readable when a message waits: for poll() loops that also watch
-  // other descriptors (the launcher's child pipes).
+  // A file descriptor that becomes readable when a message waits on any port: for poll() loops that also
+  // watch other descriptors (the launcher's child pipes).
   int fileDescriptor();
 
   int64_t decodeFailures() const { return decode_failures_; }
@@ -135,9 +147,14 @@ class Bus {
   friend class Subscription;
   struct Impl;
   void unsubscribe(int id);
+  // `port_offset`: after the run's port; 0 is the run's port itself (always so on memq://).
+  void publishOn(int port_offset, const std::string& channel, const void* data, int size);
+  Subscription subscribeOn(int port_offset, const std::string& channel_regex,
+                           std::function<void(const RawMessage&)> handler, int queue_capacity);
 
   std::string url_;
   std::string prefix_;
+  Listen listen_;
   std::unique_ptr<Impl> impl_;
   std::vector<uint8_t> encode_buffer_;
   int64_t decode_failures_ = 0;

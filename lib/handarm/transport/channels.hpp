@@ -6,10 +6,23 @@
 
 namespace handarm::transport {
 
-// The default URL of a run: UDP multicast on this host only (ttl=0), on the run's own port, since with
+// A run on udpm://GROUP:P uses the ports P to P + kDeliveryPorts. P carries every message of the run (what
+// the logger, the launcher, lcm-spy and lcm-logger hear); a message that a process of the loop acts on
+// travels once more on P + ChannelOf<Message>::delivery_port (messages.hpp), a port that only the processes
+// subscribing to it open, so that no process wakes for the messages of the others.
+constexpr int kDeliveryPorts = 5;
+constexpr int kMaxRunPort = 65535 - kDeliveryPorts;
+
+// The default URL of a run: UDP multicast on this host only (ttl=0), on the run's own ports, since with
 // LCM 1.3.1 only a different port isolates two runs (a different group on the same port does not).
-// Throws TransportError if `port` is outside 1..65535.
+// Throws TransportError if `port` is outside 1..kMaxRunPort.
 std::string defaultUrl(int port);
+
+// The port of a udpm:// URL (LCM's default 7667 if it names none); -1 for any other URL.
+int udpmPort(const std::string& url);
+
+// `url` (udpm://) on its port plus `offset`, with the same group and options.
+std::string withPortOffset(const std::string& url, int offset);
 
 // `url` asking the kernel for a UDP receive buffer of `bytes` (udpm's recv_buf_size option), unless
 // it already sets one or is no udpm:// URL. The default buffer (~200 kB here) holds a few hundred

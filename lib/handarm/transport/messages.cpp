@@ -77,7 +77,16 @@ class WireReader {
 // force_sensor_t: name, force_sensor[3], torque_sensor[3], force_base[3], torque_base[3], contact.
 constexpr int64_t kMinSensorBytes = 4 + 1 + 12 * 8 + 1;
 
+template <class... Messages>
+int deliveryPortOffsetOf(std::string_view suffix, MessageList<Messages...>) {
+  int offset = 0;
+  ((suffix == ChannelOf<Messages>::suffix ? (offset = ChannelOf<Messages>::delivery_port, true) : false) || ...);
+  return offset;
+}
+
 }  // namespace
+
+int deliveryPortOffset(std::string_view suffix) { return deliveryPortOffsetOf(suffix, RunMessages{}); }
 
 void fitArraysToCounts(handarm::joint_state_t& message) {
   const auto joints = static_cast<size_t>(message.num_joints);

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "handarm/force_t.hpp"
@@ -22,22 +23,26 @@ namespace handarm::transport {
 template <class Message>
 struct ChannelOf;  // every message type of a run specialises this with its channel suffix
 
-#define HANDARM_CHANNEL(Message, suffix_text)          \
-  template <>                                          \
-  struct ChannelOf<Message> {                          \
-    static constexpr const char* suffix = suffix_text; \
+// `delivery_port`: on udpm://, the offset after the run's port P of the port that carries the message to
+// the processes that act on it (0: none, it travels on P alone, which carries every message; channels.hpp).
+#define HANDARM_CHANNEL(Message, suffix_text, port_offset) \
+  template <>                                              \
+  struct ChannelOf<Message> {                              \
+    static constexpr const char* suffix = suffix_text;     \
+    static constexpr int delivery_port = port_offset;      \
   }
 
-HANDARM_CHANNEL(handarm::joint_state_t, "STATE");
-HANDARM_CHANNEL(handarm::joint_command_t, "COMMAND");
-HANDARM_CHANNEL(handarm::force_t, "FORCE");
-HANDARM_CHANNEL(handarm::setpoint_t, "SETPOINT");
-HANDARM_CHANNEL(handarm::gains_t, "GAINS");
-HANDARM_CHANNEL(handarm::ik_status_t, "IK_STATUS");
-HANDARM_CHANNEL(handarm::process_status_t, "HEARTBEAT");
-HANDARM_CHANNEL(handarm::run_control_t, "RUN_CONTROL");
+// The plant hears P+4, the IK P+2 and P+3, the supervisor P+2 and P+5, every process P+1.
+HANDARM_CHANNEL(handarm::joint_state_t, "STATE", 2);
+HANDARM_CHANNEL(handarm::joint_command_t, "COMMAND", 4);
+HANDARM_CHANNEL(handarm::force_t, "FORCE", 3);
+HANDARM_CHANNEL(handarm::setpoint_t, "SETPOINT", 3);
+HANDARM_CHANNEL(handarm::gains_t, "GAINS", 0);
+HANDARM_CHANNEL(handarm::ik_status_t, "IK_STATUS", 5);
+HANDARM_CHANNEL(handarm::process_status_t, "HEARTBEAT", 1);
+HANDARM_CHANNEL(handarm::run_control_t, "RUN_CONTROL", 1);
 // No longer than the longest suffix above: a longer one would shorten the longest run id.
-HANDARM_CHANNEL(handarm::run_description_t, "DESCRIPTION");
+HANDARM_CHANNEL(handarm::run_description_t, "DESCRIPTION", 1);
 
 #undef HANDARM_CHANNEL
 
@@ -103,6 +108,10 @@ template <class... Messages>
 std::vector<std::string> channelSuffixes(MessageList<Messages...>) {
   return {ChannelOf<Messages>::suffix...};
 }
+
+// The delivery port offset of the run channel ending in `suffix` (ChannelOf::delivery_port), 0 for any
+// other channel.
+int deliveryPortOffset(std::string_view suffix);
 
 namespace detail {
 // lcm-gen's decode leaves its fingerprint variable unset when the buffer is shorter than 8 bytes and

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 
+#include "handarm/transport/channels.hpp"
 #include "handarm/transport/messages.hpp"
 #include "handarm/transport/transport_error.hpp"
 
@@ -23,6 +24,11 @@ RunUrl parseRunUrl(const std::string& url) {
     return parsed;
   }
   if (url.rfind("udpm://", 0) != 0) throw TransportError("a run uses only udpm:// (or memq:// within one process)");
+  const int port = udpmPort(url);
+  if (port < 1 || port > kMaxRunPort) {
+    throw TransportError("the port must be a number in 1.." + std::to_string(kMaxRunPort) + " (a run also uses the " +
+                         std::to_string(kDeliveryPorts) + " ports after its own)");
+  }
   // The options after '?', '&'-separated.
   for (size_t start = url.find('?'); start != std::string::npos;) {
     const size_t end = url.find('&', start + 1);

@@ -86,7 +86,8 @@ fs::path programDirectory() {
 RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress& progress,
                         const std::atomic<bool>& stop) {
   const fs::path programs = programDirectory();
-  transport::Bus bus(transport::withReceiveBuffer(plan.url, transport::kObserverReceiveBufferBytes), plan.prefix);
+  transport::Bus bus(transport::withReceiveBuffer(plan.url, transport::kObserverReceiveBufferBytes), plan.prefix,
+                     transport::Listen::kRunPort);
   launch::ProcessManager processes;
   // With --only, the processes started elsewhere that have not sent a heartbeat yet; the plant first (its
   // first state starts the ticks).

@@ -34,21 +34,33 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A UDP port no socket on this host holds now. With LCM 1.3.1 only the port isolates two runs (a
-// different multicast group on the same port does not), so every run gets its own.
-int freeUdpPort() {
+// Binds a UDP socket to `port` (0: any the kernel picks) on every address; the port bound, -1 if it is taken.
+int bindUdpPort(int port) {
   const int fd = socket(AF_INET, SOCK_DGRAM, 0);
   if (fd < 0) throw std::runtime_error(std::string("cannot open a UDP socket: ") + std::strerror(errno));
   sockaddr_in address{};
   address.sin_family = AF_INET;
   address.sin_addr.s_addr = htonl(INADDR_ANY);
+  address.sin_port = htons(static_cast<uint16_t>(port));
   socklen_t length = sizeof address;
   const bool ok = bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) == 0 &&
                   getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length) == 0;
-  const int error = errno;
   close(fd);
-  if (!ok) throw std::runtime_error(std::string("cannot find a free UDP port: ") + std::strerror(error));
-  return ntohs(address.sin_port);
+  return ok ? ntohs(address.sin_port) : -1;
+}
+
+// A UDP port no socket on this host holds now, nor the run's delivery ports after it (channels.hpp). With
+// LCM 1.3.1 only the port isolates two runs (a different multicast group on the same port does not), so
+// every run gets its own.
+int freeUdpPort() {
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    const int port = bindUdpPort(0);
+    if (port < 0) throw std::runtime_error(std::string("cannot find a free UDP port: ") + std::strerror(errno));
+    bool free = port <= transport::kMaxRunPort;
+    for (int offset = 1; free && offset <= transport::kDeliveryPorts; ++offset) free = bindUdpPort(port + offset) > 0;
+    if (free) return port;
+  }
+  throw std::runtime_error("cannot find " + std::to_string(transport::kDeliveryPorts + 1) + " free UDP ports in a row");
 }
 
 std::string prefixOf(const std::string& run_id) {
