@@ -2,6 +2,7 @@
 // channel prefixes, regex escaping, decode failures, bad input. (memq ignores queue capacities:
 // test_transport_udpm checks them.) The lockstep loop on the bus: tests/test_roles.cpp.
 #include <gtest/gtest.h>
+#include <poll.h>
 
 #include <chrono>
 #include <cstdint>
@@ -82,6 +83,32 @@ TEST(Transport, AnEmptyArrayAfterAFullOneArrivesEmpty) {
   }
   EXPECT_EQ(force_sizes, (std::vector<size_t>{with_force.f_d.size(), 0}));
   EXPECT_EQ(joint_counts, (std::vector<size_t>{9, 0}));
+}
+
+// memq:// keeps LCM's semantics without LCM: publishing order across channels, a message published by a
+// handler after the ones already waiting, queue capacities, and a descriptor readable while a message waits.
+TEST(Transport, MemqKeepsLcmsOrderCapacitiesAndDescriptor) {
+  Bus bus("memq://", "RUN_");
+  std::vector<std::string> order;
+  int bounded = 0;
+  Subscription all = bus.subscribeRun(
+      [&](const RawMessage& m) {
+        order.push_back(m.channel);
+        if (m.channel == "RUN_STATE") bus.publish(sampleJointCommand(0));  // an answer, queued behind the rest
+      },
+      kUnboundedQueue);
+  Subscription few = bus.subscribe<handarm::gains_t>([&](const handarm::gains_t&) { ++bounded; }, 2);
+  pollfd readable{bus.fileDescriptor(), POLLIN, 0};
+  EXPECT_EQ(poll(&readable, 1, 0), 0);
+  bus.publish(sampleJointState(0));
+  EXPECT_EQ(poll(&readable, 1, 0), 1);
+  for (int tick = 0; tick < 5; ++tick) bus.publish(sampleGains(tick));
+  EXPECT_EQ(bus.handlePending(), 7);
+  EXPECT_EQ(poll(&readable, 1, 0), 0);
+  EXPECT_EQ(order, (std::vector<std::string>{"RUN_STATE", "RUN_GAINS", "RUN_GAINS", "RUN_GAINS", "RUN_GAINS",
+                                             "RUN_GAINS", "RUN_COMMAND"}));
+  EXPECT_EQ(bounded, 2);  // a burst of 5 into a queue of 2
+  EXPECT_FALSE(bus.handle(10ms));
 }
 
 TEST(Transport, FieldsSurviveTheWire) {

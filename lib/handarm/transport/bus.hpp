@@ -8,8 +8,10 @@
 //   bus.publish(command);                                  // on RUN7_COMMAND
 //   while (running) bus.handle(std::chrono::milliseconds(100));
 //
-// A memq:// bus is private to its Bus object: the nodes of an in-process run share one. Handlers run
-// inside handle(), on the calling thread; a Bus is not thread-safe.
+// A memq:// bus is private to its Bus object: the nodes of an in-process run share one. It is a queue in
+// the Bus (no LCM, no system call per message), with LCM's semantics: publishing order, whole-name regex
+// subscriptions, queue capacities. Handlers run inside handle(), on the calling thread; a Bus is not
+// thread-safe.
 //
 // On udpm:// a Bus sends each message on the run's port and on its delivery port (channels.hpp), and
 // opens one LCM instance per port it uses: a typed subscription listens on its type's delivery port
@@ -149,6 +151,7 @@ class Bus {
   void unsubscribe(int id);
   // `port_offset`: after the run's port; 0 is the run's port itself (always so on memq://).
   void publishOn(int port_offset, const std::string& channel, const void* data, int size);
+  int handleMemory(int timeout_ms);  // memq://: handle()'s wait and dispatch; 1 if one was handled
   Subscription subscribeOn(int port_offset, const std::string& channel_regex,
                            std::function<void(const RawMessage&)> handler, int queue_capacity);
 
