@@ -1147,6 +1147,14 @@ TEST_F(HandarmRun, OnlyUdpmOnThisHostOrMemqInProcessUnlessTheNetworkIsAllowed) {
       {kRun, config, "--lcm-url", "udpm://239.255.76.67:7813?ttl=256", "--allow-network", "--output", folder_ + "/o"});
   EXPECT_EQ(wrapped.exit_code, 2);
   EXPECT_NE(wrapped.err.find("ttl must be a whole number in 0..255"), std::string::npos) << wrapped.err;
+  // The run also uses the five ports after the URL's (its delivery ports).
+  const std::string last_ports = "udpm://239.255.76.67:65533?ttl=0";
+  const CommandResult no_room = runCommand({kRun, config, "--lcm-url", last_ports, "--output", folder_ + "/o"});
+  EXPECT_EQ(no_room.exit_code, 2);
+  EXPECT_NE(no_room.err.find("--lcm-url: '" + last_ports +
+                             "': the port must be a number in 1..65530 (a run also uses the 5 ports after its own)"),
+            std::string::npos)
+      << no_room.err;
   EXPECT_FALSE(fs::exists(folder_ + "/o"));
   // The config's URL follows the same rules; `check` says what the run would do.
   const std::string planar = configVariant("planar_line", folder_, 6.0);
