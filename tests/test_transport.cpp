@@ -2,6 +2,7 @@
 // channel prefixes, regex escaping, decode failures, bad input. (memq ignores queue capacities:
 // test_transport_udpm checks them.) The lockstep loop on the bus: tests/test_roles.cpp.
 #include <gtest/gtest.h>
+#include <poll.h>
 
 #include <chrono>
 #include <cstdint>
@@ -11,6 +12,7 @@
 
 #include "handarm/transport/bus.hpp"
 #include "handarm/transport/channels.hpp"
+#include "handarm/transport/run_url.hpp"
 #include "lcm_samples.hpp"
 #include "run_command.hpp"
 
@@ -81,6 +83,32 @@ TEST(Transport, AnEmptyArrayAfterAFullOneArrivesEmpty) {
   }
   EXPECT_EQ(force_sizes, (std::vector<size_t>{with_force.f_d.size(), 0}));
   EXPECT_EQ(joint_counts, (std::vector<size_t>{9, 0}));
+}
+
+// memq:// keeps LCM's semantics without LCM: publishing order across channels, a message published by a
+// handler after the ones already waiting, queue capacities, and a descriptor readable while a message waits.
+TEST(Transport, MemqKeepsLcmsOrderCapacitiesAndDescriptor) {
+  Bus bus("memq://", "RUN_");
+  std::vector<std::string> order;
+  int bounded = 0;
+  Subscription all = bus.subscribeRun(
+      [&](const RawMessage& m) {
+        order.push_back(m.channel);
+        if (m.channel == "RUN_STATE") bus.publish(sampleJointCommand(0));  // an answer, queued behind the rest
+      },
+      kUnboundedQueue);
+  Subscription few = bus.subscribe<handarm::gains_t>([&](const handarm::gains_t&) { ++bounded; }, 2);
+  pollfd readable{bus.fileDescriptor(), POLLIN, 0};
+  EXPECT_EQ(poll(&readable, 1, 0), 0);
+  bus.publish(sampleJointState(0));
+  EXPECT_EQ(poll(&readable, 1, 0), 1);
+  for (int tick = 0; tick < 5; ++tick) bus.publish(sampleGains(tick));
+  EXPECT_EQ(bus.handlePending(), 7);
+  EXPECT_EQ(poll(&readable, 1, 0), 0);
+  EXPECT_EQ(order, (std::vector<std::string>{"RUN_STATE", "RUN_GAINS", "RUN_GAINS", "RUN_GAINS", "RUN_GAINS",
+                                             "RUN_GAINS", "RUN_COMMAND"}));
+  EXPECT_EQ(bounded, 2);  // a burst of 5 into a queue of 2
+  EXPECT_FALSE(bus.handle(10ms));
 }
 
 TEST(Transport, FieldsSurviveTheWire) {
@@ -280,9 +308,27 @@ void expectError(const std::function<void()>& action, const std::string& expecte
   }
 }
 
+// The delivery ports of a run (channels.hpp): the same group and options, the port moved up.
+TEST(Transport, DeliveryPortsAreTheRunsPortPlusTheirOffset) {
+  EXPECT_EQ(transport::udpmPort("udpm://239.255.76.67:7667?ttl=0"), 7667);
+  EXPECT_EQ(transport::udpmPort("udpm://239.255.76.67"), 7667);  // LCM's default port
+  EXPECT_EQ(transport::udpmPort("memq://"), -1);
+  EXPECT_EQ(transport::withPortOffset("udpm://239.255.76.67:7667?ttl=1&recv_buf_size=4096", 4),
+            "udpm://239.255.76.67:7671?ttl=1&recv_buf_size=4096");
+  EXPECT_EQ(transport::withPortOffset("udpm://239.255.76.68?ttl=0", 2), "udpm://239.255.76.68:7669?ttl=0");
+  EXPECT_EQ(transport::withPortOffset("udpm://", 1), "udpm://239.255.76.67:7668");
+  EXPECT_EQ(transport::deliveryPortOffset("COMMAND"), 4);
+  EXPECT_EQ(transport::deliveryPortOffset("GAINS"), 0);
+  EXPECT_EQ(transport::deliveryPortOffset("CAMERA"), 0);
+}
+
 TEST(Transport, BadInputIsReportedByName) {
-  expectError([] { transport::defaultUrl(0); }, "LCM port 0 is outside 1..65535");
-  expectError([] { transport::defaultUrl(65536); }, "LCM port 65536");
+  expectError([] { transport::defaultUrl(0); },
+              "LCM port 0 is outside 1..65530 (a run also uses the 5 ports after its own)");
+  expectError([] { transport::defaultUrl(65531); }, "LCM port 65531 is outside 1..65530");
+  expectError([] { transport::parseRunUrl("udpm://239.255.76.67:65533?ttl=0"); },
+              "the port must be a number in 1..65530 (a run also uses the 5 ports after its own)");
+  expectError([] { transport::parseRunUrl("udpm://239.255.76.67:x?ttl=0"); }, "the port must be a number");
   expectError([] { Bus("memq://", "run-1"); }, "channel prefix 'run-1'");
   expectError([] { Bus("bogus://nowhere", ""); }, "cannot open LCM URL 'bogus://nowhere'");
   expectError([] { Bus("", ""); }, "empty LCM URL");
