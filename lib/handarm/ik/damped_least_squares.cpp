@@ -1,8 +1,54 @@
 #include "handarm/ik/damped_least_squares.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace handarm::ik {
+namespace {
+
+// The task-side step of an m-row task (m = 3, a position; m = 6, a pose) with fixed-size m x m matrices:
+// J Jᵀ + λ² I, its Cholesky factor L (lower triangle, in place), L Lᵀ y = e, Δq = Jᵀ y. On the Puma's pose task
+// Eigen's dynamic-size product and LLT of the 6 x 6 cost more than the rest of the step (docs/benchmarks.md).
+// N: the number of joints where it is known at compile time, else Eigen::Dynamic. λ² > 0 keeps the matrix
+// definite; were it lost in the rounding, the NaN step is caught by the solve's stuck test.
+template <int M, int N>
+void taskSideStep(const Eigen::MatrixXd& j, const Eigen::VectorXd& error, double lambda_squared,
+                  Eigen::Ref<Eigen::VectorXd> dq) {
+  const double* jd = j.data();  // column-major: J(r, c) = jd[M c + r]
+  const Eigen::Index n = N == Eigen::Dynamic ? j.cols() : N;
+  const Eigen::Map<const Eigen::Matrix<double, M, N>> jm(jd, M, n);
+  Eigen::Matrix<double, M, M> normal;
+  normal.noalias() = jm.lazyProduct(jm.transpose());
+  double l[M][M];
+  for (int r = 0; r < M; ++r) {
+    for (int c = 0; c <= r; ++c) l[r][c] = normal(r, c) + (r == c ? lambda_squared : 0.0);
+  }
+  for (int c = 0; c < M; ++c) {
+    for (int p = 0; p < c; ++p) l[c][c] -= l[c][p] * l[c][p];
+    l[c][c] = std::sqrt(l[c][c]);
+    for (int r = c + 1; r < M; ++r) {
+      for (int p = 0; p < c; ++p) l[r][c] -= l[r][p] * l[c][p];
+      l[r][c] /= l[c][c];
+    }
+  }
+  double y[M];
+  for (int r = 0; r < M; ++r) {
+    y[r] = error[r];
+    for (int p = 0; p < r; ++p) y[r] -= l[r][p] * y[p];
+    y[r] /= l[r][r];
+  }
+  for (int r = M - 1; r >= 0; --r) {
+    for (int p = r + 1; p < M; ++p) y[r] -= l[p][r] * y[p];
+    y[r] /= l[r][r];
+  }
+  for (Eigen::Index k = 0; k < n; ++k) {
+    double sum = 0.0;
+    for (int r = 0; r < M; ++r) sum += jd[M * k + r] * y[r];
+    dq[k] = sum;
+  }
+}
+
+}  // namespace
 
 DampedLeastSquares::DampedLeastSquares(const model::Model& model, int task_dimension, DampedLeastSquaresOptions options)
     : Solver(model, task_dimension),
@@ -21,7 +67,13 @@ void DampedLeastSquares::computeStep(const StepInput& input, Eigen::Ref<Eigen::V
   const double lambda_squared = options_.adaptive ? options_.min_damping * options_.min_damping +
                                                         options_.error_weight * input.error.squaredNorm()
                                                   : options_.damping * options_.damping;
-  if (task_side_) {
+  if (task_side_ && j.rows() == 6 && j.cols() == 6) {
+    taskSideStep<6, 6>(j, input.error, lambda_squared, dq);
+  } else if (task_side_ && j.rows() == 6) {
+    taskSideStep<6, Eigen::Dynamic>(j, input.error, lambda_squared, dq);
+  } else if (task_side_ && j.rows() == 3) {
+    taskSideStep<3, Eigen::Dynamic>(j, input.error, lambda_squared, dq);
+  } else if (task_side_) {
     normal_.noalias() = j * j.transpose();
     normal_.diagonal().array() += lambda_squared;
     llt_.compute(normal_);
