@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
@@ -37,18 +38,36 @@ struct Robot {
   }
 };
 
-RowMatrix4d fk(Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, const std::string& frame) {
-  const int index = robot.model.frameIndex(frame);
-  robot.forwardKinematics(q);
-  return robot.data.oMf[static_cast<size_t>(index)].matrix();
+// fk and jacobian take q as a numpy array viewed in place and write their numpy result in place (pybind11's
+// Eigen casters convert through numpy calls of their own, and an Eigen return value is handed over in a
+// capsule of its own allocation); the point defaults to None, not to an array converted on every call. Per
+// call from Python that is about two thirds of the cost (bench/python_peers.py).
+using Configuration = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+Eigen::Map<const Eigen::VectorXd> vectorOf(const Configuration& q) {
+  if (q.ndim() != 1) {
+    throw py::value_error("q: expected a vector of joint values, got an array of " + std::to_string(q.ndim()) +
+                          " dimensions");
+  }
+  return {q.data(), q.shape(0)};
 }
 
-model::Matrix6Xd jacobian(Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, const std::string& frame,
-                          const Eigen::Vector3d& point) {
+py::array_t<double> fk(Robot& robot, const Configuration& q, const std::string& frame) {
   const int index = robot.model.frameIndex(frame);
-  robot.forwardKinematics(q);
-  model::Matrix6Xd result(6, robot.model.nq());
-  model::frameJacobian(robot.model, robot.data, index, point, result);
+  robot.forwardKinematics(vectorOf(q));
+  py::array_t<double> result({4, 4});
+  Eigen::Map<RowMatrix4d>(result.mutable_data()) = robot.data.oMf[static_cast<size_t>(index)].matrix();
+  return result;
+}
+
+py::array_t<double, py::array::f_style> jacobian(Robot& robot, const Configuration& q, const std::string& frame,
+                                                 const std::optional<Eigen::Vector3d>& point) {
+  const int index = robot.model.frameIndex(frame);
+  robot.forwardKinematics(vectorOf(q));
+  const int nq = robot.model.nq();
+  py::array_t<double, py::array::f_style> result({6, nq});
+  Eigen::Map<model::Matrix6Xd> j(result.mutable_data(), 6, nq);
+  model::frameJacobian(robot.model, robot.data, index, point.value_or(Eigen::Vector3d::Zero()), j);
   return result;
 }
 
@@ -234,7 +253,7 @@ PYBIND11_MODULE(_handarm, module) {
       .def_property_readonly(
           "upper", [](const Robot& r) { return r.model.upperLimits(); }, "Upper joint limits.")
       .def("fk", &fk, py::arg("q"), py::arg("frame"), "The frame's pose in the base frame at q: a 4 x 4 matrix.")
-      .def("jacobian", &jacobian, py::arg("q"), py::arg("frame"), py::arg("point") = Eigen::Vector3d::Zero(),
+      .def("jacobian", &jacobian, py::arg("q"), py::arg("frame"), py::arg("point") = py::none(),
            "The geometric Jacobian (6 x nq, linear rows first, base frame) of `point` fixed in `frame`.");
 
   py::class_<IkResult>(module, "IkResult", "The outcome of one solve.")

@@ -148,6 +148,10 @@ if(TARGET _handarm)
                    HANDARM_RUN=$<TARGET_FILE:handarm-run>
                    HANDARM_CONFIGS=${PROJECT_SOURCE_DIR}/configs
                    /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  # bench/python_peers.py (a benchmark, tools/bench.sh) on 20 targets with handarm alone, so that it never rots.
+  add_test(NAME bench.python_peers_self_check
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/bench/python_peers.py --self-check --targets 20
+                   --python-dir ${HANDARM_PYTHON_DIR})
 endif()
 
 # --set overrides, sweeps and the quick plot through handarm-run (in process: no network).

@@ -29,6 +29,11 @@ for b in build/bin/bench_*; do
   echo "bench: $name"
   "$b" --benchmark_format=console --benchmark_out_format=json --benchmark_out="$out/$name.json" "$@"
 done
+# The Python side (issue 15): handarm from Python beside pin, roboticstoolbox-python, pytracik and ikpy, which it
+# installs into the same bench-only venv (a peer that does not install is skipped with a note).
+echo "bench: python_peers"
+/usr/bin/python3 bench/python_peers.py --venv "$venv" --out "$out/python_peers.json" ||
+  echo "bench: python_peers failed; RESULTS.md says not measured"
 echo "bench: runtime"
 tools/bench_runtime.sh
 echo "bench: scaling"

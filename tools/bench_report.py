@@ -213,6 +213,58 @@ def realtime_section(folder, summary):
                     "1-minute load average before the run (the target is for an idle machine).", ""] + table + [""]
 
 
+def python_section(folder, summary):
+    """bench/python_peers.py: handarm from Python beside the peers on the same Puma targets."""
+    lines = ["## From Python: handarm beside the Python IK and kinematics libraries (bench/python_peers.py)", ""]
+    path = Path(folder) / "python_peers.json"
+    if not path.exists():
+        summary.append(("IK and FK + Jacobian from Python", "not measured", "-", "-", "-", "not measured"))
+        return lines + ["not measured: no build/bench/python_peers.json", ""]
+    data = json.loads(path.read_text())
+    results = data["results"]
+    ours = results["handarm"]
+    lines += [f"{data['targets']} random in-limit Puma 560 targets (seed {data['seed']}), one process per library, "
+              f"{data['date']}, 1-minute load {data['load_avg'][0]:.2f}. Solved = an independent FK (standard DH, in the "
+              "script) of the answer within 1e-5 m and 1e-5 rad of the target and every joint within the URDF's "
+              "limits. Times are wall clock per call from Python; FK + Jacobian: the mean per call over 1,000 "
+              "configurations, median of the rounds.", "",
+              "| library | IK call | solved (%) | median (us) | p95 (us) | FK + Jacobian call | FK + Jacobian (us) |",
+              "|---|---|---|---|---|---|---|"]
+    for r in results.values():
+        lines.append(f"| {r['library']} {r['version']} | {r['ik_call']} | {r['solved_pct']:.2f} ({r['count']}) | "
+                     f"{r['median_us']:.1f} | {r['p95_us']:.1f} | {r.get('fk_jacobian_call', '-')} | "
+                     + (f"{r['fk_jacobian_us']:.2f} |" if "fk_jacobian_us" in r else "- |"))
+    for peer, why in data["skipped"].items():
+        lines.append(f"| {peer} | skipped: {why} | | | | | |")
+    peers = [r for k, r in results.items() if k != "handarm"]
+    fastest = min(peers, key=lambda r: r["median_us"]) if peers else None
+    judged = "; ".join(v for v in (verdict(ours["median_us"], 15, False), verdict(ours["p95_us"], 80, False),
+                                   verdict(ours["solved_pct"], 100, True)) if v != "met") or "met"
+    summary.append(("Puma 6-D IK from Python, one `handarm.ik` call per target (" + data["date"][:10] + ", load "
+                    f"{data['load_avg'][0]:.1f})",
+                    f"median {ours['median_us']:.1f} us, p95 {ours['p95_us']:.1f} us, {ours['solved_pct']:.2f} %",
+                    "; ".join(f"{r['library']} median {r['median_us']:.0f} us, {r['solved_pct']:.1f} %" for r in peers)
+                    or "peers skipped",
+                    f"{fastest['median_us'] / ours['median_us']:.1f}x faster than {fastest['library']}" if fastest else "-",
+                    "median <= 15 us, p95 <= 80 us, 100 %", judged))
+    cpp = ours.get("cpp_batch_us")
+    if cpp:
+        ratio = ours["batch_wall_us"] / cpp
+        summary.append(("`handarm.ik_batch` on the same targets (same run)",
+                        f"{ours['batch_wall_us'] / data['targets']:.1f} us per target",
+                        f"{cpp / data['targets']:.1f} us per target (C++: `handarm-kin ik --batch`'s solves)",
+                        f"{ratio:.2f} x C++", "<= 1.1 x C++", verdict(ratio, 1.1, False)))
+    pin = results.get("pinocchio")
+    if pin and "fk_jacobian_us" in pin:
+        ratio = ours["fk_jacobian_us"] / pin["fk_jacobian_us"]
+        rtb = results.get("rtb")
+        summary.append(("FK + Jacobian per call from Python, Puma (same run)", f"{ours['fk_jacobian_us']:.2f} us",
+                        f"{pin['fk_jacobian_us']:.2f} us (Pinocchio)"
+                        + (f", {rtb['fk_jacobian_us']:.1f} us (RTB)" if rtb and "fk_jacobian_us" in rtb else ""),
+                        f"{ratio:.2f} x Pinocchio", "<= Pinocchio's", verdict(ratio, 1.0, False)))
+    return lines + [""]
+
+
 def main():
     folder, out = sys.argv[1], sys.argv[2]
     runs, context = load(folder)
@@ -293,7 +345,8 @@ def main():
     for name in sorted(k for k in runs if k.startswith("unreachable/")):
         lines.append(f"| {name.split('/')[1]} | {ns(runs[name]) / 1e3:.2f} |")
 
-    lines += [""] + control_section(runs, summary) + plant_section(runs, summary) + runtime_section(folder, summary)
+    lines += [""] + python_section(folder, summary)
+    lines += control_section(runs, summary) + plant_section(runs, summary) + runtime_section(folder, summary)
     scaling = Path(folder) / "scaling.md"  # tools/scaling.py
     if scaling.exists():
         lines += scaling.read_text().splitlines()
