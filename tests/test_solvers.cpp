@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "handarm/ik/damped_least_squares.hpp"
 #include "handarm/ik/solver_factory.hpp"
 #include "test_support.hpp"
 
@@ -67,6 +68,33 @@ TEST(Sdls, AgreesWithAPlainReferenceImplementationOfBussAndKim) {
       Eigen::VectorXd dq(6);
       sdls.computeStep(StepInput{q, e, j, Eigen::VectorXd::Zero(dimension), 1.0}, dq);
       ASSERT_LT((dq - referenceSdls(j, e, M_PI / 4)).norm(), 1e-12) << "dimension " << dimension;
+    }
+  }
+}
+
+// The fixed-size 3- and 6-row steps (the Puma's 6 joints, and any other count) against the formula by a general
+// dense solve: Δq = Jᵀ (J Jᵀ + λ² I)⁻¹ e with λ² = λ_min² + w‖e‖².
+TEST(DampedLeastSquares, TaskSideStepsAgreeWithTheFormulaForEveryTaskSizeAndJointCount) {
+  for (const char* robot : {"puma560.urdf", "puma560_finger.urdf", "shadow_index.urdf"}) {
+    const Model model = Model::fromUrdfFile(robotPath(robot));
+    std::mt19937 rng(7);
+    for (int dimension : {3, 6}) {
+      if (dimension > model.nq()) continue;
+      DampedLeastSquares dls(model, dimension);
+      const DampedLeastSquaresOptions options;
+      for (int sample = 0; sample < 100; ++sample) {
+        const Eigen::MatrixXd j = Eigen::MatrixXd::Random(dimension, model.nq());
+        const Eigen::VectorXd e = Eigen::VectorXd::Random(dimension) * (sample % 2 ? 1e-4 : 0.5);
+        const Eigen::VectorXd q = randomConfiguration(model, rng);
+        Eigen::VectorXd dq(model.nq());
+        dls.computeStep(StepInput{q, e, j, Eigen::VectorXd::Zero(dimension), 1.0}, dq);
+        const double lambda_squared =
+            options.min_damping * options.min_damping + options.error_weight * e.squaredNorm();
+        const Eigen::MatrixXd normal =
+            j * j.transpose() + lambda_squared * Eigen::MatrixXd::Identity(dimension, dimension);
+        const Eigen::VectorXd expected = j.transpose() * normal.fullPivLu().solve(e);
+        ASSERT_LT((dq - expected).norm(), 1e-12 * (1 + expected.norm())) << robot << ", dimension " << dimension;
+      }
     }
   }
 }
