@@ -75,3 +75,5 @@ target_compile_options(handarm_launch PRIVATE ${HANDARM_WARNINGS})
 foreach(part model ik io config)
   set_target_properties(handarm_${part} PROPERTIES EXPORT_NAME ${part} POSITION_INDEPENDENT_CODE ON)
 endforeach()
+# The runtime's (handarm.run, handarm.HandArmController) too.
+set_target_properties(handarm_transport handarm_launch PROPERTIES POSITION_INDEPENDENT_CODE ON)

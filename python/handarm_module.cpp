@@ -12,6 +12,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "bindings.hpp"
 #include "handarm/config/robot_config.hpp"
 #include "handarm/ik/solver_factory.hpp"
 #include "handarm/ik/task.hpp"
@@ -339,4 +340,7 @@ PYBIND11_MODULE(_handarm, module) {
       py::arg("point") = Eigen::Vector3d::Zero(),
       "ik() for N targets ((N, 4, 4) poses or (N, 3) positions) in one call, without Python in the loop.\n"
       "Returns a dict of arrays: status (list), q (N x nq), iterations, position_error, orientation_error, time_us.");
+
+  bindController(module);
+  bindRuns(module);
 }

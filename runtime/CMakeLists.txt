@@ -42,6 +42,7 @@ target_link_libraries(handarm_runtime
          handarm_command_line
   PRIVATE yaml-cpp)
 target_compile_options(handarm_runtime PRIVATE ${HANDARM_WARNINGS})
+set_target_properties(handarm_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON)  # linked into the Python module
 
 # The command line every handarm program shares (header only: CLI11 and the exit codes), also for the
 # tools that do not run the runtime (handarm-kin, handarm-finger-figures).

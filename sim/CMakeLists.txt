@@ -11,3 +11,4 @@ add_library(handarm_sim
 target_include_directories(handarm_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handarm_sim PUBLIC handarm_model PRIVATE PkgConfig::ODE)
 target_compile_options(handarm_sim PRIVATE ${HANDARM_WARNINGS})
+set_target_properties(handarm_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)  # linked into the Python module

@@ -12,6 +12,7 @@ packages=(
   libgtest-dev libbenchmark-dev liborocos-kdl-dev nlohmann-json3-dev
   python3 python3-matplotlib python3-numpy python3-yaml
   pybind11-dev python3-pybind11 python3-dev python3-pytest  # the Python bindings (python/) and their tests
+  python3-pip python3-venv python3-setuptools python3-wheel  # `pip install .` (setup.py) and its test
   iproute2 util-linux
   clang libclang-rt-14-dev  # libFuzzer, for tools/fuzz.sh only
   clang-format-14           # the format check (tests/check_format.sh)

@@ -9,20 +9,30 @@
 Errors are Python exceptions with the CLI's messages: handarm.ModelError (unknown frame, wrong size, NaN),
 handarm.ConfigError (a robot description), ValueError for a bad argument; all derive from ValueError.
 handarm.read_run(folder) reads any run folder (run.json and every table, docs/data.md) into numpy arrays.
+
+Runs and their configs, in this process:
+    handarm.check("my.yaml")                        # as handarm-run check; raises ConfigError(file, line, key, ...)
+    run = handarm.run("configs/planar_line.yaml")   # as handarm-run --inproc: a Run (run.figure, run.state, ...)
+    ctl = handarm.HandArmController.from_config("configs/default.yaml")
+    qdot, status = ctl.step(t, q)                   # the IK node's controller, one step; status.phase, .alphas
 """
 from ._handarm import (  # noqa: F401
     ConfigError,
+    ControlStatus,
+    HandArmController,
     IkResult,
     InvalidArgument,
     Model,
     ModelError,
+    check,
     ik,
     ik_batch,
+    run,
     solvers,
 )
 from .runs import Run, RunError, read_run, read_table  # noqa: F401
 
 __all__ = [
-    "ConfigError", "IkResult", "InvalidArgument", "Model", "ModelError", "Run", "RunError", "ik", "ik_batch",
-    "read_run", "read_table", "solvers",
+    "ConfigError", "ControlStatus", "HandArmController", "IkResult", "InvalidArgument", "Model", "ModelError", "Run",
+    "RunError", "check", "ik", "ik_batch", "read_run", "read_table", "run", "solvers",
 ]

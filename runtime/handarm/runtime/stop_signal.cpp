@@ -21,4 +21,6 @@ void installStopHandlers() {
 
 const std::atomic<bool>& stopRequested() { return stop_requested; }
 
+void clearStopRequest() { stop_requested = false; }
+
 }  // namespace handarm::runtime

@@ -11,4 +11,7 @@ void installStopHandlers();
 // Set once SIGTERM or SIGINT came.
 const std::atomic<bool>& stopRequested();
 
+// Forgets a stop request: for a process that runs again after a stopped run (the Python module's handarm.run).
+void clearStopRequest();
+
 }  // namespace handarm::runtime
