@@ -63,9 +63,7 @@ add_subdirectory(runtime)
 if(NOT HANDARM_PYTHON_ONLY)
   add_subdirectory(apps)
 endif()
-# Under the sanitizers too (its tests preload libasan into Debian's python3: tests/CMakeLists.txt); not for the
-# fuzzers, whose coverage instrumentation needs libFuzzer's runtime in the interpreter.
-if(NOT HANDARM_FUZZ)
+if(NOT HANDARM_SANITIZE AND NOT HANDARM_FUZZ)  # an instrumented module needs an instrumented interpreter
   add_subdirectory(python)
 endif()
 if(NOT HANDARM_PYTHON_ONLY)

@@ -142,17 +142,9 @@ handarm_add_test(test_roles test_roles.cpp LIBS handarm_runtime)
 target_compile_definitions(test_roles PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
 
 # The Python bindings (python/): pytest on the module in build/python, against handarm-kin and handarm-run on the
-# same library; the examples (examples/*.py), each checking what it shows. Under the sanitizers the module is
-# instrumented and Debian's python3 is not: libasan is preloaded, and LSan is off (the interpreter's own
-# allocations at exit are no leaks of ours); an ASan or UBSan report still fails the test.
+# same library; the examples (examples/*.py), each checking what it shows.
 if(TARGET _handarm)
   set(python_env PYTHONPATH=${HANDARM_PYTHON_DIR})
-  if(HANDARM_SANITIZE)
-    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE libasan
-                    OUTPUT_STRIP_TRAILING_WHITESPACE)
-    list(APPEND python_env LD_PRELOAD=${libasan} ASAN_OPTIONS=detect_leaks=0:strict_string_checks=1
-         UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1)
-  endif()
   add_test(NAME python.bindings
            COMMAND ${CMAKE_COMMAND} -E env ${python_env} HANDARM_KIN=$<TARGET_FILE:handarm-kin>
                    HANDARM_RUN=$<TARGET_FILE:handarm-run>
@@ -167,12 +159,9 @@ if(TARGET _handarm)
            COMMAND ${CMAKE_COMMAND} -E env ${python_env} /usr/bin/python3 ${PROJECT_SOURCE_DIR}/examples/planar_run.py
                    ${CMAKE_CURRENT_BINARY_DIR}/python_examples)
   # `pip install .` into a throwaway venv (offline: --no-build-isolation), then handarm imported from it solves.
-  if(NOT HANDARM_SANITIZE)
-    add_test(NAME python.pip_install
-             COMMAND ${PROJECT_SOURCE_DIR}/tools/check_pip_install.sh ${PROJECT_SOURCE_DIR}
-                     ${CMAKE_CURRENT_BINARY_DIR}/pip_venv)
-    set_tests_properties(python.pip_install PROPERTIES TIMEOUT 1200)
-  endif()
+  add_test(NAME python.pip_install
+           COMMAND ${PROJECT_SOURCE_DIR}/tools/check_pip_install.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/pip_venv)
+  set_tests_properties(python.pip_install PROPERTIES TIMEOUT 1200)
 endif()
 
 # --set overrides, sweeps and the quick plot through handarm-run (in process: no network).
