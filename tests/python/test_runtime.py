@@ -62,6 +62,24 @@ def test_run_into_a_folder_another_run_holds_raises_the_clis_message(tmp_path):
     assert "held" in str(raised.value)
 
 
+def test_a_run_that_fails_raises_run_error_with_the_clis_message(tmp_path):
+    # 10 us per tick in real time, not one step late allowed: no machine keeps up. (How it fails depends on the
+    # timing; each run's reason is in its run.json, and both say it as handarm-run does.)
+    impossible = {"controller.period": 1e-5, "plant.dt": 1e-5, "run.clock": "realtime", "run.duration": 0.05,
+                  "run.max_missed_share": 0}
+    with pytest.raises(handarm.RunError) as raised:
+        handarm.run(PLANAR, overrides=impossible, output=str(tmp_path / "py"))
+    assert (raised.value.exit_code, raised.value.folder) == (1, str(tmp_path / "py"))
+    record = handarm.read_run(str(tmp_path / "py")).record
+    assert record["exit"]["code"] == 1
+    assert str(raised.value) == record["summary"]["failure"] != ""
+    settings = [a for key, value in impossible.items() for a in ("--set", f"{key}={value}")]
+    done = cli(PLANAR, "--inproc", *settings, "--output", str(tmp_path / "cli"))
+    assert done.returncode == 1
+    failure = handarm.read_run(str(tmp_path / "cli")).record["summary"]["failure"]
+    assert f"handarm-run: {failure}\n" in done.stderr.split("\r")[-1]
+
+
 def test_overrides_as_a_list_like_set_and_their_errors_as_the_clis():
     assert handarm.check(PLANAR, overrides=["run.duration=1"]).endswith("200 ticks of 0.005 s)")
     with pytest.raises(handarm.ConfigError) as raised:
