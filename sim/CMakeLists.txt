@@ -1,7 +1,8 @@
-# sim: the ODE plant (world from the model, joint servos, force sensors, environment). The only
-# library that knows ODE; its public headers hold no ODE type.
+# sim: the ODE plant (world from the model, joint servos, force sensors, environment) and the kinematic
+# plant beside it. The only library that knows ODE; its public headers hold no ODE type.
 add_library(handarm_sim
   handarm/sim/body_layout.cpp
+  handarm/sim/kinematic_plant.cpp
   handarm/sim/plant.cpp
   handarm/sim/plant_checks.cpp
   handarm/sim/plant_contacts.cpp

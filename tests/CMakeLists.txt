@@ -82,6 +82,7 @@ handarm_add_test(test_hand_arm test_hand_arm.cpp LIBS handarm_ik handarm_config)
 handarm_add_test(test_plant test_plant.cpp LIBS handarm_sim)
 handarm_add_test(test_plant_contact test_plant_contact.cpp LIBS handarm_sim)
 handarm_add_test(test_plant_errors test_plant_errors.cpp LIBS handarm_sim)
+handarm_add_test(test_kinematic_plant test_kinematic_plant.cpp LIBS handarm_sim)
 handarm_add_test(test_plant_grasp test_plant_grasp.cpp LIBS handarm_sim handarm_ik handarm_config)
 handarm_add_test(test_hand_arm_simulation test_hand_arm_simulation.cpp LIBS handarm_ik handarm_config)
 handarm_add_test(test_gain_schedule test_gain_schedule.cpp LIBS handarm_ik handarm_config)
@@ -125,6 +126,19 @@ add_test(NAME reproduce.memo_plots
 set_tests_properties(reproduce.memo_csv PROPERTIES FIXTURES_SETUP memo_csv LABELS reproduce)
 set_tests_properties(reproduce.memo_claims reproduce.whole_hand_claims reproduce.memo_claims_can_fail reproduce.memo_plots
                      PROPERTIES FIXTURES_REQUIRED memo_csv LABELS reproduce)
+
+# The memo's figures on the kinematic plant beside the ODE plant's (issue 17, memo §4.5): tools/plant_comparison.sh
+# runs them after memo_csv, then what the ideal system shows is asserted and the comparison plotted.
+add_test(NAME reproduce.plants_csv
+         COMMAND ${PROJECT_SOURCE_DIR}/tools/plant_comparison.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_BINARY_DIR}/figures)
+add_test(NAME reproduce.plants_claims
+         COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/check_plant_comparison.py ${CMAKE_BINARY_DIR}/figures
+                 ${PROJECT_SOURCE_DIR}/configs)
+add_test(NAME reproduce.plants_plots
+         COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/check_plots.py ${PROJECT_SOURCE_DIR}/tools/plot.py
+                 ${CMAKE_BINARY_DIR}/figures ${PROJECT_SOURCE_DIR}/configs/figures/plants_memo.json)
+set_tests_properties(reproduce.plants_csv PROPERTIES FIXTURES_REQUIRED memo_csv FIXTURES_SETUP plants_csv LABELS reproduce)
+set_tests_properties(reproduce.plants_claims reproduce.plants_plots PROPERTIES FIXTURES_REQUIRED plants_csv LABELS reproduce)
 
 # handarm-run end to end: real processes on UDP multicast in the test's own network namespace.
 handarm_add_test(test_run test_run.cpp NETNS LIBS handarm_config handarm_transport nlohmann_json::nlohmann_json)

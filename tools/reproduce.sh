@@ -14,6 +14,8 @@ tools/finger_figures.sh build/bin "$out" "$@"
 
 # The memo (seeds/000_...): Figs. 6-13 from handarm-run configs (in process), the whole-hand cases.
 tools/memo_figures.sh build/bin "$out"
+# The same memo figures on the kinematic plant (the memo's ideal system, §4.5), side by side with the ODE plant's.
+tools/plant_comparison.sh build/bin "$out"
 
 for spec in configs/figures/*.json; do
   /usr/bin/python3 tools/plot.py "$spec" --dir "$out"

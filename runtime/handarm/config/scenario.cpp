@@ -230,8 +230,11 @@ sim::Scene readEnvironment(const YamlNode& node) {
 
 // The plant's physics step, before it is folded into the control period.
 double readPlant(const YamlNode& node, sim::PlantConfig& plant) {
-  node.allowOnly({"dt", "gravity", "servo_bandwidth", "gravity_compensation", "self_collision", "watchdog_timeout",
-                  "noise_seed", "sensors", "environment"});
+  node.allowOnly({"type", "dt", "gravity", "servo_bandwidth", "gravity_compensation", "self_collision",
+                  "watchdog_timeout", "noise_seed", "sensors", "environment"});
+  if (const auto type = node.optional("type")) {
+    plant.type = type->choice({"ode", "kinematic"}) == "kinematic" ? sim::PlantType::kKinematic : sim::PlantType::kOde;
+  }
   const double dt = node.number("dt", 1e-3, 1e-6, 1.0);
   plant.gravity = node.vector3("gravity", plant.gravity, -kMaxAcceleration, kMaxAcceleration);
   plant.servo_bandwidth = node.number("servo_bandwidth", 0.0, 0.0, 1e5);

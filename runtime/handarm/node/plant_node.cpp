@@ -16,7 +16,7 @@ PlantNode::PlantNode(PlantPart part, std::string run_id)
       shape_(std::move(part.shape)),
       period_(part.clock.period),
       last_tick_(shape_.last_tick),
-      plant_(*model_, part.plant),
+      plant_(sim::makePlant(*model_, part.plant)),
       real_time_mode_(part.clock.real_time) {
   const int nq = model_->nq();
   command_.q.resize(nq);
@@ -31,7 +31,7 @@ PlantNode::PlantNode(PlantPart part, std::string run_id)
   force_.sensors.resize(shape_.sensors.size());
   for (size_t i = 0; i < force_.sensors.size(); ++i) force_.sensors[i].name = shape_.sensors[i];
   state_.tick = 0;
-  publishable(plant_.state());
+  publishable(plant_->state());
 }
 
 void PlantNode::publishable(const sim::State& state) {
@@ -84,7 +84,7 @@ bool PlantNode::accept(const handarm::joint_command_t& command) {
 
 void PlantNode::advance() {
   assert(command_ready_ && state_.tick < last_tick_);
-  const sim::State& state = plant_.step(command_);
+  const sim::State& state = plant_->step(command_);
   command_ready_ = false;
   ++state_.tick;
   publishable(state);
@@ -99,7 +99,7 @@ void PlantNode::advanceOnTime() {
   } else {
     ++real_time_.late;
   }
-  const sim::State& state = command_ready_ ? plant_.step(command_) : plant_.step();
+  const sim::State& state = command_ready_ ? plant_->step(command_) : plant_->step();
   command_ready_ = false;
   ++state_.tick;
   publishable(state);

@@ -1,11 +1,10 @@
-// The plant's role: the ODE plant of a scenario. Tick k's state and force go out; in lockstep the
-// command answering tick k steps the plant by one control period to tick k+1. In real time the plant
-// steps when the wall clock says so with the newest command it has (one answering tick k, or a late
-// one answering an earlier tick), or with none: the servos keep the last set-point and the watchdog
-// runs. The run ends with the state of the last tick (duration / T). Commands are checked before they
-// touch the plant: another run id, arrays of another size than the robot's, NaN or inf, a tick other
-// than the current one (in real time: a future one, or one older than the command in use) -> dropped
-// and counted.
+// The plant's role: the plant of a scenario (plant.type: the ODE plant or the kinematic one). Tick k's state and force
+// go out; in lockstep the command answering tick k steps the plant by one control period to tick k+1. In real time the
+// plant steps when the wall clock says so with the newest command it has (one answering tick k, or a late one answering
+// an earlier tick), or with none: the servos keep the last set-point and the watchdog runs. The run ends with the state
+// of the last tick (duration / T). Commands are checked before they touch the plant: another run id, arrays of another
+// size than the robot's, NaN or inf, a tick other than the current one (in real time: a future one, or one older than
+// the command in use) -> dropped and counted.
 #pragma once
 
 #include <cstdint>
@@ -64,7 +63,7 @@ class PlantNode {
   const RealTimeCounts& realTimeCounts() const { return real_time_; }
 
   const RejectionCounts& rejected() const { return rejected_; }
-  const sim::Plant& plant() const { return plant_; }
+  const sim::PlantInterface& plant() const { return *plant_; }
 
  private:
   void publishable(const sim::State& state);
@@ -74,7 +73,7 @@ class PlantNode {
   MessageShape shape_;
   double period_;
   int64_t last_tick_;
-  sim::Plant plant_;
+  std::unique_ptr<sim::PlantInterface> plant_;
   sim::Command command_;
   bool command_ready_ = false;
   bool real_time_mode_;

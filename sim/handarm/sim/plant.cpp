@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "handarm/sim/kinematic_plant.hpp"
 #include "handarm/sim/plant_checks.hpp"
 #include "handarm/sim/plant_world.hpp"
 
@@ -35,5 +36,10 @@ const model::Model& Plant::model() const { return world_->model; }
 const PlantConfig& Plant::config() const { return world_->config; }
 const ServoGains& Plant::gains() const { return world_->gains; }
 const std::vector<std::string>& Plant::objectNames() const { return world_->object_names; }
+
+std::unique_ptr<PlantInterface> makePlant(const model::Model& model, const PlantConfig& config) {
+  if (config.type == PlantType::kKinematic) return std::make_unique<KinematicPlant>(model, config);
+  return std::make_unique<Plant>(model, config);
+}
 
 }  // namespace handarm::sim

@@ -124,7 +124,11 @@ struct ServoGains {
   Eigen::VectorXd kd;
 };
 
+// The ODE plant (Plant, the default) or the memo's "ideal system" (KinematicPlant, kinematic_plant.hpp).
+enum class PlantType { kOde, kKinematic };
+
 struct PlantConfig {
+  PlantType type = PlantType::kOde;                            // which plant makePlant builds
   double dt = 1e-3;                                            // s, the time one step() advances
   int substeps = 1;                                            // ODE steps (and servo updates) per step()
   Eigen::Vector3d gravity = Eigen::Vector3d(0.0, 0.0, -9.81);  // m/s^2, base frame
@@ -209,24 +213,34 @@ struct State {
   std::uint64_t dropped_contacts = 0;   // contact points beyond max_contacts so far
 };
 
-class Plant {
+// What the runtime drives, whichever plant it is.
+class PlantInterface {
+ public:
+  virtual ~PlantInterface() = default;
+  // Advances dt with a fresh command (throws kInvalidJointVector on a wrong size or a value that is
+  // not finite, before anything moves).
+  virtual const State& step(const Command& command) = 0;
+  // Advances dt without a fresh command (the watchdog runs).
+  virtual const State& step() = 0;
+  virtual const State& state() const = 0;
+};
+
+class Plant : public PlantInterface {
  public:
   // Checks the model and the config (throws PlantError naming the item and value) and builds the
   // world with the robot at rest at initial_q, tracking it as its set-point.
   Plant(const model::Model& model, const PlantConfig& config = {});
-  ~Plant();
+  ~Plant() override;
   Plant(Plant&&) noexcept;
   Plant& operator=(Plant&&) noexcept;
   Plant(const Plant&) = delete;
   Plant& operator=(const Plant&) = delete;
 
-  // Advances dt with a fresh command (throws kInvalidJointVector on a wrong size or a value that is
-  // not finite, before anything moves).
-  const State& step(const Command& command);
-  // Advances dt without a fresh command: the servos keep the last one (and the watchdog runs).
-  const State& step();
+  const State& step(const Command& command) override;
+  // Without a fresh command the servos keep the last one.
+  const State& step() override;
 
-  const State& state() const;
+  const State& state() const override;
   const model::Model& model() const;
   const PlantConfig& config() const;
   const ServoGains& gains() const;                      // the gains in use (given or defaulted)
@@ -236,5 +250,8 @@ class Plant {
   struct World;
   std::unique_ptr<World> world_;
 };
+
+// The plant config.type names, built from `model` and `config` (checked as each plant's constructor does).
+std::unique_ptr<PlantInterface> makePlant(const model::Model& model, const PlantConfig& config);
 
 }  // namespace handarm::sim

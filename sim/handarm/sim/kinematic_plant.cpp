@@ -1,0 +1,207 @@
+#include "handarm/sim/kinematic_plant.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "handarm/sim/body_layout.hpp"
+#include "handarm/sim/plant_checks.hpp"
+
+namespace handarm::sim {
+
+using namespace detail;
+using Code = PlantError::Code;
+
+namespace {
+
+// As in the ODE plant: a fingertip may rest on an object at the start, at most this deep in it.
+constexpr double kRestingDepth = 1e-3;  // m
+
+// Where a sphere (centre c, radius r) penetrates an object: depth > 0, the unit normal out of the object
+// and the deepest point of the object's surface.
+struct Penetration {
+  double depth = 0.0;
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+};
+
+Penetration penetration(const PlaneObject& plane, const Eigen::Vector3d& c, double r) {
+  const double height = plane.normal.dot(c) - plane.offset;
+  return {r - height, plane.normal, c - height * plane.normal};
+}
+
+Penetration penetration(const SphereObject& sphere, const Eigen::Vector3d& c, double r) {
+  const Eigen::Vector3d apart = c - sphere.center;
+  const double distance = apart.norm();
+  const Eigen::Vector3d normal = distance > 0 ? Eigen::Vector3d(apart / distance) : Eigen::Vector3d::UnitZ();
+  return {r + sphere.radius - distance, normal, sphere.center + sphere.radius * normal};
+}
+
+Penetration penetration(const BoxObject& box, const Eigen::Vector3d& c, double r) {
+  const Eigen::Vector3d local = box.pose.inverse() * c;
+  const Eigen::Vector3d half = box.size / 2;
+  const Eigen::Vector3d nearest = local.cwiseMax(-half).cwiseMin(half);
+  const Eigen::Vector3d outside = local - nearest;
+  const double distance = outside.norm();
+  if (distance > 0) {
+    return {r - distance, box.pose.linear() * (outside / distance), box.pose * nearest};
+  }
+  // The centre is inside: out through the nearest face.
+  Eigen::Index axis = 0;
+  (half - local.cwiseAbs()).minCoeff(&axis);
+  const double side = local[axis] >= 0 ? 1.0 : -1.0;
+  Eigen::Vector3d face = local;
+  face[axis] = side * half[axis];
+  return {r + half[axis] - std::abs(local[axis]), box.pose.linear() * (side * Eigen::Vector3d::Unit(axis)),
+          box.pose * face};
+}
+
+// Calls touched(object index, material, penetration) for every object of the scene the sphere penetrates.
+template <typename Touched>
+void forEachPenetration(const Scene& scene, const Eigen::Vector3d& c, double r, Touched&& touched) {
+  int object = 0;
+  const auto visit = [&](const auto& objects) {
+    for (const auto& item : objects) {
+      const Penetration found = penetration(item, c, r);
+      if (found.depth > 0) touched(object, item.material, found);
+      ++object;
+    }
+  };
+  visit(scene.planes);
+  visit(scene.boxes);
+  visit(scene.spheres);
+}
+
+}  // namespace
+
+KinematicPlant::KinematicPlant(const model::Model& model, const PlantConfig& config)
+    : model_(model), config_(config), data_(model_) {
+  checkSettings(config_);
+  const Eigen::VectorXd initial_q = config_.initial_q.size() == 0 ? defaultConfiguration(model_) : config_.initial_q;
+  checkJointVector(model_, initial_q, "PlantConfig.initial_q");
+  checkWithinLimits(model_, initial_q, "PlantConfig.initial_q");
+  const std::vector<int> sensor_of_frame = sensorOfFrame(model_, config_.sensors);
+  checkGeometry(model_);
+  const std::vector<std::string> object_names = checkScene(config_.environment);
+  if (!config_.environment.free_objects.empty()) {
+    throw error(Code::kInvalidEnvironment, objectLabel("free object", config_.environment.free_objects[0].name),
+                ": the kinematic plant has no dynamics to move it (use the ODE plant, plant.type ode)");
+  }
+  for (int f = 0; f < model_.nframes(); ++f) {
+    if (sensor_of_frame[f] < 0) continue;
+    for (const model::CollisionShape& shape : model_.frame(f).collisions) {
+      if (shape.type != model::CollisionShape::Type::kSphere) {
+        throw error(Code::kInvalidGeometry, "fingertip '", model_.frame(f).name,
+                    "': the kinematic plant's contact takes collision spheres only, and it has another shape");
+      }
+      tips_.push_back({sensor_of_frame[f], f, shape.origin.translation(), shape.radius});
+    }
+  }
+  rng_.seed(config_.noise_seed);
+  // Rounded as in the ODE plant: a timeout that is a whole number of steps is not cut short.
+  watchdog_steps_ = static_cast<std::uint64_t>(std::ceil(config_.watchdog_timeout / config_.dt - 1e-9));
+
+  const int nq = model_.nq();
+  no_motion_ = Eigen::VectorXd::Zero(nq);
+  state_.q = initial_q;
+  state_.velocity = Eigen::VectorXd::Zero(nq);
+  state_.torque = Eigen::VectorXd::Zero(nq);
+  state_.setpoint = initial_q;
+  state_.sensors.resize(config_.sensors.size());
+  for (size_t s = 0; s < config_.sensors.size(); ++s) {
+    state_.sensors[s].link = config_.sensors[s].link;
+    sensor_frames_.push_back(model_.frameIndex(config_.sensors[s].link));
+  }
+  state_.contacts.reserve(tips_.size() * object_names.size());
+  touch();
+  const size_t planes = config_.environment.planes.size(), boxes = config_.environment.boxes.size();
+  for (const Contact& contact : state_.contacts) {
+    if (contact.depth > kRestingDepth) {
+      const auto object = static_cast<size_t>(contact.b.object);
+      const char* kind = object < planes ? "plane" : object < planes + boxes ? "box" : "sphere";
+      throw error(Code::kStartsInCollision, objectLabel(kind, object_names[object]), " intersects fingertip '",
+                  model_.frame(contact.a.frame).name, "' at the start pose (initial_q), ", contact.depth * 1e3,
+                  " mm deep; a link may only rest on an object at the start (at most ", kRestingDepth * 1e3,
+                  " mm deep)");
+    }
+  }
+}
+
+const State& KinematicPlant::step(const Command& command) {
+  checkJointVector(model_, command.velocity, "Command.velocity");
+  steps_since_command_ = 0;
+  moveJoints(command.velocity);
+  return finishStep();
+}
+
+const State& KinematicPlant::step() {
+  moveJoints(no_motion_);
+  return finishStep();
+}
+
+void KinematicPlant::moveJoints(const Eigen::VectorXd& velocity) {
+  for (int i = 0; i < model_.nq(); ++i) {
+    const model::JointLimits& limits = model_.limits(i);
+    const double moved = state_.q[i] + config_.dt * std::clamp(velocity[i], -limits.velocity, limits.velocity);
+    const double q = std::clamp(moved, limits.lower, limits.upper);
+    if (q != moved) ++state_.clamped_setpoints;
+    state_.velocity[i] = (q - state_.q[i]) / config_.dt;
+    state_.q[i] = q;
+  }
+  state_.setpoint = state_.q;
+}
+
+const State& KinematicPlant::finishStep() {
+  state_.watchdog_hold = watchdog_steps_ > 0 && steps_since_command_ > watchdog_steps_;
+  touch();
+  ++state_.steps;
+  state_.time = static_cast<double>(state_.steps) * config_.dt;
+  ++steps_since_command_;
+  return state_;
+}
+
+void KinematicPlant::touch() {
+  model::forwardKinematics(model_, data_, state_.q);
+  state_.contacts.clear();
+  std::vector<SensorReading>& readings = state_.sensors;
+  for (SensorReading& reading : readings) {
+    reading.contact = false;
+    reading.force_base.setZero();
+    reading.torque_base.setZero();
+  }
+  for (const Tip& tip : tips_) {
+    const Eigen::Isometry3d& link = data_.oMf[tip.frame];
+    SensorReading& reading = readings[tip.sensor];
+    forEachPenetration(config_.environment, link * tip.center, tip.radius,
+                       [&](int object, const ContactMaterial& material, const Penetration& found) {
+                         const Eigen::Vector3d force = material.stiffness * found.depth * found.normal;
+                         reading.contact = true;
+                         reading.force_base += force;
+                         reading.torque_base += (found.point - link.translation()).cross(force);
+                         Contact& contact = state_.contacts.emplace_back();
+                         contact.a.frame = tip.frame;
+                         contact.b.object = object;
+                         contact.position = found.point;
+                         contact.normal = found.normal;
+                         contact.depth = found.depth;
+                         contact.force_on_a = force;
+                       });
+  }
+  // The sensor's bias and noise in its frame, as the ODE plant adds them.
+  for (size_t s = 0; s < readings.size(); ++s) {
+    const SensorConfig& sensor = config_.sensors[s];
+    SensorReading& reading = readings[s];
+    const Eigen::Matrix3d rotation = data_.oMf[sensor_frames_[s]].linear();
+    reading.force_sensor = rotation.transpose() * reading.force_base + sensor.force_bias;
+    reading.torque_sensor = rotation.transpose() * reading.torque_base + sensor.torque_bias;
+    if (sensor.force_noise > 0) {
+      for (int j = 0; j < 3; ++j) reading.force_sensor[j] += sensor.force_noise * normal_(rng_);
+    }
+    if (sensor.torque_noise > 0) {
+      for (int j = 0; j < 3; ++j) reading.torque_sensor[j] += sensor.torque_noise * normal_(rng_);
+    }
+    reading.force_base = rotation * reading.force_sensor;
+    reading.torque_base = rotation * reading.torque_sensor;
+  }
+}
+
+}  // namespace handarm::sim

@@ -1,0 +1,92 @@
+#!/usr/bin/python3
+"""The memo's figures on both plants side by side (tools/plant_comparison.sh runs them).
+
+  tools/plant_comparison.py ODE_DIR KINEMATIC_DIR OUT_DIR
+
+ODE_DIR holds the ODE plant's figure CSVs (tools/memo_figures.sh: memo_fig7.csv, memo_fig8.csv,
+memo_fig9_10.csv, memo_fig11_13.csv), KINEMATIC_DIR one run folder per config run with plant.type kinematic
+(memo_fig7, planar_line, memo_fig9, default). Writes to OUT_DIR:
+  plants_<figure>.csv   t_s, then each compared column of the figure twice, <what>_ode_<unit> and
+                        <what>_kinematic_<unit> (configs/figures/plants_memo.json plots them)
+  plants_summary.csv    per figure and plant: the largest tracking error, the force peak over |F_d|, the switch
+                        time (the first row where an arm joint has left q0 by more than 1 mrad) and the contact
+                        time (|F| > 10 % of |F_d|)
+"""
+import csv
+import math
+import os
+import sys
+
+# figure name, ODE figure CSV, kinematic run folder, arm joints (the rest are the hand's), compared columns
+FIGURES = [
+    ("memo_fig7", "memo_fig7.csv", "memo_fig7", ["joint1", "joint2"], ["error_mm", "q_joint1_rad", "q_joint3_rad"]),
+    ("memo_fig8", "memo_fig8.csv", "planar_line", ["joint1", "joint2"], ["error_mm", "q_joint1_rad", "q_joint3_rad"]),
+    ("memo_fig9_10", "memo_fig9_10.csv", "memo_fig9", ["joint1", "joint2"],
+     ["error_mm", "q_joint1_rad", "q_joint3_rad", "f_x_n", "f_y_n"]),
+    ("memo_fig11_13", "memo_fig11_13.csv", "default", ["joint1", "joint2", "joint3", "joint4", "joint5", "joint6"],
+     ["error_mm", "q_joint1_rad", "q_f1_joint3_rad"]),
+]
+PLANTS = ["ode", "kinematic"]
+LEFT_Q0 = 1e-3  # rad: an arm joint further than this from q0 has started to move
+CONTACT_SHARE = 0.1  # of |F_d|: the tip touches
+SUMMARY = ["figure_name", "plant_name", "max_error_mm", "peak_force_ratio", "switch_s", "contact_s"]
+
+
+def read(path):
+    with open(path, newline="") as f:
+        return [{key: float(value) for key, value in row.items()} for row in csv.DictReader(f)]
+
+
+def split_unit(column):
+    """("error", "mm") from error_mm; the unit is the last part (the compared columns have one-part units)."""
+    what, _, unit = column.rpartition("_")
+    return what, unit
+
+
+def switch_time(rows, arm):
+    q0 = rows[0]
+    moved = (row for row in rows if any(abs(row[f"q_{j}_rad"] - q0[f"q_{j}_rad"]) > LEFT_Q0 for j in arm))
+    return next((row["t_s"] for row in moved), math.nan)
+
+
+def force_summary(rows):
+    """(peak |F| / |F_d|, contact time) over the rows, (nan, nan) without a desired force."""
+    if "fd_x_n" not in rows[0]:
+        return math.nan, math.nan
+    desired = max(math.hypot(row["fd_x_n"], row["fd_y_n"], row["fd_z_n"]) for row in rows)
+    force = [math.hypot(row["f_x_n"], row["f_y_n"], row["f_z_n"]) for row in rows]
+    contact = next((row["t_s"] for row, f in zip(rows, force) if f > CONTACT_SHARE * desired), math.nan)
+    return max(force) / desired, contact
+
+
+def summary_row(figure, plant, rows, arm):
+    peak, contact = force_summary(rows)
+    values = [max(row["error_mm"] for row in rows), peak, switch_time(rows, arm), contact]
+    return [figure, plant] + [f"{value:.6g}" for value in values]
+
+
+def main():
+    ode_dir, kinematic_dir, out = sys.argv[1:4]
+    summary = []
+    for figure, ode_csv, run, arm, columns in FIGURES:
+        runs = {"ode": read(os.path.join(ode_dir, ode_csv)),
+                "kinematic": read(os.path.join(kinematic_dir, run, "figure.csv"))}
+        if [row["t_s"] for row in runs["ode"]] != [row["t_s"] for row in runs["kinematic"]]:
+            sys.exit(f"plant_comparison.py: {figure}: the two plants' figure tables have other ticks")
+        header = ["t_s"] + [f"{what}_{plant}_{unit}" for what, unit in map(split_unit, columns) for plant in PLANTS]
+        with open(os.path.join(out, f"plants_{figure}.csv"), "w", newline="") as f:
+            writer = csv.writer(f)
+            writer.writerow(header)
+            for ode, kinematic in zip(runs["ode"], runs["kinematic"]):
+                writer.writerow([f"{ode['t_s']:.6g}"] + [f"{source[c]:.9g}" for c in columns
+                                                          for source in (ode, kinematic)])
+        summary += [summary_row(figure, plant, runs[plant], arm) for plant in PLANTS]
+    with open(os.path.join(out, "plants_summary.csv"), "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(SUMMARY)
+        writer.writerows(summary)
+    print(f"plant_comparison.py: wrote {len(FIGURES)} plants_*.csv and plants_summary.csv to {out}")
+
+
+if __name__ == "__main__":
+    main()
