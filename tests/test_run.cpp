@@ -367,6 +367,27 @@ TEST_F(HandarmRun, WholeHandRunAsFourProcessesEqualsTheInProcessRunByteForByte) 
   EXPECT_NE(readFile(folder_ + "/processes/figure.csv").find(",x_d12_m,"), std::string::npos);
 }
 
+// plant.type kinematic (the memo's ideal system) as four processes and in process: the same tables; the tip
+// reaches the wall of Fig. 9 and the spring wall's force comes through the sensor messages and the logger.
+TEST_F(HandarmRun, KinematicPlantRunsAsFourProcessesAndInProcess) {
+  const std::vector<std::string> keys = {"--set", "plant.type=kinematic", "--set", "run.duration=5.0", "--run-id",
+                                         "e2e"};
+  std::vector<std::string> processes = {kRun, kConfigs + "/memo_fig9.yaml", "--output", folder_ + "/processes"};
+  processes.insert(processes.end(), keys.begin(), keys.end());
+  std::vector<std::string> inproc = {kRun, kConfigs + "/memo_fig9.yaml", "--inproc", "--output", folder_ + "/inproc"};
+  inproc.insert(inproc.end(), keys.begin(), keys.end());
+  const CommandResult four = runCommand(processes);
+  ASSERT_EQ(four.exit_code, 0) << four.out << four.err;
+  const CommandResult one = runCommand(inproc);
+  ASSERT_EQ(one.exit_code, 0) << one.out << one.err;
+  expectSameTickTables(folder_ + "/processes", folder_ + "/inproc");
+  EXPECT_EQ(rowsIn(folder_ + "/processes/state.csv"), 1u + 1001u);
+  const std::vector<std::string> force = column(folder_ + "/processes/force.csv", "tip_base_fx_n");
+  EXPECT_EQ(force.front(), "0");
+  EXPECT_LT(std::stod(force.back()), -1.0) << "the tip pushes on the wall at the end";
+  EXPECT_NE(readFile(folder_ + "/processes/run.yaml").find("type: kinematic"), std::string::npos);
+}
+
 // run.priority: the plant and the IK under SCHED_FIFO (their logs say so, the supervisor's does not);
 // without CAP_SYS_NICE the launcher refuses it before anything starts or is written.
 TEST_F(HandarmRun, RunPriorityPutsThePlantAndTheIkUnderSchedFifoOrIsRefusedFirst) {

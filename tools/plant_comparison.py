@@ -10,7 +10,7 @@ memo_fig9_10.csv, memo_fig11_13.csv), KINEMATIC_DIR one run folder per config ru
                         <what>_kinematic_<unit> (configs/figures/plants_memo.json plots them)
   plants_summary.csv    per figure and plant: the largest tracking error, the force peak over |F_d|, the switch
                         time (the first row where an arm joint has left q0 by more than 1 mrad) and the contact
-                        time (|F| > 10 % of |F_d|)
+                        time (|F| > 10 % of |F_d|) and the time from which |F - F_d| stays below 2 % of |F_d|
 """
 import csv
 import math
@@ -29,7 +29,8 @@ FIGURES = [
 PLANTS = ["ode", "kinematic"]
 LEFT_Q0 = 1e-3  # rad: an arm joint further than this from q0 has started to move
 CONTACT_SHARE = 0.1  # of |F_d|: the tip touches
-SUMMARY = ["figure_name", "plant_name", "max_error_mm", "peak_force_ratio", "switch_s", "contact_s"]
+SETTLED_SHARE = 0.02  # of |F_d|: the force has settled
+SUMMARY = ["figure_name", "plant_name", "max_error_mm", "peak_force_ratio", "switch_s", "contact_s", "settled_s"]
 
 
 def read(path):
@@ -50,18 +51,24 @@ def switch_time(rows, arm):
 
 
 def force_summary(rows):
-    """(peak |F| / |F_d|, contact time) over the rows, (nan, nan) without a desired force."""
+    """(peak |F| / |F_d|, contact time, settling time) over the rows, all nan without a desired force."""
     if "fd_x_n" not in rows[0]:
-        return math.nan, math.nan
+        return math.nan, math.nan, math.nan
     desired = max(math.hypot(row["fd_x_n"], row["fd_y_n"], row["fd_z_n"]) for row in rows)
     force = [math.hypot(row["f_x_n"], row["f_y_n"], row["f_z_n"]) for row in rows]
     contact = next((row["t_s"] for row, f in zip(rows, force) if f > CONTACT_SHARE * desired), math.nan)
-    return max(force) / desired, contact
+    settled = math.nan
+    for row in reversed(rows):
+        error = math.dist([row[f"f_{a}_n"] for a in "xyz"], [row[f"fd_{a}_n"] for a in "xyz"])
+        if error >= SETTLED_SHARE * desired:
+            break
+        settled = row["t_s"]
+    return max(force) / desired, contact, settled
 
 
 def summary_row(figure, plant, rows, arm):
-    peak, contact = force_summary(rows)
-    values = [max(row["error_mm"] for row in rows), peak, switch_time(rows, arm), contact]
+    peak, contact, settled = force_summary(rows)
+    values = [max(row["error_mm"] for row in rows), peak, switch_time(rows, arm), contact, settled]
     return [figure, plant] + [f"{value:.6g}" for value in values]
 
 
