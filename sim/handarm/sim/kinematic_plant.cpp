@@ -90,8 +90,11 @@ KinematicPlant::KinematicPlant(const model::Model& model, const PlantConfig& con
     if (sensor_of_frame[f] < 0) continue;
     for (const model::CollisionShape& shape : model_.frame(f).collisions) {
       if (shape.type != model::CollisionShape::Type::kSphere) {
-        throw error(Code::kInvalidGeometry, "fingertip '", model_.frame(f).name,
-                    "': the kinematic plant's contact takes collision spheres only, and it has another shape");
+        const char* kind = shape.type == model::CollisionShape::Type::kBox        ? "box"
+                           : shape.type == model::CollisionShape::Type::kCylinder ? "cylinder"
+                                                                                  : "mesh";
+        throw error(Code::kInvalidGeometry, "fingertip '", model_.frame(f).name, "' has a collision ", kind,
+                    ": the kinematic plant's contact takes collision spheres only (use the ODE plant, plant.type ode)");
       }
       tips_.push_back({sensor_of_frame[f], f, shape.origin.translation(), shape.radius});
     }
