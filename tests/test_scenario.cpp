@@ -98,7 +98,7 @@ TEST(Scenario, EveryBadConfigIsRefusedNamingFileLineAndKey) {
     try {
       const Scenario scenario = loadScenario(path);
       try {  // a robot that starts inside an obstacle: handarm-run adds the file name
-        const sim::Plant plant(*scenario.model, scenario.plant);
+        const auto plant = sim::makePlant(*scenario.model, scenario.plant);  // the plant plant.type names
         ADD_FAILURE() << path << " was accepted";
       } catch (const sim::PlantError& e) {
         EXPECT_NE(std::string(e.what()).find(expectedMessage(entry.path())), std::string::npos)
