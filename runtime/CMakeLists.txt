@@ -35,7 +35,9 @@ add_library(handarm_runtime STATIC
   handarm/runtime/plot_tool.cpp
   handarm/runtime/isolation.cpp
   handarm/runtime/replay.cpp
-  handarm/runtime/spy.cpp)
+  handarm/runtime/spy.cpp
+  handarm/runtime/view.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/handarm/runtime/view_assets.cpp)
 target_include_directories(handarm_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handarm_runtime
   PUBLIC handarm_config handarm_ik handarm_model handarm_io handarm_sim handarm_transport handarm_launch handarm_lcmtypes
@@ -74,3 +76,32 @@ configure_file(handarm/runtime/build_versions.hpp.in ${CMAKE_CURRENT_BINARY_DIR}
                @ONLY)
 target_include_directories(handarm_runtime PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(handarm_runtime PRIVATE nlohmann_json::nlohmann_json)
+
+# handarm-run view's web assets, built into the program so that it needs no files beside it: the page
+# (handarm/view/web) and three.js with the examples it uses from Debian's libjs-three (tools/setup.sh).
+find_path(HANDARM_THREE_DIR three.min.js PATHS /usr/share/javascript/three NO_DEFAULT_PATH)
+if(NOT HANDARM_THREE_DIR)
+  message(FATAL_ERROR "three.js not found in /usr/share/javascript/three: install libjs-three (tools/setup.sh)")
+endif()
+set(view_web ${CMAKE_CURRENT_SOURCE_DIR}/handarm/view/web)
+set(view_assets
+    kViewHtml=${view_web}/view.html kViewJs=${view_web}/view.js kViewCss=${view_web}/view.css
+    kThreeJs=${HANDARM_THREE_DIR}/three.min.js
+    kOrbitControlsJs=${HANDARM_THREE_DIR}/examples/js/controls/OrbitControls.js
+    kStlLoaderJs=${HANDARM_THREE_DIR}/examples/js/loaders/STLLoader.js
+    kColladaLoaderJs=${HANDARM_THREE_DIR}/examples/js/loaders/ColladaLoader.js)
+set(view_files ${view_assets})
+list(TRANSFORM view_files REPLACE "^[^=]+=" "")
+list(JOIN view_assets "|" view_assets_text)
+set(view_assets_cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/handarm/runtime/view_assets.cpp)
+add_custom_command(
+  OUTPUT ${view_assets_cpp}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${view_assets_cpp} -DHEADER=handarm/runtime/view_assets.hpp
+          -DNAMESPACE=handarm::runtime "-DNAMES_AND_FILES=${view_assets_text}" -P ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+  DEPENDS ${view_files} ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+  COMMENT "Embedding handarm-run view's web assets"
+  VERBATIM)
+# The live view's server: Debian's cpp-httplib (libcpp-httplib-dev), a shared library there.
+target_link_libraries(handarm_runtime PRIVATE PkgConfig::HTTPLIB)
+# Each asset is one string literal, longer than the 65536 characters ISO C++ promises to support.
+set_source_files_properties(${view_assets_cpp} PROPERTIES COMPILE_OPTIONS -Wno-overlength-strings)

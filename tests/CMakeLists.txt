@@ -156,3 +156,12 @@ target_compile_definitions(test_experiments PRIVATE HANDARM_CONFIGS_DIR="${PROJE
 add_dependencies(test_experiments handarm-run)
 add_test(NAME plot.units_and_quick_plot
          COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot.py ${PROJECT_SOURCE_DIR}/tools/plot.py)
+
+# handarm-run view in headless chromium (tools/setup.sh installs it): the page's frames against handarm-kin
+# fk, its screenshot, bad input; and the live server, in a private network namespace (what listens there).
+add_test(NAME view.page COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_view.py $<TARGET_FILE:handarm-run>
+                                $<TARGET_FILE:handarm-kin> ${PROJECT_SOURCE_DIR}/configs)
+add_test(NAME view.live COMMAND ${PROJECT_SOURCE_DIR}/tools/in-netns.sh ${DEBIAN_PYTHON3}
+                                ${CMAKE_CURRENT_SOURCE_DIR}/test_view.py $<TARGET_FILE:handarm-run>
+                                $<TARGET_FILE:handarm-kin> ${PROJECT_SOURCE_DIR}/configs live)
+set_tests_properties(view.page view.live PROPERTIES TIMEOUT 300)

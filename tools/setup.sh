@@ -15,6 +15,7 @@ packages=(
   iproute2 util-linux
   clang libclang-rt-14-dev  # libFuzzer, for tools/fuzz.sh only
   clang-format-14           # the format check (tests/check_format.sh)
+  libjs-three libcpp-httplib-dev chromium  # handarm-run view: three.js built in, the live server, the browser tests
 )
 
 missing=()

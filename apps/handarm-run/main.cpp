@@ -3,13 +3,14 @@
 // CSV files (one per channel) and a summary in the output folder.
 //
 //   handarm-run CONFIG [--set KEY.PATH=VALUE ...] [--inproc] [--only NAMES] [--lcm-url URL] [--allow-network]
-//                      [--run-id ID] [--output DIR] [--lcmlog] [--isolated]
+//                      [--run-id ID] [--output DIR] [--lcmlog] [--isolated] [--view [--view-port PORT]]
 //   handarm-run check CONFIG [--set ...]   validate only
 //   handarm-run sweep CONFIG --grid KEY.PATH=V1,V2,... [--grid ...] [--set ...] [--jobs N] [--output DIR]
 //                    [--isolated] [--plot METRIC[:KEY.PATH]] [--emit slurm|parallel]
 //   handarm-run plot RUN_DIR [--table NAME] [--y PATTERN ...] [--output PNG]   a table against t_s
 //   handarm-run spy CONFIG            lcm-spy on the URL of CONFIG's (running) run
 //   handarm-run replay LOG.lcmlog     an .lcmlog back into CSV files
+//   handarm-run view RUN_DIR [--config CONFIG]   RUN_DIR/view.html: the run in 3-D in the browser
 //
 // Exit codes: 0 the run completed, 1 it failed (the failing process and its exit status are printed),
 // 2 bad input or the output folder in use by another run (nothing started), 3 it completed with gaps
@@ -27,6 +28,7 @@
 #include "handarm/runtime/run.hpp"
 #include "handarm/runtime/spy.hpp"
 #include "handarm/runtime/sweep.hpp"
+#include "handarm/runtime/view.hpp"
 
 namespace handarm::apps {
 namespace {
@@ -37,6 +39,8 @@ struct Arguments {
   runtime::RunOptions options;
   bool inproc = false;
   bool isolated = false;
+  bool view = false;
+  int view_port = 0;
   bool print_only = false;         // spy: print the command instead of starting it
   std::string log;                 // replay
   std::string prefix;              // replay
@@ -66,7 +70,11 @@ int runScenario(const Arguments& arguments) {
   const runtime::RunPlan plan = runtime::makeRunPlan(arguments.config, arguments.options);
   warnOfNetwork(plan);
   node::RunSummary summary = runtime::emptySummary(plan);
-  return runtime::executeRun(plan, {arguments.inproc, arguments.isolated}, summary);
+  if (arguments.view && arguments.isolated) {
+    throw std::invalid_argument("--view serves on this host's loopback: no --isolated (its namespace has its own)");
+  }
+  return runtime::executeRun(plan, {arguments.inproc, arguments.isolated, arguments.view, arguments.view_port},
+                             summary);
 }
 
 int check(const Arguments& arguments) {
@@ -97,6 +105,11 @@ int plot(const Arguments& arguments) {
   for (const std::string& pattern : arguments.columns) tool.insert(tool.end(), {"--y", pattern});
   if (!arguments.png.empty()) tool.insert(tool.end(), {"--output", arguments.png});
   return runtime::runPlotTool(tool);
+}
+
+int view(const Arguments& arguments) {
+  std::cout << runtime::writeRunView(arguments.run_folder, arguments.config) << '\n';
+  return kExitCompleted;
 }
 
 int replay(const Arguments& arguments) {
@@ -133,6 +146,11 @@ int run(int argc, char** argv) {
   app.add_option("--output", options.output, "Output folder (default: the config's run.output)");
   app.add_flag("--lcmlog", options.lcmlog, "Also write every message to <output>/run.lcmlog");
   app.add_flag("--isolated", arguments.isolated, "Run in a private network namespace (needs root or user namespaces)");
+  app.add_flag("--view", arguments.view,
+               "Serve the run's 3-D view on http://127.0.0.1:PORT/ (loopback only) while it goes, then write "
+               "<output>/view.html");
+  app.add_option("--view-port", arguments.view_port, "The view's port (default: a free one, printed)")
+      ->check(CLI::Range(0, 65535));
 
   CLI::App* check_command = app.add_subcommand("check", "Validate a config (and its robot) and exit");
   check_command->add_option("config", arguments.config, "The run's scenario (YAML)")->required();
@@ -181,6 +199,11 @@ int run(int argc, char** argv) {
                    "column)")
       ->take_all();
   plot_command->add_option("--output", arguments.png, "The PNG (default: RUN_DIR/<table>.png)");
+  CLI::App* view_command =
+      app.add_subcommand("view", "Write RUN_DIR/view.html: the run's robot in 3-D in the browser (no network)");
+  view_command->add_option("run", arguments.run_folder, "The run's output folder")->required();
+  view_command->add_option("--config", arguments.config,
+                           "The run's config (default: RUN_DIR/run.yaml, its robot found from run.json's config.path)");
   if (const std::optional<int> code = runtime::parseCommandLine(app, argc, argv, "handarm-run")) return *code;
   try {
     for (const std::string& setting : arguments.settings) options.overrides.push_back(config::parseOverride(setting));
@@ -189,6 +212,7 @@ int run(int argc, char** argv) {
     if (plot_command->parsed()) return plot(arguments);
     if (spy_command->parsed()) return spy(arguments);
     if (replay_command->parsed()) return replay(arguments);
+    if (view_command->parsed()) return view(arguments);
   } catch (const std::exception& e) {
     std::cerr << "handarm-run: " << e.what() << '\n';
     return kExitBadInput;

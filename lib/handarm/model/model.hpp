@@ -71,6 +71,14 @@ struct CollisionShape {
   Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();      // kMesh
 };
 
+// A visual shape of a link (a URDF <visual> element): its geometry, placed as a collision shape is, and
+// the colour of its material (rgba in 0..1; has_colour false where the URDF gives none).
+struct VisualShape {
+  CollisionShape geometry;
+  bool has_colour = false;
+  Eigen::Vector4d rgba = Eigen::Vector4d::Ones();
+};
+
 // One named frame: a URDF link, placed relative to its parent through its parent joint.
 struct Frame {
   std::string name;
@@ -83,6 +91,7 @@ struct Frame {
   bool has_inertial = false;
   Inertial inertial;
   std::vector<CollisionShape> collisions;  // in URDF order
+  std::vector<VisualShape> visuals;        // in URDF order (what a viewer draws; the plant ignores them)
 };
 
 // A joint group described by name: either an explicit list of joint names, or every moving joint on

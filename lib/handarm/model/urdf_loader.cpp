@@ -126,12 +126,14 @@ void checkMeshExists(const std::string& filename, const std::string& source, con
   }
 }
 
-CollisionShape readCollision(const urdf::Collision& collision, const std::string& source, const std::string& link) {
-  if (!collision.geometry) throw urdfError(source, "link '" + link + "' has a <collision> without geometry");
+// The geometry of a <collision> or <visual> (`element`) of link `link`.
+CollisionShape readGeometry(const urdf::GeometrySharedPtr& element_geometry, const urdf::Pose& origin,
+                            const std::string& source, const std::string& link, const std::string& element) {
+  if (!element_geometry) throw urdfError(source, "link '" + link + "' has a <" + element + "> without geometry");
   CollisionShape shape;
-  shape.origin = toIsometry(collision.origin);
-  checkOrigin(shape.origin, source, "link '" + link + "' <collision>");
-  const urdf::Geometry& geometry = *collision.geometry;
+  shape.origin = toIsometry(origin);
+  checkOrigin(shape.origin, source, "link '" + link + "' <" + element + ">");
+  const urdf::Geometry& geometry = *element_geometry;
   switch (geometry.type) {
     case urdf::Geometry::BOX: {
       const urdf::Vector3& dim = static_cast<const urdf::Box&>(geometry).dim;
@@ -162,9 +164,20 @@ CollisionShape readCollision(const urdf::Collision& collision, const std::string
   const double size = std::max({shape.box_size.cwiseAbs().maxCoeff(), std::abs(shape.radius), std::abs(shape.length)});
   if (!(size <= kMaxLength)) {
     std::ostringstream message;
-    message << source << ": link '" << link << "' has a collision shape of size " << size << " m, more than "
+    message << source << ": link '" << link << "' has a " << element << " shape of size " << size << " m, more than "
             << kMaxLength << " m";
     throw ModelError(ModelError::Code::kMalformedUrdf, message.str());
+  }
+  return shape;
+}
+
+VisualShape readVisual(const urdf::Visual& visual, const std::string& source, const std::string& link) {
+  VisualShape shape;
+  shape.geometry = readGeometry(visual.geometry, visual.origin, source, link, "visual");
+  if (visual.material) {
+    const urdf::Color& colour = visual.material->color;
+    shape.has_colour = true;
+    shape.rgba = Eigen::Vector4d(colour.r, colour.g, colour.b, colour.a);
   }
   return shape;
 }
@@ -239,8 +252,10 @@ class UrdfLoader {
       frame.inertial = readInertial(*link.inertial, source_, link.name);
     }
     for (const urdf::CollisionSharedPtr& collision : link.collision_array) {
-      frame.collisions.push_back(readCollision(*collision, source_, link.name));
+      frame.collisions.push_back(readGeometry(collision->geometry, collision->origin, source_, link.name, "collision"));
     }
+    for (const urdf::VisualSharedPtr& visual : link.visual_array)
+      frame.visuals.push_back(readVisual(*visual, source_, link.name));
   }
 
   // Depth first, the children of a link in name order (as frame indices follow), with a stack of its

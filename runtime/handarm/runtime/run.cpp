@@ -1,6 +1,7 @@
 #include "handarm/runtime/run.hpp"
 
 #include <iostream>
+#include <optional>
 
 #include "handarm/launch/exit_codes.hpp"
 #include "handarm/runtime/isolation.hpp"
@@ -10,6 +11,7 @@
 #include "handarm/runtime/run_record.hpp"
 #include "handarm/runtime/scheduling.hpp"
 #include "handarm/runtime/stop_signal.hpp"
+#include "handarm/runtime/view.hpp"
 
 namespace handarm::runtime {
 
@@ -37,6 +39,11 @@ int executeRun(const RunPlan& plan, const RunMode& mode, node::RunSummary& summa
             << plan.scenario.controller.period << " s) " << (mode.inproc ? "in process" : "on " + plan.url)
             << ", output " << plan.output << std::endl;
   if (!scheduling.empty()) std::cout << "handarm-run: " << scheduling << std::endl;
+  std::optional<ViewServer> view;
+  if (mode.view) {
+    view.emplace(plan.output, plan.scenario, mode.view_port);
+    std::cout << "handarm-run: view on http://127.0.0.1:" << view->port() << "/" << std::endl;
+  }
   Progress progress(plan);
   RunOutcome outcome;
   RunTimes times;
@@ -58,6 +65,7 @@ int executeRun(const RunPlan& plan, const RunMode& mode, node::RunSummary& summa
   if (ticked) {
     writeRunRecord(plan, summary, outcome, mode.inproc ? "inproc" : "processes", times, exit_code);
     reportSummary(plan, summary, outcome);
+    if (view) std::cout << "handarm-run: view " << writeRunView(plan.output, plan.scenario) << std::endl;
   }
   if (!outcome.completed) std::cerr << "handarm-run: " << outcome.failure << '\n';
   if (!ticked) std::cerr << "handarm-run: no tick was run: " << plan.output << " keeps the previous run's files\n";

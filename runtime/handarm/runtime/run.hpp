@@ -9,6 +9,8 @@ namespace handarm::runtime {
 struct RunMode {
   bool inproc = false;    // the node classes in this process over memq://
   bool isolated = false;  // the processes in a private network namespace (enterPrivateNetwork)
+  bool view = false;      // serve the run's page (view.hpp) on 127.0.0.1 while it goes; then write view.html
+  int view_port = 0;      // 0: a free port
 };
 
 // The summary a run of `plan` fills.

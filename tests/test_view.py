@@ -1,0 +1,295 @@
+#!/usr/bin/python3
+"""handarm-run view in a real headless browser (Debian's chromium): the page of a run at #t=2.0 draws every
+frame where handarm-kin fk puts it at that row's measured q (<= 1e-6 m), its screenshot is not blank and has
+the robot's pixels where the page's projection of the frames says, a user URDF with an STL mesh is drawn;
+bad input (not a run, no state.csv, a missing mesh) is exit 2 with a clear message, and the page of a run
+cut off half-way shows the rows it logged.
+
+Usage: test_view.py HANDARM_RUN HANDARM_KIN CONFIG_DIR [live]
+With `live` (run in a private network namespace): handarm-run CONFIG --inproc --view serves the page and
+its rows while the run goes, the latest row advances, and nothing listens on an address but loopback.
+"""
+import csv
+import html
+import json
+import os
+import re
+import shutil
+import struct
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.request
+import zlib
+
+RUN, KIN, CONFIGS = sys.argv[1:4]
+LIVE = sys.argv[4:] == ["live"]
+CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+failures = []
+
+
+def expect(condition, what):
+    if not condition:
+        failures.append(what)
+        print(f"FAILED: {what}", file=sys.stderr)
+    return condition
+
+
+def handarm_run(*arguments, timeout=120):
+    return subprocess.run([RUN, *arguments], capture_output=True, text=True, timeout=timeout)
+
+
+def chromium(url, *options):
+    """Runs headless chromium on `url` (WebGL on SwiftShader, no GPU); its stdout."""
+    with tempfile.TemporaryDirectory() as profile:
+        done = subprocess.run(
+            [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--use-angle=swiftshader",
+             "--enable-unsafe-swiftshader", "--no-first-run", "--hide-scrollbars", f"--user-data-dir={profile}",
+             "--window-size=1200,800", "--virtual-time-budget=4000", *options, url],
+            capture_output=True, text=True, timeout=180)
+    return done.stdout
+
+
+def exposed(dom, element):
+    found = re.search(f'<pre id="{element}"[^>]*>(.*?)</pre>', dom, re.S)
+    return json.loads(html.unescape(found.group(1))) if found and found.group(1).strip() else None
+
+
+def read_png(path):
+    """(width, height, rows of RGB(A) bytes) of an 8-bit PNG."""
+    data = open(path, "rb").read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"
+    at, chunks, header = 8, [], None
+    while at < len(data):
+        length, kind = struct.unpack(">I4s", data[at:at + 8])
+        body = data[at + 8:at + 8 + length]
+        if kind == b"IHDR":
+            header = struct.unpack(">IIBBBBB", body)
+        elif kind == b"IDAT":
+            chunks.append(body)
+        at += 12 + length
+    width, height, depth, colour = header[:4]
+    assert depth == 8 and colour in (2, 6), header
+    channels = 3 if colour == 2 else 4
+    raw = zlib.decompress(b"".join(chunks))
+    stride = width * channels
+    rows, previous = [], bytearray(stride)
+    for y in range(height):
+        kind, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for i in range(stride):
+            left = line[i - channels] if i >= channels else 0
+            up, corner = previous[i], previous[i - channels] if i >= channels else 0
+            if kind == 1:
+                line[i] = (line[i] + left) & 255
+            elif kind == 2:
+                line[i] = (line[i] + up) & 255
+            elif kind == 3:
+                line[i] = (line[i] + (left + up) // 2) & 255
+            elif kind == 4:
+                p = left + up - corner
+                pa, pb, pc = abs(p - left), abs(p - up), abs(p - corner)
+                line[i] = (line[i] + (left if pa <= pb and pa <= pc else up if pb <= pc else corner)) & 255
+        rows.append(line)
+        previous = line
+    return width, height, channels, rows
+
+
+def state_row(folder, time_s):
+    """The last row of state.csv at or before time_s."""
+    with open(os.path.join(folder, "state.csv")) as table:
+        chosen = None
+        for row in csv.DictReader(table):
+            if float(row["t_s"]) <= time_s:
+                chosen = row
+    return chosen
+
+
+def fk(robot, frame, q):
+    done = subprocess.run([KIN, "fk", "--urdf", robot, "--frame", frame, "--q", ",".join(q)], capture_output=True,
+                          text=True)
+    assert done.returncode == 0, done.stderr
+    return json.loads(done.stdout)["position"]
+
+
+def check_page_against_kinematics(folder, robot, joints, time_s):
+    dom = chromium(f"file://{folder}/view.html#t={time_s}&size=800x600", "--dump-dom")
+    drawn = exposed(dom, "handarm-frames")
+    if not expect(drawn is not None, f"{folder}: the page exposes no frames (chromium gave {len(dom)} bytes)"):
+        return None
+    row = state_row(folder, time_s)
+    expect(abs(drawn["t"] - float(row["t_s"])) < 1e-12, f"the page is at t {drawn['t']}, the state row at {row['t_s']}")
+    q = [row[f"q_{joint}_rad"] if f"q_{joint}_rad" in row else row[f"q_{joint}_m"] for joint in joints]
+    worst = 0.0
+    for frame, position in drawn["frames"].items():
+        expected = fk(robot, frame, q)
+        worst = max(worst, max(abs(a - b) for a, b in zip(position, expected)))
+    expect(worst <= 1e-6, f"{folder}: a frame drawn {worst} m from handarm-kin fk's")
+    print(f"{os.path.basename(folder)}: {len(drawn['frames'])} frames at t {drawn['t']} s, worst {worst:.2e} m off fk")
+    return drawn
+
+
+def check_screenshot(folder, drawn, time_s):
+    png = os.path.join(folder, "shot.png")
+    chromium(f"file://{folder}/view.html#t={time_s}&size=800x600", f"--screenshot={png}")
+    if not expect(os.path.exists(png), "chromium wrote no screenshot"):
+        return
+    width, height, channels, rows = read_png(png)
+    background = tuple(rows[2][0:3])  # the view's top-left corner: the clear colour
+    left = int(round(drawn["canvas_left"]))
+
+    def differs(x, y):
+        return 0 <= x < width and 0 <= y < height and tuple(rows[y][channels * x:channels * x + 3]) != background
+
+    canvas_w, canvas_h = drawn["canvas"]
+    inked = sum(differs(x, y) for y in range(0, canvas_h, 8) for x in range(left, left + canvas_w, 8))
+    expect(inked > 50, f"the screenshot's view is blank ({inked} of its sampled pixels differ from the background)")
+    # Where the page projects the frames there is the robot: most frames have drawn pixels within 6 px.
+    near = 0
+    for name, (px, py) in drawn["pixels"].items():
+        x, y = int(round(px)) + left, int(round(py))
+        near += any(differs(x + dx, y + dy) for dx in range(-6, 7, 2) for dy in range(-6, 7, 2))
+    expect(near >= 0.8 * len(drawn["pixels"]), f"only {near} of {len(drawn['pixels'])} frames have the robot's pixels")
+
+
+def joints_of(folder):
+    return [joint["name"] for joint in json.load(open(os.path.join(folder, "run.json")))["robot"]["joints"]]
+
+
+def write_stl(path):
+    """A binary STL of a small tetrahedron."""
+    vertices = [(0, 0, 0), (0.05, 0, 0), (0, 0.05, 0), (0, 0, 0.05)]
+    faces = [(0, 2, 1), (0, 1, 3), (0, 3, 2), (1, 2, 3)]
+    with open(path, "wb") as stl:
+        stl.write(b"\0" * 80 + struct.pack("<I", len(faces)))
+        for face in faces:
+            stl.write(struct.pack("<3f", 0, 0, 0))
+            for index in face:
+                stl.write(struct.pack("<3f", *vertices[index]))
+            stl.write(b"\0\0")
+
+
+def static_checks(work):
+    # The memo's planar line, 2.5 s of it.
+    planar = os.path.join(work, "planar")
+    done = handarm_run(os.path.join(CONFIGS, "planar_line.yaml"), "--inproc", "--output", planar,
+                       "--set", "run.duration=2.5")
+    assert done.returncode == 0, done.stderr
+    done = handarm_run("view", planar)
+    expect(done.returncode == 0 and done.stdout.strip() == os.path.join(planar, "view.html"),
+           f"handarm-run view: exit {done.returncode}, printed {done.stdout!r} {done.stderr!r}")
+    page = open(os.path.join(planar, "view.html")).read()
+    expect("http://" not in page.split('id="handarm-data"')[0] and "<script src" not in page,
+           "the page loads something from elsewhere")
+    robot = os.path.join(CONFIGS, "robots", "planar4.urdf")
+    drawn = check_page_against_kinematics(planar, robot, joints_of(planar), 2.0)
+    if drawn:
+        check_screenshot(planar, drawn, 2.0)
+
+    # A user's URDF with an STL mesh on its tip: drawn; the mesh missing: exit 2 naming it.
+    user = os.path.join(work, "user")
+    os.makedirs(user)
+    urdf = open(robot).read().replace(
+        '<link name="tip">', '<link name="tip">\n    <visual><geometry><mesh filename="meshes/tip.stl"/></geometry></visual>', 1)
+    expect('meshes/tip.stl' in urdf, "planar4.urdf has no <link name=\"tip\"> to put a mesh on")
+    open(os.path.join(user, "robot.urdf"), "w").write(urdf)
+    os.makedirs(os.path.join(user, "meshes"))
+    write_stl(os.path.join(user, "meshes", "tip.stl"))
+    open(os.path.join(user, "robot.yaml"), "w").write("urdf: robot.urdf\ngroups:\n  arm: [joint1, joint2]\n"
+                                                       "  finger: [joint3, joint4]\n")
+    config = open(os.path.join(CONFIGS, "planar_line.yaml")).read().replace("robot: robots/planar4.yaml",
+                                                                            "robot: robot.yaml")
+    open(os.path.join(user, "run.yaml"), "w").write(config)
+    user_run = os.path.join(user, "out")
+    done = handarm_run(os.path.join(user, "run.yaml"), "--inproc", "--output", user_run, "--set", "run.duration=2.5")
+    if expect(done.returncode == 0, f"the user URDF's run: {done.stderr}"):
+        done = handarm_run("view", user_run)
+        expect(done.returncode == 0, f"view of the user URDF's run: exit {done.returncode} {done.stderr}")
+        check_page_against_kinematics(user_run, os.path.join(user, "robot.urdf"), joints_of(user_run), 2.0)
+        os.remove(os.path.join(user, "meshes", "tip.stl"))
+        done = handarm_run("view", user_run)
+        expect(done.returncode == 2 and "meshes/tip.stl" in done.stderr and "no such file" in done.stderr,
+               f"a missing mesh: exit {done.returncode}, {done.stderr!r}")
+
+    # Not a run folder; a run without state.csv.
+    empty = os.path.join(work, "empty")
+    os.makedirs(empty)
+    done = handarm_run("view", empty)
+    expect(done.returncode == 2 and done.stderr == f"handarm-run: '{empty}' is not a run folder: it has neither "
+           "run.json nor run.yaml (give a run's output folder)\n", f"not a run: exit {done.returncode}, {done.stderr!r}")
+    stateless = os.path.join(work, "stateless")
+    shutil.copytree(planar, stateless)
+    os.remove(os.path.join(stateless, "state.csv"))
+    done = handarm_run("view", stateless)
+    expect(done.returncode == 2 and done.stderr == f"handarm-run: '{stateless}' has no state.csv: the run logged no "
+           "state to show\n", f"no state.csv: exit {done.returncode}, {done.stderr!r}")
+
+    # A run cut off half-way (no run.json, its tables end early): the page shows what it logged.
+    cut = os.path.join(work, "cut")
+    shutil.copytree(planar, cut)
+    os.remove(os.path.join(cut, "run.json"))
+    for table in ("state.csv", "command.csv", "setpoint.csv"):
+        lines = open(os.path.join(cut, table)).readlines()
+        open(os.path.join(cut, table), "w").writelines(lines[:201] + [lines[201][:10]])  # a torn last line
+    done = handarm_run("view", cut, "--config", os.path.join(CONFIGS, "planar_line.yaml"))
+    expect(done.returncode == 0, f"view of a cut run: exit {done.returncode} {done.stderr}")
+    dom = chromium(f"file://{cut}/view.html#t=5.0", "--dump-dom")
+    drawn = exposed(dom, "handarm-frames")
+    expect(drawn is not None and drawn["row"] == 199 and abs(drawn["t"] - 0.995) < 1e-9,
+           f"the cut run's page is at {drawn and (drawn['row'], drawn['t'])}, not its last logged row 199 (0.995 s)")
+    expect("the run logged 200 of" in dom, "the cut run's page does not say it shows 200 logged rows")
+
+
+def listening_addresses():
+    """The local addresses of the TCP sockets listening in this network namespace (IPv4 and IPv6)."""
+    addresses = []
+    for table in ("/proc/net/tcp", "/proc/net/tcp6"):
+        if os.path.exists(table):
+            for line in open(table).readlines()[1:]:
+                fields = line.split()
+                if fields[3] == "0A":
+                    addresses.append(fields[1])
+    return addresses
+
+
+def live_checks(work):
+    folder = os.path.join(work, "live")
+    # 3 s in real time: long enough to see rows come in.
+    process = subprocess.Popen([RUN, os.path.join(CONFIGS, "planar_line.yaml"), "--inproc", "--view", "--output",
+                                folder, "--set", "run.duration=3", "--set", "run.clock=real_time"],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    url = None
+    deadline = time.time() + 60
+    while url is None and time.time() < deadline:
+        line = process.stdout.readline()
+        found = re.search(r"view on (http://127\.0\.0\.1:\d+/)", line)
+        url = found.group(1) if found else url
+    if not expect(url is not None, "handarm-run --view printed no URL"):
+        process.kill()
+        return
+    page = urllib.request.urlopen(url, timeout=10).read().decode()
+    expect('id="handarm-data"' in page and '"live":true' in page, "the live page is not the view in live mode")
+    rows = []
+    for _ in range(40):
+        chunk = json.loads(urllib.request.urlopen(url + "data?from=0", timeout=10).read())
+        rows.append(chunk["rows"])
+        if len(set(r for r in rows if r > 0)) >= 2:
+            expect(len(chunk["q"]) == chunk["rows"] * 4 and chunk["t"][-1] is not None, "the data's rows are incomplete")
+            break
+        time.sleep(0.1)
+    expect(len(set(r for r in rows if r > 0)) >= 2, f"the latest row did not advance: {rows}")
+    listening = listening_addresses()
+    loopback = ("0100007F:", "00000000000000000000000001000000:")
+    expect(listening and all(address.startswith(loopback) for address in listening),
+           f"something listens beside loopback: {listening}")
+    out, err = process.communicate(timeout=60)
+    expect(process.returncode == 0 and os.path.exists(os.path.join(folder, "view.html")),
+           f"the live run: exit {process.returncode}, {err}")
+    print(f"live: rows seen {sorted(set(rows))[:6]}..., listening {listening}")
+
+
+with tempfile.TemporaryDirectory() as work:
+    live_checks(work) if LIVE else static_checks(work)
+if failures:
+    sys.exit(f"{len(failures)} check(s) failed")
+print("ok")
