@@ -256,7 +256,7 @@ def live_checks(work):
     folder = os.path.join(work, "live")
     # 3 s in real time: long enough to see rows come in.
     process = subprocess.Popen([RUN, os.path.join(CONFIGS, "planar_line.yaml"), "--inproc", "--view", "--output",
-                                folder, "--set", "run.duration=3", "--set", "run.clock=real_time"],
+                                folder, "--set", "run.duration=3", "--set", "run.clock=realtime"],
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     url = None
     deadline = time.time() + 60
