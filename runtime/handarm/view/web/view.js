@@ -118,7 +118,10 @@
 
   // ---- The scene (z up, as the robots' base frames).
   const container = document.getElementById('view');
-  const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+  // No multisampling: in a browser without a GPU (SwiftShader, the tests' and CI's) it costs 6x the frame
+  // (13 against 77 frames/s for the 15-joint hand); #antialias asks for it.
+  const antialias = new URLSearchParams(location.hash.slice(1)).has('antialias');
+  const renderer = new THREE.WebGLRenderer({ antialias, preserveDrawingBuffer: true });
   renderer.setPixelRatio(1);
   renderer.setClearColor(0xf4f4f2);
   container.appendChild(renderer.domElement);
@@ -272,8 +275,9 @@
     path.line.geometry.setDrawRange(0, lo);
   }
 
-  const forceArrow = new THREE.ArrowHelper(new THREE.Vector3(1, 0, 0), new THREE.Vector3(), 0.1, 0xcc00cc);
+  const forceArrow = new THREE.ArrowHelper(new THREE.Vector3(1, 0, 0), new THREE.Vector3(), 0.1, 0xee00ee);
   forceArrow.visible = false;
+  for (const part of [forceArrow.line, forceArrow.cone]) { part.material.depthTest = false; part.renderOrder = 1; }  // on top
   scene.add(forceArrow);
   const forceScale = 0.02;  // m per N
   const sensorFrame = run.force_sensor ? frameIndex[run.force_sensor] : undefined;
@@ -339,7 +343,7 @@
       const pose = actual.poses[sensorFrame];
       forceArrow.position.set(pose[9], pose[10], pose[11]);
       forceArrow.setDirection(new THREE.Vector3(f[0] / magnitude, f[1] / magnitude, f[2] / magnitude));
-      forceArrow.setLength(Math.max(forceScale * magnitude, 0.01), 0.02, 0.01);
+      forceArrow.setLength(Math.max(forceScale * magnitude, 0.01), 0.03, 0.015);
     }
     const tips = taskPoints.map((p) => transformPoint(actual.poses[p.frame], p.point));
     if (wholeHand) {
