@@ -137,7 +137,9 @@ TEST_P(EveryRobot, ChainForwardKinematicsEqualsTheFullOneOnThePathToTheFrame) {
   forwardKinematics(model, chain, stale);
   forwardKinematics(model, chain, randomConfiguration(model, rng), tip);
   for (int f = 0; f < model.nframes(); ++f) {
-    if (std::find(path.begin(), path.end(), f) == path.end()) EXPECT_TRUE(chain.oMf[f].isApprox(untouched.oMf[f], 0.0));
+    if (std::find(path.begin(), path.end(), f) == path.end()) {
+      EXPECT_TRUE(chain.oMf[f].isApprox(untouched.oMf[f], 0.0));
+    }
   }
 }
 

@@ -110,7 +110,8 @@ def force_task(directory, configs):
             if float(row["t_s"]) > end - 1.0]
     claim(max(last) < 0.01 * desired, f"Fig. 10, kinematic plant: the force settles at F_d, |F_x - F_d,x| <= "
           f"{max(last):.2e} N over the last 1 s")
-    reference = config["controller"]["hand_reference"][0]
+    # q_Fd of joint 3: the config's hand_reference, by default q0's finger (the first joint after the arm's two).
+    reference = config["controller"].get("hand_reference", config["initial_q"][2:])[0]
     q3 = numbers(rows, "q_joint3_kinematic_rad")
     claim(abs(q3[-1] - reference) < RESTORED * max(abs(q - reference) for q in q3),
           f"Fig. 9, kinematic plant: joint 3 restored to q_Fd = {reference:g} rad ({abs(q3[-1] - reference):.2e} rad "

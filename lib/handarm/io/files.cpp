@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
@@ -56,10 +57,13 @@ std::string readRegularFile(const std::string& path, const std::string& what, st
                          path + ": " + what + " holds more than " + std::to_string(max_bytes) + " bytes");
   };
   if (static_cast<std::uintmax_t>(status.st_size) > max_bytes) throw too_large();
-  // Read to the end (at most one byte past the limit): the file may grow while it is read.
-  std::string contents(max_bytes + 1, '\0');
+  // Read to the end (at most one byte past the limit): the file may grow while it is read. The buffer starts
+  // at the file's size, not the limit, so a small file does not pay for clearing the limit's bytes.
+  const std::size_t limit = max_bytes + 1;
+  std::string contents(std::min<std::size_t>(static_cast<std::size_t>(status.st_size) + 1, limit), '\0');
   std::size_t size = 0;
-  while (size < contents.size()) {
+  while (size < limit) {
+    if (size == contents.size()) contents.resize(std::min(limit, 2 * contents.size()));
     const ssize_t got = read(fd, contents.data() + size, contents.size() - size);
     if (got < 0 && errno == EINTR) continue;
     if (got < 0) throw system_error("read");

@@ -143,8 +143,8 @@ RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options) {
   const fs::file_time_type check_start = fs::file_time_type::clock::now();
   config::Scenario scenario = config::loadScenario(config_path, "", overrides);
   // The bytes the processes get are the ones checked: an edit during the check is refused.
-  std::ifstream file(config_path, std::ios::binary);
-  const std::string bytes(std::istreambuf_iterator<char>(file), {});
+  std::ifstream config_file(config_path, std::ios::binary);
+  const std::string bytes(std::istreambuf_iterator<char>(config_file), {});
   std::string text = bytes;
   if (!overrides.empty()) {
     text = "# " + config_path;
