@@ -63,7 +63,7 @@ add_subdirectory(runtime)
 if(NOT HANDARM_PYTHON_ONLY)
   add_subdirectory(apps)
 endif()
-if(NOT HANDARM_SANITIZE AND NOT HANDARM_FUZZ)  # an instrumented module needs an instrumented interpreter
+if(NOT HANDARM_FUZZ)  # under HANDARM_SANITIZE the interpreter of the module's tests preloads libasan
   add_subdirectory(python)
 endif()
 if(NOT HANDARM_PYTHON_ONLY)

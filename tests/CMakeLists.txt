@@ -162,6 +162,18 @@ target_compile_definitions(test_roles PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOU
 # same library; the examples (examples/*.py), each checking what it shows.
 if(TARGET _handarm)
   set(python_env PYTHONPATH=${HANDARM_PYTHON_DIR})
+  if(HANDARM_SANITIZE)
+    # An instrumented module in Debian's uninstrumented python3: ASan's runtime must come first in the
+    # process, and libstdc++ with it (else ASan's __cxa_throw interceptor finds no real one and aborts at the
+    # first C++ exception). Python's own allocations are not ours to check for leaks; every ASan or UBSan
+    # report still fails the test.
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                    OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so
+                    OUTPUT_VARIABLE cxx_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND python_env "LD_PRELOAD=${asan_runtime} ${cxx_runtime}"
+         ASAN_OPTIONS=detect_leaks=0:strict_string_checks=1 UBSAN_OPTIONS=print_stacktrace=1)
+  endif()
   add_test(NAME python.bindings
            COMMAND ${CMAKE_COMMAND} -E env ${python_env} HANDARM_KIN=$<TARGET_FILE:handarm-kin>
                    HANDARM_RUN=$<TARGET_FILE:handarm-run>
@@ -175,6 +187,10 @@ if(TARGET _handarm)
   add_test(NAME python.example.planar_run
            COMMAND ${CMAKE_COMMAND} -E env ${python_env} /usr/bin/python3 ${PROJECT_SOURCE_DIR}/examples/planar_run.py
                    ${CMAKE_CURRENT_BINARY_DIR}/python_examples)
+endif()
+# Not instrumented, so not in the sanitizer build: pip builds its own module, and the benchmark's worker
+# interpreter does not preload ASan.
+if(TARGET _handarm AND NOT HANDARM_SANITIZE)
   # `pip install .` into a throwaway venv (offline: --no-build-isolation), then handarm imported from it solves.
   add_test(NAME python.pip_install
            COMMAND ${PROJECT_SOURCE_DIR}/tools/check_pip_install.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/pip_venv)
