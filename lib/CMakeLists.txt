@@ -48,7 +48,8 @@ add_library(handarm_transport
   handarm/transport/channels.cpp
   handarm/transport/event_log.cpp
   handarm/transport/messages.cpp
-  handarm/transport/run_url.cpp)
+  handarm/transport/run_url.cpp
+  handarm/transport/udpm_receiver.cpp)
 target_include_directories(handarm_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handarm_transport PUBLIC handarm_lcmtypes PRIVATE ${LCM_LIBRARY})
 target_compile_options(handarm_transport PRIVATE ${HANDARM_WARNINGS})

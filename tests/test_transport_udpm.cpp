@@ -1,5 +1,6 @@
 // The LCM adapter over real UDP multicast (ttl=0), run by ctest inside a private network namespace
-// (tools/in-netns.sh): queue capacities, the per-run port that keeps two runs apart, and the delivery
+// (tools/in-netns.sh): what waits in a socket, messages longer than a datagram, an observer that falls behind, the
+// per-run port that keeps two runs apart, and the delivery
 // ports that keep a process from waking for the others' messages.
 #include <gtest/gtest.h>
 
@@ -28,7 +29,7 @@ void handleUntil(Bus& bus, Done done) {
   }
 }
 
-TEST(TransportUdpm, UnboundedQueueKeepsEveryMessageTheDefaultBoundDrops) {
+TEST(TransportUdpm, EveryMessageWaitingInTheSocketIsHandledWhateverTheQueueCapacity) {
   Bus publisher(transport::defaultUrl(7811), "RUN1_");
   Bus subscriber(transport::defaultUrl(7811), "RUN1_");
   int unbounded = 0, bounded = 0;
@@ -36,16 +37,59 @@ TEST(TransportUdpm, UnboundedQueueKeepsEveryMessageTheDefaultBoundDrops) {
                                                                   transport::kUnboundedQueue);
   Subscription few =
       subscriber.subscribe<handarm::joint_state_t>([&](const handarm::joint_state_t&) { ++bounded; }, 30);
-  // LCM's receive thread queues what arrives while nobody calls handle(): up to the capacity for the
-  // bounded subscription, every message for the unbounded one.
+  // The Bus reads its socket itself (no LCM reader thread with a queue of capacity 30 that passed 31 of a
+  // burst): what waits in the kernel's buffer when handle() comes is every subscription's.
   for (int tick = 0; tick < 200; ++tick) publisher.publish(sampleJointState(tick));
-  std::this_thread::sleep_for(300ms);  // let the receive thread queue them all before the first handle
-  handleUntil(subscriber, [&] { return unbounded == 200; });
+  std::this_thread::sleep_for(100ms);
+  handleUntil(subscriber, [&] { return unbounded == 200 && bounded == 200; });
   EXPECT_EQ(unbounded, 200);
-  // Measured with LCM 1.3.1: a queue of capacity N passes N + 1 of a burst (one is already taken out
-  // of the queue for dispatch when the check runs).
-  EXPECT_GE(bounded, 30);
-  EXPECT_LE(bounded, 31);
+  EXPECT_EQ(bounded, 200);
+}
+
+// LCM sends a message longer than a datagram in fragments; the Bus puts them together again.
+TEST(TransportUdpm, AMessageLongerThanADatagramArrivesWhole) {
+  const std::string url = transport::defaultUrl(7815);
+  Bus publisher(url, "RUN_");
+  Bus process(url, "RUN_");
+  Bus observer(url, "RUN_", transport::Listen::kRunPort);
+  std::vector<uint8_t> big(200000);
+  for (size_t i = 0; i < big.size(); ++i) big[i] = static_cast<uint8_t>(i * 7 + i / 251);
+  std::vector<std::vector<uint8_t>> at_process, at_observer;
+  const auto keep = [](std::vector<std::vector<uint8_t>>& into) {
+    return [&into](const transport::RawMessage& raw) {
+      const auto* bytes = static_cast<const uint8_t*>(raw.data);
+      into.emplace_back(bytes, bytes + raw.size);
+    };
+  };
+  const Subscription a = process.subscribeRegex("RUN_BIG", keep(at_process), 0);
+  const Subscription b = observer.subscribeRegex("RUN_BIG", keep(at_observer), 0);
+  publisher.publishRaw("RUN_BIG", big.data(), static_cast<int>(big.size()));
+  publisher.publishRaw("RUN_BIG", big.data(), 10);
+  handleUntil(process, [&] { return at_process.size() == 2; });
+  handleUntil(observer, [&] { return at_observer.size() == 2; });
+  for (const auto* received : {&at_process, &at_observer}) {
+    ASSERT_EQ(received->size(), 2u);
+    EXPECT_TRUE(received->front() == big);
+    EXPECT_EQ(received->back(), std::vector<uint8_t>(big.begin(), big.begin() + 10));
+  }
+}
+
+// An observer (the logger) that is busy or starved meanwhile: a thread of its Bus has moved what came into
+// memory, more than the socket's buffer holds (~6,500 small datagrams in 4 MiB), so nothing is lost.
+TEST(TransportUdpm, AnObserverThatDoesNotHandleForAWhileLosesNothing) {
+  const std::string url = transport::defaultUrl(7817);
+  Bus publisher(url, "RUN_");
+  Bus observer(transport::withReceiveBuffer(url, transport::kObserverReceiveBufferBytes), "RUN_",
+               transport::Listen::kRunPort);
+  constexpr int kMessages = 20000;
+  int seen = 0;
+  const Subscription states = observer.subscribe<handarm::joint_state_t>([&](const auto&) { ++seen; }, 0);
+  for (int tick = 0; tick < kMessages; ++tick) {
+    publisher.publish(sampleJointState(tick));
+    if (tick % 200 == 199) std::this_thread::sleep_for(1ms);  // a fast run's pace, not a flood
+  }
+  handleUntil(observer, [&] { return seen == kMessages; });
+  EXPECT_EQ(seen, kMessages);
 }
 
 TEST(TransportUdpm, TwoRunsOnTwoPortsNeverMix) {

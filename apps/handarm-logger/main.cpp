@@ -52,7 +52,7 @@ int runLogger(const Options& options) {
   }
   transport::Bus bus(
       transport::withReceiveBuffer(transport::resolveUrl(options.lcm_url), transport::kObserverReceiveBufferBytes),
-      options.prefix);
+      options.prefix, transport::Listen::kRunPort);
   runtime::ChannelRecorder recorder(options.output, bus.prefix(), options.run_id, options.lcmlog);
   std::optional<config::Scenario> scenario;
   if (!options.config.empty()) {

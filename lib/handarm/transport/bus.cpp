@@ -12,13 +12,15 @@
 #include <deque>
 #include <exception>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <random>
-#include <set>
+#include <thread>
 #include <unordered_map>
 #include <utility>
 
 #include "handarm/transport/channels.hpp"
+#include "handarm/transport/udpm_receiver.hpp"
 
 namespace handarm::transport {
 
@@ -64,9 +66,10 @@ class ChannelPattern {
 // An exception must not unwind through LCM's C code: it is kept and rethrown by Bus::handle.
 struct RawHandler {
   std::function<void(const RawMessage&)> handler;
-  lcm::LCM* lcm = nullptr;  // the instance (port) it listens on
+  lcm::LCM* lcm = nullptr;  // neither memq:// nor udpm://: the LCM instance that matches and delivers
   lcm::Subscription* lcm_subscription = nullptr;
-  std::optional<ChannelPattern> pattern;  // memq://: matched by the Bus itself
+  std::optional<ChannelPattern> pattern;  // memq://, udpm://: matched by the Bus itself
+  int port_offset = 0;                    // udpm://: the port it listens on
   int queue_capacity = 0;                 // memq://: as LCM's, 0 unbounded
   int queued = 0;                         // memq://: messages waiting for this handler
   std::exception_ptr* handler_error = nullptr;
@@ -90,6 +93,22 @@ int64_t wallMicroseconds() {
       .count();
 }
 
+// An observer's reader pauses this long between batches: at 10,000 ticks/s some 60 messages come meanwhile, a
+// few % of its socket buffer, and it wakes 1,000 times a second instead of once per message.
+constexpr std::chrono::microseconds kObserverPause{1000};
+// What one handle() of a process of the loop reads of a port at most before it returns (its stop checks).
+constexpr int kMaxBatchesPerHandle = 64;
+constexpr uint32_t kStopReader = ~0u;  // the epoll token of the reader's stop request
+
+void signal(int event_fd) {
+  const uint64_t one = 1;
+  static_cast<void>(write(event_fd, &one, sizeof one));  // EAGAIN: it already is readable
+}
+void reset(int event_fd) {
+  uint64_t count = 0;
+  static_cast<void>(read(event_fd, &count, sizeof count));
+}
+
 // memq:// without LCM: LCM 1.3.1's memq writes a pipe for every message and selects and reads it back, most
 // of an in-process tick's system calls. A Bus is used from one thread, so a queue does the same: messages in
 // publishing order, each for the subscriptions that matched it and had room (LCM's queue capacities).
@@ -102,9 +121,8 @@ struct MemoryQueue {
     int64_t utime = 0;
   };
   std::deque<Message> waiting;
-  std::vector<Message> spare;                                  // popped messages, their buffers kept for reuse
-  std::unordered_map<std::string, std::vector<int>> matching;  // channel -> handler ids, until (un)subscribe
-  int wake_fd = -1;  // made by fileDescriptor(): readable while a message waits
+  std::vector<Message> spare;  // popped messages, their buffers kept for reuse
+  int wake_fd = -1;            // made by fileDescriptor(): readable while a message waits
 
   void setWake(bool readable) const {
     if (wake_fd < 0) return;
@@ -116,10 +134,17 @@ struct MemoryQueue {
 
 }  // namespace
 
-// One LCM instance per port in use, opened when first used. LCM sets up a receiving socket (and its reader
-// thread) only for an instance that is subscribed to: the ports a process only sends on never wake it.
+// udpm://: one LCM instance per port sent on, opened when first used (for sending only: LCM starts no thread
+// for that), and one UdpmReceiver per port listened on; the ports a process only sends on never wake it. A
+// process of the loop reads its sockets in handle(). An observer (Listen::kRunPort) has a reader thread that
+// moves what comes into memory, pausing between batches: read in handle() instead, a starved observer (the
+// logger on a busy machine) would fall behind a fast run until its socket buffer (~1,000 ticks) overflowed;
+// so it falls behind in memory and catches up after the run, as with LCM's own reader thread.
 struct Bus::Impl {
-  explicit Impl(const std::string& url) : run_url(url), routed(udpmPort(url) > 0) {
+  // More channel names than a run has: a flood of made-up ones must not grow the table without bound.
+  static constexpr size_t kMaxRoutes = 1024;
+
+  Impl(const std::string& url, bool observer) : run_url(url), routed(udpmPort(url) > 0) {
     if (url.rfind("memq://", 0) == 0) {
       memory.emplace();
       return;
@@ -127,25 +152,99 @@ struct Bus::Impl {
     if (routed) {
       epoll_fd = epoll_create1(EPOLL_CLOEXEC);
       if (epoll_fd < 0) throw TransportError("cannot create an epoll descriptor for " + url);
+      if (observer) {
+        received_fd = eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
+        stop_fd = eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
+        epoll_event event{};
+        event.events = EPOLLIN;
+        event.data.u32 = kStopReader;
+        if (received_fd < 0 || stop_fd < 0 || epoll_ctl(epoll_fd, EPOLL_CTL_ADD, stop_fd, &event) != 0) {
+          throw TransportError("cannot create the reader's descriptors for " + url);
+        }
+      }
     }
     instance(0);
   }
   ~Impl() {
-    for (auto& port : ports) port.reset();  // before the descriptor they are registered with
-    if (epoll_fd >= 0) close(epoll_fd);
+    if (reader.joinable()) {
+      signal(stop_fd);
+      reader.join();
+    }
+    for (auto& receiver : receivers) receiver.reset();  // before the descriptor they are registered with
+    for (const int fd : {epoll_fd, received_fd, stop_fd}) {
+      if (fd >= 0) close(fd);
+    }
     if (memory && memory->wake_fd >= 0) close(memory->wake_fd);
   }
 
-  // The ids of the handlers whose pattern matches `channel` (memq://), in subscription order as LCM's.
-  const std::vector<int>& matching(const std::string& channel) {
-    auto found = memory->matching.find(channel);
-    if (found == memory->matching.end()) {
-      found = memory->matching.emplace(channel, std::vector<int>()).first;
+  bool observer() const { return received_fd >= 0; }
+
+  // The observer's reader thread: every datagram of the sockets into `received`, until stop_fd.
+  void read() {
+    std::vector<Received> batch;
+    const auto keep = [&](int port_offset) {
+      return [&batch, port_offset](const std::string& channel, const void* data, int size, int64_t utime) {
+        const auto* bytes = static_cast<const uint8_t*>(data);
+        batch.push_back({port_offset, channel, std::vector<uint8_t>(bytes, bytes + size), utime});
+      };
+    };
+    try {
+      for (;;) {
+        std::array<epoll_event, kDeliveryPorts + 2> ready;
+        const int count = epoll_wait(epoll_fd, ready.data(), static_cast<int>(ready.size()), -1);
+        if (count < 0 && errno != EINTR) throw TransportError("LCM failed while receiving on " + run_url);
+        for (int i = 0; i < count; ++i) {
+          const uint32_t token = ready[static_cast<size_t>(i)].data.u32;
+          if (token == kStopReader) return;
+          UdpmReceiver* receiver = nullptr;
+          {
+            const std::lock_guard<std::mutex> lock(received_mutex);
+            receiver = receivers.at(token).get();
+          }
+          const auto into_batch = keep(static_cast<int>(token));
+          while (receiver->receive(into_batch) == UdpmReceiver::kBatch) {
+          }
+        }
+        if (!batch.empty()) {
+          const std::lock_guard<std::mutex> lock(received_mutex);
+          if (received.empty()) signal(received_fd);
+          received.insert(received.end(), std::make_move_iterator(batch.begin()), std::make_move_iterator(batch.end()));
+          batch.clear();
+        }
+        std::this_thread::sleep_for(kObserverPause);
+      }
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(received_mutex);
+      reader_error = std::current_exception();
+      signal(received_fd);
+    }
+  }
+
+  // The ids of the handlers on `port_offset` whose pattern matches `channel` (memq://, udpm://), in subscription
+  // order as LCM's.
+  const std::vector<int>& matching(int port_offset, const std::string& channel) {
+    auto& table = routes.at(static_cast<size_t>(port_offset));
+    auto found = table.find(channel);
+    if (found == table.end()) {
+      if (table.size() >= kMaxRoutes) table.clear();
+      found = table.emplace(channel, std::vector<int>()).first;
       for (const auto& [id, handler] : handlers) {
-        if (handler->pattern->matches(channel)) found->second.push_back(id);
+        if (handler->port_offset == port_offset && handler->pattern->matches(channel)) found->second.push_back(id);
       }
     }
     return found->second;
+  }
+  void forgetRoutes() {
+    for (auto& table : routes) table.clear();
+  }
+
+  // udpm://: a message received on `port_offset` to its handlers.
+  void dispatch(int port_offset, const std::string& channel, const void* data, int size, int64_t utime) {
+    dispatching = matching(port_offset, channel);  // a copy: a handler may (un)subscribe
+    for (const int id : dispatching) {
+      const auto handler = handlers.find(id);
+      if (handler != handlers.end()) handler->second->deliver(channel, data, size, utime);
+    }
   }
 
   lcm::LCM& instance(int port_offset) {
@@ -158,13 +257,20 @@ struct Bus::Impl {
     return *port;
   }
 
-  // The instance of `port_offset` after its first subscription: a descriptor handle() waits on.
-  void listen(lcm::LCM& lcm) {
-    if (!routed || !listening.insert(&lcm).second) return;
+  // The socket of `port_offset`, opened at its first subscription: a descriptor handle() waits on.
+  void listen(int port_offset) {
+    std::unique_ptr<UdpmReceiver>& receiver = receivers.at(static_cast<size_t>(port_offset));
+    if (receiver) return;
+    auto opened = std::make_unique<UdpmReceiver>(port_offset == 0 ? run_url : withPortOffset(run_url, port_offset));
+    {
+      const std::lock_guard<std::mutex> lock(received_mutex);
+      receiver = std::move(opened);
+    }
+    if (observer() && !reader.joinable()) reader = std::thread([this] { read(); });
     epoll_event event{};
     event.events = EPOLLIN;
-    event.data.ptr = &lcm;
-    if (epoll_ctl(epoll_fd, EPOLL_CTL_ADD, lcm.getFileno(), &event) != 0) {
+    event.data.u32 = static_cast<uint32_t>(port_offset);
+    if (epoll_ctl(epoll_fd, EPOLL_CTL_ADD, receiver->fileDescriptor(), &event) != 0) {
       throw TransportError("cannot watch an LCM port of " + run_url);
     }
   }
@@ -173,8 +279,26 @@ struct Bus::Impl {
   bool routed;                        // udpm://: a port per delivery group; else one instance for everything
   std::optional<MemoryQueue> memory;  // memq://
   std::array<std::unique_ptr<lcm::LCM>, kDeliveryPorts + 1> ports;
-  std::set<lcm::LCM*> listening;
-  int epoll_fd = -1;  // readable when any listening instance has a message
+  std::array<std::unique_ptr<UdpmReceiver>, kDeliveryPorts + 1> receivers;  // udpm://
+  int epoll_fd = -1;  // udpm://: readable when any receiver has a message
+  // memq://, udpm://: per port, channel -> handler ids, until (un)subscribe.
+  std::array<std::unordered_map<std::string, std::vector<int>>, kDeliveryPorts + 1> routes;
+  std::vector<int> dispatching;
+
+  // An observer's: what the reader read (under received_mutex, with receivers, reader_error), and what
+  // handle() took of it.
+  struct Received {
+    int port_offset;
+    std::string channel;
+    std::vector<uint8_t> data;
+    int64_t utime;
+  };
+  std::mutex received_mutex;
+  std::vector<Received> received, taken;
+  std::exception_ptr reader_error;
+  int received_fd = -1;  // readable while `received` holds messages
+  int stop_fd = -1;      // in epoll_fd: ends the reader
+  std::thread reader;
   std::map<int, std::unique_ptr<RawHandler>> handlers;
   int next_id = 0;
   std::exception_ptr handler_error;  // the first exception a handler threw during handle()
@@ -201,7 +325,7 @@ Bus::Bus(const std::string& url, std::string prefix, Listen listen)
     : url_(url), prefix_(std::move(prefix)), listen_(listen) {
   checkChannelPrefix(prefix_);
   if (url_.empty()) throw TransportError("empty LCM URL");
-  impl_ = std::make_unique<Impl>(url_);
+  impl_ = std::make_unique<Impl>(url_, listen_ == Listen::kRunPort);
 }
 
 Bus::~Bus() = default;
@@ -225,10 +349,15 @@ Subscription Bus::subscribeOn(int port_offset, const std::string& channel_regex,
   raw_handler->handler = std::move(handler);
   raw_handler->handler_error = &impl_->handler_error;
   raw_handler->loss = &impl_->loss;
-  if (impl_->memory) {
+  if (impl_->memory || impl_->routed) {
+    // udpm://: the kernel's socket buffer is the queue (handled as it comes, not dropped by a capacity).
     raw_handler->pattern.emplace(channel_regex);
     raw_handler->queue_capacity = queue_capacity;
-    impl_->memory->matching.clear();
+    if (impl_->routed) {
+      raw_handler->port_offset = port_offset;
+      impl_->listen(port_offset);
+    }
+    impl_->forgetRoutes();
   } else {
     raw_handler->lcm = &impl_->instance(port_offset);
     raw_handler->lcm_subscription =
@@ -237,7 +366,6 @@ Subscription Bus::subscribeOn(int port_offset, const std::string& channel_regex,
       throw TransportError("cannot subscribe to '" + channel_regex + "' on " + url_);
     }
     raw_handler->lcm_subscription->setQueueCapacity(queue_capacity);
-    impl_->listen(*raw_handler->lcm);
   }
   const int id = impl_->next_id++;
   impl_->handlers.emplace(id, std::move(raw_handler));
@@ -256,10 +384,10 @@ void Bus::simulateReceiveLoss(double fraction, std::vector<std::string> suffixes
 void Bus::unsubscribe(int id) {
   const auto it = impl_->handlers.find(id);
   if (it == impl_->handlers.end()) return;
-  if (impl_->memory) {
-    impl_->memory->matching.clear();
-  } else {
+  if (it->second->lcm != nullptr) {
     it->second->lcm->unsubscribe(it->second->lcm_subscription);
+  } else {
+    impl_->forgetRoutes();
   }
   impl_->handlers.erase(it);
 }
@@ -279,7 +407,7 @@ void Bus::publishOn(int port_offset, const std::string& channel, const void* dat
       memory.spare.pop_back();
     }
     message.handlers.clear();
-    for (const int id : impl_->matching(channel)) {
+    for (const int id : impl_->matching(0, channel)) {
       RawHandler& handler = *impl_->handlers.at(id);
       if (handler.queue_capacity != kUnboundedQueue && handler.queued >= handler.queue_capacity) continue;
       ++handler.queued;
@@ -315,12 +443,10 @@ bool Bus::handle(std::chrono::milliseconds timeout) {
     result = handleMemory(timeout_ms);
   } else if (!impl_->routed) {
     result = impl_->ports[0]->handleTimeout(timeout_ms);
+  } else if (impl_->observer()) {
+    result = handleObserver(timeout_ms);
   } else {
-    std::array<epoll_event, kDeliveryPorts + 1> ready;
-    result = epoll_wait(impl_->epoll_fd, ready.data(), static_cast<int>(ready.size()), timeout_ms);
-    for (int i = 0; i < result; ++i) {
-      if (static_cast<lcm::LCM*>(ready[static_cast<size_t>(i)].data.ptr)->handle() != 0) result = -1;
-    }
+    result = handleUdpm(timeout_ms);
   }
   if (impl_->handler_error) std::rethrow_exception(std::exchange(impl_->handler_error, nullptr));
   if (result < 0 && errno == EINTR) return false;  // a signal (e.g. the stop request) woke the wait
@@ -332,6 +458,45 @@ int Bus::handlePending() {
   int handled = 0;
   while (handle(std::chrono::milliseconds(0))) ++handled;
   return handled;
+}
+
+int Bus::handleUdpm(int timeout_ms) {
+  std::array<epoll_event, kDeliveryPorts + 1> ready;
+  const int ports = epoll_wait(impl_->epoll_fd, ready.data(), static_cast<int>(ready.size()), timeout_ms);
+  int result = std::min(ports, 0);
+  for (int i = 0; i < ports; ++i) {
+    const int port_offset = static_cast<int>(ready[static_cast<size_t>(i)].data.u32);
+    UdpmReceiver& receiver = *impl_->receivers.at(static_cast<size_t>(port_offset));
+    const auto dispatch = [&](const std::string& channel, const void* data, int size, int64_t utime) {
+      impl_->dispatch(port_offset, channel, data, size, utime);
+    };
+    // Everything that waits (within reason).
+    for (int batch = 0, received = UdpmReceiver::kBatch;
+         batch < kMaxBatchesPerHandle && received == UdpmReceiver::kBatch; ++batch) {
+      received = receiver.receive(dispatch);
+      if (received > 0) result = 1;
+    }
+  }
+  return result;
+}
+
+int Bus::handleObserver(int timeout_ms) {
+  pollfd readable{impl_->received_fd, POLLIN, 0};
+  const int ready = poll(&readable, 1, timeout_ms);
+  if (ready <= 0) return ready;
+  {
+    const std::lock_guard<std::mutex> lock(impl_->received_mutex);
+    if (impl_->reader_error) std::rethrow_exception(impl_->reader_error);
+    impl_->taken.swap(impl_->received);
+    reset(impl_->received_fd);
+  }
+  for (const Impl::Received& message : impl_->taken) {
+    impl_->dispatch(message.port_offset, message.channel, message.data.data(), static_cast<int>(message.data.size()),
+                    message.utime);
+  }
+  const bool handled = !impl_->taken.empty();
+  impl_->taken.clear();
+  return handled ? 1 : 0;
 }
 
 int Bus::handleMemory(int timeout_ms) {
@@ -365,6 +530,7 @@ int Bus::fileDescriptor() {
     }
     return memory.wake_fd;
   }
+  if (impl_->observer()) return impl_->received_fd;
   return impl_->routed ? impl_->epoll_fd : impl_->ports[0]->getFileno();
 }
 

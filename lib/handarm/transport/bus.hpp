@@ -13,10 +13,12 @@
 // subscriptions, queue capacities. Handlers run inside handle(), on the calling thread; a Bus is not
 // thread-safe.
 //
-// On udpm:// a Bus sends each message on the run's port and on its delivery port (channels.hpp), and
-// opens one LCM instance per port it uses: a typed subscription listens on its type's delivery port
-// (Listen::kOwnPorts), every other one (subscribeRun, subscribeRegex), and every one of a
-// Listen::kRunPort bus, on the run's port.
+// On udpm:// a Bus sends each message on the run's port and on its delivery port (channels.hpp), through
+// one LCM instance per port it sends on, and reads the ports it listens on itself (udpm_receiver.hpp: no
+// reader thread, no pipe): a typed subscription listens on its type's delivery port (Listen::kOwnPorts),
+// every other one (subscribeRun, subscribeRegex), and every one of a Listen::kRunPort bus, on the run's
+// port. The kernel's socket buffer is then a subscription's queue: a queue capacity bounds only memq://
+// and LCM's other providers.
 #pragma once
 
 #include <chrono>
@@ -48,8 +50,11 @@ struct RawMessage {
 class Bus;
 
 // Where a udpm:// Bus's typed subscriptions listen: a process of the loop on the delivery ports, so that
-// it hears only its own messages; an observer (the launcher's summary) on the run's port, which carries
-// every message.
+// it hears only its own messages; an observer (the launcher's summary, the logger) on the run's port, which
+// carries every message. An observer answers nothing, so it reads in batches: a thread of its Bus moves
+// what came into memory every millisecond (the kernel queues what comes meanwhile: give it a large buffer,
+// withReceiveBuffer), and handle() dispatches it, instead of the process waking for every message;
+// receiveUtime() tells when a message came. Its handlers still run in the thread that calls handle().
 enum class Listen { kOwnPorts, kRunPort };
 
 // Ends its subscription when destroyed. Must not outlive the Bus that made it, nor be destroyed by its
@@ -111,6 +116,7 @@ class Bus {
             ++decode_failures_;
             return;
           }
+          receive_utime_ = raw.receive_utime;
           handler(message);
         },
         queue_capacity);
@@ -140,6 +146,10 @@ class Bus {
 
   int64_t decodeFailures() const { return decode_failures_; }
 
+  // In a typed subscription's handler: when its message came (wall clock, µs since the epoch; on udpm://
+  // the kernel's time of arrival, on memq:// the time it was published).
+  int64_t receiveUtime() const { return receive_utime_; }
+
   // A simulated lossy network (run.receive_loss): from now on drops `fraction` of the messages received
   // on channels ending in one of `suffixes` (a random choice from `seed`). Throws TransportError if
   // `fraction` is not in [0, 1).
@@ -151,7 +161,9 @@ class Bus {
   void unsubscribe(int id);
   // `port_offset`: after the run's port; 0 is the run's port itself (always so on memq://).
   void publishOn(int port_offset, const std::string& channel, const void* data, int size);
-  int handleMemory(int timeout_ms);  // memq://: handle()'s wait and dispatch; 1 if one was handled
+  int handleMemory(int timeout_ms);    // memq://: handle()'s wait and dispatch; 1 if one was handled
+  int handleUdpm(int timeout_ms);      // udpm://: handle()'s wait and dispatch; 1 if any was read
+  int handleObserver(int timeout_ms);  // udpm://, Listen::kRunPort: takes what the reader thread read
   Subscription subscribeOn(int port_offset, const std::string& channel_regex,
                            std::function<void(const RawMessage&)> handler, int queue_capacity);
 
@@ -161,6 +173,7 @@ class Bus {
   std::unique_ptr<Impl> impl_;
   std::vector<uint8_t> encode_buffer_;
   int64_t decode_failures_ = 0;
+  int64_t receive_utime_ = 0;
 };
 
 }  // namespace handarm::transport

@@ -1,13 +1,10 @@
 #include "handarm/runtime/run_monitor.hpp"
 
-#include <chrono>
-
 namespace handarm::runtime {
 namespace {
 
-double wallSeconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+// When the message being handled came: an observer reads in batches (transport::Listen).
+double arrivalSeconds(const transport::Bus& bus) { return 1e-6 * static_cast<double>(bus.receiveUtime()); }
 
 }  // namespace
 
@@ -22,10 +19,10 @@ RunMonitor::RunMonitor(transport::Bus& bus, node::RunSummary& summary)
       forces_(bus.subscribe<handarm::force_t>([&summary](const handarm::force_t& force) { summary.onForce(force); },
                                               transport::kUnboundedQueue)),
       states_(bus.subscribe<handarm::joint_state_t>(
-          [&summary](const handarm::joint_state_t& state) { summary.onStateReceived(state, wallSeconds()); },
+          [&](const handarm::joint_state_t& state) { summary.onStateReceived(state, arrivalSeconds(bus)); },
           transport::kUnboundedQueue)),
       commands_(bus.subscribe<handarm::joint_command_t>(
-          [&summary](const handarm::joint_command_t& command) { summary.onCommandReceived(command, wallSeconds()); },
+          [&](const handarm::joint_command_t& command) { summary.onCommandReceived(command, arrivalSeconds(bus)); },
           transport::kUnboundedQueue)) {}
 
 }  // namespace handarm::runtime
