@@ -971,7 +971,8 @@ TEST_F(HandarmRun, AProcessThatStopsBeforeTheEndFailsTheRunAndIsNamed) {
 // The launcher itself paused (SIGSTOP) for less than the heartbeat timeout: it hears nothing meanwhile
 // (and may lose what came), which is no process's stall: the run completes.
 TEST_F(HandarmRun, ALauncherPausedForLessThanTheHeartbeatTimeoutStillCompletes) {
-  const std::string config = configVariant("planar_line", folder_, 60.0);
+  // Long enough that the run outlasts the pause at 10,000 ticks/s.
+  const std::string config = configVariant("planar_line", folder_, 150.0);
   const Background launcher = start({kRun, config, "--output", folder_ + "/run"}, folder_ + "/run.out");
   awaitRows(launcher, folder_ + "/run", 100);
   ASSERT_EQ(kill(launcher.pid, SIGSTOP), 0);
@@ -980,7 +981,7 @@ TEST_F(HandarmRun, ALauncherPausedForLessThanTheHeartbeatTimeoutStillCompletes) 
   ASSERT_EQ(kill(launcher.pid, SIGCONT), 0);
   ASSERT_TRUE(plant_ran_through_the_pause) << "the run ended during the pause: the test tests nothing";
   EXPECT_EQ(waitFor(launcher.pid, 60s), 0) << readFile(launcher.output);
-  EXPECT_EQ(rowsIn(folder_ + "/run/state.csv"), 1u + 12001u);
+  EXPECT_EQ(rowsIn(folder_ + "/run/state.csv"), 1u + 30001u);
 }
 
 // Heartbeats come four times per heartbeat_timeout, so a short timeout is no false stall.

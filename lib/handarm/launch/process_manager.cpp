@@ -325,12 +325,18 @@ void ProcessManager::serviceOnce(milliseconds timeout) {
   }
   const int ready = ::poll(fds.data(), fds.size(), static_cast<int>(timeout.count()));
   if (ready <= 0) return;  // timeout, or EINTR: the caller's loop comes back
+  // The watched descriptors first, and all of them when a child exited: what a child sent before its exit
+  // (the supervisor's end of the run) is read before its exit is reported.
+  bool exited = false;
+  for (size_t i = 0; i < fds.size(); ++i) exited = exited || (fds[i].revents != 0 && targets[i].stream == 2);
+  for (size_t i = 0; i < fds.size(); ++i) {
+    if (targets[i].child == nullptr && (fds[i].revents != 0 || exited)) watched_[targets[i].watched].second();
+  }
   for (size_t i = 0; i < fds.size(); ++i) {
     if (fds[i].revents == 0) continue;
     const Target& target = targets[i];
-    if (target.child == nullptr) {
-      watched_[target.watched].second();
-    } else if (target.stream < 2) {
+    if (target.child == nullptr) continue;
+    if (target.stream < 2) {
       readOutput(*target.child, target.stream);
     } else {
       reap(*target.child);

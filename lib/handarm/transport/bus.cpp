@@ -179,37 +179,36 @@ struct Bus::Impl {
 
   bool observer() const { return received_fd >= 0; }
 
-  // The observer's reader thread: every datagram of the sockets into `received`, until stop_fd.
-  void read() {
-    std::vector<Received> batch;
-    const auto keep = [&](int port_offset) {
-      return [&batch, port_offset](const std::string& channel, const void* data, int size, int64_t utime) {
+  // An observer's: every datagram waiting in the sockets into `received`, in the order of each socket. Called
+  // with received_mutex held, by the reader thread and by handle(), so that handle() also takes what came
+  // since the reader's last batch (a process's last messages before its exit: the launcher's verdict).
+  void readSockets() {
+    for (size_t port_offset = 0; port_offset < receivers.size(); ++port_offset) {
+      if (!receivers[port_offset]) continue;
+      const auto keep = [&](const std::string& channel, const void* data, int size, int64_t utime) {
         const auto* bytes = static_cast<const uint8_t*>(data);
-        batch.push_back({port_offset, channel, std::vector<uint8_t>(bytes, bytes + size), utime});
+        received.push_back({static_cast<int>(port_offset), channel, std::vector<uint8_t>(bytes, bytes + size), utime});
       };
-    };
+      while (receivers[port_offset]->receive(keep) == UdpmReceiver::kBatch) {
+      }
+    }
+  }
+
+  // The observer's reader thread: what comes into `received`, a batch at a time, until stop_fd.
+  void read() {
     try {
       for (;;) {
         std::array<epoll_event, kDeliveryPorts + 2> ready;
         const int count = epoll_wait(epoll_fd, ready.data(), static_cast<int>(ready.size()), -1);
         if (count < 0 && errno != EINTR) throw TransportError("LCM failed while receiving on " + run_url);
         for (int i = 0; i < count; ++i) {
-          const uint32_t token = ready[static_cast<size_t>(i)].data.u32;
-          if (token == kStopReader) return;
-          UdpmReceiver* receiver = nullptr;
-          {
-            const std::lock_guard<std::mutex> lock(received_mutex);
-            receiver = receivers.at(token).get();
-          }
-          const auto into_batch = keep(static_cast<int>(token));
-          while (receiver->receive(into_batch) == UdpmReceiver::kBatch) {
-          }
+          if (ready[static_cast<size_t>(i)].data.u32 == kStopReader) return;
         }
-        if (!batch.empty()) {
+        {
           const std::lock_guard<std::mutex> lock(received_mutex);
-          if (received.empty()) signal(received_fd);
-          received.insert(received.end(), std::make_move_iterator(batch.begin()), std::make_move_iterator(batch.end()));
-          batch.clear();
+          const bool was_empty = received.empty();
+          readSockets();
+          if (was_empty && !received.empty()) signal(received_fd);
         }
         std::this_thread::sleep_for(kObserverPause);
       }
@@ -482,11 +481,11 @@ int Bus::handleUdpm(int timeout_ms) {
 
 int Bus::handleObserver(int timeout_ms) {
   pollfd readable{impl_->received_fd, POLLIN, 0};
-  const int ready = poll(&readable, 1, timeout_ms);
-  if (ready <= 0) return ready;
+  if (poll(&readable, 1, timeout_ms) < 0) return -1;
   {
     const std::lock_guard<std::mutex> lock(impl_->received_mutex);
     if (impl_->reader_error) std::rethrow_exception(impl_->reader_error);
+    impl_->readSockets();
     impl_->taken.swap(impl_->received);
     reset(impl_->received_fd);
   }
