@@ -25,16 +25,23 @@ SupervisorRole::SupervisorRole(transport::Bus& bus, node::SupervisorNode& node, 
               bus_.publish(description_);
               described_ = true;
             }
-            for (const handarm::setpoint_t& setpoint : node_.onState(state)) bus_.publish(setpoint);
-          },
-          transport::kUnboundedQueue)),
-      statuses_(bus.subscribe<handarm::ik_status_t>(
-          [this](const handarm::ik_status_t& status) {
-            const bool was_complete = node_.complete();
-            if (node_.onIkStatus(status) && !was_complete) {
-              bus_.publish(node_.stopMessage(wallMicroseconds()));
+            const std::vector<handarm::setpoint_t>& setpoints = node_.onState(state);
+            for (const handarm::setpoint_t& setpoint : setpoints) {
+              if (setpoint.tick > node_.lastTick()) hearStatuses();  // before the IK can answer the last tick
+              bus_.publish(setpoint);
             }
           },
           transport::kUnboundedQueue)) {}
+
+void SupervisorRole::hearStatuses() {
+  if (statuses_active_) return;
+  statuses_ = bus_.subscribe<handarm::ik_status_t>(
+      [this](const handarm::ik_status_t& status) {
+        const bool was_complete = node_.complete();
+        if (node_.onIkStatus(status) && !was_complete) bus_.publish(node_.stopMessage(wallMicroseconds()));
+      },
+      transport::kUnboundedQueue);
+  statuses_active_ = true;
+}
 
 }  // namespace handarm::runtime
