@@ -945,11 +945,15 @@ pid_t childNamed(const Background& launcher, const std::string& program) {
   return found;
 }
 
-// A process asked to stop (SIGTERM: it exits 0, "stopped") before the end of the run fails the run,
-// named, within the heartbeat timeout: the others are not left waiting for it.
+// A process asked to stop (SIGTERM: the plant and the IK exit 0, "stopped"; the supervisor 130, as its 0
+// announces the end) before the end of the run fails the run, named, within the heartbeat timeout: the
+// others are not left waiting for it.
 TEST_F(HandarmRun, AProcessThatStopsBeforeTheEndFailsTheRunAndIsNamed) {
   const std::string config = configVariant("planar_line", folder_, 600.0);
-  for (const std::string victim : {"plant", "ik"}) {
+  for (const auto& [victim, named] :
+       std::vector<std::pair<std::string, std::string>>{{"plant", "plant exited with code 0 before the end of the run"},
+                                                        {"ik", "ik exited with code 0 before the end of the run"},
+                                                        {"supervisor", "supervisor exited with code 130"}}) {
     SCOPED_TRACE(victim);
     const fs::path output = fs::path(folder_) / victim;
     const Background launcher = start({kRun, config, "--output", output.string()}, folder_ + "/" + victim + ".out");
@@ -961,8 +965,7 @@ TEST_F(HandarmRun, AProcessThatStopsBeforeTheEndFailsTheRunAndIsNamed) {
     const int code = waitFor(launcher.pid, 20s);  // a hang guard: the heartbeat timeout is 2 s
     if (code == -1) kill(launcher.pid, SIGKILL), waitFor(launcher.pid, 5s);
     EXPECT_EQ(code, 1) << readFile(launcher.output);
-    const std::string named = "handarm-run: " + victim + " exited with code 0 before the end of the run";
-    EXPECT_NE(readFile(launcher.output).find(named), std::string::npos) << readFile(launcher.output);
+    EXPECT_NE(readFile(launcher.output).find("handarm-run: " + named), std::string::npos) << readFile(launcher.output);
     for (const auto& [pid, name] : children) EXPECT_FALSE(alive(pid)) << name;
     expectWholeTicks(output);
   }

@@ -1,6 +1,6 @@
 // handarm-supervisor: the scenario over time - the set-points x_d(t), ẋ_d(t), F_d(t) one tick ahead of
-// the IK - and the end of the run (RUN_CONTROL STOP once the IK answered the last tick). Exit 0 then,
-// 2 on bad input.
+// the IK - and the end of the run (RUN_CONTROL STOP once the IK answered the last tick). Exit 0 then
+// (and only then: the launcher takes it for the end), 130 when stopped before it, 2 on bad input.
 #include <iostream>
 
 #include "handarm/node/run_description.hpp"
@@ -18,7 +18,7 @@ int runSupervisor(runtime::NodeProcess& process) {
   }
   std::cerr << "handarm-supervisor: " << (role.complete() ? "run complete" : "stopped") << "; inputs "
             << node::describe(node.rejected()) << '\n';
-  return kExitCompleted;
+  return role.complete() ? kExitCompleted : kExitStopped;
 }
 
 }  // namespace

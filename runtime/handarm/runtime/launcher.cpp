@@ -150,15 +150,19 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
   }
 
   // The run is over when the supervisor announced its end and every process but the logger has exited
-  // with 0; the logger is stopped then (it writes what it has on SIGTERM). Every process ends with the
-  // run: one that exits before the end was announced (whatever its code) fails the run unless the end
-  // follows within the heartbeat timeout (the plant exits after its last tick, before the STOP), and so
-  // does one still running that long after the end.
+  // with 0; the logger is stopped then (it writes what it has on SIGTERM). The supervisor exits 0 only
+  // after announcing the end, so its exit is the announcement too (its STOP may still be on its way).
+  // Every process ends with the run: one that exits before the end was announced (whatever its code)
+  // fails the run unless the end follows within the heartbeat timeout (the plant exits after its last
+  // tick, before the STOP), and so does one still running that long after the end. A failure that comes
+  // while another's clean exit waits for the end is judged when the end comes or the wait is over: after
+  // the end, the failure is the cause (the STOP came late); without it, the process that left early is.
   std::set<std::string> finished;
   const size_t workers = plan.processes.size() - (plan.processes.front() == "logger" ? 1 : 0);
   const auto patience = plan.scenario.run.heartbeatTimeout();
-  std::string first_exit;  // the first process that exited before the end was announced
-  std::string early_exit;  // the same but the plant, whose last tick comes before the end
+  std::string first_exit;     // the first process that exited before the end was announced
+  std::string early_exit;     // the same but the plant, whose last tick comes before the end
+  std::string pending_fault;  // a failure that came while early_exit waited for the end
   std::optional<std::chrono::steady_clock::time_point> first_exit_at, end_at;
   while (!(stop_announced && finished.size() == workers)) {
     if (stop) return fail("stopped by a signal");
@@ -167,12 +171,18 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
       const launch::ProcessStatus& status = processes.status(event.name);
       const bool clean_exit = event.kind == launch::ProcessEvent::Kind::kExited && status.exit_signal == 0 &&
                               status.exit_code == 0 && event.name != "logger";
-      if (!clean_exit) return fail(early_exit.empty() ? event.description : early_exit);
+      if (!clean_exit) {
+        if (stop_announced || early_exit.empty()) return fail(event.description);
+        if (pending_fault.empty()) pending_fault = event.description;
+        continue;
+      }
       finished.insert(event.name);
+      stop_announced = stop_announced || event.name == "supervisor";
       if (stop_announced) continue;
       if (first_exit.empty()) first_exit = event.description + " before the end of the run";
       if (early_exit.empty() && event.name != "plant") early_exit = event.description + " before the end of the run";
     }
+    if (stop_announced && !pending_fault.empty()) return fail(pending_fault);
     const auto now = std::chrono::steady_clock::now();
     if (!first_exit.empty() && !first_exit_at) first_exit_at = now;
     if (stop_announced && !end_at) end_at = now;
