@@ -212,6 +212,12 @@ TEST_F(Nodes, RealTimeIkAnswersTheNewestStateAndCountsTheTicksItSkipped) {
     ik.answer();
     EXPECT_EQ(ik.command().tick, 5);
     EXPECT_EQ(ik.skippedTicks(), 5);
+    // The first command starts at the measured q, though tick 0 was never answered: one period of q̇ away.
+    for (size_t j = 0; j < state.position.size(); ++j) {
+      EXPECT_NEAR(ik.command().position[j], state.position[j] + scenario->controller.period * ik.command().velocity[j],
+                  1e-12)
+          << j;
+    }
   }
 }
 

@@ -137,7 +137,9 @@ void IkNode::answer() {
   const int64_t tick = next_tick_;
   const double time = static_cast<double>(tick) * period_;
   const handarm::setpoint_t& current = *setpoint(tick);
-  if (tick == 0) q_command_ = q_measured_;
+  // The command starts where the arm is; in real time the first tick answered may come after tick 0.
+  if (!commanding_) q_command_ = q_measured_;
+  commanding_ = true;
 
   // The tracking error: x_d(t_k) (with the force loop's offset, which q_cmd,k was sent to) at the measured q.
   unpackGoal(current, now_);

@@ -96,6 +96,7 @@ class IkNode {
   int64_t next_tick_ = 0;
   int64_t skipped_ticks_ = 0;
   bool state_ready_ = false, force_ready_ = false;
+  bool commanding_ = false;  // q_command_ holds the command of the last tick answered
   std::array<handarm::setpoint_t, kSetpointSlots> setpoints_;
   std::array<bool, kSetpointSlots> setpoint_valid_{};
   Eigen::VectorXd q_measured_, q_command_;
