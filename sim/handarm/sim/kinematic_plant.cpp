@@ -103,17 +103,9 @@ KinematicPlant::KinematicPlant(const model::Model& model, const PlantConfig& con
   // Rounded as in the ODE plant: a timeout that is a whole number of steps is not cut short.
   watchdog_steps_ = static_cast<std::uint64_t>(std::ceil(config_.watchdog_timeout / config_.dt - 1e-9));
 
-  const int nq = model_.nq();
-  no_motion_ = Eigen::VectorXd::Zero(nq);
-  state_.q = initial_q;
-  state_.velocity = Eigen::VectorXd::Zero(nq);
-  state_.torque = Eigen::VectorXd::Zero(nq);
-  state_.setpoint = initial_q;
-  state_.sensors.resize(config_.sensors.size());
-  for (size_t s = 0; s < config_.sensors.size(); ++s) {
-    state_.sensors[s].link = config_.sensors[s].link;
-    sensor_frames_.push_back(model_.frameIndex(config_.sensors[s].link));
-  }
+  no_motion_ = Eigen::VectorXd::Zero(model_.nq());
+  state_ = restState(initial_q, config_.sensors);
+  for (const SensorConfig& sensor : config_.sensors) sensor_frames_.push_back(model_.frameIndex(sensor.link));
   state_.contacts.reserve(tips_.size() * object_names.size());
   touch();
   const size_t planes = config_.environment.planes.size(), boxes = config_.environment.boxes.size();

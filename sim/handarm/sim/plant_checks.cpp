@@ -205,4 +205,15 @@ Eigen::VectorXd referenceConfiguration(const model::Model& model) {
   return reference;
 }
 
+State restState(const Eigen::VectorXd& q, const std::vector<SensorConfig>& sensors) {
+  State state;
+  state.q = q;
+  state.velocity = Eigen::VectorXd::Zero(q.size());
+  state.torque = Eigen::VectorXd::Zero(q.size());
+  state.setpoint = q;
+  state.sensors.resize(sensors.size());
+  for (size_t s = 0; s < sensors.size(); ++s) state.sensors[s].link = sensors[s].link;
+  return state;
+}
+
 }  // namespace handarm::sim::detail

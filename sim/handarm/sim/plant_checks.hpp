@@ -39,5 +39,8 @@ ServoGains chooseGains(const model::Model& model, const PlantConfig& config);
 Eigen::VectorXd defaultConfiguration(const model::Model& model);
 // The configuration the world is built in: mid-range, 0 where a limit is infinite.
 Eigen::VectorXd referenceConfiguration(const model::Model& model);
+// Either plant's state before its first step: at rest at q, holding q as its set-point, one reading per
+// sensor (named by its link, no force, no contact).
+State restState(const Eigen::VectorXd& q, const std::vector<SensorConfig>& sensors);
 
 }  // namespace handarm::sim::detail

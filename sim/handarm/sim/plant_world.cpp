@@ -91,12 +91,7 @@ void Plant::World::build() {
 
   velocity_feedforward = Eigen::VectorXd::Zero(nq);
   gravity_torque = Eigen::VectorXd::Zero(nq);
-  state.q = initial_q;
-  state.velocity = Eigen::VectorXd::Zero(nq);
-  state.torque = Eigen::VectorXd::Zero(nq);
-  state.setpoint = initial_q;
-  state.sensors.resize(config.sensors.size());
-  for (size_t s = 0; s < config.sensors.size(); ++s) state.sensors[s].link = config.sensors[s].link;
+  state = restState(initial_q, config.sensors);
   state.contacts.reserve(config.max_contacts);
   state.objects.resize(config.environment.free_objects.size());
   const size_t first_free_object = object_names.size() - state.objects.size();  // they come last
