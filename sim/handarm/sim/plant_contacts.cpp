@@ -43,7 +43,7 @@ void Plant::World::addContacts(dGeomID a, dGeomID b) {
   dBodyID body_a = dGeomGetBody(a);
   dBodyID body_b = dGeomGetBody(b);
   if (body_a == body_b) return;
-  if (info_b->side.frame >= 0 && selfCollisionOff(info_a->body, info_b->body)) return;
+  if (info_b->side.frame >= 0 && selfCollisionOff(info_a->group, info_b->group)) return;
   // ODE wants the body first: a static side a (a robot base link, a plane) goes second.
   const bool reversed = body_a == nullptr;
   if (reversed) std::swap(body_a, body_b);
@@ -86,6 +86,44 @@ void Plant::World::collide() {
   if (config.self_collision) dSpaceCollide(robot_space, this, &nearCallback);
 }
 
+Eigen::Vector3d Plant::World::forceOnA(size_t contact) const {
+  const Eigen::Vector3d on_body1 = vector(contact_feedback[contact].f1);
+  return contact_reversed[contact] ? Eigen::Vector3d(-on_body1) : on_body1;
+}
+
+// The wrench a sensor's part that is not welded received from the rest of the robot in the last substep:
+// Newton-Euler on the part as it moved with its body, m dv/h = f + F + m g and I dw/h + w x I w = t + T
+// (F, T: its contacts' force and torque about its COM), the lever arms where the substep began, as ODE's
+// constraints take them. A weld's feedback is this wrench as ODE solves it.
+void Plant::World::partWrench(size_t s) {
+  const Sensor& sensor = sensors[s];
+  Eigen::Vector3d contact_force = Eigen::Vector3d::Zero(), contact_torque = Eigen::Vector3d::Zero();
+  const auto in_part = [&](const ContactSide& side) {
+    return side.frame >= 0 && layout.part_of_frame[side.frame] == static_cast<int>(s);
+  };
+  for (size_t c = 0; c < state.contacts.size(); ++c) {
+    const Contact& contact = state.contacts[c];
+    const bool on_a = in_part(contact.a);
+    if (!on_a && !in_part(contact.b)) continue;
+    const Eigen::Vector3d force = on_a ? forceOnA(c) : Eigen::Vector3d(-forceOnA(c));
+    contact_force += force;
+    contact_torque += (contact.position - sensor.com_before).cross(force);
+  }
+  const Eigen::Vector3d angular = vector(dBodyGetAngularVel(sensor.body));
+  const Eigen::Vector3d turn = angular - sensor.angular_before;
+  const Eigen::Vector3d dv =
+      vector(dBodyGetLinearVel(sensor.body)) + angular.cross(sensor.lever) - sensor.linear_before;
+  const Eigen::Matrix3d inertia = sensor.rotation_before * sensor.inertia * sensor.rotation_before.transpose();
+  const Eigen::Vector3d force = sensor.mass * (dv / h - config.gravity) - contact_force;
+  const Eigen::Vector3d torque =
+      inertia * turn / h + sensor.angular_before.cross(inertia * sensor.angular_before) - contact_torque;
+  dJointFeedback& feedback = sensor_feedback[s];
+  for (int j = 0; j < 3; ++j) {
+    feedback.f1[j] = force[j];
+    feedback.t1[j] = torque[j];
+  }
+}
+
 // After readJoints (the angle is unwrapped once per substep: a second unwrap can change q by a bit).
 void Plant::World::readOutputs() {
   for (int i = 0; i < model.nq(); ++i) {
@@ -105,12 +143,12 @@ void Plant::World::readOutputs() {
     const SensorConfig& sensor_config = config.sensors[s];
     const dJointFeedback& feedback = sensor_feedback[s];
     const Eigen::Isometry3d body = bodyPose(sensor.body);
-    const Eigen::Vector3d origin = body * sensor.link_in_body;
-    // The fingertip receives (f1, t1 about its COM) from the link before it, and exerts the opposite.
+    const Eigen::Vector3d origin = body * sensor.origin;
+    // The part receives (f1, t1 about its COM) from the link before it, and exerts the opposite.
     const Eigen::Vector3d force = -vector(feedback.f1);
-    const Eigen::Vector3d torque = -(vector(feedback.t1) + (body.translation() - origin).cross(vector(feedback.f1)));
+    const Eigen::Vector3d torque = -(vector(feedback.t1) + (body * sensor.com - origin).cross(vector(feedback.f1)));
+    const Eigen::Matrix3d rotation = body.linear() * sensor.axes;
     SensorReading& reading = state.sensors[s];
-    const Eigen::Matrix3d& rotation = body.linear();
     reading.force_sensor = rotation.transpose() * force + sensor_config.force_bias;
     reading.torque_sensor = rotation.transpose() * torque + sensor_config.torque_bias;
     if (sensor_config.force_noise > 0) {
@@ -122,10 +160,7 @@ void Plant::World::readOutputs() {
     reading.force_base = rotation * reading.force_sensor;
     reading.torque_base = rotation * reading.torque_sensor;
   }
-  for (size_t c = 0; c < state.contacts.size(); ++c) {
-    const Eigen::Vector3d on_body1 = vector(contact_feedback[c].f1);
-    state.contacts[c].force_on_a = contact_reversed[c] ? Eigen::Vector3d(-on_body1) : on_body1;
-  }
+  for (size_t c = 0; c < state.contacts.size(); ++c) state.contacts[c].force_on_a = forceOnA(c);
   for (size_t o = 0; o < object_bodies.size(); ++o) {
     ObjectState& object = state.objects[o];
     object.pose = bodyPose(object_bodies[o]);

@@ -127,6 +127,23 @@ void Plant::World::applyServos() {
   }
 }
 
+// ODE's step, and the wrench on every sensor part that is not welded, from its body's motion over it.
+void Plant::World::stepWorld() {
+  for (Sensor& sensor : sensors) {
+    if (sensor.weld) continue;
+    // The part moves as the last substep's constraints left it, about the lever where that substep began.
+    sensor.angular_before = vector(dBodyGetAngularVel(sensor.body));
+    sensor.linear_before = vector(dBodyGetLinearVel(sensor.body)) + sensor.angular_before.cross(sensor.lever);
+    sensor.rotation_before = fromOde(dBodyGetRotation(sensor.body));
+    sensor.lever = sensor.rotation_before * sensor.com;
+    sensor.com_before = vector(dBodyGetPosition(sensor.body)) + sensor.lever;
+  }
+  dWorldStep(world, h);
+  for (size_t s = 0; s < sensors.size(); ++s) {
+    if (!sensors[s].weld) partWrench(s);
+  }
+}
+
 const State& Plant::World::advance() {
   // steps_since_command steps have run since the last command: hold once that is longer than the timeout.
   const bool hold = watchdog_steps > 0 && steps_since_command > watchdog_steps;
@@ -136,7 +153,7 @@ const State& Plant::World::advance() {
   for (int k = 0; k < config.substeps; ++k) {
     applyServos();
     collide();
-    dWorldStep(world, h);
+    stepWorld();
     readJoints();
     if (holdWithinLimits()) readJoints();
   }

@@ -1,6 +1,7 @@
 // The ODE world behind Plant. One ODE body per moving link, with the links fixed to it merged in
-// (their mass lumped into it), except force-sensor links, which get their own body welded to the
-// link before them by a fixed joint with feedback. Links fixed to the root are static geometry.
+// (their mass lumped into it), force-sensor links too (body_layout.hpp): every body and joint adds rows
+// to the constraint system that ODE's step factorises (O(rows^3)), a weld six. Links fixed to the root
+// are static geometry.
 //
 // Bodies sit at their centre of mass (ODE requires it) with the axes of their link. Hinges are built
 // with the robot at a reference configuration q_ref (mid-range), so that ODE's hinge angle,
@@ -195,16 +196,23 @@ void Plant::World::buildRobot() {
   }
 
   sensors.resize(config.sensors.size());
-  for (int f = 0; f < model.nframes(); ++f) {
-    const int s = sensor_of_frame[f];
-    if (s < 0) continue;
+  for (size_t s = 0; s < sensors.size(); ++s) {
+    const SensorPart& part = layout.sensor_parts[s];
+    const Body& body = layout.bodies[part.body];
+    const Eigen::Isometry3d& link_in_body = layout.in_body_link[part.frames[0]];
     Sensor& sensor = sensors[s];
-    sensor.body = body_of(f);
-    sensor.link_in_body = -layout.bodies[layout.body_of_frame[f]].com;
-    sensor.joint = dJointCreateFixed(world, nullptr);
-    dJointAttach(sensor.joint, sensor.body, body_of(model.frame(f).parent));
-    dJointSetFixed(sensor.joint);
-    dJointSetFeedback(sensor.joint, &sensor_feedback[s]);
+    sensor.body = bodies[part.body];
+    sensor.origin = link_in_body.translation() - body.com;
+    sensor.axes = link_in_body.linear();
+    sensor.com = part.com - body.com;
+    sensor.mass = part.mass;
+    sensor.inertia = part.inertia;
+    if (part.welded) {
+      sensor.weld = dJointCreateFixed(world, nullptr);
+      dJointAttach(sensor.weld, sensor.body, body_of(model.frame(part.frames[0]).parent));
+      dJointSetFixed(sensor.weld);
+      dJointSetFeedback(sensor.weld, &sensor_feedback[s]);
+    }
   }
 
   for (int f = 0; f < model.nframes(); ++f) {
@@ -220,7 +228,8 @@ void Plant::World::buildRobot() {
         case model::CollisionShape::Type::kSphere: geom = dCreateSphere(nullptr, shape.radius); break;
         case model::CollisionShape::Type::kMesh: continue;  // meshes are not loaded: such a link does not collide
       }
-      addGeom(geom, GeomInfo{ContactSide{f, -1}, nullptr, sensor_of_frame[f], b < 0, b}, robot_space);
+      addGeom(geom, GeomInfo{ContactSide{f, -1}, nullptr, sensor_of_frame[f], b < 0, layout.group_of_frame[f]},
+              robot_space);
       if (b < 0) {
         placeGeom(geom, data.oMf[f] * shape.origin);
       } else {
@@ -290,13 +299,14 @@ std::string Plant::World::staticObjectLabel(int object) const {
 
 // Links joined by a joint overlap at the joint, and links that touch where the robot starts (a
 // finger's base on the palm) touch by design: neither pair collides. "Touch" is generous: bounding
-// boxes within kTouchMargin, so that a link resting exactly on another one is found.
+// boxes within kTouchMargin, so that a link resting exactly on another one is found. A sensor's part
+// is a group of its own, as if it were a body: it shares one with the link before it.
 void Plant::World::excludeSelfCollisions() {
-  const size_t count = layout.bodies.size() + 1;
+  const size_t count = layout.group_link.size() + 1;
   self_collision_off.assign(count * count, 0);
   const auto exclude = [&](int a, int b) { selfCollisionOff(a, b) = selfCollisionOff(b, a) = 1; };
-  for (size_t b = 0; b < layout.bodies.size(); ++b) {
-    exclude(static_cast<int>(b), layout.body_of_frame[model.frame(layout.bodies[b].link).parent]);
+  for (size_t g = 0; g < layout.group_link.size(); ++g) {
+    exclude(static_cast<int>(g), layout.group_of_frame[model.frame(layout.group_link[g]).parent]);
   }
   const int geom_count = dSpaceGetNumGeoms(robot_space);
   for (int i = 0; i < geom_count; ++i) {
@@ -313,7 +323,7 @@ void Plant::World::excludeSelfCollisions() {
                box_b[2 * axis] <= box_a[2 * axis + 1] + kTouchMargin;
       }
       if (near) {
-        exclude(infoOf(a).body, infoOf(b).body);
+        exclude(infoOf(a).group, infoOf(b).group);
       }
     }
   }

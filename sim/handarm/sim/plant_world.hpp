@@ -30,7 +30,7 @@ struct Plant::World {
     const ContactMaterial* material = nullptr;  // environment objects only
     int sensor = -1;
     bool is_static = false;
-    int body = -1;  // robot links: the layout body, -1 for links fixed to the root
+    int group = -1;  // robot links: the self-collision group (layout.group_of_frame), -1 for links fixed to the root
   };
   // A joint is an ODE hinge or slider, which also holds the joint's stops, and a motor beside it
   // that is the servo (ODE applies a hinge's own motor as a full-force kick at a stop).
@@ -42,10 +42,24 @@ struct Plant::World {
     double relative = 0.0;   // unwrapped q - reference
     std::vector<int> moved;  // the layout bodies the joint moves: its link's and every one beyond it
   };
+  // A force sensor reads the wrench its part (layout.sensor_parts) receives from the rest of the robot,
+  // kept in sensor_feedback as a weld's feedback would be: the weld's where the part is welded, else the
+  // part's motion over the substep less its weight and its contacts (partWrench). Body coordinates have
+  // their origin at the body's COM and the axes of its link.
   struct Sensor {
-    dJointID joint = nullptr;
     dBodyID body = nullptr;
-    Eigen::Vector3d link_in_body = Eigen::Vector3d::Zero();  // sensor origin in body coordinates (-com)
+    dJointID weld = nullptr;                             // a welded part only
+    Eigen::Vector3d origin = Eigen::Vector3d::Zero();    // of the sensor frame, body coordinates
+    Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  // of the sensor frame, body axes
+    Eigen::Vector3d com = Eigen::Vector3d::Zero();       // of the part, body coordinates
+    double mass = 0.0;                                   // of the part
+    Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();   // of the part about its COM, body axes
+    // The part at the start of the substep: the lever from the body's COM to its COM, its COM, axes and motion.
+    Eigen::Vector3d lever = Eigen::Vector3d::Zero();
+    Eigen::Vector3d com_before = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d rotation_before = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d linear_before = Eigen::Vector3d::Zero();
+    Eigen::Vector3d angular_before = Eigen::Vector3d::Zero();
   };
 
   World(const model::Model& model_in, const PlantConfig& config_in);
@@ -69,11 +83,14 @@ struct Plant::World {
   void collide();
   static void nearCallback(void* data, dGeomID a, dGeomID b);
   void excludeSelfCollisions();
-  char& selfCollisionOff(int body_a, int body_b) {
-    const size_t side = layout.bodies.size() + 1;  // body -1, the static links, is row 0
-    return self_collision_off[(body_a + 1) * side + (body_b + 1)];
+  char& selfCollisionOff(int group_a, int group_b) {
+    const size_t side = layout.group_link.size() + 1;  // group -1, the static links, is row 0
+    return self_collision_off[(group_a + 1) * side + (group_b + 1)];
   }
   void addContacts(dGeomID a, dGeomID b);
+  void stepWorld();
+  void partWrench(size_t s);
+  Eigen::Vector3d forceOnA(size_t contact) const;
   void readOutputs();
   const State& advance();
 
@@ -96,7 +113,7 @@ struct Plant::World {
   std::vector<Servo> servos;           // per joint
   std::vector<Sensor> sensors;         // per sensor
   std::vector<GeomInfo> geoms;
-  std::vector<char> self_collision_off;          // per pair of bodies
+  std::vector<char> self_collision_off;          // per pair of self-collision groups
   std::vector<dJointFeedback> motor_feedback;    // per joint
   std::vector<dJointFeedback> sensor_feedback;   // per sensor
   std::vector<dJointFeedback> contact_feedback;  // per contact of the current substep
