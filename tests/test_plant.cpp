@@ -388,6 +388,38 @@ TEST(PlantWorld, ASensorAtRestReadsItsFingertipsWeight) {
   EXPECT_FALSE(reading.contact);
 }
 
+// In free motion a fingertip sensor reads what moves its fingertip: -m a, a the tip's acceleration (its COM
+// is the tip frame's origin) from the second difference of the tip's positions that forward kinematics
+// gives from the plant's q, step by step (the step's velocity change is what moves the tip to p_k+1).
+TEST(PlantWorld, ASensorInFreeMotionReadsItsFingertipsInertia) {
+  const Model model = Model::fromUrdfFile(robotPath("planar4.urdf"));
+  PlantConfig config;
+  config.initial_q = Eigen::Vector4d(0.785398163, -1.570796327, 0.349065850, 0.349065850);
+  config.gravity.setZero();
+  config.sensors = {{"tip"}};
+  Plant plant(model, config);
+  const int tip = model.frameIndex("tip");
+  const double tip_mass = model.frame(tip).inertial.mass;
+  model::Data data(model);
+  std::vector<Eigen::Vector3d> positions, forces;
+  model::forwardKinematics(model, data, config.initial_q);
+  positions.push_back(data.oMf[tip].translation());
+  for (int k = 0; k < 1000; ++k) {  // within the joints' limits
+    const double phase = std::sin(2 * M_PI * k * 1e-3);
+    const State& state = plant.step({config.initial_q + Eigen::Vector4d(0.1, -0.1, 0.2, 0.2) * phase, {}});
+    model::forwardKinematics(model, data, state.q);
+    positions.push_back(data.oMf[tip].translation());
+    forces.push_back(state.sensors[0].force_base);
+  }
+  double largest = 0.0;
+  for (size_t k = 1; k + 1 < positions.size(); ++k) {
+    const Eigen::Vector3d inertia = -tip_mass * (positions[k + 1] - 2 * positions[k] + positions[k - 1]) / 1e-6;
+    ASSERT_LT((forces[k] - inertia).norm(), 1e-4)
+        << "step " << k << ": " << forces[k].transpose() << " N, -m a " << inertia.transpose() << " N";
+    largest = std::max(largest, inertia.norm());
+  }
+  EXPECT_GT(largest, 5e-3);  // N: the fingertip does accelerate
+}
 TEST(PlantWorld, AFreeBoxComesToRestOnTheFloorCarriedByItsContacts) {
   const Model model = Model::fromUrdfFile(robotPath("planar4.urdf"));
   PlantConfig config;

@@ -95,8 +95,10 @@ def force_task(directory, configs):
     claim(kinematic["peak_force_ratio"] <= bound,
           f"Fig. 10, kinematic plant: the impact peak {kinematic['peak_force_ratio']:.2f} |F_d| is at most k L / |F_d| = "
           f"{bound:.2f} (k = {stiffness:g} N/m, the lag of x behind x_ref at contact L = {lag * 1e3:.2f} mm)")
-    claim(kinematic["peak_force_ratio"] < ode["peak_force_ratio"],
-          f"Fig. 10: the ODE plant's dynamics add to the impact peak ({ode['peak_force_ratio']:.2f} |F_d| against "
+    # Which 5 ms tick catches the ODE plant's impact transient turns on the last bits of the run (q0 changed by
+    # 1e-12 rad moves its peak between 1.3 and 5.7 |F_d|), so the two plants' peaks are not ranked.
+    claim(ode["peak_force_ratio"] > 1.0,
+          f"Fig. 10: the impact overshoots F_d on the ODE plant too ({ode['peak_force_ratio']:.2f} |F_d|; "
           f"{kinematic['peak_force_ratio']:.2f} |F_d| on the kinematic plant)")
     rows = read(os.path.join(directory, "plants_memo_fig9_10.csv"))
     touching = [row for row in rows if float(row["t_s"]) >= kinematic["contact_s"]]
