@@ -388,6 +388,33 @@ TEST(PlantWorld, ASensorAtRestReadsItsFingertipsWeight) {
   EXPECT_FALSE(reading.contact);
 }
 
+// A sensor with moving links beyond it (a wrist sensor on the palm, the fingers on their hinges beyond) keeps a
+// body of its own, welded to the link before it: at rest it reads the weight of the whole hand, beside a
+// fingertip sensor (part of its link's body) that reads its fingertip's.
+TEST(PlantWorld, AWristSensorReadsTheHandsWeightBesideAFingertipSensor) {
+  const Model model = Model::fromUrdfFile(robotPath("puma560_salisbury.urdf"));
+  PlantConfig config;
+  config.initial_q = pumaNominal(model.nq());
+  config.initial_q.tail(9) << 0.2, 0.5, 0.5, 0, 0.5, 0.5, 0, 0.5, 0.5;
+  config.sensors = {{"palm"}, {"f1_tip"}};
+  Plant plant(model, config);
+  for (int k = 0; k < 200; ++k) plant.step({config.initial_q, {}});
+  const int palm = model.frameIndex("palm");
+  double hand_mass = 0.0;
+  for (int f = palm; f < model.nframes(); ++f) {
+    bool beyond = false;
+    for (int g = f; g >= 0 && !beyond; g = model.frame(g).parent) beyond = g == palm;
+    if (beyond && model.frame(f).has_inertial) hand_mass += model.frame(f).inertial.mass;
+  }
+  EXPECT_GT(hand_mass, 0.5);  // kg: the palm and three fingers
+  const State& state = plant.state();
+  EXPECT_TRUE(state.sensors[0].force_base.isApprox(Eigen::Vector3d(0, 0, -hand_mass * 9.81), 1e-4))
+      << state.sensors[0].force_base.transpose() << " N, the hand's weight " << hand_mass * 9.81 << " N";
+  const double tip_mass = model.frame(model.frameIndex("f1_tip")).inertial.mass;
+  EXPECT_TRUE(state.sensors[1].force_base.isApprox(Eigen::Vector3d(0, 0, -tip_mass * 9.81), 1e-6))
+      << state.sensors[1].force_base.transpose();
+}
+
 // In free motion a fingertip sensor reads what moves its fingertip: -m a, a the tip's acceleration (its COM
 // is the tip frame's origin) from the second difference of the tip's positions that forward kinematics
 // gives from the plant's q, step by step (the step's velocity change is what moves the tip to p_k+1).
