@@ -29,20 +29,17 @@ using RowMatrix4d = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;
 
 // A model with the kinematics workspace of its Python object (one per object: not shared between threads).
 struct Robot {
-  explicit Robot(model::Model built) : model(std::move(built)), data(model) {}
+  explicit Robot(model::Model built) : model(std::move(built)), data(model), jacobian(6, model.nq()) {}
   model::Model model;
   model::Data data;
-
-  void forwardKinematics(const Eigen::Ref<const Eigen::VectorXd>& q) {
-    model.checkConfiguration(q, "q");
-    model::forwardKinematics(model, data, q);
-  }
+  model::Matrix6Xd jacobian;  // where a Jacobian bound for an out= array that is not column-major is computed
 };
 
-// fk and jacobian take q as a numpy array viewed in place and write their numpy result in place (pybind11's
-// Eigen casters convert through numpy calls of their own, and an Eigen return value is handed over in a
-// capsule of its own allocation); the point defaults to None, not to an array converted on every call. Per
-// call from Python that is about two thirds of the cost (bench/python_peers.py).
+// fk, jacobian and fk_jacobian take q as a numpy array viewed in place and write their numpy results in place
+// (pybind11's Eigen casters convert through numpy calls of their own, and an Eigen return value is handed over
+// in a capsule of its own allocation), into new arrays or the caller's `out`; the point defaults to None, not to
+// an array converted on every call; a frame is a name or the index Model.frame_index gave. Per call from Python
+// that is most of the cost (bench/python_peers.py).
 using Configuration = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 Eigen::Map<const Eigen::VectorXd> vectorOf(const Configuration& q) {
@@ -53,23 +50,120 @@ Eigen::Map<const Eigen::VectorXd> vectorOf(const Configuration& q) {
   return {q.data(), q.shape(0)};
 }
 
-py::array_t<double> fk(Robot& robot, const Configuration& q, const std::string& frame) {
-  const int index = robot.model.frameIndex(frame);
-  robot.forwardKinematics(vectorOf(q));
-  py::array_t<double> result({4, 4});
-  Eigen::Map<RowMatrix4d>(result.mutable_data()) = robot.data.oMf[static_cast<size_t>(index)].matrix();
-  return result;
+// A frame name, or an index as Model.frame_index gives it (resolved once, outside a loop).
+int frameOf(const Robot& robot, py::handle frame) {
+  if (PyLong_Check(frame.ptr()) && !PyBool_Check(frame.ptr())) {
+    const long long index = PyLong_AsLongLong(frame.ptr());
+    if (index == -1 && PyErr_Occurred()) throw py::error_already_set();
+    if (index < 0 || index >= robot.model.nframes()) {
+      throw model::ModelError(model::ModelError::Code::kUnknownFrame,
+                              robot.model.source() + ": frame index " + std::to_string(index) + " is out of range (" +
+                                  std::to_string(robot.model.nframes()) + " frames: 0 to " +
+                                  std::to_string(robot.model.nframes() - 1) + ")");
+    }
+    return static_cast<int>(index);
+  }
+  if (PyUnicode_Check(frame.ptr())) {
+    Py_ssize_t size = 0;
+    const char* name = PyUnicode_AsUTF8AndSize(frame.ptr(), &size);
+    if (name == nullptr) throw py::error_already_set();
+    return robot.model.frameIndex(std::string(name, static_cast<size_t>(size)));
+  }
+  throw py::type_error("frame: expected a frame name (str) or index (int, from Model.frame_index), got " +
+                       std::string(py::str(py::type::handle_of(frame).attr("__name__"))));
 }
 
-py::array_t<double, py::array::f_style> jacobian(Robot& robot, const Configuration& q, const std::string& frame,
-                                                 const std::optional<Eigen::Vector3d>& point) {
-  const int index = robot.model.frameIndex(frame);
-  robot.forwardKinematics(vectorOf(q));
+// A caller's array that a result of `rows` x `cols` is written into: float64, C- or Fortran-contiguous, aligned and
+// writeable. Wrong type or dtype: TypeError; wrong shape or layout: ValueError.
+py::array outputArray(py::handle out, py::ssize_t rows, py::ssize_t cols, const char* name) {
+  const auto refused = [&](const std::string& got) {
+    return std::string(name) + ": expected a writeable, C- or Fortran-contiguous float64 array of shape (" +
+           std::to_string(rows) + ", " + std::to_string(cols) + "), got " + got;
+  };
+  if (!py::isinstance<py::array>(out)) {
+    throw py::type_error(refused("a " + std::string(py::str(py::type::handle_of(out).attr("__name__")))));
+  }
+  auto array = py::reinterpret_borrow<py::array>(out);
+  if (!py::array_t<double>::check_(array))
+    throw py::type_error(refused("dtype " + std::string(py::str(array.dtype()))));
+  if (array.ndim() != 2 || array.shape(0) != rows || array.shape(1) != cols) {
+    std::string shape;
+    for (py::ssize_t d = 0; d < array.ndim(); ++d) shape += (d ? ", " : "") + std::to_string(array.shape(d));
+    throw py::value_error(refused("shape (" + shape + (array.ndim() == 1 ? ",)" : ")")));
+  }
+  if (!py::detail::check_flags(array.ptr(), py::detail::npy_api::NPY_ARRAY_C_CONTIGUOUS_) &&
+      !py::detail::check_flags(array.ptr(), py::detail::npy_api::NPY_ARRAY_F_CONTIGUOUS_)) {
+    throw py::value_error(refused("a non-contiguous array"));
+  }
+  if (!py::detail::check_flags(array.ptr(), py::detail::npy_api::NPY_ARRAY_ALIGNED_)) {
+    throw py::value_error(refused("an unaligned array"));
+  }
+  if (!array.writeable()) throw py::value_error(refused("a read-only array"));
+  return array;
+}
+
+// An output array as an Eigen matrix, whatever its (contiguous) layout.
+template <int Rows>
+Eigen::Map<Eigen::Matrix<double, Rows, Eigen::Dynamic>, Eigen::Unaligned, Eigen::Stride<Eigen::Dynamic, Eigen::Dynamic>>
+matrixOf(py::array& array) {
+  constexpr auto size = static_cast<py::ssize_t>(sizeof(double));
+  return {static_cast<double*>(array.mutable_data()), Rows, array.shape(1),
+          Eigen::Stride<Eigen::Dynamic, Eigen::Dynamic>(array.strides(1) / size, array.strides(0) / size)};
+}
+
+// `out` or a new C-order 4 x 4 array; the frame's pose from the last forward kinematics written into it.
+py::array writePose(const Robot& robot, int frame, py::handle out) {
+  if (out.is_none()) {
+    py::array_t<double> pose({4, 4});
+    Eigen::Map<RowMatrix4d>(pose.mutable_data()) = robot.data.oMf[static_cast<size_t>(frame)].matrix();
+    return std::move(pose);
+  }
+  py::array pose = outputArray(out, 4, 4, "out (T)");
+  matrixOf<4>(pose) = robot.data.oMf[static_cast<size_t>(frame)].matrix();
+  return pose;
+}
+
+// `out` or a new Fortran-order 6 x nq array; the point's Jacobian at the last forward kinematics written into it.
+py::array writeJacobian(Robot& robot, int frame, const std::optional<Eigen::Vector3d>& point, py::handle out) {
   const int nq = robot.model.nq();
-  py::array_t<double, py::array::f_style> result({6, nq});
-  Eigen::Map<model::Matrix6Xd> j(result.mutable_data(), 6, nq);
-  model::frameJacobian(robot.model, robot.data, index, point.value_or(Eigen::Vector3d::Zero()), j);
-  return result;
+  const Eigen::Vector3d at = point.value_or(Eigen::Vector3d::Zero());
+  py::array jacobian =
+      out.is_none() ? py::array(py::array_t<double, py::array::f_style>({6, nq})) : outputArray(out, 6, nq, "out (J)");
+  if (py::detail::check_flags(jacobian.ptr(), py::detail::npy_api::NPY_ARRAY_F_CONTIGUOUS_)) {
+    Eigen::Map<model::Matrix6Xd> j(static_cast<double*>(jacobian.mutable_data()), 6, nq);
+    model::frameJacobian(robot.model, robot.data, frame, at, j);
+  } else {
+    model::frameJacobian(robot.model, robot.data, frame, at, robot.jacobian);
+    matrixOf<6>(jacobian) = robot.jacobian;
+  }
+  return jacobian;
+}
+
+py::array fk(Robot& robot, const Configuration& q, py::handle frame, py::handle out) {
+  const int index = frameOf(robot, frame);
+  model::forwardKinematics(robot.model, robot.data, vectorOf(q), index);
+  return writePose(robot, index, out);
+}
+
+py::array jacobian(Robot& robot, const Configuration& q, py::handle frame, const std::optional<Eigen::Vector3d>& point,
+                   py::handle out) {
+  const int index = frameOf(robot, frame);
+  model::forwardKinematics(robot.model, robot.data, vectorOf(q), index);
+  return writeJacobian(robot, index, point, out);
+}
+
+// The pose and the Jacobian of one frame at one q, for one forward kinematics and one call from Python.
+py::tuple fkJacobian(Robot& robot, const Configuration& q, py::handle frame,
+                     const std::optional<Eigen::Vector3d>& point, py::handle out) {
+  const int index = frameOf(robot, frame);
+  if (!out.is_none() && !(PyTuple_Check(out.ptr()) && PyTuple_GET_SIZE(out.ptr()) == 2)) {
+    throw py::type_error("out: expected a tuple (T, J) of a 4 x 4 and a 6 x nq float64 array");
+  }
+  model::forwardKinematics(robot.model, robot.data, vectorOf(q), index);
+  if (out.is_none()) return py::make_tuple(writePose(robot, index, out), writeJacobian(robot, index, point, out));
+  writePose(robot, index, PyTuple_GET_ITEM(out.ptr(), 0));
+  writeJacobian(robot, index, point, PyTuple_GET_ITEM(out.ptr(), 1));
+  return py::reinterpret_borrow<py::tuple>(out);
 }
 
 // Every option of a solve, with the C++ API's names and defaults (ik::SolveOptions, ik::SolverSettings).
@@ -253,9 +347,30 @@ PYBIND11_MODULE(_handarm, module) {
           "lower", [](const Robot& r) { return r.model.lowerLimits(); }, "Lower joint limits.")
       .def_property_readonly(
           "upper", [](const Robot& r) { return r.model.upperLimits(); }, "Upper joint limits.")
-      .def("fk", &fk, py::arg("q"), py::arg("frame"), "The frame's pose in the base frame at q: a 4 x 4 matrix.")
+      .def(
+          "frame_index", [](const Robot& r, const std::string& name) { return r.model.frameIndex(name); },
+          py::arg("name"),
+          "The index of a frame (in frame_names), which fk, jacobian and fk_jacobian take in place of its name\n"
+          "without looking the name up on every call. Unknown name: ModelError.")
+      .def("fk", &fk, py::arg("q"), py::arg("frame"), py::arg("out") = py::none(),
+           "The frame's pose in the base frame at q: a 4 x 4 matrix.\n"
+           "frame: a name or a frame_index. out: a 4 x 4 float64 array (C or Fortran order) written and returned\n"
+           "instead of a new one.")
       .def("jacobian", &jacobian, py::arg("q"), py::arg("frame"), py::arg("point") = py::none(),
-           "The geometric Jacobian (6 x nq, linear rows first, base frame) of `point` fixed in `frame`.");
+           py::arg("out") = py::none(),
+           "The geometric Jacobian (6 x nq, linear rows first, base frame) of `point` fixed in `frame`.\n"
+           "frame: a name or a frame_index. out: a 6 x nq float64 array written and returned instead of a new one.")
+      .def("fk_jacobian", &fkJacobian, py::arg("q"), py::arg("frame"), py::arg("point") = py::none(),
+           py::arg("out") = py::none(),
+           "(T, J): fk(q, frame) and jacobian(q, frame, point) from one forward kinematics, in one call.\n"
+           "frame: a name or, faster, a frame_index. out: a tuple (T, J) of a 4 x 4 and a 6 x nq float64 array\n"
+           "(C or Fortran order, contiguous, writeable) that is written and returned, so that a loop allocates\n"
+           "nothing:\n"
+           "    frame = robot.frame_index('link6'); out = (np.empty((4, 4)), np.empty((6, robot.nq)))\n"
+           "    for q in qs: T, J = robot.fk_jacobian(q, frame, out=out)\n"
+           "Errors: ModelError (unknown frame or index, q of the wrong size or not finite), ValueError (q not a\n"
+           "vector; out of the wrong shape, not contiguous or read-only), TypeError (out not a tuple of float64\n"
+           "arrays, frame neither str nor int).");
 
   py::class_<IkResult>(module, "IkResult", "The outcome of one solve.")
       .def_readonly("status", &IkResult::status, "converged, iteration_limit, stuck, unreachable or invalid_input")

@@ -4,6 +4,7 @@
     robot = handarm.Model.from_urdf("configs/robots/puma560.urdf")   # or a robot description .yaml
     T = robot.fk(np.zeros(robot.nq), "link6")                      # 4 x 4 pose in the base frame
     J = robot.jacobian(np.zeros(robot.nq), "link6")                # 6 x nq, linear rows first
+    T, J = robot.fk_jacobian(q, robot.frame_index("link6"), None, out)  # both in one call, into out = (T, J)
     res = handarm.ik(robot, "link6", target=T, solver="dls")       # res.status, res.q, res.iterations
 
 Errors are Python exceptions with the CLI's messages: handarm.ModelError (unknown frame, wrong size, NaN),

@@ -6,6 +6,7 @@ import numpy.typing as npt
 Array = npt.NDArray[np.float64]
 
 Overrides = Union[None, Mapping[str, Any], Sequence[str]]
+Frame = Union[str, int]  # a frame name, or its Model.frame_index
 
 class ModelError(ValueError): ...
 
@@ -38,8 +39,21 @@ class Model:
     def lower(self) -> Array: ...
     @property
     def upper(self) -> Array: ...
-    def fk(self, q: npt.ArrayLike, frame: str) -> Array: ...
-    def jacobian(self, q: npt.ArrayLike, frame: str, point: npt.ArrayLike | None = None) -> Array: ...
+    def frame_index(self, name: str) -> int:
+        """The index of a frame, which fk, jacobian and fk_jacobian take in place of its name."""
+        ...
+    def fk(self, q: npt.ArrayLike, frame: Frame, out: Optional[Array] = None) -> Array:
+        """The frame's pose in the base frame at q (4 x 4); written into `out` and returned if given."""
+        ...
+    def jacobian(self, q: npt.ArrayLike, frame: Frame, point: npt.ArrayLike | None = None,
+                 out: Optional[Array] = None) -> Array:
+        """The geometric Jacobian (6 x nq, linear rows first, base frame); into `out` if given."""
+        ...
+    def fk_jacobian(self, q: npt.ArrayLike, frame: Frame, point: npt.ArrayLike | None = None,
+                    out: Optional[Tuple[Array, Array]] = None) -> Tuple[Array, Array]:
+        """(T 4 x 4, J 6 x nq) from one forward kinematics; written into out = (T, J) and returned if given
+        (float64, C or Fortran order, contiguous, writeable): the fastest FK + Jacobian call."""
+        ...
 
 class IkResult:
     status: str

@@ -57,6 +57,87 @@ def test_fk_and_jacobian_equal_the_cli_to_1e_15(robot_file, frame):
         np.testing.assert_allclose(robot.jacobian(q, frame), jac["jacobian"], rtol=0, atol=1e-15)
 
 
+@pytest.mark.parametrize("robot_file,frame", [("puma560.urdf", "link6"), ("puma560_salisbury.yaml", "f1_tip")])
+def test_fk_jacobian_in_one_call_equals_the_cli_to_1e_15_by_name_index_and_into_out(robot_file, frame):
+    robot = handarm.Model.from_urdf(os.path.join(ROBOTS, robot_file))
+    index = robot.frame_index(frame)
+    assert robot.frame_names[index] == frame
+    out_c = (np.empty((4, 4)), np.empty((6, robot.nq)))
+    out_f = (np.empty((4, 4), order="F"), np.empty((6, robot.nq), order="F"))
+    for q in random_configurations(robot, 3, seed=11):
+        pose, _ = kin("fk", "--urdf", os.path.join(ROBOTS, robot_file), "--frame", frame, "--q", csv(q))
+        jac, _ = kin("jacobian", "--urdf", os.path.join(ROBOTS, robot_file), "--frame", frame, "--q", csv(q))
+        for T, J in (robot.fk_jacobian(q, frame), robot.fk_jacobian(q, index), robot.fk_jacobian(q, index, out=out_c),
+                     robot.fk_jacobian(q, frame, None, out_f)):
+            np.testing.assert_allclose(T[:3, 3], pose["position"], rtol=0, atol=1e-15)
+            np.testing.assert_allclose(T[:3, :3], pose["rotation"], rtol=0, atol=1e-15)
+            np.testing.assert_array_equal(T[3], [0, 0, 0, 1])
+            np.testing.assert_allclose(J, jac["jacobian"], rtol=0, atol=1e-15)
+            np.testing.assert_array_equal(T, robot.fk(q, frame))
+            np.testing.assert_array_equal(J, robot.jacobian(q, frame))
+        point = np.array([0.01, -0.02, 0.03])
+        np.testing.assert_array_equal(robot.fk_jacobian(q, index, point)[1], robot.jacobian(q, frame, point))
+        np.testing.assert_array_equal(robot.fk(q, index, out=out_c[0]), robot.fk(q, frame))
+        np.testing.assert_array_equal(robot.jacobian(q, index, point, out=out_f[1]), robot.jacobian(q, frame, point))
+
+
+def test_fk_jacobian_writes_into_out_and_returns_it(puma):
+    out = (np.zeros((4, 4)), np.zeros((6, 6)))
+    returned = puma.fk_jacobian(np.full(6, 0.3), "link6", out=out)
+    assert returned is out
+    assert returned[0] is out[0] and returned[1] is out[1]
+    assert out[0][3, 3] == 1.0 and np.any(out[1] != 0)
+    T = np.zeros((4, 4))
+    assert puma.fk(np.zeros(6), "link6", out=T) is T
+
+
+def test_fk_jacobian_refuses_bad_input_with_the_documented_exception(puma):
+    q = np.zeros(6)
+    good = (np.empty((4, 4)), np.empty((6, 6)))
+    with pytest.raises(handarm.ModelError, match="unknown frame 'nope'"):
+        puma.fk_jacobian(q, "nope")
+    with pytest.raises(handarm.ModelError, match="unknown frame 'nope'"):
+        puma.frame_index("nope")
+    with pytest.raises(handarm.ModelError, match=r"frame index 99 is out of range \(\d+ frames: 0 to \d+\)"):
+        puma.fk_jacobian(q, 99)
+    with pytest.raises(handarm.ModelError, match="frame index -1 is out of range"):
+        puma.fk(q, -1)
+    with pytest.raises(TypeError, match=r"frame: expected a frame name \(str\) or index \(int, from Model.frame_index\), "
+                                        "got float"):
+        puma.fk_jacobian(q, 6.0)
+    with pytest.raises(TypeError, match="frame: expected a frame name"):
+        puma.jacobian(q, True)
+    with pytest.raises(handarm.ModelError, match="q has 2 values but model 'puma560' has 6 moving joints"):
+        puma.fk_jacobian([1.0, 2.0], "link6")
+    with pytest.raises(handarm.ModelError, match=r"q\[2\] \(joint 'joint3'\) is nan, not a finite number"):
+        puma.fk_jacobian([0, 0, np.nan, 0, 0, 0], "link6", out=good)
+    with pytest.raises(ValueError, match="q: expected a vector of joint values, got an array of 2 dimensions"):
+        puma.fk_jacobian(np.zeros((6, 1)), "link6")
+    with pytest.raises(TypeError, match=r"out: expected a tuple \(T, J\)"):
+        puma.fk_jacobian(q, "link6", out=[good[0], good[1]])
+    with pytest.raises(TypeError, match=r"out: expected a tuple \(T, J\)"):
+        puma.fk_jacobian(q, "link6", out=(good[0],))
+    expected_t = r"out \(T\): expected a writeable, C- or Fortran-contiguous float64 array of shape \(4, 4\), got "
+    expected_j = r"out \(J\): expected a writeable, C- or Fortran-contiguous float64 array of shape \(6, 6\), got "
+    with pytest.raises(TypeError, match=expected_t + "dtype float32"):
+        puma.fk_jacobian(q, "link6", out=(np.empty((4, 4), np.float32), good[1]))
+    with pytest.raises(TypeError, match=expected_j + "a list"):
+        puma.fk_jacobian(q, "link6", out=(good[0], [[0.0] * 6] * 6))
+    with pytest.raises(ValueError, match=expected_j + r"shape \(6, 5\)"):
+        puma.fk_jacobian(q, "link6", out=(good[0], np.empty((6, 5))))
+    with pytest.raises(ValueError, match=expected_t + r"shape \(16,\)"):
+        puma.fk(q, "link6", out=np.empty(16))
+    with pytest.raises(ValueError, match=expected_j + "a non-contiguous array"):
+        puma.fk_jacobian(q, "link6", out=(good[0], np.empty((6, 12))[:, ::2]))
+    read_only = np.empty((4, 4))
+    read_only.flags.writeable = False
+    with pytest.raises(ValueError, match=expected_t + "a read-only array"):
+        puma.fk_jacobian(q, "link6", out=(read_only, good[1]))
+    unaligned = np.frombuffer(bytearray(16 * 8 + 1), dtype=np.float64, offset=1, count=16).reshape(4, 4)
+    with pytest.raises(ValueError, match=expected_t + "an unaligned array"):
+        puma.fk(q, "link6", out=unaligned)
+
+
 @pytest.mark.parametrize("solver", handarm.solvers())
 def test_ik_gives_the_clis_result_for_the_same_seed(puma, solver):
     q_goal = np.array([0.1, 0.2, -0.3, 0.4, 0.5, 0.6])
