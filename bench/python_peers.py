@@ -151,9 +151,15 @@ def worker_handarm(qs, goals, args):
     out["batch_us"] = min(wall - float(np.sum(times)) for wall, times in rounds) + float(np.sum(solves))
     out["cpp_batch_us"] = None if any(c is None for c in cpp) else float(np.sum(np.min(cpp, axis=0)))
     configurations = list(qs[:1000])
-    out["fk_jacobian_call"] = "robot.fk(q, 'link6') and robot.jacobian(q, 'link6')"
-    out["fk_jacobian_us"] = timed_per_call(configurations,
-                                           lambda q: (robot.fk(q, "link6"), robot.jacobian(q, "link6")))
+    # The fastest documented FK + Jacobian call: one call, the frame resolved once, into the caller's arrays (the
+    # positional out: pybind11's dispatcher takes ~0.25 us more for a keyword argument). Also the two calls.
+    frame = robot.frame_index("link6")
+    arrays = (np.empty((4, 4)), np.empty((6, robot.nq), order="F"))
+    out["fk_jacobian_call"] = "robot.fk_jacobian(q, frame, None, out) (frame = robot.frame_index('link6'), out = (T, J))"
+    out["fk_jacobian_us"] = timed_per_call(configurations, lambda q: robot.fk_jacobian(q, frame, None, arrays))
+    out["fk_jacobian_new_arrays_us"] = timed_per_call(configurations, lambda q: robot.fk_jacobian(q, "link6"))
+    out["fk_and_jacobian_us"] = timed_per_call(configurations,
+                                               lambda q: (robot.fk(q, "link6"), robot.jacobian(q, "link6")))
     return out
 
 
@@ -390,6 +396,8 @@ def main():
         print(f"{r['library']:24s} IK {r['solved_pct']:6.2f} % of {r['count']}, median {r['median_us']:9.1f} us, "
               f"p95 {r['p95_us']:9.1f} us" + (f"; FK + Jacobian {r['fk_jacobian_us']:.2f} us" if
                                                "fk_jacobian_us" in r else ""))
+    print(f"handarm FK + Jacobian: fk_jacobian into new arrays {ours['fk_jacobian_new_arrays_us']:.2f} us, fk and "
+          f"jacobian (two calls) {ours['fk_and_jacobian_us']:.2f} us")
     print(f"handarm ik_batch: {ours['batch_us'] / args.targets:.1f} us per target (fastest round's wall "
           f"{ours['batch_wall_us'] / args.targets:.1f}), {ours['batch_solved']} solved"
           + (f"; handarm-kin ik --batch's solves {cpp / args.targets:.1f} us per target" if cpp else ""))
