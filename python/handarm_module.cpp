@@ -3,6 +3,8 @@
 // numpy in and out: configurations are float64 vectors, poses 4 x 4 homogeneous matrices, Jacobians
 // 6 x nq (linear rows first, base frame, as model::frameJacobian). Solves and batches release the GIL.
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -166,14 +168,38 @@ py::tuple fkJacobian(Robot& robot, const Configuration& q, py::handle frame,
   return py::reinterpret_borrow<py::tuple>(out);
 }
 
+// The solver parameters that handarm-kin ik's flags and a config's controller keys set (ik::SolverSettings through
+// its setters), with their C++ defaults; max_step unset: each solver's own.
+struct SolverArgs {
+  std::optional<double> max_step;                                  // Δx_max (m)
+  double max_joint_step = ik::MsdlsOptions{}.max_joint_step;       // Δq_max (rad) of eq. 7
+  std::string increment_evaluation = "every_iteration";            // or "once" (Algorithm 1 lines 1-5)
+  double switch_distance = ik::SwitchedOptions{}.switch_distance;  // m, the switched solver's switch
+};
+
+// A task of the Python API: the C++ task and the model it refers to, kept alive with it.
+struct TaskHandle {
+  std::shared_ptr<Robot> robot;
+  std::shared_ptr<ik::PointTask> task;
+};
+struct PositionTaskHandle : TaskHandle {};
+struct PoseTaskHandle : TaskHandle {};
+
 // Every option of a solve, with the C++ API's names and defaults (ik::SolveOptions, ik::SolverSettings).
 struct IkOptions {
   std::string solver = "dls";
   bool position_only = false;
   ik::SolveOptions solve;
-  std::optional<double> max_step;         // Δx_max of the solvers that clamp the task error (m)
-  std::optional<double> switch_distance;  // the switched solver's switch (m)
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  SolverArgs settings;
+  std::optional<Eigen::Vector3d> point;  // unset: the frame's origin
+  bool trace = false;
+};
+
+// Every iterate of a traced solve (ik::SolveOptions::observer): the first row is the start of the solve.
+struct Trace {
+  std::vector<int> iteration;
+  std::vector<Eigen::VectorXd> q, error;
+  std::vector<double> position_error, orientation_error;
 };
 
 struct IkResult {
@@ -185,6 +211,7 @@ struct IkResult {
   double orientation_error = 0;
   double time_us = 0;
   std::string message;
+  std::optional<Trace> trace;
 };
 
 double positive(const std::optional<double>& value, const char* name) {
@@ -194,21 +221,71 @@ double positive(const std::optional<double>& value, const char* name) {
   return value.value_or(0);
 }
 
-// One solver and task for a robot, a frame and options: what ik() and ik_batch() run.
+int atLeast(int value, int least, const char* name) {
+  if (value < least) {
+    throw py::value_error(std::string(name) + " is " + std::to_string(value) + "; it must be at least " +
+                          std::to_string(least));
+  }
+  return value;
+}
+
+// The limits handarm-kin ik puts on the same options.
+void checkSolveOptions(const ik::SolveOptions& o) {
+  // A tolerance of 0 is never met: the solve runs to its limits (a test of the GIL's release does so).
+  for (const auto& [value, name] :
+       {std::pair{o.position_tolerance, "position_tolerance"},
+        std::pair{o.orientation_tolerance, "orientation_tolerance"}, std::pair{o.stuck_step, "stuck_step"},
+        std::pair{o.escape_perturbation, "escape_perturbation"}}) {
+    if (!(std::isfinite(value) && value >= 0)) {
+      throw py::value_error(std::string(name) + " is " + std::to_string(value) + "; it must be a number >= 0");
+    }
+  }
+  if (o.max_iterations) atLeast(*o.max_iterations, 1, "max_iterations");
+  atLeast(o.max_backtracks, 0, "max_backtracks");
+  atLeast(o.max_escapes, 0, "max_escapes");
+  atLeast(o.restarts, 0, "restarts");
+  if (o.stall_iterations) atLeast(*o.stall_iterations, 0, "stall_iterations");
+  if (o.time_budget_us != std::numeric_limits<double>::infinity()) positive(o.time_budget_us, "time_budget_us");
+  if (!(o.stall_decrease > 0 && o.stall_decrease < 1)) {
+    throw py::value_error("stall_decrease is " + std::to_string(o.stall_decrease) + "; it must lie in (0, 1)");
+  }
+}
+
+ik::SolverSettings solverSettings(const SolverArgs& args) {
+  ik::SolverSettings settings;
+  if (args.max_step) settings.setMaxStep(positive(args.max_step, "max_step"));
+  settings.setMaxJointStep(positive(args.max_joint_step, "max_joint_step"));
+  settings.setIncrementEvaluation(ik::parseIncrementEvaluation(args.increment_evaluation, "increment_evaluation"));
+  settings.switched.switch_distance = positive(args.switch_distance, "switch_distance");
+  return settings;
+}
+
+// The task a solve runs: the given Task, or a pose task of the frame (a position task for a position target or
+// position_only), of the point.
+std::shared_ptr<const ik::PointTask> taskFor(const std::shared_ptr<Robot>& robot, py::handle frame,
+                                             const IkOptions& options, bool pose_target) {
+  if (py::isinstance<TaskHandle>(frame)) {
+    const auto& handle = frame.cast<const TaskHandle&>();
+    if (handle.robot != robot) throw py::value_error("task: made for another Model than `robot`");
+    const bool pose_task = handle.task->dimension() == 6;
+    if (options.point) throw py::value_error("point: a task has its own point (Task.point); give it to the task");
+    if (pose_task && options.position_only) throw py::value_error("position_only: the task is a PoseTask");
+    if (pose_task && !pose_target) throw py::value_error("target: a PoseTask needs a 4 x 4 pose");
+    return handle.task;
+  }
+  const std::string& name = robot->model.frame(frameOf(*robot, frame)).name;
+  const Eigen::Vector3d point = options.point.value_or(Eigen::Vector3d::Zero());
+  if (pose_target && !options.position_only) return std::make_shared<ik::PoseTask>(robot->model, name, point);
+  return std::make_shared<ik::PositionTask>(robot->model, name, point);
+}
+
+// One solver and task for a robot, a frame (or task) and options: what ik() and ik_batch() run.
 class IkProblem {
  public:
-  IkProblem(const Robot& robot, const std::string& frame, const IkOptions& options, bool pose)
-      : options_(options), pose_(pose && !options.position_only) {
-    ik::SolverSettings settings;
-    if (options.max_step) settings.setMaxStep(positive(options.max_step, "max_step"));
-    if (options.switch_distance)
-      settings.switched.switch_distance = positive(options.switch_distance, "switch_distance");
-    if (pose_) {
-      task_ = std::make_unique<ik::PoseTask>(robot.model, frame, options.point);
-    } else {
-      task_ = std::make_unique<ik::PositionTask>(robot.model, frame, options.point);
-    }
-    solver_ = ik::makeSolver(options.solver, robot.model, task_->dimension(), settings);
+  IkProblem(const std::shared_ptr<Robot>& robot, py::handle frame, const IkOptions& options, bool pose_target)
+      : robot_(robot), options_(options), task_(taskFor(robot, frame, options, pose_target)) {
+    checkSolveOptions(options.solve);
+    solver_ = ik::makeSolver(options.solver, robot->model, task_->dimension(), solverSettings(options.settings));
   }
 
   // target: a 4 x 4 pose (its position alone for a position task) or a 3-vector position.
@@ -216,7 +293,21 @@ class IkProblem {
     ik::Target goal;
     goal.pose.matrix() = target.rows() == 4 ? Eigen::Matrix4d(target) : Eigen::Matrix4d::Identity();
     if (target.rows() == 3) goal.pose.translation() = target.col(0);
-    const ik::SolveResult result = solver_->solve(*task_, goal, q, options_.solve);
+    ik::SolveOptions options = options_.solve;
+    std::optional<Trace> trace;
+    const std::function<void(int, const Eigen::VectorXd&, const Eigen::VectorXd&)> record =
+        [&](int iteration, const Eigen::VectorXd& at, const Eigen::VectorXd& error) {
+          trace->iteration.push_back(iteration);
+          trace->q.push_back(at);
+          trace->error.push_back(error);
+          trace->position_error.push_back(task_->positionError(error));
+          trace->orientation_error.push_back(task_->orientationError(error));
+        };
+    if (options_.trace) {
+      trace.emplace();
+      options.observer = &record;
+    }
+    const ik::SolveResult result = solver_->solve(*task_, goal, q, options);
     return {ik::statusName(result.status),
             q,
             result.iterations,
@@ -224,13 +315,14 @@ class IkProblem {
             result.position_error,
             result.orientation_error,
             result.time_us,
-            result.message};
+            result.message,
+            std::move(trace)};
   }
 
  private:
+  std::shared_ptr<Robot> robot_;  // the model the task and the solver refer to
   IkOptions options_;
-  bool pose_;
-  std::unique_ptr<ik::Task> task_;
+  std::shared_ptr<const ik::PointTask> task_;
   std::unique_ptr<ik::Solver> solver_;
 };
 
@@ -253,48 +345,106 @@ Eigen::MatrixXd checkedTarget(const Eigen::Ref<const Eigen::MatrixXd>& target, c
   return target;
 }
 
+// One option of ik::SolveOptions by its name; false for a name it does not have.
+bool setSolveOption(ik::SolveOptions& o, const std::string& name, py::handle value) {
+  if (name == "position_tolerance")
+    o.position_tolerance = value.cast<double>();
+  else if (name == "orientation_tolerance")
+    o.orientation_tolerance = value.cast<double>();
+  else if (name == "max_iterations")
+    o.max_iterations = value.cast<std::optional<int>>();
+  else if (name == "respect_position_limits")
+    o.respect_position_limits = value.cast<bool>();
+  else if (name == "max_backtracks")
+    o.max_backtracks = value.cast<int>();
+  else if (name == "stuck_step")
+    o.stuck_step = value.cast<double>();
+  else if (name == "escape_perturbation")
+    o.escape_perturbation = value.cast<double>();
+  else if (name == "max_escapes")
+    o.max_escapes = value.cast<int>();
+  else if (name == "stall_decrease")
+    o.stall_decrease = value.cast<double>();
+  else if (name == "stall_iterations")
+    o.stall_iterations = value.cast<std::optional<int>>();
+  else if (name == "restarts")
+    o.restarts = value.cast<int>();
+  else if (name == "time_budget_us")
+    o.time_budget_us = value.cast<double>();
+  else if (name == "seed")
+    o.seed = value.cast<std::uint64_t>();
+  else
+    return false;
+  return true;
+}
+
+const char* const kSolveOptionNames[] = {"position_tolerance",
+                                         "orientation_tolerance",
+                                         "max_iterations",
+                                         "respect_position_limits",
+                                         "max_backtracks",
+                                         "stuck_step",
+                                         "escape_perturbation",
+                                         "max_escapes",
+                                         "stall_decrease",
+                                         "stall_iterations",
+                                         "restarts",
+                                         "time_budget_us",
+                                         "seed"};
+const char* const kSolverSettingNames[] = {"max_step", "max_joint_step", "increment_evaluation", "switch_distance"};
+
+// ik()'s and ik_batch()'s arguments: the options and settings objects, overridden by the keywords given beside.
 IkOptions ikOptions(const std::string& solver, bool position_only, const std::optional<double>& max_step,
-                    const std::optional<double>& switch_distance, const Eigen::Vector3d& point,
-                    const py::kwargs& solve_options) {
+                    const std::optional<double>& switch_distance, const std::optional<Eigen::Vector3d>& point,
+                    const std::optional<ik::SolveOptions>& solve, const std::optional<SolverArgs>& settings,
+                    const py::kwargs& keywords) {
   IkOptions options;
   options.solver = solver;
   options.position_only = position_only;
-  options.max_step = max_step;
-  options.switch_distance = switch_distance;
   options.point = point;
-  ik::SolveOptions& o = options.solve;
-  for (const auto& [key, value] : solve_options) {
+  if (solve) options.solve = *solve;
+  if (settings) options.settings = *settings;
+  if (max_step) options.settings.max_step = max_step;
+  if (switch_distance) options.settings.switch_distance = *switch_distance;
+  for (const auto& [key, value] : keywords) {
     const std::string name = py::str(key);
-    if (name == "position_tolerance")
-      o.position_tolerance = value.cast<double>();
-    else if (name == "orientation_tolerance")
-      o.orientation_tolerance = value.cast<double>();
-    else if (name == "max_iterations")
-      o.max_iterations = value.cast<int>();
-    else if (name == "respect_position_limits")
-      o.respect_position_limits = value.cast<bool>();
-    else if (name == "max_backtracks")
-      o.max_backtracks = value.cast<int>();
-    else if (name == "stuck_step")
-      o.stuck_step = value.cast<double>();
-    else if (name == "escape_perturbation")
-      o.escape_perturbation = value.cast<double>();
-    else if (name == "max_escapes")
-      o.max_escapes = value.cast<int>();
-    else if (name == "stall_decrease")
-      o.stall_decrease = value.cast<double>();
-    else if (name == "stall_iterations")
-      o.stall_iterations = value.cast<int>();
-    else if (name == "restarts")
-      o.restarts = value.cast<int>();
-    else if (name == "time_budget_us")
-      o.time_budget_us = value.cast<double>();
-    else if (name == "seed")
-      o.seed = value.cast<std::uint64_t>();
-    else
+    if (name == "max_joint_step")
+      options.settings.max_joint_step = value.cast<double>();
+    else if (name == "increment_evaluation")
+      options.settings.increment_evaluation = value.cast<std::string>();
+    else if (!setSolveOption(options.solve, name, value))
       throw py::type_error("ik: unknown option '" + name + "'");
   }
   return options;
+}
+
+// "Name(field=value, ...)" of an options object, each value as Python writes it.
+template <size_t N>
+std::string reprOf(const char* name, py::handle self, const char* const (&fields)[N]) {
+  std::string text = std::string(name) + "(";
+  for (size_t i = 0; i < N; ++i) {
+    text += (i ? ", " : "") + std::string(fields[i]) + "=" + std::string(py::repr(self.attr(fields[i])));
+  }
+  return text + ")";
+}
+
+py::object traceOf(const IkResult& result) {
+  if (!result.trace) return py::none();
+  const Trace& trace = *result.trace;
+  const auto rows = [](const std::vector<Eigen::VectorXd>& vectors) {
+    Eigen::MatrixXd matrix(static_cast<Eigen::Index>(vectors.size()), vectors.empty() ? 0 : vectors[0].size());
+    for (size_t i = 0; i < vectors.size(); ++i) matrix.row(static_cast<Eigen::Index>(i)) = vectors[i].transpose();
+    return matrix;
+  };
+  py::dict dict;
+  dict["iteration"] = py::array_t<int>(static_cast<py::ssize_t>(trace.iteration.size()), trace.iteration.data());
+  dict["q"] = rows(trace.q);
+  dict["error"] = rows(trace.error);
+  dict["position_error"] =
+      py::array_t<double>(static_cast<py::ssize_t>(trace.position_error.size()), trace.position_error.data());
+  dict["orientation_error"] =
+      py::array_t<double>(static_cast<py::ssize_t>(trace.orientation_error.size()), trace.orientation_error.data());
+  return std::move(dict);
 }
 
 Eigen::VectorXd seedOf(const Robot& robot, const std::optional<Eigen::VectorXd>& q0, const char* where) {
@@ -372,6 +522,102 @@ PYBIND11_MODULE(_handarm, module) {
            "vector; out of the wrong shape, not contiguous or read-only), TypeError (out not a tuple of float64\n"
            "arrays, frame neither str nor int).");
 
+  py::class_<ik::SolveOptions>(module, "SolveOptions",
+                               "ik::SolveOptions: the tolerances, limits, restarts and time budget of a solve.\n"
+                               "SolveOptions(**fields): every field keyword-only, its default as in C++; "
+                               "max_iterations and\nstall_iterations None: the solver's own.")
+      .def(py::init([](const py::kwargs& fields) {
+        ik::SolveOptions options;
+        for (const auto& [key, value] : fields) {
+          const std::string name = py::str(key);
+          if (!setSolveOption(options, name, value))
+            throw py::type_error("SolveOptions: unknown option '" + name + "'");
+        }
+        return options;
+      }))
+      .def_readwrite("position_tolerance", &ik::SolveOptions::position_tolerance, "m (default 1e-6)")
+      .def_readwrite("orientation_tolerance", &ik::SolveOptions::orientation_tolerance, "rad (default 1e-6)")
+      .def_readwrite("max_iterations", &ik::SolveOptions::max_iterations,
+                     "Per attempt; None: the solver's own (dls 20, the others 1000)")
+      .def_readwrite("respect_position_limits", &ik::SolveOptions::respect_position_limits,
+                     "Every iterate clamped into the joint limits (default True)")
+      .def_readwrite("max_backtracks", &ik::SolveOptions::max_backtracks,
+                     "Halvings of a step that increases V (default 0: none)")
+      .def_readwrite("stuck_step", &ik::SolveOptions::stuck_step, "Stuck below this |dq| (default 1e-12)")
+      .def_readwrite("escape_perturbation", &ik::SolveOptions::escape_perturbation,
+                     "Random joint perturbation out of a stuck point (rad or m, default 0.1)")
+      .def_readwrite("max_escapes", &ik::SolveOptions::max_escapes, "default 3")
+      .def_readwrite("stall_decrease", &ik::SolveOptions::stall_decrease,
+                     "Fraction of V a step must remove to count as progress (default 0.1)")
+      .def_readwrite("stall_iterations", &ik::SolveOptions::stall_iterations,
+                     "Restart after this many stalled steps; 0: never; None: the solver's own (dls 2, others 0)")
+      .def_readwrite("restarts", &ik::SolveOptions::restarts,
+                     "Random restarts within the limits (default: as many as the time budget allows)")
+      .def_readwrite("time_budget_us", &ik::SolveOptions::time_budget_us,
+                     "Wall time for all attempts (us, default 20000; inf: none)")
+      .def_readwrite("seed", &ik::SolveOptions::seed, "Of the restarts' random configurations (default 1)")
+      .def("__repr__", [](py::handle self) { return reprOf("SolveOptions", self, kSolveOptionNames); });
+
+  py::class_<SolverArgs>(module, "SolverSettings",
+                         "The solver parameters of handarm-kin ik's flags and a config's controller keys "
+                         "(ik::SolverSettings).")
+      .def(py::init([](const std::optional<double>& max_step, double max_joint_step,
+                       const std::string& increment_evaluation, double switch_distance) {
+             return SolverArgs{max_step, max_joint_step, increment_evaluation, switch_distance};
+           }),
+           py::kw_only(), py::arg("max_step") = py::none(), py::arg("max_joint_step") = SolverArgs{}.max_joint_step,
+           py::arg("increment_evaluation") = SolverArgs{}.increment_evaluation,
+           py::arg("switch_distance") = SolverArgs{}.switch_distance)
+      .def_readwrite("max_step", &SolverArgs::max_step,
+                     "Dx_max (m): the task-error clamp of jt*, sdls; Dx_allowable of msdls, jt-msdls, switched. "
+                     "None: each solver's own")
+      .def_readwrite("max_joint_step", &SolverArgs::max_joint_step,
+                     "Dq_max (rad) of eq. 7: msdls, jt-msdls, switched (default pi/4)")
+      .def_readwrite("increment_evaluation", &SolverArgs::increment_evaluation,
+                     "When msdls, jt-msdls, switched evaluate eq. 7: 'every_iteration' (default) or 'once'")
+      .def_readwrite("switch_distance", &SolverArgs::switch_distance,
+                     "switched: JT-MSDLS instead of JT within this distance of the goal (m, default 0.005)")
+      .def("__repr__", [](py::handle self) { return reprOf("SolverSettings", self, kSolverSettingNames); });
+
+  const auto makeTask = [](auto handle, const std::shared_ptr<Robot>& robot, py::handle frame,
+                           const std::optional<Eigen::Vector3d>& point, const std::optional<Eigen::VectorXd>& weights) {
+    using Task = std::conditional_t<std::is_same_v<decltype(handle), PoseTaskHandle>, ik::PoseTask, ik::PositionTask>;
+    handle.robot = robot;
+    handle.task = std::make_shared<Task>(robot->model, robot->model.frame(frameOf(*robot, frame)).name,
+                                         point.value_or(Eigen::Vector3d::Zero()));
+    if (weights) handle.task->setWeights(*weights);
+    return handle;
+  };
+  py::class_<TaskHandle>(module, "Task", "What a solve drives to its target: a point fixed in a frame (ik::Task).")
+      .def_property_readonly("dimension", [](const TaskHandle& t) { return t.task->dimension(); })
+      .def_property_readonly("frame", [](const TaskHandle& t) { return t.robot->model.frame(t.task->frame()).name; })
+      .def_property_readonly("point", [](const TaskHandle& t) { return t.task->point(); })
+      .def_property(
+          "weights", [](const TaskHandle& t) { return t.task->weights(); },
+          [](TaskHandle& t, const Eigen::VectorXd& weights) { t.task->setWeights(weights); },
+          "K_E: one non-negative weight per task component (default ones)")
+      .def("__repr__", [](const TaskHandle& t) {
+        const Eigen::Vector3d& p = t.task->point();
+        return std::string(t.task->dimension() == 6 ? "PoseTask" : "PositionTask") + "(frame='" +
+               t.robot->model.frame(t.task->frame()).name + "', point=[" + std::string(py::repr(py::float_(p[0]))) +
+               ", " + std::string(py::repr(py::float_(p[1]))) + ", " + std::string(py::repr(py::float_(p[2]))) + "])";
+      });
+  py::class_<PositionTaskHandle, TaskHandle>(module, "PositionTask", "x = the point's position (3): ik::PositionTask.")
+      .def(py::init([makeTask](const std::shared_ptr<Robot>& robot, py::handle frame,
+                               const std::optional<Eigen::Vector3d>& point,
+                               const std::optional<Eigen::VectorXd>& weights) {
+             return makeTask(PositionTaskHandle{}, robot, frame, point, weights);
+           }),
+           py::arg("robot"), py::arg("frame"), py::arg("point") = py::none(), py::arg("weights") = py::none());
+  py::class_<PoseTaskHandle, TaskHandle>(module, "PoseTask",
+                                         "x = the point's pose (6: position, then rotation vector): ik::PoseTask.")
+      .def(py::init([makeTask](const std::shared_ptr<Robot>& robot, py::handle frame,
+                               const std::optional<Eigen::Vector3d>& point,
+                               const std::optional<Eigen::VectorXd>& weights) {
+             return makeTask(PoseTaskHandle{}, robot, frame, point, weights);
+           }),
+           py::arg("robot"), py::arg("frame"), py::arg("point") = py::none(), py::arg("weights") = py::none());
+
   py::class_<IkResult>(module, "IkResult", "The outcome of one solve.")
       .def_readonly("status", &IkResult::status, "converged, iteration_limit, stuck, unreachable or invalid_input")
       .def_readonly("q", &IkResult::q)
@@ -381,6 +627,10 @@ PYBIND11_MODULE(_handarm, module) {
       .def_readonly("orientation_error", &IkResult::orientation_error, "rad")
       .def_readonly("time_us", &IkResult::time_us)
       .def_readonly("message", &IkResult::message)
+      .def_property_readonly("trace", &traceOf,
+                             "With ik(..., trace=True): a dict of arrays, one row per iterate from the start "
+                             "(iterations + 1 rows): iteration, q, error (the task error e), position_error, "
+                             "orientation_error. Else None.")
       .def("__repr__", [](const IkResult& r) {
         return "IkResult(status='" + r.status + "', iterations=" + std::to_string(r.iterations) +
                ", position_error=" + std::to_string(r.position_error) + ")";
@@ -390,32 +640,39 @@ PYBIND11_MODULE(_handarm, module) {
 
   module.def(
       "ik",
-      [](const std::shared_ptr<Robot>& robot, const std::string& frame, const Eigen::MatrixXd& target,
+      [](const std::shared_ptr<Robot>& robot, py::handle frame, const Eigen::MatrixXd& target,
          const std::string& solver, const std::optional<Eigen::VectorXd>& q0, bool position_only,
-         std::optional<double> max_step, std::optional<double> switch_distance, const Eigen::Vector3d& point,
-         const py::kwargs& options) {
+         std::optional<double> max_step, std::optional<double> switch_distance,
+         const std::optional<Eigen::Vector3d>& point, const std::optional<ik::SolveOptions>& options,
+         const std::optional<SolverArgs>& settings, bool trace, const py::kwargs& keywords) {
         const Eigen::MatrixXd goal = checkedTarget(target, "target");
-        const IkProblem problem(*robot, frame,
-                                ikOptions(solver, position_only, max_step, switch_distance, point, options),
-                                goal.rows() == 4);
+        IkOptions ik_options =
+            ikOptions(solver, position_only, max_step, switch_distance, point, options, settings, keywords);
+        ik_options.trace = trace;
+        const IkProblem problem(robot, frame, ik_options, goal.rows() == 4);
         Eigen::VectorXd q = seedOf(*robot, q0, "q0");
         py::gil_scoped_release release;
         return problem.solve(goal, std::move(q));
       },
       py::arg("robot"), py::arg("frame"), py::arg("target"), py::arg("solver") = "dls", py::arg("q0") = py::none(),
       py::arg("position_only") = false, py::arg("max_step") = py::none(), py::arg("switch_distance") = py::none(),
-      py::arg("point") = Eigen::Vector3d::Zero(),
+      py::arg("point") = py::none(), py::kw_only(), py::arg("options") = py::none(), py::arg("settings") = py::none(),
+      py::arg("trace") = false,
       "Solves for `frame` (its `point`) to reach `target` (4 x 4 pose, or a position of 3) from q0 (default zeros).\n"
-      "Options as ik::SolveOptions: position_tolerance, orientation_tolerance, max_iterations,\n"
-      "respect_position_limits, max_backtracks, stuck_step, escape_perturbation, max_escapes, stall_decrease,\n"
-      "stall_iterations, restarts, time_budget_us, seed.");
+      "frame: a frame name or index, or a Task (PositionTask, PoseTask: its frame, point and weights K_E).\n"
+      "options: a SolveOptions; settings: a SolverSettings; the keywords beside them override their fields:\n"
+      "position_tolerance, orientation_tolerance, max_iterations, respect_position_limits, max_backtracks,\n"
+      "stuck_step, escape_perturbation, max_escapes, stall_decrease, stall_iterations, restarts, time_budget_us,\n"
+      "seed (SolveOptions), max_step, max_joint_step, increment_evaluation, switch_distance (SolverSettings).\n"
+      "trace: record every iterate in the result's trace.");
 
   module.def(
       "ik_batch",
-      [](const std::shared_ptr<Robot>& robot, const std::string& frame, const py::array_t<double>& targets,
+      [](const std::shared_ptr<Robot>& robot, py::handle frame, const py::array_t<double>& targets,
          const std::optional<Eigen::MatrixXd>& seeds, const std::string& solver, bool position_only,
-         std::optional<double> max_step, std::optional<double> switch_distance, const Eigen::Vector3d& point,
-         const py::kwargs& options) {
+         std::optional<double> max_step, std::optional<double> switch_distance,
+         const std::optional<Eigen::Vector3d>& point, const std::optional<ik::SolveOptions>& options,
+         const std::optional<SolverArgs>& settings, const py::kwargs& keywords) {
         const bool pose = targets.ndim() == 3 && targets.shape(1) == 4 && targets.shape(2) == 4;
         if (!pose && !(targets.ndim() == 2 && targets.shape(1) == 3)) {
           throw py::value_error("targets: expected shape (N, 4, 4) or (N, 3)");
@@ -438,8 +695,9 @@ PYBIND11_MODULE(_handarm, module) {
           }
           goals.push_back(checkedTarget(goal, ("targets[" + std::to_string(i) + "]").c_str()));
         }
-        const IkProblem problem(*robot, frame,
-                                ikOptions(solver, position_only, max_step, switch_distance, point, options), pose);
+        const IkProblem problem(
+            robot, frame,
+            ikOptions(solver, position_only, max_step, switch_distance, point, options, settings, keywords), pose);
         Eigen::MatrixXd q(n, nq);
         Eigen::VectorXd position_error(n), orientation_error(n), time_us(n);
         Eigen::VectorXi iterations(n);
@@ -471,8 +729,9 @@ PYBIND11_MODULE(_handarm, module) {
       },
       py::arg("robot"), py::arg("frame"), py::arg("targets"), py::arg("seeds") = py::none(), py::arg("solver") = "dls",
       py::arg("position_only") = false, py::arg("max_step") = py::none(), py::arg("switch_distance") = py::none(),
-      py::arg("point") = Eigen::Vector3d::Zero(),
-      "ik() for N targets ((N, 4, 4) poses or (N, 3) positions) in one call, without Python in the loop.\n"
+      py::arg("point") = py::none(), py::kw_only(), py::arg("options") = py::none(), py::arg("settings") = py::none(),
+      "ik() for N targets ((N, 4, 4) poses or (N, 3) positions) in one call, without Python in the loop; frame,\n"
+      "options, settings and the keywords as ik()'s.\n"
       "Returns a dict of arrays: status (list), q (N x nq), iterations, position_error, orientation_error, time_us.");
 
   bindController(module);

@@ -6,6 +6,9 @@
     J = robot.jacobian(np.zeros(robot.nq), "link6")                # 6 x nq, linear rows first
     T, J = robot.fk_jacobian(q, robot.frame_index("link6"), None, out)  # both in one call, into out = (T, J)
     res = handarm.ik(robot, "link6", target=T, solver="dls")       # res.status, res.q, res.iterations
+    res = handarm.ik(robot, handarm.PoseTask(robot, "link6", weights=w), T, solver="switched",
+                     options=handarm.SolveOptions(restarts=0), settings=handarm.SolverSettings(max_step=0.01),
+                     trace=True)                                   # res.trace["q"]: every iterate
 
 Errors are Python exceptions with the CLI's messages: handarm.ModelError (unknown frame, wrong size, NaN),
 handarm.ConfigError (a robot description), ValueError for a bad argument; all derive from ValueError.
@@ -25,6 +28,11 @@ from ._handarm import (  # noqa: F401
     InvalidArgument,
     Model,
     ModelError,
+    PoseTask,
+    PositionTask,
+    SolveOptions,
+    SolverSettings,
+    Task,
     check,
     ik,
     ik_batch,
@@ -34,6 +42,7 @@ from ._handarm import (  # noqa: F401
 from .runs import Run, RunError, read_run, read_table  # noqa: F401
 
 __all__ = [
-    "ConfigError", "ControlStatus", "HandArmController", "IkResult", "InvalidArgument", "Model", "ModelError", "Run",
-    "RunError", "check", "ik", "ik_batch", "read_run", "read_table", "run", "solvers",
+    "ConfigError", "ControlStatus", "HandArmController", "IkResult", "InvalidArgument", "Model", "ModelError", "PoseTask",
+    "PositionTask", "Run", "RunError", "SolveOptions", "SolverSettings", "Task", "check", "ik", "ik_batch", "read_run",
+    "read_table", "run", "solvers",
 ]

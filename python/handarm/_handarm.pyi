@@ -55,6 +55,66 @@ class Model:
         (float64, C or Fortran order, contiguous, writeable): the fastest FK + Jacobian call."""
         ...
 
+class SolveOptions:
+    """ik::SolveOptions: tolerances, limits, restarts and time budget of a solve; keyword-only, C++ defaults."""
+    position_tolerance: float
+    orientation_tolerance: float
+    max_iterations: Optional[int]
+    respect_position_limits: bool
+    max_backtracks: int
+    stuck_step: float
+    escape_perturbation: float
+    max_escapes: int
+    stall_decrease: float
+    stall_iterations: Optional[int]
+    restarts: int
+    time_budget_us: float
+    seed: int
+    def __init__(
+        self,
+        *,
+        position_tolerance: float = 1e-6,
+        orientation_tolerance: float = 1e-6,
+        max_iterations: Optional[int] = None,
+        respect_position_limits: bool = True,
+        max_backtracks: int = 0,
+        stuck_step: float = 1e-12,
+        escape_perturbation: float = 0.1,
+        max_escapes: int = 3,
+        stall_decrease: float = 0.1,
+        stall_iterations: Optional[int] = None,
+        restarts: int = 2147483647,
+        time_budget_us: float = 20000.0,
+        seed: int = 1,
+    ) -> None: ...
+
+class SolverSettings:
+    """The solver parameters of handarm-kin ik's flags and a config's controller keys (ik::SolverSettings)."""
+    max_step: Optional[float]
+    max_joint_step: float
+    increment_evaluation: str
+    switch_distance: float
+    def __init__(self, *, max_step: Optional[float] = None, max_joint_step: float = 0.7853981633974483,
+                 increment_evaluation: str = "every_iteration", switch_distance: float = 0.005) -> None: ...
+
+class Task:
+    """What a solve drives to its target: a point fixed in a frame (ik::Task); weights are K_E."""
+    @property
+    def dimension(self) -> int: ...
+    @property
+    def frame(self) -> str: ...
+    @property
+    def point(self) -> Array: ...
+    weights: Array
+
+class PositionTask(Task):
+    def __init__(self, robot: Model, frame: Frame, point: Optional[npt.ArrayLike] = None,
+                 weights: Optional[npt.ArrayLike] = None) -> None: ...
+
+class PoseTask(Task):
+    def __init__(self, robot: Model, frame: Frame, point: Optional[npt.ArrayLike] = None,
+                 weights: Optional[npt.ArrayLike] = None) -> None: ...
+
 class IkResult:
     status: str
     q: Array
@@ -64,44 +124,56 @@ class IkResult:
     orientation_error: float
     time_us: float
     message: str
+    @property
+    def trace(self) -> Optional[Dict[str, Array]]:
+        """With ik(..., trace=True): iteration, q, error, position_error, orientation_error per iterate."""
+        ...
 
 def solvers() -> List[str]: ...
 def ik(
     robot: Model,
-    frame: str,
+    frame: Union[Frame, Task],
     target: npt.ArrayLike,
     solver: str = "dls",
     q0: Optional[npt.ArrayLike] = None,
     position_only: bool = False,
     max_step: Optional[float] = None,
     switch_distance: Optional[float] = None,
-    point: npt.ArrayLike = ...,
+    point: Optional[npt.ArrayLike] = None,
     *,
+    options: Optional[SolveOptions] = None,
+    settings: Optional[SolverSettings] = None,
+    trace: bool = False,
     position_tolerance: float = ...,
     orientation_tolerance: float = ...,
-    max_iterations: int = ...,
+    max_iterations: Optional[int] = ...,
     respect_position_limits: bool = ...,
     max_backtracks: int = ...,
     stuck_step: float = ...,
     escape_perturbation: float = ...,
     max_escapes: int = ...,
     stall_decrease: float = ...,
-    stall_iterations: int = ...,
+    stall_iterations: Optional[int] = ...,
     restarts: int = ...,
     time_budget_us: float = ...,
     seed: int = ...,
+    max_joint_step: float = ...,
+    increment_evaluation: str = ...,
 ) -> IkResult: ...
 def ik_batch(
     robot: Model,
-    frame: str,
+    frame: Union[Frame, Task],
     targets: npt.ArrayLike,
     seeds: Optional[npt.ArrayLike] = None,
     solver: str = "dls",
     position_only: bool = False,
     max_step: Optional[float] = None,
     switch_distance: Optional[float] = None,
-    point: npt.ArrayLike = ...,
-    **options: Any,
+    point: Optional[npt.ArrayLike] = None,
+    *,
+    options: Optional[SolveOptions] = None,
+    settings: Optional[SolverSettings] = None,
+    **keywords: Any,
 ) -> Dict[str, Any]: ...
 
 class ControlStatus:

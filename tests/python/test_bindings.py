@@ -203,3 +203,159 @@ def test_an_unreachable_target_is_answered_unreachable(puma):
     res = handarm.ik(puma, "link6", [5.0, 0.0, 0.0])
     assert res.status == "unreachable"
     assert res.message
+
+
+# ---- the task and the solver options as Python classes (SolveOptions, SolverSettings, PositionTask, PoseTask) ----
+
+GOAL_Q = np.array([0.3, -0.4, 0.2, 0.5, -0.6, 0.7])
+INFINITE = float("inf")
+
+
+def test_the_options_classes_have_the_cpp_names_and_defaults_and_a_readable_repr():
+    o = handarm.SolveOptions()
+    assert (o.position_tolerance, o.orientation_tolerance, o.max_iterations, o.respect_position_limits) == \
+        (1e-6, 1e-6, None, True)
+    assert (o.max_backtracks, o.stuck_step, o.escape_perturbation, o.max_escapes) == (0, 1e-12, 0.1, 3)
+    assert (o.stall_decrease, o.stall_iterations, o.restarts, o.time_budget_us, o.seed) == \
+        (0.1, None, 2**31 - 1, 20000.0, 1)
+    assert repr(handarm.SolveOptions(max_iterations=5, restarts=0)).startswith(
+        "SolveOptions(position_tolerance=1e-06, orientation_tolerance=1e-06, max_iterations=5, ")
+    s = handarm.SolverSettings()
+    assert (s.max_step, s.max_joint_step, s.increment_evaluation, s.switch_distance) == \
+        (None, np.pi / 4, "every_iteration", 0.005)
+    assert repr(handarm.SolverSettings(max_step=0.01)) == ("SolverSettings(max_step=0.01, max_joint_step="
+                                                          "0.7853981633974483, increment_evaluation='every_iteration', "
+                                                          "switch_distance=0.005)")
+
+
+def test_solve_options_reach_the_solver_and_give_the_clis_result(puma):
+    goal = puma.fk(GOAL_Q, "link6")[:3, 3]
+    seed = np.full(6, 0.1)
+    cli, _ = kin("ik", "--urdf", PUMA, "--frame", "link6", "--target", csv(goal), "--seed", csv(seed), "--solver",
+                 "jt", "--tol", "1e-2", "--max-iter", "500", "--restarts", "0")
+    options = handarm.SolveOptions(position_tolerance=1e-2, max_iterations=500, restarts=0)
+    res = handarm.ik(puma, "link6", goal, solver="jt", q0=seed, options=options)
+    assert (res.status, res.iterations) == (cli["status"], cli["iterations"]) == ("converged", 8)
+    np.testing.assert_array_equal(res.q, cli["q"])
+    # the tolerance: the default takes more steps; a keyword beside the options overrides their field
+    assert handarm.ik(puma, "link6", goal, solver="jt", q0=seed, options=options, position_tolerance=1e-6).iterations > 8
+    # max_iterations and restarts: one step per attempt, three restarts
+    pose = puma.fk(GOAL_Q, "link6")
+    res = handarm.ik(puma, "link6", pose, options=handarm.SolveOptions(max_iterations=1, restarts=3,
+                                                                        time_budget_us=INFINITE))
+    assert (res.status, res.iterations, res.restarts) == ("iteration_limit", 4, 3)
+    # the time budget: spent before the first step
+    res = handarm.ik(puma, "link6", pose, options=handarm.SolveOptions(max_iterations=1, time_budget_us=1e-3))
+    assert (res.status, res.iterations, res.restarts) == ("iteration_limit", 0, 0)
+
+
+def test_position_only_and_a_position_task_ignore_the_orientation(puma):
+    target = puma.fk(GOAL_Q, "link6")
+    target[:3, :3] = np.eye(3)
+    pose = handarm.ik(puma, "link6", target)
+    assert np.linalg.norm(puma.fk(pose.q, "link6")[:3, :3] - np.eye(3)) <= 1e-6
+    for res in (handarm.ik(puma, "link6", target, position_only=True),
+                handarm.ik(puma, handarm.PositionTask(puma, "link6"), target)):
+        assert res.status == "converged" and res.orientation_error == 0.0
+        reached = puma.fk(res.q, "link6")
+        assert np.linalg.norm(reached[:3, 3] - target[:3, 3]) <= 1e-6
+        assert np.linalg.norm(reached[:3, :3] - np.eye(3)) > 0.1  # the orientation was not solved for
+
+
+def test_solver_settings_reach_the_solver_and_give_the_clis_result(puma):
+    goal = puma.fk(GOAL_Q, "link6")[:3, 3]
+    seed = np.full(6, 0.1)
+    settings = handarm.SolverSettings(max_step=0.01, max_joint_step=0.1, increment_evaluation="once",
+                                      switch_distance=0.02)
+    cli, _ = kin("ik", "--urdf", PUMA, "--frame", "link6", "--target", csv(goal), "--seed", csv(seed), "--solver",
+                 "switched", "--restarts", "0", "--max-step", "0.01", "--max-joint-step", "0.1",
+                 "--increment-evaluation", "once", "--switch-distance", "0.02")
+    res = handarm.ik(puma, "link6", goal, solver="switched", q0=seed, settings=settings, restarts=0)
+    assert (res.status, res.iterations) == (cli["status"], cli["iterations"])
+    np.testing.assert_array_equal(res.q, cli["q"])
+    default = handarm.ik(puma, "link6", goal, solver="switched", q0=seed, restarts=0)
+    assert res.iterations != default.iterations
+    # each setting alone changes the solve: max_step, switch_distance (also as ik's keywords), max_joint_step
+    for one in (dict(settings=handarm.SolverSettings(max_step=0.01)), dict(max_step=0.01),
+                dict(settings=handarm.SolverSettings(switch_distance=0.2)), dict(switch_distance=0.2),
+                dict(max_joint_step=0.01)):
+        changed = handarm.ik(puma, "link6", goal, solver="switched", q0=seed, restarts=0, **one)
+        assert changed.status == "converged" and not np.array_equal(changed.q, default.q), one
+    batch = handarm.ik_batch(puma, "link6", goal[None, :], seed[None, :], solver="switched", settings=settings,
+                             options=handarm.SolveOptions(restarts=0))
+    np.testing.assert_array_equal(batch["q"][0], res.q)
+
+
+def test_a_trace_holds_every_iterate_as_the_clis_trace(puma, tmp_path):
+    goal = puma.fk(GOAL_Q, "link6")[:3, 3]
+    seed = np.full(6, 0.1)
+    res = handarm.ik(puma, "link6", goal, solver="jt", q0=seed, restarts=0, trace=True)
+    trace = res.trace
+    assert list(trace["iteration"]) == list(range(res.iterations + 1))
+    assert trace["q"].shape == (res.iterations + 1, 6) and trace["error"].shape == (res.iterations + 1, 3)
+    np.testing.assert_array_equal(trace["q"][0], seed)
+    np.testing.assert_array_equal(trace["q"][-1], res.q)
+    assert trace["position_error"][-1] == res.position_error <= 1e-6
+    np.testing.assert_array_equal(trace["position_error"], np.linalg.norm(trace["error"], axis=1))
+    path = tmp_path / "trace.csv"
+    kin("ik", "--urdf", PUMA, "--frame", "link6", "--target", csv(goal), "--seed", csv(seed), "--solver", "jt",
+        "--restarts", "0", "--trace", str(path))
+    rows = np.loadtxt(path, delimiter=",", skiprows=1)
+    np.testing.assert_array_equal(rows[:, 0], trace["iteration"])
+    np.testing.assert_allclose(rows[:, 6:], trace["q"], rtol=0, atol=1e-15)
+    np.testing.assert_allclose(rows[:, 4], trace["position_error"], rtol=0, atol=1e-15)
+    assert handarm.ik(puma, "link6", goal).trace is None
+
+
+def test_a_task_carries_its_frame_point_and_weights_into_the_solve(puma):
+    pose = puma.fk(GOAL_Q, "link6")
+    task = handarm.PoseTask(puma, puma.frame_index("link6"))
+    assert (task.dimension, task.frame, list(task.point)) == (6, "link6", [0, 0, 0])
+    assert repr(task) == "PoseTask(frame='link6', point=[0.0, 0.0, 0.0])"
+    np.testing.assert_array_equal(task.weights, np.ones(6))
+    seed = np.full(6, 0.2)
+    plain = handarm.ik(puma, "link6", pose, solver="jt", q0=seed, restarts=0)
+    same = handarm.ik(puma, task, pose, solver="jt", q0=seed, restarts=0)
+    np.testing.assert_array_equal(same.q, plain.q)
+    task.weights = [1, 1, 1, 0.1, 0.1, 0.1]
+    weighted = handarm.ik(puma, task, pose, solver="jt", q0=seed, restarts=0)
+    assert weighted.status == "converged" and weighted.iterations != plain.iterations
+    point = [0.0, 0.0, 0.05]
+    offset = handarm.PositionTask(puma, "link6", point=point)
+    np.testing.assert_array_equal(handarm.ik(puma, offset, pose[:3, 3]).q, handarm.ik(puma, "link6", pose[:3, 3],
+                                                                                      point=point).q)
+
+
+def test_bad_options_and_tasks_raise_clear_errors(puma):
+    with pytest.raises(TypeError, match="SolveOptions: unknown option 'bogus'"):
+        handarm.SolveOptions(bogus=1)
+    with pytest.raises(ValueError, match="restarts is -1; it must be at least 0"):
+        handarm.ik(puma, "link6", [0.5, 0, 1], options=handarm.SolveOptions(restarts=-1))
+    with pytest.raises(ValueError, match="max_iterations is 0; it must be at least 1"):
+        handarm.ik(puma, "link6", [0.5, 0, 1], max_iterations=0)
+    with pytest.raises(ValueError, match=r"stall_decrease is 1.5.*; it must lie in \(0, 1\)"):
+        handarm.ik(puma, "link6", [0.5, 0, 1], stall_decrease=1.5)
+    with pytest.raises(ValueError, match="position_tolerance is nan; it must be a number >= 0"):
+        handarm.ik(puma, "link6", [0.5, 0, 1], position_tolerance=np.nan)
+    with pytest.raises(ValueError, match="time_budget_us is -1.0*; it must be a positive number"):
+        handarm.ik_batch(puma, "link6", np.zeros((1, 3)), time_budget_us=-1)
+    with pytest.raises(ValueError, match="switch_distance is 0.0*; it must be a positive number"):
+        handarm.ik(puma, "link6", [0.5, 0, 1], settings=handarm.SolverSettings(switch_distance=0))
+    with pytest.raises(ValueError, match="increment_evaluation"):
+        handarm.ik(puma, "link6", [0.5, 0, 1], increment_evaluation="sometimes")
+    with pytest.raises(TypeError):
+        handarm.SolverSettings(0.01)  # keywords only
+    with pytest.raises(ValueError, match="task weights K_E: expected 3 values, got 2"):
+        handarm.PositionTask(puma, "link6", weights=[1, 1])
+    with pytest.raises(handarm.ModelError, match="unknown frame 'nope'"):
+        handarm.PoseTask(puma, "nope")
+    pose_task = handarm.PoseTask(puma, "link6")
+    pose = puma.fk(GOAL_Q, "link6")
+    with pytest.raises(ValueError, match="task: made for another Model than `robot`"):
+        handarm.ik(handarm.Model.from_urdf(PUMA), pose_task, pose)
+    with pytest.raises(ValueError, match="position_only: the task is a PoseTask"):
+        handarm.ik(puma, pose_task, pose, position_only=True)
+    with pytest.raises(ValueError, match="target: a PoseTask needs a 4 x 4 pose"):
+        handarm.ik(puma, pose_task, pose[:3, 3])
+    with pytest.raises(ValueError, match=r"point: a task has its own point \(Task.point\)"):
+        handarm.ik(puma, pose_task, pose, point=[0, 0, 0.1])
