@@ -151,8 +151,8 @@ def worker_handarm(qs, goals, args):
     out["batch_us"] = min(wall - float(np.sum(times)) for wall, times in rounds) + float(np.sum(solves))
     out["cpp_batch_us"] = None if any(c is None for c in cpp) else float(np.sum(np.min(cpp, axis=0)))
     configurations = list(qs[:1000])
-    # The fastest documented FK + Jacobian call: one call, the frame resolved once, into the caller's arrays (the
-    # positional out: pybind11's dispatcher takes ~0.25 us more for a keyword argument). Also the two calls.
+    # The fastest documented FK + Jacobian call: one call, the frame resolved once, into the caller's arrays (out
+    # given by position: ~0.04 us less than by keyword). Also into new arrays, and the two calls fk and jacobian.
     frame = robot.frame_index("link6")
     arrays = (np.empty((4, 4)), np.empty((6, robot.nq), order="F"))
     out["fk_jacobian_call"] = "robot.fk_jacobian(q, frame, None, out) (frame = robot.frame_index('link6'), out = (T, J))"

@@ -2,6 +2,7 @@
 // Python, on the same C++ objects the CLI uses (the package's __init__.py re-exports this module, _handarm).
 // numpy in and out: configurations are float64 vectors, poses 4 x 4 homogeneous matrices, Jacobians
 // 6 x nq (linear rows first, base frame, as model::frameJacobian). Solves and batches release the GIL.
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -166,6 +167,56 @@ py::tuple fkJacobian(Robot& robot, const Configuration& q, py::handle frame,
   writePose(robot, index, PyTuple_GET_ITEM(out.ptr(), 0));
   writeJacobian(robot, index, point, PyTuple_GET_ITEM(out.ptr(), 1));
   return py::reinterpret_borrow<py::tuple>(out);
+}
+
+// Model.fk_jacobian as a METH_FASTCALL method of its own, without pybind11's dispatcher: that takes ~0.2 us of
+// a call's ~0.65 us and ~0.25 us more for a keyword argument (out=, as a loop passes it). The arguments are
+// fkJacobian's, parsed as Python parses a def's; exceptions are translated as pybind11 translates them.
+PyObject* fkJacobianCall(PyObject* self, PyObject* const* args, Py_ssize_t nargs, PyObject* kwnames) {
+  static const char* const names[] = {"q", "frame", "point", "out"};
+  PyObject* values[] = {nullptr, nullptr, Py_None, Py_None};
+  try {
+    if (nargs > 4)
+      throw py::type_error("fk_jacobian() takes at most 4 arguments (" + std::to_string(nargs) + " given)");
+    std::copy(args, args + nargs, values);
+    const Py_ssize_t keywords = kwnames ? PyTuple_GET_SIZE(kwnames) : 0;
+    for (Py_ssize_t k = 0; k < keywords; ++k) {
+      PyObject* key = PyTuple_GET_ITEM(kwnames, k);
+      const auto known = std::find_if(std::begin(names), std::end(names), [key](const char* name) {
+        return PyUnicode_CompareWithASCIIString(key, name) == 0;
+      });
+      if (known == std::end(names)) {
+        throw py::type_error("fk_jacobian() got an unexpected keyword argument '" + std::string(py::str(key)) + "'");
+      }
+      const auto position = known - std::begin(names);
+      if (position < nargs) {
+        throw py::type_error(std::string("fk_jacobian() got multiple values for argument '") + *known + "'");
+      }
+      values[position] = args[nargs + k];
+    }
+    if (!values[0] || !values[1]) {
+      throw py::type_error(std::string("fk_jacobian() missing required argument '") + (values[0] ? "frame" : "q") +
+                           "'");
+    }
+    Robot& robot = py::cast<Robot&>(py::handle(self));
+    const auto q = Configuration::ensure(values[0]);
+    if (!q) throw py::error_already_set();
+    std::optional<Eigen::Vector3d> point;
+    if (values[2] != Py_None) {
+      py::detail::make_caster<Eigen::Vector3d> caster;
+      if (!caster.load(values[2], true)) throw py::type_error("point: expected 3 numbers (m, in the frame) or None");
+      point = py::detail::cast_op<Eigen::Vector3d>(caster);
+    }
+    return fkJacobian(robot, q, values[1], point, values[3]).release().ptr();
+  } catch (py::error_already_set& e) {
+    e.restore();
+  } catch (...) {
+    if (!py::detail::apply_exception_translators(py::detail::get_local_internals().registered_exception_translators) &&
+        !py::detail::apply_exception_translators(py::detail::get_internals().registered_exception_translators)) {
+      PyErr_SetString(PyExc_SystemError, "fk_jacobian: an exception escaped the exception translators");
+    }
+  }
+  return nullptr;
 }
 
 // The solver parameters that handarm-kin ik's flags and a config's controller keys set (ik::SolverSettings through
@@ -509,18 +560,25 @@ PYBIND11_MODULE(_handarm, module) {
       .def("jacobian", &jacobian, py::arg("q"), py::arg("frame"), py::arg("point") = py::none(),
            py::arg("out") = py::none(),
            "The geometric Jacobian (6 x nq, linear rows first, base frame) of `point` fixed in `frame`.\n"
-           "frame: a name or a frame_index. out: a 6 x nq float64 array written and returned instead of a new one.")
-      .def("fk_jacobian", &fkJacobian, py::arg("q"), py::arg("frame"), py::arg("point") = py::none(),
-           py::arg("out") = py::none(),
-           "(T, J): fk(q, frame) and jacobian(q, frame, point) from one forward kinematics, in one call.\n"
-           "frame: a name or, faster, a frame_index. out: a tuple (T, J) of a 4 x 4 and a 6 x nq float64 array\n"
-           "(C or Fortran order, contiguous, writeable) that is written and returned, so that a loop allocates\n"
-           "nothing:\n"
-           "    frame = robot.frame_index('link6'); out = (np.empty((4, 4)), np.empty((6, robot.nq)))\n"
-           "    for q in qs: T, J = robot.fk_jacobian(q, frame, out=out)\n"
-           "Errors: ModelError (unknown frame or index, q of the wrong size or not finite), ValueError (q not a\n"
-           "vector; out of the wrong shape, not contiguous or read-only), TypeError (out not a tuple of float64\n"
-           "arrays, frame neither str nor int).");
+           "frame: a name or a frame_index. out: a 6 x nq float64 array written and returned instead of a new one.");
+
+  static PyMethodDef fk_jacobian = {
+      "fk_jacobian", reinterpret_cast<PyCFunction>(reinterpret_cast<void (*)()>(&fkJacobianCall)),
+      METH_FASTCALL | METH_KEYWORDS,
+      "fk_jacobian($self, q, frame, point=None, out=None)\n--\n\n"
+      "(T, J): fk(q, frame) and jacobian(q, frame, point) from one forward kinematics, in one call.\n"
+      "frame: a name or, faster, a frame_index. out: a tuple (T, J) of a 4 x 4 and a 6 x nq float64 array\n"
+      "(C or Fortran order, contiguous, writeable) that is written and returned, so that a loop allocates\n"
+      "nothing:\n"
+      "    frame = robot.frame_index('link6'); out = (np.empty((4, 4)), np.empty((6, robot.nq)))\n"
+      "    for q in qs: T, J = robot.fk_jacobian(q, frame, out=out)\n"
+      "Errors: ModelError (unknown frame or index, q of the wrong size or not finite), ValueError (q not a\n"
+      "vector; out of the wrong shape, not contiguous or read-only), TypeError (out not a tuple of float64\n"
+      "arrays, frame neither str nor int)."};
+  py::object model_class = module.attr("Model");
+  PyObject* method = PyDescr_NewMethod(reinterpret_cast<PyTypeObject*>(model_class.ptr()), &fk_jacobian);
+  if (method == nullptr) throw py::error_already_set();
+  model_class.attr("fk_jacobian") = py::reinterpret_steal<py::object>(method);
 
   py::class_<ik::SolveOptions>(module, "SolveOptions",
                                "ik::SolveOptions: the tolerances, limits, restarts and time budget of a solve.\n"

@@ -68,7 +68,7 @@ def test_fk_jacobian_in_one_call_equals_the_cli_to_1e_15_by_name_index_and_into_
         pose, _ = kin("fk", "--urdf", os.path.join(ROBOTS, robot_file), "--frame", frame, "--q", csv(q))
         jac, _ = kin("jacobian", "--urdf", os.path.join(ROBOTS, robot_file), "--frame", frame, "--q", csv(q))
         for T, J in (robot.fk_jacobian(q, frame), robot.fk_jacobian(q, index), robot.fk_jacobian(q, index, out=out_c),
-                     robot.fk_jacobian(q, frame, None, out_f)):
+                     robot.fk_jacobian(q, frame, None, out_f), robot.fk_jacobian(out=out_c, frame=index, q=list(q))):
             np.testing.assert_allclose(T[:3, 3], pose["position"], rtol=0, atol=1e-15)
             np.testing.assert_allclose(T[:3, :3], pose["rotation"], rtol=0, atol=1e-15)
             np.testing.assert_array_equal(T[3], [0, 0, 0, 1])
@@ -133,6 +133,18 @@ def test_fk_jacobian_refuses_bad_input_with_the_documented_exception(puma):
     read_only.flags.writeable = False
     with pytest.raises(ValueError, match=expected_t + "a read-only array"):
         puma.fk_jacobian(q, "link6", out=(read_only, good[1]))
+    with pytest.raises(TypeError, match="point: expected 3 numbers"):
+        puma.fk_jacobian(q, "link6", [0.0, 1.0])
+    with pytest.raises(TypeError, match="fk_jacobian\\(\\) got an unexpected keyword argument 'outs'"):
+        puma.fk_jacobian(q, "link6", outs=good)
+    with pytest.raises(TypeError, match="fk_jacobian\\(\\) got multiple values for argument 'frame'"):
+        puma.fk_jacobian(q, "link6", frame="link6")
+    with pytest.raises(TypeError, match="fk_jacobian\\(\\) missing required argument 'frame'"):
+        puma.fk_jacobian(q)
+    with pytest.raises(TypeError, match="fk_jacobian\\(\\) takes at most 4 arguments \\(5 given\\)"):
+        puma.fk_jacobian(q, "link6", None, good, 1)
+    with pytest.raises(TypeError, match="needs an argument|requires a 'handarm._handarm.Model' object"):
+        handarm.Model.fk_jacobian()
     unaligned = np.frombuffer(bytearray(16 * 8 + 1), dtype=np.float64, offset=1, count=16).reshape(4, 4)
     with pytest.raises(ValueError, match=expected_t + "an unaligned array"):
         puma.fk(q, "link6", out=unaligned)
