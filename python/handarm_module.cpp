@@ -647,9 +647,12 @@ PYBIND11_MODULE(_handarm, module) {
     return handle;
   };
   py::class_<TaskHandle>(module, "Task", "What a solve drives to its target: a point fixed in a frame (ik::Task).")
-      .def_property_readonly("dimension", [](const TaskHandle& t) { return t.task->dimension(); })
-      .def_property_readonly("frame", [](const TaskHandle& t) { return t.robot->model.frame(t.task->frame()).name; })
-      .def_property_readonly("point", [](const TaskHandle& t) { return t.task->point(); })
+      .def_property_readonly(
+          "dimension", [](const TaskHandle& t) { return t.task->dimension(); }, "3 (position) or 6 (pose)")
+      .def_property_readonly(
+          "frame", [](const TaskHandle& t) { return t.robot->model.frame(t.task->frame()).name; }, "The frame's name")
+      .def_property_readonly(
+          "point", [](const TaskHandle& t) { return t.task->point(); }, "The point in the frame's coordinates (m)")
       .def_property(
           "weights", [](const TaskHandle& t) { return t.task->weights(); },
           [](TaskHandle& t, const Eigen::VectorXd& weights) { t.task->setWeights(weights); },
