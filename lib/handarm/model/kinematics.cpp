@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace handarm::model {
 namespace {
@@ -23,40 +24,69 @@ Eigen::Matrix3d axisRotation(const Eigen::Vector3d& a, double s, double c) {
 }
 
 // The poses are worked on in Eigen's storage of an Isometry3d, a column-major 4 x 4 matrix (R(r, c) at
-// [4 c + r], t at [12 + r]), with loops of constant bounds the compiler unrolls: Eigen's products of 3 x 3
-// blocks of 4 x 4 matrices are not inlined and cost as much as the arithmetic.
+// [4 c + r], t at [12 + r]), two rows at a time: rows 0-1 and rows 2-3 of a column as one vector of GCC's and
+// Clang's vector extension (SSE2 on x86-64), each lane the same IEEE operation as scalar code. Eigen's products
+// of 3 x 3 blocks of 4 x 4 matrices are not inlined and cost as much as the arithmetic.
 constexpr int kT = 12;
 inline int at(int r, int c) { return 4 * c + r; }
 
-// Row `row` of a 3 x 3 matrix times a 3-vector, a0 + a1 + a2, summed in the order Eigen sums it for a 3 x 3 block
-// of a 4 x 4 matrix (rows 0 and 1 as one packet, row 2 on its own), so that the results stay bit for bit
-// what they were with Eigen's products.
-inline double sum3(int row, double a0, double a1, double a2) { return row < 2 ? (a0 + a1) + a2 : a0 + (a1 + a2); }
+typedef double Pair __attribute__((vector_size(16)));
+inline Pair splat(double x) { return Pair{x, x}; }
+inline Pair load(const double* p) {
+  Pair v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
 
-// out = R · Rot(axis, angle) from the angle's sine and cosine, R and out 4 x 4 storages. Joints about a
-// coordinate axis (every joint of the robots here) take a plane rotation of two columns instead of a full
-// 3 x 3 product.
-void rotateAboutAxis(const double* r, const Eigen::Vector3d& axis, double s, double c, double* out) {
-  for (int k = 0; k < 3; ++k) {
-    const double sign = axis[k];
-    if (std::abs(sign) != 1.0) continue;
-    const int i = (k + 1) % 3, j = (k + 2) % 3;
-    const double signed_s = sign * s;
-    for (int row = 0; row < 3; ++row) {
-      const double ri = r[at(row, i)], rj = r[at(row, j)];
-      out[at(row, k)] = r[at(row, k)];
-      out[at(row, i)] = c * ri + signed_s * rj;
-      out[at(row, j)] = c * rj - signed_s * ri;
-    }
-    return;
-  }
-  const Eigen::Matrix3d turn = axisRotation(axis, s, c);
-  for (int row = 0; row < 3; ++row) {
-    for (int col = 0; col < 3; ++col) {
-      out[at(row, col)] =
-          sum3(row, r[at(row, 0)] * turn(0, col), r[at(row, 1)] * turn(1, col), r[at(row, 2)] * turn(2, col));
-    }
-  }
+// Column `col` of the 3 x 4 block of a 4 x 4 storage; lane 1 of `bottom` (row 3) is never stored.
+struct Column {
+  Pair top, bottom;
+};
+inline Column column(const double* m, int col) { return {load(m + 4 * col), load(m + 4 * col + 2)}; }
+inline void store(double* m, int col, const Column& v) {
+  std::memcpy(m + 4 * col, &v.top, sizeof v.top);
+  m[4 * col + 2] = v.bottom[0];
+}
+inline Column operator+(const Column& a, const Column& b) { return {a.top + b.top, a.bottom + b.bottom}; }
+inline Column operator-(const Column& a, const Column& b) { return {a.top - b.top, a.bottom - b.bottom}; }
+
+// A rotation by its columns (named members rather than an array, so that they stay in registers).
+struct Rotation {
+  Column x, y, z;
+};
+inline Rotation rotation(const double* m) { return {column(m, 0), column(m, 1), column(m, 2)}; }
+inline void store(double* m, const Rotation& r) {
+  store(m, 0, r.x);
+  store(m, 1, r.y);
+  store(m, 2, r.z);
+}
+
+// R (a0 a1 a2)ᵀ, summed in the order Eigen sums a 3 x 3 block of a 4 x 4 matrix times a vector (rows 0 and 1 as
+// one packet, (a0 + a1) + a2; row 2 on its own, a0 + (a1 + a2)), so that the results stay bit for bit what they
+// were with Eigen's products.
+inline Column times(const Rotation& r, double a0, double a1, double a2) {
+  const Pair p0 = splat(a0), p1 = splat(a1), p2 = splat(a2);
+  return {(r.x.top * p0 + r.y.top * p1) + r.z.top * p2, r.x.bottom * p0 + (r.y.bottom * p1 + r.z.bottom * p2)};
+}
+inline Column times(const Rotation& r, const Eigen::Vector3d& v) { return times(r, v.x(), v.y(), v.z()); }
+// R · the rotation of the 4 x 4 storage m.
+inline Rotation times(const Rotation& r, const double* m) {
+  return {times(r, m[at(0, 0)], m[at(1, 0)], m[at(2, 0)]), times(r, m[at(0, 1)], m[at(1, 1)], m[at(2, 1)]),
+          times(r, m[at(0, 2)], m[at(1, 2)], m[at(2, 2)])};
+}
+// R · m for a 3 x 3 matrix m.
+inline Rotation times(const Rotation& r, const Eigen::Matrix3d& m) {
+  return {times(r, m(0, 0), m(1, 0), m(2, 0)), times(r, m(0, 1), m(1, 1), m(2, 1)),
+          times(r, m(0, 2), m(1, 2), m(2, 2))};
+}
+
+// Columns a and b turned in their plane by the angle of sine s and cosine c: R · Rot(axis, angle) for the
+// coordinate axis that is the third column, two columns instead of a 3 x 3 product.
+inline void turn(Column& a, Column& b, double s, double c) {
+  const Pair pc = splat(c), ps = splat(s);
+  const Column a0 = a, b0 = b;
+  a = {pc * a0.top + ps * b0.top, pc * a0.bottom + ps * b0.bottom};
+  b = {pc * b0.top - ps * a0.top, pc * b0.bottom - ps * a0.bottom};
 }
 
 }  // namespace
@@ -73,34 +103,35 @@ inline void updateFrame(const Model& model, Data& data, const Eigen::Ref<const E
   const double* parent = data.oMf[static_cast<size_t>(frame.parent)].data();
   const double* origin = frame.origin.data();
   double* pose = data.oMf[static_cast<size_t>(f)].data();
-  // The joint frame at q = 0: parent · origin (into `pose`, which the joint then turns or shifts).
-  double joint_frame[16];
-  double* linear =
-      frame.joint_type == JointType::kFixed || frame.joint_type == JointType::kPrismatic ? pose : joint_frame;
-  for (int row = 0; row < 3; ++row) {
-    const double r0 = parent[at(row, 0)], r1 = parent[at(row, 1)], r2 = parent[at(row, 2)];
-    pose[kT + row] = parent[kT + row] + sum3(row, r0 * origin[kT], r1 * origin[kT + 1], r2 * origin[kT + 2]);
-    if (model.originIsTranslation(f)) {
-      for (int col = 0; col < 3; ++col) linear[at(row, col)] = parent[at(row, col)];
-    } else {
-      for (int col = 0; col < 3; ++col) {
-        linear[at(row, col)] = sum3(row, r0 * origin[at(0, col)], r1 * origin[at(1, col)], r2 * origin[at(2, col)]);
-      }
-    }
-  }
+  // The joint frame at q = 0, parent · origin, which the joint then turns or shifts.
+  Rotation linear = rotation(parent);
+  Column translation = column(parent, 3) + times(linear, origin[kT], origin[kT + 1], origin[kT + 2]);
+  if (!model.originIsTranslation(f)) linear = times(linear, origin);
+  const Eigen::Vector3d& axis = frame.axis;
   switch (frame.joint_type) {
     case JointType::kFixed: break;
     case JointType::kRevolute:
-    case JointType::kContinuous: rotateAboutAxis(joint_frame, frame.axis, s, c, pose); break;
-    case JointType::kPrismatic: {
-      const Eigen::Vector3d shift = frame.axis * q[frame.q_index];
-      for (int row = 0; row < 3; ++row) {
-        pose[kT + row] +=
-            sum3(row, pose[at(row, 0)] * shift.x(), pose[at(row, 1)] * shift.y(), pose[at(row, 2)] * shift.z());
+    case JointType::kContinuous: {
+      // Every joint of the robots here turns about a coordinate axis, in either direction.
+      if (std::abs(axis.z()) == 1.0) {
+        turn(linear.x, linear.y, axis.z() * s, c);
+      } else if (std::abs(axis.x()) == 1.0) {
+        turn(linear.y, linear.z, axis.x() * s, c);
+      } else if (std::abs(axis.y()) == 1.0) {
+        turn(linear.z, linear.x, axis.y() * s, c);
+      } else {
+        linear = times(linear, axisRotation(axis, s, c));
       }
       break;
     }
+    case JointType::kPrismatic: {
+      const Eigen::Vector3d offset = axis * q[frame.q_index];
+      translation = translation + times(linear, offset);
+      break;
+    }
   }
+  store(pose, linear);
+  store(pose, 3, translation);
 }
 
 // The poses of `frames` (each after its parent) in blocks: first the sines and cosines of a block's joints, in a
@@ -151,24 +182,17 @@ template <typename Write>
 void forEachJacobianColumn(const Model& model, const Data& data, int frame_index, const Eigen::Vector3d& point,
                            Write&& write) {
   const double* tip = data.oMf[frame_index].data();
-  const auto tipPoint = [&](int row) {
-    return sum3(row, tip[at(row, 0)] * point.x(), tip[at(row, 1)] * point.y(), tip[at(row, 2)] * point.z()) +
-           tip[kT + row];
-  };
-  const double p0 = tipPoint(0), p1 = tipPoint(1), p2 = tipPoint(2);
-  // Named scalars rather than small arrays: the compiler packs arrays into vector loads of what was just
-  // stored lane by lane, a store-forwarding stall that cost more than the arithmetic.
+  const Column p = times(rotation(tip), point) + column(tip, 3);
   for (const int k : model.supportOf(frame_index)) {
     const Frame& frame = model.frame(k);
     const double* pose = data.oMf[k].data();
-    const double ax = frame.axis.x(), ay = frame.axis.y(), az = frame.axis.z();
-    const double z0 = sum3(0, pose[at(0, 0)] * ax, pose[at(0, 1)] * ay, pose[at(0, 2)] * az);
-    const double z1 = sum3(1, pose[at(1, 0)] * ax, pose[at(1, 1)] * ay, pose[at(1, 2)] * az);
-    const double z2 = sum3(2, pose[at(2, 0)] * ax, pose[at(2, 1)] * ay, pose[at(2, 2)] * az);
+    const Column z = times(rotation(pose), frame.axis);
+    const double z0 = z.top[0], z1 = z.top[1], z2 = z.bottom[0];
     if (frame.joint_type == JointType::kPrismatic) {
       write(frame.q_index, z0, z1, z2, 0.0, 0.0, 0.0);
     } else {
-      const double r0 = p0 - pose[kT], r1 = p1 - pose[kT + 1], r2 = p2 - pose[kT + 2];
+      const Column r = p - column(pose, 3);
+      const double r0 = r.top[0], r1 = r.top[1], r2 = r.bottom[0];
       write(frame.q_index, z1 * r2 - z2 * r1, z2 * r0 - z0 * r2, z0 * r1 - z1 * r0, z0, z1, z2);
     }
   }
