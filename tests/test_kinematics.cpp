@@ -211,6 +211,65 @@ TEST(Puma560, ForwardKinematicsEqualsKdlDhChainAtRandomConfigurations) {
   }
 }
 
+// Every kind of joint the kinematics has a path for, which the robots of configs/robots (all about +z) do not
+// exercise: revolute about x and -y, a skew revolute axis, a continuous joint about -z, prismatic joints along z and
+// along a skew axis, rotated and translated origins, a fixed frame and a branch. The poses equal the composition of
+// Eigen transforms (parent · origin · joint motion), the Jacobians central differences, and the FK of one frame's
+// chain the full FK on that chain.
+TEST(EveryJointKind, PosesEqualEigensCompositionAndJacobiansCentralDifferences) {
+  const std::string limit = R"(<limit lower="-3" upper="3" effort="1" velocity="1"/>)";
+  const auto joint = [&](const std::string& name, const std::string& type, const std::string& parent,
+                         const std::string& child, const std::string& xyz, const std::string& rpy,
+                         const std::string& axis) {
+    return "<joint name=\"" + name + "\" type=\"" + type + "\"><parent link=\"" + parent + "\"/><child link=\"" +
+           child + "\"/><origin xyz=\"" + xyz + "\" rpy=\"" + rpy + "\"/>" +
+           (axis.empty() ? "" : "<axis xyz=\"" + axis + "\"/>") +
+           (type == "revolute" || type == "prismatic" ? limit : "") + "</joint>";
+  };
+  std::string urdf = R"(<robot name="joints"><link name="base"/>)";
+  for (const char* link : {"a", "b", "c", "d", "e", "f", "g", "h"})
+    urdf += "<link name=\"" + std::string(link) + "\"/>";
+  urdf += joint("j1", "revolute", "base", "a", "0.1 -0.2 0.3", "0.3 -0.2 0.1", "1 0 0") +
+          joint("j2", "revolute", "a", "b", "0.2 0 0", "0 0 0", "0 -1 0") +
+          joint("j3", "prismatic", "b", "c", "0 0.1 0", "1.5707963267948966 0 0.4", "0 0 1") +
+          joint("j4", "revolute", "c", "d", "0.05 0.02 0.01", "0.1 0.2 0.3", "0.3 0.4 0.5") +
+          joint("j5", "continuous", "d", "e", "0.05 0 0", "0 0.7 0", "0 0 -1") +
+          joint("j6", "prismatic", "e", "f", "0 0 0.1", "0 0 0", "0.6 0 0.8") +
+          joint("j7", "fixed", "f", "g", "0.01 0.02 0.03", "0.5 0.6 0.7", "") +
+          joint("j8", "revolute", "a", "h", "0 0 0.2", "0 0 0", "-1 0 0") + "</robot>";
+  const Model model = Model::fromUrdfString(urdf);
+  ASSERT_EQ(model.nq(), 7);
+  Data data(model), chain(model);
+  Matrix6Xd jacobian(6, model.nq()), chain_jacobian(6, model.nq());
+  std::mt19937 rng(16);
+  for (int sample = 0; sample < 50; ++sample) {
+    const Eigen::VectorXd q = randomConfiguration(model, rng);
+    forwardKinematics(model, data, q);
+    std::vector<Eigen::Isometry3d> expected(static_cast<size_t>(model.nframes()), Eigen::Isometry3d::Identity());
+    for (int f = 1; f < model.nframes(); ++f) {
+      const Frame& frame = model.frame(f);
+      Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
+      if (frame.joint_type == JointType::kPrismatic) motion.translate(frame.axis * q[frame.q_index]);
+      if (frame.joint_type == JointType::kRevolute || frame.joint_type == JointType::kContinuous)
+        motion.rotate(Eigen::AngleAxisd(q[frame.q_index], frame.axis));
+      expected[static_cast<size_t>(f)] = expected[static_cast<size_t>(frame.parent)] * frame.origin * motion;
+      EXPECT_LT((data.oMf[f].matrix() - expected[static_cast<size_t>(f)].matrix()).cwiseAbs().maxCoeff(), 1e-14)
+          << frame.name << " at q = " << q.transpose();
+    }
+    for (int f = 1; f < model.nframes(); ++f) {
+      const Eigen::Vector3d point(0.01, -0.02, 0.03);
+      frameJacobian(model, data, f, point, jacobian);
+      const Matrix6Xd numeric = numericJacobian(model, f, point, q);
+      forwardKinematics(model, data, q);
+      EXPECT_LT((jacobian - numeric).cwiseAbs().maxCoeff(), 1e-6) << model.frame(f).name << " at q = " << q.transpose();
+      forwardKinematics(model, chain, q, f);
+      for (const int k : model.pathTo(f)) EXPECT_TRUE(chain.oMf[k].isApprox(data.oMf[k], 0.0)) << model.frame(k).name;
+      frameJacobian(model, chain, f, point, chain_jacobian);
+      EXPECT_EQ(chain_jacobian, jacobian) << model.frame(f).name;
+    }
+  }
+}
+
 // A continuous joint turns through any angle: the joint rotation equals Eigen's AngleAxis (libm's sin and cos)
 // in every quadrant, at the multiples of pi/4 and far from zero, for a coordinate axis and a skew one.
 TEST(ContinuousJoint, RotationEqualsAngleAxisAtAnyAngle) {

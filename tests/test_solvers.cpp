@@ -1,4 +1,5 @@
 // The IK solvers of both papers, tested on the properties the papers claim and users rely on.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -378,6 +379,35 @@ TEST(Solve, TheDefaultCallSolvesEveryRandomPumaPoseWithinTheLimits) {
     solved += ok;
   }
   EXPECT_EQ(solved, total);
+}
+
+// Restarts from the points of a Halton sequence over the joint box (shifted by the seed) instead of independent
+// uniform draws, which clump and leave parts of the joint space unvisited for many restarts: on 2,000 random Puma
+// poses from q = 0 the default call needs fewer restarts in all and far fewer for the hardest pose (counted
+// without the wall-time budget, so that the counts do not depend on the machine's load). Independent draws:
+// 1.96 restarts per pose, 224 for the hardest.
+TEST(Solve, RestartsSpreadOverTheJointSpaceSoThatFewAreNeeded) {
+  const Model model = Model::fromUrdfFile(robotPath("puma560.urdf"));
+  PoseTask task(model, "flange");
+  DampedLeastSquares dls(model, 6);
+  SolveOptions options;
+  options.time_budget_us = std::numeric_limits<double>::infinity();
+  std::mt19937 rng(16);
+  const int total = 2000;
+  long long restarts = 0;
+  int hardest = 0;
+  for (int sample = 0; sample < total; ++sample) {
+    const Target target = fkTarget(model, "flange", randomConfiguration(model, rng));
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
+    const SolveResult result = dls.solve(task, target, q, options);
+    ASSERT_EQ(result.status, Status::kConverged) << "target " << sample;
+    ASSERT_TRUE(model.withinLimits(q)) << "target " << sample;
+    restarts += result.restarts;
+    hardest = std::max(hardest, result.restarts);
+  }
+  const double per_pose = static_cast<double>(restarts) / total;
+  EXPECT_LE(per_pose, 1.8);
+  EXPECT_LE(hardest, 100);
 }
 
 // Near-singular targets: the wrist nearly straight (q5 = −0.054, the case of issue 16, and 5e-4), where q4

@@ -9,6 +9,8 @@ namespace {
 // The task-side step of an m-row task (m = 3, a position; m = 6, a pose) with fixed-size m x m matrices:
 // J Jᵀ + λ² I, its Cholesky factor L (lower triangle, in place), L Lᵀ y = e, Δq = Jᵀ y. On the Puma's pose task
 // Eigen's dynamic-size product and LLT of the 6 x 6 cost more than the rest of the step (docs/benchmarks.md).
+// The loops over the M rows are unrolled (GCC does not unroll these nested loops at -O2, and their bookkeeping
+// cost more than the arithmetic); the order of every sum is as written.
 // N: the number of joints where it is known at compile time, else Eigen::Dynamic. λ² > 0 keeps the matrix
 // definite; were it lost in the rounding, the NaN step is caught by the solve's stuck test.
 template <int M, int N>
@@ -20,29 +22,40 @@ void taskSideStep(const Eigen::MatrixXd& j, const Eigen::VectorXd& error, double
   Eigen::Matrix<double, M, M> normal;
   normal.noalias() = jm.lazyProduct(jm.transpose());
   double l[M][M];
+#pragma GCC unroll 6
   for (int r = 0; r < M; ++r) {
+#pragma GCC unroll 6
     for (int c = 0; c <= r; ++c) l[r][c] = normal(r, c) + (r == c ? lambda_squared : 0.0);
   }
+#pragma GCC unroll 6
   for (int c = 0; c < M; ++c) {
+#pragma GCC unroll 6
     for (int p = 0; p < c; ++p) l[c][c] -= l[c][p] * l[c][p];
     l[c][c] = std::sqrt(l[c][c]);
+#pragma GCC unroll 6
     for (int r = c + 1; r < M; ++r) {
+#pragma GCC unroll 6
       for (int p = 0; p < c; ++p) l[r][c] -= l[r][p] * l[c][p];
       l[r][c] /= l[c][c];
     }
   }
   double y[M];
+#pragma GCC unroll 6
   for (int r = 0; r < M; ++r) {
     y[r] = error[r];
+#pragma GCC unroll 6
     for (int p = 0; p < r; ++p) y[r] -= l[r][p] * y[p];
     y[r] /= l[r][r];
   }
+#pragma GCC unroll 6
   for (int r = M - 1; r >= 0; --r) {
+#pragma GCC unroll 6
     for (int p = r + 1; p < M; ++p) y[r] -= l[p][r] * y[p];
     y[r] /= l[r][r];
   }
   for (Eigen::Index k = 0; k < n; ++k) {
     double sum = 0.0;
+#pragma GCC unroll 6
     for (int r = 0; r < M; ++r) sum += jd[M * k + r] * y[r];
     dq[k] = sum;
   }

@@ -15,6 +15,30 @@ const char* statusName(Status status) {
   return "unknown";
 }
 
+namespace {
+
+// The radical inverse of `index` in `base`: its digits mirrored about the point, in [0, 1).
+double radicalInverse(long long index, int base) {
+  double scale = 1.0, value = 0.0;
+  for (; index > 0; index /= base) {
+    scale /= base;
+    value += scale * static_cast<double>(index % base);
+  }
+  return value;
+}
+
+std::vector<int> firstPrimes(int count) {
+  std::vector<int> primes;
+  for (int candidate = 2; static_cast<int>(primes.size()) < count; ++candidate) {
+    bool prime = true;
+    for (const int p : primes) prime = prime && candidate % p != 0;
+    if (prime) primes.push_back(candidate);
+  }
+  return primes;
+}
+
+}  // namespace
+
 Solver::Solver(const model::Model& model, int task_dimension)
     : model_(model),
       task_dimension_(task_dimension),
@@ -23,7 +47,9 @@ Solver::Solver(const model::Model& model, int task_dimension)
       q_(model.nq()),
       q_previous_(model.nq()),
       best_q_(model.nq()),
-      dq_(model.nq()) {}
+      dq_(model.nq()),
+      halton_bases_(firstPrimes(model.nq())),
+      restart_shift_(model.nq()) {}
 
 void Solver::evaluate(const Task& task, const Target& target, const Eigen::VectorXd& q) {
   model::forwardKinematics(model_, data_, q);
@@ -44,11 +70,16 @@ void Solver::clampToLimits(Eigen::VectorXd& q) const {
   q = q.cwiseMax(model_.lowerLimits()).cwiseMin(model_.upperLimits());
 }
 
-void Solver::drawConfiguration(std::mt19937_64& rng, Eigen::VectorXd& q) const {
+void Solver::restartConfiguration(long long restart, std::mt19937_64& rng, Eigen::VectorXd& q) {
+  if (restart == 1) {
+    for (int i = 0; i < model_.nq(); ++i) restart_shift_[i] = std::generate_canonical<double, 53>(rng);
+  }
   for (int i = 0; i < model_.nq(); ++i) {
     const double lower = std::isfinite(model_.limits(i).lower) ? model_.limits(i).lower : -M_PI;
     const double upper = std::isfinite(model_.limits(i).upper) ? model_.limits(i).upper : M_PI;
-    q[i] = lower + (upper - lower) * std::generate_canonical<double, 53>(rng);
+    double u = radicalInverse(restart, halton_bases_[static_cast<size_t>(i)]) + restart_shift_[i];
+    u -= std::floor(u);
+    q[i] = lower + (upper - lower) * u;
   }
 }
 
@@ -143,7 +174,7 @@ SolveResult Solver::solve(const Task& task, const Target& target, Eigen::Ref<Eig
   for (long long attempt_index = 0; attempt_index <= options.restarts; ++attempt_index) {
     if (attempt_index > 0) {
       if (std::chrono::steady_clock::now() > deadline) break;
-      drawConfiguration(rng, q_);
+      restartConfiguration(attempt_index, rng, q_);
       ++result.restarts;
     }
     const Status attempt_status =

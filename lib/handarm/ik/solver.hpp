@@ -11,6 +11,7 @@
 #include <optional>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -53,9 +54,11 @@ struct SolveOptions {
   // solver's own (2 for dls, 0 for the others).
   double stall_decrease = 0.1;
   std::optional<int> stall_iterations;
-  // Random restarts within the joint limits while time is left (TRAC-IK-style): the first attempt
-  // starts from the given q, each restart from a uniformly drawn configuration. By default as many as
-  // the time budget allows. The budget is wall time for all attempts (infinity: none); 20 ms is ~7x the
+  // Restarts within the joint limits while time is left (TRAC-IK-style): the first attempt starts from
+  // the given q, restart k from the k-th point of a Halton sequence over the joint box, shifted by a random
+  // offset drawn from `seed` (independent draws clump, so that the few restart points of a solve left parts
+  // of the joint space unvisited: 2.1 restarts per Puma pose against 1.7). By default as many as the time
+  // budget allows. The budget is wall time for all attempts (infinity: none); 20 ms is ~7x the
   // slowest of 2,000 random Puma poses on an idle machine, and leaves room for a busy one.
   int restarts = std::numeric_limits<int>::max();
   double time_budget_us = 20000;
@@ -125,7 +128,9 @@ class Solver {
   Status attempt(const Task& task, const Target& target, const SolveOptions& options, const AttemptLimits& limits,
                  bool last_attempt, std::chrono::steady_clock::time_point deadline, std::mt19937_64& rng,
                  SolveResult& result);
-  void drawConfiguration(std::mt19937_64& rng, Eigen::VectorXd& q) const;
+  // The start of restart `restart` (1, 2, ...): the Halton point of that index, shifted by restart_shift_
+  // (drawn from rng at the first restart of a solve).
+  void restartConfiguration(long long restart, std::mt19937_64& rng, Eigen::VectorXd& q);
   void clampToLimits(Eigen::VectorXd& q) const;
 
   const model::Model& model_;
@@ -133,6 +138,8 @@ class Solver {
   model::Data data_;
   WeightedTask weighted_;
   Eigen::VectorXd q_, q_previous_, best_q_, dq_;
+  std::vector<int> halton_bases_;  // the first nq primes, one per joint
+  Eigen::VectorXd restart_shift_;
 };
 
 }  // namespace handarm::ik

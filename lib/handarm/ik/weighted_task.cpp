@@ -14,9 +14,16 @@ WeightedTask::WeightedTask(int task_dimension, int nq)
 
 void WeightedTask::evaluate(const Task& task, const model::Data& data, const Target& target) {
   task.evaluate(data, target, error_, jacobian_);
-  sqrt_weights_ = task.weights().cwiseSqrt();
-  weighted_error_ = sqrt_weights_.cwiseProduct(error_);
-  weighted_jacobian_ = (jacobian_.array().colwise() * sqrt_weights_.array()).matrix();
+  if ((task.weights().array() == 1.0).all()) {
+    // K_E = I (the default): the same values as the products by √1 = 1, without them.
+    sqrt_weights_.setOnes();
+    weighted_error_ = error_;
+    weighted_jacobian_ = jacobian_;
+  } else {
+    sqrt_weights_ = task.weights().cwiseSqrt();
+    weighted_error_ = sqrt_weights_.cwiseProduct(error_);
+    weighted_jacobian_ = (jacobian_.array().colwise() * sqrt_weights_.array()).matrix();
+  }
   if (target.velocity.size() == error_.size()) {
     weighted_velocity_ = sqrt_weights_.cwiseProduct(target.velocity);
   } else {
