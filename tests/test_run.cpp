@@ -388,9 +388,10 @@ TEST_F(HandarmRun, KinematicPlantRunsAsFourProcessesAndInProcess) {
   EXPECT_NE(readFile(folder_ + "/processes/run.yaml").find("type: kinematic"), std::string::npos);
 }
 
-// run.priority: the plant and the IK under SCHED_FIFO (their logs say so, the supervisor's does not);
-// without CAP_SYS_NICE the launcher refuses it before anything starts or is written.
-TEST_F(HandarmRun, RunPriorityPutsThePlantAndTheIkUnderSchedFifoOrIsRefusedFirst) {
+// run.priority: the plant, the IK and the supervisor (whose set-points the IK needs two ticks ahead) under
+// SCHED_FIFO (their logs say so, the logger's does not); without CAP_SYS_NICE the launcher refuses it before
+// anything starts or is written.
+TEST_F(HandarmRun, RunPriorityPutsTheLoopsProcessesUnderSchedFifoOrIsRefusedFirst) {
   const std::string config = withRunKeys(configVariant("planar_line", folder_, 0.5), "  priority: 10\n");
   const CommandResult refused =
       runCommand({"/usr/bin/setpriv", "--bounding-set=-sys_nice", kRun, config, "--output", folder_ + "/refused"});
@@ -402,10 +403,10 @@ TEST_F(HandarmRun, RunPriorityPutsThePlantAndTheIkUnderSchedFifoOrIsRefusedFirst
   if (geteuid() != 0) GTEST_SKIP() << "SCHED_FIFO needs root or CAP_SYS_NICE, which this test runs without";
   const CommandResult run = runCommand({kRun, config, "--output", folder_ + "/run"});
   ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
-  for (const char* log : {"plant.log", "ik.log"}) {
+  for (const char* log : {"plant.log", "ik.log", "supervisor.log"}) {
     EXPECT_NE(readFile(folder_ + "/run/" + log).find("scheduling: SCHED_FIFO priority 10"), std::string::npos) << log;
   }
-  EXPECT_EQ(readFile(folder_ + "/run/supervisor.log").find("scheduling"), std::string::npos);
+  EXPECT_EQ(readFile(folder_ + "/run/logger.log").find("scheduling"), std::string::npos);
 }
 
 // run.cpus: each process the config names runs on its CPUs, as the kernel reports in the process itself

@@ -153,7 +153,9 @@ def runtime_section(folder, summary):
               f"{os.cpu_count()} CPUs).", "",
               "| scenario | mode | runs | long run: ticks in wall s | ticks/s with startup | ticks/s without | "
               "startup (s) | target | verdict |", "|---|---|---|---|---|---|---|---|---|"]
-    targets = {("default", "processes"): 5000, ("planar_line", "processes"): 5000, ("planar_line", "inproc"): 50000}
+    # (with startup, without startup): issue 16's targets; planar_line's four processes keep the first round's.
+    targets = {("default", "processes"): (8000, 10000), ("planar_line", "processes"): (5000, None),
+               ("planar_line", "inproc"): (50000, None)}
     for (scenario, mode), by_duration in cases.items():
         short, long_ = (by_duration[d] for d in sorted(by_duration))
         wall = {d: statistics.median(int(r["wall_us"]) for r in by_duration[d]) / 1e6 for d in by_duration}
@@ -162,14 +164,17 @@ def runtime_section(folder, summary):
         with_startup = ticks[d_long] / wall[d_long]
         steady = (ticks[d_long] - ticks[d_short]) / (wall[d_long] - wall[d_short])
         startup = wall[d_short] - ticks[d_short] / steady
-        target = targets.get((scenario, mode))
-        judged = verdict(with_startup, target, True) if target else "no target"
+        target_with, target_without = targets.get((scenario, mode), (None, None))
+        target = "; ".join(t for t in (target_with and f">= {target_with:,}",
+                                       target_without and f">= {target_without:,} without startup") if t) or "-"
+        judged = "; ".join(v for v in (target_with and verdict(with_startup, target_with, True),
+                                       target_without and verdict(steady, target_without, True) + " without startup")
+                           if v) or "no target"
         lines.append(f"| {scenario} | {mode} | {len(short)} + {len(long_)} | {ticks[d_long]} in {wall[d_long]:.3f} | "
-                     f"{with_startup:,.0f} | {steady:,.0f} | {startup:.3f} | {f'>= {target:,}' if target else '-'} | "
-                     f"{judged} |")
-        if target:
+                     f"{with_startup:,.0f} | {steady:,.0f} | {startup:.3f} | {target} | {judged} |")
+        if target_with:
             summary.append((f"lockstep ticks/s, {scenario}, {mode}",
-                            f"{with_startup:,.0f} ({steady:,.0f} without startup)", "-", "-", f">= {target:,}", judged))
+                            f"{with_startup:,.0f} ({steady:,.0f} without startup)", "-", "-", target, judged))
     unseen = [r for by_duration in cases.values() for rows in by_duration.values() for r in rows
               if r["ticks_seen"] != r["ticks"]]
     if unseen:
@@ -180,37 +185,47 @@ def runtime_section(folder, summary):
 
 
 def realtime_section(folder, summary):
-    """The real-time runs of tools/bench_runtime.sh, one per run.priority: the launcher's state -> command
-    latency and the plant's steps without an on-time command (late: the command came after the step;
-    missing: none came)."""
+    """The real-time runs of tools/bench_runtime.sh: run.priority 0, 50, and 50 with run.cpus beside a CPU hog.
+    The launcher's state -> command latency and the plant's steps without an on-time command (late: the command
+    came after the step; missing: none came)."""
     lines = ["## Runtime: the real-time 1 kHz loop (four processes, wall clock)", ""]
     path = Path(folder) / "realtime.tsv"
     rows = list(csv.DictReader(path.open(), delimiter="\t")) if path.exists() else []
     if not rows:
         summary.append(("real-time 1 kHz loop", "not measured", "-", "-", "p99 <= 500 us, 0 missed", "not measured"))
         return lines + ["not measured: no build/bench/realtime.tsv (tools/bench_runtime.sh)", ""]
-    table = ["| run.priority | latency p50 (us) | p99 (us) | max (us) | steps | late | missing | load1 | target | verdict |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+    table = ["| run.priority | run.cpus | CPU hog | latency p50 (us) | p99 (us) | max (us) | steps | late | missing | "
+             "load1 | target | verdict |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         late, missing = int(r["late"]), int(r["missing"])
         steps = int(r["on_time"]) + late + missing
         missed = late + missing
-        judged = "; ".join(v for v in (verdict(float(r["p99_us"]), 500, False),
-                                       "met" if missed == 0 else f"MISSED: {missed} ticks ({100 * missed / steps:.2f} %)")
-                           if v != "met") or "met"
+        share = 100 * missed / steps
+        if r["hog"] == "yes":  # issue 16: pinned, at a priority, beside a hog
+            target = "p99 <= 300 us, <= 0.05 % missed"
+            missed_verdict = "met" if share <= 0.05 else f"MISSED: {missed} ticks ({share:.2f} %)"
+            p99_verdict = verdict(float(r["p99_us"]), 300, False)
+        else:
+            target = "p99 <= 500 us, 0 missed"
+            missed_verdict = "met" if missed == 0 else f"MISSED: {missed} ticks ({share:.2f} %)"
+            p99_verdict = verdict(float(r["p99_us"]), 500, False)
+        judged = "; ".join(v for v in (p99_verdict, missed_verdict) if v != "met") or "met"
         ours = (f"latency p50 {r['p50_us']} us, p99 {r['p99_us']} us, max {r['max_us']} us; {missed} of {steps:,} steps "
                 f"without an on-time command ({late} late, {missing} missing)")
-        summary.append((f"real-time 1 kHz loop over {r['duration_s']} s (planar, four processes, run.priority "
-                        f"{r['priority']})", ours, "-", "-", "p99 <= 500 us, 0 missed", judged))
-        table.append(f"| {r['priority']} | {r['p50_us']} | {r['p99_us']} | {r['max_us']} | {steps:,} | {late} | {missing} | "
-                     f"{r['load1']} | p99 <= 500 us, 0 missed | {judged} |")
+        setting = f"run.priority {r['priority']}" + (", run.cpus, a CPU hog beside it" if r["hog"] == "yes" else "")
+        summary.append((f"real-time 1 kHz loop over {r['duration_s']} s (planar, four processes, {setting})", ours, "-",
+                        "-", target, judged))
+        table.append(f"| {r['priority']} | {r['cpus']} | {r['hog']} | {r['p50_us']} | {r['p99_us']} | {r['max_us']} | "
+                     f"{steps:,} | {late} | {missing} | {r['load1']} | {target} | {judged} |")
     r = rows[0]
     return lines + [f"`{r['scenario']}` at 1 kHz with run.clock: realtime for {r['duration_s']} s, four processes "
                     "inside `tools/in-netns.sh`, at run.priority 0 (the normal scheduler) and 50 (SCHED_FIFO for the "
-                    "plant and the IK; absent where the system refuses it). Latency: the launcher's view of "
-                    "state -> command, which under a priority is a process of normal priority's view and understates "
-                    "the loop's. Missed: the plant's steps with a late command or none (`plant.log`). load1: the "
-                    "1-minute load average before the run (the target is for an idle machine).", ""] + table + [""]
+                    "plant and the IK; absent where the system refuses it), and at 50 with the plant and the IK on "
+                    "CPU 1 and the supervisor and the logger on CPU 0 (run.cpus) while a busy loop runs beside the run "
+                    "(the CPU hog). Latency: the launcher's view of state -> command, which under a priority is a "
+                    "process of normal priority's view and understates the loop's. Missed: the plant's steps with a "
+                    "late command or none (`plant.log`). load1: the 1-minute load average before the run (the target "
+                    "is for an otherwise idle machine).", ""] + table + [""]
 
 
 def python_section(folder, summary):

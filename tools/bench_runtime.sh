@@ -4,8 +4,9 @@
 # configs/planar_line.yaml, at a 1 kHz tick (controller.period 0.001). Each case runs a short and a long
 # scenario; the wall time of the whole command includes startup, the difference of the two excludes it.
 # Then the real-time loop: configs/planar_line.yaml at 1 kHz on the wall clock for 60 s, four processes,
-# at run.priority 0 and 50 (SCHED_FIFO for the plant and the IK; skipped where the system refuses it):
-# its state -> command latency and the plant's steps without an on-time command.
+# at run.priority 0 and 50 (SCHED_FIFO for the plant and the IK; skipped where the system refuses it), and at 50
+# with run.cpus and a CPU hog beside the run: its state -> command latency and the plant's steps without an
+# on-time command.
 # Writes one line per run to build/bench/runtime.tsv and realtime.tsv (tools/bench.sh runs this;
 # bench_report.py reads them).
 #   usage: tools/bench_runtime.sh [REPETITIONS]
@@ -17,7 +18,8 @@ long=10
 realtime=60
 out=build/bench
 work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+hog_pid=
+trap 'rm -rf "$work"; [ -z "$hog_pid" ] || kill "$hog_pid"' EXIT
 mkdir -p "$out"
 tsv=$out/runtime.tsv
 printf "scenario\tmode\tduration_s\tticks\tticks_seen\twall_us\tload1\n" > "$tsv"
@@ -77,25 +79,36 @@ done
 # The plant's count of steps (on time, with a late command, without a new one) and the launcher's latency,
 # at each run.priority.
 variant planar_line "$realtime" realtime
-printf "scenario\tduration_s\tpriority\ton_time\tlate\tmissing\tp50_us\tp99_us\tmax_us\tlatency_ticks\tload1\n" \
+printf "scenario\tduration_s\tpriority\tcpus\thog\ton_time\tlate\tmissing\tp50_us\tp99_us\tmax_us\tlatency_ticks\tload1\n" \
   > "$out/realtime.tsv"
 n='\([0-9]*\)'
-for priority in 0 50; do
-  config=$work/planar_line-$realtime-priority$priority.yaml
-  sed -e "s/^run:$/run:\n  priority: $priority/" "$work/planar_line-$realtime.yaml" > "$config"
+# Cases: priority 0; priority 50; priority 50 with the plant and the IK on a CPU of their own (run.cpus) while
+# a CPU hog (a busy loop, any CPU) runs beside the run: issue 16's real-time case.
+cpus='{plant: [1], ik: [1], supervisor: [0], logger: [0]}'
+for case in "0 - no" "50 - no" "50 pinned yes"; do
+  read -r priority pinned hog <<< "$case"
+  config=$work/planar_line-$realtime-$priority-$pinned.yaml
+  # The share of steps missed is what is measured: the run must not fail on it (max_missed_share 1).
+  sed -e "s/^run:$/run:\n  priority: $priority\n  max_missed_share: 1/" "$work/planar_line-$realtime.yaml" > "$config"
+  [ "$pinned" = pinned ] && sed -i -e "s/^run:$/run:\n  cpus: $cpus/" "$config"
+  [ "$hog" = yes ] && { sh -c 'while :; do :; done' & hog_pid=$!; }
   read -r load _ < /proc/loadavg
-  if ! tools/in-netns.sh build/bin/handarm-run "$config" --output "$work/out" --run-id bench > "$log" 2>&1 &&
-      grep -q 'SCHED_FIFO refused' "$log"; then
+  status=0
+  tools/in-netns.sh build/bin/handarm-run "$config" --output "$work/out" --run-id bench > "$log" 2>&1 || status=$?
+  [ -z "$hog_pid" ] || { kill "$hog_pid"; hog_pid=; }
+  if [ "$status" -ne 0 ] && grep -q 'SCHED_FIFO refused' "$log"; then
     echo "bench_runtime: run.priority $priority is refused here: not measured" >&2
     continue
   fi
   grep -q ': completed$' "$log" || { cat "$log" >&2; echo "bench_runtime: the run failed" >&2; exit 1; }
-  steps=$(sed -n "s/.*real time: $n steps on time, $n with a late command, $n without a new one.*/\1\t\2\t\3/p" "$log")
+  steps=$(sed -n "s/.*real time: .*: $n steps on time, $n with a late command, $n without a new one.*/\1\t\2\t\3/p" "$log")
   latency=$(sed -n "s/^  loop latency .* p50 $n us, p99 $n us, max $n us ($n ticks).*/\1\t\2\t\3\t\4/p" "$log")
   if [ -z "$steps" ] || [ -z "$latency" ]; then
     cat "$log" >&2
     echo "bench_runtime: no real-time counts in the summary" >&2
     exit 1
   fi
-  printf "planar_line\t%s\t%s\t%s\t%s\t%s\n" "$realtime" "$priority" "$steps" "$latency" "$load" | tee -a "$out/realtime.tsv"
+  [ "$pinned" = pinned ] && cpus_column=$cpus || cpus_column=-
+  printf "planar_line\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n" "$realtime" "$priority" "$cpus_column" "$hog" "$steps" "$latency" \
+    "$load" | tee -a "$out/realtime.tsv"
 done

@@ -29,5 +29,5 @@ int runIk(runtime::NodeProcess& process) {
 
 int main(int argc, char** argv) {
   return handarm::runtime::runNodeProcess(argc, argv, "ik", "the IK of a scenario, one command per state over LCM",
-                                          handarm::runtime::LoopPath::kOn, handarm::apps::runIk);
+                                          handarm::apps::runIk);
 }

@@ -58,5 +58,5 @@ int runPlant(runtime::NodeProcess& process) {
 
 int main(int argc, char** argv) {
   return handarm::runtime::runNodeProcess(argc, argv, "plant", "the ODE plant of a scenario, in lockstep over LCM",
-                                          handarm::runtime::LoopPath::kOn, handarm::apps::runPlant);
+                                          handarm::apps::runPlant);
 }

@@ -26,5 +26,5 @@ int runSupervisor(runtime::NodeProcess& process) {
 
 int main(int argc, char** argv) {
   return handarm::runtime::runNodeProcess(argc, argv, "supervisor", "the scenario's set-points and the end of the run",
-                                          handarm::runtime::LoopPath::kOff, handarm::apps::runSupervisor);
+                                          handarm::apps::runSupervisor);
 }

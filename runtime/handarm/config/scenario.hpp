@@ -87,7 +87,7 @@ struct RunConfig {
   bool lcmlog = false;             // also write an .lcmlog of every message
   double reply_timeout = 0.5;      // s (wall): a lockstep reply not in by then is re-requested
   double heartbeat_timeout = 2.0;  // s (wall): a process silent that long has stalled
-  int priority = 0;                // SCHED_FIFO priority (1-99) of the plant and the IK; 0: the normal scheduler
+  int priority = 0;  // SCHED_FIFO priority (1-99) of the plant, the IK and the supervisor; 0: the normal scheduler
   // CPU affinity per process ("plant", "ik", "supervisor", "logger"): the CPUs it may run on; absent: any.
   std::map<std::string, std::vector<int>> cpus;
   double max_missed_share = 0.05;  // real time: above this share of steps without an on-time command the run fails

@@ -58,7 +58,7 @@ bool NodeProcess::service() { return serviceHeartbeat(bus, heartbeat, tick); }
 
 bool NodeProcess::handleAndService() { return handleUntilHeartbeat(bus, heartbeat, tick); }
 
-int runNodeProcess(int argc, char** argv, const std::string& name, const std::string& description, LoopPath loop_path,
+int runNodeProcess(int argc, char** argv, const std::string& name, const std::string& description,
                    const std::function<int(NodeProcess&)>& body) {
   const std::string program = "handarm-" + name;
   CLI::App app(program + ": " + description);
@@ -76,8 +76,7 @@ int runNodeProcess(int argc, char** argv, const std::string& name, const std::st
   try {
     config::Scenario scenario = config::loadScenario(arguments.config, arguments.config_directory);
     checkRobotFingerprint(scenario.robot, arguments.robot_fingerprint);  // after loading: an edit meanwhile shows
-    for (const std::string& scheduling :
-         {applyRunCpus(scenario, name), loop_path == LoopPath::kOn ? applyRunPriority(scenario) : std::string()}) {
+    for (const std::string& scheduling : {applyRunCpus(scenario, name), applyRunPriority(scenario)}) {
       if (!scheduling.empty()) std::cerr << program << ": " << scheduling << '\n';
     }
     const std::string url = transport::resolveUrl(arguments.lcm_url);

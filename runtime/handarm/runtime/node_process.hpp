@@ -43,11 +43,8 @@ struct NodeProcess {
 
 // Parses the command line, loads the scenario (exit 2 with the message on bad input), opens the bus
 // and runs `body`, whose exceptions become exit 1 with their message on stderr; the last heartbeat
-// says "exited".
-// Whether the process takes run.priority: the plant and the IK, on the real-time loop's critical path.
-enum class LoopPath { kOn, kOff };
-
-int runNodeProcess(int argc, char** argv, const std::string& name, const std::string& description, LoopPath loop_path,
+// says "exited". The process takes run.cpus and run.priority (scheduling.hpp) before its bus opens.
+int runNodeProcess(int argc, char** argv, const std::string& name, const std::string& description,
                    const std::function<int(NodeProcess&)>& body);
 
 }  // namespace handarm::runtime

@@ -1,7 +1,8 @@
-// run.priority: the plant and the IK, the two processes on a real-time run's critical path, under
-// SCHED_FIFO so that a busy machine (the logger, the supervisor, other jobs) cannot delay them past a
-// period; run.cpus: each process on the CPUs its config gives. Both set before the bus is opened: LCM's
-// receive thread inherits them.
+// run.priority: the processes of a real-time run's loop under SCHED_FIFO so that a busy machine (the
+// logger, other jobs) cannot delay them past a period: the plant and the IK, and the supervisor, whose
+// set-points the IK needs two ticks ahead (beside a CPU hog a supervisor of normal priority left 3.1 % of the
+// plant's steps without a command, 0.3-0.6 % under SCHED_FIFO: 20 s of planar_line at 1 kHz); run.cpus: each process on
+// the CPUs its config gives. Both set before the bus is opened: LCM's receive thread inherits them.
 #pragma once
 
 #include <string>
