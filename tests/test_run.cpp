@@ -390,9 +390,14 @@ TEST_F(HandarmRun, KinematicPlantRunsAsFourProcessesAndInProcess) {
 
 // run.priority: the plant, the IK and the supervisor (whose set-points the IK needs two ticks ahead) under
 // SCHED_FIFO (their logs say so, the logger's does not); without CAP_SYS_NICE the launcher refuses it before
-// anything starts or is written.
+// anything starts or is written. In real time, as it is meant: three SCHED_FIFO processes in lockstep would
+// take both CPUs of a 2-CPU machine from every other test while they run.
 TEST_F(HandarmRun, RunPriorityPutsTheLoopsProcessesUnderSchedFifoOrIsRefusedFirst) {
-  const std::string config = withRunKeys(configVariant("planar_line", folder_, 0.5), "  priority: 10\n");
+  std::string text = readFile(configVariant("planar_line", folder_, 0.5));
+  text = std::regex_replace(text, std::regex("clock: lockstep"), "clock: realtime");
+  std::ofstream(folder_ + "/realtime.yaml") << text;
+  const std::string config = withRunKeys(folder_ + "/realtime.yaml",
+                                         "  priority: 10\n  max_missed_share: 1.0\n");  // a loaded machine misses steps
   const CommandResult refused =
       runCommand({"/usr/bin/setpriv", "--bounding-set=-sys_nice", kRun, config, "--output", folder_ + "/refused"});
   EXPECT_EQ(refused.exit_code, 2) << refused.out << refused.err;
@@ -460,10 +465,9 @@ TEST_F(HandarmRun, OnlySplitsOneRunBetweenTwoLaunchers) {
   EXPECT_FALSE(fs::exists(folder_ + "/ik_side/state.csv"));  // its logger ran on the other side
 }
 
-// docs/plant-contract.md proved by a second implementation: examples/plant's robot (LCM and the message
-// types only, a first-order lag) in the plant's place, the other three processes started by handarm-run.
-TEST_F(HandarmRun, AnExamplePlantOutsideTheSimulatorTakesThePlantsPlace) {
-  const std::string config = configVariant("planar_line", folder_, 1.0);
+// examples/plant in the plant's place for planar_line (its initial q and planar4's limits) on `url`, for
+// `duration` s at the config's 5 ms period.
+Background startExamplePlant(const std::string& url, const std::string& duration, const std::string& output) {
   const model::Model model = config::loadRobotOrUrdf(kConfigs + "/robots/planar4.yaml");
   const auto list = [](const Eigen::VectorXd& values) {
     std::ostringstream text;
@@ -471,29 +475,36 @@ TEST_F(HandarmRun, AnExamplePlantOutsideTheSimulatorTakesThePlantsPlace) {
     for (Eigen::Index i = 0; i < values.size(); ++i) text << (i ? "," : "") << values[i];
     return text.str();
   };
+  return start({std::string(HANDARM_BIN_DIR) + "/example_plant",
+                "--run-id",
+                "example",
+                "--prefix",
+                "EXAMPLE_",
+                "--lcm-url",
+                url,
+                "--period",
+                "0.005",
+                "--duration",
+                duration,
+                "--initial-q",
+                "0.785398163,-1.570796327,1.047197551,1.047197551",  // planar_line.yaml's initial_q
+                "--lower",
+                list(model.lowerLimits()),
+                "--upper",
+                list(model.upperLimits()),
+                "--max-velocity",
+                list(model.velocityLimits()),
+                "--sensors",
+                "tip"},
+               output);
+}
+
+// docs/plant-contract.md proved by a second implementation: examples/plant's robot (LCM and the message
+// types only, a first-order lag) in the plant's place, the other three processes started by handarm-run.
+TEST_F(HandarmRun, AnExamplePlantOutsideTheSimulatorTakesThePlantsPlace) {
+  const std::string config = configVariant("planar_line", folder_, 1.0);
   const std::string url = "udpm://239.255.76.67:7813?ttl=0";
-  const Background plant = start({std::string(HANDARM_BIN_DIR) + "/example_plant",
-                                  "--run-id",
-                                  "example",
-                                  "--prefix",
-                                  "EXAMPLE_",
-                                  "--lcm-url",
-                                  url,
-                                  "--period",
-                                  "0.005",
-                                  "--duration",
-                                  "1.0",
-                                  "--initial-q",
-                                  "0.785398163,-1.570796327,1.047197551,1.047197551",  // planar_line.yaml's initial_q
-                                  "--lower",
-                                  list(model.lowerLimits()),
-                                  "--upper",
-                                  list(model.upperLimits()),
-                                  "--max-velocity",
-                                  list(model.velocityLimits()),
-                                  "--sensors",
-                                  "tip"},
-                                 folder_ + "/plant.out");
+  const Background plant = startExamplePlant(url, "1.0", folder_ + "/plant.out");
   const CommandResult run = runCommand({kRun, config, "--only", "logger,supervisor,ik", "--lcm-url", url, "--run-id",
                                         "example", "--output", folder_ + "/run"});
   EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
@@ -507,6 +518,30 @@ TEST_F(HandarmRun, AnExamplePlantOutsideTheSimulatorTakesThePlantsPlace) {
     EXPECT_EQ(rowsIn(folder_ + "/run/" + table), table == "setpoint.csv" ? 1u + 202u : 1u + 201u) << table;
   }
   EXPECT_NE(readFile(folder_ + "/run/logger.log").find(", 0 messages rejected"), std::string::npos);
+}
+
+// With --only, a process elsewhere that dies in the middle of the run (the example plant, SIGKILL: no last
+// heartbeat) falls silent: the run fails within the heartbeat timeout, naming it, instead of waiting forever.
+TEST_F(HandarmRun, AProcessElsewhereThatFallsSilentFailsTheRunNamingIt) {
+  const std::string config = configVariant("planar_line", folder_, 1000.0);
+  const std::string url = "udpm://239.255.76.67:7814?ttl=0";
+  const Background plant = startExamplePlant(url, "1000", folder_ + "/plant.out");
+  const Background run = start({kRun, config, "--only", "logger,supervisor,ik", "--lcm-url", url, "--run-id", "example",
+                                "--output", folder_ + "/run"},
+                               folder_ + "/run.out");
+  // Killed once the run has heard it: a heartbeat of the plant in the logger's table was in the launcher's
+  // socket too (the plant's first one went out before either listened).
+  const auto heard = [&] { return readFile(folder_ + "/run/heartbeat.csv").find(",plant,") != std::string::npos; };
+  const auto deadline = Clock::now() + 60s;
+  while (!heard() && Clock::now() < deadline) std::this_thread::sleep_for(10ms);
+  ASSERT_TRUE(heard()) << readFile(run.output);
+  ::kill(plant.pid, SIGKILL);
+  EXPECT_EQ(waitFor(plant.pid, 10s), 128 + SIGKILL);
+  const int code = waitFor(run.pid, 60s);
+  if (code == -1) ::kill(run.pid, SIGKILL);
+  EXPECT_EQ(code, 1) << readFile(run.output);
+  EXPECT_NE(readFile(run.output).find("FAILED: plant (elsewhere) stalled: no heartbeat for 2000 ms"), std::string::npos)
+      << readFile(run.output);
 }
 
 TEST_F(HandarmRun, OnlySaysWhichProcessesItWaitsFor) {

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <set>
 
@@ -96,11 +97,22 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
     if (std::find(plan.processes.begin(), plan.processes.end(), *name) == plan.processes.end())
       elsewhere.push_back(*name);
   }
+  // With --only, what each process elsewhere said last and when: one heard once and then silent for the
+  // heartbeat timeout has stalled or died, and one that exited with an error before the end will not finish
+  // the run; nothing else here would notice, and the run would wait for it forever.
+  struct Remote {
+    std::chrono::steady_clock::time_point heard;
+    std::string state;
+    int exit_code = 0;
+  };
+  std::map<std::string, Remote> remotes;
   const transport::Subscription heartbeats = bus.subscribe<handarm::process_status_t>(
       [&](const handarm::process_status_t& status) {
         if (status.run_id != plan.run_id) return;
         processes.onHeartbeat(status.name);
         elsewhere.erase(std::remove(elsewhere.begin(), elsewhere.end(), status.name), elsewhere.end());
+        if (std::find(plan.processes.begin(), plan.processes.end(), status.name) == plan.processes.end())
+          remotes[status.name] = {std::chrono::steady_clock::now(), status.state, status.exit_code};
       },
       transport::kUnboundedQueue);
   const auto waiting = [&] {
@@ -184,6 +196,17 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
     }
     if (stop_announced && !pending_fault.empty()) return fail(pending_fault);
     const auto now = std::chrono::steady_clock::now();
+    // After the end, what the processes elsewhere do is their own launcher's to judge.
+    for (auto remote = remotes.begin(); !stop_announced && remote != remotes.end(); ++remote) {
+      const std::string& name = remote->first;
+      if (remote->second.state != "exited" && now - remote->second.heard > patience) {
+        return fail(name + " (elsewhere) stalled: no heartbeat for " + std::to_string(patience.count()) + " ms");
+      }
+      if (remote->second.state == "exited" && remote->second.exit_code != 0) {
+        return fail(name + " (elsewhere) exited with code " + std::to_string(remote->second.exit_code) +
+                    " before the end of the run");
+      }
+    }
     if (!first_exit.empty() && !first_exit_at) first_exit_at = now;
     if (stop_announced && !end_at) end_at = now;
     if (!stop_announced && first_exit_at && now - *first_exit_at > patience) {
