@@ -16,6 +16,10 @@ handarm_add_benchmark(bench_control bench_control.cpp ${PROJECT_SOURCE_DIR}/test
                       LIBS handarm_ik handarm_config)
 target_include_directories(bench_control PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 handarm_add_benchmark(bench_plant bench_plant.cpp LIBS handarm_sim handarm_config)
+# Not a Google Benchmark: the wake-up lateness of a lone SCHED_FIFO thread at 1 kHz, the floor of a real-time
+# run's missed steps on this machine (tools/bench_runtime.sh).
+add_executable(wakeup_latency wakeup_latency.cpp)
+target_compile_options(wakeup_latency PRIVATE ${HANDARM_WARNINGS})
 # How cost grows with the joints: the synthetic 30- and 60-joint chains are generated at build time.
 set(HANDARM_SCALING_CHAINS_DIR ${CMAKE_CURRENT_BINARY_DIR}/chains)
 set(HANDARM_SCALING_CHAINS)

@@ -313,12 +313,31 @@ TEST(HandarmKin, IkOfAnUnreachableGoalSaysSoAndExits1) {
 }
 
 // The finger paper's Figs. 2-3 plot a solve per iteration: the trace starts at the seed's FK, has one row per
-// iteration and ends at the reported error.
+// iteration and ends at the reported error. Here and below, where iterations are counted, no time budget: the
+// default 20 ms ends a long descent first in a sanitizer build or on a slow machine.
 TEST(HandarmKin, IkTraceRecordsEveryIterationFromTheSeedToTheAnswer) {
   const std::string trace = ::testing::TempDir() + "trace.csv";
-  const CommandResult r = kin({"ik", "--urdf", robotPath("shadow_index.urdf"), "--frame", "fftip", "--position-only",
-                               "--target", "0.0802491,0.0407441,0", "--seed", "-3,0,0,0", "--solver", "switched",
-                               "--ignore-limits", "--tol", "1e-4", "--max-iter", "3000", "--trace", trace});
+  const CommandResult r = kin({"ik",
+                               "--urdf",
+                               robotPath("shadow_index.urdf"),
+                               "--frame",
+                               "fftip",
+                               "--position-only",
+                               "--target",
+                               "0.0802491,0.0407441,0",
+                               "--seed",
+                               "-3,0,0,0",
+                               "--solver",
+                               "switched",
+                               "--ignore-limits",
+                               "--tol",
+                               "1e-4",
+                               "--max-iter",
+                               "3000",
+                               "--time-budget-us",
+                               "inf",
+                               "--trace",
+                               trace});
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   const json answer = json::parse(r.out);
   std::ifstream in(trace);
@@ -396,6 +415,8 @@ TEST(HandarmKin, IkMaxStepSetsTheIncrementAndSwitchDistanceIsChecked) {
                                      "1e-4",
                                      "--max-iter",
                                      "3000",
+                                     "--time-budget-us",
+                                     "inf",
                                      "--max-step",
                                      max_step};
     if (!switch_distance.empty()) args.insert(args.end(), {"--switch-distance", switch_distance});
@@ -441,6 +462,8 @@ TEST(HandarmKin, IkMaxJointStepActivatesEquation7AndIncrementEvaluationChoosesIt
                                      "8e-5",
                                      "--max-iter",
                                      "100000",
+                                     "--time-budget-us",
+                                     "inf",
                                      "--max-step",
                                      "0.001",
                                      "--restarts",

@@ -217,8 +217,23 @@ def realtime_section(folder, summary):
                         "-", target, judged))
         table.append(f"| {r['priority']} | {r['cpus']} | {r['hog']} | {r['p50_us']} | {r['p99_us']} | {r['max_us']} | "
                      f"{steps:,} | {late} | {missing} | {r['load1']} | {target} | {judged} |")
+    floor = []
+    wakeup = Path(folder) / "wakeup.tsv"  # bench/wakeup_latency.cpp
+    if wakeup.exists():
+        w = next(csv.DictReader(wakeup.open(), delimiter="\t"))
+        wakeups = int(w["wakeups"])
+        floor = [f"What the machine allows (`bench/wakeup_latency.cpp`, just before the runs): a lone thread under "
+                 f"SCHED_FIFO {w['priority']} sleeping to each 1 ms deadline for {w['seconds']} s, with nothing else "
+                 f"to do, woke more than 500 us late {w['late_500us']} times and more than 1 ms late "
+                 f"{w['late_1ms']} times of {wakeups:,} ({100 * int(w['late_1ms']) / wakeups:.2f} %; p99 "
+                 f"{w['p99_us']} us, max {w['max_us']} us). A run's plant cannot step on time more often than this "
+                 "thread wakes on time.", ""]
+        summary.append((f"the machine's floor: a lone SCHED_FIFO thread at 1 kHz for {w['seconds']} s (no run)",
+                        f"{w['late_1ms']} of {wakeups:,} wake-ups more than 1 ms late "
+                        f"({100 * int(w['late_1ms']) / wakeups:.2f} %), max {w['max_us']} us", "-", "-",
+                        "(a real-time run cannot miss fewer)", "-"))
     r = rows[0]
-    return lines + [f"`{r['scenario']}` at 1 kHz with run.clock: realtime for {r['duration_s']} s, four processes "
+    return lines + floor + [f"`{r['scenario']}` at 1 kHz with run.clock: realtime for {r['duration_s']} s, four processes "
                     "inside `tools/in-netns.sh`, at run.priority 0 (the normal scheduler) and 50 (SCHED_FIFO for the "
                     "plant and the IK; absent where the system refuses it), and at 50 with the plant and the IK on "
                     "CPU 1 and the supervisor and the logger on CPU 0 (run.cpus) while a busy loop runs beside the run "

@@ -79,6 +79,9 @@ done
 # The plant's count of steps (on time, with a late command, without a new one) and the launcher's latency,
 # at each run.priority.
 variant planar_line "$realtime" realtime
+# The machine's floor: how often a lone SCHED_FIFO thread wakes late for a 1 kHz deadline, for as long.
+build/bin/wakeup_latency "$realtime" 50 > "$out/wakeup.tsv" ||
+  { echo "bench_runtime: wakeup_latency could not run (SCHED_FIFO refused?): not measured" >&2; rm -f "$out/wakeup.tsv"; }
 printf "scenario\tduration_s\tpriority\tcpus\thog\ton_time\tlate\tmissing\tp50_us\tp99_us\tmax_us\tlatency_ticks\tload1\n" \
   > "$out/realtime.tsv"
 n='\([0-9]*\)'

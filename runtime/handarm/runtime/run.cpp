@@ -21,8 +21,8 @@ node::RunSummary emptySummary(const RunPlan& plan) {
 }
 
 int executeRun(const RunPlan& plan, const RunMode& mode, node::RunSummary& summary) {
-  // run.priority: in process the roles run in this thread; across processes the plant and the IK set it
-  // themselves, and it is tried here first so that a refusal comes before anything starts.
+  // run.priority: in process the roles run in this thread; across processes the plant, the IK and the
+  // supervisor set it themselves, and it is tried here first so that a refusal comes before anything starts.
   // run.cpus: in process the plant's CPUs (its loop is this thread's); across processes each sets its own.
   std::string scheduling;
   if (mode.inproc) {
