@@ -312,32 +312,43 @@ TEST(HandarmKin, IkOfAnUnreachableGoalSaysSoAndExits1) {
   EXPECT_EQ(answer["iterations"], 0);
 }
 
+namespace {
+
+// The finger paper's planar descent of the Shadow index fingertip from q1 = -3 rad (Figs. 2-3), position
+// only, limits ignored. Where iterations are counted, no time budget: the default 20 ms ends a long descent
+// first in a sanitizer build or on a slow machine.
+std::vector<std::string> fingerDescent(const std::string& solver, const std::string& target, const std::string& tol,
+                                       const std::string& max_iterations) {
+  return {"ik",
+          "--urdf",
+          robotPath("shadow_index.urdf"),
+          "--frame",
+          "fftip",
+          "--position-only",
+          "--target",
+          target,
+          "--seed",
+          "-3,0,0,0",
+          "--solver",
+          solver,
+          "--ignore-limits",
+          "--tol",
+          tol,
+          "--max-iter",
+          max_iterations,
+          "--time-budget-us",
+          "inf"};
+}
+
+}  // namespace
+
 // The finger paper's Figs. 2-3 plot a solve per iteration: the trace starts at the seed's FK, has one row per
-// iteration and ends at the reported error. Here and below, where iterations are counted, no time budget: the
-// default 20 ms ends a long descent first in a sanitizer build or on a slow machine.
+// iteration and ends at the reported error.
 TEST(HandarmKin, IkTraceRecordsEveryIterationFromTheSeedToTheAnswer) {
   const std::string trace = ::testing::TempDir() + "trace.csv";
-  const CommandResult r = kin({"ik",
-                               "--urdf",
-                               robotPath("shadow_index.urdf"),
-                               "--frame",
-                               "fftip",
-                               "--position-only",
-                               "--target",
-                               "0.0802491,0.0407441,0",
-                               "--seed",
-                               "-3,0,0,0",
-                               "--solver",
-                               "switched",
-                               "--ignore-limits",
-                               "--tol",
-                               "1e-4",
-                               "--max-iter",
-                               "3000",
-                               "--time-budget-us",
-                               "inf",
-                               "--trace",
-                               trace});
+  std::vector<std::string> args = fingerDescent("switched", "0.0802491,0.0407441,0", "1e-4", "3000");
+  args.insert(args.end(), {"--trace", trace});
+  const CommandResult r = kin(args);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   const json answer = json::parse(r.out);
   std::ifstream in(trace);
@@ -398,27 +409,8 @@ TEST(HandarmKin, IkRefusesNumberOptionsThatAreNotFiniteOrOutOfRange) {
 TEST(HandarmKin, IkMaxStepSetsTheIncrementAndSwitchDistanceIsChecked) {
   const auto iterations = [](const std::string& solver, const std::string& max_step,
                              const std::string& switch_distance) {
-    std::vector<std::string> args = {"ik",
-                                     "--urdf",
-                                     robotPath("shadow_index.urdf"),
-                                     "--frame",
-                                     "fftip",
-                                     "--position-only",
-                                     "--target",
-                                     "0.0802491,0.0407441,0",
-                                     "--seed",
-                                     "-3,0,0,0",
-                                     "--solver",
-                                     solver,
-                                     "--ignore-limits",
-                                     "--tol",
-                                     "1e-4",
-                                     "--max-iter",
-                                     "3000",
-                                     "--time-budget-us",
-                                     "inf",
-                                     "--max-step",
-                                     max_step};
+    std::vector<std::string> args = fingerDescent(solver, "0.0802491,0.0407441,0", "1e-4", "3000");
+    args.insert(args.end(), {"--max-step", max_step});
     if (!switch_distance.empty()) args.insert(args.end(), {"--switch-distance", switch_distance});
     const CommandResult r = kin(args);
     EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
@@ -445,29 +437,8 @@ TEST(HandarmKin, IkMaxStepSetsTheIncrementAndSwitchDistanceIsChecked) {
 // (Algorithm 1 lines 1-5) it keeps the start's increment, the smallest of the arc (more still).
 TEST(HandarmKin, IkMaxJointStepActivatesEquation7AndIncrementEvaluationChoosesItsReading) {
   const auto run = [](const std::vector<std::string>& extra) {
-    std::vector<std::string> args = {"ik",
-                                     "--urdf",
-                                     robotPath("shadow_index.urdf"),
-                                     "--frame",
-                                     "fftip",
-                                     "--position-only",
-                                     "--target",
-                                     "0.087131,-0.035274,0",
-                                     "--seed",
-                                     "-3,0,0,0",
-                                     "--solver",
-                                     "msdls",
-                                     "--ignore-limits",
-                                     "--tol",
-                                     "8e-5",
-                                     "--max-iter",
-                                     "100000",
-                                     "--time-budget-us",
-                                     "inf",
-                                     "--max-step",
-                                     "0.001",
-                                     "--restarts",
-                                     "0"};
+    std::vector<std::string> args = fingerDescent("msdls", "0.087131,-0.035274,0", "8e-5", "100000");
+    args.insert(args.end(), {"--max-step", "0.001", "--restarts", "0"});
     args.insert(args.end(), extra.begin(), extra.end());
     return kin(args);
   };
