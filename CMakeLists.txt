@@ -27,8 +27,9 @@ include(cmake/Dependencies.cmake)
 # Set before any target so that every library, app and test is instrumented; a UB report aborts (no
 # recovery), so ctest sees it as a failure.
 if(HANDARM_SANITIZE OR HANDARM_FUZZ)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  set(HANDARM_SANITIZER_FLAGS -fsanitize=address,undefined)  # also for the install test's consumer
+  add_compile_options(${HANDARM_SANITIZER_FLAGS} -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(${HANDARM_SANITIZER_FLAGS})
   # Every test runs (and is listed by gtest_discover_tests) through this, and the processes it starts
   # inherit the options: leaks fail the test, except the documented ones in Debian's libraries.
   set(HANDARM_TEST_LAUNCHER /usr/bin/env

@@ -37,11 +37,12 @@ target_compile_definitions(test_version PRIVATE HANDARM_VERSION="${PROJECT_VERSI
 add_dependencies(test_version handarm-run handarm-kin handarm-finger-figures)  # handarm-run needs the other four
 # The layers (apps -> runtime -> sim -> lib): no include against the arrows, and handarm-kin without ODE and LCM.
 # The installed library: cmake --install into a prefix under the build tree, then examples/ configured with
-# find_package(handarm), built and run against it (the Puma's IK, solved).
+# find_package(handarm), built and run against it (the Puma's IK, solved); in the sanitizer build with the
+# sanitizers too, as the installed static libraries need their runtime.
 add_test(NAME install.find_package_consumer
          COMMAND ${CMAKE_COMMAND} -E env HANDARM_EXPECT_JAR=${HANDARM_LCMTYPES_JAR}
                  ${PROJECT_SOURCE_DIR}/tools/check_install.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}
-                 ${CMAKE_GENERATOR} ${CMAKE_CXX_COMPILER})
+                 ${CMAKE_GENERATOR} ${CMAKE_CXX_COMPILER} "${HANDARM_SANITIZER_FLAGS}")
 set_tests_properties(install.find_package_consumer PROPERTIES TIMEOUT 300)
 # No test hooks in production code: no HANDARM_TEST_ variable is read outside the tests.
 add_test(NAME production.no_test_hooks COMMAND sh -c "! grep -rn HANDARM_TEST_ lib sim runtime apps"

@@ -1,7 +1,7 @@
 #!/bin/sh
 # The installed tree works for a consumer: installs BUILD_DIR into a fresh prefix under it, checks what
 # is (and is not) there, then configures, builds and runs examples/ against it with find_package(handarm).
-#   tools/check_install.sh SOURCE_DIR BUILD_DIR CMAKE_GENERATOR CXX_COMPILER
+#   tools/check_install.sh SOURCE_DIR BUILD_DIR CMAKE_GENERATOR CXX_COMPILER [CONSUMER_CXX_FLAGS]
 set -eu
 source_dir=$1
 build_dir=$2
@@ -25,7 +25,7 @@ for internal in handarm/sim handarm/node handarm/runtime handarm/transport handa
 done
 "$prefix/bin/handarm-kin" --help > /dev/null
 cmake -S "$source_dir/examples" -B "$example_build" -G "$3" -DCMAKE_CXX_COMPILER="$4" -DCMAKE_PREFIX_PATH="$prefix" \
-      > "$build_dir/example-configure.log" || { cat "$build_dir/example-configure.log"; exit 1; }
+      -DCMAKE_CXX_FLAGS="${5:-}" > "$build_dir/example-configure.log" || { cat "$build_dir/example-configure.log"; exit 1; }
 cmake --build "$example_build"
 output=$("$example_build/solve_puma" "$source_dir/configs/robots/puma560.urdf")
 echo "$output"
