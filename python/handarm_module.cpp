@@ -7,8 +7,10 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <pybind11/eigen.h>
@@ -30,12 +32,19 @@ namespace {
 
 using RowMatrix4d = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;
 
+class IkProblem;
+
 // A model with the kinematics workspace of its Python object (one per object: not shared between threads).
 struct Robot {
   explicit Robot(model::Model built) : model(std::move(built)), data(model), jacobian(6, model.nq()) {}
+  ~Robot();
   model::Model model;
   model::Data data;
   model::Matrix6Xd jacobian;  // where a Jacobian bound for an out= array that is not column-major is computed
+  // ik()'s last task and solver, for the next call that asks for the same ones: building them costs more than a
+  // solve from a close seed. One solve at a time uses them (it runs without the GIL); another builds its own.
+  std::mutex ik_mutex;
+  std::unique_ptr<IkProblem> ik_problem;
 };
 
 // fk, jacobian and fk_jacobian take q as a numpy array viewed in place and write their numpy results in place
@@ -330,21 +339,58 @@ std::shared_ptr<const ik::PointTask> taskFor(const std::shared_ptr<Robot>& robot
   return std::make_shared<ik::PositionTask>(robot->model, name, point);
 }
 
-// One solver and task for a robot, a frame (or task) and options: what ik() and ik_batch() run.
+// What a task and a solver are built from: the frame (its index, or the Task given in its place), the point,
+// the kind of target and the solver's name and settings. The SolveOptions are each solve's own.
+struct ProblemKey {
+  int frame = -1;
+  const void* task = nullptr;
+  bool position_only = false;
+  bool pose_target = false;
+  std::optional<Eigen::Vector3d> point;
+  std::string solver;
+  SolverArgs settings;
+
+  bool operator==(const ProblemKey& o) const {
+    const auto fields = [](const ProblemKey& k) {
+      return std::tie(k.frame, k.task, k.position_only, k.pose_target, k.point, k.solver, k.settings.max_step,
+                      k.settings.max_joint_step, k.settings.increment_evaluation, k.settings.switch_distance);
+    };
+    return fields(*this) == fields(o);
+  }
+};
+
+ProblemKey problemKey(const Robot& robot, py::handle frame, const IkOptions& options, bool pose_target) {
+  ProblemKey key;
+  if (py::isinstance<TaskHandle>(frame)) {
+    key.task = frame.cast<const TaskHandle&>().task.get();
+  } else {
+    key.frame = frameOf(robot, frame);
+  }
+  key.position_only = options.position_only;
+  key.pose_target = pose_target;
+  key.point = options.point;
+  key.solver = options.solver;
+  key.settings = options.settings;
+  return key;
+}
+
+// One solver and task for a robot, a frame (or task) and options: what ik() and ik_batch() run. The robot
+// outlives it (the caller holds it, or it is the robot's own ik_problem).
 class IkProblem {
  public:
   IkProblem(const std::shared_ptr<Robot>& robot, py::handle frame, const IkOptions& options, bool pose_target)
-      : robot_(robot), options_(options), task_(taskFor(robot, frame, options, pose_target)) {
-    checkSolveOptions(options.solve);
+      : key_(problemKey(*robot, frame, options, pose_target)), task_(taskFor(robot, frame, options, pose_target)) {
     solver_ = ik::makeSolver(options.solver, robot->model, task_->dimension(), solverSettings(options.settings));
   }
 
+  bool isFor(const ProblemKey& key) const { return key == key_; }
+
   // target: a 4 x 4 pose (its position alone for a position task) or a 3-vector position.
-  IkResult solve(const Eigen::Ref<const Eigen::MatrixXd>& target, Eigen::VectorXd q) const {
+  IkResult solve(const Eigen::Ref<const Eigen::MatrixXd>& target, Eigen::VectorXd q, const IkOptions& with) const {
     ik::Target goal;
     goal.pose.matrix() = target.rows() == 4 ? Eigen::Matrix4d(target) : Eigen::Matrix4d::Identity();
     if (target.rows() == 3) goal.pose.translation() = target.col(0);
-    ik::SolveOptions options = options_.solve;
+    ik::SolveOptions options = with.solve;
     std::optional<Trace> trace;
     const std::function<void(int, const Eigen::VectorXd&, const Eigen::VectorXd&)> record =
         [&](int iteration, const Eigen::VectorXd& at, const Eigen::VectorXd& error) {
@@ -354,7 +400,7 @@ class IkProblem {
           trace->position_error.push_back(task_->positionError(error));
           trace->orientation_error.push_back(task_->orientationError(error));
         };
-    if (options_.trace) {
+    if (with.trace) {
       trace.emplace();
       options.observer = &record;
     }
@@ -371,11 +417,12 @@ class IkProblem {
   }
 
  private:
-  std::shared_ptr<Robot> robot_;  // the model the task and the solver refer to
-  IkOptions options_;
+  ProblemKey key_;
   std::shared_ptr<const ik::PointTask> task_;
   std::unique_ptr<ik::Solver> solver_;
 };
+
+Robot::~Robot() = default;
 
 // A 4 x 4 pose or a 3-vector position, checked: a rotation that is not one is refused, not solved for.
 Eigen::MatrixXd checkedTarget(const Eigen::Ref<const Eigen::MatrixXd>& target, const char* where) {
@@ -466,6 +513,7 @@ IkOptions ikOptions(const std::string& solver, bool position_only, const std::op
     else if (!setSolveOption(options.solve, name, value))
       throw py::type_error("ik: unknown option '" + name + "'");
   }
+  checkSolveOptions(options.solve);
   return options;
 }
 
@@ -498,8 +546,37 @@ py::object traceOf(const IkResult& result) {
   return std::move(dict);
 }
 
-Eigen::VectorXd seedOf(const Robot& robot, const std::optional<Eigen::VectorXd>& q0, const char* where) {
-  Eigen::VectorXd q = q0 ? *q0 : Eigen::VectorXd::Zero(robot.model.nq());
+// ik()'s target and q0 are read through views of numpy arrays: pybind11's Eigen casters convert through numpy
+// calls of their own, which cost a call from Python more than the rest of its arguments together.
+using Numbers = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+Numbers numbersOf(py::handle value, const char* where, const char* expected) {
+  Numbers array = Numbers::ensure(value);
+  if (!array) throw py::type_error(std::string(where) + ": expected " + expected + " (numbers)");
+  return array;
+}
+
+// A 4 x 4 pose, or a position of 3 as (3,), (3, 1) or (1, 3), checked.
+Eigen::MatrixXd targetOf(py::handle target, const char* where) {
+  const Numbers array = numbersOf(target, where, "a 4 x 4 pose or a position of 3");
+  if (array.ndim() == 0 || array.ndim() > 2) {
+    throw py::value_error(std::string(where) + ": expected a 4 x 4 pose or a position of 3, got an array of " +
+                          std::to_string(array.ndim()) + " dimensions");
+  }
+  using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  return checkedTarget(
+      Eigen::Map<const RowMajorMatrix>(array.data(), array.shape(0), array.ndim() == 2 ? array.shape(1) : 1), where);
+}
+
+// None (zeros) or the joint values, as a vector (or a single row or column), checked.
+Eigen::VectorXd seedOf(const Robot& robot, py::handle q0, const char* where) {
+  if (q0.is_none()) return Eigen::VectorXd::Zero(robot.model.nq());
+  const Numbers array = numbersOf(q0, where, "a vector of joint values");
+  if (array.ndim() > 2 || (array.ndim() == 2 && array.shape(0) != 1 && array.shape(1) != 1)) {
+    throw py::value_error(std::string(where) + ": expected a vector of joint values, got an array of " +
+                          std::to_string(array.ndim()) + " dimensions");
+  }
+  Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(array.data(), array.size());
   robot.model.checkConfiguration(q, where);
   return q;
 }
@@ -701,19 +778,31 @@ PYBIND11_MODULE(_handarm, module) {
 
   module.def(
       "ik",
-      [](const std::shared_ptr<Robot>& robot, py::handle frame, const Eigen::MatrixXd& target,
-         const std::string& solver, const std::optional<Eigen::VectorXd>& q0, bool position_only,
-         std::optional<double> max_step, std::optional<double> switch_distance,
+      [](const std::shared_ptr<Robot>& robot, py::handle frame, py::handle target, const std::string& solver,
+         py::handle q0, bool position_only, std::optional<double> max_step, std::optional<double> switch_distance,
          const std::optional<Eigen::Vector3d>& point, const std::optional<ik::SolveOptions>& options,
          const std::optional<SolverArgs>& settings, bool trace, const py::kwargs& keywords) {
-        const Eigen::MatrixXd goal = checkedTarget(target, "target");
+        const Eigen::MatrixXd goal = targetOf(target, "target");
         IkOptions ik_options =
             ikOptions(solver, position_only, max_step, switch_distance, point, options, settings, keywords);
         ik_options.trace = trace;
-        const IkProblem problem(robot, frame, ik_options, goal.rows() == 4);
+        const bool pose_target = goal.rows() == 4;
+        // The robot's last problem when this call asks for the same one and no other solve is using it.
+        std::unique_lock<std::mutex> reuse(robot->ik_mutex, std::try_to_lock);
+        std::unique_ptr<IkProblem> own;
+        const IkProblem* problem = nullptr;
+        if (reuse.owns_lock()) {
+          if (!robot->ik_problem || !robot->ik_problem->isFor(problemKey(*robot, frame, ik_options, pose_target))) {
+            robot->ik_problem = std::make_unique<IkProblem>(robot, frame, ik_options, pose_target);
+          }
+          problem = robot->ik_problem.get();
+        } else {
+          own = std::make_unique<IkProblem>(robot, frame, ik_options, pose_target);
+          problem = own.get();
+        }
         Eigen::VectorXd q = seedOf(*robot, q0, "q0");
         py::gil_scoped_release release;
-        return problem.solve(goal, std::move(q));
+        return problem->solve(goal, std::move(q), ik_options);
       },
       py::arg("robot"), py::arg("frame"), py::arg("target"), py::arg("solver") = "dls", py::arg("q0") = py::none(),
       py::arg("position_only") = false, py::arg("max_step") = py::none(), py::arg("switch_distance") = py::none(),
@@ -756,9 +845,9 @@ PYBIND11_MODULE(_handarm, module) {
           }
           goals.push_back(checkedTarget(goal, ("targets[" + std::to_string(i) + "]").c_str()));
         }
-        const IkProblem problem(
-            robot, frame,
-            ikOptions(solver, position_only, max_step, switch_distance, point, options, settings, keywords), pose);
+        const IkOptions ik_options =
+            ikOptions(solver, position_only, max_step, switch_distance, point, options, settings, keywords);
+        const IkProblem problem(robot, frame, ik_options, pose);
         Eigen::MatrixXd q(n, nq);
         Eigen::VectorXd position_error(n), orientation_error(n), time_us(n);
         Eigen::VectorXi iterations(n);
@@ -770,7 +859,7 @@ PYBIND11_MODULE(_handarm, module) {
         {
           py::gil_scoped_release release;
           for (py::ssize_t i = 0; i < n; ++i) {
-            const IkResult result = problem.solve(goals[static_cast<size_t>(i)], q.row(i).transpose());
+            const IkResult result = problem.solve(goals[static_cast<size_t>(i)], q.row(i).transpose(), ik_options);
             q.row(i) = result.q.transpose();
             status[static_cast<size_t>(i)] = result.status;
             iterations[i] = result.iterations;

@@ -185,6 +185,39 @@ def test_the_batch_equals_one_call_per_target(puma):
     assert batch["q"].shape == (20, 6)
 
 
+def test_calls_on_one_model_from_two_threads_give_each_call_its_own_answer():
+    # ik() reuses a model's last task and solver for the next call that asks for the same ones; a call made while
+    # another thread's solve has them builds its own. Each answer must be the one a fresh model gives.
+    import threading
+    robot = handarm.Model.from_urdf(PUMA)
+    qs = random_configurations(robot, 40, seed=11)
+    calls = [(robot.fk(q, "link6"), dict(solver="dls" if i % 3 else "sdls")) if i % 2 else
+             (robot.fk(q, "link6")[:3, 3], dict(solver="dls")) for i, q in enumerate(qs)]
+    options = dict(time_budget_us=float("inf"), max_iterations=200)
+
+    def solve(model, call):
+        target, kind = call
+        return handarm.ik(model, "link6", target, **kind, **options)
+
+    expected = [solve(handarm.Model.from_urdf(PUMA), call) for call in calls]
+    answers = [[None] * len(calls) for _ in range(2)]
+
+    def worker(k):
+        for _ in range(10):  # long enough for the two threads' solves to overlap (each lets go of the GIL)
+            for i in (range(len(calls)) if k == 0 else reversed(range(len(calls)))):
+                answers[k][i] = solve(robot, calls[i])
+
+    threads = [threading.Thread(target=worker, args=(k,)) for k in range(2)]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join()
+    for k in range(2):
+        for got, want in zip(answers[k], expected):
+            assert got.status == want.status and got.iterations == want.iterations
+            np.testing.assert_array_equal(got.q, want.q)
+
+
 def test_bad_input_raises_the_documented_exception_with_the_clis_message(puma):
     q = np.zeros(6)
     with pytest.raises(handarm.ModelError, match="unknown frame 'nope'"):
