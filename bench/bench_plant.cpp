@@ -1,5 +1,6 @@
 // Plant steps per second (one step = dt 1 ms of ODE, servos, sensors, contacts): the planar robot and
-// the Puma + Salisbury hand, each with its fingertip pressing on a small box (one active contact).
+// the Puma + Salisbury hand, each with its fingertip pressing on a small box (one active contact), and the
+// planar robot in free space, as configs/planar_line.yaml has it.
 #include <benchmark/benchmark.h>
 
 #include "handarm/config/robot_config.hpp"
@@ -14,11 +15,14 @@ struct Setup {
   const char* tip;
   std::vector<double> q;       // initial configuration
   Eigen::Vector3d toward_box;  // unit, fingertip frame: where the box lies from the fingertip
+  bool box = true;             // false: nothing to touch
 };
 // Planar: the memo's start pose (configs/planar_line.yaml), the box ahead of the last link (its x).
 // Puma: nominal pose qn with the hand straight, the box under finger 1 (its tip frame's z points down).
 const Setup kPlanar{
     "planar4.yaml", "tip", {0.785398163, -1.570796327, 1.047197551, 1.047197551}, Eigen::Vector3d::UnitX()};
+const Setup kPlanarFree{
+    "planar4.yaml", "tip", {0.785398163, -1.570796327, 1.047197551, 1.047197551}, Eigen::Vector3d::UnitX(), false};
 const Setup kPumaHand{"puma560_salisbury.yaml",
                       "f1_tip",
                       {0, M_PI / 4, -M_PI, 0, M_PI / 4, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0},
@@ -45,7 +49,7 @@ void plant(benchmark::State& state, const Setup& setup) {
   const double offset = tipRadius(model, tip) - kPenetration + kBoxSize / 2;
   Eigen::Isometry3d box = data.oMf[tip];
   box.translate(offset * setup.toward_box);
-  config.environment.boxes.push_back({"box", box, Eigen::Vector3d::Constant(kBoxSize), {}});
+  if (setup.box) config.environment.boxes.push_back({"box", box, Eigen::Vector3d::Constant(kBoxSize), {}});
   sim::Plant plant(model, config);
   const sim::Command command{config.initial_q, {}};
   for (int k = 0; k < 200; ++k) plant.step(command);  // settle into the contact
@@ -67,6 +71,7 @@ void plant(benchmark::State& state, const Setup& setup) {
 }
 
 BENCHMARK_CAPTURE(plant, planar4, kPlanar)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(plant, planar4_free, kPlanarFree)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(plant, puma560_salisbury, kPumaHand)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

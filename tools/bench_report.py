@@ -8,18 +8,21 @@ import platform
 import re
 import statistics
 import sys
+from datetime import datetime, timedelta
 from pathlib import Path
 
 
 def load(folder):
-    runs, context = {}, {}
+    """The benchmarks by name, the first binary's context and each binary's start (its date)."""
+    runs, contexts = {}, {}
     for path in sorted(Path(folder).glob("bench_*.json")):
         data = json.loads(path.read_text())
-        context = data["context"]
+        contexts[path.stem] = data["context"]
         for b in data["benchmarks"]:
             name = re.sub(r"/(iterations|min_time):[0-9.]+$", "", b["name"])
             runs[name] = b
-    return runs, context
+    first = min(contexts.values(), key=lambda c: c.get("date", ""), default={})
+    return runs, first, {name: c.get("date", "") for name, c in contexts.items()}
 
 
 def ns(b):
@@ -115,7 +118,7 @@ def control_section(runs, summary):
 def plant_section(runs, summary):
     lines = ["## Plant: ODE steps per second (dt = 1 ms, one substep)", "",
              "Each robot holds its start pose with the fingertip pressed 1 mm into a 3 cm box (one contact point, "
-             "checked to be the fingertip's). A step: servos (PD + gravity compensation), ODE's step, sensors, "
+             "checked to be the fingertip's); planar4_free: the planar robot without the box, as in planar_line. A step: servos (PD + gravity compensation), ODE's step, sensors, "
              "contacts. ODE is the engine itself: no peer.", "",
              "| robot | ours (us per step) | steps/s | contacts per step | target | verdict |",
              "|---|---|---|---|---|---|"]
@@ -132,9 +135,10 @@ def plant_section(runs, summary):
     return lines + [""]
 
 
-def runtime_section(folder, summary):
+def runtime_section(folder, runs, summary):
     """Lockstep runs of tools/bench_runtime.sh: median wall time per case; ticks/s with startup (the long
-    run) and without it (the difference of the long and short runs)."""
+    run) and without it (the difference of the long and short runs); for planar_line --inproc, the floor of a
+    tick on this machine (its table writes and its plant step, from bench_logging and bench_plant)."""
     path = Path(folder) / "runtime.tsv"
     lines = ["## Runtime: lockstep ticks per second of `handarm-run` (1 kHz tick)", ""]
     if not path.exists():
@@ -175,6 +179,17 @@ def runtime_section(folder, summary):
         if target_with:
             summary.append((f"lockstep ticks/s, {scenario}, {mode}",
                             f"{with_startup:,.0f} ({steady:,.0f} without startup)", "-", "-", target, judged))
+    writes, plant = runs.get("tick_table_writes/planar_line"), runs.get("plant/planar4_free")
+    if writes and plant:
+        floor_us = (ns(writes) + ns(plant)) / 1e3
+        floor = (f"A planar_line tick in one process cannot take less than its {writes['tables']:.0f} table rows, "
+                 f"each a write(2) so that it survives a crash of the logger in its tick ({ns(writes) / 1e3:.1f} us, "
+                 f"bench_logging), and its plant step ({ns(plant) / 1e3:.1f} us in free space, bench_plant): "
+                 f"{floor_us:.1f} us, at most {1e6 / floor_us:,.0f} ticks/s on this machine before any control, "
+                 "messaging or number formatting.")
+        lines += ["", floor]
+        summary.append(("floor of a planar_line --inproc tick (its table writes + its plant step)",
+                        f"{floor_us:.1f} us = {1e6 / floor_us:,.0f} ticks/s", "-", "-", "-", "no target"))
     unseen = [r for by_duration in cases.values() for rows in by_duration.values() for r in rows
               if r["ticks_seen"] != r["ticks"]]
     if unseen:
@@ -297,11 +312,16 @@ def python_section(folder, summary):
 
 def main():
     folder, out = sys.argv[1], sys.argv[2]
-    runs, context = load(folder)
+    runs, context, dates = load(folder)
+    # A binary run again on its own (hours after the others) is named with its date.
+    start = context.get("date", "")
+    later = [f"{name} {date}" for name, date in sorted(dates.items())
+             if date and start and datetime.fromisoformat(date) - datetime.fromisoformat(start) > timedelta(hours=1)]
     summary = []  # (what, ours, peer, ratio, target, verdict): every target of the issues, in one table
     lines = ["# Benchmark results", "",
              f"Machine: {cpu_model()}, {context.get('num_cpus', '?')} CPUs, load average "
-             f"{', '.join(f'{x:.2f}' for x in context.get('load_avg', []))} at the start; {context.get('date', '')}.",
+             f"{', '.join(f'{x:.2f}' for x in context.get('load_avg', []))} at the start; {context.get('date', '')}"
+             + (f"; run again later: {', '.join(later)}." if later else "."),
              "Written by `tools/bench.sh` (Google Benchmark JSON and tools/bench_runtime.sh's runtime.tsv and "
              "realtime.tsv in build/bench/). Ratios compare runs of one binary in one session; absolute times move with the load "
              "of this shared machine. Times are CPU time per iteration unless a section says otherwise.", ""]
@@ -376,7 +396,7 @@ def main():
         lines.append(f"| {name.split('/')[1]} | {ns(runs[name]) / 1e3:.2f} |")
 
     lines += [""] + python_section(folder, summary)
-    lines += control_section(runs, summary) + plant_section(runs, summary) + runtime_section(folder, summary)
+    lines += control_section(runs, summary) + plant_section(runs, summary) + runtime_section(folder, runs, summary)
     scaling = Path(folder) / "scaling.md"  # tools/scaling.py
     if scaling.exists():
         lines += scaling.read_text().splitlines()
@@ -385,7 +405,8 @@ def main():
                              "|---|---|---|---|---|---|"] + [f"| {' | '.join(row)} |" for row in summary] + [""])
 
     extra = sorted(k for k in runs if not k.startswith(("puma6d/", "finger4dof/", "finger_default/", "unreachable/",
-                                                        "peers/", "control/", "plant/", "scaling/")))
+                                                        "peers/", "control/", "plant/", "scaling/",
+                                                        "tick_table_writes/")))
     if extra:
         lines += ["", "## Other benchmarks", "", "| benchmark | time | counters |", "|---|---|---|"]
         for name in extra:

@@ -90,13 +90,9 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
   transport::Bus bus(transport::withReceiveBuffer(plan.url, transport::kObserverReceiveBufferBytes), plan.prefix,
                      transport::Listen::kRunPort);
   launch::ProcessManager processes;
-  // With --only, the processes started elsewhere that have not sent a heartbeat yet; the plant first (its
-  // first state starts the ticks).
-  std::vector<std::string> elsewhere;
-  for (auto name = processNames().rbegin(); name != processNames().rend(); ++name) {
-    if (std::find(plan.processes.begin(), plan.processes.end(), *name) == plan.processes.end())
-      elsewhere.push_back(*name);
-  }
+  const auto here = [&](const std::string& name) {
+    return std::find(plan.processes.begin(), plan.processes.end(), name) != plan.processes.end();
+  };
   // With --only, what each process elsewhere said last and when: one heard once and then silent for the
   // heartbeat timeout has stalled or died, and one that exited with an error before the end will not finish
   // the run; nothing else here would notice, and the run would wait for it forever.
@@ -110,14 +106,16 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
       [&](const handarm::process_status_t& status) {
         if (status.run_id != plan.run_id) return;
         processes.onHeartbeat(status.name);
-        elsewhere.erase(std::remove(elsewhere.begin(), elsewhere.end(), status.name), elsewhere.end());
-        if (std::find(plan.processes.begin(), plan.processes.end(), status.name) == plan.processes.end())
+        if (!here(status.name))
           remotes[status.name] = {std::chrono::steady_clock::now(), status.state, status.exit_code};
       },
       transport::kUnboundedQueue);
+  // With --only, the processes elsewhere not heard yet; the plant first (its first state starts the ticks).
   const auto waiting = [&] {
     std::string names;
-    for (const std::string& name : elsewhere) names += (names.empty() ? "" : ", ") + name;
+    for (auto name = processNames().rbegin(); name != processNames().rend(); ++name) {
+      if (!here(*name) && remotes.count(*name) == 0) names += (names.empty() ? "" : ", ") + *name;
+    }
     return names;
   };
   bool stop_announced = false;
@@ -156,8 +154,8 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
   // others run elsewhere: the plant waits for their heartbeats instead.
   if (plan.processes.size() == processNames().size()) bus.publish(startMessage(plan));
   bus.handlePending();
-  if (!elsewhere.empty()) {
-    std::cerr << "handarm-run: waiting for " << waiting() << " (started elsewhere on " << plan.url << " with --run-id "
+  if (const std::string names = waiting(); !names.empty()) {
+    std::cerr << "handarm-run: waiting for " << names << " (started elsewhere on " << plan.url << " with --run-id "
               << plan.run_id << ")" << std::endl;
   }
 
