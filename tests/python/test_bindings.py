@@ -156,8 +156,8 @@ def test_ik_gives_the_clis_result_for_the_same_seed(puma, solver):
     goal = puma.fk(q_goal, "link6")[:3, 3]
     seed = np.array([0.0, 0.3, -0.5, 0.2, 0.4, 0.3])
     cli, _ = kin("ik", "--urdf", PUMA, "--frame", "link6", "--target", csv(goal), "--seed", csv(seed),
-                 "--solver", solver, "--max-iter", "300")
-    res = handarm.ik(puma, "link6", goal, solver=solver, q0=seed, max_iterations=300)
+                 "--solver", solver, "--max-iter", "300", "--time-budget-us", "inf")
+    res = handarm.ik(puma, "link6", goal, solver=solver, q0=seed, max_iterations=300, time_budget_us=INFINITE)
     assert res.status == cli["status"]
     assert res.iterations == cli["iterations"]
     np.testing.assert_array_equal(res.q, cli["q"])
@@ -314,27 +314,28 @@ def test_solver_settings_reach_the_solver_and_give_the_clis_result(puma):
                                       switch_distance=0.02)
     cli, _ = kin("ik", "--urdf", PUMA, "--frame", "link6", "--target", csv(goal), "--seed", csv(seed), "--solver",
                  "switched", "--restarts", "0", "--max-step", "0.01", "--max-joint-step", "0.1",
-                 "--increment-evaluation", "once", "--switch-distance", "0.02")
-    res = handarm.ik(puma, "link6", goal, solver="switched", q0=seed, settings=settings, restarts=0)
+                 "--increment-evaluation", "once", "--switch-distance", "0.02", "--time-budget-us", "inf")
+    untimed = dict(restarts=0, time_budget_us=INFINITE)
+    res = handarm.ik(puma, "link6", goal, solver="switched", q0=seed, settings=settings, **untimed)
     assert (res.status, res.iterations) == (cli["status"], cli["iterations"])
     np.testing.assert_array_equal(res.q, cli["q"])
-    default = handarm.ik(puma, "link6", goal, solver="switched", q0=seed, restarts=0)
+    default = handarm.ik(puma, "link6", goal, solver="switched", q0=seed, **untimed)
     assert res.iterations != default.iterations
     # each setting alone changes the solve: max_step, switch_distance (also as ik's keywords), max_joint_step
     for one in (dict(settings=handarm.SolverSettings(max_step=0.01)), dict(max_step=0.01),
                 dict(settings=handarm.SolverSettings(switch_distance=0.2)), dict(switch_distance=0.2),
                 dict(max_joint_step=0.01)):
-        changed = handarm.ik(puma, "link6", goal, solver="switched", q0=seed, restarts=0, **one)
+        changed = handarm.ik(puma, "link6", goal, solver="switched", q0=seed, **untimed, **one)
         assert changed.status == "converged" and not np.array_equal(changed.q, default.q), one
     batch = handarm.ik_batch(puma, "link6", goal[None, :], seed[None, :], solver="switched", settings=settings,
-                             options=handarm.SolveOptions(restarts=0))
+                             options=handarm.SolveOptions(**untimed))
     np.testing.assert_array_equal(batch["q"][0], res.q)
 
 
 def test_a_trace_holds_every_iterate_as_the_clis_trace(puma, tmp_path):
     goal = puma.fk(GOAL_Q, "link6")[:3, 3]
     seed = np.full(6, 0.1)
-    res = handarm.ik(puma, "link6", goal, solver="jt", q0=seed, restarts=0, trace=True)
+    res = handarm.ik(puma, "link6", goal, solver="jt", q0=seed, restarts=0, time_budget_us=INFINITE, trace=True)
     trace = res.trace
     assert list(trace["iteration"]) == list(range(res.iterations + 1))
     assert trace["q"].shape == (res.iterations + 1, 6) and trace["error"].shape == (res.iterations + 1, 3)
@@ -344,7 +345,7 @@ def test_a_trace_holds_every_iterate_as_the_clis_trace(puma, tmp_path):
     np.testing.assert_array_equal(trace["position_error"], np.linalg.norm(trace["error"], axis=1))
     path = tmp_path / "trace.csv"
     kin("ik", "--urdf", PUMA, "--frame", "link6", "--target", csv(goal), "--seed", csv(seed), "--solver", "jt",
-        "--restarts", "0", "--trace", str(path))
+        "--restarts", "0", "--time-budget-us", "inf", "--trace", str(path))
     rows = np.loadtxt(path, delimiter=",", skiprows=1)
     np.testing.assert_array_equal(rows[:, 0], trace["iteration"])
     np.testing.assert_allclose(rows[:, 6:], trace["q"], rtol=0, atol=1e-15)
@@ -359,11 +360,12 @@ def test_a_task_carries_its_frame_point_and_weights_into_the_solve(puma):
     assert repr(task) == "PoseTask(frame='link6', point=[0.0, 0.0, 0.0])"
     np.testing.assert_array_equal(task.weights, np.ones(6))
     seed = np.full(6, 0.2)
-    plain = handarm.ik(puma, "link6", pose, solver="jt", q0=seed, restarts=0)
-    same = handarm.ik(puma, task, pose, solver="jt", q0=seed, restarts=0)
+    untimed = dict(restarts=0, time_budget_us=INFINITE)
+    plain = handarm.ik(puma, "link6", pose, solver="jt", q0=seed, **untimed)
+    same = handarm.ik(puma, task, pose, solver="jt", q0=seed, **untimed)
     np.testing.assert_array_equal(same.q, plain.q)
     task.weights = [1, 1, 1, 0.1, 0.1, 0.1]
-    weighted = handarm.ik(puma, task, pose, solver="jt", q0=seed, restarts=0)
+    weighted = handarm.ik(puma, task, pose, solver="jt", q0=seed, **untimed)
     assert weighted.status == "converged" and weighted.iterations != plain.iterations
     point = [0.0, 0.0, 0.05]
     offset = handarm.PositionTask(puma, "link6", point=point)
