@@ -45,7 +45,7 @@ void appendDouble(std::string& out, double value) {
   } else {
     char buffer[32];  // the longest shortest-round-trip double is 24 characters
     const std::to_chars_result result = std::to_chars(buffer, buffer + sizeof buffer, value);
-    out.append(buffer, result.ptr);
+    out.append(buffer, static_cast<size_t>(result.ptr - buffer));  // (first, last) would go through _M_replace
   }
 }
 
@@ -70,7 +70,7 @@ void CsvLine::addInteger(int64_t value) {
   separate();
   char buffer[24];
   const std::to_chars_result result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  text_.append(buffer, result.ptr);
+  text_.append(buffer, static_cast<size_t>(result.ptr - buffer));
 }
 
 void CsvLine::addText(std::string_view text) {

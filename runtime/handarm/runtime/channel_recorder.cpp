@@ -17,6 +17,32 @@ constexpr bool isTickTable() {
   return !std::is_same_v<Message, handarm::process_status_t> && !std::is_same_v<Message, handarm::run_control_t>;
 }
 
+// The tick tables' rows in ChannelRecorder::taken_, by message type.
+template <class Message>
+constexpr size_t tickTableIndex() {
+  if constexpr (std::is_same_v<Message, handarm::joint_state_t>) {
+    return 0;
+  } else if constexpr (std::is_same_v<Message, handarm::force_t>) {
+    return 1;
+  } else if constexpr (std::is_same_v<Message, handarm::setpoint_t>) {
+    return 2;
+  } else if constexpr (std::is_same_v<Message, handarm::joint_command_t>) {
+    return 3;
+  } else if constexpr (std::is_same_v<Message, handarm::ik_status_t>) {
+    return 4;
+  } else {
+    static_assert(std::is_same_v<Message, handarm::gains_t>, "not a tick table");
+    return 5;
+  }
+}
+
+// Suffixes are capitals, digits and '_': every one makes a safe file name.
+bool tableSuffix(const std::string& suffix) {
+  return !suffix.empty() && std::all_of(suffix.begin(), suffix.end(), [](char c) {
+    return (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+  });
+}
+
 template <class Message>
 void feedFigure(node::FigureTable& figure, const Message& message) {
   if constexpr (std::is_same_v<Message, handarm::joint_state_t>) figure.onState(message);
@@ -28,10 +54,7 @@ void feedFigure(node::FigureTable& figure, const Message& message) {
 }  // namespace
 
 std::optional<std::string> csvFileName(const std::string& suffix) {
-  const bool safe = !suffix.empty() && std::all_of(suffix.begin(), suffix.end(), [](char c) {
-    return (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
-  });
-  if (!safe) return std::nullopt;
+  if (!tableSuffix(suffix)) return std::nullopt;
   std::string name = suffix;
   std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return std::tolower(c); });
   return name + ".csv";
@@ -73,35 +96,37 @@ bool ChannelRecorder::admit(const std::string& suffix, const Message& message) {
     ++filtered_.not_finite;
     return false;
   }
-  if (!isTickTable<Message>()) return true;
-  if (message.tick < 0 || (shape_ && message.tick > node::lastTickOf<Message>(*shape_))) {
-    ++(message.tick < 0 ? filtered_.past_tick : filtered_.future_tick);
-    return false;
-  }
-  const int64_t catch_ups = window_.catchUps();
-  const node::TickWindow::Verdict verdict = window_.check(message.tick);
-  // The window moved on to the run: the figure's rows before it can no longer complete.
-  if (figure_ && window_.catchUps() != catch_ups) figure_->moveOn(window_.reached());
-  if (verdict != node::TickWindow::Verdict::kInside) {
-    ++(verdict == node::TickWindow::Verdict::kBehind ? filtered_.past_tick : filtered_.future_tick);
-    return false;
-  }
-  const std::vector<bool>& taken = taken_[suffix];
-  if (static_cast<size_t>(message.tick) < taken.size() && taken[static_cast<size_t>(message.tick)]) {
-    ++filtered_.past_tick;
-    return false;
+  if constexpr (isTickTable<Message>()) {
+    if (message.tick < 0 || (shape_ && message.tick > node::lastTickOf<Message>(*shape_))) {
+      ++(message.tick < 0 ? filtered_.past_tick : filtered_.future_tick);
+      return false;
+    }
+    const int64_t catch_ups = window_.catchUps();
+    const node::TickWindow::Verdict verdict = window_.check(message.tick);
+    // The window moved on to the run: the figure's rows before it can no longer complete.
+    if (figure_ && window_.catchUps() != catch_ups) figure_->moveOn(window_.reached());
+    if (verdict != node::TickWindow::Verdict::kInside) {
+      ++(verdict == node::TickWindow::Verdict::kBehind ? filtered_.past_tick : filtered_.future_tick);
+      return false;
+    }
+    const std::vector<bool>& taken = taken_[tickTableIndex<Message>()];
+    if (static_cast<size_t>(message.tick) < taken.size() && taken[static_cast<size_t>(message.tick)]) {
+      ++filtered_.past_tick;
+      return false;
+    }
   }
   return true;
 }
 
 template <class Message>
-void ChannelRecorder::take(const std::string& suffix, const Message& message) {
-  if (!isTickTable<Message>()) return;
-  std::vector<bool>& taken = taken_[suffix];
-  const auto tick = static_cast<size_t>(message.tick);
-  if (tick >= taken.size()) taken.resize(std::max(2 * taken.size(), tick + 1), false);
-  taken[tick] = true;
-  window_.take(message.tick);
+void ChannelRecorder::take(const Message& message) {
+  if constexpr (isTickTable<Message>()) {
+    std::vector<bool>& taken = taken_[tickTableIndex<Message>()];
+    const auto tick = static_cast<size_t>(message.tick);
+    if (tick >= taken.size()) taken.resize(std::max(2 * taken.size(), tick + 1), false);
+    taken[tick] = true;
+    window_.take(message.tick);
+  }
 }
 
 void ChannelRecorder::takeDescription(const std::string& suffix, const handarm::run_description_t& description) {
@@ -117,12 +142,10 @@ void ChannelRecorder::takeDescription(const std::string& suffix, const handarm::
 std::vector<std::string> ChannelRecorder::gaps() const {
   std::vector<std::string> gaps;
   if (!shape_) return gaps;
-  const auto check = [&](const std::string& suffix, int64_t last_tick) {
-    const auto found = taken_.find(suffix);
+  const auto check = [&](const std::string& suffix, const std::vector<bool>& rows, int64_t last_tick) {
     int64_t missing = 0, first = -1;
     for (int64_t tick = 0; tick <= last_tick; ++tick) {
-      const bool taken = found != taken_.end() && static_cast<size_t>(tick) < found->second.size() &&
-                         found->second[static_cast<size_t>(tick)];
+      const bool taken = static_cast<size_t>(tick) < rows.size() && rows[static_cast<size_t>(tick)];
       if (taken) continue;
       if (missing++ == 0) first = tick;
     }
@@ -133,7 +156,7 @@ std::vector<std::string> ChannelRecorder::gaps() const {
   };
   const auto check_type = [&](auto message) {
     using Message = decltype(message);
-    check(transport::ChannelOf<Message>::suffix, node::lastTickOf<Message>(*shape_));
+    check(transport::ChannelOf<Message>::suffix, taken_[tickTableIndex<Message>()], node::lastTickOf<Message>(*shape_));
   };
   check_type(handarm::joint_state_t{});
   check_type(handarm::force_t{});
@@ -154,14 +177,14 @@ void ChannelRecorder::record(const transport::RawMessage& raw) {
   if (event_log_) event_log_->write(raw);
   const std::string suffix =
       raw.channel.compare(0, prefix_.size(), prefix_) == 0 ? raw.channel.substr(prefix_.size()) : "";
-  if (!csvFileName(suffix)) {
+  if (!tableSuffix(suffix)) {
     logger_.recordUndecodable(raw.channel, raw.size);
   } else if (!transport::decodeRunMessage(raw.data, raw.size, [&](const auto& message) {
                using Message = std::decay_t<decltype(message)>;
                if constexpr (std::is_same_v<Message, handarm::run_description_t>) {
                  takeDescription(suffix, message);
                } else if (admit(suffix, message) && logger_.record(suffix, message)) {  // else it did not fit
-                 take(suffix, message);
+                 take(message);
                  if (figure_) feedFigure(*figure_, message);
                }
              })) {

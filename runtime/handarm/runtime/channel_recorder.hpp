@@ -8,9 +8,9 @@
 // handarm-logger, by handarm-run --inproc and by handarm-run replay (which feeds it the events of a log).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
-#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -72,8 +72,8 @@ class ChannelRecorder {
   std::unique_ptr<node::FigureTable> figure_;
   std::optional<node::MessageShape> shape_;
   bool real_time_ = false;
-  node::TickWindow window_{false};                  // catches up once followRun bounds the ticks
-  std::map<std::string, std::vector<bool>> taken_;  // per tick table, the ticks it holds
+  node::TickWindow window_{false};          // catches up once followRun bounds the ticks
+  std::array<std::vector<bool>, 6> taken_;  // per tick table (by message type), the ticks it holds
   node::RejectionCounts filtered_;
   std::optional<handarm::run_description_t> description_;
 
@@ -83,7 +83,7 @@ class ChannelRecorder {
   template <class Message>
   bool admit(const std::string& suffix, const Message& message);
   template <class Message>
-  void take(const std::string& suffix, const Message& message);
+  void take(const Message& message);
 };
 
 }  // namespace handarm::runtime
