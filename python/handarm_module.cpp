@@ -378,8 +378,9 @@ ProblemKey problemKey(const Robot& robot, py::handle frame, const IkOptions& opt
 // outlives it (the caller holds it, or it is the robot's own ik_problem).
 class IkProblem {
  public:
-  IkProblem(const std::shared_ptr<Robot>& robot, py::handle frame, const IkOptions& options, bool pose_target)
-      : key_(problemKey(*robot, frame, options, pose_target)), task_(taskFor(robot, frame, options, pose_target)) {
+  // key: problemKey(*robot, frame, options, pose_target).
+  IkProblem(const std::shared_ptr<Robot>& robot, py::handle frame, const IkOptions& options, ProblemKey key)
+      : key_(std::move(key)), task_(taskFor(robot, frame, options, key_.pose_target)) {
     solver_ = ik::makeSolver(options.solver, robot->model, task_->dimension(), solverSettings(options.settings));
   }
 
@@ -546,19 +547,17 @@ py::object traceOf(const IkResult& result) {
   return std::move(dict);
 }
 
-// ik()'s target and q0 are read through views of numpy arrays: pybind11's Eigen casters convert through numpy
-// calls of their own, which cost a call from Python more than the rest of its arguments together.
-using Numbers = py::array_t<double, py::array::c_style | py::array::forcecast>;
-
-Numbers numbersOf(py::handle value, const char* where, const char* expected) {
-  Numbers array = Numbers::ensure(value);
+// ik()'s target and q0 are read through views of numpy arrays, as fk's q: pybind11's Eigen casters convert
+// through numpy calls of their own, which cost a call from Python more than the rest of its arguments together.
+Configuration numbersOf(py::handle value, const char* where, const char* expected) {
+  Configuration array = Configuration::ensure(value);
   if (!array) throw py::type_error(std::string(where) + ": expected " + expected + " (numbers)");
   return array;
 }
 
 // A 4 x 4 pose, or a position of 3 as (3,), (3, 1) or (1, 3), checked.
 Eigen::MatrixXd targetOf(py::handle target, const char* where) {
-  const Numbers array = numbersOf(target, where, "a 4 x 4 pose or a position of 3");
+  const Configuration array = numbersOf(target, where, "a 4 x 4 pose or a position of 3");
   if (array.ndim() == 0 || array.ndim() > 2) {
     throw py::value_error(std::string(where) + ": expected a 4 x 4 pose or a position of 3, got an array of " +
                           std::to_string(array.ndim()) + " dimensions");
@@ -571,7 +570,7 @@ Eigen::MatrixXd targetOf(py::handle target, const char* where) {
 // None (zeros) or the joint values, as a vector (or a single row or column), checked.
 Eigen::VectorXd seedOf(const Robot& robot, py::handle q0, const char* where) {
   if (q0.is_none()) return Eigen::VectorXd::Zero(robot.model.nq());
-  const Numbers array = numbersOf(q0, where, "a vector of joint values");
+  const Configuration array = numbersOf(q0, where, "a vector of joint values");
   if (array.ndim() > 2 || (array.ndim() == 2 && array.shape(0) != 1 && array.shape(1) != 1)) {
     throw py::value_error(std::string(where) + ": expected a vector of joint values, got an array of " +
                           std::to_string(array.ndim()) + " dimensions");
@@ -786,20 +785,13 @@ PYBIND11_MODULE(_handarm, module) {
         IkOptions ik_options =
             ikOptions(solver, position_only, max_step, switch_distance, point, options, settings, keywords);
         ik_options.trace = trace;
-        const bool pose_target = goal.rows() == 4;
+        ProblemKey key = problemKey(*robot, frame, ik_options, goal.rows() == 4);
         // The robot's last problem when this call asks for the same one and no other solve is using it.
         std::unique_lock<std::mutex> reuse(robot->ik_mutex, std::try_to_lock);
         std::unique_ptr<IkProblem> own;
-        const IkProblem* problem = nullptr;
-        if (reuse.owns_lock()) {
-          if (!robot->ik_problem || !robot->ik_problem->isFor(problemKey(*robot, frame, ik_options, pose_target))) {
-            robot->ik_problem = std::make_unique<IkProblem>(robot, frame, ik_options, pose_target);
-          }
-          problem = robot->ik_problem.get();
-        } else {
-          own = std::make_unique<IkProblem>(robot, frame, ik_options, pose_target);
-          problem = own.get();
-        }
+        std::unique_ptr<IkProblem>& problem = reuse.owns_lock() ? robot->ik_problem : own;
+        if (!problem || !problem->isFor(key))
+          problem = std::make_unique<IkProblem>(robot, frame, ik_options, std::move(key));
         Eigen::VectorXd q = seedOf(*robot, q0, "q0");
         py::gil_scoped_release release;
         return problem->solve(goal, std::move(q), ik_options);
@@ -847,7 +839,7 @@ PYBIND11_MODULE(_handarm, module) {
         }
         const IkOptions ik_options =
             ikOptions(solver, position_only, max_step, switch_distance, point, options, settings, keywords);
-        const IkProblem problem(robot, frame, ik_options, pose);
+        const IkProblem problem(robot, frame, ik_options, problemKey(*robot, frame, ik_options, pose));
         Eigen::MatrixXd q(n, nq);
         Eigen::VectorXd position_error(n), orientation_error(n), time_us(n);
         Eigen::VectorXi iterations(n);
