@@ -1,7 +1,8 @@
 # The programs: mains only, over the runtime (runtime/) or, for the tools that never run a scenario,
 # the core alone (handarm-kin links no ODE and no LCM).
-add_executable(handarm-kin handarm-kin/main.cpp handarm-kin/ik_command.cpp)
-target_link_libraries(handarm-kin PRIVATE handarm_config handarm_ik handarm_io handarm_model handarm_command_line)
+add_executable(handarm-kin handarm-kin/main.cpp handarm-kin/ik_command.cpp handarm-kin/describe.cpp)
+target_link_libraries(handarm-kin PRIVATE handarm_config handarm_ik handarm_io handarm_model handarm_command_line
+                      nlohmann_json::nlohmann_json)
 target_compile_options(handarm-kin PRIVATE ${HANDARM_WARNINGS})
 
 add_executable(handarm-finger-figures handarm-finger-figures/main.cpp)

@@ -47,6 +47,11 @@ pkg_check_modules(ODE QUIET IMPORTED_TARGET ode)
 if(NOT ODE_FOUND)
   handarm_missing("ODE (pkg-config ode)" "libode-dev")
 endif()
+# The plants' collision meshes (STL, DAE, OBJ).
+pkg_check_modules(ASSIMP QUIET IMPORTED_TARGET assimp)
+if(NOT ASSIMP_FOUND)
+  handarm_missing("assimp (pkg-config assimp)" "libassimp-dev")
+endif()
 
 # Debian ships no CMake config for LCM, and `pkg-config lcm` needs glib's .pc files: find it by hand.
 find_library(LCM_LIBRARY NAMES lcm)

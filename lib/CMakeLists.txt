@@ -2,7 +2,10 @@
 add_library(handarm_model
   handarm/model/model.cpp
   handarm/model/urdf_loader.cpp
-  handarm/model/kinematics.cpp)
+  handarm/model/package_resolver.cpp
+  handarm/model/compose.cpp
+  handarm/model/kinematics.cpp
+  handarm/model/structure.cpp)
 target_include_directories(handarm_model PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
 target_include_directories(handarm_model SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS} ${console_bridge_INCLUDE_DIRS})
 target_link_libraries(handarm_model PUBLIC Eigen3::Eigen PRIVATE handarm_io ${urdfdom_LIBRARIES} ${console_bridge_LIBRARIES})

@@ -593,8 +593,14 @@ PYBIND11_MODULE(_handarm, module) {
 
   py::class_<Robot, std::shared_ptr<Robot>>(module, "Model", "A robot: joints, limits, frames and groups, from a URDF.")
       .def_static(
-          "from_urdf", [](const std::string& path) { return std::make_shared<Robot>(config::loadRobotOrUrdf(path)); },
-          py::arg("path"), "A URDF file, or a robot description (.yaml: a URDF and its joint groups).")
+          "from_urdf",
+          [](const std::string& path, const std::vector<std::string>& package_paths) {
+            return std::make_shared<Robot>(config::loadRobotOrUrdf(path, package_paths));
+          },
+          py::arg("path"), py::arg("package_paths") = std::vector<std::string>{},
+          "A URDF file, or a robot description (.yaml: a URDF and its joint groups). package:// URIs are found "
+          "in package_paths (folders: a package, or one holding packages), then HANDARM_PACKAGE_PATH, the "
+          "description's package_paths:, ROS_PACKAGE_PATH and AMENT_PREFIX_PATH.")
       .def_static(
           "from_urdf_string",
           [](const std::string& xml) { return std::make_shared<Robot>(model::Model::fromUrdfString(xml)); },

@@ -90,7 +90,8 @@ set(view_assets
     kThreeJs=${HANDARM_THREE_DIR}/three.min.js
     kOrbitControlsJs=${HANDARM_THREE_DIR}/examples/js/controls/OrbitControls.js
     kStlLoaderJs=${HANDARM_THREE_DIR}/examples/js/loaders/STLLoader.js
-    kColladaLoaderJs=${HANDARM_THREE_DIR}/examples/js/loaders/ColladaLoader.js)
+    kColladaLoaderJs=${HANDARM_THREE_DIR}/examples/js/loaders/ColladaLoader.js
+    kObjLoaderJs=${HANDARM_THREE_DIR}/examples/js/loaders/OBJLoader.js)
 set(view_files ${view_assets})
 list(TRANSFORM view_files REPLACE "^[^=]+=" "")
 list(JOIN view_assets "|" view_assets_text)

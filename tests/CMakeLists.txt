@@ -29,9 +29,16 @@ endfunction()
 handarm_add_test(test_kinematics test_kinematics.cpp LIBS ${orocos_kdl_LIBRARIES})
 target_include_directories(test_kinematics SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 handarm_add_test(test_model_errors test_model_errors.cpp LIBS handarm_config handarm_sim)
+handarm_add_test(test_package_paths test_package_paths.cpp LIBS handarm_config)
 handarm_add_test(test_kin_cli test_kin_cli.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_kin_cli handarm-kin)
+handarm_add_test(test_structure test_structure.cpp LIBS handarm_model)
+handarm_add_test(test_kin_describe test_kin_describe.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_kin_describe handarm-kin)
 handarm_add_test(test_solvers test_solvers.cpp LIBS handarm_ik)
+handarm_add_test(test_mimic test_mimic.cpp LIBS handarm_ik handarm_sim)
+handarm_add_test(test_compose test_compose.cpp LIBS handarm_config)
+target_compile_definitions(test_compose PRIVATE HANDARM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 handarm_add_test(test_version test_version.cpp)
 target_compile_definitions(test_version PRIVATE HANDARM_VERSION="${PROJECT_VERSION}")
 add_dependencies(test_version handarm-run handarm-kin handarm-finger-figures)  # handarm-run needs the other four
@@ -84,6 +91,10 @@ handarm_add_test(test_plant test_plant.cpp LIBS handarm_sim)
 handarm_add_test(test_plant_contact test_plant_contact.cpp LIBS handarm_sim)
 handarm_add_test(test_plant_errors test_plant_errors.cpp LIBS handarm_sim)
 handarm_add_test(test_kinematic_plant test_kinematic_plant.cpp LIBS handarm_sim)
+handarm_add_test(test_plant_meshes test_plant_meshes.cpp LIBS handarm_sim)
+target_compile_definitions(test_plant_meshes PRIVATE
+  HANDARM_TEST_MESHES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/meshes/handarm_test_meshes")
+add_dependencies(test_plant_meshes handarm-run)
 handarm_add_test(test_plant_grasp test_plant_grasp.cpp LIBS handarm_sim handarm_ik handarm_config)
 handarm_add_test(test_hand_arm_simulation test_hand_arm_simulation.cpp LIBS handarm_ik handarm_config)
 handarm_add_test(test_gain_schedule test_gain_schedule.cpp LIBS handarm_ik handarm_config)
@@ -200,6 +211,31 @@ if(TARGET _handarm AND NOT HANDARM_SANITIZE)
   add_test(NAME bench.python_peers_self_check
            COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/bench/python_peers.py --self-check --targets 20
                    --python-dir ${HANDARM_PYTHON_DIR})
+endif()
+
+# ctest -L real_robots: the arms and hands of example-robot-data (real_robots/robots.txt), one test per robot
+# (real_robots.<id>): it loads as given, FK of every link = Pinocchio's, the default ik call solves >= 99.5 %
+# of each tip's reachable targets. handarm under Debian's python3 as above; Pinocchio and the URDFs in the venv
+# tools/setup.sh makes (build/venv). The solves' 20 ms budget is wall time: the tests run alone (RUN_SERIAL),
+# and the sanitizer build, slower, checks the loading and FK only.
+if(TARGET _handarm)
+  set(HANDARM_REAL_ROBOTS_VENV ${PROJECT_SOURCE_DIR}/build/venv CACHE PATH
+      "The venv of pin and example-robot-data for ctest -L real_robots (tools/setup.sh makes it)")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/real_robots/robots.txt)
+  file(STRINGS real_robots/robots.txt real_robot_lines REGEX "^[a-z]")
+  set(real_robots_test ${CMAKE_CURRENT_SOURCE_DIR}/real_robots/test_example_robot_data.py)
+  foreach(line IN LISTS real_robot_lines)
+    string(REGEX MATCH "^[^ ]+" id "${line}")
+    set(nodes "${real_robots_test}::test_loads_as_given[${id}]"
+              "${real_robots_test}::test_fk_of_every_link_equals_pinocchio[${id}]")
+    if(NOT HANDARM_SANITIZE)
+      list(APPEND nodes "${real_robots_test}::test_default_ik_solves_reachable_targets_of_every_tip[${id}]")
+    endif()
+    add_test(NAME real_robots.${id}
+             COMMAND ${CMAKE_COMMAND} -E env ${python_env} HANDARM_REAL_ROBOTS_VENV=${HANDARM_REAL_ROBOTS_VENV}
+                     /usr/bin/python3 -m pytest -q -s -p no:cacheprovider ${nodes})
+    set_tests_properties(real_robots.${id} PROPERTIES LABELS real_robots TIMEOUT 600 RUN_SERIAL ON)
+  endforeach()
 endif()
 
 # --set overrides, sweeps and the quick plot through handarm-run (in process: no network).

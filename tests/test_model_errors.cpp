@@ -138,14 +138,14 @@ TEST(ModelErrors, AMeshThatIsNotThereIsRefused) {
     return robot(link("base", "<collision><geometry><mesh filename='" + file + "'/></geometry></collision>"));
   };
   { std::ofstream(folder + "/robot.urdf") << with_mesh("meshes/base.stl"); }
-  expectModelError([&] { Model::fromUrdfFile(folder + "/robot.urdf"); }, Code::kMalformedUrdf,
+  expectModelError([&] { Model::fromUrdfFile(folder + "/robot.urdf"); }, Code::kFileNotFound,
                    {"robot.urdf: link 'base' has the mesh 'meshes/base.stl': no such file", "/meshes/base.stl"});
   std::filesystem::create_directory(folder + "/meshes");
   std::ofstream(folder + "/meshes/base.stl") << "solid base\nendsolid base\n";
   EXPECT_NO_THROW(Model::fromUrdfFile(folder + "/robot.urdf"));  // found next to the URDF
-  expectModelError([&] { Model::fromUrdfString(with_mesh("package://robot/base.stl"), {}, "p.urdf"); },
-                   Code::kMalformedUrdf,
-                   {"p.urdf: link 'base' has the mesh 'package://robot/base.stl': handarm cannot find"});
+  expectModelError(
+      [&] { Model::fromUrdfString(with_mesh("package://robot/base.stl"), {}, "p.urdf", PackageResolver()); },
+      Code::kFileNotFound, {"p.urdf: link 'base' has the mesh 'package://robot/base.stl': package 'robot' not found"});
   std::filesystem::remove_all(folder);
 }
 
@@ -358,7 +358,8 @@ void expectConfigError(const std::string& yaml_text, const std::string& expected
 }
 
 TEST(RobotDescription, ErrorsNameFileLineColumnAndKey) {
-  expectConfigError("urdf: two.urdf\ncolour: red\n", ":2:1: colour: unknown key (expected urdf, groups)");
+  expectConfigError("urdf: two.urdf\ncolour: red\n",
+                    ":2:1: colour: unknown key (expected urdf, package_paths, attach, groups)");
   expectConfigError("groups: {}\n", ":1:1: (top level): missing key 'urdf'");
   expectConfigError("urdf: two.urdf\ngroups:\n  arm: {from: base, too: arm}\n",
                     ":3:21: groups.arm.too: unknown key (expected from, to)");

@@ -13,7 +13,9 @@
 
 #include "handarm/config/robot_config.hpp"
 #include "handarm/config/scenario.hpp"
+#include "handarm/model/kinematics.hpp"
 #include "handarm/sim/plant.hpp"
+#include "test_files.hpp"
 
 namespace handarm::config {
 namespace {
@@ -89,6 +91,49 @@ TEST(Scenario, MaxJointStepAndIncrementEvaluationReachTheSolversOfEquation7) {
        {settings.msdls.increment_evaluation, settings.jt_msdls.increment_evaluation,
         settings.switched.near.increment_evaluation}) {
     EXPECT_EQ(evaluation, ik::IncrementEvaluation::kOnce);
+  }
+}
+
+// The memo's line with the whole Puma + Salisbury hand: the hand-arm scheme moves the arm and finger 1, so
+// finger 2 and the thumb are held where initial_q (a map by joint name) puts them, and are no joints of the run.
+TEST(Scenario, JointsInNeitherHandArmGroupAreHeldAtTheirStart) {
+  std::string text = test::readFile(kConfigs + "/default.yaml");
+  const auto replace = [&](const std::string& from, const std::string& to) {
+    const size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, text.find('\n', at) - at, to);
+  };
+  replace("robot:", "robot: " + std::string(HANDARM_ROBOTS_DIR) + "/puma560_salisbury.yaml");
+  replace("initial_q:",
+          "initial_q: {joint2: 0.7854, joint3: -3.1416, joint5: 0.7854, f1_joint2: 0.6, f1_joint3: 0.9, "
+          "f2_joint2: 0.5, thumb_joint1: 0.3}");
+  replace("hand_group:", "hand_group: finger1");
+  const std::string path = test::temporaryDirectory("held") + "/line.yaml";
+  std::ofstream(path) << text;
+  const Scenario s = loadScenario(path);
+  const model::Model& model = *s.model;
+  ASSERT_EQ(model.nq(), 9);
+  EXPECT_EQ(model.jointName(6), "f1_joint1");
+  ASSERT_EQ(model.heldFrames().size(), 6u);
+  const model::Frame& held = model.frame(model.frameIndex(model.frame(model.heldFrames()[1]).name));
+  EXPECT_EQ(held.joint_name, "f2_joint2");
+  EXPECT_EQ(held.held_type, model::JointType::kRevolute);
+  EXPECT_DOUBLE_EQ(held.held_value, 0.5);
+  Eigen::VectorXd expected_start = Eigen::VectorXd::Zero(9);
+  expected_start << 0, 0.7854, -3.1416, 0, 0.7854, 0, 0, 0.6, 0.9;
+  EXPECT_EQ(s.plant.initial_q, expected_start);
+  // The held fingers stand where the whole robot puts them at the start.
+  const model::Model whole = loadRobot(std::string(HANDARM_ROBOTS_DIR) + "/puma560_salisbury.yaml");
+  Eigen::VectorXd whole_start = Eigen::VectorXd::Zero(whole.nq());
+  for (int j = 0; j < model.nq(); ++j) whole_start[whole.jointIndex(model.jointName(j))] = s.plant.initial_q[j];
+  whole_start[whole.jointIndex("f2_joint2")] = 0.5;
+  whole_start[whole.jointIndex("thumb_joint1")] = 0.3;
+  model::Data data(model), whole_data(whole);
+  model::forwardKinematics(model, data, s.plant.initial_q);
+  model::forwardKinematics(whole, whole_data, whole_start);
+  for (const char* tip : {"f1_tip", "f2_tip", "thumb_tip"}) {
+    EXPECT_LT((data.oMf[model.frameIndex(tip)].matrix() - whole_data.oMf[whole.frameIndex(tip)].matrix()).norm(), 1e-12)
+        << tip;
   }
 }
 

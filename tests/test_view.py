@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """handarm-run view in a real headless browser (Debian's chromium): the page of a run at #t=2.0 draws every
 frame where handarm-kin fk puts it at that row's measured q (<= 1e-6 m), its screenshot is not blank and has
-the robot's pixels where the page's projection of the frames says, a user URDF with an STL mesh is drawn;
+the robot's pixels where the page's projection of the frames says, a user URDF with an STL mesh is drawn and
+its OBJ mesh in the colour of its visual;
 bad input (not a run, no state.csv, a missing mesh) is exit 2 with a clear message, and the page of a run
 cut off half-way shows the rows it logged.
 
@@ -9,6 +10,7 @@ Usage: test_view.py HANDARM_RUN HANDARM_KIN CONFIG_DIR [live]
 With `live` (run in a private network namespace): handarm-run CONFIG --inproc --view serves the page and
 its rows while the run goes, the latest row advances, and nothing listens on an address but loopback.
 """
+import base64
 import csv
 import html
 import json
@@ -169,6 +171,46 @@ def write_stl(path):
             stl.write(b"\0\0")
 
 
+def write_obj(path):
+    """An OBJ of the box [0, 0.1] x [-0.015, 0.015]^2, around a planar4 link's cylinder, its faces as quads."""
+    corners = [(x, y, z) for z in (-0.015, 0.015) for y in (-0.015, 0.015) for x in (0, 0.1)]
+    faces = [(1, 3, 4, 2), (5, 6, 8, 7), (1, 2, 6, 5), (3, 7, 8, 4), (1, 5, 7, 3), (2, 4, 8, 6)]
+    with open(path, "w") as obj:
+        obj.writelines(f"v {x} {y} {z}\n" for x, y, z in corners)
+        obj.writelines("f " + " ".join(map(str, face)) + "\n" for face in faces)
+
+
+def page_data(folder):
+    """The data view.html carries: {"run": ..., "series": ...}."""
+    page = open(os.path.join(folder, "view.html")).read()
+    found = re.search(r'<script id="handarm-data" type="application/json">(.*?)</script>', page, re.S)
+    return json.loads(found.group(1))
+
+
+def check_mesh_colour(folder, obj_path, rgba):
+    """The page carries the OBJ's bytes and its visual's colour, and draws it in that colour: the screenshot
+    has pixels of its hue (cyan: red well below green and blue), which nothing else on the page has."""
+    robot = page_data(folder)["run"]["robot"]
+    meshes = [i for i, mesh in enumerate(robot["meshes"]) if mesh["format"] == "obj"]
+    expect(len(meshes) == 1 and base64.b64decode(robot["meshes"][meshes[0]]["data"]) == open(obj_path, "rb").read(),
+           f"the page does not carry the OBJ's bytes once: {[mesh['format'] for mesh in robot['meshes']]}")
+    shapes = [shape for frame in robot["frames"] for shape in frame["shapes"]
+              if shape["type"] == "mesh" and meshes and shape["mesh"] == meshes[0]]
+    expect(len(shapes) == 1 and shapes[0].get("rgba") == rgba, f"the OBJ's shape and colour on the page: {shapes}")
+    png = os.path.join(folder, "shot.png")
+    chromium(f"file://{folder}/view.html#t=2.0&size=800x600", f"--screenshot={png}")
+    if not expect(os.path.exists(png), "chromium wrote no screenshot of the OBJ"):
+        return
+    width, height, channels, rows = read_png(png)
+    cyan = 0
+    for row in rows:
+        for x in range(width):
+            r, g, b = row[channels * x:channels * x + 3]
+            cyan += g > 60 and b > 60 and r < 0.5 * g and r < 0.5 * b and abs(g - b) < 0.2 * g
+    expect(cyan >= 100, f"the OBJ is not drawn in its colour: {cyan} cyan pixels")
+    print(f"{os.path.basename(folder)}: the OBJ drawn with {cyan} pixels of its colour")
+
+
 def static_checks(work):
     # The memo's planar line, 2.5 s of it.
     planar = os.path.join(work, "planar")
@@ -186,15 +228,22 @@ def static_checks(work):
     if drawn:
         check_screenshot(planar, drawn, 2.0)
 
-    # A user's URDF with an STL mesh on its tip: drawn; the mesh missing: exit 2 naming it.
+    # A user's URDF with an STL mesh on its tip and a cyan OBJ around link3: drawn, the OBJ in its colour; the
+    # mesh missing: exit 2 naming it.
     user = os.path.join(work, "user")
     os.makedirs(user)
+    cyan = [0.05, 0.75, 0.75, 1.0]
     urdf = open(robot).read().replace(
         '<link name="tip">', '<link name="tip">\n    <visual><geometry><mesh filename="meshes/tip.stl"/></geometry></visual>', 1)
-    expect('meshes/tip.stl' in urdf, "planar4.urdf has no <link name=\"tip\"> to put a mesh on")
+    urdf = urdf.replace(
+        '<link name="link3">', '<link name="link3">\n    <visual><geometry><mesh filename="meshes/link3.obj"/></geometry>'
+        f'<material name="cyan"><color rgba="{" ".join(map(str, cyan))}"/></material></visual>', 1)
+    expect('meshes/tip.stl' in urdf and 'meshes/link3.obj' in urdf,
+           "planar4.urdf has no <link name=\"tip\"> or <link name=\"link3\"> to put a mesh on")
     open(os.path.join(user, "robot.urdf"), "w").write(urdf)
     os.makedirs(os.path.join(user, "meshes"))
     write_stl(os.path.join(user, "meshes", "tip.stl"))
+    write_obj(os.path.join(user, "meshes", "link3.obj"))
     open(os.path.join(user, "robot.yaml"), "w").write("urdf: robot.urdf\ngroups:\n  arm: [joint1, joint2]\n"
                                                        "  finger: [joint3, joint4]\n")
     config = open(os.path.join(CONFIGS, "planar_line.yaml")).read().replace("robot: robots/planar4.yaml",
@@ -206,6 +255,7 @@ def static_checks(work):
         done = handarm_run("view", user_run)
         expect(done.returncode == 0, f"view of the user URDF's run: exit {done.returncode} {done.stderr}")
         check_page_against_kinematics(user_run, os.path.join(user, "robot.urdf"), joints_of(user_run), 2.0)
+        check_mesh_colour(user_run, os.path.join(user, "meshes", "link3.obj"), cyan)
         os.remove(os.path.join(user, "meshes", "tip.stl"))
         done = handarm_run("view", user_run)
         expect(done.returncode == 2 and "meshes/tip.stl" in done.stderr and "no such file" in done.stderr,

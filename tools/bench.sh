@@ -10,17 +10,27 @@ out=build/bench
 mkdir -p "$out"
 
 # Pinocchio, the kinematics benchmark's second peer: the headers of the `pin` wheel (and of its cmeel-boost
-# dependency) in a bench-only virtual environment; bench_kinematics is rebuilt against them. Without network
-# or pip the benchmark runs without it and RESULTS.md says so.
+# dependency); bench_kinematics is rebuilt against them. They come from build/venv, the real_robots tests'
+# venv that tools/setup.sh makes (pin 4.1.0, tools/requirements-real-robots.txt); without it, from pin
+# installed into the bench-only venv, where bench/python_peers.py installs the Python peers (pin among them)
+# in any case. Without network or pip the benchmark runs without it and RESULTS.md says so.
 venv=$out/venv
 pin_version=4.1.0
-if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -m pip show -q pin 2>/dev/null; then
-  echo "bench: installing pin $pin_version into $venv (Pinocchio's headers)"
-  python3 -m venv "$venv" && "$venv/bin/python" -m pip install -q "pin==$pin_version" ||
-    echo "bench: could not install pin; bench_kinematics runs without Pinocchio"
+has_pin() {  # $1: a venv holding pin $pin_version
+  [ -x "$1/bin/python" ] &&
+    [ "$("$1/bin/python" -c 'import importlib.metadata as m; print(m.version("pin"))' 2>/dev/null)" = "$pin_version" ]
+}
+pin_venv=build/venv
+if ! has_pin "$pin_venv"; then
+  pin_venv=$venv
+  if ! has_pin "$venv"; then
+    echo "bench: installing pin $pin_version into $venv (Pinocchio's headers)"
+    python3 -m venv "$venv" && "$venv/bin/python" -m pip install -q "pin==$pin_version" ||
+      echo "bench: could not install pin; bench_kinematics runs without Pinocchio"
+  fi
 fi
-if [ -x "$venv/bin/python" ] && "$venv/bin/python" -m pip show -q pin 2>/dev/null; then
-  prefix=$("$venv/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')/cmeel.prefix
+if has_pin "$pin_venv"; then
+  prefix=$("$pin_venv/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')/cmeel.prefix
   cmake -S . -B build -DHANDARM_PINOCCHIO_PREFIX="$(realpath "$prefix")" > /dev/null
   cmake --build build --target bench_kinematics
 fi

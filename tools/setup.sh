@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Installs what handarm needs from Debian's packages (only what is missing), then configures and builds
-# into build/. Idempotent: with everything in place it only runs the (incremental) build.
+# Installs what handarm needs from Debian's packages (only what is missing), configures build/, makes the
+# real_robots tests' venv build/venv (pinned wheels from PyPI) and builds. Idempotent: with everything in
+# place it only runs the (incremental) build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -8,7 +9,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev liburdfdom-dev liburdfdom-tools libconsole-bridge-dev libyaml-cpp-dev libcli11-dev
   liblcm-dev liblcm-bin liblcm-java default-jdk-headless libjchart2d-java
-  libode-dev
+  libode-dev libassimp-dev  # the plant; assimp reads the URDFs' collision and visual meshes
   libgtest-dev libbenchmark-dev liborocos-kdl-dev nlohmann-json3-dev
   python3 python3-matplotlib python3-numpy python3-yaml
   pybind11-dev python3-pybind11 python3-dev python3-pytest  # the Python bindings (python/) and their tests
@@ -40,6 +41,28 @@ if [ ! -f build/build.ninja ]; then
   echo "setup: configuring build/ (RelWithDebInfo)"
   cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo
 fi
+
+# The real_robots tests' venv (ctest -L real_robots): Pinocchio and example-robot-data, every package pinned
+# with its wheels' sha256 in tools/requirements-real-robots.txt, for the Python the module is built for. Made
+# anew only when the requirements or that Python change (the stamp); a pip that fails fails the set-up.
+python=$(sed -n 's/^Python3_EXECUTABLE:FILEPATH=//p' build/CMakeCache.txt 2>/dev/null || true)
+python=${python:-/usr/bin/python3}
+venv=build/venv requirements=tools/requirements-real-robots.txt
+stamp="$python $("$python" -c 'import sys; print(sys.version.split()[0])') $(sha256sum < "$requirements")"
+if [ -x "$venv/bin/python" ] && [ "$(cat "$venv/.handarm-stamp" 2>/dev/null)" = "$stamp" ]; then
+  echo "setup: $venv up to date ($requirements)"
+else
+  echo "setup: making $venv from $requirements (pin, example-robot-data: about 230 MB of wheels)"
+  rm -rf "$venv"
+  "$python" -m venv "$venv"
+  if ! "$venv/bin/python" -m pip install --disable-pip-version-check --no-input --quiet --require-hashes \
+      --only-binary=:all: -r "$requirements"; then
+    echo "setup: pip could not install $requirements into $venv (its error above)" >&2
+    exit 1
+  fi
+  echo "$stamp" > "$venv/.handarm-stamp"
+fi
+
 echo "setup: building build/ with $jobs jobs"
 cmake --build build -j "$jobs"
 echo "setup: done"

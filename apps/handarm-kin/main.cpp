@@ -1,5 +1,5 @@
-// handarm-kin: the kinematics calculator. One JSON object per answer on stdout; exit 0 on success,
-// 2 on bad input with the reason on stderr.
+// handarm-kin: the kinematics calculator. One JSON object per answer on stdout (describe: text, or JSON
+// with --json); exit 0 on success, 2 on bad input with the reason on stderr.
 #include <sys/stat.h>
 
 #include <cstdio>
@@ -12,6 +12,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "describe.hpp"
 #include "handarm/config/robot_config.hpp"
 #include "handarm/launch/exit_codes.hpp"
 #include "handarm/model/kinematics.hpp"
@@ -80,6 +81,7 @@ std::string listFrames(const Model& model) {
 // The options every query shares, and the workspace built once for all of a batch's rows.
 struct Query {
   std::string robot_path;
+  std::vector<std::string> package_paths;
   std::string frame;
   std::string q_text;
   std::string point_text;
@@ -180,6 +182,9 @@ int runBatch(const std::string& path,
 void addQueryOptions(CLI::App& command, Query& query, bool joint_input) {
   command.add_option("--urdf", query.robot_path, "Robot: a URDF file, or a robot description .yaml with groups")
       ->required();
+  command.add_option("--package-path", query.package_paths,
+                     "A folder where package:// URIs are found (a package, or one holding packages; repeatable, "
+                     "before ROS_PACKAGE_PATH)");
   command.add_option("--frame", query.frame, "Frame (URDF link) to query; --list-frames shows them");
   if (joint_input) {
     command.add_option("--q", query.q_text, "Joint values q1,q2,... (rad, m) in the order --list-joints prints");
@@ -205,7 +210,7 @@ bool listed(const Query& query, const Model& model) {
 }
 
 int runIk(const Query& query, const IkQuery& ik_query) {
-  const Model model = config::loadRobotOrUrdf(query.robot_path);
+  const Model model = config::loadRobotOrUrdf(query.robot_path, query.package_paths);
   if (listed(query, model)) return 0;
   if (ik_query.target_text.empty() == query.batch_path.empty()) {
     throw std::invalid_argument("give either --target or --batch");
@@ -226,7 +231,7 @@ int runIk(const Query& query, const IkQuery& ik_query) {
 
 int runQuery(const Query& query,
              const std::function<std::string(KinematicsCalculator&, const Eigen::VectorXd&)>& command) {
-  const Model model = config::loadRobotOrUrdf(query.robot_path);
+  const Model model = config::loadRobotOrUrdf(query.robot_path, query.package_paths);
   if (listed(query, model)) return 0;
   if (query.q_text.empty() == query.batch_path.empty()) throw std::invalid_argument("give either --q or --batch");
   KinematicsCalculator calculator(model, query);
@@ -284,8 +289,11 @@ int run(int argc, char** argv) {
                  "switched: JT-MSDLS instead of JT within this distance of the goal (m)");
   ik->add_flag("--ignore-limits", ik_query.ignore_limits,
                "Let the solve leave the joint limits (as the finger paper does)");
+  DescribeQuery describe_query;
+  CLI::App* describe = addDescribeCommand(app, describe_query);
   if (const std::optional<int> code = runtime::parseCommandLine(app, argc, argv, "handarm-kin")) return *code;
   try {
+    if (describe->parsed()) return runDescribe(describe_query);
     if (ik->parsed()) return runIk(query, ik_query);
     if (fk->parsed()) return runQuery(query, [](KinematicsCalculator& c, const Eigen::VectorXd& q) { return c.fk(q); });
     return runQuery(query, [](KinematicsCalculator& c, const Eigen::VectorXd& q) { return c.jacobian(q); });

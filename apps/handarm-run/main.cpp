@@ -21,6 +21,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "handarm/config/robot_config.hpp"
 #include "handarm/launch/exit_codes.hpp"
 #include "handarm/runtime/command_line.hpp"
 #include "handarm/runtime/plot_tool.hpp"
@@ -128,6 +129,11 @@ int run(int argc, char** argv) {
   runtime::RunOptions& options = arguments.options;
   app.require_subcommand(0, 1);
   app.add_option("config", arguments.config, "The run's scenario (YAML)");
+  std::vector<std::string> package_paths;
+  const std::string package_path_help =
+      "A folder where the robot's package:// URIs are found (a package, or one holding packages; repeatable, "
+      "before ROS_PACKAGE_PATH); the run's processes get it as HANDARM_PACKAGE_PATH";
+  app.add_option("--package-path", package_paths, package_path_help);
   const std::string set_help =
       "KEY.PATH=VALUE: a config value (YAML) in place of the file's, checked as the file's (repeatable)";
   app.add_option("--set", arguments.settings, set_help)->take_all();
@@ -156,6 +162,7 @@ int run(int argc, char** argv) {
   check_command->add_option("config", arguments.config, "The run's scenario (YAML)")->required();
   check_command->add_flag("--allow-network", options.allow_network, "Allow a URL with ttl > 0 (as for a run)");
   check_command->add_option("--set", arguments.settings, set_help)->take_all();
+  check_command->add_option("--package-path", package_paths, package_path_help);
   CLI::App* spy_command = app.add_subcommand("spy", "Start lcm-spy on the URL of the config's run");
   spy_command->add_option("config", arguments.config, "The run's scenario (YAML)")->required();
   spy_command->add_option("--lcm-url", options.lcm_url, "LCM URL (default: the run's, from <output>/run.env)");
@@ -175,6 +182,7 @@ int run(int argc, char** argv) {
       ->take_all()
       ->required();
   sweep_command->add_option("--set", arguments.settings, set_help)->take_all();
+  sweep_command->add_option("--package-path", package_paths, package_path_help);
   sweep_command->add_option("--jobs", arguments.sweep.jobs, "Points run at once (default 1)");
   sweep_command->add_option("--output", options.output,
                             "The sweep's folder: OUTPUT/sweep/<point>/, OUTPUT/sweep.csv (default: the config's "
@@ -202,10 +210,12 @@ int run(int argc, char** argv) {
   CLI::App* view_command =
       app.add_subcommand("view", "Write RUN_DIR/view.html: the run's robot in 3-D in the browser (no network)");
   view_command->add_option("run", arguments.run_folder, "The run's output folder")->required();
+  view_command->add_option("--package-path", package_paths, package_path_help);
   view_command->add_option("--config", arguments.config,
                            "The run's config (default: RUN_DIR/run.yaml, its robot found from run.json's config.path)");
   if (const std::optional<int> code = runtime::parseCommandLine(app, argc, argv, "handarm-run")) return *code;
   try {
+    config::exportPackagePaths(package_paths);
     for (const std::string& setting : arguments.settings) options.overrides.push_back(config::parseOverride(setting));
     if (check_command->parsed()) return check(arguments);
     if (sweep_command->parsed()) return sweep(arguments);

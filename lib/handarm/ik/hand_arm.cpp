@@ -19,13 +19,24 @@ void gatherColumns(const Eigen::Ref<const Eigen::MatrixXd>& full, const std::vec
   for (size_t k = 0; k < columns.size(); ++k) out.col(static_cast<Eigen::Index>(k)) = full.col(columns[k]);
 }
 
+std::vector<std::string> jointNames(const model::Model& model) {
+  std::vector<std::string> names;
+  for (int i = 0; i < model.nq(); ++i) names.push_back(model.jointName(i));
+  return names;
+}
+
 }  // namespace
 
 JointPartition::JointPartition(const model::Model& model, const std::string& arm_group, const std::string& hand_group)
-    : JointPartition(model.nq(), model.group(arm_group), model.group(hand_group)) {}
+    : JointPartition(model.nq(), model.group(arm_group), model.group(hand_group), jointNames(model)) {}
 
-JointPartition::JointPartition(int nq, std::vector<int> arm, std::vector<int> hand)
+JointPartition::JointPartition(int nq, std::vector<int> arm, std::vector<int> hand,
+                               const std::vector<std::string>& joint_names)
     : nq_(nq), arm_(std::move(arm)), hand_(std::move(hand)) {
+  const auto joint = [&](int index) {
+    return index < static_cast<int>(joint_names.size()) ? "joint '" + joint_names[index] + "'"
+                                                        : "joint " + std::to_string(index);
+  };
   if (arm_.empty() || hand_.empty()) {
     throw std::invalid_argument(std::string("joint partition: the ") + (arm_.empty() ? "arm" : "hand") +
                                 " group is empty");
@@ -40,16 +51,15 @@ JointPartition::JointPartition(int nq, std::vector<int> arm, std::vector<int> ha
                                     std::to_string(index) + " is outside 0.." + std::to_string(nq - 1));
       }
       if (owner[index] != -1) {
-        throw std::invalid_argument("joint partition: joint " + std::to_string(index) + " is in the " +
-                                    names[owner[index]] + " group and again in the " + names[side] + " group");
+        throw std::invalid_argument("joint partition: " + joint(index) + " is in the " + names[owner[index]] +
+                                    " group and again in the " + names[side] + " group");
       }
       owner[index] = side;
     }
   }
   for (int index = 0; index < nq; ++index) {
     if (owner[index] == -1) {
-      throw std::invalid_argument("joint partition: joint " + std::to_string(index) +
-                                  " is in neither the arm nor the hand group");
+      throw std::invalid_argument("joint partition: " + joint(index) + " is in neither the arm nor the hand group");
     }
   }
 }

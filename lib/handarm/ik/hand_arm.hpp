@@ -29,9 +29,10 @@ namespace handarm::ik {
 // every joint of the model; they need not be contiguous or ordered in the model's joint vector.
 class JointPartition {
  public:
-  // From two of the model's joint groups, e.g. ("arm", "finger") or ("arm", "hand").
+  // From two of the model's joint groups, e.g. ("arm", "finger") or ("arm", "hand"); errors name the joints.
   JointPartition(const model::Model& model, const std::string& arm_group, const std::string& hand_group);
-  JointPartition(int nq, std::vector<int> arm, std::vector<int> hand);
+  // `joint_names` (one per joint, or none) name the joints in errors, else their indices do.
+  JointPartition(int nq, std::vector<int> arm, std::vector<int> hand, const std::vector<std::string>& joint_names = {});
 
   int nq() const { return nq_; }
   const std::vector<int>& arm() const { return arm_; }

@@ -125,7 +125,7 @@ inline void updateFrame(const Model& model, Data& data, const Eigen::Ref<const E
       break;
     }
     case JointType::kPrismatic: {
-      const Eigen::Vector3d offset = axis * q[frame.q_index];
+      const Eigen::Vector3d offset = axis * jointValue(frame, q);
       translation = translation + times(linear, offset);
       break;
     }
@@ -146,9 +146,9 @@ void updateFrames(const Model& model, Data& data, const Eigen::Ref<const Eigen::
   for (size_t begin = 0; begin < count; begin += kBlock) {
     const size_t end = std::min(count, begin + kBlock);
     for (size_t k = begin; k < end; ++k) {
-      const int j = model.frame(frame_at(k)).q_index;
-      if (j >= 0) {
-        sinCos(q[j], sines[k - begin], cosines[k - begin]);
+      const Frame& frame = model.frame(frame_at(k));
+      if (frame.q_index >= 0) {
+        sinCos(jointValue(frame, q), sines[k - begin], cosines[k - begin]);
       } else {
         sines[k - begin] = 0.0, cosines[k - begin] = 1.0;
       }
@@ -176,24 +176,26 @@ void forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Ei
 namespace {
 
 // Visits the joints that move frame `frame_index` and hands each one's Jacobian column (memo eq. 3,
-// ẋ = J(q) q̇) to `write(q_index, linear x y z, angular x y z)`: a revolute joint with world axis z through o moves
-// the point p with velocity z × (p − o) and turns it with z; a prismatic joint translates it along z.
-template <typename Write>
+// ẋ = J(q) q̇) to `add(q_index, linear x y z, angular x y z)`: a revolute joint with world axis z through o moves
+// the point p with velocity z × (p − o) and turns it with z; a prismatic joint translates it along z. A mimic
+// joint moves m q̇ of its leader's q̇: its column, times m, is added into the leader's.
+template <typename Add>
 void forEachJacobianColumn(const Model& model, const Data& data, int frame_index, const Eigen::Vector3d& point,
-                           Write&& write) {
+                           Add&& add) {
   const double* tip = data.oMf[frame_index].data();
   const Column p = times(rotation(tip), point) + column(tip, 3);
   for (const int k : model.supportOf(frame_index)) {
     const Frame& frame = model.frame(k);
     const double* pose = data.oMf[k].data();
     const Column z = times(rotation(pose), frame.axis);
-    const double z0 = z.top[0], z1 = z.top[1], z2 = z.bottom[0];
+    const double m = frame.multiplier;  // 1 but for mimic joints, and exact then
+    const double z0 = m * z.top[0], z1 = m * z.top[1], z2 = m * z.bottom[0];
     if (frame.joint_type == JointType::kPrismatic) {
-      write(frame.q_index, z0, z1, z2, 0.0, 0.0, 0.0);
+      add(frame.q_index, z0, z1, z2, 0.0, 0.0, 0.0);
     } else {
       const Column r = p - column(pose, 3);
       const double r0 = r.top[0], r1 = r.top[1], r2 = r.bottom[0];
-      write(frame.q_index, z1 * r2 - z2 * r1, z2 * r0 - z0 * r2, z0 * r1 - z1 * r0, z0, z1, z2);
+      add(frame.q_index, z1 * r2 - z2 * r1, z2 * r0 - z0 * r2, z0 * r1 - z1 * r0, z0, z1, z2);
     }
   }
 }
@@ -206,7 +208,7 @@ void frameJacobian(const Model& model, const Data& data, int frame_index, const 
   forEachJacobianColumn(model, data, frame_index, point,
                         [&](int column, double l0, double l1, double l2, double a0, double a1, double a2) {
                           double* out = &jacobian(0, column);
-                          out[0] = l0, out[1] = l1, out[2] = l2, out[3] = a0, out[4] = a1, out[5] = a2;
+                          out[0] += l0, out[1] += l1, out[2] += l2, out[3] += a0, out[4] += a1, out[5] += a2;
                         });
 }
 
@@ -216,7 +218,7 @@ void framePositionJacobian(const Model& model, const Data& data, int frame_index
   forEachJacobianColumn(model, data, frame_index, point,
                         [&](int column, double l0, double l1, double l2, double, double, double) {
                           double* out = &jacobian(0, column);
-                          out[0] = l0, out[1] = l1, out[2] = l2;
+                          out[0] += l0, out[1] += l1, out[2] += l2;
                         });
 }
 

@@ -29,11 +29,29 @@ std::string joinNames(const std::map<std::string, int>& names) {
 
 bool isMoving(JointType type) { return type != JointType::kFixed; }
 
+// The motion of a moving frame's joint at `value`: a turn about its axis, or a shift along it.
+Eigen::Isometry3d jointMotion(const Frame& frame, double value) {
+  Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
+  if (frame.joint_type == JointType::kPrismatic) {
+    motion.translation() = frame.axis * value;
+  } else {
+    motion.linear() = Eigen::AngleAxisd(value, frame.axis).toRotationMatrix();
+  }
+  return motion;
+}
+
 }  // namespace
 
 int Model::jointIndex(const std::string& joint_name) const {
   for (int i = 0; i < nq(); ++i) {
     if (jointName(i) == joint_name) return i;
+  }
+  for (const int f : mimic_frames_) {
+    if (frames_[f].joint_name == joint_name) {
+      throw ModelError(ModelError::Code::kUnknownJoint, source_ + ": joint '" + joint_name + "' mimics joint '" +
+                                                            frames_[f].mimic_of +
+                                                            "' and has no value of its own: name that joint");
+    }
   }
   std::string known;
   for (int i = 0; i < nq(); ++i) known += (i ? ", " : "") + jointName(i);
@@ -78,6 +96,7 @@ std::vector<int> Model::chainJoints(const std::string& from, const std::string& 
     f = frames_[f].parent;
   }
   std::sort(joints.begin(), joints.end());
+  joints.erase(std::unique(joints.begin(), joints.end()), joints.end());  // a mimic joint and its leader
   return joints;
 }
 
@@ -100,6 +119,79 @@ bool Model::withinLimits(const Eigen::Ref<const Eigen::VectorXd>& q, double tole
   return ((q.array() >= lower_.array() - tolerance) && (q.array() <= upper_.array() + tolerance)).all();
 }
 
+Model Model::holding(const std::vector<int>& held, const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  checkConfiguration(q, "the held joints' configuration");
+  std::vector<char> is_held(static_cast<size_t>(nq()), 0);
+  for (const int i : held) {
+    if (i < 0 || i >= nq()) {
+      throw ModelError(ModelError::Code::kUnknownJoint, source_ + ": no joint " + std::to_string(i) + " to hold (" +
+                                                            std::to_string(nq()) + " moving joints)");
+    }
+    is_held[static_cast<size_t>(i)] = 1;
+  }
+  ModelBuilder builder(name_, source_);
+  for (const Frame& original : frames_) {
+    Frame frame = original;
+    JointLimits limits;
+    if (frame.q_index >= 0 && is_held[static_cast<size_t>(frame.q_index)]) {
+      frame.held_type = frame.joint_type;
+      frame.held_value = jointValue(frame, q);
+      frame.origin = frame.origin * jointMotion(frame, frame.held_value);
+      frame.joint_type = JointType::kFixed;
+    } else if (frame.q_index >= 0 && frame.mimic_of.empty()) {
+      limits = limits_[static_cast<size_t>(frame.q_index)];
+    }
+    builder.addFrame(std::move(frame), limits);
+  }
+  std::vector<GroupSpec> groups;
+  for (const auto& [name, joints] : groups_) {
+    GroupSpec spec{name, {}, {}, {}};
+    for (const int j : joints) {
+      if (!is_held[static_cast<size_t>(j)]) spec.joints.push_back(jointName(j));
+    }
+    if (!spec.joints.empty()) groups.push_back(std::move(spec));
+  }
+  return builder.build(groups);
+}
+
+// Each mimic joint onto the independent joint at the end of its chain of leaders: q_index its, the
+// multipliers and offsets composed (value = m1 (m2 q + o2) + o1).
+void Model::resolveMimics() {
+  std::map<std::string, int> frame_of_joint;
+  for (size_t f = 1; f < frames_.size(); ++f) frame_of_joint[frames_[f].joint_name] = static_cast<int>(f);
+  const auto fail = [&](ModelError::Code code, const std::string& what) {
+    throw ModelError(code, source_ + ": " + what);
+  };
+  for (const int f : mimic_frames_) {
+    Frame& follower = frames_[f];
+    std::string chain = "'" + follower.joint_name + "'";
+    double multiplier = follower.multiplier, offset = follower.offset;
+    std::string leader_name = follower.mimic_of;
+    for (size_t steps = 0;; ++steps) {
+      const auto it = frame_of_joint.find(leader_name);
+      chain += " -> '" + leader_name + "'";
+      if (it == frame_of_joint.end()) fail(ModelError::Code::kMalformedUrdf, "joint " + chain + ": no such joint");
+      const Frame& leader = frames_[it->second];
+      if (leader.joint_type == JointType::kFixed) {
+        fail(ModelError::Code::kMalformedUrdf, "joint " + chain + ": a joint cannot mimic a fixed joint");
+      }
+      if (leader.mimic_of.empty()) {
+        follower.q_index = leader.q_index;
+        break;
+      }
+      if (it->second == f || steps == mimic_frames_.size()) {
+        fail(ModelError::Code::kLoop, "the mimic joints form a loop: " + chain);
+      }
+      offset = multiplier * leader.offset + offset;
+      multiplier *= leader.multiplier;
+      leader_name = leader.mimic_of;
+    }
+    follower.mimic_of = leader_name;
+    follower.multiplier = multiplier;
+    follower.offset = offset;
+  }
+}
+
 void Model::finalize(const std::vector<GroupSpec>& groups) {
   const int n = nq();
   lower_.resize(n);
@@ -115,8 +207,10 @@ void Model::finalize(const std::vector<GroupSpec>& groups) {
   support_.assign(frames_.size(), {});
   path_.assign(frames_.size(), {});
   origin_is_translation_.assign(frames_.size(), 0);
+  held_frames_.clear();
   for (size_t f = 0; f < frames_.size(); ++f) {
     origin_is_translation_[f] = frames_[f].origin.linear() == Eigen::Matrix3d::Identity();
+    if (frames_[f].held_type != JointType::kFixed) held_frames_.push_back(static_cast<int>(f));
   }
   for (size_t f = 0; f < frames_.size(); ++f) {
     const int parent = frames_[f].parent;
@@ -188,10 +282,24 @@ ModelBuilder& ModelBuilder::addFrame(Frame frame, const JointLimits& limits) {
               << ", upper " << limits.upper << ", velocity " << limits.velocity << ", effort " << limits.effort << ")";
       throw ModelError(ModelError::Code::kInvalidLimits, message.str());
     }
-    frame.q_index = static_cast<int>(model_.joint_frames_.size());
-    model_.joint_frames_.push_back(index);
-    model_.limits_.push_back(limits);
+    if (!frame.mimic_of.empty()) {
+      if (!std::isfinite(frame.multiplier) || frame.multiplier == 0.0 || !std::isfinite(frame.offset)) {
+        std::ostringstream message;
+        message << where << ": joint '" << frame.joint_name << "' mimics '" << frame.mimic_of << "' with multiplier "
+                << frame.multiplier << " and offset " << frame.offset
+                << ": the multiplier must be finite and not 0, the offset finite";
+        throw ModelError(ModelError::Code::kMalformedUrdf, message.str());
+      }
+      frame.q_index = -1;  // its leader's, once build() has them all
+      model_.mimic_frames_.push_back(index);
+    } else {
+      frame.q_index = static_cast<int>(model_.joint_frames_.size());
+      model_.joint_frames_.push_back(index);
+      model_.limits_.push_back(limits);
+    }
   } else {
+    frame.mimic_of.clear();
+    frame.multiplier = 1.0, frame.offset = 0.0;
     frame.q_index = -1;
   }
   model_.frame_index_[frame.name] = index;
@@ -204,6 +312,7 @@ Model ModelBuilder::build(const std::vector<GroupSpec>& groups) {
     throw ModelError(ModelError::Code::kNoRoot, model_.source_ + ": the model has no frames");
   }
   Model model = model_;
+  model.resolveMimics();
   model.finalize(groups);
   return model;
 }

@@ -12,6 +12,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "handarm/model/package_resolver.hpp"
+
 namespace handarm::model {
 
 // Every error a user can cause while building or querying a model. `code` says which kind, `what()`
@@ -68,6 +70,7 @@ struct CollisionShape {
   double radius = 0.0;                                       // kCylinder, kSphere
   double length = 0.0;                                       // kCylinder
   std::string mesh_filename;                                 // kMesh, as written in the URDF
+  std::string mesh_path;                                     // kMesh, the file it resolved to (package_resolver.hpp)
   Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();      // kMesh
 };
 
@@ -88,6 +91,16 @@ struct Frame {
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // parent frame -> joint frame at q = 0
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();           // unit joint axis, joint frame
   int q_index = -1;                                          // index into q for moving joints, -1 for fixed ones
+  // A mimic joint (URDF <mimic>) has no coordinate of its own: its value is multiplier · q[q_index] + offset,
+  // q_index being its leader's. A mimic of a mimic is resolved: mimic_of names the independent joint at the end
+  // of the chain and multiplier and offset are the composed ones. An independent joint has 1 and 0.
+  std::string mimic_of;  // the leader's joint name; "" for an independent joint
+  double multiplier = 1.0;
+  double offset = 0.0;
+  // A joint held at a value (Model::holding) is fixed here: joint_type kFixed, the value's motion folded into
+  // origin. It keeps its own type and the value, for the tables and the view.
+  JointType held_type = JointType::kFixed;  // kFixed: no held joint
+  double held_value = 0.0;
   bool has_inertial = false;
   Inertial inertial;
   std::vector<CollisionShape> collisions;  // in URDF order
@@ -105,16 +118,20 @@ struct GroupSpec {
 
 class Model {
  public:
-  // Loads a URDF. `groups` adds named joint groups; `source` names the input in error messages.
-  static Model fromUrdfFile(const std::string& path, const std::vector<GroupSpec>& groups = {});
+  // Loads a URDF. `groups` adds named joint groups; `source` names the input in error messages (and
+  // is the path relative meshes are found from); `packages` finds the package:// meshes.
+  static Model fromUrdfFile(const std::string& path, const std::vector<GroupSpec>& groups = {},
+                            const PackageResolver& packages = PackageResolver::fromEnvironment());
   static Model fromUrdfString(const std::string& xml, const std::vector<GroupSpec>& groups = {},
-                              const std::string& source = "<string>");
+                              const std::string& source = "<string>",
+                              const PackageResolver& packages = PackageResolver::fromEnvironment());
 
   const std::string& name() const { return name_; }
   const std::string& source() const { return source_; }
 
   // Joint space: nq moving joints, in depth-first order from the root with children visited in
-  // ascending order of joint name (the order `handarm-kin --list-joints` prints).
+  // ascending order of joint name (the order `handarm-kin --list-joints` prints). Mimic joints are not
+  // among them (mimicFrames lists them).
   int nq() const { return static_cast<int>(joint_frames_.size()); }
   const std::string& jointName(int q_index) const { return frames_[joint_frames_[q_index]].joint_name; }
   JointType jointType(int q_index) const { return frames_[joint_frames_[q_index]].joint_type; }
@@ -136,6 +153,15 @@ class Model {
   const std::vector<int>& pathTo(int index) const { return path_[index]; }
   // The frame whose parent joint is joint q_index.
   int jointFrame(int q_index) const { return joint_frames_[q_index]; }
+  // The frames whose joints are mimic joints, parents before children.
+  const std::vector<int>& mimicFrames() const { return mimic_frames_; }
+  // The frames whose joints are held (Frame::held_type), parents before children.
+  const std::vector<int>& heldFrames() const { return held_frames_; }
+
+  // This model with the joints `held` (q indices) fixed at their values in q: the model of a task that does
+  // not move them. Their mimic joints are held with them; each group keeps the joints left, and a group left
+  // with none is dropped. Throws kWrongSize or kNotFinite for a bad q, kUnknownJoint for a bad index.
+  Model holding(const std::vector<int>& held, const Eigen::Ref<const Eigen::VectorXd>& q) const;
   // Whether frame `index`'s origin only translates (no rotation), which FK can exploit.
   bool originIsTranslation(int index) const { return origin_is_translation_[index] != 0; }
 
@@ -155,12 +181,15 @@ class Model {
   friend class ModelBuilder;
   Model() = default;
   void finalize(const std::vector<GroupSpec>& groups);
+  void resolveMimics();
 
   std::string name_;
   std::string source_;
   std::vector<Frame> frames_;
   std::map<std::string, int> frame_index_;
   std::vector<int> joint_frames_;
+  std::vector<int> mimic_frames_;
+  std::vector<int> held_frames_;
   std::vector<JointLimits> limits_;
   Eigen::VectorXd lower_, upper_, velocity_, effort_;
   std::vector<std::vector<int>> support_;
@@ -169,11 +198,17 @@ class Model {
   std::map<std::string, std::vector<int>> groups_;
 };
 
+// The value of frame `frame`'s joint in configuration q (its mimic relation applied; 0 for a fixed joint).
+inline double jointValue(const Frame& frame, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  return frame.q_index < 0 ? 0.0 : frame.multiplier * q[frame.q_index] + frame.offset;
+}
+
 // Builds a Model frame by frame; the URDF loader uses it, and so can code that makes models directly.
 class ModelBuilder {
  public:
   explicit ModelBuilder(std::string name, std::string source = "<builder>");
-  // The first frame added is the root; every other names an already added parent.
+  // The first frame added is the root; every other names an already added parent. A mimic joint's leader
+  // (Frame::mimic_of) may come later: build() resolves it.
   ModelBuilder& addFrame(Frame frame, const JointLimits& limits = {});
   Model build(const std::vector<GroupSpec>& groups = {});
 

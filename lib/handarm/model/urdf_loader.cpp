@@ -109,26 +109,10 @@ Inertial readInertial(const urdf::Inertial& in, const std::string& source, const
   return out;
 }
 
-// handarm does not load meshes (such a link does not collide), but a mesh the URDF names must exist:
-// a missing one is a wrong path, or a robot other than the one meant.
-void checkMeshExists(const std::string& filename, const std::string& source, const std::string& link) {
-  namespace fs = std::filesystem;
-  const std::string file_scheme = "file://";
-  if (filename.rfind("package://", 0) == 0) {
-    throw urdfError(source, "link '" + link + "' has the mesh '" + filename +
-                                "': handarm cannot find package:// files (give a path relative to the URDF)");
-  }
-  const fs::path path = filename.rfind(file_scheme, 0) == 0 ? filename.substr(file_scheme.size()) : filename;
-  const fs::path resolved = path.is_absolute() ? path : fs::path(source).parent_path() / path;
-  std::error_code error;
-  if (!fs::is_regular_file(resolved, error)) {
-    throw urdfError(source, "link '" + link + "' has the mesh '" + filename + "': no such file " + resolved.string());
-  }
-}
-
 // The geometry of a <collision> or <visual> (`element`) of link `link`.
 CollisionShape readGeometry(const urdf::GeometrySharedPtr& element_geometry, const urdf::Pose& origin,
-                            const std::string& source, const std::string& link, const std::string& element) {
+                            const std::string& source, const std::string& link, const std::string& element,
+                            const PackageResolver& packages) {
   if (!element_geometry) throw urdfError(source, "link '" + link + "' has a <" + element + "> without geometry");
   CollisionShape shape;
   shape.origin = toIsometry(origin);
@@ -157,7 +141,8 @@ CollisionShape readGeometry(const urdf::GeometrySharedPtr& element_geometry, con
       shape.type = CollisionShape::Type::kMesh;
       shape.mesh_filename = mesh.filename;
       shape.mesh_scale = Eigen::Vector3d(mesh.scale.x, mesh.scale.y, mesh.scale.z);
-      checkMeshExists(mesh.filename, source, link);
+      // A mesh that cannot be found is a wrong path, or a robot other than the one meant.
+      shape.mesh_path = packages.resolve(mesh.filename, source, source + ": link '" + link + "' has the mesh");
       break;
     }
   }
@@ -171,9 +156,10 @@ CollisionShape readGeometry(const urdf::GeometrySharedPtr& element_geometry, con
   return shape;
 }
 
-VisualShape readVisual(const urdf::Visual& visual, const std::string& source, const std::string& link) {
+VisualShape readVisual(const urdf::Visual& visual, const std::string& source, const std::string& link,
+                       const PackageResolver& packages) {
   VisualShape shape;
-  shape.geometry = readGeometry(visual.geometry, visual.origin, source, link, "visual");
+  shape.geometry = readGeometry(visual.geometry, visual.origin, source, link, "visual", packages);
   if (visual.material) {
     const urdf::Color& colour = visual.material->color;
     shape.has_colour = true;
@@ -224,8 +210,8 @@ JointLimits readLimits(const urdf::Joint& joint, JointType type, const std::stri
 
 class UrdfLoader {
  public:
-  UrdfLoader(const urdf::ModelInterface& urdf, const std::string& source)
-      : urdf_(urdf), source_(source), builder_(urdf.getName(), source) {}
+  UrdfLoader(const urdf::ModelInterface& urdf, const std::string& source, const PackageResolver& packages)
+      : urdf_(urdf), source_(source), packages_(packages), builder_(urdf.getName(), source) {}
 
   Model load(const std::vector<GroupSpec>& groups) {
     if (urdf_.links_.size() > kMaxUrdfLinks) {
@@ -252,10 +238,11 @@ class UrdfLoader {
       frame.inertial = readInertial(*link.inertial, source_, link.name);
     }
     for (const urdf::CollisionSharedPtr& collision : link.collision_array) {
-      frame.collisions.push_back(readGeometry(collision->geometry, collision->origin, source_, link.name, "collision"));
+      frame.collisions.push_back(
+          readGeometry(collision->geometry, collision->origin, source_, link.name, "collision", packages_));
     }
     for (const urdf::VisualSharedPtr& visual : link.visual_array)
-      frame.visuals.push_back(readVisual(*visual, source_, link.name));
+      frame.visuals.push_back(readVisual(*visual, source_, link.name, packages_));
   }
 
   // Depth first, the children of a link in name order (as frame indices follow), with a stack of its
@@ -280,6 +267,11 @@ class UrdfLoader {
       frame.origin = toIsometry(joint->parent_to_joint_origin_transform);
       checkOrigin(frame.origin, source_, "joint '" + joint->name + "'");
       frame.axis = Eigen::Vector3d(joint->axis.x, joint->axis.y, joint->axis.z);
+      if (joint->mimic) {
+        frame.mimic_of = joint->mimic->joint_name;
+        frame.multiplier = joint->mimic->multiplier;
+        frame.offset = joint->mimic->offset;
+      }
       addLinkProperties(*child, frame);
       builder_.addFrame(frame, readLimits(*joint, frame.joint_type, source_));
       pushChildJoints(*child, builder_index_++, pending);
@@ -312,6 +304,7 @@ class UrdfLoader {
 
   const urdf::ModelInterface& urdf_;
   const std::string& source_;
+  const PackageResolver& packages_;
   ModelBuilder builder_;
   std::set<std::string> visited_;
   int builder_index_ = 1;
@@ -331,18 +324,20 @@ ModelError parseFailure(const std::string& source, const std::vector<std::string
 
 }  // namespace
 
-Model Model::fromUrdfString(const std::string& xml, const std::vector<GroupSpec>& groups, const std::string& source) {
+Model Model::fromUrdfString(const std::string& xml, const std::vector<GroupSpec>& groups, const std::string& source,
+                            const PackageResolver& packages) {
   std::vector<std::string> errors;
   const urdf::ModelInterfaceSharedPtr parsed = parseCapturingErrors(xml, errors);
   // urdfdom logs an error and carries on without the element for a bad <inertial>, <visual> or
   // <collision> (a mass of "heavy" left the link massless): any error refuses the file.
   if (!parsed || !errors.empty()) throw parseFailure(source, errors);
-  return UrdfLoader(*parsed, source).load(groups);
+  return UrdfLoader(*parsed, source, packages).load(groups);
 }
 
-Model Model::fromUrdfFile(const std::string& path, const std::vector<GroupSpec>& groups) {
+Model Model::fromUrdfFile(const std::string& path, const std::vector<GroupSpec>& groups,
+                          const PackageResolver& packages) {
   try {
-    return fromUrdfString(io::readRegularFile(path, "URDF file", kMaxUrdfBytes), groups, path);
+    return fromUrdfString(io::readRegularFile(path, "URDF file", kMaxUrdfBytes), groups, path, packages);
   } catch (const io::FileReadError& e) {
     const bool too_large = e.kind() == io::FileReadError::Kind::kTooLarge;
     throw ModelError(too_large ? ModelError::Code::kMalformedUrdf : ModelError::Code::kFileNotFound, e.what());

@@ -351,6 +351,70 @@ void checkWholeHand(const YamlNode& root, const model::Model& model, const Scena
   }
 }
 
+// The robot's start, initial_q: a list of every joint's value, or a map from joint names to values where the
+// joints it does not name start at 0 clamped into their limits. Every value lies within its joint's limits.
+Eigen::VectorXd readInitialQ(const YamlNode& node, const model::Model& model) {
+  const auto check_limits = [&](const YamlNode& where, int joint, double q) {
+    const model::JointLimits& limits = model.limits(joint);
+    if (q < limits.lower || q > limits.upper) {
+      where.fail("joint '" + model.jointName(joint) + "' starts at " + describe(q) + ", outside its limits [" +
+                 describe(limits.lower) + ", " + describe(limits.upper) + "]");
+    }
+  };
+  if (!node.isMap()) {
+    const Eigen::VectorXd q = node.vector(-1, -kMaxLength, kMaxLength);
+    if (q.size() != model.nq()) {
+      node.fail("expected " + std::to_string(model.nq()) + " joint values (the robot's joints), got " +
+                std::to_string(q.size()) + " (or give a map from joint names to values)");
+    }
+    for (int i = 0; i < model.nq(); ++i) check_limits(node, i, q[i]);
+    return q;
+  }
+  Eigen::VectorXd q(model.nq());
+  for (int i = 0; i < model.nq(); ++i) q[i] = std::clamp(0.0, model.limits(i).lower, model.limits(i).upper);
+  for (const auto& [name, value] : node.entries()) {
+    const int joint = [&, &name = name, &value = value] {
+      try {
+        return model.jointIndex(name);
+      } catch (const model::ModelError& e) {
+        value.fail(e.what());
+      }
+    }();
+    q[joint] = value.number(-kMaxLength, kMaxLength);
+    check_limits(value, joint, q[joint]);
+  }
+  return q;
+}
+
+// The joints a run holds at initial_q (Model::holding): for the hand-arm scheme those in neither of its groups,
+// for a solver those that move none of the task's frames. Nothing where a group or frame is unknown (which
+// checkAgainstModel then reports).
+std::vector<int> heldJoints(const model::Model& model, const Scenario& scenario) {
+  std::vector<char> used(static_cast<size_t>(model.nq()), 0);
+  if (scenario.controller.scheme == ControlScheme::kHandArm) {
+    for (const std::string* group : {&scenario.controller.arm_group, &scenario.controller.hand_group}) {
+      if (!model.hasGroup(*group)) return {};
+      for (const int j : model.group(*group)) used[static_cast<size_t>(j)] = 1;
+    }
+  } else {
+    std::vector<std::string> frames{scenario.task.frame};
+    if (scenario.task.kind == TaskKind::kWholeHand) {
+      frames = {scenario.task.hand_frame};
+      for (const ik::GraspFinger& finger : scenario.task.fingers) frames.push_back(finger.tip_frame);
+    }
+    for (const std::string& frame : frames) {
+      if (!model.hasFrame(frame)) return {};
+      for (const int f : model.supportOf(model.frameIndex(frame)))
+        used[static_cast<size_t>(model.frame(f).q_index)] = 1;
+    }
+  }
+  std::vector<int> held;
+  for (int j = 0; j < model.nq(); ++j) {
+    if (!used[static_cast<size_t>(j)]) held.push_back(j);
+  }
+  return held;
+}
+
 // What only the robot model can check: frames, groups, sizes, limits. A single restoring gain is
 // every hand joint's.
 void checkAgainstModel(const YamlNode& root, const model::Model& model, Scenario& scenario) {
@@ -370,18 +434,6 @@ void checkAgainstModel(const YamlNode& root, const model::Model& model, Scenario
     }
   } else {
     require_frame(task.required("frame"), scenario.task.frame);
-  }
-  const YamlNode initial = root.required("initial_q");
-  if (scenario.plant.initial_q.size() != model.nq()) {
-    initial.fail("expected " + std::to_string(model.nq()) + " joint values (the robot's joints), got " +
-                 std::to_string(scenario.plant.initial_q.size()));
-  }
-  for (int i = 0; i < model.nq(); ++i) {
-    const double q = scenario.plant.initial_q[i];
-    if (q < model.limits(i).lower || q > model.limits(i).upper) {
-      initial.fail("joint '" + model.jointName(i) + "' starts at " + std::to_string(q) + ", outside its limits [" +
-                   std::to_string(model.limits(i).lower) + ", " + std::to_string(model.limits(i).upper) + "]");
-    }
   }
   const auto controller = root.optional("controller");
   const bool hand_arm = scenario.controller.scheme == ControlScheme::kHandArm;
@@ -487,7 +539,6 @@ Scenario loadScenario(const std::string& path, const std::string& directory, con
   const YamlNode robot = root.required("robot");
   const std::filesystem::path base(directory.empty() ? std::filesystem::path(path).parent_path().string() : directory);
   scenario.robot = resolve(base, robot.string());
-  scenario.plant.initial_q = root.required("initial_q").vector(-1, -kMaxLength, kMaxLength);
   scenario.task = readTask(root.required("task"));
   if (const auto trajectory = root.optional("trajectory"))
     scenario.trajectory = readTrajectory(*trajectory, scenario.task.kind);
@@ -520,15 +571,21 @@ Scenario loadScenario(const std::string& path, const std::string& directory, con
               std::to_string(std::llround(max_steps)) + " a plant may take between heartbeats (" +
               std::to_string(std::llround(kPlantStepsPerHeartbeatSecond)) + " per second of run.heartbeat_timeout)");
   }
-  scenario.model = [&] {
+  const model::Model whole_robot = [&] {
     try {
-      return std::make_shared<const model::Model>(loadRobotOrUrdf(scenario.robot));
+      return loadRobotOrUrdf(scenario.robot);
     } catch (const ConfigError& e) {
       robot.fail(e.what());
     } catch (const model::ModelError& e) {
       robot.fail(e.what());
     }
   }();
+  const Eigen::VectorXd start = readInitialQ(root.required("initial_q"), whole_robot);
+  const std::vector<int> held = heldJoints(whole_robot, scenario);
+  scenario.model = std::make_shared<const model::Model>(held.empty() ? whole_robot : whole_robot.holding(held, start));
+  scenario.plant.initial_q.resize(scenario.model->nq());
+  for (int j = 0; j < scenario.model->nq(); ++j)
+    scenario.plant.initial_q[j] = start[whole_robot.jointIndex(scenario.model->jointName(j))];
   checkAgainstModel(root, *scenario.model, scenario);
   return scenario;
 }

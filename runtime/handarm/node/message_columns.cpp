@@ -16,6 +16,18 @@ TableLabels TableLabels::of(const model::Model& model, double period) {
   TableLabels labels;
   for (int j = 0; j < model.nq(); ++j)
     labels.joints.push_back({model.jointName(j), model.jointType(j) == model::JointType::kPrismatic});
+  for (int f = 0; f < model.nframes(); ++f) {
+    const model::Frame& frame = model.frame(f);
+    if (frame.held_type != model::JointType::kFixed) {
+      labels.dependents.push_back(
+          {{frame.joint_name, frame.held_type == model::JointType::kPrismatic}, -1, 0.0, frame.held_value});
+    } else if (!frame.mimic_of.empty()) {
+      labels.dependents.push_back({{frame.joint_name, frame.joint_type == model::JointType::kPrismatic},
+                                   frame.q_index,
+                                   frame.multiplier,
+                                   frame.offset});
+    }
+  }
   labels.period = period;
   return labels;
 }

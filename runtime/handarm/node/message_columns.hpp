@@ -43,9 +43,19 @@ struct TableLabels {
     bool prismatic = false;  // its q in m, q̇ in m/s, effort in N (else rad, rad/s, N·m)
   };
   std::vector<Joint> joints;  // beyond these (none known): j1, j2, ... (revolute)
-  double period = 0.0;        // s; 0 (unknown): t_s of those tables is nan
+  // The joints the messages do not carry but a reader wants beside them: mimic joints (multiplier · the
+  // leader's value + offset) and held joints (leader -1, at `offset`). Their positions and rates follow the
+  // joints' columns.
+  struct Dependent {
+    Joint joint;
+    int leader = -1;
+    double multiplier = 0.0;
+    double offset = 0.0;
+  };
+  std::vector<Dependent> dependents;
+  double period = 0.0;  // s; 0 (unknown): t_s of those tables is nan
 
-  // The model's joints and the controller's period.
+  // The model's joints, mimic and held joints, and the controller's period.
   static TableLabels of(const model::Model& model, double period);
 };
 
@@ -83,10 +93,13 @@ void wallStamp(int64_t utime, const std::string& run_id, int64_t tick, const Tab
   v.integer(column("tick"), tick);
 }
 
-// One column per joint, "<base>_<joint>_<unit>" with the unit of its kind.
+// What the dependent joints' columns (TableLabels::dependents) hold beside a message's joint values.
+enum class Dependents { kNone, kPositions, kRates };
+
+// One column per joint, "<base>_<joint>_<unit>" with the unit of its kind, then the dependent joints'.
 template <class Visitor, class Numbers>
 void joints(std::string_view base, std::string_view revolute_unit, std::string_view prismatic_unit,
-            const Numbers& values, const TableLabels& labels, Visitor& v) {
+            const Numbers& values, const TableLabels& labels, Visitor& v, Dependents dependents = Dependents::kNone) {
   std::string unknown;
   for (size_t j = 0; j < values.size(); ++j) {
     const bool known = j < labels.joints.size();
@@ -95,6 +108,14 @@ void joints(std::string_view base, std::string_view revolute_unit, std::string_v
     v.number({base, known ? std::string_view(labels.joints[j].name) : std::string_view(unknown),
               prismatic ? prismatic_unit : revolute_unit},
              values[j]);
+  }
+  if (dependents == Dependents::kNone) return;
+  for (const TableLabels::Dependent& d : labels.dependents) {
+    const bool carried = d.leader >= 0 && static_cast<size_t>(d.leader) < values.size();
+    const double leader = carried ? static_cast<double>(values[static_cast<size_t>(d.leader)]) : 0.0;
+    double value = dependents == Dependents::kPositions ? d.multiplier * leader + d.offset : d.multiplier * leader;
+    if (d.leader >= 0 && !carried) value = std::nan("");  // a stray message without the leader
+    v.number({base, d.joint.name, d.joint.prismatic ? prismatic_unit : revolute_unit}, value);
   }
 }
 
@@ -128,16 +149,16 @@ void vector3(std::string_view sensor, const char* const (&axes)[3], std::string_
 template <class Visitor>
 void messageColumns(const handarm::joint_state_t& m, const TableLabels& labels, Visitor& v) {
   detail::stamp(m.utime, m.run_id, m.tick, v);
-  detail::joints("q", "rad", "m", m.position, labels, v);
-  detail::joints("qd", "rad_s", "m_s", m.velocity, labels, v);
+  detail::joints("q", "rad", "m", m.position, labels, v, detail::Dependents::kPositions);
+  detail::joints("qd", "rad_s", "m_s", m.velocity, labels, v, detail::Dependents::kRates);
   detail::joints("tau", "nm", "n", m.effort, labels, v);
 }
 
 template <class Visitor>
 void messageColumns(const handarm::joint_command_t& m, const TableLabels& labels, Visitor& v) {
   detail::stamp(m.utime, m.run_id, m.tick, v);
-  detail::joints("q", "rad", "m", m.position, labels, v);
-  detail::joints("qd", "rad_s", "m_s", m.velocity, labels, v);
+  detail::joints("q", "rad", "m", m.position, labels, v, detail::Dependents::kPositions);
+  detail::joints("qd", "rad_s", "m_s", m.velocity, labels, v, detail::Dependents::kRates);
 }
 
 // Each sensor's columns are named by its frame (the message's sensor name; s1, s2, ... for a nameless one).

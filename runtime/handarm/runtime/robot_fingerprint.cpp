@@ -27,7 +27,9 @@ void mix(uint64_t& hash, const std::string& bytes) {
 std::vector<std::string> robotFiles(const std::string& robot) {
   std::vector<std::string> files = {robot};
   const std::string extension = std::filesystem::path(robot).extension().string();
-  if (extension == ".yaml" || extension == ".yml") files.push_back(config::loadRobotDescription(robot).urdf_path);
+  if (extension == ".yaml" || extension == ".yml") {
+    for (const std::string& urdf : config::descriptionUrdfFiles(robot)) files.push_back(urdf);
+  }
   return files;
 }
 

@@ -290,12 +290,6 @@ json jsonArray(const Eigen::Ref<const Eigen::VectorXd>& values) {
 }
 
 // A mesh a URDF names, as the model loader resolves it (relative to the URDF).
-fs::path meshPath(const std::string& filename, const model::Model& model) {
-  const std::string file_scheme = "file://";
-  const fs::path path = filename.rfind(file_scheme, 0) == 0 ? filename.substr(file_scheme.size()) : filename;
-  return path.is_absolute() ? path : fs::path(model.source()).parent_path() / path;
-}
-
 class RobotJson {
  public:
   explicit RobotJson(const model::Model& model) : model_(model) {}
@@ -322,6 +316,8 @@ class RobotJson {
                         {"origin", isometry(frame.origin)},
                         {"axis", jsonArray(frame.axis)},
                         {"q", frame.q_index},
+                        {"multiplier", frame.multiplier},
+                        {"offset", frame.offset},
                         {"shapes", std::move(shapes)}});
     }
     json joints = json::array();
@@ -344,14 +340,15 @@ class RobotJson {
       case Type::kSphere: out.update({{"type", "sphere"}, {"radius", shape.radius}}); break;
       case Type::kMesh:
         out.update(
-            {{"type", "mesh"}, {"mesh", mesh(shape.mesh_filename, link)}, {"scale", jsonArray(shape.mesh_scale)}});
+            {{"type", "mesh"}, {"mesh", mesh(shape, link)}, {"scale", jsonArray(shape.mesh_scale)}});
     }
     return out;
   }
 
-  // The index of the mesh in `meshes_`, each file once (base64 of its bytes; the page parses STL and DAE).
-  int mesh(const std::string& filename, const std::string& link) {
-    const fs::path path = meshPath(filename, model_);
+  // The index of the mesh in `meshes_`, each file once (base64 of its bytes; the page parses STL, DAE and OBJ).
+  int mesh(const model::CollisionShape& shape, const std::string& link) {
+    const std::string& filename = shape.mesh_filename;
+    const fs::path path = shape.mesh_path;
     const auto known = mesh_index_.find(path.string());
     if (known != mesh_index_.end()) return known->second;
     std::string bytes;
@@ -363,10 +360,13 @@ class RobotJson {
     }
     std::string extension = path.extension().string();
     for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    const std::string format = extension == ".stl" ? "stl" : extension == ".dae" ? "dae" : "";
+    const std::string format = extension == ".stl"   ? "stl"
+                               : extension == ".dae" ? "dae"
+                               : extension == ".obj" ? "obj"
+                                                     : "";
     if (format.empty()) {
       std::cerr << "handarm-run view: warning: " << model_.source() << ": link '" << link << "' has the mesh '"
-                << filename << "', neither STL nor DAE: the page leaves it out\n";
+                << filename << "', neither STL, DAE nor OBJ: the page leaves it out\n";
     }
     const int index = static_cast<int>(meshes_.size());
     meshes_.push_back({{"file", path.string()},
@@ -455,7 +455,7 @@ std::string viewPage(const std::string& data) {
   };
   put("/*handarm:style*/", kViewCss);
   std::string scripts;
-  for (const char* script : {kThreeJs, kOrbitControlsJs, kStlLoaderJs, kColladaLoaderJs, kViewJs}) {
+  for (const char* script : {kThreeJs, kOrbitControlsJs, kStlLoaderJs, kColladaLoaderJs, kObjLoaderJs, kViewJs}) {
     scripts += "<script>\n" + std::string(script) + "\n</script>\n";
   }
   put("<!--handarm:scripts-->", scripts);

@@ -12,5 +12,6 @@ extern const char* const kThreeJs;
 extern const char* const kOrbitControlsJs;
 extern const char* const kStlLoaderJs;
 extern const char* const kColladaLoaderJs;
+extern const char* const kObjLoaderJs;
 
 }  // namespace handarm::runtime

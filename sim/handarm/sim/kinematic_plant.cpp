@@ -2,8 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+
+#include <Eigen/Geometry>
 
 #include "handarm/sim/body_layout.hpp"
+#include "handarm/sim/mesh_file.hpp"
 #include "handarm/sim/plant_checks.hpp"
 
 namespace handarm::sim {
@@ -55,13 +59,14 @@ Penetration penetration(const BoxObject& box, const Eigen::Vector3d& c, double r
           box.pose * face};
 }
 
-// Calls touched(object index, material, penetration) for every object of the scene the sphere penetrates.
-template <typename Touched>
-void forEachPenetration(const Scene& scene, const Eigen::Vector3d& c, double r, Touched&& touched) {
+// Calls touched(object index, material, penetration) for every object of the scene that penetrate(object)
+// finds penetrated.
+template <typename Penetrate, typename Touched>
+void forEachPenetration(const Scene& scene, Penetrate&& penetrate, Touched&& touched) {
   int object = 0;
   const auto visit = [&](const auto& objects) {
     for (const auto& item : objects) {
-      const Penetration found = penetration(item, c, r);
+      const Penetration found = penetrate(item);
       if (found.depth > 0) touched(object, item.material, found);
       ++object;
     }
@@ -69,6 +74,27 @@ void forEachPenetration(const Scene& scene, const Eigen::Vector3d& c, double r, 
   visit(scene.planes);
   visit(scene.boxes);
   visit(scene.spheres);
+}
+
+// The vertices the mesh's triangles use, each once, in the link frame (`shape_in_link`), and their
+// bounding sphere.
+void meshTip(const TriangleMesh& mesh, const Eigen::Isometry3d& shape_in_link, std::vector<Eigen::Vector3d>& vertices,
+             Eigen::Vector3d& center, double& radius) {
+  for (const std::uint32_t v : mesh.triangles) {
+    const Eigen::Vector3f at(mesh.vertices[3 * v], mesh.vertices[3 * v + 1], mesh.vertices[3 * v + 2]);
+    vertices.push_back(shape_in_link * at.cast<double>());
+  }
+  // Each once, also where the file repeats them (an STL repeats every vertex per triangle).
+  const auto order = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+  };
+  std::sort(vertices.begin(), vertices.end(), order);
+  vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+  Eigen::AlignedBox3d box;
+  for (const Eigen::Vector3d& vertex : vertices) box.extend(vertex);
+  center = box.center();
+  radius = 0.0;
+  for (const Eigen::Vector3d& vertex : vertices) radius = std::max(radius, (vertex - center).norm());
 }
 
 }  // namespace
@@ -89,14 +115,23 @@ KinematicPlant::KinematicPlant(const model::Model& model, const PlantConfig& con
   for (int f = 0; f < model_.nframes(); ++f) {
     if (sensor_of_frame[f] < 0) continue;
     for (const model::CollisionShape& shape : model_.frame(f).collisions) {
-      if (shape.type != model::CollisionShape::Type::kSphere) {
-        const char* kind = shape.type == model::CollisionShape::Type::kBox        ? "box"
-                           : shape.type == model::CollisionShape::Type::kCylinder ? "cylinder"
-                                                                                  : "mesh";
-        throw error(Code::kInvalidGeometry, "fingertip '", model_.frame(f).name, "' has a collision ", kind,
-                    ": the kinematic plant's contact takes collision spheres only (use the ODE plant, plant.type ode)");
+      using Type = model::CollisionShape::Type;
+      if (shape.type == Type::kBox || shape.type == Type::kCylinder) {
+        throw error(Code::kInvalidGeometry, "fingertip '", model_.frame(f).name, "' has a collision ",
+                    shape.type == Type::kBox ? "box" : "cylinder",
+                    ": the kinematic plant's contact takes collision spheres and meshes only (use the ODE plant, "
+                    "plant.type ode)");
       }
-      tips_.push_back({sensor_of_frame[f], f, shape.origin.translation(), shape.radius});
+      Tip& tip = tips_.emplace_back();
+      tip.sensor = sensor_of_frame[f];
+      tip.frame = f;
+      if (shape.type == Type::kSphere) {
+        tip.center = shape.origin.translation();
+        tip.radius = shape.radius;
+      } else {
+        meshTip(readCollisionMesh(shape, model_.source(), model_.frame(f).name), shape.origin, tip.vertices,
+                tip.center, tip.radius);
+      }
     }
   }
   rng_.seed(config_.noise_seed);
@@ -166,7 +201,18 @@ void KinematicPlant::touch() {
   for (const Tip& tip : tips_) {
     const Eigen::Isometry3d& link = data_.oMf[tip.frame];
     SensorReading& reading = readings[tip.sensor];
-    forEachPenetration(config_.environment, link * tip.center, tip.radius,
+    const Eigen::Vector3d center = link * tip.center;
+    const auto penetrate = [&](const auto& object) {
+      if (tip.vertices.empty()) return penetration(object, center, tip.radius);
+      Penetration deepest;  // depth 0: none
+      if (penetration(object, center, tip.radius).depth <= 0) return deepest;  // the bounding sphere is clear of it
+      for (const Eigen::Vector3d& vertex : tip.vertices) {
+        const Penetration found = penetration(object, link * vertex, 0.0);
+        if (found.depth > deepest.depth) deepest = found;
+      }
+      return deepest;
+    };
+    forEachPenetration(config_.environment, penetrate,
                        [&](int object, const ContactMaterial& material, const Penetration& found) {
                          const Eigen::Vector3d force = material.stiffness * found.depth * found.normal;
                          reading.contact = true;

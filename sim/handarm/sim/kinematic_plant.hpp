@@ -6,11 +6,14 @@
 //
 // It takes the same PlantConfig and gives the same State as Plant. Joint limits as in Plant: q stays
 // within the position limits (each value clamped is counted in State::clamped_setpoints) and q̇ within
-// the velocity limits. A fingertip is a force-sensor link; its URDF collision spheres touch the
-// environment's planes, boxes and spheres (free objects and other shapes are refused). The materials'
-// damping and friction, gravity and the servo settings play no part; the reading has no fingertip weight
-// but the sensor's bias and noise. Without a fresh command q holds (as the ODE servos hold the last
-// set-point, which q already is). step() does not allocate on the heap.
+// the velocity limits. A fingertip is a force-sensor link; its URDF collision spheres and meshes touch
+// the environment's planes, boxes and spheres (free objects and other shapes are refused). A mesh presses
+// by its deepest vertex: d is that vertex's depth and n the normal there, exact against a plane and a
+// face wider than the mesh's part in contact, short of it where an object's edge, corner or curve presses
+// into a mesh face between its vertices. The materials' damping and friction, gravity and the servo
+// settings play no part; the reading has no fingertip weight but the sensor's bias and noise. Without a
+// fresh command q holds (as the ODE servos hold the last set-point, which q already is). step() does not
+// allocate on the heap.
 #pragma once
 
 #include <cstdint>
@@ -37,12 +40,13 @@ class KinematicPlant : public PlantInterface {
   const State& state() const override { return state_; }
 
  private:
-  // A collision sphere of a fingertip, in its link frame.
+  // A collision sphere or mesh of a fingertip, in its link frame.
   struct Tip {
     int sensor = 0;
     int frame = 0;
-    Eigen::Vector3d center = Eigen::Vector3d::Zero();
+    Eigen::Vector3d center = Eigen::Vector3d::Zero();  // a mesh's bounding sphere's
     double radius = 0.0;
+    std::vector<Eigen::Vector3d> vertices;  // a mesh's, each once; empty for a sphere
   };
   void moveJoints(const Eigen::VectorXd& velocity);
   const State& finishStep();

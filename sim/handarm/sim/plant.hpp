@@ -32,7 +32,7 @@ class PlantError : public std::runtime_error {
     kUnknownLink,         // a sensor on a link the model does not have
     kInvalidSensor,       // a sensor on a link that is not fixed to the link before it, or twice
     kInvalidEnvironment,  // negative or zero size, non-unit normal, bad contact material, ...
-    kInvalidGeometry,     // a URDF collision shape with a zero or negative size
+    kInvalidGeometry,     // a URDF collision shape with a zero or negative size, a mesh that cannot be read
     kInvalidGains,        // wrong number of gains, a negative one, a zero damping gain
     kInvalidJointVector,  // a command or initial_q of the wrong size or not finite
     kStartsInCollision,   // a robot link inside a static environment object at initial_q

@@ -107,6 +107,11 @@ void checkGeometry(const model::Model& model) {
     for (size_t s = 0; s < link.collisions.size(); ++s) {
       const model::CollisionShape& shape = link.collisions[s];
       using Type = model::CollisionShape::Type;
+      if (shape.type == Type::kMesh && !(shape.mesh_scale.allFinite() && (shape.mesh_scale.array() != 0).all())) {
+        throw error(Code::kInvalidGeometry, model.source(), ": link '", link.name, "' collision mesh '",
+                    shape.mesh_filename, "' has the scale ", text(shape.mesh_scale),
+                    "; each factor must be finite and not zero (a negative one mirrors)");
+      }
       const bool valid = shape.type == Type::kMesh ||
                          (shape.type == Type::kBox && (shape.box_size.array() > 0).all()) ||
                          (shape.type == Type::kSphere && shape.radius > 0) ||

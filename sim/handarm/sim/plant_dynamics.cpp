@@ -19,22 +19,43 @@ using namespace detail;
 namespace {
 
 constexpr double kUnboundedMotorShare = 0.5;  // of the effort limit, see applyServos
+// A mimic joint's servo closes its gap to the leader's value with this time constant (s): a stiff coupling,
+// as a gear or tendon makes it, that ODE's motor keeps within the leader's effort limit.
+constexpr double kFollowerTimeConstant = 0.005;
 
 }  // namespace
 
+// The unwrapped value of a joint's hinge or slider, relative to its reference, and its rate.
+void Plant::World::readJoint(Servo& servo, double& rate) {
+  if (servo.prismatic) {
+    servo.relative = dJointGetSliderPosition(servo.joint);
+    rate = dJointGetSliderPositionRate(servo.joint);
+  } else {
+    const double angle = dJointGetHingeAngle(servo.joint);
+    servo.relative += std::remainder(angle - servo.relative, 2.0 * kPi);
+    rate = dJointGetHingeAngleRate(servo.joint);
+  }
+}
+
+void Plant::World::setMotor(const Servo& servo, double velocity, double bound, double cfm) {
+  if (servo.prismatic) {
+    dJointSetLMotorParam(servo.motor, dParamVel, velocity);
+    dJointSetLMotorParam(servo.motor, dParamFMax, bound);
+    dJointSetLMotorParam(servo.motor, dParamCFM, cfm);
+  } else {
+    dJointSetAMotorParam(servo.motor, dParamVel, velocity);
+    dJointSetAMotorParam(servo.motor, dParamFMax, bound);
+    dJointSetAMotorParam(servo.motor, dParamCFM, cfm);
+  }
+}
+
 void Plant::World::readJoints() {
   for (int i = 0; i < model.nq(); ++i) {
-    Servo& servo = servos[i];
-    if (servo.prismatic) {
-      servo.relative = dJointGetSliderPosition(servo.joint);
-      state.velocity[i] = dJointGetSliderPositionRate(servo.joint);
-    } else {
-      const double angle = dJointGetHingeAngle(servo.joint);
-      servo.relative += std::remainder(angle - servo.relative, 2.0 * kPi);
-      state.velocity[i] = dJointGetHingeAngleRate(servo.joint);
-    }
-    state.q[i] = servo.reference + servo.relative;
+    readJoint(servos[i], state.velocity[i]);
+    state.q[i] = servos[i].reference + servos[i].relative;
   }
+  double rate = 0.0;
+  for (Servo& follower : followers) readJoint(follower, rate);
 }
 
 // Puts every joint past a position limit back on it and slows every joint past its velocity limit, or
@@ -113,17 +134,21 @@ void Plant::World::applyServos() {
     const bool far_from_bound = !at_velocity_limit && std::abs(predicted) < kUnboundedMotorShare * force_limit;
     const double motor_bound = far_from_bound ? dInfinity : force_limit;
     const Servo& servo = servos[i];
+    setMotor(servo, reference_velocity, motor_bound, cfm);
     if (servo.prismatic) {
-      dJointSetLMotorParam(servo.motor, dParamVel, reference_velocity);
-      dJointSetLMotorParam(servo.motor, dParamFMax, motor_bound);
-      dJointSetLMotorParam(servo.motor, dParamCFM, cfm);
       dJointAddSliderForce(servo.joint, gravity_torque[i]);
     } else {
-      dJointSetAMotorParam(servo.motor, dParamVel, reference_velocity);
-      dJointSetAMotorParam(servo.motor, dParamFMax, motor_bound);
-      dJointSetAMotorParam(servo.motor, dParamCFM, cfm);
       dJointAddHingeTorque(servo.joint, gravity_torque[i]);
     }
+  }
+  // A mimic joint is held on multiplier · q_leader + offset by a rigid motor of its own, as a gear or tendon
+  // holds it, bounded by the leader's effort limit.
+  for (size_t k = 0; k < followers.size(); ++k) {
+    const model::Frame& frame = model.frame(model.mimicFrames()[k]);
+    const Servo& follower = followers[k];
+    const double gap = model::jointValue(frame, state.q) - (follower.reference + follower.relative);
+    const double velocity = frame.multiplier * state.velocity[frame.q_index] + gap / kFollowerTimeConstant;
+    setMotor(follower, velocity, model.limits(frame.q_index).effort, 0.0);
   }
 }
 

@@ -11,7 +11,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <mutex>
+#include <utility>
 
 #include "handarm/sim/ode_conversions.hpp"
 #include "handarm/sim/plant_checks.hpp"
@@ -67,6 +69,8 @@ void Plant::World::destroy() {
   if (robot_space) dSpaceDestroy(robot_space);
   if (environment_space) dSpaceDestroy(environment_space);
   if (world) dWorldDestroy(world);
+  for (const CollisionMesh& mesh : meshes) dGeomTriMeshDataDestroy(mesh.data);  // after the spaces, their geoms
+  meshes.clear();
   contact_group = nullptr;
   robot_space = environment_space = nullptr;
   world = nullptr;
@@ -106,6 +110,7 @@ void Plant::World::build() {
 // and keeps both. So take one step here, with room for max_contacts more contacts, and start again:
 // step() then never allocates.
 void Plant::World::allocateStepMemory() {
+  // growMeshColliders();
   const double rows = 6.0 * (bodies.size() + object_bodies.size()) + 3.0 * config.max_contacts;
   dWorldStepReserveInfo reserve{sizeof(dWorldStepReserveInfo), 1.2f,
                                 static_cast<unsigned>(std::min(3 * 8 * rows * rows, 256e6))};
@@ -148,18 +153,18 @@ void Plant::World::buildRobot() {
     return layout.body_of_frame[frame] >= 0 ? bodies[layout.body_of_frame[frame]] : dBodyID(nullptr);
   };
 
-  servos.resize(model.nq());
-  for (int i = 0; i < model.nq(); ++i) {
-    const int f = model.jointFrame(i);
+  // A hinge (slider) and its motor at frame f's joint, whose value at the reference configuration is `value`.
+  const auto make_joint = [&](int f, double value, dJointFeedback* feedback) {
     const model::Frame& link = model.frame(f);
     const Eigen::Isometry3d joint_frame = data.oMf[link.parent] * link.origin;
     const Eigen::Vector3d axis = joint_frame.linear() * link.axis;
-    Servo& servo = servos[i];
+    Servo servo;
     servo.prismatic = link.joint_type == JointType::kPrismatic;
-    servo.reference = reference[i];
-    const model::JointLimits& limits = model.limits(i);
-    const double lower = limits.lower - reference[i];
-    const double upper = limits.upper - reference[i];
+    servo.reference = value;
+    const model::JointLimits no_limits;
+    const model::JointLimits& limits = link.mimic_of.empty() ? model.limits(link.q_index) : no_limits;
+    const double lower = limits.lower - value;
+    const double upper = limits.upper - value;
     if (servo.prismatic) {
       servo.joint = dJointCreateSlider(world, nullptr);
       dJointAttach(servo.joint, body_of(f), body_of(link.parent));
@@ -188,12 +193,18 @@ void Plant::World::buildRobot() {
       dJointSetAMotorNumAxes(servo.motor, 1);
       dJointSetAMotorAxis(servo.motor, 0, 1, axis.x(), axis.y(), axis.z());
     }
-    dJointSetFeedback(servo.motor, &motor_feedback[i]);
+    if (feedback) dJointSetFeedback(servo.motor, feedback);
     for (size_t b = 0; b < layout.bodies.size(); ++b) {
       const std::vector<int>& support = model.supportOf(layout.bodies[b].link);
       if (std::find(support.begin(), support.end(), f) != support.end()) servo.moved.push_back(static_cast<int>(b));
     }
-  }
+    return servo;
+  };
+  servos.clear();
+  for (int i = 0; i < model.nq(); ++i) servos.push_back(make_joint(model.jointFrame(i), reference[i], &motor_feedback[i]));
+  followers.clear();
+  for (const int f : model.mimicFrames())
+    followers.push_back(make_joint(f, model::jointValue(model.frame(f), reference), nullptr));
 
   sensors.resize(config.sensors.size());
   for (size_t s = 0; s < sensors.size(); ++s) {
@@ -226,7 +237,7 @@ void Plant::World::buildRobot() {
           break;
         case model::CollisionShape::Type::kCylinder: geom = dCreateCylinder(nullptr, shape.radius, shape.length); break;
         case model::CollisionShape::Type::kSphere: geom = dCreateSphere(nullptr, shape.radius); break;
-        case model::CollisionShape::Type::kMesh: continue;  // meshes are not loaded: such a link does not collide
+        case model::CollisionShape::Type::kMesh: geom = meshGeom(shape, link.name); break;
       }
       addGeom(geom, GeomInfo{ContactSide{f, -1}, nullptr, sensor_of_frame[f], b < 0, layout.group_of_frame[f]},
               robot_space);
@@ -245,6 +256,53 @@ void Plant::World::buildRobot() {
   }
 }
 
+// A collision mesh is an ODE trimesh (OPCODE's colliders in Debian's libode), not its convex hull: a hull
+// fills a link's concavities (a palm, the gap between a gripper's jaws), and ODE's convex geom meets a box,
+// sphere, cylinder or capsule at one contact point, so that a flat fingertip pad pressed on a face would
+// rest on a point, where the trimesh gives the four kMaxContactsPerPair asks for. The trimesh takes the
+// mesh as it is, open or not 2-manifold (mesh_file.hpp). What it lacks is an inside: it collides with its
+// surface, so an object must not pass through it in one substep; and trimesh-trimesh contacts (mesh links
+// in self-collision) are rough (ODE gives a 1 mm overlap of two boxes as 20 mm deep). A file used with the
+// same scale by several links is read and built once.
+dGeomID Plant::World::meshGeom(const model::CollisionShape& shape, const std::string& link) {
+  auto mesh = std::find_if(meshes.begin(), meshes.end(), [&](const CollisionMesh& built) {
+    return built.path == shape.mesh_path && built.scale == shape.mesh_scale;
+  });
+  if (mesh == meshes.end()) {
+    detail::TriangleMesh triangles = readCollisionMesh(shape, model.source(), link);
+    mesh = meshes.insert(meshes.end(), {shape.mesh_path, shape.mesh_scale, std::move(triangles), dGeomTriMeshDataCreate()});
+    static_assert(sizeof(dTriIndex) == sizeof(std::uint32_t), "ODE's triangle indices are 32-bit");
+    // Single precision: OPCODE's tree is of floats either way, and it builds it a third faster from them.
+    dGeomTriMeshDataBuildSingle(mesh->data, mesh->triangles.vertices.data(), 3 * sizeof(float),
+                                static_cast<int>(mesh->triangles.vertices.size() / 3), mesh->triangles.triangles.data(),
+                                static_cast<int>(mesh->triangles.triangles.size()), 3 * sizeof(std::uint32_t));
+  }
+  return dCreateTriMesh(nullptr, mesh->data, nullptr, nullptr, nullptr);
+}
+
+// OPCODE's colliders (one set per thread, dAllocateODEDataForThread) list the triangles a query touches in
+// arrays that grow when a query touches more than ever before, and stay. A box and a sphere around the
+// largest mesh touch all its triangles, so that no later contact with a box, cylinder or sphere grows
+// them in a step. (Two meshes in self-collision query another collider, not grown here.)
+void Plant::World::growMeshColliders() {
+  dGeomID largest = nullptr;
+  for (int i = 0; i < dSpaceGetNumGeoms(robot_space); ++i) {
+    const dGeomID geom = dSpaceGetGeom(robot_space, i);
+    if (dGeomGetClass(geom) != dTriMeshClass) continue;
+    if (!largest || dGeomTriMeshGetTriangleCount(geom) > dGeomTriMeshGetTriangleCount(largest)) largest = geom;
+  }
+  if (!largest) return;
+  dReal bounds[6];
+  dGeomGetAABB(largest, bounds);
+  const Eigen::Vector3d low(bounds[0], bounds[2], bounds[4]), high(bounds[1], bounds[3], bounds[5]);
+  const Eigen::Vector3d size = high - low + Eigen::Vector3d::Constant(2 * kTouchMargin);
+  for (const dGeomID around : {dCreateBox(nullptr, size.x(), size.y(), size.z()), dCreateSphere(nullptr, size.norm() / 2)}) {
+    dGeomSetPosition(around, (low.x() + high.x()) / 2, (low.y() + high.y()) / 2, (low.z() + high.z()) / 2);
+    dCollide(largest, around, kMaxContactsPerPair, pair_contacts, sizeof(dContactGeom));
+    dGeomDestroy(around);
+  }
+}
+
 // Every robot body where the last forwardKinematics put its link.
 void Plant::World::placeRobotBodies() {
   for (size_t b = 0; b < layout.bodies.size(); ++b) {
@@ -260,6 +318,9 @@ void Plant::World::placeAtStart() {
     placeBody(object_bodies[o], config.environment.free_objects[o].pose);
   }
   for (int i = 0; i < model.nq(); ++i) servos[i].relative = initial_q[i] - servos[i].reference;
+  for (size_t k = 0; k < followers.size(); ++k) {
+    followers[k].relative = model::jointValue(model.frame(model.mimicFrames()[k]), initial_q) - followers[k].reference;
+  }
 }
 
 // Refuses a robot that starts inside a static environment object, naming the deepest intersection;

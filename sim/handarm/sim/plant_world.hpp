@@ -13,6 +13,7 @@
 #include "handarm/model/kinematics.hpp"
 #include "handarm/model/model.hpp"
 #include "handarm/sim/body_layout.hpp"
+#include "handarm/sim/mesh_file.hpp"
 #include "handarm/sim/plant.hpp"
 
 namespace handarm::sim {
@@ -42,6 +43,8 @@ struct Plant::World {
     double relative = 0.0;   // unwrapped q - reference
     std::vector<int> moved;  // the layout bodies the joint moves: its link's and every one beyond it
   };
+  static void readJoint(Servo& servo, double& rate);  // servo.relative unwrapped, and the joint's rate
+  static void setMotor(const Servo& servo, double velocity, double bound, double cfm);
   // A force sensor reads the wrench its part (layout.sensor_parts) receives from the rest of the robot,
   // kept in sensor_feedback as a weld's feedback would be: the weld's where the part is welded, else the
   // part's motion over the substep less its weight and its contacts (partWrench). Body coordinates have
@@ -62,6 +65,15 @@ struct Plant::World {
     Eigen::Vector3d angular_before = Eigen::Vector3d::Zero();
   };
 
+  // A collision mesh's triangles and ODE's data, which points into them: kept until destroy(). Moving
+  // one keeps its arrays where they are.
+  struct CollisionMesh {
+    std::string path;
+    Eigen::Vector3d scale;
+    detail::TriangleMesh triangles;
+    dTriMeshDataID data = nullptr;
+  };
+
   World(const model::Model& model_in, const PlantConfig& config_in);
   ~World();
 
@@ -70,10 +82,12 @@ struct Plant::World {
   void checkStartIsClear();
   std::string staticObjectLabel(int object) const;
   void buildRobot();
+  dGeomID meshGeom(const model::CollisionShape& shape, const std::string& link);
   void buildEnvironment();
   void placeRobotBodies();
   void placeAtStart();
   void allocateStepMemory();
+  void growMeshColliders();
   void addGeom(dGeomID geom, const GeomInfo& info, dSpaceID space);
   const GeomInfo& infoOf(dGeomID geom) const { return geoms[reinterpret_cast<std::intptr_t>(dGeomGetData(geom))]; }
   void readJoints();
@@ -111,8 +125,10 @@ struct Plant::World {
   std::vector<dBodyID> bodies;         // per layout body
   std::vector<dBodyID> object_bodies;  // per free object
   std::vector<Servo> servos;           // per joint
+  std::vector<Servo> followers;        // per mimic joint (Model::mimicFrames), driven to follow its leader
   std::vector<Sensor> sensors;         // per sensor
   std::vector<GeomInfo> geoms;
+  std::vector<CollisionMesh> meshes;  // one per file and scale
   std::vector<char> self_collision_off;          // per pair of self-collision groups
   std::vector<dJointFeedback> motor_feedback;    // per joint
   std::vector<dJointFeedback> sensor_feedback;   // per sensor

@@ -67,6 +67,7 @@ void gravityTorques(const model::Model& model, const model::Data& data, const Ei
     const Eigen::Vector3d com = data.oMf[f] * link.inertial.com.translation();
     for (const int k : model.supportOf(f)) {
       const model::Frame& joint = model.frame(k);
+      if (!joint.mimic_of.empty()) continue;  // the plant's follower motor holds a mimic joint (plant_dynamics.cpp)
       const Eigen::Vector3d axis = data.oMf[k].linear() * joint.axis;
       const Eigen::Vector3d motion =
           joint.joint_type == model::JointType::kPrismatic ? axis : axis.cross(com - data.oMf[k].translation());

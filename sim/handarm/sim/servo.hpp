@@ -35,7 +35,8 @@ Eigen::VectorXd largestJointInertia(const model::Model& model);
 ServoGains defaultServoGains(const model::Model& model, double bandwidth = kDefaultServoBandwidth);
 
 // Joint torques that hold the robot still against `gravity` (m/s², base frame) at the q of the
-// last forwardKinematics call: τ = -Σ_links J_com(link)ᵀ m_link gravity. Does not allocate.
+// last forwardKinematics call: τ = -Σ_links J_com(link)ᵀ m_link gravity, over the independent joints (the plant holds a
+// mimic joint with a motor of its own). Does not allocate.
 void gravityTorques(const model::Model& model, const model::Data& data, const Eigen::Vector3d& gravity,
                     Eigen::Ref<Eigen::VectorXd> torque);
 

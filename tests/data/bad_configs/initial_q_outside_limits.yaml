@@ -1,4 +1,4 @@
-# expect: joint 'joint4' starts at -1.000000, outside its limits
+# expect: joint 'joint4' starts at -1, outside its limits
 name: planar
 robot: ../../../configs/robots/planar4.yaml
 initial_q: [0.7854, -1.5708, 1.0472, -1.0]

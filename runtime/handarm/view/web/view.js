@@ -96,7 +96,8 @@
         continue;
       }
       multiply(poses[frame.parent], frame.origin, jointFrame);
-      if (frame.q >= 0) multiply(jointFrame, motion(frame, q[offset + frame.q]), poses[i]);
+      // A mimic joint's value is multiplier · its leader's + offset (1 and 0 for the others).
+      if (frame.q >= 0) multiply(jointFrame, motion(frame, frame.multiplier * q[offset + frame.q] + frame.offset), poses[i]);
       else poses[i].set(jointFrame);
     }
   }
@@ -134,13 +135,16 @@
   scene.add(sun);
   const controls = new THREE.OrbitControls(camera, renderer.domElement);
 
+  // A DAE keeps its own materials (as rviz draws it), and takes the shape's where it has none; an STL, and an
+  // OBJ (its material library is another file), take the shape's: the URDF's colour, else grey.
   const meshGeometries = robot.meshes.map((mesh) => {
     if (!mesh.format) return null;
     const bytes = decode(mesh.data, Uint8Array);
     if (mesh.format === 'stl') return { geometry: new THREE.STLLoader().parse(bytes.buffer) };
+    if (mesh.format === 'obj') return { object: new THREE.OBJLoader().parse(new TextDecoder().decode(bytes)), own: false };
     const collada = new THREE.ColladaLoader().parse(new TextDecoder().decode(bytes), '');
     collada.scene.rotation.set(0, 0, 0);  // the URDF places the mesh in its link frame as written
-    return { object: collada.scene };
+    return { object: collada.scene, own: true };
   });
 
   function shapeObject(shape, material) {
@@ -159,7 +163,16 @@
       const mesh = meshGeometries[shape.mesh];
       if (!mesh) return null;
       object = mesh.geometry ? new THREE.Mesh(mesh.geometry, material) : mesh.object.clone();
-      if (mesh.object) object.traverse((child) => { if (child.isMesh && material.transparent) child.material = material; });
+      // ColladaLoader gives a part without a material of the file's an unnamed one; the ghost is all its own colour.
+      const takesShapes = (part) => material.transparent || !mesh.own || !part.name;
+      if (mesh.object) {
+        object.traverse((child) => {
+          if (!child.isMesh) return;
+          child.material = Array.isArray(child.material)
+            ? child.material.map((part) => (takesShapes(part) ? material : part))
+            : takesShapes(child.material) ? material : child.material;
+        });
+      }
       const holder = new THREE.Group();
       object.scale.set(shape.scale[0], shape.scale[1], shape.scale[2]);
       holder.add(object);

@@ -1,0 +1,46 @@
+#include "handarm/model/compose.hpp"
+
+#include <set>
+
+namespace handarm::model {
+namespace {
+
+// What addFrame needs besides the frame: an independent joint's limits.
+JointLimits limitsOf(const Model& model, const Frame& frame) {
+  return frame.q_index >= 0 && frame.mimic_of.empty() ? model.limits(frame.q_index) : JointLimits{};
+}
+
+}  // namespace
+
+Model mount(const Model& base, const Model& part, const Mount& mount, const std::vector<GroupSpec>& groups) {
+  const int link = base.frameIndex(mount.link);
+  const std::string source = base.source() + " + " + part.source();
+  std::set<std::string> joints;
+  for (int f = 1; f < base.nframes(); ++f) joints.insert(base.frame(f).joint_name);
+  const auto shared = [&](const char* what, const std::string& name) {
+    throw ModelError(ModelError::Code::kMalformedUrdf, source + ": the " + std::string(what) + " '" + name +
+                                                           "' is in both (give the mounted part a prefix)");
+  };
+  ModelBuilder builder(base.name() + "+" + part.name(), source);
+  for (int f = 0; f < base.nframes(); ++f) builder.addFrame(base.frame(f), limitsOf(base, base.frame(f)));
+  for (int f = 0; f < part.nframes(); ++f) {
+    Frame frame = part.frame(f);
+    frame.name = mount.prefix + frame.name;
+    if (base.hasFrame(frame.name)) shared("link", frame.name);
+    if (f == 0) {
+      frame.parent = link;
+      frame.joint_name = frame.name + "_mount";
+      frame.joint_type = JointType::kFixed;
+      frame.origin = mount.origin * frame.origin;
+    } else {
+      frame.parent += base.nframes();
+      frame.joint_name = mount.prefix + frame.joint_name;
+      if (!frame.mimic_of.empty()) frame.mimic_of = mount.prefix + frame.mimic_of;
+    }
+    if (!joints.insert(frame.joint_name).second) shared("joint", frame.joint_name);
+    builder.addFrame(std::move(frame), limitsOf(part, part.frame(f)));
+  }
+  return builder.build(groups);
+}
+
+}  // namespace handarm::model

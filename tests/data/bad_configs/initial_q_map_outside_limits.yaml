@@ -1,0 +1,25 @@
+# expect: initial_q.joint4: joint 'joint4' starts at -1, outside its limits
+name: planar
+robot: ../../../configs/robots/planar4.yaml
+initial_q: {joint2: -1.5708, joint4: -1.0}
+task:
+  type: position
+  frame: tip
+trajectory:
+  start_time: 0.0
+  duration: 1.0
+  displacement: [0.0, 0.3, 0.0]
+controller:
+  scheme: hand_arm
+  period: 0.005
+  arm_group: arm
+  hand_group: finger
+  schedule:
+    behaviour: hand_first_then_arm
+plant:
+  dt: 0.001
+  gravity: [0, 0, 0]
+  sensors:
+    - link: tip
+run:
+  duration: 1.0

@@ -1,0 +1,25 @@
+# expect: unknown joint 'wrist' (moving joints: joint1, joint2, joint3, joint4)
+name: planar
+robot: ../../../configs/robots/planar4.yaml
+initial_q: {joint1: 0.7854, wrist: 0.2}
+task:
+  type: position
+  frame: tip
+trajectory:
+  start_time: 0.0
+  duration: 1.0
+  displacement: [0.0, 0.3, 0.0]
+controller:
+  scheme: hand_arm
+  period: 0.005
+  arm_group: arm
+  hand_group: finger
+  schedule:
+    behaviour: hand_first_then_arm
+plant:
+  dt: 0.001
+  gravity: [0, 0, 0]
+  sensors:
+    - link: tip
+run:
+  duration: 1.0
