@@ -36,6 +36,9 @@ controller:
     latch: true
     restore_after_contact: 0.5          # N: alpha3 = 0 until the tip first touches the box
 plant:
+  # The memo's ideal system: on the ODE plant (plant.type=ode) the tip reaches the block after 1 s but does not
+  # settle on it, it slides off its edge within 2 s; that is still open (issue 25).
+  type: kinematic
   dt: 0.001
   gravity: [0, 0, -9.81]
   sensors:
