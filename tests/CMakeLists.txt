@@ -237,6 +237,12 @@ if(TARGET _handarm)
     set_tests_properties(real_robots.${id} PROPERTIES LABELS real_robots TIMEOUT 600 RUN_SERIAL ON)
   endforeach()
 endif()
+# The configs of configs/real/ (their URDFs from build/robot-packages, the venv's share folder) run in process
+# on both plants and show what their headers claim (the switch, the held joints, the press).
+add_test(NAME real_robots.configs
+         COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/real_robots/check_real_configs.py
+                 $<TARGET_FILE:handarm-run> ${PROJECT_SOURCE_DIR}/configs/real ${CMAKE_CURRENT_BINARY_DIR}/real_configs)
+set_tests_properties(real_robots.configs PROPERTIES LABELS real_robots TIMEOUT 900)
 
 # --set overrides, sweeps and the quick plot through handarm-run (in process: no network).
 handarm_add_test(test_experiments test_experiments.cpp)

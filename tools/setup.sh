@@ -62,6 +62,9 @@ else
   fi
   echo "$stamp" > "$venv/.handarm-stamp"
 fi
+# configs/real/ finds example-robot-data's package:// URIs through build/robot-packages (their package_paths:).
+share=$(cd build && echo venv/lib/python3*/site-packages/cmeel.prefix/share)
+ln -sfn "$share" build/robot-packages
 
 echo "setup: building build/ with $jobs jobs"
 cmake --build build -j "$jobs"
