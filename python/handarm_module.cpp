@@ -22,6 +22,7 @@
 #include "handarm/config/robot_config.hpp"
 #include "handarm/ik/solver_factory.hpp"
 #include "handarm/ik/task.hpp"
+#include "handarm/model/compose.hpp"
 #include "handarm/model/kinematics.hpp"
 #include "handarm/model/model.hpp"
 
@@ -374,14 +375,37 @@ ProblemKey problemKey(const Robot& robot, py::handle frame, const IkOptions& opt
   return key;
 }
 
+// The chain of a named frame on a tree whose other branches hold joints (model::chainTo), so that a solve costs what
+// the chain costs; none on a chain or for a Task given (made for the whole robot).
+std::optional<model::Chain> chainFor(const Robot& robot, py::handle frame) {
+  if (py::isinstance<TaskHandle>(frame)) return std::nullopt;
+  const int index = frameOf(robot, frame);
+  std::vector<char> moves(static_cast<size_t>(robot.model.nq()), 0);
+  for (const int f : robot.model.supportOf(index)) moves[static_cast<size_t>(robot.model.frame(f).q_index)] = 1;
+  if (std::count(moves.begin(), moves.end(), 1) == robot.model.nq()) return std::nullopt;
+  return model::chainTo(robot.model, index);
+}
+
 // One solver and task for a robot, a frame (or task) and options: what ik() and ik_batch() run. The robot
 // outlives it (the caller holds it, or it is the robot's own ik_problem).
 class IkProblem {
  public:
   // key: problemKey(*robot, frame, options, pose_target).
   IkProblem(const std::shared_ptr<Robot>& robot, py::handle frame, const IkOptions& options, ProblemKey key)
-      : key_(std::move(key)), task_(taskFor(robot, frame, options, key_.pose_target)) {
-    solver_ = ik::makeSolver(options.solver, robot->model, task_->dimension(), solverSettings(options.settings));
+      : key_(std::move(key)), robot_(robot.get()), chain_(chainFor(*robot, frame)) {
+    if (chain_) {
+      const std::string& name = robot->model.frame(frameOf(*robot, frame)).name;
+      const Eigen::Vector3d point = options.point.value_or(Eigen::Vector3d::Zero());
+      if (key_.pose_target && !options.position_only) {
+        task_ = std::make_shared<ik::PoseTask>(chain_->model, name, point);
+      } else {
+        task_ = std::make_shared<ik::PositionTask>(chain_->model, name, point);
+      }
+    } else {
+      task_ = taskFor(robot, frame, options, key_.pose_target);
+    }
+    solver_ = ik::makeSolver(options.solver, chain_ ? chain_->model : robot->model, task_->dimension(),
+                             solverSettings(options.settings));
   }
 
   bool isFor(const ProblemKey& key) const { return key == key_; }
@@ -393,10 +417,23 @@ class IkProblem {
     if (target.rows() == 3) goal.pose.translation() = target.col(0);
     ik::SolveOptions options = with.solve;
     std::optional<Trace> trace;
+    // On a chain the solve runs on the chain's joints; every other joint keeps q's value.
+    const bool on_chain = chain_ && q.size() == robot_->model.nq();
+    Eigen::VectorXd chain_q;
+    if (on_chain) {
+      chain_q.resize(static_cast<Eigen::Index>(chain_->joints.size()));
+      for (size_t i = 0; i < chain_->joints.size(); ++i) chain_q[static_cast<Eigen::Index>(i)] = q[chain_->joints[i]];
+    }
+    const auto whole = [&](const Eigen::VectorXd& at) {
+      if (!on_chain) return at;
+      Eigen::VectorXd full = q;
+      for (size_t i = 0; i < chain_->joints.size(); ++i) full[chain_->joints[i]] = at[static_cast<Eigen::Index>(i)];
+      return full;
+    };
     const std::function<void(int, const Eigen::VectorXd&, const Eigen::VectorXd&)> record =
         [&](int iteration, const Eigen::VectorXd& at, const Eigen::VectorXd& error) {
           trace->iteration.push_back(iteration);
-          trace->q.push_back(at);
+          trace->q.push_back(whole(at));
           trace->error.push_back(error);
           trace->position_error.push_back(task_->positionError(error));
           trace->orientation_error.push_back(task_->orientationError(error));
@@ -405,7 +442,16 @@ class IkProblem {
       trace.emplace();
       options.observer = &record;
     }
-    const ik::SolveResult result = solver_->solve(*task_, goal, q, options);
+    ik::SolveResult result;
+    if (chain_ && !on_chain) {  // as the whole robot's solver reports a q of the wrong size
+      result.message = "q has " + std::to_string(q.size()) + " values but model '" + robot_->model.name() + "' has " +
+                       std::to_string(robot_->model.nq()) + " moving joints";
+    } else if (on_chain) {
+      result = solver_->solve(*task_, goal, chain_q, options);
+      q = whole(chain_q);
+    } else {
+      result = solver_->solve(*task_, goal, q, options);
+    }
     return {ik::statusName(result.status),
             q,
             result.iterations,
@@ -419,6 +465,8 @@ class IkProblem {
 
  private:
   ProblemKey key_;
+  const Robot* robot_;
+  std::optional<model::Chain> chain_;  // the task and solver are built on it, where there is one
   std::shared_ptr<const ik::PointTask> task_;
   std::unique_ptr<ik::Solver> solver_;
 };

@@ -97,5 +97,42 @@ TEST(Compose, ASharedNameOrAMissingLinkIsRefusedNamingIt) {
   }
 }
 
+// A solve for one fingertip of a tree needs its chain only: the same pose of the tip at the chain's joint values.
+void expectChainPoses(const Model& model, const std::string& tip, size_t chain_joints) {
+  const Chain chain = chainTo(model, model.frameIndex(tip));
+  ASSERT_EQ(chain.joints.size(), chain_joints);
+  ASSERT_EQ(chain.model.nq(), static_cast<int>(chain_joints));
+  std::mt19937 rng(3);
+  Data data(model), chain_data(chain.model);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Eigen::VectorXd q = test::randomConfiguration(model, rng);
+    Eigen::VectorXd chain_q(chain.model.nq());
+    for (size_t i = 0; i < chain.joints.size(); ++i) {
+      EXPECT_EQ(chain.model.jointName(static_cast<int>(i)), model.jointName(chain.joints[i]));
+      chain_q[static_cast<Eigen::Index>(i)] = q[chain.joints[i]];
+    }
+    forwardKinematics(model, data, q);
+    forwardKinematics(chain.model, chain_data, chain_q);
+    EXPECT_LT((data.oMf[model.frameIndex(tip)].matrix() - chain_data.oMf[chain.model.frameIndex(tip)].matrix())
+                  .cwiseAbs()
+                  .maxCoeff(),
+              1e-15);
+  }
+}
+
+TEST(Compose, TheChainOfAFingertipHasItsPathsJointsAndPosesOnly) {
+  const Model hand_arm = Model::fromUrdfFile(robotPath("puma560_salisbury.urdf"));
+  expectChainPoses(hand_arm, "thumb_tip", 9);
+  EXPECT_LT(chainTo(hand_arm, hand_arm.frameIndex("thumb_tip")).model.nframes(), hand_arm.nframes());
+  // A jaw that mimics the other one, off its path: the chain keeps the leader's coordinate.
+  const Model gripper = Model::fromUrdfString(
+      "<robot name='gripper'><link name='base'/><link name='left'/><link name='right'/>"
+      "<joint name='left_joint' type='prismatic'><parent link='base'/><child link='left'/><axis xyz='0 1 0'/>"
+      "<limit lower='0' upper='0.04' effort='10' velocity='0.1'/></joint>"
+      "<joint name='right_joint' type='prismatic'><parent link='base'/><child link='right'/><axis xyz='0 -1 0'/>"
+      "<limit lower='0' upper='0.04' effort='10' velocity='0.1'/><mimic joint='left_joint'/></joint></robot>");
+  expectChainPoses(gripper, "right", 1);
+}
+
 }  // namespace
 }  // namespace handarm::model

@@ -406,3 +406,18 @@ def test_bad_options_and_tasks_raise_clear_errors(puma):
         handarm.ik(puma, pose_task, pose[:3, 3])
     with pytest.raises(ValueError, match=r"point: a task has its own point \(Task.point\)"):
         handarm.ik(puma, pose_task, pose, point=[0, 0, 0.1])
+
+
+def test_ik_on_a_tree_solves_the_fingertips_chain_and_keeps_the_other_joints():
+    hand = handarm.Model.from_urdf(os.path.join(ROBOTS, "puma560_salisbury.urdf"))
+    chain = [i for i, name in enumerate(hand.joint_names) if not name.startswith(("f1_", "f2_"))]  # arm + thumb
+    others = [i for i in range(hand.nq) if i not in chain]
+    solved = 0
+    for q, q0 in zip(random_configurations(hand, 20, seed=3), random_configurations(hand, 20, seed=4)):
+        target = hand.fk(q, "thumb_tip")
+        result = handarm.ik(hand, "thumb_tip", target, q0=q0, options=handarm.SolveOptions(time_budget_us=float("inf")))
+        solved += result.status == "converged"
+        np.testing.assert_array_equal(result.q[others], q0[others])
+        if result.status == "converged":
+            np.testing.assert_allclose(hand.fk(result.q, "thumb_tip")[:3, 3], target[:3, 3], atol=2e-6)
+    assert solved == 20

@@ -1,5 +1,6 @@
 #include "handarm/model/compose.hpp"
 
+#include <algorithm>
 #include <set>
 
 namespace handarm::model {
@@ -41,6 +42,33 @@ Model mount(const Model& base, const Model& part, const Mount& mount, const std:
     builder.addFrame(std::move(frame), limitsOf(part, part.frame(f)));
   }
   return builder.build(groups);
+}
+
+Chain chainTo(const Model& model, int frame) {
+  const std::vector<int>& path = model.pathTo(frame);
+  std::set<std::string> path_joints;
+  for (const int f : path) path_joints.insert(model.frame(f).joint_name);
+  const bool leaders_on_path = std::all_of(path.begin(), path.end(), [&](int f) {
+    return model.frame(f).mimic_of.empty() || path_joints.count(model.frame(f).mimic_of);
+  });
+  if (!leaders_on_path) {  // a mimic joint of the path follows one off it: the other frames stay, their joints held
+    std::vector<char> moves(static_cast<size_t>(model.nq()), 0);
+    for (const int f : model.supportOf(frame)) moves[static_cast<size_t>(model.frame(f).q_index)] = 1;
+    std::vector<int> held, kept;
+    for (int j = 0; j < model.nq(); ++j) (moves[static_cast<size_t>(j)] ? kept : held).push_back(j);
+    return {model.holding(held, Eigen::VectorXd::Zero(model.nq())), kept};
+  }
+  // The frames from the root to `frame` only: what FK of the chain then computes.
+  ModelBuilder builder(model.name(), model.source());
+  std::vector<int> joints;
+  for (size_t k = 0; k < path.size(); ++k) {
+    Frame copy = model.frame(path[k]);
+    copy.parent = static_cast<int>(k) - 1;
+    const bool independent = copy.q_index >= 0 && copy.mimic_of.empty();
+    if (independent) joints.push_back(copy.q_index);
+    builder.addFrame(std::move(copy), limitsOf(model, model.frame(path[k])));
+  }
+  return {builder.build(), joints};
 }
 
 }  // namespace handarm::model
