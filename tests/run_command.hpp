@@ -14,4 +14,10 @@ struct CommandResult {
 
 CommandResult runCommand(const std::vector<std::string>& argv, const std::string& stdin_text = "");
 
+// handarm-kin (of this build) with these arguments.
+inline CommandResult kin(std::vector<std::string> args) {
+  args.insert(args.begin(), std::string(HANDARM_BIN_DIR) + "/handarm-kin");
+  return runCommand(args);
+}
+
 }  // namespace handarm::test

@@ -16,6 +16,16 @@ namespace {
 
 using test::robotPath;
 
+// Two jaws, the right one mirroring the left (a mimic joint).
+Model mimicGripper() {
+  return Model::fromUrdfString(
+      "<robot name='gripper'><link name='base'/><link name='left'/><link name='right'/>"
+      "<joint name='left_joint' type='prismatic'><parent link='base'/><child link='left'/><axis xyz='0 1 0'/>"
+      "<limit lower='0' upper='0.04' effort='10' velocity='0.1'/></joint>"
+      "<joint name='right_joint' type='prismatic'><parent link='base'/><child link='right'/><axis xyz='0 -1 0'/>"
+      "<limit lower='0' upper='0.04' effort='10' velocity='0.1'/><mimic joint='left_joint'/></joint></robot>");
+}
+
 void expectSameRobot(const Model& composed, const Model& whole) {
   ASSERT_EQ(composed.nq(), whole.nq());
   ASSERT_EQ(composed.nframes(), whole.nframes());
@@ -56,12 +66,7 @@ TEST(Compose, ARobotDescriptionAttachesAPartFromItsOwnUrdf) {
 
 TEST(Compose, APrefixRenamesThePartsLinksJointsAndMimicLeaders) {
   const Model arm = Model::fromUrdfFile(robotPath("puma560.urdf"));
-  const Model gripper = Model::fromUrdfString(
-      "<robot name='gripper'><link name='base'/><link name='left'/><link name='right'/>"
-      "<joint name='left_joint' type='prismatic'><parent link='base'/><child link='left'/><axis xyz='0 1 0'/>"
-      "<limit lower='0' upper='0.04' effort='10' velocity='0.1'/></joint>"
-      "<joint name='right_joint' type='prismatic'><parent link='base'/><child link='right'/><axis xyz='0 -1 0'/>"
-      "<limit lower='0' upper='0.04' effort='10' velocity='0.1'/><mimic joint='left_joint'/></joint></robot>");
+  const Model gripper = mimicGripper();
   const Model composed = mount(arm, gripper, {"flange", Eigen::Isometry3d::Identity(), "grip_"});
   EXPECT_EQ(composed.nq(), 7);
   EXPECT_EQ(composed.jointName(6), "grip_left_joint");
@@ -125,12 +130,7 @@ TEST(Compose, TheChainOfAFingertipHasItsPathsJointsAndPosesOnly) {
   expectChainPoses(hand_arm, "thumb_tip", 9);
   EXPECT_LT(chainTo(hand_arm, hand_arm.frameIndex("thumb_tip")).model.nframes(), hand_arm.nframes());
   // A jaw that mimics the other one, off its path: the chain keeps the leader's coordinate.
-  const Model gripper = Model::fromUrdfString(
-      "<robot name='gripper'><link name='base'/><link name='left'/><link name='right'/>"
-      "<joint name='left_joint' type='prismatic'><parent link='base'/><child link='left'/><axis xyz='0 1 0'/>"
-      "<limit lower='0' upper='0.04' effort='10' velocity='0.1'/></joint>"
-      "<joint name='right_joint' type='prismatic'><parent link='base'/><child link='right'/><axis xyz='0 -1 0'/>"
-      "<limit lower='0' upper='0.04' effort='10' velocity='0.1'/><mimic joint='left_joint'/></joint></robot>");
+  const Model gripper = mimicGripper();
   expectChainPoses(gripper, "right", 1);
 }
 

@@ -22,11 +22,6 @@ using nlohmann::json;
 
 const std::string kKin = std::string(HANDARM_BIN_DIR) + "/handarm-kin";
 
-CommandResult kin(std::vector<std::string> args) {
-  args.insert(args.begin(), kKin);
-  return runCommand(args);
-}
-
 void expectBadInput(const CommandResult& result, const std::string& message) {
   EXPECT_EQ(result.exit_code, 2) << result.err;
   EXPECT_NE(result.err.find(message), std::string::npos) << "stderr: " << result.err;

@@ -16,13 +16,6 @@ namespace {
 
 using nlohmann::json;
 
-const std::string kKin = std::string(HANDARM_BIN_DIR) + "/handarm-kin";
-
-CommandResult kin(std::vector<std::string> args) {
-  args.insert(args.begin(), kKin);
-  return runCommand(args);
-}
-
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> out;
   std::istringstream in(text);
