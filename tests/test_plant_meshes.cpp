@@ -1,9 +1,11 @@
 // Collision meshes on both plants (issue 25 item 4): the same cube read from STL, OBJ and DAE (a DAE's
 // unit and node transform applied, a mirroring scale undone); a fingertip whose only collision shape is a
 // mesh presses a box and its force sensor reads the servo's force, as with a box primitive, on the ODE
-// plant, and k d on the kinematic plant; and the meshes a user can get wrong (empty, unreadable, another
-// format, ten million triangles, a zero scale), refused with their file named by both plants and by
-// `handarm-run check` (exit 2), the 10-million-triangle STL at once and without reading it.
+// plant, and k d on the kinematic plant; a free block rests on a mesh fixed to the root; no step allocates
+// when a fine mesh comes into contact; and the meshes a user can get wrong (empty, unreadable, another
+// format, ten million or a million and one triangles, a vertex that is not finite, a zero scale), refused
+// with their file named by both plants and by `handarm-run check` (exit 2), the 10-million-triangle STL at
+// once and without reading it.
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 
@@ -179,12 +181,38 @@ TEST(PlantMeshes, TheKinematicPlantPressesAMeshFingertipByItsDeepestVertex) {
   EXPECT_EQ(clear.state().sensors[0].force_base, Eigen::Vector3d::Zero());
 }
 
+// A link fixed to the root collides by its mesh with a free object: a block falls on the base, a 20 x 20 x 2 cm
+// slab (the cube scaled), and rests on it.
+TEST(PlantMeshes, AFreeObjectRestsOnAMeshFixedToTheRoot) {
+  std::string urdf = test::readFile(kPusher);
+  const std::string base = "<link name=\"base_link\">";
+  urdf.replace(urdf.find(base) + base.size(), 0,
+               "<collision><geometry><mesh filename=\"" + kCollision + "\" scale=\"10 10 1\"/></geometry></collision>");
+  PlantConfig config = boxConfig();
+  config.environment.boxes.clear();
+  config.environment.free_objects.push_back({"block",
+                                             FreeObject::Shape::kBox,
+                                             Eigen::Isometry3d(Eigen::Translation3d(-0.05, 0, 0.04)),
+                                             Eigen::Vector3d::Constant(0.02),
+                                             0,
+                                             0,
+                                             0.2,
+                                             {}});
+  Plant plant(Model::fromUrdfString(urdf, {}, kPusher), config);
+  for (int k = 0; k < 1500; ++k) plant.step();
+  const ObjectState& block = plant.state().objects[0];
+  EXPECT_NEAR(block.pose.translation().z(), 0.02, 1e-3);  // the slab's top at 1 cm, the block's half height 1 cm
+  EXPECT_LT(block.linear_velocity.norm(), 1e-3);
+}
+
 // A binary STL of a sphere of radius `radius` in `rings` x 2 `rings` quads (4 `rings`² - 4 `rings` triangles).
 void writeSphereStl(const std::string& path, double radius, int rings) {
   const auto point = [&](int ring, int segment) {
     const double polar = M_PI * ring / rings, azimuth = M_PI * segment / rings;
-    return Eigen::Vector3f(Eigen::Vector3d(std::sin(polar) * std::cos(azimuth), std::sin(polar) * std::sin(azimuth),
-                                           std::cos(polar)) .cast<float>() * static_cast<float>(radius));
+    return Eigen::Vector3f(
+        Eigen::Vector3d(std::sin(polar) * std::cos(azimuth), std::sin(polar) * std::sin(azimuth), std::cos(polar))
+            .cast<float>() *
+        static_cast<float>(radius));
   };
   std::vector<std::array<Eigen::Vector3f, 3>> triangles;
   for (int ring = 0; ring < rings; ++ring) {
@@ -229,9 +257,14 @@ TEST(PlantMeshes, StepDoesNotAllocateWhenAMeshComesIntoContact) {
     if (name == "sphere") scene.spheres.push_back({"ball", Eigen::Vector3d(kFaceX + 0.02, 0, 0.1), 0.02, {}});
     if (name == "plane") scene.planes.push_back({"wall", -Eigen::Vector3d::UnitX(), -kFaceX, {}});
     if (name == "free cylinder") {
-      scene.free_objects.push_back({"can", FreeObject::Shape::kCylinder,
+      scene.free_objects.push_back({"can",
+                                    FreeObject::Shape::kCylinder,
                                     Eigen::Isometry3d(Eigen::Translation3d(kFaceX + 0.02, 0, 0.1)),
-                                    Eigen::Vector3d::Zero(), 0.02, 0.1, 1.0, {}});
+                                    Eigen::Vector3d::Zero(),
+                                    0.02,
+                                    0.1,
+                                    1.0,
+                                    {}});
     }
     std::size_t allocations = 0, most_contacts = 0;
     std::thread([&] {
@@ -304,6 +337,38 @@ TEST_F(PlantMeshErrors, AnEmptyOrUnreadableMesh) {
                 "' has the scale (1, 0, 1); each factor must be finite and not zero (a negative one mirrors)");
 }
 
+// The mesh of a link fixed to the root, which nothing can touch here (no free object, no self-collision), is
+// not built but still read.
+TEST_F(PlantMeshErrors, ABadMeshOnALinkFixedToTheRoot) {
+  std::string urdf = test::readFile(kPusher);
+  const std::string base = "<link name=\"base_link\">";
+  urdf.replace(urdf.find(base) + base.size(), 0,
+               "<collision><geometry><mesh filename=\"package://handarm_test_meshes/meshes/empty.obj\"/></geometry>"
+               "</collision>");
+  try {
+    Plant plant(Model::fromUrdfString(urdf, {}, kPusher), boxConfig());
+    FAIL() << "an empty mesh on the base";
+  } catch (const PlantError& e) {
+    EXPECT_EQ(std::string(e.what()), kPusher +
+                                         ": link 'base_link' has the collision mesh "
+                                         "'package://handarm_test_meshes/meshes/empty.obj': " +
+                                         kPackage + "/meshes/empty.obj: it has no triangles (an empty mesh)");
+  }
+}
+
+TEST_F(PlantMeshErrors, AVertexThatIsNotFinite) {
+  const std::string far = folder_ + "/far.obj";
+  std::ofstream(far) << "v 0 0 0\nv 1e39 0 0\nv 0 0.01 0\nf 1 2 3\n";  // 1e39: beyond a float
+  EXPECT_EQ(geometryError(pusher(far)), kPusher + ": link 'tip' has the collision mesh '" + far + "': " + far +
+                                            ": vertex 1 is (inf, 0, 0) in the file: not finite");
+  // Finite in the file, but not once scaled.
+  std::string urdf = test::readFile(kPusher);
+  urdf.replace(urdf.find(kCollision) + kCollision.size() + 1, 0, " scale=\"1e300 1 1\"");
+  EXPECT_EQ(geometryError(Model::fromUrdfString(urdf, {}, kPusher)),
+            kPusher + ": link 'tip' has the collision mesh '" + kCollision + "': " + kPackage +
+                "/meshes/box.stl: vertex 0 at (-1e+298, -0.01, -0.01) m is not finite as a float");
+}
+
 // Refused by its size before it is read: at once and without the memory to read it.
 TEST_F(PlantMeshErrors, TenMillionTrianglesAreRefusedBeforeTheFileIsRead) {
   const std::string huge = folder_ + "/huge.stl";
@@ -337,19 +402,20 @@ TEST_F(PlantMeshErrors, AMeshOfMoreThanAMillionTriangles) {
 TEST_F(PlantMeshErrors, HandarmRunCheckRefusesABadMeshWithExit2) {
   const std::string huge = folder_ + "/huge.stl";
   writeHugeStl(huge);
-  const auto check = [&](const std::string& collision) {
-    std::string urdf = test::readFile(kPusher);
-    urdf.replace(urdf.find(kCollision), kCollision.size(), collision);
-    const std::string visual = "package://handarm_test_meshes/meshes/box.obj";
-    urdf.replace(urdf.find(visual), visual.size(), kPackage + "/meshes/box.obj");
-    std::ofstream(folder_ + "/robot.urdf") << urdf;
-    std::ofstream(folder_ + "/run.yaml")
-        << "name: pusher\nrobot: robot.urdf\ninitial_q: [0.0]\ntask: {type: position, frame: tip}\n"
-           "trajectory: {start_time: 0.0, duration: 0.5, displacement: [0.01, 0.0, 0.0]}\n"
-           "controller: {scheme: solver, solver: dls, period: 0.005}\n"
-           "plant: {dt: 0.001, sensors: [{link: tip}]}\nrun: {duration: 0.5}\n";
-    return runCommand({kRun, "check", folder_ + "/run.yaml"});
-  };
+  const auto check =
+      [&](const std::string& collision) {
+        std::string urdf = test::readFile(kPusher);
+        urdf.replace(urdf.find(kCollision), kCollision.size(), collision);
+        const std::string visual = "package://handarm_test_meshes/meshes/box.obj";
+        urdf.replace(urdf.find(visual), visual.size(), kPackage + "/meshes/box.obj");
+        std::ofstream(folder_ + "/robot.urdf") << urdf;
+        std::ofstream(folder_ + "/run.yaml")
+            << "name: pusher\nrobot: robot.urdf\ninitial_q: [0.0]\ntask: {type: position, frame: tip}\n"
+               "trajectory: {start_time: 0.0, duration: 0.5, displacement: [0.01, 0.0, 0.0]}\n"
+               "controller: {scheme: solver, solver: dls, period: 0.005}\n"
+               "plant: {dt: 0.001, sensors: [{link: tip}]}\nrun: {duration: 0.5}\n";
+        return runCommand({kRun, "check", folder_ + "/run.yaml"});
+      };
   const CommandResult good = check(kPackage + "/meshes/box.dae");
   EXPECT_EQ(good.exit_code, 0) << good.err;
   const CommandResult empty = check(kPackage + "/meshes/empty.obj");

@@ -196,7 +196,8 @@ def check_mesh_colour(folder, obj_path, rgba):
            f"the page does not carry the OBJ's bytes once: {[mesh['format'] for mesh in robot['meshes']]}")
     shapes = [shape for frame in robot["frames"] for shape in frame["shapes"]
               if shape["type"] == "mesh" and meshes and shape["mesh"] == meshes[0]]
-    expect(len(shapes) == 1 and shapes[0].get("rgba") == rgba, f"the OBJ's shape and colour on the page: {shapes}")
+    expect(len(shapes) == 1 and all(abs(a - b) < 1e-6 for a, b in zip(shapes[0].get("rgba", []), rgba)) and
+           len(shapes[0].get("rgba", [])) == 4, f"the OBJ's shape and colour on the page: {shapes}")
     png = os.path.join(folder, "shot.png")
     chromium(f"file://{folder}/view.html#t=2.0&size=800x600", f"--screenshot={png}")
     if not expect(os.path.exists(png), "chromium wrote no screenshot of the OBJ"):

@@ -339,8 +339,7 @@ class RobotJson {
         break;
       case Type::kSphere: out.update({{"type", "sphere"}, {"radius", shape.radius}}); break;
       case Type::kMesh:
-        out.update(
-            {{"type", "mesh"}, {"mesh", mesh(shape, link)}, {"scale", jsonArray(shape.mesh_scale)}});
+        out.update({{"type", "mesh"}, {"mesh", mesh(shape, link)}, {"scale", jsonArray(shape.mesh_scale)}});
     }
     return out;
   }

@@ -129,8 +129,8 @@ KinematicPlant::KinematicPlant(const model::Model& model, const PlantConfig& con
         tip.center = shape.origin.translation();
         tip.radius = shape.radius;
       } else {
-        meshTip(readCollisionMesh(shape, model_.source(), model_.frame(f).name), shape.origin, tip.vertices,
-                tip.center, tip.radius);
+        meshTip(readCollisionMesh(shape, model_.source(), model_.frame(f).name), shape.origin, tip.vertices, tip.center,
+                tip.radius);
       }
     }
   }
@@ -205,7 +205,8 @@ void KinematicPlant::touch() {
     const auto penetrate = [&](const auto& object) {
       if (tip.vertices.empty()) return penetration(object, center, tip.radius);
       Penetration deepest;  // depth 0: none
-      if (penetration(object, center, tip.radius).depth <= 0) return deepest;  // the bounding sphere is clear of it
+      // Clear of the object when its bounding sphere is.
+      if (penetration(object, center, tip.radius).depth <= 0) return deepest;
       for (const Eigen::Vector3d& vertex : tip.vertices) {
         const Penetration found = penetration(object, link * vertex, 0.0);
         if (found.depth > deepest.depth) deepest = found;

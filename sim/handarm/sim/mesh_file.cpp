@@ -45,8 +45,7 @@ std::vector<std::pair<const aiMesh*, Eigen::Matrix4d>> meshInstances(const aiSce
 
 }  // namespace
 
-TriangleMesh readCollisionMesh(const model::CollisionShape& shape, const std::string& source,
-                               const std::string& link) {
+TriangleMesh readCollisionMesh(const model::CollisionShape& shape, const std::string& source, const std::string& link) {
   const std::string& path = shape.mesh_path;
   const std::string prefix = source + ": link '" + link + "' has the collision mesh '" + shape.mesh_filename + "': ";
   const auto refuse = [&](const auto&... problem) {
@@ -112,10 +111,12 @@ TriangleMesh readCollisionMesh(const model::CollisionShape& shape, const std::st
     const auto first = static_cast<std::uint32_t>(out.vertices.size() / 3);
     std::vector<Eigen::Vector3d> placed(mesh->mNumVertices);
     for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
-      const aiVector3D& p = mesh->mVertices[v];
-      placed[v] = linear * Eigen::Vector3d(p.x, p.y, p.z) + offset;
-      if (!placed[v].allFinite()) throw refuse("vertex ", v, " is not finite ", text(placed[v]));
-      for (int k = 0; k < 3; ++k) out.vertices.push_back(static_cast<float>(placed[v][k]));
+      const Eigen::Vector3d read(mesh->mVertices[v].x, mesh->mVertices[v].y, mesh->mVertices[v].z);
+      if (!read.allFinite()) throw refuse("vertex ", v, " is ", text(read), " in the file: not finite");
+      placed[v] = linear * read + offset;
+      const Eigen::Vector3f single = placed[v].cast<float>();  // what ODE gets
+      if (!single.allFinite()) throw refuse("vertex ", v, " at ", text(placed[v]), " m is not finite as a float");
+      out.vertices.insert(out.vertices.end(), single.data(), single.data() + 3);
     }
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& face = mesh->mFaces[f];

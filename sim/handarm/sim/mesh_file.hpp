@@ -34,7 +34,7 @@ struct TriangleMesh {
 // degenerate (zero-area) triangles. Throws PlantError (kInvalidGeometry) "SOURCE: link 'LINK' has the
 // collision mesh 'URI': PATH: ..." for a file that cannot be read, is not STL, DAE or OBJ, is larger
 // than kMaxMeshFileBytes (before assimp reads it) or holds more than kMaxMeshTriangles triangles, has no
-// triangle, or a vertex that is not finite.
+// triangle, or a vertex that is not finite (in the file, or as a float once scaled).
 TriangleMesh readCollisionMesh(const model::CollisionShape& shape, const std::string& source, const std::string& link);
 
 }  // namespace handarm::sim::detail

@@ -110,7 +110,7 @@ void Plant::World::build() {
 // and keeps both. So take one step here, with room for max_contacts more contacts, and start again:
 // step() then never allocates.
 void Plant::World::allocateStepMemory() {
-  // growMeshColliders();
+  growMeshColliders();
   const double rows = 6.0 * (bodies.size() + object_bodies.size()) + 3.0 * config.max_contacts;
   dWorldStepReserveInfo reserve{sizeof(dWorldStepReserveInfo), 1.2f,
                                 static_cast<unsigned>(std::min(3 * 8 * rows * rows, 256e6))};
@@ -201,7 +201,8 @@ void Plant::World::buildRobot() {
     return servo;
   };
   servos.clear();
-  for (int i = 0; i < model.nq(); ++i) servos.push_back(make_joint(model.jointFrame(i), reference[i], &motor_feedback[i]));
+  for (int i = 0; i < model.nq(); ++i)
+    servos.push_back(make_joint(model.jointFrame(i), reference[i], &motor_feedback[i]));
   followers.clear();
   for (const int f : model.mimicFrames())
     followers.push_back(make_joint(f, model::jointValue(model.frame(f), reference), nullptr));
@@ -226,6 +227,9 @@ void Plant::World::buildRobot() {
     }
   }
 
+  // A link fixed to the root meets only free objects and, in self-collision, the robot: without them its mesh
+  // is read (a bad one is refused all the same) but not built (a humanoid's held legs: most of its triangles).
+  const bool static_links_collide = config.self_collision || !config.environment.free_objects.empty();
   for (int f = 0; f < model.nframes(); ++f) {
     const model::Frame& link = model.frame(f);
     const int b = layout.body_of_frame[f];
@@ -237,8 +241,11 @@ void Plant::World::buildRobot() {
           break;
         case model::CollisionShape::Type::kCylinder: geom = dCreateCylinder(nullptr, shape.radius, shape.length); break;
         case model::CollisionShape::Type::kSphere: geom = dCreateSphere(nullptr, shape.radius); break;
-        case model::CollisionShape::Type::kMesh: geom = meshGeom(shape, link.name); break;
+        case model::CollisionShape::Type::kMesh:
+          geom = meshGeom(shape, link.name, b >= 0 || static_links_collide);
+          break;
       }
+      if (!geom) continue;
       addGeom(geom, GeomInfo{ContactSide{f, -1}, nullptr, sensor_of_frame[f], b < 0, layout.group_of_frame[f]},
               robot_space);
       if (b < 0) {
@@ -263,21 +270,23 @@ void Plant::World::buildRobot() {
 // mesh as it is, open or not 2-manifold (mesh_file.hpp). What it lacks is an inside: it collides with its
 // surface, so an object must not pass through it in one substep; and trimesh-trimesh contacts (mesh links
 // in self-collision) are rough (ODE gives a 1 mm overlap of two boxes as 20 mm deep). A file used with the
-// same scale by several links is read and built once.
-dGeomID Plant::World::meshGeom(const model::CollisionShape& shape, const std::string& link) {
+// same scale by several links is read and built once. Without `build`, the mesh is read and no geom made.
+dGeomID Plant::World::meshGeom(const model::CollisionShape& shape, const std::string& link, bool build) {
   auto mesh = std::find_if(meshes.begin(), meshes.end(), [&](const CollisionMesh& built) {
     return built.path == shape.mesh_path && built.scale == shape.mesh_scale;
   });
   if (mesh == meshes.end()) {
     detail::TriangleMesh triangles = readCollisionMesh(shape, model.source(), link);
-    mesh = meshes.insert(meshes.end(), {shape.mesh_path, shape.mesh_scale, std::move(triangles), dGeomTriMeshDataCreate()});
+    if (!build) return nullptr;
+    mesh = meshes.insert(meshes.end(),
+                         {shape.mesh_path, shape.mesh_scale, std::move(triangles), dGeomTriMeshDataCreate()});
     static_assert(sizeof(dTriIndex) == sizeof(std::uint32_t), "ODE's triangle indices are 32-bit");
     // Single precision: OPCODE's tree is of floats either way, and it builds it a third faster from them.
     dGeomTriMeshDataBuildSingle(mesh->data, mesh->triangles.vertices.data(), 3 * sizeof(float),
                                 static_cast<int>(mesh->triangles.vertices.size() / 3), mesh->triangles.triangles.data(),
                                 static_cast<int>(mesh->triangles.triangles.size()), 3 * sizeof(std::uint32_t));
   }
-  return dCreateTriMesh(nullptr, mesh->data, nullptr, nullptr, nullptr);
+  return build ? dCreateTriMesh(nullptr, mesh->data, nullptr, nullptr, nullptr) : nullptr;
 }
 
 // OPCODE's colliders (one set per thread, dAllocateODEDataForThread) list the triangles a query touches in
@@ -296,7 +305,8 @@ void Plant::World::growMeshColliders() {
   dGeomGetAABB(largest, bounds);
   const Eigen::Vector3d low(bounds[0], bounds[2], bounds[4]), high(bounds[1], bounds[3], bounds[5]);
   const Eigen::Vector3d size = high - low + Eigen::Vector3d::Constant(2 * kTouchMargin);
-  for (const dGeomID around : {dCreateBox(nullptr, size.x(), size.y(), size.z()), dCreateSphere(nullptr, size.norm() / 2)}) {
+  for (const dGeomID around :
+       {dCreateBox(nullptr, size.x(), size.y(), size.z()), dCreateSphere(nullptr, size.norm() / 2)}) {
     dGeomSetPosition(around, (low.x() + high.x()) / 2, (low.y() + high.y()) / 2, (low.z() + high.z()) / 2);
     dCollide(largest, around, kMaxContactsPerPair, pair_contacts, sizeof(dContactGeom));
     dGeomDestroy(around);

@@ -82,7 +82,7 @@ struct Plant::World {
   void checkStartIsClear();
   std::string staticObjectLabel(int object) const;
   void buildRobot();
-  dGeomID meshGeom(const model::CollisionShape& shape, const std::string& link);
+  dGeomID meshGeom(const model::CollisionShape& shape, const std::string& link, bool build);
   void buildEnvironment();
   void placeRobotBodies();
   void placeAtStart();
@@ -128,7 +128,7 @@ struct Plant::World {
   std::vector<Servo> followers;        // per mimic joint (Model::mimicFrames), driven to follow its leader
   std::vector<Sensor> sensors;         // per sensor
   std::vector<GeomInfo> geoms;
-  std::vector<CollisionMesh> meshes;  // one per file and scale
+  std::vector<CollisionMesh> meshes;             // one per file and scale
   std::vector<char> self_collision_off;          // per pair of self-collision groups
   std::vector<dJointFeedback> motor_feedback;    // per joint
   std::vector<dJointFeedback> sensor_feedback;   // per sensor
