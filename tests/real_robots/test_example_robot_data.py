@@ -7,7 +7,7 @@ For each robot:
   their leaders, as handarm's) to 1e-12 m and 1e-12 rad at random configurations within the limits, the
   independent joints matched by name (handarm's q is in joint-name order, Pinocchio's in tree order);
 - the default handarm.ik(robot, tip, target) call (dls, q0 = zeros; its 20 ms wall-clock budget replaced by a cap
-  of 1000 restarts, so that what is solved does not depend on the machine's load) solves at least 99.5 % of
+  of 5000 restarts, so that what is solved does not depend on the machine's load) solves at least 99.5 % of
   reachable targets (FK of random q within the limits) of every tip: each leaf link of the URDF's
   tree below a moving joint, one per chain of moving joints (the one farthest down); a solve counts when it
   converged, the joints that move the tip are within their limits (the others keep q0's zeros, which may lie
@@ -18,8 +18,8 @@ the venv's python that tools/setup.sh makes (tools/requirements-real-robots.txt:
 the module's pybind11 2.10 cannot share a process with). Environment: HANDARM_REAL_ROBOTS_VENV (default
 build/venv), HANDARM_REAL_ROBOTS_TARGETS (IK targets per tip, default 1000). Fixed seeds (per robot); no timing
 assertions: the FK errors, success rates and call times are printed (pytest -s).
-Baxter's gripper fingers (a prismatic joint of 2 cm travel at the end of 7 arm joints) stay below 99.5 %:
-their floor is what they reach (IK_SHARE_OF), a gap of issue 25 the test keeps from growing.
+The hardest tips, the gripper fingers of Panda and Baxter (a prismatic joint of 2 to 4 cm travel after 7 arm
+joints), need the restarts: with 1000 they solved 97.5 % to 99.5 %, with 5000 99.8 % to 100 %.
 """
 import json
 import math
@@ -44,8 +44,7 @@ IK_TARGETS = int(os.environ.get("HANDARM_REAL_ROBOTS_TARGETS", "1000"))
 FK_TOLERANCE = 1e-12  # m and rad
 IK_TOLERANCE = 1e-6 * 1.01  # the default position_tolerance and orientation_tolerance, and 1 % for the measure
 IK_SHARE = 0.995
-IK_OPTIONS = dict(time_budget_us=float("inf"), restarts=1000)
-IK_SHARE_OF = {"baxter": 0.97}  # its finger tips: 97.5 % to 98.8 % solved (the docstring)
+IK_OPTIONS = dict(time_budget_us=float("inf"), restarts=5000)
 
 
 def read_robots():
@@ -268,8 +267,7 @@ def test_default_ik_solves_reachable_targets_of_every_tip(robot, pinocchio):
         print(f"\n{robot.id}: {tip} ({chain} joints on its path): {solved}/{len(targets)} solved "
               f"({100 * solved / len(targets):.1f} %), Python call median {statistics.median(call_us):.0f} us, "
               f"max {max(call_us):.0f} us{'; ' + missed if missed else ''}", end="")
-        share = IK_SHARE_OF.get(robot.id, IK_SHARE) if "finger" in tip else IK_SHARE
-        if solved < share * len(targets) - 1e-9:
+        if solved < IK_SHARE * len(targets) - 1e-9:
             failures.append(f"{tip}: {solved}/{len(targets)}")
     print()
-    assert not failures, f"below the share to solve: {failures}"
+    assert not failures, f"below {100 * IK_SHARE} % solved: {failures}"
