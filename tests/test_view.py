@@ -305,9 +305,11 @@ def listening_addresses():
 
 def live_checks(work):
     folder = os.path.join(work, "live")
-    # 3 s in real time: long enough to see rows come in.
+    # 3 s in real time: long enough to see rows come in. What is checked is the view, not the deadlines: on a busy
+    # machine a real-time run may miss more than run.max_missed_share's 5 % of them and fail for that alone.
     process = subprocess.Popen([RUN, os.path.join(CONFIGS, "planar_line.yaml"), "--inproc", "--view", "--output",
-                                folder, "--set", "run.duration=3", "--set", "run.clock=realtime"],
+                                folder, "--set", "run.duration=3", "--set", "run.clock=realtime",
+                                "--set", "run.max_missed_share=1"],
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     url = None
     deadline = time.time() + 60
