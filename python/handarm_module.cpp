@@ -379,11 +379,9 @@ ProblemKey problemKey(const Robot& robot, py::handle frame, const IkOptions& opt
 // the chain costs; none on a chain or for a Task given (made for the whole robot).
 std::optional<model::Chain> chainFor(const Robot& robot, py::handle frame) {
   if (py::isinstance<TaskHandle>(frame)) return std::nullopt;
-  const int index = frameOf(robot, frame);
-  std::vector<char> moves(static_cast<size_t>(robot.model.nq()), 0);
-  for (const int f : robot.model.supportOf(index)) moves[static_cast<size_t>(robot.model.frame(f).q_index)] = 1;
-  if (std::count(moves.begin(), moves.end(), 1) == robot.model.nq()) return std::nullopt;
-  return model::chainTo(robot.model, index);
+  model::Chain chain = model::chainTo(robot.model, frameOf(robot, frame));
+  if (static_cast<int>(chain.joints.size()) == robot.model.nq()) return std::nullopt;
+  return chain;
 }
 
 // One solver and task for a robot, a frame (or task) and options: what ik() and ik_batch() run. The robot
