@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Reproduces the papers' figures: builds what they need, writes every figure's CSV and PNG to out/figures/
-# (issue 6; the README's figures section says what matches the papers). Usage: tools/reproduce.sh [--repeats N]
+# (issue 6; docs/figures.md says what matches the papers). Usage: tools/reproduce.sh [--repeats N]
 # (N: solves per timed point of the finger paper's Figs. 4-6, default 31). Run it on an idle machine:
 # Figs. 4-6 are computation times.
 set -euo pipefail

@@ -81,7 +81,7 @@ def planar_and_puma(directory, configs, figure, config_name, hand_columns):
 
 def force_task(directory, configs):
     config = config_of(configs, "memo_fig9")
-    stiffness = config["plant"]["environment"]["planes"][0].get("stiffness", 1e4)  # README: the default stiffness
+    stiffness = config["plant"]["environment"]["planes"][0].get("stiffness", 1e4)  # the default (docs/config.md)
     desired = math.hypot(*config["force"]["desired"])
     plants = summary(directory)
     kinematic, ode = plants[("memo_fig9_10", "kinematic")], plants[("memo_fig9_10", "ode")]

@@ -18,7 +18,7 @@
 namespace handarm::model {
 namespace {
 
-// The ranges a URDF's quantities must lie in (README.md, "Ranges"): far beyond any robot, far below
+// The ranges a URDF's quantities must lie in (docs/config.md, "Ranges"): far beyond any robot, far below
 // what overflows ODE (which aborts on a mass near 1e300).
 constexpr double kMaxMass = 1e4;     // kg, a link's mass
 constexpr double kMaxInertia = 1e4;  // kg m^2, each element of a link's inertia tensor

@@ -19,7 +19,7 @@
 namespace handarm::config {
 namespace {
 
-// The ranges of the physical quantities (README.md, "Ranges"): far beyond any hand-arm task, and far
+// The ranges of the physical quantities (docs/config.md, "Ranges"): far beyond any hand-arm task, and far
 // below what overflows the solvers or ODE (which aborts on values near 1e300).
 constexpr double kMaxLength = 1e3;        // m: points, moves, positions, offsets; also rad (joint values)
 constexpr double kMaxAcceleration = 1e3;  // m/s^2, each component of gravity

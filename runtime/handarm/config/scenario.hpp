@@ -1,7 +1,7 @@
 // A run's YAML file -> a validated Scenario: the robot, the task and its trajectory, the force profile,
 // the controller (the memo's hand-arm scheme or any solver), the ODE plant and the runtime. Every key is
 // known, every value in range, every frame and group exists in the robot; errors name
-// "FILE:LINE:COL: key.path: what". configs/*.yaml are the examples; README.md documents the format.
+// "FILE:LINE:COL: key.path: what". configs/*.yaml are the examples; docs/config.md documents the format.
 #pragma once
 
 #include <array>
