@@ -43,16 +43,18 @@ struct PressResult {
   double depth;            // deepest penetration, m
   Eigen::Vector3d normal;  // of the deepest contact
   double servo_law_error;  // |τ - kp (q_d - q)| / |τ| at the end
+  double last_joint_torque;  // N m, what joint 4's servo applied
 };
 
 // Presses with the robot's force `push` (N, on the wall) at the contact point: set-point
 // q_d = q0 + Kp⁻¹ Jᵀ push; then compares what the sensor reads with the equilibrium of the torques
 // the servo applied.
-PressResult press(const Eigen::Vector2d& push, double seconds, const ContactMaterial& wall = {1e4, 50, 0.5}) {
+PressResult press(const Eigen::Vector2d& push, double seconds, const ContactMaterial& wall = {1e4, 50, 0.5},
+                  const std::string& sensor = "tip") {
   const Model model = Model::fromUrdfFile(test::robotPath("planar4.urdf"));
   PlantConfig config;
   config.initial_q = touchingConfiguration();
-  config.sensors = {{"tip"}};
+  config.sensors = {{sensor}};
   config.environment.planes.push_back({"wall", -Eigen::Vector3d::UnitX(), -kWallX, wall});
   Plant plant(model, config);
 
@@ -90,6 +92,7 @@ PressResult press(const Eigen::Vector2d& push, double seconds, const ContactMate
   result.static_force = transposed.colPivHouseholderQr().solve(state.torque);
   result.static_residual = (transposed * result.static_force - state.torque).norm() / state.torque.norm();
   result.speed = state.velocity.cwiseAbs().maxCoeff();
+  result.last_joint_torque = state.torque[3];
   result.servo_law_error =
       (state.torque - plant.gains().kp.cwiseProduct(command.q - state.q)).norm() / state.torque.norm();
   return result;
@@ -119,6 +122,22 @@ TEST(PlantContact, FingertipSensorReadsTheStaticEquilibriumOfTheServoForce) {
   const Eigen::Vector3d weight(0, 0, -0.001 * 9.81);
   const Eigen::Vector3d lever(kTipRadius, 0, 0);
   EXPECT_LT((result.sensor_torque - lever.cross(result.sensor_force - weight)).norm(), 1e-6);
+}
+
+// A real hand's fingertip is often its last phalanx, moved by its joint (no fixed tip link to put a
+// sensor on): the sensor then reads what that joint transmits, the wall's force and, about the joint's
+// axis, the motor torque that balances it.
+TEST(PlantContact, ASensorOnTheLastMovingLinkReadsWhatItsJointTransmits) {
+  const Eigen::Vector2d push(5.0, 0.0);
+  const PressResult on_tip = press(push, 2.0);
+  const PressResult on_link4 = press(push, 2.0, {1e4, 50, 0.5}, "link4");
+  EXPECT_LT(on_link4.speed, 1e-3) << "not at rest yet";
+  EXPECT_TRUE(on_link4.contact_flag) << "the tip sphere's contact is the distal link's";
+  EXPECT_LT((on_link4.sensor_force.head<2>() - on_tip.sensor_force.head<2>()).norm(), 0.01 * push.norm());
+  EXPECT_LT((-on_link4.sensor_force.head<2>() - on_link4.static_force).norm(), 0.02 * push.norm());
+  std::cout << "link4 sensor torque " << on_link4.sensor_torque.transpose() << " N m, joint 4 torque "
+            << on_link4.last_joint_torque << " N m\n";
+  EXPECT_NEAR(on_link4.sensor_torque.z(), -on_link4.last_joint_torque, 0.01 * std::abs(on_link4.last_joint_torque));
 }
 
 TEST(PlantContact, TheSensorScalesWithTheServoForce) {

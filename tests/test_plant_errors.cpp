@@ -87,13 +87,13 @@ TEST_F(PlantErrorsPlanar, ASensorOnALinkThatDoesNotExist) {
          "tip)");
 }
 
-TEST_F(PlantErrorsPlanar, ASensorOnALinkThatIsNotFixedToTheLinkBeforeIt) {
-  config.sensors = {{"link4"}};
+TEST_F(PlantErrorsPlanar, ASensorOnAMovingLinkWithAMovingLinkBeyondIt) {
+  config.sensors = {{"link3"}};
   expect(Code::kInvalidSensor,
-         "sensor on link 'link4': a sensor needs a link fixed to the link before it, but its joint 'joint4' moves");
+         "sensor on link 'link3': its joint 'joint3' moves, and so does joint 'joint4' beyond it; a sensor needs a "
+         "link fixed to the link before it, or a last link of its chain");
   config.sensors = {{"base_link"}};
-  expect(Code::kInvalidSensor,
-         "sensor on link 'base_link': a sensor needs a link fixed to the link before it, but it is the root");
+  expect(Code::kInvalidSensor, "sensor on link 'base_link': a sensor needs a link before it, but it is the root");
   config.sensors = {{"tip"}, {"tip"}};
   expect(Code::kInvalidSensor, "sensor on link 'tip' given twice");
   config.sensors = {{"tip", -0.1}};

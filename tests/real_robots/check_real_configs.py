@@ -52,6 +52,23 @@ def check_line(output, label, arm_joints, hand_joints, held, max_error_mm):
     check(all(moved([start, end], j) == 0 for j in held), f"{label}: the held joints stay where initial_q puts them")
 
 
+def check_press(output, label, sensor, hand_joints, held):
+    """The force task's claims: 5 N held on the block to the end, the arm took over, the finger restored."""
+    force = table(output, "force.csv")
+    t_end = float(force[-1]["t_s"])
+    settled = [row for row in force if float(row["t_s"]) >= t_end - 2.0]
+    pushes = [float(row[f"{sensor}_base_fz_n"]) for row in settled]
+    check(min(pushes) > 4.9 and max(pushes) < 5.1,
+          f"{label}: presses the block with 5 N over the last 2 s ({min(pushes):.3f} to {max(pushes):.3f} N)")
+    check(all(int(row[f"{sensor}_contact_count"]) > 0 for row in settled), f"{label}: in contact over the last 2 s")
+    gains = table(output, "gains.csv")
+    check(any(float(row["alpha2_ratio"]) > 0 for row in gains), f"{label}: the arm takes over from the hand (eq. 20)")
+    state = table(output, "state.csv")
+    restored = max(abs(float(state[-1][f"q_{j}_rad"]) - float(state[0][f"q_{j}_rad"])) for j in hand_joints)
+    check(restored < 0.02, f"{label}: the finger is back at its initial posture (eq. 19; {restored:.4f} rad off)")
+    check(all(state[-1][f"q_{j}_rad"] == state[0][f"q_{j}_rad"] for j in held), f"{label}: the held joints stay")
+
+
 def main():
     handarm_run, configs, out = sys.argv[1], Path(sys.argv[2]), Path(sys.argv[3])
     g1_arm = ["left_shoulder_pitch_joint", "left_elbow_joint", "left_wrist_roll_joint"]
@@ -67,14 +84,20 @@ def main():
         output = run(handarm_run, configs / "ur5_allegro_index_line.yaml", out / f"ur5_{plant}", f"plant.type={plant}")
         if output:
             check_line(output, f"ur5_allegro_index_line ({plant})", ur5_arm, index, ur5_held, 5.0)
-    output = run(handarm_run, configs / "ur5_allegro_index_press.yaml", out / "press")
+    presses = (("ur5_allegro_index_press", "allegro_link_3.0_tip", index, ur5_held),
+               ("g1_thumb_press", "left_hand_thumb_2_link", g1_thumb, g1_held))
+    for name, sensor, hand_joints, held in presses:
+        for plant in ("ode", "kinematic"):
+            output = run(handarm_run, configs / f"{name}.yaml", out / f"{name}_{plant}", f"plant.type={plant}")
+            if output:
+                check_press(output, f"{name} ({plant})", sensor, hand_joints, held)
+    # Why the presses set servo_bandwidth: at the default 10 Hz the finger's joints give way and the tip slides
+    # off the block on the ODE plant.
+    output = run(handarm_run, configs / "ur5_allegro_index_press.yaml", out / "press_soft", "plant.servo_bandwidth=0")
     if output:
         force = table(output, "force.csv")
-        last = force[-1]
-        pressing = -float(last["allegro_link_3.0_tip_base_fz_n"]) if "allegro_link_3.0_tip_base_fz_n" in last else None
-        check(pressing is not None and abs(abs(pressing) - 5.0) < 0.1,
-              f"ur5_allegro_index_press: the tip presses the block with 5 N at the end (reads {pressing})")
-        check(int(last["allegro_link_3.0_tip_contact_count"]) == 1, "ur5_allegro_index_press: in contact at the end")
+        lost = sum(int(row["allegro_link_3.0_tip_contact_count"]) == 0 for row in force[len(force) // 2:])
+        check(lost > 0, f"ur5_allegro_index_press with the default servo bandwidth: loses the block ({lost} rows)")
     if failures:
         print(f"{len(failures)} claim(s) failed")
         return 1

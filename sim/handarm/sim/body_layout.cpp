@@ -37,6 +37,17 @@ void lump(const model::Model& model, const BodyLayout& layout, const std::vector
   }
 }
 
+// The first frame beyond `frame` moved by a joint of its own, or -1 (parents come before children).
+int firstMovingBeyond(const model::Model& model, int frame) {
+  for (int f = frame + 1; f < model.nframes(); ++f) {
+    if (model.frame(f).joint_type == JointType::kFixed) continue;
+    for (int up = model.frame(f).parent; up >= frame; up = model.frame(up).parent) {
+      if (up == frame) return f;
+    }
+  }
+  return -1;
+}
+
 }  // namespace
 
 BodyLayout layBodies(const model::Model& model, const std::vector<int>& sensor_of_frame) {
@@ -57,7 +68,7 @@ BodyLayout layBodies(const model::Model& model, const std::vector<int>& sensor_o
     const model::Frame& link = model.frame(f);
     const bool moves = link.joint_type != JointType::kFixed;
     const int sensor = sensor_of_frame[f];
-    const bool welded = sensor >= 0 && (moves_beyond[f] || layout.body_of_frame[link.parent] < 0);
+    const bool welded = sensor >= 0 && !moves && (moves_beyond[f] || layout.body_of_frame[link.parent] < 0);
     if (moves || welded) {
       layout.body_of_frame[f] = static_cast<int>(layout.bodies.size());
       layout.bodies.emplace_back().link = f;
@@ -112,9 +123,16 @@ std::vector<int> sensorOfFrame(const model::Model& model, const std::vector<Sens
     }
     const int f = model.frameIndex(sensor.link);
     const model::Frame& link = model.frame(f);
-    if (link.parent < 0 || link.joint_type != JointType::kFixed) {
-      throw error(Code::kInvalidSensor, "sensor on link '", sensor.link, "': a sensor needs a link fixed to the link ",
-                  "before it, but ", link.parent < 0 ? "it is the root" : "its joint '" + link.joint_name + "' moves");
+    if (link.parent < 0) {
+      throw error(Code::kInvalidSensor, "sensor on link '", sensor.link, "': a sensor needs a link before it, but it ",
+                  "is the root");
+    }
+    // A moving sensor link reads what its joint transmits; a joint beyond it would transmit a share of that.
+    const int moving_beyond = link.joint_type == JointType::kFixed ? -1 : firstMovingBeyond(model, f);
+    if (moving_beyond >= 0) {
+      throw error(Code::kInvalidSensor, "sensor on link '", sensor.link, "': its joint '", link.joint_name,
+                  "' moves, and so does joint '", model.frame(moving_beyond).joint_name, "' beyond it; a sensor needs ",
+                  "a link fixed to the link before it, or a last link of its chain");
     }
     if (sensor_of_frame[f] >= 0) throw error(Code::kInvalidSensor, "sensor on link '", sensor.link, "' given twice");
     const auto check_noise = [&](double value, const char* what, const char* unit) {

@@ -3,7 +3,8 @@
 // sensor's link and the links fixed beyond it are a part of the body of the link before it: the plant
 // works out the wrench on that part from its motion and its contacts, so the sensor adds no body and no
 // constraint to ODE's step. Only a sensor with moving links beyond it, or fixed to the root, gets a body
-// of its own, welded to the link before it, and reads the weld's force.
+// of its own, welded to the link before it, and reads the weld's force. A sensor on a last link moved by
+// its joint is that link's whole body, its wrench worked out the same way: what the joint transmits.
 #pragma once
 
 #include <vector>

@@ -30,7 +30,7 @@ class PlantError : public std::runtime_error {
     kInvalidMass,         // a moving body with zero or negative mass
     kInvalidInertia,      // a moving body whose inertia is not positive definite
     kUnknownLink,         // a sensor on a link the model does not have
-    kInvalidSensor,       // a sensor on a link that is not fixed to the link before it, or twice
+    kInvalidSensor,       // a sensor on the root or a moving link with moving links beyond it, or twice
     kInvalidEnvironment,  // negative or zero size, non-unit normal, bad contact material, ...
     kInvalidGeometry,     // a URDF collision shape with a zero or negative size, a mesh that cannot be read
     kInvalidGains,        // wrong number of gains, a negative one, a zero damping gain
@@ -107,8 +107,10 @@ struct Scene {
   std::vector<FreeObject> free_objects;
 };
 
-// A force sensor between link `link` (a fingertip) and the link before it, to which `link` must be
-// attached by a fixed joint. Optional Gaussian noise (standard deviations) and a constant bias are
+// A force sensor between link `link` (a fingertip) and the link before it, to which `link` is attached
+// by a fixed joint, or by a moving one when no joint moves beyond `link` (a distal phalanx whose mesh is
+// the fingertip): then it reads the wrench that joint transmits, its motor's torque about the axis
+// included, as a six-axis sensor in the joint would. Optional Gaussian noise (standard deviations) and a constant bias are
 // added to the reading in the sensor frame; the noise is drawn from the plant's seeded generator.
 struct SensorConfig {
   std::string link;

@@ -246,7 +246,7 @@ void Plant::World::buildRobot() {
           break;
       }
       if (!geom) continue;
-      addGeom(geom, GeomInfo{ContactSide{f, -1}, nullptr, sensor_of_frame[f], b < 0, layout.group_of_frame[f]},
+      addGeom(geom, GeomInfo{ContactSide{f, -1}, nullptr, layout.part_of_frame[f], b < 0, layout.group_of_frame[f]},
               robot_space);
       if (b < 0) {
         placeGeom(geom, data.oMf[f] * shape.origin);
