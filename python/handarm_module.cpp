@@ -22,6 +22,7 @@
 #include "handarm/config/robot_config.hpp"
 #include "handarm/ik/solver_factory.hpp"
 #include "handarm/ik/task.hpp"
+#include "handarm/model/chain_values.hpp"
 #include "handarm/model/compose.hpp"
 #include "handarm/model/kinematics.hpp"
 #include "handarm/model/model.hpp"
@@ -179,9 +180,10 @@ py::tuple fkJacobian(Robot& robot, const Configuration& q, py::handle frame,
   return py::reinterpret_borrow<py::tuple>(out);
 }
 
-// Model.fk_jacobian as a METH_FASTCALL method of its own, without pybind11's dispatcher: that takes ~0.2 us of
-// a call's ~0.65 us and ~0.25 us more for a keyword argument (out=, as a loop passes it). The arguments are
-// fkJacobian's, parsed as Python parses a def's; exceptions are translated as pybind11 translates them.
+// Model.fk_jacobian as a METH_FASTCALL method of its own, without pybind11's dispatcher, which took about
+// a third of a call, more with a keyword argument (out=, as a loop passes it; the times: bench/RESULTS.md).
+// The arguments are fkJacobian's, parsed as Python parses a def's; exceptions are translated as pybind11
+// translates them.
 PyObject* fkJacobianCall(PyObject* self, PyObject* const* args, Py_ssize_t nargs, PyObject* kwnames) {
   static const char* const names[] = {"q", "frame", "point", "out"};
   PyObject* values[] = {nullptr, nullptr, Py_None, Py_None};
@@ -379,9 +381,7 @@ ProblemKey problemKey(const Robot& robot, py::handle frame, const IkOptions& opt
 // the chain costs; none on a chain or for a Task given (made for the whole robot).
 std::optional<model::Chain> chainFor(const Robot& robot, py::handle frame) {
   if (py::isinstance<TaskHandle>(frame)) return std::nullopt;
-  model::Chain chain = model::chainTo(robot.model, frameOf(robot, frame));
-  if (static_cast<int>(chain.joints.size()) == robot.model.nq()) return std::nullopt;
-  return chain;
+  return model::properChainTo(robot.model, robot.model.frame(frameOf(robot, frame)).name);
 }
 
 // One solver and task for a robot, a frame (or task) and options: what ik() and ik_batch() run. The robot
@@ -418,14 +418,11 @@ class IkProblem {
     // On a chain the solve runs on the chain's joints; every other joint keeps q's value.
     const bool on_chain = chain_ && q.size() == robot_->model.nq();
     Eigen::VectorXd chain_q;
-    if (on_chain) {
-      chain_q.resize(static_cast<Eigen::Index>(chain_->joints.size()));
-      for (size_t i = 0; i < chain_->joints.size(); ++i) chain_q[static_cast<Eigen::Index>(i)] = q[chain_->joints[i]];
-    }
+    if (on_chain) model::gatherChain(*chain_, q, chain_q);
     const auto whole = [&](const Eigen::VectorXd& at) {
       if (!on_chain) return at;
       Eigen::VectorXd full = q;
-      for (size_t i = 0; i < chain_->joints.size(); ++i) full[chain_->joints[i]] = at[static_cast<Eigen::Index>(i)];
+      model::scatterChain(*chain_, at, full);
       return full;
     };
     const std::function<void(int, const Eigen::VectorXd&, const Eigen::VectorXd&)> record =

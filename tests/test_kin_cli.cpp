@@ -1,6 +1,7 @@
 // handarm-kin as users and scripts call it: its JSON answers, its batch mode and its errors.
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -257,6 +258,34 @@ TEST(HandarmKin, IkWithNoOptionsSolvesRandomPumaPosesFromZero) {
               (answer["status"] == "iteration_limit" && answer["time_us"].get<double>() >= 20000);
   }
   EXPECT_EQ(solved, 40) << r.out;
+}
+
+// On a tree the solve runs on the frame's chain: the other branches keep the seed's values through every restart
+// (on the whole tree a restart drew them at random: the second finger and the thumb moved for the first's goal).
+TEST(HandarmKin, IkOnATreeMovesOnlyTheFramesChain) {
+  const std::string urdf = robotPath("puma560_salisbury.urdf");
+  const std::vector<double> seed = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3};
+  std::string seed_text;
+  for (const double value : seed) seed_text += (seed_text.empty() ? "" : ",") + std::to_string(value);
+  const std::string trace = ::testing::TempDir() + "tree_trace.csv";
+  const CommandResult r = kin({"ik", "--urdf", urdf, "--frame", "f1_tip", "--target", "0.5,0.3,0.4,0,1,0,0", "--seed",
+                               seed_text, "--trace", trace});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const json answer = json::parse(r.out);
+  EXPECT_GT(answer["restarts"].get<int>(), 0) << "the goal is meant to need restarts";
+  const std::vector<double> q = answer["q"];
+  ASSERT_EQ(q.size(), seed.size());
+  for (size_t j = 9; j < seed.size(); ++j) EXPECT_EQ(q[j], seed[j]) << "joint " << j << " is off the chain";
+  const model::Model model = model::Model::fromUrdfFile(urdf);
+  model::Data data(model);
+  model::forwardKinematics(model, data, Eigen::Map<const Eigen::VectorXd>(q.data(), 15));
+  EXPECT_LT((data.oMf[model.frameIndex("f1_tip")].translation() - Eigen::Vector3d(0.5, 0.3, 0.4)).norm(), 1e-6);
+  std::ifstream in(trace);
+  std::string header, row;
+  std::getline(in, header);
+  EXPECT_EQ(std::count(header.begin(), header.end(), ','), 5 + 15) << "the trace holds every joint: " << header;
+  ASSERT_TRUE(std::getline(in, row));
+  EXPECT_EQ(std::count(row.begin(), row.end(), ','), 5 + 15) << row;
 }
 
 // --time-budget-us inf: no budget (one descent to the iteration cap, as the finger figures ask for).

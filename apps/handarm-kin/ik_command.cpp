@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "handarm/io/csv.hpp"
+#include "handarm/model/chain_values.hpp"
 #include "json_writer.hpp"
 #include "number_list.hpp"
 
@@ -52,10 +53,11 @@ IkCalculator::IkCalculator(const model::Model& model, const std::string& frame, 
                            const IkQuery& query)
     : model_(model),
       query_(query),
-      position_task_(model, frame, point),
-      pose_task_(model, frame, point),
-      position_solver_(ik::makeSolver(query.solver, model, 3, solverSettings(query))),
-      pose_solver_(ik::makeSolver(query.solver, model, 6, solverSettings(query))),
+      chain_(model::properChainTo(model, frame)),
+      position_task_(solved(), frame, point),
+      pose_task_(solved(), frame, point),
+      position_solver_(ik::makeSolver(query.solver, solved(), 3, solverSettings(query))),
+      pose_solver_(ik::makeSolver(query.solver, solved(), 6, solverSettings(query))),
       default_seed_(Eigen::VectorXd::Zero(model.nq())) {
   options_.position_tolerance = positive(query.tolerance, "--tol");
   options_.orientation_tolerance =
@@ -89,6 +91,8 @@ int IkCalculator::solve(const Eigen::VectorXd& target_values, const Eigen::Vecto
     target.pose.linear() = quaternion.normalized().toRotationMatrix();
   }
   Eigen::VectorXd q = seed;
+  if (chain_) model::gatherChain(*chain_, seed, chain_q_);
+  Eigen::VectorXd& solved_q = chain_ ? chain_q_ : q;
   ik::SolveOptions options = options_;
   std::unique_ptr<io::FileLineSink> trace;
   io::CsvLine line;
@@ -100,7 +104,9 @@ int IkCalculator::solve(const Eigen::VectorXd& target_values, const Eigen::Vecto
         for (int k = 0; k < 3; ++k) line.addNumber(target_values[k] - error[k]);
         line.addNumber(error.head<3>().norm());
         line.addNumber(pose ? error.tail<3>().norm() : 0.0);
-        for (Eigen::Index j = 0; j < at.size(); ++j) line.addNumber(at[j]);
+        if (chain_) model::scatterChain(*chain_, at, q);
+        const Eigen::VectorXd& joints = chain_ ? q : at;
+        for (Eigen::Index j = 0; j < joints.size(); ++j) line.addNumber(joints[j]);
         trace->writeLine(line.finish());
       };
   if (!query_.trace_path.empty()) {
@@ -112,8 +118,9 @@ int IkCalculator::solve(const Eigen::VectorXd& target_values, const Eigen::Vecto
     trace->writeLine(line.finish());
     options.observer = &record;
   }
-  const ik::SolveResult result = pose ? pose_solver_->solve(pose_task_, target, q, options)
-                                      : position_solver_->solve(position_task_, target, q, options);
+  const ik::SolveResult result = pose ? pose_solver_->solve(pose_task_, target, solved_q, options)
+                                      : position_solver_->solve(position_task_, target, solved_q, options);
+  if (chain_) model::scatterChain(*chain_, chain_q_, q);
   if (result.status == ik::Status::kInvalidInput) throw std::invalid_argument(where + ": " + result.message);
   JsonWriter json;
   json.beginObject().key("status").value(ik::statusName(result.status)).key("q").vector(q);

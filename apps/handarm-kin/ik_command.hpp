@@ -6,6 +6,7 @@
 #include <string>
 
 #include "handarm/ik/solver_factory.hpp"
+#include "handarm/model/compose.hpp"
 
 namespace handarm::apps {
 
@@ -33,7 +34,7 @@ struct IkQuery {
   std::optional<double> switch_distance;  // m, switched: JT-MSDLS within this distance of the goal
 };
 
-// Solves one target after another on one model and frame, printing one JSON line each.
+// Solves one target after another on one model and frame, printing one JSON line each (q: every joint of the model).
 class IkCalculator {
  public:
   IkCalculator(const model::Model& model, const std::string& frame, const Eigen::Vector3d& point, const IkQuery& query);
@@ -44,9 +45,14 @@ class IkCalculator {
 
  private:
   int solve(const Eigen::VectorXd& target, const Eigen::VectorXd& seed, const std::string& where);
+  const model::Model& solved() const { return chain_ ? chain_->model : model_; }
 
   const model::Model& model_;
   IkQuery query_;
+  // The frame's chain where the model is a tree with other branches: the solve costs what the chain costs, every
+  // other joint keeping the seed's value.
+  std::optional<model::Chain> chain_;
+  Eigen::VectorXd chain_q_;
   ik::PositionTask position_task_;
   ik::PoseTask pose_task_;
   std::unique_ptr<ik::Solver> position_solver_, pose_solver_;
