@@ -11,6 +11,7 @@
 # Usage: tools/memo_figures.sh BIN_DIR OUT_DIR
 set -euo pipefail
 bin=$1 out=$2
+source "$(dirname "$0")/figure_runs.sh"
 configs="$(dirname "$0")/../configs"
 mkdir -p "$out/runs"
 for pair in memo_fig7:memo_fig7 planar_line:memo_fig8 memo_fig8_no_latch:memo_fig8_no_latch memo_fig9:memo_fig9_10 \
@@ -18,6 +19,6 @@ for pair in memo_fig7:memo_fig7 planar_line:memo_fig8 memo_fig8_no_latch:memo_fi
   whole_hand_case1:whole_hand_case1 whole_hand_case2:whole_hand_case2 whole_hand_case3:whole_hand_case3 \
   whole_hand_case3_hand:whole_hand_case3_hand; do
   config=${pair%%:*} figure=${pair#*:}
-  "$bin/handarm-run" "$configs/$config.yaml" --inproc --output "$out/runs/$config" >/dev/null
+  figure_run "$bin" "$configs/$config.yaml" "$out/runs/$config"
   cp "$out/runs/$config/figure.csv" "$out/$figure.csv"
 done

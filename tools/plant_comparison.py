@@ -11,6 +11,7 @@ memo_fig9_10.csv, memo_fig11_13.csv), KINEMATIC_DIR one run folder per config ru
   plants_summary.csv    per figure and plant: the largest tracking error, the force peak over |F_d|, the switch
                         time (the first row where an arm joint has left q0 by more than 1 mrad) and the contact
                         time (|F| > 10 % of |F_d|) and the time from which |F - F_d| stays below 2 % of |F_d|
+tools/real_figures.py imports its helpers (the side-by-side CSV, the switch and settling times).
 """
 import csv
 import math
@@ -50,20 +51,44 @@ def switch_time(rows, arm):
     return next((row["t_s"] for row in moved), math.nan)
 
 
+def desired_force(rows):
+    """|F_d| once ramped: its largest value over the rows."""
+    return max(math.hypot(row["fd_x_n"], row["fd_y_n"], row["fd_z_n"]) for row in rows)
+
+
+def settled_time(rows, desired, axes="xyz"):
+    """The time from which |F - F_d| (along the axes) stays below SETTLED_SHARE of |F_d| to the last row (nan if
+    it never does)."""
+    settled = math.nan
+    for row in reversed(rows):
+        error = math.dist([row[f"f_{a}_n"] for a in axes], [row[f"fd_{a}_n"] for a in axes])
+        if error >= SETTLED_SHARE * desired:
+            break
+        settled = row["t_s"]
+    return settled
+
+
 def force_summary(rows):
     """(peak |F| / |F_d|, contact time, settling time) over the rows, all nan without a desired force."""
     if "fd_x_n" not in rows[0]:
         return math.nan, math.nan, math.nan
-    desired = max(math.hypot(row["fd_x_n"], row["fd_y_n"], row["fd_z_n"]) for row in rows)
+    desired = desired_force(rows)
     force = [math.hypot(row["f_x_n"], row["f_y_n"], row["f_z_n"]) for row in rows]
     contact = next((row["t_s"] for row, f in zip(rows, force) if f > CONTACT_SHARE * desired), math.nan)
-    settled = math.nan
-    for row in reversed(rows):
-        error = math.dist([row[f"f_{a}_n"] for a in "xyz"], [row[f"fd_{a}_n"] for a in "xyz"])
-        if error >= SETTLED_SHARE * desired:
-            break
-        settled = row["t_s"]
-    return max(force) / desired, contact, settled
+    return max(force) / desired, contact, settled_time(rows, desired)
+
+
+def write_side_by_side(path, name, runs, columns):
+    """path: t_s, then each of the columns twice, <what>_ode_<unit> and <what>_kinematic_<unit>, from
+    runs = {plant: rows}, the two plants' tables of one figure (they must have the same ticks)."""
+    if [row["t_s"] for row in runs["ode"]] != [row["t_s"] for row in runs["kinematic"]]:
+        sys.exit(f"{os.path.basename(sys.argv[0])}: {name}: the two plants' figure tables have other ticks")
+    header = ["t_s"] + [f"{what}_{plant}_{unit}" for what, unit in map(split_unit, columns) for plant in PLANTS]
+    with open(path, "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(header)
+        for ticks in zip(*(runs[plant] for plant in PLANTS)):
+            writer.writerow([f"{ticks[0]['t_s']:.6g}"] + [f"{row[c]:.9g}" for c in columns for row in ticks])
 
 
 def summary_row(figure, plant, rows, arm):
@@ -78,15 +103,7 @@ def main():
     for figure, ode_csv, run, arm, columns in FIGURES:
         runs = {"ode": read(os.path.join(ode_dir, ode_csv)),
                 "kinematic": read(os.path.join(kinematic_dir, run, "figure.csv"))}
-        if [row["t_s"] for row in runs["ode"]] != [row["t_s"] for row in runs["kinematic"]]:
-            sys.exit(f"plant_comparison.py: {figure}: the two plants' figure tables have other ticks")
-        header = ["t_s"] + [f"{what}_{plant}_{unit}" for what, unit in map(split_unit, columns) for plant in PLANTS]
-        with open(os.path.join(out, f"plants_{figure}.csv"), "w", newline="") as f:
-            writer = csv.writer(f)
-            writer.writerow(header)
-            for ode, kinematic in zip(runs["ode"], runs["kinematic"]):
-                writer.writerow([f"{ode['t_s']:.6g}"] + [f"{source[c]:.9g}" for c in columns
-                                                          for source in (ode, kinematic)])
+        write_side_by_side(os.path.join(out, f"plants_{figure}.csv"), figure, runs, columns)
         summary += [summary_row(figure, plant, runs[plant], arm) for plant in PLANTS]
     with open(os.path.join(out, "plants_summary.csv"), "w", newline="") as f:
         writer = csv.writer(f)

@@ -7,9 +7,9 @@
 set -euo pipefail
 bin=$1 out=$2
 here="$(dirname "$0")"
+source "$here/figure_runs.sh"
 mkdir -p "$out/kinematic"
 for config in memo_fig7 planar_line memo_fig9 default; do
-  "$bin/handarm-run" "$here/../configs/$config.yaml" --set plant.type=kinematic --inproc \
-    --output "$out/kinematic/$config" >/dev/null
+  figure_run "$bin" "$here/../configs/$config.yaml" "$out/kinematic/$config" --set plant.type=kinematic
 done
 /usr/bin/python3 "$here/plant_comparison.py" "$out" "$out/kinematic" "$out"

@@ -9,6 +9,10 @@ out=out/figures
 mkdir -p "$out"
 cmake --build build -j1 --target handarm-kin handarm-finger-figures handarm-run
 
+# configs/real/ (the memo's line and force task on example-robot-data's robots) on both plants. First, as it
+# is the one that needs tools/setup.sh (build/robot-packages): without it this stops at once, saying so.
+tools/real_figures.sh build/bin "$out"
+
 # The finger paper (seeds/001_...): Figs. 2-6.
 tools/finger_figures.sh build/bin "$out" "$@"
 

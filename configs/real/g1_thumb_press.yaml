@@ -46,7 +46,9 @@ controller:
     threshold_fraction: 0.9
     max_error: 0.002               # ||e||_max of eq. 20, m
     latch: true
-    restore_after_contact: 0.5     # N: alpha3 = 0 until the thumb first touches the block
+    # alpha3 = 0 until |F| first exceeds 2 N, the tip on the block: in free space the ODE plant's sensor
+    # reads up to 1.1 N (the thumb's accelerations through its joint), and 0.5 N restored it before contact.
+    restore_after_contact: 2.0
 plant:
   type: ode
   dt: 0.001

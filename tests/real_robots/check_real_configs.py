@@ -63,6 +63,10 @@ def check_press(output, label, sensor, hand_joints, held):
     check(all(int(row[f"{sensor}_contact_count"]) > 0 for row in settled), f"{label}: in contact over the last 2 s")
     gains = table(output, "gains.csv")
     check(any(float(row["alpha2_ratio"]) > 0 for row in gains), f"{label}: the arm takes over from the hand (eq. 20)")
+    touched = next(float(row["t_s"]) for row in force if int(row[f"{sensor}_contact_count"]) > 0)
+    restoring = next((float(row["t_s"]) for row in gains if float(row["alpha3_ratio"]) > 0), None)
+    check(restoring is not None and restoring >= touched,
+          f"{label}: the finger is restored once the tip is on the block (eq. 19 from {restoring} s, contact {touched} s)")
     state = table(output, "state.csv")
     restored = max(abs(float(state[-1][f"q_{j}_rad"]) - float(state[0][f"q_{j}_rad"])) for j in hand_joints)
     check(restored < 0.02, f"{label}: the finger is back at its initial posture (eq. 19; {restored:.4f} rad off)")
