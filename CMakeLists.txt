@@ -11,8 +11,28 @@ if(HANDARM_PYTHON_ONLY)
   set(HANDARM_BUILD_BENCHMARKS OFF)
 endif()
 
+# Release is -O2 here, the optimisation every benchmark in bench/ measured, without -g: debug information was
+# 16-30 % of the compile time (docs/build.md). -DCMAKE_BUILD_TYPE=RelWithDebInfo for a debugger.
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
-  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
+# ccache when present, keyed on paths relative to the source tree, so that a second clone or build-pip/ (setup.py)
+# reuses what one build compiled.
+find_program(HANDARM_CCACHE ccache)
+if(HANDARM_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  # Only with a cache folder this user can write: ccache fails every compile otherwise.
+  execute_process(COMMAND ${HANDARM_CCACHE} --get-config cache_dir OUTPUT_VARIABLE ccache_dir
+                  OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE ccache_config_failed)
+  if(NOT ccache_config_failed)
+    execute_process(COMMAND ${CMAKE_COMMAND} -E make_directory ${ccache_dir} RESULT_VARIABLE ccache_dir_failed)
+    execute_process(COMMAND ${CMAKE_COMMAND} -E touch ${ccache_dir}/.handarm-probe RESULT_VARIABLE ccache_dir_failed)
+  endif()
+  if(ccache_config_failed OR ccache_dir_failed)
+    message(STATUS "ccache: not used (its cache folder '${ccache_dir}' cannot be written)")
+  else()
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} ${HANDARM_CCACHE})
+  endif()
 endif()
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -133,7 +133,7 @@ def worker_handarm(qs, goals, args):
     out = {"library": "handarm", "version": "this tree",
            "frame_error": frame_error(goals, qs, lambda q: robot.fk(q, "link6"))}
     out["ik_call"] = "handarm.ik(robot, 'link6', T): the default call (dls, restarts within 20 ms), from q = 0"
-    out["answers"], out["times_us"] = timed_solves(goals, lambda goal: robot_ik(handarm, robot, goal))
+    out["answers"], out["times_us"] = timed_solves(goals, lambda goal: robot_ik(handarm, robot, "link6", goal))
     # ik_batch against the C++ solves of `handarm-kin ik --batch` on the same targets, in alternating rounds. On a
     # loaded machine a solve now and then waits for a core for a time slice (4-16 ms), in either process; the
     # per-target fastest over the rounds leaves those out: batch = the binding's own time (wall less the solves,
@@ -163,9 +163,42 @@ def worker_handarm(qs, goals, args):
     return out
 
 
-def robot_ik(handarm, robot, goal):
-    result = handarm.ik(robot, "link6", goal)
+def robot_ik(handarm, robot, frame, goal):
+    """The default call: what a user gets. The answer only if it converged."""
+    result = handarm.ik(robot, frame, goal)
     return result.q if result.status == "converged" else None
+
+
+# Pinocchio has no IK function; its documentation's IK is this CLIK loop (examples/inverse-kinematics.py), here
+# with eps = 1e-6 (its 1e-4 would fail the 1e-5 check). It does not respect joint limits.
+CLIK_CALL = "the CLIK loop of Pinocchio's documentation (Python, eps 1e-6, DT 0.1, damp 1e-12), from q = 0"
+CLIK_EPS, CLIK_IT_MAX, CLIK_DT, CLIK_DAMP = 1e-6, 1000, 1e-1, 1e-12
+PIN_FK_JACOBIAN_CALL = "pin.computeFrameJacobian(model, data, q, frame, LOCAL_WORLD_ALIGNED) (fills data.oMf)"
+
+
+def pinocchio_clik(pin, model, data, frame, goal):
+    """Pinocchio's CLIK loop from q = neutral for the frame `frame` (an index) to the 4 x 4 goal: the q, or None.
+    The loop drives the frame's joint to the goal less the frame's placement on it (the same pose of the frame)."""
+    joint = model.frames[frame].parentJoint
+    target = pin.SE3(goal[:3, :3].copy(), goal[:3, 3].copy()) * model.frames[frame].placement.inverse()
+    q = pin.neutral(model)
+    for _ in range(CLIK_IT_MAX):
+        pin.forwardKinematics(model, data, q)
+        i_m_d = data.oMi[joint].actInv(target)
+        err = pin.log(i_m_d).vector
+        if np.linalg.norm(err) < CLIK_EPS:
+            return q
+        jac = pin.computeJointJacobian(model, data, q, joint)
+        jac = -pin.Jlog6(i_m_d.inverse()) @ jac
+        v = -jac.T @ np.linalg.solve(jac @ jac.T + CLIK_DAMP * np.eye(6), err)
+        q = pin.integrate(model, q, v * CLIK_DT)
+    return None
+
+
+def pinocchio_fk_jacobian(pin, model, data, frame):
+    """Pinocchio's fastest FK + Jacobian of one frame from Python, as a call of q."""
+    world = pin.LOCAL_WORLD_ALIGNED
+    return lambda q: (pin.computeFrameJacobian(model, data, q, frame, world), data.oMf[frame])
 
 
 def worker_pinocchio(qs, goals, args):
@@ -173,39 +206,16 @@ def worker_pinocchio(qs, goals, args):
     model = pin.buildModelFromUrdf(str(URDF))
     data = model.createData()
     frame = model.getFrameId("link6")
-    joint = model.getJointId("joint6")  # link6 is joint6's frame
 
     def pose(q):
         pin.framesForwardKinematics(model, data, q)
         return data.oMf[frame].homogeneous
 
     out = {"library": "Pinocchio", "version": pin.__version__, "frame_error": frame_error(goals, qs, pose)}
-    # Pinocchio has no IK function; its documentation's IK is this CLIK loop (examples/inverse-kinematics.py),
-    # here with eps = 1e-6 (its 1e-4 would fail the 1e-5 check). It does not respect joint limits.
-    eps, it_max, dt, damp = 1e-6, 1000, 1e-1, 1e-12
-
-    def clik(goal):
-        target = pin.SE3(goal[:3, :3].copy(), goal[:3, 3].copy())
-        q = pin.neutral(model)
-        for _ in range(it_max):
-            pin.forwardKinematics(model, data, q)
-            i_m_d = data.oMi[joint].actInv(target)
-            err = pin.log(i_m_d).vector
-            if np.linalg.norm(err) < eps:
-                return q
-            jac = pin.computeJointJacobian(model, data, q, joint)
-            jac = -pin.Jlog6(i_m_d.inverse()) @ jac
-            v = -jac.T @ np.linalg.solve(jac @ jac.T + damp * np.eye(6), err)
-            q = pin.integrate(model, q, v * dt)
-        return None
-
-    out["ik_call"] = "the CLIK loop of Pinocchio's documentation (Python, eps 1e-6, DT 0.1, damp 1e-12), from q = 0"
-    out["answers"], out["times_us"] = timed_solves(goals, clik)
-    world = pin.LOCAL_WORLD_ALIGNED
-    out["fk_jacobian_call"] = "pin.computeFrameJacobian(model, data, q, frame, LOCAL_WORLD_ALIGNED) (fills data.oMf)"
-    out["fk_jacobian_us"] = timed_per_call(list(qs[:1000]),
-                                           lambda q: (pin.computeFrameJacobian(model, data, q, frame, world),
-                                                      data.oMf[frame]))
+    out["ik_call"] = CLIK_CALL
+    out["answers"], out["times_us"] = timed_solves(goals, lambda goal: pinocchio_clik(pin, model, data, frame, goal))
+    out["fk_jacobian_call"] = PIN_FK_JACOBIAN_CALL
+    out["fk_jacobian_us"] = timed_per_call(list(qs[:1000]), pinocchio_fk_jacobian(pin, model, data, frame))
     return out
 
 
@@ -230,26 +240,44 @@ def worker_rtb(qs, goals, args):
     return out
 
 
-def worker_tracik(qs, goals, args):
-    import pytracik
+TRACIK_CALL = "pytracik.ik(solver, seed 0, x, y, z, qx, qy, qz, qw): Speed, 5 ms, epsilon 1e-6"
+
+
+def tracik_solver(urdf, base, tip):
+    """TRAC-IK's 5 ms budget, Speed; epsilon 1e-6 as our tolerance (its 1e-5 per component can fail the check)."""
     from trac_ik import TracIK
-    # TRAC-IK's 5 ms budget, Speed; epsilon 1e-6 as our tolerance (its 1e-5 per component can fail the check).
-    solver = TracIK(base_link_name="base_link", tip_link_name="link6", urdf_path=str(URDF), timeout=0.005,
-                    epsilon=1e-6, solver_type="Speed")
-    out = {"library": "TRAC-IK (pytracik)", "version": "0.0.3",
-           "frame_error": frame_error(goals, qs, lambda q: np.vstack([np.hstack([solver.fk(np.asarray(q))[1],
-                                                                                 solver.fk(np.asarray(q))[0][:, None]]),
-                                                                      [0, 0, 0, 1]]))}
-    zero = np.zeros(6)
-    # The binding's own call (TracIK.ik first finds the quaternion by an eigendecomposition, in Python): the
-    # quaternions are computed before the timed loop.
+    return TracIK(base_link_name=base, tip_link_name=tip, urdf_path=str(urdf), timeout=0.005, epsilon=1e-6,
+                  solver_type="Speed")
+
+
+def tracik_pose(solver, q):
+    """TRAC-IK's FK of its chain's q, as a 4 x 4 pose."""
+    position, rotation = solver.fk(np.asarray(q, dtype=float))
+    return np.vstack([np.hstack([rotation, position[:, None]]), [0, 0, 0, 1]])
+
+
+def tracik_problems(goals):
+    """(goal, its quaternion) per goal: the binding's own call (TracIK.ik first finds the quaternion by an
+    eigendecomposition, in Python) takes the quaternion, computed here before the timed loop."""
+    return [(goal, quaternion(goal[:3, :3])) for goal in goals]
+
+
+def tracik_solve(pytracik, solver, seed):
+    """The call of one (goal, quaternion) problem from `seed`: the chain's q, or None."""
     def solve(problem):
         goal, (w, x, y, z) = problem
-        result = pytracik.ik(solver._ik_solver, zero, goal[0, 3], goal[1, 3], goal[2, 3], x, y, z, w)
+        result = pytracik.ik(solver._ik_solver, seed, goal[0, 3], goal[1, 3], goal[2, 3], x, y, z, w)
         return result[1:] if result[0] >= 0 else None
+    return solve
 
-    out["ik_call"] = "pytracik.ik(solver, seed 0, x, y, z, qx, qy, qz, qw): Speed, 5 ms, epsilon 1e-6"
-    out["answers"], out["times_us"] = timed_solves([(goal, quaternion(goal[:3, :3])) for goal in goals], solve)
+
+def worker_tracik(qs, goals, args):
+    import pytracik
+    solver = tracik_solver(URDF, "base_link", "link6")
+    out = {"library": "TRAC-IK (pytracik)", "version": "0.0.3",
+           "frame_error": frame_error(goals, qs, lambda q: tracik_pose(solver, q))}
+    out["ik_call"] = TRACIK_CALL
+    out["answers"], out["times_us"] = timed_solves(tracik_problems(goals), tracik_solve(pytracik, solver, np.zeros(6)))
     return out
 
 
@@ -296,13 +324,12 @@ def venv_python(venv, peer):
     return str(python), None
 
 
-def run_worker(python, peer, data_path, args, env):
+def run_worker(command, env):
+    """Runs `command` + ["--worker-out", FILE] (a worker of this script or of another bench script): (the JSON it
+    wrote to FILE, None), or (None, why)."""
     with tempfile.NamedTemporaryFile(suffix=".json", delete=False) as out:
         out_path = out.name
-    command = [python, str(Path(__file__).resolve()), "--worker", peer, "--data", data_path, "--worker-out", out_path,
-               "--ikpy-targets", str(args.ikpy_targets), "--handarm-kin", args.handarm_kin if not args.self_check else "",
-               "--batch-rounds", str(1 if args.self_check else args.batch_rounds)]
-    done = subprocess.run(command, capture_output=True, text=True, env=env)
+    done = subprocess.run([*command, "--worker-out", out_path], capture_output=True, text=True, env=env)
     try:
         if done.returncode != 0:
             return None, f"exit {done.returncode}: " + (done.stderr.strip().splitlines() or ["?"])[-1][:300]
@@ -371,7 +398,11 @@ def main():
             python, why = ("/usr/bin/python3", None) if peer == "handarm" else venv_python(args.venv, peer)
             if python:
                 print(f"python_peers: {peer}", file=sys.stderr, flush=True)
-                result, why = run_worker(python, peer, data_path, args, env)
+                command = [python, str(Path(__file__).resolve()), "--worker", peer, "--data", data_path,
+                           "--ikpy-targets", str(args.ikpy_targets),
+                           "--handarm-kin", args.handarm_kin if not args.self_check else "",
+                           "--batch-rounds", str(1 if args.self_check else args.batch_rounds)]
+                result, why = run_worker(command, env)
             if why:
                 skipped[peer] = why
                 print(f"python_peers: {peer} skipped: {why}", file=sys.stderr)

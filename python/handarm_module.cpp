@@ -181,7 +181,7 @@ py::tuple fkJacobian(Robot& robot, const Configuration& q, py::handle frame,
 }
 
 // Model.fk_jacobian as a METH_FASTCALL method of its own, without pybind11's dispatcher, which took about
-// a third of a call, more with a keyword argument (out=, as a loop passes it; the times: bench/RESULTS.md).
+// a third of a call, more with a keyword argument (out=, as a loop passes it; the times: docs/benchmarks.md).
 // The arguments are fkJacobian's, parsed as Python parses a def's; exceptions are translated as pybind11
 // translates them.
 PyObject* fkJacobianCall(PyObject* self, PyObject* const* args, Py_ssize_t nargs, PyObject* kwnames) {

@@ -15,7 +15,9 @@ function(handarm_add_test name)
   cmake_parse_arguments(ARG "NETNS" "" "LIBS" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE handarm_test_support ${ARG_LIBS})
-  target_compile_options(${name} PRIVATE ${HANDARM_WARNINGS})
+  # -O1: a test's own code is assertions and set-up (the code under test is the libraries', at -O2); a test file
+  # compiles a sixth faster than at -O2 (docs/build.md).
+  target_compile_options(${name} PRIVATE ${HANDARM_WARNINGS} $<$<CONFIG:Release>:-O1>)
   set(launcher ${HANDARM_TEST_LAUNCHER})  # the sanitizers' options (top-level CMakeLists.txt), if any
   if(ARG_NETNS)
     list(PREPEND launcher ${PROJECT_SOURCE_DIR}/tools/in-netns.sh)
@@ -154,6 +156,15 @@ add_test(NAME reproduce.plants_plots
                  ${CMAKE_BINARY_DIR}/figures ${PROJECT_SOURCE_DIR}/configs/figures/plants_memo.json)
 set_tests_properties(reproduce.plants_csv PROPERTIES FIXTURES_REQUIRED memo_csv FIXTURES_SETUP plants_csv LABELS reproduce)
 set_tests_properties(reproduce.plants_claims reproduce.plants_plots PROPERTIES FIXTURES_REQUIRED plants_csv LABELS reproduce)
+# The real robots' figures (configs/real/, docs/figures.md): tools/real_figures.sh's runs on both plants, plotted.
+add_test(NAME reproduce.real_csv
+         COMMAND ${PROJECT_SOURCE_DIR}/tools/real_figures.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_BINARY_DIR}/figures)
+add_test(NAME reproduce.real_plots
+         COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/check_plots.py ${PROJECT_SOURCE_DIR}/tools/plot.py
+                 ${CMAKE_BINARY_DIR}/figures ${PROJECT_SOURCE_DIR}/configs/figures/real_lines.json
+                 ${PROJECT_SOURCE_DIR}/configs/figures/real_presses.json)
+set_tests_properties(reproduce.real_csv PROPERTIES FIXTURES_SETUP real_csv LABELS "reproduce;real_robots")
+set_tests_properties(reproduce.real_plots PROPERTIES FIXTURES_REQUIRED real_csv LABELS "reproduce;real_robots")
 
 # handarm-run end to end: real processes on UDP multicast in the test's own network namespace.
 handarm_add_test(test_run test_run.cpp NETNS LIBS handarm_config handarm_transport nlohmann_json::nlohmann_json)
@@ -236,6 +247,15 @@ if(TARGET _handarm)
                      /usr/bin/python3 -m pytest -q -s -p no:cacheprovider ${nodes})
     set_tests_properties(real_robots.${id} PROPERTIES LABELS real_robots TIMEOUT 600 RUN_SERIAL ON)
   endforeach()
+  # bench/real_robots.py (a benchmark, tools/bench.sh) on 5 targets per tip of two robots, handarm and Pinocchio
+  # (TRAC-IK's venv is the benchmark's own), so that it never rots: handarm solves every one; no times asserted.
+  if(NOT HANDARM_SANITIZE)
+    add_test(NAME bench.real_robots_self_check
+             COMMAND ${CMAKE_COMMAND} -E env HANDARM_REAL_ROBOTS_VENV=${HANDARM_REAL_ROBOTS_VENV}
+                     /usr/bin/python3 ${PROJECT_SOURCE_DIR}/bench/real_robots.py --self-check
+                     --python-dir ${HANDARM_PYTHON_DIR})
+    set_tests_properties(bench.real_robots_self_check PROPERTIES LABELS real_robots TIMEOUT 600 RUN_SERIAL ON)
+  endif()
 endif()
 # The configs of configs/real/ (their URDFs from build/robot-packages, the venv's share folder) run in process
 # on both plants and show what their headers claim (the switch, the held joints, the press).

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# Runs every benchmark in build/, the runtime's lockstep runs (tools/bench_runtime.sh) and the scaling
-# tables and plot (tools/scaling.py: docs/figures/scaling.png), and writes
-# bench/RESULTS.md (a table: what, ours, peer, ratio, target, machine) from their JSON and TSV output.
-# Takes a few minutes; run it on an otherwise idle machine. Needs root or user namespaces (the
-# multi-process runs go through tools/in-netns.sh).
+# Runs every benchmark in build/, the Python ones (bench/python_peers.py, bench/real_robots.py), the runtime's
+# lockstep runs (tools/bench_runtime.sh) and the scaling tables and plot (tools/scaling.py:
+# docs/figures/scaling.png), and writes bench/RESULTS.md (a table: what, ours, peer, ratio, target, machine)
+# from their JSON and TSV output. Takes a few minutes; run it on an otherwise idle machine. Needs root or user
+# namespaces (the multi-process runs go through tools/in-netns.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=build/bench
@@ -44,6 +44,11 @@ done
 echo "bench: python_peers"
 /usr/bin/python3 bench/python_peers.py --venv "$venv" --out "$out/python_peers.json" ||
   echo "bench: python_peers failed; RESULTS.md says not measured"
+# Issue 25: every tip of the arms and hands of example-robot-data (tests/real_robots/robots.txt), handarm beside
+# TRAC-IK (from the same bench-only venv) and Pinocchio (from build/venv, the real_robots tests' venv).
+echo "bench: real_robots"
+/usr/bin/python3 bench/real_robots.py --venv "$venv" --out "$out/real_robots.json" ||
+  echo "bench: real_robots failed; RESULTS.md says not measured"
 echo "bench: runtime"
 tools/bench_runtime.sh
 echo "bench: scaling"

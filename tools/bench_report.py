@@ -310,6 +310,160 @@ def python_section(folder, summary):
     return lines + [""]
 
 
+REAL_ROBOTS_SPEEDUP, REAL_ROBOTS_SOLVED = 10.0, 99.5  # issue 25: the default call against TRAC-IK, every tip
+
+
+def real_robots_section(folder, summary):
+    """bench/real_robots.py: every tip of example-robot-data's arms and hands, handarm beside TRAC-IK and
+    Pinocchio; a verdict per tip on issue 25's targets for the default call."""
+    lines = ["## Real robots (example-robot-data 6.0.0)", ""]
+    path = Path(folder) / "real_robots.json"
+    if not path.exists():
+        summary.append(("real robots: the default `handarm.ik` call against TRAC-IK, every tip", "not measured", "-",
+                        "-", f">= {REAL_ROBOTS_SPEEDUP:g}x TRAC-IK's median, >= {REAL_ROBOTS_SOLVED} % solved",
+                        "not measured"))
+        return lines + ["not measured: no build/bench/real_robots.json (bench/real_robots.py)", ""]
+    data = json.loads(path.read_text())
+    rows, about = data["rows"], data["libraries"]
+    robots = sorted({r["robot"] for r in rows})
+    load = data["load_avg"]
+    lines += [f"`bench/real_robots.py`, {data['date']}; {cpu_model()}, {os.cpu_count()} CPUs, load average "
+              f"{', '.join(f'{x:.2f}' for x in load)} at the start, "
+              f"{', '.join(f'{x:.2f}' for x in data['end_load_avg'])} at the end. Every tip of the {len(robots)} "
+              f"robots of `tests/real_robots/robots.txt` ({len(rows)} tips: each chain of moving joints' deepest "
+              f"leaf link, as `ctest -L real_robots` takes them), {data['targets']} reachable targets per tip: Pinocchio's FK of "
+              f"the tip at the first {data['targets']} random in-limit configurations of the tests' IK stream, 6-D "
+              "poses for the finger tips too (the tests solve 6-D poses at every tip). One process per library and "
+              "robot. Solved = Pinocchio's FK (`mimic=True`) of the answer within 1e-5 m and 1e-5 rad of the target "
+              "and the joints that move the tip within their limits, counted on the first round's answers (one "
+              "call per target, as a user makes it). Times are wall clock per call from Python, median and p95 over "
+              "all the targets, solved or not: for handarm and TRAC-IK each target's fastest call of "
+              f"{data['rounds']} rounds over all the targets (on this shared machine a call now and then waits a "
+              "time slice, about 4 ms, for a CPU; TRAC-IK's, which waits for both of its threads, more often), for "
+              "Pinocchio's CLIK loop (10-100 ms a target) one round. FK + Jacobian: the mean per call over the "
+              "tip's configurations, the fastest of 15 rounds. x TRAC-IK = TRAC-IK's median / the library's.", ""]
+    for library in ("handarm", "tracik", "pinocchio"):
+        if library in about:
+            a = about[library]
+            lines.append(f"- {a['library']} {a['version']}: IK `{a['ik_call']}`"
+                         + (f"; FK + Jacobian `{a['fk_jacobian_call']}`" if "fk_jacobian_call" in a else "") + ".")
+    lines += ["- TRAC-IK: pytracik 0.0.3 reads the limits of a joint with a `<safety_controller>` as "
+              "[max(lower, 0), min(upper, 0)] (the Panda's arm held at 0), so its chain's limits are set to the "
+              "URDF's `<limit>` values through its `joint_limits` setter; it knows no mimic joints (KDL's parser): a "
+              "mimic joint on its chain is a joint of its own, its value is mapped to its leader's, and where a "
+              "leader and its mimic are both on the chain (Alex's Psyonic fingers) the leader's own value is taken "
+              "and the check sees whether the pose holds.", "",
+              f"Verdict: issue 25's targets for the default call, >= {REAL_ROBOTS_SPEEDUP:g}x TRAC-IK's median and "
+              f">= {REAL_ROBOTS_SOLVED} % solved, on every tip.", "",
+              "| robot | tip (joints) | FK + J handarm (us) | FK + J Pinocchio (us) | handarm IK median / p95 (us) | "
+              "solved (%) | x TRAC-IK | TRAC-IK median / p95 (us) | solved (%) | Pinocchio CLIK median / p95 (us) | "
+              "solved (%) | x TRAC-IK | verdict |", "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+
+    def ik_cells(r, tracik):
+        if not r:
+            return ["skipped", "-"] + (["-"] if tracik is not None else [])
+        cells = [f"{r['median_us']:.0f} / {r['p95_us']:.0f}", f"{r['solved_pct']:.1f}"]
+        if tracik is not None:
+            ratio = tracik["median_us"] / r["median_us"] if tracik else None
+            cells.append("-" if ratio is None else f"{ratio:.1f}" if ratio >= 1 else f"{ratio:.2f}")
+        return cells
+
+    speedups, solved = [], []  # (value, robot tip) per measured tip
+    for row in rows:
+        ours, tracik, pin = row.get("handarm"), row.get("tracik"), row.get("pinocchio")
+        name = f"{row['robot']} {row['tip']}"
+        joints = str(row["joints"]) + (f", {row['independent']} independent" if row["independent"] != row["joints"]
+                                       else "")
+        verdicts = []
+        if ours and tracik:
+            speedup = tracik["median_us"] / ours["median_us"]
+            speedups.append((speedup, name))
+            verdicts.append(verdict(speedup, REAL_ROBOTS_SPEEDUP, True))
+        else:
+            verdicts.append("speed not measured")
+        if ours:
+            solved.append((ours["solved_pct"], name))
+            if ours["solved_pct"] < REAL_ROBOTS_SOLVED:
+                verdicts.append(f"MISSED: {ours['solved_pct']:.1f} % solved")
+        judged = "; ".join(v for v in verdicts if v != "met") or "met"
+        fk = [f"{r['fk_jacobian_us']:.2f}" if r and "fk_jacobian_us" in r else "-" for r in (ours, pin)]
+        lines.append(f"| {row['robot']} | {row['tip']} ({joints}) | {' | '.join(fk)} | "
+                     f"{' | '.join(ik_cells(ours, tracik or {}))} | {' | '.join(ik_cells(tracik, None))} | "
+                     f"{' | '.join(ik_cells(pin, tracik or {}))} | {judged} |")
+    lines.append("")
+    lines += [rejected_answers(rows, about), ""]
+    if data["skipped"]:
+        lines += ["Skipped: " + "; ".join(f"{what}: {why}" for what, why in data["skipped"].items()) + ".", ""]
+    real_robots_summary(data, speedups, solved, summary)
+    return lines
+
+
+def rejected_answers(rows, about):
+    """The sentence on the answers a library gave as solved that the check rejected, and why."""
+    rejected = []
+    for library in ("handarm", "tracik", "pinocchio"):
+        measured = [r[library] | {"name": f"{r['robot']} {r['tip']}"} for r in rows if r.get(library)]
+        off = sorted(((r["rejected_off"], r["name"]) for r in measured if r["rejected_off"]), reverse=True)
+        limits = [r for r in measured if r["rejected_limits"]]
+        parts = []
+        if off:
+            parts.append(f"{sum(n for n, _ in off)} off the target on {len(off)} tips ("
+                         + ", ".join(f"{name} {n}" for n, name in off[:4]) + (", ..." if len(off) > 4 else "") + ")")
+        if limits:
+            parts.append(f"{sum(r['rejected_limits'] for r in limits)} on the target but out of the limits on "
+                         f"{len(limits)} tips, by up to {max(r['max_overshoot'] for r in limits):.3g}")
+        if parts:
+            rejected.append(f"{about[library]['library']}: " + "; ".join(parts))
+    return ("Answers a library returned as solved that the check rejected (more than 1e-5 off the target, or out of "
+            "the limits): " + (". ".join(rejected) if rejected else "none") + ".")
+
+
+def real_robots_summary(data, speedups, solved, summary):
+    """The rows of the targets table: issue 25's two targets for the default call, and FK + Jacobian (no target)."""
+    rows, about = data["rows"], data["libraries"]
+    tips = f"{len(rows)} tips of {len({r['robot'] for r in rows})} robots, {data['targets']} targets each"
+    if speedups:
+        slow = sorted(s for s in speedups if s[0] < REAL_ROBOTS_SPEEDUP)
+        worst = min(speedups)
+        medians = [r["handarm"]["median_us"] for r in rows if r.get("handarm")]
+        theirs = [r["tracik"]["median_us"] for r in rows if r.get("tracik")]
+        summary.append((f"real robots: the default `handarm.ik` call against TRAC-IK, median per tip ({tips}; "
+                        f"{data['date'][:10]}, load {data['load_avg'][0]:.1f})",
+                        f"median {min(medians):.0f} to {max(medians):.0f} us; >= {REAL_ROBOTS_SPEEDUP:g}x on "
+                        f"{len(speedups) - len(slow)} of {len(speedups)} tips",
+                        f"TRAC-IK median {min(theirs):.0f} to {max(theirs):.0f} us",
+                        f"{worst[0]:.1f}x (worst: {worst[1]}) to {max(speedups)[0]:.0f}x, median over tips "
+                        f"{statistics.median(s for s, _ in speedups):.1f}x",
+                        f">= {REAL_ROBOTS_SPEEDUP:g}x TRAC-IK's median on every tip",
+                        "met" if not slow else f"MISSED on {len(slow)} of {len(speedups)} tips, by up to "
+                                               f"{REAL_ROBOTS_SPEEDUP / worst[0]:.2f}x ({worst[1]})"))
+    if solved:
+        short = sorted(s for s in solved if s[0] < REAL_ROBOTS_SOLVED)
+        worst = min(solved)
+
+        def peer_solved(library):
+            shares = [r[library]["solved_pct"] for r in rows if r.get(library)]
+            return (f"{about[library]['library']}: >= {REAL_ROBOTS_SOLVED} % on "
+                    f"{sum(s >= REAL_ROBOTS_SOLVED for s in shares)} of {len(shares)} tips" if shares else None)
+
+        summary.append((f"real robots: the default `handarm.ik` call, share solved per tip ({tips})",
+                        f">= {REAL_ROBOTS_SOLVED} % on {len(solved) - len(short)} of {len(solved)} tips; worst "
+                        f"{worst[0]:.1f} % ({worst[1]})",
+                        "; ".join(filter(None, (peer_solved(p) for p in ("tracik", "pinocchio") if p in about)))
+                        or "-", "-", f">= {REAL_ROBOTS_SOLVED} % solved on every tip",
+                        "met" if not short else f"MISSED on {len(short)} of {len(solved)} tips: "
+                                                + ", ".join(f"{n} {s:.1f} %" for s, n in short)))
+    ratios = [r["handarm"]["fk_jacobian_us"] / r["pinocchio"]["fk_jacobian_us"] for r in rows
+              if r.get("handarm") and r.get("pinocchio")]
+    if ratios:
+        ours = [r["handarm"]["fk_jacobian_us"] for r in rows if r.get("handarm")]
+        theirs = [r["pinocchio"]["fk_jacobian_us"] for r in rows if r.get("pinocchio")]
+        summary.append((f"real robots: FK + Jacobian per call from Python, per tip ({len(ratios)} tips)",
+                        f"{min(ours):.2f} to {max(ours):.2f} us",
+                        f"{min(theirs):.2f} to {max(theirs):.2f} us (Pinocchio)",
+                        f"{min(ratios):.2f} to {max(ratios):.2f} x Pinocchio", "-", "no target"))
+
+
 def main():
     folder, out = sys.argv[1], sys.argv[2]
     runs, context, dates = load(folder)
@@ -395,7 +549,7 @@ def main():
     for name in sorted(k for k in runs if k.startswith("unreachable/")):
         lines.append(f"| {name.split('/')[1]} | {ns(runs[name]) / 1e3:.2f} |")
 
-    lines += [""] + python_section(folder, summary)
+    lines += [""] + python_section(folder, summary) + real_robots_section(folder, summary)
     lines += control_section(runs, summary) + plant_section(runs, summary) + runtime_section(folder, runs, summary)
     scaling = Path(folder) / "scaling.md"  # tools/scaling.py
     if scaling.exists():

@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(
-  build-essential cmake ninja-build pkg-config
+  build-essential cmake ninja-build pkg-config ccache
   libeigen3-dev liburdfdom-dev liburdfdom-tools libconsole-bridge-dev libyaml-cpp-dev libcli11-dev
   liblcm-dev liblcm-bin liblcm-java default-jdk-headless libjchart2d-java
   libode-dev libassimp-dev  # the plant; assimp reads the URDFs' collision and visual meshes
@@ -38,8 +38,8 @@ fi
 
 jobs=${HANDARM_JOBS:-$(nproc)}
 if [ ! -f build/build.ninja ]; then
-  echo "setup: configuring build/ (RelWithDebInfo)"
-  cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo
+  echo "setup: configuring build/ (Release: -O2)"
+  cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
 fi
 
 # The real_robots tests' venv (ctest -L real_robots): Pinocchio and example-robot-data, every package pinned
