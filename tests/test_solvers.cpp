@@ -1,8 +1,12 @@
 // The IK solvers of both papers, tested on the properties the papers claim and users rely on.
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iostream>
+#include <iterator>
 #include <limits>
 #include <random>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -408,6 +412,43 @@ TEST(Solve, RestartsSpreadOverTheJointSpaceSoThatFewAreNeeded) {
   const double per_pose = static_cast<double>(restarts) / total;
   EXPECT_LE(per_pose, 1.8);
   EXPECT_LE(hardest, 100);
+}
+
+// A gripper finger: a 4 cm prismatic joint on the Puma's flange, the pose of its tip the goal (as on the Panda's and
+// Baxter's fingers). A descent starts with the finger at its closed limit, and steps push it further closed about
+// as often as open; clamped back every time, it crawled to the iteration cap while the arm moved as if the finger
+// had gone (4 of 100 single descents solved; on the Panda the default call needed a median of 37 restarts). Held
+// out of the step (Solver::holdJointsAtLimits), the arm does its share: 65 of 100.
+TEST(Solve, AJointHeldAtItsLimitDoesNotStallTheDescent) {
+  std::ifstream puma(robotPath("puma560.urdf"));
+  std::string urdf((std::istreambuf_iterator<char>(puma)), std::istreambuf_iterator<char>());
+  urdf.insert(urdf.rfind("</robot>"), R"(
+  <joint name="finger_joint" type="prismatic">
+    <parent link="flange"/><child link="finger"/><origin xyz="0 0 0.05"/><axis xyz="0 1 0"/>
+    <limit lower="0" upper="0.04" effort="20" velocity="0.2"/>
+  </joint>
+  <link name="finger"/>
+  <joint name="finger_tip_joint" type="fixed">
+    <parent link="finger"/><child link="finger_tip"/><origin xyz="0 0 0.05"/>
+  </joint>
+  <link name="finger_tip"/>
+)");
+  const Model model = Model::fromUrdfString(urdf);
+  PoseTask task(model, "finger_tip");
+  DampedLeastSquares dls(model, 6);
+  SolveOptions one_descent;
+  one_descent.restarts = 0;
+  one_descent.time_budget_us = std::numeric_limits<double>::infinity();
+  std::mt19937 rng(25);
+  int solved = 0;
+  const int total = 100;
+  for (int sample = 0; sample < total; ++sample) {
+    const Target target = fkTarget(model, "finger_tip", randomConfiguration(model, rng));
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(model.nq());
+    solved += dls.solve(task, target, q, one_descent).status == Status::kConverged && model.withinLimits(q);
+  }
+  std::cout << solved << " of " << total << " single descents solved\n";
+  EXPECT_GE(solved, 50);
 }
 
 // Near-singular targets: the wrist nearly straight (q5 = −0.054, the case of issue 16, and 5e-4), where q4

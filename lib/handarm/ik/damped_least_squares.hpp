@@ -31,6 +31,7 @@ class DampedLeastSquares : public Solver {
   // With the adaptive damping a descent that will converge does so in a few steps; one that has not after 20, or stalls
   // twice, is cheaper restarted (bench/RESULTS.md).
   AttemptLimits defaultAttemptLimits() const override { return {20, 2}; }
+  bool holdsJointsAtLimits() const override { return true; }
 
  private:
   DampedLeastSquaresOptions options_;

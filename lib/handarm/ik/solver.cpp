@@ -48,6 +48,7 @@ Solver::Solver(const model::Model& model, int task_dimension)
       q_previous_(model.nq()),
       best_q_(model.nq()),
       dq_(model.nq()),
+      held_jacobian_(task_dimension, model.nq()),
       halton_bases_(firstPrimes(model.nq())),
       restart_shift_(model.nq()) {}
 
@@ -68,6 +69,32 @@ void Solver::step(const Task& task, const Target& target, const Eigen::VectorXd&
 
 void Solver::clampToLimits(Eigen::VectorXd& q) const {
   q = q.cwiseMax(model_.lowerLimits()).cwiseMin(model_.upperLimits());
+}
+
+// Clamping alone undoes a held joint's share of every step while the others move as if it had been taken: on the
+// Panda's finger (a 4 cm prismatic joint on a 7-joint arm) a descent crawled to its iteration cap and the default
+// solve needed a median 37 restarts. Taking the joint out of the step lets the others do its share (the clamping
+// loop of Baerlocher and Boulic, 2004).
+void Solver::holdJointsAtLimits(Eigen::Ref<Eigen::VectorXd> dq) {
+  const Eigen::VectorXd& lower = model_.lowerLimits();
+  const Eigen::VectorXd& upper = model_.upperLimits();
+  const auto pushed_out = [&](int i) { return (q_[i] <= lower[i] && dq[i] < 0) || (q_[i] >= upper[i] && dq[i] > 0); };
+  bool any = false;
+  for (int i = 0; i < model_.nq() && !any; ++i) any = pushed_out(i);
+  if (!any) return;
+  held_jacobian_ = weighted_.weightedJacobian();
+  for (int pass = 0; pass < model_.nq(); ++pass) {
+    bool held_more = false;
+    for (int i = 0; i < model_.nq(); ++i) {
+      if (!pushed_out(i) || held_jacobian_.col(i).isZero(0.0)) continue;
+      held_jacobian_.col(i).setZero();
+      held_more = true;
+    }
+    if (!held_more) return;
+    computeStep(StepInput{q_, weighted_.weightedError(), held_jacobian_, weighted_.weightedVelocity(),
+                          weighted_.valueNorm()},
+                dq);
+  }
 }
 
 void Solver::restartConfiguration(long long restart, std::mt19937_64& rng, Eigen::VectorXd& q) {
@@ -99,6 +126,7 @@ Status Solver::attempt(const Task& task, const Target& target, const SolveOption
       return Status::kIterationLimit;
     }
     computeStep(weighted_.stepInput(q_), dq_);
+    if (options.respect_position_limits && holdsJointsAtLimits()) holdJointsAtLimits(dq_);
     q_previous_ = q_;
     q_ += dq_;
     if (options.respect_position_limits) clampToLimits(q_);

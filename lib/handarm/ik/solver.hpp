@@ -120,6 +120,8 @@ class Solver {
   // A descent begins (each attempt of a solve): a solver that keeps something from one step to the next
   // (the finger paper's Δx_max evaluated once, Algorithm 1 lines 1-5) starts afresh.
   virtual void startDescent() {}
+  // Whether a solve's descent holds the joints at a limit that a step pushes past it (holdJointsAtLimits).
+  virtual bool holdsJointsAtLimits() const { return false; }
 
  private:
   // Forward kinematics at q, then the weighted error and Jacobian into weighted_.
@@ -132,12 +134,16 @@ class Solver {
   // (drawn from rng at the first restart of a solve).
   void restartConfiguration(long long restart, std::mt19937_64& rng, Eigen::VectorXd& q);
   void clampToLimits(Eigen::VectorXd& q) const;
+  // dq again with the Jacobian's columns of the joints at a limit that dq pushes past it taken out, until no
+  // joint left in is pushed out.
+  void holdJointsAtLimits(Eigen::Ref<Eigen::VectorXd> dq);
 
   const model::Model& model_;
   int task_dimension_;
   model::Data data_;
   WeightedTask weighted_;
   Eigen::VectorXd q_, q_previous_, best_q_, dq_;
+  Eigen::MatrixXd held_jacobian_;  // the weighted Jacobian without the held joints' columns
   std::vector<int> halton_bases_;  // the first nq primes, one per joint
   Eigen::VectorXd restart_shift_;
 };
