@@ -97,6 +97,14 @@ def summary_row(figure, plant, rows, arm):
     return [figure, plant] + [f"{value:.6g}" for value in values]
 
 
+def write_table(path, header, rows):
+    """A CSV file of a header row and rows (the summaries of this script and real_figures.py)."""
+    with open(path, "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(header)
+        writer.writerows(rows)
+
+
 def main():
     ode_dir, kinematic_dir, out = sys.argv[1:4]
     summary = []
@@ -105,10 +113,7 @@ def main():
                 "kinematic": read(os.path.join(kinematic_dir, run, "figure.csv"))}
         write_side_by_side(os.path.join(out, f"plants_{figure}.csv"), figure, runs, columns)
         summary += [summary_row(figure, plant, runs[plant], arm) for plant in PLANTS]
-    with open(os.path.join(out, "plants_summary.csv"), "w", newline="") as f:
-        writer = csv.writer(f)
-        writer.writerow(SUMMARY)
-        writer.writerows(summary)
+    write_table(os.path.join(out, "plants_summary.csv"), SUMMARY, summary)
     print(f"plant_comparison.py: wrote {len(FIGURES)} plants_*.csv and plants_summary.csv to {out}")
 
 

@@ -31,7 +31,7 @@ import math
 import os
 import sys
 
-from plant_comparison import PLANTS, desired_force, read, settled_time, switch_time, write_side_by_side
+from plant_comparison import PLANTS, desired_force, read, settled_time, switch_time, write_side_by_side, write_table
 
 SUMMARY = ["figure_name", "plant_name", "max_error_mm", "end_error_mm", "switch_s", "arm_moves_s", "restoring_s",
            "hand_peak_rad", "hand_end_rad", "contact_s", "hand_contact_rad", "free_force_n", "peak_force_ratio",
@@ -99,10 +99,7 @@ def main():
         columns = [c for c in rows["ode"][0] if c not in ("t_s", "tick")]
         write_side_by_side(os.path.join(out, f"real_{name}.csv"), name, rows, columns)
         summary += [summary_row(name, plant, *runs[plant]) for plant in PLANTS]
-    with open(os.path.join(out, "real_summary.csv"), "w", newline="") as f:
-        writer = csv.writer(f)
-        writer.writerow(SUMMARY)
-        writer.writerows(summary)
+    write_table(os.path.join(out, "real_summary.csv"), SUMMARY, summary)
     print(f"real_figures.py: wrote {len(names)} real_*.csv and real_summary.csv to {out}")
 
 
