@@ -7,6 +7,9 @@ find_package(pybind11 CONFIG REQUIRED)
 pybind11_add_module(_handarm handarm_module.cpp bind_controller.cpp bind_runs.cpp)
 target_link_libraries(_handarm PRIVATE handarm_ik handarm_config handarm_runtime)
 target_compile_options(_handarm PRIVATE ${HANDARM_WARNINGS})
+# handarm.__version__, and the Python the module is for, which `import handarm` names in a Python that cannot run it.
+target_compile_definitions(_handarm PRIVATE HANDARM_VERSION="${PROJECT_VERSION}" HANDARM_PYTHON="${Python3_EXECUTABLE}"
+                                            HANDARM_PYTHON_VERSION="${Python3_VERSION}")
 set(HANDARM_PYTHON_DIR ${CMAKE_BINARY_DIR}/python CACHE INTERNAL "")
 set_target_properties(_handarm PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${HANDARM_PYTHON_DIR}/handarm)
 foreach(file __init__.py runs.py _handarm.pyi py.typed)

@@ -79,7 +79,8 @@ class ScenarioController {
 };
 
 std::unique_ptr<ScenarioController> fromConfig(const std::string& config, const py::object& overrides) {
-  return std::make_unique<ScenarioController>(config::loadScenario(config, "", overridesOf(overrides)));
+  return std::make_unique<ScenarioController>(
+      config::loadScenario(pathOf(config, "config"), "", overridesOf(overrides)));
 }
 
 }  // namespace
@@ -94,9 +95,8 @@ void bindController(py::module_& module) {
       .def_property_readonly(
           "alphas", [](const StepStatus& s) { return std::make_tuple(s.alpha1, s.alpha2, s.alpha3); }, "(α1, α2, α3).")
       .def("__repr__", [](const StepStatus& s) {
-        return "ControlStatus(phase='" + s.phase + "', alphas=(" + py::repr(py::float_(s.alpha1)).cast<std::string>() +
-               ", " + py::repr(py::float_(s.alpha2)).cast<std::string>() + ", " +
-               py::repr(py::float_(s.alpha3)).cast<std::string>() + "))";
+        return "ControlStatus(phase='" + s.phase + "', alphas=(" + floatRepr(s.alpha1) + ", " + floatRepr(s.alpha2) +
+               ", " + floatRepr(s.alpha3) + "))";
       });
 
   py::class_<ScenarioController>(

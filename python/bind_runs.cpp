@@ -51,7 +51,7 @@ ConfigErrorParts configErrorParts(const std::string& text) {
   return parts;
 }
 
-// A stream buffer that passes everything on and keeps a copy: what a run printed on std::cerr.
+// A stream buffer that keeps a copy of everything and passes it on to `target` (null: nowhere): what a run printed.
 class TeeBuffer : public std::streambuf {
  public:
   explicit TeeBuffer(std::streambuf* target) : target_(target) {}
@@ -61,17 +61,40 @@ class TeeBuffer : public std::streambuf {
   int overflow(int c) override {
     if (c == traits_type::eof()) return traits_type::not_eof(c);
     copy_.put(static_cast<char>(c));
-    return target_->sputc(static_cast<char>(c));
+    return target_ ? target_->sputc(static_cast<char>(c)) : c;
   }
   std::streamsize xsputn(const char* s, std::streamsize n) override {
     copy_.write(s, n);
-    return target_->sputn(s, n);
+    return target_ ? target_->sputn(s, n) : n;
   }
-  int sync() override { return target_->pubsync(); }
+  int sync() override { return target_ ? target_->pubsync() : 0; }
 
  private:
   std::streambuf* target_;
   std::ostringstream copy_;
+};
+
+// std::cerr through a TeeBuffer while it lives (its copy says why a run failed); quiet: std::cerr and std::cout
+// passed on nowhere (the run's lines, progress and summary not printed).
+class RunOutputKept {
+ public:
+  explicit RunOutputKept(bool quiet)
+      : errors_(quiet ? nullptr : std::cerr.rdbuf()),
+        output_(nullptr),
+        cerr_(std::cerr.rdbuf(&errors_)),
+        cout_(quiet ? std::cout.rdbuf(&output_) : nullptr) {}
+  ~RunOutputKept() {
+    std::cerr.rdbuf(cerr_);
+    if (cout_) std::cout.rdbuf(cout_);
+  }
+  RunOutputKept(const RunOutputKept&) = delete;
+  RunOutputKept& operator=(const RunOutputKept&) = delete;
+  std::string errors() const { return errors_.text(); }
+
+ private:
+  TeeBuffer errors_, output_;
+  std::streambuf* cerr_;
+  std::streambuf* cout_;  // null: std::cout untouched
 };
 
 // The lines handarm-run printed on stderr to say why a run failed (not its progress line).
@@ -117,24 +140,17 @@ struct RunResult {
 // One run at a time per process: the stop request, the signal handlers and std::cerr are the process's.
 std::mutex run_mutex;
 
-RunResult runInProcess(const std::string& config, const runtime::RunOptions& options) {
+RunResult runInProcess(const std::string& config, const runtime::RunOptions& options, bool quiet) {
   const std::lock_guard<std::mutex> lock(run_mutex);
   const runtime::RunPlan plan = runtime::makeRunPlan(config, options);
   runtime::clearStopRequest();  // a signal that stopped an earlier run in this process stops no other
   node::RunSummary summary = runtime::emptySummary(plan);
   const SignalHandlersKept handlers;
-  TeeBuffer tee(std::cerr.rdbuf());
-  std::streambuf* const stderr_buffer = std::cerr.rdbuf(&tee);
+  const RunOutputKept printed(quiet);
   RunResult result;
-  try {
-    result.exit_code = runtime::executeRun(plan, {true, false}, summary);
-  } catch (...) {
-    std::cerr.rdbuf(stderr_buffer);
-    throw;
-  }
-  std::cerr.rdbuf(stderr_buffer);
+  result.exit_code = runtime::executeRun(plan, {true, false}, summary);
   result.output = plan.output;
-  result.failure = failureLines(tee.text());
+  result.failure = failureLines(printed.errors());
   return result;
 }
 
@@ -187,6 +203,7 @@ void bindRuns(py::module_& module) {
   module.def(
       "check",
       [](const std::string& config, const py::object& overrides, bool allow_network) {
+        pathOf(config, "config");
         runtime::RunOptions options;
         options.overrides = overridesOf(overrides);
         options.allow_network = allow_network;
@@ -209,17 +226,18 @@ void bindRuns(py::module_& module) {
   module.def(
       "run",
       [](const std::string& config, const py::object& overrides, const std::string& output, const std::string& run_id,
-         bool lcmlog) {
+         bool lcmlog, bool quiet) {
+        pathOf(config, "config");
         runtime::RunOptions options;
         options.overrides = overridesOf(overrides);
-        options.output = output;
+        options.output = pathOf(output, "output");
         options.run_id = run_id;
         options.lcmlog = lcmlog;
         options.inproc = true;
         RunResult result;
         {
           py::gil_scoped_release release;
-          result = runInProcess(config, options);
+          result = runInProcess(config, options, quiet);
         }
         if (result.exit_code == kExitStopped) {
           PyErr_SetNone(PyExc_KeyboardInterrupt);
@@ -229,9 +247,10 @@ void bindRuns(py::module_& module) {
         return py::module_::import("handarm.runs").attr("read_run")(result.output);
       },
       py::arg("config"), py::arg("overrides") = py::none(), py::arg("output") = "", py::arg("run_id") = "",
-      py::arg("lcmlog") = false,
+      py::arg("lcmlog") = false, py::arg("quiet") = false,
       "Runs a config in this process as `handarm-run CONFIG --inproc` does (same files, same tables) and returns\n"
-      "the Run of its folder (output: default the config's run.output). The GIL is released during the run;\n"
+      "the Run of its folder (output: default the config's run.output; quiet: nothing printed, the progress and\n"
+      "the summary that handarm-run prints left out). The GIL is released during the run;\n"
       "one run at a time per process. Raises ConfigError / InvalidArgument for a bad config or option (nothing\n"
       "started), RunError (attributes exit_code: 1 failed or 3 completed with gaps, folder) with the CLI's\n"
       "message for a run that did not complete, KeyboardInterrupt when SIGINT or SIGTERM stopped it.");

@@ -10,6 +10,13 @@
 
 namespace handarm::python {
 
+// A path argument, refused whole (escaped, in a ValueError naming the argument) when it holds a NUL byte: the
+// C++ code that opens it as a C string would see only the part before it, another file.
+const std::string& pathOf(const std::string& path, const char* name);
+
+// A float as Python's repr writes it: the shortest text that reads back as the same number (4.1e-07, not 0.000000).
+std::string floatRepr(double value);
+
 // A Python `overrides` argument as handarm-run's --set: None, {'key.path': value} (the value written as JSON,
 // which is YAML) or ['key.path=value', ...]; the errors name "--set key.path=value" as the CLI's do.
 std::vector<config::Override> overridesOf(const pybind11::object& overrides);

@@ -3,7 +3,9 @@
 // numpy in and out: configurations are float64 vectors, poses 4 x 4 homogeneous matrices, Jacobians
 // 6 x nq (linear rows first, base frame, as model::frameJacobian). Solves and batches release the GIL.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -64,6 +66,8 @@ Eigen::Map<const Eigen::VectorXd> vectorOf(const Configuration& q) {
   return {q.data(), q.shape(0)};
 }
 
+std::string typeNameOf(py::handle value) { return py::str(py::type::handle_of(value).attr("__name__")); }
+
 // A frame name, or an index as Model.frame_index gives it (resolved once, outside a loop).
 int frameOf(const Robot& robot, py::handle frame) {
   if (PyLong_Check(frame.ptr()) && !PyBool_Check(frame.ptr())) {
@@ -84,7 +88,7 @@ int frameOf(const Robot& robot, py::handle frame) {
     return robot.model.frameIndex(std::string(name, static_cast<size_t>(size)));
   }
   throw py::type_error("frame: expected a frame name (str) or index (int, from Model.frame_index), got " +
-                       std::string(py::str(py::type::handle_of(frame).attr("__name__"))));
+                       typeNameOf(frame));
 }
 
 // A caller's array that a result of `rows` x `cols` is written into: float64, C- or Fortran-contiguous, aligned and
@@ -95,7 +99,7 @@ py::array outputArray(py::handle out, py::ssize_t rows, py::ssize_t cols, const 
            std::to_string(rows) + ", " + std::to_string(cols) + "), got " + got;
   };
   if (!py::isinstance<py::array>(out)) {
-    throw py::type_error(refused("a " + std::string(py::str(py::type::handle_of(out).attr("__name__")))));
+    throw py::type_error(refused("a " + typeNameOf(out)));
   }
   auto array = py::reinterpret_borrow<py::array>(out);
   if (!py::array_t<double>::check_(array))
@@ -231,6 +235,40 @@ PyObject* fkJacobianCall(PyObject* self, PyObject* const* args, Py_ssize_t nargs
   return nullptr;
 }
 
+// Ctrl-C in a solve or a batch that may be long: they run without the GIL, and Python's SIGINT handler only notes
+// the signal for the interpreter to raise KeyboardInterrupt at its next bytecode, after the call. Such a call looks
+// for a noted signal every kInterruptPoll of its wall time (from the solver's observer, after an iteration; between
+// a batch's solves), with the GIL, and unwinds with the KeyboardInterrupt (through the solver, which holds no
+// resource but its own vectors). Only in the main thread: Python runs its signal handlers nowhere else, and taking
+// the GIL in another thread would make the solve wait for the thread that holds it.
+class Interruption {
+ public:
+  static constexpr std::chrono::milliseconds kInterruptPoll{10};
+  // A solve whose budget is longer than this (us) may be interrupted in it; a shorter one ends soon enough.
+  static constexpr double kLongSolveUs = 1e5;
+
+  // One for a call from the main thread (the GIL held) that may be long, else none.
+  static std::optional<Interruption> ifLong(bool long_call) {
+    if (!long_call) return std::nullopt;
+    const auto main_thread = py::module_::import("threading").attr("main_thread")().attr("ident");
+    if (PyThread_get_thread_ident() != main_thread.cast<unsigned long>()) return std::nullopt;
+    return Interruption();
+  }
+
+  // Throws the KeyboardInterrupt (py::error_already_set) of a noted SIGINT; called without the GIL.
+  void poll() {
+    const auto now = std::chrono::steady_clock::now();
+    if (now < next_poll_) return;
+    next_poll_ = now + kInterruptPoll;
+    const py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  }
+
+ private:
+  Interruption() = default;
+  std::chrono::steady_clock::time_point next_poll_ = std::chrono::steady_clock::now() + kInterruptPoll;
+};
+
 // The solver parameters that handarm-kin ik's flags and a config's controller keys set (ik::SolverSettings through
 // its setters), with their C++ defaults; max_step unset: each solver's own.
 struct SolverArgs {
@@ -284,15 +322,39 @@ double positive(const std::optional<double>& value, const char* name) {
   return value.value_or(0);
 }
 
-int atLeast(int value, int least, const char* name) {
-  if (value < least) {
-    throw py::value_error(std::string(name) + " is " + std::to_string(value) + "; it must be at least " +
-                          std::to_string(least));
+// An option's value from Python, or a TypeError naming the option: pybind11's cast says only "Unable to cast
+// Python instance to C++ type".
+template <typename T>
+T valueOf(py::handle value, const char* name, const char* expected) {
+  try {
+    return value.cast<T>();
+  } catch (const py::cast_error&) {
+    throw py::type_error(std::string(name) + ": expected " + expected + ", got " + typeNameOf(value));
   }
-  return value;
 }
 
-// The limits handarm-kin ik puts on the same options.
+// An integer option within [least, the C++ type's largest], else a ValueError that says the range.
+template <typename Integer>
+Integer integerOf(py::handle value, const char* name, Integer least, const char* expected = "an integer") {
+  if (!PyIndex_Check(value.ptr())) {
+    throw py::type_error(std::string(name) + ": expected " + expected + ", got " + typeNameOf(value));
+  }
+  const auto number = py::reinterpret_steal<py::int_>(PyNumber_Index(value.ptr()));
+  if (!number) throw py::error_already_set();
+  const Integer greatest = std::numeric_limits<Integer>::max();
+  if (number < py::int_(least) || number > py::int_(greatest)) {
+    throw py::value_error(std::string(name) + " is " + std::string(py::repr(number)) + "; it must be an integer from " +
+                          std::to_string(least) + " to " + std::to_string(greatest));
+  }
+  return number.cast<Integer>();
+}
+
+std::optional<int> optionalIntegerOf(py::handle value, const char* name, int least) {
+  if (value.is_none()) return std::nullopt;
+  return integerOf(value, name, least, "an integer or None");
+}
+
+// The limits handarm-kin ik puts on the same options (the integers' are setSolveOption's).
 void checkSolveOptions(const ik::SolveOptions& o) {
   // A tolerance of 0 is never met: the solve runs to its limits (a test of the GIL's release does so).
   for (const auto& [value, name] :
@@ -303,12 +365,20 @@ void checkSolveOptions(const ik::SolveOptions& o) {
       throw py::value_error(std::string(name) + " is " + std::to_string(value) + "; it must be a number >= 0");
     }
   }
-  if (o.max_iterations) atLeast(*o.max_iterations, 1, "max_iterations");
-  atLeast(o.max_backtracks, 0, "max_backtracks");
-  atLeast(o.max_escapes, 0, "max_escapes");
-  atLeast(o.restarts, 0, "restarts");
-  if (o.stall_iterations) atLeast(*o.stall_iterations, 0, "stall_iterations");
-  if (o.time_budget_us != std::numeric_limits<double>::infinity()) positive(o.time_budget_us, "time_budget_us");
+  constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  // The solver's deadline is start + budget on the steady clock, whose nanoseconds would overflow past 292 years.
+  constexpr double kMaxBudgetUs = 1e15;
+  if (o.time_budget_us != kInfinity && positive(o.time_budget_us, "time_budget_us") > kMaxBudgetUs) {
+    throw py::value_error("time_budget_us is " + floatRepr(o.time_budget_us) +
+                          "; it must be at most 1e15 (31 years), or inf for none");
+  }
+  // A solve that never converges (a target out of reach within the limits) ends when its restarts or its time run
+  // out: one of them must.
+  if (o.time_budget_us == kInfinity && o.restarts == std::numeric_limits<int>::max()) {
+    throw py::value_error(
+        "time_budget_us is inf and restarts unlimited (2147483647, the default): a solve that does "
+        "not converge would never end; give restarts a number, or time_budget_us a finite budget");
+  }
   if (!(o.stall_decrease > 0 && o.stall_decrease < 1)) {
     throw py::value_error("stall_decrease is " + std::to_string(o.stall_decrease) + "; it must lie in (0, 1)");
   }
@@ -408,8 +478,10 @@ class IkProblem {
 
   bool isFor(const ProblemKey& key) const { return key == key_; }
 
-  // target: a 4 x 4 pose (its position alone for a position task) or a 3-vector position.
-  IkResult solve(const Eigen::Ref<const Eigen::MatrixXd>& target, Eigen::VectorXd q, const IkOptions& with) const {
+  // target: a 4 x 4 pose (its position alone for a position task) or a 3-vector position. interruption: polled
+  // after every iteration, unless null.
+  IkResult solve(const Eigen::Ref<const Eigen::MatrixXd>& target, Eigen::VectorXd q, const IkOptions& with,
+                 Interruption* interruption) const {
     ik::Target goal;
     goal.pose.matrix() = target.rows() == 4 ? Eigen::Matrix4d(target) : Eigen::Matrix4d::Identity();
     if (target.rows() == 3) goal.pose.translation() = target.col(0);
@@ -425,17 +497,20 @@ class IkProblem {
       model::scatterChain(*chain_, at, full);
       return full;
     };
-    const std::function<void(int, const Eigen::VectorXd&, const Eigen::VectorXd&)> record =
-        [&](int iteration, const Eigen::VectorXd& at, const Eigen::VectorXd& error) {
+    std::function<void(int, const Eigen::VectorXd&, const Eigen::VectorXd&)> observe;
+    if (with.trace || interruption) {
+      if (with.trace) trace.emplace();
+      observe = [&](int iteration, const Eigen::VectorXd& at, const Eigen::VectorXd& error) {
+        if (trace) {
           trace->iteration.push_back(iteration);
           trace->q.push_back(whole(at));
           trace->error.push_back(error);
           trace->position_error.push_back(task_->positionError(error));
           trace->orientation_error.push_back(task_->orientationError(error));
-        };
-    if (with.trace) {
-      trace.emplace();
-      options.observer = &record;
+        }
+        if (interruption) interruption->poll();
+      };
+      options.observer = &observe;
     }
     ik::SolveResult result;
     if (chain_ && !on_chain) {  // as the whole robot's solver reports a q of the wrong size
@@ -489,32 +564,34 @@ Eigen::MatrixXd checkedTarget(const Eigen::Ref<const Eigen::MatrixXd>& target, c
 
 // One option of ik::SolveOptions by its name; false for a name it does not have.
 bool setSolveOption(ik::SolveOptions& o, const std::string& name, py::handle value) {
+  const char* const option = name.c_str();
+  const auto number = [&] { return valueOf<double>(value, option, "a number"); };
   if (name == "position_tolerance")
-    o.position_tolerance = value.cast<double>();
+    o.position_tolerance = number();
   else if (name == "orientation_tolerance")
-    o.orientation_tolerance = value.cast<double>();
+    o.orientation_tolerance = number();
   else if (name == "max_iterations")
-    o.max_iterations = value.cast<std::optional<int>>();
+    o.max_iterations = optionalIntegerOf(value, option, 1);
   else if (name == "respect_position_limits")
-    o.respect_position_limits = value.cast<bool>();
+    o.respect_position_limits = valueOf<bool>(value, option, "True or False");
   else if (name == "max_backtracks")
-    o.max_backtracks = value.cast<int>();
+    o.max_backtracks = integerOf(value, option, 0);
   else if (name == "stuck_step")
-    o.stuck_step = value.cast<double>();
+    o.stuck_step = number();
   else if (name == "escape_perturbation")
-    o.escape_perturbation = value.cast<double>();
+    o.escape_perturbation = number();
   else if (name == "max_escapes")
-    o.max_escapes = value.cast<int>();
+    o.max_escapes = integerOf(value, option, 0);
   else if (name == "stall_decrease")
-    o.stall_decrease = value.cast<double>();
+    o.stall_decrease = number();
   else if (name == "stall_iterations")
-    o.stall_iterations = value.cast<std::optional<int>>();
+    o.stall_iterations = optionalIntegerOf(value, option, 0);
   else if (name == "restarts")
-    o.restarts = value.cast<int>();
+    o.restarts = integerOf(value, option, 0);
   else if (name == "time_budget_us")
-    o.time_budget_us = value.cast<double>();
+    o.time_budget_us = number();
   else if (name == "seed")
-    o.seed = value.cast<std::uint64_t>();
+    o.seed = integerOf<std::uint64_t>(value, option, 0);
   else
     return false;
   return true;
@@ -551,9 +628,9 @@ IkOptions ikOptions(const std::string& solver, bool position_only, const std::op
   for (const auto& [key, value] : keywords) {
     const std::string name = py::str(key);
     if (name == "max_joint_step")
-      options.settings.max_joint_step = value.cast<double>();
+      options.settings.max_joint_step = valueOf<double>(value, "max_joint_step", "a number");
     else if (name == "increment_evaluation")
-      options.settings.increment_evaluation = value.cast<std::string>();
+      options.settings.increment_evaluation = valueOf<std::string>(value, "increment_evaluation", "a str");
     else if (!setSolveOption(options.solve, name, value))
       throw py::type_error("ik: unknown option '" + name + "'");
   }
@@ -593,7 +670,13 @@ py::object traceOf(const IkResult& result) {
 // ik()'s target and q0 are read through views of numpy arrays, as fk's q: pybind11's Eigen casters convert
 // through numpy calls of their own, which cost a call from Python more than the rest of its arguments together.
 Configuration numbersOf(py::handle value, const char* where, const char* expected) {
-  Configuration array = Configuration::ensure(value);
+  // numpy casts complex numbers to float64 without their imaginary parts (a ComplexWarning at most): refused.
+  const py::array given =
+      py::isinstance<py::array>(value) ? py::reinterpret_borrow<py::array>(value) : py::array::ensure(value);
+  if (given && given.dtype().kind() == 'c') {
+    throw py::type_error(std::string(where) + ": complex numbers; expected real numbers");
+  }
+  Configuration array = Configuration::ensure(given ? py::handle(given) : value);
   if (!array) throw py::type_error(std::string(where) + ": expected " + expected + " (numbers)");
   return array;
 }
@@ -624,12 +707,28 @@ Eigen::VectorXd seedOf(const Robot& robot, py::handle q0, const char* where) {
 }
 
 }  // namespace
+
+const std::string& pathOf(const std::string& path, const char* name) {
+  if (path.find('\0') != std::string::npos) {
+    const auto text = py::reinterpret_steal<py::str>(
+        PyUnicode_DecodeUTF8(path.data(), static_cast<Py_ssize_t>(path.size()), "backslashreplace"));
+    if (!text) throw py::error_already_set();
+    throw py::value_error(std::string(name) + ": " + std::string(py::repr(text)) + ": the path contains a NUL byte");
+  }
+  return path;
+}
+
+std::string floatRepr(double value) { return py::repr(py::float_(value)); }
+
 }  // namespace handarm::python
 
 PYBIND11_MODULE(_handarm, module) {
   using namespace handarm;
   using namespace handarm::python;
   module.doc() = "handarm: kinematics and the IK solvers of Melchiorri & Salisbury (AI Memo 1261) and Bensalah et al.";
+  module.attr("__version__") = HANDARM_VERSION;
+  // For `import handarm` in a Python that cannot run it (python/handarm/__init__.py): the one to run it in.
+  module.attr("_built_for") = py::make_tuple(HANDARM_PYTHON, HANDARM_PYTHON_VERSION);
   py::register_exception<model::ModelError>(module, "ModelError", PyExc_ValueError);
   py::register_exception<config::ConfigError>(module, "ConfigError", PyExc_ValueError);
   py::register_exception<std::invalid_argument>(module, "InvalidArgument", PyExc_ValueError);
@@ -638,7 +737,10 @@ PYBIND11_MODULE(_handarm, module) {
       .def_static(
           "from_urdf",
           [](const std::string& path, const std::vector<std::string>& package_paths) {
-            return std::make_shared<Robot>(config::loadRobotOrUrdf(path, package_paths));
+            for (size_t i = 0; i < package_paths.size(); ++i) {
+              pathOf(package_paths[i], ("package_paths[" + std::to_string(i) + "]").c_str());
+            }
+            return std::make_shared<Robot>(config::loadRobotOrUrdf(pathOf(path, "path"), package_paths));
           },
           py::arg("path"), py::arg("package_paths") = std::vector<std::string>{},
           "A URDF file, or a robot description (.yaml: a URDF and its joint groups). package:// URIs are found "
@@ -673,6 +775,11 @@ PYBIND11_MODULE(_handarm, module) {
           "lower", [](const Robot& r) { return r.model.lowerLimits(); }, "Lower joint limits.")
       .def_property_readonly(
           "upper", [](const Robot& r) { return r.model.upperLimits(); }, "Upper joint limits.")
+      .def("__repr__",
+           [](const Robot& r) {
+             return "Model(name=" + std::string(py::repr(py::str(r.model.name()))) +
+                    ", nq=" + std::to_string(r.model.nq()) + ", frames=" + std::to_string(r.model.nframes()) + ")";
+           })
       .def(
           "frame_index", [](const Robot& r, const std::string& name) { return r.model.frameIndex(name); },
           py::arg("name"),
@@ -705,41 +812,45 @@ PYBIND11_MODULE(_handarm, module) {
   if (method == nullptr) throw py::error_already_set();
   model_class.attr("fk_jacobian") = py::reinterpret_steal<py::object>(method);
 
-  py::class_<ik::SolveOptions>(module, "SolveOptions",
-                               "ik::SolveOptions: the tolerances, limits, restarts and time budget of a solve.\n"
-                               "SolveOptions(**fields): every field keyword-only, its default as in C++; "
-                               "max_iterations and\nstall_iterations None: the solver's own.")
-      .def(py::init([](const py::kwargs& fields) {
-        ik::SolveOptions options;
-        for (const auto& [key, value] : fields) {
-          const std::string name = py::str(key);
-          if (!setSolveOption(options, name, value))
-            throw py::type_error("SolveOptions: unknown option '" + name + "'");
-        }
-        return options;
-      }))
-      .def_readwrite("position_tolerance", &ik::SolveOptions::position_tolerance, "m (default 1e-6)")
-      .def_readwrite("orientation_tolerance", &ik::SolveOptions::orientation_tolerance, "rad (default 1e-6)")
-      .def_readwrite("max_iterations", &ik::SolveOptions::max_iterations,
-                     "Per attempt; None: the solver's own (dls 20, the others 1000)")
-      .def_readwrite("respect_position_limits", &ik::SolveOptions::respect_position_limits,
-                     "Every iterate clamped into the joint limits (default True)")
-      .def_readwrite("max_backtracks", &ik::SolveOptions::max_backtracks,
-                     "Halvings of a step that increases V (default 0: none)")
-      .def_readwrite("stuck_step", &ik::SolveOptions::stuck_step, "Stuck below this |dq| (default 1e-12)")
-      .def_readwrite("escape_perturbation", &ik::SolveOptions::escape_perturbation,
-                     "Random joint perturbation out of a stuck point (rad or m, default 0.1)")
-      .def_readwrite("max_escapes", &ik::SolveOptions::max_escapes, "default 3")
-      .def_readwrite("stall_decrease", &ik::SolveOptions::stall_decrease,
-                     "Fraction of V a step must remove to count as progress (default 0.1)")
-      .def_readwrite("stall_iterations", &ik::SolveOptions::stall_iterations,
-                     "Restart after this many stalled steps; 0: never; None: the solver's own (dls 2, others 0)")
-      .def_readwrite("restarts", &ik::SolveOptions::restarts,
-                     "Random restarts within the limits (default: as many as the time budget allows)")
-      .def_readwrite("time_budget_us", &ik::SolveOptions::time_budget_us,
-                     "Wall time for all attempts (us, default 20000; inf: none)")
-      .def_readwrite("seed", &ik::SolveOptions::seed, "Of the restarts' random configurations (default 1)")
-      .def("__repr__", [](py::handle self) { return reprOf("SolveOptions", self, kSolveOptionNames); });
+  py::class_<ik::SolveOptions> solve_options(module, "SolveOptions",
+                                             "ik::SolveOptions: the tolerances, limits, restarts and time budget of a "
+                                             "solve.\nSolveOptions(**fields): every field keyword-only, its default "
+                                             "as in C++; max_iterations and\nstall_iterations None: the solver's own.");
+  solve_options.def(py::init([](const py::kwargs& fields) {
+    ik::SolveOptions options;
+    for (const auto& [key, value] : fields) {
+      const std::string name = py::str(key);
+      if (!setSolveOption(options, name, value)) throw py::type_error("SolveOptions: unknown option '" + name + "'");
+    }
+    return options;
+  }));
+  // Each field is set as ik()'s keyword of its name is (setSolveOption): the same types and ranges.
+  const auto field = [&solve_options](const char* name, auto member, const char* doc) {
+    solve_options.def_property(
+        name, [member](const ik::SolveOptions& o) { return o.*member; },
+        [name](ik::SolveOptions& o, py::handle value) { setSolveOption(o, name, value); }, doc);
+  };
+  field("position_tolerance", &ik::SolveOptions::position_tolerance, "m (default 1e-6)");
+  field("orientation_tolerance", &ik::SolveOptions::orientation_tolerance, "rad (default 1e-6)");
+  field("max_iterations", &ik::SolveOptions::max_iterations,
+        "Per attempt; None: the solver's own (dls 20, the others 1000)");
+  field("respect_position_limits", &ik::SolveOptions::respect_position_limits,
+        "Every iterate clamped into the joint limits (default True)");
+  field("max_backtracks", &ik::SolveOptions::max_backtracks, "Halvings of a step that increases V (default 0: none)");
+  field("stuck_step", &ik::SolveOptions::stuck_step, "Stuck below this |dq| (default 1e-12)");
+  field("escape_perturbation", &ik::SolveOptions::escape_perturbation,
+        "Random joint perturbation out of a stuck point (rad or m, default 0.1)");
+  field("max_escapes", &ik::SolveOptions::max_escapes, "default 3");
+  field("stall_decrease", &ik::SolveOptions::stall_decrease,
+        "Fraction of V a step must remove to count as progress (default 0.1)");
+  field("stall_iterations", &ik::SolveOptions::stall_iterations,
+        "Restart after this many stalled steps; 0: never; None: the solver's own (dls 2, others 0)");
+  field("restarts", &ik::SolveOptions::restarts,
+        "Random restarts within the limits (default 2147483647: as many as the time budget allows)");
+  field("time_budget_us", &ik::SolveOptions::time_budget_us,
+        "Wall time for all attempts (us, default 20000; inf: none, with restarts a number)");
+  field("seed", &ik::SolveOptions::seed, "Of the restarts' random configurations (default 1)");
+  solve_options.def("__repr__", [](py::handle self) { return reprOf("SolveOptions", self, kSolveOptionNames); });
 
   py::class_<SolverArgs>(module, "SolverSettings",
                          "The solver parameters of handarm-kin ik's flags and a config's controller keys "
@@ -785,8 +896,8 @@ PYBIND11_MODULE(_handarm, module) {
       .def("__repr__", [](const TaskHandle& t) {
         const Eigen::Vector3d& p = t.task->point();
         return std::string(t.task->dimension() == 6 ? "PoseTask" : "PositionTask") + "(frame='" +
-               t.robot->model.frame(t.task->frame()).name + "', point=[" + std::string(py::repr(py::float_(p[0]))) +
-               ", " + std::string(py::repr(py::float_(p[1]))) + ", " + std::string(py::repr(py::float_(p[2]))) + "])";
+               t.robot->model.frame(t.task->frame()).name + "', point=[" + floatRepr(p[0]) + ", " + floatRepr(p[1]) +
+               ", " + floatRepr(p[2]) + "])";
       });
   py::class_<PositionTaskHandle, TaskHandle>(module, "PositionTask", "x = the point's position (3): ik::PositionTask.")
       .def(py::init([makeTask](const std::shared_ptr<Robot>& robot, py::handle frame,
@@ -819,7 +930,8 @@ PYBIND11_MODULE(_handarm, module) {
                              "orientation_error. Else None.")
       .def("__repr__", [](const IkResult& r) {
         return "IkResult(status='" + r.status + "', iterations=" + std::to_string(r.iterations) +
-               ", position_error=" + std::to_string(r.position_error) + ")";
+               ", restarts=" + std::to_string(r.restarts) + ", position_error=" + floatRepr(r.position_error) +
+               ", orientation_error=" + floatRepr(r.orientation_error) + ")";
       });
 
   module.def("solvers", &ik::solverNames, "The solvers' names, as handarm-kin --solver takes them.");
@@ -842,8 +954,10 @@ PYBIND11_MODULE(_handarm, module) {
         if (!problem || !problem->isFor(key))
           problem = std::make_unique<IkProblem>(robot, frame, ik_options, std::move(key));
         Eigen::VectorXd q = seedOf(*robot, q0, "q0");
+        std::optional<Interruption> interruption =
+            Interruption::ifLong(ik_options.solve.time_budget_us > Interruption::kLongSolveUs);
         py::gil_scoped_release release;
-        return problem->solve(goal, std::move(q), ik_options);
+        return problem->solve(goal, std::move(q), ik_options, interruption ? &*interruption : nullptr);
       },
       py::arg("robot"), py::arg("frame"), py::arg("target"), py::arg("solver") = "dls", py::arg("q0") = py::none(),
       py::arg("position_only") = false, py::arg("max_step") = py::none(), py::arg("switch_distance") = py::none(),
@@ -897,10 +1011,15 @@ PYBIND11_MODULE(_handarm, module) {
           q.row(i) = seeds ? Eigen::VectorXd(seeds->row(i).transpose()) : Eigen::VectorXd::Zero(nq);
           robot->model.checkConfiguration(q.row(i).transpose(), ("seeds[" + std::to_string(i) + "]").c_str());
         }
+        std::optional<Interruption> interruption = Interruption::ifLong(true);  // N solves, each up to its budget
+        Interruption* const in_solves =
+            ik_options.solve.time_budget_us > Interruption::kLongSolveUs && interruption ? &*interruption : nullptr;
         {
           py::gil_scoped_release release;
           for (py::ssize_t i = 0; i < n; ++i) {
-            const IkResult result = problem.solve(goals[static_cast<size_t>(i)], q.row(i).transpose(), ik_options);
+            if (interruption) interruption->poll();
+            const IkResult result =
+                problem.solve(goals[static_cast<size_t>(i)], q.row(i).transpose(), ik_options, in_solves);
             q.row(i) = result.q.transpose();
             status[static_cast<size_t>(i)] = result.status;
             iterations[i] = result.iterations;

@@ -20,6 +20,31 @@ Runs and their configs, in this process:
     ctl = handarm.HandArmController.from_config("configs/default.yaml")
     qdot, status = ctl.step(t, q)                   # the IK node's controller, one step; status.phase, .alphas
 """
+import os
+import sys
+
+
+def _cannot_run_here(error):
+    """Why `import handarm` failed in this Python (no numpy, or not the Python the module was built for), and
+    the Python to run it in: the python3 first on the PATH is often another one (pyenv's, a venv's)."""
+    module = sys.modules.get(__name__ + "._handarm")
+    here = f"this Python, {sys.executable} (Python {sys.version.split()[0]})"
+    if module is None:
+        files = ", ".join(name for name in os.listdir(os.path.dirname(__file__))
+                          if name.startswith("_handarm.") and not name.endswith(".pyi"))
+        return f"handarm cannot be imported in {here}: {error} (its module: {files}, for the Python its name says)"
+    python, version = module._built_for
+    return (f"handarm cannot be imported in {here}: {error}. It was built for {python} (Python {version}), with "
+            f"that Python's numpy: run it there (PYTHONPATH={os.path.dirname(os.path.dirname(__file__))} {python}), "
+            "or install numpy and then handarm (pip install . in the source tree) into this Python")
+
+
+try:
+    from . import _handarm  # needs no numpy (pybind11 imports it at the first array): it says what it was built for
+    import numpy  # noqa: F401  (every array of _handarm, and runs.py)
+except ImportError as error:
+    raise ImportError(_cannot_run_here(error)) from None
+
 from ._handarm import (  # noqa: F401
     ConfigError,
     ControlStatus,
@@ -39,6 +64,7 @@ from ._handarm import (  # noqa: F401
     run,
     solvers,
 )
+from ._handarm import __version__  # noqa: F401  (CMake's project version, as handarm-run --version says it)
 from .runs import Run, RunError, read_run, read_table  # noqa: F401
 
 __all__ = [

@@ -8,6 +8,9 @@ Array = npt.NDArray[np.float64]
 Overrides = Union[None, Mapping[str, Any], Sequence[str]]
 Frame = Union[str, int]  # a frame name, or its Model.frame_index
 
+__version__: str  # the project's version, as handarm-run --version says it
+_built_for: Tuple[str, str]  # the Python the module was built for, and its version
+
 class ModelError(ValueError): ...
 
 class ConfigError(ValueError):
@@ -213,6 +216,7 @@ class HandArmController:
     def duration(self) -> float: ...
 
 def check(config: str, overrides: Overrides = None, allow_network: bool = False) -> str: ...
-def run(config: str, overrides: Overrides = None, output: str = "", run_id: str = "", lcmlog: bool = False) -> Any:
-    """A handarm.Run (handarm.runs.Run) of the folder the run wrote."""
+def run(config: str, overrides: Overrides = None, output: str = "", run_id: str = "", lcmlog: bool = False,
+        quiet: bool = False) -> Any:
+    """A handarm.Run (handarm.runs.Run) of the folder the run wrote; quiet: nothing printed."""
     ...

@@ -156,8 +156,9 @@ def test_ik_gives_the_clis_result_for_the_same_seed(puma, solver):
     goal = puma.fk(q_goal, "link6")[:3, 3]
     seed = np.array([0.0, 0.3, -0.5, 0.2, 0.4, 0.3])
     cli, _ = kin("ik", "--urdf", PUMA, "--frame", "link6", "--target", csv(goal), "--seed", csv(seed),
-                 "--solver", solver, "--max-iter", "300", "--time-budget-us", "inf")
-    res = handarm.ik(puma, "link6", goal, solver=solver, q0=seed, max_iterations=300, time_budget_us=INFINITE)
+                 "--solver", solver, "--max-iter", "300", "--restarts", "100", "--time-budget-us", "inf")
+    res = handarm.ik(puma, "link6", goal, solver=solver, q0=seed, max_iterations=300, restarts=100,
+                     time_budget_us=INFINITE)
     assert res.status == cli["status"]
     assert res.iterations == cli["iterations"]
     np.testing.assert_array_equal(res.q, cli["q"])
@@ -193,7 +194,7 @@ def test_calls_on_one_model_from_two_threads_give_each_call_its_own_answer():
     qs = random_configurations(robot, 40, seed=11)
     calls = [(robot.fk(q, "link6"), dict(solver="dls" if i % 3 else "sdls")) if i % 2 else
              (robot.fk(q, "link6")[:3, 3], dict(solver="dls")) for i, q in enumerate(qs)]
-    options = dict(time_budget_us=float("inf"), max_iterations=200)
+    options = dict(time_budget_us=float("inf"), restarts=100, max_iterations=200)
 
     def solve(model, call):
         target, kind = call
@@ -376,9 +377,9 @@ def test_a_task_carries_its_frame_point_and_weights_into_the_solve(puma):
 def test_bad_options_and_tasks_raise_clear_errors(puma):
     with pytest.raises(TypeError, match="SolveOptions: unknown option 'bogus'"):
         handarm.SolveOptions(bogus=1)
-    with pytest.raises(ValueError, match="restarts is -1; it must be at least 0"):
+    with pytest.raises(ValueError, match="restarts is -1; it must be an integer from 0 to 2147483647"):
         handarm.ik(puma, "link6", [0.5, 0, 1], options=handarm.SolveOptions(restarts=-1))
-    with pytest.raises(ValueError, match="max_iterations is 0; it must be at least 1"):
+    with pytest.raises(ValueError, match="max_iterations is 0; it must be an integer from 1 to 2147483647"):
         handarm.ik(puma, "link6", [0.5, 0, 1], max_iterations=0)
     with pytest.raises(ValueError, match=r"stall_decrease is 1.5.*; it must lie in \(0, 1\)"):
         handarm.ik(puma, "link6", [0.5, 0, 1], stall_decrease=1.5)
@@ -415,7 +416,8 @@ def test_ik_on_a_tree_solves_the_fingertips_chain_and_keeps_the_other_joints():
     solved = 0
     for q, q0 in zip(random_configurations(hand, 20, seed=3), random_configurations(hand, 20, seed=4)):
         target = hand.fk(q, "thumb_tip")
-        result = handarm.ik(hand, "thumb_tip", target, q0=q0, options=handarm.SolveOptions(time_budget_us=float("inf")))
+        result = handarm.ik(hand, "thumb_tip", target, q0=q0,
+                            options=handarm.SolveOptions(time_budget_us=float("inf"), restarts=1000))
         solved += result.status == "converged"
         np.testing.assert_array_equal(result.q[others], q0[others])
         if result.status == "converged":

@@ -80,6 +80,26 @@ def test_a_run_that_fails_raises_run_error_with_the_clis_message(tmp_path):
     assert f"handarm-run: {failure}\n" in done.stderr.split("\r")[-1]
 
 
+def test_a_quiet_run_prints_nothing(tmp_path, capfd):
+    handarm.run(PLANAR, overrides=SHORT, output=str(tmp_path / "loud"))
+    loud = capfd.readouterr()
+    assert "handarm-run: planar_line (200 ticks" in loud.out  # and on a terminal the progress line on stderr
+    run = handarm.run(PLANAR, overrides=SHORT, output=str(tmp_path / "quiet"), quiet=True)
+    assert capfd.readouterr() == ("", "")
+    assert run.summary["ticks_count"] == 201
+    with open(tmp_path / "quiet" / "summary.txt") as file:  # written all the same
+        assert file.read() != ""
+
+
+def test_a_quiet_run_that_fails_still_says_why_in_its_error(tmp_path, capfd):
+    impossible = {"controller.period": 1e-5, "plant.dt": 1e-5, "run.clock": "realtime", "run.duration": 0.05,
+                  "run.max_missed_share": 0}
+    with pytest.raises(handarm.RunError) as raised:
+        handarm.run(PLANAR, overrides=impossible, output=str(tmp_path / "q"), quiet=True)
+    assert capfd.readouterr() == ("", "")
+    assert str(raised.value) == handarm.read_run(str(tmp_path / "q")).record["summary"]["failure"] != ""
+
+
 def test_overrides_as_a_list_like_set_and_their_errors_as_the_clis():
     assert handarm.check(PLANAR, overrides=["run.duration=1"]).endswith("200 ticks of 0.005 s)")
     with pytest.raises(handarm.ConfigError) as raised:
