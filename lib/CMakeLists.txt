@@ -57,10 +57,12 @@ target_include_directories(handarm_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handarm_transport PUBLIC handarm_lcmtypes PRIVATE ${LCM_LIBRARY})
 target_compile_options(handarm_transport PRIVATE ${HANDARM_WARNINGS})
 
-# io: file formats written by the processes (CSV), input files read whole.
+# io: file formats written by the processes (CSV), input files read whole, a run's files read and written
+# safely, values quoted for messages and the shell.
 add_library(handarm_io
   handarm/io/csv.cpp
   handarm/io/files.cpp
+  handarm/io/quoting.cpp
   handarm/io/sha256.cpp)
 target_include_directories(handarm_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
 target_compile_options(handarm_io PRIVATE ${HANDARM_WARNINGS})

@@ -59,6 +59,11 @@ add_test(NAME production.no_test_hooks COMMAND sh -c "! grep -rn HANDARM_TEST_ l
 add_test(NAME layers.one_way COMMAND ${PROJECT_SOURCE_DIR}/tools/check_layers.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:handarm-kin>)
 handarm_add_test(test_scenario test_scenario.cpp LIBS handarm_runtime)
 target_compile_definitions(test_scenario PRIVATE HANDARM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+# A run's files read and written safely (lib/handarm/io/files.hpp), through the library and handarm-run (view, a
+# full disk under --view: in process, no network).
+handarm_add_test(test_run_files test_run_files.cpp LIBS handarm_io nlohmann_json::nlohmann_json)
+target_compile_definitions(test_run_files PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
+add_dependencies(test_run_files handarm-run)
 
 # The robot files: each passes urdfdom's check_urdf, and they are what tools/gen_robots.py generates
 # (whose own checks compare them with docs/models.md's tables).

@@ -60,11 +60,12 @@ TEST_F(Experiments, SetIsCheckedExactlyLikeTheFileAndErrorsNameTheOverride) {
   expectRefused("controller.restoring_gain=-1",
                 "--set controller.restoring_gain=-1: controller.restoring_gain: -1 is out of range [0, 1e+06]");
   expectRefused("controller.restoring_gainz=1",
-                "--set controller.restoring_gainz=1: controller.restoring_gainz: unknown key (expected scheme, "
-                "period, arm_group, hand_group, gain, lambda, feed_forward, restoring_gain, hand_reference, "
-                "limit_velocity, schedule, solver, max_step, max_joint_step, increment_evaluation, switch_distance)");
-  expectRefused("task.frame=palm",
-                "--set task.frame=palm: task.frame: unknown frame 'palm' in " + kConfigs + "/robots/planar4.yaml");
+                "--set controller.restoring_gainz=1: controller.restoring_gainz: unknown key, did you mean "
+                "'restoring_gain'? (expected scheme, period, arm_group, hand_group, gain, lambda, feed_forward, "
+                "restoring_gain, hand_reference, limit_velocity, schedule, solver, max_step, max_joint_step, "
+                "increment_evaluation, switch_distance)");
+  expectRefused("task.frame=palm", "--set task.frame=palm: task.frame: unknown frame 'palm' in " + kConfigs +
+                                       "/robots/planar4.yaml (frames: base_link, link1, link2, link3, link4, tip)");
   expectRefused("run.duration=0.0123",
                 "--set run.duration=0.0123: run.duration: not a whole number of control periods (0.005 s): take "
                 "0.01 or 0.015 s");
@@ -253,9 +254,9 @@ TEST_F(Experiments, EveryPointIsCheckedBeforeAnyStartsAndABadGridIsNamed) {
                 "controller.schedule.max_error: -1 must be positive");
   expectRefused({"--grid", "controller.restoring_gainz=1,2"},
                 "--grid controller.restoring_gainz=1,2 (point 0_restoring_gainz-1): controller.restoring_gainz: "
-                "unknown key (expected scheme, period, arm_group, hand_group, gain, lambda, feed_forward, "
-                "restoring_gain, hand_reference, limit_velocity, schedule, solver, max_step, max_joint_step, "
-                "increment_evaluation, switch_distance)");
+                "unknown key, did you mean 'restoring_gain'? (expected scheme, period, arm_group, hand_group, gain, "
+                "lambda, feed_forward, restoring_gain, hand_reference, limit_velocity, schedule, solver, max_step, "
+                "max_joint_step, increment_evaluation, switch_distance)");
   expectRefused({"--grid", "controller.restoring_gain"},
                 "--grid controller.restoring_gain: expected KEY.PATH=V1,V2,... (e.g. --grid "
                 "controller.restoring_gain=0.5,1,2)");

@@ -362,7 +362,7 @@ TEST(RobotDescription, ErrorsNameFileLineColumnAndKey) {
                     ":2:1: colour: unknown key (expected urdf, package_paths, attach, groups)");
   expectConfigError("groups: {}\n", ":1:1: (top level): missing key 'urdf'");
   expectConfigError("urdf: two.urdf\ngroups:\n  arm: {from: base, too: arm}\n",
-                    ":3:21: groups.arm.too: unknown key (expected from, to)");
+                    ":3:21: groups.arm.too: unknown key, did you mean 'to'? (expected from, to)");
   expectConfigError("urdf: two.urdf\ngroups:\n  arm: 3\n",
                     ":3:8: groups.arm: expected a list of joint names or {from: LINK, to: LINK}");
   expectConfigError("urdf: [two.urdf\n", ":2:1: end of sequence flow not found");

@@ -40,9 +40,9 @@ struct PressResult {
   double static_residual;         // |Jᵀ F - τ| / |τ| of that fit
   double speed;                   // largest joint speed at the end, rad/s
   bool contact_flag;
-  double depth;            // deepest penetration, m
-  Eigen::Vector3d normal;  // of the deepest contact
-  double servo_law_error;  // |τ - kp (q_d - q)| / |τ| at the end
+  double depth;              // deepest penetration, m
+  Eigen::Vector3d normal;    // of the deepest contact
+  double servo_law_error;    // |τ - kp (q_d - q)| / |τ| at the end
   double last_joint_torque;  // N m, what joint 4's servo applied
 };
 

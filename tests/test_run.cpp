@@ -144,9 +144,11 @@ struct Background {
   std::string output;
 };
 
-Background start(const std::vector<std::string>& argv, const std::string& output) {
+// `ignore_hangup`: started as nohup starts it, SIGHUP ignored.
+Background start(const std::vector<std::string>& argv, const std::string& output, bool ignore_hangup = false) {
   Background launched{fork(), output};
   if (launched.pid == 0) {
+    if (ignore_hangup) signal(SIGHUP, SIG_IGN);
     const int fd = ::open(output.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     dup2(fd, 1);
     dup2(fd, 2);
@@ -670,12 +672,34 @@ TEST_F(HandarmRun, SpyUsesTheRunsUrlAndTheTypesJar) {
   const CommandResult spy =
       runCommand({kRun, "spy", kConfigs + "/planar_line.yaml", "--output", folder_ + "/run", "--print"});
   ASSERT_EQ(spy.exit_code, 0) << spy.err;
-  EXPECT_NE(spy.out.find(url + "\n"), std::string::npos) << spy.out;
+  EXPECT_NE(spy.out.find(" LCM_DEFAULT_URL='" + url.substr(url.find('=') + 1) + "' "), std::string::npos) << spy.out;
   EXPECT_NE(spy.out.find("share/java/handarm_lcmtypes.jar"), std::string::npos) << spy.out;
-  EXPECT_NE(spy.out.find("JAVA_TOOL_OPTIONS=-XX:+IgnoreUnrecognizedVMOptions"), std::string::npos) << spy.out;
+  EXPECT_NE(spy.out.find("JAVA_TOOL_OPTIONS='-XX:+IgnoreUnrecognizedVMOptions'"), std::string::npos) << spy.out;
   const CommandResult no_run = runCommand({kRun, "spy", kConfigs + "/planar_line.yaml", "--output", folder_ + "/none"});
   EXPECT_EQ(no_run.exit_code, 2);
   EXPECT_NE(no_run.err.find(folder_ + "/none/run.env: no run found"), std::string::npos) << no_run.err;
+}
+
+// spy --print gave KEY=value lines and "lcm-spy", which pasted into a shell set no variable of lcm-spy's: one
+// env command that works as pasted, whatever the values hold.
+TEST_F(HandarmRun, SpyPrintsOneCommandThatWorksAsPasted) {
+  const std::string url = "udpm://239.255.76.67:7667?ttl=0";
+  std::ofstream(folder_ + "/run.env") << "LCM_DEFAULT_URL=" << url << "\nHANDARM_RUN_ID=x\nHANDARM_PREFIX=X_\n";
+  const std::string classpath = folder_ + "/my jars/it's $HOME.jar";
+  const CommandResult spy = runCommand({"/usr/bin/env", "CLASSPATH=" + classpath, kRun, "spy",
+                                        kConfigs + "/planar_line.yaml", "--output", folder_, "--print"});
+  ASSERT_EQ(spy.exit_code, 0) << spy.err;
+  ASSERT_EQ(lines(spy.out).size(), 1u) << spy.out;
+  EXPECT_EQ(spy.out.rfind("env ", 0), 0u) << spy.out;
+  // Pasted into sh, with an lcm-spy that says what it was given.
+  fs::create_directories(folder_ + "/bin");
+  std::ofstream(folder_ + "/bin/lcm-spy")
+      << "#!/bin/sh\nprintf '%s\\n' \"$CLASSPATH\" \"$LCM_DEFAULT_URL\" \"$JAVA_TOOL_OPTIONS\" \"$#\"\n";
+  fs::permissions(folder_ + "/bin/lcm-spy", fs::perms::owner_all);
+  const CommandResult pasted = runCommand({"/bin/sh", "-c", "PATH='" + folder_ + "/bin':\"$PATH\"\n" + spy.out}, "");
+  ASSERT_EQ(pasted.exit_code, 0) << pasted.err;
+  const std::string jar = fs::path(HANDARM_BIN_DIR).parent_path().string() + "/share/java/handarm_lcmtypes.jar";
+  EXPECT_EQ(pasted.out, jar + ":" + classpath + "\n" + url + "\n-XX:+IgnoreUnrecognizedVMOptions\n0\n") << spy.out;
 }
 
 TEST_F(HandarmRun, KillingAnyProcessStopsTheRunWithinTwoSecondsAndKeepsEveryTickSoFar) {
@@ -738,6 +762,35 @@ TEST_F(HandarmRun, SigintStopsTheRunCleanlyWithExit130) {
   for (const auto& [pid, name] : children) EXPECT_FALSE(alive(pid)) << name;
   EXPECT_NE(readFile(folder_ + "/run/summary.txt").find("FAILED: stopped by a signal"), std::string::npos);
   expectWholeTicks(folder_ + "/run");
+}
+
+// A closed terminal (SIGHUP) gave exit 129 without the summary, summary.txt or run.json: it stops the run as
+// SIGTERM does. Under nohup (SIGHUP ignored from the start) the run goes on.
+TEST_F(HandarmRun, SighupStopsTheRunAsSigtermDoesUnlessIgnoredFromTheStart) {
+  const std::string config = configVariant("planar_line", folder_, 600.0);
+  const auto await_rows = [](const fs::path& output) {
+    const auto deadline = Clock::now() + 20s;
+    while (rowsIn(output / "state.csv") < 100 && Clock::now() < deadline) std::this_thread::sleep_for(10ms);
+  };
+  const Background launcher = start({kRun, config, "--inproc", "--output", folder_ + "/run"}, folder_ + "/run.out");
+  await_rows(folder_ + "/run");
+  ASSERT_EQ(kill(launcher.pid, SIGHUP), 0);
+  EXPECT_EQ(waitFor(launcher.pid, 5s), 130) << readFile(launcher.output);
+  EXPECT_NE(readFile(launcher.output).find("FAILED: stopped by a signal"), std::string::npos)
+      << readFile(launcher.output);
+  EXPECT_NE(readFile(folder_ + "/run/summary.txt").find("FAILED: stopped by a signal"), std::string::npos);
+  const nlohmann::json record = nlohmann::json::parse(readFile(folder_ + "/run/run.json"));
+  EXPECT_EQ(record["exit"]["code"], 130);
+  EXPECT_EQ(record["exit"]["name"], "stopped");
+  expectWholeTicks(folder_ + "/run");
+
+  const Background nohup =
+      start({kRun, config, "--inproc", "--output", folder_ + "/nohup"}, folder_ + "/nohup.out", true);
+  await_rows(folder_ + "/nohup");
+  ASSERT_EQ(kill(nohup.pid, SIGHUP), 0);
+  EXPECT_EQ(waitFor(nohup.pid, 500ms), -1) << "a SIGHUP ignored from the start stopped the run";
+  ASSERT_EQ(kill(nohup.pid, SIGTERM), 0);
+  EXPECT_EQ(waitFor(nohup.pid, 5s), 130) << readFile(nohup.output);
 }
 
 // Real time: the plant keeps the wall clock (2 s of scenario take 2 s) and accounts for every step.
@@ -1131,8 +1184,8 @@ TEST_F(HandarmRun, AProcessRefusesARobotOtherThanTheOneChecked) {
       << logger.err;
 }
 
-// The disk fills during the run: the logger stops with the reason, the launcher stops the run and names
-// it, and every table ends in a whole row.
+// The disk fills during the run: the logger stops with the reason, the launcher stops the run and says the disk
+// is full, and every table ends in a whole row.
 TEST_F(HandarmRun, AFullDiskStopsTheRunCleanlyAndKeepsWholeRows) {
   const std::string output = folder_ + "/small";
   fs::create_directories(output);
@@ -1143,7 +1196,16 @@ TEST_F(HandarmRun, AFullDiskStopsTheRunCleanlyAndKeepsWholeRows) {
   const CommandResult r = runCommand({kRun, configVariant("planar_line", folder_, 600.0), "--output", output});
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   EXPECT_NE(r.out.find("No space left on device"), std::string::npos) << r.out;
-  EXPECT_NE(r.err.find("handarm-run: logger exited with code 1"), std::string::npos) << r.err;
+  // The headline says the disk is full first: the logger's failure (it could not write its rows) comes of it.
+  EXPECT_TRUE(
+      std::regex_search(r.err, std::regex("(^|\n)handarm-run: the disk is full \\(cannot write " + output +
+                                          "/run.json: No space left on device\\); logger exited with code 1\n$")))
+      << r.err;
+  for (const std::string record : {"run.json", "summary.txt"}) {  // whole or not there: an empty one failed `view`
+    if (fs::exists(output + "/" + record)) {
+      EXPECT_GT(fs::file_size(output + "/" + record), 0u) << record;
+    }
+  }
   for (const std::string table : {"state.csv", "command.csv", "ik_status.csv"}) {
     const std::string text = readFile(output + "/" + table);
     ASSERT_FALSE(text.empty()) << table;
@@ -1291,13 +1353,18 @@ TEST_F(HandarmRun, EveryBadConfigIsRefusedWithExit2AndNothingStarted) {
   int checked = 0;
   for (const fs::directory_entry& entry : fs::directory_iterator(HANDARM_BAD_CONFIGS_DIR)) {
     if (entry.path().extension() != ".yaml") continue;
-    const std::string first_line = lines(readFile(entry.path())).front();
-    ASSERT_EQ(first_line.rfind("# expect: ", 0), 0u) << entry.path();
-    const std::string expected = first_line.substr(10);
+    // The parts of the message the file names on its first lines.
+    std::vector<std::string> expected;
+    for (const std::string& line : lines(readFile(entry.path()))) {
+      if (line.rfind("# expect: ", 0) != 0) break;
+      expected.push_back(line.substr(10));
+    }
+    ASSERT_FALSE(expected.empty()) << entry.path() << " names no part of its message (# expect: ...)";
     const std::string output = folder_ + "/" + entry.path().stem().string();
     const CommandResult r = runCommand({kRun, entry.path().string(), "--output", output});
     EXPECT_EQ(r.exit_code, 2) << entry.path() << r.out << r.err;
-    EXPECT_NE(r.err.find(expected), std::string::npos) << entry.path() << "\nstderr: " << r.err;
+    for (const std::string& part : expected)
+      EXPECT_NE(r.err.find(part), std::string::npos) << entry.path() << "\nstderr: " << r.err;
     EXPECT_NE(r.err.find(entry.path().string() + ":"), std::string::npos) << "the message names no file:\n" << r.err;
     EXPECT_FALSE(fs::exists(output)) << entry.path() << " wrote its output folder";
     const CommandResult check = runCommand({kRun, "check", entry.path().string()});

@@ -1,5 +1,5 @@
 // Run configs: the shipped ones load with the values they say, and every file of the bad-config
-// catalogue (tests/data/bad_configs, each naming its expected message on its first line) is refused
+// catalogue (tests/data/bad_configs, each naming parts of its expected message on its first lines) is refused
 // with a message that names the file, the line and the key (or, what only the plant can see, by the
 // plant built from it).
 #include <sys/stat.h>
@@ -8,6 +8,8 @@
 #include <fstream>
 #include <regex>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -147,12 +149,20 @@ TEST(Scenario, EveryShippedConfigLoads) {
   EXPECT_GE(configs, 1);
 }
 
-std::string expectedMessage(const std::filesystem::path& file) {
+// The parts of its message a bad config names on its first lines ("# expect: PART"), each to be found in it.
+std::vector<std::string> expectedParts(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
-  std::string first;
-  std::getline(in, first);
   const std::string prefix = "# expect: ";
-  return first.rfind(prefix, 0) == 0 ? first.substr(prefix.size()) : "";
+  std::vector<std::string> parts;
+  for (std::string line; std::getline(in, line) && line.rfind(prefix, 0) == 0;)
+    parts.push_back(line.substr(prefix.size()));
+  return parts;
+}
+
+void expectParts(const std::filesystem::path& file, const std::string& message) {
+  const std::vector<std::string> parts = expectedParts(file);
+  EXPECT_FALSE(parts.empty()) << file << " names no part of its message (# expect: ...)";
+  for (const std::string& part : parts) EXPECT_NE(message.find(part), std::string::npos) << file << ": " << message;
 }
 
 TEST(Scenario, EveryBadConfigIsRefusedNamingFileLineAndKey) {
@@ -167,8 +177,7 @@ TEST(Scenario, EveryBadConfigIsRefusedNamingFileLineAndKey) {
         const auto plant = sim::makePlant(*scenario.model, scenario.plant);  // the plant plant.type names
         ADD_FAILURE() << path << " was accepted";
       } catch (const sim::PlantError& e) {
-        EXPECT_NE(std::string(e.what()).find(expectedMessage(entry.path())), std::string::npos)
-            << path << ": " << e.what();
+        expectParts(entry.path(), e.what());
       }
     } catch (const ConfigError& e) {
       const std::string message = e.what();
@@ -177,7 +186,7 @@ TEST(Scenario, EveryBadConfigIsRefusedNamingFileLineAndKey) {
                            (std::regex_search(message.substr(path.size()), std::regex("^:[0-9]+:[0-9]+: ")) ||
                             message.find(": not a text file") == path.size());
       EXPECT_TRUE(located) << path << ": " << message;
-      EXPECT_NE(message.find(expectedMessage(entry.path())), std::string::npos) << path << ": " << message;
+      expectParts(entry.path(), message);
     }
   }
   EXPECT_GE(cases, 30);
@@ -286,6 +295,40 @@ TEST(Scenario, NestedAliasesAreCheckedForRepeatedKeysOnce) {
   EXPECT_EQ(refusal(path), path +
                                ":1:1: a0: unknown key (expected name, robot, initial_q, task, trajectory, force, "
                                "controller, plant, run)");
+}
+
+// A 900,000-character frame name gave a 900,157-character message: every value a config error quotes is cut to
+// its first 80 characters and its length.
+TEST(Scenario, AHugeValueIsQuotedByItsFirstCharactersAndItsLength) {
+  const std::string huge(900'000, 'n');
+  const std::string shown = "'" + std::string(80, 'n') + "...' (900000 characters)";
+  for (const auto& [replace, with] :
+       std::vector<std::pair<std::string, std::string>>{{"frame: tip", "frame: " + huge},
+                                                        {"type: position", "type: " + huge},
+                                                        {"duration: 6.0", "duration: " + huge}}) {
+    const std::string message = refusal(writeConfig("huge_value.yaml", planarLine(replace, with)));
+    EXPECT_NE(message.find(shown), std::string::npos) << message.substr(0, 300);
+    EXPECT_LT(message.size(), 400u) << message.substr(0, 300);
+  }
+}
+
+// yaml-cpp said only "bad file" of lists and maps nested deeper than it reads.
+TEST(Scenario, DeeplyNestedYamlIsSaidToBeNestedTooDeeplyWithTheLimit) {
+  const std::string nested = std::string(1000, '[') + std::string(1000, ']');
+  const std::string path = writeConfig("nested.yaml", planarLine("run:\n", "deep: " + nested + "\nrun:\n"));
+  const std::string message = refusal(path);
+  EXPECT_EQ(message.rfind(path + ":", 0), 0u) << message;
+  EXPECT_NE(message.find(": lists and maps nested too deeply (yaml-cpp stops at 500 levels)"), std::string::npos)
+      << message;
+  try {
+    loadScenario(writeConfig("flat.yaml", planarLine()), "", {parseOverride("plant.gravity=" + nested)});
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(": plant.gravity: the value is not YAML: lists and maps nested too deeply "
+                                         "(yaml-cpp stops at 500 levels)"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Scenario, AnEmptyLcmUrlMeansTheDefault) {

@@ -14,8 +14,8 @@
 //
 // Exit codes: 0 the run completed, 1 it failed (the failing process and its exit status are printed),
 // 2 bad input or the output folder in use by another run (nothing started), 3 it completed with gaps
-// (every process finished, but a table misses ticks: the summary names them), 130 stopped by SIGINT or
-// SIGTERM.
+// (every process finished, but a table misses ticks: the summary names them), 130 stopped by SIGINT,
+// SIGTERM or SIGHUP.
 #include <iostream>
 #include <optional>
 
@@ -28,6 +28,7 @@
 #include "handarm/runtime/replay.hpp"
 #include "handarm/runtime/run.hpp"
 #include "handarm/runtime/spy.hpp"
+#include "handarm/runtime/stop_signal.hpp"
 #include "handarm/runtime/sweep.hpp"
 #include "handarm/runtime/view.hpp"
 
@@ -70,6 +71,7 @@ int runScenario(const Arguments& arguments) {
   }
   const runtime::RunPlan plan = runtime::makeRunPlan(arguments.config, arguments.options);
   warnOfNetwork(plan);
+  runtime::installHangupHandler();  // a closed terminal stops the run as SIGTERM does, with its summary and record
   node::RunSummary summary = runtime::emptySummary(plan);
   if (arguments.view && arguments.isolated) {
     throw std::invalid_argument("--view serves on this host's loopback: no --isolated (its namespace has its own)");
@@ -98,6 +100,7 @@ int sweep(Arguments& arguments) {
   sweep.config = arguments.config;
   sweep.run = arguments.options;
   for (const std::string& grid : arguments.grids) sweep.grids.push_back(runtime::parseGrid(grid));
+  runtime::installHangupHandler();
   return runtime::runSweep(sweep);
 }
 

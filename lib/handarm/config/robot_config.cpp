@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "handarm/config/yaml_reader.hpp"
+#include "handarm/io/quoting.hpp"
 
 namespace handarm::config {
 namespace {
@@ -64,7 +65,7 @@ RobotDescription loadRobotDescription(const std::string& path) {
       const std::string resolved = relative(folder.string());
       std::error_code error;
       if (!std::filesystem::is_directory(resolved, error))
-        folder.fail("the package path '" + resolved + "' is not a folder");
+        folder.fail("the package path " + io::quoted(resolved, io::kQuotedPathCharacters) + " is not a folder");
       description.package_paths.push_back(
           {resolved, path + ": package_paths", model::PackageSearchPath::Layout::kHolding});
     }
@@ -91,7 +92,7 @@ void exportPackagePaths(const std::vector<std::string>& package_paths) {
   for (const std::string& folder : package_paths) {
     std::error_code error;
     if (!std::filesystem::is_directory(folder, error)) {
-      throw ConfigError("--package-path: the package path '" + folder + "' " +
+      throw ConfigError("--package-path: the package path " + io::quoted(folder, io::kQuotedPathCharacters) + " " +
                         (std::filesystem::exists(folder, error) ? "is not a folder" : "does not exist"));
     }
     value += (value.empty() ? "" : ":") + std::filesystem::absolute(folder).lexically_normal().string();

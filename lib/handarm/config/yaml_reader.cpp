@@ -1,5 +1,6 @@
 #include "handarm/config/yaml_reader.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -8,9 +9,14 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <string_view>
 #include <utility>
+#include <vector>
+
+#include <yaml-cpp/depthguard.h>
 
 #include "handarm/io/files.hpp"
+#include "handarm/io/quoting.hpp"
 
 namespace handarm::config {
 namespace {
@@ -27,6 +33,50 @@ std::string describe(double value) {
 }
 
 std::string childPath(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+
+// yaml-cpp's reason for refusing a text, in words where it has none of its own: of lists and maps nested deeper
+// than it reads it says "bad file".
+std::string yamlReason(const YAML::Exception& error) {
+  const auto* deep = dynamic_cast<const YAML::DeepRecursion*>(&error);
+  if (deep == nullptr) return error.msg;
+  return "lists and maps nested too deeply (yaml-cpp stops at " + std::to_string(deep->depth()) + " levels)";
+}
+
+// The edit distance of `a` and `b` (insertions, deletions, substitutions and swaps of neighbours: the optimal
+// string alignment distance), or `limit` + 1 where it is more than `limit`.
+std::size_t editDistance(std::string_view a, std::string_view b, std::size_t limit) {
+  if ((a.size() > b.size() ? a.size() - b.size() : b.size() - a.size()) > limit) return limit + 1;
+  // Three rows of the table: the two before (for a swap) and this one.
+  std::vector<std::size_t> before(b.size() + 1), previous(b.size() + 1), row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) previous[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t substitution = previous[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      row[j] = std::min({previous[j] + 1, row[j - 1] + 1, substitution});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) row[j] = std::min(row[j], before[j - 2] + 1);
+    }
+    std::swap(before, previous);
+    std::swap(previous, row);
+  }
+  return std::min(previous[b.size()], limit + 1);
+}
+
+// The known key that `key` is most likely a misspelling of: the nearest within a third of its length (a slip of
+// the fingers, not another word), or "" when none is that near.
+std::string nearestKey(const std::string& key, std::initializer_list<const char*> known) {
+  const std::size_t limit = std::max<std::size_t>(key.size(), 3) / 3;
+  std::string nearest;
+  std::size_t nearest_distance = limit + 1;
+  for (const char* candidate : known) {
+    const std::size_t distance = editDistance(key, candidate, limit);
+    if (distance < nearest_distance) {
+      nearest = candidate;
+      nearest_distance = distance;
+    }
+  }
+  return nearest;
+}
 
 // yaml-cpp keeps every entry of a map and finds the first of a repeated key, where most YAML readers
 // take the last: a repeated key is refused wherever it is, so that no reader sees another config. A
@@ -60,8 +110,8 @@ std::vector<std::string> pathParts(const Override& override_) {
   static const std::regex grammar(R"([^.\[\]\s]+(\.[^.\[\]\s]+|\[[0-9]{1,6}\])*)");
   static const std::regex part(R"([^.\[\]\s]+|\[[0-9]{1,6}\])");
   if (!std::regex_match(override_.path, grammar)) {
-    throw ConfigError(override_.origin + ": '" + override_.path +
-                      "' is not a key path (keys separated by '.', list items as [i]: plant.sensors[0].link)");
+    throw ConfigError(override_.origin + ": " + io::quoted(override_.path) +
+                      " is not a key path (keys separated by '.', list items as [i]: plant.sensors[0].link)");
   }
   std::vector<std::string> parts;
   for (auto it = std::sregex_iterator(override_.path.begin(), override_.path.end(), part); it != std::sregex_iterator();
@@ -85,7 +135,7 @@ std::string applyOverride(const std::string& file, YAML::Node& root, const Overr
     std::set<std::pair<int, int>> walked;
     refuseDuplicateKeys(where, value, override_.path, walked);
   } catch (const YAML::Exception& e) {
-    throw ConfigError(where + ": " + override_.path + ": the value is not YAML: " + e.msg);
+    throw ConfigError(where + ": " + override_.path + ": the value is not YAML: " + yamlReason(e));
   }
   const std::vector<std::string> parts = pathParts(override_);
   YAML::Node node = root;  // rebound below with reset(): assigning to a Node would overwrite what it refers to
@@ -184,7 +234,7 @@ YamlNode YamlNode::loadFile(const std::string& file, const std::vector<Override>
     }
     return YamlNode(file, root, "", std::move(origins));
   } catch (const YAML::Exception& e) {
-    throw ConfigError(location(file, e.mark) + ": " + e.msg);
+    throw ConfigError(location(file, e.mark) + ": " + yamlReason(e));
   }
 }
 
@@ -227,7 +277,10 @@ void YamlNode::allowOnly(std::initializer_list<const char*> known) const {
     if (!found) {
       std::string list;
       for (const char* k : known) list += (list.empty() ? "" : ", ") + std::string(k);
-      child(entry.first, path_.empty() ? key : path_ + "." + key).fail("unknown key (expected " + list + ")");
+      const std::string nearest = nearestKey(key, known);
+      child(entry.first, path_.empty() ? key : path_ + "." + key)
+          .fail("unknown key" + (nearest.empty() ? "" : ", did you mean " + io::quoted(nearest) + "?") + " (expected " +
+                list + ")");
     }
   }
 }
@@ -258,9 +311,9 @@ double YamlNode::number(double min, double max) const {
   const bool yaml_special = text == ".nan" || text == ".NaN" || text == ".NAN" ||
                             text.find(".inf") != std::string::npos || text.find(".Inf") != std::string::npos ||
                             text.find(".INF") != std::string::npos;
-  if (yaml_special) fail("'" + text + "' is not a finite number");
-  if (text.empty() || *end != '\0' || errno == ERANGE) fail("'" + text + "' is not a number");
-  if (!std::isfinite(value)) fail("'" + text + "' is not a finite number");
+  if (yaml_special) fail(io::quoted(text) + " is not a finite number");
+  if (text.empty() || *end != '\0' || errno == ERANGE) fail(io::quoted(text) + " is not a number");
+  if (!std::isfinite(value)) fail(io::quoted(text) + " is not a finite number");
   if (value < min || value > max) {
     fail(describe(value) + " is out of range [" + describe(min) + ", " + describe(max) + "]");
   }
@@ -300,7 +353,7 @@ std::string YamlNode::choice(std::initializer_list<const char*> options) const {
     if (value == option) return value;
     list += (list.empty() ? "" : ", ") + std::string(option);
   }
-  fail("'" + value + "' is not one of " + list);
+  fail(io::quoted(value) + " is not one of " + list);
 }
 
 Eigen::VectorXd YamlNode::vector(int size, double min, double max) const {

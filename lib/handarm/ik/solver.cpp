@@ -91,9 +91,9 @@ void Solver::holdJointsAtLimits(Eigen::Ref<Eigen::VectorXd> dq) {
       held_more = true;
     }
     if (!held_more) return;
-    computeStep(StepInput{q_, weighted_.weightedError(), held_jacobian_, weighted_.weightedVelocity(),
-                          weighted_.valueNorm()},
-                dq);
+    computeStep(
+        StepInput{q_, weighted_.weightedError(), held_jacobian_, weighted_.weightedVelocity(), weighted_.valueNorm()},
+        dq);
   }
 }
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "handarm/io/quoting.hpp"
+
 namespace handarm::model {
 
 const char* jointTypeName(JointType type) {
@@ -48,22 +50,22 @@ int Model::jointIndex(const std::string& joint_name) const {
   }
   for (const int f : mimic_frames_) {
     if (frames_[f].joint_name == joint_name) {
-      throw ModelError(ModelError::Code::kUnknownJoint, source_ + ": joint '" + joint_name + "' mimics joint '" +
-                                                            frames_[f].mimic_of +
+      throw ModelError(ModelError::Code::kUnknownJoint, source_ + ": joint " + io::quoted(joint_name) +
+                                                            " mimics joint '" + frames_[f].mimic_of +
                                                             "' and has no value of its own: name that joint");
     }
   }
   std::string known;
   for (int i = 0; i < nq(); ++i) known += (i ? ", " : "") + jointName(i);
   throw ModelError(ModelError::Code::kUnknownJoint,
-                   source_ + ": unknown joint '" + joint_name + "' (moving joints: " + known + ")");
+                   source_ + ": unknown joint " + io::quoted(joint_name) + " (moving joints: " + known + ")");
 }
 
 int Model::frameIndex(const std::string& frame_name) const {
   const auto it = frame_index_.find(frame_name);
   if (it == frame_index_.end()) {
-    throw ModelError(ModelError::Code::kUnknownFrame,
-                     source_ + ": unknown frame '" + frame_name + "' (frames: " + joinNames(frame_index_) + ")");
+    throw ModelError(ModelError::Code::kUnknownFrame, source_ + ": unknown frame " + io::quoted(frame_name) +
+                                                          " (frames: " + joinNames(frame_index_) + ")");
   }
   return it->second;
 }
@@ -76,8 +78,9 @@ const std::vector<int>& Model::group(const std::string& group_name) const {
       (void)joints;
       known += known.empty() ? name : ", " + name;
     }
-    throw ModelError(ModelError::Code::kUnknownGroup, source_ + ": unknown joint group '" + group_name + "' (groups: " +
-                                                          (known.empty() ? "none defined" : known) + ")");
+    throw ModelError(ModelError::Code::kUnknownGroup, source_ + ": unknown joint group " + io::quoted(group_name) +
+                                                          " (groups: " + (known.empty() ? "none defined" : known) +
+                                                          ")");
   }
   return it->second;
 }

@@ -13,6 +13,7 @@
 
 #include "handarm/config/yaml_reader.hpp"
 #include "handarm/io/files.hpp"
+#include "handarm/io/quoting.hpp"
 #include "handarm/transport/run_url.hpp"
 #include "handarm/transport/transport_error.hpp"
 
@@ -39,6 +40,29 @@ std::string describe(double value) {
 }
 
 constexpr double kPlantStepsPerHeartbeatSecond = 5000;
+
+std::string nameList(const std::vector<std::string>& names) {
+  std::string list;
+  for (const std::string& name : names) list += (list.empty() ? "" : ", ") + name;
+  return list;
+}
+
+// A frame the robot lacks, and the frames it has (sorted, as handarm-kin lists them).
+std::string unknownFrame(const model::Model& model, const std::string& robot, const std::string& frame) {
+  std::vector<std::string> frames;
+  for (int f = 0; f < model.nframes(); ++f) frames.push_back(model.frame(f).name);
+  std::sort(frames.begin(), frames.end());
+  return "unknown frame " + io::quoted(frame) + " in " + robot + " (frames: " + nameList(frames) + ")";
+}
+
+// A joint group the robot lacks, and the groups it has.
+std::string unknownGroup(const model::Model& model, const std::string& robot, const std::string& group) {
+  std::vector<std::string> groups;
+  for (const auto& named : model.groups()) groups.push_back(named.first);
+  return "unknown joint group " + io::quoted(group) + " in " + robot +
+         (groups.empty() ? " (it has no groups: a robot description .yaml defines them)"
+                         : " (groups: " + nameList(groups) + ")");
+}
 
 std::string resolve(const std::filesystem::path& directory, const std::string& relative) {
   const std::filesystem::path path(relative);
@@ -170,9 +194,8 @@ ControllerConfig readController(const YamlNode& node) {
     bool known = false;
     for (const std::string& name : ik::solverNames()) known = known || name == controller.solver;
     if (!known) {
-      std::string list;
-      for (const std::string& name : ik::solverNames()) list += (list.empty() ? "" : ", ") + name;
-      solver->fail("unknown solver '" + controller.solver + "' (solvers: " + list + ")");
+      solver->fail("unknown solver " + io::quoted(controller.solver) + " (solvers: " + nameList(ik::solverNames()) +
+                   ")");
     }
   }
   if (const auto step = node.optional("max_step")) controller.solver_settings.setMaxStep(step->positive(kMaxLength));
@@ -301,14 +324,14 @@ RunConfig readRun(const YamlNode& node, const std::string& name) {
   run.output = node.string("output", "out/" + name);
   if (const auto output = node.optional("output")) {
     const std::string problem = io::outputFolderProblem(run.output);
-    if (!problem.empty()) output->fail("'" + run.output + "' " + problem);
+    if (!problem.empty()) output->fail(io::quoted(run.output, io::kQuotedPathCharacters) + " " + problem);
   }
   if (const auto url = node.optional("lcm_url")) {
     run.lcm_url = url->isEmptyString() ? "" : url->string();  // "": the default
     try {
       if (!run.lcm_url.empty()) transport::parseRunUrl(run.lcm_url);
     } catch (const transport::TransportError& e) {
-      url->fail("'" + run.lcm_url + "': " + e.what());
+      url->fail(io::quoted(run.lcm_url, io::kQuotedPathCharacters) + ": " + e.what());
     }
   }
   run.lcmlog = node.boolean("lcmlog", run.lcmlog);
@@ -328,8 +351,8 @@ void checkWholeHand(const YamlNode& root, const model::Model& model, const Scena
   if (!model.hasGroup(arm)) {
     const auto controller = root.optional("controller");
     (controller && controller->has("arm_group") ? controller->required("arm_group") : root.required("task"))
-        .fail("the whole-hand task needs the arm's joint group '" + arm + "' (controller.arm_group), not in " +
-              scenario.robot);
+        .fail("the whole-hand task needs the arm's joint group (controller.arm_group): " +
+              unknownGroup(model, scenario.robot, arm));
   }
   const ik::WholeHandTask task = [&] {
     try {
@@ -357,14 +380,16 @@ Eigen::VectorXd readInitialQ(const YamlNode& node, const model::Model& model) {
   const auto check_limits = [&](const YamlNode& where, int joint, double q) {
     const model::JointLimits& limits = model.limits(joint);
     if (q < limits.lower || q > limits.upper) {
-      where.fail("joint '" + model.jointName(joint) + "' starts at " + describe(q) + ", outside its limits [" +
-                 describe(limits.lower) + ", " + describe(limits.upper) + "]");
+      where.fail("joint " + io::quoted(model.jointName(joint)) + " starts at " + describe(q) +
+                 ", outside its limits [" + describe(limits.lower) + ", " + describe(limits.upper) + "]");
     }
   };
   if (!node.isMap()) {
     const Eigen::VectorXd q = node.vector(-1, -kMaxLength, kMaxLength);
     if (q.size() != model.nq()) {
-      node.fail("expected " + std::to_string(model.nq()) + " joint values (the robot's joints), got " +
+      std::vector<std::string> joints;
+      for (int i = 0; i < model.nq(); ++i) joints.push_back(model.jointName(i));
+      node.fail("expected " + std::to_string(model.nq()) + " joint values (" + nameList(joints) + "), got " +
                 std::to_string(q.size()) + " (or give a map from joint names to values)");
     }
     for (int i = 0; i < model.nq(); ++i) check_limits(node, i, q[i]);
@@ -420,7 +445,7 @@ std::vector<int> heldJoints(const model::Model& model, const Scenario& scenario)
 void checkAgainstModel(const YamlNode& root, const model::Model& model, Scenario& scenario) {
   const YamlNode task = root.required("task");
   const auto require_frame = [&](const YamlNode& key, const std::string& frame) {
-    if (!model.hasFrame(frame)) key.fail("unknown frame '" + frame + "' in " + scenario.robot);
+    if (!model.hasFrame(frame)) key.fail(unknownFrame(model, scenario.robot, frame));
   };
   if (scenario.task.kind == TaskKind::kWholeHand) {
     require_frame(task.required("hand_frame"), scenario.task.hand_frame);
@@ -428,8 +453,7 @@ void checkAgainstModel(const YamlNode& root, const model::Model& model, Scenario
     for (size_t i = 0; i < 3; ++i) {
       require_frame(fingers[i].required("frame"), scenario.task.fingers[i].tip_frame);
       if (!model.hasGroup(scenario.task.fingers[i].group)) {
-        fingers[i].required("group").fail("unknown joint group '" + scenario.task.fingers[i].group + "' in " +
-                                          scenario.robot + " (a robot description .yaml defines groups)");
+        fingers[i].required("group").fail(unknownGroup(model, scenario.robot, scenario.task.fingers[i].group));
       }
     }
   } else {
@@ -442,14 +466,12 @@ void checkAgainstModel(const YamlNode& root, const model::Model& model, Scenario
     const std::string key = group == &scenario.controller.arm_group ? "arm_group" : "hand_group";
     const bool given = controller && controller->has(key);
     if ((hand_arm || given) && !model.hasGroup(*group)) {
-      (given ? controller->required(key) : root)
-          .fail("unknown joint group '" + *group + "' in " + scenario.robot +
-                " (a robot description .yaml defines groups)");
+      (given ? controller->required(key) : root).fail(unknownGroup(model, scenario.robot, *group));
     }
   }
   if (hand_arm) {
     const auto hand_size = static_cast<Eigen::Index>(model.group(scenario.controller.hand_group).size());
-    const std::string per_joint = " (one per joint of group '" + scenario.controller.hand_group + "')";
+    const std::string per_joint = " (one per joint of group " + io::quoted(scenario.controller.hand_group) + ")";
     ik::HandArmOptions& redundancy = scenario.controller.hand_arm.redundancy;
     if (controller && controller->has("restoring_gain") && !controller->required("restoring_gain").isSequence()) {
       redundancy.restoring_gain = Eigen::VectorXd::Constant(hand_size, redundancy.restoring_gain[0]);
@@ -467,7 +489,7 @@ void checkAgainstModel(const YamlNode& root, const model::Model& model, Scenario
   for (size_t i = 0; i < scenario.plant.sensors.size(); ++i) {
     if (!model.hasFrame(scenario.plant.sensors[i].link)) {
       root.required("plant").required("sensors").items()[i].required("link").fail(
-          "unknown link '" + scenario.plant.sensors[i].link + "' in " + scenario.robot);
+          "unknown link " + io::quoted(scenario.plant.sensors[i].link) + " in " + scenario.robot);
     }
   }
   if (scenario.force.enabled) {
@@ -478,8 +500,8 @@ void checkAgainstModel(const YamlNode& root, const model::Model& model, Scenario
     for (const sim::SensorConfig& sensor : scenario.plant.sensors)
       sensed = sensed || sensor.link == scenario.force.sensor;
     if (!sensed) {
-      root.required("force").required("sensor").fail("'" + scenario.force.sensor +
-                                                     "' carries no sensor (list it under plant.sensors)");
+      root.required("force").required("sensor").fail(io::quoted(scenario.force.sensor) +
+                                                     " carries no sensor (list it under plant.sensors)");
     }
   }
   if (hand_arm && !scenario.force.enabled && scenario.controller.hand_arm.schedule.restore_after_contact > 0) {
@@ -519,7 +541,7 @@ Scenario loadScenario(const std::string& path, const std::string& directory, con
   if (const auto name = root.optional("name")) {
     scenario.name = name->string();
     if (!std::all_of(scenario.name.begin(), scenario.name.end(), valid_in_name)) {
-      name->fail("'" + scenario.name + "' may hold only letters, digits, '_' and '-'");
+      name->fail(io::quoted(scenario.name) + " may hold only letters, digits, '_' and '-'");
     }
   } else {
     // The file's name, with what a name may not hold as '_' ("my run.yaml": my_run).

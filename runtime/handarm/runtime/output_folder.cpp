@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "handarm/io/csv.hpp"
+#include "handarm/io/files.hpp"
 
 namespace handarm::runtime {
 namespace {
@@ -83,13 +83,13 @@ OutputFolder::OutputFolder(const RunPlan& plan) : folder_(plan.output) {
   fs::create_directory(folder_ / kPreviousName, error);
   if (error) throw folderError(folder_, error.message());
   moveRunFiles(folder_, folder_ / kPreviousName);
-  std::ofstream env(folder_ / "run.env");
-  env << "LCM_DEFAULT_URL=" << plan.url << "\nHANDARM_RUN_ID=" << plan.run_id << "\nHANDARM_PREFIX=" << plan.prefix
-      << '\n';
-  if (!env.flush()) throw folderError(folder_, "cannot write run.env");
-  std::ofstream config(runConfigPath(plan), std::ios::binary);
-  config << plan.config_text;
-  if (!config.flush()) throw folderError(folder_, "cannot write run.yaml");
+  try {
+    io::writeFileWhole((folder_ / "run.env").string(), "LCM_DEFAULT_URL=" + plan.url + "\nHANDARM_RUN_ID=" +
+                                                           plan.run_id + "\nHANDARM_PREFIX=" + plan.prefix + '\n');
+    io::writeFileWhole(runConfigPath(plan), plan.config_text);
+  } catch (const io::FileWriteError& e) {
+    throw folderError(folder_, e.what());
+  }
 }
 
 OutputFolder::~OutputFolder() {

@@ -4,9 +4,10 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <sstream>
+
+#include "handarm/io/files.hpp"
 
 namespace handarm::runtime {
 namespace {
@@ -109,9 +110,7 @@ void reportSummary(const RunPlan& plan, const node::RunSummary& summary, const R
   std::sort(files.begin(), files.end());
   const std::string text = summaryText(plan, summary, outcome, files);
   std::cout << text << std::flush;
-  std::ofstream file(path);
-  file << text;
-  if (!file.flush()) std::cerr << "handarm-run: cannot write " << path << '\n';
+  io::writeFileWhole(path, text);
 }
 
 }  // namespace handarm::runtime

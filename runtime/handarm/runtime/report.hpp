@@ -45,8 +45,8 @@ struct RunOutcome {
 std::string summaryText(const RunPlan& plan, const node::RunSummary& summary, const RunOutcome& outcome,
                         const std::vector<std::string>& files);
 
-// Prints the summary to stdout and writes it to <output>/summary.txt (a write failure is reported, not
-// thrown: the run's data is already on disk).
+// Prints the summary to stdout and writes it to <output>/summary.txt, whole or not at all; throws
+// io::FileWriteError when it cannot (a full disk).
 void reportSummary(const RunPlan& plan, const node::RunSummary& summary, const RunOutcome& outcome);
 
 }  // namespace handarm::runtime

@@ -1,8 +1,10 @@
 #include "handarm/runtime/run.hpp"
 
+#include <functional>
 #include <iostream>
 #include <optional>
 
+#include "handarm/io/files.hpp"
 #include "handarm/launch/exit_codes.hpp"
 #include "handarm/runtime/isolation.hpp"
 #include "handarm/runtime/launcher.hpp"
@@ -14,6 +16,42 @@
 #include "handarm/runtime/view.hpp"
 
 namespace handarm::runtime {
+namespace {
+
+// Writes run.json, the summary (also printed) and with --view view.html, each whole or not at all, and returns
+// the run's exit code. The first file that cannot be written fails a run that had not failed (its record is not
+// all there) and leads its failure, the headline: on a full disk "the disk is full (...)", put first since the
+// logger lost what it could not write too. The files after it are said as they fail.
+int recordRun(const RunPlan& plan, const RunMode& mode, const node::RunSummary& summary, RunOutcome& outcome,
+              const RunTimes& times, int exit_code) {
+  bool unwritten = false;
+  const auto attempt = [&](const std::function<void()>& write) {
+    try {
+      write();
+    } catch (const io::FileWriteError& e) {
+      if (unwritten) {
+        std::cerr << "handarm-run: " << e.what() << '\n';
+        return;
+      }
+      unwritten = true;
+      const std::string what = e.diskFull() ? "the disk is full (" + std::string(e.what()) + ")" : e.what();
+      outcome.failure = outcome.failure.empty() ? what : what + "; " + outcome.failure;
+      outcome.completed = false;
+      if (exit_code == kExitCompleted || exit_code == kExitCompletedWithGaps) exit_code = kExitFailed;
+    }
+  };
+  attempt([&] { writeRunRecord(plan, summary, outcome, mode.inproc ? "inproc" : "processes", times, exit_code); });
+  attempt([&] { reportSummary(plan, summary, outcome); });
+  if (mode.view) {
+    attempt([&] {
+      const std::string page = writeRunView(plan.output, plan.scenario);
+      std::cout << "handarm-run: view " << page << std::endl;
+    });
+  }
+  return exit_code;
+}
+
+}  // namespace
 
 node::RunSummary emptySummary(const RunPlan& plan) {
   return node::RunSummary(plan.run_id, node::messageShape(plan.scenario),
@@ -56,17 +94,13 @@ int executeRun(const RunPlan& plan, const RunMode& mode, node::RunSummary& summa
     throw;
   }
   times.end_wall_s = wallTimeNow();
-  const int exit_code = outcome.completed ? (outcome.gaps.empty() ? kExitCompleted : kExitCompletedWithGaps)
-                        : stopRequested() ? kExitStopped
-                                          : kExitFailed;
+  int exit_code = outcome.completed ? (outcome.gaps.empty() ? kExitCompleted : kExitCompletedWithGaps)
+                  : stopRequested() ? kExitStopped
+                                    : kExitFailed;
   // A run that failed before its first tick leaves the folder to the previous run.
   const bool ticked = output.ticked(summary);
   output.finish(ticked);
-  if (ticked) {
-    writeRunRecord(plan, summary, outcome, mode.inproc ? "inproc" : "processes", times, exit_code);
-    reportSummary(plan, summary, outcome);
-    if (view) std::cout << "handarm-run: view " << writeRunView(plan.output, plan.scenario) << std::endl;
-  }
+  if (ticked) exit_code = recordRun(plan, mode, summary, outcome, times, exit_code);
   if (!outcome.completed) std::cerr << "handarm-run: " << outcome.failure << '\n';
   if (!ticked) std::cerr << "handarm-run: no tick was run: " << plan.output << " keeps the previous run's files\n";
   return exit_code;

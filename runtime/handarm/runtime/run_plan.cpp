@@ -19,6 +19,7 @@
 #include "handarm/config/yaml_reader.hpp"
 #include "handarm/io/csv.hpp"
 #include "handarm/io/files.hpp"
+#include "handarm/io/quoting.hpp"
 #include "handarm/node/ik_node.hpp"
 #include "handarm/node/plant_node.hpp"
 #include "handarm/node/supervisor_node.hpp"
@@ -77,7 +78,7 @@ void checkRunId(const std::string& run_id) {
                   std::all_of(run_id.begin(), run_id.end(),
                               [](unsigned char c) { return std::isalnum(c) || c == '-' || c == '_' || c == '.'; });
   if (!ok) {
-    throw std::invalid_argument("--run-id '" + run_id + "': use 1 to " + std::to_string(maxRunIdLength()) +
+    throw std::invalid_argument("--run-id " + io::quoted(run_id) + ": use 1 to " + std::to_string(maxRunIdLength()) +
                                 " letters, digits, '-', '_' or '.' (LCM channel names end at " +
                                 std::to_string(transport::kMaxChannelLength) + " characters)");
   }
@@ -86,7 +87,9 @@ void checkRunId(const std::string& run_id) {
 // What the run may use: udpm://, memq:// only in process, a TTL above 0 (multicast beyond this host)
 // only when allowed. Returns the TTL the run's packets get. `where` names the key or option.
 int checkUrl(const std::string& url, const std::string& where, const RunOptions& options) {
-  const auto refuse = [&](const std::string& what) { throw std::invalid_argument(where + ": '" + url + "': " + what); };
+  const auto refuse = [&](const std::string& what) {
+    throw std::invalid_argument(where + ": " + io::quoted(url, io::kQuotedPathCharacters) + ": " + what);
+  };
   transport::RunUrl parsed;
   try {
     parsed = transport::parseRunUrl(url);
@@ -120,7 +123,8 @@ std::vector<std::string> selectProcesses(const std::vector<std::string>& only) {
   if (only.empty()) return processNames();
   for (const std::string& name : only) {
     if (std::find(processNames().begin(), processNames().end(), name) == processNames().end()) {
-      throw std::invalid_argument("--only: unknown process '" + name + "' (processes: logger, supervisor, ik, plant)");
+      throw std::invalid_argument("--only: unknown process " + io::quoted(name) +
+                                  " (processes: logger, supervisor, ik, plant)");
     }
   }
   std::vector<std::string> selected;
@@ -203,7 +207,9 @@ RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options) {
   if (plan.output.empty()) throw std::invalid_argument("--output: the output folder must not be empty");
   if (!options.output.empty()) {
     const std::string problem = io::outputFolderProblem(plan.output);
-    if (!problem.empty()) throw std::invalid_argument("--output '" + plan.output + "' " + problem);
+    if (!problem.empty()) {
+      throw std::invalid_argument("--output " + io::quoted(plan.output, io::kQuotedPathCharacters) + " " + problem);
+    }
   }
   if (options.lcmlog || plan.scenario.run.lcmlog) plan.lcmlog = (fs::path(plan.output) / "run.lcmlog").string();
   return plan;

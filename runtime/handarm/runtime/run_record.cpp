@@ -7,10 +7,9 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "handarm/io/files.hpp"
 #include "handarm/io/sha256.hpp"
 #include "handarm/launch/exit_codes.hpp"
 #include "handarm/node/run_description.hpp"
@@ -122,11 +121,7 @@ json fileNames(std::vector<std::string> paths, std::initializer_list<const char*
   return files;
 }
 
-void writeJson(const std::string& path, const json& record) {
-  std::ofstream file(path);
-  file << record.dump(2) << '\n';
-  if (!file.flush()) std::cerr << "handarm-run: cannot write " << path << '\n';
-}
+void writeJson(const std::string& path, const json& record) { io::writeFileWhole(path, record.dump(2) + '\n'); }
 
 // summary.txt's numbers.
 json summaryJson(const RunPlan& plan, const node::RunSummary& summary, const RunOutcome& outcome) {

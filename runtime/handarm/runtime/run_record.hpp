@@ -23,13 +23,13 @@ struct RunTimes {
 // The wall clock now, UNIX time in seconds.
 double wallTimeNow();
 
-// Writes <output>/run.json, `mode` "processes" or "inproc" (a write failure is reported, not thrown: the run's data is
-// already on disk).
+// Writes <output>/run.json whole or not at all, `mode` "processes" or "inproc"; throws io::FileWriteError when it
+// cannot (a full disk).
 void writeRunRecord(const RunPlan& plan, const node::RunSummary& summary, const RunOutcome& outcome,
                     const std::string& mode, const RunTimes& times, int exit_code);
 
-// Writes <output>/run.json of `handarm-run replay LOG`: what the log's run description says (else the
-// config's robot), the replay's versions, times and files.
+// Writes <output>/run.json of `handarm-run replay LOG` whole or not at all: what the log's run description says
+// (else the config's robot), the replay's versions, times and files. Throws io::FileWriteError when it cannot.
 void writeReplayRecord(const std::string& output, const std::string& log,
                        const std::optional<handarm::run_description_t>& description,
                        const std::optional<RunPlan>& replayed, std::vector<std::string> files, const RunTimes& times);

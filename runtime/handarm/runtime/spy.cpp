@@ -6,11 +6,14 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
+#include <sstream>
 #include <stdexcept>
 
+#include "handarm/io/files.hpp"
+#include "handarm/io/quoting.hpp"
 #include "handarm/runtime/launcher.hpp"
 
 namespace handarm::runtime {
@@ -18,13 +21,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// KEY=value lines of <output>/run.env.
-std::map<std::string, std::string> readRunEnv(const fs::path& path) {
-  std::ifstream file(path);
-  if (!file) {
-    throw std::invalid_argument(path.string() + ": no run found (start the run first, or give --lcm-url)");
+constexpr std::size_t kMaxRunEnvBytes = 64 << 10;  // three lines
+
+// KEY=value lines of the run folder's run.env.
+std::map<std::string, std::string> readRunEnv(const std::string& folder) {
+  const std::optional<std::string> text = io::readRunFile(folder, "run.env", kMaxRunEnvBytes);
+  if (!text) {
+    throw std::invalid_argument((fs::path(folder) / "run.env").string() +
+                                ": no run found (start the run first, or give --lcm-url)");
   }
   std::map<std::string, std::string> values;
+  std::istringstream file(*text);
   for (std::string line; std::getline(file, line);) {
     const size_t equals = line.find('=');
     if (equals != std::string::npos) values[line.substr(0, equals)] = line.substr(equals + 1);
@@ -35,8 +42,7 @@ std::map<std::string, std::string> readRunEnv(const fs::path& path) {
 }  // namespace
 
 void spyOnRun(const RunPlan& plan, const std::string& lcm_url, bool print_only) {
-  const std::string url =
-      !lcm_url.empty() ? lcm_url : readRunEnv(fs::path(plan.output) / "run.env").at("LCM_DEFAULT_URL");
+  const std::string url = !lcm_url.empty() ? lcm_url : readRunEnv(plan.output).at("LCM_DEFAULT_URL");
   const fs::path jar = programDirectory().parent_path() / "share/java/handarm_lcmtypes.jar";
   if (!fs::exists(jar))
     throw std::invalid_argument("cannot find the LCM types jar " + jar.string() + " (build with a JDK)");
@@ -47,8 +53,10 @@ void spyOnRun(const RunPlan& plan, const std::string& lcm_url, bool print_only) 
                                                           {"LCM_DEFAULT_URL", url},
                                                           {"JAVA_TOOL_OPTIONS", "-XX:+IgnoreUnrecognizedVMOptions"}};
   if (print_only) {
-    for (const auto& [key, value] : environment) std::cout << key << '=' << value << '\n';
-    std::cout << "lcm-spy\n";
+    // One command that works as pasted: env sets the variables for lcm-spy alone, the values quoted for the shell.
+    std::cout << "env";
+    for (const auto& [key, value] : environment) std::cout << ' ' << key << '=' << io::shellQuoted(value);
+    std::cout << " lcm-spy\n";
     return;
   }
   for (const auto& [key, value] : environment) setenv(key.c_str(), value.c_str(), 1);

@@ -9,14 +9,24 @@ std::atomic<bool> stop_requested{false};
 
 void requestStop(int) { stop_requested = true; }
 
-}  // namespace
-
-void installStopHandlers() {
+void requestStopOn(int signal_number) {
   struct sigaction action {};
   action.sa_handler = requestStop;
   sigemptyset(&action.sa_mask);
-  sigaction(SIGTERM, &action, nullptr);
-  sigaction(SIGINT, &action, nullptr);
+  sigaction(signal_number, &action, nullptr);
+}
+
+}  // namespace
+
+void installStopHandlers() {
+  requestStopOn(SIGTERM);
+  requestStopOn(SIGINT);
+}
+
+void installHangupHandler() {
+  struct sigaction current {};
+  if (sigaction(SIGHUP, nullptr, &current) == 0 && current.sa_handler == SIG_IGN) return;
+  requestStopOn(SIGHUP);
 }
 
 const std::atomic<bool>& stopRequested() { return stop_requested; }

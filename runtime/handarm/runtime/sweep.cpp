@@ -11,12 +11,12 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <stdexcept>
 
 #include "handarm/io/files.hpp"
+#include "handarm/io/quoting.hpp"
 #include "handarm/launch/exit_codes.hpp"
 #include "handarm/runtime/launcher.hpp"
 #include "handarm/runtime/plot_tool.hpp"
@@ -75,12 +75,6 @@ std::string csvField(const std::string& text) {
   std::string quoted = "\"";
   for (const char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
   return quoted + '"';
-}
-
-std::string shellQuoted(const std::string& text) {
-  std::string quoted = "'";
-  for (const char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
 }
 
 std::string statusName(int code) {
@@ -152,24 +146,18 @@ fs::path sweepFolder(const std::vector<Point>& points) {
 
 // handarm-run's command line for one point, as the scheduler runs it.
 std::string commandLine(const SweepOptions& options, const Point& point) {
-  std::string line = shellQuoted((programDirectory() / "handarm-run").string()) + ' ' +
-                     shellQuoted(fs::absolute(options.config).string());
+  std::string line = io::shellQuoted((programDirectory() / "handarm-run").string()) + ' ' +
+                     io::shellQuoted(fs::absolute(options.config).string());
   for (const config::Override& override_ : options.run.overrides) {
-    line += " --set " + shellQuoted(override_.path + "=" + override_.value);
+    line += " --set " + io::shellQuoted(override_.path + "=" + override_.value);
   }
   for (size_t g = 0; g < options.grids.size(); ++g) {
-    line += " --set " + shellQuoted(options.grids[g].path + "=" + point.values[g]);
+    line += " --set " + io::shellQuoted(options.grids[g].path + "=" + point.values[g]);
   }
-  line += " --run-id " + shellQuoted(point.plan.run_id) + " --output " +
-          shellQuoted(fs::absolute(point.plan.output).string()) + (options.isolated ? " --isolated" : " --inproc");
+  line += " --run-id " + io::shellQuoted(point.plan.run_id) + " --output " +
+          io::shellQuoted(fs::absolute(point.plan.output).string()) + (options.isolated ? " --isolated" : " --inproc");
   if (options.run.lcmlog) line += " --lcmlog";
   return line;
-}
-
-void writeText(const fs::path& path, const std::string& text) {
-  std::ofstream file(path);
-  file << text;
-  if (!file.flush()) throw std::invalid_argument("cannot write " + path.string());
 }
 
 int emitJobs(const SweepOptions& options, const std::vector<Point>& points) {
@@ -180,7 +168,7 @@ int emitJobs(const SweepOptions& options, const std::vector<Point>& points) {
   if (options.emit == "parallel") {
     path = folder / "sweep.parallel";
     for (const Point& point : points) text += commandLine(options, point) + '\n';
-    writeText(path, text);
+    io::writeFileWhole(path.string(), text);
     std::cout << "handarm-run: " << points.size() << " points in " << path.string() << ": run them with parallel -j "
               << options.jobs << " < " << path.string() << '\n';
     return kExitCompleted;
@@ -195,7 +183,7 @@ int emitJobs(const SweepOptions& options, const std::vector<Point>& points) {
   for (size_t i = 0; i < points.size(); ++i)
     text += "  " + std::to_string(i) + ") exec " + commandLine(options, points[i]) + " ;;\n";
   text += "  *) echo \"no point $SLURM_ARRAY_TASK_ID\" >&2; exit 2 ;;\nesac\n";
-  writeText(path, text);
+  io::writeFileWhole(path.string(), text);
   fs::permissions(path, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add);
   std::cout << "handarm-run: " << points.size() << " points in " << path.string() << ": submit it with sbatch "
             << path.string() << '\n';
@@ -370,7 +358,7 @@ int runSweep(const SweepOptions& options) {
     }
   }
   const fs::path csv = folder / "sweep.csv";
-  writeText(csv, table);
+  io::writeFileWhole(csv.string(), table);
   std::cout << "handarm-run: " << csv.string() << std::endl;
   if (!plot.first.empty()) {
     std::vector<std::string> arguments = {"quick", csv.string(), "--x", plot.second, "--y", plot.first};

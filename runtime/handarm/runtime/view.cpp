@@ -6,11 +6,11 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <functional>
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string_view>
 #include <thread>
@@ -29,6 +29,8 @@ using json = nlohmann::json;
 
 constexpr std::size_t kMaxMeshBytes = 64u << 20;
 constexpr std::size_t kMaxRunJsonBytes = 16u << 20;
+// A table of about a million ticks of the 15-joint hand: its page would be some 400 MB, more than a browser opens.
+constexpr std::size_t kMaxTableBytes = std::size_t{1} << 30;
 
 std::string base64(const void* data, std::size_t size) {
   static constexpr char kDigits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -80,18 +82,19 @@ double number(const std::string& field) {
   return end == field.c_str() ? std::nan("") : value;
 }
 
-// A CSV table as the logger appends to it: each read() hands over the whole lines written since the last.
+// A CSV table of a run folder as the logger appends to it: each read() hands over the whole lines written
+// since the last. Read as the run's own regular file (io::readRunFile): a FIFO, a device or a link out of the
+// folder is refused, naming it.
 class TableTail {
  public:
-  explicit TableTail(fs::path path) : path_(std::move(path)) {}
+  TableTail(fs::path folder, std::string file) : folder_(std::move(folder)), file_(std::move(file)) {}
 
   // `row` is called for each new line after the header; when it returns false the line is kept for the
   // next read (a row of a tick the state table has not reached yet).
   void read(const std::function<bool(const std::vector<std::string>&)>& row) {
-    std::ifstream file(path_, std::ios::binary);
-    if (!file) return;
-    file.seekg(static_cast<std::streamoff>(offset_));
-    std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+    const std::optional<std::string> rest = io::readRunFile(folder_.string(), file_, kMaxTableBytes, offset_);
+    if (!rest) return;  // not written (yet)
+    const std::string& text = *rest;
     std::size_t start = 0;
     for (std::size_t end = text.find('\n'); end != std::string::npos; end = text.find('\n', start)) {
       splitCsvLine(std::string_view(text).substr(start, end - start), fields_);
@@ -113,7 +116,8 @@ class TableTail {
   bool started() const { return !header_.empty(); }
 
  private:
-  fs::path path_;
+  fs::path folder_;
+  std::string file_;
   std::size_t offset_ = 0;
   std::vector<std::string> header_;
   std::unordered_map<std::string, int> index_;
@@ -181,7 +185,7 @@ class RunSeries {
                 {"error_mm", {"error_mm"}, false, {}, {}}};
     texts_ = {{"behaviour", "behaviour_name", {}}, {"phase", "phase_name", {}}};
     auto table = [&](const char* file, std::vector<NumberSeries*> numbers, std::vector<TextSeries*> texts) {
-      tables_.push_back({file, std::make_unique<TableTail>(folder / file), std::move(numbers), std::move(texts)});
+      tables_.push_back({file, std::make_unique<TableTail>(folder, file), std::move(numbers), std::move(texts)});
     };
     table("state.csv", {&numbers_[0], &numbers_[1]}, {});
     table("command.csv", {&numbers_[2]}, {});
@@ -422,9 +426,9 @@ json taskJson(const config::Scenario& scenario) {
 // What the page knows of the run besides its rows: the robot, the scene, the task, the run's record.
 json runJson(const fs::path& folder, const config::Scenario& scenario, bool live) {
   json record = json::object();
-  if (fs::exists(folder / "run.json")) {
+  if (const std::optional<std::string> text = io::readRunFile(folder.string(), "run.json", kMaxRunJsonBytes)) {
     try {
-      record = json::parse(io::readRegularFile((folder / "run.json").string(), "run.json", kMaxRunJsonBytes));
+      record = json::parse(*text);
     } catch (const json::exception& error) {
       throw std::invalid_argument((folder / "run.json").string() + ": not JSON (" + error.what() + ")");
     }
@@ -473,24 +477,23 @@ std::string page(const json& run, const json& series) {
 
 config::Scenario runScenario(const fs::path& folder, const std::string& config) {
   if (!config.empty()) return config::loadScenario(config);
-  const fs::path copy = folder / "run.yaml";
-  if (!fs::exists(copy)) {
+  const std::optional<std::string> copy = io::runFilePath(folder.string(), "run.yaml");
+  if (!copy) {
     throw std::invalid_argument("'" + folder.string() +
                                 "' has no run.yaml: give the run's config with --config (a replay without --config)");
   }
   // The copy's relative paths (the robot) start where the original config was.
   std::string directory;
-  if (fs::exists(folder / "run.json")) {
+  if (const std::optional<std::string> text = io::readRunFile(folder.string(), "run.json", kMaxRunJsonBytes)) {
     try {
-      const json record =
-          json::parse(io::readRegularFile((folder / "run.json").string(), "run.json", kMaxRunJsonBytes));
+      const json record = json::parse(*text);
       const std::string original = record.at("config").value("path", "");
       if (!original.empty()) directory = fs::absolute(original).parent_path().string();
     } catch (const json::exception&) {
       // run.json without config.path (a replay): the copy's own folder, as for a run without one
     }
   }
-  return config::loadScenario(copy.string(), directory);
+  return config::loadScenario(*copy, directory);
 }
 
 void checkRunFolder(const fs::path& folder) {
@@ -518,11 +521,9 @@ std::string writeRunView(const std::string& run_folder, const config::Scenario& 
   const json run = runJson(folder, scenario, false);  // the robot first: a missing mesh is bad input
   RunSeries series(folder, scenario);
   series.update();
-  const fs::path path = folder / "view.html";
-  std::ofstream file(path, std::ios::binary);
-  file << page(run, series.toJson(0, true));
-  if (!file.flush()) throw std::runtime_error(path.string() + ": cannot write the page");
-  return path.string();
+  const std::string path = (folder / "view.html").string();
+  io::writeFileWhole(path, page(run, series.toJson(0, true)));
+  return path;
 }
 
 struct ViewServer::State {

@@ -13,10 +13,12 @@
 
 namespace handarm::runtime {
 
-// Writes RUN_FOLDER/view.html, one self-contained page (nothing fetched when it opens), and returns its
-// path. `config`: the run's config ("": the folder's run.yaml, with robot paths from run.json's
-// config.path). Throws std::invalid_argument naming the folder or file for a folder that is not a run, a
-// run without state.csv, a robot that cannot be loaded (a missing mesh).
+// Writes RUN_FOLDER/view.html whole or not at all, one self-contained page (nothing fetched when it opens), and
+// returns its path. `config`: the run's config ("": the folder's run.yaml, with robot paths from run.json's
+// config.path). The folder's files are read as the run's own regular files (io::readRunFile). Throws
+// std::invalid_argument naming the folder or file for a folder that is not a run, a run without state.csv, a
+// robot that cannot be loaded (a missing mesh); io::FileReadError naming a file of the folder that is not the
+// run's own (a FIFO, a directory, a link out of the folder); io::FileWriteError when the page cannot be written.
 std::string writeRunView(const std::string& run_folder, const std::string& config = "");
 // The same for the run of `scenario` (handarm-run CONFIG --view, at the run's end).
 std::string writeRunView(const std::string& run_folder, const config::Scenario& scenario);

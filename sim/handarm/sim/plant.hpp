@@ -110,8 +110,8 @@ struct Scene {
 // A force sensor between link `link` (a fingertip) and the link before it, to which `link` is attached
 // by a fixed joint, or by a moving one when no joint moves beyond `link` (a distal phalanx whose mesh is
 // the fingertip): then it reads the wrench that joint transmits, its motor's torque about the axis
-// included, as a six-axis sensor in the joint would. Optional Gaussian noise (standard deviations) and a constant bias are
-// added to the reading in the sensor frame; the noise is drawn from the plant's seeded generator.
+// included, as a six-axis sensor in the joint would. Optional Gaussian noise (standard deviations) and a constant bias
+// are added to the reading in the sensor frame; the noise is drawn from the plant's seeded generator.
 struct SensorConfig {
   std::string link;
   double force_noise = 0.0;   // N

@@ -1,4 +1,5 @@
-# expect: task.frame: unknown frame 'hand'
+# expect: task.frame: unknown frame 'hand' in
+# expect: planar4.yaml (frames: base_link, link1, link2, link3, link4, tip)
 name: planar
 robot: ../../../configs/robots/planar4.yaml
 initial_q: [0.7854, -1.5708, 1.0472, 1.0472]

@@ -1,4 +1,5 @@
-# expect: controller.hand_group: unknown joint group 'fingers'
+# expect: controller.hand_group: unknown joint group 'fingers' in
+# expect: planar4.yaml (groups: arm, finger)
 name: planar
 robot: ../../../configs/robots/planar4.yaml
 initial_q: [0.7854, -1.5708, 1.0472, 1.0472]

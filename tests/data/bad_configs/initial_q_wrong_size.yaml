@@ -1,4 +1,4 @@
-# expect: initial_q: expected 4 joint values (the robot's joints), got 3
+# expect: initial_q: expected 4 joint values (joint1, joint2, joint3, joint4), got 3 (or give a map from joint names to values)
 name: planar
 robot: ../../../configs/robots/planar4.yaml
 initial_q: [0.7854, -1.5708, 1.0472]

@@ -1,4 +1,4 @@
-# expect: colour: unknown key
+# expect: colour: unknown key (expected name, robot, initial_q, task, trajectory, force, controller, plant, run)
 name: planar
 robot: ../../../configs/robots/planar4.yaml
 initial_q: [0.7854, -1.5708, 1.0472, 1.0472]

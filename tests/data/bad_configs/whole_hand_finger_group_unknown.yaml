@@ -1,4 +1,5 @@
-# expect: unknown joint group 'finger9'
+# expect: task.fingers[1].group: unknown joint group 'finger9' in
+# expect: puma560_salisbury.yaml (groups: arm, finger1, finger2, hand, thumb)
 name: whole_hand_case1
 robot: ../../../configs/robots/puma560_salisbury.yaml
 initial_q: [0.1, 0.6, -2.4, 0.1, 0.6, 0.2, 0.2, 0.4, 0.8, -0.2, 0.4, 0.8, 0.0, 0.5, 0.9]

@@ -1,0 +1,26 @@
+# expect: controller.arm_group: unknown joint group 'arm' in
+# expect: planar4.urdf (it has no groups: a robot description .yaml defines them)
+name: planar
+robot: ../../../configs/robots/planar4.urdf
+initial_q: [0.7854, -1.5708, 1.0472, 1.0472]
+task:
+  type: position
+  frame: tip
+trajectory:
+  start_time: 0.0
+  duration: 1.0
+  displacement: [0.0, 0.3, 0.0]
+controller:
+  scheme: hand_arm
+  period: 0.005
+  arm_group: arm
+  hand_group: finger
+  schedule:
+    behaviour: hand_first_then_arm
+plant:
+  dt: 0.001
+  gravity: [0, 0, 0]
+  sensors:
+    - link: tip
+run:
+  duration: 1.0
