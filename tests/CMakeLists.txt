@@ -16,8 +16,9 @@ function(handarm_add_test name)
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE handarm_test_support ${ARG_LIBS})
   # -O1: a test's own code is assertions and set-up (the code under test is the libraries', at -O2); a test file
-  # compiles a sixth faster than at -O2 (docs/build.md).
-  target_compile_options(${name} PRIVATE ${HANDARM_WARNINGS} $<$<CONFIG:Release>:-O1>)
+  # compiles a sixth faster than at -O2 (docs/build.md). At -O1 GCC 12 warns that a copied options struct's Eigen
+  # vector "may be used uninitialized" inside Eigen's DenseStorage copy, a false positive.
+  target_compile_options(${name} PRIVATE ${HANDARM_WARNINGS} "$<$<CONFIG:Release>:-O1;-Wno-maybe-uninitialized>")
   set(launcher ${HANDARM_TEST_LAUNCHER})  # the sanitizers' options (top-level CMakeLists.txt), if any
   if(ARG_NETNS)
     list(PREPEND launcher ${PROJECT_SOURCE_DIR}/tools/in-netns.sh)
