@@ -50,11 +50,13 @@ add_library(handarm_transport
   handarm/transport/bus.cpp
   handarm/transport/channels.cpp
   handarm/transport/event_log.cpp
+  handarm/transport/message_authentication.cpp
   handarm/transport/messages.cpp
   handarm/transport/run_url.cpp
   handarm/transport/udpm_receiver.cpp)
 target_include_directories(handarm_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(handarm_transport PUBLIC handarm_lcmtypes PRIVATE ${LCM_LIBRARY})
+target_include_directories(handarm_transport SYSTEM PRIVATE ${SODIUM_INCLUDE_DIR})
+target_link_libraries(handarm_transport PUBLIC handarm_lcmtypes PRIVATE ${LCM_LIBRARY} ${SODIUM_LIBRARY})
 target_compile_options(handarm_transport PRIVATE ${HANDARM_WARNINGS})
 
 # io: file formats written by the processes (CSV), input files read whole, a run's files read and written
@@ -65,6 +67,8 @@ add_library(handarm_io
   handarm/io/quoting.cpp
   handarm/io/sha256.cpp)
 target_include_directories(handarm_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
+target_include_directories(handarm_io SYSTEM PRIVATE ${SODIUM_INCLUDE_DIR})
+target_link_libraries(handarm_io PRIVATE ${SODIUM_LIBRARY})
 target_compile_options(handarm_io PRIVATE ${HANDARM_WARNINGS})
 
 # launch: process supervision for the launcher (fork/exec, process groups, output, readiness, stop)

@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev liburdfdom-dev liburdfdom-tools libconsole-bridge-dev libyaml-cpp-dev libcli11-dev
   liblcm-dev liblcm-bin liblcm-java default-jdk-headless libjchart2d-java
   libode-dev libassimp-dev  # the plant; assimp reads the URDFs' collision and visual meshes
+  libsodium-dev  # the MACs every message of a run carries (lib/handarm/transport/message_authentication)
   libgtest-dev libbenchmark-dev liborocos-kdl-dev nlohmann-json3-dev
   python3 python3-matplotlib python3-numpy python3-yaml
   pybind11-dev python3-pybind11 python3-dev python3-pytest  # the Python bindings (python/) and their tests

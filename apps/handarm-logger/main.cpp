@@ -41,6 +41,7 @@ struct Options {
   std::string config_directory;
   std::string robot_fingerprint;
   std::string name = "logger";
+  std::string key_file;
 };
 
 int runLogger(const Options& options) {
@@ -50,14 +51,20 @@ int runLogger(const Options& options) {
     std::cerr << "handarm-logger: --output '" << options.output << "': " << error.message() << '\n';
     return kExitBadInput;
   }
-  transport::Bus bus(
-      transport::withReceiveBuffer(transport::resolveUrl(options.lcm_url), transport::kObserverReceiveBufferBytes),
-      options.prefix, transport::Listen::kRunPort);
-  runtime::ChannelRecorder recorder(options.output, bus.prefix(), options.run_id, options.lcmlog);
   std::optional<config::Scenario> scenario;
+  std::optional<transport::RunKey> key;
   if (!options.config.empty()) {
     scenario = config::loadScenario(options.config, options.config_directory);
     runtime::checkRobotFingerprint(scenario->robot, options.robot_fingerprint);
+    key = runtime::processKey(*scenario, options.key_file);
+  } else if (!options.key_file.empty()) {
+    key = transport::readRunKeyFile(options.key_file);
+  }
+  transport::Bus bus(
+      transport::withReceiveBuffer(transport::resolveUrl(options.lcm_url), transport::kObserverReceiveBufferBytes),
+      options.prefix, transport::Listen::kRunPort, key);
+  runtime::ChannelRecorder recorder(options.output, bus.prefix(), options.run_id, options.lcmlog);
+  if (scenario) {
     recorder.followRun(*scenario, options.run_id);
     const std::string scheduling = runtime::applyRunCpus(*scenario, "logger");
     if (!scheduling.empty()) std::cerr << "handarm-logger: " << scheduling << '\n';
@@ -76,11 +83,12 @@ int runLogger(const Options& options) {
 
   launch::Heartbeat heartbeat(options.name, options.run_id,
                               scenario ? scenario->run.heartbeatPeriod() : std::chrono::milliseconds(1000));
+  transport::Rejections reported;
   runtime::installStopHandlers();
   try {
     // The first heartbeat at once: the launcher's readiness gate.
-    for (bool running = runtime::serviceHeartbeat(bus, heartbeat, recorder.lastTick()); running;) {
-      running = runtime::handleUntilHeartbeat(bus, heartbeat, recorder.lastTick());
+    for (bool running = runtime::serviceHeartbeat(bus, heartbeat, recorder.lastTick(), reported); running;) {
+      running = runtime::handleUntilHeartbeat(bus, heartbeat, recorder.lastTick(), reported);
     }
     // The run's last messages may still be on their way when the stop comes (LCM reads its socket in a
     // thread of its own): read on until the tables are complete, or nothing comes for a while.
@@ -88,14 +96,15 @@ int runLogger(const Options& options) {
     while (!recorder.gaps().empty() && std::chrono::steady_clock::now() < give_up && bus.handle(kDrainQuiet)) {
     }
     bus.handlePending();
-    bus.publish(heartbeat.make(recorder.lastTick(), "exited", 0));
+    runtime::publishExit(bus, heartbeat, recorder.lastTick(), 0, reported);
   } catch (const std::exception& e) {  // a full disk, a failing bus: the rows so far are on disk
     std::cerr << "handarm-logger: " << e.what() << '\n';
     return kExitFailed;
   }
   std::cerr << "handarm-logger: " << logger.rowsWritten() << " rows written to " << options.output << ", "
             << logger.rejectedCount()
-            << " messages rejected; kept out of the tables: " << node::describe(recorder.filtered()) << '\n';
+            << " messages rejected; kept out of the tables: " << node::describe(recorder.filtered())
+            << "; refused for their MAC: " << transport::describe(bus.rejections()) << '\n';
   const std::vector<std::string> gaps = recorder.gaps();
   for (const std::string& gap : gaps) std::cerr << "handarm-logger: gap: " << gap << '\n';
   return gaps.empty() ? kExitCompleted : kExitCompletedWithGaps;
@@ -115,6 +124,9 @@ int run(int argc, char** argv) {
                  "Where the scenario's relative paths start (default: its own folder)");
   app.add_option("--robot-fingerprint", options.robot_fingerprint, "Refuse a robot other than the one checked");
   app.add_option("--name", options.name, "The process name in heartbeats")->capture_default_str();
+  app.add_option("--key-file", options.key_file,
+                 "The run's key (64 hex digits, mode 0600): take only messages signed with it (with --config: "
+                 "needed unless the run's run.authenticate is false)");
   if (const std::optional<int> code = runtime::parseCommandLine(app, argc, argv, "handarm-logger")) return *code;
   // Refused before the run rather than found out after it: without the id no message is the run's, and
   // figure.csv would stay a header.

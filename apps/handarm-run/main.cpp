@@ -4,6 +4,8 @@
 //
 //   handarm-run CONFIG [--set KEY.PATH=VALUE ...] [--inproc] [--only NAMES] [--lcm-url URL] [--allow-network]
 //                      [--run-id ID] [--output DIR] [--lcmlog] [--isolated] [--view [--view-port PORT]]
+//                      [--key-file FILE] [--allow-unauthenticated]
+//   handarm-run key FILE              a new run key (0600) for a run across hosts (--only ... --key-file FILE)
 //   handarm-run check CONFIG [--set ...]   validate only
 //   handarm-run sweep CONFIG --grid KEY.PATH=V1,V2,... [--grid ...] [--set ...] [--jobs N] [--output DIR]
 //                    [--isolated] [--plot METRIC[:KEY.PATH]] [--emit slurm|parallel]
@@ -31,6 +33,7 @@
 #include "handarm/runtime/stop_signal.hpp"
 #include "handarm/runtime/sweep.hpp"
 #include "handarm/runtime/view.hpp"
+#include "handarm/transport/message_authentication.hpp"
 
 namespace handarm::apps {
 namespace {
@@ -52,13 +55,18 @@ struct Arguments {
   std::string table = "state";
   std::vector<std::string> columns;
   std::string png;
+  std::string key_file;  // key
 };
 
-// Allowed, but said: the run's packets leave this host.
+// Allowed, but said: the run's packets leave this host; the run takes messages from anyone.
 void warnOfNetwork(const runtime::RunPlan& plan) {
   if (plan.ttl > 0) {
     std::cerr << "handarm-run: warning: " << plan.url << " has ttl=" << plan.ttl
               << ": the run's multicast packets leave this host (up to " << plan.ttl << " router hops)\n";
+  }
+  if (!plan.scenario.run.authenticate) {
+    std::cerr << "handarm-run: warning: run.authenticate is false: the run's messages are not signed, and any "
+                 "process that can send to its ports can write its tables\n";
   }
 }
 
@@ -102,6 +110,13 @@ int sweep(Arguments& arguments) {
   for (const std::string& grid : arguments.grids) sweep.grids.push_back(runtime::parseGrid(grid));
   runtime::installHangupHandler();
   return runtime::runSweep(sweep);
+}
+
+int key(const Arguments& arguments) {
+  transport::writeNewRunKeyFile(arguments.key_file);
+  std::cout << arguments.key_file << ": a new run key (mode 0600); copy it to every host of the run and give "
+            << "--key-file " << arguments.key_file << " on each\n";
+  return kExitCompleted;
 }
 
 int plot(const Arguments& arguments) {
@@ -152,6 +167,12 @@ int run(int argc, char** argv) {
                "Allow an LCM URL with ttl > 0, whose packets leave this host");
   app.add_option("--run-id", options.run_id,
                  "The run id (default: <scenario name>-<pid>); every host of a run gives the same");
+  app.add_option("--key-file", options.key_file,
+                 "The run's key (from 'handarm-run key FILE'; mode 0600): every host of a run gives the same "
+                 "(default: a new key for the run)");
+  const std::string unauthenticated_help =
+      "Allow run.authenticate: false: messages unsigned, and taken from any process on the run's ports";
+  app.add_flag("--allow-unauthenticated", options.allow_unauthenticated, unauthenticated_help);
   app.add_option("--output", options.output, "Output folder (default: the config's run.output)");
   app.add_flag("--lcmlog", options.lcmlog, "Also write every message to <output>/run.lcmlog");
   app.add_flag("--isolated", arguments.isolated, "Run in a private network namespace (needs root or user namespaces)");
@@ -164,6 +185,7 @@ int run(int argc, char** argv) {
   CLI::App* check_command = app.add_subcommand("check", "Validate a config (and its robot) and exit");
   check_command->add_option("config", arguments.config, "The run's scenario (YAML)")->required();
   check_command->add_flag("--allow-network", options.allow_network, "Allow a URL with ttl > 0 (as for a run)");
+  check_command->add_flag("--allow-unauthenticated", options.allow_unauthenticated, unauthenticated_help);
   check_command->add_option("--set", arguments.settings, set_help)->take_all();
   check_command->add_option("--package-path", package_paths, package_path_help);
   CLI::App* spy_command = app.add_subcommand("spy", "Start lcm-spy on the URL of the config's run");
@@ -201,6 +223,9 @@ int run(int argc, char** argv) {
                    "Write the points as a job list instead of running them: OUTPUT/sweep.slurm (a Slurm "
                    "array script) or OUTPUT/sweep.parallel (GNU parallel's input)")
       ->check(CLI::IsMember({"slurm", "parallel"}));
+  CLI::App* key_command =
+      app.add_subcommand("key", "Write a new run key into FILE (mode 0600; never over an existing file)");
+  key_command->add_option("file", arguments.key_file, "The key file to create")->required();
   CLI::App* plot_command = app.add_subcommand("plot", "Draw a run table's columns against t_s into a PNG");
   plot_command->add_option("run", arguments.run_folder, "The run's output folder")->required();
   plot_command->add_option("--table", arguments.table, "The table (state, command, force, ...; default state)");
@@ -223,6 +248,7 @@ int run(int argc, char** argv) {
     if (check_command->parsed()) return check(arguments);
     if (sweep_command->parsed()) return sweep(arguments);
     if (plot_command->parsed()) return plot(arguments);
+    if (key_command->parsed()) return key(arguments);
     if (spy_command->parsed()) return spy(arguments);
     if (replay_command->parsed()) return replay(arguments);
     if (view_command->parsed()) return view(arguments);

@@ -8,14 +8,18 @@
 // measures no torque (effort 0) and no force (its force sensors read 0, without contact).
 // It listens on the run's port P, which carries every message, and sends each message both there and on its
 // delivery port (P+2 the state, P+3 the force, P+1 the heartbeat), where the IK and the others listen.
+// With --key-file (the run's key, as for handarm-run --only ... --key-file) it signs what it sends and takes only
+// what is signed with that key and new from its sender (the contract's "Authentication", with libsodium); without
+// it, for a run with run.authenticate: false, it signs nothing and takes everything.
 //
 //   example_plant --run-id ID --prefix PREFIX --period T --duration D --initial-q Q1,Q2,...
 //                 --lower L1,... --upper U1,... --max-velocity V1,... [--sensors LINK,...] [--time-constant tau]
-//                 [--reply-timeout S] [--heartbeat-timeout S] [--lcm-url URL]
+//                 [--reply-timeout S] [--heartbeat-timeout S] [--lcm-url URL] [--key-file FILE]
 //
 // Exit 0 after the answer to the last tick's state, 2 on bad arguments, 1 when the IK stops answering, 130 when stopped
 // by SIGINT or SIGTERM.
 #include <signal.h>
+#include <sodium.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -23,8 +27,11 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
+#include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -47,7 +54,7 @@ volatile sig_atomic_t stop_requested = 0;
 void requestStop(int) { stop_requested = 1; }
 
 struct Options {
-  std::string run_id, prefix, lcm_url;
+  std::string run_id, prefix, lcm_url, key_file;
   double period = 0, duration = 0, time_constant = 0.02, reply_timeout = 0.5, heartbeat_timeout = 2.0;
   std::vector<double> initial_q, lower, upper, max_velocity;
   std::vector<std::string> sensors;
@@ -99,6 +106,7 @@ Options parse(int argc, char** argv) {
   options.run_id = take("--run-id", true);
   options.prefix = take("--prefix", false);
   options.lcm_url = take("--lcm-url", false);
+  options.key_file = take("--key-file", false);
   positive("--period", options.period, true);
   positive("--duration", options.duration, true);
   positive("--time-constant", options.time_constant, false);
@@ -134,6 +142,72 @@ std::string deliveryUrl(const std::string& url, int offset) {
   return url.substr(0, colon + 1) + std::to_string(std::stoi(url.substr(colon + 1, end - colon - 1)) + offset) +
          url.substr(end);
 }
+
+// The run's MAC (docs/plant-contract.md, "Authentication"): after the LCM payload a 48-byte trailer, sender (8
+// bytes, big-endian), counter (8), tag (32) = keyed BLAKE2b-256 of: the channel's length (1 byte), the channel, the
+// payload, the sender and the counter. A message is taken if its tag matches and its counter is above the last
+// one taken from its sender.
+class RunSignature {
+ public:
+  static constexpr size_t kTrailer = 48;
+
+  explicit RunSignature(const std::string& key_file) {
+    if (sodium_init() < 0) throw std::runtime_error("libsodium cannot start");
+    std::ifstream file(key_file);
+    std::string hex;
+    if (!(file >> hex) || sodium_hex2bin(key_, sizeof key_, hex.data(), hex.size(), nullptr, nullptr, nullptr) != 0 ||
+        hex.size() != 2 * sizeof key_) {
+      throw std::invalid_argument("--key-file '" + key_file + "': give a file of 64 hex digits (handarm-run key FILE)");
+    }
+    randombytes_buf(&sender_, sizeof sender_);
+  }
+
+  // `message` holds the payload; the trailer is appended.
+  void sign(const std::string& channel, std::vector<uint8_t>& message) {
+    const size_t payload = message.size();
+    message.resize(payload + kTrailer);
+    putNumber(sender_, &message[payload]);
+    putNumber(++counter_, &message[payload + 8]);
+    tag(channel, message.data(), payload + 16, &message[payload + 16]);
+  }
+
+  // The payload's size if the message is the run's and new, else -1.
+  int verify(const std::string& channel, const uint8_t* data, size_t size) {
+    if (size < kTrailer) return -1;
+    const size_t payload = size - kTrailer;
+    uint8_t expected[32];
+    tag(channel, data, payload + 16, expected);
+    if (crypto_verify_32(expected, data + payload + 16) != 0) return -1;
+    uint64_t sender = 0, counter = 0;
+    for (int i = 0; i < 8; ++i) {
+      sender = (sender << 8) | data[payload + i];
+      counter = (counter << 8) | data[payload + 8 + i];
+    }
+    uint64_t& last = last_counter_[sender];
+    if (counter <= last) return -1;
+    last = counter;
+    return static_cast<int>(payload);
+  }
+
+ private:
+  static void putNumber(uint64_t value, uint8_t* out) {
+    for (int i = 7; i >= 0; --i, value >>= 8) out[i] = static_cast<uint8_t>(value & 0xff);
+  }
+  // Over the channel, the payload and the sender and counter that follow it.
+  void tag(const std::string& channel, const uint8_t* signed_bytes, size_t size, uint8_t* out) const {
+    crypto_generichash_state state;
+    crypto_generichash_init(&state, key_, sizeof key_, 32);
+    const auto length = static_cast<uint8_t>(channel.size());
+    crypto_generichash_update(&state, &length, 1);
+    crypto_generichash_update(&state, reinterpret_cast<const uint8_t*>(channel.data()), channel.size());
+    crypto_generichash_update(&state, signed_bytes, size);
+    crypto_generichash_final(&state, out, 32);
+  }
+
+  uint8_t key_[32];
+  uint64_t sender_ = 0, counter_ = 0;
+  std::map<uint64_t, uint64_t> last_counter_;  // per sender
+};
 
 int64_t wallMicroseconds() {
   return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
@@ -177,15 +251,16 @@ class PlantProcess {
         state_port_(deliveryUrl(options.lcm_url, 2)),
         force_port_(deliveryUrl(options.lcm_url, 3)),
         robot_(options),
+        signature_(options.key_file.empty() ? nullptr : new RunSignature(options.key_file)),
         last_tick_(std::llround(options.duration / options.period)),
         heartbeat_period_(
             std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.heartbeat_timeout / 4))) {
     for (lcm::LCM* port : {&lcm_, &heartbeat_port_, &state_port_, &force_port_}) {
       if (!port->good()) throw std::invalid_argument("cannot open LCM on '" + options.lcm_url + "'");
     }
-    lcm_.subscribe(options.prefix + "HEARTBEAT", &PlantProcess::onHeartbeat, this);
-    lcm_.subscribe(options.prefix + "RUN_CONTROL", &PlantProcess::onRunControl, this);
-    lcm_.subscribe(options.prefix + "COMMAND", &PlantProcess::onCommand, this);
+    lcm_.subscribe(options.prefix + "HEARTBEAT", &PlantProcess::onMessage, this);
+    lcm_.subscribe(options.prefix + "RUN_CONTROL", &PlantProcess::onMessage, this);
+    lcm_.subscribe(options.prefix + "COMMAND", &PlantProcess::onMessage, this);
   }
 
   int run() {
@@ -201,30 +276,52 @@ class PlantProcess {
       robot_.step(command_.position);
     }
     std::cerr << "example_plant: completed tick " << tick_ << "; " << rejected_ << " commands rejected, " << resent_
-              << " states re-sent\n";
+              << " states re-sent, " << unauthentic_ << " messages without the run's MAC\n";
     publishHeartbeat("exited", 0);
     return 0;
   }
 
  private:
-  void onHeartbeat(const lcm::ReceiveBuffer*, const std::string&, const handarm::process_status_t* status) {
-    if (status->run_id == options_.run_id) peers_.insert(status->name);
+  // What comes is checked for the run's MAC, then decoded by its channel; a message that does not decode whole is
+  // dropped.
+  void onMessage(const lcm::ReceiveBuffer* buffer, const std::string& channel) {
+    const auto* data = static_cast<const uint8_t*>(buffer->data);
+    const int size =
+        signature_ ? signature_->verify(channel, data, buffer->data_size) : static_cast<int>(buffer->data_size);
+    if (size < 0) {
+      ++unauthentic_;
+      return;
+    }
+    const std::string suffix = channel.substr(options_.prefix.size());
+    if (suffix == "HEARTBEAT") {
+      handarm::process_status_t status;
+      if (status.decode(data, 0, size) == size) onHeartbeat(status);
+    } else if (suffix == "RUN_CONTROL") {
+      handarm::run_control_t control;
+      if (control.decode(data, 0, size) == size) onRunControl(control);
+    } else {
+      handarm::joint_command_t command;
+      if (command.decode(data, 0, size) == size) onCommand(command);
+    }
   }
-  void onRunControl(const lcm::ReceiveBuffer*, const std::string&, const handarm::run_control_t* control) {
-    started_ = started_ || (control->run_id == options_.run_id && control->command == handarm::run_control_t::START);
+  void onHeartbeat(const handarm::process_status_t& status) {
+    if (status.run_id == options_.run_id) peers_.insert(status.name);
+  }
+  void onRunControl(const handarm::run_control_t& control) {
+    started_ = started_ || (control.run_id == options_.run_id && control.command == handarm::run_control_t::START);
   }
   // Only this run's answer to the current tick, of the robot's size and finite, moves the robot.
-  void onCommand(const lcm::ReceiveBuffer*, const std::string&, const handarm::joint_command_t* command) {
-    if (command->run_id != options_.run_id || command->tick != tick_ || have_command_) return;
+  void onCommand(const handarm::joint_command_t& command) {
+    if (command.run_id != options_.run_id || command.tick != tick_ || have_command_) return;
     const size_t joints = robot_.q().size();
-    const bool sound = command->num_joints == static_cast<int32_t>(joints) && command->position.size() == joints &&
-                       std::all_of(command->position.begin(), command->position.end(),
+    const bool sound = command.num_joints == static_cast<int32_t>(joints) && command.position.size() == joints &&
+                       std::all_of(command.position.begin(), command.position.end(),
                                    [](double value) { return std::isfinite(value); });
     if (!sound) {
       ++rejected_;
       return;
     }
-    command_ = *command;
+    command_ = command;
     have_command_ = true;
   }
 
@@ -248,8 +345,13 @@ class PlantProcess {
   // on the delivery port, where the IK waits for it.
   template <class Message>
   void publish(lcm::LCM& delivery_port, const std::string& suffix, const Message& message) {
-    lcm_.publish(options_.prefix + suffix, &message);
-    delivery_port.publish(options_.prefix + suffix, &message);
+    const std::string channel = options_.prefix + suffix;
+    std::vector<uint8_t> bytes(static_cast<size_t>(message.getEncodedSize()));
+    message.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+    if (signature_) signature_->sign(channel, bytes);
+    for (lcm::LCM* port : {&lcm_, &delivery_port}) {
+      port->publish(channel, bytes.data(), static_cast<unsigned>(bytes.size()));
+    }
   }
 
   // Handles LCM until `until` (at most to the next heartbeat, which it then sends); false once stopped.
@@ -322,6 +424,7 @@ class PlantProcess {
   lcm::LCM lcm_;                                       // the run's port: every message in, and out again
   lcm::LCM heartbeat_port_, state_port_, force_port_;  // send only: LCM opens no receiving socket for them
   Robot robot_;
+  std::unique_ptr<RunSignature> signature_;  // none: the run signs nothing
   int64_t last_tick_;
   Clock::duration heartbeat_period_;
   Clock::time_point last_heartbeat_{};
@@ -330,7 +433,7 @@ class PlantProcess {
   bool started_ = false;
   bool have_command_ = false;
   handarm::joint_command_t command_;
-  int64_t rejected_ = 0, resent_ = 0;
+  int64_t rejected_ = 0, resent_ = 0, unauthentic_ = 0;
 };
 
 }  // namespace

@@ -1,4 +1,4 @@
-// SHA-256 (FIPS 180-4) of a byte string, as 64 lowercase hex digits: the hash that names a run's
+// SHA-256 (FIPS 180-4, libsodium's) of a byte string, as 64 lowercase hex digits: the hash that names a run's
 // config in run.json and in the run-description message.
 #pragma once
 

@@ -116,7 +116,7 @@ Pipe makePipe(const std::string& name) {
 
 // In the child between fork and exec: only async-signal-safe calls (the launcher has LCM's threads).
 [[noreturn]] void execChild(const char* program, char* const* argv, char* const* envp, int null_fd, int out_fd,
-                            int err_fd, int error_pipe, pid_t launcher) {
+                            int err_fd, int error_pipe, int inherited_fd, pid_t launcher) {
   setpgid(0, 0);
   prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (getppid() != launcher) _exit(127);  // the launcher died before prctl took effect
@@ -132,6 +132,7 @@ Pipe makePipe(const std::string& name) {
   dup2(out_fd, STDOUT_FILENO);
   dup2(err_fd, STDERR_FILENO);
   close_range(3, ~0U, CLOSE_RANGE_CLOEXEC);  // no launcher descriptor (LCM sockets, other pipes) leaks
+  if (inherited_fd >= 0) fcntl(inherited_fd, F_SETFD, 0);
   execve(program, argv, envp);
   const int error = errno;
   ssize_t ignored = write(error_pipe, &error, sizeof error);
@@ -216,7 +217,7 @@ void ProcessManager::start(const ProcessSpec& spec) {
   const pid_t pid = fork();
   if (pid == 0) {
     execChild(program.c_str(), argv.data(), envp.data(), null_input.get(), out.write.get(), err.write.get(),
-              exec_errors.write.get(), launcher);
+              exec_errors.write.get(), spec.inherited_descriptor, launcher);
   }
   if (pid < 0) throw LaunchError(spec.name + ": fork: " + errnoText(errno));
   setpgid(pid, pid);  // also here, so that a stop right after start already finds the group

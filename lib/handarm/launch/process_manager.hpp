@@ -48,6 +48,9 @@ struct ProcessSpec {
   std::chrono::milliseconds ready_timeout{5000};                 // the first heartbeat must come this soon
   std::chrono::milliseconds heartbeat_timeout{3000};             // a ready child silent this long has stalled
   std::chrono::milliseconds stop_grace{2000};                    // between SIGTERM and SIGKILL
+  // A descriptor of the launcher that the child gets open at the same number (its others are closed):
+  // a secret handed over without a command line or a file (the child opens /dev/fd/N). -1: none.
+  int inherited_descriptor = -1;
 };
 
 enum class ProcessState { kStarting, kReady, kStalled, kStopping, kExited };

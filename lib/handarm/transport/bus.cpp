@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cerrno>
+#include <cstring>
 #include <deque>
 #include <exception>
 #include <map>
@@ -20,6 +21,7 @@
 #include <utility>
 
 #include "handarm/transport/channels.hpp"
+#include "handarm/transport/message_authentication.hpp"
 #include "handarm/transport/udpm_receiver.hpp"
 
 namespace handarm::transport {
@@ -42,6 +44,25 @@ struct ReceiveLoss {
       }
     }
     return false;
+  }
+};
+
+// What a Bus with the run's key takes from the network: messages signed with it, each once. The others are
+// counted by reason; an unsigned one is told from a forged one by being a whole message of the run's types.
+struct Admission {
+  std::optional<MessageVerifier> verifier;
+  Rejections rejections;
+
+  // The payload's size, or -1 if the message is refused.
+  int admit(int stream, const std::string& channel, const void* data, int size) {
+    if (!verifier) return size;
+    switch (verifier->verify(stream, channel, data, size)) {
+      case MessageVerifier::Verdict::kAccepted: return size - kTrailerBytes;
+      case MessageVerifier::Verdict::kReplayed: ++rejections.replayed; return -1;
+      case MessageVerifier::Verdict::kBadTag: break;
+    }
+    ++(decodeRunMessage(data, size, [](const auto&) {}) ? rejections.unsigned_messages : rejections.forged);
+    return -1;
   }
 };
 
@@ -74,6 +95,10 @@ struct RawHandler {
   int queued = 0;                         // memq://: messages waiting for this handler
   std::exception_ptr* handler_error = nullptr;
   ReceiveLoss* loss = nullptr;
+  // Neither memq:// nor udpm://: each handler hears every message from its LCM instance and checks it itself,
+  // on a stream of its own (a refused message is counted once per such handler).
+  Admission* admission = nullptr;
+  int stream = 0;
 
   void deliver(const std::string& channel, const void* data, int size, int64_t receive_utime) {
     if (loss->drops(channel)) return;
@@ -84,7 +109,8 @@ struct RawHandler {
     }
   }
   void onMessage(const lcm::ReceiveBuffer* buffer, const std::string& channel) {
-    deliver(channel, buffer->data, static_cast<int>(buffer->data_size), buffer->recv_utime);
+    const int size = admission->admit(stream, channel, buffer->data, static_cast<int>(buffer->data_size));
+    if (size >= 0) deliver(channel, buffer->data, size, buffer->recv_utime);
   }
 };
 
@@ -144,10 +170,15 @@ struct Bus::Impl {
   // More channel names than a run has: a flood of made-up ones must not grow the table without bound.
   static constexpr size_t kMaxRoutes = 1024;
 
-  Impl(const std::string& url, bool observer) : run_url(url), routed(udpmPort(url) > 0) {
+  Impl(const std::string& url, bool observer, const std::optional<RunKey>& key)
+      : run_url(url), routed(udpmPort(url) > 0) {
     if (url.rfind("memq://", 0) == 0) {
       memory.emplace();
       return;
+    }
+    if (key) {
+      signer.emplace(*key);
+      admission.verifier.emplace(*key);
     }
     if (routed) {
       epoll_fd = epoll_create1(EPOLL_CLOEXEC);
@@ -237,8 +268,11 @@ struct Bus::Impl {
     for (auto& table : routes) table.clear();
   }
 
-  // udpm://: a message received on `port_offset` to its handlers.
-  void dispatch(int port_offset, const std::string& channel, const void* data, int size, int64_t utime) {
+  // udpm://: a message received on `port_offset` to its handlers, if it is admitted (each port is a stream:
+  // one socket, every sender's messages in their order).
+  void dispatch(int port_offset, const std::string& channel, const void* data, int received_size, int64_t utime) {
+    const int size = admission.admit(port_offset, channel, data, received_size);
+    if (size < 0) return;
     dispatching = matching(port_offset, channel);  // a copy: a handler may (un)subscribe
     for (const int id : dispatching) {
       const auto handler = handlers.find(id);
@@ -302,6 +336,9 @@ struct Bus::Impl {
   int next_id = 0;
   std::exception_ptr handler_error;  // the first exception a handler threw during handle()
   ReceiveLoss loss;
+  std::optional<MessageSigner> signer;  // with the run's key, not on memq://
+  std::vector<uint8_t> signed_message;  // the message being sent, with its trailer
+  Admission admission;
 };
 
 Subscription::Subscription(Subscription&& other) noexcept : bus_(other.bus_), id_(other.id_) { other.bus_ = nullptr; }
@@ -320,14 +357,16 @@ Subscription::~Subscription() {
   if (bus_ != nullptr) bus_->unsubscribe(id_);
 }
 
-Bus::Bus(const std::string& url, std::string prefix, Listen listen)
+Bus::Bus(const std::string& url, std::string prefix, Listen listen, const std::optional<RunKey>& key)
     : url_(url), prefix_(std::move(prefix)), listen_(listen) {
   checkChannelPrefix(prefix_);
   if (url_.empty()) throw TransportError("empty LCM URL");
-  impl_ = std::make_unique<Impl>(url_, listen_ == Listen::kRunPort);
+  impl_ = std::make_unique<Impl>(url_, listen_ == Listen::kRunPort, key);
 }
 
 Bus::~Bus() = default;
+
+const Rejections& Bus::rejections() const { return impl_->admission.rejections; }
 
 Subscription Bus::subscribeRun(std::function<void(const RawMessage&)> handler, int queue_capacity) {
   return subscribeRegex(escapeRegex(prefix_) + ".*", std::move(handler), queue_capacity);
@@ -348,6 +387,8 @@ Subscription Bus::subscribeOn(int port_offset, const std::string& channel_regex,
   raw_handler->handler = std::move(handler);
   raw_handler->handler_error = &impl_->handler_error;
   raw_handler->loss = &impl_->loss;
+  raw_handler->admission = &impl_->admission;
+  raw_handler->stream = kDeliveryPorts + 1 + impl_->next_id;
   if (impl_->memory || impl_->routed) {
     // udpm://: the kernel's socket buffer is the queue (handled as it comes, not dropped by a capacity).
     raw_handler->pattern.emplace(channel_regex);
@@ -423,6 +464,14 @@ void Bus::publishOn(int port_offset, const std::string& channel, const void* dat
     memory.waiting.push_back(std::move(message));
     if (memory.waiting.size() == 1) memory.setWake(true);
     return;
+  }
+  if (impl_->signer) {
+    std::vector<uint8_t>& message = impl_->signed_message;
+    message.resize(static_cast<size_t>(size) + kTrailerBytes);
+    std::memcpy(message.data(), data, static_cast<size_t>(size));
+    impl_->signer->sign(channel, message.data(), static_cast<size_t>(size));
+    data = message.data();
+    size += kTrailerBytes;
   }
   const auto send = [&](lcm::LCM& lcm) {
     if (lcm.publish(channel, data, static_cast<unsigned int>(size)) != 0) {

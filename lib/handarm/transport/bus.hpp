@@ -19,17 +19,23 @@
 // every other one (subscribeRun, subscribeRegex), and every one of a Listen::kRunPort bus, on the run's
 // port. The kernel's socket buffer is then a subscription's queue: a queue capacity bounds only memq://
 // and LCM's other providers.
+//
+// With the run's key (message_authentication.hpp) a udpm:// Bus signs every message it sends and drops every
+// one it receives that is not signed with that key, or that replays one it took, before any handler sees it,
+// counting them by reason (rejections()). A memq:// bus is private to its process and needs neither.
 #pragma once
 
 #include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "handarm/transport/channels.hpp"
+#include "handarm/transport/message_authentication.hpp"
 #include "handarm/transport/messages.hpp"
 #include "handarm/transport/transport_error.hpp"
 
@@ -78,8 +84,10 @@ class Subscription {
 class Bus {
  public:
   // Opens `url` (e.g. defaultUrl(port), "memq://"); throws TransportError naming the URL if LCM cannot,
-  // or if `prefix` is not a valid channel prefix (channels.hpp).
-  Bus(const std::string& url, std::string prefix, Listen listen = Listen::kOwnPorts);
+  // or if `prefix` is not a valid channel prefix (channels.hpp). Without `key` it signs nothing and takes
+  // every message (run.authenticate: false).
+  Bus(const std::string& url, std::string prefix, Listen listen = Listen::kOwnPorts,
+      const std::optional<RunKey>& key = std::nullopt);
   ~Bus();
   Bus(const Bus&) = delete;
   Bus& operator=(const Bus&) = delete;
@@ -145,6 +153,9 @@ class Bus {
   int fileDescriptor();
 
   int64_t decodeFailures() const { return decode_failures_; }
+
+  // The messages dropped so far for their MAC (with a key): unsigned, forged, replayed.
+  const Rejections& rejections() const;
 
   // In a typed subscription's handler: when its message came (wall clock, µs since the epoch; on udpm://
   // the kernel's time of arrival, on memq:// the time it was published).

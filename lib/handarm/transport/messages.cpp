@@ -164,6 +164,10 @@ int wireLength(const handarm::run_control_t&, const void* data, int size) {
   return WireReader(data, size).header().skip(1).string().length();  // command, reason
 }
 
+int wireLength(const handarm::mac_rejections_t&, const void* data, int size) {
+  return WireReader(data, size).header().string().int64s(3).length();  // name, unsigned_messages, forged, replayed
+}
+
 int wireLength(const handarm::run_description_t&, const void* data, int size) {
   WireReader wire(data, size);
   wire.header().string().string().doubles(1).int64s(1);  // scenario, config_sha256, tick_period, last_tick

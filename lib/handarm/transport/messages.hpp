@@ -13,6 +13,7 @@
 #include "handarm/ik_status_t.hpp"
 #include "handarm/joint_command_t.hpp"
 #include "handarm/joint_state_t.hpp"
+#include "handarm/mac_rejections_t.hpp"
 #include "handarm/process_status_t.hpp"
 #include "handarm/run_control_t.hpp"
 #include "handarm/run_description_t.hpp"
@@ -41,6 +42,7 @@ HANDARM_CHANNEL(handarm::gains_t, "GAINS", 0);
 HANDARM_CHANNEL(handarm::ik_status_t, "IK_STATUS", 5);
 HANDARM_CHANNEL(handarm::process_status_t, "HEARTBEAT", 1);
 HANDARM_CHANNEL(handarm::run_control_t, "RUN_CONTROL", 1);
+HANDARM_CHANNEL(handarm::mac_rejections_t, "MAC_REJECTS", 0);  // for the launcher and the logger alone
 // No longer than the longest suffix above: a longer one would shorten the longest run id.
 HANDARM_CHANNEL(handarm::run_description_t, "DESCRIPTION", 1);
 
@@ -72,6 +74,7 @@ int wireLength(const handarm::gains_t&, const void* data, int size);
 int wireLength(const handarm::ik_status_t&, const void* data, int size);
 int wireLength(const handarm::process_status_t&, const void* data, int size);
 int wireLength(const handarm::run_control_t&, const void* data, int size);
+int wireLength(const handarm::mac_rejections_t&, const void* data, int size);
 int wireLength(const handarm::run_description_t&, const void* data, int size);
 
 // Decodes `message` from exactly `size` received bytes; false if they are anything else: another type,
@@ -101,7 +104,7 @@ struct MessageList {};
 // description has a table of its own in the run folder.
 using RunMessages = MessageList<handarm::joint_state_t, handarm::joint_command_t, handarm::force_t, handarm::setpoint_t,
                                 handarm::gains_t, handarm::ik_status_t, handarm::process_status_t,
-                                handarm::run_control_t, handarm::run_description_t>;
+                                handarm::run_control_t, handarm::mac_rejections_t, handarm::run_description_t>;
 
 // The channel suffixes of a list of types, e.g. channelSuffixes(RunMessages{}).
 template <class... Messages>

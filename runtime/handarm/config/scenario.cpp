@@ -316,7 +316,7 @@ std::map<std::string, std::vector<int>> readCpus(const YamlNode& node) {
 
 RunConfig readRun(const YamlNode& node, const std::string& name) {
   node.allowOnly({"clock", "duration", "output", "lcm_url", "lcmlog", "reply_timeout", "heartbeat_timeout", "priority",
-                  "cpus", "max_missed_share", "receive_loss"});
+                  "cpus", "max_missed_share", "receive_loss", "authenticate"});
   RunConfig run;
   run.clock = node.string("clock", "lockstep") == "realtime" ? ClockMode::kRealTime : ClockMode::kLockstep;
   if (const auto clock = node.optional("clock")) clock->choice({"lockstep", "realtime"});
@@ -341,6 +341,7 @@ RunConfig readRun(const YamlNode& node, const std::string& name) {
   if (const auto cpus = node.optional("cpus")) run.cpus = readCpus(*cpus);
   run.max_missed_share = node.number("max_missed_share", run.max_missed_share, 0.0, 1.0);
   run.receive_loss = node.number("receive_loss", run.receive_loss, 0.0, 0.5);
+  run.authenticate = node.boolean("authenticate", run.authenticate);
   return run;
 }
 

@@ -94,6 +94,9 @@ struct RunConfig {
   // A simulated lossy network (robustness experiments): each process drops this share of the lockstep
   // loop's messages it receives (state, force, command, set-point), which the loop asks for again.
   double receive_loss = 0.0;
+  // Every message signed with the run's key and every unsigned or replayed one refused (transport::Bus);
+  // false (for tools that cannot sign) only with handarm-run --allow-unauthenticated.
+  bool authenticate = true;
 
   std::chrono::milliseconds replyTimeout() const { return wholeMilliseconds(reply_timeout); }
   std::chrono::milliseconds heartbeatTimeout() const { return wholeMilliseconds(heartbeat_timeout); }

@@ -14,6 +14,7 @@
 #include "handarm/ik_status_t.hpp"
 #include "handarm/joint_command_t.hpp"
 #include "handarm/joint_state_t.hpp"
+#include "handarm/mac_rejections_t.hpp"
 #include "handarm/model/model.hpp"
 #include "handarm/process_status_t.hpp"
 #include "handarm/run_control_t.hpp"
@@ -57,6 +58,7 @@ bool allFinite(const handarm::gains_t& message);
 bool allFinite(const handarm::ik_status_t& message);
 bool allFinite(const handarm::process_status_t& message);
 inline bool allFinite(const handarm::run_control_t&) { return true; }
+inline bool allFinite(const handarm::mac_rejections_t&) { return true; }
 
 // The sizes of a run's messages and its ticks, known from its validated scenario and model (never from a
 // message): a message of another size or outside [0, last tick] is none of the run's.

@@ -16,6 +16,7 @@
 #include "handarm/ik_status_t.hpp"
 #include "handarm/joint_command_t.hpp"
 #include "handarm/joint_state_t.hpp"
+#include "handarm/mac_rejections_t.hpp"
 #include "handarm/model/model.hpp"
 #include "handarm/process_status_t.hpp"
 #include "handarm/run_control_t.hpp"
@@ -220,6 +221,15 @@ void messageColumns(const handarm::process_status_t& m, const TableLabels& label
   v.integer(column("restarts", "count"), m.restarts);
   v.number(column("cpu_usage", "ratio"), m.cpu_usage);
   v.integer(column("rss", "bytes"), m.rss_bytes);
+}
+
+template <class Visitor>
+void messageColumns(const handarm::mac_rejections_t& m, const TableLabels& labels, Visitor& v) {
+  detail::wallStamp(m.utime, m.run_id, m.tick, labels, v);
+  v.text(column("process_name"), m.name);
+  v.integer(column("unsigned_messages", "count"), m.unsigned_messages);
+  v.integer(column("forged", "count"), m.forged);
+  v.integer(column("replayed", "count"), m.replayed);
 }
 
 template <class Visitor>

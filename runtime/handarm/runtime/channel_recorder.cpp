@@ -11,10 +11,11 @@
 namespace handarm::runtime {
 namespace {
 
-// Every tick's message once: all types but the heartbeats and the run control.
+// Every tick's message once: all types but the heartbeats, the run control and the MAC rejections.
 template <class Message>
 constexpr bool isTickTable() {
-  return !std::is_same_v<Message, handarm::process_status_t> && !std::is_same_v<Message, handarm::run_control_t>;
+  return !std::is_same_v<Message, handarm::process_status_t> && !std::is_same_v<Message, handarm::run_control_t> &&
+         !std::is_same_v<Message, handarm::mac_rejections_t>;
 }
 
 // The tick tables' rows in ChannelRecorder::taken_, by message type.

@@ -1,7 +1,10 @@
 // handarm-run's processes: the launcher starts them (ProcessManager: own process groups,
 // PR_SET_PDEATHSIG, prefixed output and a log file each, readiness by heartbeat), watches the run on
 // its own bus (heartbeats, the summary's messages, the supervisor's STOP) and stops them in reverse.
+#include <fcntl.h>
 #include <limits.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -16,6 +19,7 @@
 
 #include "handarm/launch/exit_codes.hpp"
 #include "handarm/launch/process_manager.hpp"
+#include "handarm/mac_rejections_t.hpp"
 #include "handarm/process_status_t.hpp"
 #include "handarm/run_control_t.hpp"
 #include "handarm/runtime/launcher.hpp"
@@ -39,7 +43,36 @@ std::vector<std::string> linesAfter(const std::string& log_path, const std::stri
   return found;
 }
 
-launch::ProcessSpec specFor(const RunPlan& plan, const std::string& name, const fs::path& programs) {
+// The run's key for the processes: an in-memory file of mode 0600, sealed, that each child gets open at the same
+// descriptor number and reads as /dev/fd/N: never on a command line nor on a disk, and gone with the run.
+class KeyDescriptor {
+ public:
+  explicit KeyDescriptor(const std::optional<transport::RunKey>& key) {
+    if (!key) return;
+    fd_ = memfd_create("handarm-run-key", MFD_CLOEXEC | MFD_ALLOW_SEALING);
+    const std::string text = transport::runKeyHex(*key) + "\n";
+    if (fd_ < 0 || fchmod(fd_, 0600) != 0 ||
+        write(fd_, text.data(), text.size()) != static_cast<ssize_t>(text.size()) ||
+        fcntl(fd_, F_ADD_SEALS, F_SEAL_SHRINK | F_SEAL_GROW | F_SEAL_WRITE | F_SEAL_SEAL) != 0) {
+      if (fd_ >= 0) close(fd_);
+      throw launch::LaunchError("cannot hand the run's key to its processes (memfd_create)");
+    }
+  }
+  ~KeyDescriptor() {
+    if (fd_ >= 0) close(fd_);
+  }
+  KeyDescriptor(const KeyDescriptor&) = delete;
+  KeyDescriptor& operator=(const KeyDescriptor&) = delete;
+
+  int fd() const { return fd_; }
+  std::string path() const { return "/dev/fd/" + std::to_string(fd_); }
+
+ private:
+  int fd_ = -1;
+};
+
+launch::ProcessSpec specFor(const RunPlan& plan, const std::string& name, const fs::path& programs,
+                            const KeyDescriptor& key) {
   launch::ProcessSpec spec;
   spec.name = name;
   spec.argv = {(programs / ("handarm-" + name)).string()};
@@ -54,6 +87,10 @@ launch::ProcessSpec specFor(const RunPlan& plan, const std::string& name, const 
     spec.argv.insert(spec.argv.end(),
                      {runConfigPath(plan), "--config-dir", plan.config_directory, "--robot-fingerprint",
                       plan.robot_fingerprint, "--run-id", plan.run_id, "--prefix", plan.prefix});
+  }
+  if (key.fd() >= 0) {
+    spec.argv.insert(spec.argv.end(), {"--key-file", key.path()});
+    spec.inherited_descriptor = key.fd();
   }
   spec.environment = {{"LCM_DEFAULT_URL", plan.url}};
   spec.log_path = (fs::path(plan.output) / (name + ".log")).string();
@@ -87,8 +124,9 @@ fs::path programDirectory() {
 RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress& progress,
                         const std::atomic<bool>& stop) {
   const fs::path programs = programDirectory();
+  const KeyDescriptor key(plan.key);
   transport::Bus bus(transport::withReceiveBuffer(plan.url, transport::kObserverReceiveBufferBytes), plan.prefix,
-                     transport::Listen::kRunPort);
+                     transport::Listen::kRunPort, plan.key);
   launch::ProcessManager processes;
   const auto here = [&](const std::string& name) {
     return std::find(plan.processes.begin(), plan.processes.end(), name) != plan.processes.end();
@@ -125,15 +163,29 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
             stop_announced || (message.run_id == plan.run_id && message.command == handarm::run_control_t::STOP);
       },
       transport::kUnboundedQueue);
+  // What each process refused for its MAC, as it last said (the counts only grow).
+  std::map<std::string, transport::Rejections> rejections;
+  const transport::Subscription refused = bus.subscribe<handarm::mac_rejections_t>(
+      [&](const handarm::mac_rejections_t& message) {
+        if (message.run_id == plan.run_id) {
+          rejections[message.name] = {message.unsigned_messages, message.forged, message.replayed};
+        }
+      },
+      transport::kUnboundedQueue);
   const RunMonitor monitor(bus, summary);
   processes.watch(bus.fileDescriptor(), [&] { bus.handlePending(); });
 
   RunOutcome outcome;
+  const auto note_rejections = [&] {
+    bus.handlePending();
+    outcome.mac_rejections = rejections;
+    if (bus.rejections().total() > 0) outcome.mac_rejections["launcher"] = bus.rejections();
+  };
   // In real time the plant's verdict on its loop (run.max_missed_share) and its counts of late and
   // missing steps, from its log.
   const auto note_real_time = [&] {
     if (plan.scenario.run.clock != config::ClockMode::kRealTime) return;
-    const std::string log = specFor(plan, "plant", programs).log_path;
+    const std::string log = specFor(plan, "plant", programs, key).log_path;
     for (const std::string& line : linesAfter(log, "handarm-plant: real time: ")) {
       outcome.notes.push_back("real time        " + line);
       outcome.real_time = node::findRealTimeCounts(line);
@@ -144,11 +196,12 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
     outcome.failure = failure;
     processes.stopAll();
     note_real_time();
+    note_rejections();
     outcome.wall_seconds = progress.wallSeconds();
     return outcome;
   };
   std::vector<launch::ProcessSpec> specs;
-  for (const std::string& name : plan.processes) specs.push_back(specFor(plan, name, programs));
+  for (const std::string& name : plan.processes) specs.push_back(specFor(plan, name, programs, key));
   if (const auto failure = processes.startInOrder(specs)) return fail(failure->description);
   // With every process here, the plant need not wait for the others' next heartbeats. With --only the
   // others run elsewhere: the plant waits for their heartbeats instead.
@@ -224,7 +277,7 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
   processes.stopAll();
   for (const launch::ProcessStatus& status : processes.statuses()) {
     if (status.name == "logger" && status.exit_signal == 0 && status.exit_code == kExitCompletedWithGaps) {
-      const std::string log = specFor(plan, status.name, programs).log_path;
+      const std::string log = specFor(plan, status.name, programs, key).log_path;
       outcome.gaps = linesAfter(log, "handarm-logger: gap: ");
       if (outcome.gaps.empty()) outcome.gaps.push_back("the logger's tables miss ticks (" + log + ")");
     } else if (status.exit_signal != 0 || status.exit_code != 0) {
@@ -232,6 +285,7 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
     }
   }
   note_real_time();
+  note_rejections();
   outcome.completed = outcome.failure.empty();
   outcome.wall_seconds = progress.wallSeconds();
   return outcome;

@@ -31,6 +31,7 @@ struct Arguments {
   std::string run_id;
   std::string prefix;
   std::string lcm_url;
+  std::string key_file;
 };
 
 // run.receive_loss: drops received messages of the lockstep loop (state, force, command, set-point), the
@@ -44,19 +45,62 @@ void simulateReceiveLoss(transport::Bus& bus, double fraction, const std::string
 
 }  // namespace
 
-bool serviceHeartbeat(transport::Bus& bus, launch::Heartbeat& heartbeat, int64_t tick) {
-  if (heartbeat.due(launch::Heartbeat::Clock::now())) bus.publish(heartbeat.make(tick, "running"));
+namespace {
+
+void reportRejections(transport::Bus& bus, const handarm::process_status_t& status, transport::Rejections& reported) {
+  if (bus.rejections() == reported) return;
+  reported = bus.rejections();
+  handarm::mac_rejections_t message;
+  message.utime = status.utime;
+  message.run_id = status.run_id;
+  message.tick = status.tick;
+  message.name = status.name;
+  message.unsigned_messages = reported.unsigned_messages;
+  message.forged = reported.forged;
+  message.replayed = reported.replayed;
+  bus.publish(message);
+}
+
+}  // namespace
+
+bool serviceHeartbeat(transport::Bus& bus, launch::Heartbeat& heartbeat, int64_t tick,
+                      transport::Rejections& reported) {
+  if (heartbeat.due(launch::Heartbeat::Clock::now())) {
+    const handarm::process_status_t status = heartbeat.make(tick, "running");
+    bus.publish(status);
+    reportRejections(bus, status, reported);
+  }
   return !stopRequested();
 }
 
-bool handleUntilHeartbeat(transport::Bus& bus, launch::Heartbeat& heartbeat, int64_t tick) {
+bool handleUntilHeartbeat(transport::Bus& bus, launch::Heartbeat& heartbeat, int64_t tick,
+                          transport::Rejections& reported) {
   bus.handle(std::min(heartbeat.untilDue(launch::Heartbeat::Clock::now()), kLongestWait));
-  return serviceHeartbeat(bus, heartbeat, tick);
+  return serviceHeartbeat(bus, heartbeat, tick, reported);
 }
 
-bool NodeProcess::service() { return serviceHeartbeat(bus, heartbeat, tick); }
+void publishExit(transport::Bus& bus, launch::Heartbeat& heartbeat, int64_t tick, int exit_code,
+                 transport::Rejections& reported) {
+  const handarm::process_status_t status = heartbeat.make(tick, "exited", exit_code);
+  reportRejections(bus, status, reported);
+  bus.publish(status);
+}
 
-bool NodeProcess::handleAndService() { return handleUntilHeartbeat(bus, heartbeat, tick); }
+std::optional<transport::RunKey> processKey(const config::Scenario& scenario, const std::string& key_file) {
+  if (!scenario.run.authenticate) {
+    if (!key_file.empty()) throw transport::TransportError("--key-file: the run's run.authenticate is false");
+    return std::nullopt;
+  }
+  if (key_file.empty()) {
+    throw transport::TransportError(
+        "the run signs its messages (run.authenticate): give --key-file (handarm-run gives its processes the run's)");
+  }
+  return transport::readRunKeyFile(key_file);
+}
+
+bool NodeProcess::service() { return serviceHeartbeat(bus, heartbeat, tick, reported_rejections); }
+
+bool NodeProcess::handleAndService() { return handleUntilHeartbeat(bus, heartbeat, tick, reported_rejections); }
 
 int runNodeProcess(int argc, char** argv, const std::string& name, const std::string& description,
                    const std::function<int(NodeProcess&)>& body) {
@@ -70,6 +114,9 @@ int runNodeProcess(int argc, char** argv, const std::string& name, const std::st
   app.add_option("--run-id", arguments.run_id, "The run id every message of this run carries")->required();
   app.add_option("--prefix", arguments.prefix, "The run's channel prefix (capitals, digits, '_')");
   app.add_option("--lcm-url", arguments.lcm_url, "LCM URL (default: $LCM_DEFAULT_URL)");
+  app.add_option("--key-file", arguments.key_file,
+                 "The run's key (64 hex digits, mode 0600: 'handarm-run key FILE'); needed unless run.authenticate is "
+                 "false");
   if (const std::optional<int> code = parseCommandLine(app, argc, argv, program)) return *code;
   installStopHandlers();
   std::unique_ptr<NodeProcess> process;
@@ -84,10 +131,17 @@ int runNodeProcess(int argc, char** argv, const std::string& name, const std::st
     // The hash of the bytes loaded: handarm-run's copy (run.yaml), which nothing writes during the run.
     const std::string config_sha256 =
         io::sha256Hex(io::readRegularFile(arguments.config, "the file", config::YamlNode::kMaxFileSize));
-    process.reset(new NodeProcess{name, arguments.run_id, std::move(scenario), config_sha256,
-                                  transport::Bus(url, arguments.prefix), std::move(heartbeat), -1});
+    const std::optional<transport::RunKey> key = processKey(scenario, arguments.key_file);
+    process.reset(new NodeProcess{name,
+                                  arguments.run_id,
+                                  std::move(scenario),
+                                  config_sha256,
+                                  transport::Bus(url, arguments.prefix, transport::Listen::kOwnPorts, key),
+                                  std::move(heartbeat),
+                                  -1,
+                                  {}});
     simulateReceiveLoss(process->bus, process->scenario.run.receive_loss, name);
-  } catch (const std::exception& e) {  // the config, the robot, the priority, the URL or the prefix
+  } catch (const std::exception& e) {  // the config, the robot, the priority, the URL, the prefix or the key
     std::cerr << program << ": " << e.what() << '\n';
     return kExitBadInput;
   }
@@ -102,7 +156,7 @@ int runNodeProcess(int argc, char** argv, const std::string& name, const std::st
     code = kExitFailed;
   }
   try {
-    process->bus.publish(process->heartbeat.make(process->tick, "exited", code));
+    publishExit(process->bus, process->heartbeat, process->tick, code, process->reported_rejections);
   } catch (const std::exception&) {  // the bus failed with the run: the exit code says it
   }
   return code;

@@ -29,6 +29,18 @@ std::string trackingError(const RunPlan& plan, double value) {
 
 }  // namespace
 
+std::string authentication(const RunPlan& plan, const RunOutcome& outcome) {
+  if (!plan.scenario.run.authenticate) {
+    return "off (run.authenticate: false): any process that could send to the run's ports could write its tables";
+  }
+  if (!plan.key) return "not needed (in process)";
+  std::string refused;
+  for (const auto& [name, rejections] : outcome.mac_rejections) {
+    refused += (refused.empty() ? "" : "; ") + name + " " + transport::describe(rejections);
+  }
+  return "every message signed with the run's key; refused for their MAC: " + (refused.empty() ? "none" : refused);
+}
+
 Progress::Progress(const RunPlan& plan)
     : period_(plan.scenario.controller.period),
       duration_(plan.scenario.run.duration),
@@ -95,6 +107,7 @@ std::string summaryText(const RunPlan& plan, const node::RunSummary& summary, co
   text << "  loop latency     state -> command p50 " << fixed(latency.p50_us, 0) << " us, p99 "
        << fixed(latency.p99_us, 0) << " us, max " << fixed(latency.max_us, 0) << " us (" << latency.samples
        << " ticks); " << latency.unanswered << " states unanswered before the next\n";
+  text << "  authentication   " << authentication(plan, outcome) << '\n';
   for (const std::string& gap : outcome.gaps) text << "  gap              " << gap << '\n';
   for (const std::string& note : outcome.notes) text << "  " << note << '\n';
   text << "  files            " << plan.output << '/';

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <chrono>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -39,7 +40,13 @@ struct RunOutcome {
   double wall_seconds = 0.0;
   std::vector<std::string> notes;                            // e.g. rejected inputs of each process
   std::optional<node::PlantNode::RealTimeCounts> real_time;  // the plant's steps, in real time
+  // Per process ("launcher" for handarm-run's own), those that refused messages for their MAC.
+  std::map<std::string, transport::Rejections> mac_rejections;
 };
+
+// The summary's authentication line: off, not needed in process, or what each process refused for its MAC
+// ("every message signed with the run's key; refused for their MAC: logger 12 forged; launcher 12 forged").
+std::string authentication(const RunPlan& plan, const RunOutcome& outcome);
 
 // The summary text; `files` are the output folder's files.
 std::string summaryText(const RunPlan& plan, const node::RunSummary& summary, const RunOutcome& outcome,

@@ -119,6 +119,38 @@ std::optional<FileVersion> fileVersion(const std::string& path) {
   return version;
 }
 
+// The key of a run across processes: the --key-file's (a run across hosts has one key), else a new one. A run
+// without (run.authenticate: false) takes anything that comes to its ports: that must be asked for.
+std::optional<transport::RunKey> runKey(const config::Scenario& scenario, const std::string& config_path,
+                                        const RunOptions& options) {
+  if (options.inproc) return std::nullopt;
+  if (!scenario.run.authenticate) {
+    if (!options.allow_unauthenticated) {
+      throw std::invalid_argument(config_path +
+                                  ": run.authenticate: false lets any process that can send to the run's ports write "
+                                  "its tables: pass --allow-unauthenticated if that is meant");
+    }
+    if (!options.key_file.empty()) {
+      throw std::invalid_argument("--key-file: " + config_path +
+                                  " has run.authenticate: false (the run signs nothing)");
+    }
+    return std::nullopt;
+  }
+  if (!options.key_file.empty()) {
+    try {
+      return transport::readRunKeyFile(options.key_file);
+    } catch (const transport::TransportError& e) {
+      throw std::invalid_argument(std::string("--key-file ") + e.what());
+    }
+  }
+  if (!options.only.empty()) {
+    throw std::invalid_argument(
+        "--only needs --key-file: the processes on every host sign with the run's key (make one with 'handarm-run "
+        "key FILE', copy it to each host, mode 0600, and give --key-file FILE on each)");
+  }
+  return transport::newRunKey();
+}
+
 std::vector<std::string> selectProcesses(const std::vector<std::string>& only) {
   if (only.empty()) return processNames();
   for (const std::string& name : only) {
@@ -168,8 +200,18 @@ RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options) {
       throw std::invalid_argument(file + ": the file changed while it was being checked; start the run again");
     }
   }
-  RunPlan plan{
-      std::move(scenario), {}, {}, {}, 0, {}, {}, {}, text, fs::absolute(config_path).parent_path().string(), robot};
+  RunPlan plan{std::move(scenario),
+               {},
+               {},
+               {},
+               0,
+               {},
+               {},
+               {},
+               text,
+               fs::absolute(config_path).parent_path().string(),
+               robot,
+               {}};
   // Everything the processes will build, built once here, so that what the loader cannot see (a
   // controller or plant that cannot be made as described) stops the run before anything starts.
   try {
@@ -193,6 +235,7 @@ RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options) {
   }
   plan.run_id = options.run_id.empty() ? plan.scenario.name + "-" + std::to_string(getpid()) : options.run_id;
   checkRunId(plan.run_id);
+  plan.key = runKey(plan.scenario, config_path, options);
   plan.prefix = prefixOf(plan.run_id);
   if (!options.lcm_url.empty()) {
     plan.url = options.lcm_url;

@@ -3,12 +3,14 @@
 // config or option stops the run with nothing started and nothing written.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "handarm/config/scenario.hpp"
 #include "handarm/config/yaml_reader.hpp"
 #include "handarm/model/model.hpp"
+#include "handarm/transport/message_authentication.hpp"
 
 namespace handarm::runtime {
 
@@ -25,6 +27,8 @@ struct RunOptions {
   bool lcmlog = false;                      // also write <output>/run.lcmlog (or the scenario's run.lcmlog)
   bool inproc = false;                      // the run in this process: memq:// is possible, nothing goes on the network
   bool allow_network = false;               // a URL with ttl > 0 (packets beyond this host) is refused without it
+  std::string key_file;                     // the run's key (every host of a run the same); "": a new one
+  bool allow_unauthenticated = false;       // run.authenticate: false is refused without it
 };
 
 struct RunPlan {
@@ -42,6 +46,9 @@ struct RunPlan {
   std::string config_text;
   std::string config_directory;
   std::string robot_fingerprint;  // of the robot as checked (robotFingerprint())
+  // What every message of the run is signed with (--key-file's, else drawn for the run); none with
+  // run.authenticate: false, or in process (its memq:// bus never leaves it).
+  std::optional<transport::RunKey> key;
 };
 
 // The copy of the validated config in the output folder, which every process loads.

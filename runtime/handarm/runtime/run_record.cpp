@@ -148,6 +148,16 @@ json summaryJson(const RunPlan& plan, const node::RunSummary& summary, const Run
                   {"gaps", outcome.gaps},
                   {"failure", outcome.failure}};
   if (const auto force_error = summary.finalForceError()) numbers["final_force_error_n"] = *force_error;
+  json refused = json::object();
+  for (const auto& [name, rejections] : outcome.mac_rejections) {
+    refused[name] = {{"unsigned_count", rejections.unsigned_messages},
+                     {"forged_count", rejections.forged},
+                     {"replayed_count", rejections.replayed}};
+  }
+  numbers["authentication"] = {{"mode_name", !plan.scenario.run.authenticate ? "off"
+                                             : plan.key                      ? "mac"
+                                                                             : "in_process"},
+                               {"refused", refused}};
   if (outcome.real_time) {
     numbers["real_time"] = {{"on_time_steps_count", outcome.real_time->on_time},
                             {"late_steps_count", outcome.real_time->late},
