@@ -17,6 +17,7 @@ handarm_add_benchmark(bench_control bench_control.cpp ${PROJECT_SOURCE_DIR}/test
 target_include_directories(bench_control PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 handarm_add_benchmark(bench_plant bench_plant.cpp LIBS handarm_sim handarm_config)
 handarm_add_benchmark(bench_logging bench_logging.cpp LIBS handarm_io)
+handarm_add_benchmark(bench_transport bench_transport.cpp LIBS handarm_transport)
 # Not a Google Benchmark: the wake-up lateness of a lone SCHED_FIFO thread at 1 kHz, the floor of a real-time
 # run's missed steps on this machine (tools/bench_runtime.sh).
 add_executable(wakeup_latency wakeup_latency.cpp)

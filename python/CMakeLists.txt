@@ -12,6 +12,6 @@ target_compile_definitions(_handarm PRIVATE HANDARM_VERSION="${PROJECT_VERSION}"
                                             HANDARM_PYTHON_VERSION="${Python3_VERSION}")
 set(HANDARM_PYTHON_DIR ${CMAKE_BINARY_DIR}/python CACHE INTERNAL "")
 set_target_properties(_handarm PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${HANDARM_PYTHON_DIR}/handarm)
-foreach(file __init__.py runs.py _handarm.pyi py.typed)
+foreach(file __init__.py runs.py authentication.py _handarm.pyi py.typed)
   configure_file(handarm/${file} ${HANDARM_PYTHON_DIR}/handarm/${file} COPYONLY)
 endforeach()

@@ -88,6 +88,12 @@ if(TARGET handarm_lcmtypes_java)
 endif()
 handarm_add_test(test_transport_udpm test_transport_udpm.cpp NETNS LIBS handarm_transport)
 handarm_add_test(test_message_authentication test_message_authentication.cpp NETNS LIBS handarm_transport ${LCM_LIBRARY})
+find_program(HANDARM_JAVA java)
+target_compile_definitions(test_message_authentication PRIVATE HANDARM_LCMTYPES_JAR="${HANDARM_LCMTYPES_JAR}"
+                           HANDARM_LCM_JAR="${LCM_JAR}" HANDARM_JAVA="${HANDARM_JAVA}")
+if(TARGET handarm_lcmtypes_java)
+  add_dependencies(test_message_authentication handarm_lcmtypes_java)
+endif()
 handarm_add_test(test_csv_logger test_csv_logger.cpp LIBS handarm_runtime)
 handarm_add_test(test_process_manager test_process_manager.cpp LIBS handarm_launch)
 handarm_add_test(test_logger_process test_logger_process.cpp NETNS

@@ -56,14 +56,21 @@ class ExpectedTables {
   node::Logger logger_;
 };
 
+// The run's key in `directory`/run.key.
+transport::RunKey newKeyIn(const std::string& directory) {
+  transport::writeNewRunKeyFile(directory + "/run.key");
+  return transport::readRunKeyFile(directory + "/run.key");
+}
+
 // A logger process of run prefix RUN1_ on `port`, started and gated by a process manager that hears the
-// run's heartbeats on its own bus.
+// run's heartbeats on its own bus; the run's messages signed with its key.
 class LoggerProcess {
  public:
   explicit LoggerProcess(int port)
       : directory(temporaryDirectory("logger")),
         url(transport::defaultUrl(port)),
-        bus(url, "RUN1_"),
+        key(newKeyIn(directory)),
+        bus(url, "RUN1_", transport::Listen::kOwnPorts, key),
         processes([](std::string_view) {}) {
     heartbeats_ = bus.subscribe<handarm::process_status_t>(
         [this](const handarm::process_status_t& status) { processes.onHeartbeat(status.name); }, 0);
@@ -83,7 +90,9 @@ class LoggerProcess {
                  "--run-id",
                  "run-a",
                  "--lcmlog",
-                 directory + "/run.lcmlog"};
+                 directory + "/run.lcmlog",
+                 "--key-file",
+                 directory + "/run.key"};
     spec.argv.insert(spec.argv.end(), extra_arguments.begin(), extra_arguments.end());
     spec.log_path = directory + "/logger.log";
     spec.ready_timeout = 5000ms;
@@ -99,6 +108,7 @@ class LoggerProcess {
 
   std::string directory;
   std::string url;
+  transport::RunKey key;
   std::vector<std::string> extra_arguments;
   transport::Bus bus;
   launch::ProcessManager processes;
@@ -120,7 +130,7 @@ std::map<std::string, int> lcmlogEventsPerChannel(const std::string& path) {
 TEST(LoggerProcess, WritesEveryMessageOfItsRunExactlyAsTheLoggerClassDoes) {
   LoggerProcess logger(7831);
   ASSERT_FALSE(logger.start());  // ready: its first heartbeat came over LCM
-  transport::Bus other_run(logger.url, "RUN2_");
+  transport::Bus other_run(logger.url, "RUN2_", transport::Listen::kOwnPorts, logger.key);
   ExpectedTables expected;
   for (int tick = 0; tick < 100; ++tick) {
     logger.bus.publish(sampleJointState(tick));
@@ -263,6 +273,13 @@ TEST(LoggerProcess, BadInputExitsWithTwoAndSaysWhat) {
   expectBadInput({"--output", directory, "--lcm-url", url, "--lcmlog", "/nonexistent-dir/run.lcmlog"},
                  "cannot create LCM log '/nonexistent-dir/run.lcmlog'");
   expectBadInput({"--output", directory, "--lcm-url", url, "--colour", "red"}, "--colour");
+  const std::string planar = std::string(HANDARM_ROBOTS_DIR) + "/../planar_line.yaml";
+  expectBadInput(
+      {"--output", directory, "--lcm-url", url, "--prefix", "RUN_", "--run-id", "a", "--config", planar},
+      "handarm-logger: the run signs its messages (run.authenticate): give --key-file (handarm-run gives its "
+      "processes the run's)\n");
+  expectBadInput({"--output", directory, "--lcm-url", url, "--key-file", directory + "/none.key"},
+                 "handarm-logger: " + directory + "/none.key: cannot open the key file (No such file or directory)\n");
   const CommandResult without_run_id =
       runCommand({kLogger, "--output", directory + "/figure", "--lcm-url", url, "--prefix", "RUN_", "--config",
                   std::string(HANDARM_ROBOTS_DIR) + "/../planar_line.yaml"});

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -20,6 +21,7 @@
 #include "handarm/transport/bus.hpp"
 #include "handarm/transport/message_authentication.hpp"
 #include "lcm_samples.hpp"
+#include "run_command.hpp"
 
 namespace handarm::test {
 namespace {
@@ -170,6 +172,36 @@ TEST(RunKeyFiles, AnInheritedMemoryFileReadsAsAKeyFile) {
   ASSERT_EQ(write(fd, text.data(), text.size()), static_cast<ssize_t>(text.size()));
   EXPECT_EQ(transport::readRunKeyFile("/dev/fd/" + std::to_string(fd)), countingKey());
   close(fd);
+}
+
+// lcm-spy decodes a message by its type's constructor from a DataInput, which reads the fields and leaves what
+// follows: a signed message shows as the message it signs.
+TEST(MessageAuthentication, LcmSpysJavaDecoderReadsASignedMessage) {
+  if (std::string(HANDARM_LCMTYPES_JAR).empty() || std::string(HANDARM_JAVA).empty()) {
+    GTEST_SKIP() << "built without a JDK";
+  }
+  const fs::path folder = freshFolder("java_decode");
+  handarm::joint_state_t state = sampleJointState(812);
+  std::vector<uint8_t> message(static_cast<size_t>(state.getEncodedSize()) + transport::kTrailerBytes);
+  state.encode(message.data(), 0, state.getEncodedSize());
+  MessageSigner(countingKey()).sign("RUN_STATE", message.data(), static_cast<size_t>(state.getEncodedSize()));
+  std::ofstream(folder / "state.bin", std::ios::binary)
+      .write(reinterpret_cast<const char*>(message.data()), static_cast<std::streamsize>(message.size()));
+  std::ofstream(folder / "Decode.java") << R"(public class Decode {
+  public static void main(String[] args) throws Exception {
+    byte[] data = java.nio.file.Files.readAllBytes(java.nio.file.Paths.get(args[0]));
+    handarm.joint_state_t state = handarm.joint_state_t.class.getConstructor(java.io.DataInput.class)
+        .newInstance(new lcm.lcm.LCMDataInputStream(data, 0, data.length));
+    System.out.println(state.tick + " " + state.num_joints + " " + state.position[1]);
+  }
+})";
+  const CommandResult decoded =
+      runCommand({HANDARM_JAVA, "-cp", std::string(HANDARM_LCM_JAR) + ":" + HANDARM_LCMTYPES_JAR,
+                  (folder / "Decode.java").string(), (folder / "state.bin").string()});
+  ASSERT_EQ(decoded.exit_code, 0) << decoded.err;
+  std::ostringstream expected;
+  expected << state.tick << " " << state.num_joints << " " << state.position[1];
+  EXPECT_EQ(decoded.out.substr(0, decoded.out.find('\n')), expected.str()) << decoded.out;
 }
 
 // Handles until `done` or 1 s without a message.

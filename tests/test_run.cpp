@@ -221,6 +221,14 @@ void expectWholeTicks(const fs::path& output) {
 class HandarmRun : public ::testing::Test {
  protected:
   const std::string folder_ = temporaryDirectory("run");
+
+  // A new run key for the launchers of a run across hosts, as a user makes one.
+  std::string newKeyFile(const std::string& name) const {
+    const std::string path = folder_ + "/" + name + ".key";
+    const CommandResult made = runCommand({kRun, "key", path});
+    EXPECT_EQ(made.exit_code, 0) << made.out << made.err;
+    return path;
+  }
 };
 
 TEST_F(HandarmRun, DefaultRunAsFourProcessesEqualsTheInProcessRunByteForByte) {
@@ -452,11 +460,12 @@ TEST_F(HandarmRun, TwoRunsAtOnceCompleteAndNeitherHearsTheOther) {
 // Two launchers share one run as two hosts would (here on one host's loopback: ttl=0).
 TEST_F(HandarmRun, OnlySplitsOneRunBetweenTwoLaunchers) {
   const std::string url = "udpm://239.255.76.67:7811?ttl=0";
+  const std::string key = newKeyFile("split");
   const Background plant_side = start({kRun, kConfigs + "/planar_line.yaml", "--only", "logger,plant", "--lcm-url", url,
-                                       "--run-id", "split", "--output", folder_ + "/plant_side"},
+                                       "--run-id", "split", "--output", folder_ + "/plant_side", "--key-file", key},
                                       folder_ + "/plant_side.out");
   const Background ik_side = start({kRun, kConfigs + "/planar_line.yaml", "--only", "supervisor,ik", "--lcm-url", url,
-                                    "--run-id", "split", "--output", folder_ + "/ik_side"},
+                                    "--run-id", "split", "--output", folder_ + "/ik_side", "--key-file", key},
                                    folder_ + "/ik_side.out");
   EXPECT_EQ(waitFor(plant_side.pid, 60s), 0) << readFile(plant_side.output);
   EXPECT_EQ(waitFor(ik_side.pid, 60s), 0) << readFile(ik_side.output);
@@ -468,8 +477,9 @@ TEST_F(HandarmRun, OnlySplitsOneRunBetweenTwoLaunchers) {
 }
 
 // examples/plant in the plant's place for planar_line (its initial q and planar4's limits) on `url`, for
-// `duration` s at the config's 5 ms period.
-Background startExamplePlant(const std::string& url, const std::string& duration, const std::string& output) {
+// `duration` s at the config's 5 ms period, signing with the key in `key_file`.
+Background startExamplePlant(const std::string& url, const std::string& duration, const std::string& output,
+                             const std::string& key_file) {
   const model::Model model = config::loadRobotOrUrdf(kConfigs + "/robots/planar4.yaml");
   const auto list = [](const Eigen::VectorXd& values) {
     std::ostringstream text;
@@ -497,7 +507,9 @@ Background startExamplePlant(const std::string& url, const std::string& duration
                 "--max-velocity",
                 list(model.velocityLimits()),
                 "--sensors",
-                "tip"},
+                "tip",
+                "--key-file",
+                key_file},
                output);
 }
 
@@ -506,16 +518,23 @@ Background startExamplePlant(const std::string& url, const std::string& duration
 TEST_F(HandarmRun, AnExamplePlantOutsideTheSimulatorTakesThePlantsPlace) {
   const std::string config = configVariant("planar_line", folder_, 1.0);
   const std::string url = "udpm://239.255.76.67:7813?ttl=0";
-  const Background plant = startExamplePlant(url, "1.0", folder_ + "/plant.out");
+  const std::string key = newKeyFile("example");
+  const Background plant = startExamplePlant(url, "1.0", folder_ + "/plant.out", key);
   const CommandResult run = runCommand({kRun, config, "--only", "logger,supervisor,ik", "--lcm-url", url, "--run-id",
-                                        "example", "--output", folder_ + "/run"});
+                                        "example", "--output", folder_ + "/run", "--key-file", key});
   EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
   EXPECT_NE(run.out.find("run planar_line (run id example): completed\n  ticks            201 of 201"),
             std::string::npos)
       << run.out;
   EXPECT_EQ(waitFor(plant.pid, 60s), 0) << readFile(plant.output);
-  EXPECT_NE(readFile(plant.output).find("example_plant: completed tick 200; 0 commands rejected"), std::string::npos)
+  EXPECT_NE(readFile(plant.output)
+                .find("example_plant: completed tick 200; 0 commands rejected, 0 states re-sent, 0 messages without "
+                      "the run's MAC"),
+            std::string::npos)
       << readFile(plant.output);
+  EXPECT_NE(run.out.find("authentication   every message signed with the run's key; refused for their MAC: none"),
+            std::string::npos)
+      << run.out;
   for (const std::string& table : kTickTables) {  // the set-points go one tick further
     EXPECT_EQ(rowsIn(folder_ + "/run/" + table), table == "setpoint.csv" ? 1u + 202u : 1u + 201u) << table;
   }
@@ -527,9 +546,10 @@ TEST_F(HandarmRun, AnExamplePlantOutsideTheSimulatorTakesThePlantsPlace) {
 TEST_F(HandarmRun, AProcessElsewhereThatFallsSilentFailsTheRunNamingIt) {
   const std::string config = configVariant("planar_line", folder_, 1000.0);
   const std::string url = "udpm://239.255.76.67:7814?ttl=0";
-  const Background plant = startExamplePlant(url, "1000", folder_ + "/plant.out");
+  const std::string key = newKeyFile("example");
+  const Background plant = startExamplePlant(url, "1000", folder_ + "/plant.out", key);
   const Background run = start({kRun, config, "--only", "logger,supervisor,ik", "--lcm-url", url, "--run-id", "example",
-                                "--output", folder_ + "/run"},
+                                "--output", folder_ + "/run", "--key-file", key},
                                folder_ + "/run.out");
   // Killed once the run has heard it: a heartbeat of the plant in the logger's table was in the launcher's
   // socket too (the plant's first one went out before either listened).
@@ -548,9 +568,10 @@ TEST_F(HandarmRun, AProcessElsewhereThatFallsSilentFailsTheRunNamingIt) {
 
 TEST_F(HandarmRun, OnlySaysWhichProcessesItWaitsFor) {
   const std::string url = "udpm://239.255.76.67:7814?ttl=0";
-  const Background launcher = start({kRun, kConfigs + "/planar_line.yaml", "--only", "supervisor,ik", "--lcm-url", url,
-                                     "--run-id", "lonely", "--output", folder_ + "/run"},
-                                    folder_ + "/run.out");
+  const Background launcher =
+      start({kRun, kConfigs + "/planar_line.yaml", "--only", "supervisor,ik", "--lcm-url", url, "--run-id", "lonely",
+             "--output", folder_ + "/run", "--key-file", newKeyFile("lonely")},
+            folder_ + "/run.out");
   const std::string expected =
       "handarm-run: waiting for plant, logger (started elsewhere on " + url + " with --run-id lonely)\n";
   const auto deadline = Clock::now() + 20s;
@@ -574,6 +595,14 @@ TEST_F(HandarmRun, OnlyWithoutTheSharedUrlAndRunIdIsRefused) {
   EXPECT_NE(unknown.err.find("--only: unknown process 'camera' (processes: logger, supervisor, ik, plant)"),
             std::string::npos)
       << unknown.err;
+  // The processes on the other hosts sign with the run's key: a launcher cannot make one up.
+  const CommandResult keyless =
+      runCommand({kRun, kConfigs + "/planar_line.yaml", "--only", "plant", "--lcm-url",
+                  "udpm://239.255.76.67:7812?ttl=0", "--run-id", "x", "--output", folder_ + "/o"});
+  EXPECT_EQ(keyless.exit_code, 2);
+  EXPECT_EQ(keyless.err,
+            "handarm-run: --only needs --key-file: the processes on every host sign with the run's key (make one with "
+            "'handarm-run key FILE', copy it to each host, mode 0600, and give --key-file FILE on each)\n");
   EXPECT_FALSE(fs::exists(folder_ + "/o"));
 }
 
@@ -878,15 +907,22 @@ TEST_F(HandarmRun, LostMessagesAreAskedForAgainAndTheTablesEqualACleanRun) {
   EXPECT_GT(std::stoi(resent[1]), 0) << "no message was lost: the test tests nothing";
 }
 
+// The URL of a running run, from its run.env.
+std::string runUrl(const fs::path& output) {
+  return lines(readFile(output / "run.env"))[0].substr(std::string("LCM_DEFAULT_URL=").size());
+}
+
 // Garbage bytes and well-formed but wrong messages on every channel of a running run (another run id,
-// wrong sizes, NaN, ticks far ahead or already past): the run completes with a clean run's tables.
+// wrong sizes, NaN, ticks far ahead or already past), from a process that has the run's key (an insider, or
+// a run with run.authenticate: false): each process's own checks keep them out; the run completes with a
+// clean run's tables.
 TEST_F(HandarmRun, HostileMessagesDuringARunChangeNothing) {
   const std::string config = configVariant("planar_line", folder_, 60.0);  // long enough for 200 rounds under load
-  const Background launcher =
-      start({kRun, config, "--run-id", "target", "--output", folder_ + "/run"}, folder_ + "/run.out");
+  const std::string key = newKeyFile("insider");
+  const Background launcher = start(
+      {kRun, config, "--run-id", "target", "--output", folder_ + "/run", "--key-file", key}, folder_ + "/run.out");
   awaitRows(launcher, folder_ + "/run", 50);
-  const std::string env = readFile(folder_ + "/run/run.env");
-  transport::Bus bus(lines(env)[0].substr(std::string("LCM_DEFAULT_URL=").size()), "TARGET_");
+  transport::Bus bus(runUrl(folder_ + "/run"), "TARGET_", transport::Listen::kOwnPorts, transport::readRunKeyFile(key));
   std::mt19937 random(7);
   const auto ours = [](auto message, int64_t tick) {
     message.run_id = "target";
@@ -975,6 +1011,127 @@ TEST_F(HandarmRun, HostileMessagesDuringARunChangeNothing) {
   expectSameLoopTables(folder_ + "/run", folder_ + "/clean");
   EXPECT_EQ(readFile(folder_ + "/run/logger.log").find("kept out of the tables: 0 rejected"), std::string::npos)
       << "nothing hostile arrived: the test tests nothing";
+}
+
+// What would pass every process's own checks (the live ticks, with the run's id and sizes), from processes that
+// do not have the run's key: forged commands of 1e6 rad and states, "exited" heartbeats and STOPs, unsigned and
+// signed with another key, and the run's own messages sent again. Every one is refused for its MAC and counted,
+// per process and reason; the run completes with a clean run's tables.
+TEST_F(HandarmRun, MessagesFromOutsideTheRunAreRefusedCountedAndChangeNothing) {
+  const std::string config = configVariant("planar_line", folder_, 60.0);
+  const Background launcher =
+      start({kRun, config, "--run-id", "target", "--output", folder_ + "/run"}, folder_ + "/run.out");
+  awaitRows(launcher, folder_ + "/run", 50);
+  const std::string url = runUrl(folder_ + "/run");
+  transport::Bus outsider(url, "TARGET_");  // signs nothing, and sends what it heard as it heard it
+  transport::Bus forger(url, "TARGET_", transport::Listen::kOwnPorts, transport::newRunKey());
+  transport::Bus listener(url, "TARGET_", transport::Listen::kRunPort);  // hears the run's signed bytes
+  std::vector<std::pair<std::string, std::vector<uint8_t>>> heard;
+  int64_t live_tick = 0;
+  const transport::Subscription everything = listener.subscribeRun(
+      [&](const transport::RawMessage& raw) {
+        const auto* bytes = static_cast<const uint8_t*>(raw.data);
+        heard.emplace_back(raw.channel, std::vector<uint8_t>(bytes, bytes + raw.size));
+        handarm::joint_state_t state;
+        if (raw.channel == "TARGET_STATE" &&
+            transport::decodeExactly(state, raw.data, raw.size - transport::kTrailerBytes)) {
+          live_tick = state.tick;
+        }
+      },
+      transport::kUnboundedQueue);
+  int rounds = 0;
+  for (; rounds < 200 && childrenOf(launcher.pid).size() == 4; ++rounds) {
+    listener.handlePending();
+    for (transport::Bus* bus : {&outsider, &forger}) {
+      for (int64_t tick = live_tick; tick < live_tick + 3; ++tick) {
+        handarm::joint_command_t command = sampleJointCommand(tick);
+        command.run_id = "target";
+        command.num_joints = 4;
+        command.position.assign(4, 1e6);
+        command.velocity.assign(4, 0.0);
+        bus->publish(command);
+        handarm::joint_state_t state = sampleJointState(tick);
+        state.run_id = "target";
+        state.num_joints = 4;
+        state.position = state.velocity = state.effort = {0.1, 0.2, 0.3, 0.4};
+        bus->publish(state);
+      }
+      handarm::process_status_t exited = sampleProcessStatus(live_tick);
+      exited.run_id = "target";
+      exited.state = "exited";
+      exited.exit_code = 3;
+      bus->publish(exited);
+      handarm::run_control_t stop = sampleRunControl(live_tick);
+      stop.run_id = "target";
+      bus->publish(stop);
+    }
+    for (const auto& [channel, bytes] : heard)
+      outsider.publishRaw(channel, bytes.data(), static_cast<int>(bytes.size()));
+    heard.clear();
+    std::this_thread::sleep_for(2ms);
+  }
+  EXPECT_EQ(rounds, 200) << "the run ended before the forged messages did";
+  ASSERT_EQ(waitFor(launcher.pid, 60s), 0) << readFile(launcher.output);
+  const CommandResult clean =
+      runCommand({kRun, config, "--inproc", "--run-id", "target", "--output", folder_ + "/clean"});
+  ASSERT_EQ(clean.exit_code, 0) << clean.out << clean.err;
+  expectSameLoopTables(folder_ + "/run", folder_ + "/clean");
+  const nlohmann::json refused =
+      nlohmann::json::parse(readFile(folder_ + "/run/run.json")).at("summary").at("authentication").at("refused");
+  // Each process hears its own ports: the plant the commands, the IK the states, every one the heartbeats and
+  // run control; the launcher and the logger everything.
+  for (const std::string process : {"launcher", "logger", "plant", "ik", "supervisor"}) {
+    ASSERT_TRUE(refused.contains(process)) << refused.dump();
+    for (const std::string reason : {"unsigned_count", "forged_count", "replayed_count"}) {
+      EXPECT_GT(refused.at(process).at(reason).get<int64_t>(), 0) << process << " " << reason << ": " << refused.dump();
+    }
+  }
+  std::smatch line;
+  const std::string summary = readFile(folder_ + "/run/summary.txt");
+  ASSERT_TRUE(std::regex_search(summary, line,
+                                std::regex("authentication   every message signed with the run's key; refused for "
+                                           "their MAC: (.*)\n")))
+      << summary;
+  EXPECT_TRUE(std::regex_search(line[1].str(), std::regex("^ik \\d+ unsigned, \\d+ forged, \\d+ replayed; launcher ")))
+      << line[1];
+  EXPECT_GT(rowsIn(folder_ + "/run/mac_rejects.csv"), 1u);
+}
+
+// run.authenticate: false, for tools that cannot sign: only when asked for, said at the start and in the summary;
+// its tables are those of a signed run.
+TEST_F(HandarmRun, AnUnauthenticatedRunMustBeAskedForAndIsSaidToBeOne) {
+  const std::string config = withRunKeys(configVariant("planar_line", folder_, 1.0), "  authenticate: false\n");
+  const CommandResult refused = runCommand({kRun, config, "--output", folder_ + "/refused"});
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_EQ(refused.err, "handarm-run: " + config +
+                             ": run.authenticate: false lets any process that can send to the run's ports write its "
+                             "tables: pass --allow-unauthenticated if that is meant\n");
+  EXPECT_FALSE(fs::exists(folder_ + "/refused"));
+  const CommandResult open =
+      runCommand({kRun, config, "--allow-unauthenticated", "--run-id", "open", "--output", folder_ + "/open"});
+  ASSERT_EQ(open.exit_code, 0) << open.out << open.err;
+  EXPECT_NE(open.err.find("handarm-run: warning: run.authenticate is false: the run's messages are not signed, and "
+                          "any process that can send to its ports can write its tables\n"),
+            std::string::npos)
+      << open.err;
+  EXPECT_NE(open.out.find("  authentication   off (run.authenticate: false): any process that could send to the "
+                          "run's ports could write its tables\n"),
+            std::string::npos)
+      << open.out;
+  const CommandResult sign = runCommand(
+      {kRun, configVariant("planar_line", folder_, 1.0), "--run-id", "open", "--output", folder_ + "/signed"});
+  ASSERT_EQ(sign.exit_code, 0) << sign.out << sign.err;
+  expectSameTickTables(folder_ + "/open", folder_ + "/signed");
+  const std::string key = newKeyFile("readable");
+  chmod(key.c_str(), 0644);
+  const CommandResult readable = runCommand({kRun, config, "--key-file", key, "--output", folder_ + "/readable"});
+  EXPECT_EQ(readable.exit_code, 2);
+  const CommandResult shared = runCommand(
+      {kRun, configVariant("planar_line", folder_, 1.0), "--key-file", key, "--output", folder_ + "/readable"});
+  EXPECT_EQ(shared.exit_code, 2);
+  EXPECT_EQ(shared.err, "handarm-run: --key-file " + key +
+                            ": the key file may be read or written by other users (mode 0644): chmod 600 " + key +
+                            "\n");
 }
 
 // A logger that cannot keep every message (SIGSTOPped until the end of the run, its receive buffer far

@@ -160,6 +160,7 @@ def runtime_section(folder, runs, summary):
     # (with startup, without startup): issue 16's targets; planar_line's four processes keep the first round's.
     targets = {("default", "processes"): (8000, 10000), ("planar_line", "processes"): (5000, None),
                ("planar_line", "inproc"): (50000, None)}
+    steady_rates = {}
     for (scenario, mode), by_duration in cases.items():
         short, long_ = (by_duration[d] for d in sorted(by_duration))
         wall = {d: statistics.median(int(r["wall_us"]) for r in by_duration[d]) / 1e6 for d in by_duration}
@@ -168,6 +169,7 @@ def runtime_section(folder, runs, summary):
         with_startup = ticks[d_long] / wall[d_long]
         steady = (ticks[d_long] - ticks[d_short]) / (wall[d_long] - wall[d_short])
         startup = wall[d_short] - ticks[d_short] / steady
+        steady_rates[(scenario, mode)] = (with_startup, steady)
         target_with, target_without = targets.get((scenario, mode), (None, None))
         target = "; ".join(t for t in (target_with and f">= {target_with:,}",
                                        target_without and f">= {target_without:,} without startup") if t) or "-"
@@ -179,6 +181,23 @@ def runtime_section(folder, runs, summary):
         if target_with:
             summary.append((f"lockstep ticks/s, {scenario}, {mode}",
                             f"{with_startup:,.0f} ({steady:,.0f} without startup)", "-", "-", target, judged))
+    signed, unsigned = steady_rates.get(("default", "processes")), steady_rates.get(("default", "processes_unsigned"))
+    if signed and unsigned:
+        # Issue 27: the MACs may cost the four-process lockstep run at most 5 % of its ticks/s, in the same run.
+        ratio = signed[1] / unsigned[1]
+        lines += ["", f"Every message signed and checked (the default) against `run.authenticate: false`, default, four "
+                  f"processes: {signed[1]:,.0f} against {unsigned[1]:,.0f} ticks/s without startup ({ratio:.3f}; with "
+                  f"startup {signed[0] / unsigned[0]:.3f})."]
+        summary.append(("lockstep ticks/s signed / unsigned (default, processes, without startup)", f"{ratio:.3f}", "-",
+                        "-", ">= 0.95", verdict(ratio, 0.95, True)))
+    for name in ("mac/sign/state/9", "mac/sign/state/43"):
+        if name in runs:
+            both = runs.get(name.replace("/sign/", "/sign_and_verify/"))
+            joints = name.rsplit("/", 1)[1]
+            sign_us, check_us = ns(runs[name]) / 1e3, (ns(both) - ns(runs[name])) / 1e3 if both else float("nan")
+            summary.append((f"the MAC of a {joints}-joint state ({runs[name]['bytes']:.0f} bytes): sign; check",
+                            f"{sign_us:.2f} us; {check_us:.2f} us", "-", "-", "<= 1 us each",
+                            "; ".join(verdict(v, 1.0, False) for v in (sign_us, check_us))))
     writes, plant = runs.get("tick_table_writes/planar_line"), runs.get("plant/planar4_free")
     if writes and plant:
         floor_us = (ns(writes) + ns(plant)) / 1e3

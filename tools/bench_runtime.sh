@@ -33,14 +33,17 @@ variant() {
       -e "/^run:/,/^[^ ]/ s/^  clock: [a-z]*/  clock: ${3:-lockstep}/" "configs/$1.yaml" > "$work/$1-$2.yaml"
 }
 
-# handarm-run as four processes in a network namespace or --inproc, its output in $log; stops the
-# benchmark if the run did not complete.
+# handarm-run as four processes in a network namespace (signed, the default; or processes_unsigned: with
+# run.authenticate: false, the cost of the MACs) or --inproc, its output in $log; stops the benchmark if the run did
+# not complete.
 log=$work/run.log
 launch() {
   local mode=$1 config=$2
   local launcher=(build/bin/handarm-run "$config" --output "$work/out" --run-id bench)
   if [ "$mode" = inproc ]; then
     "${launcher[@]}" --inproc > "$log" 2>&1
+  elif [ "$mode" = processes_unsigned ]; then
+    tools/in-netns.sh "${launcher[@]}" --set run.authenticate=false --allow-unauthenticated > "$log" 2>&1
   else
     tools/in-netns.sh "${launcher[@]}" > "$log" 2>&1
   fi
@@ -67,7 +70,9 @@ done
 # Repetitions outermost: a burst of load on this shared machine spreads over every case.
 for _ in $(seq "$repetitions"); do
   for scenario in default planar_line; do
-    for mode in processes inproc; do
+    modes="processes inproc"
+    [ "$scenario" = default ] && modes="processes processes_unsigned inproc"
+    for mode in $modes; do
       for duration in $short $long; do
         result=$(run "$mode" "$work/$scenario-$duration.yaml")
         printf "%s\t%s\t%s\t%s\n" "$scenario" "$mode" "$duration" "$result" | tee -a "$tsv"
