@@ -151,7 +151,7 @@ TEST(RunKeyFiles, AKeyFileOthersMayReadOrThatHoldsNoKeyIsRefusedByName) {
   expectThrowsWithMessage([&] { transport::readRunKeyFile(path); },
                           path + ": the key file may be read or written by other users (mode 0644): chmod 600 " + path);
   chmod(path.c_str(), 0600);
-  for (const std::string text : {"", "abc\n", std::string(64, 'g'), std::string(66, 'a')}) {
+  for (const std::string& text : std::vector<std::string>{"", "abc\n", std::string(64, 'g'), std::string(66, 'a')}) {
     std::ofstream(path, std::ios::trunc) << text;
     expectThrowsWithMessage([&] { transport::readRunKeyFile(path); },
                             path + ": a key file holds 64 hex digits (make one with 'handarm-run key " + path + "')");

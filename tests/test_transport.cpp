@@ -370,8 +370,9 @@ TEST(LcmTypes, TheJavaJarHoldsEveryType) {
   if (std::string(HANDARM_LCMTYPES_JAR).empty()) GTEST_SKIP() << "built without a JDK";
   const CommandResult listing = runCommand({HANDARM_JAR_TOOL, "tf", HANDARM_LCMTYPES_JAR});
   ASSERT_EQ(listing.exit_code, 0) << listing.err;
-  for (const char* type : {"joint_state_t", "joint_command_t", "force_sensor_t", "force_t", "setpoint_t", "gains_t",
-                           "ik_status_t", "process_status_t", "run_control_t", "mac_rejections_t", "run_description_t"}) {
+  for (const char* type :
+       {"joint_state_t", "joint_command_t", "force_sensor_t", "force_t", "setpoint_t", "gains_t", "ik_status_t",
+        "process_status_t", "run_control_t", "mac_rejections_t", "run_description_t"}) {
     EXPECT_NE(listing.out.find("handarm/" + std::string(type) + ".class"), std::string::npos) << type;
   }
 }

@@ -13,6 +13,7 @@
 Errors are Python exceptions with the CLI's messages: handarm.ModelError (unknown frame, wrong size, NaN),
 handarm.ConfigError (a robot description), ValueError for a bad argument; all derive from ValueError.
 handarm.read_run(folder) reads any run folder (run.json and every table, docs/data.md) into numpy arrays.
+handarm.authentication signs and checks a run's messages as its processes do (docs/plant-contract.md).
 
 Runs and their configs, in this process:
     handarm.check("my.yaml")                        # as handarm-run check; raises ConfigError(file, line, key, ...)
