@@ -121,10 +121,19 @@ std::string describe(const Rejections& rejections) {
   return text.empty() ? "none" : text;
 }
 
-std::array<uint8_t, 32> messageTag(const RunKey& key, std::string_view channel, const uint8_t* payload,
-                                   size_t payload_size, uint64_t sender, uint64_t counter) {
+static_assert(sizeof(crypto_generichash_state) == 384 && alignof(crypto_generichash_state) <= 64,
+              "KeyedHash holds a crypto_generichash_state");
+
+KeyedHash::KeyedHash(const RunKey& key) {
+  initialiseSodium();
+  crypto_generichash_init(reinterpret_cast<crypto_generichash_state*>(keyed_.data()), key.data(), key.size(),
+                          kTagBytes);
+}
+
+std::array<uint8_t, 32> KeyedHash::tag(std::string_view channel, const uint8_t* payload, size_t payload_size,
+                                       uint64_t sender, uint64_t counter) const {
   crypto_generichash_state state;
-  crypto_generichash_init(&state, key.data(), key.size(), kTagBytes);
+  std::memcpy(&state, keyed_.data(), sizeof state);
   const auto length = static_cast<uint8_t>(std::min<size_t>(channel.size(), 255));
   crypto_generichash_update(&state, &length, 1);
   crypto_generichash_update(&state, reinterpret_cast<const uint8_t*>(channel.data()), length);
@@ -138,24 +147,23 @@ std::array<uint8_t, 32> messageTag(const RunKey& key, std::string_view channel, 
   return tag;
 }
 
-MessageSigner::MessageSigner(const RunKey& key) : key_(key) {
-  initialiseSodium();
-  randombytes_buf(&sender_, sizeof sender_);
+std::array<uint8_t, 32> messageTag(const RunKey& key, std::string_view channel, const uint8_t* payload,
+                                   size_t payload_size, uint64_t sender, uint64_t counter) {
+  return KeyedHash(key).tag(channel, payload, payload_size, sender, counter);
 }
+
+MessageSigner::MessageSigner(const RunKey& key) : hash_(key) { randombytes_buf(&sender_, sizeof sender_); }
 
 void MessageSigner::sign(std::string_view channel, uint8_t* message, size_t payload_size) {
   uint8_t* trailer = message + payload_size;
   ++counter_;
   putBigEndian(sender_, trailer);
   putBigEndian(counter_, trailer + 8);
-  const std::array<uint8_t, 32> tag = messageTag(key_, channel, message, payload_size, sender_, counter_);
+  const std::array<uint8_t, 32> tag = hash_.tag(channel, message, payload_size, sender_, counter_);
   std::memcpy(trailer + 16, tag.data(), tag.size());
 }
 
-MessageVerifier::MessageVerifier(const RunKey& key) : key_(key) {
-  initialiseSodium();
-  last_.reserve(kMaxSenders);
-}
+MessageVerifier::MessageVerifier(const RunKey& key) : hash_(key) { last_.reserve(kMaxSenders); }
 
 MessageVerifier::Verdict MessageVerifier::verify(int stream, std::string_view channel, const void* data, int size) {
   if (size < kTrailerBytes || channel.size() > 255) return Verdict::kBadTag;
@@ -164,7 +172,7 @@ MessageVerifier::Verdict MessageVerifier::verify(int stream, std::string_view ch
   const uint8_t* trailer = bytes + payload_size;
   const uint64_t sender = getBigEndian(trailer);
   const uint64_t counter = getBigEndian(trailer + 8);
-  const std::array<uint8_t, 32> tag = messageTag(key_, channel, bytes, payload_size, sender, counter);
+  const std::array<uint8_t, 32> tag = hash_.tag(channel, bytes, payload_size, sender, counter);
   if (crypto_verify_32(tag.data(), trailer + 16) != 0) return Verdict::kBadTag;
   const auto last = std::find_if(last_.begin(), last_.end(), [&](const LastCounter& entry) {
     return entry.stream == stream && entry.sender == sender;

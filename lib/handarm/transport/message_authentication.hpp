@@ -57,6 +57,17 @@ struct Rejections {
 // "3 forged, 1 replayed" ("none" when there are none).
 std::string describe(const Rejections& rejections);
 
+// BLAKE2b's state with the run's key absorbed: each tag starts from a copy (one compression fewer per message).
+class KeyedHash {
+ public:
+  explicit KeyedHash(const RunKey& key);
+  std::array<uint8_t, 32> tag(std::string_view channel, const uint8_t* payload, size_t payload_size, uint64_t sender,
+                              uint64_t counter) const;
+
+ private:
+  alignas(64) std::array<unsigned char, 384> keyed_;  // libsodium's crypto_generichash_state
+};
+
 // Appends the trailer to messages of one sender.
 class MessageSigner {
  public:
@@ -68,7 +79,7 @@ class MessageSigner {
   uint64_t sender() const { return sender_; }
 
  private:
-  RunKey key_;
+  KeyedHash hash_;
   uint64_t sender_;
   uint64_t counter_ = 0;
 };
@@ -94,7 +105,7 @@ class MessageVerifier {
   // A run has a few senders; only messages with a valid tag make an entry, so a forger cannot grow the table.
   static constexpr size_t kMaxSenders = 256;
 
-  RunKey key_;
+  KeyedHash hash_;
   std::vector<LastCounter> last_;
 };
 
