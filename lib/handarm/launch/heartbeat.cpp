@@ -6,6 +6,8 @@
 #include <sstream>
 #include <vector>
 
+#include "handarm/io/wall_clock.hpp"
+
 namespace handarm::launch {
 
 std::optional<ProcessUsage> readProcessUsage(pid_t pid) {
@@ -39,9 +41,7 @@ handarm::process_status_t Heartbeat::make(int64_t tick, const std::string& state
   const Clock::time_point now = Clock::now();
   const ProcessUsage usage = readProcessUsage(getpid()).value_or(ProcessUsage{});
   handarm::process_status_t status;
-  status.utime =
-      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
-          .count();
+  status.utime = io::wallMicroseconds();
   status.run_id = run_id_;
   status.tick = tick;
   status.name = name_;

@@ -20,6 +20,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "handarm/io/wall_clock.hpp"
 #include "handarm/transport/channels.hpp"
 #include "handarm/transport/message_authentication.hpp"
 #include "handarm/transport/udpm_receiver.hpp"
@@ -113,11 +114,6 @@ struct RawHandler {
     if (size >= 0) deliver(channel, buffer->data, size, buffer->recv_utime);
   }
 };
-
-int64_t wallMicroseconds() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 // An observer's reader pauses this long between batches: at 10,000 ticks/s some 60 messages come meanwhile, a
 // few % of its socket buffer, and it wakes 1,000 times a second instead of once per message.
@@ -460,7 +456,7 @@ void Bus::publishOn(int port_offset, const std::string& channel, const void* dat
     message.channel = channel;
     const auto* bytes = static_cast<const uint8_t*>(data);
     message.data.assign(bytes, bytes + size);
-    message.utime = wallMicroseconds();
+    message.utime = io::wallMicroseconds();
     memory.waiting.push_back(std::move(message));
     if (memory.waiting.size() == 1) memory.setWake(true);
     return;

@@ -17,6 +17,7 @@
 #include <optional>
 #include <set>
 
+#include "handarm/io/wall_clock.hpp"
 #include "handarm/launch/exit_codes.hpp"
 #include "handarm/launch/process_manager.hpp"
 #include "handarm/mac_rejections_t.hpp"
@@ -100,9 +101,7 @@ launch::ProcessSpec specFor(const RunPlan& plan, const std::string& name, const 
 
 handarm::run_control_t startMessage(const RunPlan& plan) {
   handarm::run_control_t start;
-  start.utime =
-      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
-          .count();
+  start.utime = io::wallMicroseconds();
   start.run_id = plan.run_id;
   start.tick = 0;
   start.command = handarm::run_control_t::START;

@@ -2,16 +2,9 @@
 
 #include <chrono>
 
+#include "handarm/io/wall_clock.hpp"
+
 namespace handarm::runtime {
-
-namespace {
-
-int64_t wallMicroseconds() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
-}  // namespace
 
 SupervisorRole::SupervisorRole(transport::Bus& bus, node::SupervisorNode& node, handarm::run_description_t description)
     : bus_(bus),
@@ -20,7 +13,7 @@ SupervisorRole::SupervisorRole(transport::Bus& bus, node::SupervisorNode& node, 
       states_(bus.subscribe<handarm::joint_state_t>(
           [this](const handarm::joint_state_t& state) {
             if (!described_ && state.run_id == description_.run_id) {
-              description_.utime = wallMicroseconds();
+              description_.utime = io::wallMicroseconds();
               description_.tick = state.tick;
               bus_.publish(description_);
               described_ = true;
@@ -38,7 +31,7 @@ void SupervisorRole::hearStatuses() {
   statuses_ = bus_.subscribe<handarm::ik_status_t>(
       [this](const handarm::ik_status_t& status) {
         const bool was_complete = node_.complete();
-        if (node_.onIkStatus(status) && !was_complete) bus_.publish(node_.stopMessage(wallMicroseconds()));
+        if (node_.onIkStatus(status) && !was_complete) bus_.publish(node_.stopMessage(io::wallMicroseconds()));
       },
       transport::kUnboundedQueue);
   statuses_active_ = true;
