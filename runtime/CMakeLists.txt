@@ -24,6 +24,7 @@ add_library(handarm_runtime STATIC
   handarm/runtime/run_monitor.cpp
   handarm/runtime/scheduling.cpp
   handarm/runtime/stop_signal.cpp
+  handarm/runtime/port_reservation.cpp
   handarm/runtime/run_plan.cpp
   handarm/runtime/output_folder.cpp
   handarm/runtime/report.cpp

@@ -180,7 +180,7 @@ set_tests_properties(reproduce.real_csv PROPERTIES FIXTURES_SETUP real_csv LABEL
 set_tests_properties(reproduce.real_plots PROPERTIES FIXTURES_REQUIRED real_csv LABELS "reproduce;real_robots")
 
 # handarm-run end to end: real processes on UDP multicast in the test's own network namespace.
-handarm_add_test(test_run test_run.cpp NETNS LIBS handarm_config handarm_transport nlohmann_json::nlohmann_json)
+handarm_add_test(test_run test_run.cpp NETNS LIBS handarm_runtime nlohmann_json::nlohmann_json)
 target_compile_definitions(test_run PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs"
                                             HANDARM_BAD_CONFIGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/bad_configs")
 add_dependencies(test_run handarm-run example_plant)

@@ -4,9 +4,11 @@
 // the launcher, and the catalogue of bad configs.
 #include <dirent.h>
 #include <fcntl.h>
+#include <netinet/in.h>
 #include <sched.h>
 #include <signal.h>
 #include <sys/mount.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -20,6 +22,7 @@
 #include <map>
 #include <random>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -29,9 +32,12 @@
 #include <nlohmann/json.hpp>
 
 #include "handarm/config/robot_config.hpp"
+#include "handarm/runtime/run_plan.hpp"
 #include "handarm/transport/bus.hpp"
+#include "handarm/transport/channels.hpp"
 #include "handarm/transport/event_log.hpp"
 #include "handarm/transport/messages.hpp"
+#include "handarm/transport/udpm_receiver.hpp"
 #include "lcm_samples.hpp"
 #include "run_command.hpp"
 #include "test_files.hpp"
@@ -197,6 +203,40 @@ bool alive(pid_t pid) {
 }
 
 size_t rowsIn(const fs::path& path) { return lines(readFile(path)).size(); }
+
+// The errno of a bind of `port` without SO_REUSEADDR, as another launcher's choice of ports or a socket that the
+// kernel gives a free port (ephemeral: an unbound socket's first send) would take it; 0 if the bind succeeds.
+int plainBindError(int port) {
+  const int fd = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_ANY);
+  address.sin_port = htons(static_cast<uint16_t>(port));
+  const int error = bind(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0 ? 0 : errno;
+  close(fd);
+  return error;
+}
+
+// The UDP port of a run's URL, as its run.env says.
+int runPort(const fs::path& output) {
+  std::smatch port;
+  const std::string env = readFile(output / "run.env");
+  return std::regex_search(env, port, std::regex("LCM_DEFAULT_URL=udpm://[0-9.]+:([0-9]+)")) ? std::stoi(port[1]) : -1;
+}
+
+// The live processes whose command line names `text` (a test's folder: every process of a run or sweep there).
+std::vector<std::pair<pid_t, std::string>> processesNaming(const std::string& text) {
+  std::vector<std::pair<pid_t, std::string>> found;
+  for (const fs::directory_entry& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::string command = readFile(entry.path() / "cmdline");
+    if (command.find(text) == std::string::npos || !alive(std::stoi(name))) continue;
+    std::replace(command.begin(), command.end(), '\0', ' ');
+    found.emplace_back(std::stoi(name), command);
+  }
+  return found;
+}
 
 // Waits until the run's state table holds `rows` rows (and all four processes run).
 void awaitRows(const Background& launcher, const fs::path& output, size_t rows) {
@@ -436,6 +476,54 @@ TEST_F(HandarmRun, RunCpusPinsTheNamedProcessesToTheirCpus) {
         << log << ": " << readFile(folder_ + "/run/" + log);
   }
   EXPECT_EQ(readFile(folder_ + "/run/supervisor.log").find("Cpus_allowed_list"), std::string::npos);
+}
+
+// A run's six ports are held from its plan on, before any process starts: no other launcher and no socket given
+// an ephemeral port can take one before the run's processes bind them (a clean run failed once in about 40 with
+// "Address already in use" in the supervisor), and the run's processes (SO_REUSEADDR) still bind every one.
+TEST_F(HandarmRun, APlanHoldsItsSixPortsForItsProcessesAloneUntilItGoes) {
+  std::vector<runtime::RunPlan> plans;
+  std::set<int> held;
+  for (int i = 0; i < 8; ++i) {
+    runtime::RunOptions options;
+    options.output = folder_ + "/plan" + std::to_string(i);
+    plans.push_back(runtime::makeRunPlan(kConfigs + "/planar_line.yaml", options));
+    const int port = transport::udpmPort(plans.back().url);
+    for (int offset = 0; offset <= transport::kDeliveryPorts; ++offset) {
+      EXPECT_TRUE(held.insert(port + offset).second) << "port " << port + offset << " is in two plans";
+      EXPECT_EQ(plainBindError(port + offset), EADDRINUSE)
+          << "port " << port + offset << " of " << plans.back().url << " is free for anyone to take";
+    }
+  }
+  for (const runtime::RunPlan& plan : plans) {
+    for (int offset = 0; offset <= transport::kDeliveryPorts; ++offset) {
+      const std::string url = offset == 0 ? plan.url : transport::withPortOffset(plan.url, offset);
+      EXPECT_NO_THROW(transport::UdpmReceiver{url}) << url;
+    }
+  }
+  const int first = transport::udpmPort(plans.front().url);
+  plans.clear();
+  for (int offset = 0; offset <= transport::kDeliveryPorts; ++offset) {
+    EXPECT_EQ(plainBindError(first + offset), 0) << "port " << first + offset << " outlived its plan";
+  }
+}
+
+TEST_F(HandarmRun, EightRunsStartedSideBySideEachHaveTheirOwnPortsAndComplete) {
+  std::vector<Background> runs;
+  for (int i = 0; i < 8; ++i) {
+    const std::string output = folder_ + "/run" + std::to_string(i);
+    runs.push_back(start({kRun, kConfigs + "/planar_line.yaml", "--output", output}, output + ".out"));
+  }
+  std::set<int> ports;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    EXPECT_EQ(waitFor(runs[i].pid, 120s), 0) << readFile(runs[i].output);
+    const int port = runPort(folder_ + "/run" + std::to_string(i));
+    ASSERT_GT(port, 0) << readFile(folder_ + "/run" + std::to_string(i) + "/run.env");
+    for (int offset = 0; offset <= transport::kDeliveryPorts; ++offset) {
+      EXPECT_TRUE(ports.insert(port + offset).second) << "port " << port + offset << " in two runs";
+    }
+    EXPECT_EQ(rowsIn(folder_ + "/run" + std::to_string(i) + "/state.csv"), 1u + 1201u);
+  }
 }
 
 TEST_F(HandarmRun, TwoRunsAtOnceCompleteAndNeitherHearsTheOther) {
@@ -779,6 +867,41 @@ TEST_F(HandarmRun, KillingTheLauncherTakesEveryProcessWithItWithinOneSecond) {
   EXPECT_EQ(rowsIn(folder_ + "/run/state.csv"), rows);
   EXPECT_EQ(readFile(folder_ + "/run/run.env").find("HANDARM_RUN_ID=failed"), std::string::npos);
   EXPECT_FALSE(fs::exists(folder_ + "/run/.previous"));
+}
+
+// kill -9 of a sweep left its points running to their end, re-parented to PID 1: they die with it, as a run's
+// processes die with their launcher, and an isolated point's four processes with their point. What the sweep
+// leaves: no sweep.csv (it is written at the end), each started point's folder with the rows logged so far.
+TEST_F(HandarmRun, KillingASweepTakesItsPointsAndTheirProcessesWithIt) {
+  // Points that take their 600 s: on the wall clock.
+  std::string text = readFile(configVariant("planar_line", folder_, 600.0));
+  text = std::regex_replace(text, std::regex("clock: lockstep"), "clock: realtime");
+  text.replace(text.find("\nrun:\n") + 6, 0, "  max_missed_share: 1.0\n");  // a loaded machine misses steps
+  const std::string config = folder_ + "/planar_line_realtime.yaml";
+  std::ofstream(config) << text;
+  for (const std::string mode : {"in_process", "isolated"}) {
+    SCOPED_TRACE(mode);
+    const fs::path output = fs::path(folder_) / mode;
+    std::vector<std::string> argv = {kRun,     "sweep", config,     "--grid",       "controller.restoring_gain=0.5,1,2",
+                                     "--jobs", "2",     "--output", output.string()};
+    if (mode == "isolated") argv.push_back("--isolated");
+    const Background sweep = start(argv, folder_ + "/" + mode + ".out");
+    const fs::path point = output / "sweep" / "0_restoring_gain-0.5";
+    const auto running_by = Clock::now() + 60s;
+    while (rowsIn(point / "state.csv") < 100 && Clock::now() < running_by) std::this_thread::sleep_for(10ms);
+    ASSERT_GE(rowsIn(point / "state.csv"), 100u) << readFile(sweep.output);
+    ASSERT_FALSE(processesNaming(output.string()).empty());
+    ASSERT_EQ(kill(sweep.pid, SIGKILL), 0);
+    EXPECT_EQ(waitFor(sweep.pid, 10s), 128 + SIGKILL);
+    const auto gone_by = Clock::now() + 30s;
+    while (!processesNaming(output.string()).empty() && Clock::now() < gone_by) std::this_thread::sleep_for(20ms);
+    for (const auto& [pid, command] : processesNaming(output.string())) {
+      ADD_FAILURE() << "outlived the sweep by 30 s: " << pid << " " << command;
+      kill(pid, SIGKILL);
+    }
+    EXPECT_FALSE(fs::exists(output / "sweep.csv"));
+    EXPECT_GE(rowsIn(point / "state.csv"), 100u);
+  }
 }
 
 TEST_F(HandarmRun, SigintStopsTheRunCleanlyWithExit130) {
@@ -1303,6 +1426,21 @@ TEST_F(HandarmRun, ARunThatFailsBeforeItsFirstTickKeepsThePreviousRunsFiles) {
 
 // The config edited as soon as the launcher checked it (while its processes start): every process runs
 // the checked config, the copy in the output folder, with the robot found from the original's folder.
+// A launcher that died during its run left the previous run's files aside (.previous): the next run looks whether
+// the dead one's state table holds a row, reading it only as a regular file of the folder. A FIFO there hung it.
+TEST_F(HandarmRun, AStateTableLeftAsNoRegularFileByADeadRunIsRefusedNamingIt) {
+  const fs::path output = fs::path(folder_) / "run";
+  fs::create_directories(output / ".previous");
+  ASSERT_EQ(mkfifo((output / "state.csv").c_str(), 0644), 0);
+  const Background run =
+      start({kRun, kConfigs + "/planar_line.yaml", "--inproc", "--output", output.string()}, folder_ + "/run.out");
+  const int code = waitFor(run.pid, 60s);
+  if (code == -1) kill(run.pid, SIGKILL), waitFor(run.pid, 5s);
+  EXPECT_EQ(code, 2) << "-1: hung on the FIFO";
+  EXPECT_EQ(readFile(run.output), "handarm-run: " + (output / "state.csv").string() +
+                                      ": cannot open the run's file: not a regular file (a FIFO)\n");
+}
+
 TEST_F(HandarmRun, AConfigEditedDuringTheStartChangesNothingOfTheRun) {
   fs::create_directories(folder_ + "/configs");
   std::string text = readFile(kConfigs + "/planar_line.yaml");

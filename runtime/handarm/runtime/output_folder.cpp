@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -24,9 +25,13 @@ io::IoError folderError(const fs::path& folder, const std::string& what) {
   return io::IoError("output folder '" + folder.string() + "': " + what);
 }
 
-// The folder's state table holds a row (a tick of the run that wrote it).
+// The folder's state table holds a row (a tick of the run that wrote it). Only a regular file inside the folder
+// is read (io::runFilePath; a FIFO would block, a link to /dev/zero never end), and only up to its second line:
+// io::readRunFile would read a long run's whole table. Throws io::FileReadError naming the file otherwise.
 bool stateTableHasARow(const fs::path& folder) {
-  std::ifstream table(folder / "state.csv");
+  const std::optional<std::string> path = io::runFilePath(folder.string(), "state.csv");
+  if (!path) return false;
+  std::ifstream table(*path);
   std::string line;
   return std::getline(table, line) && std::getline(table, line);
 }

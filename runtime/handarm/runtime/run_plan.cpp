@@ -1,17 +1,13 @@
 #include "handarm/runtime/run_plan.hpp"
 
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 
@@ -34,35 +30,6 @@ namespace handarm::runtime {
 namespace {
 
 namespace fs = std::filesystem;
-
-// Binds a UDP socket to `port` (0: any the kernel picks) on every address; the port bound, -1 if it is taken.
-int bindUdpPort(int port) {
-  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
-  if (fd < 0) throw std::runtime_error(std::string("cannot open a UDP socket: ") + std::strerror(errno));
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_addr.s_addr = htonl(INADDR_ANY);
-  address.sin_port = htons(static_cast<uint16_t>(port));
-  socklen_t length = sizeof address;
-  const bool ok = bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) == 0 &&
-                  getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length) == 0;
-  close(fd);
-  return ok ? ntohs(address.sin_port) : -1;
-}
-
-// A UDP port no socket on this host holds now, nor the run's delivery ports after it (channels.hpp). With
-// LCM 1.3.1 only the port isolates two runs (a different multicast group on the same port does not), so
-// every run gets its own.
-int freeUdpPort() {
-  for (int attempt = 0; attempt < 100; ++attempt) {
-    const int port = bindUdpPort(0);
-    if (port < 0) throw std::runtime_error(std::string("cannot find a free UDP port: ") + std::strerror(errno));
-    bool free = port <= transport::kMaxRunPort;
-    for (int offset = 1; free && offset <= transport::kDeliveryPorts; ++offset) free = bindUdpPort(port + offset) > 0;
-    if (free) return port;
-  }
-  throw std::runtime_error("cannot find " + std::to_string(transport::kDeliveryPorts + 1) + " free UDP ports in a row");
-}
 
 std::string prefixOf(const std::string& run_id) {
   std::string prefix;
@@ -200,18 +167,11 @@ RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options) {
       throw std::invalid_argument(file + ": the file changed while it was being checked; start the run again");
     }
   }
-  RunPlan plan{std::move(scenario),
-               {},
-               {},
-               {},
-               0,
-               {},
-               {},
-               {},
-               text,
-               fs::absolute(config_path).parent_path().string(),
-               robot,
-               {}};
+  RunPlan plan;
+  plan.scenario = std::move(scenario);
+  plan.config_text = text;
+  plan.config_directory = fs::absolute(config_path).parent_path().string();
+  plan.robot_fingerprint = robot;
   // Everything the processes will build, built once here, so that what the loader cannot see (a
   // controller or plant that cannot be made as described) stops the run before anything starts.
   try {
@@ -244,7 +204,11 @@ RunPlan makeRunPlan(const std::string& config_path, const RunOptions& options) {
     plan.url = plan.scenario.run.lcm_url;
     plan.ttl = checkUrl(plan.url, config_path + ": run.lcm_url", options);
   } else {
-    plan.url = transport::defaultUrl(freeUdpPort());
+    // Held until the run ends (with the plan's last copy); in process nothing binds them, so they go at once.
+    // With LCM 1.3.1 only the port isolates two runs (a different multicast group on the same port does not).
+    auto ports = std::make_shared<const PortReservation>();
+    plan.url = transport::defaultUrl(ports->port());
+    if (!options.inproc) plan.ports = std::move(ports);
   }
   plan.output = options.output.empty() ? plan.scenario.run.output : options.output;
   if (plan.output.empty()) throw std::invalid_argument("--output: the output folder must not be empty");

@@ -3,6 +3,7 @@
 // config or option stops the run with nothing started and nothing written.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 #include "handarm/config/scenario.hpp"
 #include "handarm/config/yaml_reader.hpp"
 #include "handarm/model/model.hpp"
+#include "handarm/runtime/port_reservation.hpp"
 #include "handarm/transport/message_authentication.hpp"
 
 namespace handarm::runtime {
@@ -49,6 +51,9 @@ struct RunPlan {
   // What every message of the run is signed with (--key-file's, else drawn for the run); none with
   // run.authenticate: false, or in process (its memq:// bus never leaves it).
   std::optional<transport::RunKey> key;
+  // The URL's ports, held from the plan until its last copy goes, when the plan chose them (no --lcm-url nor
+  // run.lcm_url) for a run of processes; null otherwise.
+  std::shared_ptr<const PortReservation> ports;
 };
 
 // The copy of the validated config in the output folder, which every process loads.

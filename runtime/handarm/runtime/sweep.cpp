@@ -1,6 +1,8 @@
 #include "handarm/runtime/sweep.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -132,6 +134,9 @@ std::vector<Point> planPoints(const SweepOptions& options) {
     if (output.empty()) output = makeRunPlan(options.config, run).scenario.run.output;  // the config's run.output
     run.output = (fs::path(output) / "sweep" / name).string();
     points.push_back({name, values, makeRunPlan(options.config, run)});
+    // An isolated point runs in a network namespace of its own, where no other run holds a port: ports held for
+    // it here would only cost the sweep six descriptors per point until its end.
+    if (options.isolated) points.back().plan.ports.reset();
     for (size_t g = options.grids.size(); g-- > 0;) {
       if (++digits[g] < options.grids[g].values.size()) break;
       digits[g] = 0;
@@ -196,9 +201,12 @@ struct Running {
   Clock::time_point start;
 };
 
-// The point in a child of this process, its stdout and stderr in OUTPUT/sweep/<name>.log; its summary's
-// numbers come back on `metrics_fd`.
-[[noreturn]] void runPoint(const Point& point, bool isolated, const fs::path& log, int metrics_fd) {
+// The point in a child of this process (the `sweep`), its stdout and stderr in OUTPUT/sweep/<name>.log; its
+// summary's numbers come back on `metrics_fd`. It dies with the sweep however the sweep dies (kill -9 too), as a
+// run's processes die with their launcher (process_manager.hpp), and an isolated point's processes with it.
+[[noreturn]] void runPoint(const Point& point, bool isolated, const fs::path& log, int metrics_fd, pid_t sweep) {
+  prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (getppid() != sweep) raise(SIGKILL);  // the sweep died before prctl took effect
   const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd >= 0) {
     dup2(fd, STDOUT_FILENO);
@@ -307,11 +315,12 @@ int runSweep(const SweepOptions& options) {
       if (pipe2(channel, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
       const fs::path log = folder / "sweep" / (points[next].name + ".log");
       std::cout.flush();
+      const pid_t sweep = getpid();
       const pid_t pid = fork();
       if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
       if (pid == 0) {
         close(channel[0]);
-        runPoint(points[next], options.isolated, log, channel[1]);
+        runPoint(points[next], options.isolated, log, channel[1], sweep);
       }
       close(channel[1]);
       running[pid] = {next++, channel[0], Clock::now()};
