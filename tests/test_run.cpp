@@ -1164,7 +1164,7 @@ TEST_F(HandarmRun, MessagesFromOutsideTheRunAreRefusedCountedAndChangeNothing) {
       transport::kUnboundedQueue);
   int rounds = 0;
   for (; rounds < 200 && childrenOf(launcher.pid).size() == 4; ++rounds) {
-    listener.handlePending();
+    listener.handle(0ms);  // what came so far (handlePending would follow the run as long as it goes)
     for (transport::Bus* bus : {&outsider, &forger}) {
       for (int64_t tick = live_tick; tick < live_tick + 3; ++tick) {
         handarm::joint_command_t command = sampleJointCommand(tick);
