@@ -73,18 +73,22 @@ void CsvLine::addInteger(int64_t value) {
   text_.append(buffer, static_cast<size_t>(result.ptr - buffer));
 }
 
-void CsvLine::addText(std::string_view text) {
-  separate();
+void appendCsvText(std::string& line, std::string_view text) {
   if (text.find_first_of(",\"\r\n") == std::string_view::npos) {
-    text_ += text;
+    line += text;
     return;
   }
-  text_ += '"';
+  line += '"';
   for (const char c : text) {
-    if (c == '"') text_ += '"';
-    text_ += c;
+    if (c == '"') line += '"';
+    line += c;
   }
-  text_ += '"';
+  line += '"';
+}
+
+void CsvLine::addText(std::string_view text) {
+  separate();
+  appendCsvText(text_, text);
 }
 
 std::string_view CsvLine::finish() {

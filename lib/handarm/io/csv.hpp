@@ -42,6 +42,10 @@ class FileLineSink : public LineSink {
 // The shortest decimal that reads back as exactly `value` ("0.1", "1e-300", "-0"); "nan", "inf", "-inf".
 std::string formatDouble(double value);
 
+// Appends `text` to `line` as one CSV field: as it is, or quoted (its quotes doubled) when it holds a comma, a
+// quote or a line break (RFC 4180).
+void appendCsvText(std::string& line, std::string_view text);
+
 // One CSV line, built left to right.
 class CsvLine {
  public:

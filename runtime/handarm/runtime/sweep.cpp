@@ -17,6 +17,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "handarm/io/csv.hpp"
 #include "handarm/io/files.hpp"
 #include "handarm/io/quoting.hpp"
 #include "handarm/launch/exit_codes.hpp"
@@ -73,21 +74,15 @@ std::string number(double value) {
 }
 
 std::string csvField(const std::string& text) {
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (const char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return quoted + '"';
+  std::string field;
+  io::appendCsvText(field, text);
+  return field;
 }
 
+// A point's exit code as run.json names it, "killed" for a point that ended without one of ours.
 std::string statusName(int code) {
-  switch (code) {
-    case kExitCompleted: return "completed";
-    case kExitFailed: return "failed";
-    case kExitBadInput: return "bad_input";
-    case kExitCompletedWithGaps: return "completed_with_gaps";
-    case kExitStopped: return "stopped";
-    default: return "killed";
-  }
+  const std::string name = exitCodeName(code);
+  return name.empty() ? "killed" : name;
 }
 
 // The summary's numbers in sweepMetrics()'s order; empty fields for a run without a tick.
