@@ -1,7 +1,9 @@
 # The memo's experiment (section 6, Figs. 11-13): the Puma 560 carrying one finger of the Salisbury hand
 # (9 joints) moves the fingertip along a straight line with the modified Jacobian transpose. The finger
-# carries the motion first; when one of its joints crosses its threshold (eq. 20) the arm takes over
-# and the finger is restored to its initial posture (eq. 19).
+# carries the motion first; when eq. 20 fails (a finger joint past its threshold, or the error above
+# max_error) the arm takes over and the finger is restored to its initial posture (eq. 19). Here it is the
+# error: at 2.31 s the fingertip nears the finger's own singularity and the finger can no longer follow
+# (docs/figures.md, Figs. 11-13).
 name: puma_finger_line
 robot: robots/puma560_finger.yaml
 # Puma at its nominal pose qn (joint 3 at -pi, inside its -225..45 deg range), the finger half bent.
