@@ -904,6 +904,34 @@ TEST_F(HandarmRun, KillingASweepTakesItsPointsAndTheirProcessesWithIt) {
   }
 }
 
+// SIGTERM to the sweep's pid alone (not its group, as a job scheduler or `kill PID` sends it): its running points
+// stop too, each with its record, and sweep.csv says which were stopped and which never started.
+TEST_F(HandarmRun, SigtermToTheSweepAloneStopsItsPointsAndWritesTheSweepTable) {
+  std::string text = readFile(configVariant("planar_line", folder_, 600.0));
+  text = std::regex_replace(text, std::regex("clock: lockstep"), "clock: realtime");
+  text.replace(text.find("\nrun:\n") + 6, 0, "  max_missed_share: 1.0\n");
+  const std::string config = folder_ + "/planar_line_realtime.yaml";
+  std::ofstream(config) << text;
+  const fs::path output = fs::path(folder_) / "sweep";
+  const Background sweep = start({kRun, "sweep", config, "--grid", "controller.restoring_gain=0.5,1,2", "--jobs", "2",
+                                  "--output", output.string()},
+                                 folder_ + "/sweep.out");
+  const fs::path point = output / "sweep" / "0_restoring_gain-0.5";
+  const auto running_by = Clock::now() + 60s;
+  while (rowsIn(point / "state.csv") < 100 && Clock::now() < running_by) std::this_thread::sleep_for(10ms);
+  ASSERT_GE(rowsIn(point / "state.csv"), 100u) << readFile(sweep.output);
+  ASSERT_EQ(kill(sweep.pid, SIGTERM), 0);
+  const int code = waitFor(sweep.pid, 60s);
+  if (code == -1) kill(sweep.pid, SIGKILL);
+  EXPECT_EQ(code, 130) << readFile(sweep.output);
+  const std::vector<std::string> rows = lines(readFile(output / "sweep.csv"));
+  ASSERT_EQ(rows.size(), 4u) << readFile(sweep.output);
+  EXPECT_EQ(rows[1].rfind("0_restoring_gain-0.5,0.5,stopped,130,", 0), 0u) << rows[1];
+  EXPECT_EQ(rows[3].rfind("2_restoring_gain-2,2,not_started,", 0), 0u) << rows[3];
+  EXPECT_NE(readFile(point / "summary.txt").find("FAILED: stopped by a signal"), std::string::npos);
+  EXPECT_TRUE(processesNaming(output.string()).empty());
+}
+
 TEST_F(HandarmRun, SigintStopsTheRunCleanlyWithExit130) {
   const std::string config = configVariant("planar_line", folder_, 600.0);
   const Background launcher = start({kRun, config, "--output", folder_ + "/run"}, folder_ + "/run.out");

@@ -304,6 +304,7 @@ int runSweep(const SweepOptions& options) {
   std::vector<std::string> metrics(points.size());
   std::map<pid_t, Running> running;
   size_t next = 0, done = 0;
+  bool stop_passed_on = false;
   while (true) {
     while (running.size() < static_cast<size_t>(options.jobs) && next < points.size() && !stopRequested()) {
       int channel[2];
@@ -321,6 +322,12 @@ int runSweep(const SweepOptions& options) {
       running[pid] = {next++, channel[0], Clock::now()};
     }
     if (running.empty()) break;
+    // A stop of the sweep alone (SIGTERM to its pid, not to its group as Ctrl-C) stops its points too, each
+    // with its summary and record, instead of letting them run to their end.
+    if (stopRequested() && !stop_passed_on) {
+      for (const auto& [point_pid, point] : running) kill(point_pid, SIGTERM);
+      stop_passed_on = true;
+    }
     int status = 0;
     const pid_t pid = waitpid(-1, &status, 0);
     if (pid < 0) {
