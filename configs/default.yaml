@@ -21,7 +21,9 @@ controller:
   arm_group: arm
   hand_group: finger
   gain: adaptive                   # lambda_n of eq. 11
-  feed_forward: true               # eq. 8
+  # Eq. 8's feed-forward off, as in the memo's discrete-time scheme (eqs. 10-11, §3): fed along Jᵀe
+  # beside eq. 11's λ_n, it made the finger's commands flip sign every period (docs/figures.md).
+  feed_forward: false
   restoring_gain: 2.0              # K of eq. 19, 1/s
   schedule:
     behaviour: hand_first_then_arm

@@ -20,7 +20,7 @@ controller:
   arm_group: arm
   hand_group: finger
   gain: adaptive                   # lambda_n of eq. 11
-  feed_forward: true               # eq. 8
+  feed_forward: false              # as in default.yaml
   restoring_gain: 2.0              # K of eq. 19, 1/s
   schedule:
     behaviour: hand_first_then_arm

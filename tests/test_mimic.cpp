@@ -160,6 +160,28 @@ TEST(Mimic, LoopsZeroOrNonFiniteMultipliersAndBadLeadersAreRefused) {
                 "mimic.urdf: joint 'j3' -> 'tip_joint': a joint cannot mimic a fixed joint");
 }
 
+// Every joint of the fixture has the limits [-2, 2] rad and 1 rad/s. j3 = 4 q2 + 0.1 stays within its own for q2 in
+// [-0.525, 0.475] and |q̇2| <= 0.25 (j4 = -0.5 j3 + 0.2 = -2 q2 + 0.15 asks less), so the leader's limits are those:
+// a solver that respects the limits never drives a follower past its own.
+TEST(Mimic, AFollowersOwnLimitsNarrowItsLeaders) {
+  const Model model = Model::fromUrdfString(robot(true, mimic("j2", "4", "0.1")), {}, "mimic.urdf");
+  const JointLimits& j2 = model.limits(model.jointIndex("j2"));
+  EXPECT_DOUBLE_EQ(j2.lower, -0.525);
+  EXPECT_DOUBLE_EQ(j2.upper, 0.475);
+  EXPECT_DOUBLE_EQ(j2.velocity, 0.25);
+  // Mirrored (a negative multiplier swaps the ends) and untouched where the follower allows more than the leader.
+  const Model mirrored = Model::fromUrdfString(robot(true, mimic("j2", "-4", "0.1")), {}, "mimic.urdf");
+  EXPECT_DOUBLE_EQ(mirrored.limits(mirrored.jointIndex("j2")).lower, -0.475);
+  EXPECT_DOUBLE_EQ(mirrored.limits(mirrored.jointIndex("j2")).upper, 0.525);
+  const Model loose = Model::fromUrdfString(robot(true));
+  EXPECT_EQ(loose.limits(loose.jointIndex("j2")).lower, -2.0);
+  EXPECT_EQ(loose.limits(loose.jointIndex("j2")).upper, 2.0);
+  EXPECT_EQ(loose.limits(loose.jointIndex("j2")).velocity, 1.0);
+  expectRefused(robot(true, mimic("j2", "1", "5")), Code::kInvalidLimits,
+                "mimic.urdf: joint 'j3' mimics 'j2' as 1 q + 5: its limits [-2, 2] leave 'j2' no value within its "
+                "limits [-2, 2]");
+}
+
 TEST(Mimic, AFollowerIsNamedAsSuchWhereAJointIsAskedFor) {
   const Model model = Model::fromUrdfString(robot(true), {}, "mimic.urdf");
   try {

@@ -869,11 +869,12 @@ TEST_F(HandarmRun, KillingTheLauncherTakesEveryProcessWithItWithinOneSecond) {
   EXPECT_FALSE(fs::exists(folder_ + "/run/.previous"));
 }
 
-// kill -9 of a sweep left its points running to their end, re-parented to PID 1: they die with it, as a run's
-// processes die with their launcher, and an isolated point's four processes with their point. What the sweep
-// leaves: no sweep.csv (it is written at the end), each started point's folder with the rows logged so far.
+// kill -9 of a sweep left its points running to their end, re-parented to PID 1, and no sweep.csv: they die with
+// it, as a run's processes die with their launcher, and an isolated point's four processes with their point.
+// What the sweep leaves: sweep.csv with the row of each point that ended (rewritten as each starts and ends), the
+// others "running", and each started point's folder with the rows logged so far.
 TEST_F(HandarmRun, KillingASweepTakesItsPointsAndTheirProcessesWithIt) {
-  // Points that take their 600 s: on the wall clock.
+  // On the wall clock: a point of 1 s, then points that would take their 600 s.
   std::string text = readFile(configVariant("planar_line", folder_, 600.0));
   text = std::regex_replace(text, std::regex("clock: lockstep"), "clock: realtime");
   text.replace(text.find("\nrun:\n") + 6, 0, "  max_missed_share: 1.0\n");  // a loaded machine misses steps
@@ -882,13 +883,20 @@ TEST_F(HandarmRun, KillingASweepTakesItsPointsAndTheirProcessesWithIt) {
   for (const std::string mode : {"in_process", "isolated"}) {
     SCOPED_TRACE(mode);
     const fs::path output = fs::path(folder_) / mode;
-    std::vector<std::string> argv = {kRun,     "sweep", config,     "--grid",       "controller.restoring_gain=0.5,1,2",
+    std::vector<std::string> argv = {kRun,     "sweep", config,     "--grid",       "run.duration=1,600,601",
                                      "--jobs", "2",     "--output", output.string()};
     if (mode == "isolated") argv.push_back("--isolated");
     const Background sweep = start(argv, folder_ + "/" + mode + ".out");
-    const fs::path point = output / "sweep" / "0_restoring_gain-0.5";
-    const auto running_by = Clock::now() + 60s;
-    while (rowsIn(point / "state.csv") < 100 && Clock::now() < running_by) std::this_thread::sleep_for(10ms);
+    const fs::path point = output / "sweep" / "1_duration-600";
+    const auto first_ended = [&] {
+      const std::vector<std::string> rows = lines(readFile(output / "sweep.csv"));
+      return rows.size() == 4 && rows[1].rfind("0_duration-1,1,completed,0,", 0) == 0;
+    };
+    const auto running_by = Clock::now() + 90s;
+    while ((rowsIn(point / "state.csv") < 100 || !first_ended()) && Clock::now() < running_by) {
+      std::this_thread::sleep_for(10ms);
+    }
+    ASSERT_TRUE(first_ended()) << readFile(output / "sweep.csv") << readFile(sweep.output);
     ASSERT_GE(rowsIn(point / "state.csv"), 100u) << readFile(sweep.output);
     ASSERT_FALSE(processesNaming(output.string()).empty());
     ASSERT_EQ(kill(sweep.pid, SIGKILL), 0);
@@ -899,7 +907,11 @@ TEST_F(HandarmRun, KillingASweepTakesItsPointsAndTheirProcessesWithIt) {
       ADD_FAILURE() << "outlived the sweep by 30 s: " << pid << " " << command;
       kill(pid, SIGKILL);
     }
-    EXPECT_FALSE(fs::exists(output / "sweep.csv"));
+    const std::vector<std::string> rows = lines(readFile(output / "sweep.csv"));
+    ASSERT_EQ(rows.size(), 4u);
+    EXPECT_EQ(rows[1].rfind("0_duration-1,1,completed,0,", 0), 0u) << rows[1];
+    EXPECT_EQ(rows[2].rfind("1_duration-600,600,running,,,", 0), 0u) << rows[2];
+    EXPECT_EQ(rows[3].rfind("2_duration-601,601,running,,,", 0), 0u) << rows[3];
     EXPECT_GE(rowsIn(point / "state.csv"), 100u);
   }
 }

@@ -7,6 +7,7 @@
 #   memo_fig9_10.csv   configs/memo_fig9.yaml     planar force task on the wall at x = 1.05
 #   memo_fig11_13.csv  configs/default.yaml       Puma + finger straight line (ends at a singularity)
 #   memo_fig11_13_threshold.csv configs/puma_finger_threshold.yaml  a line ending at a finger threshold
+#   memo_fig11_13*_command.csv  the command.csv of those two runs
 #   whole_hand_case*.csv configs/whole_hand_case*.yaml  the whole-hand cases of §4.6 (no figure in the memo)
 # Usage: tools/memo_figures.sh BIN_DIR OUT_DIR
 set -euo pipefail
@@ -22,3 +23,6 @@ for pair in memo_fig7:memo_fig7 planar_line:memo_fig8 memo_fig8_no_latch:memo_fi
   figure_run "$bin" "$configs/$config.yaml" "$out/runs/$config"
   cp "$out/runs/$config/figure.csv" "$out/$figure.csv"
 done
+# The commands of the Puma + finger lines (the smoothness of Fig. 13's joints).
+cp "$out/runs/default/command.csv" "$out/memo_fig11_13_command.csv"
+cp "$out/runs/puma_finger_threshold/command.csv" "$out/memo_fig11_13_threshold_command.csv"

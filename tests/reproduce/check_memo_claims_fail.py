@@ -87,6 +87,20 @@ class Cases:
         change.__name__ = name
         self.cases.append((self.figure, change, [f"FAIL {self.label}: {claim}"]))
 
+    def command_zigzags(self, claim):
+        """A finger joint's command in the first period flipping by just over twice CHATTER_RAD_S each period, for
+        one reversal more than MAX_REVERSALS."""
+        key = f"qd_{self.run.hand[0]}_rad_s"
+        start = self.s // 2
+
+        def change(rows):
+            for k in range(memo.MAX_REVERSALS + 3):
+                row = rows[start + k]
+                row[key] = repr(float(row[key]) + (1 if k % 2 else -1) * JUST * memo.CHATTER_RAD_S)
+            return rows
+        change.__name__ = "command_zigzags"
+        self.cases.append((self.figure.replace(".csv", "_command.csv"), change, [f"FAIL {self.label}: {claim}"]))
+
     def arm_blocked_until_the_motion_ends(self, claim):
         trajectory = self.run.config["trajectory"]
         end = trajectory["start_time"] + trajectory["duration"]
@@ -263,16 +277,26 @@ def puma(source, configs, figure, config, label, cause):
         cases.add("finger_joint_at_its_threshold", at_threshold, "the first period ends at the error condition")
 
         def error_below(rows):
+            """Over the cause window, x(t) moved towards x_d(t + T) to just inside ‖e‖_max (the error eq. 20 sees)."""
             start = cases.run.rows[cases.s]["t_s"] - memo.CAUSE_WINDOW_S
-            for row in rows[:cases.s + 1]:
-                if float(row["t_s"]) >= start:
-                    row["error_mm"] = repr(min(float(row["error_mm"]), cases.run.max_error_mm - TINY))
+            for i, row in enumerate(rows[:cases.s + 1]):
+                if float(row["t_s"]) < start:
+                    continue
+                ahead = [float(rows[i + 1][f"xd_{a}_m"]) for a in "xyz"]
+                offset = [float(row[f"x_{a}_m"]) - goal for a, goal in zip("xyz", ahead)]
+                length_mm = 1e3 * math.hypot(*offset)
+                share = min(1.0, (cases.run.max_error_mm - TINY) / length_mm) if length_mm > 0 else 1.0
+                for a, goal, d in zip("xyz", ahead, offset):
+                    row[f"x_{a}_m"] = repr(goal + share * d)
+                row["error_mm"] = repr(min(float(row["error_mm"]), cases.run.max_error_mm - TINY))
             return rows
         cases.add("error_below_its_maximum", error_below, "the first period ends at the error condition")
         cases.add("finger_off_the_singularity", off_the_singularity(cases.run, cases.s), "at a singularity of the finger")
     else:
         cases.nothing_broken_before_the_switch("the first period ends at a finger joint threshold")
     cases.not_restored(cases.run.q0, "the finger restored to its initial position")
+    if cause == "error":  # default.yaml's line; on the threshold line the commands are not smooth
+        cases.command_zigzags("every joint's command is smooth")
     cases.error_just_over("final_error", len(cases.run.rows) - 1, memo.FINAL_ERROR_MM, "the Puma accomplishes the task")
     cases.arm_travels_less("the Puma accomplishes the task")
     return cases.cases

@@ -36,6 +36,8 @@ AFTER_CONTACT = 0.5  # Fig. 9: more than this share of the finger's restoring af
 FORCE_SHARE = 0.01  # Fig. 10: |F − F_d| below this share of |F_d| over the last second
 FINAL_ERROR_MM = 0.1  # Figs. 11-13: the Puma accomplishes the task
 SINGULAR = 0.01  # a singularity of the hand: its Jacobian's smallest singular value below this share of q0's
+CHATTER_RAD_S = 0.05  # Figs. 11-13: a command zig-zags where its change per period reverses by more than this
+MAX_REVERSALS = 2  # Figs. 11-13: reversals a joint's command may make (the switch's corner, the restoring's start)
 
 
 def rows_of(directory, name):
@@ -156,11 +158,19 @@ class Run:
         """Hand joints at or beyond q_T (eq. 20)."""
         return [j for j in self.hand if not self.thresholds[j][0] < self.q(row, j) < self.thresholds[j][1]]
 
-    def cause(self, s):
-        """The conditions of eq. 20 that failed in the CAUSE_WINDOW_S before row s: (joints, error)."""
-        window = [row for row in self.rows[:s + 1] if row["t_s"] >= self.rows[s]["t_s"] - CAUSE_WINDOW_S]
-        joints = sorted({j for row in window for j in self.beyond_threshold(row)})
-        return joints, any(row["error_mm"] >= self.max_error_mm for row in window)
+    def schedule_error_mm(self, i):
+        """The error eq. 20 sees at row i of a line: the IK steers x(t) towards the next row's x_d(t + T)."""
+        if i + 1 == len(self.rows):
+            return self.rows[i]["error_mm"]
+        return 1e3 * math.dist([self.rows[i + 1][f"xd_{a}_m"] for a in "xyz"], [self.rows[i][f"x_{a}_m"] for a in "xyz"])
+
+    def cause(self, s, ahead=False):
+        """The conditions of eq. 20 that failed in the CAUSE_WINDOW_S before row s: (joints, error). ahead: the
+        error as the IK sees it (schedule_error_mm), else the row's error_mm."""
+        window = [i for i in range(s + 1) if self.rows[i]["t_s"] >= self.rows[s]["t_s"] - CAUSE_WINDOW_S]
+        joints = sorted({j for i in window for j in self.beyond_threshold(self.rows[i])})
+        errors = [self.schedule_error_mm(i) if ahead else self.rows[i]["error_mm"] for i in window]
+        return joints, any(error >= self.max_error_mm for error in errors)
 
     def singularity(self, s):
         """The smallest singular value of the hand's Jacobian, least over the CAUSE_WINDOW_S before row s, as a
@@ -193,6 +203,13 @@ class Run:
         claim(offset < RESTORED * excursion,
               f"{label}: restored, offset at t = {self.rows[-1]['t_s']:g} s {offset:.2e} rad, below "
               f"{RESTORED:.0%} of the excursion after the switch, {excursion:.3f} rad")
+
+
+def command_reversals(rows, joint):
+    """The periods where the command of `joint` (command.csv's rows) turns back by more than CHATTER_RAD_S each way."""
+    command = [float(row[f"qd_{joint}_rad_s"]) for row in rows]
+    change = [b - a for a, b in zip(command, command[1:])]
+    return sum(1 for a, b in zip(change, change[1:]) if a * b < 0 and min(abs(a), abs(b)) > CHATTER_RAD_S)
 
 
 def max_error(run, start=0):
@@ -308,25 +325,36 @@ def force_task(directory, configs):
           f"{worst:.2e} N (below {FORCE_SHARE:.0%} of |F_d|)")
 
 
-def puma_finger(directory, configs, figure, config, label, cause):
+def puma_finger(directory, configs, figure, config, label, cause, smooth):
     """Figs. 11-13 on one line; `cause`: 'threshold' or 'error', the condition of eq. 20 that ends the
-    first period on that line."""
+    first period on that line; `smooth`: whether the commands are (on the threshold line eq. 11's λ_n makes the
+    finger's flip, docs/figures.md)."""
     run = Run(directory, configs, figure, config)
     s = run.switch_during_motion(label)
     if s is None:
         return
     run.hand_first(f"{label}: the Puma's joints are blocked in the first period", s)
-    joints, error = run.cause(s)
+    joints, error = run.cause(s, ahead=True)
     expected = bool(joints) if cause == "threshold" else error and not joints
     claim(expected, f"{label}: the first period ends at {'a finger joint threshold' if cause == 'threshold' else 'the error condition'} "
           f"of eq. 20 (within {CAUSE_WINDOW_S:g} s before t = {run.time(s)} s: joints at their threshold "
-          f"{joints or 'none'}, |e| >= {run.max_error_mm:g} mm: {error})")
+          f"{joints or 'none'}, |x_d(t + T) - x(t)| >= {run.max_error_mm:g} mm: {error})")
     share = run.singularity(s)
     singular = share < SINGULAR
     claim(singular == (cause == "error"),
           f"{label}: {'at' if cause == 'error' else 'away from'} a singularity of the finger: its Jacobian's smallest "
           f"singular value at {share:.2%} of q0's (a singularity below {SINGULAR:.0%})")
     run.restored(f"{label}: the finger restored to its initial position", s, run.q0)
+    with open(os.path.join(directory, figure.replace(".csv", "_command.csv")), newline="") as f:
+        commands = list(csv.DictReader(f))
+    reversals = {joint: command_reversals(commands, joint) for joint in run.joints}
+    worst = max(reversals, key=reversals.get)
+    text = (f"at most {MAX_REVERSALS} periods where it turns back by more than {CHATTER_RAD_S:g} rad/s each way "
+            f"(most: {worst}, {reversals[worst]})")
+    if smooth:
+        claim(reversals[worst] <= MAX_REVERSALS, f"{label}: every joint's command is smooth, as the memo's Fig. 13: {text}")
+    else:
+        print(f"note {label}: not claimed, every joint's command smooth: {text}")
     puma_after = run.travel(run.rows[s:], run.arm, run.q0)
     final_error = run.rows[-1]["error_mm"]
     claim(puma_after > CARRIES and final_error < FINAL_ERROR_MM,
@@ -339,9 +367,9 @@ def main():
     planar_line(directory, configs)
     without_latch(directory, configs)
     force_task(directory, configs)
-    puma_finger(directory, configs, "memo_fig11_13.csv", "default.yaml", "Figs. 11-13", "error")
+    puma_finger(directory, configs, "memo_fig11_13.csv", "default.yaml", "Figs. 11-13", "error", smooth=True)
     puma_finger(directory, configs, "memo_fig11_13_threshold.csv", "puma_finger_threshold.yaml",
-                "Figs. 11-13 (threshold line)", "threshold")
+                "Figs. 11-13 (threshold line)", "threshold", smooth=False)
     print(f"{len(failures)} claim(s) failed" if failures else "all claims hold")
     return 1 if failures else 0
 

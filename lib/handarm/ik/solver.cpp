@@ -97,9 +97,9 @@ void Solver::holdJointsAtLimits(Eigen::Ref<Eigen::VectorXd> dq) {
   }
 }
 
-void Solver::restartConfiguration(long long restart, std::mt19937_64& rng, Eigen::VectorXd& q) {
+void Solver::restartConfiguration(long long restart, SeededOnFirstDraw& rng, Eigen::VectorXd& q) {
   if (restart == 1) {
-    for (int i = 0; i < model_.nq(); ++i) restart_shift_[i] = std::generate_canonical<double, 53>(rng);
+    for (int i = 0; i < model_.nq(); ++i) restart_shift_[i] = std::generate_canonical<double, 53>(rng.engine());
   }
   for (int i = 0; i < model_.nq(); ++i) {
     const double lower = std::isfinite(model_.limits(i).lower) ? model_.limits(i).lower : -M_PI;
@@ -113,7 +113,7 @@ void Solver::restartConfiguration(long long restart, std::mt19937_64& rng, Eigen
 // One descent from q_: the solver's steps, clamped into the limits, with the optional line search on
 // V (eq. 6) and the escape from stuck points.
 Status Solver::attempt(const Task& task, const Target& target, const SolveOptions& options, const AttemptLimits& limits,
-                       bool last_attempt, std::chrono::steady_clock::time_point deadline, std::mt19937_64& rng,
+                       bool last_attempt, std::chrono::steady_clock::time_point deadline, SeededOnFirstDraw& rng,
                        SolveResult& result) {
   int escapes = 0;
   int stalled = 0;
@@ -139,7 +139,8 @@ Status Solver::attempt(const Task& task, const Target& target, const SolveOption
       }
       ++escapes;
       for (int i = 0; i < model_.nq(); ++i) {
-        q_[i] = q_previous_[i] + options.escape_perturbation * (2 * std::generate_canonical<double, 53>(rng) - 1);
+        q_[i] =
+            q_previous_[i] + options.escape_perturbation * (2 * std::generate_canonical<double, 53>(rng.engine()) - 1);
       }
       if (options.respect_position_limits) clampToLimits(q_);
       evaluate(task, target, q_);
@@ -196,7 +197,7 @@ SolveResult Solver::solve(const Task& task, const Target& target, Eigen::Ref<Eig
   const AttemptLimits defaults = defaultAttemptLimits();
   const AttemptLimits limits{options.max_iterations.value_or(defaults.max_iterations),
                              options.stall_iterations.value_or(defaults.stall_iterations)};
-  std::mt19937_64 rng(options.seed);
+  SeededOnFirstDraw rng(options.seed);
   Status status = Status::kIterationLimit;
   double best_v = std::numeric_limits<double>::infinity();
   for (long long attempt_index = 0; attempt_index <= options.restarts; ++attempt_index) {

@@ -21,6 +21,21 @@
 
 namespace handarm::ik {
 
+// A random engine seeded when first drawn from: seeding a mt19937_64 (312 words) costs about 1 us, as much as
+// the rest of a converging 3-joint solve's bookkeeping, and most solves never draw (no escape, no restart).
+class SeededOnFirstDraw {
+ public:
+  explicit SeededOnFirstDraw(std::uint64_t seed) : seed_(seed) {}
+  std::mt19937_64& engine() {
+    if (!engine_) engine_.emplace(seed_);
+    return *engine_;
+  }
+
+ private:
+  std::uint64_t seed_;
+  std::optional<std::mt19937_64> engine_;
+};
+
 enum class Status {
   kConverged,       // within tolerance
   kIterationLimit,  // max_iterations (or the time budget) ran out
@@ -128,11 +143,11 @@ class Solver {
   void evaluate(const Task& task, const Target& target, const Eigen::VectorXd& q);
   bool converged(const Task& task, const SolveOptions& options) const;
   Status attempt(const Task& task, const Target& target, const SolveOptions& options, const AttemptLimits& limits,
-                 bool last_attempt, std::chrono::steady_clock::time_point deadline, std::mt19937_64& rng,
+                 bool last_attempt, std::chrono::steady_clock::time_point deadline, SeededOnFirstDraw& rng,
                  SolveResult& result);
   // The start of restart `restart` (1, 2, ...): the Halton point of that index, shifted by restart_shift_
   // (drawn from rng at the first restart of a solve).
-  void restartConfiguration(long long restart, std::mt19937_64& rng, Eigen::VectorXd& q);
+  void restartConfiguration(long long restart, SeededOnFirstDraw& rng, Eigen::VectorXd& q);
   void clampToLimits(Eigen::VectorXd& q) const;
   // dq again with the Jacobian's columns of the joints at a limit that dq pushes past it taken out, until no
   // joint left in is pushed out.

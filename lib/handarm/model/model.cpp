@@ -158,14 +158,18 @@ Model Model::holding(const std::vector<int>& held, const Eigen::Ref<const Eigen:
 }
 
 // Each mimic joint onto the independent joint at the end of its chain of leaders: q_index its, the
-// multipliers and offsets composed (value = m1 (m2 q + o2) + o1).
-void Model::resolveMimics() {
+// multipliers and offsets composed (value = m1 (m2 q + o2) + o1). A follower's own limits bound its leader:
+// m q + o within [lower, upper] holds for q within [(lower - o) / m, (upper - o) / m] (the ends swapped for
+// m < 0), and |m q̇| <= velocity for |q̇| <= velocity / |m|; so the leader's limits are narrowed to what keeps
+// every follower within its own.
+void Model::resolveMimics(const std::vector<JointLimits>& follower_limits) {
   std::map<std::string, int> frame_of_joint;
   for (size_t f = 1; f < frames_.size(); ++f) frame_of_joint[frames_[f].joint_name] = static_cast<int>(f);
   const auto fail = [&](ModelError::Code code, const std::string& what) {
     throw ModelError(code, source_ + ": " + what);
   };
-  for (const int f : mimic_frames_) {
+  for (size_t i = 0; i < mimic_frames_.size(); ++i) {
+    const int f = mimic_frames_[i];
     Frame& follower = frames_[f];
     std::string chain = "'" + follower.joint_name + "'";
     double multiplier = follower.multiplier, offset = follower.offset;
@@ -192,7 +196,27 @@ void Model::resolveMimics() {
     follower.mimic_of = leader_name;
     follower.multiplier = multiplier;
     follower.offset = offset;
+    narrowToFollower(follower, follower_limits[i]);
   }
+}
+
+void Model::narrowToFollower(const Frame& follower, const JointLimits& own) {
+  JointLimits& leader = limits_[static_cast<size_t>(follower.q_index)];
+  const double a = (own.lower - follower.offset) / follower.multiplier;
+  const double b = (own.upper - follower.offset) / follower.multiplier;
+  const double lower = std::max(leader.lower, std::min(a, b));
+  const double upper = std::min(leader.upper, std::max(a, b));
+  if (!(lower <= upper)) {
+    std::ostringstream message;
+    message << source_ << ": joint '" << follower.joint_name << "' mimics '" << follower.mimic_of << "' as "
+            << follower.multiplier << " q + " << follower.offset << ": its limits [" << own.lower << ", " << own.upper
+            << "] leave '" << follower.mimic_of << "' no value within its limits [" << leader.lower << ", "
+            << leader.upper << "]";
+    throw ModelError(ModelError::Code::kInvalidLimits, message.str());
+  }
+  leader.lower = lower;
+  leader.upper = upper;
+  leader.velocity = std::min(leader.velocity, own.velocity / std::abs(follower.multiplier));
 }
 
 void Model::finalize(const std::vector<GroupSpec>& groups) {
@@ -295,6 +319,7 @@ ModelBuilder& ModelBuilder::addFrame(Frame frame, const JointLimits& limits) {
       }
       frame.q_index = -1;  // its leader's, once build() has them all
       model_.mimic_frames_.push_back(index);
+      follower_limits_.push_back(limits);
     } else {
       frame.q_index = static_cast<int>(model_.joint_frames_.size());
       model_.joint_frames_.push_back(index);
@@ -315,7 +340,7 @@ Model ModelBuilder::build(const std::vector<GroupSpec>& groups) {
     throw ModelError(ModelError::Code::kNoRoot, model_.source_ + ": the model has no frames");
   }
   Model model = model_;
-  model.resolveMimics();
+  model.resolveMimics(follower_limits_);
   model.finalize(groups);
   return model;
 }

@@ -181,7 +181,9 @@ class Model {
   friend class ModelBuilder;
   Model() = default;
   void finalize(const std::vector<GroupSpec>& groups);
-  void resolveMimics();
+  // follower_limits: each mimic frame's own URDF limits, in mimicFrames() order.
+  void resolveMimics(const std::vector<JointLimits>& follower_limits);
+  void narrowToFollower(const Frame& follower, const JointLimits& own);
 
   std::string name_;
   std::string source_;
@@ -214,7 +216,7 @@ class ModelBuilder {
 
  private:
   Model model_;
-  std::vector<JointLimits> frame_limits_;
+  std::vector<JointLimits> follower_limits_;  // of each mimic frame added, in order
 };
 
 }  // namespace handarm::model

@@ -95,6 +95,28 @@ std::string metricsRow(const node::RunSummary& summary) {
          (switches.empty() ? "" : number(switches.back().time));
 }
 
+// sweep.csv: a row per point with its status so far ("running" for a point started and not ended, "not_started"
+// for one not started yet or kept from starting by a stop). Rewritten whole as each point starts and ends, so that a
+// sweep killed outright (kill -9) leaves the rows of the points that ended.
+std::string sweepTable(const SweepOptions& options, const std::vector<Point>& points, const std::vector<char>& started,
+                       const std::vector<int>& codes, const std::vector<double>& wall,
+                       const std::vector<std::string>& metrics) {
+  std::string table = "point_name";
+  for (const Grid& grid : options.grids) table += "," + csvField(grid.path);
+  table += ",status_name,exit_code,wall_duration_s";
+  for (const std::string& metric : sweepMetrics()) table += "," + metric;
+  table += '\n';
+  for (size_t i = 0; i < points.size(); ++i) {
+    table += points[i].name;
+    for (const std::string& value : points[i].values) table += "," + csvField(value);
+    const bool ended = codes[i] >= 0;
+    const std::string status = ended ? statusName(codes[i]) : started[i] ? "running" : "not_started";
+    table += "," + status + "," + (ended ? std::to_string(codes[i]) : "") + "," + (ended ? number(wall[i]) : "") + "," +
+             (metrics[i].empty() ? ",,,,," : metrics[i]) + '\n';
+  }
+  return table;
+}
+
 // Every point of the grids' product, in odometer order (the last grid changes fastest), planned and
 // checked: the overrides are the common --set and the point's values, the folder OUTPUT/sweep/<name>/.
 std::vector<Point> planPoints(const SweepOptions& options) {
@@ -299,9 +321,14 @@ int runSweep(const SweepOptions& options) {
   std::cout << "handarm-run: sweep of " << points.size() << " points, " << options.jobs << " at once, "
             << (options.isolated ? "each in its own network namespace" : "each in process") << ", into "
             << (folder / "sweep").string() << std::endl;
+  std::vector<char> started(points.size(), 0);
   std::vector<int> codes(points.size(), -1);
   std::vector<double> wall(points.size(), 0.0);
   std::vector<std::string> metrics(points.size());
+  const fs::path csv = folder / "sweep.csv";
+  const auto write_table = [&] {
+    io::writeFileWhole(csv.string(), sweepTable(options, points, started, codes, wall, metrics));
+  };
   std::map<pid_t, Running> running;
   size_t next = 0, done = 0;
   bool stop_passed_on = false;
@@ -319,7 +346,9 @@ int runSweep(const SweepOptions& options) {
         runPoint(points[next], options.isolated, log, channel[1], sweep);
       }
       close(channel[1]);
+      started[next] = 1;
       running[pid] = {next++, channel[0], Clock::now()};
+      write_table();
     }
     if (running.empty()) break;
     // A stop of the sweep alone (SIGTERM to its pid, not to its group as Ctrl-C) stops its points too, each
@@ -344,32 +373,22 @@ int runSweep(const SweepOptions& options) {
     close(point.metrics_fd);
     std::cout << "handarm-run: point " << ++done << "/" << points.size() << " " << points[point.point].name << ": "
               << statusName(codes[point.point]) << " in " << number(wall[point.point]) << " s" << std::endl;
+    write_table();
   }
 
-  std::string table = "point_name";
-  for (const Grid& grid : options.grids) table += "," + csvField(grid.path);
-  table += ",status_name,exit_code,wall_duration_s";
-  for (const std::string& metric : sweepMetrics()) table += "," + metric;
-  table += '\n';
+  write_table();
   bool failed = false, stopped = false;
   for (size_t i = 0; i < points.size(); ++i) {
-    table += points[i].name;
-    for (const std::string& value : points[i].values) table += "," + csvField(value);
+    if (codes[i] == kExitCompleted) continue;
     const bool ran = codes[i] >= 0;
-    table += "," + (ran ? statusName(codes[i]) : "not_started") + "," + (ran ? std::to_string(codes[i]) : "") + "," +
-             (ran ? number(wall[i]) : "") + "," + (metrics[i].empty() ? ",,,,," : metrics[i]) + '\n';
-    if (codes[i] != kExitCompleted) {
-      failed = true;
-      stopped = stopped || codes[i] == kExitStopped || !ran;
-      std::cerr << "handarm-run: sweep point " << points[i].name << ": "
-                << (ran ? statusName(codes[i]) + " (exit " + std::to_string(codes[i]) + "), see " +
-                              (folder / "sweep" / (points[i].name + ".log")).string()
-                        : std::string("not started (stopped)"))
-                << '\n';
-    }
+    failed = true;
+    stopped = stopped || codes[i] == kExitStopped || !ran;
+    std::cerr << "handarm-run: sweep point " << points[i].name << ": "
+              << (ran ? statusName(codes[i]) + " (exit " + std::to_string(codes[i]) + "), see " +
+                            (folder / "sweep" / (points[i].name + ".log")).string()
+                      : std::string("not started (stopped)"))
+              << '\n';
   }
-  const fs::path csv = folder / "sweep.csv";
-  io::writeFileWhole(csv.string(), table);
   std::cout << "handarm-run: " << csv.string() << std::endl;
   if (!plot.first.empty()) {
     std::vector<std::string> arguments = {"quick", csv.string(), "--x", plot.second, "--y", plot.first};
