@@ -294,6 +294,74 @@ TEST_F(Experiments, EmitWritesTheJobListsOfASchedulerInsteadOfRunning) {
   EXPECT_FALSE(fs::exists(output + "/sweep/0_restoring_gain-0.5/state.csv"));
 }
 
+// Clusters refuse a job without their sbatch options: --sbatch passes them through, one CPU per task unless told.
+// After the tasks ran, `sweep collect` writes sweep.csv from the points' folders and names the points that are
+// missing (a task not run, or killed) or failed; the table equals the one the sweep writes when it runs them.
+TEST_F(Experiments, SlurmJobsTakeSbatchOptionsAndCollectGathersTheirResults) {
+  const std::string config = planar(0.05);
+  const std::string output = folder_ + "/cluster";
+  const std::vector<std::string> sweep = {
+      kRun,       "sweep", config, "--grid", "controller.restoring_gain=0.5,2", "--set", "run.duration=0.1",
+      "--output", output};
+  std::vector<std::string> emit = sweep;
+  emit.insert(emit.end(), {"--emit", "slurm", "--sbatch", "time=00:10:00", "--sbatch", "partition=short"});
+  const CommandResult slurm = runCommand(emit);
+  ASSERT_EQ(slurm.exit_code, 0) << slurm.err;
+  EXPECT_NE(slurm.out.find("then handarm-run sweep collect " + output), std::string::npos) << slurm.out;
+  const std::string script = readFile(output + "/sweep.slurm");
+  EXPECT_NE(script.find("#SBATCH --time=00:10:00\n#SBATCH --partition=short\n#SBATCH --cpus-per-task=1\n"),
+            std::string::npos)
+      << script;
+  EXPECT_NE(script.find("# Each node needs, at these paths: " + kRun), std::string::npos) << script;
+  std::vector<std::string> four_cpus = emit;
+  four_cpus.insert(four_cpus.end(), {"--sbatch", "cpus-per-task=4"});
+  ASSERT_EQ(runCommand(four_cpus).exit_code, 0);
+  EXPECT_EQ(readFile(output + "/sweep.slurm").find("--cpus-per-task=1"), std::string::npos);
+  for (const std::string bad : {"time", "=1", "time=", "-time=1", "time=1\n#SBATCH --x=y"}) {
+    std::vector<std::string> refused = sweep;
+    refused.insert(refused.end(), {"--emit", "slurm", "--sbatch", bad});
+    const CommandResult result = runCommand(refused);
+    EXPECT_EQ(result.exit_code, 2) << bad;
+    EXPECT_NE(result.err.find("expected KEY=VALUE, an sbatch option without its dashes"), std::string::npos)
+        << result.err;
+  }
+
+  // Only task 1 has run: point 0 is missing.
+  ASSERT_EQ(runCommand({"/usr/bin/env", "SLURM_ARRAY_TASK_ID=1", output + "/sweep.slurm"}).exit_code, 0);
+  const CommandResult partial = runCommand({kRun, "sweep", "collect", output});
+  EXPECT_EQ(partial.exit_code, 1) << partial.out << partial.err;
+  EXPECT_NE(partial.err.find("sweep point 0_restoring_gain-0.5: missing: no run.json in its folder"), std::string::npos)
+      << partial.err;
+  std::vector<std::string> rows = lines(readFile(output + "/sweep.csv"));
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[1].rfind("0_restoring_gain-0.5,0.5,not_started,,", 0), 0u) << rows[1];
+  EXPECT_EQ(rows[2].rfind("1_restoring_gain-2,2,completed,0,", 0), 0u) << rows[2];
+  ASSERT_EQ(runCommand({"/usr/bin/env", "SLURM_ARRAY_TASK_ID=0", output + "/sweep.slurm"}).exit_code, 0);
+  const CommandResult collected = runCommand({kRun, "sweep", "collect", output});
+  EXPECT_EQ(collected.exit_code, 0) << collected.out << collected.err;
+  const std::vector<std::string> collected_rows = lines(readFile(output + "/sweep.csv"));
+  // The same numbers as a sweep that runs the points itself (the wall durations aside).
+  const std::string here = folder_ + "/here";
+  std::vector<std::string> run_here = sweep;
+  run_here.back() = here;
+  ASSERT_EQ(runCommand(run_here).exit_code, 0);
+  const std::vector<std::string> here_rows = lines(readFile(here + "/sweep.csv"));
+  ASSERT_EQ(collected_rows.size(), here_rows.size());
+  const auto without_wall = [](const std::string& row) {
+    return std::regex_replace(row, std::regex("^((?:[^,]*,){4})[^,]*"), "$1");
+  };
+  for (size_t i = 0; i < here_rows.size(); ++i) EXPECT_EQ(without_wall(collected_rows[i]), without_wall(here_rows[i]));
+
+  EXPECT_EQ(runCommand({kRun, "sweep", "collect", folder_}).err,
+            "handarm-run: sweep collect: " + folder_ +
+                "/sweep.points.json: no such file (collect reads the folder that `sweep --emit` or a sweep wrote)\n");
+  std::ofstream(output + "/sweep.points.json") << "{\"grids\": 3}";
+  const CommandResult damaged = runCommand({kRun, "sweep", "collect", output});
+  EXPECT_EQ(damaged.exit_code, 2);
+  EXPECT_NE(damaged.err.find(output + "/sweep.points.json: not a point list of handarm-run"), std::string::npos)
+      << damaged.err;
+}
+
 TEST_F(Experiments, PlotDrawsARunsTableAgainstTimeOrSaysWhatIsWrong) {
   const std::string output = folder_ + "/run";
   ASSERT_EQ(runCommand({kRun, planar(0.05), "--inproc", "--output", output}).exit_code, 0);

@@ -149,7 +149,8 @@ TEST(HandarmKinDescribe, ContinuousJointsAreUnboundedAndMimicJointsSayWhomTheyFo
   EXPECT_TRUE(hasLine(r.out, "  mimic joints   1")) << r.out;
   EXPECT_TRUE(hasLine(r.out, "joints (1 in q order, then 1 mimic):")) << r.out;
   EXPECT_TRUE(hasLine(r.out, "  -  right_jaw  revolute  base -> right    mimics left_jaw x -1 + 0.1")) << r.out;
-  EXPECT_TRUE(hasLine(r.out, "  0  left_jaw   revolute  base -> left     -1 .. 1 rad  3 rad/s   2 N m")) << r.out;
+  // The leader's range keeps its follower within [-1, 1]: -q + 0.1 <= 1 for q >= -0.9.
+  EXPECT_TRUE(hasLine(r.out, "  0  left_jaw   revolute  base -> left     -0.9 .. 1 rad  3 rad/s   2 N m")) << r.out;
   const json d = json::parse(kin({"describe", folder + "/gripper.urdf", "--json"}).out);
   EXPECT_EQ(d["nmimic"], 1);
   EXPECT_TRUE(d["joints"][1]["q_index"].is_null());

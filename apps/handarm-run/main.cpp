@@ -8,7 +8,8 @@
 //   handarm-run key FILE              a new run key (0600) for a run across hosts (--only ... --key-file FILE)
 //   handarm-run check CONFIG [--set ...]   validate only
 //   handarm-run sweep CONFIG --grid KEY.PATH=V1,V2,... [--grid ...] [--set ...] [--jobs N] [--output DIR]
-//                    [--isolated] [--plot METRIC[:KEY.PATH]] [--emit slurm|parallel]
+//                    [--isolated] [--plot METRIC[:KEY.PATH]] [--emit slurm|parallel [--sbatch KEY=VALUE ...]]
+//   handarm-run sweep collect OUTPUT [--plot ...]   sweep.csv from the points a scheduler ran
 //   handarm-run plot RUN_DIR [--table NAME] [--y PATTERN ...] [--output PNG]   a table against t_s
 //   handarm-run spy CONFIG            lcm-spy on the URL of CONFIG's (running) run
 //   handarm-run replay LOG.lcmlog     an .lcmlog back into CSV files
@@ -20,6 +21,7 @@
 // SIGTERM or SIGHUP.
 #include <iostream>
 #include <optional>
+#include <stdexcept>
 
 #include <CLI/CLI.hpp>
 
@@ -104,6 +106,9 @@ int spy(const Arguments& arguments) {
 }
 
 int sweep(Arguments& arguments) {
+  if (arguments.config.empty()) {
+    throw std::invalid_argument("sweep: give CONFIG and --grid KEY.PATH=V1,V2,... (or: sweep collect OUTPUT)");
+  }
   runtime::SweepOptions& sweep = arguments.sweep;
   sweep.config = arguments.config;
   sweep.run = arguments.options;
@@ -202,10 +207,9 @@ int run(int argc, char** argv) {
   replay_command->add_option("--config", arguments.config, "The run's scenario: also write its figure.csv");
   CLI::App* sweep_command =
       app.add_subcommand("sweep", "Run every point of a grid of config values (one run and folder each)");
-  sweep_command->add_option("config", arguments.config, "The runs' scenario (YAML)")->required();
+  sweep_command->add_option("config", arguments.config, "The runs' scenario (YAML)");
   sweep_command->add_option("--grid", arguments.grids, "KEY.PATH=V1,V2,...: the values of one key (repeatable)")
-      ->take_all()
-      ->required();
+      ->take_all();
   sweep_command->add_option("--set", arguments.settings, set_help)->take_all();
   sweep_command->add_option("--package-path", package_paths, package_path_help);
   sweep_command->add_option("--jobs", arguments.sweep.jobs, "Points run at once (default 1)");
@@ -223,6 +227,14 @@ int run(int argc, char** argv) {
                    "Write the points as a job list instead of running them: OUTPUT/sweep.slurm (a Slurm "
                    "array script) or OUTPUT/sweep.parallel (GNU parallel's input)")
       ->check(CLI::IsMember({"slurm", "parallel"}));
+  sweep_command->add_option(
+      "--sbatch", arguments.sweep.sbatch,
+      "KEY=VALUE: a #SBATCH --KEY=VALUE line of the Slurm script (repeatable; e.g. time=00:10:00, "
+      "partition=short; default cpus-per-task=1)");
+  CLI::App* collect_command = sweep_command->add_subcommand(
+      "collect", "OUTPUT/sweep.csv (and --plot) from the points' folders, after a scheduler ran --emit's jobs");
+  collect_command->add_option("output", arguments.run_folder, "The sweep's folder (its --output)")->required();
+  collect_command->add_option("--plot", arguments.sweep.plot, "METRIC[:KEY.PATH], as for sweep");
   CLI::App* key_command =
       app.add_subcommand("key", "Write a new run key into FILE (mode 0600; never over an existing file)");
   key_command->add_option("file", arguments.key_file, "The key file to create")->required();
@@ -246,6 +258,7 @@ int run(int argc, char** argv) {
     config::exportPackagePaths(package_paths);
     for (const std::string& setting : arguments.settings) options.overrides.push_back(config::parseOverride(setting));
     if (check_command->parsed()) return check(arguments);
+    if (collect_command->parsed()) return runtime::collectSweep(arguments.run_folder, arguments.sweep.plot);
     if (sweep_command->parsed()) return sweep(arguments);
     if (plot_command->parsed()) return plot(arguments);
     if (key_command->parsed()) return key(arguments);

@@ -17,6 +17,8 @@
 #include <map>
 #include <stdexcept>
 
+#include <nlohmann/json.hpp>
+
 #include "handarm/io/csv.hpp"
 #include "handarm/io/files.hpp"
 #include "handarm/io/quoting.hpp"
@@ -85,36 +87,64 @@ std::string statusName(int code) {
   return name.empty() ? "killed" : name;
 }
 
-// The summary's numbers in sweepMetrics()'s order; empty fields for a run without a tick.
-std::string metricsRow(const node::RunSummary& summary) {
-  const std::vector<node::PhaseSwitch>& switches = summary.switches();
-  const auto force = summary.finalForceError();
-  return number(summary.maxTrackingError()) + ',' + number(summary.rmsTrackingError()) + ',' +
-         (force ? number(*force) : "") + ',' + std::to_string(switches.size()) + ',' +
-         (switches.empty() ? "" : number(switches.front().time)) + ',' +
-         (switches.empty() ? "" : number(switches.back().time));
+// The summary's numbers in sweepMetrics()'s order.
+std::string metricsRow(double max_error, double rms_error, std::optional<double> force_error,
+                       const std::vector<double>& switch_times) {
+  return number(max_error) + ',' + number(rms_error) + ',' + (force_error ? number(*force_error) : "") + ',' +
+         std::to_string(switch_times.size()) + ',' + (switch_times.empty() ? "" : number(switch_times.front())) + ',' +
+         (switch_times.empty() ? "" : number(switch_times.back()));
 }
 
+std::string metricsRow(const node::RunSummary& summary) {
+  std::vector<double> switch_times;
+  for (const node::PhaseSwitch& phase_switch : summary.switches()) switch_times.push_back(phase_switch.time);
+  return metricsRow(summary.maxTrackingError(), summary.rmsTrackingError(), summary.finalForceError(), switch_times);
+}
+
+// One row of sweep.csv: a point, its values and what became of it.
+struct PointResult {
+  std::string name;
+  std::vector<std::string> values;  // one per grid
+  bool started = false;
+  int code = -1;  // its exit code, -1 until it ended
+  double wall_s = 0.0;
+  std::string metrics;  // metricsRow(), "" for a point without a tick
+};
+
 // sweep.csv: a row per point with its status so far ("running" for a point started and not ended, "not_started"
-// for one not started yet or kept from starting by a stop). Rewritten whole as each point starts and ends, so that a
-// sweep killed outright (kill -9) leaves the rows of the points that ended.
-std::string sweepTable(const SweepOptions& options, const std::vector<Point>& points, const std::vector<char>& started,
-                       const std::vector<int>& codes, const std::vector<double>& wall,
-                       const std::vector<std::string>& metrics) {
+// for one not started yet or kept from starting by a stop).
+std::string sweepTable(const std::vector<std::string>& grid_paths, const std::vector<PointResult>& results) {
   std::string table = "point_name";
-  for (const Grid& grid : options.grids) table += "," + csvField(grid.path);
+  for (const std::string& path : grid_paths) table += "," + csvField(path);
   table += ",status_name,exit_code,wall_duration_s";
   for (const std::string& metric : sweepMetrics()) table += "," + metric;
   table += '\n';
-  for (size_t i = 0; i < points.size(); ++i) {
-    table += points[i].name;
-    for (const std::string& value : points[i].values) table += "," + csvField(value);
-    const bool ended = codes[i] >= 0;
-    const std::string status = ended ? statusName(codes[i]) : started[i] ? "running" : "not_started";
-    table += "," + status + "," + (ended ? std::to_string(codes[i]) : "") + "," + (ended ? number(wall[i]) : "") + "," +
-             (metrics[i].empty() ? ",,,,," : metrics[i]) + '\n';
+  for (const PointResult& point : results) {
+    table += point.name;
+    for (const std::string& value : point.values) table += "," + csvField(value);
+    const bool ended = point.code >= 0;
+    const std::string status = ended ? statusName(point.code) : point.started ? "running" : "not_started";
+    table += "," + status + "," + (ended ? std::to_string(point.code) : "") + "," +
+             (ended ? number(point.wall_s) : "") + "," + (point.metrics.empty() ? ",,,,," : point.metrics) + '\n';
   }
   return table;
+}
+
+std::vector<std::string> gridPaths(const SweepOptions& options) {
+  std::vector<std::string> paths;
+  for (const Grid& grid : options.grids) paths.push_back(grid.path);
+  return paths;
+}
+
+// OUTPUT/sweep.points.json: the grids and the points, for `sweep collect` to find the points' folders (a cluster's
+// tasks write them; nothing else says which points there are).
+void writePointList(const fs::path& folder, const SweepOptions& options, const std::vector<Point>& points) {
+  nlohmann::json list = {{"format", "handarm-sweep-points/1"},
+                         {"config", fs::absolute(options.config).string()},
+                         {"grids", gridPaths(options)},
+                         {"points", nlohmann::json::array()}};
+  for (const Point& point : points) list["points"].push_back({{"name", point.name}, {"values", point.values}});
+  io::writeFileWhole((folder / "sweep.points.json").string(), list.dump(1) + '\n');
 }
 
 // Every point of the grids' product, in odometer order (the last grid changes fastest), planned and
@@ -182,9 +212,23 @@ std::string commandLine(const SweepOptions& options, const Point& point) {
   return line;
 }
 
+// --sbatch KEY=VALUE as the line #SBATCH --KEY=VALUE, checked.
+std::string sbatchLine(const std::string& option) {
+  const size_t equals = option.find('=');
+  const std::string key = option.substr(0, equals);
+  const bool key_ok = !key.empty() && std::isalpha(static_cast<unsigned char>(key[0])) &&
+                      std::all_of(key.begin(), key.end(), [](unsigned char c) { return std::isalnum(c) || c == '-'; });
+  if (equals == std::string::npos || !key_ok || equals + 1 == option.size() ||
+      option.find_first_of("\n\r") != std::string::npos) {
+    throw std::invalid_argument(
+        "--sbatch " + io::quoted(option) +
+        ": expected KEY=VALUE, an sbatch option without its dashes (e.g. --sbatch time=00:10:00)");
+  }
+  return "#SBATCH --" + option + "\n";
+}
+
 int emitJobs(const SweepOptions& options, const std::vector<Point>& points) {
   const fs::path folder = sweepFolder(points);
-  fs::create_directories(folder / "sweep");
   std::string text;
   fs::path path;
   if (options.emit == "parallel") {
@@ -192,15 +236,30 @@ int emitJobs(const SweepOptions& options, const std::vector<Point>& points) {
     for (const Point& point : points) text += commandLine(options, point) + '\n';
     io::writeFileWhole(path.string(), text);
     std::cout << "handarm-run: " << points.size() << " points in " << path.string() << ": run them with parallel -j "
-              << options.jobs << " < " << path.string() << '\n';
+              << options.jobs << " < " << path.string() << "; then handarm-run sweep collect " << folder.string()
+              << '\n';
     return kExitCompleted;
   }
+  std::string sbatch;
+  bool cpus_given = false;
+  for (const std::string& option : options.sbatch) {
+    sbatch += sbatchLine(option);
+    cpus_given = cpus_given || option.rfind("cpus-per-task=", 0) == 0;
+  }
+  if (!cpus_given) sbatch += "#SBATCH --cpus-per-task=1\n";  // a point in process runs on one CPU
   path = folder / "sweep.slurm";
   text =
       "#!/bin/bash\n# handarm-run sweep of " + fs::absolute(options.config).string() + ": one array task per point\n";
   text += "#SBATCH --job-name=" + nameable(fs::path(options.config).stem().string()) + "-sweep\n";
   text += "#SBATCH --array=0-" + std::to_string(points.size() - 1) + "%" + std::to_string(options.jobs) + "\n";
   text += "#SBATCH --output=" + fs::absolute(folder / "sweep").string() + "/%a.slurm.log\n";
+  text += sbatch;
+  text += "# Each node needs, at these paths: " + (programDirectory() / "handarm-run").string() +
+          " (the handarm-run that wrote this script, with the libraries it links), the config and the robot files it "
+          "names, and " +
+          fs::absolute(folder).string() +
+          " writable (a shared file system). When every task has ended: handarm-run sweep collect " +
+          fs::absolute(folder).string() + "\n";
   text += "case \"$SLURM_ARRAY_TASK_ID\" in\n";
   for (size_t i = 0; i < points.size(); ++i)
     text += "  " + std::to_string(i) + ") exec " + commandLine(options, points[i]) + " ;;\n";
@@ -208,7 +267,7 @@ int emitJobs(const SweepOptions& options, const std::vector<Point>& points) {
   io::writeFileWhole(path.string(), text);
   fs::permissions(path, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add);
   std::cout << "handarm-run: " << points.size() << " points in " << path.string() << ": submit it with sbatch "
-            << path.string() << '\n';
+            << path.string() << "; then handarm-run sweep collect " << folder.string() << '\n';
   return kExitCompleted;
 }
 
@@ -256,21 +315,49 @@ std::string readAll(int fd) {
 }
 
 // The plot's column pair: METRIC[:KEY.PATH], checked before anything runs.
-std::pair<std::string, std::string> plotColumns(const SweepOptions& options) {
-  const size_t colon = options.plot.find(':');
-  const std::string metric = options.plot.substr(0, colon);
-  const std::string parameter =
-      colon == std::string::npos ? options.grids.front().path : options.plot.substr(colon + 1);
+std::pair<std::string, std::string> plotColumns(const std::string& plot, const std::vector<std::string>& grid_paths) {
+  const size_t colon = plot.find(':');
+  const std::string metric = plot.substr(0, colon);
+  const std::string parameter = colon == std::string::npos ? grid_paths.front() : plot.substr(colon + 1);
   const std::vector<std::string>& metrics = sweepMetrics();
   if (std::find(metrics.begin(), metrics.end(), metric) == metrics.end()) {
     std::string list;
     for (const std::string& name : metrics) list += (list.empty() ? "" : ", ") + name;
-    throw std::invalid_argument("--plot " + options.plot + ": unknown metric '" + metric + "' (metrics: " + list + ")");
+    throw std::invalid_argument("--plot " + plot + ": unknown metric '" + metric + "' (metrics: " + list + ")");
   }
-  const bool gridded =
-      std::any_of(options.grids.begin(), options.grids.end(), [&](const Grid& grid) { return grid.path == parameter; });
-  if (!gridded) throw std::invalid_argument("--plot " + options.plot + ": '" + parameter + "' is no --grid's key path");
+  if (std::find(grid_paths.begin(), grid_paths.end(), parameter) == grid_paths.end()) {
+    throw std::invalid_argument("--plot " + plot + ": '" + parameter + "' is no --grid's key path");
+  }
   return {metric, parameter};
+}
+
+// What a sweep ends with, run here or collected: sweep.csv, each point that did not complete named on stderr
+// (`why_not` says why, for a point that did not end), the plot. Exit 0 when every point completed, else 1.
+int finishSweep(const fs::path& folder, const std::vector<std::string>& grid_paths,
+                const std::vector<PointResult>& results, const std::pair<std::string, std::string>& plot,
+                const std::string& why_not) {
+  const fs::path csv = folder / "sweep.csv";
+  io::writeFileWhole(csv.string(), sweepTable(grid_paths, results));
+  bool failed = false;
+  for (const PointResult& point : results) {
+    if (point.code == kExitCompleted) continue;
+    failed = true;
+    std::cerr << "handarm-run: sweep point " << point.name << ": "
+              << (point.code >= 0 ? statusName(point.code) + " (exit " + std::to_string(point.code) + "), see " +
+                                        (folder / "sweep" / (point.name + ".log")).string()
+                                  : why_not)
+              << '\n';
+  }
+  std::cout << "handarm-run: " << csv.string() << std::endl;
+  if (!plot.first.empty()) {
+    std::vector<std::string> arguments = {"quick", csv.string(), "--x", plot.second, "--y", plot.first};
+    for (const std::string& path : grid_paths) {
+      if (path != plot.second) arguments.insert(arguments.end(), {"--group", path});
+    }
+    arguments.insert(arguments.end(), {"--output", (folder / ("sweep_" + plot.first + ".png")).string()});
+    if (runPlotTool(arguments) != 0) failed = true;
+  }
+  return failed ? kExitFailed : kExitCompleted;
 }
 
 }  // namespace
@@ -310,24 +397,25 @@ int runSweep(const SweepOptions& options) {
     }
   }
   if (options.jobs < 1) throw std::invalid_argument("--jobs " + std::to_string(options.jobs) + ": at least 1");
+  const std::vector<std::string> grid_paths = gridPaths(options);
   const std::pair<std::string, std::string> plot =
-      options.plot.empty() ? std::pair<std::string, std::string>() : plotColumns(options);
+      options.plot.empty() ? std::pair<std::string, std::string>() : plotColumns(options.plot, grid_paths);
   const std::vector<Point> points = planPoints(options);
-  if (!options.emit.empty()) return emitJobs(options, points);
-
   const fs::path folder = sweepFolder(points);
   fs::create_directories(folder / "sweep");
+  writePointList(folder, options, points);
+  if (!options.emit.empty()) return emitJobs(options, points);
+
   installStopHandlers();
   std::cout << "handarm-run: sweep of " << points.size() << " points, " << options.jobs << " at once, "
             << (options.isolated ? "each in its own network namespace" : "each in process") << ", into "
             << (folder / "sweep").string() << std::endl;
-  std::vector<char> started(points.size(), 0);
-  std::vector<int> codes(points.size(), -1);
-  std::vector<double> wall(points.size(), 0.0);
-  std::vector<std::string> metrics(points.size());
-  const fs::path csv = folder / "sweep.csv";
+  std::vector<PointResult> results;
+  for (const Point& point : points) results.push_back({point.name, point.values});
+  // Rewritten whole as each point starts and ends, so that a sweep killed outright (kill -9) leaves the rows of
+  // the points that ended.
   const auto write_table = [&] {
-    io::writeFileWhole(csv.string(), sweepTable(options, points, started, codes, wall, metrics));
+    io::writeFileWhole((folder / "sweep.csv").string(), sweepTable(grid_paths, results));
   };
   std::map<pid_t, Running> running;
   size_t next = 0, done = 0;
@@ -346,7 +434,7 @@ int runSweep(const SweepOptions& options) {
         runPoint(points[next], options.isolated, log, channel[1], sweep);
       }
       close(channel[1]);
-      started[next] = 1;
+      results[next].started = true;
       running[pid] = {next++, channel[0], Clock::now()};
       write_table();
     }
@@ -365,41 +453,73 @@ int runSweep(const SweepOptions& options) {
     }
     const auto it = running.find(pid);
     if (it == running.end()) continue;
-    const Running point = it->second;
+    const Running ended = it->second;
     running.erase(it);
-    codes[point.point] = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    wall[point.point] = std::chrono::duration<double>(Clock::now() - point.start).count();
-    metrics[point.point] = readAll(point.metrics_fd);
-    close(point.metrics_fd);
-    std::cout << "handarm-run: point " << ++done << "/" << points.size() << " " << points[point.point].name << ": "
-              << statusName(codes[point.point]) << " in " << number(wall[point.point]) << " s" << std::endl;
+    PointResult& point = results[ended.point];
+    point.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    point.wall_s = std::chrono::duration<double>(Clock::now() - ended.start).count();
+    point.metrics = readAll(ended.metrics_fd);
+    close(ended.metrics_fd);
+    std::cout << "handarm-run: point " << ++done << "/" << points.size() << " " << point.name << ": "
+              << statusName(point.code) << " in " << number(point.wall_s) << " s" << std::endl;
     write_table();
   }
+  const int code = finishSweep(folder, grid_paths, results, plot, "not started (stopped)");
+  const bool stopped = std::any_of(results.begin(), results.end(), [](const PointResult& point) {
+    return point.code == kExitStopped || point.code < 0;
+  });
+  return stopped && stopRequested() ? kExitStopped : code;
+}
 
-  write_table();
-  bool failed = false, stopped = false;
-  for (size_t i = 0; i < points.size(); ++i) {
-    if (codes[i] == kExitCompleted) continue;
-    const bool ran = codes[i] >= 0;
-    failed = true;
-    stopped = stopped || codes[i] == kExitStopped || !ran;
-    std::cerr << "handarm-run: sweep point " << points[i].name << ": "
-              << (ran ? statusName(codes[i]) + " (exit " + std::to_string(codes[i]) + "), see " +
-                            (folder / "sweep" / (points[i].name + ".log")).string()
-                      : std::string("not started (stopped)"))
-              << '\n';
+int collectSweep(const std::string& output, const std::string& plot_option) {
+  const fs::path folder = output;
+  const std::string list_path = (folder / "sweep.points.json").string();
+  if (!fs::exists(list_path)) {
+    throw std::invalid_argument("sweep collect: " + list_path +
+                                ": no such file (collect reads the folder that `sweep --emit` or a sweep wrote)");
   }
-  std::cout << "handarm-run: " << csv.string() << std::endl;
-  if (!plot.first.empty()) {
-    std::vector<std::string> arguments = {"quick", csv.string(), "--x", plot.second, "--y", plot.first};
-    for (const Grid& grid : options.grids) {
-      if (grid.path != plot.second) arguments.insert(arguments.end(), {"--group", grid.path});
+  nlohmann::json list;
+  std::vector<std::string> grid_paths;
+  std::vector<PointResult> results;
+  try {
+    list = nlohmann::json::parse(io::readRegularFile(list_path, "the sweep's point list", 16 << 20));
+    grid_paths = list.at("grids").get<std::vector<std::string>>();
+    for (const nlohmann::json& point : list.at("points")) {
+      results.push_back({point.at("name").get<std::string>(), point.at("values").get<std::vector<std::string>>()});
     }
-    arguments.insert(arguments.end(), {"--output", (folder / ("sweep_" + plot.first + ".png")).string()});
-    if (runPlotTool(arguments) != 0) failed = true;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument("sweep collect: " + list_path + ": not a point list of handarm-run (" + e.what() + ")");
   }
-  if (stopped && stopRequested()) return kExitStopped;
-  return failed ? kExitFailed : kExitCompleted;
+  if (grid_paths.empty() || results.empty()) {
+    throw std::invalid_argument("sweep collect: " + list_path + ": no grid or no point");
+  }
+  const std::pair<std::string, std::string> plot =
+      plot_option.empty() ? std::pair<std::string, std::string>() : plotColumns(plot_option, grid_paths);
+  for (PointResult& point : results) {
+    const std::string point_folder = (folder / "sweep" / point.name).string();
+    const std::optional<std::string> record = io::readRunFile(point_folder, "run.json", 64 << 20);
+    if (!record) continue;
+    point.started = true;
+    try {
+      const nlohmann::json run = nlohmann::json::parse(*record);
+      const nlohmann::json& summary = run.at("summary");
+      point.code = run.at("exit").at("code").get<int>();
+      point.wall_s = run.at("end_wall_time_s").get<double>() - run.at("start_wall_time_s").get<double>();
+      std::vector<double> switch_times;
+      for (const nlohmann::json& phase_switch : summary.at("switches")) switch_times.push_back(phase_switch.at("t_s"));
+      if (summary.at("ticks_count").get<long long>() > 0) {
+        point.metrics = metricsRow(summary.at("max_tracking_error_m").get<double>(),
+                                   summary.at("rms_tracking_error_m").get<double>(),
+                                   summary.contains("final_force_error_n")
+                                       ? std::optional<double>(summary.at("final_force_error_n").get<double>())
+                                       : std::nullopt,
+                                   switch_times);
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw std::invalid_argument("sweep collect: " + point_folder + "/run.json: not a run record (" + e.what() + ")");
+    }
+  }
+  return finishSweep(folder, grid_paths, results, plot, "missing: no run.json in its folder (not run, or killed)");
 }
 
 }  // namespace handarm::runtime

@@ -32,8 +32,9 @@ struct SweepOptions {
   std::vector<Grid> grids;
   int jobs = 1;
   bool isolated = false;
-  std::string emit;  // "", "slurm" or "parallel"
-  std::string plot;  // "METRIC[:KEY.PATH]" (the key path default: the first grid's); "": no plot
+  std::string emit;                 // "", "slurm" or "parallel"
+  std::vector<std::string> sbatch;  // --sbatch KEY=VALUE: #SBATCH --KEY=VALUE lines of the Slurm script
+  std::string plot;                 // "METRIC[:KEY.PATH]" (the key path default: the first grid's); "": no plot
 };
 
 // The metrics of sweep.csv (the summary's numbers), which --plot may draw.
@@ -43,5 +44,10 @@ const std::vector<std::string>& sweepMetrics();
 // then runs them or writes the job list. Returns the exit code: 0 when every point completed, 1 when
 // one failed (each failed point is named on stderr), 130 when stopped.
 int runSweep(const SweepOptions& options);
+
+// `sweep collect OUTPUT`: sweep.csv (and `plot`'s PNG, METRIC[:KEY.PATH]) from the folders of the points that
+// OUTPUT/sweep.points.json lists, after a scheduler ran them; each point without a run.json, or that did not
+// complete, is named on stderr. Returns 0 when every point completed, else 1.
+int collectSweep(const std::string& output, const std::string& plot);
 
 }  // namespace handarm::runtime
