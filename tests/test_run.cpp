@@ -1020,7 +1020,7 @@ TEST_F(HandarmRun, RealTimeRunKeepsTheWallClockAndCountsEveryStep) {
 }
 
 // A real-time loop that misses more steps than run.max_missed_share (its IK stopped for a while) fails the
-// run, exit 1, and the summary says why.
+// run, exit 1, and the summary's headline says why (it said "plant exited with code 1", the reason two lines up).
 TEST_F(HandarmRun, RealTimeRunMissingMoreThanMaxMissedShareFails) {
   std::string text = readFile(configVariant("planar_line", folder_, 2.0));
   text = std::regex_replace(text, std::regex("clock: lockstep"), "clock: realtime");
@@ -1036,7 +1036,10 @@ TEST_F(HandarmRun, RealTimeRunMissingMoreThanMaxMissedShareFails) {
   ASSERT_EQ(kill(ik, SIGCONT), 0);
   EXPECT_EQ(waitFor(launcher.pid, 30s), 1) << readFile(launcher.output);
   const std::string output = readFile(launcher.output);
-  EXPECT_NE(output.find("FAILED: plant exited with code 1"), std::string::npos) << output;
+  EXPECT_TRUE(std::regex_search(output, std::regex("FAILED: real time: \\d+\\.\\d % of the steps without an on-time "
+                                                   "command - more than run.max_missed_share 5.0 %\n")))
+      << output;
+  EXPECT_EQ(output.find("FAILED: plant exited with code 1"), std::string::npos) << output;
   EXPECT_TRUE(
       std::regex_search(output, std::regex("real time        \\d+\\.\\d % of the steps without an on-time command "
                                            "- more than run.max_missed_share 5.0 %")))

@@ -195,6 +195,12 @@ RunOutcome runProcesses(const RunPlan& plan, node::RunSummary& summary, Progress
     outcome.failure = failure;
     processes.stopAll();
     note_real_time();
+    // The plant exits 1 when its loop missed more steps than run.max_missed_share: the headline says that, not
+    // only the exit code (as in process).
+    if (outcome.real_time && here("plant") && processes.status("plant").exit_code == kExitFailed) {
+      const node::MissedSteps missed = node::judgeMissedSteps(*outcome.real_time, plan.scenario.run.max_missed_share);
+      if (missed.failed) outcome.failure = "real time: " + missed.text;
+    }
     note_rejections();
     outcome.wall_seconds = progress.wallSeconds();
     return outcome;
