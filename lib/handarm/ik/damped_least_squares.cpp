@@ -81,32 +81,16 @@ void jointSideStep(const Eigen::MatrixXd& j, const Eigen::VectorXd& error, doubl
   solveDamped<N>(normal, lambda_squared, rhs.data(), dq.data());
 }
 
-// jointSideStep for a J of M rows and 1 to M - 1 columns; false for other sizes.
-template <int M>
+// jointSideStep for a J of M rows and N to M - 1 columns; false for other sizes.
+template <int M, int N = 1>
 bool fixedSizeJointSideStep(const Eigen::MatrixXd& j, const Eigen::VectorXd& error, double lambda_squared,
                             Eigen::Ref<Eigen::VectorXd> dq) {
-  switch (j.cols()) {
-    case 1: jointSideStep<M, 1>(j, error, lambda_squared, dq); return true;
-    case 2: jointSideStep<M, 2>(j, error, lambda_squared, dq); return true;
-    case 3:
-      if constexpr (M > 3) {
-        jointSideStep<M, 3>(j, error, lambda_squared, dq);
-        return true;
-      }
-      break;
-    case 4:
-      if constexpr (M > 4) {
-        jointSideStep<M, 4>(j, error, lambda_squared, dq);
-        return true;
-      }
-      break;
-    case 5:
-      if constexpr (M > 5) {
-        jointSideStep<M, 5>(j, error, lambda_squared, dq);
-        return true;
-      }
-      break;
-    default: break;
+  if constexpr (N < M) {
+    if (j.cols() == N) {
+      jointSideStep<M, N>(j, error, lambda_squared, dq);
+      return true;
+    }
+    return fixedSizeJointSideStep<M, N + 1>(j, error, lambda_squared, dq);
   }
   return false;
 }
