@@ -888,9 +888,11 @@ TEST_F(HandarmRun, KillingASweepTakesItsPointsAndTheirProcessesWithIt) {
     if (mode == "isolated") argv.push_back("--isolated");
     const Background sweep = start(argv, folder_ + "/" + mode + ".out");
     const fs::path point = output / "sweep" / "1_duration-600";
+    // The first point ended and the third took its place.
     const auto first_ended = [&] {
       const std::vector<std::string> rows = lines(readFile(output / "sweep.csv"));
-      return rows.size() == 4 && rows[1].rfind("0_duration-1,1,completed,0,", 0) == 0;
+      return rows.size() == 4 && rows[1].rfind("0_duration-1,1,completed,0,", 0) == 0 &&
+             rows[3].rfind("2_duration-601,601,running,", 0) == 0;
     };
     const auto running_by = Clock::now() + 90s;
     while ((rowsIn(point / "state.csv") < 100 || !first_ended()) && Clock::now() < running_by) {
