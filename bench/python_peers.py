@@ -163,10 +163,14 @@ def worker_handarm(qs, goals, args):
     return out
 
 
+def converged_q(result):
+    """A handarm solve's answer, only if it converged."""
+    return result.q if result.status == "converged" else None
+
+
 def robot_ik(handarm, robot, frame, goal):
     """The default call: what a user gets. The answer only if it converged."""
-    result = handarm.ik(robot, frame, goal)
-    return result.q if result.status == "converged" else None
+    return converged_q(handarm.ik(robot, frame, goal))
 
 
 # Pinocchio has no IK function; its documentation's IK is this CLIK loop (examples/inverse-kinematics.py), here

@@ -8,8 +8,9 @@ a tip's targets are Pinocchio's FK of the tip (6-D poses, for the finger tips to
 the first N configurations of the tests' IK stream. Per tip:
 - FK + Jacobian (6 x the model's joints) of the tip per call from Python: handarm's fastest documented call
   against Pinocchio's (bench/python_peers.py's calls, here on the robot);
-- IK on the same targets: the default `handarm.ik(robot, tip, T)` call (no options: what a user gets), TRAC-IK
-  and Pinocchio's CLIK loop, each as bench/python_peers.py calls it for the Puma, from q = 0. A solve counts
+- IK on the same targets with the default settings (no options: what a user gets), prepared per tip as TRAC-IK's
+  solver is (`handarm.IkSolver(robot, tip).solve(T)`; the one call `handarm.ik(robot, tip, T)` is timed beside),
+  TRAC-IK and Pinocchio's CLIK loop, each as bench/python_peers.py calls it for the Puma, from q = 0. A solve counts
   when Pinocchio's FK (tests/real_robots/pin_worker.py, mimic joints computed from their leaders) of the
   answer is within 1e-5 m and 1e-5 rad of the target and the joints that move the tip are within their
   limits (the others keep q = 0, which may lie outside theirs, as in the tests). Solved counts the first
@@ -68,19 +69,23 @@ def worker_handarm(robot):
     import handarm
     model = handarm.Model.from_urdf(robot["urdf"], package_paths=[robot["share"]])
     out = {"library": "handarm", "version": "this tree",
-           "ik_call": "handarm.ik(robot, tip, T): the default call (dls, restarts within 20 ms), from q = 0",
+           "ik_call": "solver.solve(T), solver = handarm.IkSolver(robot, tip): the default settings (dls, restarts "
+                      "within 20 ms) prepared per tip, as TRAC-IK's solver is, from q = 0",
            "fk_jacobian_call": "robot.fk_jacobian(q, frame, None, out) (frame = robot.frame_index(tip))",
            "tips": {}}
     for tip in robot["tips"]:
         qs, goals = np.asarray(tip["qs"]), np.asarray(tip["goals"])
         frame = model.frame_index(tip["tip"])
         arrays = (np.empty((4, 4)), np.empty((6, model.nq), order="F"))
-        answers, times = timed_rounds(goals, lambda goal: peers.robot_ik(handarm, model, tip["tip"], goal),
-                                      robot["rounds"])
+        solver = handarm.IkSolver(model, tip["tip"])
+        answers, times = timed_rounds(goals, lambda goal: peers.converged_q(solver.solve(goal)), robot["rounds"])
+        # The same solves through the one-call form, handarm.ik(robot, tip, T), for the table beside.
+        _, ik_times = timed_rounds(goals, lambda goal: peers.robot_ik(handarm, model, tip["tip"], goal),
+                                   robot["rounds"])
         out["tips"][tip["tip"]] = {
             "frame_error": peers.frame_error(goals, qs, lambda q: model.fk(q, frame)),
             "fk_jacobian_us": peers.timed_per_call(list(qs), lambda q: model.fk_jacobian(q, frame, None, arrays)),
-            "answers": answers, "times_us": times}
+            "answers": answers, "times_us": times, "ik_times_us": ik_times}
     return out
 
 
@@ -240,6 +245,8 @@ def checked_rows(real, robot, pinocchio, data, results, skipped):
             row[library] = summary(verdicts(real, robot, pinocchio, tip, measured["answers"]), measured["times_us"])
             if "fk_jacobian_us" in measured:
                 row[library]["fk_jacobian_us"] = measured["fk_jacobian_us"]
+            if "ik_times_us" in measured:
+                row[library]["ik_median_us"] = statistics.median(measured["ik_times_us"])
         rows.append(row)
     return rows
 

@@ -188,32 +188,55 @@ py::tuple fkJacobian(Robot& robot, const Configuration& q, py::handle frame,
 // a third of a call, more with a keyword argument (out=, as a loop passes it; the times: docs/benchmarks.md).
 // The arguments are fkJacobian's, parsed as Python parses a def's; exceptions are translated as pybind11
 // translates them.
+// A METH_FASTCALL | METH_KEYWORDS call's arguments into `values` (holding the defaults; the first `required`
+// null), parsed as Python parses a def's: TypeError for too many, unknown, repeated or missing ones.
+template <size_t N>
+void parseFastcall(const char* function, const char* const (&names)[N], size_t required, PyObject* const* args,
+                   Py_ssize_t nargs, PyObject* kwnames, PyObject* (&values)[N]) {
+  const std::string called = std::string(function) + "()";
+  if (nargs > static_cast<Py_ssize_t>(N)) {
+    throw py::type_error(called + " takes at most " + std::to_string(N) + " arguments (" + std::to_string(nargs) +
+                         " given)");
+  }
+  std::copy(args, args + nargs, values);
+  const Py_ssize_t keywords = kwnames ? PyTuple_GET_SIZE(kwnames) : 0;
+  for (Py_ssize_t k = 0; k < keywords; ++k) {
+    PyObject* key = PyTuple_GET_ITEM(kwnames, k);
+    const auto known = std::find_if(std::begin(names), std::end(names), [key](const char* name) {
+      return PyUnicode_CompareWithASCIIString(key, name) == 0;
+    });
+    if (known == std::end(names)) {
+      throw py::type_error(called + " got an unexpected keyword argument '" + std::string(py::str(key)) + "'");
+    }
+    const auto position = known - std::begin(names);
+    if (position < nargs) throw py::type_error(called + " got multiple values for argument '" + *known + "'");
+    values[position] = args[nargs + k];
+  }
+  for (size_t i = 0; i < required; ++i) {
+    if (!values[i]) throw py::type_error(called + " missing required argument '" + names[i] + "'");
+  }
+}
+
+// The exception in flight as the Python error of a METH_FASTCALL function, translated as pybind11 translates it.
+void raiseInPython(const char* function) {
+  try {
+    throw;
+  } catch (py::error_already_set& e) {
+    e.restore();
+  } catch (...) {
+    if (!py::detail::apply_exception_translators(py::detail::get_local_internals().registered_exception_translators) &&
+        !py::detail::apply_exception_translators(py::detail::get_internals().registered_exception_translators)) {
+      PyErr_SetString(PyExc_SystemError,
+                      (std::string(function) + ": an exception escaped the exception translators").c_str());
+    }
+  }
+}
+
 PyObject* fkJacobianCall(PyObject* self, PyObject* const* args, Py_ssize_t nargs, PyObject* kwnames) {
   static const char* const names[] = {"q", "frame", "point", "out"};
   PyObject* values[] = {nullptr, nullptr, Py_None, Py_None};
   try {
-    if (nargs > 4)
-      throw py::type_error("fk_jacobian() takes at most 4 arguments (" + std::to_string(nargs) + " given)");
-    std::copy(args, args + nargs, values);
-    const Py_ssize_t keywords = kwnames ? PyTuple_GET_SIZE(kwnames) : 0;
-    for (Py_ssize_t k = 0; k < keywords; ++k) {
-      PyObject* key = PyTuple_GET_ITEM(kwnames, k);
-      const auto known = std::find_if(std::begin(names), std::end(names), [key](const char* name) {
-        return PyUnicode_CompareWithASCIIString(key, name) == 0;
-      });
-      if (known == std::end(names)) {
-        throw py::type_error("fk_jacobian() got an unexpected keyword argument '" + std::string(py::str(key)) + "'");
-      }
-      const auto position = known - std::begin(names);
-      if (position < nargs) {
-        throw py::type_error(std::string("fk_jacobian() got multiple values for argument '") + *known + "'");
-      }
-      values[position] = args[nargs + k];
-    }
-    if (!values[0] || !values[1]) {
-      throw py::type_error(std::string("fk_jacobian() missing required argument '") + (values[0] ? "frame" : "q") +
-                           "'");
-    }
+    parseFastcall("fk_jacobian", names, 2, args, nargs, kwnames, values);
     Robot& robot = py::cast<Robot&>(py::handle(self));
     const auto q = Configuration::ensure(values[0]);
     if (!q) throw py::error_already_set();
@@ -224,13 +247,8 @@ PyObject* fkJacobianCall(PyObject* self, PyObject* const* args, Py_ssize_t nargs
       point = py::detail::cast_op<Eigen::Vector3d>(caster);
     }
     return fkJacobian(robot, q, values[1], point, values[3]).release().ptr();
-  } catch (py::error_already_set& e) {
-    e.restore();
   } catch (...) {
-    if (!py::detail::apply_exception_translators(py::detail::get_local_internals().registered_exception_translators) &&
-        !py::detail::apply_exception_translators(py::detail::get_internals().registered_exception_translators)) {
-      PyErr_SetString(PyExc_SystemError, "fk_jacobian: an exception escaped the exception translators");
-    }
+    raiseInPython("fk_jacobian");
   }
   return nullptr;
 }
@@ -667,6 +685,60 @@ py::object traceOf(const IkResult& result) {
   return std::move(dict);
 }
 
+// IkResult is a struct sequence (a named tuple of C, as os.stat_result): made in C and read as a tuple's items,
+// where the attributes of a pybind11 class each cost a call through its dispatcher (0.4 us; 1 us for q), as much
+// as a short solve.
+PyStructSequence_Field kIkResultFields[] = {
+    {"status", "converged, iteration_limit, stuck, unreachable or invalid_input"},
+    {"q", "The answer (the best iterate unless converged): a float64 vector of the model's joints"},
+    {"iterations", "Iterations over all attempts"},
+    {"restarts", "Random restarts taken"},
+    {"position_error", "m"},
+    {"orientation_error", "rad"},
+    {"time_us", "The solve's wall time (us)"},
+    {"message", "Why the solve ended so, where it says more than the status"},
+    {"trace",
+     "With ik(..., trace=True): a dict of arrays, one row per iterate from the start (iterations + 1 rows): "
+     "iteration, q, error (the task error e), position_error, orientation_error. Else None."},
+    {nullptr, nullptr}};
+PyStructSequence_Desc kIkResultDescription = {"handarm.IkResult", "The outcome of one solve (ik, IkSolver.solve).",
+                                              kIkResultFields, 9};
+PyTypeObject* ik_result_type = nullptr;
+
+// The short repr (its status and errors in full precision, not q's array nor the trace).
+PyObject* ikResultRepr(PyObject* self) {
+  try {
+    const auto item = [self](Py_ssize_t k) { return py::handle(PyStructSequence_GetItem(self, k)); };
+    return py::str("IkResult(status=" + std::string(py::repr(item(0))) +
+                   ", iterations=" + std::string(py::repr(item(2))) + ", restarts=" + std::string(py::repr(item(3))) +
+                   ", position_error=" + std::string(py::repr(item(4))) +
+                   ", orientation_error=" + std::string(py::repr(item(5))) + ")")
+        .release()
+        .ptr();
+  } catch (...) {
+    raiseInPython("IkResult.__repr__");
+  }
+  return nullptr;
+}
+
+py::object resultObject(const IkResult& result) {
+  auto object = py::reinterpret_steal<py::object>(PyStructSequence_New(ik_result_type));
+  if (!object) throw py::error_already_set();
+  py::array_t<double> q(result.q.size());
+  std::copy(result.q.data(), result.q.data() + result.q.size(), q.mutable_data());
+  py::object items[] = {py::str(result.status),
+                        std::move(q),
+                        py::int_(result.iterations),
+                        py::int_(result.restarts),
+                        py::float_(result.position_error),
+                        py::float_(result.orientation_error),
+                        py::float_(result.time_us),
+                        py::str(result.message),
+                        traceOf(result)};
+  for (Py_ssize_t k = 0; k < 9; ++k) PyStructSequence_SetItem(object.ptr(), k, items[k].release().ptr());
+  return object;
+}
+
 // ik()'s target and q0 are read through views of numpy arrays, as fk's q: pybind11's Eigen casters convert
 // through numpy calls of their own, which cost a call from Python more than the rest of its arguments together.
 Configuration numbersOf(py::handle value, const char* where, const char* expected) {
@@ -704,6 +776,78 @@ Eigen::VectorXd seedOf(const Robot& robot, py::handle q0, const char* where) {
   Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(array.data(), array.size());
   robot.model.checkConfiguration(q, where);
   return q;
+}
+
+// One solve of `problem` from Python from q0, without the GIL: ik()'s and IkSolver.solve's. one_at_a_time, unless
+// null: locked once the GIL is released (a solve that holds it may need the GIL to look for Ctrl-C).
+py::object solveFromPython(const Robot& robot, const IkProblem& problem, const IkOptions& options,
+                           const Eigen::MatrixXd& goal, py::handle q0, std::mutex* one_at_a_time) {
+  Eigen::VectorXd q = seedOf(robot, q0, "q0");
+  std::optional<Interruption> interruption =
+      Interruption::ifLong(options.solve.time_budget_us > Interruption::kLongSolveUs);
+  IkResult result;
+  {
+    py::gil_scoped_release release;
+    std::unique_lock<std::mutex> lock;
+    if (one_at_a_time) lock = std::unique_lock<std::mutex>(*one_at_a_time);
+    result = problem.solve(goal, std::move(q), options, interruption ? &*interruption : nullptr);
+  }
+  return resultObject(result);
+}
+
+// ik() prepared once for a frame (or task) and options, solving one target per call: a loop of solves from Python
+// pays for the target and q0 alone, not for ik()'s options, lookups and cache key (about half of a short solve's
+// call, docs/benchmarks.md). A pose solver unless position_only or a PositionTask. One solve at a time: a call
+// from another thread waits for the running one, without the GIL.
+class IkSolver {
+ public:
+  IkSolver(const std::shared_ptr<Robot>& robot, py::handle frame, IkOptions options)
+      : robot_(robot),
+        options_(std::move(options)),
+        pose_(!options_.position_only &&
+              !(py::isinstance<TaskHandle>(frame) && frame.cast<const TaskHandle&>().task->dimension() == 3)),
+        problem_(robot, frame, options_, problemKey(*robot, frame, options_, pose_)) {}
+
+  py::object solve(py::handle target, py::handle q0) const {
+    const Eigen::MatrixXd goal = targetOf(target, "target");
+    if (pose_ && goal.rows() != 4) {
+      throw py::value_error(
+          "target: this IkSolver solves 4 x 4 poses; for a position of 3 make it with position_only=True");
+    }
+    return solveFromPython(*robot_, problem_, options_, goal, q0, &solving_);
+  }
+
+  const Robot& robot() const { return *robot_; }
+  bool pose() const { return pose_; }
+  const IkOptions& options() const { return options_; }
+
+ private:
+  std::shared_ptr<Robot> robot_;
+  IkOptions options_;
+  bool pose_;
+  IkProblem problem_;
+  mutable std::mutex solving_;
+};
+
+// IkSolver.solve as a METH_FASTCALL method, as Model.fk_jacobian: pybind11's dispatcher took about half of the call
+// to a short solve.
+PyObject* ikSolverSolveCall(PyObject* self, PyObject* const* args, Py_ssize_t nargs, PyObject* kwnames) {
+  static const char* const names[] = {"target", "q0"};
+  PyObject* values[] = {nullptr, Py_None};
+  try {
+    parseFastcall("solve", names, 1, args, nargs, kwnames, values);
+    return py::cast<const IkSolver&>(py::handle(self)).solve(values[0], values[1]).release().ptr();
+  } catch (...) {
+    raiseInPython("solve");
+  }
+  return nullptr;
+}
+
+// A METH_FASTCALL | METH_KEYWORDS function as a method of a pybind11 class.
+void addFastcallMethod(py::object& type, PyMethodDef& definition) {
+  PyObject* method = PyDescr_NewMethod(reinterpret_cast<PyTypeObject*>(type.ptr()), &definition);
+  if (method == nullptr) throw py::error_already_set();
+  type.attr(definition.ml_name) = py::reinterpret_steal<py::object>(method);
 }
 
 }  // namespace
@@ -808,9 +952,7 @@ PYBIND11_MODULE(_handarm, module) {
       "vector; out of the wrong shape, not contiguous or read-only), TypeError (out not a tuple of float64\n"
       "arrays, frame neither str nor int)."};
   py::object model_class = module.attr("Model");
-  PyObject* method = PyDescr_NewMethod(reinterpret_cast<PyTypeObject*>(model_class.ptr()), &fk_jacobian);
-  if (method == nullptr) throw py::error_already_set();
-  model_class.attr("fk_jacobian") = py::reinterpret_steal<py::object>(method);
+  addFastcallMethod(model_class, fk_jacobian);
 
   py::class_<ik::SolveOptions> solve_options(module, "SolveOptions",
                                              "ik::SolveOptions: the tolerances, limits, restarts and time budget of a "
@@ -915,24 +1057,11 @@ PYBIND11_MODULE(_handarm, module) {
            }),
            py::arg("robot"), py::arg("frame"), py::arg("point") = py::none(), py::arg("weights") = py::none());
 
-  py::class_<IkResult>(module, "IkResult", "The outcome of one solve.")
-      .def_readonly("status", &IkResult::status, "converged, iteration_limit, stuck, unreachable or invalid_input")
-      .def_readonly("q", &IkResult::q)
-      .def_readonly("iterations", &IkResult::iterations)
-      .def_readonly("restarts", &IkResult::restarts)
-      .def_readonly("position_error", &IkResult::position_error, "m")
-      .def_readonly("orientation_error", &IkResult::orientation_error, "rad")
-      .def_readonly("time_us", &IkResult::time_us)
-      .def_readonly("message", &IkResult::message)
-      .def_property_readonly("trace", &traceOf,
-                             "With ik(..., trace=True): a dict of arrays, one row per iterate from the start "
-                             "(iterations + 1 rows): iteration, q, error (the task error e), position_error, "
-                             "orientation_error. Else None.")
-      .def("__repr__", [](const IkResult& r) {
-        return "IkResult(status='" + r.status + "', iterations=" + std::to_string(r.iterations) +
-               ", restarts=" + std::to_string(r.restarts) + ", position_error=" + floatRepr(r.position_error) +
-               ", orientation_error=" + floatRepr(r.orientation_error) + ")";
-      });
+  ik_result_type = PyStructSequence_NewType(&kIkResultDescription);
+  if (ik_result_type == nullptr) throw py::error_already_set();
+  ik_result_type->tp_repr = &ikResultRepr;
+  PyType_Modified(ik_result_type);
+  module.add_object("IkResult", py::handle(reinterpret_cast<PyObject*>(ik_result_type)));
 
   module.def("solvers", &ik::solverNames, "The solvers' names, as handarm-kin --solver takes them.");
 
@@ -953,11 +1082,7 @@ PYBIND11_MODULE(_handarm, module) {
         std::unique_ptr<IkProblem>& problem = reuse.owns_lock() ? robot->ik_problem : own;
         if (!problem || !problem->isFor(key))
           problem = std::make_unique<IkProblem>(robot, frame, ik_options, std::move(key));
-        Eigen::VectorXd q = seedOf(*robot, q0, "q0");
-        std::optional<Interruption> interruption =
-            Interruption::ifLong(ik_options.solve.time_budget_us > Interruption::kLongSolveUs);
-        py::gil_scoped_release release;
-        return problem->solve(goal, std::move(q), ik_options, interruption ? &*interruption : nullptr);
+        return solveFromPython(*robot, *problem, ik_options, goal, q0, nullptr);
       },
       py::arg("robot"), py::arg("frame"), py::arg("target"), py::arg("solver") = "dls", py::arg("q0") = py::none(),
       py::arg("position_only") = false, py::arg("max_step") = py::none(), py::arg("switch_distance") = py::none(),
@@ -970,6 +1095,37 @@ PYBIND11_MODULE(_handarm, module) {
       "stuck_step, escape_perturbation, max_escapes, stall_decrease, stall_iterations, restarts, time_budget_us,\n"
       "seed (SolveOptions), max_step, max_joint_step, increment_evaluation, switch_distance (SolverSettings).\n"
       "trace: record every iterate in the result's trace.");
+
+  py::class_<IkSolver>(module, "IkSolver",
+                       "ik() prepared for one frame (or Task) and its options: solve(target, q0) per target, for a\n"
+                       "loop of solves from Python (each call pays for its target and q0 alone). Arguments as ik()'s;\n"
+                       "a pose solver (4 x 4 targets) unless position_only or a PositionTask.")
+      .def(py::init([](const std::shared_ptr<Robot>& robot, py::handle frame, const std::string& solver,
+                       bool position_only, std::optional<double> max_step, std::optional<double> switch_distance,
+                       const std::optional<Eigen::Vector3d>& point, const std::optional<ik::SolveOptions>& options,
+                       const std::optional<SolverArgs>& settings, const py::kwargs& keywords) {
+             return std::make_unique<IkSolver>(
+                 robot, frame,
+                 ikOptions(solver, position_only, max_step, switch_distance, point, options, settings, keywords));
+           }),
+           py::arg("robot"), py::arg("frame"), py::arg("solver") = "dls", py::arg("position_only") = false,
+           py::arg("max_step") = py::none(), py::arg("switch_distance") = py::none(), py::arg("point") = py::none(),
+           py::kw_only(), py::arg("options") = py::none(), py::arg("settings") = py::none())
+      .def_property_readonly(
+          "solver", [](const IkSolver& s) { return s.options().solver; }, "The solver's name")
+      .def_property_readonly("pose", &IkSolver::pose,
+                             "True: solves 4 x 4 poses; False: positions (a 4 x 4 target's position)")
+      .def("__repr__", [](const IkSolver& s) {
+        return "IkSolver(solver='" + s.options().solver + "', " + (s.pose() ? "pose" : "position") + " targets)";
+      });
+  static PyMethodDef ik_solver_solve = {
+      "solve", reinterpret_cast<PyCFunction>(reinterpret_cast<void (*)()>(&ikSolverSolveCall)),
+      METH_FASTCALL | METH_KEYWORDS,
+      "solve($self, target, q0=None)\n--\n\n"
+      "As ik(robot, frame, target, q0=q0, ...) with this solver's frame and options: an IkResult. target: a 4 x 4\n"
+      "pose (a position of 3 for a position solver); q0: the start (default zeros)."};
+  py::object ik_solver_class = module.attr("IkSolver");
+  addFastcallMethod(ik_solver_class, ik_solver_solve);
 
   module.def(
       "ik_batch",

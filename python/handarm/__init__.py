@@ -6,6 +6,7 @@
     J = robot.jacobian(np.zeros(robot.nq), "link6")                # 6 x nq, linear rows first
     T, J = robot.fk_jacobian(q, robot.frame_index("link6"), None, out)  # both in one call, into out = (T, J)
     res = handarm.ik(robot, "link6", target=T, solver="dls")       # res.status, res.q, res.iterations
+    solver = handarm.IkSolver(robot, "link6"); res = solver.solve(T, q0)  # ik() prepared, for a loop of targets
     res = handarm.ik(robot, handarm.PoseTask(robot, "link6", weights=w), T, solver="switched",
                      options=handarm.SolveOptions(restarts=0), settings=handarm.SolverSettings(max_step=0.01),
                      trace=True)                                   # res.trace["q"]: every iterate
@@ -51,6 +52,7 @@ from ._handarm import (  # noqa: F401
     ControlStatus,
     HandArmController,
     IkResult,
+    IkSolver,
     InvalidArgument,
     Model,
     ModelError,
@@ -69,7 +71,7 @@ from ._handarm import __version__  # noqa: F401  (CMake's project version, as ha
 from .runs import Run, RunError, read_run, read_table  # noqa: F401
 
 __all__ = [
-    "ConfigError", "ControlStatus", "HandArmController", "IkResult", "InvalidArgument", "Model", "ModelError", "PoseTask",
-    "PositionTask", "Run", "RunError", "SolveOptions", "SolverSettings", "Task", "check", "ik", "ik_batch", "read_run",
-    "read_table", "run", "solvers",
+    "ConfigError", "ControlStatus", "HandArmController", "IkResult", "IkSolver", "InvalidArgument", "Model",
+    "ModelError", "PoseTask", "PositionTask", "Run", "RunError", "SolveOptions", "SolverSettings", "Task", "check",
+    "ik", "ik_batch", "read_run", "read_table", "run", "solvers",
 ]

@@ -118,15 +118,24 @@ class PoseTask(Task):
     def __init__(self, robot: Model, frame: Frame, point: Optional[npt.ArrayLike] = None,
                  weights: Optional[npt.ArrayLike] = None) -> None: ...
 
-class IkResult:
-    status: str
-    q: Array
-    iterations: int
-    restarts: int
-    position_error: float
-    orientation_error: float
-    time_us: float
-    message: str
+class IkResult(Tuple[str, Array, int, int, float, float, float, str, Optional[Dict[str, Array]]]):
+    """A named tuple (a struct sequence, as os.stat_result)."""
+    @property
+    def status(self) -> str: ...
+    @property
+    def q(self) -> Array: ...
+    @property
+    def iterations(self) -> int: ...
+    @property
+    def restarts(self) -> int: ...
+    @property
+    def position_error(self) -> float: ...
+    @property
+    def orientation_error(self) -> float: ...
+    @property
+    def time_us(self) -> float: ...
+    @property
+    def message(self) -> str: ...
     @property
     def trace(self) -> Optional[Dict[str, Array]]:
         """With ik(..., trace=True): iteration, q, error, position_error, orientation_error per iterate."""
@@ -163,6 +172,28 @@ def ik(
     max_joint_step: float = ...,
     increment_evaluation: str = ...,
 ) -> IkResult: ...
+class IkSolver:
+    """ik() prepared for one frame (or Task) and its options; solve() per target."""
+    def __init__(
+        self,
+        robot: Model,
+        frame: Union[Frame, Task],
+        solver: str = "dls",
+        position_only: bool = False,
+        max_step: Optional[float] = None,
+        switch_distance: Optional[float] = None,
+        point: Optional[npt.ArrayLike] = None,
+        *,
+        options: Optional[SolveOptions] = None,
+        settings: Optional[SolverSettings] = None,
+        **keywords: Any,
+    ) -> None: ...
+    def solve(self, target: npt.ArrayLike, q0: Optional[npt.ArrayLike] = None) -> IkResult: ...
+    @property
+    def solver(self) -> str: ...
+    @property
+    def pose(self) -> bool: ...
+
 def ik_batch(
     robot: Model,
     frame: Union[Frame, Task],

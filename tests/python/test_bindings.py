@@ -423,3 +423,87 @@ def test_ik_on_a_tree_solves_the_fingertips_chain_and_keeps_the_other_joints():
         if result.status == "converged":
             np.testing.assert_allclose(hand.fk(result.q, "thumb_tip")[:3, 3], target[:3, 3], atol=2e-6)
     assert solved == 20
+
+
+# ---- IkSolver: ik() prepared once, one target per call ----
+
+def test_a_prepared_solver_gives_ik_s_answers_bit_for_bit_on_an_arm_and_a_tree():
+    hand = handarm.Model.from_urdf(os.path.join(ROBOTS, "puma560_salisbury.urdf"))
+    puma = handarm.Model.from_urdf(PUMA)
+    options = dict(time_budget_us=float("inf"), restarts=50, seed=7)
+    for robot, frame, kind in ((puma, "link6", {}), (puma, "link6", dict(solver="sdls", max_step=0.05)),
+                               (hand, "thumb_tip", {}), (hand, "thumb_tip", dict(position_only=True))):
+        solver = handarm.IkSolver(robot, frame, **kind, **options)
+        assert solver.pose == ("position_only" not in kind)
+        for q, q0 in zip(random_configurations(robot, 15, seed=5), random_configurations(robot, 15, seed=6)):
+            target = robot.fk(q, frame)
+            want = handarm.ik(robot, frame, target, q0=q0, **kind, **options)
+            got = solver.solve(target, q0)
+            assert (got.status, got.iterations, got.restarts) == (want.status, want.iterations, want.restarts)
+            np.testing.assert_array_equal(got.q, want.q)
+            np.testing.assert_array_equal(solver.solve(target, q0=q0).q, want.q)
+
+
+def test_a_prepared_solver_solves_what_it_was_made_for_and_says_so_otherwise():
+    puma = handarm.Model.from_urdf(PUMA)
+    T = puma.fk(GOAL_Q, "link6")
+    with pytest.raises(ValueError, match=r"^target: this IkSolver solves 4 x 4 poses; for a position of 3 make it "
+                                         r"with position_only=True$"):
+        handarm.IkSolver(puma, "link6").solve(T[:3, 3])
+    position = handarm.IkSolver(puma, "link6", position_only=True)
+    for target in (T, T[:3, 3]):
+        result = position.solve(target, GOAL_Q + 0.05)
+        assert result.status == "converged"
+        assert np.linalg.norm(puma.fk(result.q, "link6")[:3, 3] - T[:3, 3]) <= 1e-6
+    assert not handarm.IkSolver(puma, handarm.PositionTask(puma, "link6")).pose
+    assert repr(position) == "IkSolver(solver='dls', position targets)"
+    solver = handarm.IkSolver(puma, "link6")
+    with pytest.raises(TypeError, match=r"^solve\(\) missing required argument 'target'$"):
+        solver.solve()
+    with pytest.raises(TypeError, match=r"^solve\(\) got an unexpected keyword argument 'seed'$"):
+        solver.solve(T, seed=GOAL_Q)
+    with pytest.raises(TypeError, match=r"^solve\(\) got multiple values for argument 'target'$"):
+        solver.solve(T, target=T)
+    with pytest.raises(TypeError, match=r"^solve\(\) takes at most 2 arguments \(3 given\)$"):
+        solver.solve(T, GOAL_Q, GOAL_Q)
+    with pytest.raises(handarm.ModelError, match="q0"):
+        solver.solve(T, GOAL_Q[:5])
+    with pytest.raises(TypeError, match=r"^ik: unknown option 'tolerance'$"):
+        handarm.IkSolver(puma, "link6", tolerance=1e-3)
+
+
+def test_one_prepared_solver_shared_by_threads_gives_each_call_its_own_answer():
+    # Its workspace serves one solve at a time: a call from another thread waits, without the GIL.
+    import threading
+    puma = handarm.Model.from_urdf(PUMA)
+    solver = handarm.IkSolver(puma, "link6", time_budget_us=float("inf"), restarts=100)
+    targets = [puma.fk(q, "link6") for q in random_configurations(puma, 40, seed=12)]
+    expected = [solver.solve(T) for T in targets]
+    answers = [[None] * len(targets) for _ in range(3)]
+
+    def worker(k):
+        for _ in range(10):
+            for i in (range(len(targets)) if k % 2 == 0 else reversed(range(len(targets)))):
+                answers[k][i] = solver.solve(targets[i])
+
+    threads = [threading.Thread(target=worker, args=(k,)) for k in range(3)]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join()
+    for k in range(3):
+        for got, want in zip(answers[k], expected):
+            assert got.status == want.status and got.iterations == want.iterations
+            np.testing.assert_array_equal(got.q, want.q)
+
+
+def test_an_ik_result_is_a_named_tuple_of_its_fields():
+    puma = handarm.Model.from_urdf(PUMA)
+    result = handarm.IkSolver(puma, "link6").solve(puma.fk(GOAL_Q, "link6"), GOAL_Q + 0.05)
+    assert isinstance(result, handarm.IkResult) and isinstance(result, tuple)
+    status, q, iterations, restarts, position_error, orientation_error, time_us, message, trace = result
+    assert (status, iterations, restarts, message, trace) == ("converged", result.iterations, 0, "", None)
+    assert q.dtype == np.float64 and q.shape == (6,) and q.flags.writeable
+    assert position_error == result.position_error <= 1e-6 and time_us > 0
+    with pytest.raises(AttributeError):
+        result.status = "stuck"
