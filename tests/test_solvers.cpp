@@ -161,6 +161,92 @@ TEST(JacobianTranspose, FixedGainFollowsEquation9AndFeedForwardAddsEquation8) {
   EXPECT_LT((dq - 0.005 * gamma * j.transpose() * e).norm(), 1e-15);
 }
 
+// Memo §7's matrix gain: Δq = Λ_n Jᵀ K_E e minimises V (eq. 6) of the linearised task over k conjugate directions.
+// With k = 1 it is eq. 11's step (with S_n too); with more, V of the linearised step falls at least as far as with
+// eq. 11's λ_n, and V itself at every step; with k = 6 on the Puma's 6 joints it is the Newton step J⁻¹ e.
+TEST(JacobianTranspose, TheMatrixGainIsEquation11WithOneDirectionAndLowersVAtLeastAsFarWithMore) {
+  const Model model = Model::fromUrdfFile(robotPath("puma560_salisbury.urdf"));
+  std::mt19937 rng(12);
+  Eigen::VectorXd weights(6);
+  weights << 1, 2, 3, 0.5, 0.2, 0.1;  // a K_E other than I
+  const auto withGain = [](JacobianTransposeOptions::Gain gain, int directions, bool torque_limited) {
+    JacobianTransposeOptions options;
+    options.gain = gain;
+    options.directions = directions;
+    if (torque_limited) options.torque_limit = Eigen::VectorXd::Constant(15, 0.02);
+    return options;
+  };
+  int strictly_lower = 0;
+  for (int problem = 0; problem < 50; ++problem) {
+    PoseTask task(model, "f1_tip");
+    task.setWeights(weights);
+    const bool torque_limited = problem % 2 == 1;
+    JacobianTranspose eq11(model, 6, withGain(JacobianTransposeOptions::Gain::kAdaptive, 1, torque_limited));
+    JacobianTranspose one(model, 6, withGain(JacobianTransposeOptions::Gain::kMatrix, 1, torque_limited));
+    JacobianTranspose three(model, 6, withGain(JacobianTransposeOptions::Gain::kMatrix, 3, torque_limited));
+    const Eigen::VectorXd q = randomConfiguration(model, rng);
+    const Target target = fkTarget(model, "f1_tip", q + 0.05 * Eigen::VectorXd::Random(model.nq()));
+    model::Data data(model);
+    model::forwardKinematics(model, data, q);
+    Eigen::VectorXd e(6), dq_eq11(15), dq_one(15), dq_three(15);
+    Eigen::MatrixXd j(6, 15);
+    task.evaluate(data, target, e, j);
+    eq11.step(task, target, q, dq_eq11);
+    one.step(task, target, q, dq_one);
+    three.step(task, target, q, dq_three);
+    ASSERT_LE((dq_one - dq_eq11).norm(), 1e-14 * dq_eq11.norm()) << "problem " << problem;
+    const auto linearised_v = [&](const Eigen::VectorXd& dq) {
+      return 0.5 * (e - j * dq).dot(weights.cwiseProduct(e - j * dq));
+    };
+    ASSERT_LE(linearised_v(dq_three), linearised_v(dq_eq11) * (1 + 1e-12)) << "problem " << problem;
+    strictly_lower += linearised_v(dq_three) < 0.5 * linearised_v(dq_eq11);
+  }
+  EXPECT_GE(strictly_lower, 45);  // and mostly by half or more
+
+  const Model puma = Model::fromUrdfFile(robotPath("puma560.urdf"));
+  PoseTask flange(puma, "flange");
+  JacobianTranspose newton(puma, 6, withGain(JacobianTransposeOptions::Gain::kMatrix, 6, false));
+  const Eigen::VectorXd q = (Eigen::VectorXd(6) << 0.3, -0.4, 0.2, 0.5, -0.6, 0.7).finished();
+  const Target target = fkTarget(puma, "flange", q + Eigen::VectorXd::Constant(6, 0.01));
+  model::Data data(puma);
+  model::forwardKinematics(puma, data, q);
+  Eigen::VectorXd e(6), dq(6);
+  Eigen::MatrixXd j(6, 6);
+  flange.evaluate(data, target, e, j);
+  newton.step(flange, target, q, dq);
+  const Eigen::VectorXd expected = j.fullPivLu().solve(e);
+  EXPECT_LE((dq - expected).norm(), 1e-8 * expected.norm());
+}
+
+TEST(JacobianTranspose, TheMatrixGainLowersVAtEveryStep) {
+  const Model model = Model::fromUrdfFile(robotPath("puma560_salisbury.urdf"));
+  std::mt19937 rng(13);
+  JacobianTransposeOptions options;
+  options.gain = JacobianTransposeOptions::Gain::kMatrix;
+  for (int problem = 0; problem < 50; ++problem) {
+    PoseTask task(model, "f1_tip");
+    JacobianTranspose matrix(model, 6, options);
+    Eigen::VectorXd q = randomConfiguration(model, rng);
+    const Target target = fkTarget(model, "f1_tip", q + 0.05 * Eigen::VectorXd::Random(model.nq()));
+    model::Data data(model);
+    Eigen::VectorXd e(6), dq(model.nq());
+    Eigen::MatrixXd j(6, model.nq());
+    const auto lyapunov = [&](const Eigen::VectorXd& at) {
+      model::forwardKinematics(model, data, at);
+      task.evaluate(data, target, e, j);
+      return 0.5 * e.squaredNorm();
+    };
+    double v = lyapunov(q);
+    for (int step = 0; step < 10 && v > 1e-20; ++step) {
+      matrix.step(task, target, q, dq);
+      q += dq;
+      const double next = lyapunov(q);
+      ASSERT_LT(next, v) << "problem " << problem << " step " << step;
+      v = next;
+    }
+  }
+}
+
 // The finger paper's singular starts on the Shadow index finger (limits ignored, as in the paper).
 class FingerPaperStarts : public ::testing::TestWithParam<std::tuple<const char*, int>> {};
 

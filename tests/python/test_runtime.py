@@ -131,7 +131,7 @@ def test_check_gives_the_clis_exact_message_for_every_bad_config():
     ("period_not_a_number", "controller.period", 14, "'fast' is not a number"),
     ("period_zero", "controller.period", 14, "0 is out of range [1e-05, 10]"),
     ("solver_unknown", "controller.solver", 14,
-     "unknown solver 'newton' (solvers: jt, jt-fixed, jt-optimal, pinv, dls, sdls, msdls, jt-msdls, switched)"),
+     "unknown solver 'newton' (solvers: jt, jt-fixed, jt-optimal, jt-matrix, pinv, dls, sdls, msdls, jt-msdls, switched)"),
 ])
 def test_config_error_names_file_line_key_and_message(name, key, line, message):
     path = os.path.join(BAD_CONFIGS, name + ".yaml")

@@ -14,8 +14,13 @@ JacobianTranspose::JacobianTranspose(const model::Model& model, int task_dimensi
       options_(std::move(options)),
       error_(task_dimension),
       tau_(model.nq()),
+      scale_(Eigen::VectorXd::Ones(model.nq())),
       direction_(model.nq()),
-      task_motion_(task_dimension) {
+      task_motion_(task_dimension),
+      residual_(task_dimension),
+      gradient_(model.nq()),
+      conjugate_(model.nq()),
+      preconditioned_(model.nq()) {
   const int n = model.nq();
   if (options_.torque_limit.size() != 0 && options_.torque_limit.size() != n) {
     throw std::invalid_argument("jacobian transpose: torque_limit needs one value per joint (" + std::to_string(n) +
@@ -28,6 +33,7 @@ JacobianTranspose::JacobianTranspose(const model::Model& model, int task_dimensi
   if (!(options_.lambda > 0) || !(options_.period > 0)) {
     throw std::invalid_argument("jacobian transpose: lambda and period must be positive");
   }
+  if (options_.directions < 1) throw std::invalid_argument("jacobian transpose: directions must be at least 1");
 }
 
 const char* JacobianTranspose::name() const {
@@ -35,8 +41,45 @@ const char* JacobianTranspose::name() const {
     case JacobianTransposeOptions::Gain::kFixed: return "jt-fixed";
     case JacobianTransposeOptions::Gain::kAdaptive: return "jt";
     case JacobianTransposeOptions::Gain::kOptimalScale: return "jt-optimal";
+    case JacobianTransposeOptions::Gain::kMatrix: return "jt-matrix";
   }
   return "jt";
+}
+
+void JacobianTranspose::precondition(const Eigen::VectorXd& gradient, Eigen::VectorXd& out) const {
+  if (options_.gain_matrix.size() != 0) {
+    out.noalias() = options_.gain_matrix * gradient;  // q̇ = Λ Jᵀ K_E e
+  } else {
+    out = gradient.cwiseProduct(scale_);
+  }
+}
+
+// Memo §7: "considering the gain λ of the loop not simply as a scalar, but as a full n_j × n_j matrix". Eq. 11
+// picks the length along d = S Jᵀ K e that minimises V (eq. 6) of the linearised task; Λ_n picks the step in the
+// span of k directions d, (S JᵀJ) d, ... that minimises the same V: k steps of conjugate gradients on
+// JᵀJ Δq = Jᵀ e preconditioned by S (CGLS), each eq. 11's optimal length along a direction conjugate to the
+// previous ones. So Δq = Λ_n Jᵀ K e with Λ_n = p(S JᵀJ) S, a polynomial of degree k - 1; k = 1 is eq. 11, and V
+// falls at least as far as with eq. 11's λ_n. Where J's rows mix metres and radians, steepest descent zig-zags
+// across the long valley of V that the mix makes; the conjugate directions do not. Only products with J and Jᵀ:
+// no inverse of J Jᵀ, O(k m n) a step.
+void JacobianTranspose::addMatrixGainStep(const Eigen::MatrixXd& j, Eigen::Ref<Eigen::VectorXd> dq) {
+  residual_ = error_;  // e − J Δq at Δq = 0
+  gradient_ = tau_;    // Jᵀ (e − J Δq)
+  conjugate_ = direction_;
+  double gamma = gradient_.dot(direction_);
+  for (int k = 0; k < options_.directions && gamma > kTiny; ++k) {
+    task_motion_.noalias() = j * conjugate_;
+    const double curvature = task_motion_.squaredNorm();
+    if (curvature <= kTiny) break;
+    const double length = gamma / curvature;  // eq. 11 along the k-th direction
+    dq += length * conjugate_;
+    residual_ -= length * task_motion_;
+    gradient_.noalias() = j.transpose() * residual_;
+    precondition(gradient_, preconditioned_);
+    const double next = gradient_.dot(preconditioned_);
+    conjugate_ = preconditioned_ + (next / gamma) * conjugate_;
+    gamma = next;
+  }
 }
 
 void JacobianTranspose::computeStep(const StepInput& input, Eigen::Ref<Eigen::VectorXd> dq) {
@@ -45,16 +88,14 @@ void JacobianTranspose::computeStep(const StepInput& input, Eigen::Ref<Eigen::Ve
   const double error_norm = error_.norm();
   if (error_norm > options_.max_error_norm) error_ *= options_.max_error_norm / error_norm;
   tau_.noalias() = j.transpose() * error_;  // τ = Jᵀ K_E e, the virtual joint torque of Fig. 1
-  if (options_.gain_matrix.size() != 0) {
-    direction_.noalias() = options_.gain_matrix * tau_;  // memo §7: q̇ = Λ Jᵀ K_E e
-  } else if (options_.gain == JacobianTransposeOptions::Gain::kAdaptive && options_.torque_limit.size() != 0) {
+  using Gain = JacobianTransposeOptions::Gain;
+  if ((options_.gain == Gain::kAdaptive || options_.gain == Gain::kMatrix) && options_.torque_limit.size() != 0) {
     // S_n: scale down the joints whose τ exceeds its limit (eq. 11).
-    direction_ = tau_.cwiseProduct((options_.torque_limit.array() / tau_.array().abs().max(kTiny)).min(1.0).matrix());
-  } else {
-    direction_ = tau_;
+    scale_ = (options_.torque_limit.array() / tau_.array().abs().max(kTiny)).min(1.0).matrix();
   }
-  double gain = options_.lambda;
-  if (options_.gain != JacobianTransposeOptions::Gain::kFixed) {
+  precondition(tau_, direction_);
+  double gain = options_.gain == Gain::kMatrix ? 0.0 : options_.lambda;
+  if (options_.gain == Gain::kAdaptive || options_.gain == Gain::kOptimalScale) {
     // Memo eq. 11 (finger paper eq. 13 when S = I, K_E = I, T = 1):
     //   λ_n = (1/T) (eᵀ K J S Jᵀ K e) / (eᵀ K J S Jᵀ K J S Jᵀ K e) = (1/T) (eᵀ J d) / ‖J d‖²,  d = S Jᵀ K e,
     // with e and J already weighted by √K_E: the step along d that minimises V of the linearised task.
@@ -68,6 +109,7 @@ void JacobianTranspose::computeStep(const StepInput& input, Eigen::Ref<Eigen::Ve
     gain += error_.dot(input.velocity) / std::max(tau_.squaredNorm(), kTiny);
   }
   dq = options_.period * gain * direction_;
+  if (options_.gain == Gain::kMatrix) addMatrixGainStep(j, dq);
 }
 
 }  // namespace handarm::ik

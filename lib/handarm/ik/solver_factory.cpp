@@ -25,8 +25,8 @@ void SolverSettings::setIncrementEvaluation(IncrementEvaluation evaluation) {
 }
 
 const std::vector<std::string>& solverNames() {
-  static const std::vector<std::string> names = {"jt",   "jt-fixed", "jt-optimal", "pinv",    "dls",
-                                                 "sdls", "msdls",    "jt-msdls",   "switched"};
+  static const std::vector<std::string> names = {"jt",  "jt-fixed", "jt-optimal", "jt-matrix", "pinv",
+                                                 "dls", "sdls",     "msdls",      "jt-msdls",  "switched"};
   return names;
 }
 
@@ -40,6 +40,7 @@ std::unique_ptr<Solver> makeSolver(const std::string& name, const model::Model& 
   if (name == "jt") return jacobianTranspose(JacobianTransposeOptions::Gain::kAdaptive);
   if (name == "jt-fixed") return jacobianTranspose(JacobianTransposeOptions::Gain::kFixed);
   if (name == "jt-optimal") return jacobianTranspose(JacobianTransposeOptions::Gain::kOptimalScale);
+  if (name == "jt-matrix") return jacobianTranspose(JacobianTransposeOptions::Gain::kMatrix);
   if (name == "pinv") return std::make_unique<Pseudoinverse>(model, task_dimension, settings.pseudoinverse);
   if (name == "dls") return std::make_unique<DampedLeastSquares>(model, task_dimension, settings.damped_least_squares);
   if (name == "sdls") return std::make_unique<Sdls>(model, task_dimension, settings.sdls);

@@ -16,7 +16,7 @@
 namespace handarm::ik {
 
 // The parameters of every solver; makeSolver uses the part its solver needs (the gain of `jacobian_transpose`
-// is set by the name: jt, jt-fixed, jt-optimal).
+// is set by the name: jt, jt-fixed, jt-optimal, jt-matrix).
 struct SolverSettings {
   JacobianTransposeOptions jacobian_transpose;
   PseudoinverseOptions pseudoinverse;
@@ -34,7 +34,8 @@ struct SolverSettings {
   void setIncrementEvaluation(IncrementEvaluation evaluation);
 };
 
-// "jt" (memo eq. 11), "jt-fixed" (eq. 9/10), "jt-optimal" (finger paper eq. 13), "pinv" (memo eq. 4),
+// "jt" (memo eq. 11), "jt-fixed" (eq. 9/10), "jt-optimal" (finger paper eq. 13), "jt-matrix" (memo §7's
+// matrix gain), "pinv" (memo eq. 4),
 // "dls", "sdls", "msdls", "jt-msdls" (Algorithm 1), "switched".
 const std::vector<std::string>& solverNames();
 

@@ -161,9 +161,9 @@ void readSchedule(const YamlNode& node, ik::GainScheduleOptions& schedule) {
 }
 
 ControllerConfig readController(const YamlNode& node) {
-  node.allowOnly({"scheme", "period", "arm_group", "hand_group", "gain", "lambda", "feed_forward", "restoring_gain",
-                  "hand_reference", "limit_velocity", "schedule", "solver", "max_step", "max_joint_step",
-                  "increment_evaluation", "switch_distance"});
+  node.allowOnly({"scheme", "period", "arm_group", "hand_group", "gain", "gain_directions", "lambda", "feed_forward",
+                  "restoring_gain", "hand_reference", "limit_velocity", "schedule", "solver", "max_step",
+                  "max_joint_step", "increment_evaluation", "switch_distance"});
   ControllerConfig controller;
   controller.scheme = node.string("scheme", "hand_arm") == "solver" ? ControlScheme::kSolver : ControlScheme::kHandArm;
   if (const auto scheme = node.optional("scheme")) scheme->choice({"hand_arm", "solver"});
@@ -172,11 +172,15 @@ ControllerConfig readController(const YamlNode& node) {
   controller.hand_group = node.string("hand_group", controller.hand_group);
   ik::JacobianTransposeOptions& jt = controller.hand_arm.jacobian_transpose;
   if (const auto gain = node.optional("gain")) {
-    const std::string name = gain->choice({"adaptive", "fixed", "optimal"});
+    const std::string name = gain->choice({"adaptive", "fixed", "optimal", "matrix"});
     jt.gain = name == "fixed"     ? ik::JacobianTransposeOptions::Gain::kFixed
               : name == "optimal" ? ik::JacobianTransposeOptions::Gain::kOptimalScale
+              : name == "matrix"  ? ik::JacobianTransposeOptions::Gain::kMatrix
                                   : ik::JacobianTransposeOptions::Gain::kAdaptive;
   }
+  // The matrix gain's directions, for the hand-arm scheme's and the jt-matrix solver's.
+  jt.directions = node.integer("gain_directions", jt.directions, 1, 64);
+  controller.solver_settings.jacobian_transpose.directions = jt.directions;
   jt.lambda = node.positive("lambda", jt.lambda, kMaxGain);
   jt.feed_forward = node.boolean("feed_forward", jt.feed_forward);
   ik::HandArmOptions& redundancy = controller.hand_arm.redundancy;
