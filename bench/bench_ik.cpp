@@ -1,12 +1,16 @@
 // IK on the Puma's 6-D problem (2000 random in-limit targets, fixed seed, three starts: q = 0, the
 // nominal pose qn, random) for every solver of ours with its default settings and for KDL's LMA and NR_JL;
 // the finger paper's 4-DOF position problem from q = 0 with the paper's settings, and 2000 random fingertip
-// positions from q = 0 with the default settings; and the time to give up on an unreachable target. Each benchmark
+// positions from q = 0 with the default settings; memo §7's matrix gain against eq. 11's scalar gain, one descent
+// each; and the time to give up on an unreachable target. Each benchmark
 // runs its whole sweep once and reports the solve rate within the joint limits, the median and p95 µs.
 #include <algorithm>
 #include <chrono>
 #include <limits>
+#include <memory>
 #include <random>
+#include <string>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 #include <kdl/chainfksolverpos_recursive.hpp>
@@ -30,6 +34,8 @@ struct Problem {
   Eigen::VectorXd start;
 };
 
+constexpr int kNearStart = 3;  // the starts: 0 zero, 1 nominal, 2 random, 3 near an answer
+
 // The same problems for every solver: targets from random in-limit configurations, then the start.
 std::vector<Problem> pumaProblems(const model::Model& model, int start_kind) {
   std::mt19937 rng(2000);
@@ -46,9 +52,15 @@ std::vector<Problem> pumaProblems(const model::Model& model, int start_kind) {
                                       .cwiseMin(model.upperLimits());
   std::vector<Problem> problems;
   for (int i = 0; i < kTargets; ++i) {
-    model::forwardKinematics(model, data, draw());
+    const Eigen::VectorXd answer = draw();
+    model::forwardKinematics(model, data, answer);
     const Eigen::Isometry3d goal = data.oMf[model.frameIndex("flange")];
-    problems.push_back({goal, start_kind == 0 ? Eigen::VectorXd::Zero(6) : start_kind == 1 ? nominal : draw()});
+    Eigen::VectorXd start = start_kind == 0 ? Eigen::VectorXd::Zero(6) : start_kind == 1 ? nominal : draw();
+    if (start_kind == kNearStart) {  // a tracking loop's start: within 0.2 rad of an answer
+      for (int j = 0; j < 6; ++j) start[j] = answer[j] + std::uniform_real_distribution<double>(-0.2, 0.2)(rng);
+      start = start.cwiseMax(model.lowerLimits()).cwiseMin(model.upperLimits());
+    }
+    problems.push_back({goal, start});
   }
   return problems;
 }
@@ -80,6 +92,62 @@ void ours(benchmark::State& state, const std::string& solver_name, int start_kin
       solved += result.status == ik::Status::kConverged && model.withinLimits(q);
     }
     report(state, times, solved);
+  }
+}
+
+// Memo §7's matrix gain against eq. 11's scalar λ_n on the same 6-D targets (metres and radians): one descent
+// each from the start (no restart, no time budget, at most kMatrixGainIterations) to the default tolerance of
+// 1e-6. Per gain: the share converged, and the median iterations and time on the targets that every gain
+// converged on (the same targets for each), so that the ratios compare like with like.
+constexpr int kMatrixGainIterations = 20000;
+
+void matrixGain(benchmark::State& state, int start_kind) {
+  const model::Model model = puma();
+  const auto problems = pumaProblems(model, start_kind);
+  ik::PoseTask task(model, "flange");
+  const std::vector<int> gains = {0, 2, 3, 6};  // directions; 0: eq. 11's scalar λ_n (jt)
+  std::vector<std::unique_ptr<ik::Solver>> solvers;
+  for (const int directions : gains) {
+    ik::SolverSettings settings;
+    settings.jacobian_transpose.directions = std::max(directions, 1);
+    solvers.push_back(ik::makeSolver(directions == 0 ? "jt" : "jt-matrix", model, 6, settings));
+  }
+  ik::SolveOptions options;
+  options.restarts = 0;
+  options.max_iterations = kMatrixGainIterations;
+  options.time_budget_us = std::numeric_limits<double>::infinity();
+  for (auto _ : state) {
+    std::vector<std::vector<double>> times(gains.size()), iterations(gains.size());
+    std::vector<int> converged(gains.size(), 0);
+    std::vector<ik::SolveResult> results(gains.size());
+    for (const Problem& problem : problems) {
+      ik::Target target;
+      target.pose = problem.goal;
+      for (size_t g = 0; g < gains.size(); ++g) {
+        Eigen::VectorXd q = problem.start;
+        results[g] = solvers[g]->solve(task, target, q, options);
+        converged[g] += results[g].status == ik::Status::kConverged;
+      }
+      if (!std::all_of(results.begin(), results.end(),
+                       [](const ik::SolveResult& r) { return r.status == ik::Status::kConverged; })) {
+        continue;
+      }
+      for (size_t g = 0; g < gains.size(); ++g) {
+        times[g].push_back(results[g].time_us);
+        iterations[g].push_back(results[g].iterations);
+      }
+    }
+    const auto median = [](std::vector<double>& values) {
+      std::sort(values.begin(), values.end());
+      return values.empty() ? 0.0 : values[values.size() / 2];
+    };
+    state.counters["common_targets"] = static_cast<double>(times[0].size());
+    for (size_t g = 0; g < gains.size(); ++g) {
+      const std::string gain = gains[g] == 0 ? "scalar" : "matrix" + std::to_string(gains[g]);
+      state.counters[gain + "_converged_pct"] = 100.0 * converged[g] / static_cast<double>(problems.size());
+      state.counters[gain + "_median_iterations"] = median(iterations[g]);
+      state.counters[gain + "_median_us"] = median(times[g]);
+    }
   }
 }
 
@@ -228,6 +296,11 @@ void registerAll() {
         ->Iterations(1)
         ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark((std::string("puma6d/kdl-nr-jl/") + starts[start]).c_str(), kdlNrJl, start)
+        ->Iterations(1)
+        ->Unit(benchmark::kMillisecond);
+  }
+  for (const auto& [start, name] : {std::pair{0, "zero"}, std::pair{kNearStart, "near"}}) {
+    benchmark::RegisterBenchmark((std::string("matrix_gain/") + name).c_str(), matrixGain, start)
         ->Iterations(1)
         ->Unit(benchmark::kMillisecond);
   }
