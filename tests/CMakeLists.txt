@@ -178,6 +178,21 @@ add_test(NAME reproduce.real_plots
                  ${PROJECT_SOURCE_DIR}/configs/figures/real_presses.json)
 set_tests_properties(reproduce.real_csv PROPERTIES FIXTURES_SETUP real_csv LABELS "reproduce;real_robots")
 set_tests_properties(reproduce.real_plots PROPERTIES FIXTURES_REQUIRED real_csv LABELS "reproduce;real_robots")
+# Memo section 7's proposals beside the memo's scheme on the same tasks (docs/beyond.md): tools/beyond_figures.sh's
+# runs, the claims asserted (and shown to fail just past each limit), plotted.
+add_test(NAME reproduce.beyond_csv
+         COMMAND ${PROJECT_SOURCE_DIR}/tools/beyond_figures.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_BINARY_DIR}/figures)
+add_test(NAME reproduce.beyond_claims
+         COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/check_beyond.py ${CMAKE_BINARY_DIR}/figures)
+add_test(NAME reproduce.beyond_claims_can_fail
+         COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/check_beyond_fail.py
+                 ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/check_beyond.py ${CMAKE_BINARY_DIR}/figures)
+add_test(NAME reproduce.beyond_plots
+         COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/check_plots.py ${PROJECT_SOURCE_DIR}/tools/plot.py
+                 ${CMAKE_BINARY_DIR}/figures ${PROJECT_SOURCE_DIR}/configs/figures/beyond.json)
+set_tests_properties(reproduce.beyond_csv PROPERTIES FIXTURES_SETUP beyond_csv LABELS "reproduce;real_robots")
+set_tests_properties(reproduce.beyond_claims reproduce.beyond_claims_can_fail reproduce.beyond_plots
+                     PROPERTIES FIXTURES_REQUIRED beyond_csv LABELS "reproduce;real_robots")
 
 # handarm-run end to end: real processes on UDP multicast in the test's own network namespace.
 handarm_add_test(test_run test_run.cpp NETNS LIBS handarm_runtime nlohmann_json::nlohmann_json)

@@ -247,6 +247,60 @@ TEST(JacobianTranspose, TheMatrixGainLowersVAtEveryStep) {
   }
 }
 
+// Memo §7's claim for the matrix gain where the forward kinematics mixes metres and radians: on Puma pose targets
+// from starts within 0.2 rad of an answer (bench_ik's matrix_gain/near, here 200 of them), one descent each, the
+// median iterations to 1e-6 on the targets both gains reach fall by at least kFewerIterations with three
+// directions (13.9x on the benchmark's 2,000); two directions are not enough for it.
+TEST(JacobianTranspose, TheMatrixGainReachesPumaPosesInAtLeastTenTimesFewerIterations) {
+  constexpr double kFewerIterations = 10;
+  const Model model = Model::fromUrdfFile(robotPath("puma560.urdf"));
+  PoseTask task(model, "flange");
+  std::mt19937 rng(14);
+  std::vector<std::pair<Target, Eigen::VectorXd>> problems;
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::VectorXd answer = randomConfiguration(model, rng);
+    const Eigen::VectorXd start =
+        (answer + 0.2 * Eigen::VectorXd::Random(6)).cwiseMax(model.lowerLimits()).cwiseMin(model.upperLimits());
+    problems.emplace_back(fkTarget(model, "flange", answer), start);
+  }
+  SolveOptions options;
+  options.restarts = 0;
+  options.max_iterations = 20000;
+  options.time_budget_us = std::numeric_limits<double>::infinity();
+  const auto iterations = [&](const std::string& name, int directions) {
+    SolverSettings settings;
+    settings.jacobian_transpose.directions = directions;
+    auto solver = makeSolver(name, model, 6, settings);
+    std::vector<int> counts;  // -1: not converged
+    for (const auto& [target, start] : problems) {
+      Eigen::VectorXd q = start;
+      const SolveResult result = solver->solve(task, target, q, options);
+      counts.push_back(result.status == Status::kConverged ? result.iterations : -1);
+    }
+    return counts;
+  };
+  const std::vector<int> scalar = iterations("jt", 1);
+  const auto fewer = [&](int directions) {
+    const std::vector<int> matrix = iterations("jt-matrix", directions);
+    std::vector<double> theirs, ours;
+    for (size_t i = 0; i < problems.size(); ++i) {
+      if (scalar[i] < 0 || matrix[i] < 0) continue;
+      theirs.push_back(scalar[i]);
+      ours.push_back(matrix[i]);
+    }
+    EXPECT_GE(std::count_if(matrix.begin(), matrix.end(), [](int n) { return n >= 0; }),
+              std::count_if(scalar.begin(), scalar.end(), [](int n) { return n >= 0; }))
+        << directions << " directions converge on fewer targets than eq. 11";
+    std::nth_element(theirs.begin(), theirs.begin() + theirs.size() / 2, theirs.end());
+    std::nth_element(ours.begin(), ours.begin() + ours.size() / 2, ours.end());
+    std::cout << directions << " directions: median " << ours[ours.size() / 2] << " iterations against eq. 11's "
+              << theirs[theirs.size() / 2] << " on " << ours.size() << " targets\n";
+    return theirs[theirs.size() / 2] / ours[ours.size() / 2];
+  };
+  EXPECT_GE(fewer(3), kFewerIterations);
+  EXPECT_LT(fewer(2), kFewerIterations);
+}
+
 // The finger paper's singular starts on the Shadow index finger (limits ignored, as in the paper).
 class FingerPaperStarts : public ::testing::TestWithParam<std::tuple<const char*, int>> {};
 

@@ -277,6 +277,44 @@ def realtime_section(folder, summary):
                     "is for an otherwise idle machine).", ""] + table + [""]
 
 
+MATRIX_GAIN_FEWER = 10.0  # issue 29: memo section 7's matrix gain against eq. 11's scalar gain, median iterations
+
+
+def matrix_gain_section(runs, summary):
+    """bench_ik's matrix_gain/*: memo section 7's matrix gain beside eq. 11's scalar gain, one descent each."""
+    lines = ["## IK: memo §7's matrix gain against eq. 11's scalar gain (Puma 6-D pose, 2000 targets)", ""]
+    found = [(start, runs[f"matrix_gain/{start}"]) for start in ("near", "zero") if f"matrix_gain/{start}" in runs]
+    if not found:
+        return lines + ["not measured: no matrix_gain/* in bench_ik's JSON", ""]
+    lines += ["The targets of the IK section (metres and radians), one descent from the start (no restart, no time "
+              "budget, at most 20,000 iterations) to the default tolerance 1e-6: `jt` (eq. 11's λ_n) and `jt-matrix` "
+              "with k directions (Λ_n: eq. 11's optimal step over k conjugate directions; docs/beyond.md). Start "
+              "`near`: within 0.2 rad of an answer (a tracking loop's case); `zero`: q = 0. Converged: of all 2000 "
+              "targets; iterations and times (wall clock per solve): medians over the targets every gain converged "
+              "on (the same targets for each).", "",
+              "| start | gain | converged (%) | median iterations | x fewer than eq. 11 | median (us) |",
+              "|---|---|---|---|---|---|"]
+    for start, b in found:
+        scalar = b["scalar_median_iterations"]
+        for gain, label in (("scalar", "eq. 11 (jt)"), ("matrix2", "k = 2"), ("matrix3", "k = 3 (default)"),
+                            ("matrix6", "k = 6")):
+            fewer = scalar / b[f"{gain}_median_iterations"] if b[f"{gain}_median_iterations"] else float("nan")
+            lines.append(f"| {start} ({b['common_targets']:.0f} common) | {label} | {b[f'{gain}_converged_pct']:.2f} | "
+                         f"{b[f'{gain}_median_iterations']:.0f} | {fewer:.1f} | {b[f'{gain}_median_us']:.1f} |")
+    lines.append("")
+    near = dict(found).get("near")
+    if near:
+        fewer = near["scalar_median_iterations"] / near["matrix3_median_iterations"]
+        summary.append(("Memo §7's matrix gain (k = 3) against eq. 11's λ_n: median iterations to 1e-6, Puma pose "
+                        "from near an answer",
+                        f"{near['matrix3_median_iterations']:.0f} iterations, {near['matrix3_median_us']:.0f} us",
+                        f"eq. 11: {near['scalar_median_iterations']:.0f} iterations, "
+                        f"{near['scalar_median_us']:.0f} us", f"{fewer:.1f}x fewer",
+                        f">= {MATRIX_GAIN_FEWER:g}x fewer iterations",
+                        verdict(fewer, MATRIX_GAIN_FEWER, True)))
+    return lines
+
+
 def python_section(folder, summary):
     """bench/python_peers.py: handarm from Python beside the peers on the same Puma targets."""
     lines = ["## From Python: handarm beside the Python IK and kinematics libraries (bench/python_peers.py)", ""]
@@ -573,7 +611,8 @@ def main():
     for name in sorted(k for k in runs if k.startswith("unreachable/")):
         lines.append(f"| {name.split('/')[1]} | {ns(runs[name]) / 1e3:.2f} |")
 
-    lines += [""] + python_section(folder, summary) + real_robots_section(folder, summary)
+    lines += [""] + matrix_gain_section(runs, summary)
+    lines += python_section(folder, summary) + real_robots_section(folder, summary)
     lines += control_section(runs, summary) + plant_section(runs, summary) + runtime_section(folder, runs, summary)
     scaling = Path(folder) / "scaling.md"  # tools/scaling.py
     if scaling.exists():
@@ -582,7 +621,8 @@ def main():
     lines[header:header] = (["## Targets", "", "| what | ours | peer | ratio | target | verdict |",
                              "|---|---|---|---|---|---|"] + [f"| {' | '.join(row)} |" for row in summary] + [""])
 
-    extra = sorted(k for k in runs if not k.startswith(("puma6d/", "finger4dof/", "finger_default/", "unreachable/",
+    extra = sorted(k for k in runs if not k.startswith(("puma6d/", "matrix_gain/", "finger4dof/", "finger_default/",
+                                                        "unreachable/",
                                                         "peers/", "control/", "plant/", "scaling/",
                                                         "tick_table_writes/")))
     if extra:

@@ -40,7 +40,10 @@ def read(path):
 
 
 def split_unit(column):
-    """("error", "mm") from error_mm; the unit is the last part (the compared columns have one-part units)."""
+    """("error", "mm") from error_mm, ("qd_joint1", "rad_s") from qd_joint1_rad_s: the unit is the last part, or
+    the last two for rad_s."""
+    if column.endswith("_rad_s"):
+        return column[:-len("_rad_s")], "rad_s"
     what, _, unit = column.rpartition("_")
     return what, unit
 
@@ -78,16 +81,18 @@ def force_summary(rows):
     return max(force) / desired, contact, settled_time(rows, desired)
 
 
-def write_side_by_side(path, name, runs, columns):
-    """path: t_s, then each of the columns twice, <what>_ode_<unit> and <what>_kinematic_<unit>, from
-    runs = {plant: rows}, the two plants' tables of one figure (they must have the same ticks)."""
-    if [row["t_s"] for row in runs["ode"]] != [row["t_s"] for row in runs["kinematic"]]:
-        sys.exit(f"{os.path.basename(sys.argv[0])}: {name}: the two plants' figure tables have other ticks")
-    header = ["t_s"] + [f"{what}_{plant}_{unit}" for what, unit in map(split_unit, columns) for plant in PLANTS]
+def write_side_by_side(path, name, runs, columns, variants=PLANTS):
+    """path: t_s, then each of the columns once per variant, <what>_<variant>_<unit> (<what>_ode_<unit> and
+    <what>_kinematic_<unit> for the two plants), from runs = {variant: rows}, the variants' tables of one figure
+    (they must have the same ticks)."""
+    if any([row["t_s"] for row in runs[v]] != [row["t_s"] for row in runs[variants[0]]] for v in variants):
+        sys.exit(f"{os.path.basename(sys.argv[0])}: {name}: the {' and '.join(variants)} figure tables have other "
+                 "ticks")
+    header = ["t_s"] + [f"{what}_{v}_{unit}" for what, unit in map(split_unit, columns) for v in variants]
     with open(path, "w", newline="") as f:
         writer = csv.writer(f)
         writer.writerow(header)
-        for ticks in zip(*(runs[plant] for plant in PLANTS)):
+        for ticks in zip(*(runs[v] for v in variants)):
             writer.writerow([f"{ticks[0]['t_s']:.6g}"] + [f"{row[c]:.9g}" for c in columns for row in ticks])
 
 

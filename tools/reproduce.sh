@@ -20,6 +20,8 @@ tools/finger_figures.sh build/bin "$out" "$@"
 tools/memo_figures.sh build/bin "$out"
 # The same memo figures on the kinematic plant (the memo's ideal system, §4.5), side by side with the ODE plant's.
 tools/plant_comparison.sh build/bin "$out"
+# Memo section 7's proposals beside the memo's scheme on the same tasks (docs/beyond.md).
+tools/beyond_figures.sh build/bin "$out"
 
 for spec in configs/figures/*.json; do
   /usr/bin/python3 tools/plot.py "$spec" --dir "$out"

@@ -34,6 +34,11 @@ JacobianTranspose::JacobianTranspose(const model::Model& model, int task_dimensi
     throw std::invalid_argument("jacobian transpose: lambda and period must be positive");
   }
   if (options_.directions < 1) throw std::invalid_argument("jacobian transpose: directions must be at least 1");
+  // Eq. 8 adds to a scalar gain what keeps V̇ < 0 while the goal moves; the matrix gain's step already all but
+  // closes the error to the goal it is given (in a run, the next period's), and eq. 8 beside it overshoots.
+  if (options_.gain == JacobianTransposeOptions::Gain::kMatrix && options_.feed_forward) {
+    throw std::invalid_argument("jacobian transpose: eq. 8's feed-forward is for a scalar gain, not the matrix gain");
+  }
 }
 
 const char* JacobianTranspose::name() const {

@@ -183,6 +183,12 @@ ControllerConfig readController(const YamlNode& node) {
   controller.solver_settings.jacobian_transpose.directions = jt.directions;
   jt.lambda = node.positive("lambda", jt.lambda, kMaxGain);
   jt.feed_forward = node.boolean("feed_forward", jt.feed_forward);
+  if (jt.gain == ik::JacobianTransposeOptions::Gain::kMatrix && jt.feed_forward) {
+    node.required("feed_forward")
+        .fail(
+            "true: eq. 8's feed-forward is for a scalar gain; with gain: matrix (which steers to the next "
+            "period's goal already) set feed_forward: false");
+  }
   ik::HandArmOptions& redundancy = controller.hand_arm.redundancy;
   if (const auto gain = node.optional("restoring_gain")) {
     redundancy.restoring_gain =
