@@ -290,10 +290,11 @@ class Interruption {
 // The solver parameters that handarm-kin ik's flags and a config's controller keys set (ik::SolverSettings through
 // its setters), with their C++ defaults; max_step unset: each solver's own.
 struct SolverArgs {
-  std::optional<double> max_step;                                  // Δx_max (m)
-  double max_joint_step = ik::MsdlsOptions{}.max_joint_step;       // Δq_max (rad) of eq. 7
-  std::string increment_evaluation = "every_iteration";            // or "once" (Algorithm 1 lines 1-5)
-  double switch_distance = ik::SwitchedOptions{}.switch_distance;  // m, the switched solver's switch
+  std::optional<double> max_step;                                   // Δx_max (m)
+  double max_joint_step = ik::MsdlsOptions{}.max_joint_step;        // Δq_max (rad) of eq. 7
+  std::string increment_evaluation = "every_iteration";             // or "once" (Algorithm 1 lines 1-5)
+  double switch_distance = ik::SwitchedOptions{}.switch_distance;   // m, the switched solver's switch
+  int gain_directions = ik::JacobianTransposeOptions{}.directions;  // jt-matrix's (memo §7)
 };
 
 // A task of the Python API: the C++ task and the model it refers to, kept alive with it.
@@ -408,6 +409,10 @@ ik::SolverSettings solverSettings(const SolverArgs& args) {
   settings.setMaxJointStep(positive(args.max_joint_step, "max_joint_step"));
   settings.setIncrementEvaluation(ik::parseIncrementEvaluation(args.increment_evaluation, "increment_evaluation"));
   settings.switched.switch_distance = positive(args.switch_distance, "switch_distance");
+  if (args.gain_directions < 1) {
+    throw py::value_error("gain_directions is " + std::to_string(args.gain_directions) + "; it must be at least 1");
+  }
+  settings.jacobian_transpose.directions = args.gain_directions;
   return settings;
 }
 
@@ -444,7 +449,8 @@ struct ProblemKey {
   bool operator==(const ProblemKey& o) const {
     const auto fields = [](const ProblemKey& k) {
       return std::tie(k.frame, k.task, k.position_only, k.pose_target, k.point, k.solver, k.settings.max_step,
-                      k.settings.max_joint_step, k.settings.increment_evaluation, k.settings.switch_distance);
+                      k.settings.max_joint_step, k.settings.increment_evaluation, k.settings.switch_distance,
+                      k.settings.gain_directions);
     };
     return fields(*this) == fields(o);
   }
@@ -628,7 +634,8 @@ const char* const kSolveOptionNames[] = {"position_tolerance",
                                          "restarts",
                                          "time_budget_us",
                                          "seed"};
-const char* const kSolverSettingNames[] = {"max_step", "max_joint_step", "increment_evaluation", "switch_distance"};
+const char* const kSolverSettingNames[] = {"max_step", "max_joint_step", "increment_evaluation", "switch_distance",
+                                           "gain_directions"};
 
 // ik()'s and ik_batch()'s arguments: the options and settings objects, overridden by the keywords given beside.
 IkOptions ikOptions(const std::string& solver, bool position_only, const std::optional<double>& max_step,
@@ -649,6 +656,8 @@ IkOptions ikOptions(const std::string& solver, bool position_only, const std::op
       options.settings.max_joint_step = valueOf<double>(value, "max_joint_step", "a number");
     else if (name == "increment_evaluation")
       options.settings.increment_evaluation = valueOf<std::string>(value, "increment_evaluation", "a str");
+    else if (name == "gain_directions")
+      options.settings.gain_directions = integerOf(value, "gain_directions", 1);
     else if (!setSolveOption(options.solve, name, value))
       throw py::type_error("ik: unknown option '" + name + "'");
   }
@@ -998,12 +1007,13 @@ PYBIND11_MODULE(_handarm, module) {
                          "The solver parameters of handarm-kin ik's flags and a config's controller keys "
                          "(ik::SolverSettings).")
       .def(py::init([](const std::optional<double>& max_step, double max_joint_step,
-                       const std::string& increment_evaluation, double switch_distance) {
-             return SolverArgs{max_step, max_joint_step, increment_evaluation, switch_distance};
+                       const std::string& increment_evaluation, double switch_distance, int gain_directions) {
+             return SolverArgs{max_step, max_joint_step, increment_evaluation, switch_distance, gain_directions};
            }),
            py::kw_only(), py::arg("max_step") = py::none(), py::arg("max_joint_step") = SolverArgs{}.max_joint_step,
            py::arg("increment_evaluation") = SolverArgs{}.increment_evaluation,
-           py::arg("switch_distance") = SolverArgs{}.switch_distance)
+           py::arg("switch_distance") = SolverArgs{}.switch_distance,
+           py::arg("gain_directions") = SolverArgs{}.gain_directions)
       .def_readwrite("max_step", &SolverArgs::max_step,
                      "Dx_max (m): the task-error clamp of jt*, sdls; Dx_allowable of msdls, jt-msdls, switched. "
                      "None: each solver's own")
@@ -1013,6 +1023,9 @@ PYBIND11_MODULE(_handarm, module) {
                      "When msdls, jt-msdls, switched evaluate eq. 7: 'every_iteration' (default) or 'once'")
       .def_readwrite("switch_distance", &SolverArgs::switch_distance,
                      "switched: JT-MSDLS instead of JT within this distance of the goal (m, default 0.005)")
+      .def_readwrite("gain_directions", &SolverArgs::gain_directions,
+                     "jt-matrix: eq. 11's optimal step over this many conjugate directions (memo section 7, "
+                     "default 3)")
       .def("__repr__", [](py::handle self) { return reprOf("SolverSettings", self, kSolverSettingNames); });
 
   const auto makeTask = [](auto handle, const std::shared_ptr<Robot>& robot, py::handle frame,

@@ -44,6 +44,9 @@ ik::SolverSettings solverSettings(const IkQuery& query) {
     settings.setIncrementEvaluation(ik::parseIncrementEvaluation(query.increment_evaluation, "--increment-evaluation"));
   }
   if (query.switch_distance) settings.switched.switch_distance = positive(*query.switch_distance, "--switch-distance");
+  if (query.gain_directions) {
+    settings.jacobian_transpose.directions = atLeast(*query.gain_directions, 1, "--gain-directions");
+  }
   return settings;
 }
 

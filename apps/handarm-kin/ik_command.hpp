@@ -32,6 +32,7 @@ struct IkQuery {
   std::optional<double> max_joint_step;   // rad, Δq_max of eq. 7 (msdls, jt-msdls, switched)
   std::string increment_evaluation;       // every_iteration | once (Algorithm 1 lines 1-5); empty: the default
   std::optional<double> switch_distance;  // m, switched: JT-MSDLS within this distance of the goal
+  std::optional<int> gain_directions;     // jt-matrix: the directions of its gain matrix (memo §7)
 };
 
 // Solves one target after another on one model and frame, printing one JSON line each (q: every joint of the model).

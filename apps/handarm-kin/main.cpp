@@ -287,6 +287,10 @@ int run(int argc, char** argv) {
       ->default_str("every_iteration");
   ik->add_option("--switch-distance", ik_query.switch_distance,
                  "switched: JT-MSDLS instead of JT within this distance of the goal (m)");
+  ik->add_option("--gain-directions", ik_query.gain_directions,
+                 "jt-matrix: eq. 11's optimal step over this many conjugate directions (memo section 7's gain "
+                 "matrix)")
+      ->default_str("3");
   ik->add_flag("--ignore-limits", ik_query.ignore_limits,
                "Let the solve leave the joint limits (as the finger paper does)");
   DescribeQuery describe_query;

@@ -97,8 +97,10 @@ class SolverSettings:
     max_joint_step: float
     increment_evaluation: str
     switch_distance: float
+    gain_directions: int
     def __init__(self, *, max_step: Optional[float] = None, max_joint_step: float = 0.7853981633974483,
-                 increment_evaluation: str = "every_iteration", switch_distance: float = 0.005) -> None: ...
+                 increment_evaluation: str = "every_iteration", switch_distance: float = 0.005,
+                 gain_directions: int = 3) -> None: ...
 
 class Task:
     """What a solve drives to its target: a point fixed in a frame (ik::Task); weights are K_E."""

@@ -267,11 +267,11 @@ def test_the_options_classes_have_the_cpp_names_and_defaults_and_a_readable_repr
     assert repr(handarm.SolveOptions(max_iterations=5, restarts=0)).startswith(
         "SolveOptions(position_tolerance=1e-06, orientation_tolerance=1e-06, max_iterations=5, ")
     s = handarm.SolverSettings()
-    assert (s.max_step, s.max_joint_step, s.increment_evaluation, s.switch_distance) == \
-        (None, np.pi / 4, "every_iteration", 0.005)
+    assert (s.max_step, s.max_joint_step, s.increment_evaluation, s.switch_distance, s.gain_directions) == \
+        (None, np.pi / 4, "every_iteration", 0.005, 3)
     assert repr(handarm.SolverSettings(max_step=0.01)) == ("SolverSettings(max_step=0.01, max_joint_step="
                                                           "0.7853981633974483, increment_evaluation='every_iteration', "
-                                                          "switch_distance=0.005)")
+                                                          "switch_distance=0.005, gain_directions=3)")
 
 
 def test_solve_options_reach_the_solver_and_give_the_clis_result(puma):
@@ -331,6 +331,32 @@ def test_solver_settings_reach_the_solver_and_give_the_clis_result(puma):
     batch = handarm.ik_batch(puma, "link6", goal[None, :], seed[None, :], solver="switched", settings=settings,
                              options=handarm.SolveOptions(**untimed))
     np.testing.assert_array_equal(batch["q"][0], res.q)
+
+
+def test_the_matrix_gains_directions_reach_the_solver_and_give_the_clis_result(puma):
+    pose = puma.fk(GOAL_Q, "link6")
+    seed = GOAL_Q + 0.2
+    untimed = dict(restarts=0, time_budget_us=INFINITE, max_iterations=20000)
+    answers = {}
+    for directions in (1, 2, 6):
+        cli, _ = kin("ik", "--urdf", PUMA, "--frame", "link6", "--target", csv(pose[:3, 3]), "--seed", csv(seed),
+                     "--solver", "jt-matrix", "--gain-directions", str(directions), "--restarts", "0",
+                     "--time-budget-us", "inf", "--max-iter", "20000")
+        res = handarm.ik(puma, "link6", pose[:3, 3], solver="jt-matrix", q0=seed, gain_directions=directions,
+                         **untimed)
+        assert (res.status, res.iterations) == (cli["status"], cli["iterations"]), directions
+        np.testing.assert_array_equal(res.q, cli["q"])
+        answers[directions] = res
+    # one direction is eq. 11 (jt; its step in another order of the same sums), more take fewer iterations
+    jt = handarm.ik(puma, "link6", pose[:3, 3], solver="jt", q0=seed, **untimed)
+    np.testing.assert_allclose(answers[1].q, jt.q, atol=1e-5)
+    assert abs(answers[1].iterations - jt.iterations) <= 0.02 * jt.iterations
+    assert answers[1].iterations > answers[2].iterations > answers[6].iterations
+    with pytest.raises(ValueError, match=r"^gain_directions is 0; it must be an integer from 1 to "):
+        handarm.ik(puma, "link6", pose, solver="jt-matrix", gain_directions=0)
+    refused = subprocess.run([KIN, "ik", "--urdf", PUMA, "--frame", "link6", "--target", csv(pose[:3, 3]),
+                              "--solver", "jt-matrix", "--gain-directions", "0"], capture_output=True, text=True)
+    assert refused.returncode == 2 and "--gain-directions is 0; it must be at least 1" in refused.stderr
 
 
 def test_a_trace_holds_every_iterate_as_the_clis_trace(puma, tmp_path):
