@@ -24,6 +24,11 @@ namespace fs = std::filesystem;
 
 const std::string kRun = std::string(HANDARM_BIN_DIR) + "/handarm-run";
 const std::string kConfigs = HANDARM_CONFIGS_DIR;
+// The keys a config's controller may have, as an unknown key's error lists them.
+const std::string kControllerKeys =
+    "scheme, period, arm_group, hand_group, gain, gain_directions, lambda, feed_forward, restoring_gain, "
+    "hand_reference, limit_velocity, hand_keeps_remainder, schedule, solver, max_step, max_joint_step, "
+    "increment_evaluation, switch_distance";
 
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> result;
@@ -61,9 +66,8 @@ TEST_F(Experiments, SetIsCheckedExactlyLikeTheFileAndErrorsNameTheOverride) {
                 "--set controller.restoring_gain=-1: controller.restoring_gain: -1 is out of range [0, 1e+06]");
   expectRefused("controller.restoring_gainz=1",
                 "--set controller.restoring_gainz=1: controller.restoring_gainz: unknown key, did you mean "
-                "'restoring_gain'? (expected scheme, period, arm_group, hand_group, gain, lambda, feed_forward, "
-                "restoring_gain, hand_reference, limit_velocity, schedule, solver, max_step, max_joint_step, "
-                "increment_evaluation, switch_distance)");
+                "'restoring_gain'? (expected " +
+                    kControllerKeys + ")");
   expectRefused("task.frame=palm", "--set task.frame=palm: task.frame: unknown frame 'palm' in " + kConfigs +
                                        "/robots/planar4.yaml (frames: base_link, link1, link2, link3, link4, tip)");
   expectRefused("run.duration=0.0123",
@@ -254,9 +258,8 @@ TEST_F(Experiments, EveryPointIsCheckedBeforeAnyStartsAndABadGridIsNamed) {
                 "controller.schedule.max_error: -1 must be positive");
   expectRefused({"--grid", "controller.restoring_gainz=1,2"},
                 "--grid controller.restoring_gainz=1,2 (point 0_restoring_gainz-1): controller.restoring_gainz: "
-                "unknown key, did you mean 'restoring_gain'? (expected scheme, period, arm_group, hand_group, gain, "
-                "lambda, feed_forward, restoring_gain, hand_reference, limit_velocity, schedule, solver, max_step, "
-                "max_joint_step, increment_evaluation, switch_distance)");
+                "unknown key, did you mean 'restoring_gain'? (expected " +
+                    kControllerKeys + ")");
   expectRefused({"--grid", "controller.restoring_gain"},
                 "--grid controller.restoring_gain: expected KEY.PATH=V1,V2,... (e.g. --grid "
                 "controller.restoring_gain=0.5,1,2)");

@@ -61,9 +61,10 @@ struct Residuals {
   double hand_only = 0, arm_only = 0, restoring = 0;
 };
 
-Residuals worstResiduals(const model::Model& model, const Task& task, const JointPartition& partition, int samples) {
+Residuals worstResiduals(const model::Model& model, const Task& task, const JointPartition& partition, int samples,
+                         const HandArmOptions& options = {}) {
   std::mt19937 rng(1261);
-  HandArmRedundancy redundancy(model, partition, task.dimension());
+  HandArmRedundancy redundancy(model, partition, task.dimension(), options);
   Residuals worst;
   for (int k = 0; k < samples; ++k) {
     const Sample s = sampleAt(model, task, rng);
@@ -97,6 +98,38 @@ TEST(HandArmProjectors, PumaWithOneFingerTermsLieInTheNullSpace) {
   EXPECT_LE(worst.hand_only, 1e-10);
   EXPECT_LE(worst.arm_only, 1e-10);
   EXPECT_LE(worst.restoring, 1e-10);
+}
+
+// Memo §7, the wrist as part of the hand: joints 1-3 position the hand, joints 4-6 and the finger (6 joints) are
+// the hand, on a pose task. Eqs. 18 and 19 as written hand the arm motions it cannot make (orientation), which
+// leave Null(J_S); with hand_keeps_remainder the hand keeps them and every term is exact. Where the arm can take
+// everything (the memo's split, a position task) the option changes nothing.
+TEST(HandArmProjectors, WithTheWristInTheHandTheHandKeepsWhatTheArmCannotMake) {
+  const model::Model model = test::pumaWithOneFinger();
+  const PoseTask pose(model, "f1_tip");
+  const JointPartition wrist_in_hand(9, {0, 1, 2}, {3, 4, 5, 6, 7, 8});
+  const Residuals as_written = worstResiduals(model, pose, wrist_in_hand, 200);
+  EXPECT_LE(as_written.hand_only, 1e-10);  // eq. 15: the 6-joint hand spans the pose
+  EXPECT_GE(as_written.arm_only, 1e-2);
+  EXPECT_GE(as_written.restoring, 1e-2);
+  HandArmOptions keeps;
+  keeps.hand_keeps_remainder = true;
+  const Residuals kept = worstResiduals(model, pose, wrist_in_hand, 200, keeps);
+  EXPECT_LE(kept.hand_only, 1e-10);
+  EXPECT_LE(kept.arm_only, 1e-9);
+  EXPECT_LE(kept.restoring, 1e-9);
+
+  const PositionTask position(model, "f1_tip");
+  std::mt19937 rng(8);
+  const Sample s = sampleAt(model, position, rng);
+  HandArmRedundancy memo(model, JointPartition(model, "arm", "finger"), 3);
+  HandArmRedundancy keeping(model, JointPartition(model, "arm", "finger"), 3, keeps);
+  for (HandArmRedundancy* redundancy : {&memo, &keeping}) {
+    redundancy->setHandReference(Eigen::Vector3d(0.1, 0.2, 0.3));
+    redundancy->update(s.jacobian, s.qdot_a, s.q);
+  }
+  EXPECT_LE((memo.armOnly() - keeping.armOnly()).norm(), 1e-12 * memo.armOnly().norm());
+  EXPECT_LE((memo.restoring() - keeping.restoring()).norm(), 1e-12 * memo.restoring().norm());
 }
 
 // §4.6: P_H is exact; P_P and the restoring term are exact in the object rows, while their d rows are

@@ -314,9 +314,9 @@ TEST(HandarmKin, IkBatchSolvesEveryRowWithItsSeedAndReportsBadRows) {
 
 TEST(HandarmKin, IkRejectsBadSolverTargetAndQuaternionWithExit2) {
   const std::string urdf = robotPath("puma560.urdf");
-  expectBadInput(
-      kin({"ik", "--urdf", urdf, "--frame", "flange", "--target", "0.5,0,1", "--solver", "newton"}),
-      "unknown solver 'newton' (solvers: jt, jt-fixed, jt-optimal, jt-matrix, pinv, dls, sdls, msdls, jt-msdls, switched)");
+  expectBadInput(kin({"ik", "--urdf", urdf, "--frame", "flange", "--target", "0.5,0,1", "--solver", "newton"}),
+                 "unknown solver 'newton' (solvers: jt, jt-fixed, jt-optimal, jt-matrix, pinv, dls, sdls, msdls, "
+                 "jt-msdls, switched)");
   expectBadInput(kin({"ik", "--urdf", urdf, "--frame", "flange", "--target", "0.5,0,1,0"}),
                  "--target: expected x,y,z or x,y,z,qw,qx,qy,qz, got 4 values");
   expectBadInput(kin({"ik", "--urdf", urdf, "--frame", "flange", "--target", "0.5,0,1,2,0,0,0"}),

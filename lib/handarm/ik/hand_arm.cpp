@@ -80,7 +80,9 @@ HandArmRedundancy::HandArmRedundancy(const model::Model& model, JointPartition p
       restoring_(Eigen::VectorXd::Zero(model.nq())),
       task_motion_(task_dimension),
       arm_velocity_(partition_.armSize()),
-      hand_velocity_(partition_.handSize()) {
+      hand_velocity_(partition_.handSize()),
+      remainder_(task_dimension),
+      hand_remainder_(Eigen::VectorXd::Zero(partition_.handSize())) {
   if (partition_.nq() != model.nq()) {
     throw std::invalid_argument(sizeMismatch("the joint partition", model.nq(), partition_.nq()));
   }
@@ -148,6 +150,10 @@ void HandArmRedundancy::update(const Eigen::Ref<const Eigen::MatrixXd>& task_jac
   arm_solver_.solve(task_motion_, arm_velocity_);
   for (size_t k = 0; k < arm.size(); ++k) arm_only_[arm[k]] = arm_velocity_[static_cast<Eigen::Index>(k)];
   for (size_t k = 0; k < hand.size(); ++k) arm_only_[hand[k]] = -qdot_a_[hand[k]];
+  if (options_.hand_keeps_remainder) {
+    const Eigen::VectorXd& kept = handRemainder();
+    for (size_t k = 0; k < hand.size(); ++k) arm_only_[hand[k]] += kept[static_cast<Eigen::Index>(k)];
+  }
 
   // Eq. 19: q̇_N3 = −P_P [·; K (q_Fd − q_F)] = [−J_P⁺ J_F K (q_Fd − q_F); K (q_Fd − q_F)]. The memo's
   // sign makes the finger move towards q_Fd (q̇_FN = +K (q_Fd − q_F)) while the arm compensates.
@@ -159,6 +165,17 @@ void HandArmRedundancy::update(const Eigen::Ref<const Eigen::MatrixXd>& task_jac
   arm_solver_.solve(task_motion_, arm_velocity_);
   for (size_t k = 0; k < arm.size(); ++k) restoring_[arm[k]] = -arm_velocity_[static_cast<Eigen::Index>(k)];
   for (size_t k = 0; k < hand.size(); ++k) restoring_[hand[k]] = hand_velocity_[static_cast<Eigen::Index>(k)];
+  if (options_.hand_keeps_remainder) {  // the hand restores only as far as the arm can compensate
+    const Eigen::VectorXd& kept = handRemainder();
+    for (size_t k = 0; k < hand.size(); ++k) restoring_[hand[k]] -= kept[static_cast<Eigen::Index>(k)];
+  }
+}
+
+const Eigen::VectorXd& HandArmRedundancy::handRemainder() {
+  remainder_ = task_motion_;
+  remainder_.noalias() -= arm_jacobian_ * arm_velocity_;  // (I − J_P J_P⁺) J_F q̇_F
+  hand_solver_.solve(remainder_, hand_remainder_);
+  return hand_remainder_;
 }
 
 double HandArmRedundancy::combine(const HandArmGains& gains, Eigen::Ref<Eigen::VectorXd> qdot) const {

@@ -62,6 +62,13 @@ struct HandArmOptions {
   // Scale q̇_S uniformly so that no joint exceeds the model's velocity limit (keeps its direction, so
   // the combination stays a task-space motion along J_S q̇_S, only slower).
   bool limit_velocity = false;
+  // Memo §7, the wrist as part of the hand: "the 'arm' would have only the responsibility to position the
+  // 'hand' in the work-space, while all the remaining actions would be executed by the 'hand'". In eqs. 18 and
+  // 19 the hand then gives up to the arm only the task motion the arm can make, J_P J_P⁺ (J_F q̇_F), and keeps
+  // the rest, J_F⁺ (I − J_P J_P⁺) J_F q̇_F: exact (in Null(J_S)) whenever the hand alone spans the task, as a
+  // wrist + finger does a pose. false: eqs. 18 and 19 as written, exact only where Range(J_P) covers the hand's
+  // motion.
+  bool hand_keeps_remainder = false;
 };
 
 class HandArmRedundancy {
@@ -92,10 +99,13 @@ class HandArmRedundancy {
   JointPartition partition_;
   int task_dimension_;
   HandArmOptions options_;
+  // J_F⁺ (task_motion_ − J_P arm_velocity_): the hand's share of the task motion the arm does not make.
+  const Eigen::VectorXd& handRemainder();
+
   MinimumNormSolver arm_solver_, hand_solver_;    // J_P⁺ and J_F⁺
   Eigen::MatrixXd arm_jacobian_, hand_jacobian_;  // J_P, J_F: the columns of J_S
   Eigen::VectorXd qdot_a_, hand_only_, arm_only_, restoring_;
-  Eigen::VectorXd task_motion_, arm_velocity_, hand_velocity_;  // workspaces
+  Eigen::VectorXd task_motion_, arm_velocity_, hand_velocity_, remainder_, hand_remainder_;  // workspaces
 };
 
 }  // namespace handarm::ik

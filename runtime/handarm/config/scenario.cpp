@@ -162,8 +162,8 @@ void readSchedule(const YamlNode& node, ik::GainScheduleOptions& schedule) {
 
 ControllerConfig readController(const YamlNode& node) {
   node.allowOnly({"scheme", "period", "arm_group", "hand_group", "gain", "gain_directions", "lambda", "feed_forward",
-                  "restoring_gain", "hand_reference", "limit_velocity", "schedule", "solver", "max_step",
-                  "max_joint_step", "increment_evaluation", "switch_distance"});
+                  "restoring_gain", "hand_reference", "limit_velocity", "hand_keeps_remainder", "schedule", "solver",
+                  "max_step", "max_joint_step", "increment_evaluation", "switch_distance"});
   ControllerConfig controller;
   controller.scheme = node.string("scheme", "hand_arm") == "solver" ? ControlScheme::kSolver : ControlScheme::kHandArm;
   if (const auto scheme = node.optional("scheme")) scheme->choice({"hand_arm", "solver"});
@@ -198,6 +198,7 @@ ControllerConfig readController(const YamlNode& node) {
     redundancy.hand_reference = reference->vector(-1, -kMaxLength, kMaxLength);
   }
   redundancy.limit_velocity = node.boolean("limit_velocity", true);
+  redundancy.hand_keeps_remainder = node.boolean("hand_keeps_remainder", redundancy.hand_keeps_remainder);
   if (const auto schedule = node.optional("schedule")) readSchedule(*schedule, controller.hand_arm.schedule);
   if (const auto solver = node.optional("solver")) {
     controller.solver = solver->string();
