@@ -1,21 +1,37 @@
 #!/usr/bin/env bash
 # Memo section 7's proposals beside the memo's own scheme on the same tasks (docs/beyond.md), as figure-shaped
-# CSVs in OUT_DIR: each task runs in process with the memo's config and with the proposal's (configs/beyond/;
-# the tables in OUT_DIR/runs/beyond/{memo,matrix}/TASK), then tools/beyond_figures.py writes beyond_TASK.csv
-# (configs/figures/beyond.json plots them). The matrix gain (memo's lambda as a matrix) on:
-#   planar_line                configs/planar_line.yaml          Fig. 8's planar line
-#   puma_finger_threshold      configs/puma_finger_threshold.yaml   Figs. 11-13's task, the line along -x
-#   g1_thumb_line              configs/real/g1_thumb_line.yaml   the G1's arm and Dex3 thumb (build/robot-packages)
-# Usage: tools/beyond_figures.sh BIN_DIR OUT_DIR    (after tools/setup.sh: the G1's URDF is in build/robot-packages)
+# CSVs in OUT_DIR: each task runs in process as the memo has it and with the proposal (configs/beyond/; the
+# tables in OUT_DIR/runs/beyond/{memo,beyond}/TASK), then tools/beyond_figures.py writes beyond_TASK.csv
+# (configs/figures/beyond.json plots them).
+#   the matrix gain (lambda as a matrix):     the memo's config          configs/beyond/matrix_gain_TASK.yaml
+#     planar_line, puma_finger_threshold, g1_thumb_line (configs/real/)
+#   the wrist in the hand:   configs/beyond/wrist_in_hand_TASK.yaml with the memo's split (the whole arm, the
+#     finger as the hand, eq. 11's scalar gain, eqs. 18-19 as written)      configs/beyond/wrist_in_hand_TASK.yaml
+#     puma_small, puma_long, ur5_allegro
+# Usage: tools/beyond_figures.sh BIN_DIR OUT_DIR    (after tools/setup.sh: the real robots' URDFs are in
+# build/robot-packages)
 set -euo pipefail
 bin=$1 out=$2
 here="$(dirname "$0")"
 configs="$here/../configs"
 source "$here/figure_runs.sh"
-tasks=(planar_line puma_finger_threshold real/g1_thumb_line)
-for task in "${tasks[@]}"; do
-  name=${task#real/}
-  figure_run "$bin" "$configs/$task.yaml" "$out/runs/beyond/memo/$name"
-  figure_run "$bin" "$configs/beyond/matrix_gain_$name.yaml" "$out/runs/beyond/matrix/$name"
+# pair TASK MEMO_CONFIG BEYOND_CONFIG [handarm-run options of the memo's run]
+pair() {
+  local task=$1 memo=$2 beyond=$3
+  shift 3
+  figure_run "$bin" "$memo" "$out/runs/beyond/memo/$task" "$@"
+  figure_run "$bin" "$beyond" "$out/runs/beyond/beyond/$task"
+  tasks+=("$task")
+}
+tasks=()
+for task in planar_line puma_finger_threshold real/g1_thumb_line; do
+  pair "${task#real/}" "$configs/$task.yaml" "$configs/beyond/matrix_gain_${task#real/}.yaml"
 done
-/usr/bin/python3 "$here/beyond_figures.py" "$out/runs/beyond" "$out" "${tasks[@]#real/}"
+memo_split=(--set controller.arm_group=arm --set controller.hand_keeps_remainder=false --set controller.gain=adaptive)
+pair wrist_in_hand_puma_small "$configs/beyond/wrist_in_hand_puma_small.yaml" \
+  "$configs/beyond/wrist_in_hand_puma_small.yaml" "${memo_split[@]}" --set controller.hand_group=finger
+pair wrist_in_hand_puma_long "$configs/beyond/wrist_in_hand_puma_long.yaml" \
+  "$configs/beyond/wrist_in_hand_puma_long.yaml" "${memo_split[@]}" --set controller.hand_group=finger
+pair wrist_in_hand_ur5_allegro "$configs/beyond/wrist_in_hand_ur5_allegro.yaml" \
+  "$configs/beyond/wrist_in_hand_ur5_allegro.yaml" "${memo_split[@]}" --set controller.hand_group=index
+/usr/bin/python3 "$here/beyond_figures.py" "$out/runs/beyond" "$out" "${tasks[@]}"

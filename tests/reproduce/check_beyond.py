@@ -2,7 +2,8 @@
 """Asserts what docs/beyond.md claims for the memo's section 7 proposals, on tools/beyond_figures.sh's CSVs
 (beyond_TASK.csv: the memo's scheme and the proposal on the same task, side by side).
 
-The matrix gain (gain: matrix; Lambda_n, eq. 11's optimal step over three conjugate directions), on Fig. 8's
+The matrix gain (gain: matrix; Lambda_n, eq. 11's optimal step over three conjugate directions; the "beyond"
+columns), on Fig. 8's
 planar line, Figs. 11-13's Puma + finger line along -x and the G1's arm + Dex3 thumb, against the memo's scalar
 lambda_n there:
 - it tracks closer: RMS error at most RMS_SHARE of the scalar gain's, and no larger a peak;
@@ -12,6 +13,15 @@ lambda_n there:
 - it keeps the memo's split: the hand first, the arm at the same threshold (the switch, eq. 21's alpha_2 > 0,
   within SWITCH_SHIFT_S of the scalar gain's).
 The iterations on the benchmark's Puma targets are test_solvers' (JacobianTranspose.*MatrixGain*).
+
+The wrist in the hand (hand_keeps_remainder: the proximal arm only positions the hand, which is the wrist and
+a finger), on pose tasks of the Puma + finger and the UR5 + Allegro index (configs/beyond/wrist_in_hand_*.yaml),
+against the memo's split on the same task (the whole arm, the finger alone as the hand, eq. 11):
+- while the hand carries the task the proximal arm stays still (travel at most STILL_RAD);
+- a small motion (2 cm and 0.15 rad) stays within the hand's reach: no switch, where the memo's split moves the
+  proximal joints by more than MOVES_RAD; a long one (15 cm and 0.3 rad) switches, and the proximal arm then
+  carries the hand (more than CARRIES_RAD);
+- the fingertip's position is tracked within the configs' ||e||_max (MAX_ERROR_MM).
 check_beyond_fail.py doctors copies just past each limit.
 
 Usage: check_beyond.py DIR    (exit 1 if a claim fails)
@@ -28,8 +38,19 @@ CHATTER_RAD_S = 0.05  # as check_memo_figures.py
 MAX_REVERSALS = 2
 ZIGZAG = 40
 SWITCH_SHIFT_S = 0.2
-TASKS = {"planar_line": "Fig. 8's planar line", "puma_finger_threshold": "Figs. 11-13's line along -x",
-         "g1_thumb_line": "the G1's arm + Dex3 thumb"}
+MATRIX_GAIN = {"planar_line": "Fig. 8's planar line", "puma_finger_threshold": "Figs. 11-13's line along -x",
+               "g1_thumb_line": "the G1's arm + Dex3 thumb"}
+STILL_RAD = 1e-4  # the wrist in the hand: the proximal arm's travel while the hand carries the task
+MOVES_RAD = 1e-2  # travel that is motion, not a servo's deflection
+CARRIES_RAD = 0.05  # the proximal arm's travel once it carries the hand
+MAX_ERROR_MM = 2.0  # the configs' ||e||_max of eq. 20
+# (task, label, the proximal arm's joints, whether the motion stays within the wrist and finger's reach)
+WRIST_IN_HAND = [("wrist_in_hand_puma_small", "the Puma + finger, 2 cm and 0.15 rad", ["joint1", "joint2", "joint3"],
+                  True),
+                 ("wrist_in_hand_puma_long", "the Puma + finger, 15 cm and 0.3 rad", ["joint1", "joint2", "joint3"],
+                  False),
+                 ("wrist_in_hand_ur5_allegro", "the UR5 + Allegro index, 2 cm and 0.15 rad",
+                  ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint"], True)]
 
 
 def read(path):
@@ -59,14 +80,14 @@ def switch(rows, variant):
 
 def matrix_gain(directory, task, label):
     rows = read(os.path.join(directory, f"beyond_{task}.csv"))
-    errors = {v: [row[f"error_{v}_mm"] for row in rows] for v in ("memo", "matrix")}
-    ratio = rms(errors["matrix"]) / rms(errors["memo"])
-    claim(ratio <= RMS_SHARE, f"{label}: the matrix gain's RMS error {rms(errors['matrix']):.3f} mm is at most "
+    errors = {v: [row[f"error_{v}_mm"] for row in rows] for v in ("memo", "beyond")}
+    ratio = rms(errors["beyond"]) / rms(errors["memo"])
+    claim(ratio <= RMS_SHARE, f"{label}: the matrix gain's RMS error {rms(errors['beyond']):.3f} mm is at most "
                               f"{RMS_SHARE:g} of the scalar gain's {rms(errors['memo']):.3f} mm ({ratio:.2f})")
-    claim(max(errors["matrix"]) <= max(errors["memo"]),
-          f"{label}: the matrix gain's peak error {max(errors['matrix']):.3f} mm is no larger than the scalar "
+    claim(max(errors["beyond"]) <= max(errors["memo"]),
+          f"{label}: the matrix gain's peak error {max(errors['beyond']):.3f} mm is no larger than the scalar "
           f"gain's {max(errors['memo']):.3f} mm")
-    smooth = {joint: reversals(values) for joint, values in commands(rows, "matrix").items()}
+    smooth = {joint: reversals(values) for joint, values in commands(rows, "beyond").items()}
     worst = max(smooth, key=smooth.get)
     claim(smooth[worst] <= MAX_REVERSALS, f"{label}: the matrix gain's hand commands are smooth: at most "
                                           f"{MAX_REVERSALS} reversals ({worst}: {smooth[worst]})")
@@ -74,16 +95,47 @@ def matrix_gain(directory, task, label):
     worst = max(memo, key=memo.get)
     claim(memo[worst] > ZIGZAG, f"{label}: the scalar gain's hand commands zig-zag: more than {ZIGZAG} "
                                 f"reversals ({worst}: {memo[worst]})")
-    shifts = {v: switch(rows, v) for v in ("memo", "matrix")}
-    claim(None not in shifts.values() and abs(shifts["matrix"] - shifts["memo"]) <= SWITCH_SHIFT_S,
+    shifts = {v: switch(rows, v) for v in ("memo", "beyond")}
+    claim(None not in shifts.values() and abs(shifts["beyond"] - shifts["memo"]) <= SWITCH_SHIFT_S,
           f"{label}: the arm takes over with the matrix gain as with the scalar one, within {SWITCH_SHIFT_S:g} s "
-          f"(at {shifts['matrix']} s and {shifts['memo']} s)")
+          f"(at {shifts['beyond']} s and {shifts['memo']} s)")
+
+
+def travel(rows, joints, variant):
+    """The joints' largest offset from their first row's values over the rows (rad)."""
+    return max((abs(row[f"q_{j}_{variant}_rad"] - rows[0][f"q_{j}_{variant}_rad"]) for row in rows for j in joints),
+               default=0.0)
+
+
+def wrist_in_hand(directory, task, label, proximal, within_reach):
+    rows = read(os.path.join(directory, f"beyond_{task}.csv"))
+    switch_s = switch(rows, "beyond")
+    before = [row for row in rows if switch_s is None or row["t_s"] < switch_s]
+    moved = travel(before, proximal, "beyond")
+    claim(moved <= STILL_RAD, f"{label}: with the wrist in the hand the proximal arm stays still while the hand "
+                              f"carries the task: {moved:.2e} rad at most, below {STILL_RAD:g}")
+    if within_reach:
+        claim(switch_s is None, f"{label}: the motion stays within the wrist and finger's reach: no switch to the "
+                                f"arm (at {switch_s} s)")
+        memo = travel(rows, proximal, "memo")
+        claim(memo > MOVES_RAD, f"{label}: with the memo's split (the finger alone as the hand) the proximal arm "
+                                f"moves: {memo:.3f} rad, more than {MOVES_RAD:g}")
+    else:
+        carried = travel([row for row in rows if row not in before], proximal, "beyond")
+        claim(switch_s is not None and carried > CARRIES_RAD,
+              f"{label}: beyond the hand's reach the proximal arm takes over: switch at {switch_s} s, then "
+              f"{carried:.3f} rad, more than {CARRIES_RAD:g}")
+    worst = max(row["error_beyond_mm"] for row in rows)
+    claim(worst <= MAX_ERROR_MM, f"{label}: the fingertip's position is tracked within eq. 20's ||e||_max: "
+                                 f"{worst:.3f} mm at most, up to {MAX_ERROR_MM:g}")
 
 
 def main():
     directory = sys.argv[1]
-    for task, label in TASKS.items():
+    for task, label in MATRIX_GAIN.items():
         matrix_gain(directory, task, f"matrix gain, {label}")
+    for task, label, proximal, within_reach in WRIST_IN_HAND:
+        wrist_in_hand(directory, task, f"wrist in the hand, {label}", proximal, within_reach)
     print(f"{len(failures)} claim(s) failed" if failures else "all claims hold")
     sys.exit(1 if failures else 0)
 

@@ -14,28 +14,28 @@ from check_finger_claims_fail import change, fail_as_expected  # noqa: E402
 JUST = 1.01  # just past a limit: 1 % beyond it
 
 
-def cases_of(directory, task, label):
+def matrix_gain_cases(directory, task, label):
     figure = f"beyond_{task}.csv"
     rows = beyond.read(os.path.join(directory, figure))
     memo_rms = beyond.rms([row["error_memo_mm"] for row in rows])
-    matrix_rms = beyond.rms([row["error_matrix_mm"] for row in rows])
+    matrix_rms = beyond.rms([row["error_beyond_mm"] for row in rows])
     memo_peak = max(row["error_memo_mm"] for row in rows)
-    joint = next(iter(beyond.commands(rows, "matrix")))
-    switch = beyond.switch(rows, "matrix")
+    joint = next(iter(beyond.commands(rows, "beyond")))
+    switch = beyond.switch(rows, "beyond")
     middle = len(rows) // 3
 
     def scale_rms(doctored):  # the matrix gain's error scaled to just past RMS_SHARE of the scalar gain's
         factor = JUST * beyond.RMS_SHARE * memo_rms / matrix_rms
         for row in doctored:
-            row["error_matrix_mm"] = repr(float(row["error_matrix_mm"]) * factor)
+            row["error_beyond_mm"] = repr(float(row["error_beyond_mm"]) * factor)
         return doctored
 
     def peak(doctored):
-        doctored[middle]["error_matrix_mm"] = repr(JUST * memo_peak)
+        doctored[middle]["error_beyond_mm"] = repr(JUST * memo_peak)
         return doctored
 
     def zigzag(doctored):  # one reversal more than MAX_REVERSALS, each just past CHATTER_RAD_S
-        key = f"qd_{joint}_matrix_rad_s"
+        key = f"qd_{joint}_beyond_rad_s"
         for k in range(beyond.MAX_REVERSALS + 3):
             row = doctored[middle + k]
             row[key] = repr(float(row[key]) + (1 if k % 2 else -1) * JUST * beyond.CHATTER_RAD_S)
@@ -45,14 +45,14 @@ def cases_of(directory, task, label):
         for row in doctored:
             for key in list(row):
                 if key.startswith("qd_") and key.endswith("_memo_rad_s"):
-                    row[key] = row[key.replace("_memo_", "_matrix_")]
+                    row[key] = row[key.replace("_memo_", "_beyond_")]
         return doctored
 
     def late_switch(doctored):  # the arm's share held at 0 until just past SWITCH_SHIFT_S after the scalar gain's
         until = beyond.switch(rows, "memo") + JUST * beyond.SWITCH_SHIFT_S
         for row in doctored:
             if float(row["t_s"]) < until:
-                row["alpha2_matrix_ratio"] = "0"
+                row["alpha2_beyond_ratio"] = "0"
         return doctored
 
     expected = [("rms_past_the_share", scale_rms, "the matrix gain's RMS error"),
@@ -65,11 +65,55 @@ def cases_of(directory, task, label):
             for name, function, text in expected]
 
 
+def clamp_travel(rows, joints, variant, bound):
+    """Each joint's offset from its first row's value clamped to +-bound."""
+    for j in joints:
+        key = f"q_{j}_{variant}_rad"
+        start = float(rows[0][key])
+        for row in rows:
+            row[key] = repr(start + max(-bound, min(bound, float(row[key]) - start)))
+    return rows
+
+
+def wrist_in_hand_cases(directory, task, label, proximal, within_reach):
+    figure = f"beyond_{task}.csv"
+    rows = beyond.read(os.path.join(directory, figure))
+    joint = f"q_{proximal[0]}_beyond_rad"
+    middle = len(rows) // 3
+    switch = beyond.switch(rows, "beyond")
+    assert switch is None or rows[middle]["t_s"] < switch
+
+    def arm_moves(doctored):  # a proximal joint just past STILL_RAD from its start while the hand carries the task
+        doctored[middle][joint] = repr(float(doctored[0][joint]) + JUST * beyond.STILL_RAD)
+        return doctored
+
+    def error_past_the_bound(doctored):
+        doctored[middle]["error_beyond_mm"] = repr(JUST * beyond.MAX_ERROR_MM)
+        return doctored
+
+    def switches(doctored):
+        doctored[-2]["alpha2_beyond_ratio"] = "1"
+        return doctored
+
+    cases = [("arm_moves_while_the_hand_carries", arm_moves, "with the wrist in the hand the proximal arm stays still"),
+             ("error_past_the_bound", error_past_the_bound, "the fingertip's position is tracked")]
+    if within_reach:
+        cases += [("switches_within_reach", switches, "the motion stays within the wrist and finger's reach"),
+                  ("memo_arm_still", lambda d: clamp_travel(d, proximal, "memo", beyond.MOVES_RAD / JUST),
+                   "with the memo's split (the finger alone as the hand) the proximal arm moves")]
+    else:
+        cases += [("arm_carries_less", lambda d: clamp_travel(d, proximal, "beyond", beyond.CARRIES_RAD / JUST),
+                   "beyond the hand's reach the proximal arm takes over")]
+    return [(figure, change(f"{task}_{name}", function), [f"FAIL {label}: {text}"]) for name, function, text in cases]
+
+
 def main():
     check, directory = sys.argv[1:3]
     cases = []
-    for task, label in beyond.TASKS.items():
-        cases += cases_of(directory, task, f"matrix gain, {label}")
+    for task, label in beyond.MATRIX_GAIN.items():
+        cases += matrix_gain_cases(directory, task, f"matrix gain, {label}")
+    for task, label, proximal, within_reach in beyond.WRIST_IN_HAND:
+        cases += wrist_in_hand_cases(directory, task, f"wrist in the hand, {label}", proximal, within_reach)
     sys.exit(0 if fail_as_expected([check], directory, cases) else 1)
 
 

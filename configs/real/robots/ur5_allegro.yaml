@@ -15,3 +15,7 @@ groups:
   index: {from: allegro_palm_link, to: allegro_link_3.0_tip}
   middle: {from: allegro_palm_link, to: allegro_link_7.0_tip}
   thumb: {from: allegro_palm_link, to: allegro_link_15.0_tip}
+  # Memo section 7, the wrist as part of the hand: the shoulder and elbow position the hand, which is the
+  # UR5's wrist (3 joints) and the index finger (configs/beyond/wrist_in_hand_ur5_allegro.yaml).
+  proximal: {from: base_link, to: forearm_link}
+  wrist_index: {from: forearm_link, to: allegro_link_3.0_tip}
