@@ -103,6 +103,9 @@ std::string metricsRow(const node::RunSummary& summary) {
 
 // One row of sweep.csv: a point, its values and what became of it.
 struct PointResult {
+  PointResult(std::string point_name, std::vector<std::string> point_values)
+      : name(std::move(point_name)), values(std::move(point_values)) {}
+
   std::string name;
   std::vector<std::string> values;  // one per grid
   bool started = false;
@@ -411,7 +414,7 @@ int runSweep(const SweepOptions& options) {
             << (options.isolated ? "each in its own network namespace" : "each in process") << ", into "
             << (folder / "sweep").string() << std::endl;
   std::vector<PointResult> results;
-  for (const Point& point : points) results.push_back({point.name, point.values});
+  for (const Point& point : points) results.emplace_back(point.name, point.values);
   // Rewritten whole as each point starts and ends, so that a sweep killed outright (kill -9) leaves the rows of
   // the points that ended.
   const auto write_table = [&] {
@@ -485,7 +488,7 @@ int collectSweep(const std::string& output, const std::string& plot_option) {
     list = nlohmann::json::parse(io::readRegularFile(list_path, "the sweep's point list", 16 << 20));
     grid_paths = list.at("grids").get<std::vector<std::string>>();
     for (const nlohmann::json& point : list.at("points")) {
-      results.push_back({point.at("name").get<std::string>(), point.at("values").get<std::vector<std::string>>()});
+      results.emplace_back(point.at("name").get<std::string>(), point.at("values").get<std::vector<std::string>>());
     }
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument("sweep collect: " + list_path + ": not a point list of handarm-run (" + e.what() + ")");
