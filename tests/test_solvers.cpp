@@ -104,15 +104,18 @@ TEST(DampedLeastSquares, TaskSideStepsAgreeWithTheFormulaForEveryTaskSizeAndJoin
   }
 }
 
+// And with memo §7's matrix gain, whose step lowers the linearised V at least as far.
 TEST(JacobianTranspose, LyapunovFunctionDecreasesAtEveryStepWithTheAdaptiveGainOfEquation11) {
   const Model model = Model::fromUrdfFile(robotPath("puma560_salisbury.urdf"));
   std::mt19937 rng(11);
-  for (int problem = 0; problem < 50; ++problem) {
+  for (int problem = 0; problem < 100; ++problem) {
     PoseTask task(model, "f1_tip");
     Eigen::VectorXd weights(6);
     weights << 1, 2, 3, 0.5, 0.2, 0.1;  // a K_E other than I
     task.setWeights(weights);
-    JacobianTranspose jt(model, 6);
+    JacobianTransposeOptions options;
+    options.gain = problem % 2 ? JacobianTransposeOptions::Gain::kMatrix : JacobianTransposeOptions::Gain::kAdaptive;
+    JacobianTranspose jt(model, 6, options);
     Eigen::VectorXd q = randomConfiguration(model, rng);
     Eigen::VectorXd goal_q = q + 0.05 * Eigen::VectorXd::Random(model.nq());
     const Target target = fkTarget(model, "f1_tip", goal_q);
@@ -125,7 +128,7 @@ TEST(JacobianTranspose, LyapunovFunctionDecreasesAtEveryStepWithTheAdaptiveGainO
       return 0.5 * e.dot(weights.cwiseProduct(e));
     };
     double v = lyapunov(q);
-    for (int step = 0; step < 30; ++step) {
+    for (int step = 0; step < 30 && v > 1e-20; ++step) {  // (the matrix gain reaches round-off first)
       jt.step(task, target, q, dq);
       q += dq;
       const double next = lyapunov(q);
@@ -216,35 +219,6 @@ TEST(JacobianTranspose, TheMatrixGainIsEquation11WithOneDirectionAndLowersVAtLea
   newton.step(flange, target, q, dq);
   const Eigen::VectorXd expected = j.fullPivLu().solve(e);
   EXPECT_LE((dq - expected).norm(), 1e-8 * expected.norm());
-}
-
-TEST(JacobianTranspose, TheMatrixGainLowersVAtEveryStep) {
-  const Model model = Model::fromUrdfFile(robotPath("puma560_salisbury.urdf"));
-  std::mt19937 rng(13);
-  JacobianTransposeOptions options;
-  options.gain = JacobianTransposeOptions::Gain::kMatrix;
-  for (int problem = 0; problem < 50; ++problem) {
-    PoseTask task(model, "f1_tip");
-    JacobianTranspose matrix(model, 6, options);
-    Eigen::VectorXd q = randomConfiguration(model, rng);
-    const Target target = fkTarget(model, "f1_tip", q + 0.05 * Eigen::VectorXd::Random(model.nq()));
-    model::Data data(model);
-    Eigen::VectorXd e(6), dq(model.nq());
-    Eigen::MatrixXd j(6, model.nq());
-    const auto lyapunov = [&](const Eigen::VectorXd& at) {
-      model::forwardKinematics(model, data, at);
-      task.evaluate(data, target, e, j);
-      return 0.5 * e.squaredNorm();
-    };
-    double v = lyapunov(q);
-    for (int step = 0; step < 10 && v > 1e-20; ++step) {
-      matrix.step(task, target, q, dq);
-      q += dq;
-      const double next = lyapunov(q);
-      ASSERT_LT(next, v) << "problem " << problem << " step " << step;
-      v = next;
-    }
-  }
 }
 
 // Memo §7's claim for the matrix gain where the forward kinematics mixes metres and radians: on Puma pose targets

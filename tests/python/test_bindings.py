@@ -3,6 +3,7 @@ its errors as exceptions. Run by ctest: HANDARM_KIN, HANDARM_CONFIGS and PYTHONP
 import json
 import os
 import subprocess
+import threading
 
 import numpy as np
 import pytest
@@ -186,10 +187,22 @@ def test_the_batch_equals_one_call_per_target(puma):
     assert batch["q"].shape == (20, 6)
 
 
+def expect_each_thread_its_answers(worker, answers, expected):
+    """worker(k) run in one thread per list of answers; each thread's answers are the expected ones."""
+    threads = [threading.Thread(target=worker, args=(k,)) for k in range(len(answers))]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join()
+    for mine in answers:
+        for got, want in zip(mine, expected):
+            assert got.status == want.status and got.iterations == want.iterations
+            np.testing.assert_array_equal(got.q, want.q)
+
+
 def test_calls_on_one_model_from_two_threads_give_each_call_its_own_answer():
     # ik() reuses a model's last task and solver for the next call that asks for the same ones; a call made while
     # another thread's solve has them builds its own. Each answer must be the one a fresh model gives.
-    import threading
     robot = handarm.Model.from_urdf(PUMA)
     qs = random_configurations(robot, 40, seed=11)
     calls = [(robot.fk(q, "link6"), dict(solver="dls" if i % 3 else "sdls")) if i % 2 else
@@ -208,15 +221,7 @@ def test_calls_on_one_model_from_two_threads_give_each_call_its_own_answer():
             for i in (range(len(calls)) if k == 0 else reversed(range(len(calls)))):
                 answers[k][i] = solve(robot, calls[i])
 
-    threads = [threading.Thread(target=worker, args=(k,)) for k in range(2)]
-    for thread in threads:
-        thread.start()
-    for thread in threads:
-        thread.join()
-    for k in range(2):
-        for got, want in zip(answers[k], expected):
-            assert got.status == want.status and got.iterations == want.iterations
-            np.testing.assert_array_equal(got.q, want.q)
+    expect_each_thread_its_answers(worker, answers, expected)
 
 
 def test_bad_input_raises_the_documented_exception_with_the_clis_message(puma):
@@ -500,7 +505,6 @@ def test_a_prepared_solver_solves_what_it_was_made_for_and_says_so_otherwise():
 
 def test_one_prepared_solver_shared_by_threads_gives_each_call_its_own_answer():
     # Its workspace serves one solve at a time: a call from another thread waits, without the GIL.
-    import threading
     puma = handarm.Model.from_urdf(PUMA)
     solver = handarm.IkSolver(puma, "link6", time_budget_us=float("inf"), restarts=100)
     targets = [puma.fk(q, "link6") for q in random_configurations(puma, 40, seed=12)]
@@ -512,15 +516,7 @@ def test_one_prepared_solver_shared_by_threads_gives_each_call_its_own_answer():
             for i in (range(len(targets)) if k % 2 == 0 else reversed(range(len(targets)))):
                 answers[k][i] = solver.solve(targets[i])
 
-    threads = [threading.Thread(target=worker, args=(k,)) for k in range(3)]
-    for thread in threads:
-        thread.start()
-    for thread in threads:
-        thread.join()
-    for k in range(3):
-        for got, want in zip(answers[k], expected):
-            assert got.status == want.status and got.iterations == want.iterations
-            np.testing.assert_array_equal(got.q, want.q)
+    expect_each_thread_its_answers(worker, answers, expected)
 
 
 def test_an_ik_result_is_a_named_tuple_of_its_fields():
