@@ -1106,7 +1106,8 @@ PYBIND11_MODULE(_handarm, module) {
       "options: a SolveOptions; settings: a SolverSettings; the keywords beside them override their fields:\n"
       "position_tolerance, orientation_tolerance, max_iterations, respect_position_limits, max_backtracks,\n"
       "stuck_step, escape_perturbation, max_escapes, stall_decrease, stall_iterations, restarts, time_budget_us,\n"
-      "seed (SolveOptions), max_step, max_joint_step, increment_evaluation, switch_distance (SolverSettings).\n"
+      "seed (SolveOptions), max_step, max_joint_step, increment_evaluation, switch_distance, gain_directions\n"
+      "(SolverSettings).\n"
       "trace: record every iterate in the result's trace.");
 
   py::class_<IkSolver>(module, "IkSolver",
