@@ -49,15 +49,18 @@ set_target_properties(handarm_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON)  
 
 # The command line every handarm program shares (header only: CLI11 and the exit codes), also for the
 # tools that do not run the runtime (handarm-kin, handarm-finger-figures).
-# --version says the project's version and, known at configure time, the git commit.
+# --version says the project's version and, known at configure time, the git commit (git describe of the
+# source tree; empty outside a git checkout), which run.json records too (below).
 find_package(Git QUIET)
 set(HANDARM_VERSION_TEXT ${PROJECT_VERSION})
+set(HANDARM_GIT_DESCRIBE "")
 if(GIT_EXECUTABLE)
   execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --tags --dirty WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                   OUTPUT_VARIABLE git_description OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE git_result
                   ERROR_QUIET)
   if(git_result EQUAL 0 AND git_description)
     set(HANDARM_VERSION_TEXT "${PROJECT_VERSION} (git ${git_description})")
+    set(HANDARM_GIT_DESCRIBE "${git_description}")
   endif()
 endif()
 configure_file(handarm/runtime/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/handarm/runtime/version.hpp @ONLY)
@@ -66,14 +69,8 @@ target_include_directories(handarm_command_line INTERFACE ${CMAKE_CURRENT_SOURCE
                                                           ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(handarm_command_line INTERFACE CLI11::CLI11)
 
-# The versions a run records in run.json: the project's, git describe of the source tree when it was
-# configured (empty outside a git checkout), and ODE's from pkg-config (LCM's and Eigen's come from their headers).
-find_package(Git QUIET)
-set(HANDARM_GIT_DESCRIBE "")
-if(GIT_EXECUTABLE)
-  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty --tags WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                  OUTPUT_VARIABLE HANDARM_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-endif()
+# The versions a run records in run.json: the project's, the git description above, and ODE's from pkg-config
+# (LCM's and Eigen's come from their headers).
 configure_file(handarm/runtime/build_versions.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/handarm/runtime/build_versions.hpp
                @ONLY)
 target_include_directories(handarm_runtime PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
