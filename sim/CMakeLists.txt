@@ -7,6 +7,7 @@ add_library(handarm_sim
   handarm/sim/plant.cpp
   handarm/sim/plant_checks.cpp
   handarm/sim/plant_contacts.cpp
+  handarm/sim/sensor_noise.cpp
   handarm/sim/plant_dynamics.cpp
   handarm/sim/plant_world.cpp
   handarm/sim/servo.cpp)

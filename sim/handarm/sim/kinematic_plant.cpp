@@ -9,6 +9,7 @@
 #include "handarm/sim/body_layout.hpp"
 #include "handarm/sim/mesh_file.hpp"
 #include "handarm/sim/plant_checks.hpp"
+#include "handarm/sim/sensor_noise.hpp"
 
 namespace handarm::sim {
 
@@ -230,19 +231,9 @@ void KinematicPlant::touch() {
   }
   // The sensor's bias and noise in its frame, as the ODE plant adds them.
   for (size_t s = 0; s < readings.size(); ++s) {
-    const SensorConfig& sensor = config_.sensors[s];
     SensorReading& reading = readings[s];
-    const Eigen::Matrix3d rotation = data_.oMf[sensor_frames_[s]].linear();
-    reading.force_sensor = rotation.transpose() * reading.force_base + sensor.force_bias;
-    reading.torque_sensor = rotation.transpose() * reading.torque_base + sensor.torque_bias;
-    if (sensor.force_noise > 0) {
-      for (int j = 0; j < 3; ++j) reading.force_sensor[j] += sensor.force_noise * normal_(rng_);
-    }
-    if (sensor.torque_noise > 0) {
-      for (int j = 0; j < 3; ++j) reading.torque_sensor[j] += sensor.torque_noise * normal_(rng_);
-    }
-    reading.force_base = rotation * reading.force_sensor;
-    reading.torque_base = rotation * reading.torque_sensor;
+    const Eigen::Vector3d force = reading.force_base, torque = reading.torque_base;
+    readSensor(config_.sensors[s], data_.oMf[sensor_frames_[s]].linear(), force, torque, rng_, normal_, reading);
   }
 }
 

@@ -5,6 +5,7 @@
 
 #include "handarm/sim/ode_conversions.hpp"
 #include "handarm/sim/plant_world.hpp"
+#include "handarm/sim/sensor_noise.hpp"
 
 namespace handarm::sim {
 
@@ -147,18 +148,7 @@ void Plant::World::readOutputs() {
     // The part receives (f1, t1 about its COM) from the link before it, and exerts the opposite.
     const Eigen::Vector3d force = -vector(feedback.f1);
     const Eigen::Vector3d torque = -(vector(feedback.t1) + (body * sensor.com - origin).cross(vector(feedback.f1)));
-    const Eigen::Matrix3d rotation = body.linear() * sensor.axes;
-    SensorReading& reading = state.sensors[s];
-    reading.force_sensor = rotation.transpose() * force + sensor_config.force_bias;
-    reading.torque_sensor = rotation.transpose() * torque + sensor_config.torque_bias;
-    if (sensor_config.force_noise > 0) {
-      for (int j = 0; j < 3; ++j) reading.force_sensor[j] += sensor_config.force_noise * normal(rng);
-    }
-    if (sensor_config.torque_noise > 0) {
-      for (int j = 0; j < 3; ++j) reading.torque_sensor[j] += sensor_config.torque_noise * normal(rng);
-    }
-    reading.force_base = rotation * reading.force_sensor;
-    reading.torque_base = rotation * reading.torque_sensor;
+    readSensor(sensor_config, body.linear() * sensor.axes, force, torque, rng, normal, state.sensors[s]);
   }
   for (size_t c = 0; c < state.contacts.size(); ++c) state.contacts[c].force_on_a = forceOnA(c);
   for (size_t o = 0; o < object_bodies.size(); ++o) {
