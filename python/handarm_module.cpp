@@ -501,6 +501,7 @@ class IkProblem {
   }
 
   bool isFor(const ProblemKey& key) const { return key == key_; }
+  int taskDimension() const { return task_->dimension(); }
 
   // target: a 4 x 4 pose (its position alone for a position task) or a 3-vector position. interruption: polled
   // after every iteration, unless null.
@@ -813,27 +814,23 @@ class IkSolver {
   IkSolver(const std::shared_ptr<Robot>& robot, py::handle frame, IkOptions options)
       : robot_(robot),
         options_(std::move(options)),
-        pose_(!options_.position_only &&
-              !(py::isinstance<TaskHandle>(frame) && frame.cast<const TaskHandle&>().task->dimension() == 3)),
-        problem_(robot, frame, options_, problemKey(*robot, frame, options_, pose_)) {}
+        problem_(robot, frame, options_, problemKey(*robot, frame, options_, !options_.position_only)) {}
 
   py::object solve(py::handle target, py::handle q0) const {
     const Eigen::MatrixXd goal = targetOf(target, "target");
-    if (pose_ && goal.rows() != 4) {
+    if (pose() && goal.rows() != 4) {
       throw py::value_error(
           "target: this IkSolver solves 4 x 4 poses; for a position of 3 make it with position_only=True");
     }
     return solveFromPython(*robot_, problem_, options_, goal, q0, &solving_);
   }
 
-  const Robot& robot() const { return *robot_; }
-  bool pose() const { return pose_; }
+  bool pose() const { return problem_.taskDimension() == 6; }
   const IkOptions& options() const { return options_; }
 
  private:
   std::shared_ptr<Robot> robot_;
   IkOptions options_;
-  bool pose_;
   IkProblem problem_;
   mutable std::mutex solving_;
 };
