@@ -37,6 +37,7 @@ add_library(handarm_runtime STATIC
   handarm/runtime/isolation.cpp
   handarm/runtime/replay.cpp
   handarm/runtime/spy.cpp
+  handarm/runtime/text_monitor.cpp
   handarm/runtime/view.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/handarm/runtime/view_assets.cpp)
 target_include_directories(handarm_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -206,6 +206,7 @@ target_compile_definitions(test_recorder PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_
 add_dependencies(test_recorder handarm-run)
 handarm_add_test(test_nodes test_nodes.cpp LIBS handarm_runtime)
 target_compile_definitions(test_nodes PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
+handarm_add_test(test_text_monitor test_text_monitor.cpp LIBS handarm_runtime)
 handarm_add_test(test_roles test_roles.cpp LIBS handarm_runtime)
 target_compile_definitions(test_roles PRIVATE HANDARM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
 

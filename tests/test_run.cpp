@@ -819,6 +819,81 @@ TEST_F(HandarmRun, SpyPrintsOneCommandThatWorksAsPasted) {
   EXPECT_EQ(pasted.out, jar + ":" + classpath + "\n" + url + "\n-XX:+IgnoreUnrecognizedVMOptions\n0\n") << spy.out;
 }
 
+// Waits until the output file of `process` holds `text`.
+void awaitOutput(const Background& process, const std::string& text) {
+  const auto deadline = Clock::now() + 20s;
+  while (readFile(process.output).find(text) == std::string::npos && Clock::now() < deadline) {
+    std::this_thread::sleep_for(10ms);
+  }
+  ASSERT_NE(readFile(process.output).find(text), std::string::npos) << readFile(process.output);
+}
+
+// spy --text needs no display: on a fixed URL, started before the run, it watches the run from its first tick,
+// a line a second (stdout is no terminal); with the run's key it takes the run's messages, with another key it
+// refuses each of them and says so.
+TEST_F(HandarmRun, SpyTextWatchesARunFromItsStartWithTheRunsKey) {
+  const std::string url = "udpm://239.255.76.67:7731?ttl=0";
+  const std::string key = newKeyFile("run");
+  const auto spy = [&](const std::string& name, const std::string& key_file) {
+    return start({kRun, "spy", kConfigs + "/planar_line.yaml", "--text", "--lcm-url", url, "--key-file", key_file},
+                 folder_ + "/" + name + ".out");
+  };
+  const Background right = spy("right", key), wrong = spy("wrong", newKeyFile("other"));
+  awaitOutput(right, "Ctrl-C to stop\n");
+  awaitOutput(wrong, "Ctrl-C to stop\n");
+  const CommandResult run = runCommand({kRun, kConfigs + "/planar_line.yaml", "--lcm-url", url, "--key-file", key,
+                                        "--output", folder_ + "/run", "--set", "run.duration=2", "--set",
+                                        "run.clock=realtime", "--set", "run.max_missed_share=1"});
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  awaitOutput(right, "stopped: scenario complete");
+  std::this_thread::sleep_for(1200ms);  // a line after the run's last message
+  kill(right.pid, SIGINT);
+  kill(wrong.pid, SIGINT);
+  EXPECT_EQ(waitFor(right.pid, 10s), 0);
+  EXPECT_EQ(waitFor(wrong.pid, 10s), 0);
+
+  const std::vector<std::string> seen = lines(readFile(right.output));
+  ASSERT_GE(seen.size(), 3u) << readFile(right.output);
+  EXPECT_EQ(seen[0], "handarm-run: watching " + url + "; Ctrl-C to stop");
+  EXPECT_TRUE(
+      std::regex_match(seen.back(), std::regex("run planar_line-[0-9]+ \\(planar_line\\)  t 2\\.000 s  tick 400 of "
+                                               "400  error [0-9]+\\.[0-9]{3} mm  phase [a-z_]+  [a-z_]+ α "
+                                               "[0-9. ]+  stopped: scenario complete  COMMAND 0/s  .*  STATE "
+                                               "0/s  refused: none")))
+      << seen.back();
+  // While the run went, its plant's states came at about its 200 Hz.
+  int fastest = 0;
+  for (const std::string& line : seen) {
+    std::smatch rate;
+    if (std::regex_search(line, rate, std::regex("  STATE ([0-9]+)/s")))
+      fastest = std::max(fastest, std::stoi(rate[1]));
+  }
+  EXPECT_GE(fastest, 100) << readFile(right.output);
+  EXPECT_LE(fastest, 300) << readFile(right.output);
+
+  const std::string refused = readFile(wrong.output);
+  EXPECT_EQ(refused.find("run planar_line"), std::string::npos) << refused;
+  std::smatch forged;
+  ASSERT_TRUE(
+      std::regex_search(refused, forged, std::regex("waiting for a run's messages  refused: ([0-9]+) forged\n$")))
+      << refused;
+  EXPECT_GE(std::stoi(forged[1]), 400 * 3) << "states, commands and IK statuses of 400 ticks at least";
+}
+
+// On a terminal spy --text draws its screen in place each second: back to its first line, cleared, redrawn.
+TEST_F(HandarmRun, SpyTextRedrawsInPlaceOnATerminal) {
+  const std::string command =
+      kRun + " spy " + kConfigs + "/planar_line.yaml --text --lcm-url 'udpm://239.255.76.67:7733?ttl=0'";
+  const CommandResult shown =
+      runCommand({"/usr/bin/script", "-qfec", "timeout --preserve-status -s INT 4.5 " + command, "/dev/null"});
+  EXPECT_EQ(shown.exit_code, 0) << shown.out << shown.err;
+  const std::string screen =
+      "waiting for a run's messages\r\nprocesses: no heartbeat yet  (unverified: give "
+      "--key-file to check the messages' MAC)\r\nchannel                          rate/s   "
+      "messages  last tick\r\n";
+  EXPECT_NE(shown.out.find("Ctrl-C to stop\r\n" + screen + "\x1b[3F\x1b[J" + screen), std::string::npos) << shown.out;
+}
+
 TEST_F(HandarmRun, KillingAnyProcessStopsTheRunWithinTwoSecondsAndKeepsEveryTickSoFar) {
   const std::string config = configVariant("planar_line", folder_, 600.0);
   for (const std::string victim : {"plant", "ik", "supervisor", "logger"}) {

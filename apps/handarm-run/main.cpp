@@ -11,7 +11,7 @@
 //                    [--isolated] [--plot METRIC[:KEY.PATH]] [--emit slurm|parallel [--sbatch KEY=VALUE ...]]
 //   handarm-run sweep collect OUTPUT [--plot ...]   sweep.csv from the points a scheduler ran
 //   handarm-run plot RUN_DIR [--table NAME] [--y PATTERN ...] [--output PNG]   a table against t_s
-//   handarm-run spy CONFIG            lcm-spy on the URL of CONFIG's (running) run
+//   handarm-run spy CONFIG [--text [--key-file FILE]]   lcm-spy (or a text monitor) on CONFIG's (running) run
 //   handarm-run replay LOG.lcmlog     an .lcmlog back into CSV files
 //   handarm-run view RUN_DIR [--config CONFIG]   RUN_DIR/view.html: the run in 3-D in the browser
 //
@@ -49,6 +49,7 @@ struct Arguments {
   bool view = false;
   int view_port = 0;
   bool print_only = false;         // spy: print the command instead of starting it
+  bool text = false;               // spy: a text monitor instead of lcm-spy
   std::string log;                 // replay
   std::string prefix;              // replay
   std::vector<std::string> grids;  // sweep
@@ -100,8 +101,16 @@ int check(const Arguments& arguments) {
 }
 
 int spy(const Arguments& arguments) {
-  runtime::spyOnRun(runtime::makeRunPlan(arguments.config, arguments.options), arguments.options.lcm_url,
-                    arguments.print_only);
+  const runtime::RunPlan plan = runtime::makeRunPlan(arguments.config, arguments.options);
+  if (arguments.text) {
+    if (arguments.print_only) throw std::invalid_argument("spy: --print is for lcm-spy, not with --text");
+    runtime::monitorRun(plan, arguments.options.lcm_url, arguments.options.key_file.empty() ? std::nullopt : plan.key);
+  } else {
+    if (!arguments.options.key_file.empty()) {
+      throw std::invalid_argument("spy: --key-file is for --text (lcm-spy checks no MAC)");
+    }
+    runtime::spyOnRun(plan, arguments.options.lcm_url, arguments.print_only);
+  }
   return kExitCompleted;
 }
 
@@ -183,7 +192,7 @@ int run(int argc, char** argv) {
   app.add_flag("--isolated", arguments.isolated, "Run in a private network namespace (needs root or user namespaces)");
   app.add_flag("--view", arguments.view,
                "Serve the run's 3-D view on http://127.0.0.1:PORT/ (loopback only) while it goes, then write "
-               "<output>/view.html");
+               "<output>/view.html; at a terminal the finished run stays served until Ctrl-C");
   app.add_option("--view-port", arguments.view_port, "The view's port (default: a free one, printed)")
       ->check(CLI::Range(0, 65535));
 
@@ -199,6 +208,11 @@ int run(int argc, char** argv) {
   spy_command->add_option("--output", options.output, "The run's output folder (default: the config's)");
   spy_command->add_flag("--allow-network", options.allow_network, "Allow a URL with ttl > 0 (as for a run)");
   spy_command->add_flag("--print", arguments.print_only, "Print the environment and command instead of starting them");
+  spy_command->add_flag("--text", arguments.text,
+                        "A text monitor instead of lcm-spy (no display needed): each channel's rate, the tick, the "
+                        "tracking error, the phase; until Ctrl-C");
+  spy_command->add_option("--key-file", options.key_file,
+                          "With --text: the run's key (the run's --key-file), to take only the run's signed messages");
   CLI::App* replay_command = app.add_subcommand("replay", "Write the CSV files of a run from its .lcmlog");
   replay_command->add_option("log", arguments.log, "The .lcmlog")->required();
   replay_command->add_option("--output", options.output, "Folder for the CSV files (default: <log folder>/replay)");

@@ -1,8 +1,12 @@
 #include "handarm/runtime/run.hpp"
 
+#include <unistd.h>
+
+#include <chrono>
 #include <functional>
 #include <iostream>
 #include <optional>
+#include <thread>
 
 #include "handarm/io/files.hpp"
 #include "handarm/launch/exit_codes.hpp"
@@ -49,6 +53,15 @@ int recordRun(const RunPlan& plan, const RunMode& mode, const node::RunSummary& 
     });
   }
   return exit_code;
+}
+
+// A user at a terminal who asked for the view looks at it after the run too, a lockstep run being over before
+// the browser opens: the finished run stays served until Ctrl-C. A script (stdout not a terminal) is not held.
+void serveFinishedRun(const ViewServer& view) {
+  if (stopRequested() || isatty(STDOUT_FILENO) != 1) return;
+  std::cout << "handarm-run: the run is over; its view stays on http://127.0.0.1:" << view.port() << "/ until Ctrl-C"
+            << std::endl;
+  while (!stopRequested()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
 }
 
 }  // namespace
@@ -103,6 +116,7 @@ int executeRun(const RunPlan& plan, const RunMode& mode, node::RunSummary& summa
   if (ticked) exit_code = recordRun(plan, mode, summary, outcome, times, exit_code);
   if (!outcome.completed) std::cerr << "handarm-run: " << outcome.failure << '\n';
   if (!ticked) std::cerr << "handarm-run: no tick was run: " << plan.output << " keeps the previous run's files\n";
+  if (view) serveFinishedRun(*view);
   return exit_code;
 }
 

@@ -9,7 +9,8 @@ namespace handarm::runtime {
 struct RunMode {
   bool inproc = false;    // the node classes in this process over memq://
   bool isolated = false;  // the processes in a private network namespace (enterPrivateNetwork)
-  bool view = false;      // serve the run's page (view.hpp) on 127.0.0.1 while it goes; then write view.html
+  bool view = false;      // serve the run's page (view.hpp) on 127.0.0.1 while it goes; then write view.html and,
+                          // at a terminal, serve the finished run until Ctrl-C
   int view_port = 0;      // 0: a free port
 };
 
