@@ -5,6 +5,7 @@ add_library(handarm_model
   handarm/model/package_resolver.cpp
   handarm/model/compose.cpp
   handarm/model/kinematics.cpp
+  handarm/model/joint_inertia.cpp
   handarm/model/structure.cpp)
 target_include_directories(handarm_model PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
 target_include_directories(handarm_model SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS} ${console_bridge_INCLUDE_DIRS})

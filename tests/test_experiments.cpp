@@ -100,6 +100,25 @@ TEST_F(Experiments, SetIsCheckedExactlyLikeTheFileAndErrorsNameTheOverride) {
             "handarm-run: --set run.duration=0.3: run.duration: given twice (also --set run.duration=0.2)\n");
 }
 
+// The dynamic rule of the schedule (memo §7): its fractions below 1, one acceleration limit per hand joint, the
+// latch it needs, each refused naming its key.
+TEST_F(Experiments, TheDynamicRulesKeysAreCheckedWithTheKeyNamed) {
+  expectRefused("controller.schedule.velocity_fraction=1",
+                "--set controller.schedule.velocity_fraction=1: controller.schedule.velocity_fraction: 1 is out of "
+                "range [0, 0.999]");
+  expectRefused("controller.schedule.acceleration_limit=[1, 2, 3]",
+                "--set controller.schedule.acceleration_limit=[1, 2, 3]: controller.schedule.acceleration_limit: "
+                "expected one value or 2 (one per joint of group 'finger'), got 3");
+  const CommandResult unlatched =
+      runCommand({kRun, "check", planar(0.1), "--set", "controller.schedule.velocity_fraction=0.8", "--set",
+                  "controller.schedule.latch=false"});
+  EXPECT_EQ(unlatched.exit_code, 2);
+  EXPECT_EQ(unlatched.err,
+            "handarm-run: --set controller.schedule.latch=false: controller.schedule.latch: false: velocity_fraction "
+            "and acceleration_fraction need latch: true (without the latch the hand would take the task back at the "
+            "next step)\n");
+}
+
 TEST_F(Experiments, SetChangesTheRunAndTheResolvedConfigIsSavedAsRunYaml) {
   const std::string config = planar(0.1);
   const CommandResult check = runCommand({kRun, "check", config, "--set", "run.duration=0.25"});

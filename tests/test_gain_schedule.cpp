@@ -7,6 +7,7 @@
 
 #include "hand_arm_fixtures.hpp"
 #include "handarm/ik/gain_schedule.hpp"
+#include "handarm/model/joint_inertia.hpp"
 
 namespace handarm::ik {
 namespace {
@@ -207,6 +208,63 @@ TEST_F(Schedule, FixedBehavioursIgnoreTheConfiguration) {
   }
 }
 
+// The dynamic rule (memo §7): the planar finger's joints have 5 rad/s in the URDF; at ρ_v = 0.8 a demand of
+// 4 rad/s hands the task over, 3.99 does not; the acceleration is the demand's change over T.
+TEST_F(Schedule, ADemandedVelocityNearItsLimitHandsTheTaskToTheArmAtOnce) {
+  GainScheduleOptions options;
+  options.velocity_fraction = 0.8;
+  options.beta = 0.5;
+  GainSchedule schedule(model_, partition_, options);
+  ASSERT_TRUE(schedule.watchesDemand());
+  EXPECT_FALSE(schedule.update(0.0, finger(0, 60), 0.0, reference_));
+  EXPECT_FALSE(schedule.checkDemand(0.0, Eigen::Vector2d(-3.99, 3.99), 0.005));
+  expectGains(schedule.gains(), 1, 0, 0);
+  EXPECT_TRUE(schedule.checkDemand(0.005, Eigen::Vector2d(0.5, -4.0), 0.005));
+  expectGains(schedule.gains(), 0, 0.5, 1);
+  EXPECT_EQ(schedule.phase(), Phase::kArm);
+  EXPECT_EQ(schedule.lastSwitch().reason, ScheduleSwitch::Reason::kVelocityDemand);
+  EXPECT_EQ(schedule.lastSwitch().joint, 3);
+  EXPECT_DOUBLE_EQ(schedule.lastSwitch().time, 0.005);
+  EXPECT_FALSE(schedule.checkDemand(0.01, Eigen::Vector2d(5, 5), 0.005)) << "latched: switched once";
+  // Without the rule the same demand is the servos' business (the memo's static rule).
+  GainSchedule memo(model_, partition_);
+  EXPECT_FALSE(memo.watchesDemand());
+  EXPECT_FALSE(memo.checkDemand(0.0, Eigen::Vector2d(0.5, -4.0), 0.005));
+  EXPECT_EQ(memo.phase(), Phase::kHand);
+}
+
+TEST_F(Schedule, ADemandedAccelerationNearItsLimitHandsTheTaskToTheArm) {
+  GainScheduleOptions options;
+  options.acceleration_fraction = 0.5;
+  options.acceleration_limit = Eigen::Vector2d(100, 200);  // rad/s²: joint 3 at 50, joint 4 at 100
+  GainSchedule schedule(model_, partition_, options);
+  EXPECT_FALSE(schedule.checkDemand(0.0, Eigen::Vector2d(0.2, 0.4), 0.005));    // 40 and 80 rad/s² from rest
+  EXPECT_FALSE(schedule.checkDemand(0.005, Eigen::Vector2d(0.4, 0.8), 0.005));  // 40, 80
+  EXPECT_TRUE(schedule.checkDemand(0.01, Eigen::Vector2d(0.4, 1.3), 0.005));    // 0, 100
+  EXPECT_EQ(schedule.lastSwitch().reason, ScheduleSwitch::Reason::kAccelerationDemand);
+  EXPECT_EQ(schedule.lastSwitch().joint, 3);
+  schedule.reset();  // a new task starts at rest: its first demand's change is from 0
+  EXPECT_TRUE(schedule.checkDemand(0.0, Eigen::Vector2d(0.25, 0.0), 0.005));  // 50 rad/s² on joint 3
+  EXPECT_EQ(schedule.lastSwitch().joint, 2);
+}
+
+// q̈_max's default is the effort over M_ii, the inertia the joint moves about its axis: for the planar finger
+// (links 3 and 4 of 0.05 kg with their centres at 0.05 m, izz 4.17e-5; a 1 g tip at 0.1 m beyond joint 4) the
+// two-link arm's M_11(q4) = I3 + I4 + m4 (l3² + c4² + 2 l3 c4 cos q4) + m_tip (...) and M_22 = I4 + m_tip l4².
+TEST(JointAxisInertia, IsTheDiagonalOfTheJointSpaceInertiaMatrix) {
+  const model::Model model = test::planarRobot();
+  model::Data data(model);
+  const double link_izz = 4.166666666666668e-05, tip_izz = 1e-8;
+  for (const double q4 : {0.0, M_PI / 2, 2.0}) {
+    model::forwardKinematics(model, data, (Eigen::VectorXd(4) << 0.3, -0.4, 0.2, q4).finished());
+    const double link4 = 0.05 * (0.1 * 0.1 + 0.05 * 0.05 + 2 * 0.1 * 0.05 * std::cos(q4));
+    const double tip = 0.001 * (0.1 * 0.1 + 0.1 * 0.1 + 2 * 0.1 * 0.1 * std::cos(q4));
+    EXPECT_NEAR(model::jointAxisInertia(model, data, 2), link_izz + 0.05 * 0.0025 + link_izz + link4 + tip_izz + tip,
+                1e-15);
+    EXPECT_NEAR(model::jointAxisInertia(model, data, 3), link_izz + 0.05 * 0.0025 + tip_izz + 0.001 * 0.01, 1e-15);
+  }
+}
+
 TEST_F(Schedule, BadOptionsAndInputAreRejectedWithTheItemNamed) {
   auto message = [&](GainScheduleOptions options) {
     try {
@@ -237,6 +295,16 @@ TEST_F(Schedule, BadOptionsAndInputAreRejectedWithTheItemNamed) {
   options = {};
   options.restore_after_contact = -1;
   EXPECT_NE(message(options).find("restore_after_contact = -1"), std::string::npos);
+  options = {};
+  options.velocity_fraction = 1.0;
+  EXPECT_NE(message(options).find("velocity_fraction = 1 must be in [0, 1)"), std::string::npos) << message(options);
+  options.velocity_fraction = 0.8;
+  options.latch = false;
+  EXPECT_EQ(message(options), "gain schedule: velocity_fraction and acceleration_fraction need latch: true");
+  options = {};
+  options.acceleration_fraction = 0.5;
+  options.acceleration_limit = Eigen::Vector3d(1, 2, 3);
+  EXPECT_EQ(message(options), "gain schedule: acceleration_limit needs one value per hand joint (2)");
   GainSchedule schedule(model_, partition_);
   EXPECT_THROW(schedule.update(0.0, finger(0, 60), std::nan(""), reference_), std::invalid_argument);
   EXPECT_THROW(schedule.update(0.0, Eigen::VectorXd::Zero(3), 0.0, reference_), std::invalid_argument);

@@ -375,6 +375,38 @@ TEST(HandArmController, FifteenDofControlStepDoesNotAllocate) {
   std::printf("[ timing ] 15-DOF control step median %.2f us (this build, not a benchmark)\n", times_ns[10000] / 1000);
 }
 
+// The dynamic rule (memo §7: the demanded hand velocities and accelerations against their limits, q̈_max from
+// the effort and the inertia at the first step) adds no allocation to a step of the hand phase.
+TEST(HandArmController, DynamicRuleStepDoesNotAllocate) {
+  const model::Model model = test::pumaWithOneFinger();
+  const PositionTask task(model, "f1_tip");
+  HandArmControllerOptions options;
+  options.schedule.velocity_fraction = 0.999;
+  options.schedule.acceleration_fraction = 0.999;
+  HandArmController controller(model, task, JointPartition(model, "arm", "finger"), options);
+  Eigen::VectorXd q(9);
+  q << 0, 0.7854, -3.1416, 0, 0.7854, 0, 0, 0.6, 0.9;
+  model::Data data(model);
+  model::forwardKinematics(model, data, q);
+  Target target;
+  target.pose.translation() = data.oMf[static_cast<size_t>(model.frameIndex("f1_tip"))].translation();
+  Eigen::VectorXd qdot(9);
+  controller.step(0.0, q, target, qdot);  // the acceleration limits taken at this first posture
+  const Eigen::VectorXd& limits = controller.schedule().accelerationLimits();
+  ASSERT_EQ(limits.size(), 3);
+  std::printf(
+      "[ info ] the finger's acceleration limits (effort / inertia at the first posture): %.0f %.0f %.0f rad/s²\n",
+      limits[0], limits[1], limits[2]);
+  const std::size_t before = test::allocationCount();
+  for (int n = 1; n < 200; ++n) {
+    target.pose.translation().y() += 1e-5;
+    controller.step(0.005 * n, q, target, qdot);
+    q += 0.005 * qdot;
+  }
+  EXPECT_EQ(test::allocationCount() - before, 0u);
+  EXPECT_EQ(controller.schedule().phase(), Phase::kHand) << "a slow motion: the finger carries it";
+}
+
 // The whole control period of the IK node and the kinematic loop (tracking error at the measured q,
 // force loop, q̇_S, integration and clamping) allocates nothing, with the hand-arm scheme and with a
 // solver behind the same interface.

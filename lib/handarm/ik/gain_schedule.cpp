@@ -45,6 +45,8 @@ const char* switchReasonName(ScheduleSwitch::Reason reason) {
   switch (reason) {
     case ScheduleSwitch::Reason::kJointThreshold: return "joint_threshold";
     case ScheduleSwitch::Reason::kTrackingError: return "tracking_error";
+    case ScheduleSwitch::Reason::kVelocityDemand: return "velocity_demand";
+    case ScheduleSwitch::Reason::kAccelerationDemand: return "acceleration_demand";
     case ScheduleSwitch::Reason::kReleased: return "released";
     case ScheduleSwitch::Reason::kThresholdsRestored: return "thresholds_restored";
   }
@@ -73,6 +75,30 @@ GainSchedule::GainSchedule(const model::Model& model, const JointPartition& part
   require(options_.release_band >= 0, describe("release_band", options_.release_band) + " must be >= 0");
   require(options_.restore_after_contact >= 0 && std::isfinite(options_.restore_after_contact),
           describe("restore_after_contact", options_.restore_after_contact) + " must be finite and >= 0");
+
+  for (const auto& [name, value] : {std::pair{"velocity_fraction", options_.velocity_fraction},
+                                    std::pair{"acceleration_fraction", options_.acceleration_fraction}}) {
+    require(value >= 0 && value < 1, describe(name, value) + " must be in [0, 1)");
+  }
+  require(!watchesDemand() || options_.latch, "velocity_fraction and acceleration_fraction need latch: true");
+  velocity_limit_.resize(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    velocity_limit_[i] = model.limits(hand_[i]).velocity;
+    require(options_.velocity_fraction == 0 || std::isfinite(velocity_limit_[i]),
+            "joint '" + model.jointName(hand_[i]) + "' has no velocity limit in its URDF: velocity_fraction needs one");
+  }
+  for (Eigen::Index i = 0; i < n && options_.acceleration_fraction > 0 && options_.acceleration_limit.size() == 0;
+       ++i) {
+    require(std::isfinite(model.limits(hand_[i]).effort),
+            "joint '" + model.jointName(hand_[i]) +
+                "' has no effort limit in its URDF: acceleration_fraction needs one, or acceleration_limit");
+  }
+  if (options_.acceleration_limit.size() != 0) {
+    require(options_.acceleration_limit.size() == n,
+            "acceleration_limit needs one value per hand joint (" + std::to_string(n) + ")");
+    setAccelerationLimits(options_.acceleration_limit);
+  }
+  last_demand_ = Eigen::VectorXd::Zero(n);
 
   const bool defaults = options_.threshold_lower.size() == 0 && options_.threshold_upper.size() == 0;
   if (defaults) {
@@ -104,8 +130,15 @@ GainSchedule::GainSchedule(const model::Model& model, const JointPartition& part
   reset();
 }
 
+void GainSchedule::setAccelerationLimits(const Eigen::Ref<const Eigen::VectorXd>& limits) {
+  require(limits.size() == static_cast<Eigen::Index>(hand_.size()) && (limits.array() > 0).all() && limits.allFinite(),
+          "acceleration limits must be one positive finite value per hand joint");
+  acceleration_limit_ = limits;
+}
+
 void GainSchedule::reset() {
   phase_ = Phase::kHand;
+  last_demand_.setZero();  // a task starts at rest
   last_switch_ = ScheduleSwitch{};
   delta_q_ = delta_e_ = 0.0;
   contact_detected_ = false;
@@ -199,6 +232,36 @@ bool GainSchedule::update(double time, const Eigen::Ref<const Eigen::VectorXd>& 
   // Latched: the arm carries the task while the hand is restored, or the hand carries it alone.
   setFromAlpha1(phase_ == Phase::kArm ? 0.0 : 1.0);
   return phase_ != before;
+}
+
+bool GainSchedule::checkDemand(double time, const Eigen::Ref<const Eigen::VectorXd>& hand_velocity, double period) {
+  if (hand_velocity.size() != last_demand_.size()) {
+    fail("hand_velocity has " + std::to_string(hand_velocity.size()) + " values, expected " +
+         std::to_string(last_demand_.size()));
+  }
+  if (acceleration_limit_.size() == 0 && options_.acceleration_fraction > 0) {
+    fail("acceleration_fraction without acceleration limits (setAccelerationLimits)");
+  }
+  int joint = -1;
+  ScheduleSwitch::Reason reason = ScheduleSwitch::Reason::kVelocityDemand;
+  if (options_.behaviour == Behaviour::kHandFirstThenArm && phase_ == Phase::kHand) {
+    for (Eigen::Index i = 0; i < hand_velocity.size() && joint == -1; ++i) {
+      const double speed = std::abs(hand_velocity[i]);
+      const double acceleration = std::abs(hand_velocity[i] - last_demand_[i]) / period;
+      if (options_.velocity_fraction > 0 && !(speed < options_.velocity_fraction * velocity_limit_[i])) {
+        joint = hand_[static_cast<size_t>(i)];
+      } else if (options_.acceleration_fraction > 0 &&
+                 !(acceleration < options_.acceleration_fraction * acceleration_limit_[i])) {
+        joint = hand_[static_cast<size_t>(i)];
+        reason = ScheduleSwitch::Reason::kAccelerationDemand;
+      }
+    }
+  }
+  last_demand_ = hand_velocity;
+  if (joint == -1) return false;
+  switchTo(Phase::kArm, time, reason, joint);
+  setFromAlpha1(0.0);
+  return true;
 }
 
 }  // namespace handarm::ik

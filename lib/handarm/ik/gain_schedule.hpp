@@ -23,6 +23,18 @@
 // and eq. 20 holds, which returns the task to the hand (a cycle: the hand takes the small motions, the
 // arm the large ones). Latched, α1 is only ever 0 or 1: eq. 20's exponential acts only without the latch.
 //
+// The joints' dynamic capabilities (ours, after the memo's §7: "more general rules, based also on the effective
+// dynamic capabilities of the individual joints"): eq. 20's conjunction gets two more conditions, on what the
+// step demands of the hand rather than where it is,
+//   |q̇_i| < ρ_v q̇_max,i   and   |q̈_i| < ρ_a q̈_max,i   for every hand joint,
+// q̇_i the step's hand velocity at the gains of eq. 20 (before the velocity limit scales it), q̈_i its change
+// since the previous step's over T, q̇_max the URDF's velocity limit, q̈_max `acceleration_limit` (default:
+// the effort limit over the inertia the joint moves, model/joint_inertia.hpp, at the first step's posture),
+// ρ_v = `velocity_fraction`, ρ_a = `acceleration_fraction` (0: the condition is off, the memo's static rule).
+// A step that breaks one hands the task over at once (checkDemand()), before the servos would clamp the
+// finger and the error grow: the arm, which has the speed, carries it. Latched only: without the latch the
+// hand would take the task back at the next step, its demand being what the arm now carries.
+//
 // Restoring after contact (`restore_after_contact`, our reading of §5's force task: "the arm begins to move
 // until contact with the surface is detected. Finally, during the force application phase, joints 3 and 4 are
 // restored"): α3 is held at 0 until the measured force first exceeds this many newtons (measureForce()).
@@ -56,6 +68,9 @@ struct GainScheduleOptions {
   bool release = false;
   double release_band = 0.02;          // rad (m for prismatic joints), max |q_F,i − q_Fd,i| for the release
   double restore_after_contact = 0.0;  // N: α3 = 0 until |F| first exceeds it (0: restore from the switch)
+  double velocity_fraction = 0.0;      // ρ_v of the dynamic rule (see above), in [0, 1); 0: off
+  double acceleration_fraction = 0.0;  // ρ_a, in [0, 1); 0: off
+  Eigen::VectorXd acceleration_limit;  // q̈_max per hand joint, rad/s² (m/s²); empty: effort / inertia
 };
 
 // Which part of the system carries the task.
@@ -64,11 +79,18 @@ const char* phaseName(Phase phase);
 
 // Why the schedule last changed phase.
 struct ScheduleSwitch {
-  enum class Reason { kJointThreshold, kTrackingError, kReleased, kThresholdsRestored };
+  enum class Reason {
+    kJointThreshold,
+    kTrackingError,
+    kVelocityDemand,
+    kAccelerationDemand,
+    kReleased,
+    kThresholdsRestored
+  };
   double time = 0.0;
   Phase to = Phase::kHand;
   Reason reason = Reason::kJointThreshold;
-  int joint = -1;  // for kJointThreshold: the model joint index that broke its threshold first
+  int joint = -1;  // for kJointThreshold and the demands: the model joint index that broke its condition first
 };
 const char* switchReasonName(ScheduleSwitch::Reason reason);
 
@@ -81,6 +103,16 @@ class GainSchedule {
   // lastSwitch()).
   bool update(double time, const Eigen::Ref<const Eigen::VectorXd>& q, double error_norm,
               const Eigen::Ref<const Eigen::VectorXd>& hand_reference);
+
+  // The dynamic rule: whether it is on, and the step's demanded hand velocities (hand order) at the gains of
+  // update(). Hands the task to the arm if one breaks a condition, and returns true then (the caller combines q̇
+  // again with the new gains). `period`: T, for the acceleration.
+  bool watchesDemand() const { return options_.velocity_fraction > 0 || options_.acceleration_fraction > 0; }
+  bool checkDemand(double time, const Eigen::Ref<const Eigen::VectorXd>& hand_velocity, double period);
+  // q̈_max per hand joint where the options give none (the controller's, from the model at the first posture).
+  bool needsAccelerationLimits() const { return acceleration_limit_.size() == 0 && options_.acceleration_fraction > 0; }
+  void setAccelerationLimits(const Eigen::Ref<const Eigen::VectorXd>& limits);
+  const Eigen::VectorXd& accelerationLimits() const { return acceleration_limit_; }
 
   const HandArmGains& gains() const { return gains_; }
   Phase phase() const { return phase_; }
@@ -108,6 +140,7 @@ class GainSchedule {
   int nq_;
   std::vector<int> hand_;
   Eigen::VectorXd limit_lower_, limit_upper_, threshold_lower_, threshold_upper_;
+  Eigen::VectorXd velocity_limit_, acceleration_limit_, last_demand_;  // hand order
   HandArmGains gains_;
   Phase phase_ = Phase::kHand;
   ScheduleSwitch last_switch_;

@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "handarm/model/joint_inertia.hpp"
+
 namespace handarm::ik {
 namespace {
 
@@ -32,7 +34,8 @@ HandArmController::HandArmController(const model::Model& model, const Task& task
       weighted_(task.dimension(), model.nq()),
       q_(model.nq()),
       step_(model.nq()),
-      hand_q_(partition.handSize()) {}
+      hand_q_(partition.handSize()),
+      hand_demand_(partition.handSize()) {}
 
 ControlStatus HandArmController::status() const { return {phaseName(schedule_.phase()), schedule_.gains()}; }
 
@@ -59,9 +62,28 @@ void HandArmController::step(double time, const Eigen::Ref<const Eigen::VectorXd
     redundancy_.setHandReference(hand_q_);  // q_Fd: the hand's initial posture (Fig. 8 restores it)
     hand_reference_set_ = true;
   }
+  if (schedule_.needsAccelerationLimits()) {  // q̈_max = effort / M_ii at the first posture (once per schedule)
+    for (size_t k = 0; k < hand.size(); ++k) {
+      const double inertia = model::jointAxisInertia(model_, data_, hand[k]);
+      if (!(inertia > 0)) {
+        throw std::invalid_argument("hand-arm controller: joint '" + model_.jointName(hand[k]) +
+                                    "' moves no inertia (no <inertial> beyond it): give the schedule's "
+                                    "acceleration_limit");
+      }
+      hand_demand_[static_cast<Eigen::Index>(k)] = model_.limits(hand[k]).effort / inertia;
+    }
+    schedule_.setAccelerationLimits(hand_demand_);
+  }
   redundancy_.update(weighted_.jacobian(), step_, q_);
   phase_switched_ = schedule_.update(time, q_, weighted_.error().norm(), redundancy_.handReference());
   velocity_scale_ = redundancy_.combine(schedule_.gains(), qdot);
+  if (!schedule_.watchesDemand()) return;
+  // The dynamic rule: what this step asks of the hand, before the velocity limit scales it.
+  for (size_t k = 0; k < hand.size(); ++k) hand_demand_[static_cast<Eigen::Index>(k)] = qdot[hand[k]] / velocity_scale_;
+  if (schedule_.checkDemand(time, hand_demand_, period_)) {
+    phase_switched_ = true;
+    velocity_scale_ = redundancy_.combine(schedule_.gains(), qdot);
+  }
 }
 
 }  // namespace handarm::ik

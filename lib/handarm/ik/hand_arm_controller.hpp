@@ -57,7 +57,7 @@ class HandArmController : public VelocityController {
   HandArmRedundancy redundancy_;
   GainSchedule schedule_;
   WeightedTask weighted_;
-  Eigen::VectorXd q_, step_, hand_q_;
+  Eigen::VectorXd q_, step_, hand_q_, hand_demand_;
   double velocity_scale_ = 1.0;
   bool phase_switched_ = false;
 };

@@ -140,7 +140,8 @@ ik::Behaviour readBehaviour(const YamlNode& node) {
 
 void readSchedule(const YamlNode& node, ik::GainScheduleOptions& schedule) {
   node.allowOnly({"behaviour", "threshold_fraction", "threshold_lower", "threshold_upper", "max_error", "mu", "nu",
-                  "beta", "gamma", "latch", "release", "release_band", "restore_after_contact"});
+                  "beta", "gamma", "latch", "release", "release_band", "restore_after_contact", "velocity_fraction",
+                  "acceleration_fraction", "acceleration_limit"});
   if (const auto behaviour = node.optional("behaviour")) schedule.behaviour = readBehaviour(*behaviour);
   schedule.threshold_fraction = node.number("threshold_fraction", schedule.threshold_fraction, 1e-6, 1.0);
   if (const auto lower = node.optional("threshold_lower")) {
@@ -158,6 +159,17 @@ void readSchedule(const YamlNode& node, ik::GainScheduleOptions& schedule) {
   schedule.release = node.boolean("release", schedule.release);
   schedule.release_band = node.positive("release_band", schedule.release_band, kMaxLength);
   schedule.restore_after_contact = node.number("restore_after_contact", schedule.restore_after_contact, 0.0, 1e4);
+  schedule.velocity_fraction = node.number("velocity_fraction", schedule.velocity_fraction, 0.0, 0.999);
+  schedule.acceleration_fraction = node.number("acceleration_fraction", schedule.acceleration_fraction, 0.0, 0.999);
+  if (const auto limit = node.optional("acceleration_limit")) {
+    schedule.acceleration_limit =
+        limit->isSequence() ? limit->vector(-1, 1e-6, 1e9) : Eigen::VectorXd::Constant(1, limit->number(1e-6, 1e9));
+  }
+  if ((schedule.velocity_fraction > 0 || schedule.acceleration_fraction > 0) && !schedule.latch) {
+    node.required("latch").fail(
+        "false: velocity_fraction and acceleration_fraction need latch: true (without the "
+        "latch the hand would take the task back at the next step)");
+  }
 }
 
 ControllerConfig readController(const YamlNode& node) {
@@ -491,6 +503,15 @@ void checkAgainstModel(const YamlNode& root, const model::Model& model, Scenario
       controller->required("restoring_gain")
           .fail("expected one value or " + std::to_string(hand_size) + per_joint + ", got " +
                 std::to_string(redundancy.restoring_gain.size()));
+    }
+    ik::GainScheduleOptions& schedule = scenario.controller.hand_arm.schedule;
+    if (schedule.acceleration_limit.size() == 1) {
+      schedule.acceleration_limit = Eigen::VectorXd::Constant(hand_size, schedule.acceleration_limit[0]);
+    } else if (schedule.acceleration_limit.size() != 0 && schedule.acceleration_limit.size() != hand_size) {
+      controller->required("schedule")
+          .required("acceleration_limit")
+          .fail("expected one value or " + std::to_string(hand_size) + per_joint + ", got " +
+                std::to_string(schedule.acceleration_limit.size()));
     }
     if (redundancy.hand_reference.size() != 0 && redundancy.hand_reference.size() != hand_size) {
       controller->required("hand_reference")
