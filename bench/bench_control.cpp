@@ -16,10 +16,12 @@ void countAllocations(benchmark::State& state, std::size_t before) {
       benchmark::Counter(static_cast<double>(test::allocationCount() - before), benchmark::Counter::kAvgIterations);
 }
 
-void controlStep(benchmark::State& state) {
+// `dynamic_rule`: with memo §7's dynamic rule watching the hand's demand (fractions near 1: it never switches here).
+void controlStep(benchmark::State& state, bool dynamic_rule) {
   const test::WholeHandGrasp grasp;
   ik::HandArmControllerOptions options;
   options.schedule.max_error = 0.05;
+  if (dynamic_rule) options.schedule.velocity_fraction = options.schedule.acceleration_fraction = 0.999;
   ik::HandArmController controller(grasp.model, *grasp.task, ik::JointPartition(grasp.model, "arm", "hand"), options);
   Eigen::VectorXd qdot(15);
   controller.step(0.0, grasp.q, grasp.target, qdot);  // the first step takes q_Fd
@@ -46,7 +48,8 @@ void solverStep(benchmark::State& state, const std::string& name) {
 }
 
 void registerAll() {
-  benchmark::RegisterBenchmark("control/hand_arm", controlStep);
+  benchmark::RegisterBenchmark("control/hand_arm", controlStep, false);
+  benchmark::RegisterBenchmark("control/hand_arm_dynamic_rule", controlStep, true);
   for (const std::string& name : ik::solverNames()) {
     benchmark::RegisterBenchmark(("control/step/" + name).c_str(), solverStep, name);
   }

@@ -8,6 +8,8 @@
 #   the wrist in the hand:   configs/beyond/wrist_in_hand_TASK.yaml with the memo's split (the whole arm, the
 #     finger as the hand, eq. 11's scalar gain, eqs. 18-19 as written)      configs/beyond/wrist_in_hand_TASK.yaml
 #     puma_small, puma_long, ur5_allegro
+#   the dynamic rule: configs/beyond/dynamic_rule_puma_fast.yaml with both fractions 0 (the memo's static rule),
+#     and as it is; on the ODE plant and the kinematic one      dynamic_rule_puma_{ode,kinematic}
 # Usage: tools/beyond_figures.sh BIN_DIR OUT_DIR    (after tools/setup.sh: the real robots' URDFs are in
 # build/robot-packages)
 set -euo pipefail
@@ -15,12 +17,13 @@ bin=$1 out=$2
 here="$(dirname "$0")"
 configs="$here/../configs"
 source "$here/figure_runs.sh"
-# pair TASK MEMO_CONFIG BEYOND_CONFIG [handarm-run options of the memo's run]
+# pair TASK MEMO_CONFIG BEYOND_CONFIG [handarm-run options of the memo's run]; $both: options of both runs
+both=()
 pair() {
   local task=$1 memo=$2 beyond=$3
   shift 3
-  figure_run "$bin" "$memo" "$out/runs/beyond/memo/$task" "$@"
-  figure_run "$bin" "$beyond" "$out/runs/beyond/beyond/$task"
+  figure_run "$bin" "$memo" "$out/runs/beyond/memo/$task" "$@" ${both[@]+"${both[@]}"}
+  figure_run "$bin" "$beyond" "$out/runs/beyond/beyond/$task" ${both[@]+"${both[@]}"}
   tasks+=("$task")
 }
 tasks=()
@@ -34,4 +37,10 @@ pair wrist_in_hand_puma_long "$configs/beyond/wrist_in_hand_puma_long.yaml" \
   "$configs/beyond/wrist_in_hand_puma_long.yaml" "${memo_split[@]}" --set controller.hand_group=finger
 pair wrist_in_hand_ur5_allegro "$configs/beyond/wrist_in_hand_ur5_allegro.yaml" \
   "$configs/beyond/wrist_in_hand_ur5_allegro.yaml" "${memo_split[@]}" --set controller.hand_group=index
+static_rule=(--set controller.schedule.velocity_fraction=0 --set controller.schedule.acceleration_fraction=0)
+for plant in ode kinematic; do
+  both=(--set plant.type=$plant)
+  pair dynamic_rule_puma_$plant "$configs/beyond/dynamic_rule_puma_fast.yaml" \
+    "$configs/beyond/dynamic_rule_puma_fast.yaml" "${static_rule[@]}"
+done
 /usr/bin/python3 "$here/beyond_figures.py" "$out/runs/beyond" "$out" "${tasks[@]}"

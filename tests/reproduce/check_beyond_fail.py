@@ -107,6 +107,52 @@ def wrist_in_hand_cases(directory, task, label, proximal, within_reach):
     return [(figure, change(f"{task}_{name}", function), [f"FAIL {label}: {text}"]) for name, function, text in cases]
 
 
+def dynamic_rule_cases(directory, task, label):
+    figure = f"beyond_{task}.csv"
+    rows = beyond.read(os.path.join(directory, figure))
+    middle = len(rows) // 3
+    limit = beyond.FINGER_VELOCITY_LIMIT_RAD_S
+    joint = next(iter(beyond.commands(rows, "beyond")))
+    memo_switch = beyond.switch(rows, "memo")
+    memo_peak = max(row["error_memo_mm"] for row in rows)
+    beyond_peak = max(row["error_beyond_mm"] for row in rows)
+
+    def unclamped(doctored):  # the static rule's commands held just below the clamp's share of the limit
+        bound = beyond.AT_LIMIT * limit / JUST
+        for row in doctored:
+            for key in list(row):
+                if key.startswith("qd_") and key.endswith("_memo_rad_s"):
+                    row[key] = repr(max(-bound, min(bound, float(row[key]))))
+        return doctored
+
+    def fast_finger(doctored):
+        doctored[middle][f"qd_{joint}_beyond_rad_s"] = repr(JUST * beyond.VELOCITY_FRACTION * limit)
+        return doctored
+
+    def switches_with_the_static_rule(doctored):
+        for row in doctored:
+            if float(row["t_s"]) < memo_switch:
+                row["alpha2_beyond_ratio"] = "0"
+        return doctored
+
+    def error_past_the_bound(doctored):
+        doctored[middle]["error_beyond_mm"] = repr(JUST * beyond.DYNAMIC_MAX_ERROR_MM)
+        return doctored
+
+    def static_peak_lower(doctored):  # the static rule's error scaled to just below PEAK_EXCESS of the dynamic's
+        factor = beyond.PEAK_EXCESS * beyond_peak / memo_peak / JUST
+        for row in doctored:
+            row["error_memo_mm"] = repr(float(row["error_memo_mm"]) * factor)
+        return doctored
+
+    cases = [("static_rule_unclamped", unclamped, "with the static rule the finger saturates"),
+             ("finger_past_the_fraction", fast_finger, "with the dynamic rule every finger command stays within"),
+             ("switch_not_earlier", switches_with_the_static_rule, "with the dynamic rule the arm takes over earlier"),
+             ("error_past_the_bound", error_past_the_bound, "with the dynamic rule the error stays below"),
+             ("static_peak_not_higher", static_peak_lower, "with the static rule the error grows")]
+    return [(figure, change(f"{task}_{name}", function), [f"FAIL {label}: {text}"]) for name, function, text in cases]
+
+
 def main():
     check, directory = sys.argv[1:3]
     cases = []
@@ -114,6 +160,8 @@ def main():
         cases += matrix_gain_cases(directory, task, f"matrix gain, {label}")
     for task, label, proximal, within_reach in beyond.WRIST_IN_HAND:
         cases += wrist_in_hand_cases(directory, task, f"wrist in the hand, {label}", proximal, within_reach)
+    for task, label in beyond.DYNAMIC_RULE:
+        cases += dynamic_rule_cases(directory, task, f"dynamic rule, {label}")
     sys.exit(0 if fail_as_expected([check], directory, cases) else 1)
 
 
