@@ -1,10 +1,13 @@
 #!/usr/bin/python3
 """handarm-run view in a real headless browser (Debian's chromium): the page of a run at #t=2.0 draws every
 frame where handarm-kin fk puts it at that row's measured q (<= 1e-6 m), its screenshot is not blank and has
-the robot's pixels where the page's projection of the frames says, a user URDF with an STL mesh is drawn and
-its OBJ mesh in the colour of its visual;
+the robot's pixels where the page's projection of the frames says, and the ground grid; a user URDF with an
+STL mesh is drawn and its OBJ mesh in the colour of its visual;
 bad input (not a run, no state.csv, a missing mesh) is exit 2 with a clear message, and the page of a run
-cut off half-way shows the rows it logged.
+cut off half-way shows the rows it logged. The Puma + finger framed on its task (#frame=task, the keys f and r)
+shows the fingertip's paths large; a UR5 + Allegro run of 22 joints in a browser without WebGL says so and
+still shows the frames, the status, the plots and every joint's name, and a name clicked (or #solo=) is
+plotted alone.
 
 Usage: test_view.py HANDARM_RUN HANDARM_KIN CONFIG_DIR [live]
 With `live` (run in a private network namespace): handarm-run CONFIG --inproc --view serves the page and
@@ -14,6 +17,7 @@ import base64
 import csv
 import html
 import json
+import math
 import os
 import re
 import shutil
@@ -24,6 +28,8 @@ import tempfile
 import time
 import urllib.request
 import zlib
+
+import yaml
 
 RUN, KIN, CONFIGS = sys.argv[1:4]
 LIVE = sys.argv[4:] == ["live"]
@@ -42,15 +48,19 @@ def handarm_run(*arguments, timeout=120):
     return subprocess.run([RUN, *arguments], capture_output=True, text=True, timeout=timeout)
 
 
-def chromium(url, *options):
-    """Runs headless chromium on `url` (WebGL on SwiftShader, no GPU); its stdout."""
+def browse(url, *options):
+    """Runs headless chromium on `url` (WebGL on SwiftShader, no GPU; later options win); its stdout, and on
+    stderr its log with the page's console."""
     with tempfile.TemporaryDirectory() as profile:
-        done = subprocess.run(
+        return subprocess.run(
             [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--use-angle=swiftshader",
              "--enable-unsafe-swiftshader", "--no-first-run", "--hide-scrollbars", f"--user-data-dir={profile}",
-             "--window-size=1200,800", "--virtual-time-budget=4000", *options, url],
-            capture_output=True, text=True, timeout=180)
-    return done.stdout
+             "--window-size=1200,800", "--virtual-time-budget=4000", "--enable-logging=stderr", "--v=0", *options,
+             url], capture_output=True, text=True, timeout=180)
+
+
+def chromium(url, *options):
+    return browse(url, *options).stdout
 
 
 def exposed(dom, element):
@@ -119,6 +129,12 @@ def check_page_against_kinematics(folder, robot, joints, time_s):
     drawn = exposed(dom, "handarm-frames")
     if not expect(drawn is not None, f"{folder}: the page exposes no frames (chromium gave {len(dom)} bytes)"):
         return None
+    check_frames(folder, robot, joints, time_s, drawn)
+    return drawn
+
+
+def check_frames(folder, robot, joints, time_s, drawn):
+    """The page's frames at `time_s` are handarm-kin fk's at that row's measured q."""
     row = state_row(folder, time_s)
     expect(abs(drawn["t"] - float(row["t_s"])) < 1e-12, f"the page is at t {drawn['t']}, the state row at {row['t_s']}")
     q = [row[f"q_{joint}_rad"] if f"q_{joint}_rad" in row else row[f"q_{joint}_m"] for joint in joints]
@@ -128,7 +144,6 @@ def check_page_against_kinematics(folder, robot, joints, time_s):
         worst = max(worst, max(abs(a - b) for a, b in zip(position, expected)))
     expect(worst <= 1e-6, f"{folder}: a frame drawn {worst} m from handarm-kin fk's")
     print(f"{os.path.basename(folder)}: {len(drawn['frames'])} frames at t {drawn['t']} s, worst {worst:.2e} m off fk")
-    return drawn
 
 
 def check_screenshot(folder, drawn, time_s):
@@ -152,6 +167,10 @@ def check_screenshot(folder, drawn, time_s):
         x, y = int(round(px)) + left, int(round(py))
         near += any(differs(x + dx, y + dy) for dx in range(-6, 7, 2) for dy in range(-6, 7, 2))
     expect(near >= 0.8 * len(drawn["pixels"]), f"only {near} of {len(drawn['pixels'])} frames have the robot's pixels")
+    # The ground grid: its lines' colour (0xd4d4ce, unlit) over much of the floor around the robot.
+    grid = sum(tuple(rows[y][channels * x:channels * x + 3]) == (0xd4, 0xd4, 0xce)
+               for y in range(canvas_h) for x in range(left, left + canvas_w))
+    expect(grid >= 2000, f"the view has no ground grid: {grid} pixels of its lines' colour")
 
 
 def joints_of(folder):
@@ -210,6 +229,169 @@ def check_mesh_colour(folder, obj_path, rgba):
             cyan += g > 60 and b > 60 and r < 0.5 * g and r < 0.5 * b and abs(g - b) < 0.2 * g
     expect(cyan >= 100, f"the OBJ is not drawn in its colour: {cyan} cyan pixels")
     print(f"{os.path.basename(folder)}: the OBJ drawn with {cyan} pixels of its colour")
+
+
+# The test's steps on a page, once its script has run: a key pressed or a name of the legend clicked; before the
+# first and after each, what the page exposes and its URL's fragment noted into #test-steps.
+STEPS_SCRIPT = """(() => {
+  const exposed = (id) => JSON.parse(document.getElementById(id).textContent);
+  const noted = [];
+  const note = () => noted.push({ hash: location.hash, frames: exposed('handarm-frames'),
+                                  panel: exposed('handarm-panel') });
+  note();
+  for (const step of STEPS) {
+    if (step.key) document.body.dispatchEvent(new KeyboardEvent('keydown', { key: step.key, bubbles: true }));
+    else [...document.querySelectorAll('#legend span')].find((name) => name.textContent === step.click).click();
+    note();
+  }
+  const element = document.body.appendChild(document.createElement('pre'));
+  element.id = 'test-steps';
+  element.hidden = true;
+  element.textContent = JSON.stringify(noted);
+})();"""
+
+
+def with_steps(folder, steps):
+    """A copy of the run's page that takes `steps` (STEPS_SCRIPT) after its own script; its path."""
+    before, body, after = open(os.path.join(folder, "view.html")).read().rpartition("</body>")
+    path = os.path.join(folder, "steps.html")
+    script = STEPS_SCRIPT.replace("STEPS", json.dumps(steps))
+    open(path, "w").write(f"{before}<script>{script}</script>\n{body}{after}")
+    return path
+
+
+def check_task_framing(work):
+    """configs/default.yaml, 3 s of it: framed on the whole robot the fingertip's paths are a few pixels of the
+    view; framed on the task (#frame=task; the key f, which writes it into the URL) they span much of it; the
+    key r frames the robot again. The measure: the diagonal of the paths' pixel box over the view's height."""
+    folder = os.path.join(work, "default")
+    done = handarm_run(os.path.join(CONFIGS, "default.yaml"), "--inproc", "--output", folder, "--set", "run.duration=3")
+    assert done.returncode == 0, done.stderr
+    done = handarm_run("view", folder)
+    assert done.returncode == 0, done.stderr
+
+    def share(drawn):
+        left, top, right, bottom = drawn["paths"]
+        return math.hypot(right - left, bottom - top) / drawn["canvas"][1]
+
+    linked = exposed(chromium(f"file://{folder}/view.html#t=2.0&size=800x600&frame=task", "--dump-dom"),
+                     "handarm-frames")
+    steps = exposed(chromium(f"file://{with_steps(folder, [{'key': 'f'}, {'key': 'r'}])}#t=2.0&size=800x600",
+                             "--dump-dom"), "test-steps")
+    if not expect(linked and linked["paths"] and steps and len(steps) == 3,
+                  f"the Puma's pages expose no paths: {linked and linked['paths']}, {steps and len(steps)} steps"):
+        return
+    robot, task, back = (step["frames"] for step in steps)
+    expect(share(robot) < 0.15, f"on the whole robot the task's paths span {share(robot):.2f} of the view")
+    expect(share(linked) > 0.4, f"#frame=task: the task's paths span only {share(linked):.2f} of the view")
+    expect(share(task) > 0.4 and "frame=task" in steps[1]["hash"],
+           f"the key f: the paths span {share(task):.2f} of the view, the URL's fragment is {steps[1]['hash']!r}")
+    expect(share(back) < 0.15 and "frame" not in steps[2]["hash"],
+           f"the key r: the paths span {share(back):.2f} of the view, the URL's fragment is {steps[2]['hash']!r}")
+    print(f"default: the task's paths span {share(robot):.2f} of the view on the robot, {share(linked):.2f} "
+          f"with #frame=task, {share(task):.2f} after f, {share(back):.2f} after r")
+
+
+def inked_columns(rows, channels, box):
+    """The share of the columns of a plot's box (px: left, top, right, bottom; its 1 px border left out) in a
+    screenshot that have a pixel neither white nor its cursor's red: what the plot drew."""
+    left, top, right, bottom = (int(round(v)) for v in box)
+    inked = 0
+    for x in range(left + 2, right - 2):
+        inked += any(tuple(rows[y][channels * x:channels * x + 3]) not in ((255, 255, 255), (204, 0, 0))
+                     for y in range(top + 2, bottom - 2))
+    return inked / (right - left - 4)
+
+
+def check_without_webgl(work):
+    """A UR5 with an Allegro hand, all its 22 joints in the run (the hand group all 16 of the hand's), in
+    chromium without WebGL (--disable-webgl): the page says so where the 3-D view would be, with no uncaught
+    error, no Save PNG, the frames where handarm-kin fk puts them (no pixels), the status at the row's time and
+    the plots drawn. Every joint's name is in the legend inside the panel; #solo=NAME plots that joint alone
+    on its own range, the other names grey; a click on it plots all again, a click on another that one alone
+    (and writes #solo=)."""
+    folder = os.path.join(work, "ur5_allegro")
+    os.makedirs(folder)
+    real = os.path.abspath(os.path.join(CONFIGS, "real"))
+    description = yaml.safe_load(open(os.path.join(real, "robots", "ur5_allegro.yaml")))
+    description["package_paths"] = [os.path.normpath(os.path.join(real, "robots", path))
+                                    for path in description["package_paths"]]
+    description["groups"]["hand"] = [f"allegro_joint_{i}.0" for i in range(16)]
+    robot = os.path.join(folder, "robot.yaml")
+    yaml.safe_dump(description, open(robot, "w"))
+    config = yaml.safe_load(open(os.path.join(real, "ur5_allegro_index_line.yaml")))
+    config["robot"] = robot
+    config["controller"]["hand_group"] = "hand"
+    yaml.safe_dump(config, open(os.path.join(folder, "run.yaml"), "w"))
+    out = os.path.join(folder, "out")
+    done = handarm_run(os.path.join(folder, "run.yaml"), "--inproc", "--output", out, "--set", "run.duration=1")
+    assert done.returncode == 0, done.stderr
+    done = handarm_run("view", out)
+    assert done.returncode == 0, done.stderr
+    joints = joints_of(out)
+    expect(len(joints) == 22, f"the UR5 + Allegro run has {len(joints)} joints, not 22")
+    solo = "allegro_joint_1.0"
+    png = os.path.join(out, "shot.png")
+    done = browse(f"file://{with_steps(out, [{'click': solo}, {'click': joints[0]}])}#t=0.5&solo={solo}",
+                  "--disable-webgl", "--window-size=1200,1000", "--dump-dom", f"--screenshot={png}")
+    dom, console = done.stdout, [line for line in done.stderr.splitlines() if ":CONSOLE" in line]
+    steps = exposed(dom, "test-steps")
+    if not expect(steps and len(steps) == 3 and os.path.exists(png),
+                  f"the page without WebGL took {steps and len(steps)} of 3 steps; console: {console}"):
+        return
+
+    # Without WebGL: said so, the rest drawn.
+    expect(not any("Uncaught" in line for line in console), f"an uncaught error without WebGL: {console}")
+    notice = re.search(r'<div id="no-webgl"( hidden="")?>(.*?)</div>', dom, re.S)
+    expect(notice and not notice.group(1) and "No WebGL" in notice.group(2) and
+           "hardware acceleration" in notice.group(2), f"the page without WebGL does not say so: {notice and notice.group(0)[:200]!r}")
+    expect(re.search(r'<button id="png"[^>]* hidden', dom), "the page without WebGL offers Save PNG")
+    drawn = steps[0]["frames"]
+    expect(drawn["pixels"] is None, "the page without WebGL has pixels of the frames")
+    check_frames(out, robot, joints, 0.5, drawn)
+    status = re.search(r'<div id="status">(.*?)</div>', dom, re.S)
+    time_s = float(state_row(out, 0.5)["t_s"])
+    expect(status and status.group(1).startswith(f"t {time_s:.3f} s"),
+           f"the status without WebGL: {status and status.group(1)!r}, not at t {time_s:.3f} s")
+    width, height, channels, rows = read_png(png)
+    panel = steps[0]["panel"]
+    for name, plot in panel["plots"].items():
+        share = inked_columns(rows, channels, plot["box"])
+        expect(share > 0.9, f"the {name} plot without WebGL is blank: {share:.2f} of its columns drawn")
+
+    # The legend: every name, inside the panel.
+    left, top, right, bottom = panel["panel"]
+    outside = [entry["name"] for entry in panel["legend"]
+               if not (left <= entry["box"][0] and entry["box"][2] <= right and top <= entry["box"][1]
+                       and entry["box"][3] <= bottom)]
+    legend = re.search(r'<div id="legend"[^>]*>(.*?)</div>', dom, re.S)
+    listed = re.findall(r"<span[^>]*>(.*?)</span>", legend.group(1)) if legend else []
+    expect(listed == joints and [entry["name"] for entry in panel["legend"]] == joints,
+           f"the legend's names {listed} are not the run's joints {joints}")
+    expect(not outside, f"{len(outside)} of the legend's names are outside the panel {panel['panel']}: {outside}")
+
+    # Soloed: by the link, then a click on it (all again), then on the first joint.
+    def span(names):
+        values = [float(row[f"q_{name}_rad"]) for row in csv.DictReader(open(os.path.join(out, "state.csv")))
+                  for name in names]
+        return [min(values), max(values)]
+
+    def plotted(step, names, what):
+        joints_plot = step["panel"]["plots"]["joints"]
+        grey = [entry["name"] for entry in step["panel"]["legend"] if entry["colour"] == "rgb(204, 204, 204)"]
+        expected = span(names)
+        expect(joints_plot["curves"] == names and grey == [name for name in joints if name not in names] and
+               all(abs(a - b) <= 1e-6 * max(1, abs(b)) for a, b in zip(joints_plot["span"], expected)),
+               f"{what}: the joints plot drew {joints_plot['curves'][:3]}... ({len(joints_plot['curves'])}) on "
+               f"{joints_plot['span']}, not {names[:3]}... on {expected}; grey {grey[:3]}...")
+
+    plotted(steps[0], [solo], f"#solo={solo}")
+    plotted(steps[1], joints, f"a click on {solo}")
+    expect("solo" not in steps[1]["hash"], f"a click on the soloed joint leaves the fragment {steps[1]['hash']!r}")
+    plotted(steps[2], [joints[0]], f"a click on {joints[0]}")
+    expect(f"solo={joints[0]}" in steps[2]["hash"], f"a click on {joints[0]}: the fragment is {steps[2]['hash']!r}")
+    print(f"ur5_allegro without WebGL: {len(joints)} joints in the legend within the panel, {solo} alone on "
+          f"{steps[0]['panel']['plots']['joints']['span']}, all on {steps[1]['panel']['plots']['joints']['span']}")
 
 
 def static_checks(work):
@@ -289,6 +471,9 @@ def static_checks(work):
     expect(drawn is not None and drawn["row"] == 199 and abs(drawn["t"] - 0.995) < 1e-9,
            f"the cut run's page is at {drawn and (drawn['row'], drawn['t'])}, not its last logged row 199 (0.995 s)")
     expect("the run logged 200 of" in dom, "the cut run's page does not say it shows 200 logged rows")
+
+    check_task_framing(work)
+    check_without_webgl(work)
 
 
 def listening_addresses():

@@ -13,6 +13,13 @@
   const frames = robot.frames;
   const nq = robot.joints.length;
   const message = document.getElementById('message');
+  // The URL's fragment: read at load (#t=, #play, #size=, #frame=task, #solo=...); what a link can repeat of the
+  // controls (the framing, the soloed joint) is written back into it.
+  const fragment = new URLSearchParams(location.hash.slice(1));
+  function setFragment(name, value) {
+    if (value === null) fragment.delete(name); else fragment.set(name, value);
+    history.replaceState(null, '', `#${fragment}`);
+  }
 
   // ---- The rows: one typed array per series, `width` numbers a row; grown in place when live.
   const widths = { t: 1, q: nq, q_command: nq, xd: 6, x: 6, force: 3, contact: 1, alpha: 3, error_mm: 1 };
@@ -119,13 +126,16 @@
 
   // ---- The scene (z up, as the robots' base frames).
   const container = document.getElementById('view');
-  // No multisampling: in a browser without a GPU (SwiftShader, the tests' and CI's) it costs 6x the frame
-  // (13 against 77 frames/s for the 15-joint hand); #antialias asks for it.
-  const antialias = new URLSearchParams(location.hash.slice(1)).has('antialias');
-  const renderer = new THREE.WebGLRenderer({ antialias, preserveDrawingBuffer: true });
-  renderer.setPixelRatio(1);
-  renderer.setClearColor(0xf4f4f2);
-  container.appendChild(renderer.domElement);
+  const renderer = webGLRenderer();
+  if (renderer) {
+    renderer.setPixelRatio(1);
+    renderer.setClearColor(0xf4f4f2);
+    container.appendChild(renderer.domElement);
+  } else {
+    // The view says so and what to do; the panel (status, plots, time) works without it.
+    document.getElementById('no-webgl').hidden = false;
+    for (const button of document.querySelectorAll('.needs-webgl')) button.hidden = true;
+  }
   const scene = new THREE.Scene();
   const camera = new THREE.PerspectiveCamera(40, 1, 0.01, 100);
   camera.up.set(0, 0, 1);
@@ -133,7 +143,18 @@
   const sun = new THREE.DirectionalLight(0xffffff, 0.6);
   sun.position.set(2, -3, 4);
   scene.add(sun);
-  const controls = new THREE.OrbitControls(camera, renderer.domElement);
+  const controls = renderer && new THREE.OrbitControls(camera, renderer.domElement);
+
+  // Null where the browser gives no WebGL (turned off, or no driver it trusts).
+  function webGLRenderer() {
+    // No multisampling: in a browser without a GPU (SwiftShader, the tests' and CI's) it costs 6x the frame
+    // (13 against 77 frames/s for the 15-joint hand); #antialias asks for it.
+    try {
+      return new THREE.WebGLRenderer({ antialias: fragment.has('antialias'), preserveDrawingBuffer: true });
+    } catch (error) {
+      return null;
+    }
+  }
 
   // A DAE keeps its own materials (as rviz draws it), and takes the shape's where it has none; an STL, and an
   // OBJ (its material library is another file), take the shape's: the URDF's colour, else grey.
@@ -244,6 +265,19 @@
     }
   }
 
+  // The base plane z = 0 as a grid of 10^k m cells over the robot's extent, and the world's axes (x red, y
+  // green, z blue) at the origin. The grid is drawn first and writes no depth: it hides nothing of the robot.
+  function groundAndAxes(extent) {
+    const cell = 10 ** Math.floor(Math.log10(extent.radius / 2));
+    const cells = 2 * Math.ceil((Math.hypot(extent.centre.x, extent.centre.y) + extent.radius) / cell);
+    const grid = new THREE.GridHelper(cells * cell, cells, 0xb4b4ae, 0xd4d4ce);
+    grid.rotation.x = Math.PI / 2;  // three's grid lies in its x-z plane
+    grid.material.depthWrite = false;
+    grid.renderOrder = -1;
+    scene.add(grid);
+    scene.add(new THREE.AxesHelper(extent.radius / 3));
+  }
+
   // ---- Paths, the force arrow, the whole hand's grasp triangle and object frame.
   const maxPathPoints = 20000;
   function pathLine(colour) {
@@ -258,22 +292,27 @@
   const desiredPath = pathLine(0x22aa22);
   const actualPaths = taskPoints.map(() => pathLine(0xdd2222));
   const pathPoses = newPoses();
+  const taskBox = new THREE.Box3();  // of the paths over the whole run: what "Task" frames
 
   function rebuildPaths() {
     const stride = Math.max(1, Math.ceil(series.rows / maxPathPoints));
     const { q, xd } = series.arrays;
     const desired = desiredPath.line.geometry.attributes.position.array;
     let count = 0, desiredCount = 0;
+    const point = new THREE.Vector3();
+    taskBox.makeEmpty();
     for (let row = 0; row < series.rows && count < maxPathPoints; row += stride, ++count) {
       forwardKinematics(q, row * nq, pathPoses);
       actualPaths.forEach((path, k) => {
         const p = transformPoint(pathPoses[taskPoints[k].frame], taskPoints[k].point);
         path.line.geometry.attributes.position.array.set(p, 3 * count);
         path.rows[count] = row;
+        taskBox.expandByPoint(point.fromArray(p));
       });
       if (!Number.isNaN(xd[6 * row])) {
         desired.set([xd[6 * row], xd[6 * row + 1], xd[6 * row + 2]], 3 * desiredCount);
         desiredPath.rows[desiredCount++] = row;
+        taskBox.expandByPoint(point.fromArray(xd, 6 * row));
       }
     }
     for (const path of actualPaths) { path.count = count; path.line.geometry.attributes.position.needsUpdate = true; }
@@ -379,32 +418,93 @@
     exposeFrames(row);
   }
 
-  // The frames' world positions (m) and their pixels in the view (from the top left), for scripts and tests.
+  // The frames' world positions (m) and their pixels in the view (from the top left), and the pixel box
+  // [left, top, right, bottom] of the task's paths over the run (of their world box's corners), for scripts
+  // and tests; without WebGL, no pixels.
   function exposeFrames(row) {
-    scene.updateMatrixWorld();
-    camera.updateMatrixWorld();
-    const width = renderer.domElement.width, height = renderer.domElement.height;
-    const world = {}, pixels = {};
-    const v = new THREE.Vector3();
-    frames.forEach((frame, i) => {
-      const pose = actual.poses[i];
-      world[frame.name] = [pose[9], pose[10], pose[11]];
-      v.set(pose[9], pose[10], pose[11]).project(camera);
-      pixels[frame.name] = [(v.x + 1) / 2 * width, (1 - v.y) / 2 * height];
+    const world = {};
+    frames.forEach((frame, i) => { const pose = actual.poses[i]; world[frame.name] = [pose[9], pose[10], pose[11]]; });
+    const drawn = { t: series.arrays.t[row], row, frames: world, canvas: null, canvas_left: null, pixels: null,
+      paths: null };
+    if (renderer) {
+      camera.updateMatrixWorld();
+      const width = renderer.domElement.width, height = renderer.domElement.height;
+      const v = new THREE.Vector3();
+      const pixel = ([x, y, z]) => {
+        v.set(x, y, z).project(camera);
+        return [(v.x + 1) / 2 * width, (1 - v.y) / 2 * height];
+      };
+      drawn.canvas = [width, height];
+      drawn.canvas_left = renderer.domElement.getBoundingClientRect().left;
+      drawn.pixels = {};
+      for (const name in world) drawn.pixels[name] = pixel(world[name]);
+      if (!taskBox.isEmpty()) {
+        const { min, max } = taskBox;
+        const corners = [];
+        for (const x of [min.x, max.x]) {
+          for (const y of [min.y, max.y]) for (const z of [min.z, max.z]) corners.push(pixel([x, y, z]));
+        }
+        const xs = corners.map((p) => p[0]), ys = corners.map((p) => p[1]);
+        drawn.paths = [Math.min(...xs), Math.min(...ys), Math.max(...xs), Math.max(...ys)];
+      }
+    }
+    framesElement.textContent = JSON.stringify(drawn);
+  }
+  // The pixels follow the camera: orbited, zoomed or framed.
+  if (controls) controls.addEventListener('change', () => { if (player.row >= 0) exposeFrames(player.row); });
+
+  // ---- Plots (canvas 2-D): drawn once into an image, the cursor over it. A curve is the column k of a
+  // series `width` numbers a row. #solo=NAME, or a click on the name in the legend: the joints plot shows
+  // that joint alone, on its own range.
+  const palette = ['#1f77b4', '#ff7f0e', '#2ca02c', '#d62728', '#9467bd', '#8c564b', '#e377c2', '#7f7f7f', '#bcbd22', '#17becf'];
+  const jointColour = (k) => palette[k % palette.length];
+  let solo = robot.joints.includes(fragment.get('solo')) ? fragment.get('solo') : null;
+  const plots = [
+    { name: 'error', canvas: document.getElementById('plot-error'),
+      curves: () => [{ name: 'error', values: series.arrays.error_mm, width: 1, k: 0, colour: '#333' }] },
+    { name: 'joints', canvas: document.getElementById('plot-joints'),
+      curves: () => robot.joints
+        .map((name, k) => ({ name, values: series.arrays.q, width: nq, k, colour: jointColour(k) }))
+        .filter((curve) => solo === null || curve.name === solo) },
+  ];
+  const panelElement = document.getElementById('handarm-panel');
+  const legend = document.getElementById('legend');
+  const legendNames = robot.joints.map((name) => {
+    const entry = legend.appendChild(document.createElement('span'));
+    entry.textContent = name;
+    entry.addEventListener('click', () => soloJoint(solo === name ? null : name));
+    return entry;
+  });
+  paintLegend();
+
+  function paintLegend() {  // the soloed joint in its colour, the others grey
+    legendNames.forEach((entry, k) => {
+      entry.style.color = solo === null || solo === robot.joints[k] ? jointColour(k) : '#ccc';
     });
-    framesElement.textContent = JSON.stringify({ t: series.arrays.t[row], row, canvas: [width, height],
-      canvas_left: renderer.domElement.getBoundingClientRect().left, frames: world, pixels });
   }
 
-  // ---- Plots (canvas 2-D): drawn once into an image, the cursor over it.
-  const plots = [
-    { canvas: document.getElementById('plot-error'), columns: () => [[series.arrays.error_mm, 1, 0]] },
-    { canvas: document.getElementById('plot-joints'),
-      columns: () => robot.joints.map((_, k) => [series.arrays.q, nq, k]) },
-  ];
-  const palette = ['#1f77b4', '#ff7f0e', '#2ca02c', '#d62728', '#9467bd', '#8c564b', '#e377c2', '#7f7f7f', '#bcbd22', '#17becf'];
-  document.getElementById('legend').innerHTML = robot.joints
-    .map((name, k) => `<span style="color:${palette[k % palette.length]}">${name.replace(/[<&]/g, '')}</span>`).join('');
+  function soloJoint(name) {
+    solo = name;
+    setFragment('solo', name);
+    paintLegend();
+    drawPlots();
+    player.row = -1;  // the cursor drawn again, over the new image
+  }
+
+  function drawPlots() {
+    plots.forEach(drawPlot);
+    exposePanel();
+  }
+
+  // What the plots drew (their curves' names, the range) and where the panel, the plots and the legend's
+  // names are in the page (px: left, top, right, bottom), for scripts and tests.
+  function exposePanel() {
+    const box = (element) => { const r = element.getBoundingClientRect(); return [r.left, r.top, r.right, r.bottom]; };
+    panelElement.textContent = JSON.stringify({
+      panel: box(document.getElementById('panel')), solo,
+      plots: Object.fromEntries(plots.map((plot) => [plot.name, { ...plot.drawn, box: box(plot.canvas) }])),
+      legend: legendNames.map((entry, k) => ({ name: robot.joints[k], box: box(entry), colour: entry.style.color })) });
+  }
 
   function drawPlot(plot) {
     const { canvas } = plot;
@@ -415,12 +515,13 @@
     const g = image.getContext('2d');
     g.fillStyle = '#fff';
     g.fillRect(0, 0, image.width, image.height);
+    plot.drawn = { curves: [], span: null };
     const rows = series.rows;
     if (rows < 2) return;
-    const columns = plot.columns();
+    const curves = plot.curves();
     let lo = Infinity, hi = -Infinity;
     const stride = Math.max(1, Math.floor(rows / (4 * image.width)));
-    for (const [values, width, k] of columns) {
+    for (const { values, width, k } of curves) {
       for (let row = 0; row < rows; row += stride) {
         const v = values[row * width + k];
         if (v < lo) lo = v;
@@ -429,11 +530,11 @@
     }
     if (!(hi >= lo)) return;
     if (hi - lo < 1e-12) { hi += 0.5; lo -= 0.5; }
-    plot.span = [lo, hi];
+    plot.drawn = { curves: curves.map((curve) => curve.name), span: [lo, hi] };
     const x = (row) => (row / (rows - 1)) * (image.width - 1);
     const y = (v) => image.height - 4 - ((v - lo) / (hi - lo)) * (image.height - 8);
-    columns.forEach(([values, width, k], n) => {
-      g.strokeStyle = columns.length > 1 ? palette[n % palette.length] : '#333';
+    for (const { values, width, k, colour } of curves) {
+      g.strokeStyle = colour;
       g.beginPath();
       let pen = false;
       for (let row = 0; row < rows; row += stride) {
@@ -443,7 +544,7 @@
         pen = true;
       }
       g.stroke();
-    });
+    }
     g.fillStyle = '#555';
     g.fillText(hi.toPrecision(3), 2, 10);
     g.fillText(lo.toPrecision(3), 2, image.height - 2);
@@ -493,43 +594,67 @@
     link.href = renderer.domElement.toDataURL('image/png');
     link.click();
   });
+  // The task or the whole robot framed, by the buttons or the keys f and r; #frame=task opens on the task.
+  function chooseFrame(task) {
+    if (!renderer || !sceneReady) return;
+    (task ? frameTask : frameRobot)();
+    setFragment('frame', task ? 'task' : null);
+  }
+  document.getElementById('frame-task').addEventListener('click', () => chooseFrame(true));
+  document.getElementById('frame-robot').addEventListener('click', () => chooseFrame(false));
+  window.addEventListener('keydown', (event) => {
+    if (!event.ctrlKey && !event.metaKey && !event.altKey && (event.key === 'f' || event.key === 'r')) {
+      chooseFrame(event.key === 'f');
+    }
+  });
 
   // ---- Layout and the camera on the robot.
   // #size=WxH: a view of that many pixels whatever the window (the same pictures in any browser window).
-  const fixedSize = (new URLSearchParams(location.hash.slice(1)).get('size') || '').match(/^(\d+)x(\d+)$/);
+  const fixedSize = (fragment.get('size') || '').match(/^(\d+)x(\d+)$/);
   function resize() {
+    if (!renderer) return;
     const width = fixedSize ? Number(fixedSize[1]) : Math.max(container.clientWidth, 1);
     const height = fixedSize ? Number(fixedSize[2]) : Math.max(container.clientHeight, 1);
     renderer.setSize(width, height);
     camera.aspect = width / height;
     camera.updateProjectionMatrix();
   }
-  window.addEventListener('resize', () => { resize(); player.row = -1; });
+  window.addEventListener('resize', () => { resize(); exposePanel(); player.row = -1; });
 
   function extentOfRobot() {
-    const points = [];
+    const box = new THREE.Box3();
     const poses = newPoses();
     const rows = series.rows;
     for (const row of rows > 0 ? [0, Math.floor(rows / 2), rows - 1] : []) {
       forwardKinematics(series.arrays.q, row * nq, poses);
-      for (const pose of poses) points.push(new THREE.Vector3(pose[9], pose[10], pose[11]));
+      for (const pose of poses) box.expandByPoint(new THREE.Vector3(pose[9], pose[10], pose[11]));
     }
-    if (points.length === 0) points.push(new THREE.Vector3());
-    const box = new THREE.Box3().setFromPoints(points);
-    const centre = box.getCenter(new THREE.Vector3());
-    const radius = Math.max(box.getSize(new THREE.Vector3()).length() / 2, 0.1) * 1.15;
-    return { centre, radius };
+    return sphereAround(box, 0.1);
   }
 
+  // A sphere around a box (at the origin where it is empty: three gives its centre and size as 0), of at least
+  // `minimum` m before a margin.
+  function sphereAround(box, minimum) {
+    const radius = Math.max(box.getSize(new THREE.Vector3()).length() / 2, minimum) * 1.15;
+    return { centre: box.getCenter(new THREE.Vector3()), radius };
+  }
+
+  // The sphere filling the view's height, seen from where the camera looks from (at first, from the front
+  // right above); the whole robot within the far plane.
   function frameCamera(extent) {
     const distance = extent.radius / Math.sin((camera.fov * Math.PI) / 360);
-    camera.position.copy(extent.centre).add(new THREE.Vector3(0.55, -0.75, 0.45).normalize().multiplyScalar(distance));
+    const direction = camera.position.clone().sub(controls.target);
+    if (direction.lengthSq() === 0) direction.set(0.55, -0.75, 0.45);
+    camera.position.copy(extent.centre).add(direction.normalize().multiplyScalar(distance));
     camera.near = distance / 100;
-    camera.far = distance * 10;
+    camera.far = distance * 10 + 2 * robotExtent.radius;
     camera.updateProjectionMatrix();
     controls.target.copy(extent.centre);
     controls.update();
   }
+  const frameRobot = () => frameCamera(robotExtent);
+  // The task's points and paths; a few cm at least, so that a point held still is not zoomed into.
+  const frameTask = () => frameCamera(sphereAround(taskBox, 0.03));
 
   // ---- The loop: advance the time when playing, show the row at that time, count the frames drawn.
   const performanceElement = document.getElementById('handarm-performance');
@@ -546,8 +671,10 @@
       const row = rowAt(player.time);
       if (row !== player.row) { player.row = row; showRow(row); }
     }
-    controls.update();
-    renderer.render(scene, camera);
+    if (renderer) {
+      controls.update();
+      renderer.render(scene, camera);
+    }
     ++counter.frames;
     ++counter.total;
     if (now - counter.since >= 500 && !counter.benchmarked) {
@@ -568,7 +695,7 @@
       .then((chunk) => {
         const grew = chunk.rows > series.rows || chunk.rows > 0;
         absorb(chunk);
-        if (grew) { rebuildPaths(); plots.forEach(drawPlot); player.row = -1; }
+        if (grew) { rebuildPaths(); drawPlots(); player.row = -1; }
         if (!sceneReady && series.rows > 0) setUpScene();
         if (!chunk.finished) setTimeout(follow, 250);
         else message.textContent = '';
@@ -576,12 +703,13 @@
       .catch((error) => { message.textContent = `lost the run's server: ${error}`; setTimeout(follow, 1000); });
   }
 
-  let sceneReady = false;
+  let sceneReady = false, robotExtent;
   function setUpScene() {
     sceneReady = true;
-    const extent = extentOfRobot();
-    environment(extent);
-    frameCamera(extent);
+    robotExtent = extentOfRobot();
+    environment(robotExtent);
+    groundAndAxes(robotExtent);
+    if (renderer) (fragment.get('frame') === 'task' ? frameTask : frameRobot)();
   }
 
   document.getElementById('title').textContent =
@@ -599,22 +727,25 @@
         (run.exit ? ` (${run.exit})` : ' (it did not finish)') + ': this shows what it logged';
     }
     rebuildPaths();
-    plots.forEach(drawPlot);
+    drawPlots();
     setUpScene();
-    const hash = new URLSearchParams(location.hash.slice(1));
-    player.time = hash.has('t') ? Number(hash.get('t')) : series.arrays.t[0];
-    setPlaying(hash.has('play'));
+    player.time = fragment.has('t') ? Number(fragment.get('t')) : series.arrays.t[0];
+    setPlaying(fragment.has('play'));
   }
   loadMilliseconds = performance.now();  // since the navigation started: the data's parse included
   requestAnimationFrame(loop);
   // Drawn once before the first frame, so that a script reading the page sees the row of its #t.
-  if (series.rows > 0) { player.row = rowAt(player.time); showRow(player.row); renderer.render(scene, camera); }
-  benchmark(new URLSearchParams(location.hash.slice(1)).get('bench'));
+  if (series.rows > 0) {
+    player.row = rowAt(player.time);
+    showRow(player.row);
+    if (renderer) renderer.render(scene, camera);
+  }
+  benchmark(fragment.get('bench'));
 
   // #bench=N (tools/bench_view.sh): N frames played through the run back to back, each a new row drawn
   // and finished on the GPU, timed by the browser's clock; the frame rate the page could keep.
   function benchmark(frames) {
-    if (!frames || series.rows < 2) return;
+    if (!frames || series.rows < 2 || !renderer) return;
     const count = Number(frames);
     const gl = renderer.getContext();
     const pixel = new Uint8Array(4);
