@@ -32,6 +32,8 @@ add_library(handarm_ik
   handarm/ik/weighted_task.cpp
   handarm/ik/velocity_controller.cpp
   handarm/ik/hand_arm_controller.cpp
+  handarm/ik/orientation_task.cpp
+  handarm/ik/task_stack.cpp
   handarm/ik/control_step.cpp
   handarm/ik/kinematic_loop.cpp)
 target_link_libraries(handarm_ik PUBLIC handarm_model)

@@ -113,6 +113,7 @@ add_dependencies(test_plant_meshes handarm-run)
 handarm_add_test(test_plant_grasp test_plant_grasp.cpp LIBS handarm_sim handarm_ik handarm_config)
 handarm_add_test(test_hand_arm_simulation test_hand_arm_simulation.cpp LIBS handarm_ik handarm_config)
 handarm_add_test(test_gain_schedule test_gain_schedule.cpp LIBS handarm_ik handarm_config)
+handarm_add_test(test_task_stack test_task_stack.cpp LIBS handarm_ik handarm_config)
 handarm_add_test(test_whole_hand test_whole_hand.cpp LIBS handarm_ik handarm_config)
 handarm_add_test(test_force_loop test_force_loop.cpp LIBS handarm_ik handarm_config)
 
