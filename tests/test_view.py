@@ -11,7 +11,8 @@ plotted alone.
 
 Usage: test_view.py HANDARM_RUN HANDARM_KIN CONFIG_DIR [live]
 With `live` (run in a private network namespace): handarm-run CONFIG --inproc --view serves the page and
-its rows while the run goes, the latest row advances, and nothing listens on an address but loopback.
+its rows while the run goes, the latest row advances, and nothing listens on an address but loopback; at a
+terminal a finished lockstep run keeps serving its page until Ctrl-C and then exits with the run's code.
 """
 import base64
 import csv
@@ -526,8 +527,40 @@ def live_checks(work):
     print(f"live: rows seen {sorted(set(rows))[:6]}..., listening {listening}")
 
 
+def finished_run_checks(work):
+    """At a terminal a lockstep run with --view, over before a browser could open, keeps serving its page until
+    Ctrl-C (and says so); the exit code is still the run's."""
+    import pty
+    import signal
+    folder = os.path.join(work, "lingering")
+    leader, follower = pty.openpty()
+    process = subprocess.Popen([RUN, os.path.join(CONFIGS, "planar_line.yaml"), "--inproc", "--view", "--output",
+                                folder, "--set", "run.duration=0.5"], stdout=follower, stderr=follower)
+    os.close(follower)
+    said, deadline = b"", time.time() + 60
+    while b"until Ctrl-C" not in said and time.time() < deadline:
+        try:
+            said += os.read(leader, 4096)
+        except OSError:
+            break
+    found = re.search(rb"its view stays on (http://127\.0\.0\.1:\d+/) until Ctrl-C", said)
+    if expect(found is not None, f"a finished lockstep run at a terminal does not say it keeps serving: {said!r}"):
+        time.sleep(1.0)  # well after the run's end
+        chunk = json.loads(urllib.request.urlopen(found.group(1).decode() + "data?from=0", timeout=10).read())
+        expect(chunk["finished"] and chunk["rows"] == 101, f"the finished run's page: {chunk['rows']} rows, "
+                                                           f"finished {chunk['finished']}")
+    expect(process.poll() is None, "handarm-run did not wait for Ctrl-C")
+    process.send_signal(signal.SIGINT)
+    expect(process.wait(timeout=30) == 0, f"after Ctrl-C the exit code is the run's 0, not {process.returncode}")
+    os.close(leader)
+
+
 with tempfile.TemporaryDirectory() as work:
-    live_checks(work) if LIVE else static_checks(work)
+    if LIVE:
+        live_checks(work)
+        finished_run_checks(work)
+    else:
+        static_checks(work)
 if failures:
     sys.exit(f"{len(failures)} check(s) failed")
 print("ok")
