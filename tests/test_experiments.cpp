@@ -5,6 +5,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -117,6 +118,61 @@ TEST_F(Experiments, TheDynamicRulesKeysAreCheckedWithTheKeyNamed) {
             "handarm-run: --set controller.schedule.latch=false: controller.schedule.latch: false: velocity_fraction "
             "and acceleration_fraction need latch: true (without the latch the hand would take the task back at the "
             "next step)\n");
+}
+
+// A stack of tasks below the config's (controller.stack): each item checked against the robot, naming it.
+TEST_F(Experiments, TheStackOfTasksIsCheckedItemByItem) {
+  expectRefused("controller.stack=[{kind: speed, frame: tip}]",
+                "--set controller.stack=[{kind: speed, frame: tip}]: controller.stack[0].kind: 'speed' is not one of "
+                "position, orientation, pose, posture");
+  expectRefused("controller.stack=[{kind: orientation, frame: palm}]",
+                "--set controller.stack=[{kind: orientation, frame: palm}]: controller.stack[0].frame: unknown frame "
+                "'palm' in " +
+                    kConfigs + "/robots/planar4.yaml (frames: base_link, link1, link2, link3, link4, tip)");
+  expectRefused("controller.stack=[{kind: posture}]",
+                "--set controller.stack=[{kind: posture}]: controller.stack[0]: a posture task needs its group or its "
+                "joints (one)");
+  expectRefused("controller.stack=[{kind: posture, joints: [joint1, jointX]}]",
+                "--set controller.stack=[{kind: posture, joints: [joint1, jointX]}]: controller.stack[0].joints[1]: "
+                "unknown joint 'jointX' in " +
+                    kConfigs +
+                    "/robots/planar4.yaml (joints: joint1, joint2, joint3, "
+                    "joint4)");
+  expectRefused("controller.stack=[{kind: posture, group: finger, posture: [1]}]",
+                "--set controller.stack=[{kind: posture, group: finger, posture: [1]}]: controller.stack[0].posture: "
+                "expected 2 values (one per joint: joint3, joint4), got 1");
+  expectRefused("controller.stack=[{kind: position, frame: tip, priority: 1}]",
+                "--set controller.stack=[{kind: position, frame: tip, priority: 1}]: controller.stack[0].priority: 1 "
+                "is out of range [2, 100]");
+}
+
+// Fig. 8's planar line with the tip's orientation held below it: held within 0.01 rad (the four joints have room
+// for it); with the arm's posture held above it (priority 2, the orientation 3) the orientation gives way, and
+// figure.csv says by how much.
+TEST_F(Experiments, ARunWithAStackReportsEachLowerTasksErrorInTheFigureTable) {
+  const auto peak = [&](const std::string& stack, const std::string& column) {
+    const std::string output = folder_ + "/stack";
+    const CommandResult r = runCommand({kRun, planar(3.0), "--inproc", "--output", output, "--set", stack});
+    EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+    const std::vector<std::string> rows = lines(readFile(output + "/figure.csv"));
+    std::vector<std::string> header;
+    std::stringstream names(rows.at(0));
+    for (std::string name; std::getline(names, name, ',');) header.push_back(name);
+    const auto at = std::find(header.begin(), header.end(), column);
+    EXPECT_NE(at, header.end()) << rows.at(0);
+    double largest = 0.0;
+    for (size_t k = 1; k < rows.size() && at != header.end(); ++k) {
+      std::stringstream fields(rows[k]);
+      std::string field;
+      for (auto i = header.begin(); i <= at; ++i) std::getline(fields, field, ',');
+      largest = std::max(largest, std::stod(field));
+    }
+    return largest;
+  };
+  EXPECT_LT(peak("controller.stack=[{kind: orientation, frame: tip}]", "stack1_orientation_tip_error_rad"), 0.01);
+  EXPECT_GT(peak("controller.stack=[{kind: posture, group: arm}, {kind: orientation, frame: tip, priority: 3}]",
+                 "stack2_orientation_tip_error_rad"),
+            0.1);
 }
 
 TEST_F(Experiments, SetChangesTheRunAndTheResolvedConfigIsSavedAsRunYaml) {

@@ -64,6 +64,20 @@ std::string unknownGroup(const model::Model& model, const std::string& robot, co
                          : " (groups: " + nameList(groups) + ")");
 }
 
+bool hasJoint(const model::Model& model, const std::string& joint) {
+  for (int j = 0; j < model.nq(); ++j) {
+    if (model.jointName(j) == joint) return true;
+  }
+  return false;
+}
+
+// A moving joint the robot lacks, and those it has (in q's order).
+std::string unknownJoint(const model::Model& model, const std::string& robot, const std::string& joint) {
+  std::vector<std::string> joints;
+  for (int j = 0; j < model.nq(); ++j) joints.push_back(model.jointName(j));
+  return "unknown joint " + io::quoted(joint) + " in " + robot + " (joints: " + nameList(joints) + ")";
+}
+
 std::string resolve(const std::filesystem::path& directory, const std::string& relative) {
   const std::filesystem::path path(relative);
   if (path.is_absolute()) return path.string();
@@ -172,10 +186,44 @@ void readSchedule(const YamlNode& node, ik::GainScheduleOptions& schedule) {
   }
 }
 
+StackTaskConfig readStackTask(const YamlNode& node) {
+  node.allowOnly({"kind", "frame", "point", "group", "joints", "posture", "priority", "weight", "gain"});
+  StackTaskConfig task;
+  const std::string kind = node.required("kind").choice({"position", "orientation", "pose", "posture"});
+  task.kind = kind == "position"      ? StackTaskConfig::Kind::kPosition
+              : kind == "orientation" ? StackTaskConfig::Kind::kOrientation
+              : kind == "pose"        ? StackTaskConfig::Kind::kPose
+                                      : StackTaskConfig::Kind::kPosture;
+  if (task.kind == StackTaskConfig::Kind::kPosture) {
+    if (node.has("frame") || node.has("point")) {
+      node.required(node.has("frame") ? "frame" : "point").fail("a posture task has joints, not a frame");
+    }
+    if (node.has("group") == node.has("joints")) node.fail("a posture task needs its group or its joints (one)");
+    if (const auto group = node.optional("group")) task.group = group->string();
+    if (const auto joints = node.optional("joints")) {
+      for (const YamlNode& joint : joints->items()) task.joints.push_back(joint.string());
+    }
+    if (const auto posture = node.optional("posture")) task.posture = posture->vector(-1, -kMaxLength, kMaxLength);
+  } else {
+    for (const char* key : {"group", "joints", "posture"}) {
+      if (node.has(key)) node.required(key).fail("a " + kind + " task has a frame, not joints");
+    }
+    task.frame = node.required("frame").string();
+    if (task.kind == StackTaskConfig::Kind::kOrientation && node.has("point")) {
+      node.required("point").fail("an orientation task has no point");
+    }
+    task.point = node.vector3("point", task.point, -kMaxLength, kMaxLength);
+  }
+  task.priority = node.integer("priority", task.priority, 2, 100);
+  task.weight = node.positive("weight", task.weight, 1e6);
+  task.gain = node.positive("gain", task.gain, kMaxGain);
+  return task;
+}
+
 ControllerConfig readController(const YamlNode& node) {
   node.allowOnly({"scheme", "period", "arm_group", "hand_group", "gain", "gain_directions", "lambda", "feed_forward",
                   "restoring_gain", "hand_reference", "limit_velocity", "hand_keeps_remainder", "schedule", "solver",
-                  "max_step", "max_joint_step", "increment_evaluation", "switch_distance"});
+                  "max_step", "max_joint_step", "increment_evaluation", "switch_distance", "stack"});
   ControllerConfig controller;
   controller.scheme = node.string("scheme", "hand_arm") == "solver" ? ControlScheme::kSolver : ControlScheme::kHandArm;
   if (const auto scheme = node.optional("scheme")) scheme->choice({"hand_arm", "solver"});
@@ -231,6 +279,9 @@ ControllerConfig readController(const YamlNode& node) {
   }
   ik::SwitchedOptions& switched = controller.solver_settings.switched;
   switched.switch_distance = node.positive("switch_distance", switched.switch_distance, kMaxLength);
+  if (const auto stack = node.optional("stack")) {
+    for (const YamlNode& task : stack->items()) controller.stack.push_back(readStackTask(task));
+  }
   controller.hand_arm.period = controller.period;
   return controller;
 }
@@ -519,6 +570,28 @@ void checkAgainstModel(const YamlNode& root, const model::Model& model, Scenario
                 std::to_string(redundancy.hand_reference.size()));
     }
   }
+  for (size_t i = 0; i < scenario.controller.stack.size(); ++i) {
+    StackTaskConfig& stacked = scenario.controller.stack[i];
+    const YamlNode item = controller->required("stack").items()[i];
+    if (stacked.kind != StackTaskConfig::Kind::kPosture) {
+      require_frame(item.required("frame"), stacked.frame);
+      continue;
+    }
+    if (!stacked.group.empty()) {
+      if (!model.hasGroup(stacked.group))
+        item.required("group").fail(unknownGroup(model, scenario.robot, stacked.group));
+      for (const int joint : model.group(stacked.group)) stacked.joints.push_back(model.jointName(joint));
+    } else {
+      const std::vector<YamlNode> joints = item.required("joints").items();
+      for (size_t k = 0; k < joints.size(); ++k) {
+        if (!hasJoint(model, stacked.joints[k])) joints[k].fail(unknownJoint(model, scenario.robot, stacked.joints[k]));
+      }
+    }
+    if (stacked.posture.size() != 0 && stacked.posture.size() != static_cast<Eigen::Index>(stacked.joints.size())) {
+      item.required("posture").fail("expected " + std::to_string(stacked.joints.size()) + " values (one per joint: " +
+                                    nameList(stacked.joints) + "), got " + std::to_string(stacked.posture.size()));
+    }
+  }
   for (size_t i = 0; i < scenario.plant.sensors.size(); ++i) {
     if (!model.hasFrame(scenario.plant.sensors[i].link)) {
       root.required("plant").required("sensors").items()[i].required("link").fail(
@@ -643,6 +716,16 @@ Scenario loadScenario(const std::string& path, const std::string& directory, con
     scenario.plant.initial_q[j] = start[whole_robot.jointIndex(scenario.model->jointName(j))];
   checkAgainstModel(root, *scenario.model, scenario);
   return scenario;
+}
+
+const char* stackTaskKindName(StackTaskConfig::Kind kind) {
+  switch (kind) {
+    case StackTaskConfig::Kind::kPosition: return "position";
+    case StackTaskConfig::Kind::kOrientation: return "orientation";
+    case StackTaskConfig::Kind::kPose: return "pose";
+    case StackTaskConfig::Kind::kPosture: return "posture";
+  }
+  return "unknown";
 }
 
 }  // namespace handarm::config

@@ -69,6 +69,22 @@ struct ForceConfig {
   ik::ForceLoopOptions loop;
 };
 
+// A task below the scenario's own, in a stack of strict priorities (ours, beyond the memo: ik/task_stack.hpp,
+// docs/beyond.md). Its goal is where it is at the first tick (a posture's: `posture` if given).
+struct StackTaskConfig {
+  enum class Kind { kPosition, kOrientation, kPose, kPosture };
+  Kind kind = Kind::kOrientation;
+  std::string frame;                                // the frame kinds'
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  // position and pose: a point fixed in the frame
+  std::vector<std::string> joints;                  // posture: its joints (a group's, or listed)
+  std::string group;                                // posture: the group they came from ("" if listed)
+  Eigen::VectorXd posture;                          // posture: their goal (empty: where they start)
+  int priority = 2;                                 // 2, 3, ...: the scenario's task is 1
+  double weight = 1.0;                              // within its priority
+  double gain = 10.0;                               // 1/s
+};
+const char* stackTaskKindName(StackTaskConfig::Kind kind);
+
 struct ControllerConfig {
   ControlScheme scheme = ControlScheme::kHandArm;
   double period = 0.005;  // s, the control period T (a multiple of the plant's dt)
@@ -77,6 +93,7 @@ struct ControllerConfig {
   ik::HandArmControllerOptions hand_arm;
   std::string solver = "dls";
   ik::SolverSettings solver_settings;
+  std::vector<StackTaskConfig> stack;  // below the task (empty: the memo's one task)
 };
 
 struct RunConfig {

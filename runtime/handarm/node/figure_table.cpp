@@ -1,5 +1,8 @@
 #include "handarm/node/figure_table.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "handarm/node/message_checks.hpp"
 #include "handarm/node/message_columns.hpp"
 #include "handarm/node/scenario_task.hpp"
@@ -14,7 +17,9 @@ FigureTable::FigureTable(const config::Scenario& scenario, std::string run_id, s
       task_(makeTask(scenario.task, scenario.controller.arm_group, *model_)),
       task_dimension_(task_->dimension()),
       force_sensor_(-1),
-      data_(*model_) {
+      data_(*model_),
+      stack_(makeStackedTasks(scenario.controller.stack, *model_)),
+      stack_goals_(stack_.size()) {
   for (size_t s = 0; s < scenario.plant.sensors.size(); ++s) {
     if (scenario.force.enabled && scenario.plant.sensors[s].link == scenario.force.sensor)
       force_sensor_ = static_cast<int>(s);
@@ -44,7 +49,53 @@ FigureTable::FigureTable(const config::Scenario& scenario, std::string run_id, s
     for (const char* axis : detail::kAxes) line_.addText(std::string("fd_") + axis + "_n");
     for (const char* axis : detail::kAxes) line_.addText(std::string("f_") + axis + "_n");
   }
+  int widest = 1;
+  for (size_t k = 0; k < stack_.size(); ++k) {
+    const config::StackTaskConfig& config = scenario.controller.stack[k];
+    stack_kinds_.push_back(config.kind);
+    const std::string name = "stack" + std::to_string(k + 1) + "_" + config::stackTaskKindName(config.kind) + "_" +
+                             (config.kind == config::StackTaskConfig::Kind::kPosture ? config.group : config.frame);
+    switch (config.kind) {
+      case config::StackTaskConfig::Kind::kPosition: line_.addText(name + "_error_mm"); break;
+      case config::StackTaskConfig::Kind::kPose:
+        line_.addText(name + "_position_error_mm");
+        line_.addText(name + "_orientation_error_rad");
+        break;
+      default: line_.addText(name + "_error_rad");
+    }
+    widest = std::max(widest, stack_[k].task ? stack_[k].task->dimension() : static_cast<int>(config.joints.size()));
+  }
+  stack_error_.resize(widest);
+  stack_jacobian_.resize(widest, model_->nq());
   sink_->writeLine(line_.finish());
+}
+
+void FigureTable::addStackErrors(const Eigen::VectorXd& q) {
+  for (size_t k = 0; k < stack_.size(); ++k) {
+    ik::StackedTask& stacked = stack_[k];
+    if (!stacked.task) {
+      if (stacked.posture.size() == 0) {  // held where the joints were at the first row, as the IK holds them
+        stacked.posture.resize(static_cast<Eigen::Index>(stacked.posture_joints.size()));
+        for (size_t i = 0; i < stacked.posture_joints.size(); ++i)
+          stacked.posture[static_cast<Eigen::Index>(i)] = q[stacked.posture_joints[i]];
+      }
+      double squared = 0.0;
+      for (size_t i = 0; i < stacked.posture_joints.size(); ++i) {
+        squared += std::pow(stacked.posture[static_cast<Eigen::Index>(i)] - q[stacked.posture_joints[i]], 2);
+      }
+      line_.addNumber(std::sqrt(squared));
+      continue;
+    }
+    if (!stack_goals_taken_) stacked.task->valueAt(data_, stack_goals_[k]);
+    const int rows = stacked.task->dimension();
+    auto error = stack_error_.head(rows);
+    auto jacobian = stack_jacobian_.topRows(rows);
+    stacked.task->evaluate(data_, stack_goals_[k], error, jacobian);
+    const config::StackTaskConfig::Kind kind = stack_kinds_[k];
+    if (kind != config::StackTaskConfig::Kind::kOrientation) line_.addNumber(stacked.task->positionError(error) * 1e3);
+    if (kind != config::StackTaskConfig::Kind::kPosition) line_.addNumber(stacked.task->orientationError(error));
+  }
+  stack_goals_taken_ = true;
 }
 
 FigureTable::Slot* FigureTable::slotFor(const std::string& run_id, int64_t tick) {
@@ -136,6 +187,7 @@ void FigureTable::writeRow(const Slot& slot) {
     for (int i = 0; i < 3; ++i) line_.addNumber(slot.f_d[i]);
     for (int i = 0; i < 3; ++i) line_.addNumber(slot.f[i]);
   }
+  addStackErrors(slot.q);
   sink_->writeLine(line_.finish());
 }
 

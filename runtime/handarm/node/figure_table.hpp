@@ -18,6 +18,7 @@
 #include "handarm/force_t.hpp"
 #include "handarm/gains_t.hpp"
 #include "handarm/ik/task.hpp"
+#include "handarm/ik/task_stack.hpp"
 #include "handarm/io/csv.hpp"
 #include "handarm/joint_state_t.hpp"
 #include "handarm/model/kinematics.hpp"
@@ -56,6 +57,7 @@ class FigureTable {
   Slot* slotFor(const std::string& run_id, int64_t tick);
   void writeReadyRows();
   void writeRow(const Slot& slot);
+  void addStackErrors(const Eigen::VectorXd& q);
 
   std::shared_ptr<const model::Model> model_;
   std::string run_id_;
@@ -71,6 +73,12 @@ class FigureTable {
   model::Data data_;
   ik::Target value_;
   Eigen::VectorXd x_;  // x(q) packed as x_d
+  std::vector<ik::StackedTask> stack_;
+  std::vector<config::StackTaskConfig::Kind> stack_kinds_;
+  std::vector<ik::Target> stack_goals_;
+  bool stack_goals_taken_ = false;
+  Eigen::VectorXd stack_error_;
+  Eigen::MatrixXd stack_jacobian_;
   io::CsvLine line_;
 };
 

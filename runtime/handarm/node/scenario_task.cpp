@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 
 #include "handarm/ik/hand_arm_controller.hpp"
+#include "handarm/ik/orientation_task.hpp"
 #include "handarm/ik/solver_factory.hpp"
 #include "handarm/ik/whole_hand_task.hpp"
 
@@ -22,15 +23,47 @@ std::unique_ptr<ik::Task> makeTask(const config::TaskConfig& configured, const s
   return task;
 }
 
+std::vector<ik::StackedTask> makeStackedTasks(const std::vector<config::StackTaskConfig>& stack,
+                                              const model::Model& model) {
+  std::vector<ik::StackedTask> tasks;
+  for (const config::StackTaskConfig& config : stack) {
+    ik::StackedTask task;
+    switch (config.kind) {
+      case config::StackTaskConfig::Kind::kPosition:
+        task.task = std::make_unique<ik::PositionTask>(model, config.frame, config.point);
+        break;
+      case config::StackTaskConfig::Kind::kOrientation:
+        task.task = std::make_unique<ik::OrientationTask>(model, config.frame);
+        break;
+      case config::StackTaskConfig::Kind::kPose:
+        task.task = std::make_unique<ik::PoseTask>(model, config.frame, config.point);
+        break;
+      case config::StackTaskConfig::Kind::kPosture:
+        for (const std::string& joint : config.joints) task.posture_joints.push_back(model.jointIndex(joint));
+        task.posture = config.posture;
+        break;
+    }
+    task.priority = config.priority;
+    task.weight = config.weight;
+    task.gain = config.gain;
+    tasks.push_back(std::move(task));
+  }
+  return tasks;
+}
+
 std::unique_ptr<ik::VelocityController> makeController(const config::ControllerConfig& controller,
                                                        const model::Model& model, const ik::Task& task) {
+  std::unique_ptr<ik::VelocityController> primary;
   if (controller.scheme == config::ControlScheme::kHandArm) {
-    return std::make_unique<ik::HandArmController>(
+    primary = std::make_unique<ik::HandArmController>(
         model, task, ik::JointPartition(model, controller.arm_group, controller.hand_group), controller.hand_arm);
+  } else {
+    primary = std::make_unique<ik::SolverController>(
+        ik::makeSolver(controller.solver, model, task.dimension(), controller.solver_settings), task, controller.period,
+        controller.solver);
   }
-  return std::make_unique<ik::SolverController>(
-      ik::makeSolver(controller.solver, model, task.dimension(), controller.solver_settings), task, controller.period,
-      controller.solver);
+  if (controller.stack.empty()) return primary;
+  return std::make_unique<ik::TaskStack>(std::move(primary), makeStackedTasks(controller.stack, model));
 }
 
 void taskVector(const ik::Target& target, int task_dimension, Eigen::Ref<Eigen::VectorXd> x) {

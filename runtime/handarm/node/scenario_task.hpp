@@ -8,6 +8,7 @@
 
 #include "handarm/config/scenario.hpp"
 #include "handarm/ik/task.hpp"
+#include "handarm/ik/task_stack.hpp"
 #include "handarm/ik/velocity_controller.hpp"
 #include "handarm/setpoint_t.hpp"
 
@@ -18,8 +19,12 @@ namespace handarm::node {
 std::unique_ptr<ik::Task> makeTask(const config::TaskConfig& task, const std::string& arm_group,
                                    const model::Model& model);
 
+// The tasks of the config's stack below its task (ik::TaskStack's), each on `model`.
+std::vector<ik::StackedTask> makeStackedTasks(const std::vector<config::StackTaskConfig>& stack,
+                                              const model::Model& model);
+
 // The configured controller on `task` (which must outlive it): the memo's hand-arm scheme or one step of
-// a solver per period.
+// a solver per period, under the config's stack of lower tasks if it has one.
 std::unique_ptr<ik::VelocityController> makeController(const config::ControllerConfig& controller,
                                                        const model::Model& model, const ik::Task& task);
 
