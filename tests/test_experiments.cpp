@@ -29,7 +29,7 @@ const std::string kConfigs = HANDARM_CONFIGS_DIR;
 const std::string kControllerKeys =
     "scheme, period, arm_group, hand_group, gain, gain_directions, lambda, feed_forward, restoring_gain, "
     "hand_reference, limit_velocity, hand_keeps_remainder, schedule, solver, max_step, max_joint_step, "
-    "increment_evaluation, switch_distance";
+    "increment_evaluation, switch_distance, stack, stack_damping";
 
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> result;

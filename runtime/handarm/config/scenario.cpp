@@ -221,9 +221,26 @@ StackTaskConfig readStackTask(const YamlNode& node) {
 }
 
 ControllerConfig readController(const YamlNode& node) {
-  node.allowOnly({"scheme", "period", "arm_group", "hand_group", "gain", "gain_directions", "lambda", "feed_forward",
-                  "restoring_gain", "hand_reference", "limit_velocity", "hand_keeps_remainder", "schedule", "solver",
-                  "max_step", "max_joint_step", "increment_evaluation", "switch_distance", "stack"});
+  node.allowOnly({"scheme",
+                  "period",
+                  "arm_group",
+                  "hand_group",
+                  "gain",
+                  "gain_directions",
+                  "lambda",
+                  "feed_forward",
+                  "restoring_gain",
+                  "hand_reference",
+                  "limit_velocity",
+                  "hand_keeps_remainder",
+                  "schedule",
+                  "solver",
+                  "max_step",
+                  "max_joint_step",
+                  "increment_evaluation",
+                  "switch_distance",
+                  "stack",
+                  "stack_damping"});
   ControllerConfig controller;
   controller.scheme = node.string("scheme", "hand_arm") == "solver" ? ControlScheme::kSolver : ControlScheme::kHandArm;
   if (const auto scheme = node.optional("scheme")) scheme->choice({"hand_arm", "solver"});
@@ -282,6 +299,7 @@ ControllerConfig readController(const YamlNode& node) {
   if (const auto stack = node.optional("stack")) {
     for (const YamlNode& task : stack->items()) controller.stack.push_back(readStackTask(task));
   }
+  controller.stack_options.damping = node.number("stack_damping", controller.stack_options.damping, 0.0, 10.0);
   controller.hand_arm.period = controller.period;
   return controller;
 }

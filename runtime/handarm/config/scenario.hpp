@@ -20,6 +20,7 @@
 #include "handarm/ik/force_loop.hpp"
 #include "handarm/ik/hand_arm_controller.hpp"
 #include "handarm/ik/solver_factory.hpp"
+#include "handarm/ik/task_stack.hpp"
 #include "handarm/ik/whole_hand_task.hpp"
 #include "handarm/sim/plant.hpp"
 
@@ -94,6 +95,7 @@ struct ControllerConfig {
   std::string solver = "dls";
   ik::SolverSettings solver_settings;
   std::vector<StackTaskConfig> stack;  // below the task (empty: the memo's one task)
+  ik::TaskStackOptions stack_options;  // its levels' damping
 };
 
 struct RunConfig {

@@ -63,7 +63,8 @@ std::unique_ptr<ik::VelocityController> makeController(const config::ControllerC
         controller.solver);
   }
   if (controller.stack.empty()) return primary;
-  return std::make_unique<ik::TaskStack>(std::move(primary), makeStackedTasks(controller.stack, model));
+  return std::make_unique<ik::TaskStack>(std::move(primary), makeStackedTasks(controller.stack, model),
+                                         controller.stack_options);
 }
 
 void taskVector(const ik::Target& target, int task_dimension, Eigen::Ref<Eigen::VectorXd> x) {
