@@ -49,6 +49,10 @@ echo "bench: python_peers"
 echo "bench: real_robots"
 /usr/bin/python3 bench/real_robots.py --venv "$venv" --out "$out/real_robots.json" ||
   echo "bench: real_robots failed; RESULTS.md says not measured"
+# Issue 29: the stack of tasks beside pink (installed into the same bench-only venv) on the same grasp.
+echo "bench: task_stack_peers"
+/usr/bin/python3 bench/task_stack_peers.py --venv "$venv" --out "$out/task_stack_peers.json" ||
+  echo "bench: task_stack_peers failed; RESULTS.md says not measured"
 echo "bench: runtime"
 tools/bench_runtime.sh
 echo "bench: scaling"

@@ -367,6 +367,47 @@ def python_section(folder, summary):
     return lines + [""]
 
 
+STACK_STEP_SPEEDUP, STACK_ERROR_SHARE = 10.0, 1.2  # issue 29: the stack against pink on the same stack
+STACK_TASKS = {"fingertip_error_m": ("the fingertips (1)", 1e3, "mm"),
+               "palm_orientation_error_rad": ("the palm's orientation (2)", 1e3, "mrad"),
+               "palm_position_error_m": ("the palm's position (3)", 1e3, "mm")}
+
+
+def task_stack_section(folder, summary):
+    """bench/task_stack_peers.py: the stack of tasks beside pink on the same grasp."""
+    lines = ["## A stack of tasks beside pink (bench/task_stack_peers.py)", ""]
+    path = Path(folder) / "task_stack_peers.json"
+    if not path.exists():
+        summary.append(("stack of tasks against pink", "not measured", "-", "-", "-", "not measured"))
+        return lines + ["not measured: no build/bench/task_stack_peers.json", ""]
+    data = json.loads(path.read_text())
+    errors, steps = data["errors"], data["step_us"]
+    lines += [f"`{data['config']}` ({data['ticks']} ticks of 5 ms on the kinematic plant, load {data['load']:.2f}): "
+              "the grasp's three fingertips first, the palm's orientation second, its position third (in conflict). "
+              f"pink {data['pink_version']}: one QP a step (daqp), weights {data['pink_weights']}, gain 1. Errors by "
+              "the same FK (Pinocchio's) per tick; steps: handarm's IK step (ik_status.csv), pink's solve_ik; "
+              "limit violations: ticks x joints outside the URDF's limits.", "",
+              "| | " + " | ".join(f"{label} max / RMS ({unit})" for label, _, unit in STACK_TASKS.values())
+              + " | limit violations | step (us) |", "|---" * (len(STACK_TASKS) + 3) + "|"]
+    for name, judged in errors.items():
+        cells = [f"{judged[task]['max'] * scale:.3g} / {judged[task]['rms'] * scale:.3g}"
+                 for task, (_, scale, _) in STACK_TASKS.items()]
+        lines.append(f"| {name} | " + " | ".join(cells) + f" | {judged['limit_violations']} | {steps[name]:.1f} |")
+    lines.append("")
+    ours = "handarm, pink's gains"
+    speedup = steps["pink"] / steps[ours]
+    shares = {label: errors[ours][task]["max"] / errors["pink"][task]["max"] for task, (label, _, _) in STACK_TASKS.items()}
+    worst = max(shares, key=shares.get)
+    summary.append((f"stack of tasks against pink, the same stack ({data['config']})",
+                    f"step {steps[ours]:.1f} us; max error / pink's: "
+                    + ", ".join(f"{label} {share:.2f}" for label, share in shares.items()),
+                    f"pink step {steps['pink']:.0f} us", f"{speedup:.1f}x faster; worst {worst} {shares[worst]:.2f} x",
+                    f">= {STACK_STEP_SPEEDUP:g}x faster, every task's error <= {STACK_ERROR_SHARE:g} x pink's",
+                    "; ".join(v for v in (verdict(speedup, STACK_STEP_SPEEDUP, True),
+                                          verdict(shares[worst], STACK_ERROR_SHARE, False)) if v != "met") or "met"))
+    return lines
+
+
 REAL_ROBOTS_SPEEDUP, REAL_ROBOTS_SOLVED = 10.0, 99.5  # issue 25: the default call against TRAC-IK, every tip
 
 
@@ -612,7 +653,8 @@ def main():
         lines.append(f"| {name.split('/')[1]} | {ns(runs[name]) / 1e3:.2f} |")
 
     lines += [""] + matrix_gain_section(runs, summary)
-    lines += python_section(folder, summary) + real_robots_section(folder, summary)
+    lines += python_section(folder, summary) + real_robots_section(folder, summary) + task_stack_section(folder,
+                                                                                                          summary)
     lines += control_section(runs, summary) + plant_section(runs, summary) + runtime_section(folder, runs, summary)
     scaling = Path(folder) / "scaling.md"  # tools/scaling.py
     if scaling.exists():

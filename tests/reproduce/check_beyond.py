@@ -29,6 +29,12 @@ on the ODE plant and the kinematic one, against the memo's static rule on the sa
 - with the dynamic rule every finger command stays within VELOCITY_FRACTION of the limit, the arm takes over earlier,
   and the error stays below DYNAMIC_MAX_ERROR_MM (the arm's own lag on this line, one period at its speed), where the
   static rule's peak is at least PEAK_EXCESS times the dynamic rule's (the error grows while the finger is clamped).
+The stack of tasks (controller.stack) on the whole hand (configs/beyond/stack_whole_hand.yaml: the grasp carried 3 cm
+and turned 0.15 rad; the palm's orientation second, its position third), from the run's own figure.csv:
+- the grasp (priority 1) is tracked within STACK_GRASP_MM; the palm's orientation (priority 2) is held within
+  STACK_ORIENTATION_RAD, the fingers turning the object within the grasp;
+- the palm's position (priority 3) conflicts with both and gives way: its error, which the table reports, reaches
+  STACK_CONFLICT_MM or more.
 check_beyond_fail.py doctors copies just past each limit.
 
 Usage: check_beyond.py DIR    (exit 1 if a claim fails)
@@ -68,6 +74,12 @@ AT_LIMIT = 0.999  # a command at this share of its limit or more is the clamp's
 SATURATED_ROWS = 5
 DYNAMIC_MAX_ERROR_MM = 1.5
 PEAK_EXCESS = 1.15
+
+STACK_GRASP_MM = 0.5
+STACK_ORIENTATION_RAD = 0.005
+STACK_CONFLICT_MM = 20.0
+STACK_ORIENTATION = "stack1_orientation_palm_error_rad"
+STACK_POSITION = "stack2_position_palm_error_mm"
 
 
 def read(path):
@@ -173,6 +185,20 @@ def dynamic_rule(directory, task, label):
           f"mm is at least {PEAK_EXCESS:g} times the dynamic rule's {peaks['beyond']:.3f} mm")
 
 
+def stack_of_tasks(directory):
+    rows = read(os.path.join(directory, "beyond_stack_whole_hand.csv"))
+    label = "stack of tasks, the whole hand carrying its grasp"
+    peaks = {column: max(row[column] for row in rows) for column in ("error_mm", STACK_ORIENTATION, STACK_POSITION)}
+    claim(peaks["error_mm"] <= STACK_GRASP_MM, f"{label}: the grasp (priority 1) is tracked within {STACK_GRASP_MM:g} "
+                                               f"mm: {peaks['error_mm']:.3f} mm at most")
+    claim(peaks[STACK_ORIENTATION] <= STACK_ORIENTATION_RAD,
+          f"{label}: the palm's orientation (priority 2) is held within {STACK_ORIENTATION_RAD:g} rad: "
+          f"{peaks[STACK_ORIENTATION]:.4f} rad at most")
+    claim(peaks[STACK_POSITION] >= STACK_CONFLICT_MM,
+          f"{label}: the palm's position (priority 3) gives way to the tasks above it, and the table says by how "
+          f"much: {peaks[STACK_POSITION]:.1f} mm, at least {STACK_CONFLICT_MM:g}")
+
+
 def main():
     directory = sys.argv[1]
     for task, label in MATRIX_GAIN.items():
@@ -181,6 +207,7 @@ def main():
         wrist_in_hand(directory, task, f"wrist in the hand, {label}", proximal, within_reach)
     for task, label in DYNAMIC_RULE:
         dynamic_rule(directory, task, f"dynamic rule, {label}")
+    stack_of_tasks(directory)
     print(f"{len(failures)} claim(s) failed" if failures else "all claims hold")
     sys.exit(1 if failures else 0)
 

@@ -153,6 +153,28 @@ def dynamic_rule_cases(directory, task, label):
     return [(figure, change(f"{task}_{name}", function), [f"FAIL {label}: {text}"]) for name, function, text in cases]
 
 
+def stack_cases():
+    figure = "beyond_stack_whole_hand.csv"
+    label = "stack of tasks, the whole hand carrying its grasp"
+
+    def at_row(column, value):
+        def apply(doctored):
+            doctored[len(doctored) // 3][column] = repr(value)
+            return doctored
+        return apply
+
+    def no_conflict(doctored):  # the palm's position error held just below STACK_CONFLICT_MM
+        for row in doctored:
+            row[beyond.STACK_POSITION] = repr(min(float(row[beyond.STACK_POSITION]), beyond.STACK_CONFLICT_MM / JUST))
+        return doctored
+
+    cases = [("grasp_past_its_bound", at_row("error_mm", JUST * beyond.STACK_GRASP_MM), "the grasp (priority 1)"),
+             ("palm_turns", at_row(beyond.STACK_ORIENTATION, JUST * beyond.STACK_ORIENTATION_RAD),
+              "the palm's orientation (priority 2) is held"),
+             ("no_conflict", no_conflict, "the palm's position (priority 3) gives way")]
+    return [(figure, change(f"stack_{name}", function), [f"FAIL {label}: {text}"]) for name, function, text in cases]
+
+
 def main():
     check, directory = sys.argv[1:3]
     cases = []
@@ -162,6 +184,7 @@ def main():
         cases += wrist_in_hand_cases(directory, task, f"wrist in the hand, {label}", proximal, within_reach)
     for task, label in beyond.DYNAMIC_RULE:
         cases += dynamic_rule_cases(directory, task, f"dynamic rule, {label}")
+    cases += stack_cases()
     sys.exit(0 if fail_as_expected([check], directory, cases) else 1)
 
 
