@@ -315,14 +315,25 @@ def matrix_gain_section(runs, summary):
     return lines
 
 
+def script_results(folder, script, heading, what_and_target, summary):
+    """A section's first lines and the JSON of bench/SCRIPT.py in the folder; without it, the lines saying so, None,
+    and the target's row marked not measured."""
+    lines = [heading, ""]
+    path = Path(folder) / f"{script}.json"
+    if not path.exists():
+        what, target = what_and_target
+        summary.append((what, "not measured", "-", "-", target, "not measured"))
+        return lines + [f"not measured: no build/bench/{script}.json (bench/{script}.py)", ""], None
+    return lines, json.loads(path.read_text())
+
+
 def python_section(folder, summary):
     """bench/python_peers.py: handarm from Python beside the peers on the same Puma targets."""
-    lines = ["## From Python: handarm beside the Python IK and kinematics libraries (bench/python_peers.py)", ""]
-    path = Path(folder) / "python_peers.json"
-    if not path.exists():
-        summary.append(("IK and FK + Jacobian from Python", "not measured", "-", "-", "-", "not measured"))
-        return lines + ["not measured: no build/bench/python_peers.json", ""]
-    data = json.loads(path.read_text())
+    lines, data = script_results(folder, "python_peers",
+                                 "## From Python: handarm beside the Python IK and kinematics libraries "
+                                 "(bench/python_peers.py)", ("IK and FK + Jacobian from Python", "-"), summary)
+    if data is None:
+        return lines
     results = data["results"]
     ours = results["handarm"]
     lines += [f"{data['targets']} random in-limit Puma 560 targets (seed {data['seed']}), one process per library, "
@@ -375,12 +386,10 @@ STACK_TASKS = {"fingertip_error_m": ("the fingertips (1)", 1e3, "mm"),
 
 def task_stack_section(folder, summary):
     """bench/task_stack_peers.py: the stack of tasks beside pink on the same grasp."""
-    lines = ["## A stack of tasks beside pink (bench/task_stack_peers.py)", ""]
-    path = Path(folder) / "task_stack_peers.json"
-    if not path.exists():
-        summary.append(("stack of tasks against pink", "not measured", "-", "-", "-", "not measured"))
-        return lines + ["not measured: no build/bench/task_stack_peers.json", ""]
-    data = json.loads(path.read_text())
+    lines, data = script_results(folder, "task_stack_peers", "## A stack of tasks beside pink (bench/task_stack_peers.py)",
+                                 ("stack of tasks against pink", "-"), summary)
+    if data is None:
+        return lines
     errors, steps = data["errors"], data["step_us"]
     lines += [f"`{data['config']}` ({data['ticks']} ticks of 5 ms on the kinematic plant, load {data['load']:.2f}): "
               "the grasp's three fingertips first, the palm's orientation second, its position third (in conflict). "
@@ -414,14 +423,12 @@ REAL_ROBOTS_SPEEDUP, REAL_ROBOTS_SOLVED = 10.0, 99.5  # issue 25: the default ca
 def real_robots_section(folder, summary):
     """bench/real_robots.py: every tip of example-robot-data's arms and hands, handarm beside TRAC-IK and
     Pinocchio; a verdict per tip on issue 25's targets for the default call."""
-    lines = ["## Real robots (example-robot-data 6.0.0)", ""]
-    path = Path(folder) / "real_robots.json"
-    if not path.exists():
-        summary.append(("real robots: IK with the default settings (`IkSolver.solve`) against TRAC-IK, every tip", "not measured", "-",
-                        "-", f">= {REAL_ROBOTS_SPEEDUP:g}x TRAC-IK's median, >= {REAL_ROBOTS_SOLVED} % solved",
-                        "not measured"))
-        return lines + ["not measured: no build/bench/real_robots.json (bench/real_robots.py)", ""]
-    data = json.loads(path.read_text())
+    lines, data = script_results(folder, "real_robots", "## Real robots (example-robot-data 6.0.0)",
+                                 ("real robots: IK with the default settings (`IkSolver.solve`) against TRAC-IK, "
+                                  "every tip", f">= {REAL_ROBOTS_SPEEDUP:g}x TRAC-IK's median, >= "
+                                  f"{REAL_ROBOTS_SOLVED} % solved"), summary)
+    if data is None:
+        return lines
     rows, about = data["rows"], data["libraries"]
     robots = sorted({r["robot"] for r in rows})
     load = data["load_avg"]
