@@ -10,6 +10,7 @@
 #     puma_small, puma_long, ur5_allegro
 #   the dynamic rule: configs/beyond/dynamic_rule_puma_fast.yaml with both fractions 0 (the memo's static rule),
 #     and as it is; on the ODE plant and the kinematic one      dynamic_rule_puma_{ode,kinematic}
+#     configs/beyond/dynamic_rule_ur5_allegro_fast.yaml likewise (ODE plant)          dynamic_rule_ur5_allegro
 #   the stack of tasks: configs/beyond/stack_whole_hand.yaml alone (figure.csv as beyond_stack_whole_hand.csv)
 # Usage: tools/beyond_figures.sh BIN_DIR OUT_DIR    (after tools/setup.sh: the real robots' URDFs are in
 # build/robot-packages)
@@ -44,6 +45,9 @@ for plant in ode kinematic; do
   pair dynamic_rule_puma_$plant "$configs/beyond/dynamic_rule_puma_fast.yaml" \
     "$configs/beyond/dynamic_rule_puma_fast.yaml" "${static_rule[@]}"
 done
+both=()
+pair dynamic_rule_ur5_allegro "$configs/beyond/dynamic_rule_ur5_allegro_fast.yaml" \
+  "$configs/beyond/dynamic_rule_ur5_allegro_fast.yaml" "${static_rule[@]}"
 # The stack of tasks: one run, its lower tasks' errors in its own figure.csv.
 figure_run "$bin" "$configs/beyond/stack_whole_hand.yaml" "$out/runs/beyond/stack/stack_whole_hand"
 cp "$out/runs/beyond/stack/stack_whole_hand/figure.csv" "$out/beyond_stack_whole_hand.csv"

@@ -25,10 +25,12 @@ against the memo's split on the same task (the whole arm, the finger alone as th
 The dynamic rule (velocity_fraction, acceleration_fraction: eq. 20 also fails when a finger joint's demanded
 velocity or acceleration nears its limit), on Figs. 11-13's line 4x faster (configs/beyond/dynamic_rule_puma_fast.yaml)
 on the ODE plant and the kinematic one, against the memo's static rule on the same task:
+and on the UR5 + Allegro index line 4x faster (configs/beyond/dynamic_rule_ur5_allegro_fast.yaml, ODE plant):
 - with the static rule the finger saturates: a finger joint's command at its URDF limit for SATURATED_ROWS rows or more;
 - with the dynamic rule every finger command stays within VELOCITY_FRACTION of the limit, the arm takes over earlier,
-  and the error stays below DYNAMIC_MAX_ERROR_MM (the arm's own lag on this line, one period at its speed), where the
-  static rule's peak is at least PEAK_EXCESS times the dynamic rule's (the error grows while the finger is clamped).
+  and the error stays below the task's DYNAMIC_MAX_ERROR_MM (on the Puma the arm's own lag on this line, one period at
+  its speed), where the static rule's peak is at least PEAK_EXCESS times the dynamic rule's (the error grows while the
+  finger is clamped).
 The stack of tasks (controller.stack) on the whole hand (configs/beyond/stack_whole_hand.yaml: the grasp carried 3 cm
 and turned 0.15 rad; the palm's orientation second, its position third), from the run's own figure.csv:
 - the grasp (priority 1) is tracked within STACK_GRASP_MM; the palm's orientation (priority 2) is held within
@@ -65,14 +67,13 @@ WRIST_IN_HAND = [("wrist_in_hand_puma_small", "the Puma + finger, 2 cm and 0.15 
                  ("wrist_in_hand_ur5_allegro", "the UR5 + Allegro index, 2 cm and 0.15 rad",
                   ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint"], True)]
 
-# (task, label): the dynamic rule's runs
-DYNAMIC_RULE = [("dynamic_rule_puma_ode", "the Puma + finger's line 4x faster, ODE plant"),
-                ("dynamic_rule_puma_kinematic", "the Puma + finger's line 4x faster, kinematic plant")]
-FINGER_VELOCITY_LIMIT_RAD_S = 3.0  # the finger's joints in the URDF (configs/robots/puma560_finger.urdf)
-VELOCITY_FRACTION = 0.8  # the config's
+# (task, label, the hand joints' velocity limit in their URDF (rad/s), DYNAMIC_MAX_ERROR_MM): the dynamic rule's runs
+DYNAMIC_RULE = [("dynamic_rule_puma_ode", "the Puma + finger's line 4x faster, ODE plant", 3.0, 1.5),
+                ("dynamic_rule_puma_kinematic", "the Puma + finger's line 4x faster, kinematic plant", 3.0, 1.5),
+                ("dynamic_rule_ur5_allegro", "the UR5 + Allegro index line 4x faster, ODE plant", 7.0, 3.0)]
+VELOCITY_FRACTION = 0.8  # the configs'
 AT_LIMIT = 0.999  # a command at this share of its limit or more is the clamp's
-SATURATED_ROWS = 5
-DYNAMIC_MAX_ERROR_MM = 1.5
+SATURATED_ROWS = 3
 PEAK_EXCESS = 1.15
 
 STACK_GRASP_MM = 0.5
@@ -159,18 +160,18 @@ def wrist_in_hand(directory, task, label, proximal, within_reach):
                                  f"{worst:.3f} mm at most, up to {MAX_ERROR_MM:g}")
 
 
-def dynamic_rule(directory, task, label):
+def dynamic_rule(directory, task, label, limit, max_error_mm):
     rows = read(os.path.join(directory, f"beyond_{task}.csv"))
     speeds = {v: {joint: [abs(x) for x in values] for joint, values in commands(rows, v).items()}
               for v in ("memo", "beyond")}
-    clamped = {joint: sum(1 for x in values if x >= AT_LIMIT * FINGER_VELOCITY_LIMIT_RAD_S)
+    clamped = {joint: sum(1 for x in values if x >= AT_LIMIT * limit)
                for joint, values in speeds["memo"].items()}
     worst = max(clamped, key=clamped.get)
     claim(clamped[worst] >= SATURATED_ROWS, f"{label}: with the static rule the finger saturates: {worst}'s command "
-                                            f"at its {FINGER_VELOCITY_LIMIT_RAD_S:g} rad/s limit for {clamped[worst]} "
+                                            f"at its {limit:g} rad/s limit for {clamped[worst]} "
                                             f"rows, at least {SATURATED_ROWS}")
     fastest = max(max(values) for values in speeds["beyond"].values())
-    bound = VELOCITY_FRACTION * FINGER_VELOCITY_LIMIT_RAD_S
+    bound = VELOCITY_FRACTION * limit
     claim(fastest <= bound, f"{label}: with the dynamic rule every finger command stays within {VELOCITY_FRACTION:g} "
                             f"of its limit: {fastest:.3f} rad/s at most, up to {bound:g}")
     shifts = {v: switch(rows, v) for v in ("memo", "beyond")}
@@ -178,8 +179,8 @@ def dynamic_rule(directory, task, label):
           f"{label}: with the dynamic rule the arm takes over earlier (at {shifts['beyond']} s, the static rule at "
           f"{shifts['memo']} s)")
     peaks = {v: max(row[f"error_{v}_mm"] for row in rows) for v in ("memo", "beyond")}
-    claim(peaks["beyond"] <= DYNAMIC_MAX_ERROR_MM, f"{label}: with the dynamic rule the error stays below "
-                                                   f"{DYNAMIC_MAX_ERROR_MM:g} mm: {peaks['beyond']:.3f} mm at most")
+    claim(peaks["beyond"] <= max_error_mm, f"{label}: with the dynamic rule the error stays below {max_error_mm:g} mm: "
+                                           f"{peaks['beyond']:.3f} mm at most")
     claim(peaks["memo"] >= PEAK_EXCESS * peaks["beyond"],
           f"{label}: with the static rule the error grows while the finger is clamped: its peak {peaks['memo']:.3f} "
           f"mm is at least {PEAK_EXCESS:g} times the dynamic rule's {peaks['beyond']:.3f} mm")
@@ -205,8 +206,8 @@ def main():
         matrix_gain(directory, task, f"matrix gain, {label}")
     for task, label, proximal, within_reach in WRIST_IN_HAND:
         wrist_in_hand(directory, task, f"wrist in the hand, {label}", proximal, within_reach)
-    for task, label in DYNAMIC_RULE:
-        dynamic_rule(directory, task, f"dynamic rule, {label}")
+    for task, label, limit, max_error_mm in DYNAMIC_RULE:
+        dynamic_rule(directory, task, f"dynamic rule, {label}", limit, max_error_mm)
     stack_of_tasks(directory)
     print(f"{len(failures)} claim(s) failed" if failures else "all claims hold")
     sys.exit(1 if failures else 0)

@@ -107,11 +107,10 @@ def wrist_in_hand_cases(directory, task, label, proximal, within_reach):
     return [(figure, change(f"{task}_{name}", function), [f"FAIL {label}: {text}"]) for name, function, text in cases]
 
 
-def dynamic_rule_cases(directory, task, label):
+def dynamic_rule_cases(directory, task, label, limit, max_error_mm):
     figure = f"beyond_{task}.csv"
     rows = beyond.read(os.path.join(directory, figure))
     middle = len(rows) // 3
-    limit = beyond.FINGER_VELOCITY_LIMIT_RAD_S
     joint = next(iter(beyond.commands(rows, "beyond")))
     memo_switch = beyond.switch(rows, "memo")
     memo_peak = max(row["error_memo_mm"] for row in rows)
@@ -136,7 +135,7 @@ def dynamic_rule_cases(directory, task, label):
         return doctored
 
     def error_past_the_bound(doctored):
-        doctored[middle]["error_beyond_mm"] = repr(JUST * beyond.DYNAMIC_MAX_ERROR_MM)
+        doctored[middle]["error_beyond_mm"] = repr(JUST * max_error_mm)
         return doctored
 
     def static_peak_lower(doctored):  # the static rule's error scaled to just below PEAK_EXCESS of the dynamic's
@@ -182,8 +181,8 @@ def main():
         cases += matrix_gain_cases(directory, task, f"matrix gain, {label}")
     for task, label, proximal, within_reach in beyond.WRIST_IN_HAND:
         cases += wrist_in_hand_cases(directory, task, f"wrist in the hand, {label}", proximal, within_reach)
-    for task, label in beyond.DYNAMIC_RULE:
-        cases += dynamic_rule_cases(directory, task, f"dynamic rule, {label}")
+    for task, label, limit, max_error_mm in beyond.DYNAMIC_RULE:
+        cases += dynamic_rule_cases(directory, task, f"dynamic rule, {label}", limit, max_error_mm)
     cases += stack_cases()
     sys.exit(0 if fail_as_expected([check], directory, cases) else 1)
 
