@@ -11,7 +11,7 @@
 #   the dynamic rule: configs/beyond/dynamic_rule_puma_fast.yaml with both fractions 0 (the memo's static rule),
 #     and as it is; on the ODE plant and the kinematic one      dynamic_rule_puma_{ode,kinematic}
 #     configs/beyond/dynamic_rule_ur5_allegro_fast.yaml likewise (ODE plant)          dynamic_rule_ur5_allegro
-#   the stack of tasks: configs/beyond/stack_whole_hand.yaml alone (figure.csv as beyond_stack_whole_hand.csv)
+#   the stack of tasks: configs/beyond/stack_{whole_hand,ur5_allegro}.yaml alone (figure.csv as beyond_TASK.csv)
 # Usage: tools/beyond_figures.sh BIN_DIR OUT_DIR    (after tools/setup.sh: the real robots' URDFs are in
 # build/robot-packages)
 set -euo pipefail
@@ -49,6 +49,8 @@ both=()
 pair dynamic_rule_ur5_allegro "$configs/beyond/dynamic_rule_ur5_allegro_fast.yaml" \
   "$configs/beyond/dynamic_rule_ur5_allegro_fast.yaml" "${static_rule[@]}"
 # The stack of tasks: one run, its lower tasks' errors in its own figure.csv.
-figure_run "$bin" "$configs/beyond/stack_whole_hand.yaml" "$out/runs/beyond/stack/stack_whole_hand"
-cp "$out/runs/beyond/stack/stack_whole_hand/figure.csv" "$out/beyond_stack_whole_hand.csv"
+for task in stack_whole_hand stack_ur5_allegro; do
+  figure_run "$bin" "$configs/beyond/$task.yaml" "$out/runs/beyond/stack/$task"
+  cp "$out/runs/beyond/stack/$task/figure.csv" "$out/beyond_$task.csv"
+done
 /usr/bin/python3 "$here/beyond_figures.py" "$out/runs/beyond" "$out" "${tasks[@]}"

@@ -36,7 +36,9 @@ and turned 0.15 rad; the palm's orientation second, its position third), from th
 - the grasp (priority 1) is tracked within STACK_GRASP_MM; the palm's orientation (priority 2) is held within
   STACK_ORIENTATION_RAD, the fingers turning the object within the grasp;
 - the palm's position (priority 3) conflicts with both and gives way: its error, which the table reports, reaches
-  STACK_CONFLICT_MM or more.
+  STACK_CONFLICT_MM or more;
+on the UR5 + Allegro index line (configs/beyond/stack_ur5_allegro.yaml) with the palm's orientation (2) and the index's
+posture (3), which the ten joints have room for: each held within its STACK_UR5_* bound, the line tracked.
 check_beyond_fail.py doctors copies just past each limit.
 
 Usage: check_beyond.py DIR    (exit 1 if a claim fails)
@@ -81,6 +83,15 @@ STACK_ORIENTATION_RAD = 0.005
 STACK_CONFLICT_MM = 20.0
 STACK_ORIENTATION = "stack1_orientation_palm_error_rad"
 STACK_POSITION = "stack2_position_palm_error_mm"
+# The UR5 + Allegro index line with the palm's orientation (2) and the index's posture (3) held: room for both.
+STACK_UR5_ERROR_MM = 0.5
+STACK_UR5_ORIENTATION_RAD = 1e-3
+STACK_UR5_POSTURE_RAD = 0.02
+STACK_UR5_COLUMNS = {"stack1_orientation_allegro_palm_link_error_rad": ("the palm's orientation (priority 2)",
+                                                                         STACK_UR5_ORIENTATION_RAD, "rad"),
+                     "stack2_posture_index_error_rad": ("the index finger's posture (priority 3)", STACK_UR5_POSTURE_RAD,
+                                                        "rad"),
+                     "error_mm": ("the fingertip's line (priority 1)", STACK_UR5_ERROR_MM, "mm")}
 
 
 def read(path):
@@ -200,6 +211,14 @@ def stack_of_tasks(directory):
           f"much: {peaks[STACK_POSITION]:.1f} mm, at least {STACK_CONFLICT_MM:g}")
 
 
+def stack_on_a_real_robot(directory):
+    rows = read(os.path.join(directory, "beyond_stack_ur5_allegro.csv"))
+    for column, (what, bound, unit) in STACK_UR5_COLUMNS.items():
+        peak = max(row[column] for row in rows)
+        claim(peak <= bound, f"stack of tasks, the UR5 + Allegro index line: {what} is held within {bound:g} {unit}: "
+                             f"{peak:.4g} {unit} at most")
+
+
 def main():
     directory = sys.argv[1]
     for task, label in MATRIX_GAIN.items():
@@ -209,6 +228,7 @@ def main():
     for task, label, limit, max_error_mm in DYNAMIC_RULE:
         dynamic_rule(directory, task, f"dynamic rule, {label}", limit, max_error_mm)
     stack_of_tasks(directory)
+    stack_on_a_real_robot(directory)
     print(f"{len(failures)} claim(s) failed" if failures else "all claims hold")
     sys.exit(1 if failures else 0)
 

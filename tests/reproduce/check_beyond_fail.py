@@ -174,6 +174,18 @@ def stack_cases():
     return [(figure, change(f"stack_{name}", function), [f"FAIL {label}: {text}"]) for name, function, text in cases]
 
 
+def stack_ur5_cases():
+    figure = "beyond_stack_ur5_allegro.csv"
+    cases = []
+    for column, (what, bound, _) in beyond.STACK_UR5_COLUMNS.items():
+        def past(doctored, column=column, bound=bound):
+            doctored[len(doctored) // 3][column] = repr(JUST * bound)
+            return doctored
+        cases.append((figure, change(f"stack_ur5_{column}_past_its_bound", past),
+                      [f"FAIL stack of tasks, the UR5 + Allegro index line: {what} is held"]))
+    return cases
+
+
 def main():
     check, directory = sys.argv[1:3]
     cases = []
@@ -183,7 +195,7 @@ def main():
         cases += wrist_in_hand_cases(directory, task, f"wrist in the hand, {label}", proximal, within_reach)
     for task, label, limit, max_error_mm in beyond.DYNAMIC_RULE:
         cases += dynamic_rule_cases(directory, task, f"dynamic rule, {label}", limit, max_error_mm)
-    cases += stack_cases()
+    cases += stack_cases() + stack_ur5_cases()
     sys.exit(0 if fail_as_expected([check], directory, cases) else 1)
 
 
