@@ -7,7 +7,7 @@ position third (which conflicts: the fingers cannot carry the object 3 cm within
 handarm: `handarm-run CONFIG --inproc` on the kinematic plant (q_{k+1} = q_k + T q̇_k, the memo's ideal system),
 its step timed by the IK (ik_status.csv's solver_time_us: the controller's whole step, the stack included), twice:
 - "handarm, pink's gains": as pink is set (below): level 1 one damped least-squares step a period (the fingertips'
-  error corrected at once, as pink's FrameTask with gain 1), the lower levels' gains 1/T, stack_damping 0.05;
+  error corrected at once, as pink's FrameTask with gain 1), the lower levels' gains 1/T, stack_damping 0.03;
 - "handarm, the config": as configs/beyond/stack_whole_hand.yaml has it, the memo's scheme as level 1 (eq. 11's
   Jacobian transpose with the matrix gain, which trails a moving goal: the method's lag, not the stack's).
 pink (pin-pink, Pinocchio-based, one QP per step with daqp): FrameTasks for the fingertips (position), the palm's
@@ -45,7 +45,7 @@ PINK_PACKAGES = ["pin==4.1.0", "pin-pink==4.4.0", "qpsolvers==4.13.0", "daqp==0.
 PINK_WEIGHTS = {"tips": 100.0, "palm_orientation": 1.0, "palm_position": 0.01}
 # handarm's variants: --set overrides of the config.
 VARIANTS = {"handarm, pink's gains": ["controller.scheme=solver", "controller.solver=dls", "controller.stack[0].gain=200",
-                                      "controller.stack[1].gain=200", "controller.stack_damping=0.05"],
+                                      "controller.stack[1].gain=200", "controller.stack_damping=0.03"],
             "handarm, the config": []}
 
 

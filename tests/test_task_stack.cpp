@@ -58,6 +58,30 @@ class Stack : public ::testing::Test {
     }
     return q;
   }
+  // `steps` periods of the stack's loop; how far, at most, the grasp after a step is from where the memo's scheme
+  // alone takes it from the same q (its error after the step, the two compared). The last q in `q`.
+  double disturbance(TaskStack& stack, int steps, Eigen::VectorXd& q) const {
+    std::unique_ptr<HandArmController> alone = memo();
+    Eigen::VectorXd from_stack(15), from_memo(15);
+    double worst = 0.0;
+    q = grasp_.q;
+    for (int n = 0; n < steps; ++n) {
+      stack.step(0.005 * n, q, grasp_.target, from_stack);
+      alone->step(0.005 * n, q, grasp_.target, from_memo);
+      worst =
+          std::max(worst, (graspErrorVector(q + 0.005 * from_stack) - graspErrorVector(q + 0.005 * from_memo)).norm());
+      q += 0.005 * from_stack;
+    }
+    return worst;
+  }
+  Eigen::VectorXd graspErrorVector(const Eigen::VectorXd& q) const {
+    model::Data data(grasp_.model);
+    model::forwardKinematics(grasp_.model, data, q);
+    Eigen::VectorXd error(9);
+    Eigen::MatrixXd jacobian(9, 15);
+    grasp_.task->evaluate(data, grasp_.target, error, jacobian);
+    return error;
+  }
   double graspError(const Eigen::VectorXd& q) const {
     model::Data data(grasp_.model);
     model::forwardKinematics(grasp_.model, data, q);
@@ -82,25 +106,18 @@ TEST_F(Stack, WithNoLowerLevelItIsTheMemosSchemeBitForBit) {
   }
 }
 
+// The grasp after each step is where the memo's scheme alone takes it (the palm's share lies in the null space
+// of J_1, its second-order drift cancelled: without that cancellation 6.6e-6 here), and the palm turns.
 TEST_F(Stack, ALowerLevelLeavesThePrimaryTaskAsItWasAndReachesItsGoalWhenThereIsRoom) {
   std::vector<StackedTask> lower;
   lower.push_back(palm());
   TaskStack stack(memo(), std::move(lower));
   stack.setGoal(0, turnedPalm(0.05));
-  std::unique_ptr<HandArmController> alone = memo();
-  Eigen::VectorXd q = grasp_.q, from_stack(15), from_memo(15), error(9);
-  Eigen::MatrixXd jacobian(9, 15);
-  model::Data data(grasp_.model);
-  for (int n = 0; n < 400; ++n) {
-    stack.step(0.005 * n, q, grasp_.target, from_stack);
-    if (n == 0) EXPECT_NEAR(stack.taskError(0), 0.05, 1e-12) << "the palm's goal is 0.05 rad away";
-    alone->step(0.005 * n, q, grasp_.target, from_memo);
-    model::forwardKinematics(grasp_.model, data, q);
-    grasp_.task->evaluate(data, grasp_.target, error, jacobian);
-    // The grasp's task velocity is the memo's: the palm's share lies in the null space of J_1.
-    ASSERT_LE((jacobian * (from_stack - from_memo)).norm(), 1e-9 * (1 + from_stack.norm())) << "step " << n;
-    q += 0.005 * from_stack;
-  }
+  Eigen::VectorXd q, qdot(15);
+  stack.step(0.0, grasp_.q, grasp_.target, qdot);
+  EXPECT_NEAR(stack.taskError(0), 0.05, 1e-12) << "the palm's goal is 0.05 rad away";
+  stack.reset();
+  EXPECT_LE(disturbance(stack, 400, q), 2e-7);
   EXPECT_LE(stack.taskError(0), 1e-4) << "the palm turned by 0.05 rad with the grasp held";
   EXPECT_LE(stack.unmetDemand(0), 1e-3);
   EXPECT_LE(graspError(q), graspError(run(*memo(), 400)) + 1e-5);
@@ -108,18 +125,18 @@ TEST_F(Stack, ALowerLevelLeavesThePrimaryTaskAsItWasAndReachesItsGoalWhenThereIs
 
 // The palm turned by 0.05 rad against the wrist held where it was: whichever has the higher priority gets its
 // goal, the other is told what it did not get (its unmet demand, gain · its error); within one level the weights
-// share the conflict. The grasp stays as the memo's scheme alone keeps it.
+// share the conflict. The grasp after each step stays where the memo's scheme alone takes it.
 TEST_F(Stack, PrioritiesDecideWhichOfTwoConflictingTasksWinsAndWeightsShareIt) {
   struct Outcome {
-    double palm, wrist, palm_unmet, wrist_unmet, grasp;
+    double palm, wrist, palm_unmet, wrist_unmet, grasp_disturbed;
   };
   const auto outcome = [&](std::vector<StackedTask> lower) {
     TaskStack stack(memo(), std::move(lower));
     stack.setGoal(0, turnedPalm(0.05));
-    const Eigen::VectorXd q = run(stack, 600);
-    return Outcome{stack.taskError(0), stack.taskError(1), stack.unmetDemand(0), stack.unmetDemand(1), graspError(q)};
+    Eigen::VectorXd q;
+    const double disturbed = disturbance(stack, 600, q);
+    return Outcome{stack.taskError(0), stack.taskError(1), stack.unmetDemand(0), stack.unmetDemand(1), disturbed};
   };
-  const double memo_grasp = graspError(run(*memo(), 600));
   std::vector<StackedTask> lower;
   lower.push_back(palm(2));
   lower.push_back(wrist(3, 0.0));
@@ -128,7 +145,7 @@ TEST_F(Stack, PrioritiesDecideWhichOfTwoConflictingTasksWinsAndWeightsShareIt) {
   EXPECT_LE(palm_first.palm_unmet, 1e-3);
   EXPECT_GE(palm_first.wrist, 0.05) << "the wrist turns for the palm";
   EXPECT_NEAR(palm_first.wrist_unmet, 10 * palm_first.wrist, 0.05 * palm_first.wrist_unmet);
-  EXPECT_LE(palm_first.grasp, 1.2 * memo_grasp);
+  EXPECT_LE(palm_first.grasp_disturbed, 1e-6);
 
   lower.clear();
   lower.push_back(palm(3));
@@ -137,7 +154,7 @@ TEST_F(Stack, PrioritiesDecideWhichOfTwoConflictingTasksWinsAndWeightsShareIt) {
   EXPECT_LE(wrist_first.wrist, 1e-4);
   EXPECT_GE(wrist_first.palm, 0.03) << "the palm cannot turn with the wrist held";
   EXPECT_NEAR(wrist_first.palm_unmet, 10 * wrist_first.palm, 0.05 * wrist_first.palm_unmet);
-  EXPECT_LE(wrist_first.grasp, 1.2 * memo_grasp);
+  EXPECT_LE(wrist_first.grasp_disturbed, 1e-6);
 
   lower.clear();
   lower.push_back(palm(2, 100.0));

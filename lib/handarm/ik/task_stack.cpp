@@ -75,6 +75,8 @@ TaskStack::TaskStack(std::unique_ptr<VelocityController> primary, std::vector<St
   task_jacobian_.resize(widest, nq);
   null_space_.resize(nq, nq);
   lower_qdot_.resize(nq);
+  predicted_q_.resize(nq);
+  drift_.resize(primary_rows);
 }
 
 int TaskStack::levelOf(int k) const {
@@ -197,7 +199,30 @@ void TaskStack::step(double time, const Eigen::Ref<const Eigen::VectorXd>& q, co
   }
   // Within the joints' velocity limits: what the lower levels add is scaled down, the primary's answer kept.
   lower_scale_ = limitLowerLevels(qdot);
-  qdot += lower_scale_ * lower_qdot_;
+  lower_qdot_ *= lower_scale_;
+  correctSecondOrder(q, target, qdot);
+  qdot += lower_qdot_;
+}
+
+void TaskStack::correctSecondOrder(const Eigen::Ref<const Eigen::VectorXd>& q, const Target& target,
+                                   const Eigen::Ref<const Eigen::VectorXd>& primary_qdot) {
+  // The lower levels move in the tangent null space of the primary's task, which on its curved manifold still moves
+  // the task by O(|Δq|² T²): the primary's error after the step with them and without them (the primary's own, its
+  // lag included, untouched), the difference set right through J_1⁺ (at q, its rank as N_1's).
+  const model::Model& model = primary_->model();
+  const double period = primary_->period();
+  predicted_q_ = q + period * primary_qdot;
+  model::forwardKinematics(model, data_, predicted_q_);
+  primary_->task().evaluate(data_, target, primary_error_, primary_jacobian_);
+  predicted_q_ += period * lower_qdot_;
+  model::forwardKinematics(model, data_, predicted_q_);
+  primary_->task().evaluate(data_, target, drift_, primary_jacobian_);
+  drift_ -= primary_error_;
+  const Eigen::VectorXd& sigma = primary_svd_.singularValues();
+  for (Eigen::Index i = 0; i < sigma.size() && sigma[i] > options_.rank_tolerance * sigma[0]; ++i) {
+    lower_qdot_.noalias() +=
+        (primary_svd_.matrixU().col(i).dot(drift_) / (sigma[i] * period)) * primary_svd_.matrixV().col(i);
+  }
 }
 
 }  // namespace handarm::ik

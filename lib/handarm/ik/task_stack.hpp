@@ -15,8 +15,11 @@
 // order); what it cannot get is its conflict, reported as unmetDemand() (‖v_k − A_k q̇‖ after the step, m/s and
 // rad/s as the tasks' units) beside each task's error. Within a level the weights trade the tasks off (weighted
 // least squares). What the levels add is scaled down where the sum would pass a joint's URDF velocity limit
-// (the primary's answer is the memo's, limited by its own rule). The goal of a lower task is held where the task was at
-// the first step (the palm's orientation, a posture), or set (setGoal). A step allocates nothing.
+// (the primary's answer is the memo's, limited by its own rule). Moving in the tangent null space of the primary's
+// task still moves it at second order; the stack cancels that (the primary's error after the step with and
+// without the lower levels, through J_1⁺), so that the levels below cost the primary nothing. The goal of a lower task
+// is held where the task was at the first step (the palm's orientation, a posture), or set (setGoal). A step allocates
+// nothing.
 #pragma once
 
 #include <memory>
@@ -85,6 +88,9 @@ class TaskStack : public VelocityController {
   void fillLevel(Level& level, const Eigen::Ref<const Eigen::VectorXd>& q);
   // The largest share in [0, 1] of lower_qdot_ that keeps qdot + share · lower_qdot_ within the velocity limits.
   double limitLowerLevels(const Eigen::Ref<const Eigen::VectorXd>& qdot) const;
+  // Adds to lower_qdot_ the step that cancels the primary task's second-order drift the lower levels cause.
+  void correctSecondOrder(const Eigen::Ref<const Eigen::VectorXd>& q, const Target& target,
+                          const Eigen::Ref<const Eigen::VectorXd>& primary_qdot);
   // N ← N − (the row space of `svd`'s matrix), its directions above the rank tolerance.
   void removeRowSpace(const Eigen::JacobiSVD<Eigen::MatrixXd>& svd);
 
@@ -98,6 +104,7 @@ class TaskStack : public VelocityController {
   model::Data data_;
   Eigen::VectorXd primary_error_, task_error_;
   Eigen::VectorXd lower_qdot_;  // what the levels below the primary add to its q̇
+  Eigen::VectorXd predicted_q_, drift_;
   double lower_scale_ = 1.0;
   Eigen::MatrixXd primary_jacobian_, task_jacobian_, null_space_;
   Eigen::JacobiSVD<Eigen::MatrixXd> primary_svd_;
