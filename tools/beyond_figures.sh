@@ -11,7 +11,8 @@
 #   the dynamic rule: configs/beyond/dynamic_rule_puma_fast.yaml with both fractions 0 (the memo's static rule),
 #     and as it is; on the ODE plant and the kinematic one      dynamic_rule_puma_{ode,kinematic}
 #     configs/beyond/dynamic_rule_ur5_allegro_fast.yaml likewise (ODE plant)          dynamic_rule_ur5_allegro
-#   the stack of tasks: configs/beyond/stack_{whole_hand,ur5_allegro}.yaml alone (figure.csv as beyond_TASK.csv)
+#   the stack of tasks: configs/beyond/stack_whole_hand.yaml without its stack (the memo's scheme alone) and as it is
+#     stack_whole_hand; configs/beyond/stack_ur5_allegro.yaml alone (its figure.csv as beyond_stack_ur5_allegro.csv)
 # Usage: tools/beyond_figures.sh BIN_DIR OUT_DIR    (after tools/setup.sh: the real robots' URDFs are in
 # build/robot-packages)
 set -euo pipefail
@@ -49,8 +50,8 @@ both=()
 pair dynamic_rule_ur5_allegro "$configs/beyond/dynamic_rule_ur5_allegro_fast.yaml" \
   "$configs/beyond/dynamic_rule_ur5_allegro_fast.yaml" "${static_rule[@]}"
 # The stack of tasks: one run, its lower tasks' errors in its own figure.csv.
-for task in stack_whole_hand stack_ur5_allegro; do
-  figure_run "$bin" "$configs/beyond/$task.yaml" "$out/runs/beyond/stack/$task"
-  cp "$out/runs/beyond/stack/$task/figure.csv" "$out/beyond_$task.csv"
-done
-/usr/bin/python3 "$here/beyond_figures.py" "$out/runs/beyond" "$out" "${tasks[@]}"
+pair stack_whole_hand "$configs/beyond/stack_whole_hand.yaml" "$configs/beyond/stack_whole_hand.yaml" \
+  --set 'controller.stack=[]'
+figure_run "$bin" "$configs/beyond/stack_ur5_allegro.yaml" "$out/runs/beyond/stack/stack_ur5_allegro"
+cp "$out/runs/beyond/stack/stack_ur5_allegro/figure.csv" "$out/beyond_stack_ur5_allegro.csv"
+/usr/bin/python3 "$here/beyond_figures.py" "$out/runs/beyond" "$out" "$bin/handarm-kin" "${tasks[@]}"

@@ -34,7 +34,8 @@ and on the UR5 + Allegro index line 4x faster (configs/beyond/dynamic_rule_ur5_a
 The stack of tasks (controller.stack) on the whole hand (configs/beyond/stack_whole_hand.yaml: the grasp carried 3 cm
 and turned 0.15 rad; the palm's orientation second, its position third), from the run's own figure.csv:
 - the grasp (priority 1) is tracked within STACK_GRASP_MM; the palm's orientation (priority 2) is held within
-  STACK_ORIENTATION_RAD, the fingers turning the object within the grasp;
+  STACK_ORIENTATION_RAD, the fingers turning the object within the grasp, where with the memo's scheme alone (the
+  same task without the stack, the "memo" columns) the palm turns by STACK_MEMO_TURN_RAD or more;
 - the palm's position (priority 3) conflicts with both and gives way: its error, which the table reports, reaches
   STACK_CONFLICT_MM or more;
 on the UR5 + Allegro index line (configs/beyond/stack_ur5_allegro.yaml) with the palm's orientation (2) and the index's
@@ -81,8 +82,9 @@ PEAK_EXCESS = 1.15
 STACK_GRASP_MM = 0.5
 STACK_ORIENTATION_RAD = 0.005
 STACK_CONFLICT_MM = 20.0
-STACK_ORIENTATION = "stack1_orientation_palm_error_rad"
-STACK_POSITION = "stack2_position_palm_error_mm"
+STACK_MEMO_TURN_RAD = 0.05  # the palm's turn with the memo's scheme alone
+STACK_ORIENTATION = "stack1_orientation_palm_error_{}_rad"
+STACK_POSITION = "stack2_position_palm_error_{}_mm"
 # The UR5 + Allegro index line with the palm's orientation (2) and the index's posture (3) held: room for both.
 STACK_UR5_ERROR_MM = 0.5
 STACK_UR5_ORIENTATION_RAD = 1e-3
@@ -200,15 +202,20 @@ def dynamic_rule(directory, task, label, limit, max_error_mm):
 def stack_of_tasks(directory):
     rows = read(os.path.join(directory, "beyond_stack_whole_hand.csv"))
     label = "stack of tasks, the whole hand carrying its grasp"
-    peaks = {column: max(row[column] for row in rows) for column in ("error_mm", STACK_ORIENTATION, STACK_POSITION)}
-    claim(peaks["error_mm"] <= STACK_GRASP_MM, f"{label}: the grasp (priority 1) is tracked within {STACK_GRASP_MM:g} "
-                                               f"mm: {peaks['error_mm']:.3f} mm at most")
-    claim(peaks[STACK_ORIENTATION] <= STACK_ORIENTATION_RAD,
+    orientation, position = STACK_ORIENTATION.format("beyond"), STACK_POSITION.format("beyond")
+    peaks = {column: max(row[column] for row in rows)
+             for column in ("error_beyond_mm", orientation, position, STACK_ORIENTATION.format("memo"))}
+    claim(peaks["error_beyond_mm"] <= STACK_GRASP_MM, f"{label}: the grasp (priority 1) is tracked within "
+                                                      f"{STACK_GRASP_MM:g} mm: {peaks['error_beyond_mm']:.3f} mm at most")
+    claim(peaks[orientation] <= STACK_ORIENTATION_RAD,
           f"{label}: the palm's orientation (priority 2) is held within {STACK_ORIENTATION_RAD:g} rad: "
-          f"{peaks[STACK_ORIENTATION]:.4f} rad at most")
-    claim(peaks[STACK_POSITION] >= STACK_CONFLICT_MM,
+          f"{peaks[orientation]:.4f} rad at most")
+    claim(peaks[position] >= STACK_CONFLICT_MM,
           f"{label}: the palm's position (priority 3) gives way to the tasks above it, and the table says by how "
-          f"much: {peaks[STACK_POSITION]:.1f} mm, at least {STACK_CONFLICT_MM:g}")
+          f"much: {peaks[position]:.1f} mm, at least {STACK_CONFLICT_MM:g}")
+    memo_turn = peaks[STACK_ORIENTATION.format("memo")]
+    claim(memo_turn >= STACK_MEMO_TURN_RAD, f"{label}: with the memo's scheme alone the palm turns with the object: "
+                                            f"{memo_turn:.3f} rad, at least {STACK_MEMO_TURN_RAD:g}")
 
 
 def stack_on_a_real_robot(directory):

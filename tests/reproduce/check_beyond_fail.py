@@ -155,6 +155,7 @@ def dynamic_rule_cases(directory, task, label, limit, max_error_mm):
 def stack_cases():
     figure = "beyond_stack_whole_hand.csv"
     label = "stack of tasks, the whole hand carrying its grasp"
+    position, memo_turn = beyond.STACK_POSITION.format("beyond"), beyond.STACK_ORIENTATION.format("memo")
 
     def at_row(column, value):
         def apply(doctored):
@@ -162,15 +163,19 @@ def stack_cases():
             return doctored
         return apply
 
-    def no_conflict(doctored):  # the palm's position error held just below STACK_CONFLICT_MM
-        for row in doctored:
-            row[beyond.STACK_POSITION] = repr(min(float(row[beyond.STACK_POSITION]), beyond.STACK_CONFLICT_MM / JUST))
-        return doctored
+    def held_below(column, bound):  # the column held just below `bound` on every row
+        def apply(doctored):
+            for row in doctored:
+                row[column] = repr(min(float(row[column]), bound / JUST))
+            return doctored
+        return apply
 
-    cases = [("grasp_past_its_bound", at_row("error_mm", JUST * beyond.STACK_GRASP_MM), "the grasp (priority 1)"),
-             ("palm_turns", at_row(beyond.STACK_ORIENTATION, JUST * beyond.STACK_ORIENTATION_RAD),
+    cases = [("grasp_past_its_bound", at_row("error_beyond_mm", JUST * beyond.STACK_GRASP_MM), "the grasp (priority 1)"),
+             ("palm_turns", at_row(beyond.STACK_ORIENTATION.format("beyond"), JUST * beyond.STACK_ORIENTATION_RAD),
               "the palm's orientation (priority 2) is held"),
-             ("no_conflict", no_conflict, "the palm's position (priority 3) gives way")]
+             ("no_conflict", held_below(position, beyond.STACK_CONFLICT_MM), "the palm's position (priority 3) gives way"),
+             ("memo_palm_still", held_below(memo_turn, beyond.STACK_MEMO_TURN_RAD),
+              "with the memo's scheme alone the palm turns")]
     return [(figure, change(f"stack_{name}", function), [f"FAIL {label}: {text}"]) for name, function, text in cases]
 
 
