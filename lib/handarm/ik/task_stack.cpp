@@ -5,18 +5,45 @@
 #include <map>
 #include <stdexcept>
 
+#include "handarm/ik/stacked_task.hpp"
+
 namespace handarm::ik {
 namespace {
 
 [[noreturn]] void fail(const std::string& message) { throw std::invalid_argument("task stack: " + message); }
 
+constexpr unsigned kThinSvd = Eigen::ComputeThinU | Eigen::ComputeThinV;
+
+}  // namespace
+
 int dimensionOf(const StackedTask& task) {
   return task.task ? task.task->dimension() : static_cast<int>(task.posture_joints.size());
 }
 
-constexpr unsigned kThinSvd = Eigen::ComputeThinU | Eigen::ComputeThinV;
+void holdWhereItIs(StackedTask& task, const model::Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+                   Target& goal) {
+  if (task.task) {
+    task.task->valueAt(data, goal);
+  } else if (task.posture.size() == 0) {
+    task.posture.resize(static_cast<Eigen::Index>(task.posture_joints.size()));
+    for (size_t i = 0; i < task.posture_joints.size(); ++i)
+      task.posture[static_cast<Eigen::Index>(i)] = q[task.posture_joints[i]];
+  }
+}
 
-}  // namespace
+void evaluateStackedTask(const StackedTask& task, const model::Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+                         const Target& goal, Eigen::Ref<Eigen::VectorXd> error, Eigen::Ref<Eigen::MatrixXd> jacobian) {
+  if (task.task) {
+    task.task->evaluate(data, goal, error, jacobian);
+    return;
+  }
+  jacobian.setZero();
+  for (Eigen::Index i = 0; i < error.size(); ++i) {
+    const int joint = task.posture_joints[static_cast<size_t>(i)];
+    error[i] = task.posture[i] - q[joint];
+    jacobian(i, joint) = 1.0;
+  }
+}
 
 TaskStack::TaskStack(std::unique_ptr<VelocityController> primary, std::vector<StackedTask> lower,
                      TaskStackOptions options)
@@ -102,14 +129,7 @@ void TaskStack::setGoal(int k, const Target& goal) {
 
 void TaskStack::takeGoals(const Eigen::Ref<const Eigen::VectorXd>& q) {
   for (size_t k = 0; k < tasks_.size(); ++k) {
-    StackedTask& task = tasks_[k];
-    if (task.task) {
-      if (!goal_given_[k]) task.task->valueAt(data_, goals_[k]);
-    } else if (task.posture.size() == 0) {
-      task.posture.resize(static_cast<Eigen::Index>(task.posture_joints.size()));
-      for (size_t i = 0; i < task.posture_joints.size(); ++i)
-        task.posture[static_cast<Eigen::Index>(i)] = q[task.posture_joints[i]];
-    }
+    if (!goal_given_[k]) holdWhereItIs(tasks_[k], data_, q, goals_[k]);
   }
   goals_taken_ = true;
 }
@@ -121,16 +141,7 @@ void TaskStack::fillLevel(Level& level, const Eigen::Ref<const Eigen::VectorXd>&
     const Eigen::Index rows = dimensionOf(task);
     auto error = task_error_.head(rows);
     auto jacobian = task_jacobian_.topRows(rows);
-    if (task.task) {
-      task.task->evaluate(data_, goals_[static_cast<size_t>(k)], error, jacobian);
-    } else {
-      jacobian.setZero();
-      for (Eigen::Index i = 0; i < rows; ++i) {
-        const int joint = task.posture_joints[static_cast<size_t>(i)];
-        error[i] = task.posture[i] - q[joint];
-        jacobian(i, joint) = 1.0;
-      }
-    }
+    evaluateStackedTask(task, data_, q, goals_[static_cast<size_t>(k)], error, jacobian);
     task_errors_[static_cast<size_t>(k)] = error.norm();
     for (Eigen::Index i = 0; i < rows; ++i) {
       const double scale = std::sqrt(task.weight * (task.task ? task.task->weights()[i] : 1.0));

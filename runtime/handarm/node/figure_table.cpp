@@ -1,8 +1,8 @@
 #include "handarm/node/figure_table.hpp"
 
 #include <algorithm>
-#include <cmath>
 
+#include "handarm/ik/stacked_task.hpp"
 #include "handarm/node/message_checks.hpp"
 #include "handarm/node/message_columns.hpp"
 #include "handarm/node/scenario_task.hpp"
@@ -63,7 +63,7 @@ FigureTable::FigureTable(const config::Scenario& scenario, std::string run_id, s
         break;
       default: line_.addText(name + "_error_rad");
     }
-    widest = std::max(widest, stack_[k].task ? stack_[k].task->dimension() : static_cast<int>(config.joints.size()));
+    widest = std::max(widest, ik::dimensionOf(stack_[k]));
   }
   stack_error_.resize(widest);
   stack_jacobian_.resize(widest, model_->nq());
@@ -73,25 +73,17 @@ FigureTable::FigureTable(const config::Scenario& scenario, std::string run_id, s
 void FigureTable::addStackErrors(const Eigen::VectorXd& q) {
   for (size_t k = 0; k < stack_.size(); ++k) {
     ik::StackedTask& stacked = stack_[k];
-    if (!stacked.task) {
-      if (stacked.posture.size() == 0) {  // held where the joints were at the first row, as the IK holds them
-        stacked.posture.resize(static_cast<Eigen::Index>(stacked.posture_joints.size()));
-        for (size_t i = 0; i < stacked.posture_joints.size(); ++i)
-          stacked.posture[static_cast<Eigen::Index>(i)] = q[stacked.posture_joints[i]];
-      }
-      double squared = 0.0;
-      for (size_t i = 0; i < stacked.posture_joints.size(); ++i) {
-        squared += std::pow(stacked.posture[static_cast<Eigen::Index>(i)] - q[stacked.posture_joints[i]], 2);
-      }
-      line_.addNumber(std::sqrt(squared));
-      continue;
-    }
-    if (!stack_goals_taken_) stacked.task->valueAt(data_, stack_goals_[k]);
-    const int rows = stacked.task->dimension();
+    // Held where the task was at the first row, as the IK holds it from its first step.
+    if (!stack_goals_taken_) ik::holdWhereItIs(stacked, data_, q, stack_goals_[k]);
+    const int rows = ik::dimensionOf(stacked);
     auto error = stack_error_.head(rows);
     auto jacobian = stack_jacobian_.topRows(rows);
-    stacked.task->evaluate(data_, stack_goals_[k], error, jacobian);
+    ik::evaluateStackedTask(stacked, data_, q, stack_goals_[k], error, jacobian);
     const config::StackTaskConfig::Kind kind = stack_kinds_[k];
+    if (kind == config::StackTaskConfig::Kind::kPosture) {
+      line_.addNumber(error.norm());
+      continue;
+    }
     if (kind != config::StackTaskConfig::Kind::kOrientation) line_.addNumber(stacked.task->positionError(error) * 1e3);
     if (kind != config::StackTaskConfig::Kind::kPosition) line_.addNumber(stacked.task->orientationError(error));
   }
